@@ -1,0 +1,13 @@
+# Input readers and the .gbsp format.
+add_library(gbsp_formats
+  map_input.cpp
+  obj/obj_reader.cpp
+  gbsp/gbsp_format.cpp
+  gbsp/crc32.cpp
+  io/file_io.cpp
+)
+add_library(gbsp::formats ALIAS gbsp_formats)
+target_include_directories(gbsp_formats PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
+target_link_libraries(gbsp_formats PUBLIC gbsp_core)

@@ -1,0 +1,433 @@
+// .gbsp version 1 encoder and validating decoder. The on-disk records are written and read
+// field by field in little-endian order here and nowhere else.
+#include "gbsp/gbsp_format.h"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <optional>
+
+#include "gbsp/crc32.h"
+
+namespace gbsp {
+
+namespace {
+
+constexpr uint8_t kMagic[4] = {'G', 'B', 'S', 'P'};
+constexpr size_t kHeaderSize = 16;
+constexpr size_t kDirectoryEntrySize = 32;
+constexpr uint32_t kMaxLumps = 256;
+
+constexpr uint32_t kInfoSize = 16;
+constexpr uint32_t kPlaneSize = 32;
+constexpr uint32_t kNodeSize = 24;
+constexpr uint32_t kFragmentSize = 16;
+constexpr uint32_t kVertexSize = 64;
+constexpr uint32_t kSourcePolygonSize = 16;
+constexpr uint32_t kBrushSize = 12;
+constexpr uint32_t kMaterialSize = 4;
+
+class Writer {
+ public:
+  std::vector<uint8_t> bytes;
+  void u32(uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  }
+  void u64(uint64_t v) {
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  }
+  void f64(double v) {
+    // -0.0 and +0.0 compare equal; write +0.0 so equal trees give equal bytes.
+    if (v == 0.0) v = 0.0;
+    uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    u64(bits);
+  }
+  void vec3(const Vec3& v) {
+    f64(v.x);
+    f64(v.y);
+    f64(v.z);
+  }
+};
+
+class Reader {
+ public:
+  Reader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  uint32_t u32(size_t at) const {
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= uint32_t(data_[at + i]) << (8 * i);
+    return v;
+  }
+  uint64_t u64(size_t at) const {
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= uint64_t(data_[at + i]) << (8 * i);
+    return v;
+  }
+  double f64(size_t at) const {
+    const uint64_t bits = u64(at);
+    double v;
+    std::memcpy(&v, &bits, 8);
+    return v;
+  }
+  Vec3 vec3(size_t at) const { return {f64(at), f64(at + 8), f64(at + 16)}; }
+  size_t size() const { return size_; }
+
+ private:
+  const uint8_t* data_;
+  size_t size_;
+};
+
+struct StringTable {
+  std::vector<uint8_t> bytes;
+  std::map<std::string, uint32_t> offsets;
+  uint32_t add(const std::string& s) {
+    auto [it, added] = offsets.try_emplace(s, static_cast<uint32_t>(bytes.size()));
+    if (added) {
+      bytes.insert(bytes.end(), s.begin(), s.end());
+      bytes.push_back(0);
+    }
+    return it->second;
+  }
+};
+
+}  // namespace
+
+const char* lumpName(uint32_t type) {
+  switch (static_cast<LumpType>(type)) {
+    case LumpType::Info: return "info";
+    case LumpType::Planes: return "planes";
+    case LumpType::Nodes: return "nodes";
+    case LumpType::Fragments: return "fragments";
+    case LumpType::Vertices: return "vertices";
+    case LumpType::SourcePolygons: return "source_polygons";
+    case LumpType::Brushes: return "brushes";
+    case LumpType::Materials: return "materials";
+    case LumpType::Strings: return "strings";
+    case LumpType::Entities: return "entities";
+    case LumpType::Provenance: return "provenance";
+  }
+  return "unknown";
+}
+
+std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra) {
+  struct Pending {
+    uint32_t type;
+    uint32_t elementSize;
+    std::vector<uint8_t> bytes;
+  };
+  std::vector<Pending> lumps;
+  auto lump = [&](LumpType type, uint32_t elementSize, Writer&& w) {
+    lumps.push_back(Pending{static_cast<uint32_t>(type), elementSize, std::move(w.bytes)});
+  };
+
+  StringTable strings;
+  {
+    Writer w;
+    w.f64(tree.epsilon);
+    w.u32(tree.nodes.empty() ? kNoNode : 0u);
+    w.u32(0);
+    lump(LumpType::Info, kInfoSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const Plane& p : tree.planes) {
+      w.vec3(p.normal);
+      w.f64(p.distance);
+    }
+    lump(LumpType::Planes, kPlaneSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const Node& n : tree.nodes) {
+      for (uint32_t v : {n.plane, n.back, n.front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
+    }
+    lump(LumpType::Nodes, kNodeSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const Fragment& f : tree.fragments) {
+      for (uint32_t v : {f.firstVertex, f.vertexCount, f.sourcePolygon, f.node}) w.u32(v);
+    }
+    lump(LumpType::Fragments, kFragmentSize, std::move(w));
+  }
+  {
+    Writer w;
+    w.bytes.reserve(tree.vertices.size() * kVertexSize);
+    for (const Vertex& v : tree.vertices) {
+      w.vec3(v.position);
+      w.vec3(v.normal);
+      w.f64(v.uv.u);
+      w.f64(v.uv.v);
+    }
+    lump(LumpType::Vertices, kVertexSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const SourcePolygon& s : tree.sourcePolygons) {
+      for (uint32_t v : {s.brush, s.material, s.plane, s.attributes}) w.u32(v);
+    }
+    lump(LumpType::SourcePolygons, kSourcePolygonSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const BrushRecord& b : tree.brushes) {
+      w.u32(strings.add(b.name));
+      w.u32(b.firstSourcePolygon);
+      w.u32(b.sourcePolygonCount);
+    }
+    lump(LumpType::Brushes, kBrushSize, std::move(w));
+  }
+  {
+    Writer w;
+    for (const std::string& m : tree.materials) w.u32(strings.add(m));
+    lump(LumpType::Materials, kMaterialSize, std::move(w));
+  }
+  {
+    Writer w;
+    w.bytes = strings.bytes;
+    lump(LumpType::Strings, 1, std::move(w));
+  }
+  for (const ExtraLump& e : extra) lumps.push_back(Pending{e.type, e.elementSize, e.bytes});
+
+  Writer out;
+  out.bytes.insert(out.bytes.end(), kMagic, kMagic + 4);
+  out.u32(kGbspVersion);
+  out.u32(static_cast<uint32_t>(lumps.size()));
+  out.u32(0);
+  uint64_t offset = kHeaderSize + kDirectoryEntrySize * lumps.size();
+  auto align8 = [](uint64_t v) { return (v + 7) & ~uint64_t(7); };
+  for (const Pending& p : lumps) {
+    offset = align8(offset);
+    out.u32(p.type);
+    out.u32(p.elementSize);
+    out.u64(offset);
+    out.u64(p.bytes.size());
+    out.u32(crc32(p.bytes));
+    out.u32(0);
+    offset += p.bytes.size();
+  }
+  for (const Pending& p : lumps) {
+    out.bytes.resize(align8(out.bytes.size()), 0);
+    out.bytes.insert(out.bytes.end(), p.bytes.begin(), p.bytes.end());
+  }
+  return std::move(out.bytes);
+}
+
+namespace {
+
+DecodeStatus failure(std::string message) { return DecodeStatus{false, std::move(message)}; }
+
+struct LumpView {
+  const uint8_t* data = nullptr;
+  uint64_t size = 0;
+  uint64_t count = 0;
+};
+
+std::string at(const char* lump, uint64_t index) { return std::string(lump) + " record " + std::to_string(index); }
+
+}  // namespace
+
+DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
+  out = GbspFile{};
+  if (bytes.size() < kHeaderSize) {
+    return failure("file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
+  }
+  if (std::memcmp(bytes.data(), kMagic, 4) != 0) return failure("not a .gbsp file (the magic is not \"GBSP\")");
+  const Reader file(bytes.data(), bytes.size());
+  const uint32_t version = file.u32(4);
+  if (version != kGbspVersion) {
+    return failure("unsupported .gbsp version " + std::to_string(version) + " (this reader knows version " +
+                   std::to_string(kGbspVersion) + ")");
+  }
+  const uint32_t lumpCount = file.u32(8);
+  if (lumpCount > kMaxLumps) {
+    return failure("directory lists " + std::to_string(lumpCount) + " lumps (at most " + std::to_string(kMaxLumps) + ")");
+  }
+  const uint64_t directoryEnd = kHeaderSize + uint64_t(kDirectoryEntrySize) * lumpCount;
+  if (directoryEnd > bytes.size()) return failure("file is truncated inside the lump directory");
+
+  std::map<uint32_t, LumpView> known;
+  for (uint32_t i = 0; i < lumpCount; ++i) {
+    const size_t e = kHeaderSize + size_t(kDirectoryEntrySize) * i;
+    LumpInfo info{file.u32(e), file.u32(e + 4), file.u64(e + 8), file.u64(e + 16), file.u32(e + 24)};
+    const std::string name = std::string("lump ") + std::to_string(i) + " (" + lumpName(info.type) + ")";
+    if (info.offset > bytes.size() || info.size > bytes.size() - info.offset) {
+      return failure(name + " lies outside the file (offset " + std::to_string(info.offset) + ", size " +
+                     std::to_string(info.size) + ", file " + std::to_string(bytes.size()) + " bytes)");
+    }
+    if (info.offset < directoryEnd && info.size > 0) return failure(name + " overlaps the header or directory");
+    if (info.elementSize == 0 || info.size % info.elementSize != 0) {
+      return failure(name + " size " + std::to_string(info.size) + " is not a multiple of its element size " +
+                     std::to_string(info.elementSize));
+    }
+    const std::span<const uint8_t> payload = bytes.subspan(info.offset, info.size);
+    if (crc32(payload) != info.checksum) return failure(name + " checksum mismatch (the file is corrupted)");
+    out.lumps.push_back(info);
+    const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(LumpType::Strings);
+    if (isTreeLump) {
+      if (known.count(info.type)) return failure(name + " appears twice");
+      known[info.type] = LumpView{payload.data(), info.size, info.size / info.elementSize};
+    } else {
+      out.extra.push_back(ExtraLump{info.type, info.elementSize, std::vector<uint8_t>(payload.begin(), payload.end())});
+    }
+  }
+
+  const std::pair<LumpType, uint32_t> required[] = {
+      {LumpType::Info, kInfoSize},         {LumpType::Planes, kPlaneSize},
+      {LumpType::Nodes, kNodeSize},        {LumpType::Fragments, kFragmentSize},
+      {LumpType::Vertices, kVertexSize},   {LumpType::SourcePolygons, kSourcePolygonSize},
+      {LumpType::Brushes, kBrushSize},     {LumpType::Materials, kMaterialSize},
+      {LumpType::Strings, 1}};
+  for (const auto& [type, elementSize] : required) {
+    auto it = known.find(uint32_t(type));
+    if (it == known.end()) return failure(std::string("required lump ") + lumpName(uint32_t(type)) + " is missing");
+    for (const LumpInfo& info : out.lumps) {
+      if (info.type == uint32_t(type) && info.elementSize != elementSize) {
+        return failure(std::string("lump ") + lumpName(info.type) + " has element size " +
+                       std::to_string(info.elementSize) + ", expected " + std::to_string(elementSize));
+      }
+    }
+  }
+  auto view = [&](LumpType t) { return known[uint32_t(t)]; };
+  Tree& tree = out.tree;
+
+  const LumpView infoLump = view(LumpType::Info);
+  if (infoLump.count != 1) return failure("info lump must hold exactly one record");
+  const Reader info(infoLump.data, infoLump.size);
+  tree.epsilon = info.f64(0);
+  const uint32_t root = info.u32(8);
+  if (!(tree.epsilon > 0.0) || !std::isfinite(tree.epsilon)) return failure("info: epsilon is not a positive finite number");
+
+  const LumpView strings = view(LumpType::Strings);
+  auto readString = [&](uint32_t offset, std::string& s) -> bool {
+    if (offset >= strings.size) return false;
+    const void* end = std::memchr(strings.data + offset, 0, strings.size - offset);
+    if (!end) return false;
+    s.assign(reinterpret_cast<const char*>(strings.data + offset), static_cast<const uint8_t*>(end) - (strings.data + offset));
+    return true;
+  };
+
+  const LumpView planes = view(LumpType::Planes);
+  const Reader planeReader(planes.data, planes.size);
+  tree.planes.resize(planes.count);
+  for (uint64_t i = 0; i < planes.count; ++i) {
+    Plane& p = tree.planes[i];
+    p.normal = planeReader.vec3(i * kPlaneSize);
+    p.distance = planeReader.f64(i * kPlaneSize + 24);
+    const double len = length(p.normal);
+    if (!isFinite(p.normal) || !std::isfinite(p.distance) || !(std::abs(len - 1.0) < 1e-6)) {
+      return failure(at("planes", i) + ": not a finite plane with a unit normal");
+    }
+  }
+
+  const LumpView vertices = view(LumpType::Vertices);
+  const Reader vertexReader(vertices.data, vertices.size);
+  tree.vertices.resize(vertices.count);
+  for (uint64_t i = 0; i < vertices.count; ++i) {
+    const size_t o = i * kVertexSize;
+    Vertex& v = tree.vertices[i];
+    v.position = vertexReader.vec3(o);
+    v.normal = vertexReader.vec3(o + 24);
+    v.uv = Vec2{vertexReader.f64(o + 48), vertexReader.f64(o + 56)};
+    if (!isFinite(v.position)) return failure(at("vertices", i) + ": position is not finite");
+  }
+
+  const LumpView materials = view(LumpType::Materials);
+  const Reader materialReader(materials.data, materials.size);
+  tree.materials.resize(materials.count);
+  for (uint64_t i = 0; i < materials.count; ++i) {
+    if (!readString(materialReader.u32(i * kMaterialSize), tree.materials[i])) {
+      return failure(at("materials", i) + ": name offset is outside the string lump or unterminated");
+    }
+  }
+
+  const LumpView sources = view(LumpType::SourcePolygons);
+  const LumpView brushes = view(LumpType::Brushes);
+  const Reader brushReader(brushes.data, brushes.size);
+  tree.brushes.resize(brushes.count);
+  for (uint64_t i = 0; i < brushes.count; ++i) {
+    BrushRecord& b = tree.brushes[i];
+    const size_t o = i * kBrushSize;
+    if (!readString(brushReader.u32(o), b.name)) {
+      return failure(at("brushes", i) + ": name offset is outside the string lump or unterminated");
+    }
+    b.firstSourcePolygon = brushReader.u32(o + 4);
+    b.sourcePolygonCount = brushReader.u32(o + 8);
+    if (uint64_t(b.firstSourcePolygon) + b.sourcePolygonCount > sources.count) {
+      return failure(at("brushes", i) + ": source polygon range is out of bounds");
+    }
+  }
+
+  const Reader sourceReader(sources.data, sources.size);
+  tree.sourcePolygons.resize(sources.count);
+  for (uint64_t i = 0; i < sources.count; ++i) {
+    SourcePolygon& s = tree.sourcePolygons[i];
+    const size_t o = i * kSourcePolygonSize;
+    s.brush = sourceReader.u32(o);
+    s.material = sourceReader.u32(o + 4);
+    s.plane = sourceReader.u32(o + 8);
+    s.attributes = sourceReader.u32(o + 12);
+    if (s.brush >= brushes.count) return failure(at("source_polygons", i) + ": brush index out of range");
+    if (s.material != 0xFFFFFFFFu && s.material >= materials.count) {
+      return failure(at("source_polygons", i) + ": material index out of range");
+    }
+    if (s.plane >= planes.count) return failure(at("source_polygons", i) + ": plane index out of range");
+  }
+
+  const LumpView nodes = view(LumpType::Nodes);
+  const LumpView fragments = view(LumpType::Fragments);
+  const Reader nodeReader(nodes.data, nodes.size);
+  tree.nodes.resize(nodes.count);
+  if (nodes.count == 0 ? root != kNoNode : root != 0) return failure("info: root node must be 0 (or none for an empty tree)");
+  std::vector<uint8_t> hasParent(nodes.count, 0);
+  for (uint64_t i = 0; i < nodes.count; ++i) {
+    Node& n = tree.nodes[i];
+    const size_t o = i * kNodeSize;
+    n.plane = nodeReader.u32(o);
+    n.back = nodeReader.u32(o + 4);
+    n.front = nodeReader.u32(o + 8);
+    n.firstFragment = nodeReader.u32(o + 12);
+    n.sameCount = nodeReader.u32(o + 16);
+    n.oppositeCount = nodeReader.u32(o + 20);
+    if (n.plane >= planes.count) return failure(at("nodes", i) + ": plane index out of range");
+    for (uint32_t child : {n.back, n.front}) {
+      if (child == kNoNode) continue;
+      // Pre-order: children come after their parent, so the tree cannot have cycles.
+      if (child <= i || child >= nodes.count) {
+        return failure(at("nodes", i) + ": child " + std::to_string(child) + " is not a later node (pre-order)");
+      }
+      if (hasParent[child]) return failure(at("nodes", i) + ": child " + std::to_string(child) + " has two parents");
+      hasParent[child] = 1;
+    }
+    if (uint64_t(n.firstFragment) + n.sameCount + n.oppositeCount > fragments.count) {
+      return failure(at("nodes", i) + ": fragment range is out of bounds");
+    }
+  }
+  for (uint64_t i = 1; i < nodes.count; ++i) {
+    if (!hasParent[i]) return failure(at("nodes", i) + ": not reachable from the root");
+  }
+
+  const Reader fragmentReader(fragments.data, fragments.size);
+  tree.fragments.resize(fragments.count);
+  for (uint64_t i = 0; i < fragments.count; ++i) {
+    Fragment& f = tree.fragments[i];
+    const size_t o = i * kFragmentSize;
+    f.firstVertex = fragmentReader.u32(o);
+    f.vertexCount = fragmentReader.u32(o + 4);
+    f.sourcePolygon = fragmentReader.u32(o + 8);
+    f.node = fragmentReader.u32(o + 12);
+    if (f.vertexCount < 3) return failure(at("fragments", i) + ": has fewer than 3 vertices");
+    if (uint64_t(f.firstVertex) + f.vertexCount > vertices.count) {
+      return failure(at("fragments", i) + ": vertex range is out of bounds");
+    }
+    if (f.sourcePolygon >= sources.count) return failure(at("fragments", i) + ": source polygon index out of range");
+    if (f.node >= nodes.count) return failure(at("fragments", i) + ": node index out of range");
+    const Node& n = tree.nodes[f.node];
+    if (i < n.firstFragment || i >= uint64_t(n.firstFragment) + n.fragmentCount()) {
+      return failure(at("fragments", i) + ": not inside the fragment range of its node " + std::to_string(f.node));
+    }
+  }
+  return DecodeStatus{};
+}
+
+}  // namespace gbsp

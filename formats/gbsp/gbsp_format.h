@@ -1,0 +1,69 @@
+// The .gbsp file, version 1 (docs/gbsp-format.md): a header, a directory of typed lumps
+// (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
+//
+// encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
+// decodeGbsp treats its input as untrusted: every offset, size, count and index is checked
+// before use, and a bad file yields a status with a message, never an exception or a read
+// out of bounds.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bsp/tree.h"
+
+namespace gbsp {
+
+inline constexpr uint32_t kGbspVersion = 1;
+
+enum class LumpType : uint32_t {
+  Info = 1,
+  Planes = 2,
+  Nodes = 3,
+  Fragments = 4,
+  Vertices = 5,
+  SourcePolygons = 6,
+  Brushes = 7,
+  Materials = 8,
+  Strings = 9,
+  Entities = 16,    // compiled entity lump (docs/gbsp-format.md)
+  Provenance = 17,  // tool version and options; skipped by canonical comparisons
+};
+
+const char* lumpName(uint32_t type);
+
+// A lump the tree tables do not cover (entities, provenance, or one of a newer writer).
+struct ExtraLump {
+  uint32_t type = 0;
+  uint32_t elementSize = 1;
+  std::vector<uint8_t> bytes;
+};
+
+// One directory entry as read.
+struct LumpInfo {
+  uint32_t type = 0;
+  uint32_t elementSize = 0;
+  uint64_t offset = 0;
+  uint64_t size = 0;
+  uint32_t checksum = 0;
+};
+
+// Extra lumps are written after the tree lumps, in the order given.
+std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra = {});
+
+struct GbspFile {
+  Tree tree;
+  std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order
+  std::vector<LumpInfo> lumps;   // the directory, in file order
+};
+
+struct DecodeStatus {
+  bool ok = true;
+  std::string message;  // what is wrong and where (lump, record, field)
+};
+
+DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out);
+
+}  // namespace gbsp

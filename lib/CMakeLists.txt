@@ -1,0 +1,17 @@
+# The gbsp library: geometry, the BSP build, traversal and statistics.
+# It never prints, never exits and keeps no global state.
+add_library(gbsp_core
+  geom/polygon.cpp
+  geom/plane_table.cpp
+  bsp/chooser.cpp
+  bsp/build.cpp
+  bsp/traverse.cpp
+  bsp/stats.cpp
+  bsp/compile.cpp
+  map/diagnostics.cpp
+)
+add_library(gbsp::core ALIAS gbsp_core)
+target_include_directories(gbsp_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
+target_link_libraries(gbsp_core PUBLIC TBB::tbb)

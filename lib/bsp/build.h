@@ -1,0 +1,54 @@
+// The BSP compiler's stages, each a plain function from one struct to the next:
+//   prepareInput   Map → PreparedInput   (validate, repair, plane table, tolerance)
+//   buildTree      PreparedInput → Tree  (autopartition, the seed's BSPTSimplu made iterative)
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bsp/chooser.h"
+#include "bsp/tree.h"
+#include "geom/plane_table.h"
+#include "geom/tolerance.h"
+#include "map/diagnostics.h"
+#include "map/map.h"
+
+namespace gbsp {
+
+// What the build works on: repaired input polygons on deduplicated planes.
+struct PreparedInput {
+  Tolerance tolerance;
+  PlaneTable planes{1e-6};
+  std::vector<BuildPolygon> polygons;  // polygon i has source i
+  std::vector<SourcePolygon> sources;
+  std::vector<BrushRecord> brushes;
+  std::vector<std::string> materials;
+  uint32_t inputFaces = 0;     // faces read
+  uint32_t droppedFaces = 0;   // degenerate faces removed (each with a warning)
+  uint32_t repairedFaces = 0;  // faces split into several polygons (each with a warning)
+};
+
+// Validates and repairs the map's faces. Non-finite coordinates are errors (throws Error);
+// faces with fewer than 3 distinct vertices or no area are dropped with a warning; non-planar
+// or non-convex faces are split into triangles with a warning. `file` names the input in
+// diagnostics.
+PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics);
+
+struct BuildOptions {
+  SplitWeights weights;
+  const SplitterChooser* chooser = nullptr;  // null: ExhaustiveChooser
+};
+
+struct BuildReport {
+  uint32_t splits = 0;          // split operations performed
+  uint32_t droppedSlivers = 0;  // split parts with no area left, dropped
+  uint32_t maxDepth = 0;
+};
+
+// Builds the autopartitioned tree. Every node's plane is the supporting plane of one of
+// its polygons; polygons on the plane stay at the node; the rest go to the back or front
+// child, split when they span the plane. Iterative (explicit stack): a convex input makes a
+// chain as deep as its polygon count. Consumes `input`.
+Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* report = nullptr);
+
+}  // namespace gbsp

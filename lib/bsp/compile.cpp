@@ -1,0 +1,28 @@
+#include "bsp/compile.h"
+
+#include <chrono>
+
+namespace gbsp {
+
+namespace {
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+}  // namespace
+
+CompileResult compileMap(const Map& map, const CompileOptions& options, Diagnostics& diagnostics) {
+  CompileResult result;
+  auto start = std::chrono::steady_clock::now();
+  PreparedInput input = prepareInput(map, diagnostics);  // validate, repair, plane table
+  result.inputFaces = input.inputFaces;
+  result.droppedFaces = input.droppedFaces;
+  result.repairedFaces = input.repairedFaces;
+  result.prepareSeconds = secondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  result.tree = buildTree(std::move(input), options.build, &result.build);  // autopartition
+  result.buildSeconds = secondsSince(start);
+  return result;
+}
+
+}  // namespace gbsp

@@ -1,0 +1,82 @@
+#include "bsp/stats.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gbsp {
+
+TreeStats computeStats(const Tree& tree, size_t topBrushes) {
+  TreeStats stats;
+  stats.inputPolygons = static_cast<uint32_t>(tree.sourcePolygons.size());
+  stats.fragments = static_cast<uint32_t>(tree.fragments.size());
+  stats.nodes = static_cast<uint32_t>(tree.nodes.size());
+  stats.brushes = static_cast<uint32_t>(tree.brushes.size());
+  stats.planes = static_cast<uint32_t>(tree.planes.size());
+  stats.coincidentPolygons = stats.fragments > stats.nodes ? stats.fragments - stats.nodes : 0;
+
+  std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
+  for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
+  std::vector<BrushSplits> perBrush(tree.brushes.size());
+  for (uint32_t b = 0; b < perBrush.size(); ++b) {
+    perBrush[b].brush = b;
+    perBrush[b].name = tree.brushes[b].name;
+  }
+  for (uint32_t s = 0; s < perSource.size(); ++s) {
+    if (perSource[s] == 0) ++stats.polygonsLost;
+    if (perSource[s] > 1) {
+      ++stats.polygonsSplit;
+      BrushSplits& brush = perBrush[tree.sourcePolygons[s].brush];
+      ++brush.polygonsSplit;
+      brush.extraFragments += perSource[s] - 1;
+    }
+  }
+  std::erase_if(perBrush, [](const BrushSplits& b) { return b.extraFragments == 0; });
+  std::stable_sort(perBrush.begin(), perBrush.end(),
+                   [](const BrushSplits& a, const BrushSplits& b) { return a.extraFragments > b.extraFragments; });
+  if (perBrush.size() > topBrushes) perBrush.resize(topBrushes);
+  stats.mostSplitBrushes = std::move(perBrush);
+
+  if (tree.nodes.empty()) return stats;
+
+  // Pre-order: parents precede children, so depths go forward and sizes go backward.
+  const size_t n = tree.nodes.size();
+  std::vector<uint32_t> depth(n, 0), height(n, 1), subtreeFragments(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const Node& node = tree.nodes[i];
+    for (uint32_t child : {node.back, node.front}) {
+      if (child != kNoNode) depth[child] = depth[i] + 1;
+    }
+  }
+  double imbalanceSum = 0.0;
+  uint32_t imbalanceCount = 0;
+  for (size_t i = n; i-- > 0;) {
+    const Node& node = tree.nodes[i];
+    const uint32_t backFragments = node.back != kNoNode ? subtreeFragments[node.back] : 0;
+    const uint32_t frontFragments = node.front != kNoNode ? subtreeFragments[node.front] : 0;
+    const uint32_t backHeight = node.back != kNoNode ? height[node.back] : 0;
+    const uint32_t frontHeight = node.front != kNoNode ? height[node.front] : 0;
+    height[i] = 1 + std::max(backHeight, frontHeight);
+    subtreeFragments[i] = node.fragmentCount() + backFragments + frontFragments;
+    if (backFragments + frontFragments > 0) {
+      imbalanceSum += std::abs(double(backFragments) - double(frontFragments)) / double(backFragments + frontFragments);
+      ++imbalanceCount;
+    }
+  }
+  stats.rootBackHeight = tree.nodes[0].back != kNoNode ? height[tree.nodes[0].back] : 0;
+  stats.rootFrontHeight = tree.nodes[0].front != kNoNode ? height[tree.nodes[0].front] : 0;
+  stats.meanImbalance = imbalanceCount ? imbalanceSum / imbalanceCount : 0.0;
+
+  double depthSum = 0.0, fragmentDepthSum = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    stats.maxDepth = std::max(stats.maxDepth, depth[i]);
+    depthSum += depth[i];
+    fragmentDepthSum += double(depth[i]) * tree.nodes[i].fragmentCount();
+  }
+  stats.meanDepth = depthSum / double(n);
+  stats.meanFragmentDepth = stats.fragments ? fragmentDepthSum / double(stats.fragments) : 0.0;
+  stats.depthHistogram.assign(stats.maxDepth + 1, 0);
+  for (size_t i = 0; i < n; ++i) ++stats.depthHistogram[depth[i]];
+  return stats;
+}
+
+}  // namespace gbsp

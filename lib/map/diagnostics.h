@@ -1,0 +1,63 @@
+// Located diagnostics for user input. The library collects them; the tools print them.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace gbsp {
+
+enum class Severity : uint8_t { Warning, Error };
+
+// What went wrong, where. `file` is as the user named it; `line` is 1-based (0: none);
+// `place` names an object, a brush, a node or a JSON path when a line does not apply.
+struct Diagnostic {
+  Severity severity = Severity::Error;
+  std::string file;
+  uint32_t line = 0;
+  std::string place;
+  std::string message;
+
+  // "file:line: place: message" with the parts that are present.
+  std::string format() const;
+};
+
+// The category decides the tool's exit code (docs/exit-codes.md).
+enum class ErrorKind : uint8_t {
+  BadInput,      // the input is malformed or violates a documented rule
+  Io,            // a file could not be opened, read or written
+  Verification,  // the oracle found a violation
+  Internal,      // a bug: an invariant of the library itself failed
+};
+
+// Thrown by readers and stages for errors that stop the run.
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, Diagnostic diagnostic)
+      : std::runtime_error(diagnostic.format()), kind_(kind), diagnostic_(std::move(diagnostic)) {}
+  ErrorKind kind() const { return kind_; }
+  const Diagnostic& diagnostic() const { return diagnostic_; }
+
+ private:
+  ErrorKind kind_;
+  Diagnostic diagnostic_;
+};
+
+// Collects warnings (and non-fatal errors) in the order they were found.
+class Diagnostics {
+ public:
+  void warn(std::string file, uint32_t line, std::string place, std::string message);
+  void add(Diagnostic diagnostic) { list_.push_back(std::move(diagnostic)); }
+  const std::vector<Diagnostic>& list() const { return list_; }
+  size_t warningCount() const;
+  size_t errorCount() const;
+
+ private:
+  std::vector<Diagnostic> list_;
+};
+
+[[noreturn]] void throwInputError(const std::string& file, uint32_t line, const std::string& place,
+                                  const std::string& message);
+
+}  // namespace gbsp

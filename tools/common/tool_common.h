@@ -1,0 +1,42 @@
+// What both tools share: exit codes (docs/exit-codes.md), diagnostic printing, and the
+// mapping from library errors to exit codes. Exit codes are decided here and nowhere else.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "map/diagnostics.h"
+
+namespace gbsp::tools {
+
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitInternal = 1,      // a bug: please report it
+  kExitUsage = 2,         // bad command line
+  kExitBadInput = 3,      // the input file is malformed or breaks a rule (also warnings with --werror)
+  kExitVerifyFailed = 4,  // the oracle found violations
+  kExitIo = 5,            // a file could not be read or written
+};
+
+inline constexpr const char* kExitCodeHelp =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  internal error (a bug; please report it)\n"
+    "  2  usage error (unknown option, bad value)\n"
+    "  3  bad input (malformed file, broken rule; warnings too with --werror)\n"
+    "  4  verification failed (the exact oracle found violations)\n"
+    "  5  I/O error (a file could not be read or written)\n";
+
+int exitCodeFor(ErrorKind kind);
+
+// Prints "tool: warning: ..." / "tool: error: ..." to stderr.
+void printDiagnostic(const char* tool, const Diagnostic& diagnostic);
+void printDiagnostics(const char* tool, const Diagnostics& diagnostics);
+
+// Runs `body`, turning gbsp::Error and other exceptions into a message and an exit code.
+int runGuarded(const char* tool, const std::function<int()>& body);
+
+// Formats a double the same way everywhere (shortest round-trip form, -0 printed as 0).
+std::string formatNumber(double value);
+
+}  // namespace gbsp::tools
