@@ -11,3 +11,11 @@ target_include_directories(gbsp_formats PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
 target_link_libraries(gbsp_formats PUBLIC gbsp_core)
+
+# Further readers (gltf/, ...) each bring their own CMakeLists.txt.
+file(GLOB GBSP_FORMAT_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(part ${GBSP_FORMAT_PARTS})
+  if(IS_DIRECTORY ${part} AND EXISTS ${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

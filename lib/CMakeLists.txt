@@ -15,3 +15,11 @@ target_include_directories(gbsp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
 target_link_libraries(gbsp_core PUBLIC TBB::tbb)
+
+# Further library parts (verify/, entity/, ...) each bring their own CMakeLists.txt.
+file(GLOB GBSP_LIB_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(part ${GBSP_LIB_PARTS})
+  if(IS_DIRECTORY ${part} AND EXISTS ${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

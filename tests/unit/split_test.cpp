@@ -1,0 +1,81 @@
+// Polygon classification and splitting (lib/geom/polygon.cpp).
+#include <gtest/gtest.h>
+
+#include "geom/polygon.h"
+
+namespace gbsp {
+namespace {
+
+Vertex vertex(double x, double y, double z, double u, double v) { return Vertex{{x, y, z}, {0, 0, 1}, {u, v}}; }
+
+// The seed's figure 0.7: triangle A, B, C cut by a plane with A alone on the negative side.
+TEST(splitPolygon, seedTriangleKeepsOrderAndInterpolatesAttributes) {
+  const Vertex a = vertex(0, -1, 0, 0, 0);
+  const Vertex b = vertex(1, 1, 0, 1, 0);
+  const Vertex c = vertex(-1, 1, 0, 0, 1);
+  const Plane plane{{0, 1, 0}, 0.0};  // y = 0, front is y > 0
+  const std::vector<Vertex> triangle = {a, b, c};
+  const SplitResult parts = splitPolygon(triangle, plane, 1e-9);
+  ASSERT_EQ(parts.back.size(), 3u);   // p-: A, A2, A1
+  ASSERT_EQ(parts.front.size(), 4u);  // p+: A2, B, C, A1
+  const Vertex& a2 = parts.back[1];
+  const Vertex& a1 = parts.back[2];
+  EXPECT_EQ(parts.back[0], a);
+  EXPECT_EQ(parts.front[0], a2);
+  EXPECT_EQ(parts.front[1], b);
+  EXPECT_EQ(parts.front[2], c);
+  EXPECT_EQ(parts.front[3], a1);
+  // A2 is halfway along AB, A1 halfway along CA: position and texture coordinate by the same t.
+  EXPECT_DOUBLE_EQ(a2.position.x, 0.5);
+  EXPECT_DOUBLE_EQ(a2.position.y, 0.0);
+  EXPECT_DOUBLE_EQ(a2.uv.u, 0.5);
+  EXPECT_DOUBLE_EQ(a2.uv.v, 0.0);
+  EXPECT_DOUBLE_EQ(a1.position.x, -0.5);
+  EXPECT_DOUBLE_EQ(a1.uv.u, 0.0);
+  EXPECT_DOUBLE_EQ(a1.uv.v, 0.5);
+  // Winding kept: both parts face the same way as the triangle.
+  EXPECT_GT(newellVector(parts.back).z, 0.0);
+  EXPECT_GT(newellVector(parts.front).z, 0.0);
+  EXPECT_NEAR(polygonArea(parts.back) + polygonArea(parts.front), polygonArea(triangle), 1e-12);
+}
+
+TEST(splitPolygon, interpolatesNormalsWithTheSameParameter) {
+  std::vector<Vertex> quad = {
+      Vertex{{0, 0, 0}, {1, 0, 0}, {0, 0}}, Vertex{{4, 0, 0}, {0, 1, 0}, {1, 0}},
+      Vertex{{4, 4, 0}, {0, 1, 0}, {1, 1}}, Vertex{{0, 4, 0}, {1, 0, 0}, {0, 1}}};
+  const SplitResult parts = splitPolygon(quad, Plane{{1, 0, 0}, 1.0}, 1e-9);  // x = 1: t = 0.25
+  ASSERT_EQ(parts.back.size(), 4u);
+  const Vertex& cut = parts.back[1];
+  EXPECT_DOUBLE_EQ(cut.position.x, 1.0);
+  EXPECT_DOUBLE_EQ(cut.normal.x, 0.75);
+  EXPECT_DOUBLE_EQ(cut.normal.y, 0.25);
+  EXPECT_DOUBLE_EQ(cut.uv.u, 0.25);
+}
+
+TEST(splitPolygon, sharedEdgeGivesBitIdenticalPoints) {
+  const Vertex p{{0.1, 0.3, 0}, {}, {}};
+  const Vertex q{{7.3, -2.9, 0.7}, {}, {}};
+  const Plane plane{{0.6, 0.8, 0}, 0.77};
+  EXPECT_EQ(edgeIntersection(p, q, plane).position, edgeIntersection(q, p, plane).position);
+}
+
+TEST(splitPolygon, verticesOnThePlaneGoToBothParts) {
+  std::vector<Vertex> square = {vertex(-1, -1, 0, 0, 0), vertex(0, -1, 0, 0, 0), vertex(1, -1, 0, 0, 0),
+                                vertex(1, 1, 0, 0, 0), vertex(0, 1, 0, 0, 0), vertex(-1, 1, 0, 0, 0)};
+  const SplitResult parts = splitPolygon(square, Plane{{1, 0, 0}, 0.0}, 1e-9);
+  EXPECT_EQ(parts.back.size(), 4u);
+  EXPECT_EQ(parts.front.size(), 4u);
+}
+
+TEST(classifyPolygon, reportsAllFourCases) {
+  std::vector<Vertex> tri = {vertex(0, 0, 1, 0, 0), vertex(1, 0, 1, 0, 0), vertex(0, 1, 1, 0, 0)};
+  EXPECT_EQ(classifyPolygon(tri, Plane{{0, 0, 1}, 0.0}, 1e-9), Classification::Front);
+  EXPECT_EQ(classifyPolygon(tri, Plane{{0, 0, 1}, 2.0}, 1e-9), Classification::Back);
+  EXPECT_EQ(classifyPolygon(tri, Plane{{0, 0, 1}, 1.0}, 1e-9), Classification::Coincident);
+  EXPECT_EQ(classifyPolygon(tri, Plane{{1, 0, 0}, 0.5}, 1e-9), Classification::Spanning);
+  // Within epsilon counts as on the plane.
+  EXPECT_EQ(classifyPolygon(tri, Plane{{0, 0, 1}, 1.0 + 1e-12}, 1e-9), Classification::Coincident);
+}
+
+}  // namespace
+}  // namespace gbsp
