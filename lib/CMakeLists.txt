@@ -4,6 +4,7 @@ add_library(gbsp_core
   geom/polygon.cpp
   geom/plane_table.cpp
   bsp/chooser.cpp
+  bsp/prepare.cpp
   bsp/build.cpp
   bsp/traverse.cpp
   bsp/stats.cpp
