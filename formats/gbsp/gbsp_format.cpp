@@ -240,6 +240,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
                    std::to_string(kGbspVersion) + ")");
   }
   const uint32_t lumpCount = file.u32(8);
+  if (file.u32(12) != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
     return failure("directory lists " + std::to_string(lumpCount) + " lumps (at most " + std::to_string(kMaxLumps) + ")");
   }
@@ -251,6 +252,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const size_t e = kHeaderSize + size_t(kDirectoryEntrySize) * i;
     LumpInfo info{file.u32(e), file.u32(e + 4), file.u64(e + 8), file.u64(e + 16), file.u32(e + 24)};
     const std::string name = std::string("lump ") + std::to_string(i) + " (" + lumpName(info.type) + ")";
+    if (file.u32(e + 28) != 0) return failure(name + ": reserved directory field is not zero");
     if (info.offset > bytes.size() || info.size > bytes.size() - info.offset) {
       return failure(name + " lies outside the file (offset " + std::to_string(info.offset) + ", size " +
                      std::to_string(info.size) + ", file " + std::to_string(bytes.size()) + " bytes)");

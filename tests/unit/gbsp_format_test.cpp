@@ -1,0 +1,133 @@
+// The .gbsp encoder and the validating decoder (formats/gbsp).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "gbsp/crc32.h"
+#include "gbsp/gbsp_format.h"
+#include "test_maps.h"
+
+namespace gbsp {
+namespace {
+
+void expectSameTree(const Tree& a, const Tree& b) {
+  EXPECT_EQ(a.epsilon, b.epsilon);
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (size_t i = 0; i < a.planes.size(); ++i) EXPECT_EQ(a.planes[i], b.planes[i]);
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (size_t i = 0; i < a.nodes.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.nodes[i], &b.nodes[i], sizeof(Node)), 0) << "node " << i;
+  }
+  ASSERT_EQ(a.fragments.size(), b.fragments.size());
+  for (size_t i = 0; i < a.fragments.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.fragments[i], &b.fragments[i], sizeof(Fragment)), 0) << "fragment " << i;
+  }
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  for (size_t i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertices[i], b.vertices[i]);
+  ASSERT_EQ(a.sourcePolygons.size(), b.sourcePolygons.size());
+  for (size_t i = 0; i < a.sourcePolygons.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&a.sourcePolygons[i], &b.sourcePolygons[i], sizeof(SourcePolygon)), 0);
+  }
+  ASSERT_EQ(a.brushes.size(), b.brushes.size());
+  for (size_t i = 0; i < a.brushes.size(); ++i) {
+    EXPECT_EQ(a.brushes[i].name, b.brushes[i].name);
+    EXPECT_EQ(a.brushes[i].firstSourcePolygon, b.brushes[i].firstSourcePolygon);
+    EXPECT_EQ(a.brushes[i].sourcePolygonCount, b.brushes[i].sourcePolygonCount);
+  }
+  EXPECT_EQ(a.materials, b.materials);
+}
+
+Tree hallTree() { return testing::compileFile(testing::sourcePath("maps/hall.obj")); }
+
+TEST(gbspFormat, roundTripGivesIdenticalStructuresAndBytes) {
+  const Tree tree = hallTree();
+  const std::vector<uint8_t> bytes = encodeGbsp(tree);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(bytes, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  expectSameTree(tree, file.tree);
+  EXPECT_EQ(encodeGbsp(file.tree), bytes);
+}
+
+TEST(gbspFormat, unknownLumpsAreSkippedAndKept) {
+  const Tree tree = hallTree();
+  const ExtraLump future{900, 4, {1, 2, 3, 4, 5, 6, 7, 8}};
+  const std::vector<uint8_t> bytes = encodeGbsp(tree, std::span<const ExtraLump>(&future, 1));
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(bytes, file).ok);
+  ASSERT_EQ(file.extra.size(), 1u);
+  EXPECT_EQ(file.extra[0].type, 900u);
+  EXPECT_EQ(file.extra[0].bytes, future.bytes);
+  expectSameTree(tree, file.tree);
+}
+
+TEST(gbspFormat, everyTruncatedPrefixIsRejected) {
+  const std::vector<uint8_t> bytes = encodeGbsp(testing::compileFile(testing::sourcePath("maps/seed_example.obj")));
+  for (size_t size = 0; size < bytes.size(); ++size) {
+    GbspFile file;
+    const DecodeStatus status = decodeGbsp(std::span<const uint8_t>(bytes.data(), size), file);
+    EXPECT_FALSE(status.ok) << "prefix of " << size << " bytes accepted";
+    EXPECT_FALSE(status.message.empty());
+  }
+}
+
+TEST(gbspFormat, everySingleByteCorruptionOutsidePaddingIsRejected) {
+  const std::vector<uint8_t> bytes = encodeGbsp(testing::compileFile(testing::sourcePath("maps/seed_example.obj")));
+  GbspFile original;
+  ASSERT_TRUE(decodeGbsp(bytes, original).ok);
+  std::vector<bool> covered(bytes.size(), false);
+  for (size_t i = 0; i < 16 + 32 * original.lumps.size(); ++i) covered[i] = true;
+  for (const LumpInfo& lump : original.lumps) {
+    for (uint64_t i = lump.offset; i < lump.offset + lump.size; ++i) covered[i] = true;
+  }
+  size_t tried = 0;
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    if (!covered[i]) continue;
+    std::vector<uint8_t> corrupted = bytes;
+    corrupted[i] ^= 0x5A;
+    GbspFile file;
+    EXPECT_FALSE(decodeGbsp(corrupted, file).ok) << "byte " << i << " flipped and accepted";
+    ++tried;
+  }
+  EXPECT_GT(tried, 500u);
+}
+
+// A file with valid checksums but bad cross-references is still rejected (the checks do
+// not rely on the checksum): rewrite the node lump with a cycle and fix up the CRC.
+TEST(gbspFormat, rejectsAChildPointingBackEvenWithAValidChecksum) {
+  std::vector<uint8_t> bytes = encodeGbsp(hallTree());
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(bytes, file).ok);
+  for (size_t i = 0; i < file.lumps.size(); ++i) {
+    const LumpInfo& lump = file.lumps[i];
+    if (lump.type != uint32_t(LumpType::Nodes)) continue;
+    // Node 1's back child := 0 (the root): a cycle.
+    uint8_t* back = bytes.data() + lump.offset + 24 + 4;
+    std::memset(back, 0, 4);
+    const uint32_t crc = crc32(std::span<const uint8_t>(bytes.data() + lump.offset, lump.size));
+    uint8_t* entry = bytes.data() + 16 + 32 * i + 24;
+    for (int k = 0; k < 4; ++k) entry[k] = uint8_t(crc >> (8 * k));
+  }
+  const DecodeStatus status = decodeGbsp(bytes, file);
+  EXPECT_FALSE(status.ok);
+  EXPECT_NE(status.message.find("nodes record 1"), std::string::npos) << status.message;
+}
+
+TEST(gbspFormat, rejectsWrongMagicAndVersionWithAMessage) {
+  std::vector<uint8_t> bytes = encodeGbsp(hallTree());
+  GbspFile file;
+  std::vector<uint8_t> magic = bytes;
+  magic[0] = 'X';
+  EXPECT_NE(decodeGbsp(magic, file).message.find("magic"), std::string::npos);
+  std::vector<uint8_t> version = bytes;
+  version[4] = 2;
+  EXPECT_NE(decodeGbsp(version, file).message.find("version 2"), std::string::npos);
+}
+
+TEST(crc32, matchesTheStandardCheckValue) {
+  const char* text = "123456789";
+  EXPECT_EQ(crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text), 9)), 0xCBF43926u);
+}
+
+}  // namespace
+}  // namespace gbsp

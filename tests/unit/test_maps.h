@@ -1,0 +1,43 @@
+// Shared helpers for tests that compile maps in-process.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bsp/compile.h"
+#include "map_input.h"
+
+namespace gbsp::testing {
+
+inline std::string sourcePath(const std::string& relative) { return std::string(GBSP_SOURCE_DIR) + "/" + relative; }
+
+// The real Quake levels, when the shared folder is present (empty otherwise).
+inline std::vector<std::string> quakeMaps() {
+  std::vector<std::string> maps;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(GBSP_QUAKE_MAPS, error)) {
+    if (entry.path().extension() == ".obj") maps.push_back(entry.path().string());
+  }
+  std::sort(maps.begin(), maps.end());
+  return maps;
+}
+
+inline std::vector<std::string> bundledObjMaps() {
+  std::vector<std::string> maps;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(sourcePath("maps"))) {
+    if (entry.path().extension() == ".obj") maps.push_back(entry.path().string());
+  }
+  std::sort(maps.begin(), maps.end());
+  return maps;
+}
+
+inline Tree compileFile(const std::string& path, const BuildOptions& build = {}) {
+  Diagnostics diagnostics;
+  const Map map = readMapFile(path, InputOptions{}, diagnostics);
+  CompileOptions options;
+  options.build = build;
+  return compileMap(map, options, diagnostics).tree;
+}
+
+}  // namespace gbsp::testing
