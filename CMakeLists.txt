@@ -22,6 +22,13 @@ if(GBSP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(GBSP_FUZZ)
+  # libFuzzer (tests/fuzz, docs/fuzzing.md): coverage instrumentation and ASan+UBSan in
+  # every target, so the fuzzers see and check the library code they call.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 
@@ -37,6 +44,8 @@ find_package(TBB REQUIRED)
 add_subdirectory(lib)
 add_subdirectory(formats)
 add_subdirectory(tools)
+# Install rules, the CMake package and the pkg-config file (cmake/GbspInstall.cmake).
+include(cmake/GbspInstall.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "gltf/gltf_reader.h"
 #include "obj/obj_reader.h"
 
 namespace gbsp {
@@ -19,10 +20,10 @@ std::string lowerExtension(const std::string& path) {
 }  // namespace
 
 Map readMapFile(const std::string& path, const InputOptions& options, Diagnostics& diagnostics) {
-  (void)options;
   const std::string ext = lowerExtension(path);
   if (ext == "obj") return readObjFile(path, diagnostics);
-  throwInputError(path, 0, "", "unsupported input format '." + ext + "' (expected .obj)");
+  if (ext == "gltf" || ext == "glb") return readGltfFile(path, GltfOptions{options.scene}, diagnostics);
+  throwInputError(path, 0, "", "unsupported input format '." + ext + "' (expected .obj, .gltf or .glb)");
 }
 
 }  // namespace gbsp

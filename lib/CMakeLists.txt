@@ -5,6 +5,8 @@ add_library(gbsp_core
   geom/plane_table.cpp
   bsp/chooser.cpp
   bsp/prepare.cpp
+  bsp/convex_partition.cpp
+  bsp/brush_topology.cpp
   bsp/build.cpp
   bsp/traverse.cpp
   bsp/stats.cpp
@@ -16,6 +18,11 @@ target_include_directories(gbsp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
 target_link_libraries(gbsp_core PUBLIC TBB::tbb)
+# OpenMesh: the half-edge mesh behind the brush closedness check of the input preparation
+# (bsp/brush_topology.cpp, the only file that includes it).
+find_package(OpenMesh CONFIG REQUIRED)
+target_link_libraries(gbsp_core PRIVATE OpenMeshCore)
+set_source_files_properties(bsp/brush_topology.cpp PROPERTIES COMPILE_DEFINITIONS _USE_MATH_DEFINES)
 
 # Further library parts (verify/, entity/, ...) each bring their own CMakeLists.txt.
 file(GLOB GBSP_LIB_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

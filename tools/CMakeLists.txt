@@ -1,12 +1,21 @@
-add_library(gbsp_toolcommon STATIC common/tool_common.cpp)
+add_library(gbsp_toolcommon STATIC common/tool_common.cpp common/pipeline.cpp)
 target_compile_definitions(gbsp_toolcommon PUBLIC GBSP_VERSION="${PROJECT_VERSION}")
 target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(bspc bspc/main.cpp)
-target_link_libraries(bspc PRIVATE gbsp_toolcommon)
+# gbsp_entity: entity manifests, the entity lump and plugin loading (--entities, --plugin).
+target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_entity)
+# gbsp_verify: the exact oracle (--verify).
+target_link_libraries(bspc PRIVATE gbsp_verify)
+# gbsp_mesh: coplanar triangle merging before partitioning (--no-merge turns it off).
+target_link_libraries(bspc PRIVATE gbsp_mesh)
 
 add_executable(bspinfo bspinfo/main.cpp)
-target_link_libraries(bspinfo PRIVATE gbsp_toolcommon)
+target_link_libraries(bspinfo PRIVATE gbsp_toolcommon gbsp_viz gbsp_entity)
+target_link_libraries(bspinfo PRIVATE gbsp_verify)
 
 install(TARGETS bspc bspinfo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# mapgen: procedural levels for benchmarks and tests.
+add_subdirectory(mapgen)

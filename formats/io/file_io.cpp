@@ -1,7 +1,6 @@
 #include "io/file_io.h"
 
 #include <fcntl.h>
-#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -22,23 +21,39 @@ namespace {
   throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "", what});
 }
 
-// Holds back the interrupting signals for its lifetime (they stay pending, then arrive).
+// Holds back the interrupting signals for its lifetime, for the whole process: while a
+// temporary file exists, SIGINT, SIGTERM and SIGHUP (on whichever thread they arrive) are
+// only recorded; once the file is renamed or removed the previous handlers come back and the
+// first recorded signal is raised again, so the process still ends as the user asked.
+// The recorded signal is the one process-wide datum here; the tools write files one at a time.
+volatile sig_atomic_t gDeferredSignal = 0;
+
+extern "C" void deferSignal(int signal) {
+  if (gDeferredSignal == 0) gDeferredSignal = signal;
+}
+
 class SignalHold {
  public:
   SignalHold() {
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGHUP);
-    pthread_sigmask(SIG_BLOCK, &set, &previous_);
+    gDeferredSignal = 0;
+    struct sigaction action {};
+    action.sa_handler = deferSignal;
+    sigemptyset(&action.sa_mask);
+    for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &action, &previous_[i]);
   }
-  ~SignalHold() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  ~SignalHold() {
+    for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &previous_[i], nullptr);
+    const int pending = gDeferredSignal;
+    gDeferredSignal = 0;
+    if (pending != 0) ::raise(pending);
+  }
   SignalHold(const SignalHold&) = delete;
   SignalHold& operator=(const SignalHold&) = delete;
 
  private:
-  sigset_t previous_;
+  static constexpr int kCount = 3;
+  static constexpr int kSignals[kCount] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction previous_[kCount];
 };
 
 }  // namespace

@@ -28,6 +28,32 @@ std::string_view nextToken(std::string_view& rest) {
   return token;
 }
 
+// The token as it can be printed in a message: at most 40 characters, bytes outside
+// printable ASCII as \xNN.
+std::string printable(std::string_view token) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < token.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (token.size() > 40) out += "...";
+  return out;
+}
+
+bool isBlank(std::string_view text) {
+  for (char c : text) {
+    if (!isSpace(c) && c != '\n') return false;
+  }
+  return true;
+}
+
 class ObjParser {
  public:
   ObjParser(std::string_view text, const std::string& fileName, Diagnostics& diagnostics)
@@ -36,6 +62,11 @@ class ObjParser {
   Map parse() {
     map_.sourceFile = file_;
     map_.inputFiles.push_back(file_);
+    if (isBlank(text_)) {
+      throwInputError(file_, 0, "",
+                      text_.empty() ? "the file is empty (expected OBJ text with 'v' and 'f' statements)"
+                                    : "the file holds only white space (expected OBJ text with 'v' and 'f' statements)");
+    }
     objectsDefineBrushes_ = hasObjectStatement();
     size_t position = 0;
     while (position < text_.size()) {
@@ -70,9 +101,17 @@ class ObjParser {
     const char* begin = token.data();
     const char* end = token.data() + token.size();
     if (!token.empty() && *begin == '+') ++begin;
+    const bool signAfterPlus = begin != token.data() && begin != end && (*begin == '-' || *begin == '+');
     auto [ptr, ec] = std::from_chars(begin, end, value);
-    if (token.empty() || ec != std::errc() || ptr != end) {
-      fail(std::string("expected a number for ") + what + ", found \"" + std::string(token) + "\"");
+    if (ec == std::errc::result_out_of_range && ptr == end && !signAfterPlus) {
+      fail(std::string("number \"") + printable(token) + "\" for " + what +
+           " is out of range (beyond the limits of a double, about 1.8e308)");
+    }
+    if (token.empty() || ec != std::errc() || ptr != end || signAfterPlus) {
+      fail(std::string("expected a number for ") + what + ", found \"" + printable(token) + "\"");
+    }
+    if (!std::isfinite(value)) {
+      fail(std::string(what) + " \"" + printable(token) + "\" is not a finite number; coordinates must be finite");
     }
     return value;
   }
@@ -93,12 +132,12 @@ class ObjParser {
     long long value = 0;
     auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
     if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) {
-      fail(std::string("expected an integer ") + what + " index in face, found \"" + std::string(token) + "\"");
+      fail(std::string("expected an integer ") + what + " index in face, found \"" + printable(token) + "\"");
     }
     long long index = value > 0 ? value - 1 : static_cast<long long>(available) + value;
     if (value == 0 || index < 0 || index >= static_cast<long long>(available)) {
       fail(std::string(what) + " index " + std::to_string(value) + " is out of range (" + std::to_string(available) +
-           " " + what + "s defined so far)");
+           " defined so far; indices count from 1, negative ones back from the last)");
     }
     return static_cast<size_t>(index);
   }
@@ -144,7 +183,7 @@ class ObjParser {
         }
         if (slash2 != std::string_view::npos) {
           const std::string_view normalPart = tail.substr(slash2 + 1);
-          if (normalPart.find('/') != std::string_view::npos) fail("face vertex \"" + std::string(token) + "\" has too many '/'");
+          if (normalPart.find('/') != std::string_view::npos) fail("face vertex \"" + printable(token) + "\" has too many '/'");
           if (!normalPart.empty()) {
             vertex.normal = normals_[resolveIndex(normalPart, normals_.size(), "normal")];
             hasNormal = true;
@@ -206,9 +245,9 @@ class ObjParser {
     } else if (keyword == "mtllib" || keyword == "s") {
       // Material libraries and smoothing groups do not affect the partition.
     } else if (keyword == "l" || keyword == "p") {
-      warnOnce(keyword, "'" + std::string(keyword) + "' elements (lines, points) are not brush geometry; ignored");
+      warnOnce(keyword, "'" + printable(keyword) + "' elements (lines, points) are not brush geometry; ignored");
     } else {
-      warnOnce(keyword, "unknown statement '" + std::string(keyword) + "'; ignored");
+      warnOnce(keyword, "unknown statement '" + printable(keyword) + "'; ignored");
     }
   }
 

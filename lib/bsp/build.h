@@ -18,7 +18,12 @@ namespace gbsp {
 
 struct BuildOptions {
   SplitWeights weights;
-  const SplitterChooser* chooser = nullptr;  // null: ExhaustiveChooser
+  // null: a SampledChooser with its default configuration (the seed's exhaustive scoring on
+  // nodes with at most 256 distinct planes, 64 sampled candidates above).
+  const SplitterChooser* chooser = nullptr;
+  // Worker threads for independent subtrees; 0: all cores. The tree is the same, byte for
+  // byte, for every value.
+  unsigned threads = 0;
 };
 
 struct BuildReport {
@@ -31,6 +36,10 @@ struct BuildReport {
 // its polygons; polygons on the plane stay at the node; the rest go to the back or front
 // child, split when they span the plane. Iterative (explicit stack): a convex input makes a
 // chain as deep as its polygon count. Consumes `input`.
+//
+// Large subtrees are built as separate tasks into local trees, then spliced in pre-order, so
+// neither the node array nor the fragment order depends on scheduling. The chooser is called
+// concurrently and must be thread-safe (every chooser here is stateless).
 Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* report = nullptr);
 
 }  // namespace gbsp

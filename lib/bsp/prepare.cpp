@@ -1,8 +1,14 @@
 // Input preparation for the BSP build: validation, repair, the tolerance, the plane table.
+// The policy (what is repaired with a warning, what is an error) is docs/exit-codes.md,
+// section "Bad input".
 #include "bsp/prepare.h"
 
+#include <charconv>
 #include <cmath>
 #include <string>
+
+#include "bsp/brush_topology.h"
+#include "bsp/convex_partition.h"
 
 namespace gbsp {
 
@@ -12,96 +18,96 @@ std::string faceLabel(const Brush& brush, size_t faceIndex) {
   return "brush \"" + brush.name + "\" face " + std::to_string(faceIndex + 1);
 }
 
-// Projects onto the plane of the largest normal component: a 2D polygon with the same
-// orientation (counter-clockwise when seen from the front).
-struct Projection {
-  int u = 0, v = 1;
-  bool flip = false;
-  explicit Projection(const Vec3& normal) {
-    const double ax = std::abs(normal.x), ay = std::abs(normal.y), az = std::abs(normal.z);
-    int drop = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
-    u = (drop + 1) % 3;
-    v = (drop + 2) % 3;
-    flip = normal[drop] < 0.0;
-  }
-  double cross2(const Vec3& o, const Vec3& a, const Vec3& b) const {
-    const double c = (a[u] - o[u]) * (b[v] - o[v]) - (a[v] - o[v]) * (b[u] - o[u]);
-    return flip ? -c : c;
-  }
-};
-
-bool isConvex(const std::vector<Vertex>& vertices, const Plane& plane, double epsilon) {
-  const Projection projection(plane.normal);
-  const size_t n = vertices.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& a = vertices[i].position;
-    const Vec3& b = vertices[(i + 1) % n].position;
-    const Vec3& c = vertices[(i + 2) % n].position;
-    // Signed distance of c from the directed edge a→b, in the polygon's plane.
-    const double edge = std::hypot(b[projection.u] - a[projection.u], b[projection.v] - a[projection.v]);
-    if (edge == 0.0) continue;
-    if (projection.cross2(a, b, c) / edge < -epsilon) return false;
-  }
-  return true;
+std::string number(double value) {
+  if (value == 0.0) value = 0.0;
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return error == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
-bool pointInTriangle(const Projection& p, const Vec3& x, const Vec3& a, const Vec3& b, const Vec3& c) {
-  return p.cross2(a, b, x) >= 0.0 && p.cross2(b, c, x) >= 0.0 && p.cross2(c, a, x) >= 0.0;
+std::string point(const Vec3& p) {
+  std::string out = "(";
+  out += number(p.x);
+  out += ", ";
+  out += number(p.y);
+  out += ", ";
+  out += number(p.z);
+  out += ")";
+  return out;
 }
 
-// Ear clipping in the projection plane; returns triangles in the input's winding.
-std::vector<std::vector<Vertex>> triangulate(const std::vector<Vertex>& vertices, const Vec3& normal) {
-  const Projection projection(normal);
-  std::vector<size_t> remaining(vertices.size());
-  for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = i;
-  std::vector<std::vector<Vertex>> triangles;
-  size_t guard = 0;
-  while (remaining.size() > 3 && guard < 4 * vertices.size() * vertices.size()) {
-    ++guard;
-    bool clipped = false;
-    for (size_t k = 0; k < remaining.size(); ++k) {
-      const size_t ia = remaining[(k + remaining.size() - 1) % remaining.size()];
-      const size_t ib = remaining[k];
-      const size_t ic = remaining[(k + 1) % remaining.size()];
-      const Vec3& a = vertices[ia].position;
-      const Vec3& b = vertices[ib].position;
-      const Vec3& c = vertices[ic].position;
-      if (projection.cross2(a, b, c) <= 0.0) continue;  // reflex or flat corner
-      bool containsOther = false;
-      for (size_t j : remaining) {
-        if (j == ia || j == ib || j == ic) continue;
-        if (pointInTriangle(projection, vertices[j].position, a, b, c)) {
-          containsOther = true;
-          break;
-        }
-      }
-      if (containsOther) continue;
-      triangles.push_back({vertices[ia], vertices[ib], vertices[ic]});
-      remaining.erase(remaining.begin() + static_cast<std::ptrdiff_t>(k));
-      clipped = true;
-      break;
-    }
-    if (!clipped) break;  // self-intersecting outline: fall back to a fan below
-  }
-  if (remaining.size() == 3) {
-    triangles.push_back({vertices[remaining[0]], vertices[remaining[1]], vertices[remaining[2]]});
-  } else {
-    for (size_t k = 1; k + 1 < remaining.size(); ++k) {
-      triangles.push_back({vertices[remaining[0]], vertices[remaining[k]], vertices[remaining[k + 1]]});
-    }
-  }
-  return triangles;
+std::string plural(size_t count, const char* singular, const char* pluralForm) {
+  return std::to_string(count) + " " + (count == 1 ? singular : pluralForm);
 }
 
-// Merges vertices closer than epsilon to their predecessor (cyclically).
-std::vector<Vertex> weldNearDuplicates(const std::vector<Vertex>& vertices, double epsilon) {
+// Merges vertices closer than epsilon to their predecessor (cyclically); counts the merged.
+std::vector<Vertex> weldNearDuplicates(const std::vector<Vertex>& vertices, double epsilon, uint32_t& merged) {
   std::vector<Vertex> out;
   out.reserve(vertices.size());
   for (const Vertex& v : vertices) {
     if (out.empty() || length(out.back().position - v.position) > epsilon) out.push_back(v);
+    else ++merged;
   }
-  while (out.size() > 1 && length(out.front().position - out.back().position) <= epsilon) out.pop_back();
+  while (out.size() > 1 && length(out.front().position - out.back().position) <= epsilon) {
+    out.pop_back();
+    ++merged;
+  }
   return out;
+}
+
+// Distance of b from the line through a and c (the whole line: a spike that turns back
+// lies on it too); the distance from a when a and c coincide.
+double distanceFromLine(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ac = c - a;
+  const double len = length(ac);
+  if (len == 0.0) return length(b - a);
+  return length(cross(ac, b - a)) / len;
+}
+
+// Removes corners that lie on the line through their neighbours (within epsilon): straight
+// corners and zero-width spikes, which bound no area. Repeats with duplicate welding until
+// nothing changes.
+std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double epsilon, uint32_t& removed,
+                                         uint32_t& merged) {
+  bool changed = true;
+  while (changed && vertices.size() >= 3) {
+    changed = false;
+    std::vector<Vertex> kept;
+    kept.reserve(vertices.size());
+    const size_t n = vertices.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3& a = kept.empty() ? vertices[(i + n - 1) % n].position : kept.back().position;
+      const Vec3& c = vertices[(i + 1) % n].position;
+      if (distanceFromLine(a, vertices[i].position, c) <= epsilon) {
+        ++removed;
+        changed = true;
+        continue;
+      }
+      kept.push_back(vertices[i]);
+    }
+    vertices = weldNearDuplicates(kept, epsilon, merged);
+  }
+  return vertices;
+}
+
+// Errors first: a non-finite coordinate anywhere, or nothing to compile.
+void rejectUnusableMap(const Map& map) {
+  for (const Brush& brush : map.brushes) {
+    for (size_t f = 0; f < brush.faces.size(); ++f) {
+      for (size_t k = 0; k < brush.faces[f].vertices.size(); ++k) {
+        const Vec3& p = brush.faces[f].vertices[k].position;
+        if (!isFinite(p)) {
+          throwInputError(map.sourceFile, brush.faces[f].line, faceLabel(brush, f),
+                          "vertex " + std::to_string(k + 1) + " has a coordinate that is not a finite number " +
+                              point(p) + "; coordinates must be finite");
+        }
+      }
+    }
+  }
+  if (map.faceCount() == 0) {
+    throwInputError(map.sourceFile, 0, "",
+                    "the map has no faces (expected at least one brush with faces; an OBJ file needs 'f' statements)");
+  }
 }
 
 }  // namespace
@@ -110,16 +116,13 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
   PreparedInput input;
   input.materials = map.materials;
 
-  // The tolerance follows the map's extent (docs/epsilon-policy.md); non-finite
-  // coordinates are rejected first so that they cannot poison it.
+  // Non-finite coordinates are rejected first so that they cannot poison the tolerance,
+  // which follows the map's extent (docs/epsilon-policy.md).
+  rejectUnusableMap(map);
   double maxAbs = 0.0;
   for (const Brush& brush : map.brushes) {
-    for (size_t f = 0; f < brush.faces.size(); ++f) {
-      for (const Vertex& v : brush.faces[f].vertices) {
-        if (!isFinite(v.position)) {
-          throwInputError(map.sourceFile, brush.faces[f].line, faceLabel(brush, f),
-                          "vertex coordinate is not a finite number (NaN or infinity)");
-        }
+    for (const Face& face : brush.faces) {
+      for (const Vertex& v : face.vertices) {
         maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
       }
     }
@@ -140,39 +143,105 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     BrushRecord record;
     record.name = brush.name;
     record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
+    std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
+    std::vector<uint32_t> outlineFace;        // which face each outline is
     for (size_t f = 0; f < brush.faces.size(); ++f) {
       const Face& face = brush.faces[f];
+      const std::string place = faceLabel(brush, f);
+      auto warn = [&](const std::string& message) { diagnostics.warn(map.sourceFile, face.line, place, message); };
       ++input.inputFaces;
-      std::vector<Vertex> vertices = weldNearDuplicates(face.vertices, epsilon);
+
+      // 1. Repeated and straight corners: merged or removed (the covered area is the same).
+      uint32_t merged = 0, straight = 0;
+      const std::vector<Vertex> welded = weldNearDuplicates(face.vertices, epsilon, merged);
+      std::vector<Vertex> vertices = removeStraightCorners(welded, epsilon, straight, merged);
       const std::optional<Plane> plane = polygonPlane(vertices);
-      if (vertices.size() < 3 || !plane || polygonArea(vertices) <= epsilon * epsilon) {
+      if (vertices.size() < 3 || !plane) {
         ++input.droppedFaces;
-        diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f),
-                         vertices.size() < 3 ? "face has " + std::to_string(vertices.size()) +
-                                                   " distinct vertices (needs 3); dropped"
-                                             : "face has no area (collinear vertices); dropped");
+        warn(welded.size() < 3 ? "face has " + plural(welded.size(), "distinct vertex", "distinct vertices") +
+                                     " (needs 3); dropped"
+                               : "face has no area (its vertices lie on one line, within " + number(epsilon) +
+                                     "); dropped");
         continue;
       }
-      const bool planar = maxPlaneDeviation(vertices, *plane) <= 0.5 * epsilon;
-      const bool convex = planar && isConvex(vertices, *plane, epsilon);
-      if (planar && convex) {
+      if (merged > 0) {
+        warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + number(epsilon) +
+             " to the one before); merged");
+      }
+      if (straight > 0) {
+        warn("face has " + plural(straight, "vertex", "vertices") +
+             " on the straight line through its neighbours (within " + number(epsilon) + "); removed");
+      }
+
+      // 2. Planar and convex: kept as it is.
+      const double deviation = maxPlaneDeviation(vertices, *plane);
+      const bool planar = deviation <= 0.5 * epsilon;
+      if (planar && outlineIsConvex(vertices, plane->normal, epsilon)) {
+        outlines.emplace_back();
+        for (const Vertex& v : vertices) outlines.back().push_back(v.position);
+        outlineFace.push_back(static_cast<uint32_t>(f));
         addPolygon(std::move(vertices), *plane, b, face);
         continue;
       }
+
+      // 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it.
+      const ConvexPartition partition = partitionConvex(vertices, plane->normal, epsilon, !planar);
+      if (partition.status != PartitionStatus::Ok) {
+        ++input.droppedFaces;
+        warn(partition.status == PartitionStatus::SelfIntersecting
+                 ? "face outline crosses or touches itself (seen along its normal); dropped"
+                 : "face outline is too degenerate to split into convex pieces; dropped");
+        continue;
+      }
       ++input.repairedFaces;
+      outlines.emplace_back();
+      for (const Vertex& v : vertices) outlines.back().push_back(v.position);
+      outlineFace.push_back(static_cast<uint32_t>(f));
       uint32_t kept = 0;
-      for (std::vector<Vertex>& triangle : triangulate(vertices, plane->normal)) {
-        const std::optional<Plane> trianglePlane = polygonPlane(triangle);
-        if (!trianglePlane || polygonArea(triangle) <= epsilon * epsilon) continue;
-        addPolygon(std::move(triangle), *trianglePlane, b, face);
+      for (const std::vector<uint32_t>& piece : partition.pieces) {
+        std::vector<Vertex> pieceVertices;
+        pieceVertices.reserve(piece.size());
+        for (uint32_t i : piece) pieceVertices.push_back(vertices[i]);
+        const std::optional<Plane> piecePlane = planar ? plane : polygonPlane(pieceVertices);
+        if (!piecePlane) continue;  // a piece without area adds nothing to the cover
+        addPolygon(std::move(pieceVertices), *piecePlane, b, face);
         ++kept;
       }
-      diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f),
-                       std::string(planar ? "face is not convex" : "face is not planar") + "; split into " +
-                           std::to_string(kept) + " triangles");
+      warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
+                  : "face is not planar (a vertex is " + number(deviation) + " from its plane, more than " +
+                        number(0.5 * epsilon) + "); split into " + plural(kept, "planar convex piece", "planar convex pieces"));
+    }
+
+    // 4. The brush should be a closed solid; an open one still compiles (with a warning).
+    if (!outlines.empty()) {
+      const BrushTopology topology = checkBrushTopology(outlines);
+      const std::string place = "brush \"" + brush.name + "\"";
+      if (topology.openEdges > 0) {
+        const uint32_t f = outlineFace[topology.openEdgeFace];
+        diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
+                         "brush is not closed: " + plural(topology.openEdges, "open edge", "open edges") +
+                             ", the first from " + point(topology.openEdgeFrom) + " to " + point(topology.openEdgeTo) +
+                             " of face " + std::to_string(f + 1) + " has no face on its other side");
+      }
+      if (topology.rejectedFaces > 0) {
+        const uint32_t f = outlineFace[topology.firstRejectedFace];
+        diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
+                         "brush surface is not a manifold: face " + std::to_string(f + 1) +
+                             (topology.rejectedFaces > 1
+                                  ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
+                                  : std::string()) +
+                             " would share an edge with two other faces, run an edge the same way as its "
+                             "neighbour (inconsistent winding) or meet the surface at a lone vertex");
+      }
     }
     record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
     input.brushes.push_back(std::move(record));
+  }
+
+  if (input.polygons.empty()) {
+    throwInputError(map.sourceFile, 0, "",
+                    "no usable faces: all " + plural(input.inputFaces, "face was", "faces were") +
+                        " dropped as degenerate (see the warnings); nothing to compile");
   }
   return input;
 }

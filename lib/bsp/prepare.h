@@ -27,10 +27,14 @@ struct PreparedInput {
   uint32_t repairedFaces = 0;  // faces split into several polygons (each with a warning)
 };
 
-// Validates and repairs the map's faces. Non-finite coordinates are errors (throws Error);
-// faces with fewer than 3 distinct vertices or no area are dropped with a warning; non-planar
-// or non-convex faces are split into triangles with a warning. `file` names the input in
-// diagnostics.
+// Validates and repairs the map's faces (the policy is docs/exit-codes.md, "Bad input").
+// Throws Error(BadInput) for a non-finite coordinate, a map without faces, and a map none of
+// whose faces is usable. Repairs with a warning: repeated vertices are merged, straight
+// corners removed, faces without area dropped, non-convex faces split into few convex pieces
+// and non-planar faces into planar convex pieces (the pieces cover the face exactly),
+// self-intersecting faces dropped; a brush that is not a closed, consistently wound surface
+// is kept with a warning naming an open edge. Every diagnostic names the file, the line and
+// the brush and face.
 PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics);
 
 }  // namespace gbsp

@@ -31,6 +31,10 @@ struct Brush {
   std::string group;  // OBJ group (class name for Quake brush entities), may be empty
   std::vector<Face> faces;
   uint32_t line = 0;  // where the brush starts in its source, or 0
+  // The key/values of the brush entity this brush belongs to, when the reader finds them on
+  // the brush itself (glTF node extras with a "classname"; classname first, then document
+  // order; docs/gltf.md). Empty for world geometry and for OBJ (see Map::entityComments).
+  std::vector<std::pair<std::string, std::string>> entityKeyValues{};
 };
 
 // A point entity found in the geometry source (glTF node extras); key/values are kept as

@@ -1,6 +1,8 @@
 // Shared helpers for tests that compile maps in-process.
 #pragma once
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -40,4 +42,13 @@ inline Tree compileFile(const std::string& path, const BuildOptions& build = {})
   return compileMap(map, options, diagnostics).tree;
 }
 
+}  // namespace gbsp::testing
+
+namespace gbsp::testing {
+// "x,y,z" with round-trip precision, for --draw-order.
+inline std::string formatEye(const Vec3& eye) {
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, "%.17g,%.17g,%.17g", eye.x, eye.y, eye.z);
+  return buffer;
+}
 }  // namespace gbsp::testing

@@ -3,13 +3,24 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <sys/resource.h>
+
+#include <chrono>
+#include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "bsp/compile.h"
+#include "common/pipeline.h"
+#include "entity/entity_lump.h"
+#include "entity/manifest.h"
+#include "entity/plugin.h"
 #include "common/tool_common.h"
 #include "gbsp/gbsp_format.h"
 #include "io/file_io.h"
 #include "map_input.h"
+#include "mesh/merge_coplanar.h"
+#include "verify/verify.h"
 
 namespace {
 
@@ -19,12 +30,77 @@ using namespace gbsp::tools;
 struct Options {
   std::string input;
   std::string output;
-  std::string chooser = "exhaustive";
+  std::string chooser = "sampled";
   double splitWeight = 3.0;
   double balanceWeight = 1.0;
+  double coplanarWeight = 0.0;  // reward per polygon on the candidate plane
+  double axialBonus = 0.0;      // bonus for planes perpendicular to an axis
+  uint32_t candidates = SampledChooserConfig{}.candidates;
+  uint32_t exhaustiveBelow = SampledChooserConfig{}.exhaustiveBelow;
+  uint32_t scoreSample = SampledChooserConfig{}.scoreSample;
+  unsigned threads = 0;         // 0: all cores (never changes the output)
+  std::string statsJson;        // --stats-json FILE
   bool werror = false;
   bool quiet = false;
+  bool verify = false;          // --verify: run the exact oracle before writing
+  bool verbose = false;         // -v: print the effective options
+  bool depfile = false;         // -MD: write a depfile (target: every input read)
+  std::string depfileOut;       // -MF FILE: where (default: the output + ".d"); implies -MD
+  bool provenance = true;       // write the Provenance lump (tool version and options)
+  std::string entities;         // --entities FILE (default: <map>.ents.json when it exists)
+  std::vector<std::string> plugins;  // --plugin LIB: plugin libraries to load (only these)
+  bool allowUnknownClasses = false;
+  bool mapEntities = true;      // entities from the geometry source join the manifest's
+  int scene = -1;               // --scene N: the glTF scene to read (-1: the default scene)
+  bool merge = true;            // merge coplanar adjacent triangles before partitioning
 };
+
+// Entities, state machines and plugin descriptors (docs/entities.md): the manifest named by
+// --entities or found beside the map, the map's own entities, the plugins named by --plugin.
+struct EntityResult {
+  entity::EntityLump lump;
+  std::string manifestPath;  // empty when there is none
+};
+
+EntityResult compileMapEntities(const Options& options, const Map& map, Diagnostics& diagnostics) {
+  EntityResult result;
+  entity::EntitySources sources;
+  result.manifestPath = options.entities;
+  if (result.manifestPath.empty()) {
+    const std::string beside = entity::defaultManifestPath(options.input);
+    std::error_code error;
+    if (std::filesystem::is_regular_file(beside, error)) result.manifestPath = beside;
+  }
+  if (!result.manifestPath.empty()) {
+    sources.manifestFile = result.manifestPath;
+    sources.manifestText = readFileText(result.manifestPath);
+  }
+  if (options.mapEntities) sources.map = &map;
+  for (const std::string& plugin : options.plugins) {
+    sources.plugins.push_back({plugin, entity::readPluginLibrary(plugin)});
+  }
+  entity::ManifestOptions manifestOptions;
+  manifestOptions.allowUnknownClasses = options.allowUnknownClasses;
+  result.lump = entity::compileEntities(sources, manifestOptions, diagnostics);
+  return result;
+}
+
+// What goes into the Provenance lump: the tool, its version and the options that shape the
+// tree. Nothing that varies between runs of the same command (time, paths, thread count).
+std::vector<std::pair<std::string, std::string>> provenanceEntries(const Options& options) {
+  return {{"tool", "bspc"},
+          {"version", GBSP_VERSION},
+          {"chooser", options.chooser},
+          {"split-weight", formatNumber(options.splitWeight)},
+          {"balance-weight", formatNumber(options.balanceWeight)},
+          {"coplanar-weight", formatNumber(options.coplanarWeight)},
+          {"axial-bonus", formatNumber(options.axialBonus)},
+          {"candidates", std::to_string(options.candidates)},
+          {"exhaustive-below", std::to_string(options.exhaustiveBelow)},
+          {"score-sample", std::to_string(options.scoreSample)},
+          {"merge", options.merge ? "on" : "off"},
+          {"scene", std::to_string(options.scene)}};
+}
 
 std::string defaultOutput(const std::string& input) {
   const size_t slash = input.find_last_of('/');
@@ -33,18 +109,71 @@ std::string defaultOutput(const std::string& input) {
   return stem + ".gbsp";
 }
 
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Peak resident memory of this process so far, in MiB (getrusage: ru_maxrss is in KiB on Linux).
+// User + system CPU seconds of this process so far (all threads).
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double peakMemoryMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;
+}
+
 int compile(const Options& options) {
+  const auto startTotal = std::chrono::steady_clock::now();
+  Progress progress("bspc", !options.quiet);
+  progress.stage("reading " + options.input);
   Diagnostics diagnostics;
-  const Map map = readMapFile(options.input, InputOptions{}, diagnostics);
+  auto start = std::chrono::steady_clock::now();
+  Map inputMap = readMapFile(options.input, InputOptions{options.scene}, diagnostics);
+  const double readSeconds = secondsSince(start);
+  // Triangles (glTF, triangulated OBJ) back into convex polygons: fewer input polygons,
+  // fewer splits (lib/mesh/merge_coplanar.h).
+  start = std::chrono::steady_clock::now();
+  MergeReport mergeReport;
+  const Map map = options.merge ? mergeCoplanarTriangles(inputMap, &mergeReport) : std::move(inputMap);
+  inputMap = Map{};  // the merged copy is all that is needed from here on (peak memory)
+  const double mergeSeconds = secondsSince(start);
+  if (options.merge && mergeReport.inputTriangles > 0 && !options.quiet) {
+    fmt::print(stderr, "bspc: merged {} input triangles into {} polygons ({} other faces kept)\n",
+               mergeReport.inputTriangles, mergeReport.mergedPolygons, mergeReport.otherFaces);
+  }
+  const EntityResult entities = compileMapEntities(options, map, diagnostics);
 
   CompileOptions compileOptions;
-  compileOptions.build.weights = SplitWeights{options.balanceWeight, options.splitWeight};
+  compileOptions.build.weights =
+      SplitWeights{options.balanceWeight, options.splitWeight, options.coplanarWeight, options.axialBonus};
+  compileOptions.build.threads = options.threads;
   std::unique_ptr<SplitterChooser> chooser;
   if (options.chooser == "first") chooser = std::make_unique<FirstPolygonChooser>();
-  else chooser = std::make_unique<ExhaustiveChooser>();
+  else if (options.chooser == "exhaustive") chooser = std::make_unique<ExhaustiveChooser>();
+  else {
+    chooser = std::make_unique<SampledChooser>(
+        SampledChooserConfig{options.candidates, options.exhaustiveBelow, options.scoreSample});
+  }
   compileOptions.build.chooser = chooser.get();
 
-  CompileResult result = compileMap(map, compileOptions, diagnostics);
+  progress.stage("building tree");
+  CompileResult result;
+  double compileCpuSeconds = 0.0;  // prepare + build, all threads
+  try {
+    const double cpuBefore = cpuSeconds();
+    result = compileMap(map, compileOptions, diagnostics);
+    compileCpuSeconds = cpuSeconds() - cpuBefore;
+  } catch (const Error&) {
+    printDiagnostics("bspc", diagnostics);  // the warnings that led up to the error first
+    throw;
+  }
+  progress.finish();
   printDiagnostics("bspc", diagnostics);
   if (options.werror && diagnostics.warningCount() > 0) {
     fmt::print(stderr, "bspc: error: {} warning(s) treated as errors (--werror); {} not written\n",
@@ -55,8 +184,79 @@ int compile(const Options& options) {
     throwInputError(options.input, 0, "", "the map has no usable faces (nothing to compile)");
   }
 
-  const std::vector<uint8_t> bytes = encodeGbsp(result.tree);
+  // The exact oracle on the tree just built (docs/verify.md): any violation stops the run
+  // before anything is written.
+  double verifySeconds = 0.0;
+  VerifyReport verifyReport;
+  if (options.verify) {
+    start = std::chrono::steady_clock::now();
+    verifyReport = verifyCompiled(map, result.tree);
+    verifySeconds = secondsSince(start);
+    if (!verifyReport.ok()) {
+      fmt::print(stderr, "{}", formatVerifyReport(verifyReport, "bspc: verify: "));
+      fmt::print(stderr, "bspc: error: the exact oracle found {} violation(s); {} not written\n",
+                 verifyReport.totalViolations, options.output);
+      return kExitVerifyFailed;
+    }
+    if (!options.quiet) fmt::print(stderr, "{}", formatVerifyReport(verifyReport, "bspc: verify: "));
+  }
+
+  std::vector<ExtraLump> extraLumps;
+  if (!entities.lump.empty()) {
+    extraLumps.push_back({static_cast<uint32_t>(LumpType::Entities), 1, entity::encodeEntityLump(entities.lump)});
+  }
+  if (options.provenance) extraLumps.push_back(provenanceLump(provenanceEntries(options)));
+  start = std::chrono::steady_clock::now();
+  const std::vector<uint8_t> bytes = encodeGbsp(result.tree, extraLumps);
+  const double encodeSeconds = secondsSince(start);
+  start = std::chrono::steady_clock::now();
   writeFileAtomically(options.output, bytes);
+  const double writeSeconds = secondsSince(start);
+  if (!options.statsJson.empty()) {
+    // Timings, counts and peak memory of this run (docs/cli.md); not part of the output.
+    nlohmann::ordered_json stats;
+    stats["input"] = options.input;
+    stats["chooser"] = chooser->name();
+    stats["threads"] = options.threads;
+    stats["seconds"] = {{"read", readSeconds},
+                        {"merge", mergeSeconds},
+                        {"prepare", result.prepareSeconds},
+                        {"build", result.buildSeconds},
+                        {"encode", encodeSeconds},
+                        {"write", writeSeconds},
+                        {"verify", verifySeconds},
+                        {"total", secondsSince(startTotal)}};
+    stats["counts"] = {{"inputTriangles", mergeReport.inputTriangles},
+                       {"mergedPolygons", mergeReport.mergedPolygons},
+                       {"inputFaces", result.inputFaces},
+                       {"polygons", result.tree.sourcePolygons.size()},
+                       {"planes", result.tree.planes.size()},
+                       {"nodes", result.tree.nodes.size()},
+                       {"fragments", result.tree.fragments.size()},
+                       {"vertices", result.tree.vertices.size()},
+                       {"splits", result.build.splits},
+                       {"droppedSlivers", result.build.droppedSlivers},
+                       {"maxDepth", result.build.maxDepth},
+                       {"outputBytes", bytes.size()}};
+    if (options.verify) {
+      stats["verify"] = {{"violations", verifyReport.totalViolations},
+                         {"classifications", verifyReport.classifications},
+                         {"floatExactDisagreements", verifyReport.classificationDisagreements},
+                         {"signDisagreements", verifyReport.signDisagreements},
+                         {"expansionEvaluations", verifyReport.expansionEvaluations},
+                         {"rationalEvaluations", verifyReport.exactEvaluations}};
+    }
+    stats["cpuSeconds"] = {{"prepareAndBuild", compileCpuSeconds}, {"total", cpuSeconds()}};
+    stats["peakMemoryMiB"] = peakMemoryMiB();
+    writeFileAtomically(options.statsJson, stats.dump(2) + "\n");
+  }
+  if (options.depfile) {
+    std::vector<std::string> inputs = map.inputFiles;
+    if (inputs.empty()) inputs.push_back(options.input);
+    if (!entities.manifestPath.empty()) inputs.push_back(entities.manifestPath);
+    for (const std::string& plugin : options.plugins) inputs.push_back(plugin);
+    writeDepfile(depfilePath(options.output, options.depfileOut), options.output, inputs);
+  }
   if (!options.quiet) {
     fmt::print(stderr, "bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}\n", options.input,
                options.output, result.tree.brushes.size(), result.tree.sourcePolygons.size(),
@@ -70,24 +270,69 @@ int compile(const Options& options) {
 int main(int argc, char** argv) {
   Options options;
   CLI::App app{"bspc: compile brushes into an autopartitioned BSP (.gbsp)", "bspc"};
+  app.option_defaults()->always_capture_default();
   app.footer(kExitCodeHelp);
   app.set_version_flag("--version", std::string("bspc (gbsp) ") + GBSP_VERSION);
-  app.add_option("input", options.input, "map to compile (.obj)")->required();
+  app.add_option("input", options.input, "map to compile (.obj, .gltf or .glb)")->required();
+  app.add_option("--scene", options.scene, "glTF: the scene to read (default: the file's default scene)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("!--no-merge", options.merge,
+               "keep input triangles as they are (default: merge coplanar adjacent triangles of a brush)");
   app.add_option("-o,--output", options.output, "output .gbsp file (default: the input's name with .gbsp)");
-  app.add_option("--chooser", options.chooser, "splitter chooser: exhaustive (the seed's) or first")
-      ->check(CLI::IsMember({"exhaustive", "first"}));
+  app.add_option("--chooser", options.chooser,
+                 "splitter chooser: sampled (default: the seed's exhaustive scoring on small nodes, K candidates on "
+                 "large ones), exhaustive (the seed's, every node) or first")
+      ->check(CLI::IsMember({"sampled", "exhaustive", "first"}))
+      ->envname("GBSP_CHOOSER");
   app.add_option("--split-weight", options.splitWeight, "weight W of each split polygon in the score (default 3)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->envname("GBSP_SPLIT_WEIGHT");
   app.add_option("--balance-weight", options.balanceWeight, "weight of |back - front| in the score (default 1)")
+      ->check(CLI::NonNegativeNumber)
+      ->envname("GBSP_BALANCE_WEIGHT");
+  app.add_option("--coplanar-weight", options.coplanarWeight,
+                 "reward per polygon lying on the candidate plane, subtracted from the score (default 0)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--axial-bonus", options.axialBonus,
+                 "bonus subtracted from the score of axis-aligned planes (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--candidates", options.candidates, "sampled chooser: planes scored at a large node (K, default 64)")
+      ->check(CLI::Range(1u, 1000000u));
+  app.add_option("--exhaustive-below", options.exhaustiveBelow,
+                 "sampled chooser: nodes with at most this many distinct planes score them all (default 256)");
+  app.add_option("--score-sample", options.scoreSample,
+                 "sampled chooser: nodes with more polygons score against this many of them (default 8192; 0: all)");
+  app.add_option("--threads", options.threads, "worker threads (default 0: all cores); the output never depends on it")
+      ->check(CLI::Range(0u, 1024u));
+  app.add_option("--stats-json", options.statsJson,
+                 "write the time of each stage, counts and peak memory to FILE (JSON)");
   app.add_flag("--werror", options.werror, "treat warnings as errors (exit 3, nothing written)");
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics");
+  app.add_flag("--verify", options.verify,
+               "check the tree with the exact oracle before writing (docs/verify.md); violations: exit 4, nothing written");
+  app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
+  app.add_flag("--MD", options.depfile, "-MD: write a Make/Ninja depfile listing every input read");
+  app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: OUTPUT.d); implies -MD");
+  app.add_flag("!--no-provenance", options.provenance, "leave out the provenance lump (tool version, options)");
+  app.add_option("--entities", options.entities,
+                 "entity manifest (JSON, docs/entities.md; default: <map>.ents.json beside the map, when present)");
+  app.add_option("--plugin", options.plugins,
+                 "load plugin library LIB (.so) and record its descriptors; repeatable; only these are loaded");
+  app.add_flag("--allow-unknown-classes", options.allowUnknownClasses,
+               "accept entity classnames that no declared plugin class provides");
+  app.add_flag("!--no-map-entities", options.mapEntities,
+               "leave out the entities of the geometry source (glTF node extras, OBJ entity comments)");
+  const std::vector<std::string> arguments = makeStyleArguments(argc, argv);
+  std::vector<const char*> argumentPointers;
+  for (const std::string& a : arguments) argumentPointers.push_back(a.c_str());
   try {
-    app.parse(argc, argv);
+    app.parse(int(argumentPointers.size()), argumentPointers.data());
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? kExitSuccess : kExitUsage;
   }
+  if (!options.depfileOut.empty()) options.depfile = true;
+  if (options.verbose) printEffectiveOptions("bspc", app, int(argumentPointers.size()), argumentPointers.data());
   if (options.output.empty()) options.output = defaultOutput(options.input);
   return runGuarded("bspc", [&] { return compile(options); });
 }

@@ -5,13 +5,19 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "bsp/stats.h"
 #include "bsp/traverse.h"
+#include "common/pipeline.h"
 #include "common/tool_common.h"
+#include "entity/canonical.h"
+#include "entity/entity_lump.h"
 #include "gbsp/gbsp_format.h"
 #include "io/file_io.h"
+#include "verify/verify.h"
+#include "viz/viz.h"
 
 namespace {
 
@@ -27,7 +33,72 @@ struct Options {
   std::string eye;
   bool frontToBack = false;
   size_t top = 10;
+  bool canonical = false;      // print the SHA-256 of the canonical bytes
+  std::string canonicalDump;   // write the canonical bytes there ("-": stdout)
+  std::string svg;             // write the top-down SVG there
+  double svgCut = std::numeric_limits<double>::quiet_NaN();  // --svg-cut Z (NaN: mid-height)
+  bool dot = false;            // print the top levels of the tree in DOT
+  uint32_t dotLevels = 4;
+  std::string gltf;            // write the fragments as glTF (.gltf or .glb) there
+  bool quiet = false;
+  bool verbose = false;
+  bool depfile = false;
+  std::string depfileOut;
+  bool entities = false;       // print the entity lump as the canonical manifest
+  std::string fsm;             // print state machine NAME as DOT
+  bool verify = false;         // run the exact oracle on the file (docs/verify.md)
+
+  // The files this run writes, in order; the first is the depfile's target.
+  std::vector<std::string> outputs() const {
+    std::vector<std::string> out;
+    for (const std::string* path : {&svg, &gltf, &canonicalDump}) {
+      if (!path->empty() && *path != "-") out.push_back(*path);
+    }
+    return out;
+  }
 };
+
+bool endsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The picture and canonical outputs; returns true when one of them owns stdout.
+bool writeRequestedOutputs(const Options& options, const GbspFile& file) {
+  auto wrote = [&](const std::string& path) {
+    if (!options.quiet) fmt::print(stderr, "bspinfo: wrote {}\n", path);
+  };
+  if (!options.svg.empty()) {
+    SvgOptions svgOptions;
+    svgOptions.cutHeight = options.svgCut;
+    writeFileAtomically(options.svg, partitionSvg(file.tree, svgOptions));
+    wrote(options.svg);
+  }
+  if (!options.gltf.empty()) {
+    const GltfContainer container = endsWith(options.gltf, ".glb") ? GltfContainer::Binary : GltfContainer::Text;
+    writeFileAtomically(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION));
+    wrote(options.gltf);
+  }
+  bool ownsStdout = false;
+  if (!options.canonicalDump.empty()) {
+    const std::vector<uint8_t> bytes = canonicalBytes(file);
+    if (options.canonicalDump == "-") {
+      std::fwrite(bytes.data(), 1, bytes.size(), stdout);
+      ownsStdout = true;
+    } else {
+      writeFileAtomically(options.canonicalDump, bytes);
+      wrote(options.canonicalDump);
+    }
+  }
+  if (options.canonical) {
+    fmt::print("{}  {}\n", sha256Hex(canonicalBytes(file)), options.input);
+    ownsStdout = true;
+  }
+  if (options.dot) {
+    fmt::print("{}", treeDot(file.tree, options.dotLevels));
+    ownsStdout = true;
+  }
+  return ownsStdout;
+}
 
 // Six decimals, -0 as 0: stable across platforms for golden files.
 double round6(double v) {
@@ -161,15 +232,99 @@ void printDrawOrder(const GbspFile& file, const Vec3& eye, bool frontToBack, boo
   fmt::print("{}\n", j.dump(1));
 }
 
+// --entities and --fsm NAME [--dot]: the entity lump as the canonical manifest JSON, or one
+// of its state machines as Graphviz DOT (docs/entities.md).
+int printEntities(const Options& options, const GbspFile& file) {
+  entity::EntityLump lump;
+  for (const ExtraLump& extra : file.extra) {
+    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
+    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
+    if (!status.ok) throwInputError(options.input, 0, "", status.message);
+  }
+  if (options.fsm.empty()) {
+    fmt::print("{}", entity::canonicalManifest(lump));
+    return kExitSuccess;
+  }
+  const uint32_t index = lump.findStateMachine(options.fsm);
+  if (index == entity::kNone) {
+    std::string names;
+    for (const entity::StateMachine& m : lump.stateMachines) names += (names.empty() ? "" : ", ") + m.name;
+    throwInputError(options.input, 0, "", "no state machine named '" + options.fsm + "' (the map has: " +
+                                              (names.empty() ? std::string("none") : names) + ")");
+  }
+  fmt::print("{}", entity::stateMachineDot(lump, lump.stateMachines[index]));
+  return kExitSuccess;
+}
+
+// --verify: the exact oracle on the file's tree; exit 4 on any violation. The area check
+// needs the original polygons, which a .gbsp file does not hold (docs/verify.md).
+int printVerify(const Options& options, const GbspFile& file) {
+  const VerifyReport report = verifyTree(file.tree);
+  if (!options.json) {
+    fmt::print("{}", formatVerifyReport(report));
+    return report.ok() ? kExitSuccess : kExitVerifyFailed;
+  }
+  auto check = [](const CheckCount& c) { return ordered_json{{"tested", c.tested}, {"violations", c.violations}}; };
+  ordered_json j;
+  j["schema_version"] = kJsonSchemaVersion;
+  j["epsilon"] = report.epsilon;
+  j["ok"] = report.ok();
+  j["checks"] = {{"structure", check(report.structure)}, {"splitter", check(report.splitter)},
+                 {"facing", check(report.facing)},       {"on_plane", check(report.onPlane)},
+                 {"sides", check(report.sides)},         {"overlap", check(report.overlap)},
+                 {"winding", check(report.winding)}};
+  if (report.coverageChecked) j["checks"]["area"] = check(report.area);
+  j["classifications"] = report.classifications;
+  j["float_exact_disagreements"] = report.classificationDisagreements;
+  j["sign_disagreements"] = report.signDisagreements;
+  j["expansion_evaluations"] = report.expansionEvaluations;
+  j["rational_evaluations"] = report.exactEvaluations;
+  j["source_polygons_without_fragments"] = report.sourcesWithoutFragments;
+  j["total_violations"] = report.totalViolations;
+  ordered_json kinds = ordered_json::object();
+  for (size_t k = 0; k < kViolationKindCount; ++k) {
+    if (report.violationsByKind[k]) kinds[violationKindName(static_cast<ViolationKind>(k))] = report.violationsByKind[k];
+  }
+  j["violations_by_kind"] = kinds;
+  ordered_json list = ordered_json::array();
+  for (const Violation& v : report.violations) {
+    ordered_json item{{"kind", violationKindName(v.kind)}, {"detail", v.detail}};
+    if (v.node != kNoIndex) item["node"] = v.node;
+    if (v.fragment != kNoIndex) item["fragment"] = v.fragment;
+    if (v.otherFragment != kNoIndex) item["other_fragment"] = v.otherFragment;
+    if (v.vertex != kNoIndex) item["vertex"] = v.vertex;
+    if (v.sourcePolygon != kNoIndex) item["source_polygon"] = v.sourcePolygon;
+    if (!v.brush.empty()) item["brush"] = v.brush;
+    if (v.hasSides) {
+      const char* names[] = {"front", "back", "on"};
+      item["signed_distance"] = v.value;
+      item["epsilon"] = v.limit;
+      item["float_side"] = names[static_cast<int>(v.floatSide)];
+      item["exact_side"] = names[static_cast<int>(v.exactSide)];
+    }
+    list.push_back(item);
+  }
+  j["violations"] = list;
+  fmt::print("{}\n", j.dump(1));
+  return report.ok() ? kExitSuccess : kExitVerifyFailed;
+}
+
 int run(const Options& options) {
   const std::vector<uint8_t> bytes = readFileBytes(options.input);
   GbspFile file;
   const DecodeStatus status = decodeGbsp(bytes, file);
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
+  if (options.verify) return printVerify(options, file);
+  if (options.entities || !options.fsm.empty()) return printEntities(options, file);
+  const bool ownsStdout = writeRequestedOutputs(options, file);
+  if (options.depfile) {
+    writeDepfile(depfilePath(options.outputs().front(), options.depfileOut), options.outputs().front(), {options.input});
+  }
   if (!options.eye.empty()) {
     printDrawOrder(file, parseEye(options.eye), options.frontToBack, options.json);
     return kExitSuccess;
   }
+  if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
   const TreeStats stats = computeStats(file.tree, options.top);
   if (options.json) fmt::print("{}\n", statsJson(file, stats).dump(1));
   else printStatsText(file, stats);
@@ -181,19 +336,50 @@ int run(const Options& options) {
 int main(int argc, char** argv) {
   Options options;
   CLI::App app{"bspinfo: statistics and drawing orders of a .gbsp file", "bspinfo"};
+  app.option_defaults()->always_capture_default();
   app.footer(kExitCodeHelp);
   app.set_version_flag("--version", std::string("bspinfo (gbsp) ") + GBSP_VERSION);
   app.add_option("file", options.input, "the .gbsp file")->required();
   app.add_flag("--json", options.json, "print JSON on stdout (with a schema_version)");
+  app.add_flag("--verify", options.verify,
+               "check the tree with the exact oracle (docs/verify.md); exit 4 on any violation");
   app.add_option("--draw-order", options.eye, "print the back-to-front drawing order seen from X,Y,Z");
   app.add_flag("--front-to-back", options.frontToBack, "with --draw-order: nearest polygons first");
   app.add_option("--top", options.top, "how many of the most split brushes to list (default 10)");
+  app.add_flag("--canonical", options.canonical,
+               "print the SHA-256 of the canonical bytes (the file without its provenance lump)");
+  app.add_option("--canonical-dump", options.canonicalDump, "write the canonical bytes to FILE (- for stdout)");
+  app.add_option("--svg", options.svg, "write a top-down SVG of the partition to FILE");
+  app.add_option("--svg-cut", options.svgCut,
+                 "with --svg: leave out fragments wholly above height Z (default: halfway up the map)")
+      ->default_str("halfway");
+  app.add_flag("--dot", options.dot, "print the top levels of the tree as Graphviz DOT");
+  app.add_option("--dot-levels", options.dotLevels, "with --dot: how many levels below the root to draw (default 4)");
+  app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)");
+  app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
+  app.add_option("--fsm", options.fsm, "print state machine NAME of the entity lump as Graphviz DOT (with --dot)");
+  app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
+  app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
+  app.add_flag("--MD", options.depfile, "-MD: write a depfile for the first file written (--svg, --export-gltf, ...)");
+  app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD");
+  const std::vector<std::string> arguments = makeStyleArguments(argc, argv);
+  std::vector<const char*> argumentPointers;
+  for (const std::string& a : arguments) argumentPointers.push_back(a.c_str());
   try {
-    app.parse(argc, argv);
+    app.parse(int(argumentPointers.size()), argumentPointers.data());
     if (!options.eye.empty()) parseEye(options.eye);
+    if (!options.depfileOut.empty()) options.depfile = true;
+    if (options.depfile && options.outputs().empty()) {
+      throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf or --canonical-dump FILE)");
+    }
+    int stdoutModes = int(!options.eye.empty()) + int(options.dot) + int(options.canonical) + int(options.canonicalDump == "-");
+    if (stdoutModes > 1) {
+      throw CLI::ValidationError("--draw-order, --dot, --canonical, --canonical-dump -", "only one of them can use stdout");
+    }
   } catch (const CLI::ParseError& error) {
     const int code = app.exit(error);
     return code == 0 ? kExitSuccess : kExitUsage;
   }
+  if (options.verbose) printEffectiveOptions("bspinfo", app, int(argumentPointers.size()), argumentPointers.data());
   return runGuarded("bspinfo", [&] { return run(options); });
 }

@@ -1,5 +1,7 @@
 #include "common/tool_common.h"
 
+#include "common/pipeline.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -20,7 +22,13 @@ int exitCodeFor(ErrorKind kind) {
 }
 
 void printDiagnostic(const char* tool, const Diagnostic& diagnostic) {
-  const char* label = diagnostic.severity == Severity::Warning ? "warning" : "error";
+  const bool warning = diagnostic.severity == Severity::Warning;
+  const char* label = warning ? "warning" : "error";
+  // Bold magenta / bold red labels on a terminal, plain text otherwise or with NO_COLOR.
+  if (stderrColor()) {
+    fmt::print(stderr, "{}: {}{}:\x1b[0m {}\n", tool, warning ? "\x1b[1;35m" : "\x1b[1;31m", label, diagnostic.format());
+    return;
+  }
   fmt::print(stderr, "{}: {}: {}\n", tool, label, diagnostic.format());
 }
 

@@ -1,0 +1,28 @@
+# Benchmarks: they measure, never decide pass or fail (docs/benchmarks.md).
+# Google Benchmark (Debian's libbenchmark-dev): repetitions, statistics and counters for the
+# microbenchmarks without a harness of our own.
+find_package(benchmark REQUIRED)
+
+add_executable(gbsp_microbench micro.cpp)
+target_link_libraries(gbsp_microbench PRIVATE gbsp_levelgen gbsp_formats benchmark::benchmark)
+
+# Times draw orders of a compiled .gbsp (used by run_benchmarks.sh).
+add_executable(gbsp_drawbench drawbench.cpp)
+target_link_libraries(gbsp_drawbench PRIVATE gbsp_levelgen gbsp_formats fmt::fmt)
+
+if(GBSP_BUILD_TESTS)
+  # CI runs every microbenchmark once on its smallest size, so that they keep building and
+  # running; the numbers are not checked.
+  add_test(NAME bench.microbenchmarksRunOnce
+           COMMAND gbsp_microbench --benchmark_filter=/1000$|/1000/|split --benchmark_min_time=0.001)
+  add_test(NAME bench.drawbenchRunsOnce
+           COMMAND sh -c "$<TARGET_FILE:bspc> ${CMAKE_SOURCE_DIR}/maps/hall.obj -q -o ${CMAKE_CURRENT_BINARY_DIR}/hall.gbsp && $<TARGET_FILE:gbsp_drawbench> ${CMAKE_CURRENT_BINARY_DIR}/hall.gbsp 1")
+endif()
+
+# The end-to-end script once on a small generated level (it needs python3 for its table).
+find_program(GBSP_PYTHON3 python3)
+if(GBSP_BUILD_TESTS AND GBSP_PYTHON3)
+  add_test(NAME bench.endToEndScriptRunsOnce
+           COMMAND env RUNS=1 QUAKE_MAPS=/nonexistent EXHAUSTIVE_MAX=3000 FIRST_MAX=3000
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.sh ${CMAKE_BINARY_DIR} 2000)
+endif()

@@ -1,0 +1,72 @@
+// gbsp_drawbench FILE.gbsp [ROUNDS]: times full back-to-front orders of a compiled tree from
+// a lattice of eyes and prints the median time per node. Measures; never passes or fails.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <string>
+
+#include "bench_common.h"
+#include "bsp/traverse.h"
+#include "gbsp/gbsp_format.h"
+#include "io/file_io.h"
+
+int main(int argc, char** argv) {
+  using namespace gbsp;
+  if (argc < 2) {
+    fmt::print(stderr, "usage: gbsp_drawbench FILE.gbsp [ROUNDS]\n");
+    return 2;
+  }
+  const int rounds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(readFileBytes(argv[1]), file);
+  if (!status.ok) {
+    fmt::print(stderr, "gbsp_drawbench: {}: {}\n", argv[1], status.message);
+    return 3;
+  }
+  const Tree& tree = file.tree;
+  if (tree.nodes.empty()) {
+    fmt::print(stderr, "gbsp_drawbench: {}: empty tree\n", argv[1]);
+    return 3;
+  }
+  const std::vector<Vec3> eyes = bench::eyePositions(tree);
+  std::vector<uint32_t> order, scratch;
+  order.reserve(tree.fragments.size());
+  // Each sample: one full order per eye; enough repetitions to last about 20 ms.
+  const size_t repeat = std::max<size_t>(1, 2'000'000 / (tree.nodes.size() * eyes.size()));
+  // CPU time of this thread too: on a shared machine it is the steadier number.
+  auto threadSeconds = [] {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
+  };
+  std::vector<double> samples, cpuSamples;
+  size_t checksum = 0;
+  for (int r = 0; r < rounds; ++r) {
+    const double cpuStart = threadSeconds();
+    const auto start = std::chrono::steady_clock::now();
+    for (size_t k = 0; k < repeat; ++k) {
+      for (const Vec3& eye : eyes) {
+        order.clear();
+        drawOrder(tree, eye, DrawOrder::BackToFront, order, scratch);
+        checksum += order.size();
+      }
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double visits = double(repeat * eyes.size() * tree.nodes.size());
+    samples.push_back(seconds * 1e9 / visits);
+    cpuSamples.push_back((threadSeconds() - cpuStart) * 1e9 / visits);
+  }
+  std::sort(samples.begin(), samples.end());
+  std::sort(cpuSamples.begin(), cpuSamples.end());
+  const double median = samples[samples.size() / 2];
+  const double cpuMedian = cpuSamples[cpuSamples.size() / 2];
+  fmt::print(
+      "{{\"nodes\": {}, \"fragments\": {}, \"nsPerNode\": {:.2f}, \"cpuNsPerNode\": {:.2f}, \"sortsPerSecond\": {:.0f}, "
+      "\"check\": {}}}\n",
+      tree.nodes.size(), tree.fragments.size(), median, cpuMedian, 1e9 / (median * double(tree.nodes.size())),
+      checksum % 7);
+  return 0;
+}

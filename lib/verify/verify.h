@@ -1,0 +1,133 @@
+// The exact oracle: checks every invariant of a compiled tree (lib/bsp/tree.h) with exact
+// rational arithmetic on the stored doubles, and counts where the float classification the
+// build uses disagrees with the exact one. docs/verify.md lists each check and where it runs.
+//
+// Geometric tests go through a float filter with a proven error bound (docs/verify.md); only
+// when the filter cannot decide is the exact rational evaluation done. The answer is the
+// exact one either way. The tree is treated as untrusted: indices, ranges and the tree shape
+// are checked first, and the geometric checks only follow what the structural checks accepted.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bsp/chooser.h"
+#include "bsp/tree.h"
+#include "geom/plane.h"
+#include "map/diagnostics.h"
+#include "map/map.h"
+
+namespace gbsp {
+
+inline constexpr uint32_t kNoIndex = 0xFFFFFFFFu;
+
+enum class ViolationKind : uint8_t {
+  // Structure (indices, ranges, shape).
+  BadEpsilon,          // the declared epsilon is negative or not finite
+  BadPlane,            // a plane's normal is not finite or not unit length (|n|² − 1 > 1e-12)
+  PlaneIndex,          // a node or source polygon names a plane that does not exist
+  NodeIndex,           // a child index is out of range
+  NodeReachedTwice,    // a node is reached twice from the root (a cycle or a shared subtree)
+  UnreachableNode,     // a node cannot be reached from the root
+  NotPreOrder,         // nodes are not numbered in pre-order (root, back subtree, front subtree)
+  FragmentRange,       // a node's fragment range runs past the fragment table
+  FragmentOwner,       // a fragment is stored by no node, by two nodes, or names another node
+  VertexRange,         // a fragment's vertex range runs past the vertex table
+  DegenerateFragment,  // a fragment has fewer than 3 vertices
+  NonFiniteVertex,     // a vertex coordinate is NaN or infinite
+  SourceIndex,         // a fragment names a source polygon that does not exist
+  BrushIndex,          // a source polygon names a brush that does not exist, or a brush range is bad
+  MaterialIndex,       // a source polygon names a material that does not exist
+  // Geometry (exact).
+  SplitterMissing,  // no fragment at the node lies on the node's plane by its own plane (autopartition)
+  Facing,           // a fragment sits in the same-facing part but faces the other way, or vice versa
+  OffPlane,         // a fragment vertex is farther than epsilon from its node's plane
+  WrongSide,     // a vertex in a back subtree is in front of an ancestor's plane by more than epsilon (or vice versa)
+  Overlap,       // two fragments of one source polygon are not separated by an ancestor plane
+  Winding,       // a fragment winds the opposite way to its source polygon
+  AreaMismatch,  // the fragments' areas do not add up to the source polygon's area
+  SourceCount,   // the original polygons given do not match the tree's source polygons
+};
+inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::SourceCount) + 1;
+
+const char* violationKindName(ViolationKind kind);
+
+struct Violation {
+  ViolationKind kind = ViolationKind::BadEpsilon;
+  uint32_t node = kNoIndex;      // the node whose invariant failed (WrongSide: the ancestor whose plane is crossed)
+  uint32_t fragment = kNoIndex;  // the fragment involved
+  uint32_t otherFragment = kNoIndex;  // Overlap: the second fragment
+  uint32_t vertex = kNoIndex;         // index into Tree::vertices
+  uint32_t sourcePolygon = kNoIndex;
+  std::string brush;  // the source polygon's brush name, when known
+  // Geometric violations: the exact signed distance of the vertex from the node's plane
+  // (n·p − d)/|n|, rounded to double; AreaMismatch: fragment area sum minus source area.
+  double value = 0.0;
+  double limit = 0.0;         // the bound that was exceeded (epsilon, area tolerance)
+  bool hasSides = false;      // floatSide/exactSide are meaningful
+  Side floatSide = Side::On;  // classifyDistance(n·p − d in doubles, epsilon), as the build does
+  Side exactSide = Side::On;  // the exact classification with the same epsilon
+  std::string detail;         // what is wrong, in words
+};
+
+// How many times a check was evaluated and how many violations it found.
+struct CheckCount {
+  uint64_t tested = 0;
+  uint64_t violations = 0;
+};
+
+struct VerifyReport {
+  double epsilon = 0.0;
+  bool coverageChecked = false;  // true when the original polygons were given (area sums)
+
+  CheckCount structure;  // tables, indices, ranges, shape (one test per record)
+  CheckCount splitter;   // per node: one fragment on the node's own plane
+  CheckCount facing;     // per fragment: same/opposite part matches its orientation
+  CheckCount onPlane;    // per fragment vertex: on its node's plane within epsilon
+  CheckCount sides;      // per (fragment vertex, ancestor): on the correct side within epsilon
+  CheckCount overlap;    // per pair of fragments of one source adjacent in tree order
+  CheckCount winding;    // per fragment: projected area sign
+  CheckCount area;       // per source polygon (only with the original polygons)
+
+  // Vertex-plane classifications (onPlane + sides): the float classification with epsilon,
+  // as the build computes it, against the exact classification with the same epsilon.
+  uint64_t classifications = 0;
+  uint64_t classificationDisagreements = 0;
+  // The sign of the float signed distance against its exact sign (epsilon 0): how often a
+  // build without a tolerance would put a vertex on the wrong side of a plane or off it.
+  uint64_t signDisagreements = 0;
+  uint64_t expansionEvaluations = 0;  // filter inconclusive on a sign: exact float expansion used
+  uint64_t exactEvaluations = 0;      // still undecided (epsilon boundary): rational arithmetic used
+
+  uint32_t sourcesWithoutFragments = 0;  // informational without the original polygons
+
+  std::array<uint64_t, kViolationKindCount> violationsByKind{};
+  uint64_t totalViolations = 0;
+  std::vector<Violation> violations;  // the first VerifyOptions::maxStoredViolations, in check order
+
+  bool ok() const { return totalViolations == 0; }
+};
+
+struct VerifyOptions {
+  size_t maxStoredViolations = 100;
+  // The original (prepared) polygons, polygon i being source polygon i, as the build got
+  // them (PreparedInput::polygons). Empty: the area check cannot run (a .gbsp file alone
+  // does not store them) and lost source polygons are only counted.
+  std::span<const BuildPolygon> originals;
+};
+
+// Checks `tree` against every invariant; never throws for a bad tree, never prints.
+VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options = {});
+
+// Re-derives the prepared polygons of `map` (prepareInput, deterministic) and runs verifyTree
+// with them, so the area check runs too. `tree` must have been compiled from `map`.
+VerifyReport verifyCompiled(const Map& map, const Tree& tree, VerifyOptions options = {});
+
+// A plain-text report: one line per check (tested, violations), the classification counts,
+// then the stored violations, each line starting with `prefix`.
+std::string formatVerifyReport(const VerifyReport& report, const std::string& prefix = "");
+
+}  // namespace gbsp

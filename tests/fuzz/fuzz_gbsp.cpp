@@ -1,0 +1,30 @@
+// libFuzzer target: the .gbsp decoder on arbitrary bytes. The decoder must return a status
+// (never throw, never read out of bounds); a file it accepts must be safe for every
+// consumer of a decoded tree (statistics, drawing order) and must encode and decode again
+// to the same tree bytes.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bsp/stats.h"
+#include "bsp/traverse.h"
+#include "gbsp/gbsp_format.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  gbsp::GbspFile file;
+  const gbsp::DecodeStatus status = gbsp::decodeGbsp(std::span<const uint8_t>(data, size), file);
+  if (!status.ok) {
+    if (status.message.empty()) __builtin_trap();  // a rejection must say why
+    return 0;
+  }
+  (void)gbsp::computeStats(file.tree, 4);
+  if (!file.tree.empty()) {
+    (void)gbsp::drawOrder(file.tree, gbsp::Vec3{0.25, -0.5, 0.75});
+  }
+  const std::vector<uint8_t> again = gbsp::encodeGbsp(file.tree, file.extra);
+  gbsp::GbspFile reread;
+  if (!gbsp::decodeGbsp(again, reread).ok) __builtin_trap();
+  if (gbsp::encodeGbsp(reread.tree, reread.extra) != again) __builtin_trap();
+  return 0;
+}

@@ -1,0 +1,59 @@
+# Pipeline tests: deterministic bytes, depfiles with Make and Ninja, exit codes, output
+# hygiene, man pages in step with --help, pictures, install + consumer project, the glTF
+# validator, Debug-vs-Release bytes. Shell scripts run the real tools as a build would.
+set(GBSP_PIPELINE_ARGS $<TARGET_FILE:bspc> $<TARGET_FILE:bspinfo> ${CMAKE_SOURCE_DIR})
+set(GBSP_PIPELINE_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+add_executable(gbsp_pipeline_tests pictures_test.cpp)
+target_link_libraries(gbsp_pipeline_tests PRIVATE gbsp_viz gbsp_toolcommon nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(gbsp_pipeline_tests PRIVATE GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(gbsp_pipeline_tests TEST_PREFIX "pipeline." DISCOVERY_TIMEOUT 60)
+
+function(gbsp_pipeline_test name script)
+  add_test(NAME pipeline.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${GBSP_PIPELINE_ARGS} ${GBSP_PIPELINE_WORK}/${name} ${ARGN})
+  set_tests_properties(pipeline.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endfunction()
+
+# Quake levels for the determinism test, when present (the smallest two: seconds, not minutes).
+set(GBSP_DETERMINISM_EXTRA "")
+foreach(level qbspfeatures q1_mountain)
+  if(EXISTS ${GBSP_QUAKE_MAPS}/${level}.obj)
+    list(APPEND GBSP_DETERMINISM_EXTRA ${GBSP_QUAKE_MAPS}/${level}.obj)
+  endif()
+endforeach()
+gbsp_pipeline_test(determinism determinism.sh ${GBSP_DETERMINISM_EXTRA})
+gbsp_pipeline_test(exit_codes exit_codes.sh)
+gbsp_pipeline_test(hygiene hygiene.sh)
+gbsp_pipeline_test(man_help man_help.sh)
+find_program(GBSP_MAKE_PROGRAM NAMES make gmake)
+if(GBSP_MAKE_PROGRAM)
+  gbsp_pipeline_test(depfile depfile.sh)
+endif()
+
+# Install into a temporary prefix and build tests/pipeline/consumer against it. Needs the
+# build finished (ctest runs after it), so it only reads this build tree.
+gbsp_pipeline_test(install_consumer install_consumer.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+
+# The Khronos glTF validator (npm package gltf-validator) on bspinfo --export-gltf output;
+# skipped when node is missing or the package cannot be installed.
+set(GBSP_GLTF_EXTRA "")
+if(EXISTS ${GBSP_QUAKE_MAPS}/qbspfeatures.obj)
+  set(GBSP_GLTF_EXTRA ${GBSP_QUAKE_MAPS}/qbspfeatures.obj)
+endif()
+gbsp_pipeline_test(gltf_validator gltf_validator.sh ${GBSP_GLTF_EXTRA})
+
+# Debug and Release builds give the same bytes: a second, minimal build of bspc in the other
+# configuration (reused between runs), compiling the sample maps.
+option(GBSP_TEST_DEBUG_RELEASE "Test that Debug and Release builds of bspc write the same bytes (builds bspc twice)" ON)
+if(GBSP_TEST_DEBUG_RELEASE AND CMAKE_BUILD_TYPE)
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    set(GBSP_OTHER_BUILD_TYPE Release)
+  else()
+    set(GBSP_OTHER_BUILD_TYPE Debug)
+  endif()
+  gbsp_pipeline_test(debug_release debug_release.sh ${CMAKE_CURRENT_BINARY_DIR}/other-build ${GBSP_OTHER_BUILD_TYPE}
+                     ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER} ${GBSP_DETERMINISM_EXTRA})
+  set_tests_properties(pipeline.debug_release PROPERTIES TIMEOUT 900)
+endif()

@@ -1,0 +1,9 @@
+# A program outside the gbsp tree that uses the installed package: find_package(gbsp),
+# link gbsp::formats (which brings gbsp::core), include "gbsp/gbsp_format.h", "bsp/traverse.h".
+cmake_minimum_required(VERSION 3.20)
+project(gbsp_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(gbsp 0.1 REQUIRED CONFIG)
+add_executable(draw_order draw_order.cpp)
+target_link_libraries(draw_order PRIVATE gbsp::formats)

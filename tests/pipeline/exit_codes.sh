@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Every exit code of docs/exit-codes.md from a real command, with the message on stderr,
+# nothing on stdout for errors, and no output file left behind on failure.
+source "$(dirname "$0")/common.sh"
+hall="$source/maps/hall.obj"
+
+expect_code 0 "bspc --version" -- "$bspc" --version
+grep -q '^bspc (gbsp) [0-9]' "$work/out" || fail "--version prints 'bspc (gbsp) VERSION' on stdout"
+expect_code 0 "bspinfo --version" -- "$bspinfo" --version
+grep -q '^bspinfo (gbsp) [0-9]' "$work/out" || fail "bspinfo --version"
+expect_code 0 "bspc --help" -- "$bspc" --help
+grep -q '3  bad input' "$work/out" || fail "--help lists the exit codes"
+
+expect_code 2 "unknown option" -- "$bspc" "$hall" --no-such-option -o "$work/a.gbsp"
+grep -q 'no-such-option' "$work/err" || fail "the unknown option is named on stderr"
+[[ ! -s "$work/out" ]] || fail "usage error prints nothing on stdout"
+[[ ! -e "$work/a.gbsp" ]] || fail "usage error writes no output"
+expect_code 2 "unknown short option" -- "$bspc" "$hall" -Z
+expect_code 2 "bad chooser value" -- "$bspc" "$hall" --chooser nonsense
+expect_code 2 "negative weight" -- "$bspc" "$hall" --split-weight -1
+expect_code 2 "missing input" -- "$bspc"
+expect_code 2 "bspinfo unknown option" -- "$bspinfo" x.gbsp --bogus
+expect_code 2 "bspinfo bad eye" -- "$bspinfo" x.gbsp --draw-order 1,2
+expect_code 2 "bspinfo two stdout modes" -- "$bspinfo" x.gbsp --dot --canonical
+expect_code 2 "bspinfo -MD without a file output" -- "$bspinfo" x.gbsp -MD
+
+printf 'o broken\nv 0 0 0\nv 1 0 0\nf 1 2 7\n' >"$work/broken.obj"
+expect_code 3 "bad input (index out of range)" -- "$bspc" "$work/broken.obj" -o "$work/broken.gbsp"
+grep -q "broken.obj:4" "$work/err" || fail "bad input names the file and line: $(cat "$work/err")"
+[[ ! -e "$work/broken.gbsp" ]] || fail "bad input writes no output"
+
+expect_code 5 "missing input file" -- "$bspc" "$work/missing.obj" -o "$work/m.gbsp"
+grep -q "missing.obj" "$work/err" || fail "I/O error names the file"
+expect_code 5 "unwritable output" -- "$bspc" "$hall" -o "$work/no/such/folder/out.gbsp"
+ls "$work"/no 2>/dev/null && fail "nothing created for an unwritable output"
+
+# A failed compile keeps the previous output and its depfile.
+"$bspc" "$hall" -o "$work/keep.gbsp" -MD -q
+cp "$work/keep.gbsp" "$work/keep.before"
+cp "$work/keep.gbsp.d" "$work/keep.d.before"
+cp "$work/broken.obj" "$work/keep.obj"
+expect_code 3 "failed recompile" -- "$bspc" "$work/keep.obj" -o "$work/keep.gbsp" -MD
+cmp -s "$work/keep.gbsp" "$work/keep.before" || fail "a failed compile changed the existing output"
+cmp -s "$work/keep.gbsp.d" "$work/keep.d.before" || fail "a failed compile changed the existing depfile"
+compgen -G "$work/keep.gbsp.tmp*" >/dev/null && fail "a temporary file was left behind"
+
+printf 'not a gbsp file' >"$work/junk.gbsp"
+expect_code 3 "bspinfo on a non-.gbsp file" -- "$bspinfo" "$work/junk.gbsp"
+grep -q "junk.gbsp" "$work/err" || fail "bspinfo names the file"
+expect_code 5 "bspinfo on a missing file" -- "$bspinfo" "$work/none.gbsp"
+
+# --werror turns warnings into exit 3 (a degenerate face is a warning).
+printf 'o box\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\nf 1 1 2\n' >"$work/warn.obj"
+if "$bspc" "$work/warn.obj" -o "$work/warn.gbsp" -q 2>"$work/err" && grep -q warning "$work/err"; then
+  expect_code 3 "--werror with a warning" -- "$bspc" "$work/warn.obj" -o "$work/werror.gbsp" --werror
+  [[ ! -e "$work/werror.gbsp" ]] || fail "--werror writes nothing"
+else
+  echo "note: warn.obj gave no warning; --werror case not exercised"
+fi
+finish

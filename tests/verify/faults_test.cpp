@@ -1,0 +1,277 @@
+// Planted faults: each corrupts a valid tree in one way and the oracle must name it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "verify_helpers.h"
+
+namespace gbsp {
+namespace {
+
+using verifytest::count;
+
+verifytest::Compiled hall() { return verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj"); }
+
+// The chain of (ancestor, side required of the subtree) for every node.
+struct Ancestry {
+  std::vector<uint32_t> parent;
+  std::vector<Side> sideInParent;
+  explicit Ancestry(const Tree& tree) : parent(tree.nodes.size(), kNoNode), sideInParent(tree.nodes.size(), Side::On) {
+    for (uint32_t x = 0; x < tree.nodes.size(); ++x) {
+      if (tree.nodes[x].back != kNoNode) parent[tree.nodes[x].back] = x, sideInParent[tree.nodes[x].back] = Side::Back;
+      if (tree.nodes[x].front != kNoNode)
+        parent[tree.nodes[x].front] = x, sideInParent[tree.nodes[x].front] = Side::Front;
+    }
+  }
+};
+
+// Removes fragment `f` from the tree, keeping every other index consistent.
+void eraseFragment(Tree& tree, uint32_t f) {
+  Node& owner = tree.nodes[tree.fragments[f].node];
+  if (f < owner.firstFragment + owner.sameCount)
+    --owner.sameCount;
+  else
+    --owner.oppositeCount;
+  tree.fragments.erase(tree.fragments.begin() + f);
+  for (Node& node : tree.nodes) {
+    if (node.firstFragment > f) --node.firstFragment;
+  }
+}
+
+// Inserts a copy of fragment `f` right after it, at the same node and in the same part.
+void duplicateFragment(Tree& tree, uint32_t f) {
+  const Fragment copy = tree.fragments[f];
+  Node& owner = tree.nodes[copy.node];
+  if (f < owner.firstFragment + owner.sameCount)
+    ++owner.sameCount;
+  else
+    ++owner.oppositeCount;
+  tree.fragments.insert(tree.fragments.begin() + f + 1, copy);
+  for (uint32_t x = 0; x < tree.nodes.size(); ++x) {
+    if (x != copy.node && tree.nodes[x].firstFragment > f) ++tree.nodes[x].firstFragment;
+  }
+}
+
+TEST(verifyFaults, baselineIsClean) {
+  const verifytest::Compiled compiled = hall();
+  const VerifyReport report = verifyCompiled(compiled.map, compiled.tree);
+  EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
+}
+
+// A vertex slides within its own node's plane until it is 1000 epsilon on the forbidden side
+// of an ancestor's plane: only the side check may fire.
+TEST(verifyFaults, vertexMovedAcrossAncestorPlane) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  const Ancestry ancestry(tree);
+  bool planted = false;
+  for (uint32_t f = 0; f < tree.fragments.size() && !planted; ++f) {
+    const uint32_t x = tree.fragments[f].node;
+    const uint32_t a = ancestry.parent[x];
+    if (a == kNoNode) continue;
+    const Plane& own = tree.planes[tree.nodes[x].plane];
+    const Plane& ancestor = tree.planes[tree.nodes[a].plane];
+    // The part of the ancestor's normal within the node's plane.
+    const Vec3 along = ancestor.normal - own.normal * dot(ancestor.normal, own.normal);
+    const double reach = length(along);
+    if (reach < 0.5) continue;
+    Vertex& v = tree.vertices[tree.fragments[f].firstVertex];
+    const double target = (ancestry.sideInParent[x] == Side::Back ? 1000.0 : -1000.0) * tree.epsilon;
+    const double step = (target - ancestor.signedDistance(v.position)) / (reach * reach);
+    v.position = v.position + along * step;
+    planted = true;
+  }
+  ASSERT_TRUE(planted);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_GE(count(report, ViolationKind::WrongSide), 1u) << formatVerifyReport(report);
+  EXPECT_EQ(count(report, ViolationKind::OffPlane), 0u) << formatVerifyReport(report);
+  ASSERT_FALSE(report.violations.empty());
+  const Violation& first = report.violations[0];
+  EXPECT_EQ(first.kind, ViolationKind::WrongSide);
+  EXPECT_NEAR(std::abs(first.value), 1000.0 * tree.epsilon, 10.0 * tree.epsilon);
+  EXPECT_FALSE(first.brush.empty());
+}
+
+// A vertex pushed along its node's normal: 10 epsilon is caught, 0.5 epsilon is allowed.
+TEST(verifyFaults, vertexMovedOffItsPlane) {
+  for (double amount : {10.0, 0.5}) {
+    verifytest::Compiled compiled = hall();
+    Tree& tree = compiled.tree;
+    const uint32_t f = tree.nodes[0].firstFragment;
+    const Plane& own = tree.planes[tree.nodes[0].plane];
+    Vertex& v = tree.vertices[tree.fragments[f].firstVertex];
+    v.position = v.position + own.normal * (amount * tree.epsilon);
+    const VerifyReport report = verifyTree(tree);
+    EXPECT_EQ(count(report, ViolationKind::OffPlane), amount > 1.0 ? 1u : 0u) << amount << "\n"
+                                                                              << formatVerifyReport(report);
+  }
+}
+
+TEST(verifyFaults, swappedChildren) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  bool planted = false;
+  for (Node& node : tree.nodes) {
+    if (node.back != kNoNode && node.front != kNoNode) {
+      std::swap(node.back, node.front);
+      planted = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(planted);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_GE(count(report, ViolationKind::WrongSide), 1u) << formatVerifyReport(report);
+  EXPECT_GE(count(report, ViolationKind::NotPreOrder), 1u);
+}
+
+TEST(verifyFaults, droppedFragmentBreaksCoverage) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  // A fragment of a source polygon that was split, not its node's only fragment.
+  std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
+  for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
+  uint32_t victim = kNoIndex;
+  for (uint32_t f = 0; f < tree.fragments.size() && victim == kNoIndex; ++f) {
+    if (perSource[tree.fragments[f].sourcePolygon] > 1 && tree.nodes[tree.fragments[f].node].fragmentCount() > 1)
+      victim = f;
+  }
+  ASSERT_NE(victim, kNoIndex);
+  const uint32_t source = tree.fragments[victim].sourcePolygon;
+  eraseFragment(tree, victim);
+  const VerifyReport report = verifyCompiled(compiled.map, tree);
+  EXPECT_EQ(count(report, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(report);
+  ASSERT_FALSE(report.violations.empty());
+  EXPECT_EQ(report.violations.back().sourcePolygon, source);
+  EXPECT_EQ(report.totalViolations,
+            count(report, ViolationKind::AreaMismatch) + count(report, ViolationKind::SplitterMissing));
+  // From the file alone the area check cannot run; the rest of the tree is still valid.
+  EXPECT_FALSE(verifyTree(tree).coverageChecked);
+}
+
+TEST(verifyFaults, duplicatedFragmentOverlaps) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  duplicateFragment(tree, 0);
+  const VerifyReport fileOnly = verifyTree(tree);
+  EXPECT_EQ(count(fileOnly, ViolationKind::Overlap), 1u) << formatVerifyReport(fileOnly);
+  EXPECT_EQ(fileOnly.totalViolations, 1u) << formatVerifyReport(fileOnly);
+  const VerifyReport withOriginals = verifyCompiled(compiled.map, tree);
+  EXPECT_EQ(count(withOriginals, ViolationKind::Overlap), 1u);
+  EXPECT_EQ(count(withOriginals, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(withOriginals);
+}
+
+TEST(verifyFaults, reversedFragmentWinding) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  const Fragment& fragment = tree.fragments[0];
+  std::reverse(tree.vertices.begin() + fragment.firstVertex,
+               tree.vertices.begin() + fragment.firstVertex + fragment.vertexCount);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_EQ(count(report, ViolationKind::Winding), 1u) << formatVerifyReport(report);
+}
+
+TEST(verifyFaults, wrongFacingPart) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  bool planted = false;
+  for (Node& node : tree.nodes) {
+    if (node.sameCount > 0 && node.oppositeCount == 0) {
+      std::swap(node.sameCount, node.oppositeCount);
+      planted = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(planted);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_GE(count(report, ViolationKind::Facing), 1u) << formatVerifyReport(report);
+}
+
+TEST(verifyFaults, badIndicesAndShapesAreReportedNotFollowed) {
+  const Tree valid = hall().tree;
+  ASSERT_GT(valid.nodes.size(), 3u);
+  {
+    Tree tree = valid;
+    tree.nodes[1].back = 1000000;
+    EXPECT_GE(count(verifyTree(tree), ViolationKind::NodeIndex), 1u);
+  }
+  {
+    Tree tree = valid;  // a cycle back to the root
+    for (Node& node : tree.nodes) {
+      if (node.front == kNoNode) {
+        node.front = 0;
+        break;
+      }
+    }
+    const VerifyReport report = verifyTree(tree);
+    EXPECT_EQ(count(report, ViolationKind::NodeReachedTwice), 1u) << formatVerifyReport(report);
+  }
+  {
+    Tree tree = valid;
+    tree.nodes.push_back(Node{0, kNoNode, kNoNode, 0, 0, 0});
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::UnreachableNode), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.fragments[2].sourcePolygon = 99999;
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::SourceIndex), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.fragments.back().vertexCount = 1000;
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::VertexRange), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.nodes.back().firstFragment = 0xFFFFFFF0u;
+    EXPECT_GE(count(verifyTree(tree), ViolationKind::FragmentRange), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.vertices[5].position.y = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::NonFiniteVertex), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.nodes[0].plane = 77777;
+    EXPECT_GE(count(verifyTree(tree), ViolationKind::PlaneIndex), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.planes[0].normal = tree.planes[0].normal * 2.0;
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::BadPlane), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.epsilon = -1.0;
+    EXPECT_EQ(count(verifyTree(tree), ViolationKind::BadEpsilon), 1u);
+  }
+  {
+    Tree tree = valid;
+    tree.sourcePolygons[0].brush = 4242;
+    EXPECT_GE(count(verifyTree(tree), ViolationKind::BrushIndex), 1u);
+  }
+  {
+    Tree tree = valid;  // the same fragment in two nodes' ranges
+    tree.nodes[1].firstFragment = tree.nodes[0].firstFragment;
+    EXPECT_GE(count(verifyTree(tree), ViolationKind::FragmentOwner), 1u);
+  }
+}
+
+TEST(verifyFaults, storedViolationsAreCappedButAllCounted) {
+  verifytest::Compiled compiled = hall();
+  Tree& tree = compiled.tree;
+  tree.epsilon = 0.0;  // every vertex off its plane by rounding now counts...
+  for (Vertex& v : tree.vertices) v.position = v.position + Vec3{0.25, 0.5, 0.125};  // ...and these surely are
+  VerifyOptions options;
+  options.maxStoredViolations = 5;
+  const VerifyReport report = verifyTree(tree, options);
+  EXPECT_EQ(report.violations.size(), 5u);
+  EXPECT_GT(report.totalViolations, 50u);
+  uint64_t sum = 0;
+  for (uint64_t k : report.violationsByKind) sum += k;
+  EXPECT_EQ(sum, report.totalViolations);
+}
+
+}  // namespace
+}  // namespace gbsp

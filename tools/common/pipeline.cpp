@@ -1,0 +1,280 @@
+#include "common/pipeline.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+
+#include "io/file_io.h"
+
+namespace gbsp::tools {
+
+// ---- command line ---------------------------------------------------------------------
+
+std::vector<std::string> makeStyleArguments(int argc, const char* const* argv) {
+  std::vector<std::string> args;
+  bool afterSeparator = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (i == 0 || afterSeparator) {
+      args.push_back(arg);
+      continue;
+    }
+    if (arg == "--") afterSeparator = true;
+    if (arg == "-MD") {
+      args.push_back("--MD");
+    } else if (arg.rfind("-MF", 0) == 0) {
+      args.push_back("--MF");
+      if (arg.size() > 3) args.push_back(arg.substr(3));
+    } else {
+      args.push_back(arg);
+    }
+  }
+  return args;
+}
+
+// ---- depfiles -------------------------------------------------------------------------
+
+namespace {
+
+std::string escapeDepfilePath(const std::string& path) {
+  std::string out;
+  for (char c : path) {
+    if (c == ' ' || c == '#' || c == '\\') out += '\\';
+    if (c == '$') out += '$';
+    out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string formatDepfile(const std::string& target, const std::vector<std::string>& inputs) {
+  std::vector<std::string> unique;
+  std::set<std::string> seen;
+  for (const std::string& input : inputs) {
+    if (seen.insert(input).second) unique.push_back(input);
+  }
+  std::string text = escapeDepfilePath(target) + ":";
+  for (const std::string& input : unique) text += " \\\n  " + escapeDepfilePath(input);
+  text += "\n";
+  for (const std::string& input : unique) text += "\n" + escapeDepfilePath(input) + ":\n";
+  return text;
+}
+
+std::string depfilePath(const std::string& target, const std::string& explicitPath) {
+  return explicitPath.empty() ? target + ".d" : explicitPath;
+}
+
+void writeDepfile(const std::string& path, const std::string& target, const std::vector<std::string>& inputs) {
+  writeFileAtomically(path, formatDepfile(target, inputs));
+}
+
+// ---- terminal -------------------------------------------------------------------------
+
+bool stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
+
+bool stderrColor() {
+  const char* noColor = std::getenv("NO_COLOR");
+  if (noColor != nullptr && noColor[0] != '\0') return false;
+  return stderrIsTerminal();
+}
+
+// ---- progress -------------------------------------------------------------------------
+
+Progress::Progress(const char* tool, bool enabled) : tool_(tool), start_(std::chrono::steady_clock::now()) {
+  if (!enabled || !stderrIsTerminal()) return;
+  if (const char* text = std::getenv("GBSP_PROGRESS_DELAY")) {
+    char* end = nullptr;
+    const double seconds = std::strtod(text, &end);
+    if (end != text && seconds >= 0.0) delay_ = std::chrono::duration<double>(seconds);
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+Progress::~Progress() { finish(); }
+
+void Progress::stage(const std::string& name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stage_ = name;
+}
+
+void Progress::finish() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  // Erase the status line: carriage return, clear to end of line.
+  if (drawn_) std::fputs("\r\x1b[K", stderr);
+  std::fflush(stderr);
+}
+
+void Progress::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  // A zero delay draws at least once, however short the work (GBSP_PROGRESS_DELAY=0).
+  if (delay_.count() > 0 && wake_.wait_for(lock, delay_, [this] { return stop_; })) return;
+  // A spinner and the elapsed time: the stages do not report fractions, so a bar that
+  // pretends to know how far along the build is would lie.
+  static constexpr const char* kSpinner = "|/-\\";
+  for (unsigned tick = 0; tick == 0 || !stop_; ++tick) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    fmt::print(stderr, "\r\x1b[K{}: {} {} {:.1f} s", tool_, kSpinner[tick % 4], stage_, elapsed);
+    std::fflush(stderr);
+    drawn_ = true;
+    wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; });
+  }
+}
+
+// ---- -v -------------------------------------------------------------------------------
+
+namespace {
+
+bool givenOnCommandLine(const CLI::Option& option, int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.rfind("--", 0) == 0) {
+      const std::string name = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+      for (const std::string& l : option.get_lnames()) {
+        if (l == name) return true;
+      }
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      // "-o value", "-ovalue" or grouped flags "-qv": the first letter always names an
+      // option; later letters are taken as grouped flags (a value spelled with the same
+      // letter can mislead this report, never the parse itself).
+      for (const std::string& s : option.get_snames()) {
+        if (arg.find(s, 1) != std::string::npos && (arg[1] == s[0] || arg.find_first_of("=./0123456789") == std::string::npos)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::string joined(const std::vector<std::string>& values) {
+  std::string out;
+  for (const std::string& v : values) out += (out.empty() ? "" : ",") + v;
+  return out;
+}
+
+}  // namespace
+
+void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, const char* const* argv) {
+  fmt::print(stderr, "{}: effective options\n", tool);
+  for (const CLI::Option* option : app.get_options()) {
+    const std::string name = option->get_name(false, true);
+    if (name == "--help" || name == "-h,--help" || name == "--version") continue;
+    const std::string label = option->get_positional() ? option->get_name() : option->get_lnames().empty()
+                                                                                   ? "-" + option->get_snames().front()
+                                                                                   : "--" + option->get_lnames().front();
+    // Flags show as on/off (a flag takes no value, and a negated one stores the opposite).
+    const bool flag = option->get_expected_max() == 0;
+    std::string value;
+    std::string source;
+    if (option->count() > 0) {
+      value = flag ? "on" : joined(option->results());
+      const std::string env = option->get_envname();
+      const char* envValue = env.empty() ? nullptr : std::getenv(env.c_str());
+      if (option->get_positional() || givenOnCommandLine(*option, argc, argv) || envValue == nullptr) {
+        source = "command line";
+      } else {
+        source = "environment (" + env + ")";
+      }
+    } else {
+      value = flag ? "off" : option->get_default_str();
+      if (value.empty()) value = "(none)";
+      source = "default";
+    }
+    fmt::print(stderr, "  {:<24} {:<24} {}\n", label, value, source);
+  }
+}
+
+// ---- provenance and canonical bytes ---------------------------------------------------
+
+ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries) {
+  std::string text;
+  for (const auto& [key, value] : entries) text += key + "=" + value + "\n";
+  return ExtraLump{uint32_t(LumpType::Provenance), 1, std::vector<uint8_t>(text.begin(), text.end())};
+}
+
+std::vector<uint8_t> canonicalBytes(const GbspFile& file) {
+  std::vector<ExtraLump> kept;
+  for (const ExtraLump& lump : file.extra) {
+    if (lump.type != uint32_t(LumpType::Provenance)) kept.push_back(lump);
+  }
+  return encodeGbsp(file.tree, kept);
+}
+
+namespace {
+
+constexpr std::array<uint32_t, 64> kSha256Round = {
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
+    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
+    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
+    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
+    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
+    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
+    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
+
+uint32_t rotateRight(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+void sha256Block(std::array<uint32_t, 8>& h, const uint8_t* block) {
+  uint32_t w[64];
+  for (int i = 0; i < 16; ++i) {
+    w[i] = uint32_t(block[4 * i]) << 24 | uint32_t(block[4 * i + 1]) << 16 | uint32_t(block[4 * i + 2]) << 8 |
+           uint32_t(block[4 * i + 3]);
+  }
+  for (int i = 16; i < 64; ++i) {
+    const uint32_t s0 = rotateRight(w[i - 15], 7) ^ rotateRight(w[i - 15], 18) ^ (w[i - 15] >> 3);
+    const uint32_t s1 = rotateRight(w[i - 2], 17) ^ rotateRight(w[i - 2], 19) ^ (w[i - 2] >> 10);
+    w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+  }
+  uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], k = h[7];
+  for (int i = 0; i < 64; ++i) {
+    const uint32_t s1 = rotateRight(e, 6) ^ rotateRight(e, 11) ^ rotateRight(e, 25);
+    const uint32_t choose = (e & f) ^ (~e & g);
+    const uint32_t t1 = k + s1 + choose + kSha256Round[i] + w[i];
+    const uint32_t s0 = rotateRight(a, 2) ^ rotateRight(a, 13) ^ rotateRight(a, 22);
+    const uint32_t majority = (a & b) ^ (a & c) ^ (b & c);
+    const uint32_t t2 = s0 + majority;
+    k = g;
+    g = f;
+    f = e;
+    e = d + t1;
+    d = c;
+    c = b;
+    b = a;
+    a = t1 + t2;
+  }
+  h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += k;
+}
+
+}  // namespace
+
+std::string sha256Hex(std::span<const uint8_t> bytes) {
+  std::array<uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                               0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  size_t full = bytes.size() / 64;
+  for (size_t i = 0; i < full; ++i) sha256Block(h, bytes.data() + 64 * i);
+  // Padding: 0x80, zeros, then the message length in bits, big-endian, to a 64-byte boundary.
+  uint8_t tail[128] = {};
+  const size_t rest = bytes.size() - 64 * full;
+  std::copy(bytes.begin() + 64 * full, bytes.end(), tail);
+  tail[rest] = 0x80;
+  const size_t tailSize = rest + 1 + 8 <= 64 ? 64 : 128;
+  const uint64_t bits = uint64_t(bytes.size()) * 8;
+  for (int i = 0; i < 8; ++i) tail[tailSize - 1 - i] = uint8_t(bits >> (8 * i));
+  for (size_t offset = 0; offset < tailSize; offset += 64) sha256Block(h, tail + offset);
+  std::string hex;
+  for (uint32_t word : h) hex += fmt::format("{:08x}", word);
+  return hex;
+}
+
+}  // namespace gbsp::tools
