@@ -28,12 +28,12 @@ grep -q $'\r' "$work/err" && fail "carriage returns on stderr when it is not a t
 if command -v script >/dev/null && script -qec true /dev/null >/dev/null 2>&1; then
   on_tty() { script -qec "$1" /dev/null </dev/null >"$work/tty" 2>&1 || true; }
   on_tty "env GBSP_PROGRESS_DELAY=0 '$bspc' '$hall' -o '$work/t.gbsp'"
-  grep -q "building tree" "$work/tty" || fail "no progress line on a terminal: $(cat -v "$work/tty" | head -3)"
-  grep -q $'\r'"$esc\[K" "$work/tty" || fail "the progress line is redrawn and erased in place"
+  progress=$'\r'"$esc\\[Kbspc: [-|/\\] (reading|building)"
+  grep -qE "$progress" "$work/tty" || fail "no progress line on a terminal: $(cat -v "$work/tty" | head -3)"
   on_tty "env GBSP_PROGRESS_DELAY=0 '$bspc' '$hall' -o '$work/t.gbsp' -q"
-  grep -q "building tree" "$work/tty" && fail "--quiet: no progress line"
+  grep -qE "$progress" "$work/tty" && fail "--quiet: no progress line"
   on_tty "'$bspc' '$hall' -o '$work/t.gbsp'"
-  grep -q "building tree" "$work/tty" && fail "progress line for work shorter than a second"
+  grep -qE "$progress" "$work/tty" && fail "progress line for work shorter than a second"
   on_tty "env -u NO_COLOR '$bspc' '$work/warn.obj' -o '$work/t2.gbsp'"
   grep -q "$esc\[1;35mwarning" "$work/tty" || fail "warnings are coloured on a terminal: $(cat -v "$work/tty" | head -3)"
   on_tty "env NO_COLOR=1 '$bspc' '$work/warn.obj' -o '$work/t2.gbsp'"
