@@ -6,7 +6,10 @@
 
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
+#include "mesh/face_check.h"
+
 #include <map>
+#include <span>
 #include <tuple>
 
 namespace gbsp {
@@ -14,38 +17,6 @@ namespace gbsp {
 namespace {
 
 using Mesh = OpenMesh::PolyMesh_ArrayKernelT<>;
-
-// The conditions of OpenMesh's add_face, checked without changing the mesh: distinct
-// vertices, each still on the boundary (its fan not yet closed), each existing edge still
-// free on the new face's side, and, where two consecutive edges exist but are not linked, a
-// free gap at their common vertex to move the patch between them into.
-bool canAddFace(const Mesh& mesh, const std::vector<Mesh::VertexHandle>& loop) {
-  const size_t n = loop.size();
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 1; j < n; ++j) {
-      if (loop[i] == loop[j]) return false;
-    }
-  }
-  std::vector<Mesh::HalfedgeHandle> inner(n);
-  for (size_t i = 0; i < n; ++i) {
-    if (!mesh.is_boundary(loop[i])) return false;
-    inner[i] = mesh.find_halfedge(loop[i], loop[(i + 1) % n]);
-    if (inner[i].is_valid() && !mesh.is_boundary(inner[i])) return false;
-  }
-  for (size_t i = 0; i < n; ++i) {
-    const Mesh::HalfedgeHandle innerPrev = inner[i], innerNext = inner[(i + 1) % n];
-    if (!innerPrev.is_valid() || !innerNext.is_valid()) continue;
-    if (mesh.next_halfedge_handle(innerPrev) == innerNext) continue;
-    Mesh::HalfedgeHandle boundaryPrev = mesh.opposite_halfedge_handle(innerNext);
-    size_t guard = 0;
-    do {
-      boundaryPrev = mesh.opposite_halfedge_handle(mesh.next_halfedge_handle(boundaryPrev));
-      if (++guard > mesh.n_halfedges()) return false;
-    } while (!mesh.is_boundary(boundaryPrev));
-    if (boundaryPrev == innerPrev) return false;
-  }
-  return true;
-}
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "geom/polygon.h"
+#include "mesh/face_check.h"
 #include "geom/tolerance.h"
 
 namespace gbsp {
@@ -37,33 +38,6 @@ bool isFiniteVertex(const Vertex& v) {
   return isFinite(v.position) && isFinite(v.normal) && std::isfinite(v.uv.u) && std::isfinite(v.uv.v);
 }
 
-// The conditions under which OpenMesh's add_face succeeds, checked without changing the mesh
-// (add_face reports failures on the library's error stream; the library prints nothing).
-bool canAddFace(const Mesh& mesh, const std::array<Mesh::VertexHandle, 3>& vertices) {
-  if (vertices[0] == vertices[1] || vertices[1] == vertices[2] || vertices[0] == vertices[2]) return false;
-  std::array<Mesh::HalfedgeHandle, 3> halfedges;
-  for (int i = 0; i < 3; ++i) {
-    if (!mesh.is_boundary(vertices[i])) return false;  // the vertex's fan is already closed
-    halfedges[i] = mesh.find_halfedge(vertices[i], vertices[(i + 1) % 3]);
-    if (halfedges[i].is_valid() && !mesh.is_boundary(halfedges[i])) return false;  // edge used twice
-  }
-  for (int i = 0; i < 3; ++i) {
-    const Mesh::HalfedgeHandle innerPrev = halfedges[i];
-    const Mesh::HalfedgeHandle innerNext = halfedges[(i + 1) % 3];
-    if (!innerPrev.is_valid() || !innerNext.is_valid()) continue;
-    if (mesh.next_halfedge_handle(innerPrev) == innerNext) continue;
-    // Both edges exist but are not consecutive: the patch between them has to move to a
-    // free gap at the vertex, and there must be one.
-    Mesh::HalfedgeHandle boundaryPrev = mesh.opposite_halfedge_handle(innerNext);
-    size_t guard = 0;
-    do {
-      boundaryPrev = mesh.opposite_halfedge_handle(mesh.next_halfedge_handle(boundaryPrev));
-      if (++guard > mesh.n_halfedges()) return false;
-    } while (!mesh.is_boundary(boundaryPrev));
-    if (boundaryPrev == innerPrev) return false;
-  }
-  return true;
-}
 
 // The vertices of a face in winding order.
 std::vector<Mesh::VertexHandle> faceLoop(const Mesh& mesh, Mesh::FaceHandle face) {
