@@ -110,107 +110,111 @@ const char* lumpName(uint32_t type) {
 }
 
 std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra) {
-  struct Pending {
-    uint32_t type;
-    uint32_t elementSize;
-    std::vector<uint8_t> bytes;
+  // Lumps are written straight into the output after a directory that is filled in as each
+  // lump ends: no second copy of the largest tables is ever held.
+  constexpr size_t kTreeLumps = 9;
+  const size_t lumpCount = kTreeLumps + extra.size();
+  Writer w;
+  w.bytes.insert(w.bytes.end(), kMagic, kMagic + 4);
+  w.u32(kGbspVersion);
+  w.u32(static_cast<uint32_t>(lumpCount));
+  w.u32(0);
+  w.bytes.resize(kHeaderSize + kDirectoryEntrySize * lumpCount, 0);
+  size_t written = 0;
+  auto beginLump = [&] {
+    w.bytes.resize((w.bytes.size() + 7) & ~size_t(7), 0);
+    return w.bytes.size();
   };
-  std::vector<Pending> lumps;
-  auto lump = [&](LumpType type, uint32_t elementSize, Writer&& w) {
-    lumps.push_back(Pending{static_cast<uint32_t>(type), elementSize, std::move(w.bytes)});
+  auto endLump = [&](uint32_t type, uint32_t elementSize, size_t start) {
+    const size_t size = w.bytes.size() - start;
+    const uint32_t checksum = crc32(std::span<const uint8_t>(w.bytes.data() + start, size));
+    Writer entry;
+    entry.u32(type);
+    entry.u32(elementSize);
+    entry.u64(start);
+    entry.u64(size);
+    entry.u32(checksum);
+    entry.u32(0);
+    std::copy(entry.bytes.begin(), entry.bytes.end(), w.bytes.begin() + kHeaderSize + kDirectoryEntrySize * written);
+    ++written;
+  };
+  auto lump = [&](LumpType type, uint32_t elementSize, size_t start) {
+    endLump(static_cast<uint32_t>(type), elementSize, start);
   };
 
   StringTable strings;
   {
-    Writer w;
+    const size_t start = beginLump();
     w.f64(tree.epsilon);
     w.u32(tree.nodes.empty() ? kNoNode : 0u);
     w.u32(0);
-    lump(LumpType::Info, kInfoSize, std::move(w));
+    lump(LumpType::Info, kInfoSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const Plane& p : tree.planes) {
       w.vec3(p.normal);
       w.f64(p.distance);
     }
-    lump(LumpType::Planes, kPlaneSize, std::move(w));
+    lump(LumpType::Planes, kPlaneSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const Node& n : tree.nodes) {
       for (uint32_t v : {n.plane, n.back, n.front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
     }
-    lump(LumpType::Nodes, kNodeSize, std::move(w));
+    lump(LumpType::Nodes, kNodeSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const Fragment& f : tree.fragments) {
       for (uint32_t v : {f.firstVertex, f.vertexCount, f.sourcePolygon, f.node}) w.u32(v);
     }
-    lump(LumpType::Fragments, kFragmentSize, std::move(w));
+    lump(LumpType::Fragments, kFragmentSize, start);
   }
   {
-    Writer w;
-    w.bytes.reserve(tree.vertices.size() * kVertexSize);
+    const size_t start = beginLump();
+    w.bytes.reserve(w.bytes.size() + tree.vertices.size() * kVertexSize);
     for (const Vertex& v : tree.vertices) {
       w.vec3(v.position);
       w.vec3(v.normal);
       w.f64(v.uv.u);
       w.f64(v.uv.v);
     }
-    lump(LumpType::Vertices, kVertexSize, std::move(w));
+    lump(LumpType::Vertices, kVertexSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const SourcePolygon& s : tree.sourcePolygons) {
       for (uint32_t v : {s.brush, s.material, s.plane, s.attributes}) w.u32(v);
     }
-    lump(LumpType::SourcePolygons, kSourcePolygonSize, std::move(w));
+    lump(LumpType::SourcePolygons, kSourcePolygonSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const BrushRecord& b : tree.brushes) {
       w.u32(strings.add(b.name));
       w.u32(b.firstSourcePolygon);
       w.u32(b.sourcePolygonCount);
     }
-    lump(LumpType::Brushes, kBrushSize, std::move(w));
+    lump(LumpType::Brushes, kBrushSize, start);
   }
   {
-    Writer w;
+    const size_t start = beginLump();
     for (const std::string& m : tree.materials) w.u32(strings.add(m));
-    lump(LumpType::Materials, kMaterialSize, std::move(w));
+    lump(LumpType::Materials, kMaterialSize, start);
   }
   {
-    Writer w;
-    w.bytes = strings.bytes;
-    lump(LumpType::Strings, 1, std::move(w));
+    const size_t start = beginLump();
+    w.bytes.insert(w.bytes.end(), strings.bytes.begin(), strings.bytes.end());
+    lump(LumpType::Strings, 1, start);
   }
-  for (const ExtraLump& e : extra) lumps.push_back(Pending{e.type, e.elementSize, e.bytes});
-
-  Writer out;
-  out.bytes.insert(out.bytes.end(), kMagic, kMagic + 4);
-  out.u32(kGbspVersion);
-  out.u32(static_cast<uint32_t>(lumps.size()));
-  out.u32(0);
-  uint64_t offset = kHeaderSize + kDirectoryEntrySize * lumps.size();
-  auto align8 = [](uint64_t v) { return (v + 7) & ~uint64_t(7); };
-  for (const Pending& p : lumps) {
-    offset = align8(offset);
-    out.u32(p.type);
-    out.u32(p.elementSize);
-    out.u64(offset);
-    out.u64(p.bytes.size());
-    out.u32(crc32(p.bytes));
-    out.u32(0);
-    offset += p.bytes.size();
+  for (const ExtraLump& e : extra) {
+    const size_t start = beginLump();
+    w.bytes.insert(w.bytes.end(), e.bytes.begin(), e.bytes.end());
+    endLump(e.type, e.elementSize, start);
   }
-  for (const Pending& p : lumps) {
-    out.bytes.resize(align8(out.bytes.size()), 0);
-    out.bytes.insert(out.bytes.end(), p.bytes.begin(), p.bytes.end());
-  }
-  return std::move(out.bytes);
+  return std::move(w.bytes);
 }
 
 namespace {

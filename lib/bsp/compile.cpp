@@ -8,12 +8,15 @@ namespace {
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
-}  // namespace
 
-CompileResult compileMap(const Map& map, const CompileOptions& options, Diagnostics& diagnostics) {
+// `release`, when given, is `map` itself, whose faces are freed once prepared.
+CompileResult compile(const Map& map, Map* release, const CompileOptions& options, Diagnostics& diagnostics) {
   CompileResult result;
   auto start = std::chrono::steady_clock::now();
   PreparedInput input = prepareInput(map, diagnostics);  // validate, repair, plane table
+  if (release) {
+    for (Brush& brush : release->brushes) std::vector<Face>().swap(brush.faces);  // peak memory
+  }
   result.inputFaces = input.inputFaces;
   result.droppedFaces = input.droppedFaces;
   result.repairedFaces = input.repairedFaces;
@@ -23,6 +26,16 @@ CompileResult compileMap(const Map& map, const CompileOptions& options, Diagnost
   result.tree = buildTree(std::move(input), options.build, &result.build);  // autopartition
   result.buildSeconds = secondsSince(start);
   return result;
+}
+
+}  // namespace
+
+CompileResult compileMap(const Map& map, const CompileOptions& options, Diagnostics& diagnostics) {
+  return compile(map, nullptr, options, diagnostics);
+}
+
+CompileResult compileMap(Map&& map, const CompileOptions& options, Diagnostics& diagnostics) {
+  return compile(map, &map, options, diagnostics);
 }
 
 }  // namespace gbsp

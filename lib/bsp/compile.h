@@ -30,4 +30,8 @@ struct CompileResult {
 
 CompileResult compileMap(const Map& map, const CompileOptions& options, Diagnostics& diagnostics);
 
+// The same, freeing the map's faces as soon as they are prepared (the build then holds the
+// only copy of the geometry: a lower peak). The map's other fields stay as they were.
+CompileResult compileMap(Map&& map, const CompileOptions& options, Diagnostics& diagnostics);
+
 }  // namespace gbsp

@@ -280,7 +280,7 @@ std::vector<Face> mergeCoplanarFaces(const std::vector<Face>& faces, double epsi
   return BrushMerger(epsilon).run(faces, report);
 }
 
-Map mergeCoplanarTriangles(const Map& map, MergeReport* report) {
+Map mergeCoplanarTriangles(Map map, MergeReport* report) {
   // The same tolerance the build's input preparation derives (docs/epsilon-policy.md).
   double maxAbs = 0.0;
   for (const Brush& brush : map.brushes) {
@@ -292,9 +292,8 @@ Map mergeCoplanarTriangles(const Map& map, MergeReport* report) {
     }
   }
   const double epsilon = Tolerance::forExtent(maxAbs).distance;
-  Map merged = map;
-  for (Brush& brush : merged.brushes) brush.faces = mergeCoplanarFaces(brush.faces, epsilon, report);
-  return merged;
+  for (Brush& brush : map.brushes) brush.faces = mergeCoplanarFaces(brush.faces, epsilon, report);
+  return map;
 }
 
 }  // namespace gbsp

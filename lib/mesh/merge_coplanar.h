@@ -33,9 +33,9 @@ struct MergeReport {
   uint32_t otherFaces = 0;      // faces passed through unchanged (more than three vertices)
 };
 
-// Returns the map with each brush's coplanar adjacent triangles merged. `map` is not
-// modified; everything but the brushes' faces is copied unchanged.
-Map mergeCoplanarTriangles(const Map& map, MergeReport* report = nullptr);
+// Returns the map with each brush's coplanar adjacent triangles merged; everything but the
+// brushes' faces is kept unchanged. Pass an rvalue to merge without copying the map.
+Map mergeCoplanarTriangles(Map map, MergeReport* report = nullptr);
 
 // The same for one brush's faces; `epsilon` is the map's distance tolerance (Tolerance).
 std::vector<Face> mergeCoplanarFaces(const std::vector<Face>& faces, double epsilon, MergeReport* report = nullptr);

@@ -140,8 +140,8 @@ int compile(const Options& options) {
   // fewer splits (lib/mesh/merge_coplanar.h).
   start = std::chrono::steady_clock::now();
   MergeReport mergeReport;
-  const Map map = options.merge ? mergeCoplanarTriangles(inputMap, &mergeReport) : std::move(inputMap);
-  inputMap = Map{};  // the merged copy is all that is needed from here on (peak memory)
+  Map map = options.merge ? mergeCoplanarTriangles(std::move(inputMap), &mergeReport) : std::move(inputMap);
+  const bool hasBrushes = !map.brushes.empty();
   const double mergeSeconds = secondsSince(start);
   if (options.merge && mergeReport.inputTriangles > 0 && !options.quiet) {
     fmt::print(stderr, "bspc: merged {} input triangles into {} polygons ({} other faces kept)\n",
@@ -167,7 +167,9 @@ int compile(const Options& options) {
   double compileCpuSeconds = 0.0;  // prepare + build, all threads
   try {
     const double cpuBefore = cpuSeconds();
-    result = compileMap(map, compileOptions, diagnostics);
+    // Without --verify nothing needs the faces after preparation: let the build free them.
+    result = options.verify ? compileMap(map, compileOptions, diagnostics)
+                            : compileMap(std::move(map), compileOptions, diagnostics);
     compileCpuSeconds = cpuSeconds() - cpuBefore;
   } catch (const Error&) {
     printDiagnostics("bspc", diagnostics);  // the warnings that led up to the error first
@@ -180,7 +182,7 @@ int compile(const Options& options) {
                diagnostics.warningCount(), options.output);
     return kExitBadInput;
   }
-  if (map.brushes.empty() || result.tree.empty()) {
+  if (!hasBrushes || result.tree.empty()) {
     throwInputError(options.input, 0, "", "the map has no usable faces (nothing to compile)");
   }
 
