@@ -58,17 +58,7 @@ const char* violationKindName(ViolationKind kind) {
   return "unknown";
 }
 
-namespace {
-
-// Shortest round-trip form, -0 as 0.
-std::string number(double value) {
-  if (value == 0.0) value = 0.0;
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
-const char* sideWord(Side side) {
+const char* sideName(Side side) {
   switch (side) {
     case Side::Front:
       return "front";
@@ -79,6 +69,17 @@ const char* sideWord(Side side) {
   }
   return "?";
 }
+
+namespace {
+
+// Shortest round-trip form, -0 as 0.
+std::string number(double value) {
+  if (value == 0.0) value = 0.0;
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 
 std::string padded(const std::string& text, size_t width) {
   return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
@@ -131,7 +132,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     text += ": " + v.detail;
     if (v.hasSides) {
       text += " (signed distance " + number(v.value) + ", epsilon " + number(v.limit) + ", float " +
-              sideWord(v.floatSide) + ", exact " + sideWord(v.exactSide) + ")";
+              sideName(v.floatSide) + ", exact " + sideName(v.exactSide) + ")";
     } else if (v.kind == ViolationKind::AreaMismatch || v.kind == ViolationKind::Winding) {
       text += " (value " + number(v.value) + ", tolerance " + number(v.limit) + ")";
     }

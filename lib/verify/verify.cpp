@@ -134,18 +134,6 @@ VertexTest testVertex(const FilterPlane& plane, const Vec3& p, double epsilon, b
   return t;
 }
 
-const char* sideName(Side side) {
-  switch (side) {
-    case Side::Front:
-      return "front";
-    case Side::Back:
-      return "back";
-    case Side::On:
-      return "on";
-  }
-  return "?";
-}
-
 // Projected signed area (twice the area, along the dominant axis of `normal`): a polynomial
 // in the coordinates, positive for a counter-clockwise polygon seen from the front. Computed
 // relative to the first vertex; `magnitude` receives Σ|terms| for the rounding bound.

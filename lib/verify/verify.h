@@ -54,6 +54,8 @@ enum class ViolationKind : uint8_t {
 inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::SourceCount) + 1;
 
 const char* violationKindName(ViolationKind kind);
+// "front", "back" or "on".
+const char* sideName(Side side);
 
 struct Violation {
   ViolationKind kind = ViolationKind::BadEpsilon;
