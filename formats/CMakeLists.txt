@@ -11,6 +11,10 @@ target_include_directories(gbsp_formats PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
 target_link_libraries(gbsp_formats PUBLIC gbsp_core)
+# zlib: its crc32 is the lump checksum, several times faster than a byte-at-a-time table
+# (a 1M-polygon map writes about 400 MB of lumps).
+find_package(ZLIB REQUIRED)
+target_link_libraries(gbsp_formats PRIVATE ZLIB::ZLIB)
 
 # Further readers (gltf/, ...) each bring their own CMakeLists.txt.
 file(GLOB GBSP_FORMAT_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

@@ -11,7 +11,7 @@ packages=(
   libdraco-dev draco
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libtbb-dev
+  libtbb-dev zlib1g-dev
   clang libclang-rt-14-dev
 )
 

@@ -1,29 +1,21 @@
 #include "gbsp/crc32.h"
 
-#include <array>
+#include <zlib.h>
+
+#include <algorithm>
 
 namespace gbsp {
 
-namespace {
-
-constexpr std::array<uint32_t, 256> makeTable() {
-  std::array<uint32_t, 256> table{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-
-constexpr std::array<uint32_t, 256> kTable = makeTable();
-
-}  // namespace
-
 uint32_t crc32(std::span<const uint8_t> bytes, uint32_t previous) {
-  uint32_t c = previous ^ 0xFFFFFFFFu;
-  for (uint8_t b : bytes) c = kTable[(c ^ b) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  // zlib's crc32 is this same CRC (reflected 0xEDB88320, pre- and post-inverted); its length
+  // is a uInt, so very large spans go in pieces.
+  uLong c = previous;
+  constexpr size_t kPiece = size_t(1) << 30;
+  for (size_t at = 0; at < bytes.size(); at += kPiece) {
+    const size_t n = std::min(kPiece, bytes.size() - at);
+    c = ::crc32(c, bytes.data() + at, static_cast<uInt>(n));
+  }
+  return static_cast<uint32_t>(c);
 }
 
 }  // namespace gbsp

@@ -2,12 +2,15 @@
 // field by field in little-endian order here and nowhere else.
 #include "gbsp/gbsp_format.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <optional>
 
 #include "gbsp/crc32.h"
+#include "io/file_io.h"
 
 namespace gbsp {
 
@@ -27,27 +30,110 @@ constexpr uint32_t kSourcePolygonSize = 16;
 constexpr uint32_t kBrushSize = 12;
 constexpr uint32_t kMaterialSize = 4;
 
+// Writes little-endian fixed-width fields into a sink through a fixed buffer, keeping the
+// CRC-32 of everything written since the last restart.
 class Writer {
  public:
-  std::vector<uint8_t> bytes;
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void u64(uint64_t v) {
-    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
+  explicit Writer(ByteSink& sink) : sink_(sink), buffer_(kBufferSize) {}
+  void u32(uint32_t v) { put(v); }
+  void u64(uint64_t v) { put(v); }
   void f64(double v) {
     // -0.0 and +0.0 compare equal; write +0.0 so equal trees give equal bytes.
     if (v == 0.0) v = 0.0;
     uint64_t bits;
     std::memcpy(&bits, &v, 8);
-    u64(bits);
+    put(bits);
   }
   void vec3(const Vec3& v) {
     f64(v.x);
     f64(v.y);
     f64(v.z);
   }
+  void bytes(std::span<const uint8_t> data) {
+    while (!data.empty()) {
+      if (used_ == buffer_.size()) flush();
+      const size_t n = std::min(data.size(), buffer_.size() - used_);
+      std::memcpy(buffer_.data() + used_, data.data(), n);
+      used_ += n;
+      data = data.subspan(n);
+    }
+  }
+  void zeros(size_t count) {
+    for (size_t i = 0; i < count; ++i) put(uint8_t(0));
+  }
+  // Bytes written so far, and the checksum of those since restartChecksum().
+  uint64_t offset() const { return flushed_ + used_; }
+  void restartChecksum() {
+    flush();
+    crc_ = 0;
+  }
+  uint32_t checksum() {
+    flush();
+    return crc_;
+  }
+  void flush() {
+    const std::span<const uint8_t> data(buffer_.data(), used_);
+    crc_ = crc32(data, crc_);
+    sink_.append(data);
+    flushed_ += used_;
+    used_ = 0;
+  }
+
+ private:
+  static constexpr size_t kBufferSize = size_t(1) << 20;
+  template <typename T>
+  void put(T v) {
+    if (used_ + sizeof v > buffer_.size()) flush();
+    if constexpr (std::endian::native == std::endian::big) v = byteswap(v);
+    std::memcpy(buffer_.data() + used_, &v, sizeof v);
+    used_ += sizeof v;
+  }
+  template <typename T>
+  static T byteswap(T v) {
+    T out = 0;
+    for (size_t i = 0; i < sizeof v; ++i) out = T(out << 8) | T((v >> (8 * i)) & 0xFFu);
+    return out;
+  }
+  ByteSink& sink_;
+  std::vector<uint8_t> buffer_;
+  size_t used_ = 0;
+  uint64_t flushed_ = 0;
+  uint32_t crc_ = 0;
+};
+
+// Little-endian fields into a small fixed array (a directory entry).
+template <size_t N>
+struct Record {
+  uint8_t bytes[N] = {};
+  size_t used = 0;
+  void u32(uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes[used++] = static_cast<uint8_t>(v >> (8 * i));
+  }
+  void u64(uint64_t v) {
+    for (int i = 0; i < 8; ++i) bytes[used++] = static_cast<uint8_t>(v >> (8 * i));
+  }
+};
+
+class VectorSink final : public ByteSink {
+ public:
+  explicit VectorSink(std::vector<uint8_t>& bytes) : bytes_(bytes) {}
+  void append(std::span<const uint8_t> data) override { bytes_.insert(bytes_.end(), data.begin(), data.end()); }
+  void overwrite(uint64_t offset, std::span<const uint8_t> data) override {
+    std::copy(data.begin(), data.end(), bytes_.begin() + static_cast<ptrdiff_t>(offset));
+  }
+
+ private:
+  std::vector<uint8_t>& bytes_;
+};
+
+class FileSink final : public ByteSink {
+ public:
+  explicit FileSink(AtomicFileWriter& file) : file_(file) {}
+  void append(std::span<const uint8_t> data) override { file_.append(data); }
+  void overwrite(uint64_t offset, std::span<const uint8_t> data) override { file_.overwrite(offset, data); }
+
+ private:
+  AtomicFileWriter& file_;
 };
 
 class Reader {
@@ -109,112 +195,118 @@ const char* lumpName(uint32_t type) {
   return "unknown";
 }
 
-std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra) {
-  // Lumps are written straight into the output after a directory that is filled in as each
-  // lump ends: no second copy of the largest tables is ever held.
+uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink& sink) {
+  // One pass through a fixed buffer: the header and a zeroed directory, then each lump with
+  // its checksum taken as it goes, then the directory written again over its place. No lump
+  // is ever held twice, and the file is never held whole.
   constexpr size_t kTreeLumps = 9;
   const size_t lumpCount = kTreeLumps + extra.size();
-  Writer w;
-  w.bytes.insert(w.bytes.end(), kMagic, kMagic + 4);
+  Writer w(sink);
+  w.bytes(kMagic);
   w.u32(kGbspVersion);
   w.u32(static_cast<uint32_t>(lumpCount));
   w.u32(0);
-  w.bytes.resize(kHeaderSize + kDirectoryEntrySize * lumpCount, 0);
-  size_t written = 0;
+  w.zeros(kDirectoryEntrySize * lumpCount);
+
+  std::vector<uint8_t> directory;
+  uint64_t start = 0;
   auto beginLump = [&] {
-    w.bytes.resize((w.bytes.size() + 7) & ~size_t(7), 0);
-    return w.bytes.size();
+    w.zeros(static_cast<size_t>(((w.offset() + 7) & ~uint64_t(7)) - w.offset()));  // 8-byte aligned
+    w.restartChecksum();
+    start = w.offset();
   };
-  auto endLump = [&](uint32_t type, uint32_t elementSize, size_t start) {
-    const size_t size = w.bytes.size() - start;
-    const uint32_t checksum = crc32(std::span<const uint8_t>(w.bytes.data() + start, size));
-    Writer entry;
+  auto endLump = [&](uint32_t type, uint32_t elementSize) {
+    Record<kDirectoryEntrySize> entry;
     entry.u32(type);
     entry.u32(elementSize);
     entry.u64(start);
-    entry.u64(size);
-    entry.u32(checksum);
+    entry.u64(w.offset() - start);
+    entry.u32(w.checksum());
     entry.u32(0);
-    std::copy(entry.bytes.begin(), entry.bytes.end(), w.bytes.begin() + kHeaderSize + kDirectoryEntrySize * written);
-    ++written;
+    directory.insert(directory.end(), entry.bytes, entry.bytes + kDirectoryEntrySize);
   };
-  auto lump = [&](LumpType type, uint32_t elementSize, size_t start) {
-    endLump(static_cast<uint32_t>(type), elementSize, start);
-  };
+  auto lump = [&](LumpType type, uint32_t elementSize) { endLump(static_cast<uint32_t>(type), elementSize); };
 
   StringTable strings;
-  {
-    const size_t start = beginLump();
-    w.f64(tree.epsilon);
-    w.u32(tree.nodes.empty() ? kNoNode : 0u);
-    w.u32(0);
-    lump(LumpType::Info, kInfoSize, start);
+  beginLump();
+  w.f64(tree.epsilon);
+  w.u32(tree.nodes.empty() ? kNoNode : 0u);
+  w.u32(0);
+  lump(LumpType::Info, kInfoSize);
+
+  beginLump();
+  for (const Plane& p : tree.planes) {
+    w.vec3(p.normal);
+    w.f64(p.distance);
   }
-  {
-    const size_t start = beginLump();
-    for (const Plane& p : tree.planes) {
-      w.vec3(p.normal);
-      w.f64(p.distance);
-    }
-    lump(LumpType::Planes, kPlaneSize, start);
+  lump(LumpType::Planes, kPlaneSize);
+
+  beginLump();
+  for (const Node& n : tree.nodes) {
+    for (uint32_t v : {n.plane, n.back, n.front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
   }
-  {
-    const size_t start = beginLump();
-    for (const Node& n : tree.nodes) {
-      for (uint32_t v : {n.plane, n.back, n.front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
-    }
-    lump(LumpType::Nodes, kNodeSize, start);
+  lump(LumpType::Nodes, kNodeSize);
+
+  beginLump();
+  for (const Fragment& f : tree.fragments) {
+    for (uint32_t v : {f.firstVertex, f.vertexCount, f.sourcePolygon, f.node}) w.u32(v);
   }
-  {
-    const size_t start = beginLump();
-    for (const Fragment& f : tree.fragments) {
-      for (uint32_t v : {f.firstVertex, f.vertexCount, f.sourcePolygon, f.node}) w.u32(v);
-    }
-    lump(LumpType::Fragments, kFragmentSize, start);
+  lump(LumpType::Fragments, kFragmentSize);
+
+  beginLump();
+  for (const Vertex& v : tree.vertices) {
+    w.vec3(v.position);
+    w.vec3(v.normal);
+    w.f64(v.uv.u);
+    w.f64(v.uv.v);
   }
-  {
-    const size_t start = beginLump();
-    w.bytes.reserve(w.bytes.size() + tree.vertices.size() * kVertexSize);
-    for (const Vertex& v : tree.vertices) {
-      w.vec3(v.position);
-      w.vec3(v.normal);
-      w.f64(v.uv.u);
-      w.f64(v.uv.v);
-    }
-    lump(LumpType::Vertices, kVertexSize, start);
+  lump(LumpType::Vertices, kVertexSize);
+
+  beginLump();
+  for (const SourcePolygon& s : tree.sourcePolygons) {
+    for (uint32_t v : {s.brush, s.material, s.plane, s.attributes}) w.u32(v);
   }
-  {
-    const size_t start = beginLump();
-    for (const SourcePolygon& s : tree.sourcePolygons) {
-      for (uint32_t v : {s.brush, s.material, s.plane, s.attributes}) w.u32(v);
-    }
-    lump(LumpType::SourcePolygons, kSourcePolygonSize, start);
+  lump(LumpType::SourcePolygons, kSourcePolygonSize);
+
+  beginLump();
+  for (const BrushRecord& b : tree.brushes) {
+    w.u32(strings.add(b.name));
+    w.u32(b.firstSourcePolygon);
+    w.u32(b.sourcePolygonCount);
   }
-  {
-    const size_t start = beginLump();
-    for (const BrushRecord& b : tree.brushes) {
-      w.u32(strings.add(b.name));
-      w.u32(b.firstSourcePolygon);
-      w.u32(b.sourcePolygonCount);
-    }
-    lump(LumpType::Brushes, kBrushSize, start);
-  }
-  {
-    const size_t start = beginLump();
-    for (const std::string& m : tree.materials) w.u32(strings.add(m));
-    lump(LumpType::Materials, kMaterialSize, start);
-  }
-  {
-    const size_t start = beginLump();
-    w.bytes.insert(w.bytes.end(), strings.bytes.begin(), strings.bytes.end());
-    lump(LumpType::Strings, 1, start);
-  }
+  lump(LumpType::Brushes, kBrushSize);
+
+  beginLump();
+  for (const std::string& m : tree.materials) w.u32(strings.add(m));
+  lump(LumpType::Materials, kMaterialSize);
+
+  beginLump();
+  w.bytes(strings.bytes);
+  lump(LumpType::Strings, 1);
+
   for (const ExtraLump& e : extra) {
-    const size_t start = beginLump();
-    w.bytes.insert(w.bytes.end(), e.bytes.begin(), e.bytes.end());
-    endLump(e.type, e.elementSize, start);
+    beginLump();
+    w.bytes(e.bytes);
+    endLump(e.type, e.elementSize);
   }
-  return std::move(w.bytes);
+  w.flush();
+  sink.overwrite(kHeaderSize, directory);
+  return w.offset();
+}
+
+std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra) {
+  std::vector<uint8_t> bytes;
+  VectorSink sink(bytes);
+  encodeGbsp(tree, extra, sink);
+  return bytes;
+}
+
+uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra) {
+  AtomicFileWriter file(path);
+  FileSink sink(file);
+  const uint64_t size = encodeGbsp(tree, extra, sink);
+  file.commit();
+  return size;
 }
 
 namespace {

@@ -50,8 +50,23 @@ struct LumpInfo {
   uint32_t checksum = 0;
 };
 
-// Extra lumps are written after the tree lumps, in the order given.
+// Where the encoder puts a file: its bytes in order, then the directory once more over its
+// place, when every lump's checksum is known.
+class ByteSink {
+ public:
+  virtual ~ByteSink() = default;
+  virtual void append(std::span<const uint8_t> bytes) = 0;
+  virtual void overwrite(uint64_t offset, std::span<const uint8_t> bytes) = 0;
+};
+
+// Extra lumps are written after the tree lumps, in the order given. The streaming form goes
+// through a 1 MiB buffer and returns the file's size.
 std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra = {});
+uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink& sink);
+
+// Encodes straight into `path`, atomically (formats/io): the file is never held in memory.
+// Returns its size; throws Error(Io) naming the path.
+uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra = {});
 
 struct GbspFile {
   Tree tree;

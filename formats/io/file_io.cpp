@@ -83,37 +83,84 @@ std::string readFileText(const std::string& path) {
   return std::string(bytes.begin(), bytes.end());
 }
 
-void writeFileAtomically(const std::string& path, std::span<const uint8_t> bytes) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  SignalHold hold;
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) ioError(path, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
-  auto fail = [&](const char* what) {
+struct AtomicFileWriter::Held {
+  SignalHold hold;  // from before the temporary file exists until after it is gone or renamed
+};
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path)
+    : path_(path), temporary_(path + ".tmp." + std::to_string(::getpid())), held_(std::make_unique<Held>()) {
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
     const int saved = errno;
-    ::close(fd);
-    ::unlink(temporary.c_str());
-    ioError(path, std::string(what) + std::strerror(saved));
-  };
+    held_.reset();
+    ioError(path_, std::string("cannot create a temporary file beside it: ") + std::strerror(saved));
+  }
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(temporary_.c_str());
+  }
+}
+
+void AtomicFileWriter::fail(const char* what) {
+  const int saved = errno;
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(temporary_.c_str());
+  held_.reset();
+  ioError(path_, std::string(what) + std::strerror(saved));
+}
+
+void AtomicFileWriter::append(std::span<const uint8_t> bytes) {
   size_t written = 0;
   while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    const ssize_t n = ::write(fd_, bytes.data() + written, bytes.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
       fail("cannot write: ");
     }
     written += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0) fail("cannot flush to disk: ");
+  size_ += bytes.size();
+}
+
+void AtomicFileWriter::overwrite(uint64_t offset, std::span<const uint8_t> bytes) {
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::pwrite(fd_, bytes.data() + written, bytes.size() - written, off_t(offset + written));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("cannot write: ");
+    }
+    written += static_cast<size_t>(n);
+  }
+}
+
+void AtomicFileWriter::commit() {
+  if (::fsync(fd_) != 0) fail("cannot flush to disk: ");
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int saved = errno;
-    ::unlink(temporary.c_str());
-    ioError(path, std::string("cannot close: ") + std::strerror(saved));
+    ::unlink(temporary_.c_str());
+    held_.reset();
+    ioError(path_, std::string("cannot close: ") + std::strerror(saved));
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int saved = errno;
-    ::unlink(temporary.c_str());
-    ioError(path, std::string("cannot rename the temporary file into place: ") + std::strerror(saved));
+    ::unlink(temporary_.c_str());
+    held_.reset();
+    ioError(path_, std::string("cannot rename the temporary file into place: ") + std::strerror(saved));
   }
+  held_.reset();
+}
+
+void writeFileAtomically(const std::string& path, std::span<const uint8_t> bytes) {
+  AtomicFileWriter file(path);
+  file.append(bytes);
+  file.commit();
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {

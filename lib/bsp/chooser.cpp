@@ -155,7 +155,10 @@ size_t SampledChooser::choose(const ChooserInput& input) const {
     distinct = computed;
   }
   const size_t k = std::max<uint32_t>(1, config_.candidates);
-  if (distinct.size() <= std::max<size_t>(k, config_.exhaustiveBelow)) return chooseAmong(input, distinct);
+  if (distinct.size() <= std::max<size_t>(k, config_.exhaustiveBelow) ||
+      uint64_t(distinct.size()) * input.polygons.size() <= config_.exhaustiveWork) {
+    return chooseAmong(input, distinct);
+  }
   // K planes evenly spaced over the node's distinct planes, in polygon order.
   std::vector<uint32_t> sample(k);
   for (size_t j = 0; j < k; ++j) sample[j] = distinct[(j * distinct.size()) / k];

@@ -117,6 +117,9 @@ class ExhaustiveChooser final : public SplitterChooser {
 struct SampledChooserConfig {
   uint32_t candidates = 64;        // K: planes scored at a large node (at least 1)
   uint32_t exhaustiveBelow = 256;  // nodes with at most this many distinct planes score them all
+  // Nodes where (distinct planes) × (polygons) is at most this also score every plane: the
+  // exhaustive count of classifications, kept to what a node can afford. 0: off.
+  uint64_t exhaustiveWork = 0;
   // Sampled nodes with more polygons than this score the candidates against this many of
   // them (evenly spaced in polygon order); 0: against all.
   uint32_t scoreSample = 8192;

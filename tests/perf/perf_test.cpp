@@ -213,7 +213,7 @@ TEST(sampledChooser, scoresAgainstAnEvenlySpacedSubsetOnHugeNodes) {
   for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
   const std::vector<uint32_t> distinct = findDistinctPlanes(polygons);
   const uint32_t k = 16, subset = 500;
-  const SampledChooser chooser(SampledChooserConfig{k, 0, subset});
+  const SampledChooser chooser(SampledChooserConfig{k, 0, 0, subset});
   const size_t chosen = chooser.choose(ChooserInput{polygons, input.planes, input.tolerance.distance, {}, 0, distinct});
   std::vector<NodePolygon> scored;
   for (size_t j = 0; j < subset; ++j) scored.push_back(polygons[j * polygons.size() / subset]);
@@ -314,8 +314,12 @@ TEST(parallelBuild, everyNodePlaneIsThePlaneOfOneOfItsPolygons) {
       ++fragmentsSeen;
     }
     // Pre-order: the back child, when present, follows its parent.
-    if (node.back != kNoNode) ASSERT_EQ(node.back, n + 1);
-    if (node.front != kNoNode) ASSERT_GT(node.front, n);
+    if (node.back != kNoNode) {
+      ASSERT_EQ(node.back, n + 1);
+    }
+    if (node.front != kNoNode) {
+      ASSERT_GT(node.front, n);
+    }
   }
   EXPECT_EQ(fragmentsSeen, tree.fragments.size());
 }

@@ -1,10 +1,16 @@
 // The .gbsp encoder and the validating decoder (formats/gbsp).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
 
 #include "gbsp/crc32.h"
 #include "gbsp/gbsp_format.h"
+#include "io/file_io.h"
 #include "test_maps.h"
 
 namespace gbsp {
@@ -127,6 +133,93 @@ TEST(gbspFormat, rejectsWrongMagicAndVersionWithAMessage) {
 TEST(crc32, matchesTheStandardCheckValue) {
   const char* text = "123456789";
   EXPECT_EQ(crc32(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text), 9)), 0xCBF43926u);
+}
+
+TEST(crc32, continuesAcrossPieces) {
+  const char* text = "123456789";
+  const std::span<const uint8_t> all(reinterpret_cast<const uint8_t*>(text), 9);
+  for (size_t cut = 0; cut <= all.size(); ++cut) {
+    EXPECT_EQ(crc32(all.subspan(cut), crc32(all.first(cut))), 0xCBF43926u) << "cut at " << cut;
+  }
+}
+
+std::filesystem::path scratchFolder(const std::string& name) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("gbsp_format_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+std::vector<uint8_t> fileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(gbspFormat, streamedFileEqualsTheEncodedBytes) {
+  // Extra lumps of several MiB and odd sizes cross the encoder's 1 MiB buffer many times,
+  // so checksums, padding and the directory written last are all exercised.
+  const Tree tree = hallTree();
+  std::mt19937 random(7);
+  std::vector<ExtraLump> extra;
+  for (size_t size : {size_t(3) << 20, size_t(5), (size_t(1) << 20) + 3}) {
+    ExtraLump lump{900 + static_cast<uint32_t>(extra.size()), 1, std::vector<uint8_t>(size)};
+    for (uint8_t& b : lump.bytes) b = static_cast<uint8_t>(random());
+    extra.push_back(std::move(lump));
+  }
+  const std::vector<uint8_t> expected = encodeGbsp(tree, extra);
+  const std::filesystem::path folder = scratchFolder("stream");
+  const std::filesystem::path path = folder / "out.gbsp";
+  EXPECT_EQ(writeGbspFile(path.string(), tree, extra), expected.size());
+  const std::vector<uint8_t> written = fileBytes(path);
+  EXPECT_EQ(written, expected);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(written, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  expectSameTree(tree, file.tree);
+  ASSERT_EQ(file.extra.size(), extra.size());
+  for (size_t i = 0; i < extra.size(); ++i) EXPECT_EQ(file.extra[i].bytes, extra[i].bytes) << "lump " << i;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1)
+      << "only the output is left in the folder";
+  std::filesystem::remove_all(folder);
+}
+
+TEST(atomicFileWriter, withoutCommitLeavesTheOldFileAndNoTemporary) {
+  const std::filesystem::path folder = scratchFolder("abandon");
+  const std::filesystem::path path = folder / "out.bin";
+  writeFileAtomically(path.string(), std::string("old contents"));
+  {
+    AtomicFileWriter file(path.string());
+    const uint8_t some[3] = {1, 2, 3};
+    file.append(some);
+    file.overwrite(0, std::span<const uint8_t>(some, 1));
+    EXPECT_EQ(file.size(), 3u);
+  }  // abandoned, as when encoding throws
+  const std::vector<uint8_t> kept = fileBytes(path);
+  EXPECT_EQ(std::string(kept.begin(), kept.end()), "old contents");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1);
+
+  {
+    AtomicFileWriter file(path.string());
+    const uint8_t first[4] = {'a', 'b', 'c', 'd'};
+    const uint8_t patch[2] = {'X', 'Y'};
+    file.append(first);
+    file.overwrite(1, patch);
+    file.commit();
+  }
+  const std::vector<uint8_t> replaced = fileBytes(path);
+  EXPECT_EQ(std::string(replaced.begin(), replaced.end()), "aXYd");
+  std::filesystem::remove_all(folder);
+}
+
+TEST(atomicFileWriter, anUnwritableFolderIsAnIoErrorNamingThePath) {
+  try {
+    AtomicFileWriter file("/nonexistent-folder/for/gbsp/out.gbsp");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Io);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/for/gbsp/out.gbsp"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ struct Options {
   double axialBonus = 0.0;      // bonus for planes perpendicular to an axis
   uint32_t candidates = SampledChooserConfig{}.candidates;
   uint32_t exhaustiveBelow = SampledChooserConfig{}.exhaustiveBelow;
+  uint64_t exhaustiveWork = SampledChooserConfig{}.exhaustiveWork;
   uint32_t scoreSample = SampledChooserConfig{}.scoreSample;
   unsigned threads = 0;         // 0: all cores (never changes the output)
   std::string statsJson;        // --stats-json FILE
@@ -97,6 +98,7 @@ std::vector<std::pair<std::string, std::string>> provenanceEntries(const Options
           {"axial-bonus", formatNumber(options.axialBonus)},
           {"candidates", std::to_string(options.candidates)},
           {"exhaustive-below", std::to_string(options.exhaustiveBelow)},
+          {"exhaustive-work", std::to_string(options.exhaustiveWork)},
           {"score-sample", std::to_string(options.scoreSample)},
           {"merge", options.merge ? "on" : "off"},
           {"scene", std::to_string(options.scene)}};
@@ -158,7 +160,7 @@ int compile(const Options& options) {
   else if (options.chooser == "exhaustive") chooser = std::make_unique<ExhaustiveChooser>();
   else {
     chooser = std::make_unique<SampledChooser>(
-        SampledChooserConfig{options.candidates, options.exhaustiveBelow, options.scoreSample});
+        SampledChooserConfig{options.candidates, options.exhaustiveBelow, options.exhaustiveWork, options.scoreSample});
   }
   compileOptions.build.chooser = chooser.get();
 
@@ -209,10 +211,7 @@ int compile(const Options& options) {
   }
   if (options.provenance) extraLumps.push_back(provenanceLump(provenanceEntries(options)));
   start = std::chrono::steady_clock::now();
-  const std::vector<uint8_t> bytes = encodeGbsp(result.tree, extraLumps);
-  const double encodeSeconds = secondsSince(start);
-  start = std::chrono::steady_clock::now();
-  writeFileAtomically(options.output, bytes);
+  const uint64_t outputBytes = writeGbspFile(options.output, result.tree, extraLumps);  // encoded as written
   const double writeSeconds = secondsSince(start);
   if (!options.statsJson.empty()) {
     // Timings, counts and peak memory of this run (docs/cli.md); not part of the output.
@@ -224,7 +223,6 @@ int compile(const Options& options) {
                         {"merge", mergeSeconds},
                         {"prepare", result.prepareSeconds},
                         {"build", result.buildSeconds},
-                        {"encode", encodeSeconds},
                         {"write", writeSeconds},
                         {"verify", verifySeconds},
                         {"total", secondsSince(startTotal)}};
@@ -239,7 +237,7 @@ int compile(const Options& options) {
                        {"splits", result.build.splits},
                        {"droppedSlivers", result.build.droppedSlivers},
                        {"maxDepth", result.build.maxDepth},
-                       {"outputBytes", bytes.size()}};
+                       {"outputBytes", outputBytes}};
     if (options.verify) {
       stats["verify"] = {{"violations", verifyReport.totalViolations},
                          {"classifications", verifyReport.classifications},
@@ -302,6 +300,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 1000000u));
   app.add_option("--exhaustive-below", options.exhaustiveBelow,
                  "sampled chooser: nodes with at most this many distinct planes score them all (default 256)");
+  app.add_option("--exhaustive-work", options.exhaustiveWork,
+                 "sampled chooser: nodes where distinct planes x polygons is at most this also score every plane "
+                 "(default " + std::to_string(SampledChooserConfig{}.exhaustiveWork) + "; 0: off)");
   app.add_option("--score-sample", options.scoreSample,
                  "sampled chooser: nodes with more polygons score against this many of them (default 8192; 0: all)");
   app.add_option("--threads", options.threads, "worker threads (default 0: all cores); the output never depends on it")
