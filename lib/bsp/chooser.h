@@ -4,7 +4,8 @@
 //
 // Three strategies:
 //   exhaustive  the seed's: every distinct plane of the node is scored against every polygon.
-//   sampled     the same score, but a node with more than `exhaustiveBelow` distinct planes
+//   sampled     the same score, but a node with more than `exhaustiveBelow` distinct planes,
+//               whose exhaustive scoring would cost more than `exhaustiveWork` classifications,
 //               scores only `candidates` of them (evenly spaced in polygon order, so the subset
 //               is a pure function of the node's polygon list), as ZDBSP scores at most 64;
 //               on nodes with very many polygons, against an evenly spaced subset of them.
@@ -117,9 +118,11 @@ class ExhaustiveChooser final : public SplitterChooser {
 struct SampledChooserConfig {
   uint32_t candidates = 64;        // K: planes scored at a large node (at least 1)
   uint32_t exhaustiveBelow = 256;  // nodes with at most this many distinct planes score them all
-  // Nodes where (distinct planes) × (polygons) is at most this also score every plane: the
-  // exhaustive count of classifications, kept to what a node can afford. 0: off.
-  uint64_t exhaustiveWork = 0;
+  // Nodes where (distinct planes) × (polygons), the exhaustive chooser's classification count,
+  // is at most this also score every plane (0: off). 2^22 (a few milliseconds at most) keeps
+  // maps of a few thousand polygons on the exhaustive tree: their depth is sensitive to the top
+  // levels' choices, which 64 candidates can miss (docs/benchmarks.md).
+  uint64_t exhaustiveWork = uint64_t(1) << 22;
   // Sampled nodes with more polygons than this score the candidates against this many of
   // them (evenly spaced in polygon order); 0: against all.
   uint32_t scoreSample = 8192;

@@ -169,9 +169,31 @@ TEST(sampledChooser, isTheExhaustiveChooserOnSmallInputs) {
   expectSameTree(build(input, ExhaustiveChooser{}, 1), buildTree(PreparedInput(input), BuildOptions{}));
 }
 
+// The exhaustive chooser's classification count at the root of `input`.
+uint64_t rootExhaustiveWork(const PreparedInput& input) {
+  std::vector<NodePolygon> polygons;
+  for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+  return uint64_t(findDistinctPlanes(polygons).size()) * polygons.size();
+}
+
+TEST(sampledChooser, isTheExhaustiveChooserWhereTheWorkIsAffordable) {
+  // More distinct planes than exhaustiveBelow, but few enough polygons that every node's
+  // exhaustive scoring fits exhaustiveWork: the same tree, byte for byte.
+  std::vector<PreparedInput> inputs;
+  inputs.push_back(prepareLevel(1500));
+  if (const std::string q = quakeMap("q1_mountain.obj"); !q.empty()) inputs.push_back(prepareFile(q));
+  for (const PreparedInput& input : inputs) {
+    ASSERT_GT(input.planes.size() / 2, SampledChooserConfig{}.exhaustiveBelow);
+    ASSERT_LE(rootExhaustiveWork(input), SampledChooserConfig{}.exhaustiveWork);
+    BuildReport exhaustive, sampled;
+    expectSameTree(build(input, ExhaustiveChooser{}, 2, &exhaustive), build(input, SampledChooser{}, 2, &sampled));
+    EXPECT_EQ(sampled.maxDepth, exhaustive.maxDepth);
+  }
+}
+
 TEST(sampledChooser, staysCloseToTheExhaustiveChooser) {
   const PreparedInput input = prepareLevel(6000);
-  ASSERT_GT(input.planes.size() / 2, SampledChooserConfig{}.exhaustiveBelow);  // sampling does start
+  ASSERT_GT(rootExhaustiveWork(input), SampledChooserConfig{}.exhaustiveWork);  // sampling does start
   BuildReport exhaustive, sampled;
   const Tree reference = build(input, ExhaustiveChooser{}, 2, &exhaustive);
   const Tree fast = build(input, SampledChooser{}, 2, &sampled);
@@ -189,10 +211,10 @@ TEST(sampledChooser, scoresAtMostKCandidatesAtALargeNode) {
   const std::vector<uint32_t> distinct = findDistinctPlanes(polygons);
   ASSERT_GT(distinct.size(), 8u);
   // With K = 1 the only candidate is the first distinct plane: the node's first polygon.
-  const SampledChooser one(SampledChooserConfig{1, 0});
+  const SampledChooser one(SampledChooserConfig{1, 0, 0});
   EXPECT_EQ(one.choose(ChooserInput{polygons, input.planes, input.tolerance.distance, {}, 0, distinct}), 0u);
   // With K = 4 the choice is the best of the four evenly spaced planes.
-  const SampledChooser four(SampledChooserConfig{4, 0});
+  const SampledChooser four(SampledChooserConfig{4, 0, 0});
   const size_t chosen = four.choose(ChooserInput{polygons, input.planes, input.tolerance.distance, {}, 0, distinct});
   std::vector<uint32_t> sample;
   for (size_t j = 0; j < 4; ++j) sample.push_back(distinct[j * distinct.size() / 4]);
