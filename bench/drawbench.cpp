@@ -1,5 +1,7 @@
 // gbsp_drawbench FILE.gbsp [ROUNDS]: times full back-to-front orders of a compiled tree from
-// a lattice of eyes and prints the median time per node. Measures; never passes or fails.
+// a lattice of eyes and prints the median time per node, for the compact node array
+// (DrawTree: nsPerNode, sortsPerSecond) and for the walk on the tree as decoded
+// (walkNsPerNode). Measures; never passes or fails.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <ctime>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "bench_common.h"
 #include "bsp/traverse.h"
@@ -32,6 +35,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   const std::vector<Vec3> eyes = bench::eyePositions(tree);
+  const DrawTree draw = makeDrawTree(tree);
   std::vector<uint32_t> order, scratch;
   order.reserve(tree.fragments.size());
   // Each sample: one full order per eye; enough repetitions to last about 20 ms.
@@ -42,31 +46,38 @@ int main(int argc, char** argv) {
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
     return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
   };
-  std::vector<double> samples, cpuSamples;
   size_t checksum = 0;
-  for (int r = 0; r < rounds; ++r) {
-    const double cpuStart = threadSeconds();
-    const auto start = std::chrono::steady_clock::now();
-    for (size_t k = 0; k < repeat; ++k) {
-      for (const Vec3& eye : eyes) {
-        order.clear();
-        drawOrder(tree, eye, DrawOrder::BackToFront, order, scratch);
-        checksum += order.size();
+  // Median wall and CPU nanoseconds per node of `orderFor(eye)` over the rounds.
+  auto measure = [&](auto orderFor) {
+    std::vector<double> samples, cpuSamples;
+    for (int r = 0; r < rounds; ++r) {
+      const double cpuStart = threadSeconds();
+      const auto start = std::chrono::steady_clock::now();
+      for (size_t k = 0; k < repeat; ++k) {
+        for (const Vec3& eye : eyes) {
+          order.clear();
+          orderFor(eye);
+          checksum += order.size();
+        }
       }
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double visits = double(repeat * eyes.size() * tree.nodes.size());
+      samples.push_back(seconds * 1e9 / visits);
+      cpuSamples.push_back((threadSeconds() - cpuStart) * 1e9 / visits);
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double visits = double(repeat * eyes.size() * tree.nodes.size());
-    samples.push_back(seconds * 1e9 / visits);
-    cpuSamples.push_back((threadSeconds() - cpuStart) * 1e9 / visits);
-  }
-  std::sort(samples.begin(), samples.end());
-  std::sort(cpuSamples.begin(), cpuSamples.end());
-  const double median = samples[samples.size() / 2];
-  const double cpuMedian = cpuSamples[cpuSamples.size() / 2];
+    std::sort(samples.begin(), samples.end());
+    std::sort(cpuSamples.begin(), cpuSamples.end());
+    return std::pair{samples[samples.size() / 2], cpuSamples[cpuSamples.size() / 2]};
+  };
+  // The compact node array (two branch-free sweeps), then the walk on the tree as decoded.
+  const auto [sweep, sweepCpu] =
+      measure([&](const Vec3& eye) { drawOrder(draw, eye, DrawOrder::BackToFront, order, scratch); });
+  const auto [walk, walkCpu] =
+      measure([&](const Vec3& eye) { drawOrder(tree, eye, DrawOrder::BackToFront, order, scratch); });
   fmt::print(
       "{{\"nodes\": {}, \"fragments\": {}, \"nsPerNode\": {:.2f}, \"cpuNsPerNode\": {:.2f}, \"sortsPerSecond\": {:.0f}, "
-      "\"check\": {}}}\n",
-      tree.nodes.size(), tree.fragments.size(), median, cpuMedian, 1e9 / (median * double(tree.nodes.size())),
-      checksum % 7);
+      "\"walkNsPerNode\": {:.2f}, \"walkCpuNsPerNode\": {:.2f}, \"check\": {}}}\n",
+      tree.nodes.size(), tree.fragments.size(), sweep, sweepCpu, 1e9 / (sweep * double(tree.nodes.size())), walk,
+      walkCpu, checksum % 7);
   return 0;
 }

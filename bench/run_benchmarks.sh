@@ -2,9 +2,10 @@
 # End-to-end benchmark: compiles the Quake levels and generated levels with each chooser and
 # prints one table row per (map, chooser):
 #   N (input polygons), fragments, splits, max depth, build seconds (wall, median of the
-#   runs), CPU seconds of prepare + build (all threads, same run), peak MB (whole bspc
-#   process, getrusage), ns per node of a full back-to-front order (wall, and CPU time of
-#   the drawing thread).
+#   runs), total seconds (the whole bspc run, same run), CPU seconds of prepare + build (all
+#   threads, same run), peak MB (whole bspc process, getrusage), ns per node of a full
+#   back-to-front order on the compact node array (wall) and full orders per second, and ns
+#   per node of the walk on the tree as decoded.
 #
 # usage: bench/run_benchmarks.sh [BUILD_DIR] [SIZE...]
 #   BUILD_DIR  a configured and built tree (default: build)
@@ -46,8 +47,8 @@ done
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "runs per row: $RUNS (median build time), threads: ${THREADS/#0/all}"
-printf '| %-22s | %-10s | %8s | %9s | %8s | %5s | %8s | %8s | %7s | %7s | %7s |\n' map chooser N fragments splits depth "build s" "cpu s" "peak MB" "ns/node" "cpu ns"
-printf '|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n' "------------------------" "------------" "----------" "-----------" "----------" "-------" "----------" "----------" "---------" "---------" "---------"
+printf '| %-22s | %-10s | %8s | %9s | %8s | %5s | %8s | %8s | %8s | %7s | %7s | %9s | %7s |\n' map chooser N fragments splits depth "build s" "total s" "cpu s" "peak MB" "ns/node" "orders/s" "walk ns"
+printf '|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n' "------------------------" "------------" "---------:" "----------:" "---------:" "------:" "---------:" "---------:" "---------:" "--------:" "--------:" "----------:" "--------:"
 for map in "${maps[@]}"; do
   faces=$(grep -c '^f ' "$map" || true)
   for chooser in sampled exhaustive first; do
@@ -68,7 +69,8 @@ runs.sort(key=lambda s: s["seconds"]["build"])
 median = runs[len(runs) // 2]
 c = median["counts"]
 print(f'| {name:<22} | {chooser:<10} | {c["polygons"]:>8} | {c["fragments"]:>9} | {c["splits"]:>8} | {c["maxDepth"]:>5} '
-      f'| {median["seconds"]["build"]:>8.3f} | {median.get("cpuSeconds", {}).get("prepareAndBuild", 0.0):>8.3f} | {max(r["peakMemoryMiB"] for r in runs):>7.0f} | {draw["nsPerNode"]:>7.2f} | {draw.get("cpuNsPerNode", 0.0):>7.2f} |')
+      f'| {median["seconds"]["build"]:>8.3f} | {median["seconds"]["total"]:>8.3f} | {median.get("cpuSeconds", {}).get("prepareAndBuild", 0.0):>8.3f} '
+      f'| {max(r["peakMemoryMiB"] for r in runs):>7.0f} | {draw["nsPerNode"]:>7.2f} | {draw["sortsPerSecond"]:>9.0f} | {draw["walkNsPerNode"]:>7.2f} |')
 EOF
   done
 done

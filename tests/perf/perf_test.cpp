@@ -386,6 +386,60 @@ TEST(drawOrder, matchesTheRecursiveSeedWalk) {
   EXPECT_EQ(drawOrder(tree, onPlane), expected);
 }
 
+// The compact sweep gives the walk's order, for both orders, eyes anywhere (on the root's
+// plane, on deep nodes' planes, far outside), reused buffers, and a tree not in pre-order.
+TEST(drawOrder, theCompactSweepGivesTheWalksOrder) {
+  std::vector<Tree> trees;
+  trees.push_back(build(prepareLevel(3000, 4), SampledChooser{}, 2));
+  trees.push_back(build(prepareFile(std::string(GBSP_SOURCE_DIR) + "/maps/seed_example.obj"), ExhaustiveChooser{}, 1));
+  if (const std::string q = quakeMap("q1_mountain.obj"); !q.empty()) trees.push_back(build(prepareFile(q), SampledChooser{}, 2));
+  {
+    // The same tree with its nodes stored in reverse: children before parents.
+    Tree reversed = trees[0];
+    const uint32_t n = static_cast<uint32_t>(reversed.nodes.size());
+    auto renumber = [n](uint32_t i) { return i == kNoNode ? kNoNode : n - 1 - i; };
+    std::vector<Node> nodes(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      Node node = reversed.nodes[i];
+      node.back = renumber(node.back);
+      node.front = renumber(node.front);
+      nodes[n - 1 - i] = node;
+    }
+    std::swap(nodes.front(), nodes.back());  // the root must be node 0
+    for (Node& node : nodes) {
+      for (uint32_t* child : {&node.back, &node.front}) {
+        if (*child == 0) *child = n - 1;
+        else if (*child == n - 1) *child = 0;
+      }
+    }
+    reversed.nodes = nodes;
+    trees.push_back(reversed);
+  }
+  std::mt19937_64 random(5);
+  std::vector<uint32_t> sweep, walk, sweepScratch, walkScratch;
+  for (const Tree& tree : trees) {
+    const DrawTree draw = makeDrawTree(tree);
+    ASSERT_EQ(draw.fragmentCount, tree.fragments.size());
+    std::vector<Vec3> eyes;
+    std::uniform_real_distribution<double> coordinate(-500.0, 3500.0);
+    for (int k = 0; k < 12; ++k) eyes.push_back({coordinate(random), coordinate(random), coordinate(random) * 0.2});
+    for (size_t i = 0; i < tree.nodes.size(); i += 1 + tree.nodes.size() / 8) {
+      const Plane& plane = tree.planes[tree.nodes[i].plane];
+      eyes.push_back(plane.normal * plane.distance);
+    }
+    eyes.push_back({1e9, -1e9, 1e9});
+    for (const Vec3& eye : eyes) {
+      for (DrawOrder order : {DrawOrder::BackToFront, DrawOrder::FrontToBack}) {
+        sweep.assign(3, 7u);  // appends after what the caller holds
+        walk.assign(3, 7u);
+        drawOrder(draw, eye, order, sweep, sweepScratch);
+        drawOrder(tree, eye, order, walk, walkScratch);
+        ASSERT_EQ(sweep, walk);
+      }
+    }
+  }
+}
+
 TEST(mapgen, isDeterministicAndSizedByTheTarget) {
   const mapgen::LevelOptions options{42, 5000};
   const Map a = mapgen::generateLevel(options);
