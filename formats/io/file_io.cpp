@@ -1,9 +1,11 @@
 #include "io/file_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -56,32 +58,44 @@ class SignalHold {
   struct sigaction previous_[kCount];
 };
 
-}  // namespace
-
-std::vector<uint8_t> readFileBytes(const std::string& path) {
+// Reads the whole file into a byte container (std::vector<uint8_t> or std::string). A
+// regular file is read straight into a buffer of its size (a 400 MB map is then never copied
+// while the buffer grows); anything else, and a file that grew, into one that doubles.
+template <typename Bytes>
+Bytes readWhole(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) ioError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::vector<uint8_t> bytes;
-  uint8_t buffer[1 << 16];
+  auto fail = [&](const char* what) {
+    const int saved = errno;
+    ::close(fd);
+    ioError(path, std::string(what) + std::strerror(saved));
+  };
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) fail("cannot read: ");
+  Bytes bytes;
+  // One byte more than the size, so the read that finds the end needs no growth.
+  if (S_ISREG(info.st_mode) && info.st_size > 0) bytes.resize(static_cast<size_t>(info.st_size) + 1);
+  size_t used = 0;
   for (;;) {
-    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (used == bytes.size()) bytes.resize(std::max<size_t>(bytes.size() * 2, size_t(1) << 16));
+    const ssize_t got = ::read(fd, reinterpret_cast<uint8_t*>(bytes.data()) + used, bytes.size() - used);
     if (got < 0) {
       if (errno == EINTR) continue;
-      const int saved = errno;
-      ::close(fd);
-      ioError(path, std::string("cannot read: ") + std::strerror(saved));
+      fail("cannot read: ");
     }
     if (got == 0) break;
-    bytes.insert(bytes.end(), buffer, buffer + got);
+    used += static_cast<size_t>(got);
   }
   ::close(fd);
+  bytes.resize(used);
   return bytes;
 }
 
-std::string readFileText(const std::string& path) {
-  const std::vector<uint8_t> bytes = readFileBytes(path);
-  return std::string(bytes.begin(), bytes.end());
-}
+}  // namespace
+
+std::vector<uint8_t> readFileBytes(const std::string& path) { return readWhole<std::vector<uint8_t>>(path); }
+
+std::string readFileText(const std::string& path) { return readWhole<std::string>(path); }
 
 struct AtomicFileWriter::Held {
   SignalHold hold;  // from before the temporary file exists until after it is gone or renamed

@@ -310,9 +310,8 @@ int printVerify(const Options& options, const GbspFile& file) {
 }
 
 int run(const Options& options) {
-  const std::vector<uint8_t> bytes = readFileBytes(options.input);
   GbspFile file;
-  const DecodeStatus status = decodeGbsp(bytes, file);
+  const DecodeStatus status = decodeGbsp(readFileBytes(options.input), file);
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
   if (options.verify) return printVerify(options, file);
   if (options.entities || !options.fsm.empty()) return printEntities(options, file);
