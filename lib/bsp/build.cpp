@@ -13,12 +13,14 @@
 #include "bsp/build.h"
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 namespace gbsp {
@@ -322,6 +324,12 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
     Shared shared{input.planes, input.tolerance.distance, options.weights, chooser, threads > 1, {}, {}, {}};
     Piece rootPiece;
+    // More threads than cores: TBB's default limit on workers would refuse them (and print a
+    // warning); a scoped global_control raises the limit for this build only.
+    std::optional<tbb::global_control> allowMoreThreads;
+    if (threads > unsigned(tbb::info::default_concurrency())) {
+      allowMoreThreads.emplace(tbb::global_control::max_allowed_parallelism, threads);
+    }
     tbb::task_arena arena(static_cast<int>(std::max(1u, threads)));
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
     splice(rootPiece, tree);

@@ -26,9 +26,13 @@ for map in "${maps[@]}"; do
   done
   if [[ $threads_supported == 1 ]]; then
     for t in 1 2 3 8; do
-      "$bspc" "$map" -o "$work/b/$name.t$t.gbsp" -q --threads "$t"
+      "$bspc" "$map" -o "$work/b/$name.t$t.gbsp" -q --threads "$t" 2> "$work/b/$name.t$t.err"
       cmp "$work/a/$name.gbsp" "$work/b/$name.t$t.gbsp" && pass "$name: --threads $t, same bytes" ||
         fail "$name: --threads $t changed the bytes"
+      # -q prints only bspc's own diagnostics, also with more threads than cores (no line from
+      # the thread pool).
+      ! grep -qv '^bspc: ' "$work/b/$name.t$t.err" && pass "$name: --threads $t -q, only diagnostics on stderr" ||
+        fail "$name: --threads $t -q printed: $(grep -v '^bspc: ' "$work/b/$name.t$t.err" | head -c 300)"
     done
     grep -q "thread" "$work/a/$name.gbsp" && fail "$name: provenance mentions threads"
   fi
