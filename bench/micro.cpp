@@ -1,5 +1,5 @@
 // Google Benchmark microbenchmarks of the build's inner operations: classify, split,
-// choose, build and traverse, on generated levels. Benchmarks measure; they never decide
+// choose, prepare, build and traverse, on generated levels. Benchmarks measure; they never decide
 // pass or fail (CI runs them once on small sizes to keep them building and running).
 #include <benchmark/benchmark.h>
 
@@ -93,6 +93,18 @@ void build(benchmark::State& state) {
   state.counters["fragments"] = double(fragments);
 }
 BENCHMARK(build)->Args({1000, 1})->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMillisecond);
+
+// Validation, repair and the plane table over a whole generated level; items are faces.
+void prepare(benchmark::State& state) {
+  const Map map = mapgen::generateLevel(mapgen::LevelOptions{1, static_cast<uint64_t>(state.range(0))});
+  for (auto _ : state) {
+    Diagnostics diagnostics;
+    const PreparedInput input = prepareInput(map, diagnostics);
+    benchmark::DoNotOptimize(input.polygons.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(map.faceCount()));
+}
+BENCHMARK(prepare)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 // A full back-to-front order; items are nodes, so the rate is nodes per second.
 void traverse(benchmark::State& state) {

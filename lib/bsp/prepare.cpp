@@ -147,8 +147,9 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     std::vector<uint32_t> outlineFace;        // which face each outline is
     for (size_t f = 0; f < brush.faces.size(); ++f) {
       const Face& face = brush.faces[f];
-      const std::string place = faceLabel(brush, f);
-      auto warn = [&](const std::string& message) { diagnostics.warn(map.sourceFile, face.line, place, message); };
+      auto warn = [&](const std::string& message) {
+        diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f), message);
+      };
       ++input.inputFaces;
 
       // 1. Repeated and straight corners: merged or removed (the covered area is the same).

@@ -40,8 +40,8 @@ uint32_t PlaneTable::insert(const Plane& plane, std::span<const Vertex> vertices
   const bool canonical = isCanonical(plane);
   const Plane even = canonical ? plane : plane.flipped();
   const Key key = keyOf(even);
-  std::vector<uint32_t>& bucket = index_[key];
-  for (uint32_t pair : bucket) {
+  const auto cell = index_.try_emplace(key, Chain{kNoPlane, kNoPlane}).first;
+  for (uint32_t pair = cell->second.first; pair != kNoPlane; pair = next_[pair]) {
     if (maxPlaneDeviation(vertices, planes_[2 * pair]) <= 0.5 * epsilon_) {
       return 2 * pair + (canonical ? 0 : 1);
     }
@@ -49,7 +49,11 @@ uint32_t PlaneTable::insert(const Plane& plane, std::span<const Vertex> vertices
   const uint32_t pair = static_cast<uint32_t>(planes_.size() / 2);
   planes_.push_back(even);
   planes_.push_back(even.flipped());
-  bucket.push_back(pair);
+  next_.push_back(kNoPlane);
+  Chain& chain = cell->second;
+  if (chain.first == kNoPlane) chain.first = pair;
+  else next_[chain.last] = pair;
+  chain.last = pair;
   return 2 * pair + (canonical ? 0 : 1);
 }
 

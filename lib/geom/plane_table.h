@@ -42,7 +42,13 @@ class PlaneTable {
 
   double epsilon_;
   std::vector<Plane> planes_;
-  std::unordered_map<Key, std::vector<uint32_t>, KeyHash> index_;
+  // Pairs by grid cell: the first and last pair of each cell's chain, linked through next_
+  // (one entry per pair) in insertion order.
+  struct Chain {
+    uint32_t first, last;
+  };
+  std::unordered_map<Key, Chain, KeyHash> index_;
+  std::vector<uint32_t> next_;
 };
 
 }  // namespace gbsp
