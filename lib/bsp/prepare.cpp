@@ -69,6 +69,15 @@ double distanceFromLine(const Vec3& a, const Vec3& b, const Vec3& c) {
 // nothing changes.
 std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double epsilon, uint32_t& removed,
                                          uint32_t& merged) {
+  // Nearly every face has no such corner: then the first pass below would remove nothing and
+  // the welding give the same list back, so it is returned as it is.
+  const size_t count = vertices.size();
+  bool any = false;
+  for (size_t i = 0; i < count && !any && count >= 3; ++i) {
+    any = distanceFromLine(vertices[(i + count - 1) % count].position, vertices[i].position,
+                           vertices[(i + 1) % count].position) <= epsilon;
+  }
+  if (!any) return vertices;
   bool changed = true;
   while (changed && vertices.size() >= 3) {
     changed = false;
@@ -154,12 +163,13 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
 
       // 1. Repeated and straight corners: merged or removed (the covered area is the same).
       uint32_t merged = 0, straight = 0;
-      const std::vector<Vertex> welded = weldNearDuplicates(face.vertices, epsilon, merged);
-      std::vector<Vertex> vertices = removeStraightCorners(welded, epsilon, straight, merged);
+      std::vector<Vertex> welded = weldNearDuplicates(face.vertices, epsilon, merged);
+      const size_t weldedCount = welded.size();
+      std::vector<Vertex> vertices = removeStraightCorners(std::move(welded), epsilon, straight, merged);
       const std::optional<Plane> plane = polygonPlane(vertices);
       if (vertices.size() < 3 || !plane) {
         ++input.droppedFaces;
-        warn(welded.size() < 3 ? "face has " + plural(welded.size(), "distinct vertex", "distinct vertices") +
+        warn(weldedCount < 3 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") +
                                      " (needs 3); dropped"
                                : "face has no area (its vertices lie on one line, within " + number(epsilon) +
                                      "); dropped");
