@@ -166,6 +166,7 @@ class ObjParser {
     Face face;
     face.line = line_;
     face.material = material_;
+    face.vertices.reserve(4);  // most faces are triangles or quads: one allocation
     bool allUv = true, allNormal = true;
     for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
       Vertex vertex;
