@@ -1,5 +1,5 @@
-// Drawing orders from the tree: the seed's RenderSimpleBSPTree as an iterative in-order walk,
-// on the tree itself or on its compact copy (DrawTree).
+// Drawing orders: the seed's RenderSimpleBSPTree as an iterative in-order walk of the tree
+// itself, and as two sweeps over its compact copy (DrawTree).
 #include "bsp/traverse.h"
 
 #include <stdexcept>
@@ -31,31 +31,39 @@ inline uint32_t* writeRange(uint32_t* write, uint32_t first, uint32_t count) {
   return write + count;
 }
 
-// In-order walk: go down the far side pushing nodes, then pop a node, emit its fragments and
-// continue with its near side. A node without a far child is emitted at once (no push), and a
-// leaf needs no plane test at all unless it holds fragments facing both ways: about half the
-// nodes of a tree are leaves, and their test would only feed a mispredicted branch.
-// `planeOf(node)` gives a node's plane. The output is sized once (plus slack) and written
+}  // namespace
+
+// In-order walk with one stack entry per node: go down the far side pushing nodes, then pop a
+// node, emit its fragments and continue with its near side. Branches, not selects, choose the
+// next node: its address then comes from prediction, and the walk does not wait for the
+// node's plane test before loading it. The output is sized once (plus slack) and written
 // through a pointer; the stack is `scratch`, sized once to the deepest possible chain.
-template <typename NodeT, typename PlaneOf>
-void walk(const NodeT* nodes, size_t nodeCount, size_t fragmentCount, PlaneOf planeOf, const Vec3& eye,
-          DrawOrder order, std::vector<uint32_t>& out, std::vector<uint32_t>& scratch) {
-  if (nodeCount == 0) return;
+void drawOrder(const Tree& tree, const Vec3& eye, DrawOrder order, std::vector<uint32_t>& out,
+               std::vector<uint32_t>& scratch) {
+  if (tree.nodes.empty()) return;
   const bool backToFront = order == DrawOrder::BackToFront;
   const size_t base = out.size();
-  out.resize(base + fragmentCount + kSlack);
+  out.resize(base + tree.fragments.size() + kSlack);
   uint32_t* write = out.data() + base;
   uint32_t* limit = out.data() + out.size() - kSlack;
-  if (scratch.size() < nodeCount + 1) scratch.resize(nodeCount + 1);
+  if (scratch.size() < tree.nodes.size() + 1) scratch.resize(tree.nodes.size() + 1);
   uint32_t* const stack = scratch.data();
   uint32_t* top = stack;
-
-  // farIsBack: the back subtree is drawn first (the eye in front of the plane, back to front).
-  auto farIsBackAt = [&](const NodeT& node) { return (planeOf(node).signedDistance(eye) > 0.0) == backToFront; };
-  // Fragments facing away from the eye are drawn first (back to front): all of them in
-  // stored order, or the opposite-facing ones and then the same-facing ones. With only one
-  // facing present both give the stored order.
-  auto emit = [&](const NodeT& node, bool farIsBack) {
+  uint32_t current = 0;
+  for (;;) {
+    while (current != kNoNode) {
+      const Node& node = tree.nodes[current];
+      // farIsBack: the back subtree is drawn first (the eye in front, back to front).
+      const bool farIsBack = (tree.planes[node.plane].signedDistance(eye) > 0.0) == backToFront;
+      *top++ = current | (farIsBack ? kFarIsBack : 0u);
+      current = farIsBack ? node.back : node.front;
+    }
+    if (top == stack) break;
+    const uint32_t entry = *--top;
+    const bool farIsBack = (entry & kFarIsBack) != 0;
+    const Node& node = tree.nodes[entry & ~kFarIsBack];
+    // Fragments facing away from the eye are drawn first (back to front): all of them in
+    // stored order, or the opposite-facing ones and then the same-facing ones.
     const uint32_t first = node.firstFragment, same = node.sameCount, opposite = node.oppositeCount;
     if (size_t(same) + opposite > size_t(limit - write)) {
       // More fragments than the tree holds: only a tree whose nodes share fragments.
@@ -66,56 +74,10 @@ void walk(const NodeT* nodes, size_t nodeCount, size_t fragmentCount, PlaneOf pl
     }
     write = writeRange(write, select(farIsBack, first, first + same), select(farIsBack, same + opposite, opposite));
     write = writeRange(write, first, select(farIsBack, 0u, same));
-  };
-
-  uint32_t current = 0;
-  for (;;) {
-    // Down from `current` along far children. Branches, not selects, choose the next node:
-    // its address then comes from prediction, and the walk does not wait for this node's
-    // plane test before loading it.
-    for (;;) {
-      const NodeT& node = nodes[current];
-      if ((node.back & node.front) == kNoNode) {  // a leaf
-        emit(node, node.sameCount == 0 || node.oppositeCount == 0 || farIsBackAt(node));
-        break;
-      }
-      const bool farIsBack = farIsBackAt(node);
-      const uint32_t far = farIsBack ? node.back : node.front;
-      if (far != kNoNode) {
-        *top++ = current | (farIsBack ? kFarIsBack : 0u);
-        current = far;
-        continue;
-      }
-      emit(node, farIsBack);  // nothing behind it: its fragments now, then the near side
-      current = farIsBack ? node.front : node.back;
-      if (current == kNoNode) break;
-    }
-    // Up: the nearest pending node with a near subtree left.
-    for (;;) {
-      if (top == stack) {
-        // Fragments of nodes the walk cannot reach (none in a tree this library built) are
-        // left out.
-        out.resize(static_cast<size_t>(write - out.data()));
-        return;
-      }
-      const uint32_t entry = *--top;
-      const bool farIsBack = (entry & kFarIsBack) != 0;
-      const NodeT& node = nodes[entry & ~kFarIsBack];
-      emit(node, farIsBack);
-      current = farIsBack ? node.front : node.back;
-      if (current != kNoNode) break;
-    }
+    current = farIsBack ? node.front : node.back;
   }
-}
-
-}  // namespace
-
-void drawOrder(const Tree& tree, const Vec3& eye, DrawOrder order, std::vector<uint32_t>& out,
-               std::vector<uint32_t>& scratch) {
-  const Plane* planes = tree.planes.data();
-  walk(tree.nodes.data(), tree.nodes.size(), tree.fragments.size(), [planes](const Node& n) -> const Plane& {
-    return planes[n.plane];
-  }, eye, order, out, scratch);
+  // Fragments of nodes the walk cannot reach (none in a tree this library built) are left out.
+  out.resize(static_cast<size_t>(write - out.data()));
 }
 
 DrawTree makeDrawTree(const Tree& tree) {
