@@ -4,7 +4,9 @@
 #include <cctype>
 
 #include "gltf/gltf_reader.h"
+#include "io/file_io.h"
 #include "obj/obj_reader.h"
+#include "quake/quake_map_reader.h"
 
 namespace gbsp {
 
@@ -23,7 +25,8 @@ Map readMapFile(const std::string& path, const InputOptions& options, Diagnostic
   const std::string ext = lowerExtension(path);
   if (ext == "obj") return readObjFile(path, diagnostics);
   if (ext == "gltf" || ext == "glb") return readGltfFile(path, GltfOptions{options.scene}, diagnostics);
-  throwInputError(path, 0, "", "unsupported input format '." + ext + "' (expected .obj, .gltf or .glb)");
+  if (ext == "map") return parseQuakeMap(readFileText(path), path, diagnostics);
+  throwInputError(path, 0, "", "unsupported input format '." + ext + "' (expected .obj, .gltf, .glb or .map)");
 }
 
 }  // namespace gbsp

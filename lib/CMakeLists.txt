@@ -12,6 +12,7 @@ add_library(gbsp_core
   bsp/stats.cpp
   bsp/compile.cpp
   map/diagnostics.cpp
+  map/contents.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 target_include_directories(gbsp_core PUBLIC

@@ -1,7 +1,7 @@
-add_library(gbsp_toolcommon STATIC common/tool_common.cpp common/pipeline.cpp)
+add_library(gbsp_toolcommon STATIC common/tool_common.cpp common/pipeline.cpp common/process.cpp common/outputs.cpp common/plugin_probe.cpp)
 target_compile_definitions(gbsp_toolcommon PUBLIC GBSP_VERSION="${PROJECT_VERSION}")
 target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats gbsp_entity fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(bspc bspc/main.cpp)
 # gbsp_entity: entity manifests, the entity lump and plugin loading (--entities, --plugin).

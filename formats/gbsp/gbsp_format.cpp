@@ -1,4 +1,4 @@
-// .gbsp version 1 encoder and validating decoder. The on-disk records are written and read
+// .gbsp version 2 encoder and validating decoder (which also reads version 1). The on-disk records are written and read
 // field by field in little-endian order here and nowhere else.
 #include "gbsp/gbsp_format.h"
 
@@ -29,6 +29,10 @@ constexpr uint32_t kVertexSize = 64;
 constexpr uint32_t kSourcePolygonSize = 16;
 constexpr uint32_t kBrushSize = 12;
 constexpr uint32_t kMaterialSize = 4;
+constexpr uint32_t kOutlineSize = 8;
+constexpr uint32_t kOutlineVertexSize = 24;
+constexpr uint32_t kBrushContentsSize = 4;
+constexpr uint32_t kContentsLimit = 12;  // Contents values are below this (lib/map/contents.h)
 
 // Writes little-endian fixed-width fields into a sink through a fixed buffer, keeping the
 // CRC-32 of everything written since the last restart.
@@ -189,6 +193,9 @@ const char* lumpName(uint32_t type) {
     case LumpType::Brushes: return "brushes";
     case LumpType::Materials: return "materials";
     case LumpType::Strings: return "strings";
+    case LumpType::Outlines: return "outlines";
+    case LumpType::OutlineVertices: return "outline_vertices";
+    case LumpType::BrushContents: return "brush_contents";
     case LumpType::Entities: return "entities";
     case LumpType::Provenance: return "provenance";
   }
@@ -199,7 +206,7 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   // One pass through a fixed buffer: the header and a zeroed directory, then each lump with
   // its checksum taken as it goes, then the directory written again over its place. No lump
   // is ever held twice, and the file is never held whole.
-  constexpr size_t kTreeLumps = 9;
+  constexpr size_t kTreeLumps = 12;
   const size_t lumpCount = kTreeLumps + extra.size();
   Writer w(sink);
   w.bytes(kMagic);
@@ -284,6 +291,32 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   w.bytes(strings.bytes);
   lump(LumpType::Strings, 1);
 
+  // A tree without outlines (decoded from a version 1 file) is written with empty ones.
+  const bool hasOutlines = tree.outlines.size() == tree.sourcePolygons.size();
+  beginLump();
+  if (hasOutlines) {
+    for (const Outline& o : tree.outlines) {
+      w.u32(o.firstVertex);
+      w.u32(o.vertexCount);
+    }
+  } else {
+    for (size_t i = 0; i < tree.sourcePolygons.size(); ++i) {
+      w.u32(0);
+      w.u32(0);
+    }
+  }
+  lump(LumpType::Outlines, kOutlineSize);
+
+  beginLump();
+  if (hasOutlines) {
+    for (const Vec3& v : tree.outlineVertices) w.vec3(v);
+  }
+  lump(LumpType::OutlineVertices, kOutlineVertexSize);
+
+  beginLump();
+  for (const BrushRecord& b : tree.brushes) w.u32(b.contents);
+  lump(LumpType::BrushContents, kBrushContentsSize);
+
   for (const ExtraLump& e : extra) {
     beginLump();
     w.bytes(e.bytes);
@@ -331,10 +364,12 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   if (std::memcmp(bytes.data(), kMagic, 4) != 0) return failure("not a .gbsp file (the magic is not \"GBSP\")");
   const Reader file(bytes.data(), bytes.size());
   const uint32_t version = file.u32(4);
-  if (version != kGbspVersion) {
-    return failure("unsupported .gbsp version " + std::to_string(version) + " (this reader knows version " +
-                   std::to_string(kGbspVersion) + ")");
+  if (version < kGbspOldestReadableVersion || version > kGbspVersion) {
+    return failure("unsupported .gbsp version " + std::to_string(version) + " (this reader knows versions " +
+                   std::to_string(kGbspOldestReadableVersion) + " to " + std::to_string(kGbspVersion) + ")");
   }
+  out.version = version;
+  const LumpType lastTreeLump = version >= 2 ? LumpType::BrushContents : LumpType::Strings;
   const uint32_t lumpCount = file.u32(8);
   if (file.u32(12) != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
@@ -361,7 +396,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const std::span<const uint8_t> payload = bytes.subspan(info.offset, info.size);
     if (crc32(payload) != info.checksum) return failure(name + " checksum mismatch (the file is corrupted)");
     out.lumps.push_back(info);
-    const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(LumpType::Strings);
+    const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(lastTreeLump);
     if (isTreeLump) {
       if (known.count(info.type)) return failure(name + " appears twice");
       known[info.type] = LumpView{payload.data(), info.size, info.size / info.elementSize};
@@ -375,8 +410,10 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
       {LumpType::Nodes, kNodeSize},        {LumpType::Fragments, kFragmentSize},
       {LumpType::Vertices, kVertexSize},   {LumpType::SourcePolygons, kSourcePolygonSize},
       {LumpType::Brushes, kBrushSize},     {LumpType::Materials, kMaterialSize},
-      {LumpType::Strings, 1}};
+      {LumpType::Strings, 1},              {LumpType::Outlines, kOutlineSize},
+      {LumpType::OutlineVertices, kOutlineVertexSize}, {LumpType::BrushContents, kBrushContentsSize}};
   for (const auto& [type, elementSize] : required) {
+    if (type > lastTreeLump) continue;  // not in this version
     auto it = known.find(uint32_t(type));
     if (it == known.end()) return failure(std::string("required lump ") + lumpName(uint32_t(type)) + " is missing");
     for (const LumpInfo& info : out.lumps) {
@@ -453,6 +490,50 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     b.sourcePolygonCount = brushReader.u32(o + 8);
     if (uint64_t(b.firstSourcePolygon) + b.sourcePolygonCount > sources.count) {
       return failure(at("brushes", i) + ": source polygon range is out of bounds");
+    }
+  }
+
+  if (version >= 2) {
+    const LumpView contents = view(LumpType::BrushContents);
+    if (contents.count != brushes.count) {
+      return failure("brush_contents lump holds " + std::to_string(contents.count) + " records for " +
+                     std::to_string(brushes.count) + " brushes");
+    }
+    const Reader contentsReader(contents.data, contents.size);
+    for (uint64_t i = 0; i < brushes.count; ++i) {
+      tree.brushes[i].contents = contentsReader.u32(i * kBrushContentsSize);
+      if (tree.brushes[i].contents >= kContentsLimit) {
+        return failure(at("brush_contents", i) + ": unknown contents " + std::to_string(tree.brushes[i].contents));
+      }
+    }
+    const LumpView outlines = view(LumpType::Outlines);
+    const LumpView outlineVertices = view(LumpType::OutlineVertices);
+    if (outlines.count != sources.count) {
+      return failure("outlines lump holds " + std::to_string(outlines.count) + " records for " +
+                     std::to_string(sources.count) + " source polygons");
+    }
+    const Reader outlineReader(outlines.data, outlines.size);
+    const Reader outlineVertexReader(outlineVertices.data, outlineVertices.size);
+    tree.outlines.resize(outlines.count);
+    bool anyOutline = false;
+    for (uint64_t i = 0; i < outlines.count; ++i) {
+      Outline& o = tree.outlines[i];
+      o.firstVertex = outlineReader.u32(i * kOutlineSize);
+      o.vertexCount = outlineReader.u32(i * kOutlineSize + 4);
+      anyOutline |= o.vertexCount > 0;
+      if (uint64_t(o.firstVertex) + o.vertexCount > outlineVertices.count) {
+        return failure(at("outlines", i) + ": vertex range is out of bounds");
+      }
+    }
+    tree.outlineVertices.resize(outlineVertices.count);
+    for (uint64_t i = 0; i < outlineVertices.count; ++i) {
+      tree.outlineVertices[i] = outlineVertexReader.vec3(i * kOutlineVertexSize);
+      if (!isFinite(tree.outlineVertices[i])) return failure(at("outline_vertices", i) + ": position is not finite");
+    }
+    // A file written from a version 1 tree stores empty outlines: read as none.
+    if (!anyOutline) {
+      tree.outlines.clear();
+      tree.outlineVertices.clear();
     }
   }
 

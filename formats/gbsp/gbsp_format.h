@@ -1,4 +1,4 @@
-// The .gbsp file, version 1 (docs/gbsp-format.md): a header, a directory of typed lumps
+// The .gbsp file, version 2 (docs/gbsp-format.md; version 1 is still read): a header, a directory of typed lumps
 // (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
 //
 // encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
@@ -16,7 +16,9 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kGbspVersion = 1;
+inline constexpr uint32_t kGbspVersion = 2;
+// The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents).
+inline constexpr uint32_t kGbspOldestReadableVersion = 1;
 
 enum class LumpType : uint32_t {
   Info = 1,
@@ -28,6 +30,9 @@ enum class LumpType : uint32_t {
   Brushes = 7,
   Materials = 8,
   Strings = 9,
+  Outlines = 10,         // version 2: per source polygon, its outline's vertex range
+  OutlineVertices = 11,  // version 2: the outlines' positions
+  BrushContents = 12,    // version 2: per brush, its contents (lib/map/contents.h)
   Entities = 16,    // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,  // tool version and options; skipped by canonical comparisons
 };
@@ -69,6 +74,7 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra = {});
 
 struct GbspFile {
+  uint32_t version = kGbspVersion;  // as read
   Tree tree;
   std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order
   std::vector<LumpInfo> lumps;   // the directory, in file order

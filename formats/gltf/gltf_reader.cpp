@@ -24,7 +24,9 @@
 
 #include "gltf/gltf_draco.h"
 #include "gltf/gltf_security.h"
+#include "map/json_check.h"
 #include "gltf/tinygltf_config.h"
+#include "map/contents.h"
 
 namespace gbsp {
 
@@ -155,6 +157,10 @@ bool callbackFileExists(const std::string& path, void* user) {
   }
   struct stat info {};
   const std::string full = joinFolder(access->folder, relative);
+  if (auto problem = outsideFolderProblem(access->folder, full)) {
+    access->problem = "'" + relative + "' " + *problem;
+    return false;
+  }
   if (::stat(full.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) {
     access->problem = "'" + relative + "' is not a regular file";
     return false;
@@ -173,6 +179,11 @@ bool callbackReadWholeFile(std::vector<unsigned char>* out, std::string* err, co
     return false;
   }
   const std::string full = joinFolder(access->folder, relative);
+  if (auto problem = outsideFolderProblem(access->folder, full)) {
+    access->problem = "'" + relative + "' " + *problem;
+    if (err) *err += access->problem;
+    return false;
+  }
   FileRead read = readRegularFile(full, kMaxFileBytes);
   if (!read.problem.empty()) {
     access->problem = full + " " + read.problem;
@@ -224,6 +235,7 @@ class GltfReader {
       : file_(fileName), folder_(folder), options_(options), diagnostics_(diagnostics) {}
 
   Map read(std::span<const uint8_t> bytes) {
+    heldBytes_ = bytes.size();
     map_.sourceFile = file_;
     map_.inputFiles.push_back(file_);
     const bool isGlb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -240,10 +252,14 @@ class GltfReader {
       fail("", "JSON nesting is " + std::to_string(depth) + " levels deep, more than the limit of " +
                    std::to_string(kMaxJsonDepth));
     }
+    // Numbers beyond a double, with their position (nlohmann gives none, map/json_check.h).
+    if (auto problem = checkJsonText(jsonText, kMaxJsonDepth)) fail("", problem->format());
     try {
       document_ = Json::parse(jsonText.begin(), jsonText.end());
     } catch (const Json::parse_error& error) {
       fail("", std::string("invalid JSON at byte ") + std::to_string(error.byte) + ": " + error.what());
+    } catch (const Json::exception& error) {
+      fail("", std::string("invalid JSON: ") + error.what());
     }
     if (!document_.is_object()) fail("", "the glTF document is not a JSON object");
     document_.erase("images");
@@ -349,6 +365,7 @@ class GltfReader {
       const std::string decoded = percentDecode(text);
       if (auto problem = relativeUriProblem(decoded)) fail(path + "/uri", "'" + text + "': " + *problem);
       const std::string full = joinFolder(folder_, decoded);
+      if (auto problem = outsideFolderProblem(folder_, full)) fail(path + "/uri", "'" + text + "' " + *problem);
       struct stat info {};
       if (::stat(full.c_str(), &info) != 0) failIo(path + "/uri", "cannot open buffer file " + full + ": " + std::strerror(errno));
       if (S_ISDIR(info.st_mode)) fail(path + "/uri", "'" + text + "' names a folder, not a file");
@@ -357,6 +374,7 @@ class GltfReader {
         fail(path + "/uri", "buffer file " + full + " is " + std::to_string(info.st_size) +
                                 " bytes, more than the limit of " + std::to_string(kMaxFileBytes));
       }
+      heldBytes_ += static_cast<uint64_t>(info.st_size);
       if (static_cast<uint64_t>(info.st_size) != byteLength) {
         fail(path + "/byteLength", "is " + std::to_string(byteLength) + " but buffer file " + full + " has " +
                                        std::to_string(info.st_size) + " bytes");
@@ -436,6 +454,10 @@ class GltfReader {
       view.byteLength = unsignedProperty(views[i], "byteLength", path, std::nullopt);
       view.byteStride = unsignedProperty(views[i], "byteStride", path, 0);
       if (view.byteLength == 0) fail(path + "/byteLength", "must be at least 1");
+      // Absent means tightly packed; a written 0 is outside the spec's range [4, 252].
+      if (views[i].contains("byteStride") && view.byteStride == 0) {
+        fail(path + "/byteStride", "is 0 (must be a multiple of 4 in [4, 252]; leave it out for tightly packed elements)");
+      }
       if (view.byteStride != 0 && (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
         fail(path + "/byteStride", "is " + std::to_string(view.byteStride) + " (must be a multiple of 4 in [4, 252])");
       }
@@ -497,6 +519,18 @@ class GltfReader {
                                 std::to_string(kMaxAccessorCount));
     }
     const uint64_t elementSize = static_cast<uint64_t>(info.components) * componentSize(info.componentType);
+    if (info.bufferView < 0) {
+      // All zeros (but for sparse values): no bytes behind it, so the memory it may ask for is
+      // bounded by the bytes the file and its buffers hold (docs/gltf.md).
+      const uint64_t allowed = kZeroFillFactor * heldBytes_ + kZeroFillSlack;
+      uint64_t asked = 0;
+      if (!checkedMul(info.count, elementSize, asked) || asked > allowed) {
+        fail(path + "/count", "is " + std::to_string(info.count) + ": an accessor without a bufferView (all zeros) of " +
+                                  std::to_string(asked) + " bytes is more than " + std::to_string(kZeroFillFactor) +
+                                  " times the " + std::to_string(heldBytes_) +
+                                  " bytes the file and its buffers hold, plus 1 MiB");
+      }
+    }
     if (info.bufferView >= 0) {
       const ViewInfo& view = views_[info.bufferView];
       info.stride = view.byteStride != 0 ? view.byteStride : elementSize;
@@ -752,6 +786,7 @@ class GltfReader {
           brush.group = keyValues.front().second;  // the classname, as OBJ's "g classname"
           brush.entityKeyValues = std::move(keyValues);
         }
+        brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // map/contents.h
         map_.brushes.push_back(std::move(brush));
       } else if (!keyValues.empty()) {
         PointEntity entity;
@@ -819,6 +854,12 @@ class GltfReader {
     const AccessorInfo& info = accessors_[it->second];
     if (info.type != expectedType) {
       fail(place, "accessor " + std::to_string(it->second) + " is " + info.type + ", " + name + " needs " + expectedType);
+    }
+    // The glTF spec (and KHR_mesh_quantization) never allows 32-bit integers for vertex
+    // attributes: floats (5126), or bytes and shorts (5120-5123).
+    if (info.componentType == kComponentUnsignedInt) {
+      fail(place, "accessor " + std::to_string(it->second) + " has componentType 5125 (unsigned int), which glTF "
+                  "does not allow for " + name + " (5126 float, or 5120-5123 with KHR_mesh_quantization)");
     }
     return it->second;
   }
@@ -995,6 +1036,9 @@ class GltfReader {
   tinygltf::Model model_;
   FileAccess access_;
   std::vector<uint64_t> bufferLengths_;  // declared byteLength of each buffer
+  uint64_t heldBytes_ = 0;               // the file's bytes and its external buffers'
+  static constexpr uint64_t kZeroFillFactor = 16;
+  static constexpr uint64_t kZeroFillSlack = 1u << 20;
   std::vector<ViewInfo> views_;
   std::vector<AccessorInfo> accessors_;
 };

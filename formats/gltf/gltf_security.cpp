@@ -1,6 +1,8 @@
 // Input hardening for the glTF reader (see gltf_security.h).
 #include "gltf/gltf_security.h"
 
+#include <cstdlib>
+
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -71,6 +73,22 @@ std::optional<std::string> relativeUriProblem(std::string_view uri) {
     start = end + 1;
   }
   return std::nullopt;
+}
+
+std::optional<std::string> outsideFolderProblem(const std::string& folder, const std::string& full) {
+  char* realFolder = ::realpath(folder.empty() ? "." : folder.c_str(), nullptr);
+  if (!realFolder) return std::nullopt;
+  std::string base = realFolder;
+  std::free(realFolder);
+  char* realFile = ::realpath(full.c_str(), nullptr);
+  if (!realFile) return std::nullopt;
+  const std::string resolved = realFile;
+  std::free(realFile);
+  if (base.back() != '/') base += '/';
+  if (resolved.compare(0, base.size(), base) == 0 && resolved.size() > base.size()) return std::nullopt;
+  if (resolved + "/" == base) return std::nullopt;  // the folder itself: the caller says it is no file
+  return "resolves through a symbolic link to " + resolved + ", outside the model's folder " +
+         base.substr(0, base.size() > 1 ? base.size() - 1 : base.size()) + " (only files inside it are read)";
 }
 
 FileRead readRegularFile(const std::string& path, uint64_t maxBytes) {

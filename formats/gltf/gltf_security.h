@@ -32,6 +32,12 @@ std::string percentDecode(std::string_view uri);
 // no backslash, no NUL, no empty or ".." component.
 std::optional<std::string> relativeUriProblem(std::string_view decodedUri);
 
+// Why the file `full` (the model's folder joined with a relative URI) may not be read even
+// though its URI is a plain relative path: its real path, with every symbolic link resolved
+// (a linked file, a linked sub-folder), lies outside the real path of `folder`. Nothing when
+// it is inside, or when it does not exist (the read reports that).
+std::optional<std::string> outsideFolderProblem(const std::string& folder, const std::string& full);
+
 // Reads a regular file of at most `maxBytes`; returns the reason on failure (not a regular
 // file, too large, unreadable).
 struct FileRead {

@@ -1,10 +1,12 @@
 #include "obj/obj_reader.h"
 
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <set>
 
 #include "io/file_io.h"
+#include "map/contents.h"
 
 namespace gbsp {
 
@@ -104,6 +106,12 @@ class ObjParser {
     const bool signAfterPlus = begin != token.data() && begin != end && (*begin == '-' || *begin == '+');
     auto [ptr, ec] = std::from_chars(begin, end, value);
     if (ec == std::errc::result_out_of_range && ptr == end && !signAfterPlus) {
+      // Out of range either way: too large (overflow) or too close to 0 (underflow).
+      const double magnitude = std::abs(std::strtod(std::string(begin, end).c_str(), nullptr));
+      if (magnitude < 1.0) {
+        fail(std::string("number \"") + printable(token) + "\" for " + what +
+             " underflows: it is nonzero but closer to 0 than a double can hold (about 4.9e-324); write 0");
+      }
       fail(std::string("number \"") + printable(token) + "\" for " + what +
            " is out of range (beyond the limits of a double, about 1.8e308)");
     }
@@ -158,6 +166,7 @@ class ObjParser {
       diagnostics_.warn(file_, current_.line, "object \"" + current_.name + "\"", "object has no faces; ignored");
       return;
     }
+    current_.contents = static_cast<uint32_t>(brushContents(map_, current_));  // map/contents.h
     map_.brushes.push_back(std::move(current_));
   }
 

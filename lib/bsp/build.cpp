@@ -64,6 +64,7 @@ struct Scratch {
 struct Counters {
   uint32_t splits = 0;
   uint32_t droppedSlivers = 0;
+  uint32_t reclassifiedSplits = 0;
   uint32_t maxDepth = 0;
 };
 
@@ -142,12 +143,19 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
       case Classification::Front: front.push_back(polygon); break;
       case Classification::Spanning: {
         ++counters.splits;
-        const SplitResult parts = splitPolygon(polygon.vertices, plane, epsilon);
+        const SplitResult parts = splitPolygon(polygon.vertices, plane, epsilon, &shared.planes[polygon.plane]);
         VertexArena& arena = shared.arenas.local();
         if (!parts.back.empty()) back.push_back(makeNodePolygon(arena.store(parts.back), polygon.plane, polygon.source));
         else ++counters.droppedSlivers;
         if (!parts.front.empty()) front.push_back(makeNodePolygon(arena.store(parts.front), polygon.plane, polygon.source));
         else ++counters.droppedSlivers;
+        for (const std::vector<Vertex>& part : parts.moreBack) {
+          back.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
+        }
+        for (const std::vector<Vertex>& part : parts.moreFront) {
+          front.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
+        }
+        counters.reclassifiedSplits += parts.reclassified;
         break;
       }
     }
@@ -314,6 +322,18 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
   tree.brushes = std::move(input.brushes);
   tree.materials = std::move(input.materials);
 
+  // The outlines the fragments must tile, kept for the oracle (lib/verify) and the file.
+  tree.outlines.assign(tree.sourcePolygons.size(), Outline{});
+  size_t outlineVertexCount = 0;
+  for (const BuildPolygon& polygon : input.polygons) outlineVertexCount += polygon.vertices.size();
+  tree.outlineVertices.reserve(outlineVertexCount);
+  for (const BuildPolygon& polygon : input.polygons) {
+    if (polygon.source >= tree.outlines.size()) throw std::logic_error("prepared polygon names no source polygon");
+    tree.outlines[polygon.source] =
+        Outline{static_cast<uint32_t>(tree.outlineVertices.size()), static_cast<uint32_t>(polygon.vertices.size())};
+    for (const Vertex& v : polygon.vertices) tree.outlineVertices.push_back(v.position);
+  }
+
   if (!input.polygons.empty()) {
     // The records view the input's vertices, which stay alive until the splice copies them.
     std::vector<NodePolygon> root;
@@ -324,13 +344,13 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
     Shared shared{input.planes, input.tolerance.distance, options.weights, chooser, threads > 1, {}, {}, {}};
     Piece rootPiece;
-    // More threads than cores: TBB's default limit on workers would refuse them (and print a
-    // warning); a scoped global_control raises the limit for this build only.
-    std::optional<tbb::global_control> allowMoreThreads;
-    if (threads > unsigned(tbb::info::default_concurrency())) {
-      allowMoreThreads.emplace(tbb::global_control::max_allowed_parallelism, threads);
-    }
-    tbb::task_arena arena(static_cast<int>(std::max(1u, threads)));
+    // Never more threads than the process allows (TBB's max_allowed_parallelism, the cores
+    // unless the application raised it): the library leaves that process-wide limit to the
+    // application (bspc raises it for --threads above the core count). The output is the
+    // same for every thread count.
+    const unsigned allowed = static_cast<unsigned>(
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
     splice(rootPiece, tree);
     // The tree now has its own copy of every vertex: the input's polygons can go.
@@ -339,6 +359,7 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     for (const Counters& counters : shared.counters) {
       local.splits += counters.splits;
       local.droppedSlivers += counters.droppedSlivers;
+      local.reclassifiedSplits += counters.reclassifiedSplits;
       local.maxDepth = std::max(local.maxDepth, counters.maxDepth);
     }
   }

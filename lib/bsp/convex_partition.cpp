@@ -176,6 +176,10 @@ bool outlineIsConvex(std::span<const Vertex> outline, const Vec3& normal, double
 ConvexPartition partitionConvex(std::span<const Vertex> outline, const Vec3& normal, double epsilon,
                                 bool requirePlanar) {
   ConvexPartition result;
+  if (outline.size() > kMaxPartitionVertices) {
+    result.status = PartitionStatus::TooManyVertices;
+    return result;
+  }
   if (!outlineIsSimple(outline, normal)) {
     result.status = PartitionStatus::SelfIntersecting;
     return result;

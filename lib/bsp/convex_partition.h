@@ -18,10 +18,16 @@
 
 namespace gbsp {
 
+// The partition's self-intersection test and ear clipping are quadratic in the outline's
+// length: outlines of more vertices are not split (docs/exit-codes.md, "Limits"); a
+// convex planar face of any size is kept as it is without partitioning.
+inline constexpr size_t kMaxPartitionVertices = 4096;
+
 enum class PartitionStatus : uint8_t {
   Ok,
   SelfIntersecting,  // two edges of the outline cross or touch (in the projection)
   NoEar,             // ear clipping found no ear: a degenerate outline
+  TooManyVertices,   // more than kMaxPartitionVertices: not attempted
 };
 
 struct ConvexPartition {

@@ -3,6 +3,7 @@
 // section "Bad input".
 #include "bsp/prepare.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -11,6 +12,9 @@
 #include "bsp/convex_partition.h"
 
 namespace gbsp {
+
+// Coordinates from which a face's normal (a cross product of differences) can overflow.
+constexpr double kOverflowingCoordinate = 1e154;
 
 namespace {
 
@@ -128,15 +132,7 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
   // Non-finite coordinates are rejected first so that they cannot poison the tolerance,
   // which follows the map's extent (docs/epsilon-policy.md).
   rejectUnusableMap(map);
-  double maxAbs = 0.0;
-  for (const Brush& brush : map.brushes) {
-    for (const Face& face : brush.faces) {
-      for (const Vertex& v : face.vertices) {
-        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
-      }
-    }
-  }
-  input.tolerance = Tolerance::forExtent(maxAbs);
+  input.tolerance = mapTolerance(map);
   const double epsilon = input.tolerance.distance;
   input.planes = PlaneTable(epsilon);
 
@@ -151,6 +147,7 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     const Brush& brush = map.brushes[b];
     BrushRecord record;
     record.name = brush.name;
+    record.contents = brush.contents;
     record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
     std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
     std::vector<uint32_t> outlineFace;        // which face each outline is
@@ -169,6 +166,17 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
       const std::optional<Plane> plane = polygonPlane(vertices);
       if (vertices.size() < 3 || !plane) {
         ++input.droppedFaces;
+        // Beyond about 1e154 the products in a cross product overflow: say so, not "no area".
+        double largest = 0.0;
+        for (const Vertex& v : vertices) {
+          largest = std::max({largest, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+        }
+        if (vertices.size() >= 3 && largest >= kOverflowingCoordinate) {
+          warn("face has a coordinate of magnitude " + number(largest) +
+               ", too large for its plane to be computed (products of coordinates beyond 1e154 overflow a double; "
+               "scale the map down); dropped");
+          continue;
+        }
         warn(weldedCount < 3 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") +
                                      " (needs 3); dropped"
                                : "face has no area (its vertices lie on one line, within " + number(epsilon) +
@@ -196,12 +204,28 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
       }
 
       // 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it.
-      const ConvexPartition partition = partitionConvex(vertices, plane->normal, epsilon, !planar);
+      ConvexPartition partition = partitionConvex(vertices, plane->normal, epsilon, !planar);
+      if (partition.status == PartitionStatus::SelfIntersecting && !planar && vertices.size() == 4) {
+        // A twisted quad folds over itself seen along its best-fit normal: its two triangles
+        // on the diagonal from its first vertex are its planar pieces (as a fan triangulation).
+        partition.status = PartitionStatus::Ok;
+        partition.pieces = {{0, 1, 2}, {0, 2, 3}};
+      }
       if (partition.status != PartitionStatus::Ok) {
         ++input.droppedFaces;
-        warn(partition.status == PartitionStatus::SelfIntersecting
-                 ? "face outline crosses or touches itself (seen along its normal); dropped"
-                 : "face outline is too degenerate to split into convex pieces; dropped");
+        if (partition.status == PartitionStatus::TooManyVertices) {
+          warn("face of " + std::to_string(vertices.size()) + " vertices is not " + (planar ? "convex" : "planar") +
+               "; faces of more than " + std::to_string(kMaxPartitionVertices) +
+               " vertices are split only when convex and planar (the limit); dropped");
+        } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
+          // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
+          warn("face is not planar (a vertex is " + number(deviation) + " from its plane, more than " +
+               number(0.5 * epsilon) + ") and, seen along its best-fit normal, its outline crosses itself; dropped");
+        } else {
+          warn(partition.status == PartitionStatus::SelfIntersecting
+                   ? "face outline crosses or touches itself (seen along its normal); dropped"
+                   : "face outline is too degenerate to split into convex pieces; dropped");
+        }
         continue;
       }
       ++input.repairedFaces;

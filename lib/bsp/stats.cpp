@@ -16,6 +16,23 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
 
   std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
   for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
+
+  std::vector<TreeStats::ContentsCount> byContents;
+  auto countFor = [&](uint32_t contents) -> TreeStats::ContentsCount& {
+    auto it = std::lower_bound(byContents.begin(), byContents.end(), contents,
+                               [](const TreeStats::ContentsCount& c, uint32_t value) { return c.contents < value; });
+    if (it == byContents.end() || it->contents != contents) it = byContents.insert(it, {contents, 0, 0, 0});
+    return *it;
+  };
+  for (const BrushRecord& brush : tree.brushes) {
+    TreeStats::ContentsCount& count = countFor(brush.contents);
+    ++count.brushes;
+    count.polygons += brush.sourcePolygonCount;
+    for (uint32_t s = brush.firstSourcePolygon; s < brush.firstSourcePolygon + brush.sourcePolygonCount; ++s) {
+      if (s < perSource.size()) count.fragments += perSource[s];
+    }
+  }
+  stats.byContents = std::move(byContents);
   std::vector<BrushSplits> perBrush(tree.brushes.size());
   for (uint32_t b = 0; b < perBrush.size(); ++b) {
     perBrush[b].brush = b;

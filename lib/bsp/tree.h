@@ -47,6 +47,14 @@ struct BrushRecord {
   std::string name;
   uint32_t firstSourcePolygon = 0;
   uint32_t sourcePolygonCount = 0;
+  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h), from Brush::contents
+};
+
+// A source polygon's outline as the build received it (after input repair): the positions
+// its fragments must tile, which the oracle's area check compares them with.
+struct Outline {
+  uint32_t firstVertex = 0;  // into Tree::outlineVertices
+  uint32_t vertexCount = 0;
 };
 
 struct Tree {
@@ -58,6 +66,9 @@ struct Tree {
   std::vector<SourcePolygon> sourcePolygons;
   std::vector<BrushRecord> brushes;
   std::vector<std::string> materials;
+  // One outline per source polygon (empty in a version 1 file, which does not store them).
+  std::vector<Outline> outlines;
+  std::vector<Vec3> outlineVertices;
 
   bool empty() const { return nodes.empty(); }
 };

@@ -15,8 +15,9 @@ enum class Token { Name, True, Not, And, Or, Open, Close, End };
 
 class ConditionParser {
  public:
-  ConditionParser(std::string_view text, std::vector<std::string>& names, std::vector<uint32_t>& code)
-      : text_(text), names_(names), code_(code) {}
+  ConditionParser(std::string_view text, std::vector<std::string>& names,
+                  std::unordered_map<std::string, uint32_t>& index, std::vector<uint32_t>& code)
+      : text_(text), names_(names), index_(index), code_(code) {}
 
   bool run(ConditionError& error) {
     code_.clear();
@@ -107,11 +108,23 @@ class ConditionParser {
     return false;
   }
 
+  // Appends one instruction; a condition longer than the limit stops here, at the token
+  // that makes it too long, instead of being parsed to its end first.
+  bool emit(uint32_t word) {
+    if (code_.size() >= kMaxConditionLength) {
+      error_ = {tokenColumn_, "the condition has more than " + std::to_string(kMaxConditionLength) +
+                                  " operations (the limit)"};
+      return false;
+    }
+    code_.push_back(word);
+    return true;
+  }
+
   bool parseOr(uint32_t depth) {
     if (!parseAnd(depth)) return false;
     while (token_ == Token::Or) {
       if (!next() || !parseAnd(depth)) return false;
-      code_.push_back(instruction(Op::Or));
+      if (!emit(instruction(Op::Or))) return false;
     }
     return true;
   }
@@ -120,7 +133,7 @@ class ConditionParser {
     if (!parseUnary(depth)) return false;
     while (token_ == Token::And) {
       if (!next() || !parseUnary(depth)) return false;
-      code_.push_back(instruction(Op::And));
+      if (!emit(instruction(Op::And))) return false;
     }
     return true;
   }
@@ -132,8 +145,7 @@ class ConditionParser {
     }
     if (token_ == Token::Not) {
       if (!next() || !parseUnary(depth + 1)) return false;
-      code_.push_back(instruction(Op::Not));
-      return true;
+      return emit(instruction(Op::Not));
     }
     return parsePrimary(depth);
   }
@@ -141,21 +153,21 @@ class ConditionParser {
   bool parsePrimary(uint32_t depth) {
     switch (token_) {
       case Token::Name: {
-        uint32_t id = 0;
-        while (id < names_.size() && names_[id] != tokenText_) ++id;
-        if (id == names_.size()) {
+        uint32_t id = static_cast<uint32_t>(names_.size());
+        if (const auto found = index_.find(std::string(tokenText_)); found != index_.end()) {
+          id = found->second;
+        } else {
           if (id > kMaxConditionOperand) {
             error_ = {tokenColumn_, "too many distinct condition names"};
             return false;
           }
           names_.emplace_back(tokenText_);
+          index_.emplace(names_.back(), id);
         }
-        code_.push_back(instruction(Op::Condition, id));
-        return next();
+        return emit(instruction(Op::Condition, id)) && next();
       }
       case Token::True:
-        code_.push_back(instruction(Op::True));
-        return next();
+        return emit(instruction(Op::True)) && next();
       case Token::Open: {
         const uint32_t openColumn = tokenColumn_;
         if (!next() || !parseOr(depth + 1)) return false;
@@ -174,6 +186,7 @@ class ConditionParser {
 
   std::string_view text_;
   std::vector<std::string>& names_;
+  std::unordered_map<std::string, uint32_t>& index_;
   std::vector<uint32_t>& code_;
   size_t position_ = 0;
   Token token_ = Token::End;
@@ -198,9 +211,17 @@ int precedence(Op op) {
 
 }  // namespace
 
+bool compileCondition(std::string_view text, std::vector<std::string>& names,
+                      std::unordered_map<std::string, uint32_t>& nameIndex, std::vector<uint32_t>& code,
+                      ConditionError& error) {
+  return ConditionParser(text, names, nameIndex, code).run(error);
+}
+
 bool compileCondition(std::string_view text, std::vector<std::string>& names, std::vector<uint32_t>& code,
                       ConditionError& error) {
-  return ConditionParser(text, names, code).run(error);
+  std::unordered_map<std::string, uint32_t> index;
+  for (uint32_t i = 0; i < names.size(); ++i) index.try_emplace(names[i], i);
+  return ConditionParser(text, names, index, code).run(error);
 }
 
 std::string conditionText(std::span<const uint32_t> code, std::span<const std::string> names) {

@@ -19,6 +19,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace gbsp::entity {
@@ -36,6 +37,12 @@ struct ConditionError {
 // (its index is the condition id). Returns false with `error` set on a syntax error; `code`
 // and `names` are then unspecified.
 bool compileCondition(std::string_view text, std::vector<std::string>& names, std::vector<uint32_t>& code,
+                      ConditionError& error);
+// The same with the caller's index of `names` (name -> id, kept in step by the call), so that
+// the conditions of a machine with many names compile in linear time. The 4,096-instruction
+// limit is checked as code is emitted: a longer condition stops there.
+bool compileCondition(std::string_view text, std::vector<std::string>& names,
+                      std::unordered_map<std::string, uint32_t>& nameIndex, std::vector<uint32_t>& code,
                       ConditionError& error);
 
 // The canonical infix text of valid `code` over condition names `names`.

@@ -1,6 +1,8 @@
 // Look-ups over the entity model.
 #include "entity/entity_model.h"
 
+#include <algorithm>
+
 namespace gbsp::entity {
 namespace {
 constexpr const char* kSuperClassNames[kSuperClassCount] = {"ENTITY", "EDITOR", "UTILITY", "RENDERER",
@@ -25,10 +27,12 @@ uint32_t StateMachine::findState(std::string_view stateName) const {
 }
 
 std::span<const Transition> StateMachine::rowsOf(uint32_t state) const {
-  size_t first = 0;
-  while (first < transitions.size() && transitions[first].from < state) ++first;
-  size_t last = first;
-  while (last < transitions.size() && transitions[last].from == state) ++last;
+  // Rows are sorted by state: two binary searches (a machine of 50,000 states stays fast).
+  const auto begin = std::partition_point(transitions.begin(), transitions.end(),
+                                          [&](const Transition& t) { return t.from < state; });
+  const auto end = std::partition_point(begin, transitions.end(), [&](const Transition& t) { return t.from == state; });
+  const size_t first = size_t(begin - transitions.begin());
+  const size_t last = size_t(end - transitions.begin());
   return std::span<const Transition>(transitions).subspan(first, last - first);
 }
 

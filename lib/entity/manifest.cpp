@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
 #include "entity/condition.h"
+#include "map/json_check.h"
 
 namespace gbsp::entity {
 namespace {
@@ -50,6 +52,8 @@ struct Origins {
 };
 
 class ManifestReader {
+  mutable std::unordered_map<std::string, uint32_t> actionIndex_;  // the current machine's actions by name
+
  public:
   ManifestReader(std::string file, Diagnostics& diagnostics) : file_(std::move(file)), diagnostics_(diagnostics) {}
 
@@ -58,10 +62,18 @@ class ManifestReader {
   }
 
   void read(std::string_view text, EntityLump& lump, Origins& origins) {
+    // Nesting and numbers beyond a double are found before parsing, with their position
+    // (map/json_check.h).
+    if (auto problem = checkJsonText(text)) {
+      throwInputError(file_, problem->line, "", "column " + std::to_string(problem->column) + ": " + problem->message);
+    }
     Json root;
     try {
       root = Json::parse(text.begin(), text.end());
-    } catch (const Json::parse_error& error) {
+    } catch (const Json::exception& other) {
+      const auto* parseError = dynamic_cast<const Json::parse_error*>(&other);
+      if (!parseError) throwInputError(file_, 0, "", std::string("not valid JSON: ") + other.what());
+      const Json::parse_error& error = *parseError;
       // nlohmann's message already says "at line L, column C"; drop its "[json.exception...] " tag.
       std::string what = error.what();
       const size_t tag = what.find("] ");
@@ -314,10 +326,10 @@ class ManifestReader {
   uint32_t internAction(StateMachine& machine, const Json& object, const char* key, const std::string& path) const {
     if (!object.contains(key)) return kNone;
     const std::string action = name(object[key], path + "/" + key);
-    for (uint32_t i = 0; i < machine.actions.size(); ++i)
-      if (machine.actions[i] == action) return i;
-    machine.actions.push_back(action);
-    return static_cast<uint32_t>(machine.actions.size() - 1);
+    // By name through an index: a machine of 50,000 states stays linear.
+    const auto [it, added] = actionIndex_.try_emplace(action, static_cast<uint32_t>(machine.actions.size()));
+    if (added) machine.actions.push_back(action);
+    return it->second;
   }
 
   State readState(StateMachine& machine, const Json& value, const std::string& path, bool global) const {
@@ -345,6 +357,7 @@ class ManifestReader {
     const Json& f = object(value, path);
     checkMembers(f, path, {"name", "initial", "global", "states", "transitions"});
     StateMachine machine;
+    actionIndex_.clear();
     machine.name = name(required(f, "name", path), path + "/name");
     const Json& states = array(required(f, "states", path), path + "/states");
     if (states.empty()) fail(path + "/states", "a state machine needs at least one state");
@@ -376,9 +389,13 @@ class ManifestReader {
         if (!(s.flags & kStateGlobal)) names.push_back(s.name);
       return join(names);
     };
-    // A regular state by name (the global state is not part of the transition graph).
+    // A regular state by name (the global state is not part of the transition graph), through
+    // an index of the names.
+    std::unordered_map<std::string, uint32_t> stateIndex;
+    for (uint32_t i = 0; i < machine.states.size(); ++i) stateIndex.try_emplace(machine.states[i].name, i);
     const auto findState = [&](const std::string& stateName, const std::string& where) {
-      const uint32_t index = machine.findState(stateName);
+      const auto found = stateIndex.find(stateName);
+      const uint32_t index = found == stateIndex.end() ? kNone : found->second;
       if (index == kNone) fail(where, "unknown state '" + stateName + "' (states: " + stateNames() + ")");
       if (index == machine.global)
         fail(where, "the global state '" + stateName + "' cannot be entered or left by rows or handlers");
@@ -422,6 +439,8 @@ class ManifestReader {
 
     // The state transition table.
     std::vector<std::string> rowPaths;
+    std::unordered_map<std::string, uint32_t> conditionIndex;  // machine.conditions by name
+    std::map<std::pair<uint32_t, std::vector<uint32_t>>, size_t> rowOfCondition;  // (from, code) -> row
     if (f.contains("transitions")) {
       const Json& rows = array(f["transitions"], path + "/transitions");
       for (size_t r = 0; r < rows.size(); ++r) {
@@ -433,19 +452,21 @@ class ManifestReader {
         transition.to = findState(name(required(row, "to", rpath), rpath + "/to"), rpath + "/to");
         const std::string text = string(required(row, "condition", rpath), rpath + "/condition");
         ConditionError error;
-        if (!compileCondition(text, machine.conditions, transition.code, error)) {
+        if (!compileCondition(text, machine.conditions, conditionIndex, transition.code, error)) {
+          // A long condition is quoted by its start only (a 4.8 MB condition must not be echoed).
+          const std::string quoted = text.size() <= 200 ? text : text.substr(0, 120) + "...";
           fail(rpath + "/condition",
-               "column " + std::to_string(error.column) + ": " + error.message + " in \"" + text + "\"");
+               "column " + std::to_string(error.column) + ": " + error.message + " in \"" + quoted + "\"");
         }
         // Two rows of one state with the same condition: the second could never fire.
-        for (size_t earlier = 0; earlier < machine.transitions.size(); ++earlier) {
+        if (auto [it, added] = rowOfCondition.try_emplace({transition.from, transition.code}, machine.transitions.size());
+            !added) {
+          const size_t earlier = it->second;
           const Transition& other = machine.transitions[earlier];
-          if (other.from == transition.from && other.code == transition.code) {
-            fail(rpath + "/condition", "state '" + machine.states[transition.from].name +
-                                           "' already has a row with condition \"" +
-                                           conditionText(other.code, machine.conditions) + "\" (" + rowPaths[earlier] +
-                                           "); this row could never fire");
-          }
+          fail(rpath + "/condition", "state '" + machine.states[transition.from].name +
+                                         "' already has a row with condition \"" +
+                                         conditionText(other.code, machine.conditions) + "\" (" + rowPaths[earlier] +
+                                         "); this row could never fire");
         }
         machine.transitions.push_back(std::move(transition));
         rowPaths.push_back(rpath);
@@ -650,6 +671,9 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
     for (const auto& [index, text] : map.entityComments) {
       const std::string place = "entity " + index;
       nlohmann::ordered_json keys;
+      if (auto problem = checkJsonText(text)) {
+        throwInputError(map.sourceFile, 0, place, "the entity comment is not valid JSON: " + problem->format());
+      }
       try {
         keys = nlohmann::ordered_json::parse(text);
       } catch (const nlohmann::json::exception& error) {

@@ -2,11 +2,16 @@
 #include "entity/plugin.h"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <sys/stat.h>
 
+#include <climits>
+#include <cstdint>
 #include <cstring>
+#include <stdexcept>
 
 #include "entity/manifest.h"
+#include "io/file_io.h"
 #include "map/diagnostics.h"
 
 namespace gbsp::entity {
@@ -19,9 +24,24 @@ bool fileExists(const std::string& path) {
   return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
 }
 
+}  // namespace
+
+void requirePluginFile(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "", "no such plugin file"});
+  }
+  if (!S_ISREG(info.st_mode)) {
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "",
+                                          "is " + fileKindName(info.st_mode) + ", not a plugin file (a shared library)"});
+  }
+}
+
+namespace {
+
 // dlopen with RTLD_LOCAL so two plugins' symbols never mix; the caller closes the handle.
 void* openLibrary(const std::string& path, const GbspPluginInfo*& info) {
-  if (!fileExists(path)) throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "", "no such plugin file"});
+  requirePluginFile(path);
   // dlopen searches the library path for names without a slash; a path with one is taken as is.
   const std::string name = path.find('/') == std::string::npos ? "./" + path : path;
   void* handle = ::dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -33,6 +53,17 @@ void* openLibrary(const std::string& path, const GbspPluginInfo*& info) {
   if (!symbol) {
     ::dlclose(handle);
     throwInputError(path, 0, "", std::string("not a gbsp plugin: it exports no '") + GBSP_PLUGIN_ENTRY_NAME + "'");
+  }
+  // A data symbol of that name would be "called" and crash: only a function is called.
+  Dl_info where{};
+  void* entrySymbolAddress = nullptr;
+  const bool found = ::dladdr1(symbol, &where, &entrySymbolAddress, RTLD_DL_SYMENT) != 0 && entrySymbolAddress;
+  const auto* entrySymbol = static_cast<const ElfW(Sym)*>(entrySymbolAddress);
+  const unsigned symbolType = found ? ELF64_ST_TYPE(entrySymbol->st_info) : unsigned(STT_FUNC);
+  if (symbolType != STT_FUNC && symbolType != STT_GNU_IFUNC) {
+    ::dlclose(handle);
+    throwInputError(path, 0, "", std::string("not a gbsp plugin: '") + GBSP_PLUGIN_ENTRY_NAME +
+                                     "' is a data symbol, not a function");
   }
   GbspPluginEntry entry = nullptr;
   static_assert(sizeof entry == sizeof symbol);
@@ -55,14 +86,170 @@ std::string libraryNameOf(const std::string& path) {
   return name;
 }
 
+PluginInfoData pluginInfoData(const GbspPluginInfo& info) {
+  PluginInfoData data;
+  data.abiVersion = info.abi_version;
+  data.title = text(info.title);
+  data.description = text(info.description);
+  data.copyright = text(info.copyright);
+  data.version = info.version;
+  data.packageName = text(info.package_name);
+  data.classCount = info.class_count;
+  if (info.class_count < 0 || info.class_count > 65535 || !info.classes) return data;
+  for (int32_t i = 0; i < info.class_count; ++i) {
+    const GbspClassInfo& c = info.classes[i];
+    data.classes.push_back({text(c.class_name), text(c.title), text(c.description), c.super_class_id, c.version});
+  }
+  return data;
+}
+
+namespace {
+
+void putField(std::string& out, const char* key, const std::string& value) {
+  out += key;
+  out += ' ';
+  out += std::to_string(value.size());
+  out += '\n';
+  out += value;
+  out += '\n';
+}
+
+// Reads one field written by putField; false when the text does not hold one named `key`.
+bool getField(std::string_view& text, const char* key, std::string& value) {
+  const size_t newline = text.find('\n');
+  if (newline == std::string_view::npos) return false;
+  const std::string_view head = text.substr(0, newline);
+  const size_t space = head.find(' ');
+  if (space == std::string_view::npos || head.substr(0, space) != key) return false;
+  const std::string_view digits = head.substr(space + 1);
+  if (digits.empty() || digits.size() > 9) return false;
+  size_t length = 0;
+  for (char c : digits) {
+    if (c < '0' || c > '9') return false;
+    length = length * 10 + size_t(c - '0');
+  }
+  text.remove_prefix(newline + 1);
+  if (text.size() < length + 1 || text[length] != '\n') return false;
+  value = std::string(text.substr(0, length));
+  text.remove_prefix(length + 1);
+  return true;
+}
+
+bool getInt(std::string_view& text, const char* key, int64_t low, int64_t high, int64_t& value) {
+  std::string field;
+  if (!getField(text, key, field) || field.empty() || field.size() > 11) return false;
+  size_t used = 0;
+  try {
+    value = std::stoll(field, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == field.size() && value >= low && value <= high;
+}
+
+// The first invalid UTF-8 sequence's byte offset, or npos (overlong forms, surrogates and
+// code points beyond U+10FFFF are invalid too).
+size_t invalidUtf8At(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto byte = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char c = byte(i);
+    size_t length = 0;
+    uint32_t code = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      length = 2, code = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      length = 3, code = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      length = 4, code = c & 0x07;
+    } else {
+      return i;
+    }
+    if (i + length > s.size()) return i;
+    for (size_t k = 1; k < length; ++k) {
+      if ((byte(i + k) & 0xC0) != 0x80) return i;
+      code = (code << 6) | (byte(i + k) & 0x3F);
+    }
+    static constexpr uint32_t kSmallest[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+std::string encodePluginInfoData(const PluginInfoData& data) {
+  std::string out = "gbsp-plugin-info 1\n";
+  putField(out, "abi_version", std::to_string(data.abiVersion));
+  putField(out, "title", data.title);
+  putField(out, "description", data.description);
+  putField(out, "copyright", data.copyright);
+  putField(out, "version", std::to_string(data.version));
+  putField(out, "package_name", data.packageName);
+  putField(out, "class_count", std::to_string(data.classCount));
+  putField(out, "classes", std::to_string(data.classes.size()));
+  for (const PluginInfoData::Class& c : data.classes) {
+    putField(out, "class_name", c.className);
+    putField(out, "title", c.title);
+    putField(out, "description", c.description);
+    putField(out, "super_class_id", std::to_string(c.superClassId));
+    putField(out, "version", std::to_string(c.version));
+  }
+  out += "end\n";
+  return out;
+}
+
+bool decodePluginInfoData(std::string_view text, PluginInfoData& data, std::string& problem) {
+  data = PluginInfoData{};
+  problem = "malformed descriptor data";
+  constexpr std::string_view magic = "gbsp-plugin-info 1\n";
+  if (text.substr(0, magic.size()) != magic) return false;
+  text.remove_prefix(magic.size());
+  int64_t abi = 0, version = 0, classCount = 0, classes = 0;
+  constexpr int64_t kInt32Min = INT32_MIN, kInt32Max = INT32_MAX;
+  if (!getInt(text, "abi_version", 0, UINT32_MAX, abi) || !getField(text, "title", data.title) ||
+      !getField(text, "description", data.description) || !getField(text, "copyright", data.copyright) ||
+      !getInt(text, "version", kInt32Min, kInt32Max, version) || !getField(text, "package_name", data.packageName) ||
+      !getInt(text, "class_count", kInt32Min, kInt32Max, classCount) || !getInt(text, "classes", 0, 65535, classes)) {
+    return false;
+  }
+  data.abiVersion = static_cast<uint32_t>(abi);
+  data.version = static_cast<int32_t>(version);
+  data.classCount = static_cast<int32_t>(classCount);
+  for (int64_t i = 0; i < classes; ++i) {
+    PluginInfoData::Class c;
+    int64_t superClass = 0, classVersion = 0;
+    if (!getField(text, "class_name", c.className) || !getField(text, "title", c.title) ||
+        !getField(text, "description", c.description) ||
+        !getInt(text, "super_class_id", kInt32Min, kInt32Max, superClass) ||
+        !getInt(text, "version", kInt32Min, kInt32Max, classVersion)) {
+      return false;
+    }
+    c.superClassId = static_cast<int32_t>(superClass);
+    c.version = static_cast<int32_t>(classVersion);
+    data.classes.push_back(std::move(c));
+  }
+  if (text != "end\n") return false;
+  problem.clear();
+  return true;
+}
+
 PluginDescriptor describePlugin(const GbspPluginInfo& info, const std::string& path) {
-  if (info.abi_version != GBSP_PLUGIN_ABI_VERSION) {
+  return describePlugin(pluginInfoData(info), path);
+}
+
+PluginDescriptor describePlugin(const PluginInfoData& info, const std::string& path) {
+  if (info.abiVersion != GBSP_PLUGIN_ABI_VERSION) {
     throwInputError(path, 0, "",
-                    "plugin ABI version " + std::to_string(info.abi_version) + " (this program uses " +
+                    "plugin ABI version " + std::to_string(info.abiVersion) + " (this program uses " +
                         std::to_string(GBSP_PLUGIN_ABI_VERSION) + ")");
   }
-  if (info.class_count < 0 || info.class_count > 65535 || (info.class_count > 0 && !info.classes)) {
-    throwInputError(path, 0, "", "bad class count " + std::to_string(info.class_count));
+  if (info.classCount < 0 || info.classCount > 65535 || size_t(info.classCount) != info.classes.size()) {
+    throwInputError(path, 0, "", "bad class count " + std::to_string(info.classCount));
   }
   const auto version = [&](int32_t v, const std::string& where) {
     if (v < kMinVersion || v > kMaxVersion) {
@@ -72,29 +259,45 @@ PluginDescriptor describePlugin(const GbspPluginInfo& info, const std::string& p
     }
     return static_cast<uint32_t>(v);
   };
+  // Every string is UTF-8 (gbsp_plugin_abi.h): the lump and bspinfo --entities keep it as is.
+  const auto utf8 = [&](const std::string& value, const std::string& where) {
+    const size_t bad = invalidUtf8At(value);
+    if (bad != std::string::npos) {
+      throwInputError(path, 0, where, "the string is not valid UTF-8 (byte " + std::to_string(bad) + ")");
+    }
+    return value;
+  };
   PluginDescriptor plugin;
-  plugin.title = text(info.title);
-  plugin.description = text(info.description);
-  plugin.copyright = text(info.copyright);
+  plugin.title = utf8(info.title, "/title");
+  plugin.description = utf8(info.description, "/description");
+  plugin.copyright = utf8(info.copyright, "/copyright");
   plugin.version = version(info.version, "/version");
-  plugin.package = text(info.package_name);
+  plugin.package = utf8(info.packageName, "/package_name");
   plugin.library = libraryNameOf(path);
-  for (int32_t i = 0; i < info.class_count; ++i) {
-    const GbspClassInfo& c = info.classes[i];
+  for (size_t i = 0; i < info.classes.size(); ++i) {
+    const PluginInfoData::Class& c = info.classes[i];
     const std::string where = "/classes/" + std::to_string(i);
     ClassDescriptor descriptor;
-    descriptor.className = text(c.class_name);
-    if (c.super_class_id < 1 || static_cast<uint32_t>(c.super_class_id) > kSuperClassCount) {
-      throwInputError(path, 0, where + "/super_class", "unknown super class id " + std::to_string(c.super_class_id));
+    descriptor.className = utf8(c.className, where + "/class_name");
+    if (c.superClassId < 1 || static_cast<uint32_t>(c.superClassId) > kSuperClassCount) {
+      throwInputError(path, 0, where + "/super_class", "unknown super class id " + std::to_string(c.superClassId));
     }
-    descriptor.superClass = static_cast<uint32_t>(c.super_class_id);
-    descriptor.title = text(c.title);
-    descriptor.description = text(c.description);
+    descriptor.superClass = static_cast<uint32_t>(c.superClassId);
+    descriptor.title = utf8(c.title, where + "/title");
+    descriptor.description = utf8(c.description, where + "/description");
     descriptor.version = version(c.version, where + "/version");
     plugin.classes.push_back(std::move(descriptor));
   }
   checkPluginDescriptor(plugin, path, "");
   return plugin;
+}
+
+PluginInfoData readPluginInfoData(const std::string& path) {
+  const GbspPluginInfo* info = nullptr;
+  void* handle = openLibrary(path, info);
+  PluginInfoData data = pluginInfoData(*info);
+  ::dlclose(handle);
+  return data;
 }
 
 PluginDescriptor readPluginLibrary(const std::string& path) {

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "entity/entity_model.h"
@@ -18,9 +19,43 @@ namespace gbsp::entity {
 // "libknights.so" -> "knights"; "dir/foo.so" -> "foo": the name a map records for a library.
 std::string libraryNameOf(const std::string& path);
 
+// A plugin's descriptors as plain data, copied out of its C structures. The compiler reads
+// them in a separate probe process (tools/common/plugin_probe.h), so that a plugin that
+// crashes or hangs costs nothing; the probe sends them as encodePluginInfoData's text.
+struct PluginInfoData {
+  uint32_t abiVersion = 0;
+  std::string title, description, copyright, packageName;
+  int32_t version = 0;
+  int32_t classCount = 0;  // as the plugin says; `classes` holds them only when it is valid
+  struct Class {
+    std::string className, title, description;
+    int32_t superClassId = 0;
+    int32_t version = 0;
+  };
+  std::vector<Class> classes;
+};
+
+// Copies the C structures (NULL strings as ""); the classes only when class_count is in
+// [0, 65535] and classes is not NULL.
+PluginInfoData pluginInfoData(const GbspPluginInfo& info);
+
+// A byte-exact text form: one "key length\n" line per field followed by that many bytes and
+// "\n". decodePluginInfoData returns false (with the reason) for anything malformed.
+std::string encodePluginInfoData(const PluginInfoData& data);
+bool decodePluginInfoData(std::string_view text, PluginInfoData& data, std::string& problem);
+
 // Converts and checks a plugin's descriptors (abi version, class count, versions, super
-// classes); throws Error(BadInput) naming `path`.
+// classes, every string valid UTF-8); throws Error(BadInput) naming `path`.
+PluginDescriptor describePlugin(const PluginInfoData& info, const std::string& path);
 PluginDescriptor describePlugin(const GbspPluginInfo& info, const std::string& path);
+
+// Error(Io) unless `path` is a regular file: "no such plugin file", or what it is instead
+// ("is a folder, not a plugin file").
+void requirePluginFile(const std::string& path);
+
+// Loads `path` in this process, copies its descriptors unchecked and unloads it; throws like
+// readPluginLibrary. The compiler runs it in a probe process (tools/common/plugin_probe.h).
+PluginInfoData readPluginInfoData(const std::string& path);
 
 // Loads `path`, reads its descriptors and unloads it. Throws Error(Io) when the file does not
 // exist, Error(BadInput) when it is not a loadable plugin of this ABI.

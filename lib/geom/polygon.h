@@ -43,16 +43,32 @@ Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& pl
 struct SplitResult {
   std::vector<Vertex> back;
   std::vector<Vertex> front;
+  // Only when no single chord separates the vertices (see splitPolygon): further parts of
+  // each side, which together with back and front tile the polygon.
+  std::vector<std::vector<Vertex>> moreBack;
+  std::vector<std::vector<Vertex>> moreFront;
+  uint32_t reclassified = 0;  // 1 when the projected-distance fallback was needed
 };
 
 // Splits a convex polygon by a plane. Both parts keep the original vertex order (so the
-// winding and facing are kept); vertices ON the plane go to both parts; each edge that
-// crosses from front to back (or back to front) adds its intersection point to both parts,
-// with every attribute interpolated by the same parameter t as the position. The
-// intersection of an edge is computed from its endpoints in a canonical order, so two
-// polygons sharing the edge get the same point bit for bit (no cracks). A part with fewer
-// than 3 distinct vertices comes back empty.
-SplitResult splitPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon);
+// winding and facing are kept) and together tile the polygon: no overlap, no gap. Each
+// vertex is classified once with epsilon; the Front and Back vertices form one run each,
+// and the parts meet along one chord between the two gaps of ON vertices that separate the
+// runs: an empty gap gets an intersection point on its edge (both parts), a gap of ON
+// vertices gives up its vertex nearest the plane to both parts and its other vertices to
+// the side next to them; ON vertices inside a run go to that run's side. Every vertex of a
+// part is within epsilon of its side. The intersection of an edge is computed from its
+// endpoints in a canonical order, so two polygons sharing the edge get the same point bit
+// for bit (no cracks), with every attribute interpolated by the same parameter as the
+// position. A part with fewer than 3 distinct vertices comes back empty.
+//
+// When the runs alternate (a plane nearly parallel to a polygon whose vertices lie up to
+// half of epsilon off its own plane `own`, or its Newell plane when null), the distances of
+// the vertices' projections onto `own` decide instead, with half of epsilon as the band;
+// should even those alternate, the polygon is split as a fan of triangles and the extra
+// parts come back in moreBack / moreFront (docs/epsilon-policy.md).
+SplitResult splitPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon,
+                         const Plane* own = nullptr);
 
 // The point where edge a→b meets the plane, with interpolated attributes; the parameter is
 // computed from the lexicographically smaller endpoint.

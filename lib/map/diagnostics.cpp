@@ -1,6 +1,9 @@
 #include "map/diagnostics.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 
 #include "map/map.h"
 
@@ -11,6 +14,7 @@ std::string Diagnostic::format() const {
   if (!file.empty()) {
     out += file;
     if (line != 0) out += ":" + std::to_string(line);
+    if (line != 0 && column != 0) out += ":" + std::to_string(column);
     out += ": ";
   }
   if (!place.empty()) out += place + ": ";
@@ -27,8 +31,6 @@ size_t Diagnostics::warningCount() const {
                                            [](const Diagnostic& d) { return d.severity == Severity::Warning; }));
 }
 
-size_t Diagnostics::errorCount() const { return list_.size() - warningCount(); }
-
 void throwInputError(const std::string& file, uint32_t line, const std::string& place, const std::string& message) {
   throw Error(ErrorKind::BadInput, Diagnostic{Severity::Error, file, line, place, message});
 }
@@ -43,6 +45,42 @@ size_t Map::faceCount() const {
   size_t count = 0;
   for (const Brush& brush : brushes) count += brush.faces.size();
   return count;
+}
+
+bool hasFloat32RoundedCoordinates(const Map& map) {
+  bool anyLowBits = false;
+  for (const Brush& brush : map.brushes) {
+    for (const Face& face : brush.faces) {
+      for (const Vertex& v : face.vertices) {
+        for (const double x : {v.position.x, v.position.y, v.position.z}) {
+          if (!std::isfinite(x)) continue;
+          if (std::abs(x) > 3.4028234663852886e38) return false;
+          // Through a volatile: GCC 12's SLP vectorizer at -O3 drops a double → float → double
+          // round trip of neighbouring values (the comparison below would always hold).
+          volatile float narrowed = static_cast<float>(x);
+          const float single = narrowed;
+          if (static_cast<double>(single) != x) return false;
+          // The lowest 8 of the 23 stored mantissa bits: zero for every integer below 2^15 and
+          // every multiple of 1/256 below 2^7; set in most values rounded from real numbers.
+          anyLowBits |= (std::bit_cast<uint32_t>(single) & 0xFFu) != 0;
+        }
+      }
+    }
+  }
+  return anyLowBits;
+}
+
+Tolerance mapTolerance(const Map& map) {
+  double maxAbs = 0.0;
+  for (const Brush& brush : map.brushes) {
+    for (const Face& face : brush.faces) {
+      for (const Vertex& v : face.vertices) {
+        if (!isFinite(v.position)) continue;
+        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+      }
+    }
+  }
+  return Tolerance::forExtent(maxAbs, hasFloat32RoundedCoordinates(map));
 }
 
 }  // namespace gbsp

@@ -18,8 +18,9 @@ struct Diagnostic {
   uint32_t line = 0;
   std::string place;
   std::string message;
+  uint32_t column = 0;  // 1-based byte column on `line` (0: none)
 
-  // "file:line: place: message" with the parts that are present.
+  // "file:line:column: place: message" with the parts that are present.
   std::string format() const;
 };
 
@@ -51,7 +52,6 @@ class Diagnostics {
   void add(Diagnostic diagnostic) { list_.push_back(std::move(diagnostic)); }
   const std::vector<Diagnostic>& list() const { return list_; }
   size_t warningCount() const;
-  size_t errorCount() const;
 
  private:
   std::vector<Diagnostic> list_;

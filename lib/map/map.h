@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "geom/polygon.h"
+#include "geom/tolerance.h"
 
 namespace gbsp {
 
@@ -19,11 +20,27 @@ enum AttributeFlags : uint32_t {
   kHasUv = 1u << 1,
 };
 
+// The texture alignment of a Quake .map face as written (formats/quake, docs/quake-map.md):
+// the standard projection (offsets, rotation, scale on an axis-aligned texture plane) or
+// Valve 220 axes, and the three Quake 2 numbers when the face has them.
+struct TextureInfo {
+  bool present = false;  // the face came with a texinfo (.map input)
+  bool valve = false;    // Valve 220: uAxis/vAxis and their offsets are given
+  Vec3 uAxis, vAxis;     // Valve 220 texture axes (unscaled)
+  double uOffset = 0.0, vOffset = 0.0;  // offsets in texels (both dialects)
+  double rotation = 0.0;                // degrees
+  double uScale = 1.0, vScale = 1.0;    // as written (0 means 1)
+  bool hasQuake2Flags = false;
+  uint32_t contentFlags = 0, surfaceFlags = 0;
+  int32_t value = 0;
+};
+
 struct Face {
   std::vector<Vertex> vertices;  // convex, counter-clockwise seen from the front
   uint32_t material = kNoMaterial;
   uint32_t attributes = 0;       // AttributeFlags
   uint32_t line = 0;             // source line (OBJ) or 0
+  TextureInfo texinfo{};         // .map input only
 };
 
 struct Brush {
@@ -31,6 +48,7 @@ struct Brush {
   std::string group;  // OBJ group (class name for Quake brush entities), may be empty
   std::vector<Face> faces;
   uint32_t line = 0;  // where the brush starts in its source, or 0
+  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h); 0 is Contents::Empty
   // The key/values of the brush entity this brush belongs to, when the reader finds them on
   // the brush itself (glTF node extras with a "classname"; classname first, then document
   // order; docs/gltf.md). Empty for world geometry and for OBJ (see Map::entityComments).
@@ -60,5 +78,15 @@ struct Map {
   std::unordered_map<std::string, uint32_t> materialIndex;
   size_t faceCount() const;
 };
+
+// Whether the map's coordinates carry float32 rounding: every finite coordinate is a float32
+// value, and some use the low bits of a float32 mantissa (values rounded from real numbers
+// do; integer and short grid coordinates, which float32 holds exactly, do not).
+bool hasFloat32RoundedCoordinates(const Map& map);
+
+// The map's geometric tolerance (docs/epsilon-policy.md): from its largest finite coordinate
+// and whether its coordinates were rounded to float32. Input preparation and coplanar
+// merging both use it.
+Tolerance mapTolerance(const Map& map);
 
 }  // namespace gbsp

@@ -73,7 +73,11 @@ bool isConvexPolygon(const std::vector<Vertex>& polygon, const Vec3& normal, dou
 
 // Whether the attributes of `v` are what the affine map of the plane defined by the
 // reference triangle predicts at v's position.
-bool attributesFollowReference(const std::array<Vertex, 3>& reference, const Vertex& v) {
+// Whether v's attributes are the linear interpolation of the reference triangle's at v's
+// position. Positions may be off by up to `epsilon` from where they were when the attributes
+// were computed (float32 rounding of an exported level): the tolerance includes what that
+// displacement changes in an attribute, its gradient over the reference times epsilon.
+bool attributesFollowReference(const std::array<Vertex, 3>& reference, const Vertex& v, double epsilon) {
   const Vec3 e1 = reference[1].position - reference[0].position;
   const Vec3 e2 = reference[2].position - reference[0].position;
   const Vec3 n = cross(e1, e2);
@@ -82,17 +86,24 @@ bool attributesFollowReference(const std::array<Vertex, 3>& reference, const Ver
   const Vec3 w = v.position - reference[0].position;
   const double l1 = dot(cross(w, e2), n) / nn;
   const double l2 = dot(cross(e1, w), n) / nn;
-  auto close = [](double predicted, double actual) {
-    return std::abs(predicted - actual) <= 1e-6 * (1.0 + std::max(std::abs(predicted), std::abs(actual)));
+  // |gradient| <= (largest attribute difference) / (smallest height), and the smallest height
+  // is twice the area over the longest edge.
+  const double longestEdge =
+      std::max({length(e1), length(e2), length(reference[2].position - reference[1].position)});
+  const double perUnit = 2.0 * epsilon * longestEdge / std::sqrt(nn);
+  auto close = [&](double a0, double a1, double a2, double actual) {
+    const double predicted = a0 + l1 * (a1 - a0) + l2 * (a2 - a0);
+    const double spread = std::max({std::abs(a1 - a0), std::abs(a2 - a0), std::abs(a2 - a1)});
+    return std::abs(predicted - actual) <=
+           1e-6 * (1.0 + std::max(std::abs(predicted), std::abs(actual))) + perUnit * spread;
   };
-  auto predict = [&](double a0, double a1, double a2) { return a0 + l1 * (a1 - a0) + l2 * (a2 - a0); };
   const Vertex& r0 = reference[0];
   const Vertex& r1 = reference[1];
   const Vertex& r2 = reference[2];
-  return close(predict(r0.uv.u, r1.uv.u, r2.uv.u), v.uv.u) && close(predict(r0.uv.v, r1.uv.v, r2.uv.v), v.uv.v) &&
-         close(predict(r0.normal.x, r1.normal.x, r2.normal.x), v.normal.x) &&
-         close(predict(r0.normal.y, r1.normal.y, r2.normal.y), v.normal.y) &&
-         close(predict(r0.normal.z, r1.normal.z, r2.normal.z), v.normal.z);
+  return close(r0.uv.u, r1.uv.u, r2.uv.u, v.uv.u) && close(r0.uv.v, r1.uv.v, r2.uv.v, v.uv.v) &&
+         close(r0.normal.x, r1.normal.x, r2.normal.x, v.normal.x) &&
+         close(r0.normal.y, r1.normal.y, r2.normal.y, v.normal.y) &&
+         close(r0.normal.z, r1.normal.z, r2.normal.z, v.normal.z);
 }
 
 class BrushMerger {
@@ -257,7 +268,7 @@ class BrushMerger {
     const double area = polygonArea(merged), sum = polygonArea(face0) + polygonArea(face1);
     if (std::abs(area - sum) > 1e-9 * std::max(1.0, sum)) return false;
     for (const Vertex& v : added) {
-      if (!attributesFollowReference(info0.reference, v)) return false;
+      if (!attributesFollowReference(info0.reference, v, epsilon_)) return false;
     }
 
     FaceInfo kept = info0.firstIndex <= info1.firstIndex ? info0 : info1;
@@ -282,16 +293,7 @@ std::vector<Face> mergeCoplanarFaces(const std::vector<Face>& faces, double epsi
 
 Map mergeCoplanarTriangles(Map map, MergeReport* report) {
   // The same tolerance the build's input preparation derives (docs/epsilon-policy.md).
-  double maxAbs = 0.0;
-  for (const Brush& brush : map.brushes) {
-    for (const Face& face : brush.faces) {
-      for (const Vertex& v : face.vertices) {
-        if (!isFinite(v.position)) continue;
-        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
-      }
-    }
-  }
-  const double epsilon = Tolerance::forExtent(maxAbs).distance;
+  const double epsilon = mapTolerance(map).distance;
   for (Brush& brush : map.brushes) brush.faces = mergeCoplanarFaces(brush.faces, epsilon, report);
   return map;
 }

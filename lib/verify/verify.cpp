@@ -10,14 +10,28 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "bsp/prepare.h"
+#include "geom/tolerance.h"
 #include "verify/exact.h"
 
 namespace gbsp {
 
 namespace {
+
+// Shortest round-trip form of a double, for messages.
+std::string formatDouble(double value) {
+  char buffer[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
+    if (std::strtod(buffer, nullptr) == value) break;
+  }
+  return buffer;
+}
+
 
 // A plane prepared for the filter: lower <= epsilon·|n| <= upper, proven below.
 struct FilterPlane {
@@ -166,6 +180,44 @@ struct ProjectedArea {
   }
 };
 
+// 2D convex clipping for the geometric overlap check: the area of the intersection of two
+// projected fragments (counter-clockwise, convex up to epsilon), by Sutherland–Hodgman.
+struct Point2 {
+  double u = 0.0, v = 0.0;
+};
+
+double twiceArea2(const std::vector<Point2>& polygon) {
+  double sum = 0.0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Point2& a = polygon[i];
+    const Point2& b = polygon[(i + 1) % polygon.size()];
+    sum += a.u * b.v - a.v * b.u;
+  }
+  return sum;
+}
+
+double intersectionTwiceArea(const std::vector<Point2>& subject, const std::vector<Point2>& clip) {
+  std::vector<Point2> output = subject, input;
+  for (size_t i = 0; i < clip.size() && !output.empty(); ++i) {
+    const Point2& a = clip[i];
+    const Point2& b = clip[(i + 1) % clip.size()];
+    auto side = [&](const Point2& p) { return (b.u - a.u) * (p.v - a.v) - (b.v - a.v) * (p.u - a.u); };
+    input.swap(output);
+    output.clear();
+    for (size_t k = 0; k < input.size(); ++k) {
+      const Point2& p = input[k];
+      const Point2& q = input[(k + 1) % input.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0.0) output.push_back(p);
+      if ((sp >= 0.0) != (sq >= 0.0)) {
+        const double t = sp / (sp - sq);
+        output.push_back(Point2{p.u + (q.u - p.u) * t, p.v + (q.v - p.v) * t});
+      }
+    }
+  }
+  return output.size() < 3 ? 0.0 : std::max(0.0, twiceArea2(output));
+}
+
 class Checker {
  public:
   Checker(const Tree& tree, const VerifyOptions& options, VerifyReport& report)
@@ -217,6 +269,27 @@ class Checker {
     if (!std::isfinite(epsilon_) || epsilon_ < 0.0) {
       add(ViolationKind::BadEpsilon, "declared epsilon " + std::to_string(epsilon_) + " is not a finite number >= 0");
       epsilon_ = 0.0;  // the strictest reading: geometric checks still run
+      return;
+    }
+    // The file declares its epsilon; the oracle does not take it on trust. No map the
+    // compiler accepts gets more than Tolerance::largestFor its largest coordinate (the
+    // float32 tolerance), so a larger value would let any vertex sit anywhere.
+    double maxAbs = 0.0;
+    for (const Vertex& v : tree_.vertices) {
+      if (isFinite(v.position)) {
+        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+      }
+    }
+    for (const Vec3& p : tree_.outlineVertices) {
+      if (isFinite(p)) maxAbs = std::max({maxAbs, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    }
+    const double largest = Tolerance::largestFor(maxAbs);
+    if (epsilon_ > largest) {
+      add(ViolationKind::BadEpsilon, "declared epsilon " + formatDouble(epsilon_) +
+                                         " is larger than any map of this extent gets (at most " +
+                                         formatDouble(largest) + " for coordinates up to " + formatDouble(maxAbs) + ")");
+      epsilon_ = largest;  // check the geometry with the largest legitimate value
+      report_.epsilon = epsilon_;
     }
   }
 
@@ -607,13 +680,36 @@ class Checker {
       }
     }
 
-    // Originals: indexed by source, when they match the tree.
+    // Originals: indexed by source, when they match the tree. Given by the caller, or else
+    // the outlines the tree carries (a version 2 file keeps them).
+    std::vector<BuildPolygon> fromOutlines;
+    std::span<const BuildPolygon> originals = options_.originals;
+    if (originals.empty() && !tree_.outlines.empty()) {
+      if (tree_.outlines.size() != sourceCount) {
+        add(ViolationKind::SourceCount, std::to_string(tree_.outlines.size()) + " outlines for " +
+                                            std::to_string(sourceCount) + " source polygons");
+      } else {
+        fromOutlines.resize(sourceCount);
+        for (uint32_t s = 0; s < sourceCount; ++s) {
+          const Outline& o = tree_.outlines[s];
+          fromOutlines[s].source = s;
+          if (uint64_t(o.firstVertex) + o.vertexCount > tree_.outlineVertices.size()) {
+            add(ViolationKind::SourceCount, "outline of source polygon " + std::to_string(s) + " runs past the table");
+            fromOutlines.clear();
+            break;
+          }
+          for (uint32_t k = 0; k < o.vertexCount; ++k) {
+            fromOutlines[s].vertices.push_back(Vertex{tree_.outlineVertices[o.firstVertex + k], {}, {}});
+          }
+        }
+        originals = fromOutlines;
+      }
+    }
     std::vector<const BuildPolygon*> original;
-    if (!options_.originals.empty()) {
-      ++report_.area.tested;
+    if (!originals.empty()) {
       original.assign(sourceCount, nullptr);
-      bool match = options_.originals.size() == sourceCount;
-      for (const BuildPolygon& polygon : options_.originals) {
+      bool match = originals.size() == sourceCount;
+      for (const BuildPolygon& polygon : originals) {
         if (!match) break;
         if (polygon.source >= sourceCount || original[polygon.source])
           match = false;
@@ -621,13 +717,13 @@ class Checker {
           original[polygon.source] = &polygon;
       }
       if (!match) {
-        add(ViolationKind::SourceCount, std::to_string(options_.originals.size()) +
+        add(ViolationKind::SourceCount, std::to_string(originals.size()) +
                                             " original polygons do not match the tree's " +
                                             std::to_string(sourceCount) + " source polygons one to one");
         original.clear();
       }
     }
-    report_.coverageChecked = !original.empty() || (sourceCount == 0 && !options_.originals.empty());
+    report_.coverageChecked = !original.empty() || (sourceCount == 0 && !originals.empty());
 
     std::vector<uint32_t> stamp(tree_.nodes.size(), kNoIndex);
     size_t k = 0;
@@ -672,8 +768,66 @@ class Checker {
           ++pathNodes;
         }
       }
+      checkGeometricOverlap(s, begin, k, items, projection);
       if (original.empty() || !complete) continue;
       checkArea(s, *original[s], projection, areaSum, roundingSum, std::max<uint32_t>(pathNodes, 1));
+    }
+  }
+
+  // Geometric overlap (docs/verify.md): the structural check proves that two fragments of
+  // one source lie within epsilon on opposite sides of a plane, which bounds their overlap
+  // only when that plane is not nearly parallel to the source's. So every two fragments of
+  // one source whose projected bounding boxes meet are clipped against each other, and an
+  // intersection larger than an epsilon-wide strip along the shorter boundary is an overlap.
+  template <typename Items>
+  void checkGeometricOverlap(uint32_t s, size_t begin, size_t end, const Items& items, const ProjectedArea& projection) {
+    if (end - begin < 2) return;
+    struct Piece {
+      uint32_t fragment;
+      std::vector<Point2> points;
+      double lo[2], hi[2];
+      double perimeter, magnitude;
+    };
+    std::vector<Piece> pieces;
+    for (size_t i = begin; i < end; ++i) {
+      const uint32_t f = items[i].fragment;
+      if (!fragmentOk_[f] || !allVerticesFinite(f)) continue;
+      Piece piece{f, {}, {HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}, 0.0, 0.0};
+      const std::span<const Vertex> vertices = verticesOf(f);
+      for (const Vertex& vertex : vertices) {
+        const Point2 point{vertex.position[projection.u], vertex.position[projection.v]};
+        piece.points.push_back(point);
+        piece.lo[0] = std::min(piece.lo[0], point.u), piece.hi[0] = std::max(piece.hi[0], point.u);
+        piece.lo[1] = std::min(piece.lo[1], point.v), piece.hi[1] = std::max(piece.hi[1], point.v);
+      }
+      projection.twice(vertices, piece.magnitude, piece.perimeter);
+      if (twiceArea2(piece.points) < 0.0) std::reverse(piece.points.begin(), piece.points.end());
+      pieces.push_back(std::move(piece));
+    }
+    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+      return a.lo[0] != b.lo[0] ? a.lo[0] < b.lo[0] : a.fragment < b.fragment;
+    });
+    for (size_t a = 0; a < pieces.size(); ++a) {
+      for (size_t b = a + 1; b < pieces.size() && pieces[b].lo[0] <= pieces[a].hi[0]; ++b) {
+        if (pieces[b].lo[1] > pieces[a].hi[1] || pieces[a].lo[1] > pieces[b].hi[1]) continue;
+        ++report_.overlap.tested;
+        const double twice = intersectionTwiceArea(pieces[a].points, pieces[b].points);
+        const double limit = 4.0 * 2.0 * epsilon_ * std::min(pieces[a].perimeter, pieces[b].perimeter) +
+                             0x1p-40 * (pieces[a].magnitude + pieces[b].magnitude);
+        if (twice > limit) {
+          Violation v;
+          v.kind = ViolationKind::Overlap;
+          v.node = owner_[pieces[a].fragment];
+          v.fragment = pieces[a].fragment;
+          v.otherFragment = pieces[b].fragment;
+          v.sourcePolygon = s;
+          v.value = 0.5 * twice;
+          v.limit = 0.5 * limit;
+          v.detail = "fragments " + std::to_string(pieces[a].fragment) + " and " + std::to_string(pieces[b].fragment) +
+                     " of one source polygon overlap by " + formatDouble(0.5 * twice) + " (projected area)";
+          add(std::move(v));
+        }
+      }
     }
   }
 
@@ -747,6 +901,8 @@ VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options) {
 }
 
 VerifyReport verifyCompiled(const Map& map, const Tree& tree, VerifyOptions options) {
+  // A tree from buildTree carries its prepared outlines: nothing to re-derive.
+  if (!tree.outlines.empty() || !options.originals.empty()) return verifyTree(tree, options);
   Diagnostics scratch;  // the compile already reported these warnings
   const PreparedInput input = prepareInput(map, scratch);
   options.originals = input.polygons;

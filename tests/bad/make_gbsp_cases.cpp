@@ -105,10 +105,10 @@ std::vector<Lump> splitLumps(const Bytes& file) {
 }
 
 // Lays the lumps out as the encoder does (8-byte aligned, checksums computed).
-Bytes joinLumps(const std::vector<Lump>& lumps) {
+Bytes joinLumps(const std::vector<Lump>& lumps, uint32_t version = gbsp::kGbspVersion) {
   Bytes out(kHeader + kEntry * lumps.size(), 0);
   std::memcpy(out.data(), "GBSP", 4);
-  putU32(out, 4, gbsp::kGbspVersion);
+  putU32(out, 4, version);
   putU32(out, 8, uint32_t(lumps.size()));
   for (size_t i = 0; i < lumps.size(); ++i) {
     out.resize((out.size() + 7) & ~size_t(7), 0);
@@ -211,7 +211,24 @@ int main(int argc, char** argv) {
       {"wrong_magic", withBytes(base, [](Bytes& b) { b[3] = 'X'; })},
       {"text_file", Bytes{'o', ' ', 'b', 'o', 'x', '\n', 'v', ' ', '0', ' ', '0', ' ', '0', '\n', 'v', ' ', '1'}},
       {"version_0", withBytes(base, [](Bytes& b) { putU32(b, 4, 0); })},
-      {"version_2", withBytes(base, [](Bytes& b) { putU32(b, 4, 2); })},
+      {"version_3", withBytes(base, [](Bytes& b) { putU32(b, 4, 3); })},
+      // Version 1 (no outlines, no brush contents) is still read; its lumps 10-12 are
+      // unknown to it, so a version 1 file carrying them keeps them as extra lumps.
+      {"valid_version_1", [&] {
+         std::vector<Lump> lumps = splitLumps(base);
+         std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 12; });
+         return joinLumps(lumps, 1);
+       }()},
+      {"outlines_count_mismatch", withLumps(base, [](std::vector<Lump>& l) {
+         Bytes& p = lumpOf(l, LumpType::Outlines).payload;
+         p.resize(p.size() - 8);
+       })},
+      {"outline_range_out_of_bounds", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Outlines).payload, 4, 0x7FFFFFFFu); })},
+      {"outline_vertex_nan", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::OutlineVertices).payload, 8, std::nan("")); })},
+      {"brush_contents_unknown", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::BrushContents).payload, 0, 99); })},
+      {"brush_contents_missing", withLumps(base, [](std::vector<Lump>& l) {
+         std::erase_if(l, [](const Lump& lump) { return lump.type == uint32_t(LumpType::BrushContents); });
+       })},
       {"too_many_lumps", withBytes(base, [](Bytes& b) { putU32(b, 8, 100000); })},
       {"no_lumps", withBytes(base, [](Bytes& b) { putU32(b, 8, 0); })},
       {"truncated_directory", Bytes(base.begin(), base.begin() + kHeader + kEntry * 3 + 5)},

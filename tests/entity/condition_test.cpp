@@ -86,6 +86,29 @@ TEST(compileCondition, reportsTheColumnOfSyntaxErrors) {
   EXPECT_EQ(compileFails(std::string(70, '!') + "a").column, 65u);
 }
 
+TEST(compileCondition, stopsAtTheInstructionLimitWhileParsing) {
+  std::string text = "n0";
+  for (int i = 1; i < 100000; ++i) text += " || n" + std::to_string(i);
+  std::vector<std::string> names;
+  std::vector<uint32_t> code;
+  ConditionError error;
+  EXPECT_FALSE(compileCondition(text, names, code, error));
+  EXPECT_NE(error.message.find("more than 4096 operations"), std::string::npos) << error.message;
+  EXPECT_LE(names.size(), size_t(kMaxConditionLength));  // stopped early: not all 100,000 names
+  EXPECT_GT(error.column, 1u);
+}
+
+TEST(compileCondition, sharesTheCallersNameIndex) {
+  std::vector<std::string> names;
+  std::unordered_map<std::string, uint32_t> index;
+  std::vector<uint32_t> first, second;
+  ConditionError error;
+  ASSERT_TRUE(compileCondition("a && b", names, index, first, error));
+  ASSERT_TRUE(compileCondition("b || c", names, index, second, error));
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(index.at("c"), 2u);
+}
+
 TEST(evaluateCondition, followsTheTruthTables) {
   for (bool a : {false, true}) {
     for (bool b : {false, true}) {

@@ -57,6 +57,39 @@ TEST(describePlugin, checksTheAbiVersionAndVersions) {
   EXPECT_THROW(describePlugin(info, "libp.so"), Error);
 }
 
+TEST(pluginInfoData, roundTripsThroughItsTextFormByteForByte) {
+  GbspClassInfo classes[1] = {{"Lamp", "A\nlamp", "", GBSP_SUPER_ENTITY, 3, nullptr, nullptr, nullptr, nullptr}};
+  GbspPluginInfo info{GBSP_PLUGIN_ABI_VERSION, "P 12\n", "d", nullptr, 7, "PKG", 1, classes, nullptr};
+  const PluginInfoData data = pluginInfoData(info);
+  PluginInfoData back;
+  std::string problem;
+  ASSERT_TRUE(decodePluginInfoData(encodePluginInfoData(data), back, problem)) << problem;
+  EXPECT_EQ(back.title, "P 12\n");
+  EXPECT_EQ(back.classes.at(0).title, "A\nlamp");
+  EXPECT_EQ(describePlugin(back, "libp.so"), describePlugin(info, "libp.so"));
+  // Truncated, or with a trailing byte: refused.
+  const std::string text = encodePluginInfoData(data);
+  EXPECT_FALSE(decodePluginInfoData(text.substr(0, text.size() - 1), back, problem));
+  EXPECT_FALSE(decodePluginInfoData(text + "x", back, problem));
+  EXPECT_FALSE(decodePluginInfoData("", back, problem));
+}
+
+TEST(describePlugin, rejectsStringsThatAreNotUtf8) {
+  GbspClassInfo classes[1] = {{"Lamp", "", "", GBSP_SUPER_ENTITY, 1, nullptr, nullptr, nullptr, nullptr}};
+  GbspPluginInfo info{GBSP_PLUGIN_ABI_VERSION, "Caf\xc3\xa9", nullptr, nullptr, 1, nullptr, 1, classes, nullptr};
+  EXPECT_NO_THROW(describePlugin(info, "libp.so"));
+  for (const char* bad : {"\x80", "\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
+    classes[0].class_name = bad;
+    try {
+      describePlugin(info, "libp.so");
+      ADD_FAILURE() << "accepted a class name that is not UTF-8";
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find("/classes/0/class_name: the string is not valid UTF-8"), std::string::npos)
+          << error.what();
+    }
+  }
+}
+
 TEST(PluginManager, loadsTheMapsPluginsFromAFolderAndCreatesClassesByName) {
   EntityLump lump;
   lump.plugins.push_back(readPluginLibrary(GBSP_KNIGHTS_PLUGIN));

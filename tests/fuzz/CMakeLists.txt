@@ -3,7 +3,7 @@
 #    seed corpus and the inputs that once crashed it (tests/fuzz/crashes/), as ctest tests;
 #  - libFuzzer executables, built only with GBSP_FUZZ=ON and clang (the root CMakeLists.txt
 #    then instruments everything with -fsanitize=fuzzer-no-link,address,undefined).
-set(GBSP_FUZZ_TARGETS obj gbsp)
+set(GBSP_FUZZ_TARGETS obj gbsp map)
 
 foreach(target ${GBSP_FUZZ_TARGETS})
   add_executable(fuzz_${target}_replay fuzz_${target}.cpp replay_main.cpp)

@@ -12,7 +12,7 @@ work=$(mktemp -d)
 crashes=${3:-$work/crashes}
 mkdir -p "$crashes"
 status=0
-for target in obj gbsp; do
+for target in obj gbsp map; do
   corpus="$work/corpus_$target"
   mkdir -p "$corpus"
   cp "$here/corpus/$target"/* "$corpus"/

@@ -126,8 +126,55 @@ TEST(gbspFormat, rejectsWrongMagicAndVersionWithAMessage) {
   magic[0] = 'X';
   EXPECT_NE(decodeGbsp(magic, file).message.find("magic"), std::string::npos);
   std::vector<uint8_t> version = bytes;
-  version[4] = 2;
-  EXPECT_NE(decodeGbsp(version, file).message.find("version 2"), std::string::npos);
+  version[4] = 3;
+  EXPECT_NE(decodeGbsp(version, file).message.find("version 3"), std::string::npos);
+}
+
+// Version 2 keeps each source polygon's outline and each brush's contents; they round-trip,
+// and a version 1 file (no such lumps) still decodes, without them.
+TEST(gbspFormat, version2KeepsOutlinesAndContentsAndVersion1StillReads) {
+  Tree tree = hallTree();
+  ASSERT_EQ(tree.outlines.size(), tree.sourcePolygons.size());
+  ASSERT_FALSE(tree.outlineVertices.empty());
+  tree.brushes[0].contents = 2;
+  const std::vector<uint8_t> bytes = encodeGbsp(tree);
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(bytes, file).ok);
+  EXPECT_EQ(file.version, 2u);
+  EXPECT_EQ(file.tree.outlineVertices, tree.outlineVertices);
+  ASSERT_EQ(file.tree.outlines.size(), tree.outlines.size());
+  for (size_t i = 0; i < tree.outlines.size(); ++i) {
+    EXPECT_EQ(file.tree.outlines[i].firstVertex, tree.outlines[i].firstVertex);
+    EXPECT_EQ(file.tree.outlines[i].vertexCount, tree.outlines[i].vertexCount);
+  }
+  EXPECT_EQ(file.tree.brushes[0].contents, 2u);
+
+  // The same tree as version 1 would have written it: drop lumps 10-12, say version 1.
+  Tree old = tree;
+  old.outlines.clear();
+  old.outlineVertices.clear();
+  std::vector<uint8_t> v1 = encodeGbsp(old);
+  const uint32_t count = v1[8];
+  std::vector<uint8_t> directory;
+  uint32_t kept = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint8_t* entry = v1.data() + 16 + 32 * i;
+    if (entry[0] >= 10 && entry[0] <= 12) continue;
+    directory.insert(directory.end(), entry, entry + 32);
+    ++kept;
+  }
+  // Keep the payloads where they are; the directory shrinks in place and the gap is unused.
+  std::copy(directory.begin(), directory.end(), v1.begin() + 16);
+  std::fill(v1.begin() + 16 + directory.size(), v1.begin() + 16 + 32 * count, uint8_t(0));
+  v1[4] = 1;
+  v1[8] = uint8_t(kept);
+  GbspFile oldFile;
+  const DecodeStatus status = decodeGbsp(v1, oldFile);
+  ASSERT_TRUE(status.ok) << status.message;
+  EXPECT_EQ(oldFile.version, 1u);
+  EXPECT_TRUE(oldFile.tree.outlines.empty());
+  EXPECT_EQ(oldFile.tree.brushes[0].contents, 0u);
+  EXPECT_EQ(oldFile.tree.fragments.size(), tree.fragments.size());
 }
 
 TEST(crc32, matchesTheStandardCheckValue) {

@@ -1,6 +1,9 @@
 // Polygon classification and splitting (lib/geom/polygon.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "geom/polygon.h"
 
 namespace gbsp {
@@ -65,6 +68,74 @@ TEST(splitPolygon, verticesOnThePlaneGoToBothParts) {
   const SplitResult parts = splitPolygon(square, Plane{{1, 0, 0}, 0.0}, 1e-9);
   EXPECT_EQ(parts.back.size(), 4u);
   EXPECT_EQ(parts.front.size(), 4u);
+}
+
+// Area of a part projected on z (counter-clockwise positive) and whether every vertex of it
+// lies within epsilon on its side.
+double areaZ(const std::vector<Vertex>& polygon) {
+  double sum = 0.0;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i].position;
+    const Vec3& b = polygon[(i + 1) % polygon.size()].position;
+    sum += a.x * b.y - a.y * b.x;
+  }
+  return 0.5 * sum;
+}
+
+bool allOnSide(const std::vector<Vertex>& part, const Plane& plane, double epsilon, bool front) {
+  for (const Vertex& v : part) {
+    const double s = plane.signedDistance(v.position);
+    if (front ? s < -epsilon : s > epsilon) return false;
+  }
+  return true;
+}
+
+// The reduced failure: a plane 1e-7 rad from a 16-gon, so that its band of epsilon holds
+// several vertices on each side of the cut. The seed's rule (every ON vertex to both parts)
+// makes the parts overlap; the parts must tile the polygon.
+TEST(splitPolygon, nearlyParallelPlaneGivesPartsThatTileThePolygon) {
+  std::vector<Vertex> polygon;
+  for (int i = 0; i < 16; ++i) {
+    const double a = 2 * M_PI * i / 16 + 0.1;
+    polygon.push_back(vertex(10 * std::cos(a), 10 * std::sin(a), 0, 0, 0));
+  }
+  const double tilt = 1e-7, epsilon = 4e-7;  // band: |x| < 4 units
+  const double len = std::sqrt(1 + tilt * tilt);
+  const Plane plane{{tilt / len, 0, 1 / len}, 0.0};
+  const SplitResult parts = splitPolygon(polygon, plane, epsilon);
+  ASSERT_FALSE(parts.back.empty());
+  ASSERT_FALSE(parts.front.empty());
+  EXPECT_TRUE(parts.moreBack.empty() && parts.moreFront.empty());
+  EXPECT_NEAR(areaZ(parts.back) + areaZ(parts.front), areaZ(polygon), 1e-9);
+  EXPECT_TRUE(allOnSide(parts.back, plane, epsilon, false));
+  EXPECT_TRUE(allOnSide(parts.front, plane, epsilon, true));
+  // Exactly two vertices are shared (the chord's ends), none of them far into either side.
+  size_t shared = 0;
+  for (const Vertex& v : parts.back) shared += std::count(parts.front.begin(), parts.front.end(), v);
+  EXPECT_EQ(shared, 2u);
+}
+
+// Sides that alternate (a non-planar polygon against a plane it nearly contains): the
+// projected distances decide, or the fan does; either way the parts tile the polygon.
+TEST(splitPolygon, alternatingSidesStillTile) {
+  const double epsilon = 1e-9;
+  std::vector<Vertex> polygon = {vertex(-1, -1, 3e-9, 0, 0), vertex(1, -1, -3e-9, 0, 0), vertex(1, 1, 3e-9, 0, 0),
+                                 vertex(-1, 1, -3e-9, 0, 0)};
+  const Plane plane{{0, 0, 1}, 0.0};
+  const SplitResult parts = splitPolygon(polygon, plane, epsilon);
+  EXPECT_EQ(parts.reclassified, 1u);
+  double total = areaZ(parts.back) + areaZ(parts.front);
+  for (const auto& part : parts.moreBack) {
+    total += areaZ(part);
+    EXPECT_TRUE(allOnSide(part, plane, epsilon, false));
+  }
+  for (const auto& part : parts.moreFront) {
+    total += areaZ(part);
+    EXPECT_TRUE(allOnSide(part, plane, epsilon, true));
+  }
+  EXPECT_NEAR(total, areaZ(polygon), 1e-12);
+  EXPECT_TRUE(allOnSide(parts.back, plane, epsilon, false));
+  EXPECT_TRUE(allOnSide(parts.front, plane, epsilon, true));
 }
 
 TEST(classifyPolygon, reportsAllFourCases) {

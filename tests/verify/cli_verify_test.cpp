@@ -52,8 +52,9 @@ TEST(verifyCli, bspcVerifiesBeforeWriting) {
   const ToolRun info = runTool(std::string(BSPINFO_PATH) + " --verify " + out.string());
   EXPECT_EQ(info.exitCode, 0) << info.output;
   EXPECT_NE(info.output.find("side of ancestors"), std::string::npos) << info.output;
-  EXPECT_NE(info.output.find("not run"), std::string::npos) << "a file alone cannot give the area check\n"
-                                                            << info.output;
+  // A version 2 file keeps the outlines: the area check runs from the file as well.
+  EXPECT_EQ(info.output.find("not run"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("area coverage"), std::string::npos) << info.output;
   std::filesystem::remove_all(out.parent_path());
 }
 
@@ -73,10 +74,37 @@ TEST(verifyCli, bspinfoReportsViolationsWithExitCode4) {
   EXPECT_EQ(text.exitCode, 4) << text.output;
   EXPECT_NE(text.output.find("violation wrong-side node"), std::string::npos) << text.output;
   EXPECT_NE(text.output.find("float"), std::string::npos);
+  EXPECT_NE(text.output.find("bspinfo: error: "), std::string::npos) << "every non-zero exit prints an error line\n"
+                                                                     << text.output;
   const ToolRun json = runTool(std::string(BSPINFO_PATH) + " --verify --json " + bad.string());
   EXPECT_EQ(json.exitCode, 4) << json.output;
   EXPECT_NE(json.output.find("\"kind\": \"wrong-side\""), std::string::npos) << json.output;
   EXPECT_NE(json.output.find("\"ok\": false"), std::string::npos) << json.output;
+  std::filesystem::remove_all(bad.parent_path());
+}
+
+// A planted overlap (one fragment stored twice): the oracle on the tree in memory, as bspc
+// --verify runs it, and bspinfo --verify on the written file report the same violations,
+// the area check included.
+TEST(verifyCli, bspinfoRunsTheAreaCheckFromTheFile) {
+  verifytest::Compiled compiled = verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj");
+  Tree& tree = compiled.tree;
+  const Fragment copy = tree.fragments[0];
+  Node& owner = tree.nodes[copy.node];
+  ++owner.sameCount;  // fragment 0 is the first of its node's same-facing part
+  tree.fragments.insert(tree.fragments.begin() + 1, copy);
+  for (uint32_t x = 0; x < tree.nodes.size(); ++x) {
+    if (x != copy.node && tree.nodes[x].firstFragment > 0) ++tree.nodes[x].firstFragment;
+  }
+  const VerifyReport inMemory = verifyTree(tree);
+  ASSERT_EQ(verifytest::count(inMemory, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(inMemory);
+  const std::filesystem::path bad = scratchDir() / "overlap.gbsp";
+  writeFileAtomically(bad.string(), encodeGbsp(tree));
+  const ToolRun text = runTool(std::string(BSPINFO_PATH) + " --verify " + bad.string());
+  EXPECT_EQ(text.exitCode, 4) << text.output;
+  EXPECT_NE(text.output.find("violation area-mismatch"), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find(std::to_string(inMemory.totalViolations) + " violations"), std::string::npos)
+      << text.output;
   std::filesystem::remove_all(bad.parent_path());
 }
 

@@ -145,7 +145,13 @@ TEST(verifyFaults, droppedFragmentBreaksCoverage) {
   EXPECT_EQ(report.violations.back().sourcePolygon, source);
   EXPECT_EQ(report.totalViolations,
             count(report, ViolationKind::AreaMismatch) + count(report, ViolationKind::SplitterMissing));
-  // From the file alone the area check cannot run; the rest of the tree is still valid.
+  // The tree keeps its outlines (so does a version 2 file): the oracle alone finds it too.
+  const VerifyReport fileOnly = verifyTree(tree);
+  EXPECT_TRUE(fileOnly.coverageChecked);
+  EXPECT_EQ(count(fileOnly, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(fileOnly);
+  // Without outlines (a version 1 file) the area check cannot run.
+  tree.outlines.clear();
+  tree.outlineVertices.clear();
   EXPECT_FALSE(verifyTree(tree).coverageChecked);
 }
 
@@ -153,12 +159,68 @@ TEST(verifyFaults, duplicatedFragmentOverlaps) {
   verifytest::Compiled compiled = hall();
   Tree& tree = compiled.tree;
   duplicateFragment(tree, 0);
-  const VerifyReport fileOnly = verifyTree(tree);
-  EXPECT_EQ(count(fileOnly, ViolationKind::Overlap), 1u) << formatVerifyReport(fileOnly);
-  EXPECT_EQ(fileOnly.totalViolations, 1u) << formatVerifyReport(fileOnly);
-  const VerifyReport withOriginals = verifyCompiled(compiled.map, tree);
-  EXPECT_EQ(count(withOriginals, ViolationKind::Overlap), 1u);
-  EXPECT_EQ(count(withOriginals, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(withOriginals);
+  // Caught twice as an overlap (both at one node; and their projections coincide) and once
+  // as too much area.
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_EQ(count(report, ViolationKind::Overlap), 2u) << formatVerifyReport(report);
+  EXPECT_EQ(count(report, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(report);
+  EXPECT_EQ(report.totalViolations, 3u) << formatVerifyReport(report);
+}
+
+// The failure the geometric overlap check exists for: two fragments of one source on
+// opposite sides of a nearly parallel plane, each within epsilon of its side, overlapping
+// by a large area; and an overlap hidden by a gap of the same area, which the area sum
+// cannot see. A hand-made tree: a 10 × 10 square at z = 0, a node plane tilted by 5e-10 rad
+// (its band of epsilon is a strip 4 units wide across the square), the square's two
+// fragments both covering that strip.
+TEST(verifyFaults, overlapAcrossANearlyParallelPlaneIsCaught) {
+  auto makeTree = [](bool hideBehindGap) {
+    Tree tree;
+    tree.epsilon = 1e-9;
+    const double tilt = 0.5e-9;
+    tree.planes.push_back(Plane{{0, 0, 1}, 0});  // the source's own plane
+    const double len = std::sqrt(1 + tilt * tilt);
+    tree.planes.push_back(Plane{{tilt / len, 0, 1 / len}, 5 * tilt / len});  // z = tilt·(5 − x)
+    // Root: the square's plane is not a node plane here, so a splitter-missing violation
+    // would mask nothing: node 0 holds a fragment of another source on the tilted plane.
+    tree.nodes.push_back(Node{1, 1, 2, 0, 1, 0});
+    tree.nodes.push_back(Node{0, kNoNode, kNoNode, 1, 1, 0});  // back child: on z = 0
+    tree.nodes.push_back(Node{0, kNoNode, kNoNode, 2, 1, 0});  // front child: on z = 0
+    auto quad = [&](double x0, double x1, double y0, double y1, double z) {
+      const uint32_t first = uint32_t(tree.vertices.size());
+      for (const Vec3& p : {Vec3{x0, y0, z}, Vec3{x1, y0, z}, Vec3{x1, y1, z}, Vec3{x0, y1, z}}) {
+        tree.vertices.push_back(Vertex{p, {}, {}});
+      }
+      return first;
+    };
+    // Fragment 0: the tilted source, at the root.
+    const double x = 5;
+    tree.fragments.push_back(Fragment{quad(4, 6, 20, 22, 0), 4, 1, 0});
+    // The square's pieces: back x ∈ [0, 6] (x ≥ 5 lies within 1e-9 in front), front [4, 10];
+    // with the gap, the front piece stops short at y = 8 so that the sum is right.
+    tree.fragments.push_back(Fragment{quad(0, x + 1, 0, 10, 0), 4, 0, 1});
+    tree.fragments.push_back(Fragment{quad(x - 1, 10, 0, hideBehindGap ? 10 - 20.0 / 6 : 10, 0), 4, 0, 2});
+    // Source 1 (the tilted face) has its own plane index 1 and is the root's splitter.
+    tree.sourcePolygons = {SourcePolygon{0, kNoMaterial, 0, 0}, SourcePolygon{0, kNoMaterial, 1, 0}};
+    tree.brushes = {BrushRecord{"square", 0, 2, 1}};
+    tree.outlines = {Outline{0, 4}, Outline{4, 4}};
+    tree.outlineVertices = {Vec3{0, 0, 0}, Vec3{10, 0, 0}, Vec3{10, 10, 0}, Vec3{0, 10, 0},
+                            Vec3{4, 20, 0}, Vec3{6, 20, 0}, Vec3{6, 22, 0}, Vec3{4, 22, 0}};
+    // Put the tilted fragment's vertices on its plane.
+    for (uint32_t k = 0; k < 4; ++k) {
+      Vec3& p = tree.vertices[k].position;
+      p.z = tilt * (5 - p.x);
+      tree.outlineVertices[4 + k].z = p.z;
+    }
+    return tree;
+  };
+  const VerifyReport overlap = verifyTree(makeTree(false));
+  EXPECT_EQ(count(overlap, ViolationKind::Overlap), 1u) << formatVerifyReport(overlap);
+  EXPECT_EQ(count(overlap, ViolationKind::AreaMismatch), 1u) << formatVerifyReport(overlap);
+  const VerifyReport hidden = verifyTree(makeTree(true));
+  EXPECT_EQ(count(hidden, ViolationKind::AreaMismatch), 0u) << formatVerifyReport(hidden);
+  EXPECT_EQ(count(hidden, ViolationKind::Overlap), 1u) << formatVerifyReport(hidden);
+  EXPECT_EQ(count(hidden, ViolationKind::WrongSide), 0u) << formatVerifyReport(hidden);
 }
 
 TEST(verifyFaults, reversedFragmentWinding) {
@@ -271,6 +333,29 @@ TEST(verifyFaults, storedViolationsAreCappedButAllCounted) {
   uint64_t sum = 0;
   for (uint64_t k : report.violationsByKind) sum += k;
   EXPECT_EQ(sum, report.totalViolations);
+}
+
+}  // namespace
+}  // namespace gbsp
+
+namespace gbsp {
+namespace {
+
+// The oracle does not trust the file's epsilon: a vertex moved by 1e6 with the declared
+// epsilon raised to 1e300 to hide it is still caught.
+TEST(verifyFaults, declaredEpsilonIsBoundedByTheCoordinates) {
+  verifytest::Compiled compiled = verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj");
+  Tree& tree = compiled.tree;
+  const Vec3 normal = tree.planes[tree.nodes[tree.fragments[0].node].plane].normal;
+  Vec3& moved = tree.vertices[tree.fragments[0].firstVertex].position;
+  moved = moved + normal * 1e6;
+  tree.epsilon = 1e300;
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_EQ(verifytest::count(report, ViolationKind::BadEpsilon), 1u) << formatVerifyReport(report);
+  EXPECT_GT(verifytest::count(report, ViolationKind::OffPlane), 0u) << formatVerifyReport(report);
+  // The legitimate values pass: the tree's own epsilon and the float32 one of its extent.
+  compiled = verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj");
+  EXPECT_TRUE(verifyTree(compiled.tree).ok());
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ void expectClean(const std::string& path) {
   // than one node) against ancestors; every source polygon's area compared.
   EXPECT_GT(report.onPlane.tested, 3 * compiled.tree.fragments.size() - 1);
   EXPECT_GT(report.sides.tested, 0u);
-  EXPECT_EQ(report.area.tested, compiled.tree.sourcePolygons.size() + 1);  // + the match check
+  EXPECT_EQ(report.area.tested, compiled.tree.sourcePolygons.size());  // one test per source polygon
   EXPECT_EQ(report.splitter.tested, compiled.tree.nodes.size());
 }
 

@@ -5,13 +5,23 @@
 
 #include <sys/resource.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include "bsp/compile.h"
+#include "common/outputs.h"
 #include "common/pipeline.h"
+#include "common/plugin_probe.h"
+#include "common/process.h"
 #include "entity/entity_lump.h"
 #include "entity/manifest.h"
 #include "entity/plugin.h"
@@ -78,7 +88,7 @@ EntityResult compileMapEntities(const Options& options, const Map& map, Diagnost
   }
   if (options.mapEntities) sources.map = &map;
   for (const std::string& plugin : options.plugins) {
-    sources.plugins.push_back({plugin, entity::readPluginLibrary(plugin)});
+    sources.plugins.push_back({plugin, probePluginLibrary(plugin)});  // in a child process
   }
   entity::ManifestOptions manifestOptions;
   manifestOptions.allowUnknownClasses = options.allowUnknownClasses;
@@ -102,6 +112,46 @@ std::vector<std::pair<std::string, std::string>> provenanceEntries(const Options
           {"score-sample", std::to_string(options.scoreSample)},
           {"merge", options.merge ? "on" : "off"},
           {"scene", std::to_string(options.scene)}};
+}
+
+// The .gbsp encoder's byte sink over one of the run's temporary files.
+class WriterSink final : public ByteSink {
+ public:
+  explicit WriterSink(AtomicFileWriter& file) : file_(file) {}
+  void append(std::span<const uint8_t> data) override { file_.append(data); }
+  void overwrite(uint64_t offset, std::span<const uint8_t> data) override { file_.overwrite(offset, data); }
+
+ private:
+  AtomicFileWriter& file_;
+};
+
+// The files this run writes, with the option that names each (for messages).
+std::vector<RolePath> outputPaths(const Options& options) {
+  std::vector<RolePath> outputs{{"output (-o)", options.output}};
+  if (!options.statsJson.empty()) outputs.push_back({"statistics file (--stats-json)", options.statsJson});
+  if (options.depfile) outputs.push_back({"depfile (-MD/-MF)", depfilePath(options.output, options.depfileOut)});
+  return outputs;
+}
+
+// The files this run reads, as far as they are known before reading the map (glTF external
+// buffers are added once the map is read).
+std::vector<RolePath> inputPaths(const Options& options) {
+  std::vector<RolePath> inputs{{"input", options.input}};
+  if (!options.entities.empty()) {
+    inputs.push_back({"entity manifest (--entities)", options.entities});
+  } else {
+    inputs.push_back({"entity manifest", entity::defaultManifestPath(options.input)});
+  }
+  for (const std::string& plugin : options.plugins) inputs.push_back({"plugin (--plugin)", plugin});
+  return inputs;
+}
+
+// An output that is an input or another output: a usage error (exit 2), before any work.
+bool reportPathCollision(const std::vector<RolePath>& inputs, const Options& options) {
+  const std::optional<std::string> collision = findPathCollision(inputs, outputPaths(options));
+  if (!collision) return false;
+  printStderr("bspc: error: {}\nRun with --help for more information.\n", *collision);
+  return true;
 }
 
 std::string defaultOutput(const std::string& input) {
@@ -146,7 +196,7 @@ int compile(const Options& options) {
   const bool hasBrushes = !map.brushes.empty();
   const double mergeSeconds = secondsSince(start);
   if (options.merge && mergeReport.inputTriangles > 0 && !options.quiet) {
-    fmt::print(stderr, "bspc: merged {} input triangles into {} polygons ({} other faces kept)\n",
+    printStderr("bspc: merged {} input triangles into {} polygons ({} other faces kept)\n",
                mergeReport.inputTriangles, mergeReport.mergedPolygons, mergeReport.otherFaces);
   }
   const EntityResult entities = compileMapEntities(options, map, diagnostics);
@@ -180,7 +230,7 @@ int compile(const Options& options) {
   progress.finish();
   printDiagnostics("bspc", diagnostics);
   if (options.werror && diagnostics.warningCount() > 0) {
-    fmt::print(stderr, "bspc: error: {} warning(s) treated as errors (--werror); {} not written\n",
+    printStderr("bspc: error: {} warning(s) treated as errors (--werror); {} not written\n",
                diagnostics.warningCount(), options.output);
     return kExitBadInput;
   }
@@ -197,12 +247,12 @@ int compile(const Options& options) {
     verifyReport = verifyCompiled(map, result.tree);
     verifySeconds = secondsSince(start);
     if (!verifyReport.ok()) {
-      fmt::print(stderr, "{}", formatVerifyReport(verifyReport, "bspc: verify: "));
-      fmt::print(stderr, "bspc: error: the exact oracle found {} violation(s); {} not written\n",
+      printStderr("{}", formatVerifyReport(verifyReport, "bspc: verify: "));
+      printStderr("bspc: error: the exact oracle found {} violation(s); {} not written\n",
                  verifyReport.totalViolations, options.output);
       return kExitVerifyFailed;
     }
-    if (!options.quiet) fmt::print(stderr, "{}", formatVerifyReport(verifyReport, "bspc: verify: "));
+    if (!options.quiet) printStderr("{}", formatVerifyReport(verifyReport, "bspc: verify: "));
   }
 
   std::vector<ExtraLump> extraLumps;
@@ -210,8 +260,17 @@ int compile(const Options& options) {
     extraLumps.push_back({static_cast<uint32_t>(LumpType::Entities), 1, entity::encodeEntityLump(entities.lump)});
   }
   if (options.provenance) extraLumps.push_back(provenanceLump(provenanceEntries(options)));
+  std::vector<RolePath> readPaths = inputPaths(options);
+  for (const std::string& path : map.inputFiles) readPaths.push_back({"input", path});
+  if (reportPathCollision(readPaths, options)) return kExitUsage;
+  // Every output of the run is committed together or not at all (tools/common/outputs.h):
+  // the .gbsp, the statistics and the depfile each go to a temporary file first.
+  OutputSet outputs;
   start = std::chrono::steady_clock::now();
-  const uint64_t outputBytes = writeGbspFile(options.output, result.tree, extraLumps);  // encoded as written
+  AtomicFileWriter& gbspFile = outputs.create(options.output);
+  WriterSink gbspSink(gbspFile);
+  const uint64_t outputBytes = encodeGbsp(result.tree, extraLumps, gbspSink);  // encoded as written
+  gbspFile.finish();
   const double writeSeconds = secondsSince(start);
   if (!options.statsJson.empty()) {
     // Timings, counts and peak memory of this run (docs/cli.md); not part of the output.
@@ -248,17 +307,18 @@ int compile(const Options& options) {
     }
     stats["cpuSeconds"] = {{"prepareAndBuild", compileCpuSeconds}, {"total", cpuSeconds()}};
     stats["peakMemoryMiB"] = peakMemoryMiB();
-    writeFileAtomically(options.statsJson, stats.dump(2) + "\n");
+    outputs.add(options.statsJson, stats.dump(2) + "\n");
   }
   if (options.depfile) {
     std::vector<std::string> inputs = map.inputFiles;
     if (inputs.empty()) inputs.push_back(options.input);
     if (!entities.manifestPath.empty()) inputs.push_back(entities.manifestPath);
     for (const std::string& plugin : options.plugins) inputs.push_back(plugin);
-    writeDepfile(depfilePath(options.output, options.depfileOut), options.output, inputs);
+    outputs.add(depfilePath(options.output, options.depfileOut), formatDepfile(options.output, inputs));
   }
+  outputs.commit();
   if (!options.quiet) {
-    fmt::print(stderr, "bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}\n", options.input,
+    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}\n", options.input,
                options.output, result.tree.brushes.size(), result.tree.sourcePolygons.size(),
                result.tree.fragments.size(), result.tree.nodes.size(), result.build.maxDepth);
   }
@@ -267,15 +327,33 @@ int compile(const Options& options) {
 
 }  // namespace
 
+// A finite number >= 0 (CLI::NonNegativeNumber lets "nan" through: every comparison with NaN
+// is false).
+const CLI::Validator kFiniteNonNegative(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      errno = 0;
+      const double value = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) || errno == ERANGE) {
+        return "'" + text + "' is not a finite number";
+      }
+      if (value < 0.0) return "'" + text + "' is negative (expected a number >= 0)";
+      return "";
+    },
+    "NONNEGATIVE");
+
 int main(int argc, char** argv) {
+  prepareProcess();
+  // The plugin probe (tools/common/plugin_probe.h): this program run again by itself.
+  if (argc == 3 && std::string_view(argv[1]) == kProbePluginArgument) return runPluginProbe(argv[2]);
   Options options;
   CLI::App app{"bspc: compile brushes into an autopartitioned BSP (.gbsp)", "bspc"};
   app.option_defaults()->always_capture_default();
   app.footer(kExitCodeHelp);
   app.set_version_flag("--version", std::string("bspc (gbsp) ") + GBSP_VERSION);
-  app.add_option("input", options.input, "map to compile (.obj, .gltf or .glb)")->required();
+  app.add_option("input", options.input, "map to compile (.obj, .gltf, .glb or .map)")->required();
   app.add_option("--scene", options.scene, "glTF: the scene to read (default: the file's default scene)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegative);
   app.add_flag("!--no-merge", options.merge,
                "keep input triangles as they are (default: merge coplanar adjacent triangles of a brush)");
   app.add_option("-o,--output", options.output, "output .gbsp file (default: the input's name with .gbsp)");
@@ -285,17 +363,17 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sampled", "exhaustive", "first"}))
       ->envname("GBSP_CHOOSER");
   app.add_option("--split-weight", options.splitWeight, "weight W of each split polygon in the score (default 3)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegative)
       ->envname("GBSP_SPLIT_WEIGHT");
   app.add_option("--balance-weight", options.balanceWeight, "weight of |back - front| in the score (default 1)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kFiniteNonNegative)
       ->envname("GBSP_BALANCE_WEIGHT");
   app.add_option("--coplanar-weight", options.coplanarWeight,
                  "reward per polygon lying on the candidate plane, subtracted from the score (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegative);
   app.add_option("--axial-bonus", options.axialBonus,
                  "bonus subtracted from the score of axis-aligned planes (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kFiniteNonNegative);
   app.add_option("--candidates", options.candidates, "sampled chooser: planes scored at a large node (K, default 64)")
       ->check(CLI::Range(1u, 1000000u));
   app.add_option("--exhaustive-below", options.exhaustiveBelow,
@@ -334,8 +412,24 @@ int main(int argc, char** argv) {
     const int code = app.exit(error);
     return code == 0 ? kExitSuccess : kExitUsage;
   }
+  for (const char* name : {"--output", "--MF", "--stats-json", "--entities", "--plugin"}) {
+    const CLI::Option* option = app.get_option(name);
+    for (const std::string& value : option->results()) {
+      if (value.empty()) {
+        printStderr("bspc: error: {}: the path is empty\nRun with --help for more information.\n", name);
+        return kExitUsage;
+      }
+    }
+  }
   if (!options.depfileOut.empty()) options.depfile = true;
   if (options.verbose) printEffectiveOptions("bspc", app, int(argumentPointers.size()), argumentPointers.data());
   if (options.output.empty()) options.output = defaultOutput(options.input);
+  if (reportPathCollision(inputPaths(options), options)) return kExitUsage;
+  // More threads than cores: raise TBB's process-wide limit for this run (the library never
+  // changes it; without this the build would use at most one thread per core).
+  std::optional<tbb::global_control> allowMoreThreads;
+  if (options.threads > unsigned(tbb::info::default_concurrency())) {
+    allowMoreThreads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  }
   return runGuarded("bspc", [&] { return compile(options); });
 }

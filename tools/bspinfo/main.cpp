@@ -4,17 +4,24 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
 #include <limits>
 #include <sstream>
 
 #include "bsp/stats.h"
 #include "bsp/traverse.h"
+#include "common/outputs.h"
 #include "common/pipeline.h"
+#include "common/process.h"
 #include "common/tool_common.h"
 #include "entity/canonical.h"
 #include "entity/entity_lump.h"
 #include "gbsp/gbsp_format.h"
+#include "map/contents.h"
 #include "io/file_io.h"
 #include "verify/verify.h"
 #include "viz/viz.h"
@@ -63,20 +70,15 @@ bool endsWith(const std::string& text, const std::string& suffix) {
 }
 
 // The picture and canonical outputs; returns true when one of them owns stdout.
-bool writeRequestedOutputs(const Options& options, const GbspFile& file) {
-  auto wrote = [&](const std::string& path) {
-    if (!options.quiet) fmt::print(stderr, "bspinfo: wrote {}\n", path);
-  };
+bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputSet& outputs) {
   if (!options.svg.empty()) {
     SvgOptions svgOptions;
     svgOptions.cutHeight = options.svgCut;
-    writeFileAtomically(options.svg, partitionSvg(file.tree, svgOptions));
-    wrote(options.svg);
+    outputs.add(options.svg, partitionSvg(file.tree, svgOptions));
   }
   if (!options.gltf.empty()) {
     const GltfContainer container = endsWith(options.gltf, ".glb") ? GltfContainer::Binary : GltfContainer::Text;
-    writeFileAtomically(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION));
-    wrote(options.gltf);
+    outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION));
   }
   bool ownsStdout = false;
   if (!options.canonicalDump.empty()) {
@@ -85,9 +87,8 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file) {
       std::fwrite(bytes.data(), 1, bytes.size(), stdout);
       ownsStdout = true;
     } else {
-      writeFileAtomically(options.canonicalDump, bytes);
-      wrote(options.canonicalDump);
-    }
+      outputs.add(options.canonicalDump, bytes);
+      }
   }
   if (options.canonical) {
     fmt::print("{}  {}\n", sha256Hex(canonicalBytes(file)), options.input);
@@ -109,10 +110,19 @@ double round6(double v) {
 Vec3 parseEye(const std::string& text) {
   Vec3 eye;
   double* parts[3] = {&eye.x, &eye.y, &eye.z};
-  std::stringstream stream(text);
-  std::string item;
+  // Exactly three comma-separated numbers: "1,2,3," and "" are errors (getline would
+  // swallow a trailing empty field).
+  std::vector<std::string> items;
+  size_t from = 0;
+  for (;;) {
+    const size_t comma = text.find(',', from);
+    items.push_back(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (items.size() != 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers), found '" + text + "'");
   int count = 0;
-  while (std::getline(stream, item, ',')) {
+  for (const std::string& item : items) {
     if (count == 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers)");
     try {
       size_t used = 0;
@@ -152,6 +162,16 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
                        {"extra_fragments", b.extraFragments}});
   }
   j["most_split_brushes"] = brushes;
+  if (file.version >= 2) {  // a version 1 file does not record contents
+    ordered_json contents = ordered_json::array();
+    for (const TreeStats::ContentsCount& c : s.byContents) {
+      contents.push_back({{"contents", std::string(contentsName(c.contents))},
+                          {"brushes", c.brushes},
+                          {"polygons", c.polygons},
+                          {"fragments", c.fragments}});
+    }
+    j["by_contents"] = contents;
+  }
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back({{"type", l.type}, {"name", lumpName(l.type)}, {"count", l.size / l.elementSize}, {"bytes", l.size}});
@@ -190,6 +210,12 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
     fmt::print("most split brushes (extra fragments, polygons split)\n");
     for (const BrushSplits& b : s.mostSplitBrushes) {
       fmt::print("  {:>6}  {:>6}  {}\n", b.extraFragments, b.polygonsSplit, b.name);
+    }
+  }
+  if (file.version >= 2 && !s.byContents.empty()) {
+    fmt::print("by contents (brushes, polygons, fragments)\n");
+    for (const TreeStats::ContentsCount& c : s.byContents) {
+      fmt::print("  {:<8} {:>6}  {:>7}  {:>9}\n", contentsName(c.contents), c.brushes, c.polygons, c.fragments);
     }
   }
   fmt::print("lumps (type, name, count, bytes)\n");
@@ -260,6 +286,10 @@ int printEntities(const Options& options, const GbspFile& file) {
 // needs the original polygons, which a .gbsp file does not hold (docs/verify.md).
 int printVerify(const Options& options, const GbspFile& file) {
   const VerifyReport report = verifyTree(file.tree);
+  if (!report.ok()) {
+    // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
+    printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, report.totalViolations);
+  }
   if (!options.json) {
     fmt::print("{}", formatVerifyReport(report));
     return report.ok() ? kExitSuccess : kExitVerifyFailed;
@@ -315,9 +345,16 @@ int run(const Options& options) {
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
   if (options.verify) return printVerify(options, file);
   if (options.entities || !options.fsm.empty()) return printEntities(options, file);
-  const bool ownsStdout = writeRequestedOutputs(options, file);
+  // The files are written together: all committed, or none (tools/common/outputs.h).
+  OutputSet outputs;
+  const bool ownsStdout = writeRequestedOutputs(options, file, outputs);
   if (options.depfile) {
-    writeDepfile(depfilePath(options.outputs().front(), options.depfileOut), options.outputs().front(), {options.input});
+    outputs.add(depfilePath(options.outputs().front(), options.depfileOut),
+                formatDepfile(options.outputs().front(), {options.input}));
+  }
+  outputs.commit();
+  for (const std::string& path : options.outputs()) {
+    if (!options.quiet) printStderr("bspinfo: wrote {}\n", path);
   }
   if (!options.eye.empty()) {
     printDrawOrder(file, parseEye(options.eye), options.frontToBack, options.json);
@@ -330,9 +367,32 @@ int run(const Options& options) {
   return kExitSuccess;
 }
 
+[[noreturn]] void stdoutError(int error) {
+  throw Error(ErrorKind::Io, Diagnostic{Severity::Error, "standard output", 0, "",
+                                        std::string("cannot write: ") + std::strerror(error)});
+}
+
+// run(), then stdout flushed and checked: a write to stdout that failed (`>/dev/full`, a
+// closed stdout) is an I/O error (exit 5), never a silent success.
+int runChecked(const Options& options) {
+  int code = kExitSuccess;
+  try {
+    code = run(options);
+  } catch (const std::filesystem::filesystem_error&) {
+    throw;
+  } catch (const std::system_error& error) {  // fmt::print on stdout
+    if (!std::ferror(stdout)) throw;           // not a failed write to stdout
+    stdoutError(error.code().value());
+  }
+  errno = 0;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) stdoutError(errno != 0 ? errno : EIO);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  prepareProcess();
   Options options;
   CLI::App app{"bspinfo: statistics and drawing orders of a .gbsp file", "bspinfo"};
   app.option_defaults()->always_capture_default();
@@ -366,7 +426,12 @@ int main(int argc, char** argv) {
   for (const std::string& a : arguments) argumentPointers.push_back(a.c_str());
   try {
     app.parse(int(argumentPointers.size()), argumentPointers.data());
-    if (!options.eye.empty()) parseEye(options.eye);
+    if (app.count("--draw-order") > 0) parseEye(options.eye);
+    for (const char* name : {"--svg", "--export-gltf", "--canonical-dump", "--MF"}) {
+      for (const std::string& value : app.get_option(name)->results()) {
+        if (value.empty()) throw CLI::ValidationError(name, "the path is empty");
+      }
+    }
     if (!options.depfileOut.empty()) options.depfile = true;
     if (options.depfile && options.outputs().empty()) {
       throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf or --canonical-dump FILE)");
@@ -380,5 +445,21 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitSuccess : kExitUsage;
   }
   if (options.verbose) printEffectiveOptions("bspinfo", app, int(argumentPointers.size()), argumentPointers.data());
-  return runGuarded("bspinfo", [&] { return run(options); });
+  {
+    // An output that is the input or another output: a usage error, before any work.
+    std::vector<RolePath> outputs;
+    if (!options.svg.empty()) outputs.push_back({"picture (--svg)", options.svg});
+    if (!options.gltf.empty()) outputs.push_back({"glTF export (--export-gltf)", options.gltf});
+    if (!options.canonicalDump.empty() && options.canonicalDump != "-") {
+      outputs.push_back({"canonical dump (--canonical-dump)", options.canonicalDump});
+    }
+    if (options.depfile) {
+      outputs.push_back({"depfile (-MD/-MF)", depfilePath(options.outputs().front(), options.depfileOut)});
+    }
+    if (const auto collision = findPathCollision({{"input", options.input}}, outputs)) {
+      printStderr("bspinfo: error: {}\nRun with --help for more information.\n", *collision);
+      return kExitUsage;
+    }
+  }
+  return runGuarded("bspinfo", [&] { return runChecked(options); });
 }

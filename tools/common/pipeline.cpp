@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "common/process.h"
 #include "io/file_io.h"
 
 namespace gbsp::tools {
@@ -125,7 +126,7 @@ void Progress::run() {
   static constexpr const char* kSpinner = "|/-\\";
   for (unsigned tick = 0; tick == 0 || !stop_; ++tick) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    fmt::print(stderr, "\r\x1b[K{}: {} {} {:.1f} s", tool_, kSpinner[tick % 4], stage_, elapsed);
+    printStderr("\r\x1b[K{}: {} {} {:.1f} s", tool_, kSpinner[tick % 4], stage_, elapsed);
     std::fflush(stderr);
     drawn_ = true;
     wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; });
@@ -166,7 +167,7 @@ std::string joined(const std::vector<std::string>& values) {
 }  // namespace
 
 void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, const char* const* argv) {
-  fmt::print(stderr, "{}: effective options\n", tool);
+  printStderr("{}: effective options\n", tool);
   for (const CLI::Option* option : app.get_options()) {
     const std::string name = option->get_name(false, true);
     if (name == "--help" || name == "-h,--help" || name == "--version") continue;
@@ -191,7 +192,7 @@ void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, cons
       if (value.empty()) value = "(none)";
       source = "default";
     }
-    fmt::print(stderr, "  {:<24} {:<24} {}\n", label, value, source);
+    printStderr("  {:<24} {:<24} {}\n", label, value, source);
   }
 }
 

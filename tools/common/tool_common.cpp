@@ -1,10 +1,13 @@
 #include "common/tool_common.h"
 
 #include "common/pipeline.h"
+#include "common/process.h"
 
 #include <fmt/format.h>
 
 #include <charconv>
+#include <map>
+#include <vector>
 #include <cstdio>
 #include <exception>
 #include <new>
@@ -26,14 +29,58 @@ void printDiagnostic(const char* tool, const Diagnostic& diagnostic) {
   const char* label = warning ? "warning" : "error";
   // Bold magenta / bold red labels on a terminal, plain text otherwise or with NO_COLOR.
   if (stderrColor()) {
-    fmt::print(stderr, "{}: {}{}:\x1b[0m {}\n", tool, warning ? "\x1b[1;35m" : "\x1b[1;31m", label, diagnostic.format());
+    printStderr("{}: {}{}:\x1b[0m {}\n", tool, warning ? "\x1b[1;35m" : "\x1b[1;31m", label, diagnostic.format());
     return;
   }
-  fmt::print(stderr, "{}: {}: {}\n", tool, label, diagnostic.format());
+  printStderr("{}: {}: {}\n", tool, label, diagnostic.format());
 }
 
+namespace {
+
+// The kind of a warning: its message with every run of digits as '#' ("face 3 has 2
+// distinct vertices" and "face 9 has 1 distinct vertices" are one kind).
+std::string warningKind(const Diagnostic& diagnostic) {
+  std::string kind;
+  bool inDigits = false;
+  for (char c : diagnostic.message) {
+    const bool digit = c >= '0' && c <= '9';
+    if (digit && inDigits) continue;
+    kind += digit ? '#' : c;
+    inDigits = digit;
+  }
+  return kind;
+}
+
+}  // namespace
+
 void printDiagnostics(const char* tool, const Diagnostics& diagnostics) {
-  for (const Diagnostic& d : diagnostics.list()) printDiagnostic(tool, d);
+  // The first kMaxWarningsOfAKind warnings of each kind, then one line per kind with the rest
+  // counted: a small file with a million bad faces must not print a million lines. Errors
+  // are always printed.
+  struct Seen {
+    size_t count = 0;
+    std::string firstMessage;
+  };
+  std::map<std::string, Seen> kinds;
+  std::vector<std::string> order;
+  for (const Diagnostic& d : diagnostics.list()) {
+    if (d.severity != Severity::Warning) {
+      printDiagnostic(tool, d);
+      continue;
+    }
+    auto [it, inserted] = kinds.try_emplace(warningKind(d));
+    if (inserted) {
+      it->second.firstMessage = d.message;
+      order.push_back(it->first);
+    }
+    if (++it->second.count <= kMaxWarningsOfAKind) printDiagnostic(tool, d);
+  }
+  for (const std::string& kind : order) {
+    const Seen& seen = kinds[kind];
+    if (seen.count <= kMaxWarningsOfAKind) continue;
+    printStderr("{}: note: {} more warning(s) like \"{}\" not shown ({} of that kind in all)\n", tool,
+                seen.count - kMaxWarningsOfAKind, seen.firstMessage, seen.count);
+  }
 }
 
 int runGuarded(const char* tool, const std::function<int()>& body) {
@@ -43,10 +90,10 @@ int runGuarded(const char* tool, const std::function<int()>& body) {
     printDiagnostic(tool, error.diagnostic());
     return exitCodeFor(error.kind());
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "{}: error: out of memory\n", tool);
+    printStderr("{}: error: out of memory\n", tool);
     return kExitInternal;
   } catch (const std::exception& error) {
-    fmt::print(stderr, "{}: internal error: {}\n", tool, error.what());
+    printStderr("{}: internal error: {}\n", tool, error.what());
     return kExitInternal;
   }
 }

@@ -31,6 +31,9 @@ int exitCodeFor(ErrorKind kind);
 
 // Prints "tool: warning: ..." / "tool: error: ..." to stderr.
 void printDiagnostic(const char* tool, const Diagnostic& diagnostic);
+// At most kMaxWarningsOfAKind warnings of one kind (the same message but for its numbers)
+// are printed; a "note:" line then counts the rest. Errors are always printed.
+inline constexpr size_t kMaxWarningsOfAKind = 20;
 void printDiagnostics(const char* tool, const Diagnostics& diagnostics);
 
 // Runs `body`, turning gbsp::Error and other exceptions into a message and an exit code.

@@ -1,0 +1,83 @@
+// What a brush is made of: solid, a liquid, sky, or one of the editor brushes that are not
+// drawn (clip, trigger, hint, skip, origin). One rule decides it for every input format
+// (.map texture names and Quake 2 flags, OBJ `usemtl` names and groups, glTF material names
+// and node classnames), so the same level gives the same contents whatever it was saved as.
+// docs/quake-map.md has the table.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace gbsp {
+
+struct Brush;
+struct Map;
+
+// Stored as uint32_t in Brush::contents and BrushRecord::contents (and in the .gbsp). The
+// values are part of the file format: never renumber, only add.
+enum class Contents : uint32_t {
+  Empty = 0,
+  Solid = 1,
+  Water = 2,
+  Slime = 3,
+  Lava = 4,
+  Sky = 5,
+  Clip = 6,     // player/monster clip: blocks movement, never drawn
+  Trigger = 7,  // trigger_* volumes: never drawn
+  Hint = 8,     // splitting hints: never drawn
+  Skip = 9,     // faces that are skipped: never drawn
+  Origin = 10,  // the rotation origin of a brush entity: never drawn
+  Detail = 11,  // a solid brush of a func_detail* entity (solid, but seals nothing)
+};
+
+inline constexpr uint32_t kContentsCount = 12;
+
+// "empty", "solid", "water", ... (lower case, as in docs and JSON); "unknown" out of range.
+std::string_view contentsName(Contents contents);
+std::string_view contentsName(uint32_t contents);
+
+// The established Quake order: solid > sky > detail > lava > slime > water > clip > trigger >
+// hint > skip > origin > empty. A larger number wins where brushes of two kinds overlap.
+int contentsStrength(Contents contents);
+
+// Whether brushes of these contents are drawn (produce visible fragments): false for clip,
+// trigger, hint, skip, origin and empty.
+bool contentsVisible(Contents contents);
+
+// Quake 2 face flags (q_shared.h): CONTENTS_* and SURF_* bits used by the rule.
+inline constexpr uint32_t kQuake2ContentsSolid = 0x1, kQuake2ContentsWindow = 0x2, kQuake2ContentsAux = 0x4,
+                          kQuake2ContentsLava = 0x8, kQuake2ContentsSlime = 0x10, kQuake2ContentsWater = 0x20,
+                          kQuake2ContentsMist = 0x40, kQuake2ContentsPlayerClip = 0x10000,
+                          kQuake2ContentsMonsterClip = 0x20000, kQuake2ContentsOrigin = 0x1000000,
+                          kQuake2ContentsDetail = 0x8000000, kQuake2ContentsTrigger = 0x40000000;
+inline constexpr uint32_t kQuake2SurfaceSky = 0x4, kQuake2SurfaceHint = 0x100, kQuake2SurfaceSkip = 0x200;
+
+// One face's say in its brush's contents.
+struct FaceContentsSource {
+  std::string_view texture;  // the texture or material name (may be empty)
+  bool hasQuake2Flags = false;
+  uint32_t contentFlags = 0;
+  uint32_t surfaceFlags = 0;
+};
+
+// THE rule (docs/quake-map.md). Each face gives a kind: from its Quake 2 flags when it has
+// any the rule knows, else from its texture name (the part after the last '/', compared
+// case-insensitively): "origin" → origin; "clip" or a name ending in "clip" ("playerclip",
+// "monsterclip") → clip; "trigger", "hint", "skip" → themselves; a name starting with "sky"
+// → sky; a name starting with '*' → lava if it contains "lava", slime if it contains
+// "slime", else water (*04water1, *teleport); anything else → solid. The brush: origin if
+// any face is origin, else clip if any face is clip, else the strongest kind
+// (contentsStrength) among its faces that are not hint or skip, else hint if any face is
+// hint, else skip. Then its entity class: "trigger_*" makes it trigger (unless origin),
+// "func_detail*" turns solid into detail; every other class (worldspawn, func_group,
+// func_door, ...) keeps what the faces say. No faces: solid (trigger for trigger_*).
+Contents decideContents(std::span<const FaceContentsSource> faces, std::string_view classname);
+
+// The rule applied to a brush of a map: its faces' material names and .map texinfo flags,
+// and its classname, the first word of Brush::group (OBJ "g func_detail", glTF's node
+// classname, the .map entity's classname). An OBJ group word "special_<kind>" (clip,
+// trigger, hint, skip, origin) says the kind directly.
+Contents brushContents(const Map& map, const Brush& brush);
+
+}  // namespace gbsp

@@ -1,0 +1,53 @@
+// What the tools do to their own process, and the library never does (CONTRIBUTING.md):
+// the standard streams, signal dispositions, and printing that a full or closed stderr
+// cannot turn into a crash.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <csignal>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace gbsp::tools {
+
+// First thing in main: file descriptors 0, 1 and 2 that are closed (`2>&-`) are opened on
+// /dev/null (stdout read-only, so that writing to a closed stdout still fails and is
+// reported, never lands in a file the tool opens later); SIGXFSZ (a file size limit,
+// `ulimit -f`) is ignored, so that a write beyond the limit fails with EFBIG and is an I/O
+// error (exit 5, the temporary removed) instead of killing the process.
+void prepareProcess();
+
+// Writes `text` to stderr. A failure (`2>/dev/full`, a closed stderr) is ignored: a
+// diagnostic that cannot be shown must not turn a run into a crash; the exit code still tells
+// the outcome.
+void writeStderr(std::string_view text) noexcept;
+
+template <typename... Args>
+void printStderr(fmt::format_string<Args...> format, Args&&... args) {
+  writeStderr(fmt::format(format, std::forward<Args>(args)...));
+}
+
+// Holds back SIGINT, SIGTERM and SIGHUP for its lifetime, for the whole process (on whichever
+// thread they arrive): they are only recorded. On destruction the previous handlers come back
+// and the first recorded signal is raised again, so the process still ends as the user asked.
+// Signals the process ignores (nohup) stay ignored. Nested holds share the outermost one.
+class InterruptHold {
+ public:
+  InterruptHold();
+  ~InterruptHold();
+  InterruptHold(const InterruptHold&) = delete;
+  InterruptHold& operator=(const InterruptHold&) = delete;
+
+  // The signal recorded so far, 0 when none.
+  int pending() const;
+
+ private:
+  bool outermost_ = false;
+  static constexpr int kCount = 3;
+  struct sigaction previous_[kCount];
+  bool installed_[kCount] = {};
+};
+
+}  // namespace gbsp::tools
