@@ -144,5 +144,7 @@ endif()
 configure_file(${CMAKE_CURRENT_LIST_DIR}/gbsp.pc.in ${PROJECT_BINARY_DIR}/gbsp.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/gbsp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# The documentation the man pages point to.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/gbsp)
 install(FILES ${PROJECT_SOURCE_DIR}/man/bspc.1 ${PROJECT_SOURCE_DIR}/man/bspinfo.1
         DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

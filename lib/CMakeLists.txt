@@ -15,6 +15,8 @@ add_library(gbsp_core
   map/contents.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
+# The headers use C++20 (defaulted comparisons, std::span): every consumer needs it too.
+target_compile_features(gbsp_core PUBLIC cxx_std_20)
 target_include_directories(gbsp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)

@@ -32,22 +32,7 @@ std::string_view nextToken(std::string_view& rest) {
 
 // The token as it can be printed in a message: at most 40 characters, bytes outside
 // printable ASCII as \xNN.
-std::string printable(std::string_view token) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (size_t i = 0; i < token.size() && i < 40; ++i) {
-    const unsigned char c = static_cast<unsigned char>(token[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (token.size() > 40) out += "...";
-  return out;
-}
+std::string printable(std::string_view token) { return printableExcerpt(token); }
 
 bool isBlank(std::string_view text) {
   for (char c : text) {

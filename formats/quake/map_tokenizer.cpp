@@ -21,22 +21,7 @@ std::string hexByte(unsigned char c) {
 
 }  // namespace
 
-std::string printable(std::string_view text) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  for (size_t i = 0; i < text.size() && i < 40; ++i) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    }
-  }
-  if (text.size() > 40) out += "...";
-  return out;
-}
+std::string printable(std::string_view text) { return printableExcerpt(text); }
 
 std::string describe(const Token& token) {
   switch (token.kind) {

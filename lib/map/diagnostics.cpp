@@ -47,6 +47,23 @@ size_t Map::faceCount() const {
   return count;
 }
 
+std::string printableExcerpt(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < 40; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  if (text.size() > 40) out += "...";
+  return out;
+}
+
 bool hasFloat32RoundedCoordinates(const Map& map) {
   bool anyLowBits = false;
   for (const Brush& brush : map.brushes) {

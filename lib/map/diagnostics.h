@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gbsp {
@@ -46,6 +47,10 @@ class Error : public std::runtime_error {
 };
 
 // Collects warnings (and non-fatal errors) in the order they were found.
+// Input text as it can be quoted in a message: at most 40 bytes (then "..."), bytes outside
+// printable ASCII as \xNN.
+std::string printableExcerpt(std::string_view text);
+
 class Diagnostics {
  public:
   void warn(std::string file, uint32_t line, std::string place, std::string message);

@@ -11,7 +11,7 @@ cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work
 for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/gbsp/gbsp_format.h \
          include/gbsp/geom/vec.h include/gbsp/map/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
          lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspTargets.cmake lib/pkgconfig/gbsp.pc \
-         lib/libgbsp_core.a lib/libgbsp_formats.a share/man/man1/bspc.1 share/man/man1/bspinfo.1; do
+         lib/libgbsp_core.a lib/libgbsp_formats.a share/man/man1/bspc.1 share/man/man1/bspinfo.1 share/doc/gbsp/gbsp-format.md share/doc/gbsp/cli.md; do
   [[ -e "$prefix/$f" ]] || fail "not installed: $f"
 done
 find "$prefix/include" -name '*.cpp' | grep -q . && fail "sources installed among the headers"
@@ -37,7 +37,7 @@ cmp -s "$work/expected.txt" "$work/consumer.txt" && pass "CMake consumer: same d
 # pkg-config consumer.
 if command -v pkg-config >/dev/null; then
   flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs gbsp) || fail "pkg-config gbsp"
-  "$cxx" -std=c++20 -O1 "$source/tests/pipeline/consumer/draw_order.cpp" -o "$work/draw_order_pc" $flags 2>"$work/pc.log" ||
+  "$cxx" -O1 "$source/tests/pipeline/consumer/draw_order.cpp" -o "$work/draw_order_pc" $flags 2>"$work/pc.log" ||
     { head -20 "$work/pc.log"; fail "pkg-config consumer: build"; }
   if [[ -x "$work/draw_order_pc" ]]; then
     "$work/draw_order_pc" "$work/hall.gbsp" "${eye[@]}" | cmp -s - "$work/expected.txt" && pass "pkg-config consumer: same draw order" ||

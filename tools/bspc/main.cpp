@@ -238,10 +238,50 @@ int compile(const Options& options) {
     throwInputError(options.input, 0, "", "the map has no usable faces (nothing to compile)");
   }
 
-  // The exact oracle on the tree just built (docs/verify.md): any violation stops the run
-  // before anything is written.
   double verifySeconds = 0.0;
   VerifyReport verifyReport;
+  // Timings, counts and peak memory of this run (docs/cli.md); not part of the output. Also
+  // written when verification fails, so that a CI log has the statistics of the failing build.
+  auto statistics = [&](uint64_t outputBytes, double writeSeconds) {
+    nlohmann::ordered_json stats;
+    stats["input"] = options.input;
+    stats["chooser"] = chooser->name();
+    stats["threads"] = options.threads;
+    stats["seconds"] = {{"read", readSeconds},
+                        {"merge", mergeSeconds},
+                        {"prepare", result.prepareSeconds},
+                        {"build", result.buildSeconds},
+                        {"write", writeSeconds},
+                        {"verify", verifySeconds},
+                        {"total", secondsSince(startTotal)}};
+    stats["counts"] = {{"inputTriangles", mergeReport.inputTriangles},
+                       {"mergedPolygons", mergeReport.mergedPolygons},
+                       {"inputFaces", result.inputFaces},
+                       {"polygons", result.tree.sourcePolygons.size()},
+                       {"planes", result.tree.planes.size()},
+                       {"nodes", result.tree.nodes.size()},
+                       {"fragments", result.tree.fragments.size()},
+                       {"vertices", result.tree.vertices.size()},
+                       {"splits", result.build.splits},
+                       {"droppedSlivers", result.build.droppedSlivers},
+                       {"reclassifiedSplits", result.build.reclassifiedSplits},
+                       {"maxDepth", result.build.maxDepth},
+                       {"outputBytes", outputBytes}};
+    if (options.verify) {
+      stats["verify"] = {{"violations", verifyReport.totalViolations},
+                         {"classifications", verifyReport.classifications},
+                         {"floatExactDisagreements", verifyReport.classificationDisagreements},
+                         {"signDisagreements", verifyReport.signDisagreements},
+                         {"expansionEvaluations", verifyReport.expansionEvaluations},
+                         {"rationalEvaluations", verifyReport.exactEvaluations}};
+    }
+    stats["cpuSeconds"] = {{"prepareAndBuild", compileCpuSeconds}, {"total", cpuSeconds()}};
+    stats["peakMemoryMiB"] = peakMemoryMiB();
+    return stats.dump(2) + "\n";
+  };
+
+  // The exact oracle on the tree just built (docs/verify.md): any violation stops the run
+  // before anything is written.
   if (options.verify) {
     start = std::chrono::steady_clock::now();
     verifyReport = verifyCompiled(map, result.tree);
@@ -250,6 +290,11 @@ int compile(const Options& options) {
       printStderr("{}", formatVerifyReport(verifyReport, "bspc: verify: "));
       printStderr("bspc: error: the exact oracle found {} violation(s); {} not written\n",
                  verifyReport.totalViolations, options.output);
+      if (!options.statsJson.empty()) {
+        OutputSet statsOnly;
+        statsOnly.add(options.statsJson, statistics(0, 0.0));
+        statsOnly.commit();
+      }
       return kExitVerifyFailed;
     }
     if (!options.quiet) printStderr("{}", formatVerifyReport(verifyReport, "bspc: verify: "));
@@ -273,41 +318,7 @@ int compile(const Options& options) {
   gbspFile.finish();
   const double writeSeconds = secondsSince(start);
   if (!options.statsJson.empty()) {
-    // Timings, counts and peak memory of this run (docs/cli.md); not part of the output.
-    nlohmann::ordered_json stats;
-    stats["input"] = options.input;
-    stats["chooser"] = chooser->name();
-    stats["threads"] = options.threads;
-    stats["seconds"] = {{"read", readSeconds},
-                        {"merge", mergeSeconds},
-                        {"prepare", result.prepareSeconds},
-                        {"build", result.buildSeconds},
-                        {"write", writeSeconds},
-                        {"verify", verifySeconds},
-                        {"total", secondsSince(startTotal)}};
-    stats["counts"] = {{"inputTriangles", mergeReport.inputTriangles},
-                       {"mergedPolygons", mergeReport.mergedPolygons},
-                       {"inputFaces", result.inputFaces},
-                       {"polygons", result.tree.sourcePolygons.size()},
-                       {"planes", result.tree.planes.size()},
-                       {"nodes", result.tree.nodes.size()},
-                       {"fragments", result.tree.fragments.size()},
-                       {"vertices", result.tree.vertices.size()},
-                       {"splits", result.build.splits},
-                       {"droppedSlivers", result.build.droppedSlivers},
-                       {"maxDepth", result.build.maxDepth},
-                       {"outputBytes", outputBytes}};
-    if (options.verify) {
-      stats["verify"] = {{"violations", verifyReport.totalViolations},
-                         {"classifications", verifyReport.classifications},
-                         {"floatExactDisagreements", verifyReport.classificationDisagreements},
-                         {"signDisagreements", verifyReport.signDisagreements},
-                         {"expansionEvaluations", verifyReport.expansionEvaluations},
-                         {"rationalEvaluations", verifyReport.exactEvaluations}};
-    }
-    stats["cpuSeconds"] = {{"prepareAndBuild", compileCpuSeconds}, {"total", cpuSeconds()}};
-    stats["peakMemoryMiB"] = peakMemoryMiB();
-    outputs.add(options.statsJson, stats.dump(2) + "\n");
+    outputs.add(options.statsJson, statistics(outputBytes, writeSeconds));
   }
   if (options.depfile) {
     std::vector<std::string> inputs = map.inputFiles;

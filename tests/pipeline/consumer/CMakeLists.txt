@@ -2,8 +2,7 @@
 # link gbsp::formats (which brings gbsp::core), include "gbsp/gbsp_format.h", "bsp/traverse.h".
 cmake_minimum_required(VERSION 3.20)
 project(gbsp_consumer LANGUAGES CXX)
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No language standard set here: the gbsp targets carry their C++20 requirement.
 find_package(gbsp 0.1 REQUIRED CONFIG)
 add_executable(draw_order draw_order.cpp)
 target_link_libraries(draw_order PRIVATE gbsp::formats)
