@@ -52,6 +52,7 @@ const char* violationKindName(ViolationKind kind) {
       return "winding";
     case ViolationKind::AreaMismatch:
       return "area-mismatch";
+    case ViolationKind::WorkLimit: return "work-limit";
     case ViolationKind::SourceCount:
       return "source-count";
   }
@@ -106,7 +107,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
   if (report.coverageChecked) {
     line(out, prefix, "  area coverage", report.area);
   } else {
-    out += prefix + padded("  area coverage", 22) + "not run (needs the original polygons: bspc --verify)\n";
+    out += prefix + padded("  area coverage", 22) + "not run (needs the outlines, which a version 1 file does not hold)\n";
     if (report.sourcesWithoutFragments) {
       out += prefix + "  source polygons without fragments: " + std::to_string(report.sourcesWithoutFragments) + "\n";
     }

@@ -587,6 +587,29 @@ class Checker {
       uint32_t depth;
       Side required;  // relative to the parent's plane
     };
+    // The work first (one pass over the nodes): each fragment vertex against every ancestor.
+    uint64_t work = 0;
+    {
+      std::vector<std::pair<uint32_t, uint32_t>> pending{{0u, 0u}};
+      while (!pending.empty()) {
+        const auto [x, depth] = pending.back();
+        pending.pop_back();
+        if (nodeRangeOk_[x]) {
+          const Node& node = tree_.nodes[x];
+          for (uint32_t f = node.firstFragment; f < node.firstFragment + node.fragmentCount(); ++f) {
+            if (owner_[f] == x && fragmentOk_[f]) work += uint64_t(tree_.fragments[f].vertexCount) * (depth + 1);
+          }
+        }
+        if (front_[x] != kNoIndex) pending.push_back({front_[x], depth + 1});
+        if (back_[x] != kNoIndex) pending.push_back({back_[x], depth + 1});
+      }
+    }
+    if (work > options_.maxSideTests) {
+      add(ViolationKind::WorkLimit, "the on-plane and side checks would need " + std::to_string(work) +
+                                        " vertex-plane tests, more than the limit of " +
+                                        std::to_string(options_.maxSideTests) + "; not run");
+      return;
+    }
     std::vector<Visit> stack{{0, 0, Side::On}};
     std::vector<Ancestor> path;
     while (!stack.empty()) {
@@ -807,9 +830,18 @@ class Checker {
     std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
       return a.lo[0] != b.lo[0] ? a.lo[0] < b.lo[0] : a.fragment < b.fragment;
     });
-    for (size_t a = 0; a < pieces.size(); ++a) {
+    // Fragments that tile a polygon meet few neighbours; a source whose boxes meet far more
+    // often than that (fragments stacked on each other, or crafted slivers) stops at its first
+    // overlap, and in any case after 64 tests per fragment, so the check stays near-linear.
+    uint64_t budget = 64 * uint64_t(pieces.size()) + 4096;
+    for (size_t a = 0; a < pieces.size() && budget > 0; ++a) {
       for (size_t b = a + 1; b < pieces.size() && pieces[b].lo[0] <= pieces[a].hi[0]; ++b) {
         if (pieces[b].lo[1] > pieces[a].hi[1] || pieces[a].lo[1] > pieces[b].hi[1]) continue;
+        if (budget == 0) {
+          ++report_.overlapSourcesCut;
+          return;
+        }
+        --budget;
         ++report_.overlap.tested;
         const double twice = intersectionTwiceArea(pieces[a].points, pieces[b].points);
         const double limit = 4.0 * 2.0 * epsilon_ * std::min(pieces[a].perimeter, pieces[b].perimeter) +
@@ -826,6 +858,7 @@ class Checker {
           v.detail = "fragments " + std::to_string(pieces[a].fragment) + " and " + std::to_string(pieces[b].fragment) +
                      " of one source polygon overlap by " + formatDouble(0.5 * twice) + " (projected area)";
           add(std::move(v));
+          return;  // one overlap per source is enough to fail it
         }
       }
     }
@@ -870,7 +903,7 @@ class Checker {
     };
     using K = ViolationKind;
     report_.structure.violations =
-        sum({K::BadEpsilon, K::BadPlane, K::PlaneIndex, K::NodeIndex, K::NodeReachedTwice, K::UnreachableNode,
+        sum({K::WorkLimit, K::BadEpsilon, K::BadPlane, K::PlaneIndex, K::NodeIndex, K::NodeReachedTwice, K::UnreachableNode,
              K::NotPreOrder, K::FragmentRange, K::FragmentOwner, K::VertexRange, K::DegenerateFragment,
              K::NonFiniteVertex, K::SourceIndex, K::BrushIndex, K::MaterialIndex});
     report_.splitter.violations = sum({K::SplitterMissing});

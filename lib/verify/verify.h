@@ -50,8 +50,9 @@ enum class ViolationKind : uint8_t {
   Winding,       // a fragment winds the opposite way to its source polygon
   AreaMismatch,  // the fragments' areas do not add up to the source polygon's area
   SourceCount,   // the original polygons given do not match the tree's source polygons
+  WorkLimit,     // the side check would need more tests than VerifyOptions::maxSideTests (not run)
 };
-inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::SourceCount) + 1;
+inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::WorkLimit) + 1;
 
 const char* violationKindName(ViolationKind kind);
 // "front", "back" or "on".
@@ -105,6 +106,9 @@ struct VerifyReport {
   uint64_t exactEvaluations = 0;      // still undecided (epsilon boundary): rational arithmetic used
 
   uint32_t sourcesWithoutFragments = 0;  // informational without the original polygons
+  // Sources whose geometric overlap check stopped at its budget (64 box-meeting pairs per
+  // fragment) before clipping every pair; 0 on every map tested.
+  uint32_t overlapSourcesCut = 0;
 
   std::array<uint64_t, kViolationKindCount> violationsByKind{};
   uint64_t totalViolations = 0;
@@ -115,6 +119,11 @@ struct VerifyReport {
 
 struct VerifyOptions {
   size_t maxStoredViolations = 100;
+  // The side check tests every fragment vertex against every ancestor's plane: the vertices
+  // times the depth. A tree needing more than this many tests (a crafted chain of 100k nodes
+  // needs 5e9) is not walked; the report then holds one work-limit violation, so a verify
+  // that could not finish never passes. 2^32 is about 40 times what a 1M-polygon level needs.
+  uint64_t maxSideTests = uint64_t(1) << 32;
   // The original (prepared) polygons, polygon i being source polygon i, as the build got
   // them (PreparedInput::polygons). Empty: the area check cannot run (a .gbsp file alone
   // does not store them) and lost source polygons are only counted.

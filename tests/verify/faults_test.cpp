@@ -360,3 +360,41 @@ TEST(verifyFaults, declaredEpsilonIsBoundedByTheCoordinates) {
 
 }  // namespace
 }  // namespace gbsp
+
+namespace gbsp {
+namespace {
+
+// A crafted chain of 100,000 nodes, one triangle each, all of one source: the side check
+// would need 1.5e10 tests. The oracle refuses the work (a work-limit violation, so the file
+// does not pass) instead of running for minutes; the stacked fragments fail as overlaps.
+TEST(verifyFaults, deepChainStopsAtTheWorkLimit) {
+  Tree tree;
+  tree.epsilon = 1e-9;
+  tree.planes.push_back(Plane{{0, 0, 1}, 0});
+  const uint32_t depth = 100000;
+  for (uint32_t i = 0; i < depth; ++i) {
+    tree.nodes.push_back(Node{0, kNoNode, i + 1 < depth ? i + 1 : kNoNode, i, 1, 0});
+    tree.fragments.push_back(Fragment{3 * i, 3, 0, i});
+    for (const Vec3& p : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}) tree.vertices.push_back(Vertex{p, {}, {}});
+  }
+  tree.sourcePolygons = {SourcePolygon{0, kNoMaterial, 0, 0}};
+  tree.brushes = {BrushRecord{"chain", 0, 1, 1}};
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_EQ(verifytest::count(report, ViolationKind::WorkLimit), 1u) << formatVerifyReport(report);
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(report.sides.tested, 0u);
+  // The same tree under a limit it fits in is walked as usual.
+  VerifyOptions generous;
+  generous.maxSideTests = uint64_t(1) << 40;
+  Tree small = tree;
+  small.nodes.resize(100);
+  small.nodes.back().front = kNoNode;
+  small.fragments.resize(100);
+  small.vertices.resize(300);
+  const VerifyReport walked = verifyTree(small, generous);
+  EXPECT_EQ(verifytest::count(walked, ViolationKind::WorkLimit), 0u);
+  EXPECT_GT(walked.sides.tested, 0u);
+}
+
+}  // namespace
+}  // namespace gbsp
