@@ -15,11 +15,13 @@ expect_code 2 "unknown option" -- "$bspc" "$hall" --no-such-option -o "$work/a.g
 grep -q 'no-such-option' "$work/err" || fail "the unknown option is named on stderr"
 [[ ! -s "$work/out" ]] || fail "usage error prints nothing on stdout"
 [[ ! -e "$work/a.gbsp" ]] || fail "usage error writes no output"
+grep -q '^bspc: error: ' "$work/err" || fail "a usage error starts with 'bspc: error:'"
 expect_code 2 "unknown short option" -- "$bspc" "$hall" -Z
 expect_code 2 "bad chooser value" -- "$bspc" "$hall" --chooser nonsense
 expect_code 2 "negative weight" -- "$bspc" "$hall" --split-weight -1
 expect_code 2 "missing input" -- "$bspc"
 expect_code 2 "bspinfo unknown option" -- "$bspinfo" x.gbsp --bogus
+grep -q '^bspinfo: error: ' "$work/err" || fail "a usage error starts with 'bspinfo: error:'"
 expect_code 2 "bspinfo bad eye" -- "$bspinfo" x.gbsp --draw-order 1,2
 expect_code 2 "bspinfo two stdout modes" -- "$bspinfo" x.gbsp --dot --canonical
 expect_code 2 "bspinfo -MD without a file output" -- "$bspinfo" x.gbsp -MD

@@ -420,8 +420,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(int(argumentPointers.size()), argumentPointers.data());
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? kExitSuccess : kExitUsage;
+    return reportParseError("bspc", app, error) == 0 ? kExitSuccess : kExitUsage;
   }
   for (const char* name : {"--output", "--MF", "--stats-json", "--entities", "--plugin"}) {
     const CLI::Option* option = app.get_option(name);

@@ -441,8 +441,7 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("--draw-order, --dot, --canonical, --canonical-dump -", "only one of them can use stdout");
     }
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? kExitSuccess : kExitUsage;
+    return reportParseError("bspinfo", app, error) == 0 ? kExitSuccess : kExitUsage;
   }
   if (options.verbose) printEffectiveOptions("bspinfo", app, int(argumentPointers.size()), argumentPointers.data());
   {

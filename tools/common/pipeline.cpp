@@ -166,6 +166,12 @@ std::string joined(const std::vector<std::string>& values) {
 
 }  // namespace
 
+int reportParseError(const char* tool, const CLI::App& app, const CLI::ParseError& error) {
+  if (error.get_exit_code() == 0) return app.exit(error) == 0 ? 0 : 2;  // --help, --version
+  printStderr("{}: error: {}\nRun with --help for more information.\n", tool, error.what());
+  return 2;
+}
+
 void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, const char* const* argv) {
   printStderr("{}: effective options\n", tool);
   for (const CLI::Option* option : app.get_options()) {

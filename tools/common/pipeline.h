@@ -88,6 +88,11 @@ class Progress {
 // "command line", "environment (NAME)" or "default" — one per line on stderr.
 void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, const char* const* argv);
 
+// A command-line parse result: --help and --version print on stdout and give exit 0; any
+// other parse error prints `TOOL: error: MESSAGE` and a pointer to --help on stderr and
+// gives the usage exit code (docs/exit-codes.md: every non-zero exit has an error line).
+int reportParseError(const char* tool, const CLI::App& app, const CLI::ParseError& error);
+
 // ---- provenance and canonical bytes ---------------------------------------------------
 
 // The Provenance lump: UTF-8 text, one "key=value" line per entry, in the order given. It

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "common/pipeline.h"
 #include "common/tool_common.h"
 #include "io/file_io.h"
 #include "mapgen/level_generator.h"
@@ -23,8 +24,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? kExitSuccess : kExitUsage;
+    return reportParseError("mapgen", app, error) == 0 ? kExitSuccess : kExitUsage;
   }
   return runGuarded("mapgen", [&] {
     const gbsp::Map level = gbsp::mapgen::generateLevel(options);
