@@ -11,6 +11,7 @@
 
 #include "gbsp/crc32.h"
 #include "io/file_io.h"
+#include "map/contents.h"
 
 namespace gbsp {
 
@@ -32,7 +33,6 @@ constexpr uint32_t kMaterialSize = 4;
 constexpr uint32_t kOutlineSize = 8;
 constexpr uint32_t kOutlineVertexSize = 24;
 constexpr uint32_t kBrushContentsSize = 4;
-constexpr uint32_t kContentsLimit = 12;  // Contents values are below this (lib/map/contents.h)
 
 // Writes little-endian fixed-width fields into a sink through a fixed buffer, keeping the
 // CRC-32 of everything written since the last restart.
@@ -502,7 +502,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const Reader contentsReader(contents.data, contents.size);
     for (uint64_t i = 0; i < brushes.count; ++i) {
       tree.brushes[i].contents = contentsReader.u32(i * kBrushContentsSize);
-      if (tree.brushes[i].contents >= kContentsLimit) {
+      if (tree.brushes[i].contents >= kContentsCount) {
         return failure(at("brush_contents", i) + ": unknown contents " + std::to_string(tree.brushes[i].contents));
       }
     }

@@ -71,15 +71,16 @@ const char* sideName(Side side) {
   return "?";
 }
 
-namespace {
-
-// Shortest round-trip form, -0 as 0.
-std::string number(double value) {
+std::string verifyNumber(double value) {
   if (value == 0.0) value = 0.0;
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
 }
+
+namespace {
+
+std::string number(double value) { return verifyNumber(value); }
 
 
 std::string padded(const std::string& text, size_t width) {

@@ -10,8 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "bsp/prepare.h"
@@ -21,17 +19,6 @@
 namespace gbsp {
 
 namespace {
-
-// Shortest round-trip form of a double, for messages.
-std::string formatDouble(double value) {
-  char buffer[32];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof buffer, "%.*g", precision, value);
-    if (std::strtod(buffer, nullptr) == value) break;
-  }
-  return buffer;
-}
-
 
 // A plane prepared for the filter: lower <= epsilon·|n| <= upper, proven below.
 struct FilterPlane {
@@ -285,9 +272,9 @@ class Checker {
     }
     const double largest = Tolerance::largestFor(maxAbs);
     if (epsilon_ > largest) {
-      add(ViolationKind::BadEpsilon, "declared epsilon " + formatDouble(epsilon_) +
+      add(ViolationKind::BadEpsilon, "declared epsilon " + verifyNumber(epsilon_) +
                                          " is larger than any map of this extent gets (at most " +
-                                         formatDouble(largest) + " for coordinates up to " + formatDouble(maxAbs) + ")");
+                                         verifyNumber(largest) + " for coordinates up to " + verifyNumber(maxAbs) + ")");
       epsilon_ = largest;  // check the geometry with the largest legitimate value
       report_.epsilon = epsilon_;
     }
@@ -856,7 +843,7 @@ class Checker {
           v.value = 0.5 * twice;
           v.limit = 0.5 * limit;
           v.detail = "fragments " + std::to_string(pieces[a].fragment) + " and " + std::to_string(pieces[b].fragment) +
-                     " of one source polygon overlap by " + formatDouble(0.5 * twice) + " (projected area)";
+                     " of one source polygon overlap by " + verifyNumber(0.5 * twice) + " (projected area)";
           add(std::move(v));
           return;  // one overlap per source is enough to fail it
         }
