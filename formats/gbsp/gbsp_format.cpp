@@ -397,6 +397,11 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     if (crc32(payload) != info.checksum) return failure(name + " checksum mismatch (the file is corrupted)");
     out.lumps.push_back(info);
     const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(lastTreeLump);
+    // A type that a later version gives to the tree is no extra lump of an older file: kept
+    // as one, it would collide with the tree lump of that type when the tree is written again.
+    if (!isTreeLump && info.type > uint32_t(lastTreeLump) && info.type <= uint32_t(LumpType::BrushContents)) {
+      return failure(name + " is not defined in version " + std::to_string(version));
+    }
     if (isTreeLump) {
       if (known.count(info.type)) return failure(name + " appears twice");
       known[info.type] = LumpView{payload.data(), info.size, info.size / info.elementSize};
