@@ -10,7 +10,8 @@ add_library(gbsp_core
   bsp/build.cpp
   bsp/traverse.cpp
   bsp/stats.cpp
-  bsp/compile.cpp
+  compile/context.cpp
+  compile/options.cpp
   map/diagnostics.cpp
   map/contents.cpp
 )

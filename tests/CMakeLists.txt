@@ -8,7 +8,7 @@ set(GBSP_QUAKE_MAPS "${CMAKE_SOURCE_DIR}/../shared/maps/quake" CACHE PATH "folde
 
 file(GLOB GBSP_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(gbsp_unit_tests ${GBSP_UNIT_TEST_SOURCES})
-target_link_libraries(gbsp_unit_tests PRIVATE gbsp_formats GTest::gtest GTest::gtest_main)
+target_link_libraries(gbsp_unit_tests PRIVATE gbsp_compile gbsp_formats GTest::gtest GTest::gtest_main)
 target_compile_definitions(gbsp_unit_tests PRIVATE
   GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
 gtest_discover_tests(gbsp_unit_tests DISCOVERY_TIMEOUT 60)

@@ -3,13 +3,9 @@ target_compile_definitions(gbsp_toolcommon PUBLIC GBSP_VERSION="${PROJECT_VERSIO
 target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats gbsp_entity fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
-add_executable(bspc bspc/main.cpp)
-# gbsp_entity: entity manifests, the entity lump and plugin loading (--entities, --plugin).
-target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_entity)
-# gbsp_verify: the exact oracle (--verify).
-target_link_libraries(bspc PRIVATE gbsp_verify)
-# gbsp_mesh: coplanar triangle merging before partitioning (--no-merge turns it off).
-target_link_libraries(bspc PRIVATE gbsp_mesh)
+add_executable(bspc bspc/main.cpp bspc/bspc_options.cpp bspc/bspc_report.cpp)
+# gbsp_compile: the compile driver (lib/compile), which brings every stage's library.
+target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_compile)
 
 add_executable(bspinfo bspinfo/main.cpp)
 target_link_libraries(bspinfo PRIVATE gbsp_toolcommon gbsp_viz gbsp_entity)

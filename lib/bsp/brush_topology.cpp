@@ -6,7 +6,7 @@
 
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
-#include "mesh/face_check.h"
+#include "geom/mesh_face_check.h"
 
 #include <map>
 #include <span>

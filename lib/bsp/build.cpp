@@ -19,6 +19,8 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -77,6 +79,22 @@ struct Shared {
   tbb::enumerable_thread_specific<VertexArena> arenas;
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::enumerable_thread_specific<Counters> counters;
+  // Progress: fragments placed at a node so far, and polygons still waiting for one.
+  const std::function<void(uint64_t, uint64_t)>* progress = nullptr;
+  std::atomic<uint64_t> placed{0};
+  std::atomic<int64_t> waiting{0};
+  std::atomic<uint64_t> nodes{0};
+
+  // A node kept `kept` of its `received` polygons and passed `passed` to its children.
+  void noteNode(size_t received, size_t kept, size_t passed) {
+    const uint64_t nowPlaced = placed.fetch_add(kept, std::memory_order_relaxed) + kept;
+    const int64_t nowWaiting =
+        waiting.fetch_add(int64_t(passed) - int64_t(received), std::memory_order_relaxed) + int64_t(passed) -
+        int64_t(received);
+    if (progress && (nodes.fetch_add(1, std::memory_order_relaxed) % 1024) == 0) {
+      (*progress)(nowPlaced, nowPlaced + uint64_t(std::max<int64_t>(nowWaiting, 0)));
+    }
+  }
 };
 
 struct LocalFragment {
@@ -162,6 +180,7 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
   }
   for (const NodePolygon& polygon : opposite) fragments.push_back(LocalFragment{polygon.vertices, polygon.source});
   node.oppositeCount = static_cast<uint32_t>(opposite.size());
+  shared.noteNode(polygons.size(), node.fragmentCount(), back.size() + front.size());
   return node;
 }
 
@@ -343,6 +362,8 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     }
     const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
     Shared shared{input.planes, input.tolerance.distance, options.weights, chooser, threads > 1, {}, {}, {}};
+    if (options.progress) shared.progress = &options.progress;
+    shared.waiting = int64_t(root.size());
     Piece rootPiece;
     // Never more threads than the process allows (TBB's max_allowed_parallelism, the cores
     // unless the application raised it): the library leaves that process-wide limit to the
@@ -353,6 +374,7 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
     splice(rootPiece, tree);
+    if (options.progress) options.progress(shared.placed, shared.placed);
     // The tree now has its own copy of every vertex: the input's polygons can go.
     input.polygons.clear();
     input.polygons.shrink_to_fit();

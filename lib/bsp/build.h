@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "bsp/chooser.h"
@@ -24,6 +25,10 @@ struct BuildOptions {
   // Worker threads for independent subtrees; 0: all cores. The tree is the same, byte for
   // byte, for every value.
   unsigned threads = 0;
+  // When set: called now and then, from worker threads, with the fragments placed at a node
+  // so far and that count plus the polygons still waiting (the total grows as splits add
+  // parts), and once at the end with both equal. Must be thread-safe.
+  std::function<void(uint64_t placed, uint64_t total)> progress;
 };
 
 struct BuildReport {

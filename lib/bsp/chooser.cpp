@@ -42,25 +42,6 @@ bool isAxialPlane(const Plane& plane) {
   return zeros == 2;
 }
 
-SplitCounts countSplits(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
-                        double epsilon) {
-  SplitCounts counts;
-  const Plane& plane = planes[planeId];
-  for (const NodePolygon& polygon : polygons) {
-    if (PlaneTable::coplanar(polygon.plane, planeId)) {
-      ++counts.coincident;
-      continue;
-    }
-    switch (classifyNodePolygon(polygon, plane, epsilon)) {
-      case Classification::Back: ++counts.back; break;
-      case Classification::Front: ++counts.front; break;
-      case Classification::Spanning: ++counts.spanning; break;
-      case Classification::Coincident: ++counts.coincident; break;
-    }
-  }
-  return counts;
-}
-
 double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
                   double epsilon, const SplitWeights& weights, double cutoff) {
   const Plane& plane = planes[planeId];
@@ -169,6 +150,18 @@ size_t SampledChooser::choose(const ChooserInput& input) const {
   scored.reserve(config_.scoreSample);
   for (size_t j = 0; j < config_.scoreSample; ++j) scored.push_back(input.polygons[(j * count) / config_.scoreSample]);
   return chooseAmong(input, sample, scored);
+}
+
+std::span<const std::string_view> chooserNames() {
+  static constexpr std::string_view kNames[] = {"sampled", "exhaustive", "first"};
+  return kNames;
+}
+
+std::unique_ptr<SplitterChooser> makeChooser(std::string_view name, const SampledChooserConfig& config) {
+  if (name == "sampled") return std::make_unique<SampledChooser>(config);
+  if (name == "exhaustive") return std::make_unique<ExhaustiveChooser>();
+  if (name == "first") return std::make_unique<FirstPolygonChooser>();
+  return nullptr;
 }
 
 }  // namespace gbsp

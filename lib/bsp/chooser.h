@@ -18,6 +18,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "geom/plane_table.h"
@@ -66,9 +67,6 @@ struct SplitCounts {
   uint32_t coincident = 0;  // on the plane (the candidate's own polygons included)
 };
 
-SplitCounts countSplits(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
-                        double epsilon);
-
 // True when the plane's normal has two zero components.
 bool isAxialPlane(const Plane& plane);
 
@@ -77,7 +75,6 @@ inline double splitScore(const SplitCounts& c, bool axial, const SplitWeights& w
   return w.balance * imbalance + w.split * double(c.spanning) - w.coplanar * double(c.coincident) -
          (axial ? w.axial : 0.0);
 }
-inline double splitScore(const SplitCounts& c, const SplitWeights& w) { return splitScore(c, false, w); }
 
 // Scores one plane at a node. Returns the score, or +infinity as soon as the score is known
 // to be at least `cutoff` (pass +infinity to always get the full score).
@@ -147,5 +144,11 @@ class FirstPolygonChooser final : public SplitterChooser {
   size_t choose(const ChooserInput&) const override { return 0; }
   std::string name() const override { return "first"; }
 };
+
+// The choosers by name ("sampled", "exhaustive", "first"), in the order help lists them.
+std::span<const std::string_view> chooserNames();
+
+// The chooser called `name` (the sampled one with `config`), or null for an unknown name.
+std::unique_ptr<SplitterChooser> makeChooser(std::string_view name, const SampledChooserConfig& config = {});
 
 }  // namespace gbsp

@@ -23,7 +23,12 @@ std::string Diagnostic::format() const {
 }
 
 void Diagnostics::warn(std::string file, uint32_t line, std::string place, std::string message) {
-  list_.push_back(Diagnostic{Severity::Warning, std::move(file), line, std::move(place), std::move(message)});
+  add(Diagnostic{Severity::Warning, std::move(file), line, std::move(place), std::move(message)});
+}
+
+void Diagnostics::add(Diagnostic diagnostic) {
+  list_.push_back(std::move(diagnostic));
+  if (listener_) listener_(list_.back());
 }
 
 size_t Diagnostics::warningCount() const {

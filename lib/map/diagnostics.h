@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -51,15 +52,21 @@ class Error : public std::runtime_error {
 // printable ASCII as \xNN.
 std::string printableExcerpt(std::string_view text);
 
+// A listener, when set, hears each diagnostic as it is added (a tool prints warnings while a
+// long stage still runs instead of at its end); the list keeps them all either way.
 class Diagnostics {
  public:
+  using Listener = std::function<void(const Diagnostic&)>;
+
   void warn(std::string file, uint32_t line, std::string place, std::string message);
-  void add(Diagnostic diagnostic) { list_.push_back(std::move(diagnostic)); }
+  void add(Diagnostic diagnostic);
   const std::vector<Diagnostic>& list() const { return list_; }
   size_t warningCount() const;
+  void setListener(Listener listener) { listener_ = std::move(listener); }
 
  private:
   std::vector<Diagnostic> list_;
+  Listener listener_;
 };
 
 [[noreturn]] void throwInputError(const std::string& file, uint32_t line, const std::string& place,

@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "geom/polygon.h"
-#include "mesh/face_check.h"
+#include "geom/mesh_face_check.h"
 #include "geom/tolerance.h"
 
 namespace gbsp {

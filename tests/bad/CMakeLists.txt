@@ -36,4 +36,4 @@ set_tests_properties(bad.atomic_output PROPERTIES LABELS "bad_input" TIMEOUT 120
 # Writes tests/bad/gbsp/*.gbsp and the decoder fuzzer's seeds; run by hand after a format
 # change: build/tests/bad/make_gbsp_cases tests/bad/gbsp tests/fuzz/corpus/gbsp
 add_executable(make_gbsp_cases make_gbsp_cases.cpp)
-target_link_libraries(make_gbsp_cases PRIVATE gbsp_formats)
+target_link_libraries(make_gbsp_cases PRIVATE gbsp_compile gbsp_formats)

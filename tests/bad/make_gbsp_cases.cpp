@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "gbsp/crc32.h"
 #include "gbsp/gbsp_format.h"
 #include "obj/obj_reader.h"
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
 
   gbsp::Diagnostics diagnostics;
   const gbsp::Map map = gbsp::parseObj(kSmallMap, "small.obj", diagnostics);
-  const gbsp::Tree tree = gbsp::compileMap(map, gbsp::CompileOptions{}, diagnostics).tree;
+  const gbsp::Tree tree = gbsp::compileMap(map, gbsp::unmergedOptions(), diagnostics).tree;
   if (tree.nodes.size() < 3 || tree.fragments.size() < 3) {
     std::fprintf(stderr, "make_gbsp_cases: the small map gave too small a tree\n");
     return 1;

@@ -3,10 +3,10 @@
 # Draco: the encoder for the Draco versions of the test maps.
 find_package(draco CONFIG REQUIRED)
 add_executable(gltf_mapgen gltf_mapgen.cpp)
-target_link_libraries(gltf_mapgen PRIVATE gbsp_formats draco::draco nlohmann_json::nlohmann_json)
+target_link_libraries(gltf_mapgen PRIVATE gbsp_compile gbsp_formats draco::draco nlohmann_json::nlohmann_json)
 
 add_executable(gbsp_gltf_tests gltf_reader_test.cpp merge_test.cpp gltf_maps_test.cpp)
-target_link_libraries(gbsp_gltf_tests PRIVATE gbsp_formats gbsp_gltf gbsp_mesh nlohmann_json::nlohmann_json
+target_link_libraries(gbsp_gltf_tests PRIVATE gbsp_compile gbsp_formats gbsp_gltf gbsp_mesh nlohmann_json::nlohmann_json
                       GTest::gtest GTest::gtest_main)
 target_compile_definitions(gbsp_gltf_tests PRIVATE
   GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "bsp/traverse.h"
 #include "gltf/gltf_reader.h"
 #include "mesh/merge_coplanar.h"
@@ -23,10 +23,10 @@ Map read(const std::string& name) {
   return map;
 }
 
-CompileResult compile(const Map& map) {
+CompileOutput compile(const Map& map) {
   Diagnostics diagnostics;
-  CompileOptions options;
-  options.build.threads = 1;
+  CompileOptions options = unmergedOptions();
+  options.threads = 1;
   return compileMap(mergeCoplanarTriangles(map), options, diagnostics);
 }
 
@@ -63,7 +63,7 @@ void expectSameMapGeometry(const Map& expected, const Map& actual, const std::st
   }
 }
 
-void expectSameTree(const CompileResult& expected, const CompileResult& actual, const std::string& label) {
+void expectSameTree(const CompileOutput& expected, const CompileOutput& actual, const std::string& label) {
   EXPECT_EQ(expected.tree.nodes.size(), actual.tree.nodes.size()) << label;
   EXPECT_EQ(expected.tree.fragments.size(), actual.tree.fragments.size()) << label;
   EXPECT_EQ(expected.tree.sourcePolygons.size(), actual.tree.sourcePolygons.size()) << label;
@@ -81,7 +81,7 @@ class GltfMaps : public ::testing::TestWithParam<const char*> {};
 TEST_P(GltfMaps, gltfGlbAndDracoGiveTheTreeOfTheSameTrianglesFromObj) {
   const std::string stem = GetParam();
   const Map obj = read(stem + ".tri.obj");
-  const CompileResult reference = compile(obj);
+  const CompileOutput reference = compile(obj);
   ASSERT_FALSE(reference.tree.empty());
   for (const std::string suffix : {".gltf", ".glb", ".draco.glb"}) {
     SCOPED_TRACE(stem + suffix);

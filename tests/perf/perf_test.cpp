@@ -12,14 +12,18 @@
 #include <set>
 
 #include "bsp/build.h"
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "bsp/traverse.h"
 #include "gbsp/gbsp_format.h"
 #include "map_input.h"
 #include "mapgen/level_generator.h"
+#include "reference_score.h"
 
 namespace gbsp {
 namespace {
+
+using testing::countSplits;
+using testing::splitScore;
 
 PreparedInput prepareLevel(uint64_t polygons, uint64_t seed = 1) {
   Diagnostics diagnostics;

@@ -8,7 +8,7 @@
 #include <regex>
 #include <set>
 
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "common/pipeline.h"
 #include "gbsp/gbsp_format.h"
 #include "map_input.h"
@@ -20,7 +20,7 @@ namespace {
 Tree compileSample(const std::string& name) {
   Diagnostics diagnostics;
   const Map map = readMapFile(std::string(GBSP_SOURCE_DIR) + "/maps/" + name, InputOptions{}, diagnostics);
-  return compileMap(map, CompileOptions{}, diagnostics).tree;
+  return compileMap(map, unmergedOptions(), diagnostics).tree;
 }
 
 size_t countOf(const std::string& text, const std::string& needle) {
@@ -175,7 +175,7 @@ TEST(sha256Hex, knownVectors) {
 
 TEST(canonicalBytes, dropsOnlyTheProvenanceLump) {
   const Tree tree = compileSample("hall.obj");
-  const ExtraLump provenance = tools::provenanceLump({{"tool", "bspc"}, {"version", "9.9"}});
+  const ExtraLump provenance = provenanceLump({{"tool", "bspc"}, {"version", "9.9"}});
   const ExtraLump other{1000, 1, {1, 2, 3}};
   const std::vector<uint8_t> plain = encodeGbsp(tree);
   const std::vector<uint8_t> withProvenance = encodeGbsp(tree, std::vector<ExtraLump>{provenance});

@@ -204,7 +204,7 @@ TEST(drawOrder, validForRandomIntersectingTriangles) {
       map.brushes.push_back(brush);
     }
     Diagnostics diagnostics;
-    const Tree tree = compileMap(map, CompileOptions{}, diagnostics).tree;
+    const Tree tree = compileMap(map, unmergedOptions(), diagnostics).tree;
     expectValidOrders(tree, 6, seed);
   }
 }
@@ -238,10 +238,10 @@ TEST(buildTree, deepConvexChainDoesNotOverflowTheStack) {
   }
   map.brushes.push_back(brush);
   Diagnostics diagnostics;
-  CompileOptions options;
+  CompileOptions options = unmergedOptions();
   FirstPolygonChooser first;
-  options.build.chooser = &first;
-  const CompileResult result = compileMap(map, options, diagnostics);
+  options.chooserObject = &first;
+  const CompileOutput result = compileMap(map, options, diagnostics);
   EXPECT_EQ(result.tree.fragments.size(), size_t(sides));
   EXPECT_EQ(result.build.maxDepth, uint32_t(sides - 1));
   EXPECT_EQ(drawOrder(result.tree, Vec3{0, 0, 5}).size(), size_t(sides));

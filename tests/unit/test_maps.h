@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "map_input.h"
 
 namespace gbsp::testing {
@@ -37,9 +37,7 @@ inline std::vector<std::string> bundledObjMaps() {
 inline Tree compileFile(const std::string& path, const BuildOptions& build = {}) {
   Diagnostics diagnostics;
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
-  CompileOptions options;
-  options.build = build;
-  return compileMap(map, options, diagnostics).tree;
+  return compileMap(map, unmergedOptions(build), diagnostics).tree;
 }
 
 }  // namespace gbsp::testing

@@ -38,7 +38,7 @@ struct Result {
 Result compileAndVerify(Map map) {
   Map merged = mergeCoplanarTriangles(std::move(map));
   Diagnostics diagnostics;
-  CompileResult compiled = compileMap(merged, CompileOptions{}, diagnostics);
+  CompileOutput compiled = compileMap(merged, unmergedOptions(), diagnostics);
   Result result;
   result.report = verifyCompiled(merged, compiled.tree);
   result.polygons = uint32_t(compiled.tree.sourcePolygons.size());

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bsp/compile.h"
+#include "compile/compile.h"
 #include "map_input.h"
 #include "verify/verify.h"
 
@@ -38,7 +38,7 @@ struct Compiled {
 
 inline Compiled compile(Map map) {
   Diagnostics diagnostics;
-  CompileResult result = compileMap(map, CompileOptions{}, diagnostics);
+  CompileOutput result = compileMap(map, unmergedOptions(), diagnostics);
   return Compiled{std::move(map), std::move(result.tree)};
 }
 

@@ -110,4 +110,24 @@ void OutputSet::commit() {
   hold_.reset();
 }
 
+namespace {
+// The .gbsp encoder's byte sink over one of the run's temporary files.
+class WriterSink final : public ByteSink {
+ public:
+  explicit WriterSink(AtomicFileWriter& file) : file_(file) {}
+  void append(std::span<const uint8_t> data) override { file_.append(data); }
+  void overwrite(uint64_t offset, std::span<const uint8_t> data) override { file_.overwrite(offset, data); }
+
+ private:
+  AtomicFileWriter& file_;
+};
+}  // namespace
+
+uint64_t writeGbsp(AtomicFileWriter& file, const Tree& tree, std::span<const ExtraLump> lumps) {
+  WriterSink sink(file);
+  const uint64_t bytes = encodeGbsp(tree, lumps, sink);
+  file.finish();
+  return bytes;
+}
+
 }  // namespace gbsp::tools

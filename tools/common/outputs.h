@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "common/process.h"
+#include "bsp/tree.h"
+#include "gbsp/gbsp_format.h"
 #include "io/file_io.h"
 
 namespace gbsp::tools {
@@ -49,5 +51,9 @@ class OutputSet {
   std::unique_ptr<InterruptHold> hold_;  // made with the first temporary, released last
   std::vector<std::unique_ptr<AtomicFileWriter>> files_;
 };
+
+// Encodes a .gbsp file (the tree, then `lumps`) into `file` as it goes, and finishes it;
+// returns its size in bytes. The file is committed with the rest of its OutputSet.
+uint64_t writeGbsp(AtomicFileWriter& file, const Tree& tree, std::span<const ExtraLump> lumps);
 
 }  // namespace gbsp::tools

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -87,7 +88,8 @@ bool stderrColor() {
 
 // ---- progress -------------------------------------------------------------------------
 
-Progress::Progress(const char* tool, bool enabled) : tool_(tool), start_(std::chrono::steady_clock::now()) {
+Progress::Progress(const char* tool, bool enabled)
+    : tool_(tool), stageStart_(std::chrono::steady_clock::now()), start_(stageStart_) {
   if (!enabled || !stderrIsTerminal()) return;
   if (const char* text = std::getenv("GBSP_PROGRESS_DELAY")) {
     char* end = nullptr;
@@ -102,6 +104,14 @@ Progress::~Progress() { finish(); }
 void Progress::stage(const std::string& name) {
   std::lock_guard<std::mutex> lock(mutex_);
   stage_ = name;
+  stageStart_ = std::chrono::steady_clock::now();
+  total_.store(0, std::memory_order_relaxed);
+  done_.store(0, std::memory_order_relaxed);
+}
+
+void Progress::update(uint64_t done, uint64_t total) {
+  done_.store(done, std::memory_order_relaxed);
+  total_.store(total, std::memory_order_relaxed);
 }
 
 void Progress::finish() {
@@ -112,23 +122,34 @@ void Progress::finish() {
   }
   wake_.notify_all();
   thread_.join();
-  // Erase the status line: carriage return, clear to end of line.
-  if (drawn_) std::fputs("\r\x1b[K", stderr);
-  std::fflush(stderr);
+  eraseStatusLine();
+}
+
+std::string Progress::formatLine(const std::string& tool, const std::string& stage, uint64_t done, uint64_t total,
+                                 double elapsed, double secondsLeft, unsigned spinner) {
+  static constexpr const char* kSpinner = "|/-\\";
+  if (total == 0) return fmt::format("{}: {} {} {:.1f} s", tool, kSpinner[spinner % 4], stage, elapsed);
+  const double fraction = std::clamp(double(done) / double(total), 0.0, 1.0);
+  constexpr int kWidth = 20;
+  const int filled = int(fraction * kWidth);
+  std::string line = fmt::format("{}: {} [{}{}] {:3d}%  {:.1f} s", tool, stage, std::string(filled, '#'),
+                                 std::string(kWidth - filled, '-'), int(fraction * 100.0), elapsed);
+  if (secondsLeft >= 0.0) line += fmt::format(", about {:.0f} s left", std::ceil(secondsLeft));
+  return line;
 }
 
 void Progress::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   // A zero delay draws at least once, however short the work (GBSP_PROGRESS_DELAY=0).
   if (delay_.count() > 0 && wake_.wait_for(lock, delay_, [this] { return stop_; })) return;
-  // A spinner and the elapsed time: the stages do not report fractions, so a bar that
-  // pretends to know how far along the build is would lie.
-  static constexpr const char* kSpinner = "|/-\\";
   for (unsigned tick = 0; tick == 0 || !stop_; ++tick) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    printStderr("\r\x1b[K{}: {} {} {:.1f} s", tool_, kSpinner[tick % 4], stage_, elapsed);
-    std::fflush(stderr);
-    drawn_ = true;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stageStart_).count();
+    const uint64_t total = total_.load(std::memory_order_relaxed);
+    const uint64_t done = std::min(done_.load(std::memory_order_relaxed), total);
+    // The time left at the stage's rate so far, once there is enough of it to go by.
+    double left = -1.0;
+    if (total > 0 && done > 0 && elapsed >= 1.0) left = elapsed * double(total - done) / double(done);
+    drawStatusLine(formatLine(tool_, stage_, done, total, elapsed, left, tick));
     wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; });
   }
 }
@@ -203,12 +224,6 @@ void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, cons
 }
 
 // ---- provenance and canonical bytes ---------------------------------------------------
-
-ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries) {
-  std::string text;
-  for (const auto& [key, value] : entries) text += key + "=" + value + "\n";
-  return ExtraLump{uint32_t(LumpType::Provenance), 1, std::vector<uint8_t>(text.begin(), text.end())};
-}
 
 std::vector<uint8_t> canonicalBytes(const GbspFile& file) {
   std::vector<ExtraLump> kept;

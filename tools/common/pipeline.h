@@ -51,10 +51,12 @@ bool stderrColor();
 
 // ---- progress -------------------------------------------------------------------------
 
-// A one-line status ("bspc: building tree  2.4 s") redrawn in place on stderr. It appears
-// only when `enabled` and stderr is a terminal, and only once the work has lasted longer than
-// the delay (1 s; GBSP_PROGRESS_DELAY overrides it, in seconds). The line is erased when the
-// work ends, so the terminal keeps only the tool's ordinary messages.
+// A one-line status on stderr, redrawn in place: the stage, and once the stage reports how
+// far it is, a bar with the percentage and an estimate of the time left
+// ("bspc: building tree [#########-----------]  45%  12.3 s, about 15 s left"). It appears
+// only when `enabled` and stderr is a terminal, and only once the work has lasted longer
+// than the delay (1 s; GBSP_PROGRESS_DELAY overrides it, in seconds). Any message printed
+// meanwhile erases it first (process.h); the line is erased when the work ends.
 class Progress {
  public:
   Progress(const char* tool, bool enabled);
@@ -62,11 +64,19 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  // The stage shown from now on ("reading", "building tree", ...).
+  // The stage shown from now on ("reading", "building tree", ...); its fraction is unknown
+  // until the first update.
   void stage(const std::string& name);
+  // `done` of `total` of the stage's work. Thread-safe and cheap: call it as often as needed.
+  void update(uint64_t done, uint64_t total);
   // Stops and erases the line (also done by the destructor).
   void finish();
   bool active() const { return thread_.joinable(); }
+
+  // The line drawn for `stage` at `elapsed` seconds into the stage with `done` of `total`
+  // (total 0: unknown), `spinner` the tick; `secondsLeft` < 0 when there is no estimate yet.
+  static std::string formatLine(const std::string& tool, const std::string& stage, uint64_t done, uint64_t total,
+                                double elapsed, double secondsLeft, unsigned spinner);
 
  private:
   void run();
@@ -75,8 +85,10 @@ class Progress {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::string stage_;
+  std::chrono::steady_clock::time_point stageStart_;
+  std::atomic<uint64_t> done_{0};
+  std::atomic<uint64_t> total_{0};
   bool stop_ = false;
-  bool drawn_ = false;
   std::chrono::steady_clock::time_point start_;
   std::chrono::duration<double> delay_{1.0};
   std::thread thread_;
@@ -94,11 +106,6 @@ void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, cons
 int reportParseError(const char* tool, const CLI::App& app, const CLI::ParseError& error);
 
 // ---- provenance and canonical bytes ---------------------------------------------------
-
-// The Provenance lump: UTF-8 text, one "key=value" line per entry, in the order given. It
-// must hold nothing that varies between runs of the same command (no time, no absolute
-// path, no thread count).
-ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries);
 
 // The canonical bytes of a decoded file: the tree and every extra lump except Provenance,
 // encoded again (encodeGbsp is deterministic). Two files compiled from the same input with

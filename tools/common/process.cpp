@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <mutex>
 
 namespace gbsp::tools {
 
@@ -33,11 +34,38 @@ void prepareProcess() {
   std::signal(SIGXFSZ, SIG_IGN);
 }
 
-void writeStderr(std::string_view text) noexcept {
-  if (text.empty()) return;
+namespace {
+// The status line (tools/common/pipeline.h, Progress) shares stderr with every message: a
+// message first erases it, and the progress thread draws it again on its next tick.
+std::mutex gStderrMutex;
+bool gStatusLineDrawn = false;
+
+void writeLocked(std::string_view text) {
   std::fwrite(text.data(), 1, text.size(), stderr);
   std::fflush(stderr);
   std::clearerr(stderr);
+}
+}  // namespace
+
+void writeStderr(std::string_view text) noexcept {
+  if (text.empty()) return;
+  const std::lock_guard<std::mutex> lock(gStderrMutex);
+  if (gStatusLineDrawn) writeLocked("\r\x1b[K");
+  gStatusLineDrawn = false;
+  writeLocked(text);
+}
+
+void drawStatusLine(std::string_view text) noexcept {
+  const std::lock_guard<std::mutex> lock(gStderrMutex);
+  writeLocked("\r\x1b[K");
+  writeLocked(text);
+  gStatusLineDrawn = true;
+}
+
+void eraseStatusLine() noexcept {
+  const std::lock_guard<std::mutex> lock(gStderrMutex);
+  if (gStatusLineDrawn) writeLocked("\r\x1b[K");
+  gStatusLineDrawn = false;
 }
 
 InterruptHold::InterruptHold() {

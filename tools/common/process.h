@@ -24,6 +24,11 @@ void prepareProcess();
 // the outcome.
 void writeStderr(std::string_view text) noexcept;
 
+// The one status line a tool may keep at the bottom of a terminal (its progress): drawn in
+// place, erased by the next message on stderr and by eraseStatusLine.
+void drawStatusLine(std::string_view text) noexcept;
+void eraseStatusLine() noexcept;
+
 template <typename... Args>
 void printStderr(fmt::format_string<Args...> format, Args&&... args) {
   writeStderr(fmt::format(format, std::forward<Args>(args)...));

@@ -53,34 +53,39 @@ std::string warningKind(const Diagnostic& diagnostic) {
 
 }  // namespace
 
-void printDiagnostics(const char* tool, const Diagnostics& diagnostics) {
+DiagnosticPrinter::DiagnosticPrinter(const char* tool) : tool_(tool) {}
+
+void DiagnosticPrinter::print(const Diagnostic& diagnostic) {
   // The first kMaxWarningsOfAKind warnings of each kind, then one line per kind with the rest
-  // counted: a small file with a million bad faces must not print a million lines. Errors
-  // are always printed.
-  struct Seen {
-    size_t count = 0;
-    std::string firstMessage;
-  };
-  std::map<std::string, Seen> kinds;
-  std::vector<std::string> order;
-  for (const Diagnostic& d : diagnostics.list()) {
-    if (d.severity != Severity::Warning) {
-      printDiagnostic(tool, d);
-      continue;
-    }
-    auto [it, inserted] = kinds.try_emplace(warningKind(d));
-    if (inserted) {
-      it->second.firstMessage = d.message;
-      order.push_back(it->first);
-    }
-    if (++it->second.count <= kMaxWarningsOfAKind) printDiagnostic(tool, d);
+  // counted (finish): a small file with a million bad faces must not print a million lines.
+  // Errors are always printed.
+  if (diagnostic.severity != Severity::Warning) {
+    printDiagnostic(tool_, diagnostic);
+    return;
   }
-  for (const std::string& kind : order) {
-    const Seen& seen = kinds[kind];
+  auto [it, inserted] = kinds_.try_emplace(warningKind(diagnostic));
+  if (inserted) {
+    it->second.firstMessage = diagnostic.message;
+    order_.push_back(it->first);
+  }
+  if (++it->second.count <= kMaxWarningsOfAKind) printDiagnostic(tool_, diagnostic);
+}
+
+void DiagnosticPrinter::finish() {
+  for (const std::string& kind : order_) {
+    const Seen& seen = kinds_[kind];
     if (seen.count <= kMaxWarningsOfAKind) continue;
-    printStderr("{}: note: {} more warning(s) like \"{}\" not shown ({} of that kind in all)\n", tool,
+    printStderr("{}: note: {} more warning(s) like \"{}\" not shown ({} of that kind in all)\n", tool_,
                 seen.count - kMaxWarningsOfAKind, seen.firstMessage, seen.count);
   }
+  order_.clear();
+  kinds_.clear();
+}
+
+void printDiagnostics(const char* tool, const Diagnostics& diagnostics) {
+  DiagnosticPrinter printer(tool);
+  for (const Diagnostic& d : diagnostics.list()) printer.print(d);
+  printer.finish();
 }
 
 int runGuarded(const char* tool, const std::function<int()>& body) {

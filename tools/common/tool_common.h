@@ -3,6 +3,8 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <vector>
 #include <string>
 
 #include "map/diagnostics.h"
@@ -35,6 +37,23 @@ void printDiagnostic(const char* tool, const Diagnostic& diagnostic);
 // are printed; a "note:" line then counts the rest. Errors are always printed.
 inline constexpr size_t kMaxWarningsOfAKind = 20;
 void printDiagnostics(const char* tool, const Diagnostics& diagnostics);
+
+// The same, one diagnostic at a time as they arrive; finish() prints the notes.
+class DiagnosticPrinter {
+ public:
+  explicit DiagnosticPrinter(const char* tool);
+  void print(const Diagnostic& diagnostic);
+  void finish();
+
+ private:
+  struct Seen {
+    size_t count = 0;
+    std::string firstMessage;
+  };
+  const char* tool_;
+  std::map<std::string, Seen> kinds_;
+  std::vector<std::string> order_;
+};
 
 // Runs `body`, turning gbsp::Error and other exceptions into a message and an exit code.
 int runGuarded(const char* tool, const std::function<int()>& body);

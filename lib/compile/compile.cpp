@@ -1,0 +1,100 @@
+#include "compile/compile.h"
+
+#include "bsp/prepare.h"
+#include "entity/entity_lump.h"
+
+namespace gbsp {
+
+namespace {
+
+// The build's options from the compile options, its progress going to the context.
+BuildOptions buildOptions(const CompileOptions& options, const SplitterChooser& chooser, Context& context) {
+  BuildOptions build;
+  build.weights = options.weights();
+  build.chooser = &chooser;
+  build.threads = options.threads;
+  build.progress = [&context](uint64_t placed, uint64_t total) { context.progress(Stage::Build, placed, total); };
+  return build;
+}
+
+entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, const CompileOptions& options,
+                                     Diagnostics& diagnostics) {
+  entity::EntitySources sources;
+  sources.manifestFile = input.manifestFile;
+  sources.manifestText = input.manifestText;
+  sources.plugins = input.plugins;
+  if (options.mapEntities) sources.map = &map;
+  entity::ManifestOptions manifestOptions;
+  manifestOptions.allowUnknownClasses = options.allowUnknownClasses;
+  return entity::compileEntities(sources, manifestOptions, diagnostics);
+}
+
+std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const CompileInput& input) {
+  std::vector<ExtraLump> lumps;
+  if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
+  if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
+  return lumps;
+}
+
+// Frees the faces of every brush: after preparation the prepared polygons are the only copy
+// the build needs (a lower peak on large maps).
+void releaseFaces(Map& map) {
+  for (Brush& brush : map.brushes) std::vector<Face>().swap(brush.faces);
+}
+
+}  // namespace
+
+ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries) {
+  std::string text;
+  for (const auto& [key, value] : entries) text += key + "=" + value + "\n";
+  return ExtraLump{uint32_t(LumpType::Provenance), 1, std::vector<uint8_t>(text.begin(), text.end())};
+}
+
+std::unique_ptr<SplitterChooser> makeChooser(const CompileOptions& options) {
+  return makeChooser(options.chooser, options.sampledConfig());
+}
+
+CompileOutput compile(Context& context, CompileInput input, const CompileOptions& options) {
+  Diagnostics& diagnostics = context.diagnostics();
+  const std::unique_ptr<SplitterChooser> named = options.chooserObject ? nullptr : makeChooser(options);
+  const SplitterChooser* chooser = options.chooserObject ? options.chooserObject : named.get();
+  if (!chooser) throw std::invalid_argument("unknown splitter chooser '" + options.chooser + "'");
+  CompileOutput out;
+  out.inputFiles = input.map.inputFiles;
+
+  Map map = runStage(context, Stage::Merge, [&] {
+    return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
+  });
+  out.entities = runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
+  PreparedInput prepared = runStage(context, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
+  releaseFaces(map);
+  out.inputFaces = prepared.inputFaces, out.droppedFaces = prepared.droppedFaces,
+  out.repairedFaces = prepared.repairedFaces;
+  out.tree = runStage(context, Stage::Build, [&] {
+    return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);
+  });
+  if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
+  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
+  return out;
+}
+
+CompileOutput compileMap(Map map, const CompileOptions& options, Diagnostics& diagnostics) {
+  Context context(&diagnostics);
+  CompileInput input;
+  input.map = std::move(map);
+  return compile(context, std::move(input), options);
+}
+
+CompileOptions unmergedOptions(const BuildOptions& build) {
+  CompileOptions options;
+  options.merge = false;
+  options.splitWeight = build.weights.split;
+  options.balanceWeight = build.weights.balance;
+  options.coplanarWeight = build.weights.coplanar;
+  options.axialBonus = build.weights.axial;
+  options.threads = build.threads;
+  options.chooserObject = build.chooser;
+  return options;
+}
+
+}  // namespace gbsp

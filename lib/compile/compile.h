@@ -1,0 +1,76 @@
+// The compiler, every stage in order, one line each (compile.cpp):
+//
+//   merge      lib/mesh      coplanar adjacent triangles of a brush into convex polygons
+//   entities   lib/entity    manifest, map entities, plugin descriptors → the entity lump
+//   prepare    lib/bsp       validate and repair faces, tolerance, plane table
+//   build      lib/bsp       the autopartition (every splitter an input polygon's plane)
+//   verify     lib/verify    the exact oracle on the tree, when asked for
+//   lumps      formats/gbsp  the file's optional lumps: entities, provenance
+//
+// bspc is this driver between reading the input and writing the file; the tests compile
+// through it too. Every stage reports to the Context (diagnostics, timers, progress).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bsp/build.h"
+#include "bsp/tree.h"
+#include "compile/context.h"
+#include "compile/options.h"
+#include "entity/entity_model.h"
+#include "entity/manifest.h"
+#include "gbsp/gbsp_format.h"
+#include "map/map.h"
+#include "mesh/merge_coplanar.h"
+#include "verify/verify.h"
+
+namespace gbsp {
+
+struct CompileInput {
+  Map map;  // as read; the driver consumes it
+  // The entity manifest's name and text (none when the name is empty) and the plugin
+  // descriptors the program has read (tools read them in a child process). The map's own
+  // entities join when CompileOptions::mapEntities is set.
+  std::string manifestFile;
+  std::string manifestText;
+  std::vector<entity::LoadedPlugin> plugins;
+  // The provenance lump's entries (docs/gbsp-format.md); empty: no provenance lump.
+  std::vector<std::pair<std::string, std::string>> provenance;
+};
+
+struct CompileOutput {
+  Tree tree;
+  std::vector<ExtraLump> lumps;  // the optional lumps, in file order
+  entity::EntityLump entities;
+  std::vector<std::string> inputFiles;  // every file the reader read (Map::inputFiles)
+  MergeReport merge;
+  uint32_t inputFaces = 0;     // faces after merging, before preparation
+  uint32_t droppedFaces = 0;   // degenerate faces removed
+  uint32_t repairedFaces = 0;  // faces split into several polygons
+  BuildReport build;
+  std::optional<VerifyReport> verify;  // when CompileOptions::verify
+};
+
+// Compiles `input` with `options`, reporting to `context`. Throws gbsp::Error for input that
+// cannot be compiled (no usable faces, a broken entity rule); a failed verification is not
+// an error here: the report is in CompileOutput::verify, and the caller decides.
+CompileOutput compile(Context& context, CompileInput input, const CompileOptions& options);
+
+// The options' chooser (null: an unknown name). The driver uses it; bspc names it in its
+// statistics.
+std::unique_ptr<SplitterChooser> makeChooser(const CompileOptions& options);
+
+// The Provenance lump: UTF-8 text, one "key=value" line per entry, in the order given. It
+// must hold nothing that varies between runs of the same command (no time, no absolute
+// path, no thread count).
+ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries);
+
+// The driver on a map alone, with a silent context: what most tests need. The defaults keep
+// the input's polygons as they are (no merging), unlike bspc's.
+CompileOutput compileMap(Map map, const CompileOptions& options, Diagnostics& diagnostics);
+CompileOptions unmergedOptions(const BuildOptions& build = {});
+
+}  // namespace gbsp

@@ -1,0 +1,174 @@
+// The compile driver (lib/compile/compile.h) and the tool context: the tests compile through
+// the same driver bspc runs, and get the same bytes; the context hears each stage, the
+// build's progress and each warning while its stage runs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "common/pipeline.h"
+#include "compile/compile.h"
+#include "gbsp/gbsp_format.h"
+#include "io/file_io.h"
+#include "map_input.h"
+
+namespace gbsp {
+namespace {
+
+const std::string kSource = GBSP_SOURCE_DIR;
+
+// A context that records what it hears.
+class RecordingContext final : public Context {
+ public:
+  std::vector<Stage> begun;
+  std::vector<std::pair<uint64_t, uint64_t>> buildProgress;
+  std::vector<std::pair<Stage, std::string>> diagnosticsDuring;  // the stage running when each arrived
+  bool inStage = false;
+  Stage current = Stage::Merge;
+
+ protected:
+  void onStageBegin(Stage stage) override {
+    begun.push_back(stage);
+    inStage = true;
+    current = stage;
+  }
+  void onStageEnd(Stage, double) override { inStage = false; }
+  void onProgress(Stage stage, uint64_t done, uint64_t total) override {
+    if (stage == Stage::Build) buildProgress.emplace_back(done, total);  // threads 1: no lock needed
+  }
+  void onDiagnostic(const Diagnostic& diagnostic) override {
+    diagnosticsDuring.emplace_back(inStage ? current : Stage::Lumps, diagnostic.message);
+  }
+};
+
+std::vector<uint8_t> readBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+std::vector<uint8_t> withoutProvenance(const Tree& tree, const std::vector<ExtraLump>& lumps) {
+  std::vector<ExtraLump> kept;
+  for (const ExtraLump& lump : lumps) {
+    if (lump.type != uint32_t(LumpType::Provenance)) kept.push_back(lump);
+  }
+  return encodeGbsp(tree, kept);
+}
+
+// What bspc writes for `map` with its default options, compiled here through the driver.
+void expectDriverMatchesBspc(const std::string& map, const std::string& manifest) {
+  const std::string out = ::testing::TempDir() + "/driver_" + std::filesystem::path(map).stem().string() + ".gbsp";
+  const std::string command = std::string(GBSP_BSPC) + " -q " + map + " -o " + out;
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  GbspFile written;
+  ASSERT_TRUE(decodeGbsp(readBytes(out), written).ok);
+
+  RecordingContext context;
+  CompileInput input;
+  input.map = readMapFile(map, InputOptions{}, context.diagnostics());
+  if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
+  const CompileOutput output = compile(context, std::move(input), CompileOptions{});
+  EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
+  EXPECT_EQ(context.begun, (std::vector<Stage>{Stage::Merge, Stage::Entities, Stage::Prepare, Stage::Build,
+                                               Stage::Lumps}));
+}
+
+TEST(compileDriver, givesTheBytesBspcWritesForTheBundledMaps) {
+  expectDriverMatchesBspc(kSource + "/maps/hall.obj", "");
+  expectDriverMatchesBspc(kSource + "/maps/knights/knights.obj", kSource + "/maps/knights/knights.ents.json");
+  expectDriverMatchesBspc(kSource + "/maps/gltf/hall.glb", "");  // merging triangles on the way
+}
+
+TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
+  RecordingContext context;
+  CompileInput input;
+  input.map = readMapFile(kSource + "/maps/hall.obj", InputOptions{}, context.diagnostics());
+  CompileOptions options;
+  options.threads = 1;
+  const CompileOutput output = compile(context, std::move(input), options);
+  ASSERT_FALSE(context.buildProgress.empty());
+  for (const auto& [done, total] : context.buildProgress) EXPECT_LE(done, total);
+  // The last report says every fragment is placed: as many as the tree holds.
+  EXPECT_EQ(context.buildProgress.back().first, output.tree.fragments.size());
+  EXPECT_EQ(context.buildProgress.back().second, output.tree.fragments.size());
+}
+
+TEST(compileDriver, passesEachWarningOnWhileItsStageRuns) {
+  Map map;
+  map.sourceFile = "sliver.obj";
+  Brush brush;
+  brush.name = "b";
+  Face good;
+  good.vertices = {Vertex{{0, 0, 0}, {}, {}}, Vertex{{1, 0, 0}, {}, {}}, Vertex{{0, 1, 0}, {}, {}}};
+  Face degenerate;  // three points on a line: dropped with a warning by the preparation
+  degenerate.vertices = {Vertex{{0, 0, 0}, {}, {}}, Vertex{{1, 0, 0}, {}, {}}, Vertex{{2, 0, 0}, {}, {}}};
+  brush.faces = {good, degenerate};
+  map.brushes.push_back(brush);
+  RecordingContext context;
+  CompileInput input;
+  input.map = std::move(map);
+  CompileOptions options;
+  options.merge = false;
+  (void)compile(context, std::move(input), options);
+  bool heardDuringPrepare = false;
+  for (const auto& [stage, message] : context.diagnosticsDuring) heardDuringPrepare |= stage == Stage::Prepare;
+  EXPECT_TRUE(heardDuringPrepare) << "no warning arrived while the preparation ran";
+  EXPECT_EQ(context.diagnosticsDuring.size(), context.diagnostics().list().size());
+}
+
+TEST(compileDriver, runsTheOracleWhenAskedAndReportsItsFindings) {
+  RecordingContext context;
+  CompileInput input;
+  input.map = readMapFile(kSource + "/maps/seed_example.obj", InputOptions{}, context.diagnostics());
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput output = compile(context, std::move(input), options);
+  ASSERT_TRUE(output.verify.has_value());
+  EXPECT_TRUE(output.verify->ok());
+  EXPECT_TRUE(context.ran(Stage::Verify));
+}
+
+TEST(compileOptionTable, namesEveryOptionOnceAndRecordsTheTreeShapingOnes) {
+  std::set<std::string_view> names;
+  for (const CompileOptionSpec& spec : compileOptionSpecs()) {
+    EXPECT_TRUE(names.insert(spec.name).second) << spec.name;
+    EXPECT_FALSE(spec.help.empty()) << spec.name;
+  }
+  CompileOptions options;
+  options.splitWeight = 2.5;
+  options.merge = false;
+  options.threads = 7;  // never changes the output: not recorded
+  const auto entries = provenanceEntries(options);
+  auto value = [&](const std::string& key) {
+    for (const auto& [k, v] : entries) {
+      if (k == key) return v;
+    }
+    return std::string("(absent)");
+  };
+  EXPECT_EQ(value("split-weight"), "2.5");
+  EXPECT_EQ(value("merge"), "off");
+  EXPECT_EQ(value("threads"), "(absent)");
+  EXPECT_EQ(value("chooser"), "sampled");
+}
+
+TEST(makeChooser, knowsEveryNameItListsAndNoOther) {
+  for (std::string_view name : chooserNames()) {
+    const auto chooser = makeChooser(name);
+    ASSERT_NE(chooser, nullptr) << name;
+    EXPECT_EQ(chooser->name(), name);
+  }
+  EXPECT_EQ(makeChooser("best"), nullptr);
+}
+
+TEST(progressLine, showsPercentBarAndTimeLeft) {
+  const std::string line = tools::Progress::formatLine("bspc", "building tree", 45, 100, 12.34, 15.2, 0);
+  EXPECT_EQ(line, "bspc: building tree [#########-----------]  45%  12.3 s, about 16 s left");
+  // Unknown fraction: a spinner and the time only.
+  EXPECT_EQ(tools::Progress::formatLine("bspc", "reading m.obj", 0, 0, 0.5, -1.0, 1), "bspc: / reading m.obj 0.5 s");
+}
+
+}  // namespace
+}  // namespace gbsp

@@ -1,0 +1,71 @@
+#include "bspc/bspc_report.h"
+
+#include <sys/resource.h>
+
+#include <nlohmann/json.hpp>
+
+#include <tbb/info.h>
+
+namespace gbsp::tools {
+
+double processCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double processPeakMemoryMiB() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+std::string statisticsJson(const BspcOptions& options, const Context& context, const CompileOutput& output,
+                           const RunTimes& times, uint64_t outputBytes) {
+  const Tree& tree = output.tree;
+  nlohmann::ordered_json stats;
+  stats["schema_version"] = 1;
+  stats["input"] = options.input;
+  stats["chooser"] = options.compile.chooser;
+  stats["threads"] = options.compile.threads ? options.compile.threads : unsigned(tbb::info::default_concurrency());
+  stats["seconds"] = {{"read", times.readSeconds},
+                      {"merge", context.seconds(Stage::Merge)},
+                      {"entities", context.seconds(Stage::Entities)},
+                      {"prepare", context.seconds(Stage::Prepare)},
+                      {"build", context.seconds(Stage::Build)},
+                      {"verify", context.seconds(Stage::Verify)},
+                      {"write", times.writeSeconds},
+                      {"total", times.totalSeconds}};
+  stats["counts"] = {{"input_triangles", output.merge.inputTriangles},
+                     {"merged_polygons", output.merge.mergedPolygons},
+                     {"input_faces", output.inputFaces},
+                     {"dropped_faces", output.droppedFaces},
+                     {"repaired_faces", output.repairedFaces},
+                     {"brushes", tree.brushes.size()},
+                     {"polygons", tree.sourcePolygons.size()},
+                     {"planes", tree.planes.size()},
+                     {"nodes", tree.nodes.size()},
+                     {"fragments", tree.fragments.size()},
+                     {"vertices", tree.vertices.size()},
+                     {"split_operations", output.build.splits},
+                     {"dropped_slivers", output.build.droppedSlivers},
+                     {"reclassified_splits", output.build.reclassifiedSplits},
+                     {"max_depth", output.build.maxDepth},
+                     {"warnings", context.diagnostics().warningCount()},
+                     {"output_bytes", outputBytes}};
+  if (output.verify) {
+    const VerifyReport& report = *output.verify;
+    stats["verify"] = {{"violations", report.totalViolations},
+                       {"classifications", report.classifications},
+                       {"float_exact_disagreements", report.classificationDisagreements},
+                       {"sign_disagreements", report.signDisagreements},
+                       {"expansion_evaluations", report.expansionEvaluations},
+                       {"rational_evaluations", report.exactEvaluations}};
+  }
+  stats["cpu_seconds"] = {{"compile", times.compileCpuSeconds}, {"total", times.cpuSeconds}};
+  stats["peak_memory_mib"] = times.peakMemoryMiB;
+  return stats.dump(2) + "\n";
+}
+
+}  // namespace gbsp::tools
