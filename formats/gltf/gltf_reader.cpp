@@ -125,9 +125,7 @@ Vec3 transformNormal(const std::array<double, 9>& n, const Vec3& v) {
 std::string formatJsonNumber(const Json& value) {
   if (value.is_number_unsigned()) return std::to_string(value.get<uint64_t>());
   if (value.is_number_integer()) return std::to_string(value.get<int64_t>());
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value.get<double>());
-  return ec == std::errc() ? std::string(buffer, end) : value.dump();
+  return formatNumber(value.get<double>());
 }
 
 // The file-system callbacks tinygltf gets: only regular files inside the model's folder,

@@ -22,20 +22,14 @@ std::string faceLabel(const Brush& brush, size_t faceIndex) {
   return "brush \"" + brush.name + "\" face " + std::to_string(faceIndex + 1);
 }
 
-std::string number(double value) {
-  if (value == 0.0) value = 0.0;
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : std::string("?");
-}
 
 std::string point(const Vec3& p) {
   std::string out = "(";
-  out += number(p.x);
+  out += formatNumber(p.x);
   out += ", ";
-  out += number(p.y);
+  out += formatNumber(p.y);
   out += ", ";
-  out += number(p.z);
+  out += formatNumber(p.z);
   out += ")";
   return out;
 }
@@ -172,24 +166,24 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
           largest = std::max({largest, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
         }
         if (vertices.size() >= 3 && largest >= kOverflowingCoordinate) {
-          warn("face has a coordinate of magnitude " + number(largest) +
+          warn("face has a coordinate of magnitude " + formatNumber(largest) +
                ", too large for its plane to be computed (products of coordinates beyond 1e154 overflow a double; "
                "scale the map down); dropped");
           continue;
         }
         warn(weldedCount < 3 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") +
                                      " (needs 3); dropped"
-                               : "face has no area (its vertices lie on one line, within " + number(epsilon) +
+                               : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) +
                                      "); dropped");
         continue;
       }
       if (merged > 0) {
-        warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + number(epsilon) +
+        warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + formatNumber(epsilon) +
              " to the one before); merged");
       }
       if (straight > 0) {
         warn("face has " + plural(straight, "vertex", "vertices") +
-             " on the straight line through its neighbours (within " + number(epsilon) + "); removed");
+             " on the straight line through its neighbours (within " + formatNumber(epsilon) + "); removed");
       }
 
       // 2. Planar and convex: kept as it is.
@@ -219,8 +213,8 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
                " vertices are split only when convex and planar (the limit); dropped");
         } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
           // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
-          warn("face is not planar (a vertex is " + number(deviation) + " from its plane, more than " +
-               number(0.5 * epsilon) + ") and, seen along its best-fit normal, its outline crosses itself; dropped");
+          warn("face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+               formatNumber(0.5 * epsilon) + ") and, seen along its best-fit normal, its outline crosses itself; dropped");
         } else {
           warn(partition.status == PartitionStatus::SelfIntersecting
                    ? "face outline crosses or touches itself (seen along its normal); dropped"
@@ -243,8 +237,8 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
         ++kept;
       }
       warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
-                  : "face is not planar (a vertex is " + number(deviation) + " from its plane, more than " +
-                        number(0.5 * epsilon) + "); split into " + plural(kept, "planar convex piece", "planar convex pieces"));
+                  : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+                        formatNumber(0.5 * epsilon) + "); split into " + plural(kept, "planar convex piece", "planar convex pieces"));
     }
 
     // 4. The brush should be a closed solid; an open one still compiles (with a warning).

@@ -1,6 +1,7 @@
 #include "compile/options.h"
 
-#include <charconv>
+#include "map/diagnostics.h"
+
 #include <type_traits>
 
 namespace gbsp {
@@ -47,12 +48,6 @@ const CompileOptionSpec kSpecs[] = {
      "accept entity classnames that no declared plugin class provides", {}, false},
 };
 
-std::string shortest(double value) {
-  if (value == 0.0) value = 0.0;  // -0 prints as 0
-  char buffer[64];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
 
 }  // namespace
 
@@ -68,7 +63,7 @@ std::string formatOptionValue(const CompileOptions& options, const CompileOption
         if constexpr (std::is_same_v<T, bool>) {
           return value ? "on" : "off";
         } else if constexpr (std::is_same_v<T, double>) {
-          return shortest(value);
+          return formatNumber(value);
         } else if constexpr (std::is_same_v<T, std::string>) {
           return value;
         } else {

@@ -1,5 +1,7 @@
 #include "map/diagnostics.h"
 
+#include <charconv>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -20,6 +22,13 @@ std::string Diagnostic::format() const {
   if (!place.empty()) out += place + ": ";
   out += message;
   return out;
+}
+
+std::string formatNumber(double value) {
+  if (value == 0.0) value = 0.0;  // -0 prints as 0
+  char buffer[64];                // ample for any double in its shortest form
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return error == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
 void Diagnostics::warn(std::string file, uint32_t line, std::string place, std::string message) {

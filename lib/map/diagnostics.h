@@ -52,6 +52,11 @@ class Error : public std::runtime_error {
 // printable ASCII as \xNN.
 std::string printableExcerpt(std::string_view text);
 
+// A number as every output of the project prints it (messages, reports, provenance, JSON
+// written as text): the shortest text that reads back as the same double, -0 as 0, and
+// "nan", "inf", "-inf" for the values that are not finite.
+std::string formatNumber(double value);
+
 // A listener, when set, hears each diagnostic as it is added (a tool prints warnings while a
 // long stage still runs instead of at its end); the list keeps them all either way.
 class Diagnostics {

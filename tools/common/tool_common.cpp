@@ -103,11 +103,5 @@ int runGuarded(const char* tool, const std::function<int()>& body) {
   }
 }
 
-std::string formatNumber(double value) {
-  if (value == 0.0) value = 0.0;
-  char buffer[64];
-  auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, ptr) : std::string("nan");
-}
 
 }  // namespace gbsp::tools

@@ -58,7 +58,5 @@ class DiagnosticPrinter {
 // Runs `body`, turning gbsp::Error and other exceptions into a message and an exit code.
 int runGuarded(const char* tool, const std::function<int()>& body);
 
-// Formats a double the same way everywhere (shortest round-trip form, -0 printed as 0).
-std::string formatNumber(double value);
 
 }  // namespace gbsp::tools
