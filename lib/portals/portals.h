@@ -1,0 +1,94 @@
+// Portals: the convex windings through which one leaf of the tree sees its neighbours, the
+// outside flood and the leak check built on them, and the two files editors read (a PRT1
+// portal file and a .pts leak line).
+//
+//   buildPortals    Tree → PortalGraph      every leaf's boundary, cut into shared windings
+//   floodOutside    graph + sealing leaves  the leaves the void reaches
+//   findLeak        + entity origins        the first entity the void reaches, and a path
+//
+// The tree is enclosed in a box a little larger than its geometry; what lies beyond the box
+// is one cell, the outside (kOutsideCell), bordering every leaf that reaches the box.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bsp/tree.h"
+#include "geom/plane.h"
+#include "geom/vec.h"
+
+namespace gbsp {
+
+inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;
+inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bounding box
+
+// The tree's leaves: every child slot of a node that holds no node, numbered in the tree's
+// pre-order (a node's back slot before its front slot).
+struct LeafSlots {
+  std::vector<std::array<uint32_t, 2>> leafOf;  // per node: {back, front} leaf, kNoLeaf where a node is
+  uint32_t count = 0;
+};
+LeafSlots numberLeaves(const Tree& tree);
+
+// The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
+struct Box {
+  Vec3 min, max;
+  bool contains(const Vec3& p) const {
+    return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y && p.z <= max.z;
+  }
+};
+uint32_t leafAt(const Tree& tree, const LeafSlots& leaves, const Box& box, const Vec3& p);
+
+struct Portal {
+  uint32_t node = kNoNode;  // the node whose plane it lies in (kNoNode: a face of the box)
+  Plane plane;              // cells[0] lies behind it, cells[1] in front
+  std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
+  std::vector<Vec3> winding;                          // convex, at least three points
+};
+
+struct PortalGraph {
+  Box box;                                       // the geometry's bounds with a margin
+  std::vector<Portal> portals;                   // in a deterministic order
+  std::vector<std::vector<uint32_t>> leafPortals;  // per leaf, the portals on its boundary
+};
+
+// Cuts every leaf's boundary into portals (the established way: each node's plane, clipped
+// to its cell, becomes a portal between its children; the cell's other portals are split by
+// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
+PortalGraph buildPortals(const Tree& tree, const LeafSlots& leaves);
+
+// The leaves reached from the outside through portals whose two cells are both open
+// (`open[leaf]`): 1 where reached.
+std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<uint8_t>& open);
+
+struct LeakSource {
+  std::string name;  // as messages name it ("info_player_start at (…)")
+  Vec3 origin;
+};
+
+struct LeakReport {
+  bool leaked = false;
+  uint32_t source = 0;     // the first source (in the order given) the outside reaches
+  std::vector<Vec3> path;  // from the source's origin through portal centres to a point outside
+  uint32_t portalsCrossed = 0;
+};
+
+// Whether the void reaches the open leaf of any source, and the shortest path (in portals)
+// from the first such source to the outside. Sources in closed leaves or beyond the box are
+// skipped (a source outside the box is reported as leaked, with a path of its own point).
+LeakReport findLeak(const Tree& tree, const LeafSlots& leaves, const PortalGraph& graph,
+                    const std::vector<uint8_t>& open, std::span<const LeakSource> sources);
+
+// A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
+// (editors draw the line through them).
+std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0);
+
+// A PRT1 portal file over the open leaves the outside does not reach (`inside[leaf]`): the
+// leaf count, the portal count, then per portal between two such leaves its point count, the
+// two leaves' numbers (the inside leaves numbered 0.. in leaf order) and its points.
+std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside);
+
+}  // namespace gbsp

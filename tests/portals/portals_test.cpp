@@ -1,0 +1,226 @@
+// Portals tile every leaf's boundary (each leaf's portals close around it, and the leaves'
+// volumes add up to the box), the flood and the leak check on rooms with and without a
+// hole, and the PRT1 and pointfile text read back.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "portals/portals.h"
+#include "unit/test_maps.h"
+
+namespace gbsp {
+namespace {
+
+// A closed axis-aligned box brush.
+Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi) {
+  const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                     {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  Brush brush;
+  brush.name = name;
+  for (const auto& f : faces) {
+    Face face;
+    for (int i : f) face.vertices.push_back(Vertex{c[i], {}, {}});
+    brush.faces.push_back(face);
+  }
+  return brush;
+}
+
+// A room 0..100 on each axis inside walls 10 thick; `skipWall` leaves out one wall (-1: none).
+Map room(int skipWall = -1) {
+  Map map;
+  map.sourceFile = "room";
+  const Brush walls[6] = {boxBrush("floor", {-10, -10, -10}, {110, 110, 0}),
+                          boxBrush("ceiling", {-10, -10, 100}, {110, 110, 110}),
+                          boxBrush("west", {-10, -10, 0}, {0, 110, 100}),
+                          boxBrush("east", {100, -10, 0}, {110, 110, 100}),
+                          boxBrush("south", {0, -10, 0}, {100, 0, 100}),
+                          boxBrush("north", {0, 100, 0}, {100, 110, 100})};
+  for (int i = 0; i < 6; ++i) {
+    if (i != skipWall) map.brushes.push_back(walls[i]);
+  }
+  return map;
+}
+
+Tree compile(const Map& map) {
+  Diagnostics diagnostics;
+  return compileMap(map, unmergedOptions(), diagnostics).tree;
+}
+
+// Signed area vector of a winding (parallel to its plane's normal when wound counter-clockwise about it).
+Vec3 areaVector(const std::vector<Vec3>& w) {
+  Vec3 sum{0, 0, 0};
+  for (size_t i = 0; i < w.size(); ++i) sum = sum + cross(w[i], w[(i + 1) % w.size()]);
+  return sum * 0.5;
+}
+
+// The point inside a leaf: the mean of its portals' points (its cell is convex and they bound it).
+Vec3 leafPoint(const PortalGraph& graph, uint32_t leaf) {
+  Vec3 sum{0, 0, 0};
+  size_t count = 0;
+  for (uint32_t id : graph.leafPortals[leaf]) {
+    for (const Vec3& p : graph.portals[id].winding) sum = sum + p, ++count;
+  }
+  return sum * (1.0 / double(count));
+}
+
+// Brute force, from the map's brushes: whether `p` lies inside any brush (each brush convex).
+bool insideAnyBrush(const Map& map, const Vec3& p) {
+  for (const Brush& brush : map.brushes) {
+    bool inside = true;
+    for (const Face& face : brush.faces) {
+      const auto plane = polygonPlane(face.vertices);
+      if (plane && plane->signedDistance(p) > -1e-9) inside = false;
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
+std::vector<uint8_t> openLeaves(const Map& map, const PortalGraph& graph) {
+  std::vector<uint8_t> open(graph.leafPortals.size());
+  for (uint32_t leaf = 0; leaf < open.size(); ++leaf) open[leaf] = !insideAnyBrush(map, leafPoint(graph, leaf));
+  return open;
+}
+
+// Every leaf is closed by its portals (their outward area vectors sum to zero) and the
+// leaves' volumes add up to the box's.
+void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
+  const LeafSlots leaves = numberLeaves(tree);
+  const PortalGraph graph = buildPortals(tree, leaves);
+  const Vec3 size = graph.box.max - graph.box.min;
+  const double boxVolume = size.x * size.y * size.z;
+  double volume = 0.0;
+  size_t open = 0;
+  // Slivers (leaves a splitter cut off within rounding of another plane) have almost no
+  // area or volume: the closure and volume checks allow rounding at the scene's scale.
+  const double extent = length(size);
+  const double areaNoise = 1e-9 * extent * extent, volumeNoise = 1e-9 * extent * extent * extent;
+  for (uint32_t leaf = 0; leaf < leaves.count; ++leaf) {
+    Vec3 closure{0, 0, 0};
+    double areas = 0.0, leafVolume = 0.0;
+    ASSERT_GE(graph.leafPortals[leaf].size(), 4u) << label << " leaf " << leaf;
+    for (uint32_t id : graph.leafPortals[leaf]) {
+      const Portal& portal = graph.portals[id];
+      ASSERT_TRUE(portal.cells[0] == leaf || portal.cells[1] == leaf);
+      const Vec3 area = areaVector(portal.winding) * (portal.cells[0] == leaf ? 1.0 : -1.0);  // outward
+      closure = closure + area;
+      areas += length(area);
+      leafVolume += dot(portal.winding[0], area) / 3.0;
+    }
+    EXPECT_LE(length(closure), 1e-6 * areas + areaNoise) << label << ": leaf " << leaf << " is not closed by its portals";
+    EXPECT_GT(leafVolume, -volumeNoise) << label << " leaf " << leaf;
+    volume += leafVolume;
+    ++open;
+  }
+  EXPECT_NEAR(volume, boxVolume, 1e-7 * boxVolume) << label << ": the leaves do not fill the box";
+  EXPECT_EQ(open, leaves.count);
+}
+
+TEST(buildPortals, tileEveryLeafOfTheRoomAndTheBundledMaps) {
+  expectPortalsTileTheBox(compile(room()), "room");
+  for (const std::string& path : testing::bundledObjMaps()) expectPortalsTileTheBox(testing::compileFile(path), path);
+}
+
+TEST(buildPortals, tileEveryLeafOfTheSharedLevels) {
+  const auto levels = testing::quakeMaps();
+  if (levels.empty()) GTEST_SKIP() << "no shared levels";
+  for (const std::string& path : levels) expectPortalsTileTheBox(testing::compileFile(path), path);
+}
+
+TEST(findLeak, aClosedRoomDoesNotLeakAndItsInsideIsNotReached) {
+  const Map map = room();
+  const Tree tree = compile(map);
+  const LeafSlots leaves = numberLeaves(tree);
+  const PortalGraph graph = buildPortals(tree, leaves);
+  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const LeakSource player{"info_player_start", {50, 50, 50}};
+  const LeakReport report = findLeak(tree, leaves, graph, open, {&player, 1});
+  EXPECT_FALSE(report.leaked);
+  const std::vector<uint8_t> reached = floodOutside(graph, open);
+  const uint32_t inside = leafAt(tree, leaves, graph.box, player.origin);
+  ASSERT_NE(inside, kOutsideCell);
+  EXPECT_TRUE(open[inside]);
+  EXPECT_FALSE(reached[inside]);
+  // Some leaf beyond the walls is reached.
+  EXPECT_TRUE(reached[leafAt(tree, leaves, graph.box, Vec3{50, 50, 115})]);
+}
+
+TEST(findLeak, aRoomWithoutItsNorthWallLeaksAlongAPathToTheOutside) {
+  const Map map = room(5);
+  const Tree tree = compile(map);
+  const LeafSlots leaves = numberLeaves(tree);
+  const PortalGraph graph = buildPortals(tree, leaves);
+  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const LeakSource sources[] = {{"light", {50, 50, 115}} /* above the ceiling: outside the room */,
+                                {"info_player_start", {50, 50, 50}}};
+  const LeakReport report = findLeak(tree, leaves, graph, open, sources);
+  ASSERT_TRUE(report.leaked);
+  EXPECT_EQ(report.source, 0u);  // the first source the void reaches
+  ASSERT_GE(report.path.size(), 2u);
+  EXPECT_EQ(report.path.front().z, 115.0);
+  EXPECT_FALSE(graph.box.contains(report.path.back())) << "the path ends outside the bounds";
+  // The player start alone leaks too: its path leaves through the missing wall (y > 100).
+  const LeakReport player = findLeak(tree, leaves, graph, open, {&sources[1], 1});
+  ASSERT_TRUE(player.leaked);
+  bool throughNorth = false;
+  for (const Vec3& p : player.path) throughNorth |= p.y >= 100.0 && p.z > 0.0 && p.z < 100.0;
+  EXPECT_TRUE(throughNorth);
+  // No step of the path passes through a wall: every segment's midpoint is outside the brushes.
+  for (size_t i = 1; i < player.path.size(); ++i) {
+    const Vec3 mid = (player.path[i - 1] + player.path[i]) * 0.5;
+    EXPECT_FALSE(insideAnyBrush(map, mid)) << "segment " << i;
+  }
+}
+
+TEST(formatPointfile, writesOnePointALineAtMostTheSpacingApart) {
+  const std::vector<Vec3> path = {{0, 0, 0}, {0, 0, 20}, {30, 0, 20}};
+  std::istringstream in(formatPointfile(path, 8.0));
+  std::vector<Vec3> points;
+  for (Vec3 p; in >> p.x >> p.y >> p.z;) points.push_back(p);
+  ASSERT_GE(points.size(), 3u);
+  EXPECT_EQ(points.front().z, 0.0);
+  EXPECT_EQ(points.back().x, 30.0);
+  for (size_t i = 1; i < points.size(); ++i) EXPECT_LE(length(points[i] - points[i - 1]), 8.0 + 1e-9);
+}
+
+TEST(formatPrt1, readsBackAsTheInsideLeavesAndTheirPortals) {
+  const Map map = room();
+  const Tree tree = compile(map);
+  const LeafSlots leaves = numberLeaves(tree);
+  const PortalGraph graph = buildPortals(tree, leaves);
+  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const std::vector<uint8_t> reached = floodOutside(graph, open);
+  std::vector<uint8_t> inside(open.size());
+  size_t insideCount = 0;
+  for (size_t i = 0; i < open.size(); ++i) insideCount += inside[i] = open[i] && !reached[i];
+  std::istringstream in(formatPrt1(graph, inside));
+  std::string magic;
+  size_t leafCount = 0, portalCount = 0;
+  in >> magic >> leafCount >> portalCount;
+  EXPECT_EQ(magic, "PRT1");
+  EXPECT_EQ(leafCount, insideCount);
+  for (size_t p = 0; p < portalCount; ++p) {
+    size_t points = 0, a = 0, b = 0;
+    ASSERT_TRUE(in >> points >> a >> b) << "portal " << p;
+    EXPECT_GE(points, 3u);
+    EXPECT_LT(a, leafCount);
+    EXPECT_LT(b, leafCount);
+    for (size_t k = 0; k < points; ++k) {
+      char open1 = 0, close1 = 0;
+      double x, y, z;
+      ASSERT_TRUE(in >> open1 >> x >> y >> z >> close1);
+      EXPECT_EQ(open1, '(');
+      EXPECT_EQ(close1, ')');
+      // Inside the room.
+      EXPECT_GE(x, -1e-9);
+      EXPECT_LE(x, 100 + 1e-9);
+    }
+  }
+  std::string rest;
+  EXPECT_FALSE(in >> rest) << "trailing text: " << rest;
+}
+
+}  // namespace
+}  // namespace gbsp
