@@ -12,6 +12,7 @@ packages=(
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev zlib1g-dev
+  python3 python3-jsonschema
   clang libclang-rt-14-dev
 )
 

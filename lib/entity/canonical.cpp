@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <string_view>
+#include <unordered_set>
+
 #include "entity/condition.h"
 
 namespace gbsp::entity {
@@ -21,7 +24,8 @@ std::string messageName(const EntityLump& lump, int32_t id) {
 
 Json stateJson(const EntityLump& lump, const StateMachine& machine, const State& state) {
   Json s;
-  s["name"] = state.name;
+  // The global state's name is left out when it is the default (docs/entities.md).
+  if (!(state.flags & kStateGlobal) || state.name != kDefaultGlobalStateName) s["name"] = state.name;
   const auto action = [&](const char* key, uint32_t index) {
     if (index != kNone) s[key] = machine.actions[index];
   };
@@ -60,7 +64,7 @@ std::string dotQuote(const std::string& text) {
 
 std::string canonicalManifest(const EntityLump& lump) {
   Json root;
-  root["version"] = kManifestVersion;
+  root["schema_version"] = kManifestVersion;
   Json messages = Json::array();
   for (const Message& m : lump.messages) messages.push_back({{"name", m.name}, {"id", m.id}});
   root["messages"] = std::move(messages);
@@ -78,7 +82,9 @@ std::string canonicalManifest(const EntityLump& lump) {
     for (const ClassDescriptor& c : p.classes) {
       Json descriptor;
       descriptor["class_name"] = c.className;
-      descriptor["super_class"] = superClassName(c.superClass);
+      if (c.superClass != static_cast<uint32_t>(SuperClass::Entity)) {
+        descriptor["super_class"] = superClassName(c.superClass);  // ENTITY is the default
+      }
       putIfNotEmpty(descriptor, "title", c.title);
       putIfNotEmpty(descriptor, "description", c.description);
       descriptor["version"] = c.version;
@@ -134,8 +140,14 @@ std::string canonicalManifest(const EntityLump& lump) {
 std::string stateMachineDot(const EntityLump& lump, const StateMachine& machine) {
   std::string out = "digraph " + dotQuote(machine.name) + " {\n";
   out += "  rankdir=LR;\n  node [shape=box, style=rounded];\n";
-  out += "  \"__start\" [shape=point, label=\"\"];\n";
-  out += "  \"__start\" -> " + dotQuote(machine.states[machine.initial].name) + ";\n";
+  // The start marker is a point with an arrow to the initial state. Its node name must be no
+  // state's name (a state may be called "__start"): underscores are added until it is unique.
+  std::unordered_set<std::string_view> names;
+  for (const State& state : machine.states) names.insert(state.name);
+  std::string marker = "__start";
+  while (names.count(marker)) marker += "_";
+  out += "  " + dotQuote(marker) + " [shape=point, label=\"\"];\n";
+  out += "  " + dotQuote(marker) + " -> " + dotQuote(machine.states[machine.initial].name) + ";\n";
   for (uint32_t s = 0; s < machine.states.size(); ++s) {
     const State& state = machine.states[s];
     std::string label = state.name + (s == machine.global ? " (global)" : "");

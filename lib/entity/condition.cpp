@@ -110,11 +110,24 @@ class ConditionParser {
 
   // Appends one instruction; a condition longer than the limit stops here, at the token
   // that makes it too long, instead of being parsed to its end first.
+  // The evaluation stack's depth is tracked too: an operand pushes a value, && and || pop one.
+  // A condition needing more than kMaxConditionDepth values at once (a && (b && (c && ...)))
+  // does not fit the evaluator's stack and stops at that operand.
   bool emit(uint32_t word) {
     if (code_.size() >= kMaxConditionLength) {
       error_ = {tokenColumn_, "the condition has more than " + std::to_string(kMaxConditionLength) +
                                   " operations (the limit)"};
       return false;
+    }
+    const Op op = opcodeOf(word);
+    if (op == Op::Condition || op == Op::True) {
+      if (++stackDepth_ > kMaxConditionDepth) {
+        error_ = {tokenColumn_, "the condition keeps more than " + std::to_string(kMaxConditionDepth) +
+                                    " operands pending at once (the evaluation stack's limit); group it differently"};
+        return false;
+      }
+    } else if (op == Op::And || op == Op::Or) {
+      --stackDepth_;
     }
     code_.push_back(word);
     return true;
@@ -138,12 +151,17 @@ class ConditionParser {
     return true;
   }
 
+  // A '!' or '(' opens nesting level `level`: 64 levels are allowed, the token that would open
+  // the 65th is an error.
+  bool checkNesting(uint32_t level) {
+    if (level <= kMaxConditionDepth) return true;
+    error_ = {tokenColumn_, "the condition nests deeper than " + std::to_string(kMaxConditionDepth) + " levels"};
+    return false;
+  }
+
   bool parseUnary(uint32_t depth) {
-    if (depth >= kMaxConditionDepth) {
-      error_ = {tokenColumn_, "the condition nests deeper than " + std::to_string(kMaxConditionDepth) + " levels"};
-      return false;
-    }
     if (token_ == Token::Not) {
+      if (!checkNesting(depth + 1)) return false;
       if (!next() || !parseUnary(depth + 1)) return false;
       return emit(instruction(Op::Not));
     }
@@ -169,6 +187,7 @@ class ConditionParser {
       case Token::True:
         return emit(instruction(Op::True)) && next();
       case Token::Open: {
+        if (!checkNesting(depth + 1)) return false;
         const uint32_t openColumn = tokenColumn_;
         if (!next() || !parseOr(depth + 1)) return false;
         if (token_ != Token::Close) {
@@ -192,6 +211,7 @@ class ConditionParser {
   Token token_ = Token::End;
   std::string_view tokenText_;
   uint32_t tokenColumn_ = 1;
+  uint32_t stackDepth_ = 0;  // values the code emitted so far leaves on the evaluation stack
   ConditionError error_;
 };
 

@@ -27,6 +27,8 @@ inline constexpr uint32_t kNone = 0xFFFFFFFFu;
 
 // The manifest format version this library reads and writes.
 inline constexpr uint32_t kManifestVersion = 1;
+// The global state's name when the manifest gives none.
+inline constexpr const char* kDefaultGlobalStateName = "Global";
 // Plugin and class versions are integers in [kMinVersion, kMaxVersion].
 inline constexpr int64_t kMinVersion = 1;
 inline constexpr int64_t kMaxVersion = 65535;

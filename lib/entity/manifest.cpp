@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -44,6 +45,171 @@ const char* typeName(const Json& value) {
   }
 }
 
+// Input quoted in a message: in single quotes, at most kMaxQuotedBytes bytes (cut at a UTF-8
+// character boundary, then "…"), so a 5 MB value is not echoed whole.
+constexpr size_t kMaxQuotedBytes = 80;
+constexpr size_t kMaxQuotedConditionBytes = 200;
+
+std::string capped(std::string_view text, size_t limit) {
+  if (text.size() <= limit) return std::string(text);
+  size_t end = limit;
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;  // not inside a character
+  return std::string(text.substr(0, end)) + "\u2026";
+}
+
+std::string quote(std::string_view text) { return "'" + capped(text, kMaxQuotedBytes) + "'"; }
+
+// 1-based line and column (in bytes) of byte `offset` of `text`.
+std::pair<uint32_t, uint32_t> lineAndColumn(std::string_view text, size_t offset) {
+  offset = std::min(offset, text.size());
+  uint32_t line = 1;
+  size_t lineStart = 0;
+  for (size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      lineStart = i + 1;
+    }
+  }
+  return {line, static_cast<uint32_t>(offset - lineStart + 1)};
+}
+
+// One object of JSON text, from a linear scan: where its '{' is and how many members it has.
+// Objects are numbered in the order their '{' appear, which is the pre-order of the document.
+struct ScannedObject {
+  size_t offset = 0;
+  size_t members = 0;
+};
+
+size_t skipSpace(std::string_view text, size_t i) {
+  while (i < text.size() && (text[i] == ' ' || text[i] == '\t' || text[i] == '\n' || text[i] == '\r')) ++i;
+  return i;
+}
+
+// The end (one past the closing quote) of the string starting at text[start] == '"'.
+size_t stringEnd(std::string_view text, size_t start) {
+  size_t i = start + 1;
+  for (; i < text.size() && text[i] != '"'; ++i) {
+    if (text[i] == '\\') ++i;
+  }
+  return std::min(i + 1, text.size());
+}
+
+// Every object of JSON text that nlohmann has parsed (so it is well formed), with its member
+// count as written: a name given twice counts twice. No recursion.
+std::vector<ScannedObject> scanObjects(std::string_view text) {
+  std::vector<ScannedObject> objects;
+  std::vector<size_t> open;  // the objects and arrays being read: object index, or npos for an array
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      const size_t end = stringEnd(text, i);
+      const size_t after = skipSpace(text, end);
+      if (after < text.size() && text[after] == ':' && !open.empty() && open.back() != std::string::npos) {
+        ++objects[open.back()].members;
+      }
+      i = end - 1;
+    } else if (c == '{') {
+      open.push_back(objects.size());
+      objects.push_back({i, 0});
+    } else if (c == '[') {
+      open.push_back(std::string::npos);
+    } else if ((c == '}' || c == ']') && !open.empty()) {
+      open.pop_back();
+    }
+  }
+  return objects;
+}
+
+// The first object of `root` (in pre-order) with fewer members than the text gives it: where a
+// member was given twice and nlohmann kept one. npos when there is none.
+size_t firstShortObject(const Json& root, const std::vector<ScannedObject>& objects) {
+  size_t next = 0;  // the pre-order number of the next object met
+  std::vector<const Json*> pending{&root};
+  while (!pending.empty()) {
+    const Json* value = pending.back();
+    pending.pop_back();
+    if (value->is_object()) {
+      const size_t index = next++;
+      if (index < objects.size() && objects[index].members != value->size()) return index;
+    }
+    if (value->is_structured()) {
+      // Children in reverse, so that the first child is visited first.
+      std::vector<const Json*> children;
+      for (const auto& child : *value) children.push_back(&child);
+      for (auto it = children.rbegin(); it != children.rend(); ++it) pending.push_back(*it);
+    }
+  }
+  return std::string::npos;
+}
+
+// A problem of JSON text at a 1-based line and column. A syntax error's message is nlohmann's
+// and already says where ("parse error at line L, column C: ..."); `located` tells.
+struct JsonProblem {
+  uint32_t line = 1;
+  uint32_t column = 1;
+  std::string message;
+  bool located = false;
+};
+
+// Parses JSON text that has passed checkJsonText. A syntax error, or an object with the same
+// member twice (nlohmann would keep the last silently), gives a problem with its line and
+// column counted from 1 (nlohmann counts the column of an error at a line's end as 0).
+std::optional<JsonProblem> parseJson(std::string_view text, Json& root) {
+  try {
+    root = Json::parse(text.begin(), text.end());
+  } catch (const Json::parse_error& error) {
+    // error.byte counts the characters read; the offending one is the last of them.
+    const auto [line, column] = lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0);
+    // nlohmann's message says "parse error at line L, column C: ..."; its tag "[json...] " is
+    // dropped and its position replaced by ours.
+    std::string what = error.what();
+    const size_t tag = what.find("] ");
+    if (tag != std::string::npos) what = what.substr(tag + 2);
+    const size_t at = what.find(" at line ");
+    const size_t end = at == std::string::npos ? std::string::npos : what.find(':', at);
+    const std::string position = " at line " + std::to_string(line) + ", column " + std::to_string(column);
+    what = end == std::string::npos ? what + position : what.substr(0, at) + position + what.substr(end);
+    return JsonProblem{line, column, what, true};
+  } catch (const Json::exception& error) {
+    return JsonProblem{1, 1, error.what(), true};
+  }
+  // A member given twice: nlohmann keeps one silently, so the parsed object is smaller than
+  // the text's. (A scan and a walk of the document: linear, unlike a parser callback.)
+  const std::vector<ScannedObject> objects = scanObjects(text);
+  const size_t shortObject = firstShortObject(root, objects);
+  if (shortObject == std::string::npos) return std::nullopt;
+  // Its members in order, decoded, until a name comes again.
+  std::unordered_map<std::string, size_t> seen;  // name -> offset of its first occurrence
+  size_t depth = 0;
+  for (size_t i = objects[shortObject].offset + 1; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      const size_t end = stringEnd(text, i);
+      const size_t after = skipSpace(text, end);
+      if (depth == 0 && after < text.size() && text[after] == ':') {
+        const std::string name = Json::parse(text.substr(i, end - i)).get<std::string>();
+        const auto [it, added] = seen.try_emplace(name, i);
+        if (!added) {
+          const auto [firstLine, firstColumn] = lineAndColumn(text, it->second);
+          const auto [line, column] = lineAndColumn(text, i);
+          return JsonProblem{line, column,
+                             "the member " + quote(name) + " appears twice in one object (first at line " +
+                                 std::to_string(firstLine) + ", column " + std::to_string(firstColumn) + ")",
+                             false};
+        }
+      }
+      i = end - 1;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+    } else if (c == '}' || c == ']') {
+      if (depth == 0) break;
+      --depth;
+    }
+  }
+  const auto [line, column] = lineAndColumn(text, objects[shortObject].offset);
+  return JsonProblem{line, column, "an object has a member twice", false};
+}
+
 // Where each part of the lump came from, for errors found after parsing.
 struct Origins {
   std::vector<std::pair<std::string, std::string>> entities;  // (file, path) per entity
@@ -57,8 +223,9 @@ class ManifestReader {
  public:
   ManifestReader(std::string file, Diagnostics& diagnostics) : file_(std::move(file)), diagnostics_(diagnostics) {}
 
+  // A path holds member names from the input: it is capped like a quoted value.
   [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throwInputError(file_, 0, path.empty() ? "/" : path, message);
+    throwInputError(file_, 0, path.empty() ? "/" : capped(path, 2 * kMaxQuotedBytes), message);
   }
 
   void read(std::string_view text, EntityLump& lump, Origins& origins) {
@@ -68,19 +235,10 @@ class ManifestReader {
       throwInputError(file_, problem->line, "", "column " + std::to_string(problem->column) + ": " + problem->message);
     }
     Json root;
-    try {
-      root = Json::parse(text.begin(), text.end());
-    } catch (const Json::exception& other) {
-      const auto* parseError = dynamic_cast<const Json::parse_error*>(&other);
-      if (!parseError) throwInputError(file_, 0, "", std::string("not valid JSON: ") + other.what());
-      const Json::parse_error& error = *parseError;
-      // nlohmann's message already says "at line L, column C"; drop its "[json.exception...] " tag.
-      std::string what = error.what();
-      const size_t tag = what.find("] ");
-      if (tag != std::string::npos) what = what.substr(tag + 2);
-      const size_t end = std::min<size_t>(error.byte, text.size());
-      const uint32_t line = 1 + static_cast<uint32_t>(std::count(text.begin(), text.begin() + end, '\n'));
-      throwInputError(file_, line, "", "not valid JSON: " + what);
+    if (auto problem = parseJson(text, root)) {
+      throwInputError(file_, problem->line, "",
+                      problem->located ? "not valid JSON: " + problem->message
+                                       : "column " + std::to_string(problem->column) + ": " + problem->message);
     }
     if (root.is_array()) {
       // The list form: an array of entities (as the Quake levels' NAME.entities.json).
@@ -89,12 +247,19 @@ class ManifestReader {
     }
     if (!root.is_object())
       fail("", std::string("expected an object (or an array of entities), found ") + typeName(root));
-    checkMembers(root, "", {"$schema", "version", "messages", "plugins", "state_machines", "entities"});
-    if (root.contains("version")) {
-      const int64_t version = integer(root["version"], "/version");
+    checkMembers(root, "", {"$schema", "schema_version", "version", "messages", "plugins", "state_machines", "entities"});
+    // `schema_version`, as in every JSON document of gbsp; `version` is its older spelling,
+    // still read.
+    if (root.contains("schema_version") && root.contains("version")) {
+      fail("/version", "give the manifest version once, as \"schema_version\" (\"version\" is its older spelling)");
+    }
+    for (const char* key : {"schema_version", "version"}) {
+      if (!root.contains(key)) continue;
+      const std::string where = std::string("/") + key;
+      const int64_t version = integer(root[key], where);
       if (version != kManifestVersion) {
-        fail("/version", "manifest version " + std::to_string(version) +
-                             " is out of range (this compiler reads version " + std::to_string(kManifestVersion) + ")");
+        fail(where, "manifest version " + std::to_string(version) +
+                        " is out of range (this compiler reads version " + std::to_string(kManifestVersion) + ")");
       }
     }
     if (root.contains("messages")) readMessages(array(root["messages"], "/messages"), lump);
@@ -125,7 +290,7 @@ class ManifestReader {
         std::vector<std::string> names;
         for (const char* name : allowed)
           if (name[0] != '$') names.emplace_back(name);
-        fail(path + "/" + key, "unknown member '" + key + "' (expected one of: " + join(names) + ")");
+        fail(path + "/" + key, "unknown member " + quote(key) + " (expected one of: " + join(names) + ")");
       }
     }
   }
@@ -199,7 +364,7 @@ class ManifestReader {
       }
       message.id = static_cast<int32_t>(id);
       if (auto [it, added] = names.try_emplace(message.name, path); !added) {
-        fail(path + "/name", "duplicate message name '" + message.name + "' (first declared at " + it->second + ")");
+        fail(path + "/name", "duplicate message name " + quote(message.name) + " (first declared at " + it->second + ")");
       }
       if (auto [it, added] = ids.try_emplace(id, path); !added) {
         fail(path + "/id", "duplicate message id " + std::to_string(id) + " (first used at " + it->second + ")");
@@ -234,7 +399,7 @@ class ManifestReader {
           if (descriptor.superClass == kNone) {
             std::vector<std::string> known;
             for (uint32_t s = 1; s <= kSuperClassCount; ++s) known.emplace_back(superClassName(s));
-            fail(cpath + "/super_class", "unknown super class '" + super + "' (expected one of: " + join(known) + ")");
+            fail(cpath + "/super_class", "unknown super class " + quote(super) + " (expected one of: " + join(known) + ")");
           }
         }
         descriptor.title = optionalString(c, "title", cpath);
@@ -265,7 +430,7 @@ class ManifestReader {
             const std::string text = string(v, path + "/keys/classname");
             if (text != entity.classname) {
               fail(path + "/keys/classname",
-                   "'" + text + "' differs from the entity's classname '" + entity.classname + "'");
+                   quote(text) + " differs from the entity's classname " + quote(entity.classname));
             }
             continue;
           }
@@ -302,7 +467,7 @@ class ManifestReader {
         std::vector<std::string> names;
         for (const StateMachine& m : lump.stateMachines) names.push_back(m.name);
         fail(r.path,
-             "unknown state machine '" + r.name + "' (defined: " + (names.empty() ? "none" : join(names)) + ")");
+             "unknown state machine " + quote(r.name) + " (defined: " + (names.empty() ? "none" : join(names)) + ")");
       }
       lump.entities[r.entity].stateMachine = index;
     }
@@ -315,7 +480,7 @@ class ManifestReader {
     for (size_t i = 0; i < lump.stateMachines.size(); ++i) {
       if (lump.stateMachines[i].name == machine.name) {
         fail(path + "/name",
-             "duplicate state machine name '" + machine.name + "' (first defined at " + origins.stateMachines[i] + ")");
+             "duplicate state machine name " + quote(machine.name) + " (first defined at " + origins.stateMachines[i] + ")");
       }
     }
     lump.stateMachines.push_back(std::move(machine));
@@ -339,7 +504,7 @@ class ManifestReader {
     else
       checkMembers(s, path, {"name", "enter", "execute", "exit", "final", "messages"});
     State state;
-    state.name = global ? (s.contains("name") ? name(s["name"], path + "/name") : std::string("Global"))
+    state.name = global ? (s.contains("name") ? name(s["name"], path + "/name") : std::string(kDefaultGlobalStateName))
                         : name(required(s, "name", path), path + "/name");
     state.enter = internAction(machine, s, "enter", path);
     state.execute = internAction(machine, s, "execute", path);
@@ -367,7 +532,7 @@ class ManifestReader {
       const std::string spath = path + "/states/" + std::to_string(i);
       State state = readState(machine, states[i], spath, false);
       if (auto [it, added] = seen.try_emplace(state.name, spath); !added) {
-        fail(spath + "/name", "duplicate state name '" + state.name + "' (first defined at " + it->second + ")");
+        fail(spath + "/name", "duplicate state name " + quote(state.name) + " (first defined at " + it->second + ")");
       }
       machine.states.push_back(std::move(state));
     }
@@ -376,7 +541,7 @@ class ManifestReader {
       State global = readState(machine, f["global"], gpath, true);
       if (auto it = seen.find(global.name); it != seen.end()) {
         fail(gpath + "/name",
-             "the global state's name '" + global.name + "' is also the name of the state at " + it->second);
+             "the global state's name " + quote(global.name) + " is also the name of the state at " + it->second);
       }
       seen.emplace(global.name, gpath);
       machine.states.push_back(std::move(global));
@@ -396,9 +561,9 @@ class ManifestReader {
     const auto findState = [&](const std::string& stateName, const std::string& where) {
       const auto found = stateIndex.find(stateName);
       const uint32_t index = found == stateIndex.end() ? kNone : found->second;
-      if (index == kNone) fail(where, "unknown state '" + stateName + "' (states: " + stateNames() + ")");
+      if (index == kNone) fail(where, "unknown state " + quote(stateName) + " (states: " + stateNames() + ")");
       if (index == machine.global)
-        fail(where, "the global state '" + stateName + "' cannot be entered or left by rows or handlers");
+        fail(where, "the global state " + quote(stateName) + " cannot be entered or left by rows or handlers");
       return index;
     };
 
@@ -422,8 +587,8 @@ class ManifestReader {
         if (!message) {
           std::vector<std::string> names;
           for (const Message& m : lump.messages) names.push_back(m.name);
-          fail(hpath + "/message", "unknown message '" + messageName +
-                                       "' (declared messages: " + (names.empty() ? "none" : join(names)) + ")");
+          fail(hpath + "/message", "unknown message " + quote(messageName) +
+                                       " (declared messages: " + (names.empty() ? "none" : join(names)) + ")");
         }
         Handler handler;
         handler.messageId = message->id;
@@ -431,7 +596,7 @@ class ManifestReader {
         if (hj.contains("to")) handler.next = findState(name(hj["to"], hpath + "/to"), hpath + "/to");
         if (auto [it, added] = handled.try_emplace(message->id, hpath); !added) {
           fail(hpath + "/message",
-               "state '" + machine.states[i].name + "' already handles message '" + messageName + "' at " + it->second);
+               "state " + quote(machine.states[i].name) + " already handles message " + quote(messageName) + " at " + it->second);
         }
         machine.states[i].handlers.push_back(handler);
       }
@@ -453,8 +618,9 @@ class ManifestReader {
         const std::string text = string(required(row, "condition", rpath), rpath + "/condition");
         ConditionError error;
         if (!compileCondition(text, machine.conditions, conditionIndex, transition.code, error)) {
-          // A long condition is quoted by its start only (a 4.8 MB condition must not be echoed).
-          const std::string quoted = text.size() <= 200 ? text : text.substr(0, 120) + "...";
+          // A long condition is quoted by its start only (a 4.8 MB condition must not be echoed);
+          // more of it than of other values, so that the column usually falls inside the quote.
+          const std::string quoted = capped(text, kMaxQuotedConditionBytes);
           fail(rpath + "/condition",
                "column " + std::to_string(error.column) + ": " + error.message + " in \"" + quoted + "\"");
         }
@@ -463,8 +629,8 @@ class ManifestReader {
             !added) {
           const size_t earlier = it->second;
           const Transition& other = machine.transitions[earlier];
-          fail(rpath + "/condition", "state '" + machine.states[transition.from].name +
-                                         "' already has a row with condition \"" +
+          fail(rpath + "/condition", "state " + quote(machine.states[transition.from].name) +
+                                         " already has a row with condition \"" +
                                          conditionText(other.code, machine.conditions) + "\" (" + rowPaths[earlier] +
                                          "); this row could never fire");
         }
@@ -510,17 +676,17 @@ class ManifestReader {
       const std::string spath = path + "/states/" + std::to_string(s);
       if (!reached[s]) {
         diagnostics_.warn(file_, 0, spath,
-                          "state '" + state.name + "' of state machine '" + machine.name +
-                              "' cannot be reached from the initial state '" + machine.states[machine.initial].name +
-                              "'");
+                          "state " + quote(state.name) + " of state machine " + quote(machine.name) +
+                              " cannot be reached from the initial state " + quote(machine.states[machine.initial].name) +
+                              "");
       }
       const bool wayOut =
           std::any_of(next[s].begin(), next[s].end(), [&](uint32_t t) { return t != s; }) || globalMoves;
       if (!wayOut && !(state.flags & kStateFinal)) {
         diagnostics_.warn(
             file_, 0, spath,
-            "state '" + state.name + "' of state machine '" + machine.name +
-                "' has no way out (no row or handler leads elsewhere); mark it \"final\": true if that is meant");
+            "state " + quote(state.name) + " of state machine " + quote(machine.name) +
+                " has no way out (no row or handler leads elsewhere); mark it \"final\": true if that is meant");
       }
     }
   }
@@ -573,13 +739,13 @@ void canonicalize(StateMachine& machine) {
 }
 
 std::string describeDifference(const PluginDescriptor& declared, const PluginDescriptor& loaded) {
-  if (declared.title != loaded.title) return "title '" + declared.title + "' vs '" + loaded.title + "'";
+  if (declared.title != loaded.title) return "title " + quote(declared.title) + " vs " + quote(loaded.title);
   if (declared.description != loaded.description) return "the descriptions differ";
   if (declared.copyright != loaded.copyright) return "the copyrights differ";
   if (declared.version != loaded.version) {
     return "version " + std::to_string(declared.version) + " vs " + std::to_string(loaded.version);
   }
-  if (declared.package != loaded.package) return "package '" + declared.package + "' vs '" + loaded.package + "'";
+  if (declared.package != loaded.package) return "package " + quote(declared.package) + " vs " + quote(loaded.package);
   if (declared.classes.size() != loaded.classes.size()) {
     return std::to_string(declared.classes.size()) + " classes vs " + std::to_string(loaded.classes.size());
   }
@@ -587,11 +753,11 @@ std::string describeDifference(const PluginDescriptor& declared, const PluginDes
     const ClassDescriptor& a = declared.classes[i];
     const ClassDescriptor& b = loaded.classes[i];
     if (a.className != b.className)
-      return "class " + std::to_string(i) + " is '" + a.className + "' vs '" + b.className + "'";
+      return "class " + std::to_string(i) + " is " + quote(a.className) + " vs " + quote(b.className);
     if (a.version != b.version) {
-      return "class '" + a.className + "' version " + std::to_string(a.version) + " vs " + std::to_string(b.version);
+      return "class " + quote(a.className) + " version " + std::to_string(a.version) + " vs " + std::to_string(b.version);
     }
-    if (a != b) return "class '" + a.className + "' differs (super class, title or description)";
+    if (a != b) return "class " + quote(a.className) + " differs (super class, title or description)";
   }
   return "the descriptors differ";
 }
@@ -660,7 +826,7 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
   if (sources.map) {
     const Map& map = *sources.map;
     for (const PointEntity& point : map.pointEntities) {
-      const std::string place = "node '" + point.name + "'";
+      const std::string place = "node " + quote(point.name);
       Entity entity = entityFromKeys(point.keyValues, map.sourceFile, place);
       entity.name = point.name;
       entity.origin = {point.origin.x == 0.0 ? 0.0 : point.origin.x, point.origin.y == 0.0 ? 0.0 : point.origin.y,
@@ -674,10 +840,12 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
       if (auto problem = checkJsonText(text)) {
         throwInputError(map.sourceFile, 0, place, "the entity comment is not valid JSON: " + problem->format());
       }
-      try {
-        keys = nlohmann::ordered_json::parse(text);
-      } catch (const nlohmann::json::exception& error) {
-        throwInputError(map.sourceFile, 0, place, std::string("the entity comment is not valid JSON: ") + error.what());
+      if (auto problem = parseJson(text, keys)) {
+        throwInputError(map.sourceFile, 0, place,
+                        "the entity comment is not valid JSON: " +
+                            (problem->located ? problem->message
+                                              : "line " + std::to_string(problem->line) + ", column " +
+                                                    std::to_string(problem->column) + ": " + problem->message));
       }
       if (!keys.is_object()) throwInputError(map.sourceFile, 0, place, "the entity comment is not a JSON object");
       std::vector<std::pair<std::string, std::string>> keyValues;
@@ -698,7 +866,7 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
       if (lump.plugins[i].library.empty() || lump.plugins[i].library != loaded.descriptor.library) continue;
       if (lump.plugins[i] != loaded.descriptor) {
         throwInputError(origins.plugins[i].first, 0, origins.plugins[i].second,
-                        "the declared plugin '" + lump.plugins[i].library + "' differs from " + loaded.path + ": " +
+                        "the declared plugin " + quote(lump.plugins[i].library) + " differs from " + loaded.path + ": " +
                             describeDifference(lump.plugins[i], loaded.descriptor));
       }
       declared = true;
@@ -719,7 +887,7 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
       const std::string where = file + ": " + place;
       if (auto [it, added] = classes.try_emplace(className, where); !added) {
         throwInputError(file, 0, place,
-                        "duplicate class name '" + className + "' (also declared at " + it->second + ")");
+                        "duplicate class name " + quote(className) + " (also declared at " + it->second + ")");
       }
     }
   }
@@ -734,14 +902,14 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
         const auto& [firstFile, firstPath] = origins.entities[it->second];
         throwInputError(
             file, 0, path + "/name",
-            "duplicate entity name '" + entity.name + "' (first used by " + firstFile + ": " + firstPath + ")");
+            "duplicate entity name " + quote(entity.name) + " (first used by " + firstFile + ": " + firstPath + ")");
       }
     }
     if (!lump.plugins.empty() && !options.allowUnknownClasses && !classes.count(entity.classname)) {
       std::vector<std::string> known;
       for (const auto& [className, where] : classes) known.push_back(className);
       throwInputError(file, 0, path.empty() ? "/classname" : path + "/classname",
-                      "no declared plugin provides class '" + entity.classname + "' (declared classes: " +
+                      "no declared plugin provides class " + quote(entity.classname) + " (declared classes: " +
                           (known.empty() ? "none" : join(known)) + "; --allow-unknown-classes accepts it)");
     }
   }

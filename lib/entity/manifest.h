@@ -1,4 +1,4 @@
-// The entity manifest compiler: reads a manifest (JSON, docs/entity-manifest.schema.json),
+// The entity manifest compiler: reads a manifest (JSON, docs/schemas/entity-manifest.schema.json),
 // joins the entities the map's geometry carries (glTF node extras, OBJ "# entity N {...}"
 // comments) and the descriptors of plugins loaded from shared libraries, validates
 // everything, and returns the lump in canonical order.

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "bsp/traverse.h"
+#include "map/map.h"
 
 namespace gbsp {
 
@@ -121,71 +122,194 @@ std::vector<uint32_t> nodeDepths(const Tree& tree) {
   return depth;
 }
 
+namespace {
+
+// Black or white, whichever contrasts more with `background` (WCAG 2 relative luminance and
+// contrast ratio; for any colour the better of the two reaches at least 4.5:1).
+std::string readableTextColor(const Rgb& background) {
+  auto linear = [](double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); };
+  const double l = 0.2126 * linear(background.r) + 0.7152 * linear(background.g) + 0.0722 * linear(background.b);
+  return (l + 0.05) / 0.05 >= 1.05 / (l + 0.05) ? "#000000" : "#ffffff";
+}
+
+// The grid step: 1, 2 or 5 × 10^k, the smallest giving at most about 10 lines across `span`.
+double gridStep(double span) {
+  const double raw = std::max(span, 1e-300) / 10.0;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * power >= raw) return m * power;
+  }
+  return 10.0 * power;
+}
+
+// Text for an SVG <title> or <text>: & < > escaped (brush and material names come from the map).
+std::string xmlText(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The extreme points along direction (dx, dy) of a set of points: the segment a vertical
+// polygon makes in a top-down view.
+bool extremeSegment(const std::vector<Point2>& points, double dx, double dy, Point2& a, Point2& b) {
+  if (points.empty()) return false;
+  double lo = std::numeric_limits<double>::max(), hi = std::numeric_limits<double>::lowest();
+  for (const Point2& p : points) {
+    const double t = dx * p.x + dy * p.y;
+    if (t < lo) lo = t, a = p;
+    if (t > hi) hi = t, b = p;
+  }
+  return true;
+}
+
+}  // namespace
+
+double svgCutHeight(const Tree& tree, const SvgOptions& options) {
+  if (std::isfinite(options.cutHeight)) return options.cutHeight;
+  const Bounds bounds = fragmentBounds(tree);
+  return bounds.empty ? 0.0 : (bounds.min.z + bounds.max.z) / 2;
+}
+
 std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
   const Bounds bounds = fragmentBounds(tree);
   const std::vector<uint32_t> depth = nodeDepths(tree);
   const uint32_t maxDepth = depth.empty() ? 0 : *std::max_element(depth.begin(), depth.end());
+  const double cut = svgCutHeight(tree, options);
 
-  // Map x → right, y → up; one margin of 5% around the map, at least one unit.
-  const double spanX = bounds.empty ? 1.0 : std::max(bounds.max.x - bounds.min.x, 1e-9);
-  const double spanY = bounds.empty ? 1.0 : std::max(bounds.max.y - bounds.min.y, 1e-9);
-  const double margin = std::max(0.05 * std::max(spanX, spanY), 1.0);
-  const double minX = (bounds.empty ? 0.0 : bounds.min.x) - margin;
-  const double minY = (bounds.empty ? 0.0 : bounds.min.y) - margin;
-  const double maxX = minX + spanX + 2 * margin;
-  const double maxY = minY + spanY + 2 * margin;
-  const double scale = options.width / (maxX - minX);
-  const double legendHeight = 24.0;
-  const double height = (maxY - minY) * scale;
-  auto sx = [&](double x) { return fixed((x - minX) * scale, 2); };
-  auto sy = [&](double y) { return fixed((maxY - y) * scale, 2); };
+  // The picture is drawn in map units: SVG x is the map's x, SVG y is the map's −y (y up). The
+  // view box is the level's bounds with a margin of 5% of its larger side, a caption band above
+  // and a legend band below; the width and height attributes give it `options.width` pixels
+  // across, so a viewer scales the whole level, never crops it.
+  const double levelMinX = bounds.empty ? 0.0 : bounds.min.x, levelMaxX = bounds.empty ? 1.0 : bounds.max.x;
+  const double levelMinY = bounds.empty ? 0.0 : bounds.min.y, levelMaxY = bounds.empty ? 1.0 : bounds.max.y;
+  const double largest = std::max(levelMaxX - levelMinX, levelMaxY - levelMinY);
+  const double margin = largest > 0.0 ? 0.05 * largest : 1.0;
+  const double minX = levelMinX - margin, maxX = levelMaxX + margin;
+  const double minY = levelMinY - margin, maxY = levelMaxY + margin;
+  const double scale = options.width / (maxX - minX);  // pixels per map unit
+  const double pixel = 1.0 / scale;                    // one pixel in map units
+  const double captionHeight = 38.0 * pixel, legendHeight = 28.0 * pixel;
+  const double viewX = minX, viewY = -maxY - captionHeight;
+  const double viewWidth = maxX - minX, viewHeight = (maxY - minY) + captionHeight + legendHeight;
+  // Enough decimals for a hundredth of a pixel.
+  const int decimals = std::clamp(int(std::ceil(std::log10(scale * 100.0))), 0, 12);
+  auto num = [&](double v) { return fixed(v, decimals); };
+  auto sx = [&](double x) { return num(x); };
+  auto sy = [&](double y) { return num(-y); };
+  auto px = [&](double pixels) { return num(pixels * pixel); };  // a length given in pixels
 
   std::string svg;
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fixed(options.width, 0) + "\" height=\"" +
-         fixed(height + legendHeight, 0) + "\" viewBox=\"0 0 " + fixed(options.width, 2) + " " +
-         fixed(height + legendHeight, 2) + "\">\n";
-  svg += "<title>BSP partition, top-down (x right, y up), fragments below the cut height: " + std::to_string(tree.nodes.size()) + " nodes, " +
-         std::to_string(tree.fragments.size()) + " fragments, depth " + std::to_string(maxDepth) + "</title>\n";
-  svg += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
+         fixed(viewHeight * scale, 0) + "\" viewBox=\"" + num(viewX) + " " + num(viewY) + " " + num(viewWidth) + " " +
+         num(viewHeight) + "\" data-level-bounds=\"" + shortest(levelMinX) + " " + shortest(levelMinY) + " " +
+         shortest(levelMaxX) + " " + shortest(levelMaxY) + "\" data-cut-height=\"" + shortest(cut) + "\">\n";
+  svg += "<title>BSP partition seen from above (x right, y up), cut at z = " + shortest(cut) + ": " +
+         std::to_string(tree.nodes.size()) + " nodes, " + std::to_string(tree.fragments.size()) + " fragments, depth " +
+         std::to_string(maxDepth) + "</title>\n";
+  svg += "<rect x=\"" + num(viewX) + "\" y=\"" + num(viewY) + "\" width=\"" + num(viewWidth) + "\" height=\"" +
+         num(viewHeight) + "\" fill=\"#ffffff\"/>\n";
 
-  // Fragments painted back to front as seen from above the map, so what is on top shows.
-  svg += "<g id=\"fragments\" stroke=\"#202020\" stroke-width=\"0.5\" fill-opacity=\"0.85\">\n";
+  // The coordinate grid, in map units, across the plan area.
+  const double step = gridStep(largest > 0.0 ? largest : 1.0);
+  svg += "<g id=\"grid\" stroke=\"#d8d8d8\" stroke-width=\"" + px(1) + "\" font-family=\"sans-serif\" font-size=\"" +
+         px(10) + "\" fill=\"#707070\">\n";
+  std::string gridPath, gridLabels;
+  for (double k = std::ceil(minX / step); k * step <= maxX; ++k) {
+    const double x = k * step;
+    gridPath += "M" + sx(x) + " " + sy(minY) + "V" + sy(maxY);
+    gridLabels += "<text x=\"" + sx(x + 2 * pixel) + "\" y=\"" + sy(minY + 3 * pixel) + "\" stroke=\"none\">" +
+                  shortest(x) + "</text>\n";
+  }
+  for (double k = std::ceil(minY / step); k * step <= maxY; ++k) {
+    const double y = k * step;
+    gridPath += "M" + sx(minX) + " " + sy(y) + "H" + sx(maxX);
+    gridLabels += "<text x=\"" + sx(minX + 2 * pixel) + "\" y=\"" + sy(y + 2 * pixel) + "\" stroke=\"none\">" +
+                  shortest(y) + "</text>\n";
+  }
+  svg += "<path fill=\"none\" d=\"" + gridPath + "\"/>\n" + gridLabels + "</g>\n";
+
+  // Fragments painted back to front as seen from above the map, so what is on top shows. A
+  // vertical fragment (a wall) has no area from above: it is drawn as the thick segment where
+  // it stands below the cut, like a wall cut in an architect's plan, so that a map of walls
+  // alone still shows its rooms.
+  std::string polygons, walls;
   if (!tree.empty() && !bounds.empty) {
     const Vec3 eye{(bounds.min.x + bounds.max.x) / 2, (bounds.min.y + bounds.max.y) / 2,
                    bounds.max.z + 1.0 + (bounds.max.z - bounds.min.z)};
-    const double cut = std::isfinite(options.cutHeight) ? options.cutHeight : (bounds.min.z + bounds.max.z) / 2;
     for (uint32_t f : drawOrder(tree, eye, DrawOrder::BackToFront)) {
       const Fragment& fragment = tree.fragments[f];
       double lowest = std::numeric_limits<double>::max();
       for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
         lowest = std::min(lowest, tree.vertices[fragment.firstVertex + v].position.z);
       }
-      if (lowest > cut) continue;
+      if (lowest > cut || fragment.vertexCount < 3) continue;
+      const uint32_t d = fragment.node < depth.size() ? depth[fragment.node] : 0;
+      const SourcePolygon& source = tree.sourcePolygons[fragment.sourcePolygon];
+      std::string tooltip = "fragment " + std::to_string(f);
+      if (source.brush < tree.brushes.size()) {
+        const BrushRecord& brush = tree.brushes[source.brush];
+        tooltip += ", brush \"" + brush.name + "\" (" + std::to_string(source.brush) + ")";
+        if (fragment.sourcePolygon >= brush.firstSourcePolygon) {
+          tooltip += ", face " + std::to_string(fragment.sourcePolygon - brush.firstSourcePolygon + 1) + " of the brush";
+        }
+      }
+      tooltip += " (source polygon " + std::to_string(fragment.sourcePolygon) + ")";
+      if (source.material < tree.materials.size()) tooltip += ", material " + tree.materials[source.material];
+      tooltip += ", node " + std::to_string(fragment.node) + ", depth " + std::to_string(d);
+      const std::string colour = svgColor(hueColor(depthHue(d, maxDepth)));
+      const Vec3 normal = tree.planes[source.plane].normal;
+      const double horizontal = std::hypot(normal.x, normal.y);
+      if (std::fabs(normal.z) < 1e-6 * std::max(horizontal, 1e-300)) {
+        // The wall's points at or below the cut: its vertices there and its edges' crossings.
+        std::vector<Point2> below;
+        for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
+          const Vec3& p = tree.vertices[fragment.firstVertex + v].position;
+          const Vec3& q = tree.vertices[fragment.firstVertex + (v + 1) % fragment.vertexCount].position;
+          if (p.z <= cut) below.push_back({p.x, p.y});
+          if ((p.z < cut && q.z > cut) || (p.z > cut && q.z < cut)) {
+            const double t = (cut - p.z) / (q.z - p.z);
+            below.push_back({p.x + (q.x - p.x) * t, p.y + (q.y - p.y) * t});
+          }
+        }
+        Point2 a, b;
+        if (!extremeSegment(below, -normal.y / horizontal, normal.x / horizontal, a, b)) continue;
+        walls += "<polyline points=\"" + sx(a.x) + "," + sy(a.y) + " " + sx(b.x) + "," + sy(b.y) + "\" stroke=\"" +
+                 colour + "\"><title>" + xmlText(tooltip) + " (a wall)</title></polyline>\n";
+        continue;
+      }
       std::string points;
       for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
         const Vec3& p = tree.vertices[fragment.firstVertex + v].position;
         points += (v ? " " : "") + sx(p.x) + "," + sy(p.y);
       }
-      const uint32_t d = fragment.node < depth.size() ? depth[fragment.node] : 0;
-      svg += "<polygon points=\"" + points + "\" fill=\"" + svgColor(hueColor(depthHue(d, maxDepth))) +
-             "\"><title>fragment " + std::to_string(f) + ", node " + std::to_string(fragment.node) + ", depth " +
-             std::to_string(d) + "</title></polygon>\n";
+      polygons += "<polygon points=\"" + points + "\" fill=\"" + colour + "\"><title>" + xmlText(tooltip) +
+                  "</title></polygon>\n";
     }
   }
-  svg += "</g>\n";
+  svg += "<g id=\"fragments\" stroke=\"#202020\" stroke-width=\"" + px(0.5) + "\" fill-opacity=\"0.85\">\n" + polygons +
+         "</g>\n";
+  svg += "<g id=\"walls\" fill=\"none\" stroke-width=\"" + px(4) + "\" stroke-linecap=\"square\">\n" + walls + "</g>\n";
 
   // Splitting planes: a vertical plane is a line in this view; it is drawn across its node's
-  // cell, the part of the picture its ancestors' vertical planes leave to it. (Ancestors
-  // with non-vertical planes cut in height only, which this view cannot show.)
-  if (options.planes && !tree.empty()) {
+  // region inside the level: the level's bounds cut by its ancestors' vertical planes.
+  // (Ancestors with non-vertical planes cut in height only, which this view cannot show.)
+  if (options.planes && !tree.empty() && !bounds.empty) {
     svg += "<g id=\"planes\" fill=\"none\" stroke-linecap=\"round\">\n";
     struct Item {
       uint32_t node;
       std::vector<Point2> cell;
     };
     std::vector<Item> stack;
-    stack.push_back({0, {{minX, minY}, {maxX, minY}, {maxX, maxY}, {minX, maxY}}});
+    stack.push_back({0, {{levelMinX, levelMinY}, {levelMaxX, levelMinY}, {levelMaxX, levelMaxY}, {levelMinX, levelMaxY}}});
     std::vector<std::string> lines(tree.nodes.size());
     while (!stack.empty()) {
       Item item = std::move(stack.back());
@@ -219,15 +343,19 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
           }
         }
         if (lo < hi) {
-          const double x0 = ax * d - ay * lo, y0 = ay * d + ax * lo;
-          const double x1 = ax * d - ay * hi, y1 = ay * d + ax * hi;
+          // The end points, kept inside the level's bounds against rounding.
+          auto clampX = [&](double x) { return std::clamp(x, levelMinX, levelMaxX); };
+          auto clampY = [&](double y) { return std::clamp(y, levelMinY, levelMaxY); };
+          const double x0 = clampX(ax * d - ay * lo), y0 = clampY(ay * d + ax * lo);
+          const double x1 = clampX(ax * d - ay * hi), y1 = clampY(ay * d + ax * hi);
           const uint32_t nodeDepth = depth[item.node];
-          const double strokeWidth = std::max(0.5, 3.0 - 0.25 * nodeDepth);
+          const double strokeWidth = std::max(0.75, 3.0 - 0.25 * nodeDepth);
           lines[item.node] = "<line x1=\"" + sx(x0) + "\" y1=\"" + sy(y0) + "\" x2=\"" + sx(x1) + "\" y2=\"" + sy(y1) +
                              "\" stroke=\"" + svgColor(hueColor(depthHue(nodeDepth, maxDepth), 0.6)) +
-                             "\" stroke-width=\"" + fixed(strokeWidth, 2) + "\"><title>node " +
-                             std::to_string(item.node) + ", plane " + std::to_string(node.plane) + ", depth " +
-                             std::to_string(nodeDepth) + "</title></line>\n";
+                             "\" stroke-width=\"" + px(strokeWidth) + "\"><title>node " + std::to_string(item.node) +
+                             ", plane " + std::to_string(node.plane) + ": (" + shortest(plane.normal.x) + ", " +
+                             shortest(plane.normal.y) + ", " + shortest(plane.normal.z) + ")·p = " +
+                             shortest(plane.distance) + ", depth " + std::to_string(nodeDepth) + "</title></line>\n";
         }
       }
       if (node.front != kNoNode && frontCell.size() >= 3) stack.push_back({node.front, std::move(frontCell)});
@@ -241,17 +369,31 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
     svg += "</g>\n";
   }
 
-  // Legend: the depth colour ramp.
-  svg += "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  // The caption: what is shown, the cut height, the scale and the grid step.
+  svg += "<g id=\"caption\" font-family=\"sans-serif\" font-size=\"" + px(12) + "\" fill=\"#000000\">\n";
+  svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 15 * pixel) +
+         "\">BSP partition seen from above (x right, y up), cut at z = " + shortest(cut) +
+         ": fragments wholly above it are left out, walls drawn where they stand below it</text>\n";
+  svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 31 * pixel) + "\">scale: 1 map unit = " +
+         fixed(scale, scale >= 10 ? 1 : scale >= 0.1 ? 3 : 6) + " px; grid every " + shortest(step) +
+         " units; lines: vertical splitting planes across their node's region</text>\n";
+  svg += "</g>\n";
+
+  // The legend: the depth colour ramp, each label in black or white, whichever reads on it.
+  const double legendTop = -minY;  // SVG y of the plan area's bottom edge
+  svg += "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"" + px(12) + "\">\n";
+  svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(legendTop + 18 * pixel) +
+         "\" fill=\"#000000\">node depth</text>\n";
   const int steps = int(std::min<uint32_t>(maxDepth, 10)) + 1;
   const double cellWidth = 40.0;
-  svg += "<text x=\"4\" y=\"" + fixed(height + 16, 2) + "\">depth</text>\n";
   for (int i = 0; i < steps; ++i) {
     const uint32_t d = steps == 1 ? 0 : uint32_t(std::lround(double(i) * maxDepth / (steps - 1)));
-    const double x = 48.0 + i * cellWidth;
-    svg += "<rect x=\"" + fixed(x, 2) + "\" y=\"" + fixed(height + 4, 2) + "\" width=\"" + fixed(cellWidth - 2, 2) +
-           "\" height=\"16\" fill=\"" + svgColor(hueColor(depthHue(d, maxDepth))) + "\"/>\n";
-    svg += "<text x=\"" + fixed(x + 3, 2) + "\" y=\"" + fixed(height + 16, 2) + "\">" + std::to_string(d) + "</text>\n";
+    const Rgb colour = hueColor(depthHue(d, maxDepth));
+    const double x = minX + (80.0 + i * cellWidth) * pixel;
+    svg += "<rect x=\"" + num(x) + "\" y=\"" + num(legendTop + 6 * pixel) + "\" width=\"" + px(cellWidth - 2) +
+           "\" height=\"" + px(16) + "\" fill=\"" + svgColor(colour) + "\"/>\n";
+    svg += "<text x=\"" + num(x + 4 * pixel) + "\" y=\"" + num(legendTop + 18 * pixel) + "\" fill=\"" +
+           readableTextColor(colour) + "\">" + std::to_string(d) + "</text>\n";
   }
   svg += "</g>\n</svg>\n";
   return svg;
@@ -338,82 +480,153 @@ void appendU32(std::vector<uint8_t>& out, uint32_t value) {
 
 std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator) {
   using nlohmann::ordered_json;
-  // One primitive: every fragment fan-triangulated (fragments are convex), its own vertices
-  // so each fragment carries its node's colour and its flat normal.
-  std::vector<uint8_t> positions, normals, colors, indices;
-  float minP[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
-                   std::numeric_limits<float>::max()};
-  float maxP[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
-                   std::numeric_limits<float>::lowest()};
-  uint32_t vertexCount = 0, indexCount = 0;
-  for (const Fragment& fragment : tree.fragments) {
+  // One node per brush, in brush order and named after it, with its own mesh (none when the
+  // brush has no fragments); the mesh has one primitive per material its fragments use (a glTF primitive has one material). Every fragment is
+  // fan-triangulated (fragments are convex) with its own vertices, so each carries its node's
+  // colour and its flat normal; a primitive's extras.fragments gives each triangle's fragment.
+  // The attributes of all primitives share five buffer views, one per attribute.
+  struct Primitive {
+    uint32_t material = kNoMaterial;
+    bool uvs = true;  // every source polygon of the primitive has texture coordinates
+    std::vector<uint32_t> fragments;
+  };
+  std::vector<std::vector<Primitive>> byBrush(tree.brushes.size());
+  std::vector<bool> materialUsed(tree.materials.size() + 1, false);  // the last: no material
+  for (uint32_t f = 0; f < tree.fragments.size(); ++f) {
+    const Fragment& fragment = tree.fragments[f];
     if (fragment.vertexCount < 3) continue;
     const SourcePolygon& source = tree.sourcePolygons[fragment.sourcePolygon];
-    const Vec3 n = tree.planes[source.plane].normal;
-    const float normal[3] = {float(n.x), float(n.z), float(-n.y)};
-    const double nl = std::sqrt(double(normal[0]) * normal[0] + double(normal[1]) * normal[1] +
-                                double(normal[2]) * normal[2]);
-    // The golden angle walks the hue circle without repeating, so neighbouring node indices
-    // get clearly different colours.
-    const Rgb color = hueColor(double(fragment.node) * 137.50776405, 0.9);
-    for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-      const Vec3& p = tree.vertices[fragment.firstVertex + v].position;
-      const float q[3] = {float(p.x), float(p.z), float(-p.y)};
-      for (int k = 0; k < 3; ++k) {
-        appendFloat(positions, q[k]);
-        minP[k] = std::min(minP[k], q[k]);
-        maxP[k] = std::max(maxP[k], q[k]);
-        appendFloat(normals, nl > 0 ? float(normal[k] / nl) : (k == 1 ? 1.0f : 0.0f));
+    if (source.brush >= byBrush.size()) continue;
+    const uint32_t material = source.material < tree.materials.size() ? source.material : kNoMaterial;
+    std::vector<Primitive>& primitives = byBrush[source.brush];
+    auto it = std::find_if(primitives.begin(), primitives.end(), [&](const Primitive& p) { return p.material == material; });
+    if (it == primitives.end()) it = primitives.insert(primitives.end(), Primitive{material, true, {}});
+    it->fragments.push_back(f);
+    it->uvs = it->uvs && (source.attributes & kHasUv) != 0;
+    materialUsed[material == kNoMaterial ? tree.materials.size() : material] = true;
+  }
+  // glTF material indices: the map's materials in their order, then "no material", each only
+  // when some fragment uses it.
+  std::vector<uint32_t> gltfMaterial(materialUsed.size(), 0);
+  ordered_json materials = ordered_json::array();
+  for (size_t m = 0; m < materialUsed.size(); ++m) {
+    if (!materialUsed[m]) continue;
+    gltfMaterial[m] = uint32_t(materials.size());
+    materials.push_back({{"name", m < tree.materials.size() ? tree.materials[m] : std::string("no material")},
+                         {"pbrMetallicRoughness",
+                          {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                         {"doubleSided", true}});
+  }
+
+  std::vector<uint8_t> positions, normals, colors, uvs, indices;
+  ordered_json accessors = ordered_json::array(), meshes = ordered_json::array(), nodes = ordered_json::array();
+  ordered_json sceneNodes = ordered_json::array();
+  for (uint32_t b = 0; b < byBrush.size(); ++b) {
+    // Node b is brush b; a brush without fragments (clip, trigger, ...) has a node without a mesh.
+    sceneNodes.push_back(nodes.size());
+    if (byBrush[b].empty()) {
+      nodes.push_back({{"name", tree.brushes[b].name}, {"extras", {{"brush", b}}}});
+      continue;
+    }
+    ordered_json primitives = ordered_json::array();
+    for (const Primitive& primitive : byBrush[b]) {
+      float minP[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                       std::numeric_limits<float>::max()};
+      float maxP[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                       std::numeric_limits<float>::lowest()};
+      const size_t positionOffset = positions.size(), normalOffset = normals.size(), colorOffset = colors.size();
+      const size_t uvOffset = uvs.size(), indexOffset = indices.size();
+      uint32_t vertexCount = 0, indexCount = 0;
+      ordered_json triangleFragments = ordered_json::array();
+      for (uint32_t f : primitive.fragments) {
+        const Fragment& fragment = tree.fragments[f];
+        const SourcePolygon& source = tree.sourcePolygons[fragment.sourcePolygon];
+        const Vec3 n = tree.planes[source.plane].normal;
+        const float normal[3] = {float(n.x), float(n.z), float(-n.y)};
+        const double nl = std::sqrt(double(normal[0]) * normal[0] + double(normal[1]) * normal[1] +
+                                    double(normal[2]) * normal[2]);
+        // The golden angle walks the hue circle without repeating, so neighbouring node
+        // indices get clearly different colours.
+        const Rgb color = hueColor(double(fragment.node) * 137.50776405, 0.9);
+        for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
+          const Vertex& vertex = tree.vertices[fragment.firstVertex + v];
+          const Vec3& p = vertex.position;
+          const float q[3] = {float(p.x), float(p.z), float(-p.y)};
+          for (int k = 0; k < 3; ++k) {
+            appendFloat(positions, q[k]);
+            minP[k] = std::min(minP[k], q[k]);
+            maxP[k] = std::max(maxP[k], q[k]);
+            appendFloat(normals, nl > 0 ? float(normal[k] / nl) : (k == 1 ? 1.0f : 0.0f));
+          }
+          appendFloat(colors, float(color.r));
+          appendFloat(colors, float(color.g));
+          appendFloat(colors, float(color.b));
+          if (primitive.uvs) {
+            appendFloat(uvs, float(vertex.uv.u));
+            appendFloat(uvs, float(vertex.uv.v));
+          }
+        }
+        for (uint32_t v = 1; v + 1 < fragment.vertexCount; ++v) {
+          appendU32(indices, vertexCount);
+          appendU32(indices, vertexCount + v);
+          appendU32(indices, vertexCount + v + 1);
+          indexCount += 3;
+          triangleFragments.push_back(f);
+        }
+        vertexCount += fragment.vertexCount;
       }
-      appendFloat(colors, float(color.r));
-      appendFloat(colors, float(color.g));
-      appendFloat(colors, float(color.b));
+      const auto accessor = [&](uint32_t view, size_t offset, uint32_t componentType, uint32_t count, const char* type) {
+        accessors.push_back({{"bufferView", view}, {"byteOffset", offset}, {"componentType", componentType},
+                             {"count", count}, {"type", type}});
+        return accessors.size() - 1;
+      };
+      ordered_json attributes;
+      attributes["POSITION"] = accessor(0, positionOffset, 5126, vertexCount, "VEC3");
+      accessors.back()["min"] = {minP[0], minP[1], minP[2]};
+      accessors.back()["max"] = {maxP[0], maxP[1], maxP[2]};
+      attributes["NORMAL"] = accessor(1, normalOffset, 5126, vertexCount, "VEC3");
+      attributes["COLOR_0"] = accessor(2, colorOffset, 5126, vertexCount, "VEC3");
+      if (primitive.uvs) attributes["TEXCOORD_0"] = accessor(3, uvOffset, 5126, vertexCount, "VEC2");
+      const size_t indexAccessor = accessor(4, indexOffset, 5125, indexCount, "SCALAR");
+      const size_t materialSlot = primitive.material == kNoMaterial ? tree.materials.size() : primitive.material;
+      primitives.push_back({{"attributes", attributes},
+                            {"indices", indexAccessor},
+                            {"material", gltfMaterial[materialSlot]},
+                            {"mode", 4},
+                            {"extras", {{"fragments", triangleFragments}}}});
     }
-    for (uint32_t v = 1; v + 1 < fragment.vertexCount; ++v) {
-      appendU32(indices, vertexCount);
-      appendU32(indices, vertexCount + v);
-      appendU32(indices, vertexCount + v + 1);
-      indexCount += 3;
-    }
-    vertexCount += fragment.vertexCount;
+    meshes.push_back({{"name", tree.brushes[b].name}, {"primitives", primitives}});
+    nodes.push_back({{"name", tree.brushes[b].name}, {"mesh", meshes.size() - 1}, {"extras", {{"brush", b}}}});
   }
 
   ordered_json gltf;
   gltf["asset"] = {{"version", "2.0"}, {"generator", generator}};
   gltf["scene"] = 0;
   std::vector<uint8_t> buffer;
-  if (vertexCount == 0) {
+  if (meshes.empty()) {
     gltf["scenes"] = ordered_json::array({ordered_json::object({{"name", "empty BSP"}})});
   } else {
-    gltf["scenes"] = ordered_json::array({{{"name", "BSP fragments"}, {"nodes", {0}}}});
-    gltf["nodes"] = ordered_json::array({{{"name", "fragments"}, {"mesh", 0}}});
-    gltf["materials"] = ordered_json::array(
-        {{{"name", "node colour"},
-          {"pbrMetallicRoughness", {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
-          {"doubleSided", true}}});
-    gltf["meshes"] = ordered_json::array(
-        {{{"name", "fragments coloured by node"},
-          {"primitives",
-           {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"COLOR_0", 2}}}, {"indices", 3}, {"material", 0}, {"mode", 4}}}}}});
-    const size_t views[4] = {positions.size(), normals.size(), colors.size(), indices.size()};
-    buffer.reserve(views[0] + views[1] + views[2] + views[3]);
+    gltf["scenes"] = ordered_json::array({{{"name", "BSP fragments by brush"}, {"nodes", sceneNodes}}});
+    gltf["nodes"] = nodes;
+    gltf["materials"] = materials;
+    gltf["meshes"] = meshes;
+    const std::vector<uint8_t>* parts[5] = {&positions, &normals, &colors, &uvs, &indices};
     ordered_json bufferViews = ordered_json::array();
-    size_t offset = 0;
-    const std::vector<uint8_t>* parts[4] = {&positions, &normals, &colors, &indices};
-    for (int i = 0; i < 4; ++i) {
+    // Views without bytes (no texture coordinates anywhere) are left out; the accessors name
+    // views by their index in `parts`, renumbered here.
+    std::vector<int> viewIndex(5, -1);
+    for (int i = 0; i < 5; ++i) {
+      if (parts[i]->empty()) continue;
+      viewIndex[i] = int(bufferViews.size());
+      ordered_json view = {{"buffer", 0}, {"byteOffset", buffer.size()}, {"byteLength", parts[i]->size()}};
+      // Vertex attributes: the stride of one element (several accessors share the view).
+      if (i < 4) view["byteStride"] = i == 3 ? 8 : 12;
+      view["target"] = i < 4 ? 34962 : 34963;
+      bufferViews.push_back(std::move(view));
       buffer.insert(buffer.end(), parts[i]->begin(), parts[i]->end());
-      ordered_json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", views[i]},
-                           {"target", i < 3 ? 34962 : 34963}};
-      bufferViews.push_back(view);
-      offset += views[i];
     }
+    for (ordered_json& a : accessors) a["bufferView"] = viewIndex[a["bufferView"].get<int>()];
     gltf["bufferViews"] = bufferViews;
-    ordered_json accessors = ordered_json::array();
-    accessors.push_back({{"bufferView", 0}, {"componentType", 5126}, {"count", vertexCount}, {"type", "VEC3"},
-                         {"min", {minP[0], minP[1], minP[2]}}, {"max", {maxP[0], maxP[1], maxP[2]}}});
-    accessors.push_back({{"bufferView", 1}, {"componentType", 5126}, {"count", vertexCount}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", 2}, {"componentType", 5126}, {"count", vertexCount}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", 3}, {"componentType", 5125}, {"count", indexCount}, {"type", "SCALAR"}});
     gltf["accessors"] = accessors;
     ordered_json bufferJson = {{"byteLength", buffer.size()}};
     if (container == GltfContainer::Text) bufferJson["uri"] = "data:application/octet-stream;base64," + base64(buffer);

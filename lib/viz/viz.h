@@ -2,8 +2,9 @@
 // no file output):
 //   partitionSvg   top-down view (looking down −Z) of the fragments below a cut height (a
 //                  floor plan), painted back to front and coloured by the depth of their
-//                  node, with the vertical splitting planes drawn as segments clipped to
-//                  their node's cell
+//                  node, walls as the segments they make in the plan, the vertical splitting
+//                  planes as segments clipped to their node's region inside the level, a
+//                  coordinate grid, the cut height and the scale
 //   treeDot        the top levels of the tree in Graphviz DOT
 //   fragmentsGltf  every fragment as triangles coloured by the node that stores it, as glTF
 //                  2.0 (.gltf with an embedded buffer, or binary .glb)
@@ -20,7 +21,7 @@
 namespace gbsp {
 
 struct SvgOptions {
-  double width = 1024.0;  // picture width in SVG user units (pixels); height follows the map
+  double width = 1024.0;  // picture width in pixels (the width attribute); the height follows the map
   bool planes = true;     // draw the vertical splitting planes
   // A floor plan's cut: fragments lying wholly above this height (map units, z) are left
   // out, so ceilings do not hide the rooms. NaN: halfway between the map's lowest and highest
@@ -28,7 +29,14 @@ struct SvgOptions {
   double cutHeight = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The SVG is drawn in map units (x right, y up: SVG y is −y); its view box is the level's
+// bounds (x, y of every fragment) with a margin, plus a caption band above (cut height, scale,
+// grid step) and a legend band below. Splitting lines stay inside the level's bounds. Its
+// root element carries data-level-bounds="minX minY maxX maxY" and data-cut-height.
 std::string partitionSvg(const Tree& tree, const SvgOptions& options = {});
+
+// The cut height partitionSvg uses: options.cutHeight, or halfway up the map when it is NaN.
+double svgCutHeight(const Tree& tree, const SvgOptions& options = {});
 
 // Nodes deeper than `levels` (root = level 0) are folded into one box per cut subtree that
 // says how many nodes it holds.

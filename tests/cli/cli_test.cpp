@@ -71,7 +71,7 @@ void compileAndCheck(const std::string& map, const std::filesystem::path& dir, c
   const Run stats = run(std::string(BSPINFO_PATH) + " --json " + quote(out));
   ASSERT_EQ(stats.exitCode, 0);
   const nlohmann::json s = nlohmann::json::parse(stats.out);
-  EXPECT_EQ(s["schema_version"], 1);
+  EXPECT_EQ(s["schema_version"], 2);
   const uint32_t fragments = s["fragments"];
   EXPECT_GE(fragments, s["input_polygons"].get<uint32_t>() - s["polygons_lost"].get<uint32_t>());
   for (const Vec3& eye : eyes) {

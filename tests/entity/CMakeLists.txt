@@ -1,6 +1,7 @@
 # Entity manifests, the entity lump, state machines at run time and plugin loading.
 add_executable(gbsp_entity_tests
   condition_test.cpp
+  dump_and_limits_test.cpp
   manifest_test.cpp
   lump_test.cpp
   runtime_test.cpp

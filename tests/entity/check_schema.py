@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks docs/entity-manifest.schema.json: it is a valid 2020-12 schema, and the demo
+"""Checks docs/schemas/entity-manifest.schema.json: it is a valid 2020-12 schema, and the demo
 manifest, the canonical dump of the compiled demo map and the Quake levels' entity lists
 conform to it. Exits 77 (skipped) without the python3-jsonschema package.
 
@@ -16,7 +16,7 @@ except ImportError:
 
 source, dump = sys.argv[1], sys.argv[2]
 quake = sys.argv[3] if len(sys.argv) > 3 else ""
-with open(f"{source}/docs/entity-manifest.schema.json") as f:
+with open(f"{source}/docs/schemas/entity-manifest.schema.json") as f:
     schema = json.load(f)
 jsonschema.Draft202012Validator.check_schema(schema)
 validator = jsonschema.Draft202012Validator(schema)

@@ -17,8 +17,10 @@ if [[ ! -d "$modules/node_modules/gltf-validator" ]]; then
 fi
 
 files=()
-for map in "$source"/maps/*.obj "$@"; do
-  name=$(basename "${map%.*}")
+# The Quake .map too: it has brushes without polygons (nodes without a mesh) and texture
+# coordinates (TEXCOORD_0).
+for map in "$source"/maps/*.obj "$source"/maps/*.map "$@"; do
+  name=$(basename "$map" | tr . _)
   "$bspc" "$map" -o "$work/$name.gbsp" -q
   "$bspinfo" "$work/$name.gbsp" --export-gltf "$work/$name.gltf" -q
   "$bspinfo" "$work/$name.gbsp" --export-gltf "$work/$name.glb" -q

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <regex>
 #include <set>
@@ -49,7 +50,9 @@ TEST(partitionSvg, drawsEveryFragmentOnceAndOnlyVerticalPlanes) {
   everything.cutHeight = 1e300;
   const std::string svg = partitionSvg(tree, everything);
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
-  EXPECT_EQ(countOf(svg, "<polygon "), tree.fragments.size());
+  // Floors, ceilings and slopes are polygons, walls the segments they make seen from above.
+  EXPECT_EQ(countOf(svg, "<polygon ") + countOf(svg, "<polyline "), tree.fragments.size());
+  EXPECT_GT(countOf(svg, "<polyline "), 0u);
   // Every fragment index appears exactly once in the polygons' titles.
   std::set<std::string> seen;
   const std::regex title("<title>fragment ([0-9]+),");
@@ -80,7 +83,54 @@ TEST(partitionSvg, theDefaultCutLeavesOutWhatLiesWhollyAboveMidHeight) {
     below += lowest <= (minZ + maxZ) / 2 ? 1 : 0;
   }
   ASSERT_LT(below, tree.fragments.size());  // the hall's ceiling lies above the cut
-  EXPECT_EQ(countOf(partitionSvg(tree), "<polygon "), below);
+  const std::string svg = partitionSvg(tree);
+  EXPECT_EQ(countOf(svg, "<polygon ") + countOf(svg, "<polyline "), below);
+  EXPECT_NE(svg.find("cut at z = " + std::to_string(int((minZ + maxZ) / 2))), std::string::npos)
+      << "the picture states its cut height";
+}
+
+// The seed's example is four vertical walls: seen from above they have no area, so each
+// fragment is drawn as the segment it makes in the plan, on its wall's line.
+TEST(partitionSvg, aMapOfWallsShowsEveryWallFragment) {
+  const Tree tree = compileSample("seed_example.obj");
+  const std::string svg = partitionSvg(tree);
+  EXPECT_EQ(countOf(svg, "<polygon "), 0u);
+  ASSERT_EQ(countOf(svg, "<polyline "), tree.fragments.size());
+  const std::regex segment("<polyline points=\"([-0-9.]+),([-0-9.]+) ([-0-9.]+),([-0-9.]+)\"");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), segment); it != std::sregex_iterator(); ++it) {
+    const double x0 = std::stod((*it)[1]), y0 = -std::stod((*it)[2]);
+    const double x1 = std::stod((*it)[3]), y1 = -std::stod((*it)[4]);
+    EXPECT_GT(std::hypot(x1 - x0, y1 - y0), 0.5) << (*it)[0];
+    // On one of the walls x = ±2 or y = 0, -4.
+    const bool onX = (std::fabs(std::fabs(x0) - 2) < 1e-6 && x0 == x1);
+    const bool onY = (std::fabs(y0) < 1e-6 || std::fabs(y0 + 4) < 1e-6) && y0 == y1;
+    EXPECT_TRUE(onX || onY) << (*it)[0];
+  }
+}
+
+// Each legend label is black or white, whichever contrasts more with its cell: at least
+// 4.5:1 (WCAG 2), so no black "0" on dark blue.
+TEST(partitionSvg, legendLabelsAreReadable) {
+  const std::string svg = partitionSvg(compileSample("hall.obj"));
+  auto luminance = [](const std::string& hex) {
+    double l = 0.0;
+    const double weight[3] = {0.2126, 0.7152, 0.0722};
+    for (int i = 0; i < 3; ++i) {
+      const double c = std::stoi(hex.substr(1 + 2 * i, 2), nullptr, 16) / 255.0;
+      l += weight[i] * (c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+    }
+    return l;
+  };
+  const size_t legend = svg.find("<g id=\"legend\"");
+  ASSERT_NE(legend, std::string::npos);
+  const std::string part = svg.substr(legend);
+  const std::regex cell("fill=\"(#[0-9a-f]{6})\"/>\n<text [^>]*fill=\"(#[0-9a-f]{6})\">([0-9]+)<");
+  size_t cells = 0;
+  for (auto it = std::sregex_iterator(part.begin(), part.end(), cell); it != std::sregex_iterator(); ++it, ++cells) {
+    const double a = luminance((*it)[1]), b = luminance((*it)[2]);
+    EXPECT_GE((std::max(a, b) + 0.05) / (std::min(a, b) + 0.05), 4.5) << "depth " << (*it)[3] << ": " << (*it)[0];
+  }
+  EXPECT_GE(cells, 2u);
 }
 
 TEST(partitionSvg, emptyTreeIsStillAPicture) {
@@ -123,15 +173,30 @@ TEST(fragmentsGltf, countsMatchTheTreeAndBoundsAreTight) {
     vertices += f.vertexCount;
     indices += 3 * (f.vertexCount - 2);
   }
+  // Summed over every brush's primitives; the POSITION bounds over all of them are tight.
   const auto& accessors = gltf["accessors"];
-  EXPECT_EQ(accessors[0]["count"], vertices);
-  EXPECT_EQ(accessors[2]["count"], vertices);
-  EXPECT_EQ(accessors[3]["count"], indices);
+  uint64_t positionCount = 0, colorCount = 0, indexCount = 0, triangles = 0;
+  double minY = 1e300, maxY = -1e300;
+  for (const auto& mesh : gltf["meshes"]) {
+    for (const auto& primitive : mesh["primitives"]) {
+      const auto& position = accessors[primitive["attributes"]["POSITION"].get<size_t>()];
+      positionCount += position["count"].get<uint64_t>();
+      colorCount += accessors[primitive["attributes"]["COLOR_0"].get<size_t>()]["count"].get<uint64_t>();
+      indexCount += accessors[primitive["indices"].get<size_t>()]["count"].get<uint64_t>();
+      triangles += primitive["extras"]["fragments"].size();
+      minY = std::min(minY, position["min"][1].get<double>());
+      maxY = std::max(maxY, position["max"][1].get<double>());
+    }
+  }
+  EXPECT_EQ(positionCount, vertices);
+  EXPECT_EQ(colorCount, vertices);
+  EXPECT_EQ(indexCount, indices);
+  EXPECT_EQ(triangles * 3, indices) << "one fragment index per triangle";
   // Y-up: the map's z range is the glTF y range.
   double minZ = 1e300, maxZ = -1e300;
   for (const Vertex& v : tree.vertices) minZ = std::min(minZ, v.position.z), maxZ = std::max(maxZ, v.position.z);
-  EXPECT_FLOAT_EQ(accessors[0]["min"][1].get<double>(), minZ);
-  EXPECT_FLOAT_EQ(accessors[0]["max"][1].get<double>(), maxZ);
+  EXPECT_FLOAT_EQ(minY, minZ);
+  EXPECT_FLOAT_EQ(maxY, maxZ);
   size_t viewBytes = 0;
   for (const auto& view : gltf["bufferViews"]) viewBytes += view["byteLength"].get<size_t>();
   EXPECT_EQ(gltf["buffers"][0]["byteLength"], viewBytes);

@@ -32,7 +32,9 @@ using namespace gbsp;
 using namespace gbsp::tools;
 using nlohmann::ordered_json;
 
-constexpr int kJsonSchemaVersion = 1;
+// Every JSON document bspinfo prints carries this (docs/schemas/). Version 2: a brush is
+// always `brush` (its index) with `brush_name`.
+constexpr int kJsonSchemaVersion = 2;
 
 struct Options {
   std::string input;
@@ -69,11 +71,34 @@ bool endsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// The file's entity lump (empty when it has none); a damaged lump is bad input.
+entity::EntityLump decodeEntities(const Options& options, const GbspFile& file) {
+  entity::EntityLump lump;
+  for (const ExtraLump& extra : file.extra) {
+    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
+    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
+    if (!status.ok) throwInputError(options.input, 0, "", status.message);
+  }
+  return lump;
+}
+
+// The floor plan's default cut (docs/cli.md): kCutAbovePlayerStart above the first
+// info_player_start, so the plan shows the floor the player starts on; without one, NaN
+// (halfway up the map).
+constexpr double kCutAbovePlayerStart = 16.0;
+
+double defaultSvgCut(const Options& options, const GbspFile& file) {
+  for (const entity::Entity& e : decodeEntities(options, file).entities) {
+    if (e.classname == "info_player_start") return e.origin[2] + kCutAbovePlayerStart;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 // The picture and canonical outputs; returns true when one of them owns stdout.
 bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputSet& outputs) {
   if (!options.svg.empty()) {
     SvgOptions svgOptions;
-    svgOptions.cutHeight = options.svgCut;
+    svgOptions.cutHeight = std::isfinite(options.svgCut) ? options.svgCut : defaultSvgCut(options, file);
     outputs.add(options.svg, partitionSvg(file.tree, svgOptions));
   }
   if (!options.gltf.empty()) {
@@ -94,7 +119,7 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
     fmt::print("{}  {}\n", sha256Hex(canonicalBytes(file)), options.input);
     ownsStdout = true;
   }
-  if (options.dot) {
+  if (options.dot && options.fsm.empty()) {
     fmt::print("{}", treeDot(file.tree, options.dotLevels));
     ownsStdout = true;
   }
@@ -158,7 +183,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
                   {"mean_imbalance", round6(s.meanImbalance)}};
   ordered_json brushes = ordered_json::array();
   for (const BrushSplits& b : s.mostSplitBrushes) {
-    brushes.push_back({{"brush", b.brush}, {"name", b.name}, {"polygons_split", b.polygonsSplit},
+    brushes.push_back({{"brush", b.brush}, {"brush_name", b.name}, {"polygons_split", b.polygonsSplit},
                        {"extra_fragments", b.extraFragments}});
   }
   j["most_split_brushes"] = brushes;
@@ -185,7 +210,7 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
   fmt::print("input polygons       {}\n", s.inputPolygons);
   fmt::print("output fragments     {}\n", s.fragments);
   fmt::print("polygons split       {}\n", s.polygonsSplit);
-  if (s.polygonsLost) fmt::print("polygons lost        {}\n", s.polygonsLost);
+  fmt::print("polygons lost        {}\n", s.polygonsLost);
   fmt::print("nodes                {}\n", s.nodes);
   fmt::print("coincident polygons  {}\n", s.coincidentPolygons);
   fmt::print("planes               {}\n", s.planes);
@@ -250,7 +275,8 @@ void printDrawOrder(const GbspFile& file, const Vec3& eye, bool frontToBack, boo
       vertices.push_back({p.x, p.y, p.z});
     }
     list.push_back({{"fragment", f},
-                    {"brush", tree.brushes[source.brush].name},
+                    {"brush", source.brush},
+                    {"brush_name", tree.brushes[source.brush].name},
                     {"source_polygon", fragment.sourcePolygon},
                     {"vertices", vertices}});
   }
@@ -260,17 +286,9 @@ void printDrawOrder(const GbspFile& file, const Vec3& eye, bool frontToBack, boo
 
 // --entities and --fsm NAME [--dot]: the entity lump as the canonical manifest JSON, or one
 // of its state machines as Graphviz DOT (docs/entities.md).
-int printEntities(const Options& options, const GbspFile& file) {
-  entity::EntityLump lump;
-  for (const ExtraLump& extra : file.extra) {
-    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
-    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
-    if (!status.ok) throwInputError(options.input, 0, "", status.message);
-  }
-  if (options.fsm.empty()) {
-    fmt::print("{}", entity::canonicalManifest(lump));
-    return kExitSuccess;
-  }
+std::string entitiesText(const Options& options, const GbspFile& file) {
+  const entity::EntityLump lump = decodeEntities(options, file);
+  if (options.fsm.empty()) return entity::canonicalManifest(lump);
   const uint32_t index = lump.findStateMachine(options.fsm);
   if (index == entity::kNone) {
     std::string names;
@@ -278,22 +296,20 @@ int printEntities(const Options& options, const GbspFile& file) {
     throwInputError(options.input, 0, "", "no state machine named '" + options.fsm + "' (the map has: " +
                                               (names.empty() ? std::string("none") : names) + ")");
   }
-  fmt::print("{}", entity::stateMachineDot(lump, lump.stateMachines[index]));
-  return kExitSuccess;
+  return entity::stateMachineDot(lump, lump.stateMachines[index]);
 }
 
 // --verify: the exact oracle on the file's tree; exit 4 on any violation. The area check
-// needs the original polygons, which a .gbsp file does not hold (docs/verify.md).
-int printVerify(const Options& options, const GbspFile& file) {
+// needs the original polygons, which a .gbsp file does not hold (docs/verify.md). Returns the
+// report's text (or JSON) for stdout and sets `code`.
+std::string verifyText(const Options& options, const GbspFile& file, int& code) {
   const VerifyReport report = verifyTree(file.tree);
   if (!report.ok()) {
     // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
     printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, report.totalViolations);
   }
-  if (!options.json) {
-    fmt::print("{}", formatVerifyReport(report));
-    return report.ok() ? kExitSuccess : kExitVerifyFailed;
-  }
+  code = report.ok() ? kExitSuccess : kExitVerifyFailed;
+  if (!options.json) return formatVerifyReport(report);
   auto check = [](const CheckCount& c) { return ordered_json{{"tested", c.tested}, {"violations", c.violations}}; };
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
@@ -311,9 +327,13 @@ int printVerify(const Options& options, const GbspFile& file) {
   j["rational_evaluations"] = report.exactEvaluations;
   j["source_polygons_without_fragments"] = report.sourcesWithoutFragments;
   j["total_violations"] = report.totalViolations;
-  ordered_json kinds = ordered_json::object();
+  // An array, not an object keyed by kind: keys are snake_case names of the format, and a
+  // kind is a value (the same as each violation's "kind").
+  ordered_json kinds = ordered_json::array();
   for (size_t k = 0; k < kViolationKindCount; ++k) {
-    if (report.violationsByKind[k]) kinds[violationKindName(static_cast<ViolationKind>(k))] = report.violationsByKind[k];
+    if (report.violationsByKind[k]) {
+      kinds.push_back({{"kind", violationKindName(static_cast<ViolationKind>(k))}, {"violations", report.violationsByKind[k]}});
+    }
   }
   j["violations_by_kind"] = kinds;
   ordered_json list = ordered_json::array();
@@ -324,7 +344,10 @@ int printVerify(const Options& options, const GbspFile& file) {
     if (v.otherFragment != kNoIndex) item["other_fragment"] = v.otherFragment;
     if (v.vertex != kNoIndex) item["vertex"] = v.vertex;
     if (v.sourcePolygon != kNoIndex) item["source_polygon"] = v.sourcePolygon;
-    if (!v.brush.empty()) item["brush"] = v.brush;
+    if (v.sourcePolygon != kNoIndex && v.sourcePolygon < file.tree.sourcePolygons.size()) {
+      item["brush"] = file.tree.sourcePolygons[v.sourcePolygon].brush;
+    }
+    if (!v.brush.empty()) item["brush_name"] = v.brush;
     if (v.hasSides) {
       const char* names[] = {"front", "back", "on"};
       item["signed_distance"] = v.value;
@@ -335,16 +358,19 @@ int printVerify(const Options& options, const GbspFile& file) {
     list.push_back(item);
   }
   j["violations"] = list;
-  fmt::print("{}\n", j.dump(1));
-  return report.ok() ? kExitSuccess : kExitVerifyFailed;
+  return j.dump(1) + "\n";
 }
 
 int run(const Options& options) {
   GbspFile file;
   const DecodeStatus status = decodeGbsp(readFileBytes(options.input), file);
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
-  if (options.verify) return printVerify(options, file);
-  if (options.entities || !options.fsm.empty()) return printEntities(options, file);
+  // --verify and --entities / --fsm run before any file is written: a violation or a bad
+  // entity lump writes nothing.
+  int code = kExitSuccess;
+  std::string text;
+  if (options.verify) text = verifyText(options, file, code);
+  if (options.entities || !options.fsm.empty()) text = entitiesText(options, file);
   // The files are written together: all committed, or none (tools/common/outputs.h).
   OutputSet outputs;
   const bool ownsStdout = writeRequestedOutputs(options, file, outputs);
@@ -352,9 +378,15 @@ int run(const Options& options) {
     outputs.add(depfilePath(options.outputs().front(), options.depfileOut),
                 formatDepfile(options.outputs().front(), {options.input}));
   }
-  outputs.commit();
-  for (const std::string& path : options.outputs()) {
-    if (!options.quiet) printStderr("bspinfo: wrote {}\n", path);
+  if (code == kExitSuccess) {
+    outputs.commit();
+    for (const std::string& path : options.outputs()) {
+      if (!options.quiet) printStderr("bspinfo: wrote {}\n", path);
+    }
+  }
+  if (!text.empty()) {
+    fmt::print("{}", text);
+    return code;
   }
   if (!options.eye.empty()) {
     printDrawOrder(file, parseEye(options.eye), options.frontToBack, options.json);
@@ -389,38 +421,104 @@ int runChecked(const Options& options) {
   return code;
 }
 
+
+// Options that cannot go together, or that do nothing without another, are usage errors
+// (docs/cli.md): stdout carries one output, and an option for another output is not silently
+// ignored.
+void checkCombinations(const CLI::App& app, const Options& options) {
+  const auto given = [&](const char* name) { return app.count(name) > 0; };
+  // What prints on stdout, in the order the error names them. --fsm NAME --dot is one output
+  // (the state machine's DOT), so --dot counts as the tree's DOT only without --fsm.
+  std::vector<std::string> stdoutOutputs;
+  if (given("--draw-order")) stdoutOutputs.push_back("--draw-order");
+  if (given("--verify")) stdoutOutputs.push_back("--verify");
+  if (given("--entities")) stdoutOutputs.push_back("--entities");
+  if (given("--fsm")) stdoutOutputs.push_back("--fsm");
+  if (given("--dot") && !given("--fsm")) stdoutOutputs.push_back("--dot");
+  if (given("--canonical")) stdoutOutputs.push_back("--canonical");
+  if (options.canonicalDump == "-") stdoutOutputs.push_back("--canonical-dump -");
+  if (stdoutOutputs.size() > 1) {
+    throw CLI::ValidationError(stdoutOutputs[0] + " and " + stdoutOutputs[1] +
+                               " both print on standard output; ask for one at a time");
+  }
+  const std::string output = stdoutOutputs.empty() ? "" : stdoutOutputs[0];
+  const bool statistics = output.empty() && options.outputs().empty();
+  // An option that shapes one output needs that output.
+  const auto needs = [&](const char* option, bool present, const std::string& what) {
+    if (given(option) && !present) throw CLI::ValidationError(std::string(option) + " needs " + what);
+  };
+  needs("--svg-cut", given("--svg"), "--svg (it sets the picture's cut height)");
+  needs("--front-to-back", given("--draw-order"), "--draw-order");
+  needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
+  // The output asked for instead of the statistics.
+  const std::string other = !output.empty()        ? output
+                            : given("--svg")         ? "--svg"
+                            : given("--export-gltf") ? "--export-gltf"
+                                                     : "--canonical-dump";
+  if (given("--top") && !statistics) {
+    throw CLI::ValidationError("--top and " + other +
+                               " cannot go together: --top applies to the statistics, which are printed only when "
+                               "no other output is asked for");
+  }
+  if (given("--json") && !statistics && output != "--draw-order" && output != "--verify") {
+    throw CLI::ValidationError("--json and " + other +
+                               " cannot go together: --json applies to the statistics, --draw-order and --verify" +
+                               (output == "--entities" ? " (--entities prints JSON already)" : ""));
+  }
+}
+
+// --help for users: an option's value is shown by its placeholder alone (FILE, N, X,Y,Z), never
+// with the parser's type, validator or captured default (`INT:NONNEGATIVE=-1`, `{false}`);
+// the descriptions say what the defaults are.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* option) const override {
+    if (option->get_type_size() == 0 || option->get_type_name().empty()) return "";
+    return " " + option->get_type_name();
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   prepareProcess();
   Options options;
-  CLI::App app{"bspinfo: statistics and drawing orders of a .gbsp file", "bspinfo"};
+  CLI::App app{"bspinfo: statistics, drawing orders, pictures, checks and the entity lump of a .gbsp file", "bspinfo"};
   app.option_defaults()->always_capture_default();
+  app.formatter(std::make_shared<HelpFormatter>());
   app.footer(kExitCodeHelp);
   app.set_version_flag("--version", std::string("bspinfo (gbsp) ") + GBSP_VERSION);
-  app.add_option("file", options.input, "the .gbsp file")->required();
+  app.add_option("file", options.input, "the .gbsp file to read")->required()->type_name("");
   app.add_flag("--json", options.json, "print JSON on stdout (with a schema_version)");
   app.add_flag("--verify", options.verify,
                "check the tree with the exact oracle (docs/verify.md); exit 4 on any violation");
-  app.add_option("--draw-order", options.eye, "print the back-to-front drawing order seen from X,Y,Z");
+  app.add_option("--draw-order", options.eye, "print the back-to-front drawing order seen from the point X,Y,Z")
+      ->type_name("X,Y,Z");
   app.add_flag("--front-to-back", options.frontToBack, "with --draw-order: nearest polygons first");
-  app.add_option("--top", options.top, "how many of the most split brushes to list (default 10)");
+  app.add_option("--top", options.top, "how many of the most split brushes to list (default 10)")
+      ->type_name("N");
   app.add_flag("--canonical", options.canonical,
                "print the SHA-256 of the canonical bytes (the file without its provenance lump)");
-  app.add_option("--canonical-dump", options.canonicalDump, "write the canonical bytes to FILE (- for stdout)");
-  app.add_option("--svg", options.svg, "write a top-down SVG of the partition to FILE");
+  app.add_option("--canonical-dump", options.canonicalDump, "write the canonical bytes to FILE (- for stdout)")
+      ->type_name("FILE");
+  app.add_option("--svg", options.svg, "write a top-down SVG of the partition to FILE")->type_name("FILE");
   app.add_option("--svg-cut", options.svgCut,
-                 "with --svg: leave out fragments wholly above height Z (default: halfway up the map)")
-      ->default_str("halfway");
+                 "with --svg: leave out fragments wholly above height Z (default: 16 above the player start, else halfway up the map)")
+      ->default_str("16 above the player start, else halfway up")
+      ->type_name("Z");
   app.add_flag("--dot", options.dot, "print the top levels of the tree as Graphviz DOT");
-  app.add_option("--dot-levels", options.dotLevels, "with --dot: how many levels below the root to draw (default 4)");
-  app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)");
+  app.add_option("--dot-levels", options.dotLevels, "with --dot: how many levels below the root to draw (default 4)")
+      ->type_name("N");
+  app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)")
+      ->type_name("FILE");
   app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
-  app.add_option("--fsm", options.fsm, "print state machine NAME of the entity lump as Graphviz DOT (with --dot)");
+  app.add_option("--fsm", options.fsm, "print state machine NAME of the entity lump as Graphviz DOT (with or without --dot)")
+      ->type_name("NAME");
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
   app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
-  app.add_flag("--MD", options.depfile, "-MD: write a depfile for the first file written (--svg, --export-gltf, ...)");
-  app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD");
+  app.add_flag("--MD", options.depfile, "-MD: write a depfile for the first file written (--svg, --export-gltf or --canonical-dump FILE)");
+  app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD")
+      ->type_name("FILE");
   const std::vector<std::string> arguments = makeStyleArguments(argc, argv);
   std::vector<const char*> argumentPointers;
   for (const std::string& a : arguments) argumentPointers.push_back(a.c_str());
@@ -436,10 +534,7 @@ int main(int argc, char** argv) {
     if (options.depfile && options.outputs().empty()) {
       throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf or --canonical-dump FILE)");
     }
-    int stdoutModes = int(!options.eye.empty()) + int(options.dot) + int(options.canonical) + int(options.canonicalDump == "-");
-    if (stdoutModes > 1) {
-      throw CLI::ValidationError("--draw-order, --dot, --canonical, --canonical-dump -", "only one of them can use stdout");
-    }
+    checkCombinations(app, options);
   } catch (const CLI::ParseError& error) {
     return reportParseError("bspinfo", app, error) == 0 ? kExitSuccess : kExitUsage;
   }

@@ -14,13 +14,23 @@ int main(int argc, char** argv) {
   std::string output;
   bool quiet = false;
   CLI::App app{"mapgen: write a procedural level of closed convex brushes as OBJ", "mapgen"};
-  app.footer(kExitCodeHelp);
+  // mapgen reads no input and verifies nothing: its exit codes are these four (docs/cli.md).
+  app.footer(
+      "Exit codes:\n"
+      "  0  success\n"
+      "  1  internal error (a bug; please report it)\n"
+      "  2  usage error (unknown option, bad value)\n"
+      "  5  I/O error (the file could not be written)\n");
   app.set_version_flag("--version", std::string("mapgen (gbsp) ") + GBSP_VERSION);
-  app.add_option("-o,--output", output, "output .obj file")->required();
-  app.add_option("--polygons", options.targetPolygons, "target number of faces (default 10000)")
-      ->check(CLI::Range(uint64_t(1), uint64_t(100000000)));
-  app.add_option("--seed", options.seed, "random seed (default 1); the same seed gives the same level");
-  app.add_flag("-q,--quiet", quiet, "print nothing");
+  // option_text: the value's placeholder as users read it, not the parser's type and range.
+  app.add_option("-o,--output", output, "the .obj file to write (required)")->required()->option_text("FILE");
+  app.add_option("--polygons", options.targetPolygons,
+                 "how many faces the level has at least, 1 to 100000000 (default 10000)")
+      ->check(CLI::Range(uint64_t(1), uint64_t(100000000)))
+      ->option_text("N");
+  app.add_option("--seed", options.seed, "the random seed (default 1); the same seed gives the same level")
+      ->option_text("N");
+  app.add_flag("-q,--quiet", quiet, "no summary line on standard error");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

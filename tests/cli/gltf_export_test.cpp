@@ -1,0 +1,198 @@
+// bspinfo --export-gltf as a viewer reads it: the export, loaded with tinygltf, has one named
+// node per brush with its own mesh, the map's materials by name, and each triangle's fragment
+// in its primitive's extras, so a viewer can pick a brush or a fragment.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "gltf/tinygltf_config.h"
+
+namespace {
+
+struct Run {
+  int exitCode = 0;
+  std::string output;
+};
+
+Run run(const std::string& command) {
+  Run result;
+  FILE* pipe = popen((command + " 2>/dev/null").c_str(), "r");
+  if (!pipe) return {-1, ""};
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+bool noImage(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+tinygltf::Model load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(&noImage, nullptr);
+  tinygltf::Model model;
+  std::string error, warning;
+  bool ok = false;
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".glb") == 0) {
+    ok = loader.LoadBinaryFromMemory(&model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                     static_cast<unsigned int>(bytes.size()), "");
+  } else {
+    ok =
+        loader.LoadASCIIFromString(&model, &error, &warning, bytes.data(), static_cast<unsigned int>(bytes.size()), "");
+  }
+  EXPECT_TRUE(ok) << path << ": " << error;
+  EXPECT_TRUE(warning.empty()) << path << ": " << warning;
+  return model;
+}
+
+// What the file says about its brushes and fragments, from bspinfo's own JSON.
+struct Expected {
+  std::map<uint32_t, std::string> brushNames;  // brushes that have fragments
+  std::map<uint32_t, uint32_t> fragmentBrush;  // fragment -> brush
+  uint32_t brushes = 0;                        // all brushes in the file
+};
+
+Expected expectedOf(const std::string& gbsp) {
+  Expected expected;
+  const Run order = run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " --draw-order 0,0,0 --json");
+  EXPECT_EQ(order.exitCode, 0);
+  const nlohmann::json document = nlohmann::json::parse(order.output);
+  for (const auto& polygon : document["polygons"]) {
+    expected.brushNames[polygon["brush"]] = polygon["brush_name"];
+    expected.fragmentBrush[polygon["fragment"]] = polygon["brush"];
+  }
+  const Run stats = run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " --json");
+  expected.brushes = nlohmann::json::parse(stats.output)["brushes"];
+  return expected;
+}
+
+// `materialNames`: the map's materials; with `exact`, every one of them must be used. `uvs`:
+// whether the map gives texture coordinates, which the export must then keep.
+void checkExport(const std::string& map, const std::set<std::string>& materialNames, bool exact, bool uvs = false) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gbsp_gltf_export_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string gbsp = (dir / "map.gbsp").string();
+  ASSERT_EQ(run(std::string(BSPC_PATH) + " " + quote(map) + " -q -o " + quote(gbsp)).exitCode, 0) << map;
+  const Expected expected = expectedOf(gbsp);
+  ASSERT_FALSE(expected.brushNames.empty());
+  for (const char* name : {"export.glb", "export.gltf"}) {
+    const std::string path = (dir / name).string();
+    ASSERT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " -q --export-gltf " + quote(path)).exitCode, 0);
+    const tinygltf::Model model = load(path);
+    SCOPED_TRACE(map + " -> " + name);
+    // One node per brush, node i for brush i; a brush without fragments has no mesh.
+    EXPECT_EQ(model.nodes.size(), expected.brushes);
+    size_t withMesh = 0;
+    for (const tinygltf::Node& node : model.nodes) withMesh += node.mesh >= 0 ? 1 : 0;
+    EXPECT_EQ(withMesh, expected.brushNames.size());
+    ASSERT_EQ(model.scenes.size(), 1u);
+    EXPECT_EQ(model.scenes[0].nodes.size(), model.nodes.size());
+    std::set<uint32_t> fragmentsSeen;
+    std::set<std::string> materialsUsed;
+    for (size_t n = 0; n < model.nodes.size(); ++n) {
+      const tinygltf::Node& node = model.nodes[n];
+      ASSERT_TRUE(node.extras.Has("brush"));
+      const uint32_t brush = uint32_t(node.extras.Get("brush").GetNumberAsInt());
+      EXPECT_EQ(brush, n);
+      if (node.mesh < 0) {
+        EXPECT_FALSE(expected.brushNames.count(brush)) << node.name << " has fragments but no mesh";
+        continue;
+      }
+      ASSERT_TRUE(expected.brushNames.count(brush)) << node.name;
+      EXPECT_EQ(node.name, expected.brushNames.at(brush));
+      const tinygltf::Mesh& mesh = model.meshes[size_t(node.mesh)];
+      for (const tinygltf::Primitive& primitive : mesh.primitives) {
+        ASSERT_GE(primitive.material, 0);
+        const auto texcoord = primitive.attributes.find("TEXCOORD_0");
+        EXPECT_EQ(texcoord != primitive.attributes.end(), uvs) << node.name;
+        if (texcoord != primitive.attributes.end()) {
+          EXPECT_EQ(model.accessors[size_t(texcoord->second)].count,
+                    model.accessors[size_t(primitive.attributes.at("POSITION"))].count);
+        }
+        materialsUsed.insert(model.materials[size_t(primitive.material)].name);
+        const tinygltf::Accessor& indices = model.accessors[size_t(primitive.indices)];
+        ASSERT_TRUE(primitive.extras.Has("fragments"));
+        const tinygltf::Value& fragments = primitive.extras.Get("fragments");
+        ASSERT_EQ(fragments.ArrayLen() * 3, indices.count) << "one fragment index per triangle";
+        for (size_t t = 0; t < fragments.ArrayLen(); ++t) {
+          const uint32_t fragment = uint32_t(fragments.Get(int(t)).GetNumberAsInt());
+          ASSERT_TRUE(expected.fragmentBrush.count(fragment));
+          EXPECT_EQ(expected.fragmentBrush.at(fragment), brush) << "fragment " << fragment << " under the wrong brush";
+          fragmentsSeen.insert(fragment);
+        }
+      }
+    }
+    EXPECT_EQ(fragmentsSeen.size(), expected.fragmentBrush.size()) << "every fragment is in the export";
+    if (exact) {
+      EXPECT_EQ(materialsUsed, materialNames);
+    } else if (!materialNames.empty()) {
+      for (const std::string& m : materialsUsed) EXPECT_TRUE(materialNames.count(m)) << "material " << m;
+      EXPECT_FALSE(materialsUsed.empty());
+    } else {
+      EXPECT_FALSE(materialsUsed.empty());
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Whether an OBJ file gives texture coordinates.
+bool objHasUvs(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("vt ", 0) == 0) return true;
+  }
+  return false;
+}
+
+// The usemtl names of an OBJ file.
+std::set<std::string> objMaterials(const std::string& path) {
+  std::set<std::string> names;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword, name;
+    if (words >> keyword >> name && keyword == "usemtl") names.insert(name);
+  }
+  return names;
+}
+
+TEST(exportGltf, oneNamedNodePerBrushWithMaterialsAndFragmentsOfTheBundledMaps) {
+  for (const char* name : {"hall.obj", "knights/knights.obj"}) {
+    const std::string map = std::string(GBSP_SOURCE_DIR) + "/maps/" + name;
+    checkExport(map, objMaterials(map), true, objHasUvs(map));
+  }
+}
+
+// A Quake .map gives texel coordinates and texture names: the export keeps both.
+TEST(exportGltf, keepsTheTextureCoordinatesAndTextureNamesOfAQuakeMap) {
+  checkExport(std::string(GBSP_SOURCE_DIR) + "/maps/hall.map", {}, false, true);
+}
+
+TEST(exportGltf, oneNamedNodePerBrushOfARealLevel) {
+  const std::string map = std::string(GBSP_QUAKE_MAPS) + "/qbspfeatures.obj";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << map << " is absent";
+  checkExport(map, objMaterials(map), false, objHasUvs(map));
+}
+
+}  // namespace
