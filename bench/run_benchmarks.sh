@@ -68,7 +68,7 @@ runs = [json.load(open(p)) for p in sys.argv[4:]]
 runs.sort(key=lambda s: s["seconds"]["build"])
 median = runs[len(runs) // 2]
 c = median["counts"]
-print(f'| {name:<22} | {chooser:<10} | {c["polygons"]:>8} | {c["fragments"]:>9} | {c["split_operations"]:>8} | {c["max_depth"]:>5} '
+print(f'| {name:<22} | {chooser:<10} | {c["input_polygons"]:>8} | {c["fragments"]:>9} | {c["split_operations"]:>8} | {c["max_depth"]:>5} '
       f'| {median["seconds"]["build"]:>8.3f} | {median["seconds"]["total"]:>8.3f} | {median["cpu_seconds"]["compile"]:>8.3f} '
       f'| {max(r["peak_memory_mib"] for r in runs):>7.0f} | {draw["nsPerNode"]:>7.2f} | {draw["sortsPerSecond"]:>9.0f} | {draw["walkNsPerNode"]:>7.2f} |')
 EOF

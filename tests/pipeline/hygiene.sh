@@ -28,8 +28,8 @@ grep -q $'\r' "$work/err" && fail "carriage returns on stderr when it is not a t
 if command -v script >/dev/null && script -qec true /dev/null >/dev/null 2>&1; then
   on_tty() { script -qec "$1" /dev/null </dev/null >"$work/tty" 2>&1 || true; }
   on_tty "env GBSP_PROGRESS_DELAY=0 '$bspc' '$hall' -o '$work/t.gbsp'"
-  # A spinner while a stage's fraction is unknown (reading), a bar with a percentage after.
-  progress=$'\r'"$esc\\[Kbspc: ([-|/\\] reading|[a-z ]+ \\[[#-]+\\] +[0-9]+%)"
+  # A spinner while a stage's fraction is unknown, a bar with a percentage once it is known.
+  progress=$'\r'"$esc\\[Kbspc: ([-|/\\] (reading|merging|preparing|building)|[a-z ]+ \\[[#-]+\\] +[0-9]+%)"
   grep -qE "$progress" "$work/tty" || fail "no progress line on a terminal: $(cat -v "$work/tty" | head -3)"
   on_tty "env GBSP_PROGRESS_DELAY=0 '$bspc' '$hall' -o '$work/t.gbsp' -q"
   grep -qE "$progress" "$work/tty" && fail "--quiet: no progress line"

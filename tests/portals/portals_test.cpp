@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 
+#include "map/contents.h"
 #include "portals/portals.h"
 #include "unit/test_maps.h"
 
@@ -220,6 +223,52 @@ TEST(formatPrt1, readsBackAsTheInsideLeavesAndTheirPortals) {
   }
   std::string rest;
   EXPECT_FALSE(in >> rest) << "trailing text: " << rest;
+}
+
+}  // namespace
+}  // namespace gbsp
+
+namespace gbsp {
+namespace {
+
+// The point entities of a shared level (NAME.entities.json beside it).
+std::vector<LeakSource> levelEntities(const std::string& objPath) {
+  std::vector<LeakSource> sources;
+  std::string jsonPath = objPath.substr(0, objPath.size() - 4) + ".entities.json";
+  std::ifstream in(jsonPath);
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t c = line.find("\"classname\": \""), o = line.find("\"origin\": [");
+    if (c == std::string::npos || o == std::string::npos) continue;
+    LeakSource s;
+    s.name = line.substr(c + 14, line.find('"', c + 14) - c - 14);
+    std::sscanf(line.c_str() + o + 11, "%lf, %lf, %lf", &s.origin.x, &s.origin.y, &s.origin.z);
+    sources.push_back(s);
+  }
+  return sources;
+}
+
+TEST(findLeak, sharedLevels) {
+  for (const std::string& path : testing::quakeMaps()) {
+    Diagnostics diagnostics;
+    const Map map = readMapFile(path, InputOptions{}, diagnostics);
+    Map sealing;
+    for (const Brush& b : map.brushes) {
+      const Contents c = brushContents(map, b);
+      if (c == Contents::Solid || c == Contents::Sky) sealing.brushes.push_back(b);
+    }
+    const Tree tree = compile(map);
+    const LeafSlots leaves = numberLeaves(tree);
+    const PortalGraph graph = buildPortals(tree, leaves);
+    const std::vector<uint8_t> open = openLeaves(sealing, graph);
+    const auto sources = levelEntities(path);
+    const LeakReport report = findLeak(tree, leaves, graph, open, sources);
+    size_t openCount = 0;
+    for (auto o : open) openCount += o;
+    std::printf("%s: %u leaves (%zu open), %zu portals, %zu entities, leaked %d source %u path %zu\n", path.c_str(),
+                leaves.count, openCount, graph.portals.size(), sources.size(), report.leaked, report.source,
+                report.path.size());
+  }
 }
 
 }  // namespace

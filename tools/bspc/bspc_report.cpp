@@ -6,6 +6,8 @@
 
 #include <tbb/info.h>
 
+#include "bsp/stats.h"
+
 namespace gbsp::tools {
 
 double processCpuSeconds() {
@@ -29,6 +31,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   stats["input"] = options.input;
   stats["chooser"] = options.compile.chooser;
   stats["threads"] = options.compile.threads ? options.compile.threads : unsigned(tbb::info::default_concurrency());
+  stats["threads_requested"] = options.compile.threads;
   stats["seconds"] = {{"read", times.readSeconds},
                       {"merge", context.seconds(Stage::Merge)},
                       {"entities", context.seconds(Stage::Entities)},
@@ -43,11 +46,12 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"dropped_faces", output.droppedFaces},
                      {"repaired_faces", output.repairedFaces},
                      {"brushes", tree.brushes.size()},
-                     {"polygons", tree.sourcePolygons.size()},
+                     {"input_polygons", tree.sourcePolygons.size()},
                      {"planes", tree.planes.size()},
                      {"nodes", tree.nodes.size()},
                      {"fragments", tree.fragments.size()},
                      {"vertices", tree.vertices.size()},
+                     {"polygons_split", computeStats(tree).polygonsSplit},
                      {"split_operations", output.build.splits},
                      {"dropped_slivers", output.build.droppedSlivers},
                      {"reclassified_splits", output.build.reclassifiedSplits},
@@ -56,7 +60,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"output_bytes", outputBytes}};
   if (output.verify) {
     const VerifyReport& report = *output.verify;
-    stats["verify"] = {{"violations", report.totalViolations},
+    stats["verify"] = {{"total_violations", report.totalViolations},
                        {"classifications", report.classifications},
                        {"float_exact_disagreements", report.classificationDisagreements},
                        {"sign_disagreements", report.signDisagreements},
