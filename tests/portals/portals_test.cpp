@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -248,27 +249,64 @@ std::vector<LeakSource> levelEntities(const std::string& objPath) {
   return sources;
 }
 
-TEST(findLeak, sharedLevels) {
-  for (const std::string& path : testing::quakeMaps()) {
+// The sealing brushes of a map (solid and sky; the others let the flood through).
+Map sealingBrushes(const Map& map) {
+  Map sealing;
+  for (const Brush& b : map.brushes) {
+    const Contents c = brushContents(map, b);
+    if (c == Contents::Solid || c == Contents::Sky) sealing.brushes.push_back(b);
+  }
+  return sealing;
+}
+
+LeakReport leakOf(const Map& map, const std::vector<LeakSource>& sources, PortalGraph* graphOut = nullptr) {
+  const Tree tree = compile(map);
+  const LeafSlots leaves = numberLeaves(tree);
+  PortalGraph graph = buildPortals(tree, leaves);
+  const LeakReport report = findLeak(tree, leaves, graph, openLeaves(sealingBrushes(map), graph), sources);
+  if (graphOut) *graphOut = std::move(graph);
+  return report;
+}
+
+TEST(findLeak, theSharedLevelsAreSealed) {
+  const auto levels = testing::quakeMaps();
+  if (levels.empty()) GTEST_SKIP() << "no shared levels";
+  for (const std::string& path : levels) {
     Diagnostics diagnostics;
     const Map map = readMapFile(path, InputOptions{}, diagnostics);
-    Map sealing;
-    for (const Brush& b : map.brushes) {
-      const Contents c = brushContents(map, b);
-      if (c == Contents::Solid || c == Contents::Sky) sealing.brushes.push_back(b);
-    }
-    const Tree tree = compile(map);
-    const LeafSlots leaves = numberLeaves(tree);
-    const PortalGraph graph = buildPortals(tree, leaves);
-    const std::vector<uint8_t> open = openLeaves(sealing, graph);
     const auto sources = levelEntities(path);
-    const LeakReport report = findLeak(tree, leaves, graph, open, sources);
-    size_t openCount = 0;
-    for (auto o : open) openCount += o;
-    std::printf("%s: %u leaves (%zu open), %zu portals, %zu entities, leaked %d source %u path %zu\n", path.c_str(),
-                leaves.count, openCount, graph.portals.size(), sources.size(), report.leaked, report.source,
-                report.path.size());
+    ASSERT_FALSE(sources.empty()) << path;
+    const LeakReport report = leakOf(map, sources);
+    EXPECT_FALSE(report.leaked) << path << ": the void reaches " << sources[report.source].name;
   }
+}
+
+TEST(findLeak, aSharedLevelLeaksWhenAnOuterBrushIsDeleted) {
+  const std::string path = std::string(GBSP_QUAKE_MAPS) + "/qbspfeatures.obj";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared levels";
+  Diagnostics diagnostics;
+  const Map map = readMapFile(path, InputOptions{}, diagnostics);
+  const auto sources = levelEntities(path);
+  size_t leaking = 0;
+  for (size_t removed = 0; removed < map.brushes.size(); ++removed) {
+    Map holed = map;
+    holed.brushes.erase(holed.brushes.begin() + long(removed));
+    PortalGraph graph;
+    const LeakReport report = leakOf(holed, sources, &graph);
+    if (!report.leaked) continue;
+    ++leaking;
+    ASSERT_GE(report.path.size(), 3u);
+    EXPECT_EQ(report.path.front(), sources[report.source].origin);
+    EXPECT_FALSE(graph.box.contains(report.path.back()));
+    const Map sealing = sealingBrushes(holed);
+    for (size_t i = 1; i + 1 < report.path.size(); ++i) {
+      EXPECT_FALSE(insideAnyBrush(sealing, (report.path[i - 1] + report.path[i]) * 0.5))
+          << "without " << map.brushes[removed].name << ": step " << i << " passes through a wall";
+    }
+  }
+  // Some brushes are outer walls, most are not.
+  EXPECT_GT(leaking, 0u);
+  EXPECT_LT(leaking, map.brushes.size() / 2);
 }
 
 }  // namespace
