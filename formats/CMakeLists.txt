@@ -4,7 +4,6 @@ add_library(gbsp_formats
   obj/obj_reader.cpp
   gbsp/gbsp_format.cpp
   gbsp/crc32.cpp
-  io/file_io.cpp
 )
 add_library(gbsp::formats ALIAS gbsp_formats)
 target_include_directories(gbsp_formats PUBLIC

@@ -14,6 +14,7 @@ add_library(gbsp_core
   compile/options.cpp
   map/diagnostics.cpp
   map/contents.cpp
+  io/file_io.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 # The headers use C++20 (defaulted comparisons, std::span): every consumer needs it too.
