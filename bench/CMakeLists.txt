@@ -10,7 +10,16 @@ target_link_libraries(gbsp_microbench PRIVATE gbsp_levelgen gbsp_formats benchma
 add_executable(gbsp_drawbench drawbench.cpp)
 target_link_libraries(gbsp_drawbench PRIVATE gbsp_levelgen gbsp_formats fmt::fmt)
 
+# Point contents, line and box traces on the largest shared level (docs/benchmarks.md).
+if(NOT GBSP_QUAKE_MAPS)
+  set(GBSP_QUAKE_MAPS "${CMAKE_SOURCE_DIR}/../shared/maps/quake")
+endif()
+add_executable(gbsp_querybench querybench.cpp)
+target_link_libraries(gbsp_querybench PRIVATE gbsp_levelgen gbsp_formats benchmark::benchmark)
+target_compile_definitions(gbsp_querybench PRIVATE GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
+
 if(GBSP_BUILD_TESTS)
+  add_test(NAME bench.querybenchRunsOnce COMMAND gbsp_querybench --benchmark_min_time=0.001)
   # CI runs every microbenchmark once on its smallest size, so that they keep building and
   # running; the numbers are not checked.
   add_test(NAME bench.microbenchmarksRunOnce

@@ -7,12 +7,15 @@ add_library(gbsp_core
   bsp/prepare.cpp
   bsp/convex_partition.cpp
   bsp/brush_topology.cpp
+  bsp/tree.cpp
   bsp/build.cpp
   bsp/traverse.cpp
   bsp/stats.cpp
   bsp/compile.cpp
   map/diagnostics.cpp
   map/contents.cpp
+  space/leaves.cpp
+  query/query.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 # The headers use C++20 (defaulted comparisons, std::span): every consumer needs it too.

@@ -11,7 +11,7 @@ target_link_libraries(bspc PRIVATE gbsp_verify)
 # gbsp_mesh: coplanar triangle merging before partitioning (--no-merge turns it off).
 target_link_libraries(bspc PRIVATE gbsp_mesh)
 
-add_executable(bspinfo bspinfo/main.cpp)
+add_executable(bspinfo bspinfo/main.cpp bspinfo/query_cli.cpp)
 target_link_libraries(bspinfo PRIVATE gbsp_toolcommon gbsp_viz gbsp_entity)
 target_link_libraries(bspinfo PRIVATE gbsp_verify)
 

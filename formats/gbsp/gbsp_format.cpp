@@ -1,4 +1,4 @@
-// .gbsp version 2 encoder and validating decoder (which also reads version 1). The on-disk records are written and read
+// .gbsp version 3 encoder and validating decoder (which also reads versions 1 and 2). The on-disk records are written and read
 // field by field in little-endian order here and nowhere else.
 #include "gbsp/gbsp_format.h"
 
@@ -33,6 +33,7 @@ constexpr uint32_t kMaterialSize = 4;
 constexpr uint32_t kOutlineSize = 8;
 constexpr uint32_t kOutlineVertexSize = 24;
 constexpr uint32_t kBrushContentsSize = 4;
+constexpr uint32_t kLeafSize = 12;
 
 // Writes little-endian fixed-width fields into a sink through a fixed buffer, keeping the
 // CRC-32 of everything written since the last restart.
@@ -196,6 +197,7 @@ const char* lumpName(uint32_t type) {
     case LumpType::Outlines: return "outlines";
     case LumpType::OutlineVertices: return "outline_vertices";
     case LumpType::BrushContents: return "brush_contents";
+    case LumpType::Leaves: return "leaves";
     case LumpType::Entities: return "entities";
     case LumpType::Provenance: return "provenance";
   }
@@ -206,7 +208,7 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   // One pass through a fixed buffer: the header and a zeroed directory, then each lump with
   // its checksum taken as it goes, then the directory written again over its place. No lump
   // is ever held twice, and the file is never held whole.
-  constexpr size_t kTreeLumps = 12;
+  constexpr size_t kTreeLumps = 13;
   const size_t lumpCount = kTreeLumps + extra.size();
   Writer w(sink);
   w.bytes(kMagic);
@@ -250,7 +252,9 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 
   beginLump();
   for (const Node& n : tree.nodes) {
-    for (uint32_t v : {n.plane, n.back, n.front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
+    // On disk a leaf child is 0xFFFFFFFF (as in versions 1 and 2); the leaves lump numbers them.
+    const uint32_t back = isLeaf(n.back) ? kNoNode : n.back, front = isLeaf(n.front) ? kNoNode : n.front;
+    for (uint32_t v : {n.plane, back, front, n.firstFragment, n.sameCount, n.oppositeCount}) w.u32(v);
   }
   lump(LumpType::Nodes, kNodeSize);
 
@@ -317,6 +321,47 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   for (const BrushRecord& b : tree.brushes) w.u32(b.contents);
   lump(LumpType::BrushContents, kBrushContentsSize);
 
+  // Leaves in pre-order of the tree's shape (the decoder numbers the slots the same way):
+  // contents from the leaf the slot names, empty for a slot naming none (a tree built by hand).
+  beginLump();
+  auto leafRecord = [&](uint32_t child, uint32_t node, bool front) {
+    const uint32_t index = isLeaf(child) ? leafIndex(child) : kNoNode;
+    w.u32(index < tree.leaves.size() ? tree.leaves[index].contents : 0u);
+    w.u32(node);
+    w.u32(front ? 1u : 0u);
+  };
+  if (tree.nodes.empty()) {
+    leafRecord(tree.leaves.empty() ? kNoNode : leafChild(0), kNoNode, false);
+  } else {
+    std::vector<uint8_t> reached(tree.nodes.size(), 0);
+    struct Visit {
+      uint32_t node;
+      bool frontSlot;
+    };
+    std::vector<Visit> visits{{0, false}};
+    reached[0] = 1;
+    auto enter = [&](uint32_t child) {
+      if (child < tree.nodes.size() && !reached[child]) {
+        reached[child] = 1;
+        visits.push_back({child, false});
+      }
+    };
+    while (!visits.empty()) {
+      const Visit visit = visits.back();
+      visits.pop_back();
+      const Node& n = tree.nodes[visit.node];
+      if (visit.frontSlot) {
+        if (isLeaf(n.front)) leafRecord(n.front, visit.node, true);
+        else enter(n.front);
+        continue;
+      }
+      visits.push_back({visit.node, true});
+      if (isLeaf(n.back)) leafRecord(n.back, visit.node, false);
+      else enter(n.back);
+    }
+  }
+  lump(LumpType::Leaves, kLeafSize);
+
   for (const ExtraLump& e : extra) {
     beginLump();
     w.bytes(e.bytes);
@@ -369,7 +414,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
                    std::to_string(kGbspOldestReadableVersion) + " to " + std::to_string(kGbspVersion) + ")");
   }
   out.version = version;
-  const LumpType lastTreeLump = version >= 2 ? LumpType::BrushContents : LumpType::Strings;
+  const LumpType lastTreeLump =
+      version >= 3 ? LumpType::Leaves : (version >= 2 ? LumpType::BrushContents : LumpType::Strings);
   const uint32_t lumpCount = file.u32(8);
   if (file.u32(12) != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
@@ -399,7 +445,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(lastTreeLump);
     // A type that a later version gives to the tree is no extra lump of an older file: kept
     // as one, it would collide with the tree lump of that type when the tree is written again.
-    if (!isTreeLump && info.type > uint32_t(lastTreeLump) && info.type <= uint32_t(LumpType::BrushContents)) {
+    if (!isTreeLump && info.type > uint32_t(lastTreeLump) && info.type <= uint32_t(LumpType::Leaves)) {
       return failure(name + " is not defined in version " + std::to_string(version));
     }
     if (isTreeLump) {
@@ -416,7 +462,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
       {LumpType::Vertices, kVertexSize},   {LumpType::SourcePolygons, kSourcePolygonSize},
       {LumpType::Brushes, kBrushSize},     {LumpType::Materials, kMaterialSize},
       {LumpType::Strings, 1},              {LumpType::Outlines, kOutlineSize},
-      {LumpType::OutlineVertices, kOutlineVertexSize}, {LumpType::BrushContents, kBrushContentsSize}};
+      {LumpType::OutlineVertices, kOutlineVertexSize}, {LumpType::BrushContents, kBrushContentsSize},
+      {LumpType::Leaves, kLeafSize}};
   for (const auto& [type, elementSize] : required) {
     if (type > lastTreeLump) continue;  // not in this version
     auto it = known.find(uint32_t(type));
@@ -609,6 +656,33 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const Node& n = tree.nodes[f.node];
     if (i < n.firstFragment || i >= uint64_t(n.firstFragment) + n.fragmentCount()) {
       return failure(at("fragments", i) + ": not inside the fragment range of its node " + std::to_string(f.node));
+    }
+  }
+
+  // Leaves: every empty child slot, numbered in pre-order (the checks above make the links a
+  // tree rooted at node 0). Version 3 gives each its contents and names its slot; versions 1
+  // and 2 have no contents: their leaves read as empty.
+  if (nodes.count >= kMaxTreeIndex || !attachLeaves(tree)) return failure("nodes: too many nodes for the leaf numbering");
+  if (version >= 3) {
+    const LumpView leaves = view(LumpType::Leaves);
+    if (leaves.count != tree.leaves.size()) {
+      return failure("leaves lump holds " + std::to_string(leaves.count) + " records for the tree's " +
+                     std::to_string(tree.leaves.size()) + " empty child slots");
+    }
+    const Reader leafReader(leaves.data, leaves.size);
+    for (uint64_t i = 0; i < leaves.count; ++i) {
+      Leaf& leaf = tree.leaves[i];
+      const size_t o = i * kLeafSize;
+      const uint32_t contents = leafReader.u32(o), node = leafReader.u32(o + 4), side = leafReader.u32(o + 8);
+      if (contents >= kContentsCount) return failure(at("leaves", i) + ": unknown contents " + std::to_string(contents));
+      if (side > 1) return failure(at("leaves", i) + ": side " + std::to_string(side) + " is neither 0 (back) nor 1 (front)");
+      if (node != leaf.node || (side == 1) != leaf.front) {
+        return failure(at("leaves", i) + ": names the " + (side ? "front" : "back") + " slot of node " +
+                       (node == kNoNode ? std::string("none") : std::to_string(node)) +
+                       ", but pre-order leaf " + std::to_string(i) + " is the " + (leaf.front ? "front" : "back") +
+                       " slot of node " + (leaf.node == kNoNode ? std::string("none") : std::to_string(leaf.node)));
+      }
+      leaf.contents = contents;
     }
   }
   return DecodeStatus{};

@@ -1,4 +1,4 @@
-// The .gbsp file, version 2 (docs/gbsp-format.md; version 1 is still read): a header, a directory of typed lumps
+// The .gbsp file, version 3 (docs/gbsp-format.md; versions 1 and 2 are still read): a header, a directory of typed lumps
 // (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
 //
 // encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
@@ -16,8 +16,9 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kGbspVersion = 2;
-// The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents).
+inline constexpr uint32_t kGbspVersion = 3;
+// The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents;
+// versions 1 and 2: no leaf contents, their leaves decode as empty).
 inline constexpr uint32_t kGbspOldestReadableVersion = 1;
 
 enum class LumpType : uint32_t {
@@ -33,6 +34,7 @@ enum class LumpType : uint32_t {
   Outlines = 10,         // version 2: per source polygon, its outline's vertex range
   OutlineVertices = 11,  // version 2: the outlines' positions
   BrushContents = 12,    // version 2: per brush, its contents (lib/map/contents.h)
+  Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
   Entities = 16,    // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,  // tool version and options; skipped by canonical comparisons
 };

@@ -365,6 +365,8 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
   }
 
   tree.planes = input.planes.planes();
+  // Every empty child slot becomes a leaf (contents empty; lib/space assigns them).
+  if (!attachLeaves(tree)) throw std::logic_error("built tree is not a tree");
   if (report) *report = local;
   return tree;
 }

@@ -36,7 +36,9 @@ struct BuildReport {
 // Builds the autopartitioned tree. Every node's plane is the supporting plane of one of
 // its polygons; polygons on the plane stay at the node; the rest go to the back or front
 // child, split when they span the plane. Iterative (explicit stack): a convex input makes a
-// chain as deep as its polygon count. Consumes `input`.
+// chain as deep as its polygon count. Consumes `input`. Every empty child slot becomes a
+// leaf (attachLeaves, lib/bsp/tree.h) with contents empty: assignLeafContents
+// (lib/space/leaves.h) fills them in, as compileMap does.
 //
 // Large subtrees are built as separate tasks into local trees, then spliced in pre-order, so
 // neither the node array nor the fragment order depends on scheduling. The chooser is called

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "space/leaves.h"
+
 namespace gbsp {
 
 namespace {
@@ -24,6 +26,7 @@ CompileResult compile(const Map& map, Map* release, const CompileOptions& option
 
   start = std::chrono::steady_clock::now();
   result.tree = buildTree(std::move(input), options.build, &result.build);  // autopartition
+  assignLeafContents(result.tree);  // leaf contents from the brushes (lib/space/leaves.h)
   result.buildSeconds = secondsSince(start);
   return result;
 }

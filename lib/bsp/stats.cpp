@@ -33,6 +33,15 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
     }
   }
   stats.byContents = std::move(byContents);
+  stats.leaves = static_cast<uint32_t>(tree.leaves.size());
+  for (const Leaf& leaf : tree.leaves) {
+    auto& list = stats.leavesByContents;
+    auto it =
+        std::lower_bound(list.begin(), list.end(), leaf.contents,
+                         [](const TreeStats::LeafContentsCount& c, uint32_t value) { return c.contents < value; });
+    if (it == list.end() || it->contents != leaf.contents) it = list.insert(it, {leaf.contents, 0});
+    ++it->leaves;
+  }
   std::vector<BrushSplits> perBrush(tree.brushes.size());
   for (uint32_t b = 0; b < perBrush.size(); ++b) {
     perBrush[b].brush = b;
@@ -61,17 +70,17 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
   for (size_t i = 0; i < n; ++i) {
     const Node& node = tree.nodes[i];
     for (uint32_t child : {node.back, node.front}) {
-      if (child != kNoNode) depth[child] = depth[i] + 1;
+      if (!isLeaf(child)) depth[child] = depth[i] + 1;
     }
   }
   double imbalanceSum = 0.0;
   uint32_t imbalanceCount = 0;
   for (size_t i = n; i-- > 0;) {
     const Node& node = tree.nodes[i];
-    const uint32_t backFragments = node.back != kNoNode ? subtreeFragments[node.back] : 0;
-    const uint32_t frontFragments = node.front != kNoNode ? subtreeFragments[node.front] : 0;
-    const uint32_t backHeight = node.back != kNoNode ? height[node.back] : 0;
-    const uint32_t frontHeight = node.front != kNoNode ? height[node.front] : 0;
+    const uint32_t backFragments = !isLeaf(node.back) ? subtreeFragments[node.back] : 0;
+    const uint32_t frontFragments = !isLeaf(node.front) ? subtreeFragments[node.front] : 0;
+    const uint32_t backHeight = !isLeaf(node.back) ? height[node.back] : 0;
+    const uint32_t frontHeight = !isLeaf(node.front) ? height[node.front] : 0;
     height[i] = 1 + std::max(backHeight, frontHeight);
     subtreeFragments[i] = node.fragmentCount() + backFragments + frontFragments;
     if (backFragments + frontFragments > 0) {
@@ -79,8 +88,8 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
       ++imbalanceCount;
     }
   }
-  stats.rootBackHeight = tree.nodes[0].back != kNoNode ? height[tree.nodes[0].back] : 0;
-  stats.rootFrontHeight = tree.nodes[0].front != kNoNode ? height[tree.nodes[0].front] : 0;
+  stats.rootBackHeight = !isLeaf(tree.nodes[0].back) ? height[tree.nodes[0].back] : 0;
+  stats.rootFrontHeight = !isLeaf(tree.nodes[0].front) ? height[tree.nodes[0].front] : 0;
   stats.meanImbalance = imbalanceCount ? imbalanceSum / imbalanceCount : 0.0;
 
   double depthSum = 0.0, fragmentDepthSum = 0.0;

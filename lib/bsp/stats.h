@@ -19,19 +19,19 @@ struct BrushSplits {
 struct TreeStats {
   uint32_t inputPolygons = 0;
   uint32_t fragments = 0;
-  uint32_t polygonsSplit = 0;      // input polygons stored as more than one fragment
-  uint32_t polygonsLost = 0;       // input polygons with no fragment (split into slivers only)
+  uint32_t polygonsSplit = 0;  // input polygons stored as more than one fragment
+  uint32_t polygonsLost = 0;   // input polygons with no fragment (split into slivers only)
   uint32_t nodes = 0;
-  uint32_t coincidentPolygons = 0; // fragments stored at a node besides its splitter
+  uint32_t coincidentPolygons = 0;  // fragments stored at a node besides its splitter
   uint32_t brushes = 0;
   uint32_t planes = 0;
-  uint32_t maxDepth = 0;           // root at depth 0
-  double meanDepth = 0.0;          // mean over nodes
-  double meanFragmentDepth = 0.0;  // mean over fragments
+  uint32_t maxDepth = 0;                 // root at depth 0
+  double meanDepth = 0.0;                // mean over nodes
+  double meanFragmentDepth = 0.0;        // mean over fragments
   std::vector<uint32_t> depthHistogram;  // nodes per depth, index = depth
-  uint32_t rootBackHeight = 0;     // height of the root's back subtree (0 when absent)
+  uint32_t rootBackHeight = 0;           // height of the root's back subtree (0 when absent)
   uint32_t rootFrontHeight = 0;
-  double meanImbalance = 0.0;      // mean over nodes with children of |back − front| / (back + front), in fragments
+  double meanImbalance = 0.0;  // mean over nodes with children of |back − front| / (back + front), in fragments
   std::vector<BrushSplits> mostSplitBrushes;  // sorted by extra fragments, then brush index
   // Per contents value (lib/map/contents.h), in value order, only the values some brush has:
   // its brushes, their source polygons and their fragments.
@@ -42,6 +42,13 @@ struct TreeStats {
     uint32_t fragments = 0;
   };
   std::vector<ContentsCount> byContents;
+  // Leaves (lib/bsp/tree.h), and per contents value in value order (only values some leaf has).
+  uint32_t leaves = 0;
+  struct LeafContentsCount {
+    uint32_t contents = 0;
+    uint32_t leaves = 0;
+  };
+  std::vector<LeafContentsCount> leavesByContents;
 };
 
 // `topBrushes` limits mostSplitBrushes (brushes with no split are never listed).

@@ -51,7 +51,7 @@ void drawOrder(const Tree& tree, const Vec3& eye, DrawOrder order, std::vector<u
   uint32_t* top = stack;
   uint32_t current = 0;
   for (;;) {
-    while (current != kNoNode) {
+    while (!isLeaf(current)) {
       const Node& node = tree.nodes[current];
       // farIsBack: the back subtree is drawn first (the eye in front, back to front).
       const bool farIsBack = (tree.planes[node.plane].signedDistance(eye) > 0.0) == backToFront;
@@ -105,8 +105,8 @@ DrawTree makeDrawTree(const Tree& tree) {
     d.back = d.front = kNoNode;
     draw.nodes.push_back(d);
     sourceOf.push_back(p.node);
-    if (node.front != kNoNode) stack.push_back({node.front, index, true});
-    if (node.back != kNoNode) stack.push_back({node.back, index, false});
+    if (!isLeaf(node.front)) stack.push_back({node.front, index, true});
+    if (!isLeaf(node.back)) stack.push_back({node.back, index, false});
   }
   const uint32_t none = static_cast<uint32_t>(draw.nodes.size());
   // Subtree totals, children before parents; "none" becomes the node count (a spare slot of

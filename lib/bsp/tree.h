@@ -4,6 +4,14 @@
 // Nodes are stored in pre-order: node 0 is the root, a node's back subtree follows it, then
 // its front subtree. Each node keeps the fragments that lie on its plane, those facing the
 // same way as the plane first, then those facing the opposite way.
+//
+// Leaves: every child slot that holds no node is a leaf, a convex cell of space with one
+// contents value. A child is a node index, or kLeafBit | leaf index (isLeaf, leafIndex,
+// leafChild). Leaves are numbered in the order a pre-order walk (node, back subtree, front
+// subtree) meets them, so the leaves of every subtree are one contiguous range. An empty map
+// has no node and one leaf (all of space, contents empty); rootChild() is then leafChild(0).
+// kNoNode (0xFFFFFFFF) has the leaf bit set: a tree built by hand with kNoNode children and
+// no leaf table walks like one whose leaves are unnumbered (attachLeaves numbers them).
 #pragma once
 
 #include <cstdint>
@@ -16,10 +24,17 @@
 namespace gbsp {
 
 inline constexpr uint32_t kNoNode = 0xFFFFFFFFu;
+inline constexpr uint32_t kLeafBit = 0x80000000u;
+// At most this many nodes and leaves (indices below kLeafBit).
+inline constexpr uint32_t kMaxTreeIndex = kLeafBit - 1;
+
+constexpr bool isLeaf(uint32_t child) { return (child & kLeafBit) != 0; }
+constexpr uint32_t leafIndex(uint32_t child) { return child & ~kLeafBit; }
+constexpr uint32_t leafChild(uint32_t leaf) { return leaf | kLeafBit; }
 
 struct Node {
   uint32_t plane = 0;          // index into Tree::planes; front is where the plane's normal points
-  uint32_t back = kNoNode;     // child holding what lies behind the plane
+  uint32_t back = kNoNode;     // child holding what lies behind the plane: a node, or leafChild(leaf)
   uint32_t front = kNoNode;    // child holding what lies in front of it
   uint32_t firstFragment = 0;  // the node's fragments are [firstFragment, + sameCount + oppositeCount)
   uint32_t sameCount = 0;      // fragments facing the same way as the plane
@@ -50,6 +65,15 @@ struct BrushRecord {
   uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h), from Brush::contents
 };
 
+// A convex cell of space (the intersection of the half-spaces on its root path) and what
+// fills it. `node` and `front` say which child slot it is (kNoNode for the root of an empty
+// tree), so a leaf can be found from the tree's shape alone.
+struct Leaf {
+  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h)
+  uint32_t node = kNoNode;
+  bool front = false;
+};
+
 // A source polygon's outline as the build received it (after input repair): the positions
 // its fragments must tile, which the oracle's area check compares them with.
 struct Outline {
@@ -69,8 +93,18 @@ struct Tree {
   // One outline per source polygon (empty in a version 1 file, which does not store them).
   std::vector<Outline> outlines;
   std::vector<Vec3> outlineVertices;
+  // Pre-order (see above); at least one in a built or decoded tree.
+  std::vector<Leaf> leaves;
 
   bool empty() const { return nodes.empty(); }
+  // The root as a child value: node 0, or the single leaf of an empty tree.
+  uint32_t rootChild() const { return nodes.empty() ? leafChild(0) : 0u; }
 };
+
+// Numbers the leaves: every child slot holding kNoNode becomes leafChild(k), k in pre-order,
+// and Tree::leaves is rebuilt (contents empty); an empty tree gets its one leaf. Slots that
+// already hold a leaf are renumbered too. Returns false, changing nothing, when the child
+// links do not form a tree rooted at node 0 (an index out of range, a node reached twice).
+bool attachLeaves(Tree& tree);
 
 }  // namespace gbsp

@@ -53,6 +53,9 @@ const char* violationKindName(ViolationKind kind) {
     case ViolationKind::AreaMismatch:
       return "area-mismatch";
     case ViolationKind::WorkLimit: return "work-limit";
+    case ViolationKind::LeafIndex: return "leaf-index";
+    case ViolationKind::LeafContents: return "leaf-contents";
+    case ViolationKind::TraceMismatch: return "trace-mismatch";
     case ViolationKind::SourceCount:
       return "source-count";
   }
@@ -111,6 +114,15 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     out += prefix + padded("  area coverage", 22) + "not run (needs the outlines, which a version 1 file does not hold)\n";
     if (report.sourcesWithoutFragments) {
       out += prefix + "  source polygons without fragments: " + std::to_string(report.sourcesWithoutFragments) + "\n";
+    }
+  }
+  if (report.spaceChecked) {
+    line(out, prefix, "  leaf table", report.leaves);
+    line(out, prefix, "  leaf contents", report.leafContents);
+    line(out, prefix, "  traces", report.traces);
+    if (report.leavesUncertified || report.tracesAmbiguous) {
+      out += prefix + "  not decided: " + std::to_string(report.leavesUncertified) + " leaves without a certified point, " +
+             std::to_string(report.tracesAmbiguous) + " traces within the tolerance of a boundary\n";
     }
   }
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +

@@ -15,6 +15,7 @@
 #include "bsp/prepare.h"
 #include "geom/tolerance.h"
 #include "verify/exact.h"
+#include "verify/space_check.h"
 
 namespace gbsp {
 
@@ -219,6 +220,7 @@ class Checker {
     checkSplittersAndFacing();
     walkVertices();
     checkOverlapWindingArea();
+    checkSpace();
     tally();
   }
 
@@ -374,7 +376,7 @@ class Checker {
       const uint32_t links[2] = {node.back, node.front};
       for (int k = 0; k < 2; ++k) {
         const uint32_t c = links[k];
-        if (c == kNoNode) continue;
+        if (isLeaf(c)) continue;  // a leaf (the space checks look at its index)
         if (c >= n) {
           add(ViolationKind::NodeIndex,
               std::string(k ? "front" : "back") + " child " + std::to_string(c) + " is out of range (" +
@@ -882,6 +884,20 @@ class Checker {
     }
   }
 
+  // --- space: the leaf table, leaf contents and traces (space_check.cpp) -------------------
+  void checkSpace() {
+    if (tree_.leaves.empty()) return;  // a tree built by hand without leaves
+    verify_space::Output out;
+    verify_space::checkSpace(tree_, epsilon_, options_, out);
+    report_.spaceChecked = out.ran;
+    report_.leaves.tested = out.leaves.tested;
+    report_.leafContents.tested = out.leafContents.tested;
+    report_.traces.tested = out.traces.tested;
+    report_.leavesUncertified = out.leavesUncertified;
+    report_.tracesAmbiguous = out.tracesAmbiguous;
+    for (Violation& v : out.violations) add(std::move(v));
+  }
+
   void tally() {
     auto sum = [&](std::initializer_list<ViolationKind> kinds) {
       uint64_t total = 0;
@@ -900,6 +916,9 @@ class Checker {
     report_.overlap.violations = sum({K::Overlap});
     report_.winding.violations = sum({K::Winding});
     report_.area.violations = sum({K::AreaMismatch, K::SourceCount});
+    report_.leaves.violations = sum({K::LeafIndex});
+    report_.leafContents.violations = sum({K::LeafContents});
+    report_.traces.violations = sum({K::TraceMismatch});
   }
 
   const Tree& tree_;

@@ -51,8 +51,12 @@ enum class ViolationKind : uint8_t {
   AreaMismatch,  // the fragments' areas do not add up to the source polygon's area
   SourceCount,   // the original polygons given do not match the tree's source polygons
   WorkLimit,     // the side check would need more tests than VerifyOptions::maxSideTests (not run)
+  // Space (leaves; only for a tree with a leaf table).
+  LeafIndex,      // a leaf child names no leaf, a leaf is reached twice or never, names another slot, or has unknown contents
+  LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
+  TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
 };
-inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::WorkLimit) + 1;
+inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::TraceMismatch) + 1;
 
 const char* violationKindName(ViolationKind kind);
 // "front", "back" or "on".
@@ -94,6 +98,12 @@ struct VerifyReport {
   CheckCount overlap;    // per pair of fragments of one source adjacent in tree order
   CheckCount winding;    // per fragment: projected area sign
   CheckCount area;       // per source polygon (only with the original polygons)
+  CheckCount leaves;        // per leaf: index, slot and contents range (structure of the leaf table)
+  CheckCount leafContents;  // per leaf with a certified interior point: its contents (exact)
+  CheckCount traces;        // per pseudo-random segment: tree trace against brute force
+  bool spaceChecked = false;       // the tree has a leaf table and a sound shape: the space checks ran
+  uint32_t leavesUncertified = 0;  // leaves whose cell yielded no point proven strictly inside (not checked)
+  uint32_t tracesAmbiguous = 0;    // segments passing within the tolerance of a brush boundary (not checked)
 
   // Vertex-plane classifications (onPlane + sides): the float classification with epsilon,
   // as the build computes it, against the exact classification with the same epsilon.
@@ -128,6 +138,12 @@ struct VerifyOptions {
   // them (PreparedInput::polygons). Empty: the area check cannot run (a .gbsp file alone
   // does not store them) and lost source polygons are only counted.
   std::span<const BuildPolygon> originals;
+  // Pseudo-random segments (deterministic, in the map's box) traced through the tree and
+  // against every brush (docs/queries.md); 0 turns the trace check off.
+  uint32_t traceSegments = 256;
+  // The leaf-contents check clips one cell per leaf by every plane on its path: at most this
+  // many leaf-plane clips (the sum of the leaves' depths), else it is not run (a work-limit).
+  uint64_t maxLeafClips = uint64_t(1) << 28;
 };
 
 // Checks `tree` against every invariant; never throws for a bad tree, never prints.

@@ -115,8 +115,8 @@ std::vector<uint32_t> nodeDepths(const Tree& tree) {
   // Pre-order: a child always comes after its parent, so one forward pass suffices.
   for (size_t i = 0; i < tree.nodes.size(); ++i) {
     const Node& node = tree.nodes[i];
-    if (node.back != kNoNode && node.back < depth.size()) depth[node.back] = depth[i] + 1;
-    if (node.front != kNoNode && node.front < depth.size()) depth[node.front] = depth[i] + 1;
+    if (!isLeaf(node.back) && node.back < depth.size()) depth[node.back] = depth[i] + 1;
+    if (!isLeaf(node.front) && node.front < depth.size()) depth[node.front] = depth[i] + 1;
   }
   return depth;
 }
@@ -230,8 +230,8 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
                              std::to_string(nodeDepth) + "</title></line>\n";
         }
       }
-      if (node.front != kNoNode && frontCell.size() >= 3) stack.push_back({node.front, std::move(frontCell)});
-      if (node.back != kNoNode && backCell.size() >= 3) stack.push_back({node.back, std::move(backCell)});
+      if (!isLeaf(node.front) && frontCell.size() >= 3) stack.push_back({node.front, std::move(frontCell)});
+      if (!isLeaf(node.back) && backCell.size() >= 3) stack.push_back({node.back, std::move(backCell)});
     }
     // Deepest first, so the root's plane is drawn on top.
     std::vector<uint32_t> byDepth(tree.nodes.size());
@@ -263,8 +263,8 @@ std::string treeDot(const Tree& tree, uint32_t levels) {
   std::vector<uint32_t> size(tree.nodes.size(), 1);
   for (size_t i = tree.nodes.size(); i-- > 0;) {
     const Node& node = tree.nodes[i];
-    if (node.back != kNoNode) size[i] += size[node.back];
-    if (node.front != kNoNode) size[i] += size[node.front];
+    if (!isLeaf(node.back)) size[i] += size[node.back];
+    if (!isLeaf(node.front)) size[i] += size[node.front];
   }
   uint32_t maxDepth = 0;
   for (uint32_t d : depth) maxDepth = std::max(maxDepth, d);
@@ -287,7 +287,7 @@ std::string treeDot(const Tree& tree, uint32_t levels) {
     for (int c = 0; c < 2; ++c) {
       const uint32_t child = children[c];
       const std::string from = "n" + std::to_string(i);
-      if (child == kNoNode) {
+      if (isLeaf(child)) {
         const std::string leaf = from + (c == 0 ? "b" : "f");
         dot += "  " + leaf + " [shape=point, width=0.08, label=\"\"];\n";
         dot += "  " + from + " -> " + leaf + " [label=\"" + side[c] + "\", style=dotted];\n";

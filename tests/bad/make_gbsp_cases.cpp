@@ -211,14 +211,30 @@ int main(int argc, char** argv) {
       {"wrong_magic", withBytes(base, [](Bytes& b) { b[3] = 'X'; })},
       {"text_file", Bytes{'o', ' ', 'b', 'o', 'x', '\n', 'v', ' ', '0', ' ', '0', ' ', '0', '\n', 'v', ' ', '1'}},
       {"version_0", withBytes(base, [](Bytes& b) { putU32(b, 4, 0); })},
-      {"version_3", withBytes(base, [](Bytes& b) { putU32(b, 4, 3); })},
-      // Version 1 (no outlines, no brush contents) is still read; its lumps 10-12 are
-      // unknown to it, so a version 1 file carrying them keeps them as extra lumps.
+      {"version_4", withBytes(base, [](Bytes& b) { putU32(b, 4, 4); })},
+      // Version 1 (no outlines, no brush contents, no leaves) is still read.
       {"valid_version_1", [&] {
          std::vector<Lump> lumps = splitLumps(base);
-         std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 12; });
+         std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 13; });
          return joinLumps(lumps, 1);
        }()},
+      // Version 2 (no leaves lump) is still read: its leaves decode as empty.
+      {"valid_version_2", [&] {
+         std::vector<Lump> lumps = splitLumps(base);
+         std::erase_if(lumps, [](const Lump& l) { return l.type == 13; });
+         return joinLumps(lumps, 2);
+       }()},
+      {"version_2_with_leaves", joinLumps(splitLumps(base), 2)},
+      {"leaves_missing", withLumps(base, [](std::vector<Lump>& l) {
+         std::erase_if(l, [](const Lump& lump) { return lump.type == uint32_t(LumpType::Leaves); });
+       })},
+      {"leaves_count_mismatch", withLumps(base, [](std::vector<Lump>& l) {
+         Bytes& p = lumpOf(l, LumpType::Leaves).payload;
+         p.resize(p.size() - 12);
+       })},
+      {"leaf_contents_unknown", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 12); })},
+      {"leaf_side_not_0_or_1", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 2); })},
+      {"leaf_wrong_node", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 4, 0xFFFFFFFEu); })},
       {"outlines_count_mismatch", withLumps(base, [](std::vector<Lump>& l) {
          Bytes& p = lumpOf(l, LumpType::Outlines).payload;
          p.resize(p.size() - 8);

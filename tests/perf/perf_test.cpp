@@ -121,6 +121,7 @@ Tree referenceBuild(PreparedInput input) {
     if (!front.empty()) stack.push_back({std::move(front), index, true});
     if (!back.empty()) stack.push_back({std::move(back), index, false});
   }
+  attachLeaves(tree);  // the leaf numbering buildTree gives (pre-order)
   return tree;
 }
 
@@ -336,10 +337,10 @@ TEST(parallelBuild, everyNodePlaneIsThePlaneOfOneOfItsPolygons) {
       ++fragmentsSeen;
     }
     // Pre-order: the back child, when present, follows its parent.
-    if (node.back != kNoNode) {
+    if (!isLeaf(node.back)) {
       ASSERT_EQ(node.back, n + 1);
     }
-    if (node.front != kNoNode) {
+    if (!isLeaf(node.front)) {
       ASSERT_GT(node.front, n);
     }
   }
@@ -351,7 +352,7 @@ TEST(parallelBuild, everyNodePlaneIsThePlaneOfOneOfItsPolygons) {
 // near subtree. Front to back: near subtree, facing the eye, facing away, far subtree (each
 // group of fragments in stored order).
 void referenceOrder(const Tree& tree, uint32_t n, const Vec3& eye, bool backToFront, std::vector<uint32_t>& out) {
-  if (n == kNoNode) return;
+  if (isLeaf(n)) return;
   const Node& node = tree.nodes[n];
   const bool inFront = tree.planes[node.plane].signedDistance(eye) > 0.0;
   const uint32_t far = inFront ? node.back : node.front, near = inFront ? node.front : node.back;
@@ -397,7 +398,7 @@ TEST(drawOrder, theCompactSweepGivesTheWalksOrder) {
     // The same tree with its nodes stored in reverse: children before parents.
     Tree reversed = trees[0];
     const uint32_t n = static_cast<uint32_t>(reversed.nodes.size());
-    auto renumber = [n](uint32_t i) { return i == kNoNode ? kNoNode : n - 1 - i; };
+    auto renumber = [n](uint32_t i) { return isLeaf(i) ? i : n - 1 - i; };
     std::vector<Node> nodes(n);
     for (uint32_t i = 0; i < n; ++i) {
       Node node = reversed.nodes[i];

@@ -36,7 +36,7 @@ TEST(nodeDepths, rootIsZeroAndChildrenOneDeeper) {
   EXPECT_EQ(depth[0], 0u);
   for (size_t i = 0; i < tree.nodes.size(); ++i) {
     for (uint32_t child : {tree.nodes[i].back, tree.nodes[i].front}) {
-      if (child != kNoNode) {
+      if (!isLeaf(child)) {
         EXPECT_EQ(depth[child], depth[i] + 1) << "node " << i;
       }
     }

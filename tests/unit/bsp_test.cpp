@@ -81,23 +81,23 @@ TEST(seedExample, treeHasTheSeedsShape) {
   ASSERT_EQ(t.nodes.size(), 6u);
   const Node& root = t.nodes[0];
   EXPECT_EQ(seed.nodeLabel(0), "C");
-  ASSERT_NE(root.back, kNoNode);
-  ASSERT_NE(root.front, kNoNode);
+  ASSERT_FALSE(isLeaf(root.back));
+  ASSERT_FALSE(isLeaf(root.front));
   // Behind C: B, with nothing behind it and A1, D2 in front.
   const Node& b = t.nodes[root.back];
   EXPECT_EQ(seed.nodeLabel(root.back), "B");
-  EXPECT_EQ(b.back, kNoNode);
-  ASSERT_NE(b.front, kNoNode);
+  EXPECT_TRUE(isLeaf(b.back));
+  ASSERT_FALSE(isLeaf(b.front));
   const Node& d2 = t.nodes[b.front];
   EXPECT_EQ(seed.nodeLabel(b.front), "D2");
-  EXPECT_EQ(d2.front, kNoNode);
-  ASSERT_NE(d2.back, kNoNode);
+  EXPECT_TRUE(isLeaf(d2.front));
+  ASSERT_FALSE(isLeaf(d2.back));
   EXPECT_EQ(seed.nodeLabel(d2.back), "A1");
   // In front of C: A2, with D1 in front of it.
   const Node& a2 = t.nodes[root.front];
   EXPECT_EQ(seed.nodeLabel(root.front), "A2");
-  EXPECT_EQ(a2.back, kNoNode);
-  ASSERT_NE(a2.front, kNoNode);
+  EXPECT_TRUE(isLeaf(a2.back));
+  ASSERT_FALSE(isLeaf(a2.front));
   EXPECT_EQ(seed.nodeLabel(a2.front), "D1");
   // Pre-order numbering: root, back subtree, front subtree.
   EXPECT_EQ(root.back, 1u);

@@ -126,8 +126,56 @@ TEST(gbspFormat, rejectsWrongMagicAndVersionWithAMessage) {
   magic[0] = 'X';
   EXPECT_NE(decodeGbsp(magic, file).message.find("magic"), std::string::npos);
   std::vector<uint8_t> version = bytes;
-  version[4] = 3;
-  EXPECT_NE(decodeGbsp(version, file).message.find("version 3"), std::string::npos);
+  version[4] = 4;
+  EXPECT_NE(decodeGbsp(version, file).message.find("version 4"), std::string::npos);
+}
+
+// Drops the lumps of types [first, last] from an encoded file and stamps it `version`.
+std::vector<uint8_t> asOlderVersion(std::vector<uint8_t> bytes, uint8_t first, uint8_t last, uint8_t version) {
+  const uint32_t count = bytes[8];
+  std::vector<uint8_t> directory;
+  uint32_t kept = 0;
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint8_t* entry = bytes.data() + 16 + 32 * i;
+    if (entry[0] >= first && entry[0] <= last) continue;
+    directory.insert(directory.end(), entry, entry + 32);
+    ++kept;
+  }
+  std::copy(directory.begin(), directory.end(), bytes.begin() + 16);
+  std::fill(bytes.begin() + 16 + directory.size(), bytes.begin() + 16 + 32 * count, uint8_t(0));
+  bytes[4] = version;
+  bytes[8] = uint8_t(kept);
+  return bytes;
+}
+
+// Version 3 adds the leaves lump; a version 2 file (the same tree without it) still decodes,
+// its leaves numbered the same way and empty. The nodes lump is the same in both.
+TEST(gbspFormat, version3KeepsLeafContentsAndVersion2ReadsTheSameLeavesAsEmpty) {
+  const Tree tree = hallTree();
+  ASSERT_FALSE(tree.leaves.empty());
+  bool anySolid = false;
+  for (const Leaf& leaf : tree.leaves) anySolid |= leaf.contents != 0;
+  ASSERT_TRUE(anySolid);
+  const std::vector<uint8_t> bytes = encodeGbsp(tree);
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(bytes, file).ok);
+  EXPECT_EQ(file.version, 3u);
+  ASSERT_EQ(file.tree.leaves.size(), tree.leaves.size());
+  for (size_t k = 0; k < tree.leaves.size(); ++k) EXPECT_EQ(file.tree.leaves[k].contents, tree.leaves[k].contents);
+
+  GbspFile old;
+  const DecodeStatus status = decodeGbsp(asOlderVersion(bytes, 13, 13, 2), old);
+  ASSERT_TRUE(status.ok) << status.message;
+  EXPECT_EQ(old.version, 2u);
+  ASSERT_EQ(old.tree.leaves.size(), tree.leaves.size());
+  for (size_t k = 0; k < tree.leaves.size(); ++k) {
+    EXPECT_EQ(old.tree.leaves[k].contents, 0u);
+    EXPECT_EQ(old.tree.leaves[k].node, tree.leaves[k].node);
+  }
+  for (size_t x = 0; x < tree.nodes.size(); ++x) {
+    EXPECT_EQ(old.tree.nodes[x].back, tree.nodes[x].back);
+    EXPECT_EQ(old.tree.nodes[x].front, tree.nodes[x].front);
+  }
 }
 
 // Version 2 keeps each source polygon's outline and each brush's contents; they round-trip,
@@ -140,7 +188,7 @@ TEST(gbspFormat, version2KeepsOutlinesAndContentsAndVersion1StillReads) {
   const std::vector<uint8_t> bytes = encodeGbsp(tree);
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(bytes, file).ok);
-  EXPECT_EQ(file.version, 2u);
+  EXPECT_EQ(file.version, 3u);
   EXPECT_EQ(file.tree.outlineVertices, tree.outlineVertices);
   ASSERT_EQ(file.tree.outlines.size(), tree.outlines.size());
   for (size_t i = 0; i < tree.outlines.size(); ++i) {
@@ -149,25 +197,12 @@ TEST(gbspFormat, version2KeepsOutlinesAndContentsAndVersion1StillReads) {
   }
   EXPECT_EQ(file.tree.brushes[0].contents, 2u);
 
-  // The same tree as version 1 would have written it: drop lumps 10-12, say version 1.
+  // The same tree as version 1 would have written it: drop lumps 10-13, say version 1.
+  // The payloads stay where they are; the directory shrinks in place and the gap is unused.
   Tree old = tree;
   old.outlines.clear();
   old.outlineVertices.clear();
-  std::vector<uint8_t> v1 = encodeGbsp(old);
-  const uint32_t count = v1[8];
-  std::vector<uint8_t> directory;
-  uint32_t kept = 0;
-  for (uint32_t i = 0; i < count; ++i) {
-    const uint8_t* entry = v1.data() + 16 + 32 * i;
-    if (entry[0] >= 10 && entry[0] <= 12) continue;
-    directory.insert(directory.end(), entry, entry + 32);
-    ++kept;
-  }
-  // Keep the payloads where they are; the directory shrinks in place and the gap is unused.
-  std::copy(directory.begin(), directory.end(), v1.begin() + 16);
-  std::fill(v1.begin() + 16 + directory.size(), v1.begin() + 16 + 32 * count, uint8_t(0));
-  v1[4] = 1;
-  v1[8] = uint8_t(kept);
+  const std::vector<uint8_t> v1 = asOlderVersion(encodeGbsp(old), 10, 13, 1);
   GbspFile oldFile;
   const DecodeStatus status = decodeGbsp(v1, oldFile);
   ASSERT_TRUE(status.ok) << status.message;

@@ -63,7 +63,7 @@ TEST(verifyCli, bspcVerifiesBeforeWriting) {
 TEST(verifyCli, bspinfoReportsViolationsWithExitCode4) {
   verifytest::Compiled compiled = verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj");
   for (Node& node : compiled.tree.nodes) {
-    if (node.back != kNoNode && node.front != kNoNode) {
+    if (!isLeaf(node.back) && !isLeaf(node.front)) {
       std::swap(node.back, node.front);
       break;
     }

@@ -19,8 +19,8 @@ struct Ancestry {
   std::vector<Side> sideInParent;
   explicit Ancestry(const Tree& tree) : parent(tree.nodes.size(), kNoNode), sideInParent(tree.nodes.size(), Side::On) {
     for (uint32_t x = 0; x < tree.nodes.size(); ++x) {
-      if (tree.nodes[x].back != kNoNode) parent[tree.nodes[x].back] = x, sideInParent[tree.nodes[x].back] = Side::Back;
-      if (tree.nodes[x].front != kNoNode)
+      if (!isLeaf(tree.nodes[x].back)) parent[tree.nodes[x].back] = x, sideInParent[tree.nodes[x].back] = Side::Back;
+      if (!isLeaf(tree.nodes[x].front))
         parent[tree.nodes[x].front] = x, sideInParent[tree.nodes[x].front] = Side::Front;
     }
   }
@@ -113,7 +113,7 @@ TEST(verifyFaults, swappedChildren) {
   Tree& tree = compiled.tree;
   bool planted = false;
   for (Node& node : tree.nodes) {
-    if (node.back != kNoNode && node.front != kNoNode) {
+    if (!isLeaf(node.back) && !isLeaf(node.front)) {
       std::swap(node.back, node.front);
       planted = true;
       break;
@@ -260,7 +260,7 @@ TEST(verifyFaults, badIndicesAndShapesAreReportedNotFollowed) {
   {
     Tree tree = valid;  // a cycle back to the root
     for (Node& node : tree.nodes) {
-      if (node.front == kNoNode) {
+      if (isLeaf(node.front)) {
         node.front = 0;
         break;
       }

@@ -14,6 +14,7 @@
 
 #include "bsp/stats.h"
 #include "bsp/traverse.h"
+#include "bspinfo/query_cli.h"
 #include "common/outputs.h"
 #include "common/pipeline.h"
 #include "common/process.h"
@@ -54,6 +55,7 @@ struct Options {
   bool entities = false;       // print the entity lump as the canonical manifest
   std::string fsm;             // print state machine NAME as DOT
   bool verify = false;         // run the exact oracle on the file (docs/verify.md)
+  QueryOptions query;          // --query, --point, --trace (bspinfo/query_cli.h)
 
   // The files this run writes, in order; the first is the depfile's target.
   std::vector<std::string> outputs() const {
@@ -172,6 +174,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
     }
     j["by_contents"] = contents;
   }
+  addLeafStatsJson(j, file, s);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back({{"type", l.type}, {"name", lumpName(l.type)}, {"count", l.size / l.elementSize}, {"bytes", l.size}});
@@ -218,6 +221,7 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
       fmt::print("  {:<8} {:>6}  {:>7}  {:>9}\n", contentsName(c.contents), c.brushes, c.polygons, c.fragments);
     }
   }
+  printLeafStatsText(file, s);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);
@@ -344,6 +348,7 @@ int run(const Options& options) {
   const DecodeStatus status = decodeGbsp(readFileBytes(options.input), file);
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
   if (options.verify) return printVerify(options, file);
+  if (options.query.requested()) return runQueries(options.query, options.input, file);
   if (options.entities || !options.fsm.empty()) return printEntities(options, file);
   // The files are written together: all committed, or none (tools/common/outputs.h).
   OutputSet outputs;
@@ -417,6 +422,7 @@ int main(int argc, char** argv) {
   app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)");
   app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
   app.add_option("--fsm", options.fsm, "print state machine NAME of the entity lump as Graphviz DOT (with --dot)");
+  addQueryOptions(app, options.query);
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
   app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
   app.add_flag("--MD", options.depfile, "-MD: write a depfile for the first file written (--svg, --export-gltf, ...)");

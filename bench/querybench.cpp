@@ -1,0 +1,110 @@
+// Point contents, line trace and box trace on one compiled level (docs/benchmarks.md):
+// GBSP_QUERY_MAP names it; by default the largest shared Quake level, or a generated
+// 10,000-polygon level when the shared folder is absent. Each iteration answers one query;
+// the queries cycle through 4096 fixed pseudo-random ones in the level's box. Also the cost of
+// assigning the leaf contents (a compile stage).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bsp/compile.h"
+#include "map_input.h"
+#include "mapgen/level_generator.h"
+#include "query/query.h"
+#include "space/leaves.h"
+
+namespace {
+
+using namespace gbsp;
+
+struct Level {
+  Tree tree;
+  std::vector<Vec3> points;
+  std::vector<std::pair<Vec3, Vec3>> segments;
+};
+
+const Level& level() {
+  static const Level instance = [] {
+    Level l;
+    Diagnostics diagnostics;
+    std::string path = std::getenv("GBSP_QUERY_MAP") ? std::getenv("GBSP_QUERY_MAP")
+                                                     : std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.obj";
+    Map map;
+    if (std::filesystem::exists(path)) {
+      map = readMapFile(path, InputOptions{}, diagnostics);
+    } else {
+      path = "generated level of 10000 polygons";
+      map = mapgen::generateLevel(mapgen::LevelOptions{1, 10000});
+    }
+    l.tree = compileMap(map, CompileOptions{}, diagnostics).tree;
+    std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves\n", path.c_str(), l.tree.nodes.size(),
+                 l.tree.leaves.size());
+    Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const Vertex& v : l.tree.vertices) {
+      lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
+      hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+    }
+    std::mt19937_64 random(42);
+    auto unit = [&] { return double(random() >> 11) * 0x1p-53; };
+    auto point = [&] {
+      return Vec3{lo.x + (hi.x - lo.x) * unit(), lo.y + (hi.y - lo.y) * unit(), lo.z + (hi.z - lo.z) * unit()};
+    };
+    for (int k = 0; k < 4096; ++k) {
+      l.points.push_back(point());
+      // A 256-unit move in a random direction: the length of a few frames of a fast player.
+      const Vec3 start = point();
+      Vec3 direction{unit() - 0.5, unit() - 0.5, unit() - 0.5};
+      direction = direction * (256.0 / std::max(length(direction), 1e-9));
+      l.segments.push_back({start, start + direction});
+    }
+    return l;
+  }();
+  return instance;
+}
+
+void pointContentsQuery(benchmark::State& state) {
+  const Level& l = level();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pointContents(l.tree, l.points[k]));
+    k = (k + 1) & 4095;
+  }
+}
+BENCHMARK(pointContentsQuery);
+
+void lineTrace(benchmark::State& state) {
+  const Level& l = level();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(traceLine(l.tree, l.segments[k].first, l.segments[k].second));
+    k = (k + 1) & 4095;
+  }
+}
+BENCHMARK(lineTrace);
+
+void boxTrace(benchmark::State& state) {
+  const Level& l = level();
+  const Vec3 mins{-16, -16, -24}, maxs{16, 16, 32};  // Quake's player box
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(traceBox(l.tree, mins, maxs, l.segments[k].first, l.segments[k].second));
+    k = (k + 1) & 4095;
+  }
+}
+BENCHMARK(boxTrace);
+
+// The compile stage that gives the leaves their contents (lib/space/leaves.h), whole level.
+void leafContents(benchmark::State& state) {
+  Tree tree = level().tree;
+  for (auto _ : state) benchmark::DoNotOptimize(assignLeafContents(tree));
+}
+BENCHMARK(leafContents)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

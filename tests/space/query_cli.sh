@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# bspinfo --query / --point / --trace (docs/queries.md): answers in order, one JSON object a
+# line; a malformed line names the file and line with exit 2; a version 2 file is refused.
+source "$(dirname "$0")/../pipeline/common.sh"
+
+"$bspc" "$source/maps/hall.obj" -q -o "$work/hall.gbsp"
+cat >"$work/queries.txt" <<'QUERIES'
+# a comment, then a blank line
+
+point 0 0 1
+point 0 0 -0.5
+trace 0 -4 1 0 40 1
+box -1 -1 -1 1 1 1 0 -4 1 0 40 1
+QUERIES
+expect_code 0 "a query file" -- "$bspinfo" "$work/hall.gbsp" --query "$work/queries.txt"
+[[ $(wc -l <"$work/out") -eq 4 ]] && pass "four answers" || fail "expected 4 answer lines: $(cat "$work/out")"
+sed -n 1p "$work/out" | grep -q '^{"query":"point","contents":"empty","leaf":[0-9]*}$' && pass "point in the hall is empty" || fail "line 1: $(sed -n 1p "$work/out")"
+sed -n 2p "$work/out" | grep -q '"contents":"solid"' && pass "point in the floor is solid" || fail "line 2: $(sed -n 2p "$work/out")"
+sed -n 3p "$work/out" | grep -q '^{"query":"trace","fraction":0.2265625,"end":\[0.0,5.96875,1.0\],"hit":true,"normal":\[0.0,-1.0,0.0\],"dist":-6.0,"contents":"solid","leaf":[0-9]*,"start_solid":false,"all_solid":false}$' &&
+  pass "trace hits the north wall" || fail "line 3: $(sed -n 3p "$work/out")"
+sed -n 4p "$work/out" | grep -q '^{"query":"box",' && pass "box answered" || fail "line 4: $(sed -n 4p "$work/out")"
+
+# Standard input, and the one-shot forms give the same answers.
+expect_code 0 "queries on stdin" -- sh -c "\"$bspinfo\" \"$work/hall.gbsp\" --query - <\"$work/queries.txt\""
+cp "$work/out" "$work/stdin.out"
+"$bspinfo" "$work/hall.gbsp" --query "$work/queries.txt" >"$work/file.out"
+cmp -s "$work/stdin.out" "$work/file.out" && pass "stdin and file agree" || fail "stdin and file answers differ"
+expect_code 0 "--point and --trace" -- "$bspinfo" "$work/hall.gbsp" --point 0,0,1 --trace 0,-4,1 0,40,1
+[[ "$(cat "$work/out")" == "$(sed -n '1p;3p' "$work/file.out")" ]] && pass "one-shot answers match" || fail "one-shot: $(cat "$work/out")"
+
+# Malformed lines: the file and line number, exit 2; the answers before it are printed.
+printf 'point 1 2 3\npoint 1 2\n' >"$work/short.txt"
+expect_code 2 "a short point" -- "$bspinfo" "$work/hall.gbsp" --query "$work/short.txt"
+grep -q "short.txt:2: 'point' takes 3 numbers, found 2" "$work/err" && pass "names file and line" || fail "message: $(cat "$work/err")"
+[[ $(wc -l <"$work/out") -eq 1 ]] && pass "answers before the bad line" || fail "stdout: $(cat "$work/out")"
+printf 'trace 0 0 0 1 1 nan\n' >"$work/nan.txt"
+expect_code 2 "a nan" -- "$bspinfo" "$work/hall.gbsp" --query "$work/nan.txt"
+grep -q "nan.txt:1: 'nan' is not a finite number" "$work/err" && pass "nan refused" || fail "message: $(cat "$work/err")"
+printf 'sphere 1 2 3\n' >"$work/kind.txt"
+expect_code 2 "an unknown query" -- "$bspinfo" "$work/hall.gbsp" --query "$work/kind.txt"
+grep -q "kind.txt:1: unknown query 'sphere'" "$work/err" && pass "unknown query named" || fail "message: $(cat "$work/err")"
+expect_code 2 "a bad --point" -- "$bspinfo" "$work/hall.gbsp" --point 1,2
+expect_code 5 "a missing query file" -- "$bspinfo" "$work/hall.gbsp" --query "$work/absent.txt"
+
+# A version 2 file has no leaf contents: refused, not answered as empty.
+expect_code 3 "a version 2 file" -- "$bspinfo" "$source/tests/bad/gbsp/valid_version_2.gbsp" --point 0,0,0
+grep -q "version 2 file has no leaf contents" "$work/err" && pass "says why" || fail "message: $(cat "$work/err")"
+finish

@@ -1,0 +1,203 @@
+// bspinfo --query / --point / --trace (tools/bspinfo/query_cli.h, docs/queries.md).
+#include "bspinfo/query_cli.h"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <istream>
+#include <sstream>
+
+#include "common/process.h"
+#include "common/tool_common.h"
+#include "map/contents.h"
+#include "map/diagnostics.h"
+#include "query/query.h"
+
+namespace gbsp::tools {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+bool parseNumber(const std::string& text, double& value) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;  // from_chars takes no '+'
+  const auto [ptr, error] = std::from_chars(begin, end, value);
+  return error == std::errc() && ptr == end && std::isfinite(value);
+}
+
+// "X,Y,Z": exactly three finite numbers.
+bool parseTriple(const std::string& text, Vec3& out) {
+  std::vector<std::string> items;
+  size_t from = 0;
+  for (;;) {
+    const size_t comma = text.find(',', from);
+    items.push_back(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (items.size() != 3) return false;
+  return parseNumber(items[0], out.x) && parseNumber(items[1], out.y) && parseNumber(items[2], out.z);
+}
+
+ordered_json vec(const Vec3& v) {
+  auto clean = [](double x) { return x == 0.0 ? 0.0 : x; };  // -0 as 0
+  return ordered_json::array({clean(v.x), clean(v.y), clean(v.z)});
+}
+
+ordered_json pointJson(const Tree& tree, const Vec3& p) {
+  const PointContents r = pointContents(tree, p);
+  return ordered_json{{"query", "point"}, {"contents", std::string(contentsName(r.contents))}, {"leaf", r.leaf}};
+}
+
+ordered_json traceJson(const char* kind, const TraceResult& r) {
+  return ordered_json{{"query", kind},
+                      {"fraction", r.fraction},
+                      {"end", vec(r.end)},
+                      {"hit", r.hit},
+                      {"normal", vec(r.normal)},
+                      {"dist", r.distance == 0.0 ? 0.0 : r.distance},
+                      {"contents", std::string(contentsName(r.contents))},
+                      {"leaf", r.leaf},
+                      {"start_solid", r.startSolid},
+                      {"all_solid", r.allSolid}};
+}
+
+// One query line: nullopt-like false with `error` set when it is malformed.
+bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, std::string& error) {
+  std::istringstream words(line);
+  std::vector<std::string> tokens;
+  for (std::string word; words >> word;) tokens.push_back(word);
+  const std::string& kind = tokens[0];
+  size_t expected = 0;
+  if (kind == "point")
+    expected = 3;
+  else if (kind == "trace")
+    expected = 6;
+  else if (kind == "box")
+    expected = 12;
+  else {
+    error = "unknown query '" + printableExcerpt(kind) + "' (expected point, trace or box)";
+    return false;
+  }
+  if (tokens.size() != expected + 1) {
+    error = fmt::format("'{}' takes {} numbers, found {}", kind, expected, tokens.size() - 1);
+    return false;
+  }
+  std::vector<double> numbers(expected);
+  for (size_t i = 0; i < expected; ++i) {
+    if (!parseNumber(tokens[i + 1], numbers[i])) {
+      error = "'" + printableExcerpt(tokens[i + 1]) + "' is not a finite number";
+      return false;
+    }
+  }
+  auto v = [&](size_t i) { return Vec3{numbers[i], numbers[i + 1], numbers[i + 2]}; };
+  if (kind == "point")
+    out = pointJson(tree, v(0));
+  else if (kind == "trace")
+    out = traceJson("trace", traceLine(tree, v(0), v(3)));
+  else {
+    const Vec3 mins = v(0), maxs = v(3);
+    if (mins.x > maxs.x || mins.y > maxs.y || mins.z > maxs.z) {
+      error = "box minimum is above its maximum on some axis";
+      return false;
+    }
+    out = traceJson("box", traceBox(tree, mins, maxs, v(6), v(9)));
+  }
+  return true;
+}
+
+}  // namespace
+
+void addQueryOptions(CLI::App& app, QueryOptions& options) {
+  app.add_option("--query", options.queryFile,
+                 "answer the point/trace/box queries in FILE (- for stdin), one JSON line each (docs/queries.md)");
+  app.add_option("--point", options.point, "print the contents of the leaf holding X,Y,Z as JSON");
+  app.add_option("--trace", options.trace, "trace the segment X1,Y1,Z1 X2,Y2,Z2 and print the result as JSON")
+      ->expected(2);
+}
+
+int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file) {
+  if (file.version < 3) {
+    throwInputError(input, 0, "",
+                    "a version " + std::to_string(file.version) +
+                        " file has no leaf contents (format version 3 added them); compile the map again to query it");
+  }
+  const Tree& tree = file.tree;
+  if (!options.point.empty()) {
+    Vec3 p;
+    if (!parseTriple(options.point, p)) {
+      printStderr("bspinfo: error: --point: expects X,Y,Z (three finite numbers), found '{}'\n",
+                  printableExcerpt(options.point));
+      return kExitUsage;
+    }
+    fmt::print("{}\n", pointJson(tree, p).dump());
+  }
+  if (!options.trace.empty()) {
+    Vec3 a, b;
+    if (options.trace.size() != 2 || !parseTriple(options.trace[0], a) || !parseTriple(options.trace[1], b)) {
+      printStderr("bspinfo: error: --trace: expects X1,Y1,Z1 X2,Y2,Z2 (two points of three finite numbers)\n");
+      return kExitUsage;
+    }
+    fmt::print("{}\n", traceJson("trace", traceLine(tree, a, b)).dump());
+  }
+  if (options.queryFile.empty()) return kExitSuccess;
+  std::ifstream stream;
+  const bool fromStdin = options.queryFile == "-";
+  const std::string name = fromStdin ? "standard input" : options.queryFile;
+  if (!fromStdin) {
+    stream.open(options.queryFile, std::ios::binary);
+    if (!stream) {
+      throw Error(ErrorKind::Io, Diagnostic{Severity::Error, options.queryFile, 0, "", "cannot open the query file"});
+    }
+  }
+  std::istream& in = fromStdin ? std::cin : stream;
+  std::string line, out;
+  uint32_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;  // blank or a comment
+    ordered_json answer;
+    std::string error;
+    if (!answerLine(tree, line, answer, error)) {
+      std::fwrite(out.data(), 1, out.size(), stdout);
+      printStderr("bspinfo: error: {}:{}: {}\n", name, number, error);
+      return kExitUsage;
+    }
+    out += answer.dump();
+    out += '\n';
+    if (out.size() > (size_t(1) << 16)) {
+      std::fwrite(out.data(), 1, out.size(), stdout);
+      out.clear();
+    }
+  }
+  if (in.bad()) throw Error(ErrorKind::Io, Diagnostic{Severity::Error, name, number, "", "cannot read the query file"});
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  return kExitSuccess;
+}
+
+void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats) {
+  if (file.version < 3) return;
+  json["leaves"] = stats.leaves;
+  ordered_json list = ordered_json::array();
+  for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
+    list.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
+  }
+  json["leaves_by_contents"] = list;
+}
+
+void printLeafStatsText(const GbspFile& file, const TreeStats& stats) {
+  if (file.version < 3) return;
+  fmt::print("leaves               {}\n", stats.leaves);
+  for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
+    fmt::print("  {:<8} {:>9}\n", contentsName(c.contents), c.leaves);
+  }
+}
+
+}  // namespace gbsp::tools

@@ -1,0 +1,36 @@
+// bspinfo's point and trace queries (docs/queries.md): --query FILE (- for stdin), one query a
+// line, one JSON object a line on stdout; --point X,Y,Z and --trace X1,Y1,Z1 X2,Y2,Z2 for one.
+// Also the leaf lines of bspinfo's statistics.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "bsp/stats.h"
+#include "gbsp/gbsp_format.h"
+
+namespace gbsp::tools {
+
+struct QueryOptions {
+  std::string queryFile;           // --query FILE ("-": stdin)
+  std::string point;               // --point X,Y,Z
+  std::vector<std::string> trace;  // --trace X1,Y1,Z1 X2,Y2,Z2
+  bool requested() const { return !queryFile.empty() || !point.empty() || !trace.empty(); }
+};
+
+void addQueryOptions(CLI::App& app, QueryOptions& options);
+
+// Answers the queries on stdout. Returns the exit code: 0, or 2 for a malformed query (the
+// message, naming the file and line, on stderr). Throws gbsp::Error (bad input) for a file
+// written before format version 3, whose leaves have no contents.
+int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file);
+
+// The statistics' leaf lines: "leaves" and "leaves_by_contents" in the JSON, a table in text.
+// Nothing for a file before version 3 (its leaves have no contents).
+void addLeafStatsJson(nlohmann::ordered_json& json, const GbspFile& file, const TreeStats& stats);
+void printLeafStatsText(const GbspFile& file, const TreeStats& stats);
+
+}  // namespace gbsp::tools
