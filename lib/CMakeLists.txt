@@ -7,6 +7,7 @@ add_library(gbsp_core
   bsp/prepare.cpp
   bsp/convex_partition.cpp
   bsp/brush_topology.cpp
+  bsp/tree.cpp
   bsp/build.cpp
   bsp/traverse.cpp
   bsp/stats.cpp
@@ -15,6 +16,8 @@ add_library(gbsp_core
   map/diagnostics.cpp
   map/contents.cpp
   io/file_io.cpp
+  space/leaves.cpp
+  query/query.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 # The headers use C++20 (defaulted comparisons, std::span): every consumer needs it too.

@@ -2,6 +2,7 @@
 
 #include "bsp/prepare.h"
 #include "entity/entity_lump.h"
+#include "space/leaves.h"
 
 namespace gbsp {
 
@@ -44,6 +45,19 @@ void releaseFaces(Map& map) {
 
 }  // namespace
 
+std::vector<LeakSource> leakSources(const entity::EntityLump& entities) {
+  std::vector<LeakSource> sources;
+  for (const entity::Entity& e : entities.entities) {
+    const Vec3 origin{e.origin[0], e.origin[1], e.origin[2]};
+    if (e.classname == "worldspawn" || (origin.x == 0.0 && origin.y == 0.0 && origin.z == 0.0)) continue;
+    std::string name = e.classname.empty() ? std::string("entity") : e.classname;
+    if (!e.name.empty()) name += " \"" + e.name + "\"";
+    name += " at (" + formatNumber(origin.x) + " " + formatNumber(origin.y) + " " + formatNumber(origin.z) + ")";
+    sources.push_back({std::move(name), origin});
+  }
+  return sources;
+}
+
 ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries) {
   std::string text;
   for (const auto& [key, value] : entries) text += key + "=" + value + "\n";
@@ -73,6 +87,9 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   out.tree = runStage(context, Stage::Build, [&] {
     return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);
   });
+  out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
+  out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
+  out.seal = runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
   if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
   out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
   return out;

@@ -4,6 +4,9 @@
 //   entities   lib/entity    manifest, map entities, plugin descriptors → the entity lump
 //   prepare    lib/bsp       validate and repair faces, tolerance, plane table
 //   build      lib/bsp       the autopartition (every splitter an input polygon's plane)
+//   leaves     lib/space     each leaf's contents: the strongest brush that holds its cell
+//   portals    lib/portals   the windings through which neighbouring leaves meet
+//   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
 //   verify     lib/verify    the exact oracle on the tree, when asked for
 //   lumps      formats/gbsp  the file's optional lumps: entities, provenance
 //
@@ -25,6 +28,8 @@
 #include "gbsp/gbsp_format.h"
 #include "map/map.h"
 #include "mesh/merge_coplanar.h"
+#include "portals/portals.h"
+#include "space/leaves.h"
 #include "verify/verify.h"
 
 namespace gbsp {
@@ -51,17 +56,25 @@ struct CompileOutput {
   uint32_t droppedFaces = 0;   // degenerate faces removed
   uint32_t repairedFaces = 0;  // faces split into several polygons
   BuildReport build;
+  LeafContentsReport leaves;
+  PortalGraph portals;
+  SealCheck seal;  // seal.leak.leaked: the level is open to the void (the caller decides)
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 
 // Compiles `input` with `options`, reporting to `context`. Throws gbsp::Error for input that
-// cannot be compiled (no usable faces, a broken entity rule); a failed verification is not
-// an error here: the report is in CompileOutput::verify, and the caller decides.
+// cannot be compiled (no usable faces, a broken entity rule); a failed verification and a
+// leak are not errors here: their reports are in CompileOutput::verify and ::seal, and the
+// caller decides.
 CompileOutput compile(Context& context, CompileInput input, const CompileOptions& options);
 
 // The options' chooser (null: an unknown name). The driver uses it; bspc names it in its
 // statistics.
 std::unique_ptr<SplitterChooser> makeChooser(const CompileOptions& options);
+
+// The leak check's sources: the entities of the lump that have an origin (every class but
+// worldspawn, whose origin is not (0, 0, 0): an entity without an origin key has that one).
+std::vector<LeakSource> leakSources(const entity::EntityLump& entities);
 
 // The Provenance lump: UTF-8 text, one "key=value" line per entry, in the order given. It
 // must hold nothing that varies between runs of the same command (no time, no absolute

@@ -20,10 +20,13 @@ enum class Stage : uint8_t {
   Entities,  // manifest, map entities and plugin descriptors into the entity lump (lib/entity)
   Prepare,   // validate and repair faces, tolerance, plane table (lib/bsp/prepare)
   Build,     // the autopartition (lib/bsp/build)
+  Leaves,    // each leaf's contents from the brushes (lib/space/leaves)
+  Portals,   // the windings between neighbouring leaves (lib/portals)
+  Seal,      // the outside flood and the leak check (lib/portals)
   Verify,    // the exact oracle (lib/verify), when asked for
   Lumps,     // the optional lumps of the file: entities, provenance
 };
-inline constexpr size_t kStageCount = 6;
+inline constexpr size_t kStageCount = 9;
 
 // "merging", "building tree", ...: how a stage is named to a user.
 std::string_view stageName(Stage stage);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 
+#include "map/contents.h"
 #include "map/diagnostics.h"
 
 namespace gbsp {
@@ -132,40 +133,39 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
 
 }  // namespace
 
-LeafSlots numberLeaves(const Tree& tree) {
-  LeafSlots slots;
-  slots.leafOf.assign(tree.nodes.size(), {kNoLeaf, kNoLeaf});
-  for (size_t i = 0; i < tree.nodes.size(); ++i) {  // pre-order storage: index order is pre-order
-    if (tree.nodes[i].back == kNoNode) slots.leafOf[i][0] = slots.count++;
-    if (tree.nodes[i].front == kNoNode) slots.leafOf[i][1] = slots.count++;
+uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p) {
+  if (!box.contains(p)) return kOutsideCell;
+  uint32_t child = tree.rootChild();
+  while (!isLeaf(child)) {
+    const Node& n = tree.nodes[child];
+    child = tree.planes[n.plane].signedDistance(p) >= 0.0 ? n.front : n.back;
   }
-  return slots;
+  return leafIndex(child);
 }
 
-uint32_t leafAt(const Tree& tree, const LeafSlots& leaves, const Box& box, const Vec3& p) {
-  if (!box.contains(p) || tree.nodes.empty()) return kOutsideCell;
-  uint32_t node = 0;
-  for (;;) {
-    const Node& n = tree.nodes[node];
-    const bool front = tree.planes[n.plane].signedDistance(p) >= 0.0;
-    const uint32_t child = front ? n.front : n.back;
-    if (child == kNoNode) return leaves.leafOf[node][front ? 1 : 0];
-    node = child;
-  }
+bool sealsTheVoid(uint32_t contents) {
+  return contents == uint32_t(Contents::Solid) || contents == uint32_t(Contents::Sky);
 }
 
-PortalGraph buildPortals(const Tree& tree, const LeafSlots& leaves) {
+std::vector<uint8_t> openLeaves(const Tree& tree) {
+  std::vector<uint8_t> open(tree.leaves.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) open[leaf] = !sealsTheVoid(tree.leaves[leaf].contents);
+  return open;
+}
+
+PortalGraph buildPortals(const Tree& tree) {
   PortalGraph graph;
   graph.box = treeBox(tree);
-  graph.leafPortals.resize(leaves.count);
+  const uint32_t leafCount = static_cast<uint32_t>(tree.leaves.size());
+  graph.leafPortals.resize(leafCount);
   if (tree.nodes.empty()) return graph;
   const uint32_t nodeCount = static_cast<uint32_t>(tree.nodes.size());
   const double epsilon = std::max(tree.epsilon, 1e-12);
   // Cells: nodes still to be cut (their index) and leaves (nodeCount + leaf).
-  std::vector<std::vector<uint32_t>> cellPortals(size_t(nodeCount) + leaves.count);
+  std::vector<std::vector<uint32_t>> cellPortals(size_t(nodeCount) + leafCount);
   auto childCell = [&](uint32_t node, int side) {
     const uint32_t child = side ? tree.nodes[node].front : tree.nodes[node].back;
-    return child != kNoNode ? child : nodeCount + leaves.leafOf[node][side];
+    return isLeaf(child) ? nodeCount + leafIndex(child) : child;
   };
   std::vector<Portal>& portals = graph.portals;
   addBoxPortals(graph.box, 0, portals);
@@ -217,8 +217,8 @@ PortalGraph buildPortals(const Tree& tree, const LeafSlots& leaves) {
       cellPortals[backCell].push_back(id);
       cellPortals[frontCell].push_back(id);
     }
-    if (tree.nodes[node].front != kNoNode) stack.push_back(tree.nodes[node].front);
-    if (tree.nodes[node].back != kNoNode) stack.push_back(tree.nodes[node].back);
+    if (!isLeaf(tree.nodes[node].front)) stack.push_back(tree.nodes[node].front);
+    if (!isLeaf(tree.nodes[node].back)) stack.push_back(tree.nodes[node].back);
   }
   // Every cell is a leaf now: number the portals' cells as leaves.
   for (Portal& portal : portals) {
@@ -226,7 +226,7 @@ PortalGraph buildPortals(const Tree& tree, const LeafSlots& leaves) {
       if (cell != kOutsideCell) cell -= nodeCount;
     }
   }
-  for (uint32_t leaf = 0; leaf < leaves.count; ++leaf) graph.leafPortals[leaf] = std::move(cellPortals[nodeCount + leaf]);
+  for (uint32_t leaf = 0; leaf < leafCount; ++leaf) graph.leafPortals[leaf] = std::move(cellPortals[nodeCount + leaf]);
   return graph;
 }
 
@@ -270,13 +270,13 @@ std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<ui
   return reached;
 }
 
-LeakReport findLeak(const Tree& tree, const LeafSlots& leaves, const PortalGraph& graph,
-                    const std::vector<uint8_t>& open, std::span<const LeakSource> sources) {
+LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                    std::span<const LeakSource> sources) {
   LeakReport report;
   const std::vector<uint32_t> parent = floodParents(graph, open);
   for (uint32_t s = 0; s < sources.size(); ++s) {
     const Vec3 origin = sources[s].origin;
-    const uint32_t leaf = leafAt(tree, leaves, graph.box, origin);
+    const uint32_t leaf = leafAt(tree, graph.box, origin);
     if (leaf == kOutsideCell) {
       report = LeakReport{true, s, {origin}, 0};
       return report;
@@ -303,6 +303,21 @@ LeakReport findLeak(const Tree& tree, const LeafSlots& leaves, const PortalGraph
     return report;
   }
   return report;
+}
+
+SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources) {
+  SealCheck check;
+  const std::vector<uint8_t> open = openLeaves(tree);
+  const std::vector<uint8_t> reached = floodOutside(graph, open);
+  check.inside.resize(open.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) {
+    check.inside[leaf] = open[leaf] && !reached[leaf];
+    check.outsideLeaves += reached[leaf];
+  }
+  check.sources = std::move(sources);
+  check.checked = !check.sources.empty();
+  if (check.checked) check.leak = findLeak(tree, graph, open, check.sources);
+  return check;
 }
 
 std::string formatPointfile(std::span<const Vec3> path, double spacing) {

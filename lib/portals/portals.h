@@ -22,16 +22,8 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;
+inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;  // "no leaf" in the portal tables
 inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bounding box
-
-// The tree's leaves: every child slot of a node that holds no node, numbered in the tree's
-// pre-order (a node's back slot before its front slot).
-struct LeafSlots {
-  std::vector<std::array<uint32_t, 2>> leafOf;  // per node: {back, front} leaf, kNoLeaf where a node is
-  uint32_t count = 0;
-};
-LeafSlots numberLeaves(const Tree& tree);
 
 // The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
 struct Box {
@@ -40,7 +32,7 @@ struct Box {
     return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y && p.z <= max.z;
   }
 };
-uint32_t leafAt(const Tree& tree, const LeafSlots& leaves, const Box& box, const Vec3& p);
+uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
 
 struct Portal {
   uint32_t node = kNoNode;  // the node whose plane it lies in (kNoNode: a face of the box)
@@ -58,7 +50,7 @@ struct PortalGraph {
 // Cuts every leaf's boundary into portals (the established way: each node's plane, clipped
 // to its cell, becomes a portal between its children; the cell's other portals are split by
 // it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
-PortalGraph buildPortals(const Tree& tree, const LeafSlots& leaves);
+PortalGraph buildPortals(const Tree& tree);
 
 // The leaves reached from the outside through portals whose two cells are both open
 // (`open[leaf]`): 1 where reached.
@@ -79,8 +71,27 @@ struct LeakReport {
 // Whether the void reaches the open leaf of any source, and the shortest path (in portals)
 // from the first such source to the outside. Sources in closed leaves or beyond the box are
 // skipped (a source outside the box is reported as leaked, with a path of its own point).
-LeakReport findLeak(const Tree& tree, const LeafSlots& leaves, const PortalGraph& graph,
-                    const std::vector<uint8_t>& open, std::span<const LeakSource> sources);
+LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                    std::span<const LeakSource> sources);
+
+// Whether leaves of these contents stop the flood: solid and sky do; detail, liquids, clip
+// and the other editor brushes let it through (a gap closed only by a detail brush leaks).
+bool sealsTheVoid(uint32_t contents);
+
+// open[leaf]: the leaf's contents do not seal (Tree::leaves).
+std::vector<uint8_t> openLeaves(const Tree& tree);
+
+// The leak check of a compiled tree: the sources are the entities with an origin; the
+// outside flood decides `outside`, and `inside` is every open leaf the flood does not reach
+// (the leaves a sealed level is made of).
+struct SealCheck {
+  bool checked = false;  // false: no entity to check from (nothing can be said)
+  LeakReport leak;
+  std::vector<LeakSource> sources;
+  std::vector<uint8_t> inside;  // per leaf
+  uint32_t outsideLeaves = 0;   // open leaves the flood reaches
+};
+SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources);
 
 // A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
 // (editors draw the line through them).

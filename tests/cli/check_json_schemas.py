@@ -114,23 +114,26 @@ for path in maps:
     else:
         stats_note = "bspc --stats-json has no schema_version yet: not checked against docs/schemas/stats.schema.json"
 
-# A planted violation: the first node with two children gets them swapped (the directory's
-# CRC-32 recomputed), so the oracle reports wrong-side violations with every member.
+# A planted violation: the root node's plane turned around (normal and distance negated,
+# the directory's CRC-32 recomputed), so the oracle reports wrong-side violations with every
+# member.
 with open(f"{work}/hall_obj.gbsp", "rb") as f:
     data = bytearray(f.read())
 magic, version, lump_count, _ = struct.unpack_from("<4sIII", data, 0)
+nodes_at = planes_at = None
 for entry in range(lump_count):
     at = 16 + 32 * entry
     lump_type, element_size, offset, size, _ = struct.unpack_from("<IIQQI", data, at)
-    if lump_type != 3:  # nodes
-        continue
-    for node in range(size // element_size):
-        record = offset + node * element_size
-        back, front = struct.unpack_from("<II", data, record + 4)
-        if back != 0xFFFFFFFF and front != 0xFFFFFFFF:
-            struct.pack_into("<II", data, record + 4, front, back)
-            break
-    struct.pack_into("<I", data, at + 24, zlib.crc32(bytes(data[offset:offset + size])) & 0xFFFFFFFF)
+    if lump_type == 2:
+        planes_at = (at, offset, size)
+    if lump_type == 3:
+        nodes_at = offset
+root_plane = struct.unpack_from("<I", data, nodes_at)[0]
+at, offset, size = planes_at
+record = offset + 32 * root_plane
+values = struct.unpack_from("<dddd", data, record)
+struct.pack_into("<dddd", data, record, *[-v for v in values])
+struct.pack_into("<I", data, at + 24, zlib.crc32(bytes(data[offset:offset + size])) & 0xFFFFFFFF)
 with open(f"{work}/swapped.gbsp", "wb") as f:
     f.write(data)
 report = check_document(run([bspinfo, f"{work}/swapped.gbsp", "--verify", "--json"], expect=(4,)), "verify",

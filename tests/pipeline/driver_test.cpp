@@ -73,7 +73,7 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
   EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
   EXPECT_EQ(context.begun, (std::vector<Stage>{Stage::Merge, Stage::Entities, Stage::Prepare, Stage::Build,
-                                               Stage::Lumps}));
+                                               Stage::Leaves, Stage::Portals, Stage::Seal, Stage::Lumps}));
 }
 
 TEST(compileDriver, givesTheBytesBspcWritesForTheBundledMaps) {

@@ -59,4 +59,17 @@ if "$bspc" "$work/warn.obj" -o "$work/warn.gbsp" -q 2>"$work/err" && grep -q war
 else
   echo "note: warn.obj gave no warning; --werror case not exercised"
 fi
+# A leak is exit 6: the point file is written, an existing output stays as it was; with
+# --allow-leak the output is written. (The knights meadow without its sky ceiling.)
+knights="$source/maps/knights"
+awk '/^o /{skip = ($2 == "sky_ceiling")} !skip' "$knights/knights.obj" >"$work/open.obj"
+printf 'old' >"$work/open.gbsp"
+expect_code 6 "a leaking level" -- "$bspc" "$work/open.obj" --entities "$knights/knights.ents.json" -o "$work/open.gbsp"
+grep -q 'error: .*leaks.*Knight "knight" at (3 1 0)' "$work/err" || fail "the leak names the entity: $(cat "$work/err")"
+[[ "$(cat "$work/open.gbsp")" == old ]] || fail "a leak leaves the output untouched"
+[[ "$(head -1 "$work/open.pts")" == "3 1 0" ]] || fail "the point file starts at the entity"
+expect_code 0 "--allow-leak" -- "$bspc" "$work/open.obj" --entities "$knights/knights.ents.json" -o "$work/open.gbsp" --allow-leak
+grep -q 'warning: .*leaks' "$work/err" || fail "--allow-leak warns"
+[[ "$(head -c 4 "$work/open.gbsp")" != old ]] || fail "--allow-leak writes the output"
+expect_code 0 "the sealed knights level" -- "$bspc" "$knights/knights.obj" -o "$work/knights.gbsp" -q
 finish

@@ -82,7 +82,7 @@ bool insideAnyBrush(const Map& map, const Vec3& p) {
   return false;
 }
 
-std::vector<uint8_t> openLeaves(const Map& map, const PortalGraph& graph) {
+std::vector<uint8_t> bruteForceOpenLeaves(const Map& map, const PortalGraph& graph) {
   std::vector<uint8_t> open(graph.leafPortals.size());
   for (uint32_t leaf = 0; leaf < open.size(); ++leaf) open[leaf] = !insideAnyBrush(map, leafPoint(graph, leaf));
   return open;
@@ -91,8 +91,7 @@ std::vector<uint8_t> openLeaves(const Map& map, const PortalGraph& graph) {
 // Every leaf is closed by its portals (their outward area vectors sum to zero) and the
 // leaves' volumes add up to the box's.
 void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
-  const LeafSlots leaves = numberLeaves(tree);
-  const PortalGraph graph = buildPortals(tree, leaves);
+  const PortalGraph graph = buildPortals(tree);
   const Vec3 size = graph.box.max - graph.box.min;
   const double boxVolume = size.x * size.y * size.z;
   double volume = 0.0;
@@ -101,7 +100,7 @@ void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
   // area or volume: the closure and volume checks allow rounding at the scene's scale.
   const double extent = length(size);
   const double areaNoise = 1e-9 * extent * extent, volumeNoise = 1e-9 * extent * extent * extent;
-  for (uint32_t leaf = 0; leaf < leaves.count; ++leaf) {
+  for (uint32_t leaf = 0; leaf < tree.leaves.size(); ++leaf) {
     Vec3 closure{0, 0, 0};
     double areas = 0.0, leafVolume = 0.0;
     ASSERT_GE(graph.leafPortals[leaf].size(), 4u) << label << " leaf " << leaf;
@@ -119,7 +118,7 @@ void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
     ++open;
   }
   EXPECT_NEAR(volume, boxVolume, 1e-7 * boxVolume) << label << ": the leaves do not fill the box";
-  EXPECT_EQ(open, leaves.count);
+  EXPECT_EQ(open, tree.leaves.size());
 }
 
 TEST(buildPortals, tileEveryLeafOfTheRoomAndTheBundledMaps) {
@@ -136,37 +135,35 @@ TEST(buildPortals, tileEveryLeafOfTheSharedLevels) {
 TEST(findLeak, aClosedRoomDoesNotLeakAndItsInsideIsNotReached) {
   const Map map = room();
   const Tree tree = compile(map);
-  const LeafSlots leaves = numberLeaves(tree);
-  const PortalGraph graph = buildPortals(tree, leaves);
-  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const PortalGraph graph = buildPortals(tree);
+  const std::vector<uint8_t> open = bruteForceOpenLeaves(map, graph);
   const LeakSource player{"info_player_start", {50, 50, 50}};
-  const LeakReport report = findLeak(tree, leaves, graph, open, {&player, 1});
+  const LeakReport report = findLeak(tree, graph, open, {&player, 1});
   EXPECT_FALSE(report.leaked);
   const std::vector<uint8_t> reached = floodOutside(graph, open);
-  const uint32_t inside = leafAt(tree, leaves, graph.box, player.origin);
+  const uint32_t inside = leafAt(tree, graph.box, player.origin);
   ASSERT_NE(inside, kOutsideCell);
   EXPECT_TRUE(open[inside]);
   EXPECT_FALSE(reached[inside]);
   // Some leaf beyond the walls is reached.
-  EXPECT_TRUE(reached[leafAt(tree, leaves, graph.box, Vec3{50, 50, 115})]);
+  EXPECT_TRUE(reached[leafAt(tree, graph.box, Vec3{50, 50, 115})]);
 }
 
 TEST(findLeak, aRoomWithoutItsNorthWallLeaksAlongAPathToTheOutside) {
   const Map map = room(5);
   const Tree tree = compile(map);
-  const LeafSlots leaves = numberLeaves(tree);
-  const PortalGraph graph = buildPortals(tree, leaves);
-  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const PortalGraph graph = buildPortals(tree);
+  const std::vector<uint8_t> open = bruteForceOpenLeaves(map, graph);
   const LeakSource sources[] = {{"light", {50, 50, 115}} /* above the ceiling: outside the room */,
                                 {"info_player_start", {50, 50, 50}}};
-  const LeakReport report = findLeak(tree, leaves, graph, open, sources);
+  const LeakReport report = findLeak(tree, graph, open, sources);
   ASSERT_TRUE(report.leaked);
   EXPECT_EQ(report.source, 0u);  // the first source the void reaches
   ASSERT_GE(report.path.size(), 2u);
   EXPECT_EQ(report.path.front().z, 115.0);
   EXPECT_FALSE(graph.box.contains(report.path.back())) << "the path ends outside the bounds";
   // The player start alone leaks too: its path leaves through the missing wall (y > 100).
-  const LeakReport player = findLeak(tree, leaves, graph, open, {&sources[1], 1});
+  const LeakReport player = findLeak(tree, graph, open, {&sources[1], 1});
   ASSERT_TRUE(player.leaked);
   bool throughNorth = false;
   for (const Vec3& p : player.path) throughNorth |= p.y >= 100.0 && p.z > 0.0 && p.z < 100.0;
@@ -192,9 +189,8 @@ TEST(formatPointfile, writesOnePointALineAtMostTheSpacingApart) {
 TEST(formatPrt1, readsBackAsTheInsideLeavesAndTheirPortals) {
   const Map map = room();
   const Tree tree = compile(map);
-  const LeafSlots leaves = numberLeaves(tree);
-  const PortalGraph graph = buildPortals(tree, leaves);
-  const std::vector<uint8_t> open = openLeaves(map, graph);
+  const PortalGraph graph = buildPortals(tree);
+  const std::vector<uint8_t> open = bruteForceOpenLeaves(map, graph);
   const std::vector<uint8_t> reached = floodOutside(graph, open);
   std::vector<uint8_t> inside(open.size());
   size_t insideCount = 0;
@@ -261,9 +257,8 @@ Map sealingBrushes(const Map& map) {
 
 LeakReport leakOf(const Map& map, const std::vector<LeakSource>& sources, PortalGraph* graphOut = nullptr) {
   const Tree tree = compile(map);
-  const LeafSlots leaves = numberLeaves(tree);
-  PortalGraph graph = buildPortals(tree, leaves);
-  const LeakReport report = findLeak(tree, leaves, graph, openLeaves(sealingBrushes(map), graph), sources);
+  PortalGraph graph = buildPortals(tree);
+  const LeakReport report = findLeak(tree, graph, bruteForceOpenLeaves(sealingBrushes(map), graph), sources);
   if (graphOut) *graphOut = std::move(graph);
   return report;
 }
@@ -278,6 +273,16 @@ TEST(findLeak, theSharedLevelsAreSealed) {
     ASSERT_FALSE(sources.empty()) << path;
     const LeakReport report = leakOf(map, sources);
     EXPECT_FALSE(report.leaked) << path << ": the void reaches " << sources[report.source].name;
+    // The same with the library's leaf contents (lib/space), which must agree with the
+    // brute force on every leaf that has volume.
+    const Tree tree = compile(map);
+    const PortalGraph graph = buildPortals(tree);
+    const std::vector<uint8_t> open = openLeaves(tree);
+    EXPECT_FALSE(findLeak(tree, graph, open, sources).leaked) << path;
+    const std::vector<uint8_t> brute = bruteForceOpenLeaves(sealingBrushes(map), graph);
+    size_t disagreements = 0;
+    for (size_t leaf = 0; leaf < open.size(); ++leaf) disagreements += open[leaf] != brute[leaf];
+    EXPECT_EQ(disagreements, 0u) << path;
   }
 }
 

@@ -99,13 +99,18 @@ void addBspcOptions(CLI::App& app, BspcOptions& options) {
   app.add_option("--entities", options.entities,
                  "entity manifest (JSON, docs/entities.md; default: <map>.ents.json beside the map, when present)")
       ->option_text("FILE");
+  app.add_flag("--allow-leak", options.allowLeak,
+               "write a level that leaks anyway (unfilled), with a warning; without it a leak is exit 6 and only "
+               "the point file is written");
+  app.add_option("--prt", options.prt, "write the portals between the sealed level's leaves to FILE (PRT1 text)")
+      ->option_text("FILE");
   app.add_option("--plugin", options.plugins,
                  "record the class descriptors of plugin library LIB (.so, read in a child process); repeatable")
       ->option_text("LIB");
 }
 
 std::string finishBspcOptions(BspcOptions& options, const CLI::App& app) {
-  for (const char* name : {"--output", "--MF", "--stats-json", "--entities", "--plugin"}) {
+  for (const char* name : {"--output", "--MF", "--stats-json", "--entities", "--plugin", "--prt"}) {
     for (const std::string& value : app.get_option(name)->results()) {
       if (value.empty()) return std::string(name) + ": the path is empty";
     }
@@ -130,7 +135,15 @@ std::vector<RolePath> bspcOutputs(const BspcOptions& options) {
   std::vector<RolePath> outputs{{"output (-o)", options.output}};
   if (!options.statsJson.empty()) outputs.push_back({"statistics file (--stats-json)", options.statsJson});
   if (options.depfile) outputs.push_back({"depfile (-MD/-MF)", depfilePath(options.output, options.depfileOut)});
+  if (!options.prt.empty()) outputs.push_back({"portal file (--prt)", options.prt});
+  outputs.push_back({"point file (written on a leak)", pointfilePath(options)});
   return outputs;
+}
+
+std::string pointfilePath(const BspcOptions& options) {
+  const std::string& output = options.output;
+  const bool gbsp = output.size() > 5 && output.compare(output.size() - 5, 5, ".gbsp") == 0;
+  return (gbsp ? output.substr(0, output.size() - 5) : output) + ".pts";
 }
 
 std::vector<std::pair<std::string, std::string>> bspcProvenance(const BspcOptions& options) {

@@ -26,6 +26,8 @@ struct BspcOptions {
   std::string entities;          // --entities FILE (default: <map>.ents.json when it exists)
   std::vector<std::string> plugins;  // --plugin LIB, repeatable
   int scene = -1;                // --scene N: the glTF scene to read (-1: the default scene)
+  bool allowLeak = false;        // --allow-leak: write a leaking level anyway, with a warning
+  std::string prt;               // --prt FILE: the portals of the sealed level (PRT1)
   CompileOptions compile;        // every option of the driver
 };
 
@@ -39,6 +41,9 @@ std::string finishBspcOptions(BspcOptions& options, const CLI::App& app);
 // The files the run reads (as far as known before reading) and writes, each with its role.
 std::vector<RolePath> bspcInputs(const BspcOptions& options);
 std::vector<RolePath> bspcOutputs(const BspcOptions& options);
+
+// Where the leak path goes: the output's name with .pts for .gbsp (TrenchBroom looks there).
+std::string pointfilePath(const BspcOptions& options);
 
 // The provenance lump's entries: tool, version, the options that shape the tree, scene.
 std::vector<std::pair<std::string, std::string>> bspcProvenance(const BspcOptions& options);

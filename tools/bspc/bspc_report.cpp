@@ -56,8 +56,16 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"dropped_slivers", output.build.droppedSlivers},
                      {"reclassified_splits", output.build.reclassifiedSplits},
                      {"max_depth", output.build.maxDepth},
+                     {"leaves", tree.leaves.size()},
+                     {"portals", output.portals.portals.size()},
+                     {"outside_leaves", output.seal.outsideLeaves},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};
+  stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};
+  if (output.seal.leak.leaked) {
+    stats["leak"]["entity"] = output.seal.sources[output.seal.leak.source].name;
+    stats["leak"]["portals_crossed"] = output.seal.leak.portalsCrossed;
+  }
   if (output.verify) {
     const VerifyReport& report = *output.verify;
     stats["verify"] = {{"total_violations", report.totalViolations},
@@ -70,6 +78,19 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   stats["cpu_seconds"] = {{"compile", times.compileCpuSeconds}, {"total", times.cpuSeconds}};
   stats["peak_memory_mib"] = times.peakMemoryMiB;
   return stats.dump(2) + "\n";
+}
+
+std::string leakMessage(const BspcOptions& options, const SealCheck& seal) {
+  const LeakReport& leak = seal.leak;
+  std::string text = options.input + ": the level leaks: the void beyond its bounds reaches " +
+                     seal.sources[leak.source].name;
+  text += leak.portalsCrossed > 0 ? " through " + std::to_string(leak.portalsCrossed) + " portal(s)"
+                                  : " (the entity lies outside the level's bounds)";
+  text += "; the path is in " + pointfilePath(options) + " (load it in the editor as a point file); ";
+  text += options.allowLeak ? options.output + " is written unfilled (--allow-leak)"
+                            : options.output + " not written (--allow-leak writes it anyway)";
+  if (options.allowLeak && !options.prt.empty()) text += "; the portal file holds no leaf of a leaking level";
+  return text;
 }
 
 }  // namespace gbsp::tools

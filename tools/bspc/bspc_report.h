@@ -27,4 +27,8 @@ double processPeakMemoryMiB();
 std::string statisticsJson(const BspcOptions& options, const Context& context, const CompileOutput& output,
                            const RunTimes& times, uint64_t outputBytes);
 
+// "maps/x.obj: the level leaks: the void beyond its bounds reaches ENTITY through N portals;
+// the path is in x.pts (...)", and what happens to the output.
+std::string leakMessage(const BspcOptions& options, const SealCheck& seal);
+
 }  // namespace gbsp::tools

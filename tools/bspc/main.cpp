@@ -46,6 +46,12 @@ int run(const BspcOptions& options) {
     times.peakMemoryMiB = processPeakMemoryMiB();
     return statisticsJson(options, context, output, times, bytes);
   };
+  std::vector<RolePath> reads = bspcInputs(options);
+  for (const std::string& path : readFiles) reads.push_back({"input", path});
+  if (const auto collision = findPathCollision(reads, bspcOutputs(options))) {
+    printStderr("bspc: error: {}\nRun with --help for more information.\n", *collision);
+    return kExitUsage;
+  }
   if (options.werror && context.diagnostics().warningCount() > 0) {
     printStderr("bspc: error: {} warning(s) treated as errors (--werror); {} not written\n",
                 context.diagnostics().warningCount(), options.output);
@@ -66,11 +72,12 @@ int run(const BspcOptions& options) {
     }
   }
 
-  std::vector<RolePath> reads = bspcInputs(options);
-  for (const std::string& path : readFiles) reads.push_back({"input", path});
-  if (const auto collision = findPathCollision(reads, bspcOutputs(options))) {
-    printStderr("bspc: error: {}\nRun with --help for more information.\n", *collision);
-    return kExitUsage;
+  if (output.seal.leak.leaked) {  // the path to the hole first, whatever happens next
+    OutputSet pointfile;
+    pointfile.add(pointfilePath(options), formatPointfile(output.seal.leak.path));
+    pointfile.commit();
+    printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, output.seal));
+    if (!options.allowLeak) return kExitLeak;
   }
   // Every output of the run is committed together or not at all (common/outputs.h).
   OutputSet outputs;
@@ -78,6 +85,7 @@ int run(const BspcOptions& options) {
   const uint64_t bytes = writeGbsp(outputs.create(options.output), output.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
+  if (!options.prt.empty()) outputs.add(options.prt, formatPrt1(output.portals, output.seal.inside));
   if (options.depfile) {
     outputs.add(depfilePath(options.output, options.depfileOut), formatDepfile(options.output, readFiles));
   }

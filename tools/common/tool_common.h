@@ -18,6 +18,7 @@ enum ExitCode : int {
   kExitBadInput = 3,      // the input file is malformed or breaks a rule (also warnings with --werror)
   kExitVerifyFailed = 4,  // the oracle found violations
   kExitIo = 5,            // a file could not be read or written
+  kExitLeak = 6,          // bspc: the level is open to the void (a point file shows where)
 };
 
 inline constexpr const char* kExitCodeHelp =
@@ -27,7 +28,8 @@ inline constexpr const char* kExitCodeHelp =
     "  2  usage error (unknown option, bad value)\n"
     "  3  bad input (malformed file, broken rule; warnings too with --werror)\n"
     "  4  verification failed (the exact oracle found violations)\n"
-    "  5  I/O error (a file could not be read or written)\n";
+    "  5  I/O error (a file could not be read or written)\n"
+    "  6  bspc: the level leaks (the void reaches an entity; NAME.pts shows the way)\n";
 
 int exitCodeFor(ErrorKind kind);
 
