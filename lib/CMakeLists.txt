@@ -16,6 +16,8 @@ add_library(gbsp_core
   map/diagnostics.cpp
   map/contents.cpp
   io/file_io.cpp
+  gbsp/gbsp_format.cpp
+  gbsp/crc32.cpp
   space/leaves.cpp
   query/query.cpp
 )
@@ -26,6 +28,10 @@ target_include_directories(gbsp_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>)
 target_link_libraries(gbsp_core PUBLIC TBB::tbb)
+# zlib: its crc32 is the lump checksum of the .gbsp codec (gbsp/), several times faster than a
+# byte-at-a-time table (a 1M-polygon map writes about 400 MB of lumps).
+find_package(ZLIB REQUIRED)
+target_link_libraries(gbsp_core PRIVATE ZLIB::ZLIB)
 # OpenMesh: the half-edge mesh behind the brush closedness check of the input preparation
 # (bsp/brush_topology.cpp, the only file that includes it).
 find_package(OpenMesh CONFIG REQUIRED)

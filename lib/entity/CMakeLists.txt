@@ -18,4 +18,4 @@ target_include_directories(gbsp_entity PUBLIC
 # gbsp_formats: the .gbsp container and file reading for the run-time loader.
 # nlohmann-json: manifest parsing and the canonical manifest.
 # dl: dlopen/dlsym for plugin libraries.
-target_link_libraries(gbsp_entity PUBLIC gbsp_formats PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(gbsp_entity PUBLIC gbsp_core PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
