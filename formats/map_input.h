@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

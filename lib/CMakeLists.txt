@@ -13,8 +13,8 @@ add_library(gbsp_core
   bsp/stats.cpp
   compile/context.cpp
   compile/options.cpp
-  map/diagnostics.cpp
-  map/contents.cpp
+  model/diagnostics.cpp
+  model/contents.cpp
   io/file_io.cpp
   gbsp/gbsp_format.cpp
   gbsp/crc32.cpp

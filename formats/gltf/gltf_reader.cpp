@@ -24,9 +24,9 @@
 
 #include "gltf/gltf_draco.h"
 #include "gltf/gltf_security.h"
-#include "map/json_check.h"
+#include "model/json_check.h"
 #include "gltf/tinygltf_config.h"
-#include "map/contents.h"
+#include "model/contents.h"
 
 namespace gbsp {
 
@@ -250,7 +250,7 @@ class GltfReader {
       fail("", "JSON nesting is " + std::to_string(depth) + " levels deep, more than the limit of " +
                    std::to_string(kMaxJsonDepth));
     }
-    // Numbers beyond a double, with their position (nlohmann gives none, map/json_check.h).
+    // Numbers beyond a double, with their position (nlohmann gives none, model/json_check.h).
     if (auto problem = checkJsonText(jsonText, kMaxJsonDepth)) fail("", problem->format());
     try {
       document_ = Json::parse(jsonText.begin(), jsonText.end());
@@ -784,7 +784,7 @@ class GltfReader {
           brush.group = keyValues.front().second;  // the classname, as OBJ's "g classname"
           brush.entityKeyValues = std::move(keyValues);
         }
-        brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // map/contents.h
+        brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // model/contents.h
         map_.brushes.push_back(std::move(brush));
       } else if (!keyValues.empty()) {
         PointEntity entity;

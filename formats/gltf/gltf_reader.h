@@ -19,8 +19,8 @@
 #include <span>
 #include <string>
 
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "io/file_io.h"
-#include "map/contents.h"
+#include "model/contents.h"
 
 namespace gbsp {
 
@@ -151,7 +151,7 @@ class ObjParser {
       diagnostics_.warn(file_, current_.line, "object \"" + current_.name + "\"", "object has no faces; ignored");
       return;
     }
-    current_.contents = static_cast<uint32_t>(brushContents(map_, current_));  // map/contents.h
+    current_.contents = static_cast<uint32_t>(brushContents(map_, current_));  // model/contents.h
     map_.brushes.push_back(std::move(current_));
   }
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <string_view>
 
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -1,6 +1,6 @@
 #include "quake/map_tokenizer.h"
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::quake {
 

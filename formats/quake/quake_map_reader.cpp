@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "map/contents.h"
+#include "model/contents.h"
 #include "quake/brush_builder.h"
 #include "quake/map_tokenizer.h"
 #include "quake/texture_projection.h"

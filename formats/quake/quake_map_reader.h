@@ -6,7 +6,7 @@
 // Every brush becomes a Brush named as the shared OBJ levels name it: "brush_E_B" for the
 // world, "brush_E_B_<classname>" for brush entities (E, B: TrenchBroom's entity and brush
 // numbers, from 0), with its faces computed from its planes (brush_builder.h), texel UVs and
-// the raw texinfo, and its contents (map/contents.h). Point entities go to
+// the raw texinfo, and its contents (model/contents.h). Point entities go to
 // Map::pointEntities; worldspawn and the brush entities (func_group too) go to
 // Map::entityComments keyed by their entity number, as the OBJ reader puts them, so the
 // entity lump holds every entity of the file.
@@ -16,8 +16,8 @@
 #include <string>
 #include <string_view>
 
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

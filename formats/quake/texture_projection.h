@@ -1,4 +1,4 @@
-// Texel coordinates of a point on a .map face from the face's texinfo (map/map.h
+// Texel coordinates of a point on a .map face from the face's texinfo (model/map.h
 // TextureInfo), as Quake's qbsp computes them: s = p·S + sOffset, t = p·T + tOffset.
 //  - Standard (Quake 1/2) faces: S and T are the axes of the axis-aligned texture plane
 //    closest to the face (the first of floor, ceiling, west, east, south, north whose axis
@@ -9,7 +9,7 @@
 #pragma once
 
 #include "geom/vec.h"
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp::quake {
 

@@ -9,8 +9,8 @@
 #include "bsp/tree.h"
 #include "geom/plane_table.h"
 #include "geom/tolerance.h"
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -33,7 +33,7 @@ struct TreeStats {
   uint32_t rootFrontHeight = 0;
   double meanImbalance = 0.0;  // mean over nodes with children of |back − front| / (back + front), in fragments
   std::vector<BrushSplits> mostSplitBrushes;  // sorted by extra fragments, then brush index
-  // Per contents value (lib/map/contents.h), in value order, only the values some brush has:
+  // Per contents value (lib/model/contents.h), in value order, only the values some brush has:
   // its brushes, their source polygons and their fragments.
   struct ContentsCount {
     uint32_t contents = 0;

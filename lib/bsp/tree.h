@@ -1,5 +1,5 @@
 // The compiled tree: flat tables referenced by 32-bit index, the same shape as the .gbsp
-// lumps (formats/gbsp converts between this and the on-disk structs at one point).
+// lumps (lib/gbsp converts between this and the on-disk structs at one point).
 //
 // Nodes are stored in pre-order: node 0 is the root, a node's back subtree follows it, then
 // its front subtree. Each node keeps the fragments that lie on its plane, those facing the
@@ -62,14 +62,14 @@ struct BrushRecord {
   std::string name;
   uint32_t firstSourcePolygon = 0;
   uint32_t sourcePolygonCount = 0;
-  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h), from Brush::contents
+  uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h), from Brush::contents
 };
 
 // A convex cell of space (the intersection of the half-spaces on its root path) and what
 // fills it. `node` and `front` say which child slot it is (kNoNode for the root of an empty
 // tree), so a leaf can be found from the tree's shape alone.
 struct Leaf {
-  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h)
+  uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h)
   uint32_t node = kNoNode;
   bool front = false;
 };

@@ -8,7 +8,7 @@
 //   portals    lib/portals   the windings through which neighbouring leaves meet
 //   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
 //   verify     lib/verify    the exact oracle on the tree, when asked for
-//   lumps      formats/gbsp  the file's optional lumps: entities, provenance
+//   lumps      lib/gbsp      the file's optional lumps: entities, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -26,7 +26,7 @@
 #include "entity/entity_model.h"
 #include "entity/manifest.h"
 #include "gbsp/gbsp_format.h"
-#include "map/map.h"
+#include "model/map.h"
 #include "mesh/merge_coplanar.h"
 #include "portals/portals.h"
 #include "space/leaves.h"

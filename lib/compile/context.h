@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp {
 

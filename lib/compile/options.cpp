@@ -1,6 +1,6 @@
 #include "compile/options.h"
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 #include <type_traits>
 

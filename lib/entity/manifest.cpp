@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "entity/condition.h"
-#include "map/json_check.h"
+#include "model/json_check.h"
 
 namespace gbsp::entity {
 namespace {
@@ -230,7 +230,7 @@ class ManifestReader {
 
   void read(std::string_view text, EntityLump& lump, Origins& origins) {
     // Nesting and numbers beyond a double are found before parsing, with their position
-    // (map/json_check.h).
+    // (model/json_check.h).
     if (auto problem = checkJsonText(text)) {
       throwInputError(file_, problem->line, "", "column " + std::to_string(problem->column) + ": " + problem->message);
     }

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "entity/entity_model.h"
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp::entity {
 

@@ -12,7 +12,7 @@
 
 #include "entity/manifest.h"
 #include "io/file_io.h"
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::entity {
 namespace {

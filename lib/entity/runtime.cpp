@@ -4,7 +4,7 @@
 #include "entity/condition.h"
 #include "gbsp/gbsp_format.h"
 #include "io/file_io.h"
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::entity {
 

@@ -11,7 +11,7 @@
 
 #include "gbsp/crc32.h"
 #include "io/file_io.h"
-#include "map/contents.h"
+#include "model/contents.h"
 
 namespace gbsp {
 

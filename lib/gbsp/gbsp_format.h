@@ -33,7 +33,7 @@ enum class LumpType : uint32_t {
   Strings = 9,
   Outlines = 10,         // version 2: per source polygon, its outline's vertex range
   OutlineVertices = 11,  // version 2: the outlines' positions
-  BrushContents = 12,    // version 2: per brush, its contents (lib/map/contents.h)
+  BrushContents = 12,    // version 2: per brush, its contents (lib/model/contents.h)
   Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
   Entities = 16,    // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,  // tool version and options; skipped by canonical comparisons
@@ -71,7 +71,7 @@ class ByteSink {
 std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra = {});
 uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink& sink);
 
-// Encodes straight into `path`, atomically (formats/io): the file is never held in memory.
+// Encodes straight into `path`, atomically (lib/io): the file is never held in memory.
 // Returns its size; throws Error(Io) naming the path.
 uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra = {});
 

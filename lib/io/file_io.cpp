@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp {
 

@@ -23,7 +23,7 @@
 
 #include <cstdint>
 
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp {
 

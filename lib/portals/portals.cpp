@@ -5,8 +5,8 @@
 #include <deque>
 #include <limits>
 
-#include "map/contents.h"
-#include "map/diagnostics.h"
+#include "model/contents.h"
+#include "model/diagnostics.h"
 
 namespace gbsp {
 

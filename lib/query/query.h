@@ -6,14 +6,14 @@
 
 #include "bsp/tree.h"
 #include "geom/vec.h"
-#include "map/contents.h"
+#include "model/contents.h"
 
 namespace gbsp {
 
 constexpr uint32_t contentsBit(Contents contents) { return 1u << static_cast<uint32_t>(contents); }
 
 // What a trace collides with by default: solid, detail (solid that seals nothing), sky and
-// clip (lib/map/contents.h). Liquids, triggers, hint, skip, origin and empty let it pass.
+// clip (lib/model/contents.h). Liquids, triggers, hint, skip, origin and empty let it pass.
 inline constexpr uint32_t kTraceSolidMask = contentsBit(Contents::Solid) | contentsBit(Contents::Detail) |
                                             contentsBit(Contents::Sky) | contentsBit(Contents::Clip);
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "map/contents.h"
+#include "model/contents.h"
 
 namespace gbsp {
 

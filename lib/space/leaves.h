@@ -12,7 +12,7 @@
 // outline vertex within the tree's epsilon behind every face plane of the brush, and its face
 // area vectors summing to zero (within 1e-6 of their total). Any other brush (an open mesh, a
 // non-convex one) is a surface only: it gives no leaf its contents. Where several solid brushes
-// hold a cell, the strongest contents wins (contentsStrength, lib/map/contents.h); where none
+// hold a cell, the strongest contents wins (contentsStrength, lib/model/contents.h); where none
 // does, the leaf is empty.
 #pragma once
 

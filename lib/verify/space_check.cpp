@@ -23,7 +23,7 @@
 #include <cmath>
 #include <string>
 
-#include "map/contents.h"
+#include "model/contents.h"
 #include "query/query.h"
 #include "verify/exact.h"
 

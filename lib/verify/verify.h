@@ -17,8 +17,8 @@
 #include "bsp/chooser.h"
 #include "bsp/tree.h"
 #include "geom/plane.h"
-#include "map/diagnostics.h"
-#include "map/map.h"
+#include "model/diagnostics.h"
+#include "model/map.h"
 
 namespace gbsp {
 

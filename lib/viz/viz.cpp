@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "bsp/traverse.h"
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Output is written atomically (formats/io/file_io.h): whatever makes a bspc run fail or stop,
+# Output is written atomically (lib/io/file_io.h): whatever makes a bspc run fail or stop,
 # an existing output file is either left byte for byte as it was or replaced whole by the
 # complete new file, and no temporary file is left beside it.
 #

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "entity/plugin.h"
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

@@ -24,6 +24,10 @@ foreach(level qbspfeatures q1_mountain)
     list(APPEND GBSP_DETERMINISM_EXTRA ${GBSP_QUAKE_MAPS}/${level}.obj)
   endif()
 endforeach()
+# The layering rules: no folder cycles, the library includes no reader or tool, and never
+# prints, exits or touches process-wide state (tests/pipeline/layering.py).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME pipeline.layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${CMAKE_SOURCE_DIR})
 gbsp_pipeline_test(determinism determinism.sh ${GBSP_DETERMINISM_EXTRA})
 gbsp_pipeline_test(exit_codes exit_codes.sh)
 gbsp_pipeline_test(hygiene hygiene.sh)

@@ -9,7 +9,7 @@ prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; finish; }
 for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/gbsp/gbsp_format.h \
-         include/gbsp/geom/vec.h include/gbsp/map/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
+         include/gbsp/geom/vec.h include/gbsp/model/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
          lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspTargets.cmake lib/pkgconfig/gbsp.pc \
          lib/libgbsp_core.a lib/libgbsp_formats.a share/man/man1/bspc.1 share/man/man1/bspinfo.1 share/doc/gbsp/gbsp-format.md share/doc/gbsp/cli.md; do
   [[ -e "$prefix/$f" ]] || fail "not installed: $f"

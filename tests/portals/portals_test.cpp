@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "map/contents.h"
+#include "model/contents.h"
 #include "portals/portals.h"
 #include "unit/test_maps.h"
 

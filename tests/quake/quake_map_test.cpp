@@ -9,7 +9,7 @@
 #include <map>
 #include <sstream>
 
-#include "map/contents.h"
+#include "model/contents.h"
 #include "obj/obj_reader.h"
 #include "quake/map_tokenizer.h"
 #include "quake/quake_map_reader.h"

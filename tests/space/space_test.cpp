@@ -10,7 +10,7 @@
 
 #include "compile/compile.h"
 #include "gbsp/gbsp_format.h"
-#include "map/contents.h"
+#include "model/contents.h"
 #include "query/query.h"
 #include "scenes.h"
 #include "space/leaves.h"

@@ -1,4 +1,4 @@
-// The .gbsp encoder and the validating decoder (formats/gbsp).
+// The .gbsp encoder and the validating decoder (lib/gbsp).
 #include <gtest/gtest.h>
 
 #include <unistd.h>

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "geom/polygon.h"
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp::scenes {
 

@@ -22,7 +22,7 @@
 #include "entity/canonical.h"
 #include "entity/entity_lump.h"
 #include "gbsp/gbsp_format.h"
-#include "map/contents.h"
+#include "model/contents.h"
 #include "io/file_io.h"
 #include "verify/verify.h"
 #include "viz/viz.h"

@@ -12,8 +12,8 @@
 
 #include "common/process.h"
 #include "common/tool_common.h"
-#include "map/contents.h"
-#include "map/diagnostics.h"
+#include "model/contents.h"
+#include "model/diagnostics.h"
 #include "query/query.h"
 
 namespace gbsp::tools {

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::tools {
 

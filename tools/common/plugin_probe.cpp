@@ -13,7 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::tools {
 

@@ -7,7 +7,7 @@
 #include <vector>
 #include <string>
 
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 namespace gbsp::tools {
 

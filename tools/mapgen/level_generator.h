@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp::mapgen {
 

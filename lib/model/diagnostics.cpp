@@ -1,4 +1,4 @@
-#include "map/diagnostics.h"
+#include "model/diagnostics.h"
 
 #include <charconv>
 
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -1,11 +1,11 @@
-#include "map/contents.h"
+#include "model/contents.h"
 
 #include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
 
-#include "map/map.h"
+#include "model/map.h"
 
 namespace gbsp {
 

@@ -1,4 +1,4 @@
-// The input model every reader (OBJ, glTF) produces and the build consumes: brushes made
+// The input model every reader (OBJ, glTF, Quake .map) produces and the build consumes: brushes made
 // of polygonal faces, materials by index, and where each face came from for diagnostics.
 #pragma once
 
@@ -48,7 +48,7 @@ struct Brush {
   std::string group;  // OBJ group (class name for Quake brush entities), may be empty
   std::vector<Face> faces;
   uint32_t line = 0;  // where the brush starts in its source, or 0
-  uint32_t contents = 0;  // a gbsp::Contents value (map/contents.h); 0 is Contents::Empty
+  uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h); 0 is Contents::Empty
   // The key/values of the brush entity this brush belongs to, when the reader finds them on
   // the brush itself (glTF node extras with a "classname"; classname first, then document
   // order; docs/gltf.md). Empty for world geometry and for OBJ (see Map::entityComments).

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""The layering rules (CONTRIBUTING.md), checked on the sources:
+
+- no cycle between folders: a folder never includes (directly or through others) a folder
+  that includes it;
+- lib/ never includes formats/ or tools/ (the library stands alone; readers and tools are
+  built on it), formats/ never includes tools/;
+- the library never prints, exits, or touches process-wide state: no stdout/stderr writes,
+  no exit/abort, no signal handlers, no TBB global_control objects.
+
+usage: layering.py SOURCE_DIR"""
+import os
+import re
+import sys
+
+source = sys.argv[1]
+failures = 0
+
+
+def fail(message):
+    global failures
+    failures += 1
+    print(f"layering: FAIL: {message}")
+
+
+def folder_of(path):
+    parts = path.split("/")
+    return "/".join(parts[:2]) if len(parts) > 2 else parts[0]
+
+
+# Where an include "x/..." resolves: lib/x, formats/x or tools/x (first match), or formats
+# itself for its top-level headers (map_input.h).
+def resolve(include):
+    first = include.split("/")[0]
+    for root in ("lib", "formats", "tools"):
+        if "/" in include and os.path.isdir(os.path.join(source, root, first)):
+            return f"{root}/{first}"
+    if os.path.isfile(os.path.join(source, "formats", include)):
+        return "formats"
+    return None
+
+
+edges = {}
+for root in ("lib", "formats", "tools"):
+    for directory, _, files in os.walk(os.path.join(source, root)):
+        for name in files:
+            if not name.endswith((".h", ".cpp")):
+                continue
+            path = os.path.relpath(os.path.join(directory, name), source)
+            here = folder_of(path)
+            text = open(os.path.join(source, path), encoding="utf-8").read()
+            for include in re.findall(r'#include "([^"]+)"', text):
+                there = resolve(include)
+                if there and there != here:
+                    edges.setdefault(here, set()).add(there)
+                    if here.startswith("lib") and not there.startswith("lib"):
+                        fail(f"{path} includes {include} ({there}): the library includes no reader or tool")
+                    if here.startswith("formats") and there.startswith("tools"):
+                        fail(f"{path} includes {include} ({there}): a reader includes no tool")
+            if root == "lib":
+                code = re.sub(r"//.*", "", text)
+                for pattern, what in ((r"std::cout|std::cerr|\bprintf\s*\(|\bfprintf\s*\(|\bputs\s*\(", "prints"),
+                                      (r"\bstd::exit\b|[^_\w]exit\s*\(|\babort\s*\(", "exits"),
+                                      (r"\bsigaction\b|\bstd::signal\b|[^_\w]signal\s*\(", "handles signals"),
+                                      (r"global_control\s+\w+\s*[({]|global_control\s*[({]", "sets TBB's process-wide limits")):
+                    if re.search(pattern, code):
+                        fail(f"{path} {what}: the library never does (the tools do)")
+
+
+# Cycles between folders.
+def find_cycle():
+    state = {}
+
+    def visit(node, path):
+        state[node] = 1
+        for nxt in sorted(edges.get(node, ())):
+            if state.get(nxt) == 1:
+                return path[path.index(nxt):] + [nxt]
+            if state.get(nxt) is None:
+                found = visit(nxt, path + [nxt])
+                if found:
+                    return found
+        state[node] = 2
+        return None
+
+    for node in sorted(edges):
+        if state.get(node) is None:
+            found = visit(node, [node])
+            if found:
+                return found
+    return None
+
+
+cycle = find_cycle()
+if cycle:
+    fail("folders include each other: " + " -> ".join(cycle))
+print(f"layering: {len(edges)} folders, {sum(len(v) for v in edges.values())} folder dependencies, {failures} failure(s)")
+sys.exit(1 if failures else 0)
