@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <utility>
 
@@ -75,7 +75,8 @@ int main(int argc, char** argv) {
   const auto [walk, walkCpu] =
       measure([&](const Vec3& eye) { drawOrder(tree, eye, DrawOrder::BackToFront, order, scratch); });
   fmt::print(
-      "{{\"nodes\": {}, \"fragments\": {}, \"nsPerNode\": {:.2f}, \"cpuNsPerNode\": {:.2f}, \"sortsPerSecond\": {:.0f}, "
+      "{{\"nodes\": {}, \"fragments\": {}, \"nsPerNode\": {:.2f}, \"cpuNsPerNode\": {:.2f}, \"sortsPerSecond\": "
+      "{:.0f}, "
       "\"walkNsPerNode\": {:.2f}, \"walkCpuNsPerNode\": {:.2f}, \"check\": {}}}\n",
       tree.nodes.size(), tree.fragments.size(), sweep, sweepCpu, 1e9 / (sweep * double(tree.nodes.size())), walk,
       walkCpu, checksum % 7);

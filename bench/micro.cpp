@@ -25,7 +25,8 @@ void classifyExact(benchmark::State& state) {
   const double epsilon = root.input.tolerance.distance;
   for (auto _ : state) {
     uint32_t spanning = 0;
-    for (const NodePolygon& p : root.polygons) spanning += classifyPolygon(p.vertices, plane, epsilon) == Classification::Spanning;
+    for (const NodePolygon& p : root.polygons)
+      spanning += classifyPolygon(p.vertices, plane, epsilon) == Classification::Spanning;
     benchmark::DoNotOptimize(spanning);
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(root.polygons.size()));
@@ -39,7 +40,8 @@ void classifyWithBox(benchmark::State& state) {
   const double epsilon = root.input.tolerance.distance;
   for (auto _ : state) {
     uint32_t spanning = 0;
-    for (const NodePolygon& p : root.polygons) spanning += classifyNodePolygon(p, plane, epsilon) == Classification::Spanning;
+    for (const NodePolygon& p : root.polygons)
+      spanning += classifyNodePolygon(p, plane, epsilon) == Classification::Spanning;
     benchmark::DoNotOptimize(spanning);
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(root.polygons.size()));

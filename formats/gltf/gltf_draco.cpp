@@ -15,10 +15,11 @@ namespace {
 std::optional<std::string> readAttribute(const draco::Mesh& mesh, int id, int components, const char* name,
                                          std::vector<double>& values) {
   const draco::PointAttribute* attribute = mesh.GetAttributeByUniqueId(static_cast<uint32_t>(id));
-  if (attribute == nullptr) return std::string("the stream has no attribute with id ") + std::to_string(id) + " (" + name + ")";
+  if (attribute == nullptr)
+    return std::string("the stream has no attribute with id ") + std::to_string(id) + " (" + name + ")";
   if (attribute->num_components() < components) {
-    return std::string(name) + " attribute has " + std::to_string(attribute->num_components()) +
-           " components, needs " + std::to_string(components);
+    return std::string(name) + " attribute has " + std::to_string(attribute->num_components()) + " components, needs " +
+           std::to_string(components);
   }
   values.resize(static_cast<size_t>(mesh.num_points()) * components);
   float scratch[4] = {0, 0, 0, 0};
@@ -29,7 +30,8 @@ std::optional<std::string> readAttribute(const draco::Mesh& mesh, int id, int co
       return std::string(name) + " value of point " + std::to_string(point) + " cannot be read";
     }
     for (int c = 0; c < components; ++c) {
-      if (!std::isfinite(scratch[c])) return std::string(name) + " value of point " + std::to_string(point) + " is not finite";
+      if (!std::isfinite(scratch[c]))
+        return std::string(name) + " value of point " + std::to_string(point) + " is not finite";
       values[static_cast<size_t>(point) * components + c] = scratch[c];
     }
   }
@@ -38,8 +40,8 @@ std::optional<std::string> readAttribute(const draco::Mesh& mesh, int id, int co
 
 }  // namespace
 
-std::optional<std::string> decodeDracoPrimitive(std::span<const uint8_t> stream, int positionId, int normalId,
-                                                int uvId, uint64_t maxTriangles, DracoPrimitive& out) {
+std::optional<std::string> decodeDracoPrimitive(std::span<const uint8_t> stream, int positionId, int normalId, int uvId,
+                                                uint64_t maxTriangles, DracoPrimitive& out) {
   draco::DecoderBuffer buffer;
   buffer.Init(reinterpret_cast<const char*>(stream.data()), stream.size());
   draco::Decoder decoder;
@@ -58,11 +60,13 @@ std::optional<std::string> decodeDracoPrimitive(std::span<const uint8_t> stream,
   std::vector<double> values;
   if (auto problem = readAttribute(*mesh, positionId, 3, "POSITION", values)) return problem;
   out.positions.resize(mesh->num_points());
-  for (size_t i = 0; i < out.positions.size(); ++i) out.positions[i] = Vec3{values[3 * i], values[3 * i + 1], values[3 * i + 2]};
+  for (size_t i = 0; i < out.positions.size(); ++i)
+    out.positions[i] = Vec3{values[3 * i], values[3 * i + 1], values[3 * i + 2]};
   if (normalId >= 0) {
     if (auto problem = readAttribute(*mesh, normalId, 3, "NORMAL", values)) return problem;
     out.normals.resize(mesh->num_points());
-    for (size_t i = 0; i < out.normals.size(); ++i) out.normals[i] = Vec3{values[3 * i], values[3 * i + 1], values[3 * i + 2]};
+    for (size_t i = 0; i < out.normals.size(); ++i)
+      out.normals[i] = Vec3{values[3 * i], values[3 * i + 1], values[3 * i + 2]};
   }
   if (uvId >= 0) {
     if (auto problem = readAttribute(*mesh, uvId, 2, "TEXCOORD_0", values)) return problem;

@@ -23,7 +23,7 @@ struct DracoPrimitive {
 // Decodes `stream`. Attribute ids are the glTF extension's `attributes` values; -1 means
 // the attribute is absent. Returns the reason when the stream does not decode to a mesh
 // with those attributes (or holds more than `maxTriangles` triangles).
-std::optional<std::string> decodeDracoPrimitive(std::span<const uint8_t> stream, int positionId, int normalId,
-                                                int uvId, uint64_t maxTriangles, DracoPrimitive& out);
+std::optional<std::string> decodeDracoPrimitive(std::span<const uint8_t> stream, int positionId, int normalId, int uvId,
+                                                uint64_t maxTriangles, DracoPrimitive& out);
 
 }  // namespace gbsp::gltf

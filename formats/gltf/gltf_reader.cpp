@@ -11,6 +11,7 @@
 //   walkScene          the node hierarchy of the chosen scene: brushes and point entities
 #include "gltf/gltf_reader.h"
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -20,13 +21,12 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <sys/stat.h>
 
 #include "gltf/gltf_draco.h"
 #include "gltf/gltf_security.h"
-#include "model/json_check.h"
 #include "gltf/tinygltf_config.h"
 #include "model/contents.h"
+#include "model/json_check.h"
 
 namespace gbsp {
 
@@ -43,12 +43,16 @@ constexpr int kComponentByte = 5120, kComponentUnsignedByte = 5121, kComponentSh
 int componentSize(int componentType) {
   switch (componentType) {
     case kComponentByte:
-    case kComponentUnsignedByte: return 1;
+    case kComponentUnsignedByte:
+      return 1;
     case kComponentShort:
-    case kComponentUnsignedShort: return 2;
+    case kComponentUnsignedShort:
+      return 2;
     case kComponentUnsignedInt:
-    case kComponentFloat: return 4;
-    default: return 0;
+    case kComponentFloat:
+      return 4;
+    default:
+      return 0;
   }
 }
 
@@ -65,14 +69,22 @@ int componentsOf(const std::string& type) {
 
 const char* modeName(int mode) {
   switch (mode) {
-    case 0: return "POINTS";
-    case 1: return "LINES";
-    case 2: return "LINE_LOOP";
-    case 3: return "LINE_STRIP";
-    case 4: return "TRIANGLES";
-    case 5: return "TRIANGLE_STRIP";
-    case 6: return "TRIANGLE_FAN";
-    default: return "unknown";
+    case 0:
+      return "POINTS";
+    case 1:
+      return "LINES";
+    case 2:
+      return "LINE_LOOP";
+    case 3:
+      return "LINE_STRIP";
+    case 4:
+      return "TRIANGLES";
+    case 5:
+      return "TRIANGLE_STRIP";
+    case 6:
+      return "TRIANGLE_FAN";
+    default:
+      return "unknown";
   }
 }
 
@@ -110,9 +122,8 @@ std::array<double, 9> normalMatrix(const Matrix& m) {
   const double det = determinant3(m);
   const double s = det != 0.0 ? 1.0 / det : 0.0;
   // Cofactor matrix (the transpose of the adjugate) equals det * inverse transpose.
-  return {(e * i - f * h) * s, -(d * i - f * g) * s, (d * h - e * g) * s,
-          -(b * i - c * h) * s, (a * i - c * g) * s,  -(a * h - b * g) * s,
-          (b * f - c * e) * s,  -(a * f - c * d) * s, (a * e - b * d) * s};
+  return {(e * i - f * h) * s,  -(d * i - f * g) * s, (d * h - e * g) * s,  -(b * i - c * h) * s, (a * i - c * g) * s,
+          -(a * h - b * g) * s, (b * f - c * e) * s,  -(a * f - c * d) * s, (a * e - b * d) * s};
 }
 
 Vec3 transformNormal(const std::array<double, 9>& n, const Vec3& v) {
@@ -193,7 +204,9 @@ bool callbackReadWholeFile(std::vector<unsigned char>* out, std::string* err, co
   return true;
 }
 
-bool callbackWriteWholeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+bool callbackWriteWholeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) {
+  return false;
+}
 
 // Images are removed from the document before loading; this loader is installed anyway so
 // that no decoder could ever run.
@@ -279,7 +292,8 @@ class GltfReader {
   void warn(const std::string& place, const std::string& message) { diagnostics_.warn(file_, 0, place, message); }
 
   bool hasGlbExtension() const {
-    return file_.size() >= 4 && (file_.compare(file_.size() - 4, 4, ".glb") == 0 || file_.compare(file_.size() - 4, 4, ".GLB") == 0);
+    return file_.size() >= 4 &&
+           (file_.compare(file_.size() - 4, 4, ".glb") == 0 || file_.compare(file_.size() - 4, 4, ".GLB") == 0);
   }
 
   // ---- exact numbers from our own DOM -----------------------------------------------
@@ -365,7 +379,8 @@ class GltfReader {
       const std::string full = joinFolder(folder_, decoded);
       if (auto problem = outsideFolderProblem(folder_, full)) fail(path + "/uri", "'" + text + "' " + *problem);
       struct stat info {};
-      if (::stat(full.c_str(), &info) != 0) failIo(path + "/uri", "cannot open buffer file " + full + ": " + std::strerror(errno));
+      if (::stat(full.c_str(), &info) != 0)
+        failIo(path + "/uri", "cannot open buffer file " + full + ": " + std::strerror(errno));
       if (S_ISDIR(info.st_mode)) fail(path + "/uri", "'" + text + "' names a folder, not a file");
       if (!S_ISREG(info.st_mode)) fail(path + "/uri", "'" + text + "' is not a regular file");
       if (static_cast<uint64_t>(info.st_size) > kMaxFileBytes) {
@@ -409,7 +424,8 @@ class GltfReader {
     bool ok = false;
     if (binary) {
       const std::vector<uint8_t> glb = makeGlb(sanitized, chunks.hasBin ? &chunks.bin : nullptr);
-      ok = loader.LoadBinaryFromMemory(&model_, &error, &warning, glb.data(), static_cast<unsigned int>(glb.size()), "");
+      ok =
+          loader.LoadBinaryFromMemory(&model_, &error, &warning, glb.data(), static_cast<unsigned int>(glb.size()), "");
     } else {
       ok = loader.LoadASCIIFromString(&model_, &error, &warning, sanitized.data(),
                                       static_cast<unsigned int>(sanitized.size()), "");
@@ -454,7 +470,8 @@ class GltfReader {
       if (view.byteLength == 0) fail(path + "/byteLength", "must be at least 1");
       // Absent means tightly packed; a written 0 is outside the spec's range [4, 252].
       if (views[i].contains("byteStride") && view.byteStride == 0) {
-        fail(path + "/byteStride", "is 0 (must be a multiple of 4 in [4, 252]; leave it out for tightly packed elements)");
+        fail(path + "/byteStride",
+             "is 0 (must be a multiple of 4 in [4, 252]; leave it out for tightly packed elements)");
       }
       if (view.byteStride != 0 && (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
         fail(path + "/byteStride", "is " + std::to_string(view.byteStride) + " (must be a multiple of 4 in [4, 252])");
@@ -464,8 +481,7 @@ class GltfReader {
       if (!checkedAdd(view.byteOffset, view.byteLength, end) || end > bufferSize) {
         fail(path + (view.byteOffset > bufferSize ? "/byteOffset" : "/byteLength"),
              "bytes " + std::to_string(view.byteOffset) + " + " + std::to_string(view.byteLength) +
-                                       " lie beyond buffer " + std::to_string(view.buffer) + " (" +
-                                       std::to_string(bufferSize) + " bytes)");
+                 " lie beyond buffer " + std::to_string(view.buffer) + " (" + std::to_string(bufferSize) + " bytes)");
       }
       views_.push_back(view);
     }
@@ -513,8 +529,8 @@ class GltfReader {
     info.count = unsignedProperty(object, "count", path, std::nullopt);
     if (info.count == 0) fail(path + "/count", "must be at least 1");
     if (info.count > kMaxAccessorCount) {
-      fail(path + "/count", "is " + std::to_string(info.count) + ", more than the limit of " +
-                                std::to_string(kMaxAccessorCount));
+      fail(path + "/count",
+           "is " + std::to_string(info.count) + ", more than the limit of " + std::to_string(kMaxAccessorCount));
     }
     const uint64_t elementSize = static_cast<uint64_t>(info.components) * componentSize(info.componentType);
     if (info.bufferView < 0) {
@@ -523,10 +539,10 @@ class GltfReader {
       const uint64_t allowed = kZeroFillFactor * heldBytes_ + kZeroFillSlack;
       uint64_t asked = 0;
       if (!checkedMul(info.count, elementSize, asked) || asked > allowed) {
-        fail(path + "/count", "is " + std::to_string(info.count) + ": an accessor without a bufferView (all zeros) of " +
-                                  std::to_string(asked) + " bytes is more than " + std::to_string(kZeroFillFactor) +
-                                  " times the " + std::to_string(heldBytes_) +
-                                  " bytes the file and its buffers hold, plus 1 MiB");
+        fail(path + "/count", "is " + std::to_string(info.count) +
+                                  ": an accessor without a bufferView (all zeros) of " + std::to_string(asked) +
+                                  " bytes is more than " + std::to_string(kZeroFillFactor) + " times the " +
+                                  std::to_string(heldBytes_) + " bytes the file and its buffers hold, plus 1 MiB");
       }
     }
     if (info.bufferView >= 0) {
@@ -546,8 +562,8 @@ class GltfReader {
       info.sparse = true;
       info.sparseCount = unsignedProperty(*sparse, "count", sparsePath, std::nullopt);
       if (info.sparseCount == 0 || info.sparseCount > info.count) {
-        fail(sparsePath + "/count", "is " + std::to_string(info.sparseCount) + " (must be in [1, " +
-                                        std::to_string(info.count) + "])");
+        fail(sparsePath + "/count",
+             "is " + std::to_string(info.sparseCount) + " (must be in [1, " + std::to_string(info.count) + "])");
       }
       auto indices = sparse->find("indices");
       auto values = sparse->find("values");
@@ -585,7 +601,8 @@ class GltfReader {
         std::memcpy(&v, p, 1);
         return normalized ? std::max(v / 127.0, -1.0) : v;
       }
-      case kComponentUnsignedByte: return normalized ? p[0] / 255.0 : p[0];
+      case kComponentUnsignedByte:
+        return normalized ? p[0] / 255.0 : p[0];
       case kComponentShort: {
         int16_t v;
         std::memcpy(&v, p, 2);
@@ -620,7 +637,8 @@ class GltfReader {
       const uint8_t* base = viewData(info.bufferView) + info.byteOffset;
       for (uint64_t e = 0; e < info.count; ++e) {
         for (int c = 0; c < info.components; ++c) {
-          out[e * info.components + c] = readComponent(base + e * info.stride + c * size, info.componentType, info.normalized);
+          out[e * info.components + c] =
+              readComponent(base + e * info.stride + c * size, info.componentType, info.normalized);
         }
       }
     }
@@ -631,15 +649,18 @@ class GltfReader {
       const uint64_t elementSize = static_cast<uint64_t>(info.components) * size;
       uint64_t previous = 0;
       for (uint64_t s = 0; s < info.sparseCount; ++s) {
-        const uint64_t target = static_cast<uint64_t>(readComponent(indices + s * indexSize, info.sparseIndicesType, false));
+        const uint64_t target =
+            static_cast<uint64_t>(readComponent(indices + s * indexSize, info.sparseIndicesType, false));
         if (target >= info.count || (s > 0 && target <= previous)) {
-          fail(path + "/sparse/indices", "index " + std::to_string(target) + " at position " + std::to_string(s) +
-                                             (target >= info.count ? " is out of range (count " + std::to_string(info.count) + ")"
-                                                                   : " does not increase"));
+          fail(path + "/sparse/indices",
+               "index " + std::to_string(target) + " at position " + std::to_string(s) +
+                   (target >= info.count ? " is out of range (count " + std::to_string(info.count) + ")"
+                                         : " does not increase"));
         }
         previous = target;
         for (int c = 0; c < info.components; ++c) {
-          out[target * info.components + c] = readComponent(values + s * elementSize + c * size, info.componentType, info.normalized);
+          out[target * info.components + c] =
+              readComponent(values + s * elementSize + c * size, info.componentType, info.normalized);
         }
       }
     }
@@ -654,7 +675,9 @@ class GltfReader {
   Matrix localMatrix(size_t nodeIndex) {
     const tinygltf::Node& node = model_.nodes[nodeIndex];
     const std::string path = "/nodes/" + std::to_string(nodeIndex);
-    auto allFinite = [](const std::vector<double>& v) { return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }); };
+    auto allFinite = [](const std::vector<double>& v) {
+      return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
     if (!node.matrix.empty()) {
       if (node.matrix.size() != 16 || !allFinite(node.matrix)) fail(path + "/matrix", "must be 16 finite numbers");
       Matrix m;
@@ -663,7 +686,8 @@ class GltfReader {
     }
     Matrix translation = kIdentity, rotation = kIdentity, scale = kIdentity;
     if (!node.translation.empty()) {
-      if (node.translation.size() != 3 || !allFinite(node.translation)) fail(path + "/translation", "must be 3 finite numbers");
+      if (node.translation.size() != 3 || !allFinite(node.translation))
+        fail(path + "/translation", "must be 3 finite numbers");
       translation[12] = node.translation[0];
       translation[13] = node.translation[1];
       translation[14] = node.translation[2];
@@ -674,10 +698,22 @@ class GltfReader {
       const double len = std::sqrt(x * x + y * y + z * z + w * w);
       if (!(len > 0.0)) fail(path + "/rotation", "is not a unit quaternion (length 0)");
       x /= len, y /= len, z /= len, w /= len;
-      rotation = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
-                  2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
-                  2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
-                  0,                       0,                       0,                       1};
+      rotation = {1 - 2 * (y * y + z * z),
+                  2 * (x * y + z * w),
+                  2 * (x * z - y * w),
+                  0,
+                  2 * (x * y - z * w),
+                  1 - 2 * (x * x + z * z),
+                  2 * (y * z + x * w),
+                  0,
+                  2 * (x * z + y * w),
+                  2 * (y * z - x * w),
+                  1 - 2 * (x * x + y * y),
+                  0,
+                  0,
+                  0,
+                  0,
+                  1};
     }
     if (!node.scale.empty()) {
       if (node.scale.size() != 3 || !allFinite(node.scale)) fail(path + "/scale", "must be 3 finite numbers");
@@ -738,8 +774,9 @@ class GltfReader {
       for (size_t c = node.children.size(); c-- > 0;) {
         const int child = node.children[c];
         if (child < 0 || static_cast<size_t>(child) >= model_.nodes.size()) {
-          fail("/nodes/" + std::to_string(n) + "/children/" + std::to_string(c),
-               "node " + std::to_string(child) + " is out of range (" + std::to_string(model_.nodes.size()) + " nodes)");
+          fail(
+              "/nodes/" + std::to_string(n) + "/children/" + std::to_string(c),
+              "node " + std::to_string(child) + " is out of range (" + std::to_string(model_.nodes.size()) + " nodes)");
         }
         stack.push_back(Visit{static_cast<size_t>(child), visit.world, visit.path});
       }
@@ -770,8 +807,9 @@ class GltfReader {
       std::vector<std::pair<std::string, std::string>> keyValues = entityKeyValues(raw, visit.node);
       if (node.mesh >= 0) {
         if (static_cast<size_t>(node.mesh) >= model_.meshes.size()) {
-          fail("/nodes/" + std::to_string(visit.node) + "/mesh",
-               "mesh " + std::to_string(node.mesh) + " is out of range (" + std::to_string(model_.meshes.size()) + " meshes)");
+          fail("/nodes/" + std::to_string(visit.node) + "/mesh", "mesh " + std::to_string(node.mesh) +
+                                                                     " is out of range (" +
+                                                                     std::to_string(model_.meshes.size()) + " meshes)");
         }
         Brush brush;
         brush.name = uniqueName(visit, meshNames);
@@ -820,7 +858,8 @@ class GltfReader {
         text = value.get<std::string>();
       } else if (value.is_number()) {
         text = formatJsonNumber(value);
-      } else if (value.is_array() && std::all_of(value.begin(), value.end(), [](const Json& v) { return v.is_number(); })) {
+      } else if (value.is_array() &&
+                 std::all_of(value.begin(), value.end(), [](const Json& v) { return v.is_number(); })) {
         for (const Json& v : value) text += (text.empty() ? "" : " ") + formatJsonNumber(v);
       } else {
         text = value.dump();
@@ -851,13 +890,16 @@ class GltfReader {
     }
     const AccessorInfo& info = accessors_[it->second];
     if (info.type != expectedType) {
-      fail(place, "accessor " + std::to_string(it->second) + " is " + info.type + ", " + name + " needs " + expectedType);
+      fail(place,
+           "accessor " + std::to_string(it->second) + " is " + info.type + ", " + name + " needs " + expectedType);
     }
     // The glTF spec (and KHR_mesh_quantization) never allows 32-bit integers for vertex
     // attributes: floats (5126), or bytes and shorts (5120-5123).
     if (info.componentType == kComponentUnsignedInt) {
-      fail(place, "accessor " + std::to_string(it->second) + " has componentType 5125 (unsigned int), which glTF "
-                  "does not allow for " + name + " (5126 float, or 5120-5123 with KHR_mesh_quantization)");
+      fail(place, "accessor " + std::to_string(it->second) +
+                      " has componentType 5125 (unsigned int), which glTF "
+                      "does not allow for " +
+                      name + " (5126 float, or 5120-5123 with KHR_mesh_quantization)");
     }
     return it->second;
   }
@@ -926,8 +968,8 @@ class GltfReader {
     }
     const int view = extension.Get("bufferView").GetNumberAsInt();
     if (view < 0 || static_cast<size_t>(view) >= views_.size()) {
-      fail(place + "/bufferView", "index " + std::to_string(view) + " is out of range (" + std::to_string(views_.size()) +
-                                      " bufferViews)");
+      fail(place + "/bufferView",
+           "index " + std::to_string(view) + " is out of range (" + std::to_string(views_.size()) + " bufferViews)");
     }
     const tinygltf::Value& attributes = extension.Get("attributes");
     if (!attributes.IsObject()) fail(place + "/attributes", "is required and must be an object");
@@ -952,7 +994,8 @@ class GltfReader {
     data.uvs = std::move(decoded.uvs);
     data.indexed = true;
     data.indices.reserve(decoded.triangles.size() * 3);
-    for (const auto& triangle : decoded.triangles) data.indices.insert(data.indices.end(), triangle.begin(), triangle.end());
+    for (const auto& triangle : decoded.triangles)
+      data.indices.insert(data.indices.end(), triangle.begin(), triangle.end());
     return data;
   }
 
@@ -1005,8 +1048,9 @@ class GltfReader {
         material = map_.internMaterial(name.empty() ? "material_" + std::to_string(primitive.material) : name);
       }
       auto draco = primitive.extensions.find("KHR_draco_mesh_compression");
-      const PrimitiveData data = draco != primitive.extensions.end() ? readDracoPrimitive(primitive, draco->second, path)
-                                                                     : readPlainPrimitive(primitive, indicesAccessor(meshIndex, p, path), path);
+      const PrimitiveData data = draco != primitive.extensions.end()
+                                     ? readDracoPrimitive(primitive, draco->second, path)
+                                     : readPlainPrimitive(primitive, indicesAccessor(meshIndex, p, path), path);
       const uint32_t attributes = (data.normals.empty() ? 0u : kHasNormal) | (data.uvs.empty() ? 0u : kHasUv);
       for (const std::array<uint32_t, 3>& t : triangles(data, mode, path)) {
         Face face;

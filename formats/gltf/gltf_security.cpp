@@ -15,9 +15,12 @@ size_t jsonNestingDepth(std::string_view text) {
   bool inString = false, escaped = false;
   for (char c : text) {
     if (inString) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') inString = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        inString = false;
       continue;
     }
     if (c == '"') {
@@ -108,8 +111,8 @@ FileRead readRegularFile(const std::string& path, uint64_t maxBytes) {
     return result;
   }
   if (static_cast<uint64_t>(info.st_size) > maxBytes) {
-    result.problem = "is " + std::to_string(info.st_size) + " bytes, more than the limit of " +
-                     std::to_string(maxBytes);
+    result.problem =
+        "is " + std::to_string(info.st_size) + " bytes, more than the limit of " + std::to_string(maxBytes);
     return result;
   }
   std::FILE* file = std::fopen(path.c_str(), "rb");
@@ -140,9 +143,9 @@ uint32_t readLe32(const uint8_t* p) {
 void appendLe32(std::vector<uint8_t>& out, uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(v >> (8 * i)));
 }
-constexpr uint32_t kGlbMagic = 0x46546C67u;  // "glTF"
-constexpr uint32_t kChunkJson = 0x4E4F534Au; // "JSON"
-constexpr uint32_t kChunkBin = 0x004E4942u;  // "BIN\0"
+constexpr uint32_t kGlbMagic = 0x46546C67u;   // "glTF"
+constexpr uint32_t kChunkJson = 0x4E4F534Au;  // "JSON"
+constexpr uint32_t kChunkBin = 0x004E4942u;   // "BIN\0"
 }  // namespace
 
 std::optional<std::string> splitGlb(std::span<const uint8_t> bytes, GlbChunks& chunks) {

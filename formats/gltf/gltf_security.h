@@ -42,8 +42,8 @@ std::optional<std::string> outsideFolderProblem(const std::string& folder, const
 // file, too large, unreadable).
 struct FileRead {
   std::vector<uint8_t> bytes;
-  std::string problem;  // empty on success
-  bool ioError = false; // the problem is the system's (open/read failed), not the input's
+  std::string problem;   // empty on success
+  bool ioError = false;  // the problem is the system's (open/read failed), not the input's
 };
 FileRead readRegularFile(const std::string& path, uint64_t maxBytes);
 

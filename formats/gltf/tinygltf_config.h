@@ -9,5 +9,8 @@
 #define TINYGLTF_NO_EXTERNAL_IMAGE
 #define TINYGLTF_NO_FS
 #define TINYGLTF_NO_INCLUDE_JSON
+// nlohmann/json first: tinygltf uses it without including it (TINYGLTF_NO_INCLUDE_JSON).
 #include <nlohmann/json.hpp>
+// clang-format off
 #include <tiny_gltf.h>
+// clang-format on

@@ -1,8 +1,8 @@
 #include "obj/obj_reader.h"
 
 #include <charconv>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
 #include "io/file_io.h"
@@ -51,8 +51,9 @@ class ObjParser {
     map_.inputFiles.push_back(file_);
     if (isBlank(text_)) {
       throwInputError(file_, 0, "",
-                      text_.empty() ? "the file is empty (expected OBJ text with 'v' and 'f' statements)"
-                                    : "the file holds only white space (expected OBJ text with 'v' and 'f' statements)");
+                      text_.empty()
+                          ? "the file is empty (expected OBJ text with 'v' and 'f' statements)"
+                          : "the file holds only white space (expected OBJ text with 'v' and 'f' statements)");
     }
     objectsDefineBrushes_ = hasObjectStatement();
     size_t position = 0;
@@ -112,7 +113,8 @@ class ObjParser {
   void parseVector(std::string_view rest, int required, int allowed, const char* what, double* out) {
     int count = 0;
     for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
-      if (count >= allowed) fail(std::string("too many numbers in ") + what + " (at most " + std::to_string(allowed) + ")");
+      if (count >= allowed)
+        fail(std::string("too many numbers in ") + what + " (at most " + std::to_string(allowed) + ")");
       out[count++] = parseNumber(token, what);
     }
     if (count < required) {
@@ -178,7 +180,8 @@ class ObjParser {
         }
         if (slash2 != std::string_view::npos) {
           const std::string_view normalPart = tail.substr(slash2 + 1);
-          if (normalPart.find('/') != std::string_view::npos) fail("face vertex \"" + printable(token) + "\" has too many '/'");
+          if (normalPart.find('/') != std::string_view::npos)
+            fail("face vertex \"" + printable(token) + "\" has too many '/'");
           if (!normalPart.empty()) {
             vertex.normal = normals_[resolveIndex(normalPart, normals_.size(), "normal")];
             hasNormal = true;

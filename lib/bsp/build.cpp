@@ -88,9 +88,8 @@ struct Shared {
   // A node kept `kept` of its `received` polygons and passed `passed` to its children.
   void noteNode(size_t received, size_t kept, size_t passed) {
     const uint64_t nowPlaced = placed.fetch_add(kept, std::memory_order_relaxed) + kept;
-    const int64_t nowWaiting =
-        waiting.fetch_add(int64_t(passed) - int64_t(received), std::memory_order_relaxed) + int64_t(passed) -
-        int64_t(received);
+    const int64_t nowWaiting = waiting.fetch_add(int64_t(passed) - int64_t(received), std::memory_order_relaxed) +
+                               int64_t(passed) - int64_t(received);
     if (progress && (nodes.fetch_add(1, std::memory_order_relaxed) % 1024) == 0) {
       (*progress)(nowPlaced, nowPlaced + uint64_t(std::max<int64_t>(nowWaiting, 0)));
     }
@@ -157,16 +156,24 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
         }
         break;
       }
-      case Classification::Back: back.push_back(polygon); break;
-      case Classification::Front: front.push_back(polygon); break;
+      case Classification::Back:
+        back.push_back(polygon);
+        break;
+      case Classification::Front:
+        front.push_back(polygon);
+        break;
       case Classification::Spanning: {
         ++counters.splits;
         const SplitResult parts = splitPolygon(polygon.vertices, plane, epsilon, &shared.planes[polygon.plane]);
         VertexArena& arena = shared.arenas.local();
-        if (!parts.back.empty()) back.push_back(makeNodePolygon(arena.store(parts.back), polygon.plane, polygon.source));
-        else ++counters.droppedSlivers;
-        if (!parts.front.empty()) front.push_back(makeNodePolygon(arena.store(parts.front), polygon.plane, polygon.source));
-        else ++counters.droppedSlivers;
+        if (!parts.back.empty())
+          back.push_back(makeNodePolygon(arena.store(parts.back), polygon.plane, polygon.source));
+        else
+          ++counters.droppedSlivers;
+        if (!parts.front.empty())
+          front.push_back(makeNodePolygon(arena.store(parts.front), polygon.plane, polygon.source));
+        else
+          ++counters.droppedSlivers;
         for (const std::vector<Vertex>& part : parts.moreBack) {
           back.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
         }
@@ -369,8 +376,8 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     // unless the application raised it): the library leaves that process-wide limit to the
     // application (bspc raises it for --threads above the core count). The output is the
     // same for every thread count.
-    const unsigned allowed = static_cast<unsigned>(
-        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const unsigned allowed =
+        static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
     splice(rootPiece, tree);

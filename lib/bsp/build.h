@@ -32,8 +32,8 @@ struct BuildOptions {
 };
 
 struct BuildReport {
-  uint32_t splits = 0;          // split operations performed
-  uint32_t droppedSlivers = 0;  // split parts with no area left, dropped
+  uint32_t splits = 0;              // split operations performed
+  uint32_t droppedSlivers = 0;      // split parts with no area left, dropped
   uint32_t reclassifiedSplits = 0;  // splits decided by projected distances (nearly parallel planes)
   uint32_t maxDepth = 0;
 };

@@ -42,8 +42,8 @@ bool isAxialPlane(const Plane& plane) {
   return zeros == 2;
 }
 
-double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
-                  double epsilon, const SplitWeights& weights, double cutoff) {
+double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes, double epsilon,
+                  const SplitWeights& weights, double cutoff) {
   const Plane& plane = planes[planeId];
   const bool axial = isAxialPlane(plane);
   const double axialTerm = axial ? weights.axial : 0.0;
@@ -61,10 +61,18 @@ double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const
         continue;
       }
       switch (classifyNodePolygon(polygon, plane, epsilon)) {
-        case Classification::Back: ++back; break;
-        case Classification::Front: ++front; break;
-        case Classification::Spanning: ++spanning; break;
-        case Classification::Coincident: ++coincident; break;
+        case Classification::Back:
+          ++back;
+          break;
+        case Classification::Front:
+          ++front;
+          break;
+        case Classification::Spanning:
+          ++spanning;
+          break;
+        case Classification::Coincident:
+          ++coincident;
+          break;
       }
     }
     if (mayExit && i < count) {

@@ -78,8 +78,8 @@ inline double splitScore(const SplitCounts& c, bool axial, const SplitWeights& w
 
 // Scores one plane at a node. Returns the score, or +infinity as soon as the score is known
 // to be at least `cutoff` (pass +infinity to always get the full score).
-double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
-                  double epsilon, const SplitWeights& weights, double cutoff);
+double scorePlane(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes, double epsilon,
+                  const SplitWeights& weights, double cutoff);
 
 struct ChooserInput {
   std::span<const NodePolygon> polygons;  // the node's polygons, never empty

@@ -230,15 +230,15 @@ ConvexPartition partitionConvex(std::span<const Vertex> outline, const Vec3& nor
     const size_t iaP = positionIn(P, a), ibP = positionIn(P, b);
     const size_t iaQ = positionIn(Q, a), ibQ = positionIn(Q, b);
     if (P[(iaP + 1) % P.size()] != b || Q[(ibQ + 1) % Q.size()] != a) continue;  // not a shared edge
-    const uint32_t x = P[(iaP + P.size() - 1) % P.size()];  // before a in P
-    const uint32_t y = P[(ibP + 1) % P.size()];             // after b in P
-    const uint32_t w = Q[(iaQ + 1) % Q.size()];             // after a in Q
-    const uint32_t u = Q[(ibQ + Q.size() - 1) % Q.size()];  // before b in Q
+    const uint32_t x = P[(iaP + P.size() - 1) % P.size()];                       // before a in P
+    const uint32_t y = P[(ibP + 1) % P.size()];                                  // after b in P
+    const uint32_t w = Q[(iaQ + 1) % Q.size()];                                  // after a in Q
+    const uint32_t u = Q[(ibQ + Q.size() - 1) % Q.size()];                       // before b in Q
     if (!convexCorner(p[x], p[a], p[w], epsilon) || !convexCorner(p[u], p[b], p[y], epsilon)) continue;
     // The merged ring: P from b round to a, then Q from after a round to before b.
     std::vector<uint32_t> merged;
     merged.reserve(P.size() + Q.size() - 2);
-    for (size_t k = 0; k < P.size(); ++k) merged.push_back(P[(ibP + k) % P.size()]);  // b ... a
+    for (size_t k = 0; k < P.size(); ++k) merged.push_back(P[(ibP + k) % P.size()]);      // b ... a
     for (size_t k = 1; k + 1 < Q.size(); ++k) merged.push_back(Q[(iaQ + k) % Q.size()]);  // w ... u
     if (requirePlanar && !isPlanar(outline, merged, epsilon)) continue;
     pieces[first] = std::move(merged);

@@ -22,7 +22,6 @@ std::string faceLabel(const Brush& brush, size_t faceIndex) {
   return "brush \"" + brush.name + "\" face " + std::to_string(faceIndex + 1);
 }
 
-
 std::string point(const Vec3& p) {
   std::string out = "(";
   out += formatNumber(p.x);
@@ -43,8 +42,10 @@ std::vector<Vertex> weldNearDuplicates(const std::vector<Vertex>& vertices, doub
   std::vector<Vertex> out;
   out.reserve(vertices.size());
   for (const Vertex& v : vertices) {
-    if (out.empty() || length(out.back().position - v.position) > epsilon) out.push_back(v);
-    else ++merged;
+    if (out.empty() || length(out.back().position - v.position) > epsilon)
+      out.push_back(v);
+    else
+      ++merged;
   }
   while (out.size() > 1 && length(out.front().position - out.back().position) <= epsilon) {
     out.pop_back();
@@ -66,7 +67,7 @@ double distanceFromLine(const Vec3& a, const Vec3& b, const Vec3& c) {
 // corners and zero-width spikes, which bound no area. Repeats with duplicate welding until
 // nothing changes.
 std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double epsilon, uint32_t& removed,
-                                         uint32_t& merged) {
+                                          uint32_t& merged) {
   // Nearly every face has no such corner: then the first pass below would remove nothing and
   // the welding give the same list back, so it is returned as it is.
   const size_t count = vertices.size();
@@ -171,10 +172,9 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
                "scale the map down); dropped");
           continue;
         }
-        warn(weldedCount < 3 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") +
-                                     " (needs 3); dropped"
-                               : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) +
-                                     "); dropped");
+        warn(weldedCount < 3
+                 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") + " (needs 3); dropped"
+                 : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) + "); dropped");
         continue;
       }
       if (merged > 0) {
@@ -214,7 +214,8 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
         } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
           // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
           warn("face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
-               formatNumber(0.5 * epsilon) + ") and, seen along its best-fit normal, its outline crosses itself; dropped");
+               formatNumber(0.5 * epsilon) +
+               ") and, seen along its best-fit normal, its outline crosses itself; dropped");
         } else {
           warn(partition.status == PartitionStatus::SelfIntersecting
                    ? "face outline crosses or touches itself (seen along its normal); dropped"
@@ -238,7 +239,8 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
       }
       warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
                   : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
-                        formatNumber(0.5 * epsilon) + "); split into " + plural(kept, "planar convex piece", "planar convex pieces"));
+                        formatNumber(0.5 * epsilon) + "); split into " +
+                        plural(kept, "planar convex piece", "planar convex pieces"));
     }
 
     // 4. The brush should be a closed solid; an open one still compiles (with a warning).
@@ -254,13 +256,13 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
       }
       if (topology.rejectedFaces > 0) {
         const uint32_t f = outlineFace[topology.firstRejectedFace];
-        diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
-                         "brush surface is not a manifold: face " + std::to_string(f + 1) +
-                             (topology.rejectedFaces > 1
-                                  ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
-                                  : std::string()) +
-                             " would share an edge with two other faces, run an edge the same way as its "
-                             "neighbour (inconsistent winding) or meet the surface at a lone vertex");
+        diagnostics.warn(
+            map.sourceFile, brush.faces[f].line, place,
+            "brush surface is not a manifold: face " + std::to_string(f + 1) +
+                (topology.rejectedFaces > 1 ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
+                                            : std::string()) +
+                " would share an edge with two other faces, run an edge the same way as its "
+                "neighbour (inconsistent winding) or meet the surface at a lone vertex");
       }
     }
     record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;

@@ -29,7 +29,7 @@ std::vector<uint32_t> drawOrder(const Tree& tree, const Vec3& eye, DrawOrder ord
 // branch, and both read memory front to back.
 struct DrawNode {
   Plane plane;
-  uint32_t back = 0;   // child index, or the node count for none
+  uint32_t back = 0;  // child index, or the node count for none
   uint32_t front = 0;
   uint32_t backTotal = 0;   // fragments in the back subtree
   uint32_t frontTotal = 0;  // fragments in the front subtree

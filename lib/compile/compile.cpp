@@ -79,7 +79,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   Map map = runStage(context, Stage::Merge, [&] {
     return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
   });
-  out.entities = runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
+  out.entities =
+      runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
   PreparedInput prepared = runStage(context, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
   releaseFaces(map);
   out.inputFaces = prepared.inputFaces, out.droppedFaces = prepared.droppedFaces,
@@ -89,7 +90,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   });
   out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
   out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
-  out.seal = runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
+  out.seal =
+      runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
   if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
   out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
   return out;

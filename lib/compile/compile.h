@@ -26,8 +26,8 @@
 #include "entity/entity_model.h"
 #include "entity/manifest.h"
 #include "gbsp/gbsp_format.h"
-#include "model/map.h"
 #include "mesh/merge_coplanar.h"
+#include "model/map.h"
 #include "portals/portals.h"
 #include "space/leaves.h"
 #include "verify/verify.h"
@@ -58,7 +58,7 @@ struct CompileOutput {
   BuildReport build;
   LeafContentsReport leaves;
   PortalGraph portals;
-  SealCheck seal;  // seal.leak.leaked: the level is open to the void (the caller decides)
+  SealCheck seal;                      // seal.leak.leaked: the level is open to the void (the caller decides)
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 

@@ -4,15 +4,24 @@ namespace gbsp {
 
 std::string_view stageName(Stage stage) {
   switch (stage) {
-    case Stage::Merge: return "merging triangles";
-    case Stage::Entities: return "compiling entities";
-    case Stage::Prepare: return "preparing faces";
-    case Stage::Build: return "building tree";
-    case Stage::Leaves: return "assigning leaf contents";
-    case Stage::Portals: return "cutting portals";
-    case Stage::Seal: return "checking for leaks";
-    case Stage::Verify: return "verifying";
-    case Stage::Lumps: return "encoding lumps";
+    case Stage::Merge:
+      return "merging triangles";
+    case Stage::Entities:
+      return "compiling entities";
+    case Stage::Prepare:
+      return "preparing faces";
+    case Stage::Build:
+      return "building tree";
+    case Stage::Leaves:
+      return "assigning leaf contents";
+    case Stage::Portals:
+      return "cutting portals";
+    case Stage::Seal:
+      return "checking for leaks";
+    case Stage::Verify:
+      return "verifying";
+    case Stage::Lumps:
+      return "encoding lumps";
   }
   return "working";
 }

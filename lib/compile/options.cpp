@@ -20,11 +20,9 @@ const CompileOptionSpec kSpecs[] = {
      "cost of the difference between the polygons behind and in front of a candidate plane; higher gives a "
      "shallower tree",
      "GBSP_BALANCE_WEIGHT"},
-    {"coplanar-weight", &CompileOptions::coplanarWeight,
-     "reward for each polygon lying on a candidate plane"},
+    {"coplanar-weight", &CompileOptions::coplanarWeight, "reward for each polygon lying on a candidate plane"},
     {"axial-bonus", &CompileOptions::axialBonus, "reward for a candidate plane perpendicular to an axis"},
-    {"candidates", &CompileOptions::candidates, "sampled chooser: planes scored at a large node", {}, true, 1.0,
-     1e6},
+    {"candidates", &CompileOptions::candidates, "sampled chooser: planes scored at a large node", {}, true, 1.0, 1e6},
     {"exhaustive-below", &CompileOptions::exhaustiveBelow,
      "sampled chooser: nodes with at most this many distinct planes score all of them"},
     {"exhaustive-work", &CompileOptions::exhaustiveWork,
@@ -32,28 +30,47 @@ const CompileOptionSpec kSpecs[] = {
      "(0: never)"},
     {"score-sample", &CompileOptions::scoreSample,
      "sampled chooser: nodes with more polygons score candidates against this many of them (0: all)"},
-    {"no-merge", &CompileOptions::merge,
+    {"no-merge",
+     &CompileOptions::merge,
      "keep input triangles as they are instead of merging the coplanar neighbours of a brush into polygons",
-     {}, true, 0.0, 0.0, {}, true},
-    {"threads", &CompileOptions::threads, "worker threads (0: all cores); the output never depends on it", {},
-     false, 0.0, 1024.0},
-    {"verify", &CompileOptions::verify,
+     {},
+     true,
+     0.0,
+     0.0,
+     {},
+     true},
+    {"threads",
+     &CompileOptions::threads,
+     "worker threads (0: all cores); the output never depends on it",
+     {},
+     false,
+     0.0,
+     1024.0},
+    {"verify",
+     &CompileOptions::verify,
      "check the tree with the exact oracle before writing (docs/verify.md); a violation gives exit 4 and "
      "nothing is written",
-     {}, false},
-    {"no-map-entities", &CompileOptions::mapEntities,
-     "leave out the entities of the geometry source (glTF node extras, OBJ entity comments)", {}, false, 0.0,
-     0.0, {}, true},
-    {"allow-unknown-classes", &CompileOptions::allowUnknownClasses,
-     "accept entity classnames that no declared plugin class provides", {}, false},
+     {},
+     false},
+    {"no-map-entities",
+     &CompileOptions::mapEntities,
+     "leave out the entities of the geometry source (glTF node extras, OBJ entity comments)",
+     {},
+     false,
+     0.0,
+     0.0,
+     {},
+     true},
+    {"allow-unknown-classes",
+     &CompileOptions::allowUnknownClasses,
+     "accept entity classnames that no declared plugin class provides",
+     {},
+     false},
 };
-
 
 }  // namespace
 
-std::span<const CompileOptionSpec> compileOptionSpecs() {
-  return kSpecs;
-}
+std::span<const CompileOptionSpec> compileOptionSpecs() { return kSpecs; }
 
 std::string formatOptionValue(const CompileOptions& options, const CompileOptionSpec& spec) {
   return std::visit(

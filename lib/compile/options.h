@@ -32,8 +32,8 @@ struct CompileOptions {
   // Execution (never changes the output).
   uint32_t threads = 0;  // 0: all cores
   // Stages.
-  bool verify = false;         // run the exact oracle on the tree (lib/verify)
-  bool mapEntities = true;     // the geometry source's entities join the manifest's
+  bool verify = false;      // run the exact oracle on the tree (lib/verify)
+  bool mapEntities = true;  // the geometry source's entities join the manifest's
   bool allowUnknownClasses = false;
   // A chooser object to use instead of the one `chooser` names (a program's own, a test's);
   // not an option users set, so not in the table.
@@ -49,7 +49,7 @@ struct CompileOptionSpec {
                              uint64_t CompileOptions::*, std::string CompileOptions::*>;
   std::string_view name;  // the long option, without dashes ("split-weight")
   Field field;
-  std::string_view help;  // for users, without the default (the table adds it)
+  std::string_view help;              // for users, without the default (the table adds it)
   std::string_view environment = {};  // an environment variable that may set it, or empty
   // Whether the provenance lump records it: the options that shape the tree do.
   bool inProvenance = true;

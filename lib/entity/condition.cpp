@@ -115,8 +115,8 @@ class ConditionParser {
   // does not fit the evaluator's stack and stops at that operand.
   bool emit(uint32_t word) {
     if (code_.size() >= kMaxConditionLength) {
-      error_ = {tokenColumn_, "the condition has more than " + std::to_string(kMaxConditionLength) +
-                                  " operations (the limit)"};
+      error_ = {tokenColumn_,
+                "the condition has more than " + std::to_string(kMaxConditionLength) + " operations (the limit)"};
       return false;
     }
     const Op op = opcodeOf(word);

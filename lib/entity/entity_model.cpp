@@ -28,8 +28,8 @@ uint32_t StateMachine::findState(std::string_view stateName) const {
 
 std::span<const Transition> StateMachine::rowsOf(uint32_t state) const {
   // Rows are sorted by state: two binary searches (a machine of 50,000 states stays fast).
-  const auto begin = std::partition_point(transitions.begin(), transitions.end(),
-                                          [&](const Transition& t) { return t.from < state; });
+  const auto begin =
+      std::partition_point(transitions.begin(), transitions.end(), [&](const Transition& t) { return t.from < state; });
   const auto end = std::partition_point(begin, transitions.end(), [&](const Transition& t) { return t.from == state; });
   const size_t first = size_t(begin - transitions.begin());
   const size_t last = size_t(end - transitions.begin());

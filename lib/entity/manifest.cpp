@@ -247,7 +247,8 @@ class ManifestReader {
     }
     if (!root.is_object())
       fail("", std::string("expected an object (or an array of entities), found ") + typeName(root));
-    checkMembers(root, "", {"$schema", "schema_version", "version", "messages", "plugins", "state_machines", "entities"});
+    checkMembers(root, "",
+                 {"$schema", "schema_version", "version", "messages", "plugins", "state_machines", "entities"});
     // `schema_version`, as in every JSON document of gbsp; `version` is its older spelling,
     // still read.
     if (root.contains("schema_version") && root.contains("version")) {
@@ -258,8 +259,8 @@ class ManifestReader {
       const std::string where = std::string("/") + key;
       const int64_t version = integer(root[key], where);
       if (version != kManifestVersion) {
-        fail(where, "manifest version " + std::to_string(version) +
-                        " is out of range (this compiler reads version " + std::to_string(kManifestVersion) + ")");
+        fail(where, "manifest version " + std::to_string(version) + " is out of range (this compiler reads version " +
+                        std::to_string(kManifestVersion) + ")");
       }
     }
     if (root.contains("messages")) readMessages(array(root["messages"], "/messages"), lump);
@@ -364,7 +365,8 @@ class ManifestReader {
       }
       message.id = static_cast<int32_t>(id);
       if (auto [it, added] = names.try_emplace(message.name, path); !added) {
-        fail(path + "/name", "duplicate message name " + quote(message.name) + " (first declared at " + it->second + ")");
+        fail(path + "/name",
+             "duplicate message name " + quote(message.name) + " (first declared at " + it->second + ")");
       }
       if (auto [it, added] = ids.try_emplace(id, path); !added) {
         fail(path + "/id", "duplicate message id " + std::to_string(id) + " (first used at " + it->second + ")");
@@ -399,7 +401,8 @@ class ManifestReader {
           if (descriptor.superClass == kNone) {
             std::vector<std::string> known;
             for (uint32_t s = 1; s <= kSuperClassCount; ++s) known.emplace_back(superClassName(s));
-            fail(cpath + "/super_class", "unknown super class " + quote(super) + " (expected one of: " + join(known) + ")");
+            fail(cpath + "/super_class",
+                 "unknown super class " + quote(super) + " (expected one of: " + join(known) + ")");
           }
         }
         descriptor.title = optionalString(c, "title", cpath);
@@ -479,8 +482,8 @@ class ManifestReader {
     StateMachine machine = readStateMachine(value, path, lump);
     for (size_t i = 0; i < lump.stateMachines.size(); ++i) {
       if (lump.stateMachines[i].name == machine.name) {
-        fail(path + "/name",
-             "duplicate state machine name " + quote(machine.name) + " (first defined at " + origins.stateMachines[i] + ")");
+        fail(path + "/name", "duplicate state machine name " + quote(machine.name) + " (first defined at " +
+                                 origins.stateMachines[i] + ")");
       }
     }
     lump.stateMachines.push_back(std::move(machine));
@@ -595,8 +598,8 @@ class ManifestReader {
         handler.action = internAction(machine, hj, "action", hpath);
         if (hj.contains("to")) handler.next = findState(name(hj["to"], hpath + "/to"), hpath + "/to");
         if (auto [it, added] = handled.try_emplace(message->id, hpath); !added) {
-          fail(hpath + "/message",
-               "state " + quote(machine.states[i].name) + " already handles message " + quote(messageName) + " at " + it->second);
+          fail(hpath + "/message", "state " + quote(machine.states[i].name) + " already handles message " +
+                                       quote(messageName) + " at " + it->second);
         }
         machine.states[i].handlers.push_back(handler);
       }
@@ -604,7 +607,7 @@ class ManifestReader {
 
     // The state transition table.
     std::vector<std::string> rowPaths;
-    std::unordered_map<std::string, uint32_t> conditionIndex;  // machine.conditions by name
+    std::unordered_map<std::string, uint32_t> conditionIndex;                     // machine.conditions by name
     std::map<std::pair<uint32_t, std::vector<uint32_t>>, size_t> rowOfCondition;  // (from, code) -> row
     if (f.contains("transitions")) {
       const Json& rows = array(f["transitions"], path + "/transitions");
@@ -625,7 +628,8 @@ class ManifestReader {
                "column " + std::to_string(error.column) + ": " + error.message + " in \"" + quoted + "\"");
         }
         // Two rows of one state with the same condition: the second could never fire.
-        if (auto [it, added] = rowOfCondition.try_emplace({transition.from, transition.code}, machine.transitions.size());
+        if (auto [it, added] =
+                rowOfCondition.try_emplace({transition.from, transition.code}, machine.transitions.size());
             !added) {
           const size_t earlier = it->second;
           const Transition& other = machine.transitions[earlier];
@@ -677,8 +681,8 @@ class ManifestReader {
       if (!reached[s]) {
         diagnostics_.warn(file_, 0, spath,
                           "state " + quote(state.name) + " of state machine " + quote(machine.name) +
-                              " cannot be reached from the initial state " + quote(machine.states[machine.initial].name) +
-                              "");
+                              " cannot be reached from the initial state " +
+                              quote(machine.states[machine.initial].name) + "");
       }
       const bool wayOut =
           std::any_of(next[s].begin(), next[s].end(), [&](uint32_t t) { return t != s; }) || globalMoves;
@@ -755,7 +759,8 @@ std::string describeDifference(const PluginDescriptor& declared, const PluginDes
     if (a.className != b.className)
       return "class " + std::to_string(i) + " is " + quote(a.className) + " vs " + quote(b.className);
     if (a.version != b.version) {
-      return "class " + quote(a.className) + " version " + std::to_string(a.version) + " vs " + std::to_string(b.version);
+      return "class " + quote(a.className) + " version " + std::to_string(a.version) + " vs " +
+             std::to_string(b.version);
     }
     if (a != b) return "class " + quote(a.className) + " differs (super class, title or description)";
   }
@@ -866,8 +871,8 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
       if (lump.plugins[i].library.empty() || lump.plugins[i].library != loaded.descriptor.library) continue;
       if (lump.plugins[i] != loaded.descriptor) {
         throwInputError(origins.plugins[i].first, 0, origins.plugins[i].second,
-                        "the declared plugin " + quote(lump.plugins[i].library) + " differs from " + loaded.path + ": " +
-                            describeDifference(lump.plugins[i], loaded.descriptor));
+                        "the declared plugin " + quote(lump.plugins[i].library) + " differs from " + loaded.path +
+                            ": " + describeDifference(lump.plugins[i], loaded.descriptor));
       }
       declared = true;
     }

@@ -32,8 +32,9 @@ void requirePluginFile(const std::string& path) {
     throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "", "no such plugin file"});
   }
   if (!S_ISREG(info.st_mode)) {
-    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "",
-                                          "is " + fileKindName(info.st_mode) + ", not a plugin file (a shared library)"});
+    throw Error(ErrorKind::Io,
+                Diagnostic{Severity::Error, path, 0, "",
+                           "is " + fileKindName(info.st_mode) + ", not a plugin file (a shared library)"});
   }
 }
 
@@ -62,8 +63,9 @@ void* openLibrary(const std::string& path, const GbspPluginInfo*& info) {
   const unsigned symbolType = found ? ELF64_ST_TYPE(entrySymbol->st_info) : unsigned(STT_FUNC);
   if (symbolType != STT_FUNC && symbolType != STT_GNU_IFUNC) {
     ::dlclose(handle);
-    throwInputError(path, 0, "", std::string("not a gbsp plugin: '") + GBSP_PLUGIN_ENTRY_NAME +
-                                     "' is a data symbol, not a function");
+    throwInputError(
+        path, 0, "",
+        std::string("not a gbsp plugin: '") + GBSP_PLUGIN_ENTRY_NAME + "' is a data symbol, not a function");
   }
   GbspPluginEntry entry = nullptr;
   static_assert(sizeof entry == sizeof symbol);

@@ -1,5 +1,5 @@
-// .gbsp version 3 encoder and validating decoder (which also reads versions 1 and 2). The on-disk records are written and read
-// field by field in little-endian order here and nowhere else.
+// .gbsp version 3 encoder and validating decoder (which also reads versions 1 and 2). The on-disk records are written
+// and read field by field in little-endian order here and nowhere else.
 #include "gbsp/gbsp_format.h"
 
 #include <algorithm>
@@ -185,21 +185,36 @@ struct StringTable {
 
 const char* lumpName(uint32_t type) {
   switch (static_cast<LumpType>(type)) {
-    case LumpType::Info: return "info";
-    case LumpType::Planes: return "planes";
-    case LumpType::Nodes: return "nodes";
-    case LumpType::Fragments: return "fragments";
-    case LumpType::Vertices: return "vertices";
-    case LumpType::SourcePolygons: return "source_polygons";
-    case LumpType::Brushes: return "brushes";
-    case LumpType::Materials: return "materials";
-    case LumpType::Strings: return "strings";
-    case LumpType::Outlines: return "outlines";
-    case LumpType::OutlineVertices: return "outline_vertices";
-    case LumpType::BrushContents: return "brush_contents";
-    case LumpType::Leaves: return "leaves";
-    case LumpType::Entities: return "entities";
-    case LumpType::Provenance: return "provenance";
+    case LumpType::Info:
+      return "info";
+    case LumpType::Planes:
+      return "planes";
+    case LumpType::Nodes:
+      return "nodes";
+    case LumpType::Fragments:
+      return "fragments";
+    case LumpType::Vertices:
+      return "vertices";
+    case LumpType::SourcePolygons:
+      return "source_polygons";
+    case LumpType::Brushes:
+      return "brushes";
+    case LumpType::Materials:
+      return "materials";
+    case LumpType::Strings:
+      return "strings";
+    case LumpType::Outlines:
+      return "outlines";
+    case LumpType::OutlineVertices:
+      return "outline_vertices";
+    case LumpType::BrushContents:
+      return "brush_contents";
+    case LumpType::Leaves:
+      return "leaves";
+    case LumpType::Entities:
+      return "entities";
+    case LumpType::Provenance:
+      return "provenance";
   }
   return "unknown";
 }
@@ -351,13 +366,17 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
       visits.pop_back();
       const Node& n = tree.nodes[visit.node];
       if (visit.frontSlot) {
-        if (isLeaf(n.front)) leafRecord(n.front, visit.node, true);
-        else enter(n.front);
+        if (isLeaf(n.front))
+          leafRecord(n.front, visit.node, true);
+        else
+          enter(n.front);
         continue;
       }
       visits.push_back({visit.node, true});
-      if (isLeaf(n.back)) leafRecord(n.back, visit.node, false);
-      else enter(n.back);
+      if (isLeaf(n.back))
+        leafRecord(n.back, visit.node, false);
+      else
+        enter(n.back);
     }
   }
   lump(LumpType::Leaves, kLeafSize);
@@ -419,7 +438,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   const uint32_t lumpCount = file.u32(8);
   if (file.u32(12) != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
-    return failure("directory lists " + std::to_string(lumpCount) + " lumps (at most " + std::to_string(kMaxLumps) + ")");
+    return failure("directory lists " + std::to_string(lumpCount) + " lumps (at most " + std::to_string(kMaxLumps) +
+                   ")");
   }
   const uint64_t directoryEnd = kHeaderSize + uint64_t(kDirectoryEntrySize) * lumpCount;
   if (directoryEnd > bytes.size()) return failure("file is truncated inside the lump directory");
@@ -456,14 +476,19 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     }
   }
 
-  const std::pair<LumpType, uint32_t> required[] = {
-      {LumpType::Info, kInfoSize},         {LumpType::Planes, kPlaneSize},
-      {LumpType::Nodes, kNodeSize},        {LumpType::Fragments, kFragmentSize},
-      {LumpType::Vertices, kVertexSize},   {LumpType::SourcePolygons, kSourcePolygonSize},
-      {LumpType::Brushes, kBrushSize},     {LumpType::Materials, kMaterialSize},
-      {LumpType::Strings, 1},              {LumpType::Outlines, kOutlineSize},
-      {LumpType::OutlineVertices, kOutlineVertexSize}, {LumpType::BrushContents, kBrushContentsSize},
-      {LumpType::Leaves, kLeafSize}};
+  const std::pair<LumpType, uint32_t> required[] = {{LumpType::Info, kInfoSize},
+                                                    {LumpType::Planes, kPlaneSize},
+                                                    {LumpType::Nodes, kNodeSize},
+                                                    {LumpType::Fragments, kFragmentSize},
+                                                    {LumpType::Vertices, kVertexSize},
+                                                    {LumpType::SourcePolygons, kSourcePolygonSize},
+                                                    {LumpType::Brushes, kBrushSize},
+                                                    {LumpType::Materials, kMaterialSize},
+                                                    {LumpType::Strings, 1},
+                                                    {LumpType::Outlines, kOutlineSize},
+                                                    {LumpType::OutlineVertices, kOutlineVertexSize},
+                                                    {LumpType::BrushContents, kBrushContentsSize},
+                                                    {LumpType::Leaves, kLeafSize}};
   for (const auto& [type, elementSize] : required) {
     if (type > lastTreeLump) continue;  // not in this version
     auto it = known.find(uint32_t(type));
@@ -483,14 +508,16 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   const Reader info(infoLump.data, infoLump.size);
   tree.epsilon = info.f64(0);
   const uint32_t root = info.u32(8);
-  if (!(tree.epsilon > 0.0) || !std::isfinite(tree.epsilon)) return failure("info: epsilon is not a positive finite number");
+  if (!(tree.epsilon > 0.0) || !std::isfinite(tree.epsilon))
+    return failure("info: epsilon is not a positive finite number");
 
   const LumpView strings = view(LumpType::Strings);
   auto readString = [&](uint32_t offset, std::string& s) -> bool {
     if (offset >= strings.size) return false;
     const void* end = std::memchr(strings.data + offset, 0, strings.size - offset);
     if (!end) return false;
-    s.assign(reinterpret_cast<const char*>(strings.data + offset), static_cast<const uint8_t*>(end) - (strings.data + offset));
+    s.assign(reinterpret_cast<const char*>(strings.data + offset),
+             static_cast<const uint8_t*>(end) - (strings.data + offset));
     return true;
   };
 
@@ -609,7 +636,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   const LumpView fragments = view(LumpType::Fragments);
   const Reader nodeReader(nodes.data, nodes.size);
   tree.nodes.resize(nodes.count);
-  if (nodes.count == 0 ? root != kNoNode : root != 0) return failure("info: root node must be 0 (or none for an empty tree)");
+  if (nodes.count == 0 ? root != kNoNode : root != 0)
+    return failure("info: root node must be 0 (or none for an empty tree)");
   std::vector<uint8_t> hasParent(nodes.count, 0);
   for (uint64_t i = 0; i < nodes.count; ++i) {
     Node& n = tree.nodes[i];
@@ -662,7 +690,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   // Leaves: every empty child slot, numbered in pre-order (the checks above make the links a
   // tree rooted at node 0). Version 3 gives each its contents and names its slot; versions 1
   // and 2 have no contents: their leaves read as empty.
-  if (nodes.count >= kMaxTreeIndex || !attachLeaves(tree)) return failure("nodes: too many nodes for the leaf numbering");
+  if (nodes.count >= kMaxTreeIndex || !attachLeaves(tree))
+    return failure("nodes: too many nodes for the leaf numbering");
   if (version >= 3) {
     const LumpView leaves = view(LumpType::Leaves);
     if (leaves.count != tree.leaves.size()) {
@@ -674,13 +703,15 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
       Leaf& leaf = tree.leaves[i];
       const size_t o = i * kLeafSize;
       const uint32_t contents = leafReader.u32(o), node = leafReader.u32(o + 4), side = leafReader.u32(o + 8);
-      if (contents >= kContentsCount) return failure(at("leaves", i) + ": unknown contents " + std::to_string(contents));
-      if (side > 1) return failure(at("leaves", i) + ": side " + std::to_string(side) + " is neither 0 (back) nor 1 (front)");
+      if (contents >= kContentsCount)
+        return failure(at("leaves", i) + ": unknown contents " + std::to_string(contents));
+      if (side > 1)
+        return failure(at("leaves", i) + ": side " + std::to_string(side) + " is neither 0 (back) nor 1 (front)");
       if (node != leaf.node || (side == 1) != leaf.front) {
         return failure(at("leaves", i) + ": names the " + (side ? "front" : "back") + " slot of node " +
-                       (node == kNoNode ? std::string("none") : std::to_string(node)) +
-                       ", but pre-order leaf " + std::to_string(i) + " is the " + (leaf.front ? "front" : "back") +
-                       " slot of node " + (leaf.node == kNoNode ? std::string("none") : std::to_string(leaf.node)));
+                       (node == kNoNode ? std::string("none") : std::to_string(node)) + ", but pre-order leaf " +
+                       std::to_string(i) + " is the " + (leaf.front ? "front" : "back") + " slot of node " +
+                       (leaf.node == kNoNode ? std::string("none") : std::to_string(leaf.node)));
       }
       leaf.contents = contents;
     }

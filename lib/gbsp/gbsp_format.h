@@ -1,5 +1,5 @@
-// The .gbsp file, version 3 (docs/gbsp-format.md; versions 1 and 2 are still read): a header, a directory of typed lumps
-// (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
+// The .gbsp file, version 3 (docs/gbsp-format.md; versions 1 and 2 are still read): a header, a directory of typed
+// lumps (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
 //
 // encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
 // decodeGbsp treats its input as untrusted: every offset, size, count and index is checked
@@ -35,8 +35,8 @@ enum class LumpType : uint32_t {
   OutlineVertices = 11,  // version 2: the outlines' positions
   BrushContents = 12,    // version 2: per brush, its contents (lib/model/contents.h)
   Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
-  Entities = 16,    // compiled entity lump (docs/gbsp-format.md)
-  Provenance = 17,  // tool version and options; skipped by canonical comparisons
+  Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
+  Provenance = 17,       // tool version and options; skipped by canonical comparisons
 };
 
 const char* lumpName(uint32_t type);

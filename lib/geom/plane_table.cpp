@@ -51,8 +51,10 @@ uint32_t PlaneTable::insert(const Plane& plane, std::span<const Vertex> vertices
   planes_.push_back(even.flipped());
   next_.push_back(kNoPlane);
   Chain& chain = cell->second;
-  if (chain.first == kNoPlane) chain.first = pair;
-  else next_[chain.last] = pair;
+  if (chain.first == kNoPlane)
+    chain.first = pair;
+  else
+    next_[chain.last] = pair;
   chain.last = pair;
   return 2 * pair + (canonical ? 0 : 1);
 }

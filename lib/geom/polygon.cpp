@@ -74,9 +74,7 @@ Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& pl
 
 namespace {
 
-bool lexicographicallyLess(const Vec3& a, const Vec3& b) {
-  return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
-}
+bool lexicographicallyLess(const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); }
 
 Vertex interpolate(const Vertex& a, const Vertex& b, double t) {
   return Vertex{lerp(a.position, b.position, t), lerp(a.normal, b.normal, t), lerp(a.uv, b.uv, t)};
@@ -172,8 +170,8 @@ void emitParts(std::span<const Vertex> vertices, std::span<const double> distanc
     const size_t next = (i + 1) % count;
     if (goes[i] != Goes::Front) result.back.push_back(vertices[i]);
     if (goes[i] != Goes::Back) result.front.push_back(vertices[i]);
-    const bool crosses = (side[i] == Side::Front && side[next] == Side::Back) ||
-                         (side[i] == Side::Back && side[next] == Side::Front);
+    const bool crosses =
+        (side[i] == Side::Front && side[next] == Side::Back) || (side[i] == Side::Back && side[next] == Side::Front);
     if (crosses) {
       const Vertex cut = cutEdge(vertices[i], vertices[next], distance[i], distance[next]);
       result.back.push_back(cut);

@@ -9,8 +9,8 @@
 #include <map>
 #include <optional>
 
-#include "geom/polygon.h"
 #include "geom/mesh_face_check.h"
+#include "geom/polygon.h"
 #include "geom/tolerance.h"
 
 namespace gbsp {
@@ -37,7 +37,6 @@ VertexKey keyOf(const Vertex& v) {
 bool isFiniteVertex(const Vertex& v) {
   return isFinite(v.position) && isFinite(v.normal) && std::isfinite(v.uv.u) && std::isfinite(v.uv.v);
 }
-
 
 // The vertices of a face in winding order.
 std::vector<Mesh::VertexHandle> faceLoop(const Mesh& mesh, Mesh::FaceHandle face) {
@@ -88,8 +87,7 @@ bool attributesFollowReference(const std::array<Vertex, 3>& reference, const Ver
   const double l2 = dot(cross(e1, w), n) / nn;
   // |gradient| <= (largest attribute difference) / (smallest height), and the smallest height
   // is twice the area over the longest edge.
-  const double longestEdge =
-      std::max({length(e1), length(e2), length(reference[2].position - reference[1].position)});
+  const double longestEdge = std::max({length(e1), length(e2), length(reference[2].position - reference[1].position)});
   const double perUnit = 2.0 * epsilon * longestEdge / std::sqrt(nn);
   auto close = [&](double a0, double a1, double a2, double actual) {
     const double predicted = a0 + l1 * (a1 - a0) + l2 * (a2 - a0);
@@ -186,8 +184,8 @@ class BrushMerger {
     const Mesh::FaceHandle fh = mesh_.add_face(handles[0], handles[1], handles[2]);
     if (!fh.is_valid()) return false;
     if (info_.size() <= static_cast<size_t>(fh.idx())) info_.resize(fh.idx() + 1);
-    info_[fh.idx()] = FaceInfo{index, face.material, face.attributes, face.line,
-                               {face.vertices[0], face.vertices[1], face.vertices[2]}};
+    info_[fh.idx()] = FaceInfo{
+        index, face.material, face.attributes, face.line, {face.vertices[0], face.vertices[1], face.vertices[2]}};
     return true;
   }
 

@@ -41,8 +41,8 @@ void Diagnostics::add(Diagnostic diagnostic) {
 }
 
 size_t Diagnostics::warningCount() const {
-  return static_cast<size_t>(std::count_if(list_.begin(), list_.end(),
-                                           [](const Diagnostic& d) { return d.severity == Severity::Warning; }));
+  return static_cast<size_t>(
+      std::count_if(list_.begin(), list_.end(), [](const Diagnostic& d) { return d.severity == Severity::Warning; }));
 }
 
 void throwInputError(const std::string& file, uint32_t line, const std::string& place, const std::string& message) {

@@ -24,9 +24,9 @@ enum AttributeFlags : uint32_t {
 // the standard projection (offsets, rotation, scale on an axis-aligned texture plane) or
 // Valve 220 axes, and the three Quake 2 numbers when the face has them.
 struct TextureInfo {
-  bool present = false;  // the face came with a texinfo (.map input)
-  bool valve = false;    // Valve 220: uAxis/vAxis and their offsets are given
-  Vec3 uAxis, vAxis;     // Valve 220 texture axes (unscaled)
+  bool present = false;                 // the face came with a texinfo (.map input)
+  bool valve = false;                   // Valve 220: uAxis/vAxis and their offsets are given
+  Vec3 uAxis, vAxis;                    // Valve 220 texture axes (unscaled)
   double uOffset = 0.0, vOffset = 0.0;  // offsets in texels (both dialects)
   double rotation = 0.0;                // degrees
   double uScale = 1.0, vScale = 1.0;    // as written (0 means 1)
@@ -38,16 +38,16 @@ struct TextureInfo {
 struct Face {
   std::vector<Vertex> vertices;  // convex, counter-clockwise seen from the front
   uint32_t material = kNoMaterial;
-  uint32_t attributes = 0;       // AttributeFlags
-  uint32_t line = 0;             // source line (OBJ) or 0
-  TextureInfo texinfo{};         // .map input only
+  uint32_t attributes = 0;  // AttributeFlags
+  uint32_t line = 0;        // source line (OBJ) or 0
+  TextureInfo texinfo{};    // .map input only
 };
 
 struct Brush {
   std::string name;   // OBJ object/group name, glTF node name or path
   std::string group;  // OBJ group (class name for Quake brush entities), may be empty
   std::vector<Face> faces;
-  uint32_t line = 0;  // where the brush starts in its source, or 0
+  uint32_t line = 0;      // where the brush starts in its source, or 0
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h); 0 is Contents::Empty
   // The key/values of the brush entity this brush belongs to, when the reader finds them on
   // the brush itself (glTF node extras with a "classname"; classname first, then document
@@ -64,8 +64,8 @@ struct PointEntity {
 };
 
 struct Map {
-  std::string sourceFile;              // as given on the command line
-  std::vector<std::string> inputFiles; // every file read (for depfiles), sourceFile first
+  std::string sourceFile;               // as given on the command line
+  std::vector<std::string> inputFiles;  // every file read (for depfiles), sourceFile first
   std::vector<Brush> brushes;
   std::vector<std::string> materials;
   std::vector<PointEntity> pointEntities;

@@ -46,8 +46,8 @@ void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Wi
     } else {
       (side[i] == Side::Front ? front : back).push_back(winding[i]);
     }
-    const bool crosses = (side[i] == Side::Front && side[j] == Side::Back) ||
-                         (side[i] == Side::Back && side[j] == Side::Front);
+    const bool crosses =
+        (side[i] == Side::Front && side[j] == Side::Back) || (side[i] == Side::Back && side[j] == Side::Front);
     if (crosses) {
       const double t = distance[i] / (distance[i] - distance[j]);
       const Vec3 point = winding[i] + (winding[j] - winding[i]) * t;
@@ -109,8 +109,8 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
       Portal portal;
       portal.plane = Plane{normal, at};
       // The inside is in front of the lower face and behind the upper one.
-      portal.cells = upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell}
-                           : std::array<uint32_t, 2>{kOutsideCell, rootCell};
+      portal.cells =
+          upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
       Box face = box;
       portal.winding = baseWinding(portal.plane, face);
       Winding back, front;
@@ -295,7 +295,7 @@ LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vecto
         // A last point beyond the box face, on the outside's side of it.
         const double step = 16.0;
         report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
-                                                               : centre + portal.plane.normal * step);
+                                                              : centre + portal.plane.normal * step);
         break;
       }
       at = next;

@@ -22,7 +22,7 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;  // "no leaf" in the portal tables
+inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;       // "no leaf" in the portal tables
 inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bounding box
 
 // The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
@@ -35,15 +35,15 @@ struct Box {
 uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
 
 struct Portal {
-  uint32_t node = kNoNode;  // the node whose plane it lies in (kNoNode: a face of the box)
-  Plane plane;              // cells[0] lies behind it, cells[1] in front
+  uint32_t node = kNoNode;                          // the node whose plane it lies in (kNoNode: a face of the box)
+  Plane plane;                                      // cells[0] lies behind it, cells[1] in front
   std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
-  std::vector<Vec3> winding;                          // convex, at least three points
+  std::vector<Vec3> winding;                        // convex, at least three points
 };
 
 struct PortalGraph {
-  Box box;                                       // the geometry's bounds with a margin
-  std::vector<Portal> portals;                   // in a deterministic order
+  Box box;                                         // the geometry's bounds with a margin
+  std::vector<Portal> portals;                     // in a deterministic order
   std::vector<std::vector<uint32_t>> leafPortals;  // per leaf, the portals on its boundary
 };
 

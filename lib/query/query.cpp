@@ -37,8 +37,10 @@ class PieceStack {
  public:
   bool empty() const { return size_ == 0; }
   void push(const Piece& piece) {
-    if (size_ < kInline) new (slot(size_)) Piece(piece);
-    else overflow_.push_back(piece);
+    if (size_ < kInline)
+      new (slot(size_)) Piece(piece);
+    else
+      overflow_.push_back(piece);
     ++size_;
   }
   Piece pop() {

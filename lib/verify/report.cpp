@@ -52,10 +52,14 @@ const char* violationKindName(ViolationKind kind) {
       return "winding";
     case ViolationKind::AreaMismatch:
       return "area-mismatch";
-    case ViolationKind::WorkLimit: return "work-limit";
-    case ViolationKind::LeafIndex: return "leaf-index";
-    case ViolationKind::LeafContents: return "leaf-contents";
-    case ViolationKind::TraceMismatch: return "trace-mismatch";
+    case ViolationKind::WorkLimit:
+      return "work-limit";
+    case ViolationKind::LeafIndex:
+      return "leaf-index";
+    case ViolationKind::LeafContents:
+      return "leaf-contents";
+    case ViolationKind::TraceMismatch:
+      return "trace-mismatch";
     case ViolationKind::SourceCount:
       return "source-count";
   }
@@ -85,7 +89,6 @@ namespace {
 
 std::string number(double value) { return verifyNumber(value); }
 
-
 std::string padded(const std::string& text, size_t width) {
   return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
 }
@@ -111,7 +114,8 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
   if (report.coverageChecked) {
     line(out, prefix, "  area coverage", report.area);
   } else {
-    out += prefix + padded("  area coverage", 22) + "not run (needs the outlines, which a version 1 file does not hold)\n";
+    out +=
+        prefix + padded("  area coverage", 22) + "not run (needs the outlines, which a version 1 file does not hold)\n";
     if (report.sourcesWithoutFragments) {
       out += prefix + "  source polygons without fragments: " + std::to_string(report.sourcesWithoutFragments) + "\n";
     }
@@ -121,8 +125,9 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     line(out, prefix, "  leaf contents", report.leafContents);
     line(out, prefix, "  traces", report.traces);
     if (report.leavesUncertified || report.tracesAmbiguous) {
-      out += prefix + "  not decided: " + std::to_string(report.leavesUncertified) + " leaves without a certified point, " +
-             std::to_string(report.tracesAmbiguous) + " traces within the tolerance of a boundary\n";
+      out += prefix + "  not decided: " + std::to_string(report.leavesUncertified) +
+             " leaves without a certified point, " + std::to_string(report.tracesAmbiguous) +
+             " traces within the tolerance of a boundary\n";
     }
   }
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +

@@ -274,9 +274,9 @@ class Checker {
     }
     const double largest = Tolerance::largestFor(maxAbs);
     if (epsilon_ > largest) {
-      add(ViolationKind::BadEpsilon, "declared epsilon " + verifyNumber(epsilon_) +
-                                         " is larger than any map of this extent gets (at most " +
-                                         verifyNumber(largest) + " for coordinates up to " + verifyNumber(maxAbs) + ")");
+      add(ViolationKind::BadEpsilon,
+          "declared epsilon " + verifyNumber(epsilon_) + " is larger than any map of this extent gets (at most " +
+              verifyNumber(largest) + " for coordinates up to " + verifyNumber(maxAbs) + ")");
       epsilon_ = largest;  // check the geometry with the largest legitimate value
       report_.epsilon = epsilon_;
     }
@@ -792,7 +792,8 @@ class Checker {
   // one source whose projected bounding boxes meet are clipped against each other, and an
   // intersection larger than an epsilon-wide strip along the shorter boundary is an overlap.
   template <typename Items>
-  void checkGeometricOverlap(uint32_t s, size_t begin, size_t end, const Items& items, const ProjectedArea& projection) {
+  void checkGeometricOverlap(uint32_t s, size_t begin, size_t end, const Items& items,
+                             const ProjectedArea& projection) {
     if (end - begin < 2) return;
     struct Piece {
       uint32_t fragment;
@@ -906,9 +907,9 @@ class Checker {
     };
     using K = ViolationKind;
     report_.structure.violations =
-        sum({K::WorkLimit, K::BadEpsilon, K::BadPlane, K::PlaneIndex, K::NodeIndex, K::NodeReachedTwice, K::UnreachableNode,
-             K::NotPreOrder, K::FragmentRange, K::FragmentOwner, K::VertexRange, K::DegenerateFragment,
-             K::NonFiniteVertex, K::SourceIndex, K::BrushIndex, K::MaterialIndex});
+        sum({K::WorkLimit, K::BadEpsilon, K::BadPlane, K::PlaneIndex, K::NodeIndex, K::NodeReachedTwice,
+             K::UnreachableNode, K::NotPreOrder, K::FragmentRange, K::FragmentOwner, K::VertexRange,
+             K::DegenerateFragment, K::NonFiniteVertex, K::SourceIndex, K::BrushIndex, K::MaterialIndex});
     report_.splitter.violations = sum({K::SplitterMissing});
     report_.facing.violations = sum({K::Facing});
     report_.onPlane.violations = sum({K::OffPlane});

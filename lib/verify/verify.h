@@ -52,7 +52,8 @@ enum class ViolationKind : uint8_t {
   SourceCount,   // the original polygons given do not match the tree's source polygons
   WorkLimit,     // the side check would need more tests than VerifyOptions::maxSideTests (not run)
   // Space (leaves; only for a tree with a leaf table).
-  LeafIndex,      // a leaf child names no leaf, a leaf is reached twice or never, names another slot, or has unknown contents
+  LeafIndex,      // a leaf child names no leaf, a leaf is reached twice or never, names another slot, or has unknown
+                  // contents
   LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
   TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
 };
@@ -90,17 +91,17 @@ struct VerifyReport {
   double epsilon = 0.0;
   bool coverageChecked = false;  // true when the original polygons were given (area sums)
 
-  CheckCount structure;  // tables, indices, ranges, shape (one test per record)
-  CheckCount splitter;   // per node: one fragment on the node's own plane
-  CheckCount facing;     // per fragment: same/opposite part matches its orientation
-  CheckCount onPlane;    // per fragment vertex: on its node's plane within epsilon
-  CheckCount sides;      // per (fragment vertex, ancestor): on the correct side within epsilon
-  CheckCount overlap;    // per pair of fragments of one source adjacent in tree order
-  CheckCount winding;    // per fragment: projected area sign
-  CheckCount area;       // per source polygon (only with the original polygons)
-  CheckCount leaves;        // per leaf: index, slot and contents range (structure of the leaf table)
-  CheckCount leafContents;  // per leaf with a certified interior point: its contents (exact)
-  CheckCount traces;        // per pseudo-random segment: tree trace against brute force
+  CheckCount structure;            // tables, indices, ranges, shape (one test per record)
+  CheckCount splitter;             // per node: one fragment on the node's own plane
+  CheckCount facing;               // per fragment: same/opposite part matches its orientation
+  CheckCount onPlane;              // per fragment vertex: on its node's plane within epsilon
+  CheckCount sides;                // per (fragment vertex, ancestor): on the correct side within epsilon
+  CheckCount overlap;              // per pair of fragments of one source adjacent in tree order
+  CheckCount winding;              // per fragment: projected area sign
+  CheckCount area;                 // per source polygon (only with the original polygons)
+  CheckCount leaves;               // per leaf: index, slot and contents range (structure of the leaf table)
+  CheckCount leafContents;         // per leaf with a certified interior point: its contents (exact)
+  CheckCount traces;               // per pseudo-random segment: tree trace against brute force
   bool spaceChecked = false;       // the tree has a leaf table and a sound shape: the space checks ran
   uint32_t leavesUncertified = 0;  // leaves whose cell yielded no point proven strictly inside (not checked)
   uint32_t tracesAmbiguous = 0;    // segments passing within the tolerance of a brush boundary (not checked)

@@ -44,12 +44,24 @@ Rgb hueColor(double hue, double v = 1.0) {
   const int sector = std::min(5, int(hue / 60.0));
   Rgb out;
   switch (sector) {
-    case 0: out = {c, x, 0}; break;
-    case 1: out = {x, c, 0}; break;
-    case 2: out = {0, c, x}; break;
-    case 3: out = {0, x, c}; break;
-    case 4: out = {x, 0, c}; break;
-    default: out = {c, 0, x}; break;
+    case 0:
+      out = {c, x, 0};
+      break;
+    case 1:
+      out = {x, c, 0};
+      break;
+    case 2:
+      out = {0, c, x};
+      break;
+    case 3:
+      out = {0, x, c};
+      break;
+    case 4:
+      out = {x, 0, c};
+      break;
+    default:
+      out = {c, 0, x};
+      break;
   }
   return out;
 }
@@ -89,8 +101,7 @@ std::vector<Point2> clipHalfPlane(const std::vector<Point2>& in, double ax, doub
 }
 
 struct Bounds {
-  Vec3 min{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-           std::numeric_limits<double>::max()};
+  Vec3 min{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
   Vec3 max{std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
            std::numeric_limits<double>::lowest()};
   bool empty = true;
@@ -147,11 +158,20 @@ std::string xmlText(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -259,7 +279,8 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
         const BrushRecord& brush = tree.brushes[source.brush];
         tooltip += ", brush \"" + brush.name + "\" (" + std::to_string(source.brush) + ")";
         if (fragment.sourcePolygon >= brush.firstSourcePolygon) {
-          tooltip += ", face " + std::to_string(fragment.sourcePolygon - brush.firstSourcePolygon + 1) + " of the brush";
+          tooltip +=
+              ", face " + std::to_string(fragment.sourcePolygon - brush.firstSourcePolygon + 1) + " of the brush";
         }
       }
       tooltip += " (source polygon " + std::to_string(fragment.sourcePolygon) + ")";
@@ -309,7 +330,8 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
       std::vector<Point2> cell;
     };
     std::vector<Item> stack;
-    stack.push_back({0, {{levelMinX, levelMinY}, {levelMaxX, levelMinY}, {levelMaxX, levelMaxY}, {levelMinX, levelMaxY}}});
+    stack.push_back(
+        {0, {{levelMinX, levelMinY}, {levelMaxX, levelMinY}, {levelMaxX, levelMaxY}, {levelMinX, levelMaxY}}});
     std::vector<std::string> lines(tree.nodes.size());
     while (!stack.empty()) {
       Item item = std::move(stack.back());
@@ -354,8 +376,9 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
                              "\" stroke=\"" + svgColor(hueColor(depthHue(nodeDepth, maxDepth), 0.6)) +
                              "\" stroke-width=\"" + px(strokeWidth) + "\"><title>node " + std::to_string(item.node) +
                              ", plane " + std::to_string(node.plane) + ": (" + shortest(plane.normal.x) + ", " +
-                             shortest(plane.normal.y) + ", " + shortest(plane.normal.z) + ")·p = " +
-                             shortest(plane.distance) + ", depth " + std::to_string(nodeDepth) + "</title></line>\n";
+                             shortest(plane.normal.y) + ", " + shortest(plane.normal.z) +
+                             ")·p = " + shortest(plane.distance) + ", depth " + std::to_string(nodeDepth) +
+                             "</title></line>\n";
         }
       }
       if (!isLeaf(node.front) && frontCell.size() >= 3) stack.push_back({node.front, std::move(frontCell)});
@@ -375,7 +398,10 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
          "\">BSP partition seen from above (x right, y up), cut at z = " + shortest(cut) +
          ": fragments wholly above it are left out, walls drawn where they stand below it</text>\n";
   svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 31 * pixel) + "\">scale: 1 map unit = " +
-         fixed(scale, scale >= 10 ? 1 : scale >= 0.1 ? 3 : 6) + " px; grid every " + shortest(step) +
+         fixed(scale, scale >= 10    ? 1
+                      : scale >= 0.1 ? 3
+                                     : 6) +
+         " px; grid every " + shortest(step) +
          " units; lines: vertical splitting planes across their node's region</text>\n";
   svg += "</g>\n";
 
@@ -481,10 +507,10 @@ void appendU32(std::vector<uint8_t>& out, uint32_t value) {
 std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator) {
   using nlohmann::ordered_json;
   // One node per brush, in brush order and named after it, with its own mesh (none when the
-  // brush has no fragments); the mesh has one primitive per material its fragments use (a glTF primitive has one material). Every fragment is
-  // fan-triangulated (fragments are convex) with its own vertices, so each carries its node's
-  // colour and its flat normal; a primitive's extras.fragments gives each triangle's fragment.
-  // The attributes of all primitives share five buffer views, one per attribute.
+  // brush has no fragments); the mesh has one primitive per material its fragments use (a glTF primitive has one
+  // material). Every fragment is fan-triangulated (fragments are convex) with its own vertices, so each carries its
+  // node's colour and its flat normal; a primitive's extras.fragments gives each triangle's fragment. The attributes of
+  // all primitives share five buffer views, one per attribute.
   struct Primitive {
     uint32_t material = kNoMaterial;
     bool uvs = true;  // every source polygon of the primitive has texture coordinates
@@ -499,7 +525,8 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
     if (source.brush >= byBrush.size()) continue;
     const uint32_t material = source.material < tree.materials.size() ? source.material : kNoMaterial;
     std::vector<Primitive>& primitives = byBrush[source.brush];
-    auto it = std::find_if(primitives.begin(), primitives.end(), [&](const Primitive& p) { return p.material == material; });
+    auto it =
+        std::find_if(primitives.begin(), primitives.end(), [&](const Primitive& p) { return p.material == material; });
     if (it == primitives.end()) it = primitives.insert(primitives.end(), Primitive{material, true, {}});
     it->fragments.push_back(f);
     it->uvs = it->uvs && (source.attributes & kHasUv) != 0;
@@ -512,10 +539,11 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
   for (size_t m = 0; m < materialUsed.size(); ++m) {
     if (!materialUsed[m]) continue;
     gltfMaterial[m] = uint32_t(materials.size());
-    materials.push_back({{"name", m < tree.materials.size() ? tree.materials[m] : std::string("no material")},
-                         {"pbrMetallicRoughness",
-                          {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
-                         {"doubleSided", true}});
+    materials.push_back(
+        {{"name", m < tree.materials.size() ? tree.materials[m] : std::string("no material")},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", {1.0, 1.0, 1.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+         {"doubleSided", true}});
   }
 
   std::vector<uint8_t> positions, normals, colors, uvs, indices;
@@ -543,8 +571,8 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
         const SourcePolygon& source = tree.sourcePolygons[fragment.sourcePolygon];
         const Vec3 n = tree.planes[source.plane].normal;
         const float normal[3] = {float(n.x), float(n.z), float(-n.y)};
-        const double nl = std::sqrt(double(normal[0]) * normal[0] + double(normal[1]) * normal[1] +
-                                    double(normal[2]) * normal[2]);
+        const double nl =
+            std::sqrt(double(normal[0]) * normal[0] + double(normal[1]) * normal[1] + double(normal[2]) * normal[2]);
         // The golden angle walks the hue circle without repeating, so neighbouring node
         // indices get clearly different colours.
         const Rgb color = hueColor(double(fragment.node) * 137.50776405, 0.9);
@@ -575,9 +603,13 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
         }
         vertexCount += fragment.vertexCount;
       }
-      const auto accessor = [&](uint32_t view, size_t offset, uint32_t componentType, uint32_t count, const char* type) {
-        accessors.push_back({{"bufferView", view}, {"byteOffset", offset}, {"componentType", componentType},
-                             {"count", count}, {"type", type}});
+      const auto accessor = [&](uint32_t view, size_t offset, uint32_t componentType, uint32_t count,
+                                const char* type) {
+        accessors.push_back({{"bufferView", view},
+                             {"byteOffset", offset},
+                             {"componentType", componentType},
+                             {"count", count},
+                             {"type", type}});
         return accessors.size() - 1;
       };
       ordered_json attributes;

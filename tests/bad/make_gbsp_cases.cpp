@@ -213,38 +213,54 @@ int main(int argc, char** argv) {
       {"version_0", withBytes(base, [](Bytes& b) { putU32(b, 4, 0); })},
       {"version_4", withBytes(base, [](Bytes& b) { putU32(b, 4, 4); })},
       // Version 1 (no outlines, no brush contents, no leaves) is still read.
-      {"valid_version_1", [&] {
+      {"valid_version_1",
+       [&] {
          std::vector<Lump> lumps = splitLumps(base);
          std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 13; });
          return joinLumps(lumps, 1);
        }()},
       // Version 2 (no leaves lump) is still read: its leaves decode as empty.
-      {"valid_version_2", [&] {
+      {"valid_version_2",
+       [&] {
          std::vector<Lump> lumps = splitLumps(base);
          std::erase_if(lumps, [](const Lump& l) { return l.type == 13; });
          return joinLumps(lumps, 2);
        }()},
       {"version_2_with_leaves", joinLumps(splitLumps(base), 2)},
-      {"leaves_missing", withLumps(base, [](std::vector<Lump>& l) {
-         std::erase_if(l, [](const Lump& lump) { return lump.type == uint32_t(LumpType::Leaves); });
-       })},
-      {"leaves_count_mismatch", withLumps(base, [](std::vector<Lump>& l) {
-         Bytes& p = lumpOf(l, LumpType::Leaves).payload;
-         p.resize(p.size() - 12);
-       })},
-      {"leaf_contents_unknown", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 12); })},
-      {"leaf_side_not_0_or_1", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 2); })},
-      {"leaf_wrong_node", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 4, 0xFFFFFFFEu); })},
-      {"outlines_count_mismatch", withLumps(base, [](std::vector<Lump>& l) {
-         Bytes& p = lumpOf(l, LumpType::Outlines).payload;
-         p.resize(p.size() - 8);
-       })},
-      {"outline_range_out_of_bounds", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Outlines).payload, 4, 0x7FFFFFFFu); })},
-      {"outline_vertex_nan", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::OutlineVertices).payload, 8, std::nan("")); })},
-      {"brush_contents_unknown", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::BrushContents).payload, 0, 99); })},
-      {"brush_contents_missing", withLumps(base, [](std::vector<Lump>& l) {
-         std::erase_if(l, [](const Lump& lump) { return lump.type == uint32_t(LumpType::BrushContents); });
-       })},
+      {"leaves_missing", withLumps(base,
+                                   [](std::vector<Lump>& l) {
+                                     std::erase_if(
+                                         l, [](const Lump& lump) { return lump.type == uint32_t(LumpType::Leaves); });
+                                   })},
+      {"leaves_count_mismatch", withLumps(base,
+                                          [](std::vector<Lump>& l) {
+                                            Bytes& p = lumpOf(l, LumpType::Leaves).payload;
+                                            p.resize(p.size() - 12);
+                                          })},
+      {"leaf_contents_unknown",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 12); })},
+      {"leaf_side_not_0_or_1",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 2); })},
+      {"leaf_wrong_node",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 4, 0xFFFFFFFEu); })},
+      {"outlines_count_mismatch", withLumps(base,
+                                            [](std::vector<Lump>& l) {
+                                              Bytes& p = lumpOf(l, LumpType::Outlines).payload;
+                                              p.resize(p.size() - 8);
+                                            })},
+      {"outline_range_out_of_bounds",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Outlines).payload, 4, 0x7FFFFFFFu); })},
+      {"outline_vertex_nan",
+       withLumps(base,
+                 [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::OutlineVertices).payload, 8, std::nan("")); })},
+      {"brush_contents_unknown",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::BrushContents).payload, 0, 99); })},
+      {"brush_contents_missing", withLumps(base,
+                                           [](std::vector<Lump>& l) {
+                                             std::erase_if(l, [](const Lump& lump) {
+                                               return lump.type == uint32_t(LumpType::BrushContents);
+                                             });
+                                           })},
       {"too_many_lumps", withBytes(base, [](Bytes& b) { putU32(b, 8, 100000); })},
       {"no_lumps", withBytes(base, [](Bytes& b) { putU32(b, 8, 0); })},
       {"truncated_directory", Bytes(base.begin(), base.begin() + kHeader + kEntry * 3 + 5)},
@@ -252,70 +268,116 @@ int main(int argc, char** argv) {
       {"truncated_last_byte", Bytes(base.begin(), base.end() - 1)},
       {"lump_offset_out_of_range", withBytes(base, [&](Bytes& b) { putU64(b, nodes + 8, uint64_t(1) << 40); })},
       {"lump_size_out_of_range", withBytes(base, [&](Bytes& b) { putU64(b, nodes + 16, ~uint64_t(0)); })},
-      {"lump_offset_plus_size_wraps",
-       withBytes(base, [&](Bytes& b) { putU64(b, nodes + 8, ~uint64_t(0) - 7); putU64(b, nodes + 16, 16); })},
+      {"lump_offset_plus_size_wraps", withBytes(base,
+                                                [&](Bytes& b) {
+                                                  putU64(b, nodes + 8, ~uint64_t(0) - 7);
+                                                  putU64(b, nodes + 16, 16);
+                                                })},
       {"lump_overlaps_directory", withBytes(base, [&](Bytes& b) { putU64(b, planes + 8, 8); })},
       {"element_size_zero", withBytes(base, [&](Bytes& b) { putU32(b, vertices + 4, 0); })},
       {"size_not_multiple", withBytes(base, [&](Bytes& b) { putU64(b, vertices + 16, getU64(b, vertices + 16) - 1); })},
-      {"checksum_payload_changed",
-       withBytes(base, [&](Bytes& b) { b[size_t(getU64(b, vertices + 8)) + 3] ^= 0x40; })},
+      {"checksum_payload_changed", withBytes(base, [&](Bytes& b) { b[size_t(getU64(b, vertices + 8)) + 3] ^= 0x40; })},
       {"checksum_field_changed", withBytes(base, [&](Bytes& b) { putU32(b, nodes + 24, getU32(b, nodes + 24) ^ 1); })},
       {"missing_nodes_lump", withBytes(base, [&](Bytes& b) { putU32(b, nodes, 99); })},
       {"duplicate_lump", withLumps(base, [](std::vector<Lump>& l) { l.push_back(l[1]); })},
       {"wrong_element_size", withBytes(base, [&](Bytes& b) { putU32(b, nodes + 4, 12); })},
-      {"info_two_records", withLumps(base, [](std::vector<Lump>& l) {
-         Lump& info = lumpOf(l, LumpType::Info);
-         const Bytes copy = info.payload;
-         info.payload.insert(info.payload.end(), copy.begin(), copy.end());
-       })},
-      {"epsilon_nan", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, std::nan("")); })},
-      {"epsilon_negative", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, -1e-9); })},
-      {"epsilon_infinite", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, HUGE_VAL); })},
+      {"info_two_records", withLumps(base,
+                                     [](std::vector<Lump>& l) {
+                                       Lump& info = lumpOf(l, LumpType::Info);
+                                       const Bytes copy = info.payload;
+                                       info.payload.insert(info.payload.end(), copy.begin(), copy.end());
+                                     })},
+      {"epsilon_nan",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, std::nan("")); })},
+      {"epsilon_negative",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, -1e-9); })},
+      {"epsilon_infinite",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Info).payload, 0, HUGE_VAL); })},
       {"root_not_zero", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Info).payload, 8, 2); })},
-      {"plane_not_unit", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Planes).payload, 0, 2.0); })},
-      {"plane_nan", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Planes).payload, 24, std::nan("")); })},
-      {"vertex_nan", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 64 * 3 + 8, std::nan("")); })},
-      {"vertex_infinite", withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 16, -HUGE_VAL); })},
-      {"material_name_out_of_range", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Materials).payload, 0, 100000); })},
-      {"strings_unterminated", withLumps(base, [](std::vector<Lump>& l) { lumpOf(l, LumpType::Strings).payload.back() = 'x'; })},
-      {"brush_name_out_of_range", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Brushes).payload, 0, 0xFFFFFFF0u); })},
-      {"brush_range_out_of_bounds", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Brushes).payload, 8, 0xFFFFFFFFu); })},
-      {"source_brush_out_of_range", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 0, 7); })},
-      {"source_material_out_of_range", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 4, 2); })},
-      {"source_plane_out_of_range", withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 8, 0x7FFFFFFFu); })},
-      {"node_plane_out_of_range", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 0), 100000); })},
-      {"node_child_self", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(1, 1), 1); })},
-      {"node_child_cycle", withLumps(base, [&](std::vector<Lump>& l) {
-         // The last node points back at the root: a cycle through the whole tree.
-         putU32(lumpOf(l, LumpType::Nodes).payload, node(nodeCount - 1, 2), 0);
-       })},
-      {"node_child_out_of_range", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 2), nodeCount); })},
-      {"node_two_parents", withLumps(base, [&](std::vector<Lump>& l) {
-         Bytes& p = lumpOf(l, LumpType::Nodes).payload;
-         putU32(p, node(0, 2), getU32(p, node(0, 1)) == 0xFFFFFFFFu ? 1 : getU32(p, node(0, 1)));
-         putU32(p, node(0, 1), getU32(p, node(0, 2)));
-       })},
-      {"node_unreachable", withLumps(base, [&](std::vector<Lump>& l) {
-         Bytes& p = lumpOf(l, LumpType::Nodes).payload;
-         putU32(p, node(0, 1), 0xFFFFFFFFu);
-         putU32(p, node(0, 2), 0xFFFFFFFFu);
-       })},
-      {"node_fragment_range_out_of_bounds", withLumps(base, [&](std::vector<Lump>& l) {
-         putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 4), fragmentCount + 1);
-       })},
-      {"node_fragment_count_wraps", withLumps(base, [&](std::vector<Lump>& l) {
-         Bytes& p = lumpOf(l, LumpType::Nodes).payload;
-         putU32(p, node(0, 4), 0xFFFFFFFFu);
-         putU32(p, node(0, 5), 2);
-       })},
-      {"fragment_two_vertices", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 1), 2); })},
-      {"fragment_vertex_range_out_of_bounds", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(1, 0), 0xFFFFFFFEu); })},
-      {"fragment_source_out_of_range", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 2), 1000); })},
-      {"fragment_node_out_of_range", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 3), nodeCount); })},
-      {"fragment_wrong_node", withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 3), nodeCount - 1); })},
+      {"plane_not_unit",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Planes).payload, 0, 2.0); })},
+      {"plane_nan",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Planes).payload, 24, std::nan("")); })},
+      {"vertex_nan", withLumps(base,
+                               [](std::vector<Lump>& l) {
+                                 putF64(lumpOf(l, LumpType::Vertices).payload, 64 * 3 + 8, std::nan(""));
+                               })},
+      {"vertex_infinite",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 16, -HUGE_VAL); })},
+      {"material_name_out_of_range",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Materials).payload, 0, 100000); })},
+      {"strings_unterminated",
+       withLumps(base, [](std::vector<Lump>& l) { lumpOf(l, LumpType::Strings).payload.back() = 'x'; })},
+      {"brush_name_out_of_range",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Brushes).payload, 0, 0xFFFFFFF0u); })},
+      {"brush_range_out_of_bounds",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Brushes).payload, 8, 0xFFFFFFFFu); })},
+      {"source_brush_out_of_range",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 0, 7); })},
+      {"source_material_out_of_range",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 4, 2); })},
+      {"source_plane_out_of_range",
+       withLumps(base,
+                 [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::SourcePolygons).payload, 8, 0x7FFFFFFFu); })},
+      {"node_plane_out_of_range",
+       withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 0), 100000); })},
+      {"node_child_self",
+       withLumps(base, [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(1, 1), 1); })},
+      {"node_child_cycle", withLumps(base,
+                                     [&](std::vector<Lump>& l) {
+                                       // The last node points back at the root: a cycle through the whole tree.
+                                       putU32(lumpOf(l, LumpType::Nodes).payload, node(nodeCount - 1, 2), 0);
+                                     })},
+      {"node_child_out_of_range",
+       withLumps(base,
+                 [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 2), nodeCount); })},
+      {"node_two_parents", withLumps(base,
+                                     [&](std::vector<Lump>& l) {
+                                       Bytes& p = lumpOf(l, LumpType::Nodes).payload;
+                                       putU32(p, node(0, 2),
+                                              getU32(p, node(0, 1)) == 0xFFFFFFFFu ? 1 : getU32(p, node(0, 1)));
+                                       putU32(p, node(0, 1), getU32(p, node(0, 2)));
+                                     })},
+      {"node_unreachable", withLumps(base,
+                                     [&](std::vector<Lump>& l) {
+                                       Bytes& p = lumpOf(l, LumpType::Nodes).payload;
+                                       putU32(p, node(0, 1), 0xFFFFFFFFu);
+                                       putU32(p, node(0, 2), 0xFFFFFFFFu);
+                                     })},
+      {"node_fragment_range_out_of_bounds", withLumps(base,
+                                                      [&](std::vector<Lump>& l) {
+                                                        putU32(lumpOf(l, LumpType::Nodes).payload, node(0, 4),
+                                                               fragmentCount + 1);
+                                                      })},
+      {"node_fragment_count_wraps", withLumps(base,
+                                              [&](std::vector<Lump>& l) {
+                                                Bytes& p = lumpOf(l, LumpType::Nodes).payload;
+                                                putU32(p, node(0, 4), 0xFFFFFFFFu);
+                                                putU32(p, node(0, 5), 2);
+                                              })},
+      {"fragment_two_vertices",
+       withLumps(base,
+                 [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 1), 2); })},
+      {"fragment_vertex_range_out_of_bounds", withLumps(base,
+                                                        [&](std::vector<Lump>& l) {
+                                                          putU32(lumpOf(l, LumpType::Fragments).payload, fragment(1, 0),
+                                                                 0xFFFFFFFEu);
+                                                        })},
+      {"fragment_source_out_of_range",
+       withLumps(base,
+                 [&](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 2), 1000); })},
+      {"fragment_node_out_of_range", withLumps(base,
+                                               [&](std::vector<Lump>& l) {
+                                                 putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 3),
+                                                        nodeCount);
+                                               })},
+      {"fragment_wrong_node", withLumps(base,
+                                        [&](std::vector<Lump>& l) {
+                                          putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 3), nodeCount - 1);
+                                        })},
   };
   for (const Case& c : cases) writeFile(badDir / (std::string(c.name) + ".gbsp"), c.bytes);
-  std::printf("make_gbsp_cases: %zu bad files in %s, 3 seeds in %s (base tree: %u nodes, %u fragments)\n",
-              cases.size(), badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);
+  std::printf("make_gbsp_cases: %zu bad files in %s, 3 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
+              badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);
   return 0;
 }

@@ -35,9 +35,8 @@ std::string quote(const std::string& s) { return "'" + s + "'"; }
 class ToolsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gbsp_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("gbsp_cli_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -112,7 +111,8 @@ TEST_F(ToolsTest, quakeLevelsCompileAndGiveValidDrawOrders) {
       const nlohmann::json list = nlohmann::json::parse(entities);
       for (const auto& entity : list) {
         if (eyes.size() >= 3) break;
-        if (entity.contains("origin")) eyes.push_back(Vec3{entity["origin"][0], entity["origin"][1], entity["origin"][2]});
+        if (entity.contains("origin"))
+          eyes.push_back(Vec3{entity["origin"][0], entity["origin"][1], entity["origin"][2]});
       }
     }
     if (eyes.empty()) eyes.push_back(Vec3{1, 2, 3});
@@ -122,7 +122,9 @@ TEST_F(ToolsTest, quakeLevelsCompileAndGiveValidDrawOrders) {
 
 TEST_F(ToolsTest, drawOrderNeedsThreeNumbers) {
   const std::string out = (dir_ / "map.gbsp").string();
-  ASSERT_EQ(run(std::string(BSPC_PATH) + " -q " + quote(testing::sourcePath("maps/hall.obj")) + " -o " + quote(out)).exitCode, 0);
+  ASSERT_EQ(
+      run(std::string(BSPC_PATH) + " -q " + quote(testing::sourcePath("maps/hall.obj")) + " -o " + quote(out)).exitCode,
+      0);
   EXPECT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(out) + " --draw-order 1,2").exitCode, 2);
   EXPECT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(out) + " --draw-order 1,2,x").exitCode, 2);
   EXPECT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(out) + " --draw-order 1,2,3,4").exitCode, 2);

@@ -84,7 +84,8 @@ TEST(describePlugin, rejectsStringsThatAreNotUtf8) {
       describePlugin(info, "libp.so");
       ADD_FAILURE() << "accepted a class name that is not UTF-8";
     } catch (const Error& error) {
-      EXPECT_NE(std::string(error.what()).find("/classes/0/class_name: the string is not valid UTF-8"), std::string::npos)
+      EXPECT_NE(std::string(error.what()).find("/classes/0/class_name: the string is not valid UTF-8"),
+                std::string::npos)
           << error.what();
     }
   }

@@ -138,7 +138,7 @@ BrushStyle styleFor(size_t k, size_t vertexCount) {
 // One primitive's vertex stream, in local coordinates.
 struct LocalPrimitive {
   uint32_t material;
-  int mode;  // 4 or 6
+  int mode;                      // 4 or 6
   std::vector<Vertex> vertices;  // per corner (non-indexed) or unique (indexed)
   std::vector<uint32_t> indices;
   std::vector<std::array<uint32_t, 3>> triangles;  // over `vertices`, as the reader will expand them
@@ -165,7 +165,8 @@ class MapWriter {
       size_t corners = 0;
       for (const gbsp::Face& face : brush.faces) {
         for (const Vertex& v : face.vertices) {
-          minimum = Vec3{std::min(minimum.x, v.position.x), std::min(minimum.y, v.position.y), std::min(minimum.z, v.position.z)};
+          minimum = Vec3{std::min(minimum.x, v.position.x), std::min(minimum.y, v.position.y),
+                         std::min(minimum.z, v.position.z)};
           ++corners;
         }
       }
@@ -190,7 +191,8 @@ class MapWriter {
         const auto fan = fanTriangles(face.vertices.size());
         if (face.material != currentMaterial) {
           currentMaterial = face.material;
-          obj += "usemtl " + (face.material < map_.materials.size() ? map_.materials[face.material] : std::string("none")) + "\n";
+          obj += "usemtl " +
+                 (face.material < map_.materials.size() ? map_.materials[face.material] : std::string("none")) + "\n";
         }
         for (const auto& tri : fan) {
           std::string line = "f";
@@ -210,7 +212,8 @@ class MapWriter {
         if (fanPrimitive) {
           for (const Vertex& v : face.vertices) primitive.vertices.push_back(toLocal(v));
           for (const auto& tri : fan) {
-            primitive.triangles.push_back({static_cast<uint32_t>(tri[0]), static_cast<uint32_t>(tri[1]), static_cast<uint32_t>(tri[2])});
+            primitive.triangles.push_back(
+                {static_cast<uint32_t>(tri[0]), static_cast<uint32_t>(tri[1]), static_cast<uint32_t>(tri[2])});
           }
         } else {
           for (const auto& tri : fan) {
@@ -286,7 +289,8 @@ class MapWriter {
     std::map<std::array<double, 8>, uint32_t> index;
     std::vector<uint32_t> remap;
     for (const Vertex& v : primitive.vertices) {
-      const std::array<double, 8> key{v.position.x, v.position.y, v.position.z, v.normal.x, v.normal.y, v.normal.z, v.uv.u, v.uv.v};
+      const std::array<double, 8> key{v.position.x, v.position.y, v.position.z, v.normal.x,
+                                      v.normal.y,   v.normal.z,   v.uv.u,       v.uv.v};
       auto [it, inserted] = index.try_emplace(key, static_cast<uint32_t>(unique.size()));
       if (inserted) unique.push_back(v);
       remap.push_back(it->second);
@@ -305,11 +309,15 @@ class MapWriter {
   }
 
   bool hasNormals() const {
-    for (const auto& b : map_.brushes) for (const auto& f : b.faces) if (f.attributes & gbsp::kHasNormal) return true;
+    for (const auto& b : map_.brushes)
+      for (const auto& f : b.faces)
+        if (f.attributes & gbsp::kHasNormal) return true;
     return false;
   }
   bool hasUvs() const {
-    for (const auto& b : map_.brushes) for (const auto& f : b.faces) if (f.attributes & gbsp::kHasUv) return true;
+    for (const auto& b : map_.brushes)
+      for (const auto& f : b.faces)
+        if (f.attributes & gbsp::kHasUv) return true;
     return false;
   }
 
@@ -319,15 +327,19 @@ class MapWriter {
       const float p[3] = {exactFloat(v.position.x, "x"), exactFloat(v.position.y, "y"), exactFloat(v.position.z, "z")};
       for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
     }
-    Json accessor = {{"componentType", 5126}, {"count", vertices.size()}, {"type", "VEC3"},
-                     {"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}};
+    Json accessor = {{"componentType", 5126},
+                     {"count", vertices.size()},
+                     {"type", "VEC3"},
+                     {"min", {lo[0], lo[1], lo[2]}},
+                     {"max", {hi[0], hi[1], hi[2]}}};
     if (view.is_null()) return accessor;
     Json withView = {{"bufferView", view}};
     for (auto it = accessor.begin(); it != accessor.end(); ++it) withView[it.key()] = it.value();
     return withView;
   }
 
-  Json plainPrimitive(const LocalPrimitive& primitive, const BrushStyle& style, BufferBuilder& buffer, Json& accessors) {
+  Json plainPrimitive(const LocalPrimitive& primitive, const BrushStyle& style, BufferBuilder& buffer,
+                      Json& accessors) {
     Json attributes;
     std::vector<float> data;
     for (const Vertex& v : primitive.vertices) {
@@ -340,17 +352,23 @@ class MapWriter {
     if (hasNormals()) {
       data.clear();
       for (const Vertex& v : primitive.vertices) {
-        data.insert(data.end(), {exactFloat(v.normal.x, "nx"), exactFloat(v.normal.y, "ny"), exactFloat(v.normal.z, "nz")});
+        data.insert(data.end(),
+                    {exactFloat(v.normal.x, "nx"), exactFloat(v.normal.y, "ny"), exactFloat(v.normal.z, "nz")});
       }
       accessors.push_back(Json{{"bufferView", buffer.addView(data.data(), data.size() * 4, 34962)},
-                               {"componentType", 5126}, {"count", primitive.vertices.size()}, {"type", "VEC3"}});
+                               {"componentType", 5126},
+                               {"count", primitive.vertices.size()},
+                               {"type", "VEC3"}});
       attributes["NORMAL"] = accessors.size() - 1;
     }
     if (hasUvs()) {
       data.clear();
-      for (const Vertex& v : primitive.vertices) data.insert(data.end(), {exactFloat(v.uv.u, "u"), exactFloat(v.uv.v, "v")});
+      for (const Vertex& v : primitive.vertices)
+        data.insert(data.end(), {exactFloat(v.uv.u, "u"), exactFloat(v.uv.v, "v")});
       accessors.push_back(Json{{"bufferView", buffer.addView(data.data(), data.size() * 4, 34962)},
-                               {"componentType", 5126}, {"count", primitive.vertices.size()}, {"type", "VEC2"}});
+                               {"componentType", 5126},
+                               {"count", primitive.vertices.size()},
+                               {"type", "VEC2"}});
       attributes["TEXCOORD_0"] = accessors.size() - 1;
     }
     Json out = {{"attributes", attributes}};
@@ -361,7 +379,9 @@ class MapWriter {
         for (int b = 0; b < size; ++b) bytes.push_back(static_cast<uint8_t>(i >> (8 * b)));
       }
       accessors.push_back(Json{{"bufferView", buffer.addView(bytes.data(), bytes.size(), 34963)},
-                               {"componentType", style.indexType}, {"count", primitive.indices.size()}, {"type", "SCALAR"}});
+                               {"componentType", style.indexType},
+                               {"count", primitive.indices.size()},
+                               {"type", "SCALAR"}});
       out["indices"] = accessors.size() - 1;
     }
     if (primitive.material != gbsp::kNoMaterial) out["material"] = primitive.material;
@@ -478,25 +498,32 @@ Cube cube() {
       c.bin.push_back(static_cast<uint8_t>(i >> 8));
     }
   }
-  c.document = {{"asset", {{"version", "2.0"}}},
-                {"scene", 0},
-                {"scenes", {{{"nodes", {0}}}}},
-                {"nodes", {{{"name", "cube"}, {"mesh", 0}}}},
-                {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
-                {"accessors",
-                 {{{"bufferView", 0}, {"componentType", 5126}, {"count", 8}, {"type", "VEC3"},
-                   {"min", {0, 0, 0}}, {"max", {1, 1, 1}}},
-                  {{"bufferView", 1}, {"componentType", 5123}, {"count", 36}, {"type", "SCALAR"}}}},
-                {"bufferViews",
-                 {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", sizeof p}},
-                  {{"buffer", 0}, {"byteOffset", sizeof p}, {"byteLength", 72}}}},
-                {"buffers", {{{"byteLength", c.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(c.bin)}}}}};
+  c.document = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0}}}}},
+      {"nodes", {{{"name", "cube"}, {"mesh", 0}}}},
+      {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 8},
+         {"type", "VEC3"},
+         {"min", {0, 0, 0}},
+         {"max", {1, 1, 1}}},
+        {{"bufferView", 1}, {"componentType", 5123}, {"count", 36}, {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", sizeof p}},
+        {{"buffer", 0}, {"byteOffset", sizeof p}, {"byteLength", 72}}}},
+      {"buffers", {{{"byteLength", c.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(c.bin)}}}}};
   return c;
 }
 
 void writeBad(const std::string& folder) {
   const Cube good = cube();
-  auto write = [&](const std::string& name, const Json& document) { writeText(folder + "/" + name, document.dump(1) + "\n"); };
+  auto write = [&](const std::string& name, const Json& document) {
+    writeText(folder + "/" + name, document.dump(1) + "\n");
+  };
   write("good_cube.gltf", good.document);
 
   Json d = good.document;

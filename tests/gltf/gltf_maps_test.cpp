@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "compile/compile.h"
 #include "bsp/traverse.h"
+#include "compile/compile.h"
 #include "gltf/gltf_reader.h"
 #include "mesh/merge_coplanar.h"
 #include "obj/obj_reader.h"
@@ -121,7 +121,8 @@ TEST_P(GltfMaps, lossyDracoQuantizationMovesVerticesByAtMostHalfAStep) {
     ASSERT_EQ(exact.brushes[b].faces.size(), lossy.brushes[b].faces.size());
     for (size_t f = 0; f < exact.brushes[b].faces.size(); ++f) {
       for (size_t v = 0; v < 3; ++v) {
-        const double moved = length(exact.brushes[b].faces[f].vertices[v].position - lossy.brushes[b].faces[f].vertices[v].position);
+        const double moved =
+            length(exact.brushes[b].faces[f].vertices[v].position - lossy.brushes[b].faces[f].vertices[v].position);
         worst = std::max(worst, moved);
         EXPECT_LE(moved, std::sqrt(3.0) * 0.5 * extent / 2047.0 * 1.0001);
       }

@@ -2,12 +2,12 @@
 // accessors, names, materials and entities; and every security rule with its message.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "geom/polygon.h"
@@ -21,8 +21,12 @@ using Json = nlohmann::ordered_json;
 
 // A glTF document under construction with one binary buffer.
 struct Doc {
-  Json json = {{"asset", {{"version", "2.0"}}}, {"scene", 0}, {"scenes", Json::array({Json{{"nodes", Json::array()}}})},
-               {"nodes", Json::array()}, {"meshes", Json::array()}, {"accessors", Json::array()},
+  Json json = {{"asset", {{"version", "2.0"}}},
+               {"scene", 0},
+               {"scenes", Json::array({Json{{"nodes", Json::array()}}})},
+               {"nodes", Json::array()},
+               {"meshes", Json::array()},
+               {"accessors", Json::array()},
                {"bufferViews", Json::array()}};
   std::vector<uint8_t> bin;
 
@@ -32,11 +36,13 @@ struct Doc {
     const size_t offset = bin.size();
     bin.resize(offset + values.size() * sizeof(T));
     std::memcpy(bin.data() + offset, values.data(), values.size() * sizeof(T));
-    json["bufferViews"].push_back(Json{{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
+    json["bufferViews"].push_back(
+        Json{{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
     return json["bufferViews"].size() - 1;
   }
   template <typename T>
-  size_t accessor(const std::vector<T>& values, int componentType, const char* type, size_t count, bool normalized = false) {
+  size_t accessor(const std::vector<T>& values, int componentType, const char* type, size_t count,
+                  bool normalized = false) {
     Json a = {{"bufferView", view(values)}, {"componentType", componentType}, {"count", count}, {"type", type}};
     if (normalized) a["normalized"] = true;
     json["accessors"].push_back(a);
@@ -71,9 +77,9 @@ std::string base64(const std::vector<uint8_t>& data) {
 class GltfFiles : public ::testing::Test {
  protected:
   void SetUp() override {
-    folder_ = std::filesystem::temp_directory_path() /
-              ("gbsp_gltf_test_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    folder_ =
+        std::filesystem::temp_directory_path() / ("gbsp_gltf_test_" + std::to_string(::getpid()) + "_" +
+                                                  ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(folder_);
   }
   void TearDown() override { std::filesystem::remove_all(folder_); }
@@ -84,7 +90,8 @@ class GltfFiles : public ::testing::Test {
     return path;
   }
   Map load(Doc doc, Diagnostics& diagnostics, int scene = -1) {
-    doc.json["buffers"] = {Json{{"byteLength", doc.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(doc.bin)}}};
+    doc.json["buffers"] = {
+        Json{{"byteLength", doc.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(doc.bin)}}};
     return readGltfFile(write("map.gltf", doc.json.dump()), GltfOptions{scene}, diagnostics);
   }
   Map load(Doc doc, int scene = -1) {
@@ -102,7 +109,8 @@ class GltfFiles : public ::testing::Test {
     return {ErrorKind::Internal, "no error"};
   }
   std::pair<ErrorKind, std::string> errorOf(Doc doc) {
-    doc.json["buffers"] = {Json{{"byteLength", doc.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(doc.bin)}}};
+    doc.json["buffers"] = {
+        Json{{"byteLength", doc.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(doc.bin)}}};
     return errorOf(write("bad.gltf", doc.json.dump()));
   }
 
@@ -125,7 +133,9 @@ TEST_F(GltfFiles, appliesTheNodeHierarchyInWorldSpace) {
   const size_t position = doc.accessor(kSquare, 5126, "VEC3", 4);
   const size_t mesh = doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"mode", 6}}}));
   // Parent: translate by (10, 0, 0); child: rotate 90 degrees about z, scale 2.
-  const size_t child = doc.node(Json{{"name", "child"}, {"mesh", mesh}, {"rotation", {0, 0, std::sqrt(0.5), std::sqrt(0.5)}},
+  const size_t child = doc.node(Json{{"name", "child"},
+                                     {"mesh", mesh},
+                                     {"rotation", {0, 0, std::sqrt(0.5), std::sqrt(0.5)}},
                                      {"scale", {2, 2, 2}}},
                                 false);
   doc.node(Json{{"name", "parent"}, {"translation", {10, 0, 0}}, {"children", {child}}});
@@ -145,7 +155,8 @@ TEST_F(GltfFiles, mirroringTransformReversesTheWindingSoFacesStillPointOut) {
   // A unit cube, outward-facing, mirrored in z by the node's matrix.
   const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 1, 1, 1};
   std::vector<uint16_t> indices;
-  for (auto q : std::vector<std::array<uint16_t, 4>>{{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}) {
+  for (auto q : std::vector<std::array<uint16_t, 4>>{
+           {0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}}) {
     indices.insert(indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
   }
   for (bool mirrored : {false, true}) {
@@ -203,14 +214,18 @@ TEST_F(GltfFiles, readsStripsFansAndEveryIndexWidthAlike) {
     Doc doc;
     const size_t position = doc.accessor(kSquare, 5126, "VEC3", 4);
     size_t index;
-    if (type == 5121) index = doc.accessor(std::vector<uint8_t>{0, 1, 2, 0, 2, 3}, type, "SCALAR", 6);
-    else index = doc.accessor(std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, type, "SCALAR", 6);
-    doc.node(Json{{"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}))}});
+    if (type == 5121)
+      index = doc.accessor(std::vector<uint8_t>{0, 1, 2, 0, 2, 3}, type, "SCALAR", 6);
+    else
+      index = doc.accessor(std::vector<uint32_t>{0, 1, 2, 0, 2, 3}, type, "SCALAR", 6);
+    doc.node(
+        Json{{"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}))}});
     EXPECT_EQ(triangles(doc), reference) << "index type " << type;
   }
   {
     Doc doc;
-    const size_t position = doc.accessor(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0}, 5126, "VEC3", 6);
+    const size_t position =
+        doc.accessor(std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 1, 0}, 5126, "VEC3", 6);
     doc.node(Json{{"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}}}))}});
     EXPECT_EQ(triangles(doc), reference) << "non-indexed";
   }
@@ -273,9 +288,13 @@ TEST_F(GltfFiles, appliesSparseAccessors) {
   Doc doc;
   const size_t indices = doc.view(std::vector<uint16_t>{0, 1, 2, 0});
   const size_t values = doc.view(std::vector<float>{0, 0, 5, 1, 0, 5, 0, 1, 5});
-  doc.json["accessors"].push_back(Json{{"componentType", 5126}, {"count", 3}, {"type", "VEC3"},
-                                       {"sparse", {{"count", 3}, {"indices", {{"bufferView", indices}, {"componentType", 5123}}},
-                                                   {"values", {{"bufferView", values}}}}}});
+  doc.json["accessors"].push_back(Json{{"componentType", 5126},
+                                       {"count", 3},
+                                       {"type", "VEC3"},
+                                       {"sparse",
+                                        {{"count", 3},
+                                         {"indices", {{"bufferView", indices}, {"componentType", 5123}}},
+                                         {"values", {{"bufferView", values}}}}}});
   doc.node(Json{{"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", 0}}}}}))}});
   const Map map = load(doc);
   ASSERT_EQ(map.brushes[0].faces.size(), 1u);
@@ -297,11 +316,13 @@ TEST_F(GltfFiles, namesBrushesByNodeOrByPathAndKeepsMaterialsAndEntities) {
   // Two more mesh nodes named "pillar" (repeated) under a parent, one unnamed.
   const size_t a = doc.node(Json{{"name", "pillar"}, {"mesh", 0}}, false);
   const size_t b = doc.node(Json{{"name", "pillar"}, {"mesh", 0}, {"translation", {3, 0, 0}}}, false);
-  const size_t c = doc.node(Json{{"mesh", 0}, {"translation", {6, 0, 0}},
+  const size_t c = doc.node(Json{{"mesh", 0},
+                                 {"translation", {6, 0, 0}},
                                  {"extras", {{"classname", "func_door"}, {"speed", 100}, {"target", "t1"}}}},
                             false);
   doc.node(Json{{"name", "columns"}, {"children", {a, b, c}}});
-  doc.node(Json{{"name", "start"}, {"translation", {1, 2, 3}},
+  doc.node(Json{{"name", "start"},
+                {"translation", {1, 2, 3}},
                 {"extras", {{"angle", 90}, {"classname", "info_player_start"}, {"origin_hint", {1, 2.5, 3}}}}});
   const Map map = load(doc);
   ASSERT_EQ(map.brushes.size(), 4u);
@@ -311,8 +332,8 @@ TEST_F(GltfFiles, namesBrushesByNodeOrByPathAndKeepsMaterialsAndEntities) {
   EXPECT_EQ(map.brushes[3].name, "level/columns/node" + std::to_string(c));
   EXPECT_EQ(map.materials.at(map.brushes[0].faces[0].material), "stone");
   EXPECT_EQ(map.brushes[3].group, "func_door");
-  EXPECT_EQ(map.brushes[3].entityKeyValues,
-            (std::vector<std::pair<std::string, std::string>>{{"classname", "func_door"}, {"speed", "100"}, {"target", "t1"}}));
+  EXPECT_EQ(map.brushes[3].entityKeyValues, (std::vector<std::pair<std::string, std::string>>{
+                                                {"classname", "func_door"}, {"speed", "100"}, {"target", "t1"}}));
   ASSERT_EQ(map.pointEntities.size(), 1u);
   EXPECT_EQ(map.pointEntities[0].name, "start");
   EXPECT_EQ(map.pointEntities[0].origin, (Vec3{1, 2, 3}));
@@ -354,12 +375,12 @@ TEST_F(GltfFiles, readsExternalBuffersInsideTheModelFolderOnly) {
   struct Case {
     std::string uri, fragment;
   };
-  for (const Case& c : {Case{"sub", "names a folder"}, Case{".", "names a folder"}, Case{"sub/", "names a folder"},
-                        Case{"../square.bin", "'..' would leave the model's folder"},
-                        Case{"sub/../../x.bin", "'..' would leave the model's folder"},
-                        Case{"%2E%2E/x.bin", "'..' would leave the model's folder"},
-                        Case{"/etc/passwd", "absolute paths are not read"},
-                        Case{"file:///etc/passwd", "only data: URIs and relative paths"}}) {
+  for (const Case& c :
+       {Case{"sub", "names a folder"}, Case{".", "names a folder"}, Case{"sub/", "names a folder"},
+        Case{"../square.bin", "'..' would leave the model's folder"},
+        Case{"sub/../../x.bin", "'..' would leave the model's folder"},
+        Case{"%2E%2E/x.bin", "'..' would leave the model's folder"}, Case{"/etc/passwd", "absolute paths are not read"},
+        Case{"file:///etc/passwd", "only data: URIs and relative paths"}}) {
     doc.json["buffers"][0]["uri"] = c.uri;
     auto [kind, message] = errorOf(write("uri.gltf", doc.json.dump()));
     EXPECT_EQ(kind, ErrorKind::BadInput) << c.uri;
@@ -376,17 +397,22 @@ TEST_F(GltfFiles, rejectsOutOfRangeNumbersWithTheirJsonPath) {
     std::string place, fragment;
   };
   const std::vector<Case> cases = {
-      {[](Json& j) { j["accessors"][0]["byteOffset"] = 18446744073709551600ull; }, "/accessors/0/byteOffset", "do not fit"},
+      {[](Json& j) { j["accessors"][0]["byteOffset"] = 18446744073709551600ull; }, "/accessors/0/byteOffset",
+       "do not fit"},
       {[](Json& j) { j["accessors"][0]["count"] = 5; }, "/accessors/0/byteOffset", "do not fit in buffer view 0"},
       {[](Json& j) { j["accessors"][0]["count"] = 0; }, "/accessors/0/count", "at least 1"},
       {[](Json& j) { j["accessors"][0]["byteOffset"] = -4; }, "/accessors/0/byteOffset", "must not be negative"},
       {[](Json& j) { j["accessors"][0]["byteOffset"] = 1e300; }, "/accessors/0/byteOffset", "non-negative integer"},
-      {[](Json& j) { j["accessors"][0]["componentType"] = 5124; }, "/accessors/0/componentType", "not a glTF component type"},
-      {[](Json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551615ull; }, "/bufferViews/0/byteOffset", "beyond buffer 0"},
+      {[](Json& j) { j["accessors"][0]["componentType"] = 5124; }, "/accessors/0/componentType",
+       "not a glTF component type"},
+      {[](Json& j) { j["bufferViews"][0]["byteOffset"] = 18446744073709551615ull; }, "/bufferViews/0/byteOffset",
+       "beyond buffer 0"},
       {[](Json& j) { j["bufferViews"][0]["byteStride"] = 6; }, "/bufferViews/0/byteStride", "multiple of 4"},
       {[](Json& j) { j["bufferViews"][1]["buffer"] = 3; }, "/bufferViews/1/buffer", "out of range (1 buffers)"},
-      {[](Json& j) { j["meshes"][0]["primitives"][0]["indices"] = 9; }, "/meshes/0/primitives/0/indices", "out of range"},
-      {[](Json& j) { j["meshes"][0]["primitives"][0]["material"] = 2; }, "/meshes/0/primitives/0/material", "out of range"},
+      {[](Json& j) { j["meshes"][0]["primitives"][0]["indices"] = 9; }, "/meshes/0/primitives/0/indices",
+       "out of range"},
+      {[](Json& j) { j["meshes"][0]["primitives"][0]["material"] = 2; }, "/meshes/0/primitives/0/material",
+       "out of range"},
       {[](Json& j) { j["nodes"][0]["children"] = {0}; }, "/nodes/0", "reached twice"},
       {[](Json& j) { j["nodes"][0]["mesh"] = 4; }, "/nodes/0/mesh", "out of range"},
       {[](Json& j) { j["extensionsRequired"] = {"KHR_materials_variants"}; }, "/extensionsRequired/0", "not supported"},
@@ -415,7 +441,8 @@ TEST_F(GltfFiles, rejectsOutOfRangeNumbersWithTheirJsonPath) {
 
 TEST_F(GltfFiles, boundsJsonNestingBeforeParsing) {
   EXPECT_EQ(gltf::jsonNestingDepth("{\"a\": [1, {\"b\": \"[[[[\"}]}"), 3u);
-  const std::string deep = "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(20000, '[') + std::string(20000, ']') + "}";
+  const std::string deep =
+      "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(20000, '[') + std::string(20000, ']') + "}";
   auto [kind, message] = errorOf(write("deep.gltf", deep));
   EXPECT_EQ(kind, ErrorKind::BadInput);
   EXPECT_NE(message.find("JSON nesting is 20001 levels deep, more than the limit of 64"), std::string::npos) << message;

@@ -3,9 +3,9 @@
 // merge back to the polygon count of their polygon OBJ.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
-#include <array>
 #include <map>
 #include <set>
 
@@ -17,7 +17,9 @@
 namespace gbsp {
 namespace {
 
-Vertex at(double x, double y, double z, double u = 0, double v = 0) { return Vertex{Vec3{x, y, z}, Vec3{}, Vec2{u, v}}; }
+Vertex at(double x, double y, double z, double u = 0, double v = 0) {
+  return Vertex{Vec3{x, y, z}, Vec3{}, Vec2{u, v}};
+}
 
 Face triangle(const Vertex& a, const Vertex& b, const Vertex& c, uint32_t material = 0) {
   Face face;
@@ -45,7 +47,9 @@ std::vector<Face> triangulate(const std::vector<Face>& faces, size_t start) {
 }
 
 // Signed area of `polygon` projected along `normal` (positive when counter-clockwise).
-double signedArea(const std::vector<Vertex>& polygon, const Vec3& normal) { return 0.5 * dot(newellVector(polygon), normal); }
+double signedArea(const std::vector<Vertex>& polygon, const Vec3& normal) {
+  return 0.5 * dot(newellVector(polygon), normal);
+}
 
 bool isConvex(const std::vector<Vertex>& polygon, const Vec3& normal, double epsilon) {
   const size_t n = polygon.size();
@@ -198,7 +202,8 @@ TEST(mergeCoplanarFaces, triangulatedConvexPolygonMergesBackWhateverTheFanStart)
 
 TEST(mergeCoplanarFaces, isDeterministic) {
   Face polygon;
-  for (int i = 0; i < 8; ++i) polygon.vertices.push_back(at(std::cos(i * 0.7853981633974483), std::sin(i * 0.7853981633974483), 0));
+  for (int i = 0; i < 8; ++i)
+    polygon.vertices.push_back(at(std::cos(i * 0.7853981633974483), std::sin(i * 0.7853981633974483), 0));
   const std::vector<Face> triangles = triangulate({polygon}, 3);
   const std::vector<Face> a = mergeCoplanarFaces(triangles, 1e-9);
   const std::vector<Face> b = mergeCoplanarFaces(triangles, 1e-9);
@@ -225,8 +230,8 @@ TEST_P(QuakeLevels, triangulatedLevelMergesBackToItsPolygonCount) {
   const Map merged = mergeCoplanarTriangles(triangles, &report);
   const size_t polygonCount = polygons.faceCount();
   const size_t mergedCount = merged.faceCount();
-  std::printf("%s: %zu polygons, %zu triangles, %zu after merging (%+.3f%%)\n", GetParam(), polygonCount,
-              triangleCount, mergedCount, 100.0 * (double(mergedCount) - double(polygonCount)) / double(polygonCount));
+  std::printf("%s: %zu polygons, %zu triangles, %zu after merging (%+.3f%%)\n", GetParam(), polygonCount, triangleCount,
+              mergedCount, 100.0 * (double(mergedCount) - double(polygonCount)) / double(polygonCount));
   EXPECT_EQ(report.inputTriangles + report.otherFaces, triangleCount);
   EXPECT_EQ(report.mergedPolygons + report.otherFaces, mergedCount);
   EXPECT_LE(std::abs(double(mergedCount) - double(polygonCount)), 0.01 * double(polygonCount));
@@ -235,7 +240,8 @@ TEST_P(QuakeLevels, triangulatedLevelMergesBackToItsPolygonCount) {
   double maxAbs = 0;
   for (const Brush& brush : polygons.brushes)
     for (const Face& f : brush.faces)
-      for (const Vertex& v : f.vertices) maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+      for (const Vertex& v : f.vertices)
+        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
   const double epsilon = Tolerance::forExtent(maxAbs).distance;
   for (size_t b = 0; b < merged.brushes.size(); ++b) {
     SCOPED_TRACE(merged.brushes[b].name);

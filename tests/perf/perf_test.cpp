@@ -12,8 +12,8 @@
 #include <set>
 
 #include "bsp/build.h"
-#include "compile/compile.h"
 #include "bsp/traverse.h"
+#include "compile/compile.h"
 #include "gbsp/gbsp_format.h"
 #include "map_input.h"
 #include "mapgen/level_generator.h"
@@ -55,7 +55,7 @@ Tree referenceBuild(PreparedInput input) {
   const double epsilon = input.tolerance.distance;
   auto classify = [&](const BuildPolygon& polygon, uint32_t planeId) {
     return PlaneTable::coplanar(polygon.plane, planeId) ? Classification::Coincident
-                                                         : classifyPolygon(polygon.vertices, planes[planeId], epsilon);
+                                                        : classifyPolygon(polygon.vertices, planes[planeId], epsilon);
   };
   auto choose = [&](const std::vector<BuildPolygon>& polygons) {
     size_t best = 0;
@@ -66,10 +66,17 @@ Tree referenceBuild(PreparedInput input) {
       int back = 0, front = 0, spanning = 0;
       for (const BuildPolygon& other : polygons) {
         switch (classify(other, polygons[i].plane)) {
-          case Classification::Back: ++back; break;
-          case Classification::Front: ++front; break;
-          case Classification::Spanning: ++spanning; break;
-          case Classification::Coincident: break;
+          case Classification::Back:
+            ++back;
+            break;
+          case Classification::Front:
+            ++front;
+            break;
+          case Classification::Spanning:
+            ++spanning;
+            break;
+          case Classification::Coincident:
+            break;
         }
       }
       const double score = std::abs(back - front) + 3.0 * spanning;
@@ -99,8 +106,12 @@ Tree referenceBuild(PreparedInput input) {
         case Classification::Coincident:
           (dot(planes[polygon.plane].normal, planes[splitter].normal) > 0 ? same : opposite).push_back(polygon);
           break;
-        case Classification::Back: back.push_back(polygon); break;
-        case Classification::Front: front.push_back(polygon); break;
+        case Classification::Back:
+          back.push_back(polygon);
+          break;
+        case Classification::Front:
+          front.push_back(polygon);
+          break;
         case Classification::Spanning: {
           SplitResult parts = splitPolygon(polygon.vertices, planes[splitter], epsilon);
           if (!parts.back.empty()) back.push_back({parts.back, polygon.plane, polygon.source});
@@ -226,12 +237,13 @@ TEST(sampledChooser, scoresAtMostKCandidatesAtALargeNode) {
   EXPECT_NE(std::find(sample.begin(), sample.end(), chosen), sample.end());
   double best = std::numeric_limits<double>::infinity();
   for (uint32_t index : sample) {
-    best = std::min(best, splitScore(countSplits(polygons, polygons[index].plane, input.planes, input.tolerance.distance),
-                                     SplitWeights{}));
+    best =
+        std::min(best, splitScore(countSplits(polygons, polygons[index].plane, input.planes, input.tolerance.distance),
+                                  SplitWeights{}));
   }
-  EXPECT_EQ(splitScore(countSplits(polygons, polygons[chosen].plane, input.planes, input.tolerance.distance),
-                       SplitWeights{}),
-            best);
+  EXPECT_EQ(
+      splitScore(countSplits(polygons, polygons[chosen].plane, input.planes, input.tolerance.distance), SplitWeights{}),
+      best);
 }
 
 TEST(sampledChooser, scoresAgainstAnEvenlySpacedSubsetOnHugeNodes) {
@@ -249,8 +261,8 @@ TEST(sampledChooser, scoresAgainstAnEvenlySpacedSubsetOnHugeNodes) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t j = 0; j < k; ++j) {
     const uint32_t index = distinct[j * distinct.size() / k];
-    const double score = splitScore(countSplits(scored, polygons[index].plane, input.planes, input.tolerance.distance),
-                                    SplitWeights{});
+    const double score =
+        splitScore(countSplits(scored, polygons[index].plane, input.planes, input.tolerance.distance), SplitWeights{});
     if (score < best) {
       best = score;
       expected = index;
@@ -268,8 +280,8 @@ TEST(scorePlane, earlyExitOnlyWhenTheScoreReachesTheCutoff) {
     int exits = 0;
     for (size_t i = 0; i < polygons.size(); i += 37) {
       const uint32_t plane = polygons[i].plane;
-      const double exact = scorePlane(polygons, plane, input.planes, epsilon, weights,
-                                      std::numeric_limits<double>::infinity());
+      const double exact =
+          scorePlane(polygons, plane, input.planes, epsilon, weights, std::numeric_limits<double>::infinity());
       EXPECT_EQ(exact, splitScore(countSplits(polygons, plane, input.planes, epsilon),
                                   isAxialPlane(input.planes[plane]), weights));
       for (const double cutoff : {exact - 50.0, exact - 0.5, exact, exact + 0.5, exact + 50.0}) {
@@ -365,8 +377,10 @@ void referenceOrder(const Tree& tree, uint32_t n, const Vec3& eye, bool backToFr
   const uint32_t awayBegin = inFront ? opposite : same, awayEnd = inFront ? end : opposite;
   const uint32_t towardBegin = inFront ? same : opposite, towardEnd = inFront ? opposite : end;
   referenceOrder(tree, backToFront ? far : near, eye, backToFront, out);
-  for (uint32_t f = backToFront ? awayBegin : towardBegin; f < (backToFront ? awayEnd : towardEnd); ++f) out.push_back(f);
-  for (uint32_t f = backToFront ? towardBegin : awayBegin; f < (backToFront ? towardEnd : awayEnd); ++f) out.push_back(f);
+  for (uint32_t f = backToFront ? awayBegin : towardBegin; f < (backToFront ? awayEnd : towardEnd); ++f)
+    out.push_back(f);
+  for (uint32_t f = backToFront ? towardBegin : awayBegin; f < (backToFront ? towardEnd : awayEnd); ++f)
+    out.push_back(f);
   referenceOrder(tree, backToFront ? near : far, eye, backToFront, out);
 }
 
@@ -397,7 +411,8 @@ TEST(drawOrder, theCompactSweepGivesTheWalksOrder) {
   std::vector<Tree> trees;
   trees.push_back(build(prepareLevel(3000, 4), SampledChooser{}, 2));
   trees.push_back(build(prepareFile(std::string(GBSP_SOURCE_DIR) + "/maps/seed_example.obj"), ExhaustiveChooser{}, 1));
-  if (const std::string q = quakeMap("q1_mountain.obj"); !q.empty()) trees.push_back(build(prepareFile(q), SampledChooser{}, 2));
+  if (const std::string q = quakeMap("q1_mountain.obj"); !q.empty())
+    trees.push_back(build(prepareFile(q), SampledChooser{}, 2));
   {
     // The same tree with its nodes stored in reverse: children before parents.
     Tree reversed = trees[0];
@@ -413,8 +428,10 @@ TEST(drawOrder, theCompactSweepGivesTheWalksOrder) {
     std::swap(nodes.front(), nodes.back());  // the root must be node 0
     for (Node& node : nodes) {
       for (uint32_t* child : {&node.back, &node.front}) {
-        if (*child == 0) *child = n - 1;
-        else if (*child == n - 1) *child = 0;
+        if (*child == 0)
+          *child = n - 1;
+        else if (*child == n - 1)
+          *child = 0;
       }
     }
     reversed.nodes = nodes;

@@ -10,7 +10,7 @@
 namespace gbsp::testing {
 
 inline SplitCounts countSplits(std::span<const NodePolygon> polygons, uint32_t planeId, const PlaneTable& planes,
-                        double epsilon) {
+                               double epsilon) {
   SplitCounts counts;
   const Plane& plane = planes[planeId];
   for (const NodePolygon& polygon : polygons) {
@@ -19,10 +19,18 @@ inline SplitCounts countSplits(std::span<const NodePolygon> polygons, uint32_t p
       continue;
     }
     switch (classifyNodePolygon(polygon, plane, epsilon)) {
-      case Classification::Back: ++counts.back; break;
-      case Classification::Front: ++counts.front; break;
-      case Classification::Spanning: ++counts.spanning; break;
-      case Classification::Coincident: ++counts.coincident; break;
+      case Classification::Back:
+        ++counts.back;
+        break;
+      case Classification::Front:
+        ++counts.front;
+        break;
+      case Classification::Spanning:
+        ++counts.spanning;
+        break;
+      case Classification::Coincident:
+        ++counts.coincident;
+        break;
     }
   }
   return counts;

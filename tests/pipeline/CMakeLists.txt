@@ -28,6 +28,8 @@ endforeach()
 # prints, exits or touches process-wide state (tests/pipeline/layering.py).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME pipeline.layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${CMAKE_SOURCE_DIR})
+# Every C++ source formatted with the root .clang-format.
+add_test(NAME pipeline.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clang_format.sh ${CMAKE_SOURCE_DIR})
 gbsp_pipeline_test(determinism determinism.sh ${GBSP_DETERMINISM_EXTRA})
 gbsp_pipeline_test(exit_codes exit_codes.sh)
 gbsp_pipeline_test(hygiene hygiene.sh)

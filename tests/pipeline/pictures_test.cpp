@@ -9,8 +9,8 @@
 #include <regex>
 #include <set>
 
-#include "compile/compile.h"
 #include "common/pipeline.h"
+#include "compile/compile.h"
 #include "gbsp/gbsp_format.h"
 #include "map_input.h"
 #include "viz/viz.h"

@@ -35,12 +35,10 @@ Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi) {
 Map room(int skipWall = -1) {
   Map map;
   map.sourceFile = "room";
-  const Brush walls[6] = {boxBrush("floor", {-10, -10, -10}, {110, 110, 0}),
-                          boxBrush("ceiling", {-10, -10, 100}, {110, 110, 110}),
-                          boxBrush("west", {-10, -10, 0}, {0, 110, 100}),
-                          boxBrush("east", {100, -10, 0}, {110, 110, 100}),
-                          boxBrush("south", {0, -10, 0}, {100, 0, 100}),
-                          boxBrush("north", {0, 100, 0}, {100, 110, 100})};
+  const Brush walls[6] = {
+      boxBrush("floor", {-10, -10, -10}, {110, 110, 0}), boxBrush("ceiling", {-10, -10, 100}, {110, 110, 110}),
+      boxBrush("west", {-10, -10, 0}, {0, 110, 100}),    boxBrush("east", {100, -10, 0}, {110, 110, 100}),
+      boxBrush("south", {0, -10, 0}, {100, 0, 100}),     boxBrush("north", {0, 100, 0}, {100, 110, 100})};
   for (int i = 0; i < 6; ++i) {
     if (i != skipWall) map.brushes.push_back(walls[i]);
   }
@@ -112,7 +110,8 @@ void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
       areas += length(area);
       leafVolume += dot(portal.winding[0], area) / 3.0;
     }
-    EXPECT_LE(length(closure), 1e-6 * areas + areaNoise) << label << ": leaf " << leaf << " is not closed by its portals";
+    EXPECT_LE(length(closure), 1e-6 * areas + areaNoise)
+        << label << ": leaf " << leaf << " is not closed by its portals";
     EXPECT_GT(leafVolume, -volumeNoise) << label << " leaf " << leaf;
     volume += leafVolume;
     ++open;

@@ -169,7 +169,7 @@ TEST(partitionConvex, selfIntersectingOutlineIsReported) {
 
 TEST(partitionConvex, nonPlanarPiecesArePlanar) {
   // A strip folded along its middle: no merge may cross the fold.
-  std::vector<Vertex> outline = {Vertex{{0, 0, 0}, {}, {}}, Vertex{{1, 0, 0}, {}, {}}, Vertex{{2, 0, 0.5}, {}, {}},
+  std::vector<Vertex> outline = {Vertex{{0, 0, 0}, {}, {}},   Vertex{{1, 0, 0}, {}, {}}, Vertex{{2, 0, 0.5}, {}, {}},
                                  Vertex{{2, 1, 0.5}, {}, {}}, Vertex{{1, 1, 0}, {}, {}}, Vertex{{0, 1, 0}, {}, {}}};
   const std::optional<Plane> plane = polygonPlane(outline);
   ASSERT_TRUE(plane);

@@ -384,14 +384,16 @@ TEST(traceBox, agreesWithBruteForceOnAnAxisAlignedMap) {
       double from = -HUGE_VAL, to = HUGE_VAL;
       bool miss = false;
       for (const Plane& plane : brush.planes) {
-        const double r = std::abs(plane.normal.x) * half.x + std::abs(plane.normal.y) * half.y +
-                         std::abs(plane.normal.z) * half.z;
+        const double r =
+            std::abs(plane.normal.x) * half.x + std::abs(plane.normal.y) * half.y + std::abs(plane.normal.z) * half.z;
         const double da = plane.signedDistance(a) - r, db = plane.signedDistance(b) - r;
         if (da >= 0 && db >= 0) miss = true;
         if (da < 0 && db < 0) continue;
         const double t = da / (da - db);
-        if (da >= 0) from = std::max(from, t);
-        else to = std::min(to, t);
+        if (da >= 0)
+          from = std::max(from, t);
+        else
+          to = std::min(to, t);
       }
       if (miss || !(from < to)) continue;
       if (from < 0.0 && to > 0.0) startSolid = true;

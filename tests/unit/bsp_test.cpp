@@ -40,9 +40,7 @@ class NamedChooser final : public SplitterChooser {
   std::string name() const override { return "named"; }
 
  private:
-  std::string brushOf(uint32_t source) const {
-    return names_->brushes[names_->sourcePolygons[source].brush].name;
-  }
+  std::string brushOf(uint32_t source) const { return names_->brushes[names_->sourcePolygons[source].brush].name; }
   const Tree* names_;
   std::vector<std::string> priority_;
 };
@@ -199,7 +197,8 @@ TEST(drawOrder, validForRandomIntersectingTriangles) {
       Brush brush;
       brush.name = "tri" + std::to_string(b);
       Face face;
-      for (int k = 0; k < 3; ++k) face.vertices.push_back(Vertex{{coordinate(rng), coordinate(rng), coordinate(rng)}, {}, {}});
+      for (int k = 0; k < 3; ++k)
+        face.vertices.push_back(Vertex{{coordinate(rng), coordinate(rng), coordinate(rng)}, {}, {}});
       brush.faces.push_back(face);
       map.brushes.push_back(brush);
     }

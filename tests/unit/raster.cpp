@@ -18,7 +18,9 @@ struct ScreenPolygon {
 
 // Clips to the near plane in camera space and projects to pixels.
 ScreenPolygon project(const Tree& tree, const Fragment& fragment, const Camera& c) {
-  struct CameraPoint { double x, y, z; };
+  struct CameraPoint {
+    double x, y, z;
+  };
   std::vector<CameraPoint> in, out;
   std::vector<Vertex> world;
   for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
@@ -96,8 +98,10 @@ RasterComparison compareDrawOrder(const Tree& tree, std::span<const uint32_t> or
           const double ex = s.x[j] - s.x[i], ey = s.y[j] - s.y[i];
           const double e = sign * (ex * (cy - s.y[i]) - ey * (cx - s.x[i]));
           const double len = std::hypot(ex, ey);
-          if (e < -1e-7 * len) inside = false;
-          else if (e <= 1e-7 * len) edge = true;
+          if (e < -1e-7 * len)
+            inside = false;
+          else if (e <= 1e-7 * len)
+            edge = true;
         }
         if (!inside) continue;
         // Exact depth along the pixel's ray from the fragment's plane.
@@ -132,9 +136,12 @@ RasterComparison compareDrawOrder(const Tree& tree, std::span<const uint32_t> or
     ++result.pixelsCovered;
     if (painter[p] == nearest[p]) continue;
     const double tolerance = 1e-7 * std::max(1.0, nearestDepth[p]);
-    if (painter[p] != none && painterDepth[p] - nearestDepth[p] <= tolerance) ++result.depthTies;
-    else if (onEdge[p]) ++result.edgeTies;
-    else ++result.mismatches;
+    if (painter[p] != none && painterDepth[p] - nearestDepth[p] <= tolerance)
+      ++result.depthTies;
+    else if (onEdge[p])
+      ++result.edgeTies;
+    else
+      ++result.mismatches;
   }
   return result;
 }

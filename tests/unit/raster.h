@@ -24,10 +24,10 @@ struct Camera {
 };
 
 struct RasterComparison {
-  uint64_t pixelsCovered = 0;   // pixels where some fragment is visible
-  uint64_t mismatches = 0;      // the painter shows a fragment farther than the nearest one
-  uint64_t depthTies = 0;       // different fragments, equal depth within tolerance (coplanar or touching)
-  uint64_t edgeTies = 0;        // different fragments where the pixel centre lies on a fragment edge
+  uint64_t pixelsCovered = 0;  // pixels where some fragment is visible
+  uint64_t mismatches = 0;     // the painter shows a fragment farther than the nearest one
+  uint64_t depthTies = 0;      // different fragments, equal depth within tolerance (coplanar or touching)
+  uint64_t edgeTies = 0;       // different fragments where the pixel centre lies on a fragment edge
 };
 
 // Renders `order` painter-style and all fragments with a depth buffer; compares per pixel.

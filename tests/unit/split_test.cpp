@@ -43,9 +43,8 @@ TEST(splitPolygon, seedTriangleKeepsOrderAndInterpolatesAttributes) {
 }
 
 TEST(splitPolygon, interpolatesNormalsWithTheSameParameter) {
-  std::vector<Vertex> quad = {
-      Vertex{{0, 0, 0}, {1, 0, 0}, {0, 0}}, Vertex{{4, 0, 0}, {0, 1, 0}, {1, 0}},
-      Vertex{{4, 4, 0}, {0, 1, 0}, {1, 1}}, Vertex{{0, 4, 0}, {1, 0, 0}, {0, 1}}};
+  std::vector<Vertex> quad = {Vertex{{0, 0, 0}, {1, 0, 0}, {0, 0}}, Vertex{{4, 0, 0}, {0, 1, 0}, {1, 0}},
+                              Vertex{{4, 4, 0}, {0, 1, 0}, {1, 1}}, Vertex{{0, 4, 0}, {1, 0, 0}, {0, 1}}};
   const SplitResult parts = splitPolygon(quad, Plane{{1, 0, 0}, 1.0}, 1e-9);  // x = 1: t = 0.25
   ASSERT_EQ(parts.back.size(), 4u);
   const Vertex& cut = parts.back[1];
@@ -64,7 +63,7 @@ TEST(splitPolygon, sharedEdgeGivesBitIdenticalPoints) {
 
 TEST(splitPolygon, verticesOnThePlaneGoToBothParts) {
   std::vector<Vertex> square = {vertex(-1, -1, 0, 0, 0), vertex(0, -1, 0, 0, 0), vertex(1, -1, 0, 0, 0),
-                                vertex(1, 1, 0, 0, 0), vertex(0, 1, 0, 0, 0), vertex(-1, 1, 0, 0, 0)};
+                                vertex(1, 1, 0, 0, 0),   vertex(0, 1, 0, 0, 0),  vertex(-1, 1, 0, 0, 0)};
   const SplitResult parts = splitPolygon(square, Plane{{1, 0, 0}, 0.0}, 1e-9);
   EXPECT_EQ(parts.back.size(), 4u);
   EXPECT_EQ(parts.front.size(), 4u);

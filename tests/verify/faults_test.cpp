@@ -204,8 +204,8 @@ TEST(verifyFaults, overlapAcrossANearlyParallelPlaneIsCaught) {
     tree.sourcePolygons = {SourcePolygon{0, kNoMaterial, 0, 0}, SourcePolygon{0, kNoMaterial, 1, 0}};
     tree.brushes = {BrushRecord{"square", 0, 2, 1}};
     tree.outlines = {Outline{0, 4}, Outline{4, 4}};
-    tree.outlineVertices = {Vec3{0, 0, 0}, Vec3{10, 0, 0}, Vec3{10, 10, 0}, Vec3{0, 10, 0},
-                            Vec3{4, 20, 0}, Vec3{6, 20, 0}, Vec3{6, 22, 0}, Vec3{4, 22, 0}};
+    tree.outlineVertices = {Vec3{0, 0, 0},  Vec3{10, 0, 0}, Vec3{10, 10, 0}, Vec3{0, 10, 0},
+                            Vec3{4, 20, 0}, Vec3{6, 20, 0}, Vec3{6, 22, 0},  Vec3{4, 22, 0}};
     // Put the tilted fragment's vertices on its plane.
     for (uint32_t k = 0; k < 4; ++k) {
       Vec3& p = tree.vertices[k].position;

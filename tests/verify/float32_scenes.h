@@ -163,15 +163,17 @@ Brush prism(const std::string& name, int sides, double radius, double phase, Bot
 inline Map nearlyParallelPair(uint64_t seed, bool bandTargeted = false) {
   scenes::Random r(seed);
   const double fraction = std::pow(10.0, r.uniform(std::log10(0.05), std::log10(2.0)));
-  const double angle = (bandTargeted ? 2.0 * Tolerance::kFloat32Relative / fraction : std::pow(10.0, r.uniform(-7, -4))) *
-                       (r.integer(0, 1) ? 1 : -1);
+  const double angle =
+      (bandTargeted ? 2.0 * Tolerance::kFloat32Relative / fraction : std::pow(10.0, r.uniform(-7, -4))) *
+      (r.integer(0, 1) ? 1 : -1);
   const double axisAngle = r.uniform(0, 2 * M_PI);
   const Vec3 across{-std::sin(axisAngle), std::cos(axisAngle), 0};
   const double extent = double(r.integer(16, 512));
   const double slope = std::tan(angle);
   const int sides = r.integer(6, 32);
   std::vector<Brush> brushes;
-  brushes.push_back(prism("lower", sides, extent, r.uniform(0, 1), [](double, double) { return -32.0; }, 0.0));
+  brushes.push_back(prism(
+      "lower", sides, extent, r.uniform(0, 1), [](double, double) { return -32.0; }, 0.0));
   // The upper slab's bottom: z = slope · (p · across), through the axis; slightly smaller or
   // larger than the lower slab, with its own corners.
   const double radius = extent * r.uniform(0.5, 1.2);
@@ -181,8 +183,8 @@ inline Map nearlyParallelPair(uint64_t seed, bool bandTargeted = false) {
   const int cutters = r.integer(1, 3);
   for (int i = 0; i < cutters; ++i) {
     const Vec3 lo{r.uniform(-extent, extent * 0.5), r.uniform(-extent, extent * 0.5), -8};
-    brushes.push_back(scenes::box("cutter" + std::to_string(i), lo,
-                                  {lo.x + r.uniform(8, extent), lo.y + r.uniform(8, extent), 24}));
+    brushes.push_back(
+        scenes::box("cutter" + std::to_string(i), lo, {lo.x + r.uniform(8, extent), lo.y + r.uniform(8, extent), 24}));
   }
   return scenes::mapOf(std::move(brushes));
 }

@@ -47,7 +47,8 @@ void addCompileOption(CLI::App& app, CompileOptions& options, const CompileOptio
         using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_same_v<T, bool>) {
           if (spec.negated) {
-            app.add_flag_callback(name, [&value] { value = false; }, help);
+            app.add_flag_callback(
+                name, [&value] { value = false; }, help);
           } else {
             app.add_flag(name, value, help);
           }
@@ -94,8 +95,9 @@ void addBspcOptions(CLI::App& app, BspcOptions& options) {
   app.add_flag("--MD", options.depfile, "-MD: write a Make/Ninja depfile listing every input read");
   app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: OUTPUT.d); implies -MD")
       ->option_text("FILE");
-  app.add_flag_callback("--no-provenance", [&options] { options.provenance = false; },
-                        "leave out the provenance lump (tool version, options)");
+  app.add_flag_callback(
+      "--no-provenance", [&options] { options.provenance = false; },
+      "leave out the provenance lump (tool version, options)");
   app.add_option("--entities", options.entities,
                  "entity manifest (JSON, docs/entities.md; default: <map>.ents.json beside the map, when present)")
       ->option_text("FILE");

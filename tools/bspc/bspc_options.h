@@ -15,20 +15,20 @@ namespace gbsp::tools {
 
 struct BspcOptions {
   std::string input;
-  std::string output;            // -o (default: the input's name with .gbsp)
-  std::string statsJson;         // --stats-json FILE
+  std::string output;     // -o (default: the input's name with .gbsp)
+  std::string statsJson;  // --stats-json FILE
   bool werror = false;
   bool quiet = false;
-  bool verbose = false;          // -v: print the effective options
-  bool depfile = false;          // -MD: write a depfile (target: every input read)
-  std::string depfileOut;        // -MF FILE (default: the output + ".d"); implies -MD
-  bool provenance = true;        // write the Provenance lump (tool version and options)
-  std::string entities;          // --entities FILE (default: <map>.ents.json when it exists)
+  bool verbose = false;              // -v: print the effective options
+  bool depfile = false;              // -MD: write a depfile (target: every input read)
+  std::string depfileOut;            // -MF FILE (default: the output + ".d"); implies -MD
+  bool provenance = true;            // write the Provenance lump (tool version and options)
+  std::string entities;              // --entities FILE (default: <map>.ents.json when it exists)
   std::vector<std::string> plugins;  // --plugin LIB, repeatable
-  int scene = -1;                // --scene N: the glTF scene to read (-1: the default scene)
-  bool allowLeak = false;        // --allow-leak: write a leaking level anyway, with a warning
-  std::string prt;               // --prt FILE: the portals of the sealed level (PRT1)
-  CompileOptions compile;        // every option of the driver
+  int scene = -1;                    // --scene N: the glTF scene to read (-1: the default scene)
+  bool allowLeak = false;            // --allow-leak: write a leaking level anyway, with a warning
+  std::string prt;                   // --prt FILE: the portals of the sealed level (PRT1)
+  CompileOptions compile;            // every option of the driver
 };
 
 // Declares every option on `app`, bound to `options`.

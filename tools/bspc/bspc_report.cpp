@@ -82,8 +82,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
 
 std::string leakMessage(const BspcOptions& options, const SealCheck& seal) {
   const LeakReport& leak = seal.leak;
-  std::string text = options.input + ": the level leaks: the void beyond its bounds reaches " +
-                     seal.sources[leak.source].name;
+  std::string text =
+      options.input + ": the level leaks: the void beyond its bounds reaches " + seal.sources[leak.source].name;
   text += leak.portalsCrossed > 0 ? " through " + std::to_string(leak.portalsCrossed) + " portal(s)"
                                   : " (the entity lies outside the level's bounds)";
   text += "; the path is in " + pointfilePath(options) + " (load it in the editor as a point file); ";

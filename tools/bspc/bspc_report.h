@@ -15,7 +15,7 @@ struct RunTimes {
   double totalSeconds = 0.0;
   double compileCpuSeconds = 0.0;  // user + system, all threads, in the driver
   double cpuSeconds = 0.0;         // the same for the whole run so far
-  double peakMemoryMiB = 0.0;  // the process's peak resident set so far
+  double peakMemoryMiB = 0.0;      // the process's peak resident set so far
 };
 
 // User + system CPU seconds and the peak resident memory (MiB) of this process so far.

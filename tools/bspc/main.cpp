@@ -11,9 +11,9 @@
 #include "bspc/bspc_options.h"
 #include "bspc/bspc_report.h"
 #include "common/outputs.h"
+#include "common/plugin_probe.h"
 #include "common/tool_context.h"
 #include "compile/compile.h"
-#include "common/plugin_probe.h"
 #include "map_input.h"
 
 namespace {
@@ -38,8 +38,8 @@ int run(const BspcOptions& options) {
   times.compileCpuSeconds = processCpuSeconds() - cpuBefore;
   context.finish();
   if (output.merge.mergedPolygons < output.merge.inputTriangles && !options.quiet) {
-    printStderr("bspc: merged {} input triangles into {} polygons ({} other faces kept)\n",
-                output.merge.inputTriangles, output.merge.mergedPolygons, output.merge.otherFaces);
+    printStderr("bspc: merged {} input triangles into {} polygons ({} other faces kept)\n", output.merge.inputTriangles,
+                output.merge.mergedPolygons, output.merge.otherFaces);
   }
   auto statistics = [&](uint64_t bytes) {
     times.totalSeconds = secondsSince(start), times.cpuSeconds = processCpuSeconds();

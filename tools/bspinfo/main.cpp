@@ -1,6 +1,6 @@
 // bspinfo: statistics, lump table and drawing orders of a .gbsp file.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <system_error>
 #include <limits>
 #include <sstream>
+#include <system_error>
 
 #include "bsp/stats.h"
 #include "bsp/traverse.h"
@@ -22,8 +22,8 @@
 #include "entity/canonical.h"
 #include "entity/entity_lump.h"
 #include "gbsp/gbsp_format.h"
-#include "model/contents.h"
 #include "io/file_io.h"
+#include "model/contents.h"
 #include "verify/verify.h"
 #include "viz/viz.h"
 
@@ -43,21 +43,21 @@ struct Options {
   std::string eye;
   bool frontToBack = false;
   size_t top = 10;
-  bool canonical = false;      // print the SHA-256 of the canonical bytes
-  std::string canonicalDump;   // write the canonical bytes there ("-": stdout)
-  std::string svg;             // write the top-down SVG there
+  bool canonical = false;                                    // print the SHA-256 of the canonical bytes
+  std::string canonicalDump;                                 // write the canonical bytes there ("-": stdout)
+  std::string svg;                                           // write the top-down SVG there
   double svgCut = std::numeric_limits<double>::quiet_NaN();  // --svg-cut Z (NaN: mid-height)
-  bool dot = false;            // print the top levels of the tree in DOT
+  bool dot = false;                                          // print the top levels of the tree in DOT
   uint32_t dotLevels = 4;
-  std::string gltf;            // write the fragments as glTF (.gltf or .glb) there
+  std::string gltf;  // write the fragments as glTF (.gltf or .glb) there
   bool quiet = false;
   bool verbose = false;
   bool depfile = false;
   std::string depfileOut;
-  bool entities = false;       // print the entity lump as the canonical manifest
-  std::string fsm;             // print state machine NAME as DOT
-  bool verify = false;         // run the exact oracle on the file (docs/verify.md)
-  QueryOptions query;          // --query, --point, --trace (bspinfo/query_cli.h)
+  bool entities = false;  // print the entity lump as the canonical manifest
+  std::string fsm;        // print state machine NAME as DOT
+  bool verify = false;    // run the exact oracle on the file (docs/verify.md)
+  QueryOptions query;     // --query, --point, --trace (bspinfo/query_cli.h)
 
   // The files this run writes, in order; the first is the depfile's target.
   std::vector<std::string> outputs() const {
@@ -115,7 +115,7 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
       ownsStdout = true;
     } else {
       outputs.add(options.canonicalDump, bytes);
-      }
+    }
   }
   if (options.canonical) {
     fmt::print("{}  {}\n", sha256Hex(canonicalBytes(file)), options.input);
@@ -147,7 +147,8 @@ Vec3 parseEye(const std::string& text) {
     if (comma == std::string::npos) break;
     from = comma + 1;
   }
-  if (items.size() != 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers), found '" + text + "'");
+  if (items.size() != 3)
+    throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers), found '" + text + "'");
   int count = 0;
   for (const std::string& item : items) {
     if (count == 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers)");
@@ -185,7 +186,9 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
                   {"mean_imbalance", round6(s.meanImbalance)}};
   ordered_json brushes = ordered_json::array();
   for (const BrushSplits& b : s.mostSplitBrushes) {
-    brushes.push_back({{"brush", b.brush}, {"brush_name", b.name}, {"polygons_split", b.polygonsSplit},
+    brushes.push_back({{"brush", b.brush},
+                       {"brush_name", b.name},
+                       {"polygons_split", b.polygonsSplit},
                        {"extra_fragments", b.extraFragments}});
   }
   j["most_split_brushes"] = brushes;
@@ -202,7 +205,8 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
   addLeafStatsJson(j, file, s);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
-    lumps.push_back({{"type", l.type}, {"name", lumpName(l.type)}, {"count", l.size / l.elementSize}, {"bytes", l.size}});
+    lumps.push_back(
+        {{"type", l.type}, {"name", lumpName(l.type)}, {"count", l.size / l.elementSize}, {"bytes", l.size}});
   }
   j["lumps"] = lumps;
   return j;
@@ -297,8 +301,9 @@ std::string entitiesText(const Options& options, const GbspFile& file) {
   if (index == entity::kNone) {
     std::string names;
     for (const entity::StateMachine& m : lump.stateMachines) names += (names.empty() ? "" : ", ") + m.name;
-    throwInputError(options.input, 0, "", "no state machine named '" + options.fsm + "' (the map has: " +
-                                              (names.empty() ? std::string("none") : names) + ")");
+    throwInputError(options.input, 0, "",
+                    "no state machine named '" + options.fsm +
+                        "' (the map has: " + (names.empty() ? std::string("none") : names) + ")");
   }
   return entity::stateMachineDot(lump, lump.stateMachines[index]);
 }
@@ -336,7 +341,8 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
   ordered_json kinds = ordered_json::array();
   for (size_t k = 0; k < kViolationKindCount; ++k) {
     if (report.violationsByKind[k]) {
-      kinds.push_back({{"kind", violationKindName(static_cast<ViolationKind>(k))}, {"violations", report.violationsByKind[k]}});
+      kinds.push_back(
+          {{"kind", violationKindName(static_cast<ViolationKind>(k))}, {"violations", report.violationsByKind[k]}});
     }
   }
   j["violations_by_kind"] = kinds;
@@ -400,8 +406,10 @@ int run(const Options& options) {
   }
   if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
   const TreeStats stats = computeStats(file.tree, options.top);
-  if (options.json) fmt::print("{}\n", statsJson(file, stats).dump(1));
-  else printStatsText(file, stats);
+  if (options.json)
+    fmt::print("{}\n", statsJson(file, stats).dump(1));
+  else
+    printStatsText(file, stats);
   return kExitSuccess;
 }
 
@@ -419,14 +427,13 @@ int runChecked(const Options& options) {
   } catch (const std::filesystem::filesystem_error&) {
     throw;
   } catch (const std::system_error& error) {  // fmt::print on stdout
-    if (!std::ferror(stdout)) throw;           // not a failed write to stdout
+    if (!std::ferror(stdout)) throw;          // not a failed write to stdout
     stdoutError(error.code().value());
   }
   errno = 0;
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) stdoutError(errno != 0 ? errno : EIO);
   return code;
 }
-
 
 // Options that cannot go together, or that do nothing without another, are usage errors
 // (docs/cli.md): stdout carries one output, and an option for another output is not silently
@@ -463,7 +470,7 @@ void checkCombinations(const CLI::App& app, const Options& options) {
   needs("--front-to-back", given("--draw-order"), "--draw-order");
   needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
   // The output asked for instead of the statistics.
-  const std::string other = !output.empty()        ? output
+  const std::string other = !output.empty()          ? output
                             : given("--svg")         ? "--svg"
                             : given("--export-gltf") ? "--export-gltf"
                                                      : "--canonical-dump";
@@ -507,15 +514,15 @@ int main(int argc, char** argv) {
   app.add_option("--draw-order", options.eye, "print the back-to-front drawing order seen from the point X,Y,Z")
       ->type_name("X,Y,Z");
   app.add_flag("--front-to-back", options.frontToBack, "with --draw-order: nearest polygons first");
-  app.add_option("--top", options.top, "how many of the most split brushes to list (default 10)")
-      ->type_name("N");
+  app.add_option("--top", options.top, "how many of the most split brushes to list (default 10)")->type_name("N");
   app.add_flag("--canonical", options.canonical,
                "print the SHA-256 of the canonical bytes (the file without its provenance lump)");
   app.add_option("--canonical-dump", options.canonicalDump, "write the canonical bytes to FILE (- for stdout)")
       ->type_name("FILE");
   app.add_option("--svg", options.svg, "write a top-down SVG of the partition to FILE")->type_name("FILE");
   app.add_option("--svg-cut", options.svgCut,
-                 "with --svg: leave out fragments wholly above height Z (default: 16 above the player start, else halfway up the map)")
+                 "with --svg: leave out fragments wholly above height Z (default: 16 above the player start, else "
+                 "halfway up the map)")
       ->default_str("16 above the player start, else halfway up")
       ->type_name("Z");
   app.add_flag("--dot", options.dot, "print the top levels of the tree as Graphviz DOT");
@@ -524,13 +531,16 @@ int main(int argc, char** argv) {
   app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)")
       ->type_name("FILE");
   app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
-  app.add_option("--fsm", options.fsm, "print state machine NAME of the entity lump as Graphviz DOT (with or without --dot)")
+  app.add_option("--fsm", options.fsm,
+                 "print state machine NAME of the entity lump as Graphviz DOT (with or without --dot)")
       ->type_name("NAME");
   addQueryOptions(app, options.query);
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
   app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
-  app.add_flag("--MD", options.depfile, "-MD: write a depfile for the first file written (--svg, --export-gltf or --canonical-dump FILE)");
-  app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD")
+  app.add_flag("--MD", options.depfile,
+               "-MD: write a depfile for the first file written (--svg, --export-gltf or --canonical-dump FILE)");
+  app.add_option("--MF", options.depfileOut,
+                 "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD")
       ->type_name("FILE");
   const std::vector<std::string> arguments = makeStyleArguments(argc, argv);
   std::vector<const char*> argumentPointers;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "common/process.h"
 #include "bsp/tree.h"
+#include "common/process.h"
 #include "gbsp/gbsp_format.h"
 #include "io/file_io.h"
 

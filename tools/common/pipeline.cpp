@@ -163,7 +163,8 @@ bool givenOnCommandLine(const CLI::Option& option, int argc, const char* const* 
     const std::string arg = argv[i];
     if (arg == "--") break;
     if (arg.rfind("--", 0) == 0) {
-      const std::string name = arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
+      const std::string name =
+          arg.substr(2, arg.find('=') == std::string::npos ? std::string::npos : arg.find('=') - 2);
       for (const std::string& l : option.get_lnames()) {
         if (l == name) return true;
       }
@@ -172,7 +173,9 @@ bool givenOnCommandLine(const CLI::Option& option, int argc, const char* const* 
       // option; later letters are taken as grouped flags (a value spelled with the same
       // letter can mislead this report, never the parse itself).
       for (const std::string& s : option.get_snames()) {
-        if (arg.find(s, 1) != std::string::npos && (arg[1] == s[0] || arg.find_first_of("=./0123456789") == std::string::npos)) return true;
+        if (arg.find(s, 1) != std::string::npos &&
+            (arg[1] == s[0] || arg.find_first_of("=./0123456789") == std::string::npos))
+          return true;
       }
     }
   }
@@ -198,9 +201,9 @@ void printEffectiveOptions(const char* tool, const CLI::App& app, int argc, cons
   for (const CLI::Option* option : app.get_options()) {
     const std::string name = option->get_name(false, true);
     if (name == "--help" || name == "-h,--help" || name == "--version") continue;
-    const std::string label = option->get_positional() ? option->get_name() : option->get_lnames().empty()
-                                                                                   ? "-" + option->get_snames().front()
-                                                                                   : "--" + option->get_lnames().front();
+    const std::string label = option->get_positional()       ? option->get_name()
+                              : option->get_lnames().empty() ? "-" + option->get_snames().front()
+                                                             : "--" + option->get_lnames().front();
     // Flags show as on/off (a flag takes no value, and a negated one stores the opposite).
     const bool flag = option->get_expected_max() == 0;
     std::string value;

@@ -6,20 +6,24 @@
 #include <fmt/format.h>
 
 #include <charconv>
-#include <map>
-#include <vector>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <new>
+#include <vector>
 
 namespace gbsp::tools {
 
 int exitCodeFor(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::BadInput: return kExitBadInput;
-    case ErrorKind::Io: return kExitIo;
-    case ErrorKind::Verification: return kExitVerifyFailed;
-    case ErrorKind::Internal: return kExitInternal;
+    case ErrorKind::BadInput:
+      return kExitBadInput;
+    case ErrorKind::Io:
+      return kExitIo;
+    case ErrorKind::Verification:
+      return kExitVerifyFailed;
+    case ErrorKind::Internal:
+      return kExitInternal;
   }
   return kExitInternal;
 }
@@ -102,6 +106,5 @@ int runGuarded(const char* tool, const std::function<int()>& body) {
     return kExitInternal;
   }
 }
-
 
 }  // namespace gbsp::tools

@@ -4,8 +4,8 @@
 
 #include <functional>
 #include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "model/diagnostics.h"
 
@@ -59,6 +59,5 @@ class DiagnosticPrinter {
 
 // Runs `body`, turning gbsp::Error and other exceptions into a message and an exit code.
 int runGuarded(const char* tool, const std::function<int()>& body);
-
 
 }  // namespace gbsp::tools

@@ -35,9 +35,9 @@ class Random {
 
 uint64_t mix(uint64_t a, uint64_t b) { return Random(a * 0x100000001B3ull ^ b).next(); }
 
-constexpr int64_t kCell = 768;       // grid pitch of rooms
-constexpr int64_t kWall = 16;        // wall, floor and ceiling thickness
-constexpr int64_t kDoorHalf = 48;    // half width of doors and corridors
+constexpr int64_t kCell = 768;     // grid pitch of rooms
+constexpr int64_t kWall = 16;      // wall, floor and ceiling thickness
+constexpr int64_t kDoorHalf = 48;  // half width of doors and corridors
 constexpr int64_t kDoorHeight = 128;
 
 // A room's plan: decided before any brush is emitted, so neighbours agree on doors.
@@ -127,8 +127,8 @@ RoomPlan planRoom(uint64_t seed, uint64_t index, uint64_t columns) {
 }
 
 // A wall along x (at y in [y0, y1]) from x0 to x1, with a door centered at doorX when asked.
-void wallAlongX(LevelBuilder& out, const std::string& name, int64_t x0, int64_t x1, int64_t y0, int64_t y1,
-                int64_t z0, int64_t z1, bool door, int64_t doorX, int64_t doorFloor) {
+void wallAlongX(LevelBuilder& out, const std::string& name, int64_t x0, int64_t x1, int64_t y0, int64_t y1, int64_t z0,
+                int64_t z1, bool door, int64_t doorX, int64_t doorFloor) {
   if (!door) {
     out.box(name, x0, x1, y0, y1, z0, z1);
     return;
@@ -139,8 +139,8 @@ void wallAlongX(LevelBuilder& out, const std::string& name, int64_t x0, int64_t 
   out.box(name + "_sill", doorX - kDoorHalf, doorX + kDoorHalf, y0, y1, z0, doorFloor);
 }
 
-void wallAlongY(LevelBuilder& out, const std::string& name, int64_t x0, int64_t x1, int64_t y0, int64_t y1,
-                int64_t z0, int64_t z1, bool door, int64_t doorY, int64_t doorFloor) {
+void wallAlongY(LevelBuilder& out, const std::string& name, int64_t x0, int64_t x1, int64_t y0, int64_t y1, int64_t z0,
+                int64_t z1, bool door, int64_t doorY, int64_t doorFloor) {
   if (!door) {
     out.box(name, x0, x1, y0, y1, z0, z1);
     return;
@@ -181,8 +181,7 @@ void emitRoom(LevelBuilder& out, const RoomPlan& room, uint64_t index, uint64_t 
   for (int s = 0; s < room.steps; ++s) {
     const int64_t x0 = cx + kDoorHalf + 16 + 32 * s, x1 = x0 + 32;
     if (x1 > room.x1) break;
-    out.box(name + "_step" + std::to_string(s), x0, x1, room.y0, room.y0 + 96, room.floor,
-            room.floor + 16 * (s + 1));
+    out.box(name + "_step" + std::to_string(s), x0, x1, room.y0, room.y0 + 96, room.floor, room.floor + 16 * (s + 1));
   }
 }
 

@@ -1,7 +1,7 @@
 // mapgen: writes a procedural level (rooms, corridors, stairs, ramps, pillars) as OBJ brushes.
 // Thin: parse options, call the generator, write the file atomically.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "common/pipeline.h"
 #include "common/tool_common.h"
