@@ -448,7 +448,9 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   for (uint32_t i = 0; i < lumpCount; ++i) {
     const size_t e = kHeaderSize + size_t(kDirectoryEntrySize) * i;
     LumpInfo info{file.u32(e), file.u32(e + 4), file.u64(e + 8), file.u64(e + 16), file.u32(e + 24)};
-    const std::string name = std::string("lump ") + std::to_string(i) + " (" + lumpName(info.type) + ")";
+    // Named by its type, as everywhere else; the directory entry says which record it is.
+    const std::string name = std::string("lump ") + lumpName(info.type) + " (type " + std::to_string(info.type) +
+                             ", directory entry " + std::to_string(i) + ")";
     if (file.u32(e + 28) != 0) return failure(name + ": reserved directory field is not zero");
     if (info.offset > bytes.size() || info.size > bytes.size() - info.offset) {
       return failure(name + " lies outside the file (offset " + std::to_string(info.offset) + ", size " +

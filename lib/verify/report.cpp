@@ -78,16 +78,7 @@ const char* sideName(Side side) {
   return "?";
 }
 
-std::string verifyNumber(double value) {
-  if (value == 0.0) value = 0.0;
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
-
 namespace {
-
-std::string number(double value) { return verifyNumber(value); }
 
 std::string padded(const std::string& text, size_t width) {
   return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
@@ -102,7 +93,7 @@ void line(std::string& out, const std::string& prefix, const std::string& name, 
 
 std::string formatVerifyReport(const VerifyReport& report, const std::string& prefix) {
   std::string out;
-  out += prefix + "exact oracle, epsilon " + number(report.epsilon) + ": " +
+  out += prefix + "exact oracle, epsilon " + formatNumber(report.epsilon) + ": " +
          (report.ok() ? "0 violations" : std::to_string(report.totalViolations) + " violations") + "\n";
   line(out, prefix, "  structure", report.structure);
   line(out, prefix, "  splitter plane", report.splitter);
@@ -150,10 +141,10 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     if (!v.brush.empty()) text += " brush \"" + v.brush + "\"";
     text += ": " + v.detail;
     if (v.hasSides) {
-      text += " (signed distance " + number(v.value) + ", epsilon " + number(v.limit) + ", float " +
+      text += " (signed distance " + formatNumber(v.value) + ", epsilon " + formatNumber(v.limit) + ", float " +
               sideName(v.floatSide) + ", exact " + sideName(v.exactSide) + ")";
     } else if (v.kind == ViolationKind::AreaMismatch || v.kind == ViolationKind::Winding) {
-      text += " (value " + number(v.value) + ", tolerance " + number(v.limit) + ")";
+      text += " (value " + formatNumber(v.value) + ", tolerance " + formatNumber(v.limit) + ")";
     }
     out += text + "\n";
   }

@@ -441,8 +441,8 @@ class SpaceChecker {
         const Vec3& point = result.point;
         violation(ViolationKind::LeafContents,
                   "leaf " + std::to_string(leaf) + " has contents " + std::string(contentsName(record.contents)) +
-                      ", but its interior point (" + verifyNumber(point.x) + ", " + verifyNumber(point.y) + ", " +
-                      verifyNumber(point.z) + ") is " + std::string(contentsName(result.expected)),
+                      ", but its interior point (" + formatNumber(point.x) + ", " + formatNumber(point.y) + ", " +
+                      formatNumber(point.z) + ") is " + std::string(contentsName(result.expected)),
                   record.node);
       }
     }
@@ -547,15 +547,15 @@ class SpaceChecker {
       else if (trace.allSolid != allSolid)
         wrong = std::string("all_solid ") + (trace.allSolid ? "true" : "false");
       else if (trace.hit != hit)
-        wrong = trace.hit ? "a hit at " + verifyNumber(trace.hitFraction) : std::string("no hit");
+        wrong = trace.hit ? "a hit at " + formatNumber(trace.hitFraction) : std::string("no hit");
       else if (hit && std::abs(trace.hitFraction - firstHit) > slack)
-        wrong = "a hit at " + verifyNumber(trace.hitFraction);
+        wrong = "a hit at " + formatNumber(trace.hitFraction);
       if (!wrong.empty()) {
         violation(ViolationKind::TraceMismatch,
-                  "segment " + std::to_string(k) + " (" + verifyNumber(a.x) + ", " + verifyNumber(a.y) + ", " +
-                      verifyNumber(a.z) + ") to (" + verifyNumber(b.x) + ", " + verifyNumber(b.y) + ", " +
-                      verifyNumber(b.z) + "): the tree gives " + wrong + ", the brushes give start_solid " +
-                      (startSolid ? "true" : "false") + ", " + (hit ? "a hit at " + verifyNumber(firstHit) : "no hit"));
+                  "segment " + std::to_string(k) + " (" + formatNumber(a.x) + ", " + formatNumber(a.y) + ", " +
+                      formatNumber(a.z) + ") to (" + formatNumber(b.x) + ", " + formatNumber(b.y) + ", " +
+                      formatNumber(b.z) + "): the tree gives " + wrong + ", the brushes give start_solid " +
+                      (startSolid ? "true" : "false") + ", " + (hit ? "a hit at " + formatNumber(firstHit) : "no hit"));
       }
     }
   }

@@ -275,8 +275,8 @@ class Checker {
     const double largest = Tolerance::largestFor(maxAbs);
     if (epsilon_ > largest) {
       add(ViolationKind::BadEpsilon,
-          "declared epsilon " + verifyNumber(epsilon_) + " is larger than any map of this extent gets (at most " +
-              verifyNumber(largest) + " for coordinates up to " + verifyNumber(maxAbs) + ")");
+          "declared epsilon " + formatNumber(epsilon_) + " is larger than any map of this extent gets (at most " +
+              formatNumber(largest) + " for coordinates up to " + formatNumber(maxAbs) + ")");
       epsilon_ = largest;  // check the geometry with the largest legitimate value
       report_.epsilon = epsilon_;
     }
@@ -846,7 +846,7 @@ class Checker {
           v.value = 0.5 * twice;
           v.limit = 0.5 * limit;
           v.detail = "fragments " + std::to_string(pieces[a].fragment) + " and " + std::to_string(pieces[b].fragment) +
-                     " of one source polygon overlap by " + verifyNumber(0.5 * twice) + " (projected area)";
+                     " of one source polygon overlap by " + formatNumber(0.5 * twice) + " (projected area)";
           add(std::move(v));
           return;  // one overlap per source is enough to fail it
         }

@@ -154,9 +154,6 @@ VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options = {});
 // with them, so the area check runs too. `tree` must have been compiled from `map`.
 VerifyReport verifyCompiled(const Map& map, const Tree& tree, VerifyOptions options = {});
 
-// A double in its shortest round-trip form, -0 as 0: how reports and messages print numbers.
-std::string verifyNumber(double value);
-
 // A plain-text report: one line per check (tested, violations), the classification counts,
 // then the stored violations, each line starting with `prefix`.
 std::string formatVerifyReport(const VerifyReport& report, const std::string& prefix = "");

@@ -1,5 +1,7 @@
 #include "viz/viz.h"
 
+#include "model/diagnostics.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -22,14 +24,6 @@ std::string fixed(double value, int decimals) {
   std::string text = ec == std::errc() ? std::string(buffer, end) : std::string("0");
   if (text[0] == '-' && text.find_first_not_of("-0.") == std::string::npos) text.erase(0, 1);
   return text;
-}
-
-// Shortest round-trip text, -0 as 0.
-std::string shortest(double value) {
-  if (value == 0.0) value = 0.0;
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
 struct Rgb {
@@ -230,9 +224,10 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
   svg += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   svg += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fixed(options.width, 0) + "\" height=\"" +
          fixed(viewHeight * scale, 0) + "\" viewBox=\"" + num(viewX) + " " + num(viewY) + " " + num(viewWidth) + " " +
-         num(viewHeight) + "\" data-level-bounds=\"" + shortest(levelMinX) + " " + shortest(levelMinY) + " " +
-         shortest(levelMaxX) + " " + shortest(levelMaxY) + "\" data-cut-height=\"" + shortest(cut) + "\">\n";
-  svg += "<title>BSP partition seen from above (x right, y up), cut at z = " + shortest(cut) + ": " +
+         num(viewHeight) + "\" data-level-bounds=\"" + formatNumber(levelMinX) + " " + formatNumber(levelMinY) + " " +
+         formatNumber(levelMaxX) + " " + formatNumber(levelMaxY) + "\" data-cut-height=\"" + formatNumber(cut) +
+         "\">\n";
+  svg += "<title>BSP partition seen from above (x right, y up), cut at z = " + formatNumber(cut) + ": " +
          std::to_string(tree.nodes.size()) + " nodes, " + std::to_string(tree.fragments.size()) + " fragments, depth " +
          std::to_string(maxDepth) + "</title>\n";
   svg += "<rect x=\"" + num(viewX) + "\" y=\"" + num(viewY) + "\" width=\"" + num(viewWidth) + "\" height=\"" +
@@ -247,13 +242,13 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
     const double x = k * step;
     gridPath += "M" + sx(x) + " " + sy(minY) + "V" + sy(maxY);
     gridLabels += "<text x=\"" + sx(x + 2 * pixel) + "\" y=\"" + sy(minY + 3 * pixel) + "\" stroke=\"none\">" +
-                  shortest(x) + "</text>\n";
+                  formatNumber(x) + "</text>\n";
   }
   for (double k = std::ceil(minY / step); k * step <= maxY; ++k) {
     const double y = k * step;
     gridPath += "M" + sx(minX) + " " + sy(y) + "H" + sx(maxX);
     gridLabels += "<text x=\"" + sx(minX + 2 * pixel) + "\" y=\"" + sy(y + 2 * pixel) + "\" stroke=\"none\">" +
-                  shortest(y) + "</text>\n";
+                  formatNumber(y) + "</text>\n";
   }
   svg += "<path fill=\"none\" d=\"" + gridPath + "\"/>\n" + gridLabels + "</g>\n";
 
@@ -375,9 +370,9 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
           lines[item.node] = "<line x1=\"" + sx(x0) + "\" y1=\"" + sy(y0) + "\" x2=\"" + sx(x1) + "\" y2=\"" + sy(y1) +
                              "\" stroke=\"" + svgColor(hueColor(depthHue(nodeDepth, maxDepth), 0.6)) +
                              "\" stroke-width=\"" + px(strokeWidth) + "\"><title>node " + std::to_string(item.node) +
-                             ", plane " + std::to_string(node.plane) + ": (" + shortest(plane.normal.x) + ", " +
-                             shortest(plane.normal.y) + ", " + shortest(plane.normal.z) +
-                             ")·p = " + shortest(plane.distance) + ", depth " + std::to_string(nodeDepth) +
+                             ", plane " + std::to_string(node.plane) + ": (" + formatNumber(plane.normal.x) + ", " +
+                             formatNumber(plane.normal.y) + ", " + formatNumber(plane.normal.z) +
+                             ")·p = " + formatNumber(plane.distance) + ", depth " + std::to_string(nodeDepth) +
                              "</title></line>\n";
         }
       }
@@ -395,13 +390,13 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
   // The caption: what is shown, the cut height, the scale and the grid step.
   svg += "<g id=\"caption\" font-family=\"sans-serif\" font-size=\"" + px(12) + "\" fill=\"#000000\">\n";
   svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 15 * pixel) +
-         "\">BSP partition seen from above (x right, y up), cut at z = " + shortest(cut) +
+         "\">BSP partition seen from above (x right, y up), cut at z = " + formatNumber(cut) +
          ": fragments wholly above it are left out, walls drawn where they stand below it</text>\n";
   svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 31 * pixel) + "\">scale: 1 map unit = " +
          fixed(scale, scale >= 10    ? 1
                       : scale >= 0.1 ? 3
                                      : 6) +
-         " px; grid every " + shortest(step) +
+         " px; grid every " + formatNumber(step) +
          " units; lines: vertical splitting planes across their node's region</text>\n";
   svg += "</g>\n";
 
@@ -447,9 +442,10 @@ std::string treeDot(const Tree& tree, uint32_t levels) {
     const Plane& plane = tree.planes[node.plane];
     const std::string color = svgColor(hueColor(depthHue(depth[i], maxDepth), 1.0));
     dot += "  n" + std::to_string(i) + " [fillcolor=\"" + color + "40\", label=\"node " + std::to_string(i) +
-           "\\nplane " + std::to_string(node.plane) + ": (" + shortest(plane.normal.x) + ", " +
-           shortest(plane.normal.y) + ", " + shortest(plane.normal.z) + ")·p = " + shortest(plane.distance) + "\\n" +
-           std::to_string(node.fragmentCount()) + " fragment" + (node.fragmentCount() == 1 ? "" : "s") + "\"];\n";
+           "\\nplane " + std::to_string(node.plane) + ": (" + formatNumber(plane.normal.x) + ", " +
+           formatNumber(plane.normal.y) + ", " + formatNumber(plane.normal.z) +
+           ")·p = " + formatNumber(plane.distance) + "\\n" + std::to_string(node.fragmentCount()) + " fragment" +
+           (node.fragmentCount() == 1 ? "" : "s") + "\"];\n";
     const uint32_t children[2] = {node.back, node.front};
     const char* side[2] = {"back", "front"};
     for (int c = 0; c < 2; ++c) {
