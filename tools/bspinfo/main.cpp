@@ -135,33 +135,11 @@ double round6(double v) {
 }
 
 Vec3 parseEye(const std::string& text) {
+  // Exactly three comma-separated finite numbers: "1,2,3," and "" are errors.
   Vec3 eye;
-  double* parts[3] = {&eye.x, &eye.y, &eye.z};
-  // Exactly three comma-separated numbers: "1,2,3," and "" are errors (getline would
-  // swallow a trailing empty field).
-  std::vector<std::string> items;
-  size_t from = 0;
-  for (;;) {
-    const size_t comma = text.find(',', from);
-    items.push_back(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
-    if (comma == std::string::npos) break;
-    from = comma + 1;
+  if (!parseTriple(text, eye)) {
+    throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three finite numbers), found '" + text + "'");
   }
-  if (items.size() != 3)
-    throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers), found '" + text + "'");
-  int count = 0;
-  for (const std::string& item : items) {
-    if (count == 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers)");
-    try {
-      size_t used = 0;
-      *parts[count] = std::stod(item, &used);
-      if (used != item.size() || !std::isfinite(*parts[count])) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw CLI::ValidationError("--draw-order", "'" + item + "' is not a finite number");
-    }
-    ++count;
-  }
-  if (count != 3) throw CLI::ValidationError("--draw-order", "expects X,Y,Z (three numbers)");
   return eye;
 }
 

@@ -18,10 +18,6 @@
 
 namespace gbsp::tools {
 
-namespace {
-
-using nlohmann::ordered_json;
-
 bool parseNumber(const std::string& text, double& value) {
   const char* begin = text.data();
   const char* end = begin + text.size();
@@ -43,6 +39,10 @@ bool parseTriple(const std::string& text, Vec3& out) {
   if (items.size() != 3) return false;
   return parseNumber(items[0], out.x) && parseNumber(items[1], out.y) && parseNumber(items[2], out.z);
 }
+
+namespace {
+
+using nlohmann::ordered_json;
 
 ordered_json vec(const Vec3& v) {
   auto clean = [](double x) { return x == 0.0 ? 0.0 : x; };  // -0 as 0

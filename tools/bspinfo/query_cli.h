@@ -23,6 +23,11 @@ struct QueryOptions {
 
 void addQueryOptions(CLI::App& app, QueryOptions& options);
 
+// A finite number in full ("+1", "2.5e3"; not "1x", "nan"), and "X,Y,Z": exactly three of
+// them, comma-separated. The command line's points (--point, --trace, --draw-order) use these.
+bool parseNumber(const std::string& text, double& value);
+bool parseTriple(const std::string& text, Vec3& out);
+
 // Answers the queries on stdout. Returns the exit code: 0, or 2 for a malformed query (the
 // message, naming the file and line, on stderr). Throws gbsp::Error (bad input) for a file
 // written before format version 3, whose leaves have no contents.
