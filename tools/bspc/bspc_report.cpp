@@ -37,6 +37,9 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"entities", context.seconds(Stage::Entities)},
                       {"prepare", context.seconds(Stage::Prepare)},
                       {"build", context.seconds(Stage::Build)},
+                      {"leaves", context.seconds(Stage::Leaves)},
+                      {"portals", context.seconds(Stage::Portals)},
+                      {"seal", context.seconds(Stage::Seal)},
                       {"verify", context.seconds(Stage::Verify)},
                       {"write", times.writeSeconds},
                       {"total", times.totalSeconds}};
