@@ -12,6 +12,7 @@
 #include "gbsp/crc32.h"
 #include "io/file_io.h"
 #include "model/contents.h"
+#include "model/diagnostics.h"
 
 namespace gbsp {
 
@@ -719,6 +720,18 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     }
   }
   return DecodeStatus{};
+}
+
+DecodeStatus readGbspFile(const std::string& path, GbspFile& out) {
+  std::vector<uint8_t> bytes;
+  try {
+    bytes = readFileBytes(path);
+  } catch (const Error& error) {
+    return {false, error.diagnostic().format()};
+  }
+  DecodeStatus status = decodeGbsp(bytes, out);
+  if (!status.ok) status.message = path + ": " + status.message;
+  return status;
 }
 
 }  // namespace gbsp

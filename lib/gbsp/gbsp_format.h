@@ -89,4 +89,9 @@ struct DecodeStatus {
 
 DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out);
 
+// Reads and decodes the .gbsp file at `path`: one call for a game or a tool. Never throws; a
+// file that cannot be read gives a status naming the path and the system's reason, a file
+// that does not decode gives "PATH: " and the decoder's message.
+DecodeStatus readGbspFile(const std::string& path, GbspFile& out);
+
 }  // namespace gbsp

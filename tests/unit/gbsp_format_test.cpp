@@ -55,6 +55,29 @@ TEST(gbspFormat, roundTripGivesIdenticalStructuresAndBytes) {
   EXPECT_EQ(encodeGbsp(file.tree), bytes);
 }
 
+TEST(readGbspFile, readsAWrittenFileAndNamesThePathInEveryFailure) {
+  const Tree tree = hallTree();
+  const std::string path = ::testing::TempDir() + "/read_gbsp_file.gbsp";
+  writeGbspFile(path, tree);
+  GbspFile file;
+  const DecodeStatus status = readGbspFile(path, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  EXPECT_EQ(encodeGbsp(file.tree), encodeGbsp(tree));
+
+  GbspFile missing;
+  const std::string none = ::testing::TempDir() + "/no_such_file.gbsp";
+  const DecodeStatus absent = readGbspFile(none, missing);
+  EXPECT_FALSE(absent.ok);
+  EXPECT_NE(absent.message.find(none), std::string::npos) << absent.message;
+
+  const std::string junk = ::testing::TempDir() + "/junk.gbsp";
+  std::ofstream(junk) << "not a gbsp file";
+  GbspFile bad;
+  const DecodeStatus corrupt = readGbspFile(junk, bad);
+  EXPECT_FALSE(corrupt.ok);
+  EXPECT_EQ(corrupt.message.rfind(junk + ": ", 0), 0u) << corrupt.message;
+}
+
 TEST(gbspFormat, unknownLumpsAreSkippedAndKept) {
   const Tree tree = hallTree();
   const ExtraLump future{900, 4, {1, 2, 3, 4, 5, 6, 7, 8}};
