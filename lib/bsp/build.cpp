@@ -86,11 +86,13 @@ struct Shared {
   std::atomic<uint64_t> nodes{0};
 
   // A node kept `kept` of its `received` polygons and passed `passed` to its children.
+  // Counted only for a progress callback: without one the build touches no shared counter.
   void noteNode(size_t received, size_t kept, size_t passed) {
+    if (!progress) return;
     const uint64_t nowPlaced = placed.fetch_add(kept, std::memory_order_relaxed) + kept;
     const int64_t nowWaiting = waiting.fetch_add(int64_t(passed) - int64_t(received), std::memory_order_relaxed) +
                                int64_t(passed) - int64_t(received);
-    if (progress && (nodes.fetch_add(1, std::memory_order_relaxed) % 1024) == 0) {
+    if (nodes.fetch_add(1, std::memory_order_relaxed) % 1024 == 0) {
       (*progress)(nowPlaced, nowPlaced + uint64_t(std::max<int64_t>(nowWaiting, 0)));
     }
   }

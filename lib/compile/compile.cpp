@@ -83,7 +83,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
   PreparedInput prepared = runStage(context, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
   releaseFaces(map);
-  out.inputFaces = prepared.inputFaces, out.droppedFaces = prepared.droppedFaces,
+  out.inputFaces = prepared.inputFaces;
+  out.droppedFaces = prepared.droppedFaces;
   out.repairedFaces = prepared.repairedFaces;
   out.tree = runStage(context, Stage::Build, [&] {
     return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);

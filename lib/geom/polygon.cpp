@@ -285,4 +285,44 @@ SplitResult splitPolygon(std::span<const Vertex> vertices, const Plane& plane, d
   return result;
 }
 
+Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plane, double epsilon,
+                                 std::vector<Vec3>& back, std::vector<Vec3>& front, std::vector<Vec3>* onPlane) {
+  back.clear();
+  front.clear();
+  const size_t n = points.size();
+  std::vector<double> distance(n);
+  bool hasBack = false, hasFront = false;
+  for (size_t i = 0; i < n; ++i) {
+    distance[i] = plane.signedDistance(points[i]);
+    if (std::abs(distance[i]) <= epsilon) distance[i] = 0.0;  // on the plane
+    hasBack |= distance[i] < 0.0;
+    hasFront |= distance[i] > 0.0;
+    if (onPlane && distance[i] == 0.0) onPlane->push_back(points[i]);
+  }
+  if (!hasBack && !hasFront) return Classification::Coincident;
+  if (!hasFront) {
+    back.assign(points.begin(), points.end());
+    return Classification::Back;
+  }
+  if (!hasBack) {
+    front.assign(points.begin(), points.end());
+    return Classification::Front;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const size_t j = (i + 1) % n;
+    const double di = distance[i], dj = distance[j];
+    if (di <= 0.0) back.push_back(points[i]);
+    if (di >= 0.0) front.push_back(points[i]);
+    if ((di < 0.0 && dj > 0.0) || (di > 0.0 && dj < 0.0)) {
+      const Vec3 crossing = lerp(points[i], points[j], di / (di - dj));
+      back.push_back(crossing);
+      front.push_back(crossing);
+      if (onPlane) onPlane->push_back(crossing);
+    }
+  }
+  if (back.size() < 3) back.clear();
+  if (front.size() < 3) front.clear();
+  return Classification::Spanning;
+}
+
 }  // namespace gbsp

@@ -70,6 +70,17 @@ struct SplitResult {
 SplitResult splitPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon,
                          const Plane* own = nullptr);
 
+// Cuts a convex polygon given by its positions alone (a portal, a face of a cell) by `plane`.
+// Points within `epsilon` of it go to both parts; an edge from one side to the other adds
+// the point where it meets the plane (lerp of its endpoints, in the polygon's order).
+// Returns Coincident when every point is within epsilon (both parts empty), Back or Front
+// when nothing lies beyond epsilon on the other side (that part is the whole polygon, the
+// other empty), else Spanning (a part with fewer than three points comes back empty).
+// `onPlane`, when given, receives the points within epsilon, then the crossing points.
+Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plane, double epsilon,
+                                 std::vector<Vec3>& back, std::vector<Vec3>& front,
+                                 std::vector<Vec3>* onPlane = nullptr);
+
 // The point where edge a→b meets the plane, with interpolated attributes; the parameter is
 // computed from the lexicographically smaller endpoint.
 Vertex edgeIntersection(const Vertex& a, const Vertex& b, const Plane& plane);

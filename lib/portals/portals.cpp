@@ -14,49 +14,10 @@ namespace {
 
 using Winding = std::vector<Vec3>;
 
-// Cuts `winding` by `plane`: the part behind and the part in front (points within `epsilon`
-// of the plane go to both). A part with fewer than three points is returned empty; a winding
-// with nothing on one side goes whole to the other.
+// Cuts `winding` by `plane` (splitConvexPoints); a winding within epsilon of the plane goes
+// whole to the front.
 void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Winding& back, Winding& front) {
-  back.clear();
-  front.clear();
-  const size_t n = winding.size();
-  std::vector<double> distance(n);
-  std::vector<Side> side(n);
-  size_t fronts = 0, backs = 0;
-  for (size_t i = 0; i < n; ++i) {
-    distance[i] = plane.signedDistance(winding[i]);
-    side[i] = classifyDistance(distance[i], epsilon);
-    fronts += side[i] == Side::Front;
-    backs += side[i] == Side::Back;
-  }
-  if (backs == 0) {
-    front = winding;
-    return;
-  }
-  if (fronts == 0) {
-    back = winding;
-    return;
-  }
-  for (size_t i = 0; i < n; ++i) {
-    const size_t j = (i + 1) % n;
-    if (side[i] == Side::On) {
-      back.push_back(winding[i]);
-      front.push_back(winding[i]);
-    } else {
-      (side[i] == Side::Front ? front : back).push_back(winding[i]);
-    }
-    const bool crosses =
-        (side[i] == Side::Front && side[j] == Side::Back) || (side[i] == Side::Back && side[j] == Side::Front);
-    if (crosses) {
-      const double t = distance[i] / (distance[i] - distance[j]);
-      const Vec3 point = winding[i] + (winding[j] - winding[i]) * t;
-      back.push_back(point);
-      front.push_back(point);
-    }
-  }
-  if (back.size() < 3) back.clear();
-  if (front.size() < 3) front.clear();
+  if (splitConvexPoints(winding, plane, epsilon, back, front) == Classification::Coincident) front = winding;
 }
 
 // A square on `plane`, large enough to cover the box, wound counter-clockwise seen from the
@@ -111,8 +72,7 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
       // The inside is in front of the lower face and behind the upper one.
       portal.cells =
           upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
-      Box face = box;
-      portal.winding = baseWinding(portal.plane, face);
+      portal.winding = baseWinding(portal.plane, box);
       Winding back, front;
       // Clip the square to the face of the box: keep what lies within the other two slabs.
       for (int other = 0; other < 3; ++other) {
@@ -270,10 +230,13 @@ std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<ui
   return reached;
 }
 
-LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
-                    std::span<const LeakSource> sources) {
+namespace {
+
+// The leak from the flood's parent portals (floodParents): the first source the flood
+// reached, and its path back out.
+LeakReport leakFromFlood(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                         const std::vector<uint32_t>& parent, std::span<const LeakSource> sources) {
   LeakReport report;
-  const std::vector<uint32_t> parent = floodParents(graph, open);
   for (uint32_t s = 0; s < sources.size(); ++s) {
     const Vec3 origin = sources[s].origin;
     const uint32_t leaf = leafAt(tree, graph.box, origin);
@@ -305,18 +268,26 @@ LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vecto
   return report;
 }
 
+}  // namespace
+
+LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                    std::span<const LeakSource> sources) {
+  return leakFromFlood(tree, graph, open, floodParents(graph, open), sources);
+}
+
 SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources) {
   SealCheck check;
   const std::vector<uint8_t> open = openLeaves(tree);
-  const std::vector<uint8_t> reached = floodOutside(graph, open);
+  const std::vector<uint32_t> parent = floodParents(graph, open);  // one flood for both answers
   check.inside.resize(open.size());
   for (size_t leaf = 0; leaf < open.size(); ++leaf) {
-    check.inside[leaf] = open[leaf] && !reached[leaf];
-    check.outsideLeaves += reached[leaf];
+    const bool reached = parent[leaf] != kNoLeaf;
+    check.inside[leaf] = open[leaf] && !reached;
+    check.outsideLeaves += reached;
   }
   check.sources = std::move(sources);
   check.checked = !check.sources.empty();
-  if (check.checked) check.leak = findLeak(tree, graph, open, check.sources);
+  if (check.checked) check.leak = leakFromFlood(tree, graph, open, parent, check.sources);
   return check;
 }
 

@@ -60,45 +60,23 @@ void splitCell(const Cell& cell, const Plane& plane, double epsilon, Cell& back,
     front = cell;
     return;
   }
-  std::vector<Vec3> cut;
-  std::vector<double> distance;
+  std::vector<Vec3> cut;  // the points on the plane: the cap's corners
+  Polygon3 backPart, frontPart;
   for (const Polygon3& face : cell.faces) {
-    distance.resize(face.size());
-    bool hasBack = false, hasFront = false;
-    for (size_t i = 0; i < face.size(); ++i) {
-      distance[i] = plane.signedDistance(face[i]);
-      if (std::abs(distance[i]) <= epsilon) distance[i] = 0.0;
-      hasBack |= distance[i] < 0.0;
-      hasFront |= distance[i] > 0.0;
+    switch (splitConvexPoints(face, plane, epsilon, backPart, frontPart, &cut)) {
+      case Classification::Coincident:  // on the plane: the cap replaces it
+        break;
+      case Classification::Back:
+        back.faces.push_back(std::move(backPart));
+        break;
+      case Classification::Front:
+        front.faces.push_back(std::move(frontPart));
+        break;
+      case Classification::Spanning:
+        if (!backPart.empty()) back.faces.push_back(std::move(backPart));
+        if (!frontPart.empty()) front.faces.push_back(std::move(frontPart));
+        break;
     }
-    for (size_t i = 0; i < face.size(); ++i) {
-      if (distance[i] == 0.0) cut.push_back(face[i]);
-    }
-    if (!hasFront && !hasBack) continue;  // on the plane: the cap replaces it
-    if (!hasFront) {
-      back.faces.push_back(face);
-      continue;
-    }
-    if (!hasBack) {
-      front.faces.push_back(face);
-      continue;
-    }
-    Polygon3 backPart, frontPart;
-    for (size_t i = 0; i < face.size(); ++i) {
-      const size_t j = (i + 1) % face.size();
-      const Vec3& p = face[i];
-      const double dp = distance[i], dq = distance[j];
-      if (dp <= 0.0) backPart.push_back(p);
-      if (dp >= 0.0) frontPart.push_back(p);
-      if ((dp < 0.0 && dq > 0.0) || (dp > 0.0 && dq < 0.0)) {
-        const Vec3 x = lerp(p, face[j], dp / (dp - dq));
-        backPart.push_back(x);
-        frontPart.push_back(x);
-        cut.push_back(x);
-      }
-    }
-    if (backPart.size() >= 3) back.faces.push_back(std::move(backPart));
-    if (frontPart.size() >= 3) front.faces.push_back(std::move(frontPart));
   }
   // The cap: the cut points in angular order around their mean, on the plane.
   if (cut.size() >= 3) {

@@ -148,4 +148,36 @@ TEST(classifyPolygon, reportsAllFourCases) {
 }
 
 }  // namespace
+// The positions-only cut that portals and leaf cells use.
+double area(const std::vector<Vec3>& points) {
+  Vec3 sum{0, 0, 0};
+  for (size_t i = 0; i < points.size(); ++i) sum = sum + cross(points[i], points[(i + 1) % points.size()]);
+  return 0.5 * length(sum);
+}
+
+TEST(splitConvexPoints, cutsASquareIntoPartsThatAddUpAndReportsEachWholeCase) {
+  const std::vector<Vec3> square = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}};
+  std::vector<Vec3> back, front, on;
+  EXPECT_EQ(splitConvexPoints(square, Plane{{1, 0, 0}, 1.0}, 1e-9, back, front, &on), Classification::Spanning);
+  EXPECT_DOUBLE_EQ(area(back), 4.0);
+  EXPECT_DOUBLE_EQ(area(front), 12.0);
+  EXPECT_EQ(on.size(), 2u);  // the two crossing points
+  for (const Vec3& p : on) EXPECT_EQ(p.x, 1.0);
+  // Through two corners: they are on the plane and go to both parts.
+  on.clear();
+  const double s = std::sqrt(0.5);
+  EXPECT_EQ(splitConvexPoints(square, Plane{{s, -s, 0}, 0.0}, 1e-9, back, front, &on), Classification::Spanning);
+  EXPECT_EQ(back.size(), 3u);
+  EXPECT_EQ(front.size(), 3u);
+  EXPECT_EQ(on.size(), 2u);
+  // Wholly on one side, or on the plane itself.
+  EXPECT_EQ(splitConvexPoints(square, Plane{{1, 0, 0}, 5.0}, 1e-9, back, front), Classification::Back);
+  EXPECT_EQ(back, square);
+  EXPECT_TRUE(front.empty());
+  EXPECT_EQ(splitConvexPoints(square, Plane{{1, 0, 0}, 0.0}, 1e-9, back, front), Classification::Front);
+  EXPECT_EQ(front, square);
+  EXPECT_EQ(splitConvexPoints(square, Plane{{0, 0, 1}, 0.0}, 1e-9, back, front), Classification::Coincident);
+  EXPECT_TRUE(back.empty() && front.empty());
+}
+
 }  // namespace gbsp

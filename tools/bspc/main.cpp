@@ -42,7 +42,8 @@ int run(const BspcOptions& options) {
                 output.merge.mergedPolygons, output.merge.otherFaces);
   }
   auto statistics = [&](uint64_t bytes) {
-    times.totalSeconds = secondsSince(start), times.cpuSeconds = processCpuSeconds();
+    times.totalSeconds = secondsSince(start);
+    times.cpuSeconds = processCpuSeconds();
     times.peakMemoryMiB = processPeakMemoryMiB();
     return statisticsJson(options, context, output, times, bytes);
   };
