@@ -19,6 +19,7 @@ add_library(gbsp_core
   gbsp/gbsp_format.cpp
   gbsp/crc32.cpp
   space/leaves.cpp
+  space/fill.cpp
   query/query.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)

@@ -16,6 +16,13 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
 
   std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
   for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
+  // Drawn and hidden pieces together: what the splits made of each polygon.
+  std::vector<uint32_t> pieces = perSource;
+  for (const HiddenFragment& hidden : tree.hiddenFragments) {
+    if (hidden.fragment.sourcePolygon < pieces.size()) ++pieces[hidden.fragment.sourcePolygon];
+  }
+  stats.hiddenFragments = static_cast<uint32_t>(tree.hiddenFragments.size());
+  for (const Leaf& leaf : tree.leaves) stats.outsideLeaves += leaf.outside;
 
   std::vector<TreeStats::ContentsCount> byContents;
   auto countFor = [&](uint32_t contents) -> TreeStats::ContentsCount& {
@@ -47,13 +54,14 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
     perBrush[b].brush = b;
     perBrush[b].name = tree.brushes[b].name;
   }
-  for (uint32_t s = 0; s < perSource.size(); ++s) {
-    if (perSource[s] == 0) ++stats.polygonsLost;
-    if (perSource[s] > 1) {
+  for (uint32_t s = 0; s < pieces.size(); ++s) {
+    if (pieces[s] == 0) ++stats.polygonsLost;
+    if (pieces[s] > 0 && perSource[s] == 0) ++stats.polygonsHidden;
+    if (pieces[s] > 1) {
       ++stats.polygonsSplit;
       BrushSplits& brush = perBrush[tree.sourcePolygons[s].brush];
       ++brush.polygonsSplit;
-      brush.extraFragments += perSource[s] - 1;
+      brush.extraFragments += pieces[s] - 1;
     }
   }
   std::erase_if(perBrush, [](const BrushSplits& b) { return b.extraFragments == 0; });

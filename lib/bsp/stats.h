@@ -19,8 +19,11 @@ struct BrushSplits {
 struct TreeStats {
   uint32_t inputPolygons = 0;
   uint32_t fragments = 0;
-  uint32_t polygonsSplit = 0;  // input polygons stored as more than one fragment
-  uint32_t polygonsLost = 0;   // input polygons with no fragment (split into slivers only)
+  uint32_t polygonsSplit = 0;    // input polygons stored as more than one fragment
+  uint32_t polygonsLost = 0;     // input polygons with no fragment, drawn or hidden (split into slivers only)
+  uint32_t hiddenFragments = 0;  // fragments out of the draw order (Tree::hiddenFragments)
+  uint32_t polygonsHidden = 0;   // input polygons whose every fragment is hidden
+  uint32_t outsideLeaves = 0;    // leaves flagged outside (Leaf::outside)
   uint32_t nodes = 0;
   uint32_t coincidentPolygons = 0;  // fragments stored at a node besides its splitter
   uint32_t brushes = 0;
@@ -32,6 +35,7 @@ struct TreeStats {
   uint32_t rootBackHeight = 0;           // height of the root's back subtree (0 when absent)
   uint32_t rootFrontHeight = 0;
   double meanImbalance = 0.0;  // mean over nodes with children of |back − front| / (back + front), in fragments
+  // Splits count drawn and hidden fragments alike (a hidden fragment is still a piece).
   std::vector<BrushSplits> mostSplitBrushes;  // sorted by extra fragments, then brush index
   // Per contents value (lib/model/contents.h), in value order, only the values some brush has:
   // its brushes, their source polygons and their fragments.

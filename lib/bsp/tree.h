@@ -72,6 +72,18 @@ struct Leaf {
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h)
   uint32_t node = kNoNode;
   bool front = false;
+  // Of a sealed level, a leaf the outside flood reaches: nothing in the level sees into it
+  // (lib/space/fill.h). Its contents stay what the brushes give.
+  bool outside = false;
+};
+
+// A fragment removed from its node's draw range because nothing visible lies on the side it
+// faces (lib/space/fill.h). It keeps its vertices and node, so it still tiles its source
+// polygon with the drawn fragments.
+struct HiddenFragment {
+  Fragment fragment;
+  bool opposite = false;      // it faces against its node's plane (it was in the opposite part)
+  bool facedOutside = false;  // an outside leaf was among those it faces (else only opaque ones)
 };
 
 // A source polygon's outline as the build received it (after input repair): the positions
@@ -95,6 +107,8 @@ struct Tree {
   std::vector<Vec3> outlineVertices;
   // Pre-order (see above); at least one in a built or decoded tree.
   std::vector<Leaf> leaves;
+  // Fragments nothing visible faces, by node (pre-order), in their former order at the node.
+  std::vector<HiddenFragment> hiddenFragments;
 
   bool empty() const { return nodes.empty(); }
   // The root as a child value: node 0, or the single leaf of an empty tree.

@@ -2,6 +2,7 @@
 
 #include "bsp/prepare.h"
 #include "entity/entity_lump.h"
+#include "space/fill.h"
 #include "space/leaves.h"
 
 namespace gbsp {
@@ -91,8 +92,17 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   });
   out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
   out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
-  out.seal =
-      runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
+  out.seal = runStage(context, Stage::Seal, [&] {
+    SealCheck seal = checkSeal(out.tree, out.portals, leakSources(out.entities));
+    for (uint32_t s : seal.strays) {
+      diagnostics.warn(map.sourceFile, 0, "",
+                       seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
+    }
+    return seal;
+  });
+  if (options.fill) {
+    out.fill = runStage(context, Stage::Fill, [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal)); });
+  }
   if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
   out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
   return out;
@@ -108,6 +118,7 @@ CompileOutput compileMap(Map map, const CompileOptions& options, Diagnostics& di
 CompileOptions unmergedOptions(const BuildOptions& build) {
   CompileOptions options;
   options.merge = false;
+  options.fill = false;
   options.splitWeight = build.weights.split;
   options.balanceWeight = build.weights.balance;
   options.coplanarWeight = build.weights.coplanar;

@@ -7,6 +7,7 @@
 //   leaves     lib/space     each leaf's contents: the strongest brush that holds its cell
 //   portals    lib/portals   the windings through which neighbouring leaves meet
 //   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
+//   fill       lib/space     outside leaves flagged; fragments nothing visible faces removed
 //   verify     lib/verify    the exact oracle on the tree, when asked for
 //   lumps      lib/gbsp      the file's optional lumps: entities, provenance
 //
@@ -29,6 +30,7 @@
 #include "mesh/merge_coplanar.h"
 #include "model/map.h"
 #include "portals/portals.h"
+#include "space/fill.h"
 #include "space/leaves.h"
 #include "verify/verify.h"
 
@@ -59,6 +61,7 @@ struct CompileOutput {
   LeafContentsReport leaves;
   PortalGraph portals;
   SealCheck seal;                      // seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;                     // outside leaves and hidden fragments (CompileOptions::fill)
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 
@@ -84,6 +87,8 @@ ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>&
 // The driver on a map alone, with a silent context: what most tests need. The defaults keep
 // the input's polygons as they are (no merging), unlike bspc's.
 CompileOutput compileMap(Map map, const CompileOptions& options, Diagnostics& diagnostics);
+// The options that compile exactly what `build` describes: the input's polygons as they are
+// (no merging) and every fragment drawn (no fill), the tree the build made.
 CompileOptions unmergedOptions(const BuildOptions& build = {});
 
 }  // namespace gbsp

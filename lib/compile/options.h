@@ -19,6 +19,7 @@ namespace gbsp {
 struct CompileOptions {
   // Input shaping.
   bool merge = true;  // merge coplanar adjacent triangles of a brush before partitioning
+  bool fill = true;   // remove the fragments nothing visible faces; flag the outside of a sealed level
   // Splitter choice (docs/benchmarks.md has what each setting costs and buys).
   std::string chooser = "sampled";
   double splitWeight = SplitWeights{}.split;

@@ -1,4 +1,4 @@
-// .gbsp version 3 encoder and validating decoder (which also reads versions 1 and 2). The on-disk records are written
+// .gbsp version 4 encoder and validating decoder (which also reads versions 1 to 3). The on-disk records are written
 // and read field by field in little-endian order here and nowhere else.
 #include "gbsp/gbsp_format.h"
 
@@ -27,6 +27,11 @@ constexpr uint32_t kInfoSize = 16;
 constexpr uint32_t kPlaneSize = 32;
 constexpr uint32_t kNodeSize = 24;
 constexpr uint32_t kFragmentSize = 16;
+constexpr uint32_t kHiddenFragmentSize = 20;
+// Leaf record flags (version 4; versions 3 allows only the front bit).
+constexpr uint32_t kLeafFront = 1u, kLeafOutside = 2u;
+// Hidden fragment record flags.
+constexpr uint32_t kHiddenOpposite = 1u, kHiddenFacedOutside = 2u;
 constexpr uint32_t kVertexSize = 64;
 constexpr uint32_t kSourcePolygonSize = 16;
 constexpr uint32_t kBrushSize = 12;
@@ -212,6 +217,8 @@ const char* lumpName(uint32_t type) {
       return "brush_contents";
     case LumpType::Leaves:
       return "leaves";
+    case LumpType::HiddenFragments:
+      return "hidden_fragments";
     case LumpType::Entities:
       return "entities";
     case LumpType::Provenance:
@@ -224,7 +231,7 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   // One pass through a fixed buffer: the header and a zeroed directory, then each lump with
   // its checksum taken as it goes, then the directory written again over its place. No lump
   // is ever held twice, and the file is never held whole.
-  constexpr size_t kTreeLumps = 13;
+  constexpr size_t kTreeLumps = 14;
   const size_t lumpCount = kTreeLumps + extra.size();
   Writer w(sink);
   w.bytes(kMagic);
@@ -344,7 +351,8 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
     const uint32_t index = isLeaf(child) ? leafIndex(child) : kNoNode;
     w.u32(index < tree.leaves.size() ? tree.leaves[index].contents : 0u);
     w.u32(node);
-    w.u32(front ? 1u : 0u);
+    const bool outside = index < tree.leaves.size() && tree.leaves[index].outside;
+    w.u32((front ? kLeafFront : 0u) | (outside ? kLeafOutside : 0u));
   };
   if (tree.nodes.empty()) {
     leafRecord(tree.leaves.empty() ? kNoNode : leafChild(0), kNoNode, false);
@@ -381,6 +389,14 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
     }
   }
   lump(LumpType::Leaves, kLeafSize);
+
+  beginLump();
+  for (const HiddenFragment& h : tree.hiddenFragments) {
+    const Fragment& f = h.fragment;
+    for (uint32_t v : {f.firstVertex, f.vertexCount, f.sourcePolygon, f.node}) w.u32(v);
+    w.u32((h.opposite ? kHiddenOpposite : 0u) | (h.facedOutside ? kHiddenFacedOutside : 0u));
+  }
+  lump(LumpType::HiddenFragments, kHiddenFragmentSize);
 
   for (const ExtraLump& e : extra) {
     beginLump();
@@ -434,8 +450,10 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
                    std::to_string(kGbspOldestReadableVersion) + " to " + std::to_string(kGbspVersion) + ")");
   }
   out.version = version;
-  const LumpType lastTreeLump =
-      version >= 3 ? LumpType::Leaves : (version >= 2 ? LumpType::BrushContents : LumpType::Strings);
+  const LumpType lastTreeLump = version >= 4   ? LumpType::HiddenFragments
+                                : version >= 3 ? LumpType::Leaves
+                                : version >= 2 ? LumpType::BrushContents
+                                               : LumpType::Strings;
   const uint32_t lumpCount = file.u32(8);
   if (file.u32(12) != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
@@ -468,7 +486,7 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(lastTreeLump);
     // A type that a later version gives to the tree is no extra lump of an older file: kept
     // as one, it would collide with the tree lump of that type when the tree is written again.
-    if (!isTreeLump && info.type > uint32_t(lastTreeLump) && info.type <= uint32_t(LumpType::Leaves)) {
+    if (!isTreeLump && info.type > uint32_t(lastTreeLump) && info.type <= uint32_t(LumpType::HiddenFragments)) {
       return failure(name + " is not defined in version " + std::to_string(version));
     }
     if (isTreeLump) {
@@ -491,7 +509,8 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
                                                     {LumpType::Outlines, kOutlineSize},
                                                     {LumpType::OutlineVertices, kOutlineVertexSize},
                                                     {LumpType::BrushContents, kBrushContentsSize},
-                                                    {LumpType::Leaves, kLeafSize}};
+                                                    {LumpType::Leaves, kLeafSize},
+                                                    {LumpType::HiddenFragments, kHiddenFragmentSize}};
   for (const auto& [type, elementSize] : required) {
     if (type > lastTreeLump) continue;  // not in this version
     auto it = known.find(uint32_t(type));
@@ -705,11 +724,15 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     for (uint64_t i = 0; i < leaves.count; ++i) {
       Leaf& leaf = tree.leaves[i];
       const size_t o = i * kLeafSize;
-      const uint32_t contents = leafReader.u32(o), node = leafReader.u32(o + 4), side = leafReader.u32(o + 8);
+      const uint32_t contents = leafReader.u32(o), node = leafReader.u32(o + 4), flags = leafReader.u32(o + 8);
+      const uint32_t side = flags & kLeafFront;
       if (contents >= kContentsCount)
         return failure(at("leaves", i) + ": unknown contents " + std::to_string(contents));
-      if (side > 1)
-        return failure(at("leaves", i) + ": side " + std::to_string(side) + " is neither 0 (back) nor 1 (front)");
+      if (flags & ~(version >= 4 ? kLeafFront | kLeafOutside : kLeafFront)) {
+        return failure(
+            at("leaves", i) + ": flags " + std::to_string(flags) +
+            (version >= 4 ? " set bits other than 1 (front) and 2 (outside)" : " is neither 0 (back) nor 1 (front)"));
+      }
       if (node != leaf.node || (side == 1) != leaf.front) {
         return failure(at("leaves", i) + ": names the " + (side ? "front" : "back") + " slot of node " +
                        (node == kNoNode ? std::string("none") : std::to_string(node)) + ", but pre-order leaf " +
@@ -717,6 +740,41 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
                        (leaf.node == kNoNode ? std::string("none") : std::to_string(leaf.node)));
       }
       leaf.contents = contents;
+      leaf.outside = (flags & kLeafOutside) != 0;
+    }
+  }
+  if (version >= 4) {
+    // Hidden fragments: the same checks as drawn ones, ordered by node, each a fragment of
+    // the part of its node its flag names (the oracle puts them back there).
+    const LumpView hidden = view(LumpType::HiddenFragments);
+    const Reader hiddenReader(hidden.data, hidden.size);
+    tree.hiddenFragments.resize(hidden.count);
+    for (uint64_t i = 0; i < hidden.count; ++i) {
+      HiddenFragment& h = tree.hiddenFragments[i];
+      Fragment& f = h.fragment;
+      const size_t o = i * kHiddenFragmentSize;
+      f.firstVertex = hiddenReader.u32(o);
+      f.vertexCount = hiddenReader.u32(o + 4);
+      f.sourcePolygon = hiddenReader.u32(o + 8);
+      f.node = hiddenReader.u32(o + 12);
+      const uint32_t flags = hiddenReader.u32(o + 16);
+      if (f.vertexCount < 3) return failure(at("hidden_fragments", i) + ": has fewer than 3 vertices");
+      if (uint64_t(f.firstVertex) + f.vertexCount > vertices.count) {
+        return failure(at("hidden_fragments", i) + ": vertex range is out of bounds");
+      }
+      if (f.sourcePolygon >= sources.count) {
+        return failure(at("hidden_fragments", i) + ": source polygon index out of range");
+      }
+      if (f.node >= nodes.count) return failure(at("hidden_fragments", i) + ": node index out of range");
+      if (i > 0 && f.node < tree.hiddenFragments[i - 1].fragment.node) {
+        return failure(at("hidden_fragments", i) + ": not in node order");
+      }
+      if (flags & ~(kHiddenOpposite | kHiddenFacedOutside)) {
+        return failure(at("hidden_fragments", i) + ": flags " + std::to_string(flags) +
+                       " set bits other than 1 (opposite) and 2 (faced outside)");
+      }
+      h.opposite = (flags & kHiddenOpposite) != 0;
+      h.facedOutside = (flags & kHiddenFacedOutside) != 0;
     }
   }
   return DecodeStatus{};

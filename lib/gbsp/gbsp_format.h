@@ -16,7 +16,7 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kGbspVersion = 3;
+inline constexpr uint32_t kGbspVersion = 4;
 // The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents;
 // versions 1 and 2: no leaf contents, their leaves decode as empty).
 inline constexpr uint32_t kGbspOldestReadableVersion = 1;
@@ -34,7 +34,8 @@ enum class LumpType : uint32_t {
   Outlines = 10,         // version 2: per source polygon, its outline's vertex range
   OutlineVertices = 11,  // version 2: the outlines' positions
   BrushContents = 12,    // version 2: per brush, its contents (lib/model/contents.h)
-  Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
+  Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
+  HiddenFragments = 14,  // version 4: fragments nothing visible faces, out of the draw order
   Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,       // tool version and options; skipped by canonical comparisons
 };

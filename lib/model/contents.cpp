@@ -111,6 +111,10 @@ int contentsStrength(Contents contents) {
   return 0;
 }
 
+bool contentsOpaque(Contents contents) {
+  return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
+}
+
 bool contentsVisible(Contents contents) {
   switch (contents) {
     case Contents::Solid:

@@ -45,6 +45,10 @@ int contentsStrength(Contents contents);
 // trigger, hint, skip, origin and empty.
 bool contentsVisible(Contents contents);
 
+// Whether a solid of these contents hides what lies inside it and behind it: solid, sky and
+// detail. Liquids are seen through; clip, trigger, hint, skip and origin are not drawn.
+bool contentsOpaque(Contents contents);
+
 // Quake 2 face flags (q_shared.h): CONTENTS_* and SURF_* bits used by the rule.
 inline constexpr uint32_t kQuake2ContentsSolid = 0x1, kQuake2ContentsWindow = 0x2, kQuake2ContentsAux = 0x4,
                           kQuake2ContentsLava = 0x8, kQuake2ContentsSlime = 0x10, kQuake2ContentsWater = 0x20,

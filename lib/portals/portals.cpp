@@ -287,8 +287,35 @@ SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<Leak
   }
   check.sources = std::move(sources);
   check.checked = !check.sources.empty();
-  if (check.checked) check.leak = leakFromFlood(tree, graph, open, parent, check.sources);
+  if (!check.checked) return check;
+  // Entities beyond the bounds are strays when some entity is within them: not checked.
+  std::vector<LeakSource> within;
+  std::vector<uint32_t> index;
+  for (uint32_t s = 0; s < check.sources.size(); ++s) {
+    if (graph.box.contains(check.sources[s].origin)) {
+      within.push_back(check.sources[s]);
+      index.push_back(s);
+    }
+  }
+  if (within.empty()) {
+    check.leak = leakFromFlood(tree, graph, open, parent, check.sources);
+    return check;
+  }
+  for (uint32_t s = 0; s < check.sources.size(); ++s) {
+    if (!graph.box.contains(check.sources[s].origin)) check.strays.push_back(s);
+  }
+  check.leak = leakFromFlood(tree, graph, open, parent, within);
+  if (check.leak.leaked) check.leak.source = index[check.leak.source];
   return check;
+}
+
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal) {
+  std::vector<uint8_t> outside;
+  if (!seal.checked || seal.leak.leaked || seal.inside.size() != tree.leaves.size()) return outside;
+  const std::vector<uint8_t> open = openLeaves(tree);
+  outside.resize(open.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) outside[leaf] = open[leaf] && !seal.inside[leaf];
+  return outside;
 }
 
 std::string formatPointfile(std::span<const Vec3> path, double spacing) {

@@ -90,8 +90,16 @@ struct SealCheck {
   std::vector<LeakSource> sources;
   std::vector<uint8_t> inside;  // per leaf
   uint32_t outsideLeaves = 0;   // open leaves the flood reaches
+  // Sources beyond the bounding box while another source lies within it: strays (an entity
+  // left in the void beside the level), not checked; indices into `sources`. When every
+  // source is beyond the box, the level has no inside and the first of them leaks.
+  std::vector<uint32_t> strays;
 };
 SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources);
+
+// Per leaf, whether it is outside a sealed level: open and reached by the outside flood, when
+// the check ran and found no leak; empty otherwise (nothing can be called outside).
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal);
 
 // A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
 // (editors draw the line through them).

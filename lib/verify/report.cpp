@@ -60,6 +60,8 @@ const char* violationKindName(ViolationKind kind) {
       return "leaf-contents";
     case ViolationKind::TraceMismatch:
       return "trace-mismatch";
+    case ViolationKind::HiddenVisible:
+      return "hidden-visible";
     case ViolationKind::SourceCount:
       return "source-count";
   }
@@ -121,6 +123,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
              " traces within the tolerance of a boundary\n";
     }
   }
+  if (report.hidden.tested) line(out, prefix, "  hidden fragments", report.hidden);
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +
          ": float vs exact disagreements " + std::to_string(report.classificationDisagreements) + " (with epsilon), " +
          std::to_string(report.signDisagreements) +

@@ -15,6 +15,7 @@
 #include "bsp/prepare.h"
 #include "geom/tolerance.h"
 #include "verify/exact.h"
+#include "verify/hidden_check.h"
 #include "verify/space_check.h"
 
 namespace gbsp {
@@ -936,7 +937,25 @@ class Checker {
 
 VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options) {
   VerifyReport report;
-  Checker(tree, options, report).run();
+  if (tree.hiddenFragments.empty()) {
+    Checker(tree, options, report).run();
+    return report;
+  }
+  // Hidden fragments are checked where they were (tiling, sides, overlap) and for what they
+  // face; the fragment numbers of the first checks are those of the tree with them put back.
+  Checker(verify_hidden::withHiddenFragments(tree), options, report).run();
+  verify_hidden::Output hidden;
+  verify_hidden::checkHidden(tree, report.epsilon > 0.0 ? report.epsilon : tree.epsilon, hidden);
+  report.hidden = hidden.hidden;
+  report.exactEvaluations += hidden.exactEvaluations;
+  for (Violation& v : hidden.violations) {
+    ++report.violationsByKind[static_cast<size_t>(v.kind)];
+    ++report.totalViolations;
+    if (v.sourcePolygon < tree.sourcePolygons.size() &&
+        tree.sourcePolygons[v.sourcePolygon].brush < tree.brushes.size())
+      v.brush = tree.brushes[tree.sourcePolygons[v.sourcePolygon].brush].name;
+    if (report.violations.size() < options.maxStoredViolations) report.violations.push_back(std::move(v));
+  }
   return report;
 }
 

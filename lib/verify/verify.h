@@ -56,8 +56,10 @@ enum class ViolationKind : uint8_t {
                   // contents
   LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
   TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
+  // Hidden fragments (only for a tree that hides some).
+  HiddenVisible,  // a hidden fragment faces a leaf that can be seen into (neither opaque nor outside)
 };
-inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::TraceMismatch) + 1;
+inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::HiddenVisible) + 1;
 
 const char* violationKindName(ViolationKind kind);
 // "front", "back" or "on".
@@ -102,6 +104,7 @@ struct VerifyReport {
   CheckCount leaves;               // per leaf: index, slot and contents range (structure of the leaf table)
   CheckCount leafContents;         // per leaf with a certified interior point: its contents (exact)
   CheckCount traces;               // per pseudo-random segment: tree trace against brute force
+  CheckCount hidden;               // per hidden fragment: nothing it faces can be seen into (exact)
   bool spaceChecked = false;       // the tree has a leaf table and a sound shape: the space checks ran
   uint32_t leavesUncertified = 0;  // leaves whose cell yielded no point proven strictly inside (not checked)
   uint32_t tracesAmbiguous = 0;    // segments passing within the tolerance of a brush boundary (not checked)

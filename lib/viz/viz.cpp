@@ -387,6 +387,20 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
     svg += "</g>\n";
   }
 
+  // The leak, on top of the plan: a red line from the entity (a circle) to outside.
+  if (!options.leakPath.empty()) {
+    const Vec3& from = options.leakPath.front();
+    svg += "<g id=\"leak\" fill=\"none\" stroke=\"#e00000\" stroke-width=\"" + px(3) +
+           "\">\n<title>leak: " + std::to_string(options.leakPath.size()) + " points from (" + formatNumber(from.x) +
+           " " + formatNumber(from.y) + " " + formatNumber(from.z) + ") to outside the level</title>\n";
+    svg += "<circle cx=\"" + sx(from.x) + "\" cy=\"" + sy(from.y) + "\" r=\"" + px(6) + "\"/>\n";
+    svg += "<polyline points=\"";
+    for (size_t i = 0; i < options.leakPath.size(); ++i) {
+      svg += (i ? " " : "") + sx(options.leakPath[i].x) + "," + sy(options.leakPath[i].y);
+    }
+    svg += "\"/>\n</g>\n";
+  }
+
   // The caption: what is shown, the cut height, the scale and the grid step.
   svg += "<g id=\"caption\" font-family=\"sans-serif\" font-size=\"" + px(12) + "\" fill=\"#000000\">\n";
   svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 15 * pixel) +
@@ -500,7 +514,8 @@ void appendU32(std::vector<uint8_t>& out, uint32_t value) {
 
 }  // namespace
 
-std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator) {
+std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator,
+                                   std::span<const Vec3> leakPath) {
   using nlohmann::ordered_json;
   // One node per brush, in brush order and named after it, with its own mesh (none when the
   // brush has no fragments); the mesh has one primitive per material its fragments use (a glTF primitive has one
@@ -625,6 +640,44 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
     }
     meshes.push_back({{"name", tree.brushes[b].name}, {"primitives", primitives}});
     nodes.push_back({{"name", tree.brushes[b].name}, {"mesh", meshes.size() - 1}, {"extras", {{"brush", b}}}});
+  }
+
+  if (leakPath.size() >= 2) {
+    // The leak: a line strip through the pointfile's points, in a material of its own.
+    float minP[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                     std::numeric_limits<float>::max()};
+    float maxP[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                     std::numeric_limits<float>::lowest()};
+    const size_t offset = positions.size();
+    for (const Vec3& p : leakPath) {
+      const float q[3] = {float(p.x), float(p.z), float(-p.y)};
+      for (int k = 0; k < 3; ++k) {
+        appendFloat(positions, q[k]);
+        minP[k] = std::min(minP[k], q[k]);
+        maxP[k] = std::max(maxP[k], q[k]);
+      }
+    }
+    accessors.push_back({{"bufferView", 0},
+                         {"byteOffset", offset},
+                         {"componentType", 5126},
+                         {"count", leakPath.size()},
+                         {"type", "VEC3"},
+                         {"min", {minP[0], minP[1], minP[2]}},
+                         {"max", {maxP[0], maxP[1], maxP[2]}}});
+    materials.push_back(
+        {{"name", "leak path"},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", {1.0, 0.0, 0.0, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+         {"emissiveFactor", {1.0, 0.0, 0.0}}});
+    ordered_json primitive = {
+        {"attributes", {{"POSITION", accessors.size() - 1}}}, {"material", materials.size() - 1}, {"mode", 3}};
+    meshes.push_back({{"name", "leak_path"}, {"primitives", ordered_json::array({primitive})}});
+    sceneNodes.push_back(nodes.size());
+    nodes.push_back(
+        {{"name", "leak_path"},
+         {"mesh", meshes.size() - 1},
+         {"extras",
+          {{"points", leakPath.size()}, {"from", {leakPath.front().x, leakPath.front().y, leakPath.front().z}}}}});
   }
 
   ordered_json gltf;

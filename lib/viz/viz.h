@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct SvgOptions {
   // out, so ceilings do not hide the rooms. NaN: halfway between the map's lowest and highest
   // points.
   double cutHeight = std::numeric_limits<double>::quiet_NaN();
+  // A leak's path (a pointfile's points, lib/portals formatPointfile): drawn as a red line on
+  // top, from a circle at its first point (the entity) to its last (outside). Empty: none.
+  std::vector<Vec3> leakPath;
 };
 
 // The SVG is drawn in map units (x right, y up: SVG y is −y); its view box is the level's
@@ -46,7 +50,10 @@ enum class GltfContainer : uint8_t { Text, Binary };  // .gltf (JSON, data: URI 
 
 // Positions are converted from the map's Z-up frame to glTF's Y-up frame:
 // (x, y, z) → (x, z, −y). `generator` goes into asset.generator.
-std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator);
+// `leakPath` (a pointfile's points), when not empty, is one more node, "leak_path": a red line
+// strip through the points.
+std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator,
+                                   std::span<const Vec3> leakPath = {});
 
 // Depth of every node (root 0), from the pre-order tables.
 std::vector<uint32_t> nodeDepths(const Tree& tree);

@@ -6,6 +6,7 @@
 // The expected exit codes and messages are in tests/bad/cases.tsv.
 //
 // Usage: make_gbsp_cases <tests/bad/gbsp folder> <tests/fuzz/corpus/gbsp folder>
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -164,6 +165,29 @@ void writeFile(const std::filesystem::path& path, const Bytes& bytes) {
   }
 }
 
+// The tree with fragments `hide` moved out of their nodes' ranges into the hidden fragments
+// (a valid file: the decoder checks the records, the oracle checks what they face).
+gbsp::Tree withHidden(const gbsp::Tree& tree, std::initializer_list<uint32_t> hide) {
+  gbsp::Tree out = tree;
+  out.fragments.clear();
+  for (size_t n = 0; n < tree.nodes.size(); ++n) {
+    const gbsp::Node& node = tree.nodes[n];
+    gbsp::Node& changed = out.nodes[n];
+    changed.firstFragment = uint32_t(out.fragments.size());
+    changed.sameCount = changed.oppositeCount = 0;
+    for (uint32_t k = 0; k < node.fragmentCount(); ++k) {
+      const uint32_t f = node.firstFragment + k;
+      if (std::find(hide.begin(), hide.end(), f) != hide.end()) {
+        out.hiddenFragments.push_back({tree.fragments[f], k >= node.sameCount, false});
+        continue;
+      }
+      out.fragments.push_back(tree.fragments[f]);
+      ++(k < node.sameCount ? changed.sameCount : changed.oppositeCount);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -204,6 +228,8 @@ int main(int argc, char** argv) {
   };
   const auto node = [](size_t index, size_t field) { return index * 24 + field * 4; };
   const auto fragment = [](size_t index, size_t field) { return index * 16 + field * 4; };
+  const Bytes hiddenBase = gbsp::encodeGbsp(withHidden(tree, {0, fragmentCount - 1}));
+  const auto hiddenField = [](size_t index, size_t field) { return index * 20 + field * 4; };
   std::vector<Case> cases = {
       {"valid_extra_lump", gbsp::encodeGbsp(tree, std::span<const gbsp::ExtraLump>(&extra, 1))},
       {"empty", Bytes{}},
@@ -211,21 +237,74 @@ int main(int argc, char** argv) {
       {"wrong_magic", withBytes(base, [](Bytes& b) { b[3] = 'X'; })},
       {"text_file", Bytes{'o', ' ', 'b', 'o', 'x', '\n', 'v', ' ', '0', ' ', '0', ' ', '0', '\n', 'v', ' ', '1'}},
       {"version_0", withBytes(base, [](Bytes& b) { putU32(b, 4, 0); })},
-      {"version_4", withBytes(base, [](Bytes& b) { putU32(b, 4, 4); })},
+      {"version_5", withBytes(base, [](Bytes& b) { putU32(b, 4, 5); })},
       // Version 1 (no outlines, no brush contents, no leaves) is still read.
       {"valid_version_1",
        [&] {
          std::vector<Lump> lumps = splitLumps(base);
-         std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 13; });
+         std::erase_if(lumps, [](const Lump& l) { return l.type >= 10 && l.type <= 14; });
          return joinLumps(lumps, 1);
        }()},
       // Version 2 (no leaves lump) is still read: its leaves decode as empty.
       {"valid_version_2",
        [&] {
          std::vector<Lump> lumps = splitLumps(base);
-         std::erase_if(lumps, [](const Lump& l) { return l.type == 13; });
+         std::erase_if(lumps, [](const Lump& l) { return l.type == 13 || l.type == 14; });
          return joinLumps(lumps, 2);
        }()},
+      // Version 3 (no hidden fragments, no leaf flags) is still read.
+      {"valid_version_3",
+       [&] {
+         std::vector<Lump> lumps = splitLumps(base);
+         std::erase_if(lumps, [](const Lump& l) { return l.type == 14; });
+         return joinLumps(lumps, 3);
+       }()},
+      {"version_3_with_hidden_fragments", joinLumps(splitLumps(base), 3)},
+      {"version_3_leaf_outside",
+       [&] {
+         std::vector<Lump> lumps = splitLumps(base);
+         std::erase_if(lumps, [](const Lump& l) { return l.type == 14; });
+         putU32(lumpOf(lumps, LumpType::Leaves).payload, 8, 2);
+         return joinLumps(lumps, 3);
+       }()},
+      {"valid_hidden_fragments", hiddenBase},
+      {"hidden_fragments_missing", withLumps(base,
+                                             [](std::vector<Lump>& l) {
+                                               std::erase_if(l, [](const Lump& lump) {
+                                                 return lump.type == uint32_t(LumpType::HiddenFragments);
+                                               });
+                                             })},
+      {"hidden_fragment_two_vertices", withLumps(hiddenBase,
+                                                 [&](std::vector<Lump>& l) {
+                                                   putU32(lumpOf(l, LumpType::HiddenFragments).payload,
+                                                          hiddenField(0, 1), 2);
+                                                 })},
+      {"hidden_fragment_vertex_range_out_of_bounds", withLumps(hiddenBase,
+                                                               [&](std::vector<Lump>& l) {
+                                                                 putU32(lumpOf(l, LumpType::HiddenFragments).payload,
+                                                                        hiddenField(0, 0), 0xFFFFFFF0u);
+                                                               })},
+      {"hidden_fragment_source_out_of_range", withLumps(hiddenBase,
+                                                        [&](std::vector<Lump>& l) {
+                                                          putU32(lumpOf(l, LumpType::HiddenFragments).payload,
+                                                                 hiddenField(0, 2), 100000);
+                                                        })},
+      {"hidden_fragment_node_out_of_range", withLumps(hiddenBase,
+                                                      [&](std::vector<Lump>& l) {
+                                                        putU32(lumpOf(l, LumpType::HiddenFragments).payload,
+                                                               hiddenField(0, 3), nodeCount);
+                                                      })},
+      {"hidden_fragments_not_in_node_order",
+       withLumps(hiddenBase,
+                 [&](std::vector<Lump>& l) {
+                   putU32(lumpOf(l, LumpType::HiddenFragments).payload, hiddenField(1, 3), 0);
+                   putU32(lumpOf(l, LumpType::HiddenFragments).payload, hiddenField(0, 3), 1);
+                 })},
+      {"hidden_fragment_flags_unknown", withLumps(hiddenBase,
+                                                  [&](std::vector<Lump>& l) {
+                                                    putU32(lumpOf(l, LumpType::HiddenFragments).payload,
+                                                           hiddenField(0, 4), 4);
+                                                  })},
       {"version_2_with_leaves", joinLumps(splitLumps(base), 2)},
       {"leaves_missing", withLumps(base,
                                    [](std::vector<Lump>& l) {
@@ -239,8 +318,8 @@ int main(int argc, char** argv) {
                                           })},
       {"leaf_contents_unknown",
        withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 12); })},
-      {"leaf_side_not_0_or_1",
-       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 2); })},
+      {"leaf_flags_unknown",
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 4); })},
       {"leaf_wrong_node",
        withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 4, 0xFFFFFFFEu); })},
       {"outlines_count_mismatch", withLumps(base,

@@ -72,7 +72,9 @@ void compileAndCheck(const std::string& map, const std::filesystem::path& dir, c
   const nlohmann::json s = nlohmann::json::parse(stats.out);
   EXPECT_EQ(s["schema_version"], 2);
   const uint32_t fragments = s["fragments"];
-  EXPECT_GE(fragments, s["input_polygons"].get<uint32_t>() - s["polygons_lost"].get<uint32_t>());
+  // Every polygon not lost has a piece, drawn or hidden (bspc removes the hidden ones from the draw order).
+  EXPECT_GE(fragments + s["hidden_fragments"].get<uint32_t>(),
+            s["input_polygons"].get<uint32_t>() - s["polygons_lost"].get<uint32_t>());
   for (const Vec3& eye : eyes) {
     const std::string eyeText = testing::formatEye(eye);
     const Run text = run(std::string(BSPINFO_PATH) + " " + quote(out) + " --draw-order=" + eyeText);

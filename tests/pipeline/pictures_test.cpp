@@ -268,5 +268,40 @@ TEST(makeStyleArguments, rewritesMdAndMfOnly) {
   EXPECT_EQ(args, expected);
 }
 
+TEST(partitionSvg, drawsALeakPathFromItsEntityOnTop) {
+  const Tree tree = compileSample("hall.obj");
+  SvgOptions options;
+  EXPECT_EQ(countOf(partitionSvg(tree, options), "id=\"leak\""), 0u);
+  options.leakPath = {{1, 2, 3}, {10, 2, 3}, {10, 40, 3}};
+  const std::string svg = partitionSvg(tree, options);
+  ASSERT_EQ(countOf(svg, "id=\"leak\""), 1u);
+  // After the partition and the planes (on top), before the caption; from the entity's circle.
+  EXPECT_GT(svg.find("id=\"leak\""), svg.find("id=\"grid\""));
+  EXPECT_LT(svg.find("id=\"leak\""), svg.find("id=\"caption\""));
+  EXPECT_NE(svg.find("<circle cx=\"1"), std::string::npos);
+  EXPECT_NE(svg.find("points=\"1.0000,-2.0000 10.0000,-2.0000 10.0000,-40.0000\""), std::string::npos)
+      << svg.substr(svg.find("id=\"leak\""), 400);
+}
+
+TEST(fragmentsGltf, aLeakPathIsANodeOfItsOwn) {
+  const Tree tree = compileSample("hall.obj");
+  const std::vector<Vec3> path = {{1, 2, 3}, {10, 2, 3}, {10, 40, 3}};
+  const std::vector<uint8_t> bytes = fragmentsGltf(tree, GltfContainer::Text, "test", path);
+  const nlohmann::json gltf = nlohmann::json::parse(bytes.begin(), bytes.end());
+  const nlohmann::json& node = gltf["nodes"].back();
+  EXPECT_EQ(node["name"], "leak_path");
+  const nlohmann::json& primitive = gltf["meshes"][node["mesh"].get<size_t>()]["primitives"][0];
+  EXPECT_EQ(primitive["mode"], 3);  // a line strip
+  const nlohmann::json& accessor = gltf["accessors"][primitive["attributes"]["POSITION"].get<size_t>()];
+  EXPECT_EQ(accessor["count"], 3);
+  // Y-up: (x, y, z) → (x, z, −y).
+  EXPECT_EQ(accessor["min"], nlohmann::json::array({1.0, 3.0, -40.0}));
+  EXPECT_EQ(accessor["max"], nlohmann::json::array({10.0, 3.0, -2.0}));
+  EXPECT_EQ(gltf["materials"][primitive["material"].get<size_t>()]["name"], "leak path");
+  // Without a path, no such node.
+  const std::vector<uint8_t> plain = fragmentsGltf(tree, GltfContainer::Text, "test");
+  EXPECT_EQ(std::string(plain.begin(), plain.end()).find("leak_path"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace gbsp

@@ -313,5 +313,65 @@ TEST(findLeak, aSharedLevelLeaksWhenAnOuterBrushIsDeleted) {
   EXPECT_LT(leaking, map.brushes.size() / 2);
 }
 
+// The room with solid walls (the leaves' contents, as bspc sees them), and the seal check the
+// driver runs on it.
+SealCheck sealOf(Map map, std::vector<LeakSource> sources) {
+  for (Brush& brush : map.brushes) {
+    if (brush.contents == 0) brush.contents = uint32_t(Contents::Solid);
+  }
+  const Tree tree = compile(map);
+  return checkSeal(tree, buildPortals(tree), std::move(sources));
+}
+
+TEST(checkSeal, aPlayerStartOutsideAClosedRoomLeaks) {
+  // Beyond the bounds: the level has no inside at all.
+  SealCheck beyond = sealOf(room(), {{"info_player_start", {500, 50, 50}}});
+  ASSERT_TRUE(beyond.leak.leaked);
+  ASSERT_EQ(beyond.leak.path.size(), 1u);
+  EXPECT_EQ(beyond.leak.path.front(), (Vec3{500, 50, 50}));
+  // Within the bounds (a pillar far east widens them), in the void beside the room: a path
+  // from its leaf to beyond the bounds.
+  Map wide = room();
+  wide.brushes.push_back(boxBrush("pillar", {300, 0, 0}, {310, 10, 100}));
+  SealCheck within = sealOf(wide, {{"info_player_start", {200, 50, 50}}});
+  ASSERT_TRUE(within.leak.leaked);
+  ASSERT_GE(within.leak.path.size(), 3u);
+  EXPECT_EQ(within.leak.path.front(), (Vec3{200, 50, 50}));
+  EXPECT_TRUE(within.strays.empty());
+}
+
+TEST(checkSeal, aStrayEntityBeyondTheBoundsOfASealedRoomIsNotALeak) {
+  const SealCheck check =
+      sealOf(room(), {{"info_player_start", {50, 50, 50}}, {"light", {5000, 50, 50}}, {"info_null", {50, 50, -900}}});
+  EXPECT_TRUE(check.checked);
+  EXPECT_FALSE(check.leak.leaked);
+  EXPECT_EQ(check.strays, (std::vector<uint32_t>{1, 2}));
+  // In the void within the bounds (between the room and a pillar far east), an entity still
+  // leaks.
+  Map wide = room();
+  wide.brushes.push_back(boxBrush("pillar", {300, 0, 0}, {310, 10, 100}));
+  const SealCheck leaking = sealOf(wide, {{"info_player_start", {50, 50, 50}}, {"light", {200, 50, 50}}});
+  ASSERT_TRUE(leaking.leak.leaked);
+  EXPECT_EQ(leaking.leak.source, 1u);
+}
+
+TEST(checkSeal, aGapClosedOnlyByADetailBrushLeaks) {
+  Map map = room(5);  // no north wall
+  Brush detail = boxBrush("detail_wall", {0, 100, 0}, {100, 110, 100});
+  detail.contents = uint32_t(Contents::Detail);
+  map.brushes.push_back(detail);
+  const SealCheck check = sealOf(map, {{"info_player_start", {50, 50, 50}}});
+  ASSERT_TRUE(check.leak.leaked);
+  bool throughDetail = false;
+  for (size_t i = 1; i < check.leak.path.size(); ++i) {
+    const Vec3 mid = (check.leak.path[i - 1] + check.leak.path[i]) * 0.5;
+    throughDetail |= mid.y > 100.0 && mid.y < 110.0 && mid.z > 0.0 && mid.z < 100.0;
+  }
+  EXPECT_TRUE(throughDetail) << "the path leaves through the detail brush";
+  // The same brush solid seals the room.
+  map.brushes.back().contents = uint32_t(Contents::Solid);
+  EXPECT_FALSE(sealOf(map, {{"info_player_start", {50, 50, 50}}}).leak.leaked);
+}
+
 }  // namespace
 }  // namespace gbsp

@@ -470,7 +470,7 @@ TEST(gbspLeaves, version3KeepsLeafContentsAndTheNodesAsBefore) {
   const std::vector<uint8_t> bytes = encodeGbsp(tree);
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(bytes, file).ok);
-  EXPECT_EQ(file.version, 3u);
+  EXPECT_EQ(file.version, kGbspVersion);
   ASSERT_EQ(file.tree.leaves.size(), tree.leaves.size());
   for (size_t k = 0; k < tree.leaves.size(); ++k) {
     EXPECT_EQ(file.tree.leaves[k].contents, tree.leaves[k].contents);

@@ -149,8 +149,8 @@ TEST(gbspFormat, rejectsWrongMagicAndVersionWithAMessage) {
   magic[0] = 'X';
   EXPECT_NE(decodeGbsp(magic, file).message.find("magic"), std::string::npos);
   std::vector<uint8_t> version = bytes;
-  version[4] = 4;
-  EXPECT_NE(decodeGbsp(version, file).message.find("version 4"), std::string::npos);
+  version[4] = uint8_t(kGbspVersion + 1);
+  EXPECT_NE(decodeGbsp(version, file).message.find("version " + std::to_string(kGbspVersion + 1)), std::string::npos);
 }
 
 // Drops the lumps of types [first, last] from an encoded file and stamps it `version`.
@@ -182,12 +182,12 @@ TEST(gbspFormat, version3KeepsLeafContentsAndVersion2ReadsTheSameLeavesAsEmpty) 
   const std::vector<uint8_t> bytes = encodeGbsp(tree);
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(bytes, file).ok);
-  EXPECT_EQ(file.version, 3u);
+  EXPECT_EQ(file.version, kGbspVersion);
   ASSERT_EQ(file.tree.leaves.size(), tree.leaves.size());
   for (size_t k = 0; k < tree.leaves.size(); ++k) EXPECT_EQ(file.tree.leaves[k].contents, tree.leaves[k].contents);
 
   GbspFile old;
-  const DecodeStatus status = decodeGbsp(asOlderVersion(bytes, 13, 13, 2), old);
+  const DecodeStatus status = decodeGbsp(asOlderVersion(bytes, 13, 14, 2), old);
   ASSERT_TRUE(status.ok) << status.message;
   EXPECT_EQ(old.version, 2u);
   ASSERT_EQ(old.tree.leaves.size(), tree.leaves.size());
@@ -211,7 +211,7 @@ TEST(gbspFormat, version2KeepsOutlinesAndContentsAndVersion1StillReads) {
   const std::vector<uint8_t> bytes = encodeGbsp(tree);
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(bytes, file).ok);
-  EXPECT_EQ(file.version, 3u);
+  EXPECT_EQ(file.version, kGbspVersion);
   EXPECT_EQ(file.tree.outlineVertices, tree.outlineVertices);
   ASSERT_EQ(file.tree.outlines.size(), tree.outlines.size());
   for (size_t i = 0; i < tree.outlines.size(); ++i) {
@@ -225,7 +225,7 @@ TEST(gbspFormat, version2KeepsOutlinesAndContentsAndVersion1StillReads) {
   Tree old = tree;
   old.outlines.clear();
   old.outlineVertices.clear();
-  const std::vector<uint8_t> v1 = asOlderVersion(encodeGbsp(old), 10, 13, 1);
+  const std::vector<uint8_t> v1 = asOlderVersion(encodeGbsp(old), 10, 14, 1);
   GbspFile oldFile;
   const DecodeStatus status = decodeGbsp(v1, oldFile);
   ASSERT_TRUE(status.ok) << status.message;

@@ -40,6 +40,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"leaves", context.seconds(Stage::Leaves)},
                       {"portals", context.seconds(Stage::Portals)},
                       {"seal", context.seconds(Stage::Seal)},
+                      {"fill", context.seconds(Stage::Fill)},
                       {"verify", context.seconds(Stage::Verify)},
                       {"write", times.writeSeconds},
                       {"total", times.totalSeconds}};
@@ -62,6 +63,10 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"leaves", tree.leaves.size()},
                      {"portals", output.portals.portals.size()},
                      {"outside_leaves", output.seal.outsideLeaves},
+                     {"filled_leaves", output.fill.outsideLeaves},
+                     {"hidden_fragments", tree.hiddenFragments.size()},
+                     {"hidden_facing_outside", output.fill.hiddenFacingOutside},
+                     {"hidden_facing_opaque", output.fill.hiddenFacingOpaque},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};
   stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};

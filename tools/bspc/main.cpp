@@ -92,9 +92,10 @@ int run(const BspcOptions& options) {
   }
   outputs.commit();
   if (!options.quiet) {
-    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}\n", options.input,
-                options.output, output.tree.brushes.size(), output.tree.sourcePolygons.size(),
-                output.tree.fragments.size(), output.tree.nodes.size(), output.build.maxDepth);
+    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}\n",
+                options.input, options.output, output.tree.brushes.size(), output.tree.sourcePolygons.size(),
+                output.tree.fragments.size(), output.tree.hiddenFragments.size(), output.tree.nodes.size(),
+                output.build.maxDepth);
   }
   return kExitSuccess;
 }

@@ -49,7 +49,8 @@ struct Options {
   double svgCut = std::numeric_limits<double>::quiet_NaN();  // --svg-cut Z (NaN: mid-height)
   bool dot = false;                                          // print the top levels of the tree in DOT
   uint32_t dotLevels = 4;
-  std::string gltf;  // write the fragments as glTF (.gltf or .glb) there
+  std::string gltf;       // write the fragments as glTF (.gltf or .glb) there
+  std::string pointfile;  // draw this leak path (a .pts file) in the SVG and the glTF export
   bool quiet = false;
   bool verbose = false;
   bool depfile = false;
@@ -96,16 +97,38 @@ double defaultSvgCut(const Options& options, const GbspFile& file) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// A pointfile (bspc's NAME.pts): one "x y z" point a line; blank lines are skipped.
+std::vector<Vec3> readPointfile(const std::string& path) {
+  std::vector<Vec3> points;
+  std::istringstream in(readFileText(path));
+  std::string line;
+  for (uint32_t number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream fields(line);
+    Vec3 p;
+    std::string rest;
+    if (!(fields >> p.x >> p.y >> p.z) || (fields >> rest) || !isFinite(p)) {
+      throwInputError(path, number, "",
+                      "expected a point \"x y z\" (three finite numbers), found \"" + printableExcerpt(line) + "\"");
+    }
+    points.push_back(p);
+  }
+  if (points.empty()) throwInputError(path, 0, "", "the point file holds no point");
+  return points;
+}
+
 // The picture and canonical outputs; returns true when one of them owns stdout.
 bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputSet& outputs) {
+  const std::vector<Vec3> leak = options.pointfile.empty() ? std::vector<Vec3>{} : readPointfile(options.pointfile);
   if (!options.svg.empty()) {
     SvgOptions svgOptions;
     svgOptions.cutHeight = std::isfinite(options.svgCut) ? options.svgCut : defaultSvgCut(options, file);
+    svgOptions.leakPath = leak;
     outputs.add(options.svg, partitionSvg(file.tree, svgOptions));
   }
   if (!options.gltf.empty()) {
     const GltfContainer container = endsWith(options.gltf, ".glb") ? GltfContainer::Binary : GltfContainer::Text;
-    outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION));
+    outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION, leak));
   }
   bool ownsStdout = false;
   if (!options.canonicalDump.empty()) {
@@ -152,6 +175,8 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
   j["fragments"] = s.fragments;
   j["polygons_split"] = s.polygonsSplit;
   j["polygons_lost"] = s.polygonsLost;
+  j["hidden_fragments"] = s.hiddenFragments;
+  j["polygons_hidden"] = s.polygonsHidden;
   j["nodes"] = s.nodes;
   j["coincident_polygons"] = s.coincidentPolygons;
   j["planes"] = s.planes;
@@ -196,6 +221,10 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
   fmt::print("output fragments     {}\n", s.fragments);
   fmt::print("polygons split       {}\n", s.polygonsSplit);
   fmt::print("polygons lost        {}\n", s.polygonsLost);
+  if (s.hiddenFragments) {
+    fmt::print("hidden fragments     {} (out of the draw order; {} polygons wholly hidden)\n", s.hiddenFragments,
+               s.polygonsHidden);
+  }
   fmt::print("nodes                {}\n", s.nodes);
   fmt::print("coincident polygons  {}\n", s.coincidentPolygons);
   fmt::print("planes               {}\n", s.planes);
@@ -307,6 +336,12 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
                  {"sides", check(report.sides)},         {"overlap", check(report.overlap)},
                  {"winding", check(report.winding)}};
   if (report.coverageChecked) j["checks"]["area"] = check(report.area);
+  if (report.spaceChecked) {
+    j["checks"]["leaf_table"] = check(report.leaves);
+    j["checks"]["leaf_contents"] = check(report.leafContents);
+    j["checks"]["traces"] = check(report.traces);
+  }
+  if (report.hidden.tested) j["checks"]["hidden_fragments"] = check(report.hidden);
   j["classifications"] = report.classifications;
   j["float_exact_disagreements"] = report.classificationDisagreements;
   j["sign_disagreements"] = report.signDisagreements;
@@ -366,7 +401,9 @@ int run(const Options& options) {
   const bool ownsStdout = writeRequestedOutputs(options, file, outputs);
   if (options.depfile) {
     outputs.add(depfilePath(options.outputs().front(), options.depfileOut),
-                formatDepfile(options.outputs().front(), {options.input}));
+                formatDepfile(options.outputs().front(),
+                              options.pointfile.empty() ? std::vector<std::string>{options.input}
+                                                        : std::vector<std::string>{options.input, options.pointfile}));
   }
   if (code == kExitSuccess) {
     outputs.commit();
@@ -445,6 +482,7 @@ void checkCombinations(const CLI::App& app, const Options& options) {
     if (given(option) && !present) throw CLI::ValidationError(std::string(option) + " needs " + what);
   };
   needs("--svg-cut", given("--svg"), "--svg (it sets the picture's cut height)");
+  needs("--pointfile", given("--svg") || given("--export-gltf"), "--svg or --export-gltf (it draws the leak there)");
   needs("--front-to-back", given("--draw-order"), "--draw-order");
   needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
   // The output asked for instead of the statistics.
@@ -507,6 +545,9 @@ int main(int argc, char** argv) {
   app.add_option("--dot-levels", options.dotLevels, "with --dot: how many levels below the root to draw (default 4)")
       ->type_name("N");
   app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)")
+      ->type_name("FILE");
+  app.add_option("--pointfile", options.pointfile,
+                 "with --svg or --export-gltf: draw the leak path of FILE (the .pts file bspc writes for a leak)")
       ->type_name("FILE");
   app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
   app.add_option("--fsm", options.fsm,

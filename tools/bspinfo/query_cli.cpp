@@ -51,7 +51,10 @@ ordered_json vec(const Vec3& v) {
 
 ordered_json pointJson(const Tree& tree, const Vec3& p) {
   const PointContents r = pointContents(tree, p);
-  return ordered_json{{"query", "point"}, {"contents", std::string(contentsName(r.contents))}, {"leaf", r.leaf}};
+  ordered_json json{{"query", "point"}, {"contents", std::string(contentsName(r.contents))}, {"leaf", r.leaf}};
+  // Only in a filled level: the leaf is part of the void around it (docs/queries.md).
+  if (r.leaf < tree.leaves.size() && tree.leaves[r.leaf].outside) json["outside"] = true;
+  return json;
 }
 
 ordered_json traceJson(const char* kind, const TraceResult& r) {
@@ -187,6 +190,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
 void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats) {
   if (file.version < 3) return;
   json["leaves"] = stats.leaves;
+  json["outside_leaves"] = stats.outsideLeaves;
   ordered_json list = ordered_json::array();
   for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
     list.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
@@ -197,6 +201,7 @@ void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats&
 void printLeafStatsText(const GbspFile& file, const TreeStats& stats) {
   if (file.version < 3) return;
   fmt::print("leaves               {}\n", stats.leaves);
+  if (stats.outsideLeaves) fmt::print("  outside  {:>9} (the void around the sealed level)\n", stats.outsideLeaves);
   for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
     fmt::print("  {:<8} {:>9}\n", contentsName(c.contents), c.leaves);
   }

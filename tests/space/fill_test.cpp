@@ -1,0 +1,266 @@
+// The outside fill and hidden-fragment removal (lib/space/fill): what is removed faces only
+// opaque or outside leaves (brute force on a room; a depth-buffer rendering from every entity
+// of the shared levels shows no removed fragment), what is kept, the file round trip, and the
+// oracle's hidden check catching a planted fault.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bsp/traverse.h"
+#include "compile/compile.h"
+#include "gbsp/gbsp_format.h"
+#include "map_input.h"
+#include "query/query.h"
+#include "raster.h"
+#include "space/fill.h"
+#include "test_maps.h"
+#include "verify/hidden_check.h"
+#include "verify/verify.h"
+
+namespace gbsp {
+namespace {
+
+Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi) {
+  const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                     {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  Brush brush;
+  brush.name = name;
+  brush.contents = 1;  // solid
+  for (const auto& f : faces) {
+    Face face;
+    for (int i : f) face.vertices.push_back(Vertex{c[i], {}, {}});
+    brush.faces.push_back(face);
+  }
+  return brush;
+}
+
+// A room 0..100 inside walls 10 thick, a pillar standing on its floor, and (when `entity`)
+// a player start in the middle.
+Map room(bool entity, int skipWall = -1) {
+  Map map;
+  map.sourceFile = "room";
+  const Brush walls[6] = {
+      boxBrush("floor", {-10, -10, -10}, {110, 110, 0}), boxBrush("ceiling", {-10, -10, 100}, {110, 110, 110}),
+      boxBrush("west", {-10, -10, 0}, {0, 110, 100}),    boxBrush("east", {100, -10, 0}, {110, 110, 100}),
+      boxBrush("south", {0, -10, 0}, {100, 0, 100}),     boxBrush("north", {0, 100, 0}, {100, 110, 100})};
+  for (int i = 0; i < 6; ++i) {
+    if (i != skipWall) map.brushes.push_back(walls[i]);
+  }
+  map.brushes.push_back(boxBrush("pillar", {20, 20, 0}, {30, 30, 60}));
+  if (entity) {
+    PointEntity start;
+    start.keyValues = {{"classname", "info_player_start"}, {"origin", "60 60 40"}};
+    start.origin = {60, 60, 40};
+    map.pointEntities.push_back(start);
+  }
+  return map;
+}
+
+CompileOutput compileRoom(const Map& map, bool fill = true) {
+  Diagnostics diagnostics;
+  CompileOptions options = unmergedOptions();
+  options.fill = fill;
+  return compileMap(map, options, diagnostics);
+}
+
+Vec3 centroid(const Tree& tree, const Fragment& f) {
+  Vec3 sum{0, 0, 0};
+  for (uint32_t k = 0; k < f.vertexCount; ++k) sum = sum + tree.vertices[f.firstVertex + k].position;
+  return sum * (1.0 / f.vertexCount);
+}
+
+// The direction a fragment faces: its node's plane normal, or the reverse.
+Vec3 facingOf(const Tree& tree, const Fragment& f, bool opposite) {
+  const Vec3 n = tree.planes[tree.nodes[f.node].plane].normal;
+  return opposite ? -n : n;
+}
+
+// Brute force: a point in the room's air (inside 0..100 and not in the pillar).
+bool inAir(const Vec3& p) {
+  auto in = [](double v, double lo, double hi) { return v > lo && v < hi; };
+  const bool room = in(p.x, 0, 100) && in(p.y, 0, 100) && in(p.z, 0, 100);
+  const bool pillar = in(p.x, 20, 30) && in(p.y, 20, 30) && in(p.z, 0, 60);
+  return room && !pillar;
+}
+
+// Points spread over a fragment (its vertices pulled a little towards the centroid, and the
+// centroid), moved `offset` along the side it faces.
+std::vector<Vec3> samplesInFront(const Tree& tree, const Fragment& f, bool opposite, double offset) {
+  const Vec3 c = centroid(tree, f), facing = facingOf(tree, f, opposite);
+  std::vector<Vec3> points{c + facing * offset};
+  for (uint32_t k = 0; k < f.vertexCount; ++k) {
+    const Vec3 v = tree.vertices[f.firstVertex + k].position;
+    points.push_back(v + (c - v) * 0.05 + facing * offset);
+  }
+  return points;
+}
+
+TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
+  const CompileOutput out = compileRoom(room(true));
+  const Tree& tree = out.tree;
+  ASSERT_TRUE(out.seal.checked);
+  ASSERT_FALSE(out.seal.leak.leaked);
+  EXPECT_GT(out.fill.outsideLeaves, 0u);
+  EXPECT_GT(out.fill.hiddenFacingOutside, 0u);
+  EXPECT_EQ(out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque,
+            out.fill.fragmentsBefore);
+  EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(), out.fill.fragmentsBefore);
+  // Every hidden fragment faces no air; every drawn fragment faces some air.
+  for (const HiddenFragment& h : tree.hiddenFragments) {
+    for (const Vec3& p : samplesInFront(tree, h.fragment, h.opposite, 0.01)) {
+      EXPECT_FALSE(inAir(p)) << "a hidden fragment of source " << h.fragment.sourcePolygon << " faces the room";
+    }
+  }
+  for (const Node& node : tree.nodes) {
+    for (uint32_t k = 0; k < node.fragmentCount(); ++k) {
+      const Fragment& f = tree.fragments[node.firstFragment + k];
+      bool seen = false;
+      for (const Vec3& p : samplesInFront(tree, f, k >= node.sameCount, 0.01)) seen = seen || inAir(p);
+      EXPECT_TRUE(seen) << "a drawn fragment of source " << f.sourcePolygon << " faces no air";
+    }
+  }
+  // The pillar's bottom lies on the floor: hidden, facing solid only.
+  EXPECT_GT(out.fill.hiddenFacingOpaque, 0u);
+  VerifyOptions options;
+  const VerifyReport report = verifyTree(tree, options);
+  EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
+  EXPECT_EQ(report.hidden.tested, tree.hiddenFragments.size());
+  EXPECT_TRUE(report.coverageChecked);
+  EXPECT_EQ(report.area.violations, 0u);
+}
+
+TEST(fill, withoutAnEntityOrWithALeakOnlyBuriedFragmentsGo) {
+  for (const Map& map : {room(false), room(true, 3)}) {
+    const CompileOutput out = compileRoom(map);
+    EXPECT_EQ(out.fill.outsideLeaves, 0u);
+    EXPECT_EQ(out.fill.hiddenFacingOutside, 0u);
+    EXPECT_GT(out.fill.hiddenFacingOpaque, 0u);
+    for (const Leaf& leaf : out.tree.leaves) EXPECT_FALSE(leaf.outside);
+    EXPECT_TRUE(verifyTree(out.tree).ok());
+  }
+  const CompileOutput kept = compileRoom(room(true), false);
+  EXPECT_TRUE(kept.tree.hiddenFragments.empty());
+  EXPECT_EQ(kept.fill.fragmentsBefore, 0u);  // the stage did not run
+}
+
+TEST(fill, hiddenFragmentsAndOutsideLeavesSurviveTheFile) {
+  const CompileOutput out = compileRoom(room(true));
+  ASSERT_FALSE(out.tree.hiddenFragments.empty());
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(out.tree), file).ok);
+  EXPECT_EQ(file.version, kGbspVersion);
+  ASSERT_EQ(file.tree.hiddenFragments.size(), out.tree.hiddenFragments.size());
+  for (size_t i = 0; i < file.tree.hiddenFragments.size(); ++i) {
+    const HiddenFragment &a = file.tree.hiddenFragments[i], &b = out.tree.hiddenFragments[i];
+    EXPECT_EQ(a.fragment.firstVertex, b.fragment.firstVertex);
+    EXPECT_EQ(a.fragment.node, b.fragment.node);
+    EXPECT_EQ(a.opposite, b.opposite);
+    EXPECT_EQ(a.facedOutside, b.facedOutside);
+  }
+  ASSERT_EQ(file.tree.leaves.size(), out.tree.leaves.size());
+  for (size_t i = 0; i < file.tree.leaves.size(); ++i)
+    EXPECT_EQ(file.tree.leaves[i].outside, out.tree.leaves[i].outside);
+  EXPECT_TRUE(verifyTree(file.tree).ok());
+  EXPECT_EQ(encodeGbsp(file.tree), encodeGbsp(out.tree));
+}
+
+TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {
+  CompileOutput out = compileRoom(room(true));
+  Tree& tree = out.tree;
+  // Hide the drawn fragments of the floor's top (they face the room's air).
+  Tree planted = tree;
+  std::vector<Fragment> kept;
+  size_t moved = 0;
+  for (Node& node : planted.nodes) {
+    const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
+    node.firstFragment = uint32_t(kept.size());
+    node.sameCount = node.oppositeCount = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+      const Fragment& f = tree.fragments[first + k];
+      const Vec3 c = centroid(tree, f);
+      if (c.z == 0.0 && facingOf(tree, f, k >= same).z > 0.5) {
+        planted.hiddenFragments.push_back({f, k >= same, false});
+        ++moved;
+        continue;
+      }
+      kept.push_back(f);
+      ++(k < same ? node.sameCount : node.oppositeCount);
+    }
+  }
+  planted.fragments = kept;
+  std::stable_sort(planted.hiddenFragments.begin(), planted.hiddenFragments.end(),
+                   [](const HiddenFragment& a, const HiddenFragment& b) { return a.fragment.node < b.fragment.node; });
+  ASSERT_GT(moved, 0u);
+  const VerifyReport report = verifyTree(planted);
+  EXPECT_EQ(report.violationsByKind[size_t(ViolationKind::HiddenVisible)], moved);
+  EXPECT_EQ(report.area.violations, 0u);  // the tiling still holds: only the facing is wrong
+
+  // And the depth-buffer check from the player start sees the hole.
+  const Tree whole = verify_hidden::withHiddenFragments(planted);
+  std::map<uint32_t, uint32_t> index;
+  for (uint32_t f = 0; f < whole.fragments.size(); ++f) index[whole.fragments[f].firstVertex] = f;
+  std::vector<uint32_t> order;
+  for (uint32_t f : drawOrder(planted, {60, 60, 40})) order.push_back(index.at(planted.fragments[f].firstVertex));
+  const auto camera = testing::Camera::lookingAt({60, 60, 40}, {60, 60, 0}, 64);
+  EXPECT_GT(testing::compareDrawOrder(whole, order, camera).mismatches, 100u);
+}
+
+// From every entity of a level, six views: the drawn fragments in draw order give the same
+// picture as a depth buffer over the drawn and the hidden fragments together.
+void expectNothingVisibleRemoved(const std::string& path, size_t maxEntities) {
+  Diagnostics diagnostics;
+  const Map map = readMapFile(path, InputOptions{}, diagnostics);
+  const CompileOutput out = compileMap(map, CompileOptions{}, diagnostics);
+  const Tree& tree = out.tree;
+  const Tree whole = verify_hidden::withHiddenFragments(tree);
+  std::map<uint32_t, uint32_t> index;
+  for (uint32_t f = 0; f < whole.fragments.size(); ++f) index[whole.fragments[f].firstVertex] = f;
+  const std::vector<LeakSource> sources = leakSources(out.entities);
+  ASSERT_FALSE(sources.empty()) << path;
+  const Vec3 directions[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  testing::RasterComparison total;
+  size_t eyes = 0;
+  for (size_t s = 0; s < sources.size() && eyes < maxEntities; s += 1 + sources.size() / maxEntities) {
+    // Items and monsters stand on the floor (their origin often in its plane): the eye is
+    // a little above. Entities inside brushes (lights in a wall) see nothing a player would.
+    const Vec3 eye = sources[s].origin + Vec3{0, 0, 2.5};
+    if (!leafSeeThrough(tree.leaves[pointContents(tree, eye).leaf])) continue;
+    ++eyes;
+    std::vector<uint32_t> order;
+    for (uint32_t f : drawOrder(tree, eye)) order.push_back(index.at(tree.fragments[f].firstVertex));
+    for (const Vec3& d : directions) {
+      const auto r = testing::compareDrawOrder(whole, order, testing::Camera::lookingAt(eye, eye + d * 100.0, 48));
+      total.pixelsCovered += r.pixelsCovered;
+      total.mismatches += r.mismatches;
+      if (r.mismatches && std::getenv("GBSP_FILL_DEBUG")) {
+        std::fprintf(stderr, "eye %s dir %g %g %g: %llu\n", sources[s].name.c_str(), d.x, d.y, d.z,
+                     (unsigned long long)r.mismatches);
+      }
+    }
+  }
+  EXPECT_GT(eyes, 0u) << path;
+  EXPECT_GT(total.pixelsCovered, 0u) << path;
+  EXPECT_EQ(total.mismatches, 0u) << path << ": a removed fragment is the nearest surface from an entity";
+  EXPECT_GT(tree.hiddenFragments.size(), 0u) << path;
+}
+
+TEST(fill, noEntityOfASharedLevelSeesARemovedFragment) {
+  bool any = false;
+  for (const char* name : {"qbspfeatures.map", "q1_mountain.map", "retrojam1_ericw.map", "q2_liquids.map"}) {
+    const std::string path = std::string(GBSP_QUAKE_MAPS) + "/" + name;
+    if (!std::filesystem::exists(path)) continue;
+    any = true;
+    SCOPED_TRACE(path);
+    expectNothingVisibleRemoved(path, 40);
+  }
+  if (!any) GTEST_SKIP() << "no shared levels";
+}
+
+}  // namespace
+}  // namespace gbsp
