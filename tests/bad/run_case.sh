@@ -101,7 +101,7 @@ if [[ "$tool" == bspc ]]; then
     cmp -s "$out" "$work/before" || fail "a failed run changed the existing output file"
     check_no_leftovers "existing output" "map.gbsp"
   # 3. Warnings with --werror: exit 3, the existing output untouched, nothing else written.
-  elif grep -q "^bspc: warning:" "$work/stderr"; then
+  elif grep -q ": warning: " "$work/stderr"; then
     printf 'previous output: must survive --werror\n' >"$out"
     cp "$out" "$work/before"
     run --werror

@@ -33,6 +33,7 @@ add_test(NAME pipeline.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cla
 gbsp_pipeline_test(determinism determinism.sh ${GBSP_DETERMINISM_EXTRA})
 gbsp_pipeline_test(exit_codes exit_codes.sh)
 gbsp_pipeline_test(hygiene hygiene.sh)
+gbsp_pipeline_test(streams streams.sh)
 # Plugins that misbehave (a data symbol for the entry point, a crash, a hang, invalid UTF-8),
 # for the hardening test: bspc probes plugins in a child process.
 set(GBSP_HOSTILE_PLUGINS "")

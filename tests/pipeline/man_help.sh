@@ -6,11 +6,11 @@ source "$(dirname "$0")/common.sh"
 # roff to plain text: font escapes out, \- to -.
 plain() { sed -e 's/\\f[BIRP]//g' -e 's/\\-/-/g' -e 's/\\(em/-/g' "$1"; }
 # Option names on the option lines of --help ("  -o,--output TEXT  ..."); --MD is spelled -MD.
-help_options() { "$1" --help | grep -E '^ +-' | grep -oE '(^|[ ,])--?[A-Za-z][A-Za-z0-9-]*' | tr -d ' ,' | sed -e 's/^--MD$/-MD/' -e 's/^--MF$/-MF/' | sort -u; }
+help_options() { "$1" --help | grep -E '^ +-' | grep -oE '(^|[ ,])--?[A-Za-z][A-Za-z0-9-]*' | tr -d ' ,' | sed -e 's/^--MD$/-MD/' -e 's/^--MF$/-MF/' -e 's/^--MT$/-MT/' | sort -u; }
 # Option names on the .TP tag lines of the man page's OPTIONS section.
 man_options() {
   plain "$1" | awk '/^\.SH OPTIONS/{on=1; next} /^\.SH/{on=0} on && tag {print; tag=0} on && /^\.TP/{tag=1}' |
-    grep -oE '(^|[ ,(])--?[A-Za-z][A-Za-z0-9-]*' | tr -d ' ,(' | sed -e 's/^--MD$/-MD/' -e 's/^--MF$/-MF/' | sort -u
+    grep -oE '(^|[ ,(])--?[A-Za-z][A-Za-z0-9-]*' | tr -d ' ,(' | sed -e 's/^--MD$/-MD/' -e 's/^--MF$/-MF/' -e 's/^--MT$/-MT/' | sort -u
 }
 has_word() { grep -qE -- "(^|[^A-Za-z0-9-])$2([^A-Za-z0-9-]|\$)" "$1"; }
 

@@ -1,7 +1,10 @@
 #include "bspc/bspc_options.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
@@ -17,6 +20,24 @@
 namespace gbsp::tools {
 
 namespace {
+
+constexpr const char* kStandardInputName = "<stdin>";
+
+bool standardOutputIsTerminal() { return isatty(STDOUT_FILENO) == 1; }
+
+std::vector<uint8_t> readStandardInput() {
+  std::vector<uint8_t> bytes;
+  uint8_t buffer[1 << 16];
+  for (;;) {
+    const size_t n = std::fread(buffer, 1, sizeof buffer, stdin);
+    bytes.insert(bytes.end(), buffer, buffer + n);
+    if (n < sizeof buffer) break;
+  }
+  if (std::ferror(stdin)) {
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, kStandardInputName, 0, "", "cannot read standard input"});
+  }
+  return bytes;
+}
 
 // A finite number in [minimum, maximum] (CLI11's own range check lets "nan" through).
 CLI::Validator finiteNumberIn(double minimum, double maximum) {
@@ -79,9 +100,17 @@ std::string defaultOutput(const std::string& input) {
 }  // namespace
 
 void addBspcOptions(CLI::App& app, BspcOptions& options) {
-  app.add_option("input", options.input, "map to compile (.obj, .gltf, .glb or .map)")->required()->option_text("MAP");
-  app.add_option("-o,--output", options.output, "the .gbsp file to write (default: the input's name with .gbsp)")
+  app.add_option("input", options.input, "map to compile (.obj, .gltf, .glb or .map; -: standard input, with --format)")
+      ->required()
+      ->option_text("MAP");
+  app.add_option("-o,--output", options.output,
+                 "the .gbsp file to write (default: the input's name with .gbsp; -: standard output)")
       ->option_text("FILE");
+  app.add_option("--format", options.format,
+                 "read the input as this format whatever its name says: obj, gltf, glb or map (needed for - and for "
+                 "names without an extension)")
+      ->option_text("FORMAT")
+      ->check(CLI::IsMember(std::vector<std::string>(std::begin(kInputFormats), std::end(kInputFormats))));
   app.add_option("--scene", options.scene, "glTF: the scene to read (default: the file's default scene)")
       ->option_text("N")
       ->check(finiteNumberIn(0, 1e9));
@@ -95,6 +124,8 @@ void addBspcOptions(CLI::App& app, BspcOptions& options) {
   app.add_flag("--MD", options.depfile, "-MD: write a Make/Ninja depfile listing every input read");
   app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: OUTPUT.d); implies -MD")
       ->option_text("FILE");
+  app.add_option("--MT", options.depfileTarget, "-MT TARGET: the depfile's target (default: OUTPUT); implies -MD")
+      ->option_text("TARGET");
   app.add_flag_callback(
       "--no-provenance", [&options] { options.provenance = false; },
       "leave out the provenance lump (tool version, options)");
@@ -112,21 +143,34 @@ void addBspcOptions(CLI::App& app, BspcOptions& options) {
 }
 
 std::string finishBspcOptions(BspcOptions& options, const CLI::App& app) {
-  for (const char* name : {"--output", "--MF", "--stats-json", "--entities", "--plugin", "--prt"}) {
+  for (const char* name : {"--output", "--MF", "--MT", "--stats-json", "--entities", "--plugin", "--prt"}) {
     for (const std::string& value : app.get_option(name)->results()) {
       if (value.empty()) return std::string(name) + ": the path is empty";
     }
   }
-  if (!options.depfileOut.empty()) options.depfile = true;
-  if (options.output.empty()) options.output = defaultOutput(options.input);
+  if (!options.depfileOut.empty() || !options.depfileTarget.empty()) options.depfile = true;
+  if (options.input == "-" && options.format.empty()) {
+    return "reading standard input (-) needs --format obj|gltf|glb|map";
+  }
+  if (options.output.empty()) {
+    if (options.input == "-") return "reading standard input needs -o FILE (or -o - for standard output)";
+    options.output = defaultOutput(options.input);
+  }
+  if (options.output == "-") {
+    if (options.depfile && options.depfileOut.empty()) return "-MD with -o - needs -MF FILE (the depfile's path)";
+    if (options.depfile && options.depfileTarget.empty())
+      return "-MD with -o - needs -MT TARGET (the depfile's target)";
+    if (standardOutputIsTerminal()) return "-o -: standard output is a terminal; redirect it to a file or a pipe";
+  }
   return findPathCollision(bspcInputs(options), bspcOutputs(options)).value_or("");
 }
 
 std::vector<RolePath> bspcInputs(const BspcOptions& options) {
-  std::vector<RolePath> inputs{{"input", options.input}};
+  std::vector<RolePath> inputs;
+  if (options.input != "-") inputs.push_back({"input", options.input});
   if (!options.entities.empty()) {
     inputs.push_back({"entity manifest (--entities)", options.entities});
-  } else {
+  } else if (options.input != "-") {
     inputs.push_back({"entity manifest", entity::defaultManifestPath(options.input)});
   }
   for (const std::string& plugin : options.plugins) inputs.push_back({"plugin (--plugin)", plugin});
@@ -134,16 +178,20 @@ std::vector<RolePath> bspcInputs(const BspcOptions& options) {
 }
 
 std::vector<RolePath> bspcOutputs(const BspcOptions& options) {
-  std::vector<RolePath> outputs{{"output (-o)", options.output}};
+  std::vector<RolePath> outputs;
+  if (options.output != "-") outputs.push_back({"output (-o)", options.output});
   if (!options.statsJson.empty()) outputs.push_back({"statistics file (--stats-json)", options.statsJson});
   if (options.depfile) outputs.push_back({"depfile (-MD/-MF)", depfilePath(options.output, options.depfileOut)});
   if (!options.prt.empty()) outputs.push_back({"portal file (--prt)", options.prt});
-  outputs.push_back({"point file (written on a leak)", pointfilePath(options)});
+  if (!pointfilePath(options).empty()) outputs.push_back({"point file (written on a leak)", pointfilePath(options)});
   return outputs;
 }
 
 std::string pointfilePath(const BspcOptions& options) {
-  const std::string& output = options.output;
+  // Beside the output; beside the input when the output is standard output; none when both
+  // are standard streams.
+  if (options.output == "-" && options.input == "-") return "";
+  const std::string& output = options.output == "-" ? options.input : options.output;
   const bool gbsp = output.size() > 5 && output.compare(output.size() - 5, 5, ".gbsp") == 0;
   return (gbsp ? output.substr(0, output.size() - 5) : output) + ".pts";
 }
@@ -160,9 +208,15 @@ std::vector<std::pair<std::string, std::string>> bspcProvenance(const BspcOption
 // beside the map), the plugins' descriptors (each read in a child process), the provenance.
 CompileInput readBspcInput(const BspcOptions& options, Diagnostics& diagnostics) {
   CompileInput input;
-  input.map = readMapFile(options.input, InputOptions{options.scene}, diagnostics);
+  const InputOptions inputOptions{options.scene, options.format};
+  if (options.input == "-") {
+    input.map = readMapBytes(readStandardInput(), kStandardInputName, ".", inputOptions, diagnostics);
+    std::erase(input.map.inputFiles, std::string(kStandardInputName));  // no file a depfile could name
+  } else {
+    input.map = readMapFile(options.input, inputOptions, diagnostics);
+  }
   input.manifestFile = options.entities;
-  if (input.manifestFile.empty()) {
+  if (input.manifestFile.empty() && options.input != "-") {
     const std::string beside = entity::defaultManifestPath(options.input);
     std::error_code error;
     if (std::filesystem::is_regular_file(beside, error)) input.manifestFile = beside;
@@ -176,7 +230,7 @@ CompileInput readBspcInput(const BspcOptions& options, Diagnostics& diagnostics)
 // Every file the run read: the depfile's prerequisites, and what no output may replace.
 std::vector<std::string> bspcFilesRead(const BspcOptions& options, const CompileInput& input) {
   std::vector<std::string> files = input.map.inputFiles;
-  if (files.empty()) files.push_back(options.input);
+  if (files.empty() && options.input != "-") files.push_back(options.input);
   if (!input.manifestFile.empty()) files.push_back(input.manifestFile);
   for (const std::string& plugin : options.plugins) files.push_back(plugin);
   return files;

@@ -22,6 +22,8 @@ struct BspcOptions {
   bool verbose = false;              // -v: print the effective options
   bool depfile = false;              // -MD: write a depfile (target: every input read)
   std::string depfileOut;            // -MF FILE (default: the output + ".d"); implies -MD
+  std::string depfileTarget;         // -MT TARGET: the depfile's target (default: the output)
+  std::string format;                // --format: obj, gltf, glb or map (default: by the input's extension)
   bool provenance = true;            // write the Provenance lump (tool version and options)
   std::string entities;              // --entities FILE (default: <map>.ents.json when it exists)
   std::vector<std::string> plugins;  // --plugin LIB, repeatable

@@ -94,7 +94,9 @@ std::string leakMessage(const BspcOptions& options, const SealCheck& seal) {
       options.input + ": the level leaks: the void beyond its bounds reaches " + seal.sources[leak.source].name;
   text += leak.portalsCrossed > 0 ? " through " + std::to_string(leak.portalsCrossed) + " portal(s)"
                                   : " (the entity lies outside the level's bounds)";
-  text += "; the path is in " + pointfilePath(options) + " (load it in the editor as a point file); ";
+  text += pointfilePath(options).empty()
+              ? std::string("; no point file (the input and the output are standard streams); ")
+              : "; the path is in " + pointfilePath(options) + " (load it in the editor as a point file); ";
   text += options.allowLeak ? options.output + " is written unfilled (--allow-leak)"
                             : options.output + " not written (--allow-leak writes it anyway)";
   if (options.allowLeak && !options.prt.empty()) text += "; the portal file holds no leaf of a leaking level";

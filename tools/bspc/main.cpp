@@ -74,23 +74,31 @@ int run(const BspcOptions& options) {
   }
 
   if (output.seal.leak.leaked) {  // the path to the hole first, whatever happens next
-    OutputSet pointfile;
-    pointfile.add(pointfilePath(options), formatPointfile(output.seal.leak.path));
-    pointfile.commit();
+    if (!pointfilePath(options).empty()) {
+      OutputSet pointfile;
+      pointfile.add(pointfilePath(options), formatPointfile(output.seal.leak.path));
+      pointfile.commit();
+    }
     printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, output.seal));
     if (!options.allowLeak) return kExitLeak;
   }
   // Every output of the run is committed together or not at all (common/outputs.h).
   OutputSet outputs;
   const auto writeStart = std::chrono::steady_clock::now();
-  const uint64_t bytes = writeGbsp(outputs.create(options.output), output.tree, output.lumps);
+  // -o -: the file goes to standard output after every other output is committed.
+  std::vector<uint8_t> streamed;
+  if (options.output == "-") streamed = encodeGbsp(output.tree, output.lumps);
+  const uint64_t bytes =
+      options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), output.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
   if (!options.prt.empty()) outputs.add(options.prt, formatPrt1(output.portals, output.seal.inside));
   if (options.depfile) {
-    outputs.add(depfilePath(options.output, options.depfileOut), formatDepfile(options.output, readFiles));
+    outputs.add(depfilePath(options.output, options.depfileOut),
+                formatDepfile(options.depfileTarget.empty() ? options.output : options.depfileTarget, readFiles));
   }
   outputs.commit();
+  if (!streamed.empty()) writeStandardOutput(streamed);
   if (!options.quiet) {
     printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}\n",
                 options.input, options.output, output.tree.brushes.size(), output.tree.sourcePolygons.size(),

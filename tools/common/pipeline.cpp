@@ -29,8 +29,8 @@ std::vector<std::string> makeStyleArguments(int argc, const char* const* argv) {
     if (arg == "--") afterSeparator = true;
     if (arg == "-MD") {
       args.push_back("--MD");
-    } else if (arg.rfind("-MF", 0) == 0) {
-      args.push_back("--MF");
+    } else if (arg.rfind("-MF", 0) == 0 || arg.rfind("-MT", 0) == 0) {
+      args.push_back("-" + arg.substr(0, 3));
       if (arg.size() > 3) args.push_back(arg.substr(3));
     } else {
       args.push_back(arg);

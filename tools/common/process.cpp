@@ -5,7 +5,10 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <mutex>
+
+#include "model/diagnostics.h"
 
 namespace gbsp::tools {
 
@@ -53,6 +56,13 @@ void writeStderr(std::string_view text) noexcept {
   if (gStatusLineDrawn) writeLocked("\r\x1b[K");
   gStatusLineDrawn = false;
   writeLocked(text);
+}
+
+void writeStandardOutput(std::span<const uint8_t> bytes) {
+  if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0) {
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, "-", 0, "",
+                                          std::string("cannot write standard output: ") + std::strerror(errno)});
+  }
 }
 
 void drawStatusLine(std::string_view text) noexcept {

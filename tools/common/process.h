@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <csignal>
+#include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -23,6 +25,10 @@ void prepareProcess();
 // diagnostic that cannot be shown must not turn a run into a crash; the exit code still tells
 // the outcome.
 void writeStderr(std::string_view text) noexcept;
+
+// Writes `bytes` to standard output whole and flushes it; throws Error(Io) when it cannot
+// (a closed pipe, a full disk).
+void writeStandardOutput(std::span<const uint8_t> bytes);
 
 // The one status line a tool may keep at the bottom of a terminal (its progress): drawn in
 // place, erased by the next message on stderr and by eraseStatusLine.

@@ -32,11 +32,21 @@ void printDiagnostic(const char* tool, const Diagnostic& diagnostic) {
   const bool warning = diagnostic.severity == Severity::Warning;
   const char* label = warning ? "warning" : "error";
   // Bold magenta / bold red labels on a terminal, plain text otherwise or with NO_COLOR.
-  if (stderrColor()) {
-    printStderr("{}: {}{}:\x1b[0m {}\n", tool, warning ? "\x1b[1;35m" : "\x1b[1;31m", label, diagnostic.format());
+  const std::string colored = stderrColor() ? std::string(warning ? "\x1b[1;35m" : "\x1b[1;31m") + label + ":\x1b[0m"
+                                            : std::string(label) + ":";
+  // A warning about a place in a file reads as compilers write it, "FILE:LINE:COL: warning:
+  // ...", which editors' problem matchers link to the place. Errors keep the tool's name in
+  // front (every failing run says "TOOL: error:", docs/exit-codes.md).
+  if (warning && !diagnostic.file.empty()) {
+    Diagnostic rest = diagnostic;
+    rest.file.clear();
+    std::string where = diagnostic.file;
+    if (diagnostic.line != 0) where += ":" + std::to_string(diagnostic.line);
+    if (diagnostic.line != 0 && diagnostic.column != 0) where += ":" + std::to_string(diagnostic.column);
+    printStderr("{}: {} {}\n", where, colored, rest.format());
     return;
   }
-  printStderr("{}: {}: {}\n", tool, label, diagnostic.format());
+  printStderr("{}: {} {}\n", tool, colored, diagnostic.format());
 }
 
 namespace {
