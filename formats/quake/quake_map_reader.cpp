@@ -1,8 +1,11 @@
 #include "quake/quake_map_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <utility>
 
 #include "model/contents.h"
 #include "quake/brush_builder.h"
@@ -296,13 +299,27 @@ class QuakeMapParser {
       map_.pointEntities.push_back(std::move(point));
       return;
     }
+    originBounds_.reset();
+    for (size_t b = 0; b < brushes.size(); ++b) addBrush(entity, b, classname, world, brushes[b]);
+    // An origin brush: its centre is the entity's origin (replacing an "origin" key), the
+    // point its submodel is built around (docs/quake-map.md).
+    if (!mergesIntoWorld(classname) && originBounds_) {
+      const Vec3 centre = (originBounds_->first + originBounds_->second) * 0.5;
+      const std::string origin = formatNumber(centre.x) + " " + formatNumber(centre.y) + " " + formatNumber(centre.z);
+      bool replaced = false;
+      for (auto& [key, value] : keyValues) {
+        if (key != "origin") continue;
+        value = origin;
+        replaced = true;
+      }
+      if (!replaced) keyValues.emplace_back("origin", origin);
+    }
     std::string json = "{";
     for (size_t k = 0; k < keyValues.size(); ++k) {
       json += (k == 0 ? "" : ", ") + jsonString(keyValues[k].first) + ": " + jsonString(keyValues[k].second);
     }
     json += "}";
     map_.entityComments.emplace_back(std::to_string(entity), std::move(json));
-    for (size_t b = 0; b < brushes.size(); ++b) addBrush(entity, b, classname, world, brushes[b]);
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {
@@ -346,6 +363,7 @@ class QuakeMapParser {
                  (world ? std::string() : "_" + classname);
     brush.group = classname;
     brush.line = raw.line;
+    brush.entity = entity;
     for (const quake::BrushFace& built : geometry.faces) {
       const RawPlane& plane = raw.planes[built.plane];
       Face face;
@@ -365,6 +383,17 @@ class QuakeMapParser {
     }
     const Contents contents = brushContents(map_, brush);
     brush.contents = static_cast<uint32_t>(contents);
+    if (contents == Contents::Origin) {
+      for (const Face& face : brush.faces) {
+        for (const Vertex& v : face.vertices) {
+          if (!originBounds_) originBounds_.emplace(v.position, v.position);
+          Vec3& low = originBounds_->first;
+          Vec3& high = originBounds_->second;
+          low = {std::min(low.x, v.position.x), std::min(low.y, v.position.y), std::min(low.z, v.position.z)};
+          high = {std::max(high.x, v.position.x), std::max(high.y, v.position.y), std::max(high.z, v.position.z)};
+        }
+      }
+    }
     if (!options_.keepInvisibleFaces && !contentsVisible(contents)) brush.faces.clear();
     map_.brushes.push_back(std::move(brush));
   }
@@ -376,6 +405,8 @@ class QuakeMapParser {
   Map map_;
   quake::BrushBuilder builder_;
   uint32_t entityCount_ = 0;
+  // The bounds of the current entity's origin brushes, when it has any.
+  std::optional<std::pair<Vec3, Vec3>> originBounds_;
   size_t brushCount_ = 0;
   uint64_t exactDecisions_ = 0;
 };

@@ -30,9 +30,11 @@ entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, 
   return entity::compileEntities(sources, manifestOptions, diagnostics);
 }
 
-std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const CompileInput& input) {
+std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const std::vector<Model>& models,
+                                     const CompileInput& input) {
   std::vector<ExtraLump> lumps;
   if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
+  if (!models.empty()) lumps.push_back(modelsLump(models));
   if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
   return lumps;
 }
@@ -79,6 +81,7 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   Map map = runStage(context, Stage::Merge, [&] {
     return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
   });
+  std::vector<ModelSource> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
   out.entities =
       runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
   PreparedInput prepared = runStage(context, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
@@ -93,9 +96,30 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
   out.seal =
       runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
-  if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
-  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
+  if (!submodels.empty()) {
+    out.models = runStage(context, Stage::Models, [&] {
+      std::vector<Model> models =
+          buildModels(context, std::move(submodels), buildOptions(options, *chooser, context), out.tree.epsilon);
+      if (options.mapEntities) nameModelsInEntityLump(models, map.entityComments, out.entities);
+      return models;
+    });
+  }
+  if (options.verify) {
+    out.verify = runStage(context, Stage::Verify, [&] {
+      for (Model& model : out.models) model.verify = verifyTree(model.tree);
+      return verifyTree(out.tree);
+    });
+  }
+  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, out.models, input); });
   return out;
+}
+
+bool CompileOutput::verified() const {
+  if (verify && !verify->ok()) return false;
+  for (const Model& model : models) {
+    if (model.verify && !model.verify->ok()) return false;
+  }
+  return true;
 }
 
 CompileOutput compileMap(Map map, const CompileOptions& options, Diagnostics& diagnostics) {

@@ -7,8 +7,9 @@
 //   leaves     lib/space     each leaf's contents: the strongest brush that holds its cell
 //   portals    lib/portals   the windings through which neighbouring leaves meet
 //   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
+//   models     lib/compile   each brush entity's own tree (models.h), when the map has any
 //   verify     lib/verify    the exact oracle on the tree, when asked for
-//   lumps      lib/gbsp      the file's optional lumps: entities, provenance
+//   lumps      lib/gbsp      the file's optional lumps: entities, models, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -22,6 +23,7 @@
 #include "bsp/build.h"
 #include "bsp/tree.h"
 #include "compile/context.h"
+#include "compile/models.h"
 #include "compile/options.h"
 #include "entity/entity_model.h"
 #include "entity/manifest.h"
@@ -47,7 +49,8 @@ struct CompileInput {
 };
 
 struct CompileOutput {
-  Tree tree;
+  Tree tree;                     // the world, model 0
+  std::vector<Model> models;     // the brush entities' submodels, models 1, 2, ... (compile/models.h)
   std::vector<ExtraLump> lumps;  // the optional lumps, in file order
   entity::EntityLump entities;
   std::vector<std::string> inputFiles;  // every file the reader read (Map::inputFiles)
@@ -59,7 +62,9 @@ struct CompileOutput {
   LeafContentsReport leaves;
   PortalGraph portals;
   SealCheck seal;                      // seal.leak.leaked: the level is open to the void (the caller decides)
-  std::optional<VerifyReport> verify;  // when CompileOptions::verify
+  std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)
+  // Whether every verified tree (the world's and each model's) has no violation.
+  bool verified() const;
 };
 
 // Compiles `input` with `options`, reporting to `context`. Throws gbsp::Error for input that

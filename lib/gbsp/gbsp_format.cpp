@@ -216,6 +216,8 @@ const char* lumpName(uint32_t type) {
       return "entities";
     case LumpType::Provenance:
       return "provenance";
+    case LumpType::Models:
+      return "models";
   }
   return "unknown";
 }
@@ -421,7 +423,10 @@ std::string at(const char* lump, uint64_t index) { return std::string(lump) + " 
 
 }  // namespace
 
-DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
+namespace {
+
+// The container and its tree lumps; the optional lumps are kept as they are.
+DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
   out = GbspFile{};
   if (bytes.size() < kHeaderSize) {
     return failure("file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
@@ -720,6 +725,113 @@ DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
     }
   }
   return DecodeStatus{};
+}
+
+constexpr size_t kModelsHeaderSize = 8;  // u32 model_count, u32 reserved
+constexpr size_t kModelRecordSize = 40;  // u32 entity, u32 reserved, f64 origin[3], u64 size
+constexpr uint32_t kMaxModels = 1u << 20;
+
+size_t paddedTo8(size_t size) { return (size + 7) & ~size_t(7); }
+
+DecodeStatus decodeModels(std::span<const uint8_t> bytes, uint32_t version, std::vector<Submodel>& models) {
+  const Reader lump(bytes.data(), bytes.size());
+  if (bytes.size() < kModelsHeaderSize) {
+    return failure("lump models is " + std::to_string(bytes.size()) + " bytes, shorter than its 8-byte header");
+  }
+  const uint32_t count = lump.u32(0);
+  if (lump.u32(4) != 0) return failure("lump models: reserved header field is not zero");
+  if (count > kMaxModels || uint64_t(count) * kModelRecordSize > bytes.size() - kModelsHeaderSize) {
+    return failure("lump models lists " + std::to_string(count) + " models, more than its " +
+                   std::to_string(bytes.size()) + " bytes can hold");
+  }
+  size_t offset = kModelsHeaderSize;
+  for (uint32_t k = 0; k < count; ++k) {
+    const std::string name = "lump models, model " + std::to_string(k + 1);
+    if (bytes.size() - offset < kModelRecordSize) return failure(name + ": the lump ends inside its record");
+    Submodel model;
+    model.entity = lump.u32(offset);
+    if (lump.u32(offset + 4) != 0) return failure(name + ": reserved field is not zero");
+    model.origin = lump.vec3(offset + 8);
+    if (!std::isfinite(model.origin.x) || !std::isfinite(model.origin.y) || !std::isfinite(model.origin.z)) {
+      return failure(name + ": origin is not finite");
+    }
+    const uint64_t size = lump.u64(offset + 32);
+    offset += kModelRecordSize;
+    if (size > bytes.size() - offset) {
+      return failure(name + ": its tree of " + std::to_string(size) + " bytes runs past the lump's end");
+    }
+    GbspFile file;
+    const DecodeStatus status = decodeContainer(bytes.subspan(offset, size_t(size)), file);
+    if (!status.ok) return failure(name + ": " + status.message);
+    if (file.version != version) {
+      return failure(name + ": its tree is version " + std::to_string(file.version) + ", the file version " +
+                     std::to_string(version));
+    }
+    if (!file.extra.empty()) {
+      return failure(name + ": its tree holds optional lumps (" + lumpName(file.extra.front().type) +
+                     "); a model is a tree alone");
+    }
+    model.tree = std::move(file.tree);
+    models.push_back(std::move(model));
+    const size_t end = offset + size_t(size);
+    offset = std::min(paddedTo8(end), bytes.size());
+    for (size_t i = end; i < offset; ++i) {
+      if (bytes[i] != 0) return failure(name + ": padding after its tree is not zero");
+    }
+  }
+  if (offset != bytes.size()) {
+    return failure("lump models holds " + std::to_string(bytes.size() - offset) + " bytes after its last model");
+  }
+  return DecodeStatus{};
+}
+
+}  // namespace
+
+ExtraLump encodeModelsLump(std::span<const Submodel> models) {
+  std::vector<uint8_t> bytes;
+  auto u32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  auto u64 = [&](uint64_t v) {
+    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
+  };
+  auto f64 = [&](double v) {
+    if (v == 0.0) v = 0.0;  // -0 as +0
+    uint64_t bits;
+    std::memcpy(&bits, &v, 8);
+    u64(bits);
+  };
+  u32(static_cast<uint32_t>(models.size()));
+  u32(0);
+  for (const Submodel& model : models) {
+    const std::vector<uint8_t> tree = encodeGbsp(model.tree);
+    u32(model.entity);
+    u32(0);
+    f64(model.origin.x);
+    f64(model.origin.y);
+    f64(model.origin.z);
+    u64(tree.size());
+    bytes.insert(bytes.end(), tree.begin(), tree.end());
+    bytes.resize(paddedTo8(bytes.size()), 0);
+  }
+  return ExtraLump{uint32_t(LumpType::Models), 1, std::move(bytes)};
+}
+
+DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
+  DecodeStatus status = decodeContainer(bytes, out);
+  if (!status.ok) return status;
+  bool seen = false;
+  for (const ExtraLump& lump : out.extra) {
+    if (lump.type != uint32_t(LumpType::Models)) continue;
+    if (seen) return failure("lump models appears twice");
+    seen = true;
+    if (lump.elementSize != 1) {
+      return failure("lump models has element size " + std::to_string(lump.elementSize) + ", expected 1");
+    }
+    status = decodeModels(lump.bytes, out.version, out.models);
+    if (!status.ok) return status;
+  }
+  return status;
 }
 
 DecodeStatus readGbspFile(const std::string& path, GbspFile& out) {

@@ -37,6 +37,7 @@ enum class LumpType : uint32_t {
   Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
   Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,       // tool version and options; skipped by canonical comparisons
+  Models = 19,           // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
 };
 
 const char* lumpName(uint32_t type);
@@ -75,11 +76,29 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 // Returns its size; throws Error(Io) naming the path.
 uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra = {});
 
+// Submodel::entity when the model belongs to no entity of the entity lump.
+inline constexpr uint32_t kNoModelEntity = 0xFFFFFFFFu;
+
+// A brush entity's model (a door, a lift, a trigger): a complete tree of its own, in
+// coordinates relative to `origin`. The world is model 0 (the file's tree); the models lump
+// holds models 1, 2, ... in order.
+struct Submodel {
+  uint32_t entity = kNoModelEntity;  // index into the entity lump's entities
+  Vec3 origin;                       // the entity's origin; the tree's coordinates are relative to it
+  Tree tree;
+};
+
+// The models lump (type 19, element size 1): the submodels in order, each tree encoded as a
+// complete .gbsp file of the current version without optional lumps (docs/gbsp-format.md).
+ExtraLump encodeModelsLump(std::span<const Submodel> models);
+
 struct GbspFile {
   uint32_t version = kGbspVersion;  // as read
   Tree tree;
-  std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order
+  std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order (the models lump too)
   std::vector<LumpInfo> lumps;   // the directory, in file order
+  // The models lump decoded and validated like the file's own tree: model k + 1 is models[k].
+  std::vector<Submodel> models;
 };
 
 struct DecodeStatus {

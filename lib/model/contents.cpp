@@ -167,6 +167,11 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
   return result;
 }
 
+bool mergesIntoWorld(std::string_view classname) {
+  const std::string name = lower(classname);
+  return name == "worldspawn" || name == "func_group" || startsWith(name, "func_detail");
+}
+
 Contents brushContents(const Map& map, const Brush& brush) {
   std::vector<FaceContentsSource> faces;
   faces.reserve(brush.faces.size());

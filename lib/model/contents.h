@@ -80,4 +80,9 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
 // trigger, hint, skip, origin) says the kind directly.
 Contents brushContents(const Map& map, const Brush& brush);
 
+// Whether the brushes of an entity of this class are part of the world (model 0): worldspawn,
+// func_group and every func_detail* class (compared case-insensitively), as in qbsp. Every
+// other brush entity (func_door, func_plat, trigger_*, ...) is a submodel of its own.
+bool mergesIntoWorld(std::string_view classname);
+
 }  // namespace gbsp

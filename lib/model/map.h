@@ -13,6 +13,8 @@
 namespace gbsp {
 
 inline constexpr uint32_t kNoMaterial = 0xFFFFFFFFu;
+// Brush::entity of a brush whose reader does not say which entity it belongs to.
+inline constexpr uint32_t kNoEntity = 0xFFFFFFFFu;
 
 // Which per-vertex attributes a face carries.
 enum AttributeFlags : uint32_t {
@@ -53,6 +55,10 @@ struct Brush {
   // the brush itself (glTF node extras with a "classname"; classname first, then document
   // order; docs/gltf.md). Empty for world geometry and for OBJ (see Map::entityComments).
   std::vector<std::pair<std::string, std::string>> entityKeyValues{};
+  // The entity the brush belongs to, by its number in the source file (Quake .map: TrenchBroom's
+  // entity number, the key of its Map::entityComments entry), or kNoEntity. Only brushes with
+  // an entity can leave the world for a submodel of their own (lib/compile/models.h).
+  uint32_t entity = kNoEntity;
 };
 
 // A point entity found in the geometry source (glTF node extras); key/values are kept as

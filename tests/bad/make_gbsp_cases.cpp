@@ -19,6 +19,7 @@
 #include "gbsp/crc32.h"
 #include "gbsp/gbsp_format.h"
 #include "obj/obj_reader.h"
+#include "quake/quake_map_reader.h"
 
 namespace {
 
@@ -148,6 +149,31 @@ Bytes withLumps(const Bytes& base, const std::function<void(std::vector<Lump>&)>
   return joinLumps(lumps);
 }
 
+// A world box and a func_wall box: a file with one submodel.
+constexpr const char* kSubmodelMap = R"({
+"classname" "worldspawn"
+{
+( 0 0 0 ) ( 0 1 0 ) ( 0 0 1 ) a 0 0 0 1 1
+( 64 0 0 ) ( 64 0 1 ) ( 64 1 0 ) a 0 0 0 1 1
+( 0 0 0 ) ( 0 0 1 ) ( 1 0 0 ) a 0 0 0 1 1
+( 0 64 0 ) ( 1 64 0 ) ( 0 64 1 ) a 0 0 0 1 1
+( 0 0 0 ) ( 1 0 0 ) ( 0 1 0 ) a 0 0 0 1 1
+( 0 0 64 ) ( 0 1 64 ) ( 1 0 64 ) a 0 0 0 1 1
+}
+}
+{
+"classname" "func_wall"
+{
+( 100 0 0 ) ( 100 1 0 ) ( 100 0 1 ) b 0 0 0 1 1
+( 116 0 0 ) ( 116 0 1 ) ( 116 1 0 ) b 0 0 0 1 1
+( 0 0 0 ) ( 0 0 1 ) ( 1 0 0 ) b 0 0 0 1 1
+( 0 16 0 ) ( 1 16 0 ) ( 0 16 1 ) b 0 0 0 1 1
+( 0 0 0 ) ( 1 0 0 ) ( 0 1 0 ) b 0 0 0 1 1
+( 0 0 16 ) ( 0 1 16 ) ( 1 0 16 ) b 0 0 0 1 1
+}
+}
+)";
+
 // A change of the raw bytes (header, directory, payload without fixing the checksum).
 Bytes withBytes(const Bytes& base, const std::function<void(Bytes&)>& change) {
   Bytes copy = base;
@@ -190,7 +216,8 @@ int main(int argc, char** argv) {
   const uint32_t nodeCount = uint32_t(tree.nodes.size());
   const uint32_t fragmentCount = uint32_t(tree.fragments.size());
 
-  // Seeds for the fuzzer: valid files (the small map, an empty tree, one with an extra lump).
+  // Seeds for the fuzzer: valid files (the small map, an empty tree, one with an extra lump; and
+  // below, one with a submodel).
   writeFile(seedDir / "small.gbsp", base);
   gbsp::Tree emptyTree;
   emptyTree.epsilon = 1e-9;
@@ -376,8 +403,32 @@ int main(int argc, char** argv) {
                                           putU32(lumpOf(l, LumpType::Fragments).payload, fragment(0, 3), nodeCount - 1);
                                         })},
   };
+  // A Quake map with a brush entity: the world and one submodel in the models lump (a seed),
+  // and that lump damaged.
+  const gbsp::CompileOutput withModels = gbsp::compileMap(
+      gbsp::parseQuakeMap(kSubmodelMap, "submodel.map", diagnostics), gbsp::unmergedOptions(), diagnostics);
+  if (withModels.models.size() != 1) {
+    std::fprintf(stderr, "make_gbsp_cases: the submodel map gave %zu models\n", withModels.models.size());
+    return 1;
+  }
+  const Bytes modelsBase = gbsp::encodeGbsp(withModels.tree, withModels.lumps);
+  writeFile(seedDir / "submodel.gbsp", modelsBase);
+  const auto modelsLump = [](std::vector<Lump>& l) -> Bytes& { return lumpOf(l, LumpType::Models).payload; };
+  cases.push_back({"valid_submodel", modelsBase});
+  cases.push_back({"models_count_too_large",
+                   withLumps(modelsBase, [&](std::vector<Lump>& l) { putU32(modelsLump(l), 0, 1000000); })});
+  cases.push_back({"models_tree_past_end", withLumps(modelsBase, [&](std::vector<Lump>& l) {
+                     putU64(modelsLump(l), 8 + 32, uint64_t(1) << 40);
+                   })});
+  cases.push_back({"models_tree_not_gbsp", withLumps(modelsBase, [&](std::vector<Lump>& l) {
+                     modelsLump(l)[8 + 40] = 'X';  // the first model's tree starts after its 40-byte record
+                   })});
+  cases.push_back({"models_trailing_bytes", withLumps(modelsBase, [&](std::vector<Lump>& l) {
+                     Bytes& p = modelsLump(l);
+                     p.resize(p.size() + 8, 0);
+                   })});
   for (const Case& c : cases) writeFile(badDir / (std::string(c.name) + ".gbsp"), c.bytes);
-  std::printf("make_gbsp_cases: %zu bad files in %s, 3 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
+  std::printf("make_gbsp_cases: %zu bad files in %s, 4 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
               badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);
   return 0;
 }

@@ -10,8 +10,8 @@ and all of them speak one dialect: a schema_version member, snake_case keys.
   bspc --stats-json FILE                     docs/schemas/stats.schema.json, once bspc writes a
                                              schema_version (until then: reported, not failed)
 
-The maps: the bundled ones (hall, seed_example, knights, the glTF hall) and, when present, the
-Quake levels. Exits 77 (skipped) without the python3-jsonschema package.
+The maps: the bundled ones (hall, seed_example, knights, the glTF hall, and door.map, whose
+brush entities are submodels) and, when present, the Quake levels. Exits 77 (skipped) without the python3-jsonschema package.
 
 usage: check_json_schemas.py BSPC BSPINFO SOURCE_DIR WORK_DIR [QUAKE_MAPS_DIR]"""
 import glob
@@ -90,7 +90,7 @@ def run(args, expect=(0,)):
 
 
 maps = [f"{source}/maps/hall.obj", f"{source}/maps/seed_example.obj", f"{source}/maps/knights/knights.obj",
-        f"{source}/maps/gltf/hall.glb"]
+        f"{source}/maps/gltf/hall.glb", f"{source}/maps/door.map"]
 if quake:
     maps += [path for path in [f"{quake}/qbspfeatures.obj", f"{quake}/q1_mountain.obj"] if os.path.exists(path)]
 

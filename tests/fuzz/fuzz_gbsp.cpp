@@ -1,6 +1,6 @@
 // libFuzzer target: the .gbsp decoder on arbitrary bytes. The decoder must return a status
 // (never throw, never read out of bounds); a file it accepts must be safe for every
-// consumer of a decoded tree (statistics, drawing order) and must encode and decode again
+// consumer of a decoded tree, the submodels' too (statistics, drawing order) and must encode and decode again
 // to the same tree bytes.
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +21,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   (void)gbsp::computeStats(file.tree, 4);
   if (!file.tree.empty()) {
     (void)gbsp::drawOrder(file.tree, gbsp::Vec3{0.25, -0.5, 0.75});
+  }
+  for (const gbsp::Submodel& model : file.models) {  // every submodel's tree is as safe
+    (void)gbsp::computeStats(model.tree, 4);
+    if (!model.tree.empty()) (void)gbsp::drawOrder(model.tree, gbsp::Vec3{0.25, -0.5, 0.75});
   }
   const std::vector<uint8_t> again = gbsp::encodeGbsp(file.tree, file.extra);
   gbsp::GbspFile reread;

@@ -40,6 +40,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"leaves", context.seconds(Stage::Leaves)},
                       {"portals", context.seconds(Stage::Portals)},
                       {"seal", context.seconds(Stage::Seal)},
+                      {"models", context.seconds(Stage::Models)},
                       {"verify", context.seconds(Stage::Verify)},
                       {"write", times.writeSeconds},
                       {"total", times.totalSeconds}};
@@ -62,8 +63,26 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"leaves", tree.leaves.size()},
                      {"portals", output.portals.portals.size()},
                      {"outside_leaves", output.seal.outsideLeaves},
+                     {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};
+  // Model 0 is the world (the counts above); then each brush entity's submodel.
+  nlohmann::ordered_json models = nlohmann::ordered_json::array();
+  auto modelJson = [](uint32_t index, const std::string& classname, const Tree& modelTree, uint32_t maxDepth) {
+    return nlohmann::ordered_json{{"index", index},
+                                  {"classname", classname},
+                                  {"brushes", modelTree.brushes.size()},
+                                  {"input_polygons", modelTree.sourcePolygons.size()},
+                                  {"fragments", modelTree.fragments.size()},
+                                  {"nodes", modelTree.nodes.size()},
+                                  {"leaves", modelTree.leaves.size()},
+                                  {"max_depth", maxDepth}};
+  };
+  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth));
+  for (const Model& model : output.models) {
+    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth));
+  }
+  stats["models"] = models;
   stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};
   if (output.seal.leak.leaked) {
     stats["leak"]["entity"] = output.seal.sources[output.seal.leak.source].name;
@@ -77,6 +96,9 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                        {"sign_disagreements", report.signDisagreements},
                        {"expansion_evaluations", report.expansionEvaluations},
                        {"rational_evaluations", report.exactEvaluations}};
+    uint64_t modelViolations = 0;
+    for (const Model& model : output.models) modelViolations += model.verify ? model.verify->totalViolations : 0;
+    stats["verify"]["model_violations"] = modelViolations;
   }
   stats["cpu_seconds"] = {{"compile", times.compileCpuSeconds}, {"total", times.cpuSeconds}};
   stats["peak_memory_mib"] = times.peakMemoryMiB;

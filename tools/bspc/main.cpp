@@ -61,9 +61,19 @@ int run(const BspcOptions& options) {
   if (output.verify) {
     const VerifyReport& report = *output.verify;
     if (!report.ok() || !options.quiet) printStderr("{}", formatVerifyReport(report, "bspc: verify: "));
-    if (!report.ok()) {
-      printStderr("bspc: error: the exact oracle found {} violation(s); {} not written\n", report.totalViolations,
-                  options.output);
+    uint64_t violations = report.totalViolations;
+    for (const Model& model : output.models) {  // each submodel's tree, one summary line unless it fails
+      if (!model.verify) continue;
+      const std::string prefix = fmt::format("bspc: verify: model {} ({}): ", model.index, model.classname);
+      if (!model.verify->ok()) {
+        printStderr("{}", formatVerifyReport(*model.verify, prefix));
+      } else if (!options.quiet) {
+        printStderr("{}0 violations\n", prefix);
+      }
+      violations += model.verify->totalViolations;
+    }
+    if (!output.verified()) {
+      printStderr("bspc: error: the exact oracle found {} violation(s); {} not written\n", violations, options.output);
       if (!options.statsJson.empty()) {  // the statistics of the failing build, for the CI log
         OutputSet statsOnly;
         statsOnly.add(options.statsJson, statistics(0));
@@ -92,9 +102,12 @@ int run(const BspcOptions& options) {
   }
   outputs.commit();
   if (!options.quiet) {
-    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}\n", options.input,
+    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments, {} nodes, depth {}{}\n", options.input,
                 options.output, output.tree.brushes.size(), output.tree.sourcePolygons.size(),
-                output.tree.fragments.size(), output.tree.nodes.size(), output.build.maxDepth);
+                output.tree.fragments.size(), output.tree.nodes.size(), output.build.maxDepth,
+                output.models.empty() ? std::string()
+                                      : fmt::format(" (the world), {} submodel{}", output.models.size(),
+                                                    output.models.size() == 1 ? "" : "s"));
   }
   return kExitSuccess;
 }

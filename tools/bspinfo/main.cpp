@@ -143,7 +143,66 @@ Vec3 parseEye(const std::string& text) {
   return eye;
 }
 
-ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
+// The classname of model `model`'s entity ("" when the lump does not name it).
+std::string modelClassname(const entity::EntityLump& lump, const Submodel& model) {
+  return model.entity < lump.entities.size() ? lump.entities[model.entity].classname : std::string();
+}
+
+// The per-model lines: model 0 (the world) and each submodel, for a file that has submodels.
+ordered_json modelsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world) {
+  auto one = [&](uint32_t index, const std::string& classname, const Tree& tree, const TreeStats& s, const Vec3& origin,
+                 uint32_t entity) {
+    ordered_json j{{"index", index}, {"classname", classname}};
+    if (entity != kNoModelEntity) j["entity"] = entity;
+    j["origin"] = {origin.x, origin.y, origin.z};
+    j["brushes"] = s.brushes;
+    j["input_polygons"] = s.inputPolygons;
+    j["fragments"] = s.fragments;
+    j["nodes"] = s.nodes;
+    j["leaves"] = tree.leaves.size();
+    ordered_json contents = ordered_json::array();
+    for (const TreeStats::ContentsCount& c : s.byContents) {
+      contents.push_back({{"contents", std::string(contentsName(c.contents))},
+                          {"brushes", c.brushes},
+                          {"polygons", c.polygons},
+                          {"fragments", c.fragments}});
+    }
+    j["by_contents"] = contents;
+    ordered_json leaves = ordered_json::array();
+    for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
+      leaves.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
+    }
+    j["leaves_by_contents"] = leaves;
+    return j;
+  };
+  ordered_json list = ordered_json::array();
+  list.push_back(one(0, "worldspawn", file.tree, world, Vec3{}, kNoModelEntity));
+  for (size_t k = 0; k < file.models.size(); ++k) {
+    const Submodel& model = file.models[k];
+    list.push_back(one(uint32_t(k + 1), modelClassname(lump, model), model.tree, computeStats(model.tree, 0),
+                       model.origin, model.entity));
+  }
+  return list;
+}
+
+void printModelsText(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world) {
+  fmt::print("models (index, classname, brushes, fragments, leaves; leaves by contents)\n");
+  auto one = [](uint32_t index, const std::string& classname, const Tree& tree, const TreeStats& s) {
+    std::string contents;
+    for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
+      contents += fmt::format("{}{} {}", contents.empty() ? "" : ", ", contentsName(c.contents), c.leaves);
+    }
+    fmt::print("  {:>4}  {:<20} {:>6} {:>8} {:>7}  {}\n", index, classname.empty() ? "-" : classname, s.brushes,
+               s.fragments, tree.leaves.size(), contents);
+  };
+  one(0, "worldspawn", file.tree, world);
+  for (size_t k = 0; k < file.models.size(); ++k) {
+    const Tree& tree = file.models[k].tree;
+    one(uint32_t(k + 1), modelClassname(lump, file.models[k]), tree, computeStats(tree, 0));
+  }
+}
+
+ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s) {
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = file.tree.epsilon;
@@ -181,6 +240,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
     j["by_contents"] = contents;
   }
   addLeafStatsJson(j, file, s);
+  if (!file.models.empty()) j["models"] = modelsJson(file, lump, s);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back(
@@ -190,7 +250,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
   return j;
 }
 
-void printStatsText(const GbspFile& file, const TreeStats& s) {
+void printStatsText(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s) {
   fmt::print("brushes              {}\n", s.brushes);
   fmt::print("input polygons       {}\n", s.inputPolygons);
   fmt::print("output fragments     {}\n", s.fragments);
@@ -229,6 +289,7 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
     }
   }
   printLeafStatsText(file, s);
+  if (!file.models.empty()) printModelsText(file, lump, s);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);
@@ -291,17 +352,31 @@ std::string entitiesText(const Options& options, const GbspFile& file) {
 // report's text (or JSON) for stdout and sets `code`.
 std::string verifyText(const Options& options, const GbspFile& file, int& code) {
   const VerifyReport report = verifyTree(file.tree);
-  if (!report.ok()) {
-    // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
-    printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, report.totalViolations);
+  // Each submodel's tree too (the world's report is the document's; the models' are listed).
+  std::vector<VerifyReport> models;
+  uint64_t violations = report.totalViolations;
+  for (const Submodel& model : file.models) {
+    models.push_back(verifyTree(model.tree));
+    violations += models.back().totalViolations;
   }
-  code = report.ok() ? kExitSuccess : kExitVerifyFailed;
-  if (!options.json) return formatVerifyReport(report);
+  if (violations > 0) {
+    // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
+    printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, violations);
+  }
+  code = violations == 0 ? kExitSuccess : kExitVerifyFailed;
+  if (!options.json) {
+    std::string text = formatVerifyReport(report);
+    for (size_t k = 0; k < models.size(); ++k) {
+      const std::string prefix = fmt::format("model {}: ", k + 1);
+      text += models[k].ok() ? prefix + "0 violations\n" : formatVerifyReport(models[k], prefix);
+    }
+    return text;
+  }
   auto check = [](const CheckCount& c) { return ordered_json{{"tested", c.tested}, {"violations", c.violations}}; };
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = report.epsilon;
-  j["ok"] = report.ok();
+  j["ok"] = violations == 0;  // every model's tree
   j["checks"] = {{"structure", check(report.structure)}, {"splitter", check(report.splitter)},
                  {"facing", check(report.facing)},       {"on_plane", check(report.onPlane)},
                  {"sides", check(report.sides)},         {"overlap", check(report.overlap)},
@@ -346,6 +421,13 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
     list.push_back(item);
   }
   j["violations"] = list;
+  if (!models.empty()) {
+    ordered_json modelList = ordered_json::array();
+    for (size_t k = 0; k < models.size(); ++k) {
+      modelList.push_back({{"index", k + 1}, {"ok", models[k].ok()}, {"total_violations", models[k].totalViolations}});
+    }
+    j["models"] = modelList;
+  }
   return j.dump(1) + "\n";
 }
 
@@ -384,10 +466,11 @@ int run(const Options& options) {
   }
   if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
   const TreeStats stats = computeStats(file.tree, options.top);
+  const entity::EntityLump lump = file.models.empty() ? entity::EntityLump{} : decodeEntities(options, file);
   if (options.json)
-    fmt::print("{}\n", statsJson(file, stats).dump(1));
+    fmt::print("{}\n", statsJson(file, lump, stats).dump(1));
   else
-    printStatsText(file, stats);
+    printStatsText(file, lump, stats);
   return kExitSuccess;
 }
 
@@ -447,6 +530,7 @@ void checkCombinations(const CLI::App& app, const Options& options) {
   needs("--svg-cut", given("--svg"), "--svg (it sets the picture's cut height)");
   needs("--front-to-back", given("--draw-order"), "--draw-order");
   needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
+  needs("--model", given("--point") || given("--trace"), "--point or --trace (a --query line names its model itself)");
   // The output asked for instead of the statistics.
   const std::string other = !output.empty()          ? output
                             : given("--svg")         ? "--svg"

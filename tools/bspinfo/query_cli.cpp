@@ -67,11 +67,35 @@ ordered_json traceJson(const char* kind, const TraceResult& r) {
                       {"all_solid", r.allSolid}};
 }
 
+// The tree of model `model` (0: the world), or null with `error` naming what the file has.
+const Tree* modelTree(const GbspFile& file, int64_t model, std::string& error) {
+  if (model == 0) return &file.tree;
+  if (model > 0 && uint64_t(model) <= file.models.size()) return &file.models[size_t(model - 1)].tree;
+  error = file.models.empty() ? fmt::format("model {} does not exist: the file has only model 0 (the world)", model)
+                              : fmt::format("model {} does not exist: the file has models 0 (the world) to {}", model,
+                                            file.models.size());
+  return nullptr;
+}
+
 // One query line: nullopt-like false with `error` set when it is malformed.
-bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, std::string& error) {
+bool answerLine(const GbspFile& file, const std::string& line, ordered_json& out, std::string& error) {
   std::istringstream words(line);
   std::vector<std::string> tokens;
   for (std::string word; words >> word;) tokens.push_back(word);
+  // An optional trailing "model N": the model to ask (0, the world, when absent).
+  const Tree* chosen = &file.tree;
+  int64_t model = 0;
+  if (tokens.size() >= 2 && tokens[tokens.size() - 2] == "model") {
+    const std::string& number = tokens.back();
+    const auto [end, status] = std::from_chars(number.data(), number.data() + number.size(), model);
+    if (status != std::errc() || end != number.data() + number.size()) {
+      error = "'model " + printableExcerpt(number) + "': the model is not a whole number";
+      return false;
+    }
+    if (!(chosen = modelTree(file, model, error))) return false;
+    tokens.resize(tokens.size() - 2);
+  }
+  const Tree& tree = *chosen;
   const std::string& kind = tokens[0];
   size_t expected = 0;
   if (kind == "point")
@@ -108,6 +132,7 @@ bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, st
     }
     out = traceJson("box", traceBox(tree, mins, maxs, v(6), v(9)));
   }
+  if (model != 0) out["model"] = model;
   return true;
 }
 
@@ -121,6 +146,8 @@ void addQueryOptions(CLI::App& app, QueryOptions& options) {
   app.add_option("--trace", options.trace, "trace the segment X1,Y1,Z1 X2,Y2,Z2 and print the result as JSON")
       ->expected(2)
       ->type_name("A B");
+  app.add_option("--model", options.model, "with --point or --trace: ask model N (0, the default, is the world)")
+      ->type_name("N");
 }
 
 int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file) {
@@ -129,7 +156,17 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
                     "a version " + std::to_string(file.version) +
                         " file has no leaf contents (format version 3 added them); compile the map again to query it");
   }
-  const Tree& tree = file.tree;
+  std::string modelError;
+  const Tree* chosen = modelTree(file, options.model, modelError);
+  if (!chosen) {
+    printStderr("bspinfo: error: {}: --model: {}\n", input, modelError);
+    return kExitUsage;
+  }
+  const Tree& tree = *chosen;
+  auto withModel = [&](ordered_json answer) {
+    if (options.model != 0) answer["model"] = options.model;
+    return answer;
+  };
   if (!options.point.empty()) {
     Vec3 p;
     if (!parseTriple(options.point, p)) {
@@ -137,7 +174,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
                   printableExcerpt(options.point));
       return kExitUsage;
     }
-    fmt::print("{}\n", pointJson(tree, p).dump());
+    fmt::print("{}\n", withModel(pointJson(tree, p)).dump());
   }
   if (!options.trace.empty()) {
     Vec3 a, b;
@@ -145,7 +182,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
       printStderr("bspinfo: error: --trace: expects X1,Y1,Z1 X2,Y2,Z2 (two points of three finite numbers)\n");
       return kExitUsage;
     }
-    fmt::print("{}\n", traceJson("trace", traceLine(tree, a, b)).dump());
+    fmt::print("{}\n", withModel(traceJson("trace", traceLine(tree, a, b))).dump());
   }
   if (options.queryFile.empty()) return kExitSuccess;
   std::ifstream stream;
@@ -167,7 +204,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
     if (first == std::string::npos || line[first] == '#') continue;  // blank or a comment
     ordered_json answer;
     std::string error;
-    if (!answerLine(tree, line, answer, error)) {
+    if (!answerLine(file, line, answer, error)) {
       std::fwrite(out.data(), 1, out.size(), stdout);
       printStderr("bspinfo: error: {}:{}: {}\n", name, number, error);
       return kExitUsage;

@@ -18,6 +18,7 @@ struct QueryOptions {
   std::string queryFile;           // --query FILE ("-": stdin)
   std::string point;               // --point X,Y,Z
   std::vector<std::string> trace;  // --trace X1,Y1,Z1 X2,Y2,Z2
+  int64_t model = 0;               // --model N: the model --point and --trace ask (0: the world)
   bool requested() const { return !queryFile.empty() || !point.empty() || !trace.empty(); }
 };
 
@@ -28,9 +29,10 @@ void addQueryOptions(CLI::App& app, QueryOptions& options);
 bool parseNumber(const std::string& text, double& value);
 bool parseTriple(const std::string& text, Vec3& out);
 
-// Answers the queries on stdout. Returns the exit code: 0, or 2 for a malformed query (the
-// message, naming the file and line, on stderr). Throws gbsp::Error (bad input) for a file
-// written before format version 3, whose leaves have no contents.
+// Answers the queries on stdout, each against the world (model 0) or the model it names
+// ("model N" at the end of a line, --model N). Returns the exit code: 0, or 2 for a malformed
+// query or a model the file does not have (the message, naming the file and line, on stderr). Throws gbsp::Error (bad
+// input) for a file written before format version 3, whose leaves have no contents.
 int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file);
 
 // The statistics' leaf lines: "leaves" and "leaves_by_contents" in the JSON, a table in text.

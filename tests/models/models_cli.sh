@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# bspc and bspinfo on a map with submodels (docs/queries.md, docs/quake-map.md): queries with
+# "model N" and --model N, an unknown model is a usage error naming it, bspinfo lists the
+# models, --verify checks every model, --stats-json counts them.
+source "$(dirname "$0")/../pipeline/common.sh"
+
+expect_code 0 "compile the door map" -- "$bspc" "$source/maps/door.map" -o "$work/door.gbsp" \
+  --verify --stats-json "$work/stats.json"
+grep -q "model 1 (func_door): 0 violations" "$work/err" && pass "bspc verifies model 1" || fail "bspc: $(cat "$work/err")"
+grep -q "2 submodels" "$work/err" && pass "summary counts the submodels" || fail "summary: $(cat "$work/err")"
+python3 - "$work/stats.json" <<'PY' && pass "stats count the models" || fail "stats.json: $(cat "$work/stats.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["counts"]["models"] == 3, s["counts"]
+assert [m["classname"] for m in s["models"]] == ["worldspawn", "func_door", "trigger_once"], s["models"]
+assert s["models"][1]["fragments"] == 6 and s["models"][2]["fragments"] == 0, s["models"]
+assert s["verify"]["model_violations"] == 0
+PY
+
+# Inside the door: (72, 0, 48) in the map is (0, 0, -48) in model 1 (origin 72 0 96).
+cat >"$work/queries.txt" <<'QUERIES'
+point 72 0 48
+point 0 0 -48 model 1
+point 0 0 -48 model 0
+trace -40 0 -48 40 0 -48 model 1
+point 0 0 0 model 2
+QUERIES
+expect_code 0 "queries with model N" -- "$bspinfo" "$work/door.gbsp" --query "$work/queries.txt"
+sed -n 1p "$work/out" | grep -q '^{"query":"point","contents":"empty","leaf":[0-9]*}$' && pass "the world is empty in the door" || fail "line 1: $(sed -n 1p "$work/out")"
+sed -n 2p "$work/out" | grep -q '^{"query":"point","contents":"solid","leaf":[0-9]*,"model":1}$' && pass "model 1 is solid there" || fail "line 2: $(sed -n 2p "$work/out")"
+sed -n 3p "$work/out" | grep -q '"contents":"empty"' && pass "model 0 is the world" || fail "line 3: $(sed -n 3p "$work/out")"
+sed -n 4p "$work/out" | grep -q '"fraction":0.399[0-9]*,"end":\[-8.03[0-9]*,0.0,-48.0\],"hit":true,"normal":\[-1.0,0.0,0.0\],"dist":8.0,"contents":"solid"' && pass "a trace hits the door's face" || fail "line 4: $(sed -n 4p "$work/out")"
+sed -n 5p "$work/out" | grep -q '"contents":"empty","leaf":0,"model":2' && pass "the trigger model has no solid" || fail "line 5: $(sed -n 5p "$work/out")"
+expect_code 0 "--point --model" -- "$bspinfo" "$work/door.gbsp" --point 0,0,-48 --model 1
+grep -q '"contents":"solid"' "$work/out" && pass "--model 1" || fail "--model: $(cat "$work/out")"
+
+printf 'point 0 0 0 model 3\n' >"$work/unknown.txt"
+expect_code 2 "an unknown model" -- "$bspinfo" "$work/door.gbsp" --query "$work/unknown.txt"
+grep -q "unknown.txt:1: model 3 does not exist: the file has models 0 (the world) to 2" "$work/err" && pass "names the model" || fail "message: $(cat "$work/err")"
+printf 'point 0 0 0 model x\n' >"$work/word.txt"
+expect_code 2 "a model that is no number" -- "$bspinfo" "$work/door.gbsp" --query "$work/word.txt"
+grep -q "word.txt:1: 'model x': the model is not a whole number" "$work/err" && pass "names the word" || fail "message: $(cat "$work/err")"
+expect_code 2 "--model past the last" -- "$bspinfo" "$work/door.gbsp" --point 0,0,0 --model 7
+grep -q "door.gbsp: --model: model 7 does not exist" "$work/err" && pass "--model names the model" || fail "message: $(cat "$work/err")"
+expect_code 2 "--model alone" -- "$bspinfo" "$work/door.gbsp" --model 1
+grep -q -- "--model needs --point or --trace" "$work/err" && pass "--model needs a query" || fail "message: $(cat "$work/err")"
+"$bspc" "$source/maps/hall.obj" -q -o "$work/hall.gbsp"
+expect_code 2 "a model of a file without models" -- "$bspinfo" "$work/hall.gbsp" --point 0,0,1 --model 1
+grep -q "the file has only model 0 (the world)" "$work/err" && pass "no models" || fail "message: $(cat "$work/err")"
+
+# Statistics and --verify list every model.
+expect_code 0 "statistics" -- "$bspinfo" "$work/door.gbsp"
+grep -qE '^ +1  func_door +2 +6 +7  empty 6, solid 1$' "$work/out" && pass "model 1's line" || fail "statistics: $(cat "$work/out")"
+grep -qE '^ +19  models ' "$work/out" && pass "the models lump is listed" || fail "lumps: $(cat "$work/out")"
+expect_code 0 "--verify" -- "$bspinfo" "$work/door.gbsp" --verify
+grep -q "^model 2: 0 violations$" "$work/out" && pass "--verify checks model 2" || fail "verify: $(cat "$work/out")"
+expect_code 0 "--verify --json" -- "$bspinfo" "$work/door.gbsp" --verify --json
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['ok'] and [m['index'] for m in d['models']]==[1,2]" "$work/out" &&
+  pass "--verify --json lists the models" || fail "verify json: $(head -c 300 "$work/out")"
+
+# A damaged models lump: bspinfo refuses the file with the decoder's message (exit 3).
+python3 - "$work/door.gbsp" "$work/damaged.gbsp" <<'PY'
+import struct, sys, zlib
+data = bytearray(open(sys.argv[1], "rb").read())
+count = struct.unpack_from("<I", data, 8)[0]
+for i in range(count):
+    e = 16 + 32 * i
+    kind, size_, offset, length = struct.unpack_from("<IIQQ", data, e)
+    if kind == 19:
+        struct.pack_into("<I", data, offset, 99)  # 99 models in a lump that holds 2
+        struct.pack_into("<I", data, e + 24, zlib.crc32(bytes(data[offset:offset + length])) & 0xFFFFFFFF)
+open(sys.argv[2], "wb").write(data)
+PY
+expect_code 3 "a damaged models lump" -- "$bspinfo" "$work/damaged.gbsp"
+grep -q "damaged.gbsp: lump models, model 3: the lump ends inside its record" "$work/err" && pass "names the lump" || fail "message: $(cat "$work/err")"
+finish
