@@ -24,10 +24,11 @@ enum class Stage : uint8_t {
   Portals,   // the windings between neighbouring leaves (lib/portals)
   Seal,      // the outside flood and the leak check (lib/portals)
   Fill,      // outside leaves flagged, hidden fragments removed (lib/space/fill)
+  Models,    // each brush entity's own tree (compile/models.h), when the map has any
   Verify,    // the exact oracle (lib/verify), when asked for
   Lumps,     // the optional lumps of the file: entities, provenance
 };
-inline constexpr size_t kStageCount = 10;
+inline constexpr size_t kStageCount = static_cast<size_t>(Stage::Lumps) + 1;  // Lumps is the last
 
 // "merging", "building tree", ...: how a stage is named to a user.
 std::string_view stageName(Stage stage);

@@ -31,8 +31,10 @@ for map in "${maps[@]}"; do
         fail "$name: --threads $t changed the bytes"
       # -q prints only bspc's own diagnostics, also with more threads than cores (no line from
       # the thread pool).
-      ! grep -qv '^bspc: ' "$work/b/$name.t$t.err" && pass "$name: --threads $t -q, only diagnostics on stderr" ||
-        fail "$name: --threads $t -q printed: $(grep -v '^bspc: ' "$work/b/$name.t$t.err" | head -c 300)"
+      # (A diagnostic is "bspc: ..." or, for a place in a file, "FILE:LINE: warning: ...".)
+      ! grep -qvE '^bspc: |^[^ ]+:[0-9]+(:[0-9]+)?: warning: ' "$work/b/$name.t$t.err" &&
+        pass "$name: --threads $t -q, only diagnostics on stderr" ||
+        fail "$name: --threads $t -q printed: $(grep -vE '^bspc: |^[^ ]+:[0-9]+(:[0-9]+)?: warning: ' "$work/b/$name.t$t.err" | head -c 300)"
     done
     grep -q "thread" "$work/a/$name.gbsp" && fail "$name: provenance mentions threads"
   fi

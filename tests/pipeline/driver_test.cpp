@@ -73,7 +73,7 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
   EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
   EXPECT_EQ(context.begun, (std::vector<Stage>{Stage::Merge, Stage::Entities, Stage::Prepare, Stage::Build,
-                                               Stage::Leaves, Stage::Portals, Stage::Seal, Stage::Lumps}));
+                                               Stage::Leaves, Stage::Portals, Stage::Seal, Stage::Fill, Stage::Lumps}));
 }
 
 TEST(compileDriver, givesTheBytesBspcWritesForTheBundledMaps) {
@@ -91,9 +91,10 @@ TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
   const CompileOutput output = compile(context, std::move(input), options);
   ASSERT_FALSE(context.buildProgress.empty());
   for (const auto& [done, total] : context.buildProgress) EXPECT_LE(done, total);
-  // The last report says every fragment is placed: as many as the tree holds.
-  EXPECT_EQ(context.buildProgress.back().first, output.tree.fragments.size());
-  EXPECT_EQ(context.buildProgress.back().second, output.tree.fragments.size());
+  // The last report says every fragment is placed: as many as the tree holds, drawn or hidden.
+  const size_t pieces = output.tree.fragments.size() + output.tree.hiddenFragments.size();
+  EXPECT_EQ(context.buildProgress.back().first, pieces);
+  EXPECT_EQ(context.buildProgress.back().second, pieces);
 }
 
 TEST(compileDriver, passesEachWarningOnWhileItsStageRuns) {
