@@ -30,9 +30,11 @@ entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, 
   return entity::compileEntities(sources, manifestOptions, diagnostics);
 }
 
-std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const CompileInput& input) {
+std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const Visibility& visibility,
+                                     const CompileInput& input) {
   std::vector<ExtraLump> lumps;
   if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
+  if (!visibility.empty()) lumps.push_back({uint32_t(LumpType::Visibility), 1, encodeVisibilityLump(visibility)});
   if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
   return lumps;
 }
@@ -41,6 +43,22 @@ std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const C
 // the build needs (a lower peak on large maps).
 void releaseFaces(Map& map) {
   for (Brush& brush : map.brushes) std::vector<Face>().swap(brush.faces);
+}
+
+// The PVS of a sealed level's inside leaves (an unsealed level has no inside to see).
+Visibility visibilityOf(const CompileOutput& out, const CompileOptions& options, VisReport& report) {
+  VisOptions vis;
+  if (!parseVisMode(options.vis, vis.mode)) throw std::invalid_argument("unknown vis mode '" + options.vis + "'");
+  vis.epsilon = out.tree.epsilon;
+  vis.threads = options.threads;
+  vis.maxFlowSteps = options.visSteps;
+  return computeVisibility(out.portals, out.seal.inside, vis, &report);
+}
+
+VerifyOptions verifyOptions(const CompileOutput& out) {
+  VerifyOptions verify;
+  if (!out.visibility.empty()) verify.visibility = &out.visibility;
+  return verify;
 }
 
 }  // namespace
@@ -93,8 +111,11 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
   out.seal =
       runStage(context, Stage::Seal, [&] { return checkSeal(out.tree, out.portals, leakSources(out.entities)); });
-  if (options.verify) out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree); });
-  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, input); });
+  if (out.seal.checked && !out.seal.leak.leaked && options.vis != "none")
+    out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, out.vis); });
+  if (options.verify)
+    out.verify = runStage(context, Stage::Verify, [&] { return verifyTree(out.tree, verifyOptions(out)); });
+  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, out.visibility, input); });
   return out;
 }
 

@@ -7,8 +7,9 @@
 //   leaves     lib/space     each leaf's contents: the strongest brush that holds its cell
 //   portals    lib/portals   the windings through which neighbouring leaves meet
 //   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
+//   vis        lib/vis       the potentially visible set of a sealed level's inside leaves
 //   verify     lib/verify    the exact oracle on the tree, when asked for
-//   lumps      lib/gbsp      the file's optional lumps: entities, provenance
+//   lumps      lib/gbsp      the file's optional lumps: entities, visibility, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -31,6 +32,7 @@
 #include "portals/portals.h"
 #include "space/leaves.h"
 #include "verify/verify.h"
+#include "vis/vis.h"
 
 namespace gbsp {
 
@@ -58,7 +60,9 @@ struct CompileOutput {
   BuildReport build;
   LeafContentsReport leaves;
   PortalGraph portals;
-  SealCheck seal;                      // seal.leak.leaked: the level is open to the void (the caller decides)
+  SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
+  Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
+  VisReport vis;
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 

@@ -18,6 +18,8 @@ std::string_view stageName(Stage stage) {
       return "cutting portals";
     case Stage::Seal:
       return "checking for leaks";
+    case Stage::Vis:
+      return "computing visibility";
     case Stage::Verify:
       return "verifying";
     case Stage::Lumps:

@@ -23,10 +23,11 @@ enum class Stage : uint8_t {
   Leaves,    // each leaf's contents from the brushes (lib/space/leaves)
   Portals,   // the windings between neighbouring leaves (lib/portals)
   Seal,      // the outside flood and the leak check (lib/portals)
+  Vis,       // the potentially visible set of a sealed level (lib/vis)
   Verify,    // the exact oracle (lib/verify), when asked for
   Lumps,     // the optional lumps of the file: entities, provenance
 };
-inline constexpr size_t kStageCount = 9;
+inline constexpr size_t kStageCount = 10;
 
 // "merging", "building tree", ...: how a stage is named to a user.
 std::string_view stageName(Stage stage);

@@ -8,6 +8,8 @@ namespace gbsp {
 
 namespace {
 
+constexpr std::string_view kVisModes[] = {"none", "fast", "full"};
+
 const CompileOptionSpec kSpecs[] = {
     {"chooser", &CompileOptions::chooser,
      "how each node's splitting plane is picked: sampled (every plane scored on small nodes, a sample of "
@@ -61,6 +63,18 @@ const CompileOptionSpec kSpecs[] = {
      0.0,
      {},
      true},
+    {"vis", &CompileOptions::vis,
+     "the potentially visible set of a sealed level, stored in the file: fast (a portal flood), full (portal "
+     "flow with separating planes: tighter, much slower) or none",
+     "GBSP_VIS", true, 0.0, 0.0, kVisModes},
+    {"vis-steps",
+     &CompileOptions::visSteps,
+     "full vis: at most this many flow steps per portal direction (0: no limit); past it the portal takes "
+     "what the fast mode lets it see (looser, still conservative)",
+     {},
+     true,
+     0.0,
+     1e12},
     {"allow-unknown-classes",
      &CompileOptions::allowUnknownClasses,
      "accept entity classnames that no declared plugin class provides",

@@ -216,6 +216,8 @@ const char* lumpName(uint32_t type) {
       return "entities";
     case LumpType::Provenance:
       return "provenance";
+    case LumpType::Visibility:
+      return "visibility";
   }
   return "unknown";
 }

@@ -37,6 +37,7 @@ enum class LumpType : uint32_t {
   Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot
   Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,       // tool version and options; skipped by canonical comparisons
+  Visibility = 18,       // the potentially visible set, compressed rows per leaf (lib/vis)
 };
 
 const char* lumpName(uint32_t type);

@@ -62,6 +62,8 @@ const char* violationKindName(ViolationKind kind) {
       return "trace-mismatch";
     case ViolationKind::SourceCount:
       return "source-count";
+    case ViolationKind::PvsMissing:
+      return "pvs-missing";
   }
   return "unknown";
 }
@@ -121,6 +123,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
              " traces within the tolerance of a boundary\n";
     }
   }
+  if (report.visibilityChecked) line(out, prefix, "  pvs conservative", report.visibility);
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +
          ": float vs exact disagreements " + std::to_string(report.classificationDisagreements) + " (with epsilon), " +
          std::to_string(report.signDisagreements) +

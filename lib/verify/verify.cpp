@@ -16,6 +16,7 @@
 #include "geom/tolerance.h"
 #include "verify/exact.h"
 #include "verify/space_check.h"
+#include "verify/vis_check.h"
 
 namespace gbsp {
 
@@ -221,6 +222,7 @@ class Checker {
     walkVertices();
     checkOverlapWindingArea();
     checkSpace();
+    checkVisibility();
     tally();
   }
 
@@ -899,6 +901,21 @@ class Checker {
     for (Violation& v : out.violations) add(std::move(v));
   }
 
+  // --- visibility: the PVS is conservative (vis_check.cpp) --------------------------------
+  void checkVisibility() {
+    if (!options_.visibility || !report_.spaceChecked) return;
+    verify_vis::Output out;
+    verify_vis::checkVisibility(tree_, *options_.visibility, options_.visibilityPairs, options_.visibilitySeed, out);
+    report_.visibilityChecked = out.ran;
+    report_.visibility.tested = out.pairs.tested;
+    report_.visibilityPairsBlocked = out.pairsBlocked;
+    // Each stored violation counts once; those past the stored ones are counted by kind.
+    for (Violation& v : out.violations) add(std::move(v));
+    const uint64_t unstored = out.pairs.violations - out.violations.size();
+    report_.violationsByKind[static_cast<size_t>(ViolationKind::PvsMissing)] += unstored;
+    report_.totalViolations += unstored;
+  }
+
   void tally() {
     auto sum = [&](std::initializer_list<ViolationKind> kinds) {
       uint64_t total = 0;
@@ -920,6 +937,7 @@ class Checker {
     report_.leaves.violations = sum({K::LeafIndex});
     report_.leafContents.violations = sum({K::LeafContents});
     report_.traces.violations = sum({K::TraceMismatch});
+    report_.visibility.violations = sum({K::PvsMissing});
   }
 
   const Tree& tree_;

@@ -19,6 +19,7 @@
 #include "geom/plane.h"
 #include "model/diagnostics.h"
 #include "model/map.h"
+#include "vis/vis.h"
 
 namespace gbsp {
 
@@ -56,8 +57,10 @@ enum class ViolationKind : uint8_t {
                   // contents
   LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
   TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
+  // Visibility (only with VerifyOptions::visibility).
+  PvsMissing,  // two points joined by an unblocked segment lie in leaves that do not see each other
 };
-inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::TraceMismatch) + 1;
+inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::PvsMissing) + 1;
 
 const char* violationKindName(ViolationKind kind);
 // "front", "back" or "on".
@@ -91,20 +94,23 @@ struct VerifyReport {
   double epsilon = 0.0;
   bool coverageChecked = false;  // true when the original polygons were given (area sums)
 
-  CheckCount structure;            // tables, indices, ranges, shape (one test per record)
-  CheckCount splitter;             // per node: one fragment on the node's own plane
-  CheckCount facing;               // per fragment: same/opposite part matches its orientation
-  CheckCount onPlane;              // per fragment vertex: on its node's plane within epsilon
-  CheckCount sides;                // per (fragment vertex, ancestor): on the correct side within epsilon
-  CheckCount overlap;              // per pair of fragments of one source adjacent in tree order
-  CheckCount winding;              // per fragment: projected area sign
-  CheckCount area;                 // per source polygon (only with the original polygons)
-  CheckCount leaves;               // per leaf: index, slot and contents range (structure of the leaf table)
-  CheckCount leafContents;         // per leaf with a certified interior point: its contents (exact)
-  CheckCount traces;               // per pseudo-random segment: tree trace against brute force
-  bool spaceChecked = false;       // the tree has a leaf table and a sound shape: the space checks ran
-  uint32_t leavesUncertified = 0;  // leaves whose cell yielded no point proven strictly inside (not checked)
-  uint32_t tracesAmbiguous = 0;    // segments passing within the tolerance of a brush boundary (not checked)
+  CheckCount structure;                 // tables, indices, ranges, shape (one test per record)
+  CheckCount splitter;                  // per node: one fragment on the node's own plane
+  CheckCount facing;                    // per fragment: same/opposite part matches its orientation
+  CheckCount onPlane;                   // per fragment vertex: on its node's plane within epsilon
+  CheckCount sides;                     // per (fragment vertex, ancestor): on the correct side within epsilon
+  CheckCount overlap;                   // per pair of fragments of one source adjacent in tree order
+  CheckCount winding;                   // per fragment: projected area sign
+  CheckCount area;                      // per source polygon (only with the original polygons)
+  CheckCount leaves;                    // per leaf: index, slot and contents range (structure of the leaf table)
+  CheckCount leafContents;              // per leaf with a certified interior point: its contents (exact)
+  CheckCount traces;                    // per pseudo-random segment: tree trace against brute force
+  bool spaceChecked = false;            // the tree has a leaf table and a sound shape: the space checks ran
+  uint32_t leavesUncertified = 0;       // leaves whose cell yielded no point proven strictly inside (not checked)
+  uint32_t tracesAmbiguous = 0;         // segments passing within the tolerance of a brush boundary (not checked)
+  CheckCount visibility;                // per unblocked pair of points: each in the other's PVS
+  bool visibilityChecked = false;       // a PVS was given and the check ran
+  uint64_t visibilityPairsBlocked = 0;  // pairs drawn whose segment is blocked (not tested)
 
   // Vertex-plane classifications (onPlane + sides): the float classification with epsilon,
   // as the build computes it, against the exact classification with the same epsilon.
@@ -145,6 +151,11 @@ struct VerifyOptions {
   // The leaf-contents check clips one cell per leaf by every plane on its path: at most this
   // many leaf-plane clips (the sum of the leaves' depths), else it is not run (a work-limit).
   uint64_t maxLeafClips = uint64_t(1) << 28;
+  // The PVS to check (null: none): pairs of pseudo-random points in leaves with a row, drawn
+  // from `visibilitySeed`, whose segment is unblocked, must see each other's leaves.
+  const Visibility* visibility = nullptr;
+  uint32_t visibilityPairs = 100000;
+  uint64_t visibilitySeed = 0x5EED0F5EE;
 };
 
 // Checks `tree` against every invariant; never throws for a bad tree, never prints.

@@ -72,8 +72,12 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
   EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
-  EXPECT_EQ(context.begun, (std::vector<Stage>{Stage::Merge, Stage::Entities, Stage::Prepare, Stage::Build,
-                                               Stage::Leaves, Stage::Portals, Stage::Seal, Stage::Lumps}));
+  // The PVS stage runs for a sealed level only.
+  std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare, Stage::Build,
+                            Stage::Leaves, Stage::Portals,  Stage::Seal};
+  if (output.seal.checked && !output.seal.leak.leaked) stages.push_back(Stage::Vis);
+  stages.push_back(Stage::Lumps);
+  EXPECT_EQ(context.begun, stages) << map;
 }
 
 TEST(compileDriver, givesTheBytesBspcWritesForTheBundledMaps) {

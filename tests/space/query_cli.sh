@@ -42,6 +42,23 @@ grep -q "kind.txt:1: unknown query 'sphere'" "$work/err" && pass "unknown query 
 expect_code 2 "a bad --point" -- "$bspinfo" "$work/hall.gbsp" --point 1,2
 expect_code 5 "a missing query file" -- "$bspinfo" "$work/hall.gbsp" --query "$work/absent.txt"
 
+# pvs and visible on a sealed level (the knights demo, whose entities seal it): the point's
+# leaf is inside and sees itself; a point beyond the level has no row. The hall has no
+# entity, so no PVS: the query says so, exit 2.
+"$bspc" "$source/maps/knights/knights.obj" -q -o "$work/knights.gbsp"
+printf 'pvs 3 1 0.5\nvisible 3 1 0.5 3 1 0.5\npvs 1e6 0 0\n' >"$work/vis.txt"
+expect_code 0 "pvs and visible" -- "$bspinfo" "$work/knights.gbsp" --query "$work/vis.txt"
+leaf=$(sed -n 1p "$work/out" | sed -n 's/^{"query":"pvs","leaf":\([0-9]*\),"inside":true,"mode":"fast","count":[1-9][0-9]*,"leaves":\[.*\]}$/\1/p')
+[[ -n "$leaf" ]] && sed -n 1p "$work/out" | grep -qE "[[,]$leaf[],]" && pass "the knight's leaf sees itself" ||
+  fail "line 1: $(sed -n 1p "$work/out")"
+[[ "$(sed -n 2p "$work/out")" == "{\"query\":\"visible\",\"visible\":true,\"from_leaf\":$leaf,\"to_leaf\":$leaf}" ]] &&
+  pass "visible from its own leaf" || fail "line 2: $(sed -n 2p "$work/out")"
+sed -n 3p "$work/out" | grep -q '"inside":false,"mode":"fast","count":0,"leaves":\[\]}$' && pass "no row outside" ||
+  fail "line 3: $(sed -n 3p "$work/out")"
+expect_code 2 "pvs without a visibility lump" -- "$bspinfo" "$work/hall.gbsp" --query "$work/vis.txt"
+grep -q "vis.txt:1: 'pvs' needs the potentially visible set, and the file has no visibility lump" "$work/err" &&
+  pass "says the lump is missing" || fail "message: $(cat "$work/err")"
+
 # A version 2 file has no leaf contents: refused, not answered as empty.
 expect_code 3 "a version 2 file" -- "$bspinfo" "$source/tests/bad/gbsp/valid_version_2.gbsp" --point 0,0,0
 grep -q "version 2 file has no leaf contents" "$work/err" && pass "says why" || fail "message: $(cat "$work/err")"

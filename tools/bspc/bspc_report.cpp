@@ -40,6 +40,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"leaves", context.seconds(Stage::Leaves)},
                       {"portals", context.seconds(Stage::Portals)},
                       {"seal", context.seconds(Stage::Seal)},
+                      {"vis", context.seconds(Stage::Vis)},
                       {"verify", context.seconds(Stage::Verify)},
                       {"write", times.writeSeconds},
                       {"total", times.totalSeconds}};
@@ -69,6 +70,15 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
     stats["leak"]["entity"] = output.seal.sources[output.seal.leak.source].name;
     stats["leak"]["portals_crossed"] = output.seal.leak.portalsCrossed;
   }
+  const VisStats vis = visibilityStats(output.visibility);
+  stats["vis"] = {{"mode", std::string(visModeName(output.visibility.mode))},
+                  {"leaves_with_vis", vis.leavesWithVis},
+                  {"portals", output.vis.portals},
+                  {"average_visible_leaves", vis.averageVisible},
+                  {"max_visible_leaves", vis.maxVisible},
+                  {"flow_steps", output.vis.flowSteps},
+                  {"portals_over_budget", output.vis.passagesOverBudget},
+                  {"seconds", context.seconds(Stage::Vis)}};
   if (output.verify) {
     const VerifyReport& report = *output.verify;
     stats["verify"] = {{"total_violations", report.totalViolations},

@@ -143,7 +143,7 @@ Vec3 parseEye(const std::string& text) {
   return eye;
 }
 
-ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
+ordered_json statsJson(const std::string& input, const GbspFile& file, const TreeStats& s) {
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = file.tree.epsilon;
@@ -181,6 +181,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
     j["by_contents"] = contents;
   }
   addLeafStatsJson(j, file, s);
+  addVisStatsJson(j, input, file);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back(
@@ -190,7 +191,7 @@ ordered_json statsJson(const GbspFile& file, const TreeStats& s) {
   return j;
 }
 
-void printStatsText(const GbspFile& file, const TreeStats& s) {
+void printStatsText(const std::string& input, const GbspFile& file, const TreeStats& s) {
   fmt::print("brushes              {}\n", s.brushes);
   fmt::print("input polygons       {}\n", s.inputPolygons);
   fmt::print("output fragments     {}\n", s.fragments);
@@ -229,6 +230,7 @@ void printStatsText(const GbspFile& file, const TreeStats& s) {
     }
   }
   printLeafStatsText(file, s);
+  printVisStatsText(input, file);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);
@@ -290,7 +292,10 @@ std::string entitiesText(const Options& options, const GbspFile& file) {
 // needs the original polygons, which a .gbsp file does not hold (docs/verify.md). Returns the
 // report's text (or JSON) for stdout and sets `code`.
 std::string verifyText(const Options& options, const GbspFile& file, int& code) {
-  const VerifyReport report = verifyTree(file.tree);
+  Visibility visibility;
+  VerifyOptions verifyOptions;
+  if (readVisibility(options.input, file, visibility)) verifyOptions.visibility = &visibility;
+  const VerifyReport report = verifyTree(file.tree, verifyOptions);
   if (!report.ok()) {
     // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
     printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, report.totalViolations);
@@ -307,6 +312,7 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
                  {"sides", check(report.sides)},         {"overlap", check(report.overlap)},
                  {"winding", check(report.winding)}};
   if (report.coverageChecked) j["checks"]["area"] = check(report.area);
+  if (report.visibilityChecked) j["checks"]["visibility"] = check(report.visibility);
   j["classifications"] = report.classifications;
   j["float_exact_disagreements"] = report.classificationDisagreements;
   j["sign_disagreements"] = report.signDisagreements;
@@ -385,9 +391,9 @@ int run(const Options& options) {
   if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
   const TreeStats stats = computeStats(file.tree, options.top);
   if (options.json)
-    fmt::print("{}\n", statsJson(file, stats).dump(1));
+    fmt::print("{}\n", statsJson(options.input, file, stats).dump(1));
   else
-    printStatsText(file, stats);
+    printStatsText(options.input, file, stats);
   return kExitSuccess;
 }
 

@@ -67,8 +67,26 @@ ordered_json traceJson(const char* kind, const TraceResult& r) {
                       {"all_solid", r.allSolid}};
 }
 
-// One query line: nullopt-like false with `error` set when it is malformed.
-bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, std::string& error) {
+// The leaves visible from the leaf holding `p` (none for a leaf without a row: solid, sky,
+// or reached by the outside).
+ordered_json pvsJson(const Tree& tree, const Visibility& vis, const Vec3& p) {
+  const uint32_t leaf = pointContents(tree, p).leaf;
+  const bool inside = leaf < vis.leafCount && vis.hasRow[leaf];
+  const std::vector<uint32_t> leaves = inside ? vis.visibleLeaves(leaf) : std::vector<uint32_t>{};
+  return ordered_json{{"query", "pvs"},         {"leaf", leaf},
+                      {"inside", inside},       {"mode", std::string(visModeName(vis.mode))},
+                      {"count", leaves.size()}, {"leaves", leaves}};
+}
+
+ordered_json visibleJson(const Tree& tree, const Visibility& vis, const Vec3& from, const Vec3& to) {
+  const uint32_t a = pointContents(tree, from).leaf, b = pointContents(tree, to).leaf;
+  return ordered_json{{"query", "visible"}, {"visible", vis.visible(a, b)}, {"from_leaf", a}, {"to_leaf", b}};
+}
+
+// One query line: nullopt-like false with `error` set when it is malformed. `vis` is null
+// for a file without a Visibility lump (pvs and visible queries are then an error).
+bool answerLine(const Tree& tree, const Visibility* vis, const std::string& line, ordered_json& out,
+                std::string& error) {
   std::istringstream words(line);
   std::vector<std::string> tokens;
   for (std::string word; words >> word;) tokens.push_back(word);
@@ -80,8 +98,12 @@ bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, st
     expected = 6;
   else if (kind == "box")
     expected = 12;
+  else if (kind == "pvs")
+    expected = 3;
+  else if (kind == "visible")
+    expected = 6;
   else {
-    error = "unknown query '" + printableExcerpt(kind) + "' (expected point, trace or box)";
+    error = "unknown query '" + printableExcerpt(kind) + "' (expected point, trace, box, pvs or visible)";
     return false;
   }
   if (tokens.size() != expected + 1) {
@@ -96,8 +118,18 @@ bool answerLine(const Tree& tree, const std::string& line, ordered_json& out, st
     }
   }
   auto v = [&](size_t i) { return Vec3{numbers[i], numbers[i + 1], numbers[i + 2]}; };
+  if ((kind == "pvs" || kind == "visible") && !vis) {
+    error = "'" + kind +
+            "' needs the potentially visible set, and the file has no visibility lump (bspc stores one for a "
+            "sealed level unless --vis none)";
+    return false;
+  }
   if (kind == "point")
     out = pointJson(tree, v(0));
+  else if (kind == "pvs")
+    out = pvsJson(tree, *vis, v(0));
+  else if (kind == "visible")
+    out = visibleJson(tree, *vis, v(0), v(3));
   else if (kind == "trace")
     out = traceJson("trace", traceLine(tree, v(0), v(3)));
   else {
@@ -158,6 +190,8 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
     }
   }
   std::istream& in = fromStdin ? std::cin : stream;
+  Visibility visibility;
+  const bool hasVisibility = readVisibility(input, file, visibility);
   std::string line, out;
   uint32_t number = 0;
   while (std::getline(in, line)) {
@@ -167,7 +201,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
     if (first == std::string::npos || line[first] == '#') continue;  // blank or a comment
     ordered_json answer;
     std::string error;
-    if (!answerLine(tree, line, answer, error)) {
+    if (!answerLine(tree, hasVisibility ? &visibility : nullptr, line, answer, error)) {
       std::fwrite(out.data(), 1, out.size(), stdout);
       printStderr("bspinfo: error: {}:{}: {}\n", name, number, error);
       return kExitUsage;
@@ -182,6 +216,39 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
   if (in.bad()) throw Error(ErrorKind::Io, Diagnostic{Severity::Error, name, number, "", "cannot read the query file"});
   std::fwrite(out.data(), 1, out.size(), stdout);
   return kExitSuccess;
+}
+
+bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out) {
+  for (const ExtraLump& lump : file.extra) {
+    if (lump.type != uint32_t(LumpType::Visibility)) continue;
+    std::string error;
+    if (!decodeVisibilityLump(lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), out, error)) {
+      throwInputError(input, 0, "", "lump visibility (type 18): " + error);
+    }
+    return true;
+  }
+  return false;
+}
+
+void addVisStatsJson(ordered_json& json, const std::string& input, const GbspFile& file) {
+  Visibility vis;
+  readVisibility(input, file, vis);
+  const VisStats stats = visibilityStats(vis);
+  json["pvs"] = {{"mode", std::string(visModeName(vis.mode))},
+                 {"leaves_with_vis", stats.leavesWithVis},
+                 {"average_visible_leaves", std::round(stats.averageVisible * 1e6) / 1e6},
+                 {"max_visible_leaves", stats.maxVisible}};
+}
+
+void printVisStatsText(const std::string& input, const GbspFile& file) {
+  Visibility vis;
+  if (!readVisibility(input, file, vis)) {
+    fmt::print("pvs                  none\n");
+    return;
+  }
+  const VisStats stats = visibilityStats(vis);
+  fmt::print("pvs                  {}: {} leaves, {:.1f} visible on average, {} at most\n", visModeName(vis.mode),
+             stats.leavesWithVis, stats.averageVisible, stats.maxVisible);
 }
 
 void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats) {

@@ -11,6 +11,7 @@
 
 #include "bsp/stats.h"
 #include "gbsp/gbsp_format.h"
+#include "vis/vis.h"
 
 namespace gbsp::tools {
 
@@ -32,6 +33,15 @@ bool parseTriple(const std::string& text, Vec3& out);
 // message, naming the file and line, on stderr). Throws gbsp::Error (bad input) for a file
 // written before format version 3, whose leaves have no contents.
 int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file);
+
+// The file's Visibility lump, decoded (false when it has none). Throws gbsp::Error (bad
+// input) naming `input` and what is wrong for a damaged lump.
+bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out);
+
+// The statistics' PVS lines: "pvs" in the JSON (mode none without a Visibility lump), a line
+// in text.
+void addVisStatsJson(nlohmann::ordered_json& json, const std::string& input, const GbspFile& file);
+void printVisStatsText(const std::string& input, const GbspFile& file);
 
 // The statistics' leaf lines: "leaves" and "leaves_by_contents" in the JSON, a table in text.
 // Nothing for a file before version 3 (its leaves have no contents).
