@@ -268,7 +268,26 @@ class GltfReader {
     try {
       document_ = Json::parse(jsonText.begin(), jsonText.end());
     } catch (const Json::parse_error& error) {
-      fail("", std::string("invalid JSON at byte ") + std::to_string(error.byte) + ": " + error.what());
+      // FILE:LINE:COLUMN of the offending character (the last one read), both counted from 1,
+      // and nlohmann's words without its tag and its own position.
+      const size_t offset = std::min<size_t>(error.byte > 0 ? error.byte - 1 : 0, jsonText.size());
+      uint32_t line = 1, column = 1;
+      for (size_t i = 0; i < offset; ++i) {
+        if (jsonText[i] == '\n') {
+          ++line;
+          column = 1;
+        } else {
+          ++column;
+        }
+      }
+      std::string what = error.what();
+      if (const size_t tag = what.find("] "); tag != std::string::npos) what = what.substr(tag + 2);
+      if (const size_t colon = what.find(": "); what.rfind("parse error", 0) == 0 && colon != std::string::npos) {
+        what = what.substr(colon + 2);
+      }
+      Diagnostic diagnostic{Severity::Error, file_, line, "", "not valid JSON: " + what};
+      diagnostic.column = column;
+      throw Error(ErrorKind::BadInput, std::move(diagnostic));
     } catch (const Json::exception& error) {
       fail("", std::string("invalid JSON: ") + error.what());
     }

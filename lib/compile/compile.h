@@ -8,9 +8,10 @@
 //   portals    lib/portals   the windings through which neighbouring leaves meet
 //   seal       lib/portals   the flood from outside the bounds: does it reach an entity?
 //   fill       lib/space     outside leaves flagged; fragments nothing visible faces removed
+//   vis        lib/vis       the potentially visible set of a sealed level's inside leaves
 //   models     lib/compile   each brush entity's own tree (models.h), when the map has any
 //   verify     lib/verify    the exact oracle on the tree, when asked for
-//   lumps      lib/gbsp      the file's optional lumps: entities, models, provenance
+//   lumps      lib/gbsp      the file's optional lumps: entities, visibility, models, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -35,6 +36,7 @@
 #include "space/fill.h"
 #include "space/leaves.h"
 #include "verify/verify.h"
+#include "vis/vis.h"
 
 namespace gbsp {
 
@@ -63,8 +65,10 @@ struct CompileOutput {
   BuildReport build;
   LeafContentsReport leaves;
   PortalGraph portals;
-  SealCheck seal;                      // seal.leak.leaked: the level is open to the void (the caller decides)
-  FillReport fill;                     // outside leaves and hidden fragments (CompileOptions::fill)
+  SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
+  Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
+  VisReport vis;
   std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)
   // Whether every verified tree (the world's and each model's) has no violation.
   bool verified() const;

@@ -20,6 +20,8 @@ std::string_view stageName(Stage stage) {
       return "checking for leaks";
     case Stage::Fill:
       return "removing hidden faces";
+    case Stage::Vis:
+      return "computing visibility";
     case Stage::Models:
       return "building submodels";
     case Stage::Verify:

@@ -24,9 +24,10 @@ enum class Stage : uint8_t {
   Portals,   // the windings between neighbouring leaves (lib/portals)
   Seal,      // the outside flood and the leak check (lib/portals)
   Fill,      // outside leaves flagged, hidden fragments removed (lib/space/fill)
+  Vis,       // the potentially visible set of a sealed level (lib/vis)
   Models,    // each brush entity's own tree (compile/models.h), when the map has any
   Verify,    // the exact oracle (lib/verify), when asked for
-  Lumps,     // the optional lumps of the file: entities, provenance
+  Lumps,     // the optional lumps of the file: entities, visibility, models, provenance
 };
 inline constexpr size_t kStageCount = static_cast<size_t>(Stage::Lumps) + 1;  // Lumps is the last
 

@@ -223,6 +223,8 @@ const char* lumpName(uint32_t type) {
       return "entities";
     case LumpType::Provenance:
       return "provenance";
+    case LumpType::Visibility:
+      return "visibility";
     case LumpType::Models:
       return "models";
   }

@@ -38,6 +38,7 @@ enum class LumpType : uint32_t {
   HiddenFragments = 14,  // version 4: fragments nothing visible faces, out of the draw order
   Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
   Provenance = 17,       // tool version and options; skipped by canonical comparisons
+  Visibility = 18,       // the potentially visible set, compressed rows per leaf (lib/vis)
   Models = 19,           // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
 };
 

@@ -64,6 +64,8 @@ const char* violationKindName(ViolationKind kind) {
       return "hidden-visible";
     case ViolationKind::SourceCount:
       return "source-count";
+    case ViolationKind::PvsMissing:
+      return "pvs-missing";
   }
   return "unknown";
 }
@@ -124,6 +126,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     }
   }
   if (report.hidden.tested) line(out, prefix, "  hidden fragments", report.hidden);
+  if (report.visibilityChecked) line(out, prefix, "  pvs conservative", report.visibility);
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +
          ": float vs exact disagreements " + std::to_string(report.classificationDisagreements) + " (with epsilon), " +
          std::to_string(report.signDisagreements) +

@@ -225,7 +225,8 @@ void printModelsText(const GbspFile& file, const entity::EntityLump& lump, const
   }
 }
 
-ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s) {
+ordered_json statsJson(const std::string& input, const GbspFile& file, const entity::EntityLump& lump,
+                       const TreeStats& s) {
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = file.tree.epsilon;
@@ -266,6 +267,7 @@ ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, con
   }
   addLeafStatsJson(j, file, s);
   if (!file.models.empty()) j["models"] = modelsJson(file, lump, s);
+  addVisStatsJson(j, input, file);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back(
@@ -275,7 +277,8 @@ ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, con
   return j;
 }
 
-void printStatsText(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s) {
+void printStatsText(const std::string& input, const GbspFile& file, const entity::EntityLump& lump,
+                    const TreeStats& s) {
   fmt::print("brushes              {}\n", s.brushes);
   fmt::print("input polygons       {}\n", s.inputPolygons);
   fmt::print("output fragments     {}\n", s.fragments);
@@ -319,6 +322,7 @@ void printStatsText(const GbspFile& file, const entity::EntityLump& lump, const 
   }
   printLeafStatsText(file, s);
   if (!file.models.empty()) printModelsText(file, lump, s);
+  printVisStatsText(input, file);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);
@@ -380,7 +384,10 @@ std::string entitiesText(const Options& options, const GbspFile& file) {
 // needs the original polygons, which a .gbsp file does not hold (docs/verify.md). Returns the
 // report's text (or JSON) for stdout and sets `code`.
 std::string verifyText(const Options& options, const GbspFile& file, int& code) {
-  const VerifyReport report = verifyTree(file.tree);
+  Visibility visibility;
+  VerifyOptions verifyOptions;
+  if (readVisibility(options.input, file, visibility)) verifyOptions.visibility = &visibility;
+  const VerifyReport report = verifyTree(file.tree, verifyOptions);
   // Each submodel's tree too (the world's report is the document's; the models' are listed).
   std::vector<VerifyReport> models;
   uint64_t violations = report.totalViolations;
@@ -417,6 +424,7 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
     j["checks"]["traces"] = check(report.traces);
   }
   if (report.hidden.tested) j["checks"]["hidden_fragments"] = check(report.hidden);
+  if (report.visibilityChecked) j["checks"]["visibility"] = check(report.visibility);
   j["classifications"] = report.classifications;
   j["float_exact_disagreements"] = report.classificationDisagreements;
   j["sign_disagreements"] = report.signDisagreements;
@@ -505,9 +513,9 @@ int run(const Options& options) {
   const TreeStats stats = computeStats(file.tree, options.top);
   const entity::EntityLump lump = file.models.empty() ? entity::EntityLump{} : decodeEntities(options, file);
   if (options.json)
-    fmt::print("{}\n", statsJson(file, lump, stats).dump(1));
+    fmt::print("{}\n", statsJson(options.input, file, lump, stats).dump(1));
   else
-    printStatsText(file, lump, stats);
+    printStatsText(options.input, file, lump, stats);
   return kExitSuccess;
 }
 
