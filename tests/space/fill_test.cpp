@@ -25,20 +25,8 @@
 namespace gbsp {
 namespace {
 
-Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi) {
-  const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
-                     {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
-  const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
-  Brush brush;
-  brush.name = name;
-  brush.contents = 1;  // solid
-  for (const auto& f : faces) {
-    Face face;
-    for (int i : f) face.vertices.push_back(Vertex{c[i], {}, {}});
-    brush.faces.push_back(face);
-  }
-  return brush;
-}
+// A solid box (testing::boxBrush).
+Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi) { return testing::boxBrush(name, lo, hi, 1); }
 
 // A room 0..100 inside walls 10 thick, a pillar standing on its floor, and (when `entity`)
 // a player start in the middle.

@@ -14,6 +14,23 @@ namespace gbsp::testing {
 
 inline std::string sourcePath(const std::string& relative) { return std::string(GBSP_SOURCE_DIR) + "/" + relative; }
 
+// A closed axis-aligned box brush from `lo` to `hi`, its faces wound outward, of `contents`
+// (a gbsp::Contents value; 0, empty, gives no solid).
+inline Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi, uint32_t contents = 0) {
+  const Vec3 c[8] = {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, lo.z},
+                     {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}};
+  const int faces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  Brush brush;
+  brush.name = name;
+  brush.contents = contents;
+  for (const auto& f : faces) {
+    Face face;
+    for (int i : f) face.vertices.push_back(Vertex{c[i], {}, {}});
+    brush.faces.push_back(face);
+  }
+  return brush;
+}
+
 // The real Quake levels, when the shared folder is present (empty otherwise).
 inline std::vector<std::string> quakeMaps() {
   std::vector<std::string> maps;

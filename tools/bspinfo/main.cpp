@@ -166,6 +166,18 @@ Vec3 parseEye(const std::string& text) {
   return eye;
 }
 
+// Per contents value some brush has: its brushes, their polygons and their fragments.
+ordered_json contentsJson(const TreeStats& s) {
+  ordered_json contents = ordered_json::array();
+  for (const TreeStats::ContentsCount& c : s.byContents) {
+    contents.push_back({{"contents", std::string(contentsName(c.contents))},
+                        {"brushes", c.brushes},
+                        {"polygons", c.polygons},
+                        {"fragments", c.fragments}});
+  }
+  return contents;
+}
+
 // The classname of model `model`'s entity ("" when the lump does not name it).
 std::string modelClassname(const entity::EntityLump& lump, const Submodel& model) {
   return model.entity < lump.entities.size() ? lump.entities[model.entity].classname : std::string();
@@ -183,14 +195,7 @@ ordered_json modelsJson(const GbspFile& file, const entity::EntityLump& lump, co
     j["fragments"] = s.fragments;
     j["nodes"] = s.nodes;
     j["leaves"] = tree.leaves.size();
-    ordered_json contents = ordered_json::array();
-    for (const TreeStats::ContentsCount& c : s.byContents) {
-      contents.push_back({{"contents", std::string(contentsName(c.contents))},
-                          {"brushes", c.brushes},
-                          {"polygons", c.polygons},
-                          {"fragments", c.fragments}});
-    }
-    j["by_contents"] = contents;
+    j["by_contents"] = contentsJson(s);
     ordered_json leaves = ordered_json::array();
     for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
       leaves.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
@@ -256,14 +261,7 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   }
   j["most_split_brushes"] = brushes;
   if (file.version >= 2) {  // a version 1 file does not record contents
-    ordered_json contents = ordered_json::array();
-    for (const TreeStats::ContentsCount& c : s.byContents) {
-      contents.push_back({{"contents", std::string(contentsName(c.contents))},
-                          {"brushes", c.brushes},
-                          {"polygons", c.polygons},
-                          {"fragments", c.fragments}});
-    }
-    j["by_contents"] = contents;
+    j["by_contents"] = contentsJson(s);
   }
   addLeafStatsJson(j, file, s);
   if (!file.models.empty()) j["models"] = modelsJson(file, lump, s);
