@@ -26,7 +26,7 @@ class Walker {
  public:
   explicit Walker(const Tree& tree) : tree_(tree) {}
 
-  Facing facing(const Fragment& fragment, bool opposite, uint64_t& pieces) {
+  Facing facing(const Fragment& fragment, bool opposite) {
     const Node& node = tree_.nodes[fragment.node];
     const Vec3 normal = opposite ? -tree_.planes[node.plane].normal : tree_.planes[node.plane].normal;
     stack_.clear();
@@ -40,7 +40,6 @@ class Walker {
     while (!stack_.empty()) {
       Item item = std::move(stack_.back());
       stack_.pop_back();
-      ++pieces;
       if (isLeaf(item.child)) {
         const uint32_t leaf = leafIndex(item.child);
         if (leaf >= tree_.leaves.size() || leafSeeThrough(tree_.leaves[leaf])) return Facing::Visible;
@@ -102,13 +101,12 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
   std::vector<Facing> facing(tree.fragments.size(), Facing::Visible);
-  std::vector<uint64_t> pieces(tree.fragments.size(), 0);
   const Tree& view = tree;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, view.fragments.size(), 256),
                     [&](const tbb::blocked_range<size_t>& r) {
                       Walker walker(view);
                       for (size_t f = r.begin(); f != r.end(); ++f)
-                        facing[f] = walker.facing(view.fragments[f], opposite[f], pieces[f]);
+                        facing[f] = walker.facing(view.fragments[f], opposite[f]);
                     });
 
   std::vector<Fragment> kept;
@@ -121,7 +119,6 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside) {
     node.sameCount = node.oppositeCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
       const uint32_t f = first + k;
-      report.piecesWalked += pieces[f];
       if (facing[f] == Facing::Visible) {
         kept.push_back(tree.fragments[f]);
         ++(k < same ? node.sameCount : node.oppositeCount);

@@ -28,7 +28,6 @@ struct FillReport {
   uint32_t hiddenFacingOutside = 0;  // removed: facing outside leaves (and perhaps opaque ones)
   uint32_t hiddenFacingOpaque = 0;   // removed: facing opaque leaves only
   uint32_t fragmentsAfter = 0;
-  uint64_t piecesWalked = 0;  // work: fragment pieces pushed through subtrees
 };
 
 // `outside[leaf]` (empty, or one per leaf): the leaves to flag outside. Fragments already
