@@ -41,4 +41,10 @@ grep -q '^open.obj:5: warning: brush "a": brush is not closed' err && pass "FILE
   fail "warning form: $(head -1 err)"
 printf 'o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' | "$bspc" - --format obj -o open2.gbsp 2>err || true
 grep -q '^<stdin>:5: warning:' err && pass "standard input is <stdin> in messages" || fail "stdin name: $(head -1 err)"
+
+# bspinfo --pointfile reads a file no output of the run may replace.
+printf '1 2 3\n4 5 6\n' >leak.pts
+expect_code 2 "--svg onto the --pointfile" -- "$bspinfo" file.gbsp --svg leak.pts --pointfile leak.pts
+grep -q "point file (--pointfile)" "$work/err" || fail "the message names the point file: $(head -1 "$work/err")"
+[[ "$(cat leak.pts)" == $'1 2 3\n4 5 6' ]] && pass "the point file is untouched" || fail "the point file was changed"
 finish

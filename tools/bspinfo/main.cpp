@@ -682,7 +682,9 @@ int main(int argc, char** argv) {
     if (options.depfile) {
       outputs.push_back({"depfile (-MD/-MF)", depfilePath(options.outputs().front(), options.depfileOut)});
     }
-    if (const auto collision = findPathCollision({{"input", options.input}}, outputs)) {
+    std::vector<RolePath> inputs{{"input", options.input}};
+    if (!options.pointfile.empty()) inputs.push_back({"point file (--pointfile)", options.pointfile});
+    if (const auto collision = findPathCollision(inputs, outputs)) {
       printStderr("bspinfo: error: {}\nRun with --help for more information.\n", *collision);
       return kExitUsage;
     }
