@@ -42,7 +42,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 
 add_subdirectory(lib)
-add_subdirectory(formats)
 add_subdirectory(tools)
 # Install rules, the CMake package and the pkg-config file (cmake/GbspInstall.cmake).
 include(cmake/GbspInstall.cmake)

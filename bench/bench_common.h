@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "bsp/build.h"
-#include "bsp/prepare.h"
-#include "geom/vec.h"
+#include "gbsp/bsp/build.h"
+#include "gbsp/bsp/prepare.h"
+#include "gbsp/geom/vec.h"
 #include "mapgen/level_generator.h"
 
 namespace gbsp::bench {

@@ -12,9 +12,9 @@
 #include <utility>
 
 #include "bench_common.h"
-#include "bsp/traverse.h"
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/io/file_io.h"
 
 int main(int argc, char** argv) {
   using namespace gbsp;

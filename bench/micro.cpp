@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_common.h"
-#include "bsp/traverse.h"
+#include "gbsp/bsp/traverse.h"
 
 namespace gbsp::bench {
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "compile/compile.h"
-#include "map_input.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/query/query.h"
+#include "gbsp/space/leaves.h"
 #include "mapgen/level_generator.h"
-#include "query/query.h"
-#include "space/leaves.h"
 
 namespace {
 
@@ -98,7 +98,7 @@ void boxTrace(benchmark::State& state) {
 }
 BENCHMARK(boxTrace);
 
-// The compile stage that gives the leaves their contents (lib/space/leaves.h), whole level.
+// The compile stage that gives the leaves their contents (lib/gbsp/space/leaves.h), whole level.
 void leafContents(benchmark::State& state) {
   Tree tree = level().tree;
   for (auto _ : state) benchmark::DoNotOptimize(assignLeafContents(tree));

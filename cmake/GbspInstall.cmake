@@ -1,16 +1,16 @@
 # Install rules and the CMake package (find_package(gbsp)) and pkg-config file.
 #
 #   bin/bspc, bin/bspinfo                   the tools
-#   lib/libgbsp_*.a                         every library target under lib/ and formats/
-#   include/gbsp/...                        the headers, keeping the lib/ and formats/
-#                                           layout: #include "bsp/tree.h", "gbsp/gbsp_format.h"
+#   lib/libgbsp_*.a                         every library target under lib/
+#   include/gbsp/...                        the headers, keeping the lib/gbsp/ layout:
+#                                           #include <gbsp/bsp/tree.h>, <gbsp/format/gbsp_format.h>
 #   lib/cmake/gbsp/gbsp{Config,ConfigVersion,Targets}.cmake
 #                                           imported targets gbsp::core, gbsp::formats, ...
 #                                           and gbsp::gbsp (all of them)
 #   lib/pkgconfig/gbsp.pc                   for non-CMake builds
 #   share/man/man1/bspc.1, bspinfo.1
 #
-# The library parts are collected from the lib/ and formats/ folders, so a new part with its
+# The library parts are collected from the lib/ folder, so a new part with its
 # own CMakeLists.txt is installed and exported without touching this file.
 include(CMakePackageConfigHelpers)
 
@@ -31,9 +31,7 @@ function(gbsp_collect_libraries dir out)
   set(${out} ${found} PARENT_SCOPE)
 endfunction()
 
-gbsp_collect_libraries(${PROJECT_SOURCE_DIR}/lib GBSP_LIB_TARGETS)
-gbsp_collect_libraries(${PROJECT_SOURCE_DIR}/formats GBSP_FORMAT_TARGETS)
-set(GBSP_EXPORTED_LIBRARIES ${GBSP_FORMAT_TARGETS} ${GBSP_LIB_TARGETS})
+gbsp_collect_libraries(${PROJECT_SOURCE_DIR}/lib GBSP_EXPORTED_LIBRARIES)
 
 # Each exported target is also known by its short name in the gbsp:: namespace
 # (gbsp_core → gbsp::core). Include directories given as plain source paths (without a
@@ -47,7 +45,7 @@ foreach(target ${GBSP_EXPORTED_LIBRARIES})
     set(changed FALSE)
     foreach(entry ${includes})
       if(NOT entry MATCHES "^\\$<" AND (entry MATCHES "^${PROJECT_SOURCE_DIR}" OR entry MATCHES "^${PROJECT_BINARY_DIR}"))
-        list(APPEND fixed "$<BUILD_INTERFACE:${entry}>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gbsp>")
+        list(APPEND fixed "$<BUILD_INTERFACE:${entry}>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
         set(changed TRUE)
       else()
         list(APPEND fixed "${entry}")
@@ -64,11 +62,11 @@ install(TARGETS ${GBSP_EXPORTED_LIBRARIES} EXPORT gbspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gbsp)
-foreach(tree lib formats)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${tree}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gbsp
-          FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
-endforeach()
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Every header under one prefix: a consumer's include path gets include/, never generic
+# roots such as geom/ or io/.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/gbsp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 
 set(GBSP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/gbsp)
 install(EXPORT gbspTargets NAMESPACE gbsp:: DESTINATION ${GBSP_CMAKE_DIR})

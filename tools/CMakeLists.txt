@@ -4,7 +4,7 @@ target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats gbsp_entity fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(bspc bspc/main.cpp bspc/bspc_options.cpp bspc/bspc_report.cpp)
-# gbsp_compile: the compile driver (lib/compile), which brings every stage's library.
+# gbsp_compile: the compile driver (lib/gbsp/compile), which brings every stage's library.
 target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_compile)
 
 add_executable(bspinfo bspinfo/main.cpp bspinfo/query_cli.cpp)

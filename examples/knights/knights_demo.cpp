@@ -11,8 +11,8 @@
 #include <memory>
 
 #include "common/tool_common.h"
-#include "entity/plugin.h"
-#include "entity/runtime.h"
+#include "gbsp/entity/plugin.h"
+#include "gbsp/entity/runtime.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <string>
 
-#include "entity/gbsp_plugin_abi.h"
+#include "gbsp/entity/gbsp_plugin_abi.h"
 
 namespace {
 

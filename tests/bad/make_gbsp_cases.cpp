@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "compile/compile.h"
-#include "gbsp/crc32.h"
-#include "gbsp/gbsp_format.h"
-#include "obj/obj_reader.h"
-#include "quake/quake_map_reader.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/crc32.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/formats/quake/quake_map_reader.h"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "gltf/tinygltf_config.h"
+#include "gbsp/formats/gltf/tinygltf_config.h"
 
 namespace {
 

@@ -1,8 +1,8 @@
 // Transition conditions: parse, canonical text, errors with columns, evaluation, code checks.
 #include <gtest/gtest.h>
 
-#include "entity/condition.h"
-#include "entity/entity_model.h"
+#include "gbsp/entity/condition.h"
+#include "gbsp/entity/entity_model.h"
 
 using namespace gbsp::entity;
 

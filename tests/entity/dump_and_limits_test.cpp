@@ -8,9 +8,9 @@
 
 #include <regex>
 
-#include "entity/canonical.h"
-#include "entity/condition.h"
-#include "entity/manifest.h"
+#include "gbsp/entity/canonical.h"
+#include "gbsp/entity/condition.h"
+#include "gbsp/entity/manifest.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

@@ -1,4 +1,4 @@
-// libFuzzer target: the two untrusted readers of lib/entity on arbitrary bytes.
+// libFuzzer target: the two untrusted readers of lib/gbsp/entity on arbitrary bytes.
 //  1. As an entity lump: decodeEntityLump must return a status (never throw, never read out
 //     of bounds); a lump it accepts must print (canonical manifest, DOT) and encode to bytes
 //     that decode to the same lump.
@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "entity/canonical.h"
-#include "entity/entity_lump.h"
-#include "entity/manifest.h"
+#include "gbsp/entity/canonical.h"
+#include "gbsp/entity/entity_lump.h"
+#include "gbsp/entity/manifest.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace gbsp::entity;

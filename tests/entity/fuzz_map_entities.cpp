@@ -10,8 +10,8 @@
 #include <span>
 #include <string>
 
-#include "entity/manifest.h"
-#include "gltf/gltf_reader.h"
+#include "gbsp/entity/manifest.h"
+#include "gbsp/formats/gltf/gltf_reader.h"
 
 namespace {
 

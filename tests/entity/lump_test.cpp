@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "entity/canonical.h"
-#include "entity/entity_lump.h"
-#include "entity/manifest.h"
+#include "gbsp/entity/canonical.h"
+#include "gbsp/entity/entity_lump.h"
+#include "gbsp/entity/manifest.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

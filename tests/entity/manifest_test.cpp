@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "entity/manifest.h"
+#include "gbsp/entity/manifest.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

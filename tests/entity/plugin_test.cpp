@@ -1,8 +1,8 @@
 // Plugin libraries: the sample plugin's descriptors, the plugin manager, and bad libraries.
 #include <gtest/gtest.h>
 
-#include "entity/plugin.h"
-#include "model/diagnostics.h"
+#include "gbsp/entity/plugin.h"
+#include "gbsp/model/diagnostics.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

@@ -2,9 +2,9 @@
 // handled by the current state first and then the global state.
 #include <gtest/gtest.h>
 
-#include "entity/manifest.h"
-#include "entity/runtime.h"
-#include "gbsp/gbsp_format.h"
+#include "gbsp/entity/manifest.h"
+#include "gbsp/entity/runtime.h"
+#include "gbsp/format/gbsp_format.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

@@ -7,9 +7,9 @@
 #include <span>
 #include <vector>
 
-#include "bsp/stats.h"
-#include "bsp/traverse.h"
-#include "gbsp/gbsp_format.h"
+#include "gbsp/bsp/stats.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/format/gbsp_format.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gbsp::GbspFile file;

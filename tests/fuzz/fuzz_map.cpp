@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "bsp/prepare.h"
-#include "quake/quake_map_reader.h"
+#include "gbsp/bsp/prepare.h"
+#include "gbsp/formats/quake/quake_map_reader.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <span>
 
-#include "gltf/gltf_reader.h"
-#include "mesh/merge_coplanar.h"
+#include "gbsp/formats/gltf/gltf_reader.h"
+#include "gbsp/mesh/merge_coplanar.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gbsp::Diagnostics diagnostics;

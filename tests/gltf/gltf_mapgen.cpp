@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "io/file_io.h"
-#include "obj/obj_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/io/file_io.h"
 
 namespace {
 

@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "bsp/traverse.h"
-#include "compile/compile.h"
-#include "gltf/gltf_reader.h"
-#include "mesh/merge_coplanar.h"
-#include "obj/obj_reader.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/gltf/gltf_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/mesh/merge_coplanar.h"
 
 namespace gbsp {
 namespace {

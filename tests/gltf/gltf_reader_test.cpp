@@ -10,9 +10,9 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "geom/polygon.h"
-#include "gltf/gltf_reader.h"
-#include "gltf/gltf_security.h"
+#include "gbsp/formats/gltf/gltf_reader.h"
+#include "gbsp/formats/gltf/gltf_security.h"
+#include "gbsp/geom/polygon.h"
 
 namespace gbsp {
 namespace {

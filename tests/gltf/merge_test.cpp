@@ -1,4 +1,4 @@
-// Coplanar triangle merging (lib/mesh/merge_coplanar.h): the merged polygons are convex,
+// Coplanar triangle merging (lib/gbsp/mesh/merge_coplanar.h): the merged polygons are convex,
 // planar, and cover exactly the area of their triangles; real Quake levels, triangulated,
 // merge back to the polygon count of their polygon OBJ.
 #include <gtest/gtest.h>
@@ -9,10 +9,10 @@
 #include <map>
 #include <set>
 
-#include "geom/polygon.h"
-#include "geom/tolerance.h"
-#include "mesh/merge_coplanar.h"
-#include "obj/obj_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/geom/polygon.h"
+#include "gbsp/geom/tolerance.h"
+#include "gbsp/mesh/merge_coplanar.h"
 
 namespace gbsp {
 namespace {

@@ -1,4 +1,4 @@
-# Submodels (lib/compile/models.h): brush entities as models of their own, the models lump,
+# Submodels (lib/gbsp/compile/models.h): brush entities as models of their own, the models lump,
 # the shared levels' models verified; bspinfo's per-model statistics, --verify and queries.
 add_executable(gbsp_models_tests models_test.cpp)
 target_link_libraries(gbsp_models_tests PRIVATE gbsp_compile gbsp_formats GTest::gtest GTest::gtest_main)

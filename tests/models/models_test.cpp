@@ -1,4 +1,4 @@
-// Submodels (lib/compile/models.h, docs/quake-map.md): brush entities become models of their
+// Submodels (lib/gbsp/compile/models.h, docs/quake-map.md): brush entities become models of their
 // own with "model" "*N", built around their origin brush; the models lump round-trips and a
 // damaged one is refused with a message; the shared levels compile every model cleanly.
 #include <gtest/gtest.h>
@@ -9,11 +9,11 @@
 #include <set>
 #include <sstream>
 
-#include "compile/compile.h"
-#include "map_input.h"
-#include "model/contents.h"
-#include "quake/quake_map_reader.h"
-#include "query/query.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
 
 namespace gbsp {
 namespace {

@@ -11,11 +11,11 @@
 #include <random>
 #include <set>
 
-#include "bsp/build.h"
-#include "bsp/traverse.h"
-#include "compile/compile.h"
-#include "gbsp/gbsp_format.h"
-#include "map_input.h"
+#include "gbsp/bsp/build.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/formats/map_input.h"
 #include "mapgen/level_generator.h"
 #include "reference_score.h"
 

@@ -5,7 +5,7 @@
 
 #include <span>
 
-#include "bsp/chooser.h"
+#include "gbsp/bsp/chooser.h"
 
 namespace gbsp::testing {
 

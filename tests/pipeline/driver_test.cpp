@@ -1,4 +1,4 @@
-// The compile driver (lib/compile/compile.h) and the tool context: the tests compile through
+// The compile driver (lib/gbsp/compile/compile.h) and the tool context: the tests compile through
 // the same driver bspc runs, and get the same bytes; the context hears each stage, the
 // build's progress and each warning while its stage runs.
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "common/pipeline.h"
-#include "compile/compile.h"
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
-#include "map_input.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/io/file_io.h"
 
 namespace gbsp {
 namespace {

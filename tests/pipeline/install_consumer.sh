@@ -8,13 +8,15 @@ build=$5 generator=$6 cxx=$7
 prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; finish; }
-for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/gbsp/gbsp_format.h \
+for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/format/gbsp_format.h include/gbsp/formats/map_input.h \
          include/gbsp/geom/vec.h include/gbsp/model/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
          lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspTargets.cmake lib/pkgconfig/gbsp.pc \
          lib/libgbsp_core.a lib/libgbsp_formats.a share/man/man1/bspc.1 share/man/man1/bspinfo.1 share/doc/gbsp/gbsp-format.md share/doc/gbsp/cli.md; do
   [[ -e "$prefix/$f" ]] || fail "not installed: $f"
 done
 find "$prefix/include" -name '*.cpp' | grep -q . && fail "sources installed among the headers"
+# One prefix: a consumer's include path gets include/, whose only entry is gbsp/.
+[[ $(ls "$prefix/include") == gbsp ]] || fail "headers installed outside include/gbsp/: $(ls "$prefix/include" | tr '\n' ' ')"
 # The installed package must not point back into the source or build tree.
 grep -rlF -e "$source/" -e "$build" "$prefix/lib/cmake" "$prefix/lib/pkgconfig" && fail "the installed package refers to the build or source tree"
 "$prefix/bin/bspc" --version | grep -q '^bspc (gbsp)' || fail "installed bspc runs"

@@ -3,8 +3,8 @@
 
 - no cycle between folders: a folder never includes (directly or through others) a folder
   that includes it;
-- lib/ never includes formats/ or tools/ (the library stands alone; readers and tools are
-  built on it), formats/ never includes tools/;
+- the library (lib/gbsp/X) never includes a reader (lib/gbsp/formats/) or a tool (tools/):
+  the library stands alone, readers and tools are built on it; a reader never includes a tool;
 - the library never prints, exits, or touches process-wide state: no stdout/stderr writes,
   no exit/abort, no signal handlers, no TBB global_control objects.
 
@@ -23,25 +23,31 @@ def fail(message):
     print(f"layering: FAIL: {message}")
 
 
+# A folder is a library part (lib/gbsp/X: "lib/X"), a reader (lib/gbsp/formats/X:
+# "formats/X", or "formats" for its top-level files such as map_input.h) or a tool
+# (tools/X). The readers are part of the installed library but sit above it.
 def folder_of(path):
     parts = path.split("/")
+    if parts[:3] == ["lib", "gbsp", "formats"]:
+        return "formats/" + parts[3] if len(parts) > 4 else "formats"
+    if parts[:2] == ["lib", "gbsp"] and len(parts) > 3:
+        return "lib/" + parts[2]
     return "/".join(parts[:2]) if len(parts) > 2 else parts[0]
 
 
-# Where an include "x/..." resolves: lib/x, formats/x or tools/x (first match), or formats
-# itself for its top-level headers (map_input.h).
+# Where an include resolves: every library header is "gbsp/..." (lib/gbsp/...); anything
+# else with a folder is a tool's (tools/x).
 def resolve(include):
-    first = include.split("/")[0]
-    for root in ("lib", "formats", "tools"):
-        if "/" in include and os.path.isdir(os.path.join(source, root, first)):
-            return f"{root}/{first}"
-    if os.path.isfile(os.path.join(source, "formats", include)):
-        return "formats"
+    parts = include.split("/")
+    if parts[0] == "gbsp" and os.path.isfile(os.path.join(source, "lib", include)):
+        return folder_of("lib/" + include)
+    if len(parts) > 1 and os.path.isdir(os.path.join(source, "tools", parts[0])):
+        return "tools/" + parts[0]
     return None
 
 
 edges = {}
-for root in ("lib", "formats", "tools"):
+for root in ("lib", "tools"):
     for directory, _, files in os.walk(os.path.join(source, root)):
         for name in files:
             if not name.endswith((".h", ".cpp")):
@@ -57,7 +63,7 @@ for root in ("lib", "formats", "tools"):
                         fail(f"{path} includes {include} ({there}): the library includes no reader or tool")
                     if here.startswith("formats") and there.startswith("tools"):
                         fail(f"{path} includes {include} ({there}): a reader includes no tool")
-            if root == "lib":
+            if here.startswith("lib/"):
                 code = re.sub(r"//.*", "", text)
                 for pattern, what in ((r"std::cout|std::cerr|\bprintf\s*\(|\bfprintf\s*\(|\bputs\s*\(", "prints"),
                                       (r"\bstd::exit\b|[^_\w]exit\s*\(|\babort\s*\(", "exits"),

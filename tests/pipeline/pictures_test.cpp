@@ -1,4 +1,4 @@
-// The pictures (lib/viz), the canonical bytes, SHA-256 and the depfile format
+// The pictures (lib/gbsp/viz), the canonical bytes, SHA-256 and the depfile format
 // (tools/common/pipeline.h), checked for what they mean on compiled sample maps.
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <set>
 
 #include "common/pipeline.h"
-#include "compile/compile.h"
-#include "gbsp/gbsp_format.h"
-#include "map_input.h"
-#include "viz/viz.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/viz/viz.h"
 
 namespace gbsp {
 namespace {

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/contents.h"
-#include "portals/portals.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/portals/portals.h"
 #include "unit/test_maps.h"
 
 namespace gbsp {
@@ -259,7 +259,7 @@ TEST(findLeak, theSharedLevelsAreSealed) {
     ASSERT_FALSE(sources.empty()) << path;
     const LeakReport report = leakOf(map, sources);
     EXPECT_FALSE(report.leaked) << path << ": the void reaches " << sources[report.source].name;
-    // The same with the library's leaf contents (lib/space), which must agree with the
+    // The same with the library's leaf contents (lib/gbsp/space), which must agree with the
     // brute force on every leaf that has volume.
     const Tree tree = compile(map);
     const PortalGraph graph = buildPortals(tree);

@@ -9,10 +9,10 @@
 #include <map>
 #include <sstream>
 
-#include "model/contents.h"
-#include "obj/obj_reader.h"
-#include "quake/map_tokenizer.h"
-#include "quake/quake_map_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/formats/quake/map_tokenizer.h"
+#include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/model/contents.h"
 
 namespace gbsp {
 namespace {

@@ -1,7 +1,7 @@
 // The OBJ reader's diagnostics: errors carry the file and the line, and say what was found.
 #include <gtest/gtest.h>
 
-#include "obj/obj_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
 
 namespace gbsp {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "bsp/convex_partition.h"
+#include "gbsp/bsp/convex_partition.h"
 
 namespace gbsp {
 namespace {

@@ -2,8 +2,8 @@
 // warning), what is rejected (with a located error), and the brush closedness check.
 #include <gtest/gtest.h>
 
-#include "bsp/prepare.h"
-#include "obj/obj_reader.h"
+#include "gbsp/bsp/prepare.h"
+#include "gbsp/formats/obj/obj_reader.h"
 
 namespace gbsp {
 namespace {

@@ -1,4 +1,4 @@
-// The outside fill and hidden-fragment removal (lib/space/fill): what is removed faces only
+// The outside fill and hidden-fragment removal (lib/gbsp/space/fill): what is removed faces only
 // opaque or outside leaves (brute force on a room; a depth-buffer rendering from every entity
 // of the shared levels shows no removed fragment), what is kept, the file round trip, and the
 // oracle's hidden check catching a planted fault.
@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
-#include "bsp/traverse.h"
-#include "compile/compile.h"
-#include "gbsp/gbsp_format.h"
-#include "map_input.h"
-#include "query/query.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/query/query.h"
+#include "gbsp/space/fill.h"
+#include "gbsp/verify/hidden_check.h"
+#include "gbsp/verify/verify.h"
 #include "raster.h"
-#include "space/fill.h"
 #include "test_maps.h"
-#include "verify/hidden_check.h"
-#include "verify/verify.h"
 
 namespace gbsp {
 namespace {

@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "compile/compile.h"
-#include "gbsp/gbsp_format.h"
-#include "model/contents.h"
-#include "query/query.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
+#include "gbsp/space/leaves.h"
+#include "gbsp/verify/verify.h"
 #include "scenes.h"
-#include "space/leaves.h"
 #include "test_maps.h"
-#include "verify/verify.h"
 
 namespace gbsp {
 namespace {

@@ -5,7 +5,7 @@
 #include <map>
 #include <random>
 
-#include "bsp/traverse.h"
+#include "gbsp/bsp/traverse.h"
 #include "raster.h"
 #include "test_maps.h"
 

@@ -1,4 +1,4 @@
-// The .gbsp encoder and the validating decoder (lib/gbsp).
+// The .gbsp encoder and the validating decoder (lib/gbsp/format).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -8,9 +8,9 @@
 #include <fstream>
 #include <random>
 
-#include "gbsp/crc32.h"
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
+#include "gbsp/format/crc32.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/io/file_io.h"
 #include "test_maps.h"
 
 namespace gbsp {

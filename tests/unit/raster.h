@@ -7,8 +7,8 @@
 #include <span>
 #include <vector>
 
-#include "bsp/tree.h"
-#include "geom/vec.h"
+#include "gbsp/bsp/tree.h"
+#include "gbsp/geom/vec.h"
 
 namespace gbsp::testing {
 

@@ -1,10 +1,10 @@
-// Polygon classification and splitting (lib/geom/polygon.cpp).
+// Polygon classification and splitting (lib/gbsp/geom/polygon.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "geom/polygon.h"
+#include "gbsp/geom/polygon.h"
 
 namespace gbsp {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "compile/compile.h"
-#include "map_input.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/map_input.h"
 
 namespace gbsp::testing {
 

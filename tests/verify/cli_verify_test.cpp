@@ -9,8 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/io/file_io.h"
 #include "verify_helpers.h"
 
 namespace gbsp {

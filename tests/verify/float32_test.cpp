@@ -10,8 +10,8 @@
 #include <functional>
 
 #include "float32_scenes.h"
+#include "gbsp/mesh/merge_coplanar.h"
 #include "mapgen/level_generator.h"
-#include "mesh/merge_coplanar.h"
 #include "verify_helpers.h"
 
 namespace gbsp {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "geom/polygon.h"
-#include "model/map.h"
+#include "gbsp/geom/polygon.h"
+#include "gbsp/model/map.h"
 
 namespace gbsp::scenes {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "compile/compile.h"
-#include "map_input.h"
-#include "verify/verify.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/verify/verify.h"
 
 namespace gbsp::verifytest {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "verify/exact.h"
+#include "gbsp/verify/exact.h"
 #include "verify_helpers.h"
 
 namespace gbsp {

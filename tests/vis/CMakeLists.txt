@@ -1,4 +1,4 @@
-# The potentially visible set (lib/vis): rows, modes, an L-shaped corridor, the Visibility
+# The potentially visible set (lib/gbsp/vis): rows, modes, an L-shaped corridor, the Visibility
 # lump, and the oracle's conservative check on the bundled and shared levels.
 add_executable(gbsp_vis_tests vis_test.cpp)
 target_link_libraries(gbsp_vis_tests PRIVATE gbsp_vis gbsp_verify gbsp_compile gbsp_formats GTest::gtest GTest::gtest_main)

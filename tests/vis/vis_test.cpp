@@ -1,4 +1,4 @@
-// The potentially visible set (lib/vis): every row holds its own leaf and the rows are
+// The potentially visible set (lib/gbsp/vis): every row holds its own leaf and the rows are
 // symmetric, full mode is never looser than fast mode, a corridor with two turns hides its far
 // end, the result is the same for any thread count, the Visibility lump round-trips and a
 // damaged one is rejected, and the oracle's conservative check passes on the bundled and the
@@ -10,11 +10,11 @@
 #include <fstream>
 #include <random>
 
-#include "model/contents.h"
-#include "query/query.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
+#include "gbsp/verify/verify.h"
+#include "gbsp/vis/vis.h"
 #include "unit/test_maps.h"
-#include "verify/verify.h"
-#include "vis/vis.h"
 
 namespace gbsp {
 namespace {

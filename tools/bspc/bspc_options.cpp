@@ -13,9 +13,9 @@
 #include "common/pipeline.h"
 #include "common/plugin_probe.h"
 #include "common/tool_common.h"
-#include "entity/manifest.h"
-#include "io/file_io.h"
-#include "map_input.h"
+#include "gbsp/entity/manifest.h"
+#include "gbsp/formats/map_input.h"
+#include "gbsp/io/file_io.h"
 
 namespace gbsp::tools {
 

@@ -1,5 +1,5 @@
 // bspc's command line: the tool's own options, and the compiler's from the library's table
-// (lib/compile/options.h), so that help, -v, provenance and the driver cannot disagree.
+// (lib/gbsp/compile/options.h), so that help, -v, provenance and the driver cannot disagree.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "common/outputs.h"
-#include "compile/compile.h"
-#include "compile/options.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/compile/options.h"
 
 namespace gbsp::tools {
 

@@ -6,7 +6,7 @@
 
 #include <tbb/info.h>
 
-#include "bsp/stats.h"
+#include "gbsp/bsp/stats.h"
 
 namespace gbsp::tools {
 

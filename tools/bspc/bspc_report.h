@@ -5,7 +5,7 @@
 #include <string>
 
 #include "bspc/bspc_options.h"
-#include "compile/compile.h"
+#include "gbsp/compile/compile.h"
 
 namespace gbsp::tools {
 

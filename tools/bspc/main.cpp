@@ -1,5 +1,5 @@
 // bspc: compiles a map (OBJ, glTF/GLB, Quake .map) into an autopartitioned BSP and writes a
-// .gbsp file. Thin: parse options, read, compile (lib/compile/compile.h), write, report.
+// .gbsp file. Thin: parse options, read, compile (lib/gbsp/compile/compile.h), write, report.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -13,8 +13,8 @@
 #include "common/outputs.h"
 #include "common/plugin_probe.h"
 #include "common/tool_context.h"
-#include "compile/compile.h"
-#include "map_input.h"
+#include "gbsp/compile/compile.h"
+#include "gbsp/formats/map_input.h"
 
 namespace {
 

@@ -12,20 +12,20 @@
 #include <sstream>
 #include <system_error>
 
-#include "bsp/stats.h"
-#include "bsp/traverse.h"
 #include "bspinfo/query_cli.h"
 #include "common/outputs.h"
 #include "common/pipeline.h"
 #include "common/process.h"
 #include "common/tool_common.h"
-#include "entity/canonical.h"
-#include "entity/entity_lump.h"
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
-#include "model/contents.h"
-#include "verify/verify.h"
-#include "viz/viz.h"
+#include "gbsp/bsp/stats.h"
+#include "gbsp/bsp/traverse.h"
+#include "gbsp/entity/canonical.h"
+#include "gbsp/entity/entity_lump.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/io/file_io.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/verify/verify.h"
+#include "gbsp/viz/viz.h"
 
 namespace {
 

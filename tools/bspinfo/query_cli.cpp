@@ -12,9 +12,9 @@
 
 #include "common/process.h"
 #include "common/tool_common.h"
-#include "model/contents.h"
-#include "model/diagnostics.h"
-#include "query/query.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/model/diagnostics.h"
+#include "gbsp/query/query.h"
 
 namespace gbsp::tools {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "bsp/stats.h"
-#include "gbsp/gbsp_format.h"
-#include "vis/vis.h"
+#include "gbsp/bsp/stats.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/vis/vis.h"
 
 namespace gbsp::tools {
 

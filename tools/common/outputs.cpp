@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "model/diagnostics.h"
+#include "gbsp/model/diagnostics.h"
 
 namespace gbsp::tools {
 

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "bsp/tree.h"
 #include "common/process.h"
-#include "gbsp/gbsp_format.h"
-#include "io/file_io.h"
+#include "gbsp/bsp/tree.h"
+#include "gbsp/format/gbsp_format.h"
+#include "gbsp/io/file_io.h"
 
 namespace gbsp::tools {
 

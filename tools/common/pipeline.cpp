@@ -11,7 +11,7 @@
 #include <set>
 
 #include "common/process.h"
-#include "io/file_io.h"
+#include "gbsp/io/file_io.h"
 
 namespace gbsp::tools {
 

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "gbsp/gbsp_format.h"
+#include "gbsp/format/gbsp_format.h"
 
 namespace gbsp::tools {
 

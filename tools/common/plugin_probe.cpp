@@ -13,7 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "model/diagnostics.h"
+#include "gbsp/model/diagnostics.h"
 
 namespace gbsp::tools {
 

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "entity/plugin.h"
+#include "gbsp/entity/plugin.h"
 
 namespace gbsp::tools {
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <mutex>
 
-#include "model/diagnostics.h"
+#include "gbsp/model/diagnostics.h"
 
 namespace gbsp::tools {
 

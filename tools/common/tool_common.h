@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "model/diagnostics.h"
+#include "gbsp/model/diagnostics.h"
 
 namespace gbsp::tools {
 

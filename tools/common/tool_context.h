@@ -1,4 +1,4 @@
-// The compile context of a tool (lib/compile/context.h): warnings printed as they arrive
+// The compile context of a tool (lib/gbsp/compile/context.h): warnings printed as they arrive
 // (at most kMaxWarningsOfAKind of a kind), the stage and its progress on the status line.
 #pragma once
 
@@ -6,7 +6,7 @@
 
 #include "common/pipeline.h"
 #include "common/tool_common.h"
-#include "compile/context.h"
+#include "gbsp/compile/context.h"
 
 namespace gbsp::tools {
 

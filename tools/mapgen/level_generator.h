@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-#include "model/map.h"
+#include "gbsp/model/map.h"
 
 namespace gbsp::mapgen {
 

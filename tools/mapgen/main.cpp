@@ -5,7 +5,7 @@
 
 #include "common/pipeline.h"
 #include "common/tool_common.h"
-#include "io/file_io.h"
+#include "gbsp/io/file_io.h"
 #include "mapgen/level_generator.h"
 
 int main(int argc, char** argv) {

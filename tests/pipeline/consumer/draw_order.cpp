@@ -7,8 +7,8 @@
 #include <iterator>
 #include <vector>
 
-#include "bsp/traverse.h"
-#include "gbsp/gbsp_format.h"
+#include <gbsp/bsp/traverse.h>
+#include <gbsp/format/gbsp_format.h>
 
 int main(int argc, char** argv) {
   if (argc != 5) {

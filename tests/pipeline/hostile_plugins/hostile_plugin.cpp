@@ -2,7 +2,7 @@
 // plugin descriptors in a probe process, so none of them may crash, hang or fool the compiler.
 #include <unistd.h>
 
-#include "entity/gbsp_plugin_abi.h"
+#include "gbsp/entity/gbsp_plugin_abi.h"
 
 namespace {
 const GbspClassInfo kClasses[] = {

@@ -1,0 +1,280 @@
+// Input preparation for the BSP build: validation, repair, the tolerance, the plane table.
+// The policy (what is repaired with a warning, what is an error) is docs/exit-codes.md,
+// section "Bad input".
+#include "gbsp/bsp/prepare.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "gbsp/bsp/brush_topology.h"
+#include "gbsp/bsp/convex_partition.h"
+
+namespace gbsp {
+
+// Coordinates from which a face's normal (a cross product of differences) can overflow.
+constexpr double kOverflowingCoordinate = 1e154;
+
+namespace {
+
+std::string faceLabel(const Brush& brush, size_t faceIndex) {
+  return "brush \"" + brush.name + "\" face " + std::to_string(faceIndex + 1);
+}
+
+std::string point(const Vec3& p) {
+  std::string out = "(";
+  out += formatNumber(p.x);
+  out += ", ";
+  out += formatNumber(p.y);
+  out += ", ";
+  out += formatNumber(p.z);
+  out += ")";
+  return out;
+}
+
+std::string plural(size_t count, const char* singular, const char* pluralForm) {
+  return std::to_string(count) + " " + (count == 1 ? singular : pluralForm);
+}
+
+// Merges vertices closer than epsilon to their predecessor (cyclically); counts the merged.
+std::vector<Vertex> weldNearDuplicates(const std::vector<Vertex>& vertices, double epsilon, uint32_t& merged) {
+  std::vector<Vertex> out;
+  out.reserve(vertices.size());
+  for (const Vertex& v : vertices) {
+    if (out.empty() || length(out.back().position - v.position) > epsilon)
+      out.push_back(v);
+    else
+      ++merged;
+  }
+  while (out.size() > 1 && length(out.front().position - out.back().position) <= epsilon) {
+    out.pop_back();
+    ++merged;
+  }
+  return out;
+}
+
+// Distance of b from the line through a and c (the whole line: a spike that turns back
+// lies on it too); the distance from a when a and c coincide.
+double distanceFromLine(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ac = c - a;
+  const double len = length(ac);
+  if (len == 0.0) return length(b - a);
+  return length(cross(ac, b - a)) / len;
+}
+
+// Removes corners that lie on the line through their neighbours (within epsilon): straight
+// corners and zero-width spikes, which bound no area. Repeats with duplicate welding until
+// nothing changes.
+std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double epsilon, uint32_t& removed,
+                                          uint32_t& merged) {
+  // Nearly every face has no such corner: then the first pass below would remove nothing and
+  // the welding give the same list back, so it is returned as it is.
+  const size_t count = vertices.size();
+  bool any = false;
+  for (size_t i = 0; i < count && !any && count >= 3; ++i) {
+    any = distanceFromLine(vertices[(i + count - 1) % count].position, vertices[i].position,
+                           vertices[(i + 1) % count].position) <= epsilon;
+  }
+  if (!any) return vertices;
+  bool changed = true;
+  while (changed && vertices.size() >= 3) {
+    changed = false;
+    std::vector<Vertex> kept;
+    kept.reserve(vertices.size());
+    const size_t n = vertices.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3& a = kept.empty() ? vertices[(i + n - 1) % n].position : kept.back().position;
+      const Vec3& c = vertices[(i + 1) % n].position;
+      if (distanceFromLine(a, vertices[i].position, c) <= epsilon) {
+        ++removed;
+        changed = true;
+        continue;
+      }
+      kept.push_back(vertices[i]);
+    }
+    vertices = weldNearDuplicates(kept, epsilon, merged);
+  }
+  return vertices;
+}
+
+// Errors first: a non-finite coordinate anywhere, or nothing to compile.
+void rejectUnusableMap(const Map& map) {
+  for (const Brush& brush : map.brushes) {
+    for (size_t f = 0; f < brush.faces.size(); ++f) {
+      for (size_t k = 0; k < brush.faces[f].vertices.size(); ++k) {
+        const Vec3& p = brush.faces[f].vertices[k].position;
+        if (!isFinite(p)) {
+          throwInputError(map.sourceFile, brush.faces[f].line, faceLabel(brush, f),
+                          "vertex " + std::to_string(k + 1) + " has a coordinate that is not a finite number " +
+                              point(p) + "; coordinates must be finite");
+        }
+      }
+    }
+  }
+  if (map.faceCount() == 0) {
+    throwInputError(map.sourceFile, 0, "",
+                    "the map has no faces (expected at least one brush with faces; an OBJ file needs 'f' statements)");
+  }
+}
+
+}  // namespace
+
+PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
+  PreparedInput input;
+  input.materials = map.materials;
+
+  // Non-finite coordinates are rejected first so that they cannot poison the tolerance,
+  // which follows the map's extent (docs/epsilon-policy.md).
+  rejectUnusableMap(map);
+  input.tolerance = mapTolerance(map);
+  const double epsilon = input.tolerance.distance;
+  input.planes = PlaneTable(epsilon);
+
+  auto addPolygon = [&](std::vector<Vertex> vertices, const Plane& plane, uint32_t brushIndex, const Face& face) {
+    const uint32_t planeId = input.planes.insert(plane, vertices);
+    const uint32_t source = static_cast<uint32_t>(input.sources.size());
+    input.sources.push_back(SourcePolygon{brushIndex, face.material, planeId, face.attributes});
+    input.polygons.push_back(BuildPolygon{std::move(vertices), planeId, source});
+  };
+
+  for (uint32_t b = 0; b < map.brushes.size(); ++b) {
+    const Brush& brush = map.brushes[b];
+    BrushRecord record;
+    record.name = brush.name;
+    record.contents = brush.contents;
+    record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
+    std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
+    std::vector<uint32_t> outlineFace;        // which face each outline is
+    for (size_t f = 0; f < brush.faces.size(); ++f) {
+      const Face& face = brush.faces[f];
+      auto warn = [&](const std::string& message) {
+        diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f), message);
+      };
+      ++input.inputFaces;
+
+      // 1. Repeated and straight corners: merged or removed (the covered area is the same).
+      uint32_t merged = 0, straight = 0;
+      std::vector<Vertex> welded = weldNearDuplicates(face.vertices, epsilon, merged);
+      const size_t weldedCount = welded.size();
+      std::vector<Vertex> vertices = removeStraightCorners(std::move(welded), epsilon, straight, merged);
+      const std::optional<Plane> plane = polygonPlane(vertices);
+      if (vertices.size() < 3 || !plane) {
+        ++input.droppedFaces;
+        // Beyond about 1e154 the products in a cross product overflow: say so, not "no area".
+        double largest = 0.0;
+        for (const Vertex& v : vertices) {
+          largest = std::max({largest, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+        }
+        if (vertices.size() >= 3 && largest >= kOverflowingCoordinate) {
+          warn("face has a coordinate of magnitude " + formatNumber(largest) +
+               ", too large for its plane to be computed (products of coordinates beyond 1e154 overflow a double; "
+               "scale the map down); dropped");
+          continue;
+        }
+        warn(weldedCount < 3
+                 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") + " (needs 3); dropped"
+                 : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) + "); dropped");
+        continue;
+      }
+      if (merged > 0) {
+        warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + formatNumber(epsilon) +
+             " to the one before); merged");
+      }
+      if (straight > 0) {
+        warn("face has " + plural(straight, "vertex", "vertices") +
+             " on the straight line through its neighbours (within " + formatNumber(epsilon) + "); removed");
+      }
+
+      // 2. Planar and convex: kept as it is.
+      const double deviation = maxPlaneDeviation(vertices, *plane);
+      const bool planar = deviation <= 0.5 * epsilon;
+      if (planar && outlineIsConvex(vertices, plane->normal, epsilon)) {
+        outlines.emplace_back();
+        for (const Vertex& v : vertices) outlines.back().push_back(v.position);
+        outlineFace.push_back(static_cast<uint32_t>(f));
+        addPolygon(std::move(vertices), *plane, b, face);
+        continue;
+      }
+
+      // 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it.
+      ConvexPartition partition = partitionConvex(vertices, plane->normal, epsilon, !planar);
+      if (partition.status == PartitionStatus::SelfIntersecting && !planar && vertices.size() == 4) {
+        // A twisted quad folds over itself seen along its best-fit normal: its two triangles
+        // on the diagonal from its first vertex are its planar pieces (as a fan triangulation).
+        partition.status = PartitionStatus::Ok;
+        partition.pieces = {{0, 1, 2}, {0, 2, 3}};
+      }
+      if (partition.status != PartitionStatus::Ok) {
+        ++input.droppedFaces;
+        if (partition.status == PartitionStatus::TooManyVertices) {
+          warn("face of " + std::to_string(vertices.size()) + " vertices is not " + (planar ? "convex" : "planar") +
+               "; faces of more than " + std::to_string(kMaxPartitionVertices) +
+               " vertices are split only when convex and planar (the limit); dropped");
+        } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
+          // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
+          warn("face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+               formatNumber(0.5 * epsilon) +
+               ") and, seen along its best-fit normal, its outline crosses itself; dropped");
+        } else {
+          warn(partition.status == PartitionStatus::SelfIntersecting
+                   ? "face outline crosses or touches itself (seen along its normal); dropped"
+                   : "face outline is too degenerate to split into convex pieces; dropped");
+        }
+        continue;
+      }
+      ++input.repairedFaces;
+      outlines.emplace_back();
+      for (const Vertex& v : vertices) outlines.back().push_back(v.position);
+      outlineFace.push_back(static_cast<uint32_t>(f));
+      uint32_t kept = 0;
+      for (const std::vector<uint32_t>& piece : partition.pieces) {
+        std::vector<Vertex> pieceVertices;
+        pieceVertices.reserve(piece.size());
+        for (uint32_t i : piece) pieceVertices.push_back(vertices[i]);
+        const std::optional<Plane> piecePlane = planar ? plane : polygonPlane(pieceVertices);
+        if (!piecePlane) continue;  // a piece without area adds nothing to the cover
+        addPolygon(std::move(pieceVertices), *piecePlane, b, face);
+        ++kept;
+      }
+      warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
+                  : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+                        formatNumber(0.5 * epsilon) + "); split into " +
+                        plural(kept, "planar convex piece", "planar convex pieces"));
+    }
+
+    // 4. The brush should be a closed solid; an open one still compiles (with a warning).
+    if (!outlines.empty()) {
+      const BrushTopology topology = checkBrushTopology(outlines);
+      const std::string place = "brush \"" + brush.name + "\"";
+      if (topology.openEdges > 0) {
+        const uint32_t f = outlineFace[topology.openEdgeFace];
+        diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
+                         "brush is not closed: " + plural(topology.openEdges, "open edge", "open edges") +
+                             ", the first from " + point(topology.openEdgeFrom) + " to " + point(topology.openEdgeTo) +
+                             " of face " + std::to_string(f + 1) + " has no face on its other side");
+      }
+      if (topology.rejectedFaces > 0) {
+        const uint32_t f = outlineFace[topology.firstRejectedFace];
+        diagnostics.warn(
+            map.sourceFile, brush.faces[f].line, place,
+            "brush surface is not a manifold: face " + std::to_string(f + 1) +
+                (topology.rejectedFaces > 1 ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
+                                            : std::string()) +
+                " would share an edge with two other faces, run an edge the same way as its "
+                "neighbour (inconsistent winding) or meet the surface at a lone vertex");
+      }
+    }
+    record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
+    input.brushes.push_back(std::move(record));
+  }
+
+  if (input.polygons.empty()) {
+    throwInputError(map.sourceFile, 0, "",
+                    "no usable faces: all " + plural(input.inputFaces, "face was", "faces were") +
+                        " dropped as degenerate (see the warnings); nothing to compile");
+  }
+  return input;
+}
+
+}  // namespace gbsp

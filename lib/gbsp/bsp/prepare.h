@@ -1,0 +1,40 @@
+// Stage 1 of the compiler: from the map as read to what the build works on.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gbsp/bsp/chooser.h"
+#include "gbsp/bsp/tree.h"
+#include "gbsp/geom/plane_table.h"
+#include "gbsp/geom/tolerance.h"
+#include "gbsp/model/diagnostics.h"
+#include "gbsp/model/map.h"
+
+namespace gbsp {
+
+// What the build works on: repaired input polygons on deduplicated planes.
+struct PreparedInput {
+  Tolerance tolerance;
+  PlaneTable planes{1e-6};
+  std::vector<BuildPolygon> polygons;  // polygon i has source i
+  std::vector<SourcePolygon> sources;
+  std::vector<BrushRecord> brushes;
+  std::vector<std::string> materials;
+  uint32_t inputFaces = 0;     // faces read
+  uint32_t droppedFaces = 0;   // degenerate faces removed (each with a warning)
+  uint32_t repairedFaces = 0;  // faces split into several polygons (each with a warning)
+};
+
+// Validates and repairs the map's faces (the policy is docs/exit-codes.md, "Bad input").
+// Throws Error(BadInput) for a non-finite coordinate, a map without faces, and a map none of
+// whose faces is usable. Repairs with a warning: repeated vertices are merged, straight
+// corners removed, faces without area dropped, non-convex faces split into few convex pieces
+// and non-planar faces into planar convex pieces (the pieces cover the face exactly),
+// self-intersecting faces dropped; a brush that is not a closed, consistently wound surface
+// is kept with a warning naming an open edge. Every diagnostic names the file, the line and
+// the brush and face.
+PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics);
+
+}  // namespace gbsp

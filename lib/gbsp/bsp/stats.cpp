@@ -1,0 +1,116 @@
+#include "gbsp/bsp/stats.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gbsp {
+
+TreeStats computeStats(const Tree& tree, size_t topBrushes) {
+  TreeStats stats;
+  stats.inputPolygons = static_cast<uint32_t>(tree.sourcePolygons.size());
+  stats.fragments = static_cast<uint32_t>(tree.fragments.size());
+  stats.nodes = static_cast<uint32_t>(tree.nodes.size());
+  stats.brushes = static_cast<uint32_t>(tree.brushes.size());
+  stats.planes = static_cast<uint32_t>(tree.planes.size());
+  stats.coincidentPolygons = stats.fragments > stats.nodes ? stats.fragments - stats.nodes : 0;
+
+  std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
+  for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
+  // Drawn and hidden pieces together: what the splits made of each polygon.
+  std::vector<uint32_t> pieces = perSource;
+  for (const HiddenFragment& hidden : tree.hiddenFragments) {
+    if (hidden.fragment.sourcePolygon < pieces.size()) ++pieces[hidden.fragment.sourcePolygon];
+  }
+  stats.hiddenFragments = static_cast<uint32_t>(tree.hiddenFragments.size());
+  for (const Leaf& leaf : tree.leaves) stats.outsideLeaves += leaf.outside;
+
+  std::vector<TreeStats::ContentsCount> byContents;
+  auto countFor = [&](uint32_t contents) -> TreeStats::ContentsCount& {
+    auto it = std::lower_bound(byContents.begin(), byContents.end(), contents,
+                               [](const TreeStats::ContentsCount& c, uint32_t value) { return c.contents < value; });
+    if (it == byContents.end() || it->contents != contents) it = byContents.insert(it, {contents, 0, 0, 0});
+    return *it;
+  };
+  for (const BrushRecord& brush : tree.brushes) {
+    TreeStats::ContentsCount& count = countFor(brush.contents);
+    ++count.brushes;
+    count.polygons += brush.sourcePolygonCount;
+    for (uint32_t s = brush.firstSourcePolygon; s < brush.firstSourcePolygon + brush.sourcePolygonCount; ++s) {
+      if (s < perSource.size()) count.fragments += perSource[s];
+    }
+  }
+  stats.byContents = std::move(byContents);
+  stats.leaves = static_cast<uint32_t>(tree.leaves.size());
+  for (const Leaf& leaf : tree.leaves) {
+    auto& list = stats.leavesByContents;
+    auto it =
+        std::lower_bound(list.begin(), list.end(), leaf.contents,
+                         [](const TreeStats::LeafContentsCount& c, uint32_t value) { return c.contents < value; });
+    if (it == list.end() || it->contents != leaf.contents) it = list.insert(it, {leaf.contents, 0});
+    ++it->leaves;
+  }
+  std::vector<BrushSplits> perBrush(tree.brushes.size());
+  for (uint32_t b = 0; b < perBrush.size(); ++b) {
+    perBrush[b].brush = b;
+    perBrush[b].name = tree.brushes[b].name;
+  }
+  for (uint32_t s = 0; s < pieces.size(); ++s) {
+    if (pieces[s] == 0) ++stats.polygonsLost;
+    if (pieces[s] > 0 && perSource[s] == 0) ++stats.polygonsHidden;
+    if (pieces[s] > 1) {
+      ++stats.polygonsSplit;
+      BrushSplits& brush = perBrush[tree.sourcePolygons[s].brush];
+      ++brush.polygonsSplit;
+      brush.extraFragments += pieces[s] - 1;
+    }
+  }
+  std::erase_if(perBrush, [](const BrushSplits& b) { return b.extraFragments == 0; });
+  std::stable_sort(perBrush.begin(), perBrush.end(),
+                   [](const BrushSplits& a, const BrushSplits& b) { return a.extraFragments > b.extraFragments; });
+  if (perBrush.size() > topBrushes) perBrush.resize(topBrushes);
+  stats.mostSplitBrushes = std::move(perBrush);
+
+  if (tree.nodes.empty()) return stats;
+
+  // Pre-order: parents precede children, so depths go forward and sizes go backward.
+  const size_t n = tree.nodes.size();
+  std::vector<uint32_t> depth(n, 0), height(n, 1), subtreeFragments(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const Node& node = tree.nodes[i];
+    for (uint32_t child : {node.back, node.front}) {
+      if (!isLeaf(child)) depth[child] = depth[i] + 1;
+    }
+  }
+  double imbalanceSum = 0.0;
+  uint32_t imbalanceCount = 0;
+  for (size_t i = n; i-- > 0;) {
+    const Node& node = tree.nodes[i];
+    const uint32_t backFragments = !isLeaf(node.back) ? subtreeFragments[node.back] : 0;
+    const uint32_t frontFragments = !isLeaf(node.front) ? subtreeFragments[node.front] : 0;
+    const uint32_t backHeight = !isLeaf(node.back) ? height[node.back] : 0;
+    const uint32_t frontHeight = !isLeaf(node.front) ? height[node.front] : 0;
+    height[i] = 1 + std::max(backHeight, frontHeight);
+    subtreeFragments[i] = node.fragmentCount() + backFragments + frontFragments;
+    if (backFragments + frontFragments > 0) {
+      imbalanceSum += std::abs(double(backFragments) - double(frontFragments)) / double(backFragments + frontFragments);
+      ++imbalanceCount;
+    }
+  }
+  stats.rootBackHeight = !isLeaf(tree.nodes[0].back) ? height[tree.nodes[0].back] : 0;
+  stats.rootFrontHeight = !isLeaf(tree.nodes[0].front) ? height[tree.nodes[0].front] : 0;
+  stats.meanImbalance = imbalanceCount ? imbalanceSum / imbalanceCount : 0.0;
+
+  double depthSum = 0.0, fragmentDepthSum = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    stats.maxDepth = std::max(stats.maxDepth, depth[i]);
+    depthSum += depth[i];
+    fragmentDepthSum += double(depth[i]) * tree.nodes[i].fragmentCount();
+  }
+  stats.meanDepth = depthSum / double(n);
+  stats.meanFragmentDepth = stats.fragments ? fragmentDepthSum / double(stats.fragments) : 0.0;
+  stats.depthHistogram.assign(stats.maxDepth + 1, 0);
+  for (size_t i = 0; i < n; ++i) ++stats.depthHistogram[depth[i]];
+  return stats;
+}
+
+}  // namespace gbsp

@@ -1,0 +1,45 @@
+// The binary entity lump (LumpType::Entities, docs/gbsp-format.md "The entity lump"): a
+// header of counts, a string table, then fixed-size little-endian records — messages, plugins,
+// classes, state machines, states, transition rows, message handlers, condition code, bound
+// names, entities and key/values. Records refer to each other and to strings by 32-bit index.
+//
+// encodeEntityLump is deterministic (strings are numbered in first-use order of a fixed walk).
+// decodeEntityLump treats its input as untrusted: every count, range and index is checked, and
+// a bad lump yields a status with a message, never an exception or an out-of-bounds read.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gbsp/entity/entity_model.h"
+
+namespace gbsp::entity {
+
+inline constexpr uint32_t kEntityLumpMagic = 0x544E4547u;  // "GENT" in file order
+inline constexpr uint32_t kEntityLumpVersion = 1;
+inline constexpr uint32_t kEntityLumpHeaderSize = 64;
+
+// Record sizes in bytes (the layout is in docs/gbsp-format.md).
+inline constexpr uint32_t kMessageRecordSize = 8;
+inline constexpr uint32_t kPluginRecordSize = 32;
+inline constexpr uint32_t kClassRecordSize = 20;
+inline constexpr uint32_t kStateMachineRecordSize = 36;
+inline constexpr uint32_t kStateRecordSize = 36;
+inline constexpr uint32_t kTransitionRecordSize = 12;
+inline constexpr uint32_t kHandlerRecordSize = 12;
+inline constexpr uint32_t kEntityRecordSize = 72;
+inline constexpr uint32_t kKeyValueRecordSize = 8;
+
+// `lump` must be valid (as compileEntities or decodeEntityLump return it).
+std::vector<uint8_t> encodeEntityLump(const EntityLump& lump);
+
+struct EntityDecodeStatus {
+  bool ok = true;
+  std::string message;  // what is wrong and where (section, record, field)
+};
+
+EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& out);
+
+}  // namespace gbsp::entity

@@ -1,0 +1,118 @@
+// The .gbsp file, version 3 (docs/gbsp-format.md; versions 1 and 2 are still read): a header, a directory of typed
+// lumps (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
+//
+// encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
+// decodeGbsp treats its input as untrusted: every offset, size, count and index is checked
+// before use, and a bad file yields a status with a message, never an exception or a read
+// out of bounds.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gbsp/bsp/tree.h"
+
+namespace gbsp {
+
+inline constexpr uint32_t kGbspVersion = 4;
+// The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents;
+// versions 1 and 2: no leaf contents, their leaves decode as empty).
+inline constexpr uint32_t kGbspOldestReadableVersion = 1;
+
+enum class LumpType : uint32_t {
+  Info = 1,
+  Planes = 2,
+  Nodes = 3,
+  Fragments = 4,
+  Vertices = 5,
+  SourcePolygons = 6,
+  Brushes = 7,
+  Materials = 8,
+  Strings = 9,
+  Outlines = 10,         // version 2: per source polygon, its outline's vertex range
+  OutlineVertices = 11,  // version 2: the outlines' positions
+  BrushContents = 12,    // version 2: per brush, its contents (lib/gbsp/model/contents.h)
+  Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
+  HiddenFragments = 14,  // version 4: fragments nothing visible faces, out of the draw order
+  Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
+  Provenance = 17,       // tool version and options; skipped by canonical comparisons
+  Visibility = 18,       // the potentially visible set, compressed rows per leaf (lib/gbsp/vis)
+  Models = 19,           // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
+};
+
+const char* lumpName(uint32_t type);
+
+// A lump the tree tables do not cover (entities, provenance, or one of a newer writer).
+struct ExtraLump {
+  uint32_t type = 0;
+  uint32_t elementSize = 1;
+  std::vector<uint8_t> bytes;
+};
+
+// One directory entry as read.
+struct LumpInfo {
+  uint32_t type = 0;
+  uint32_t elementSize = 0;
+  uint64_t offset = 0;
+  uint64_t size = 0;
+  uint32_t checksum = 0;
+};
+
+// Where the encoder puts a file: its bytes in order, then the directory once more over its
+// place, when every lump's checksum is known.
+class ByteSink {
+ public:
+  virtual ~ByteSink() = default;
+  virtual void append(std::span<const uint8_t> bytes) = 0;
+  virtual void overwrite(uint64_t offset, std::span<const uint8_t> bytes) = 0;
+};
+
+// Extra lumps are written after the tree lumps, in the order given. The streaming form goes
+// through a 1 MiB buffer and returns the file's size.
+std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra = {});
+uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink& sink);
+
+// Encodes straight into `path`, atomically (lib/gbsp/io): the file is never held in memory.
+// Returns its size; throws Error(Io) naming the path.
+uint64_t writeGbspFile(const std::string& path, const Tree& tree, std::span<const ExtraLump> extra = {});
+
+// Submodel::entity when the model belongs to no entity of the entity lump.
+inline constexpr uint32_t kNoModelEntity = 0xFFFFFFFFu;
+
+// A brush entity's model (a door, a lift, a trigger): a complete tree of its own, in
+// coordinates relative to `origin`. The world is model 0 (the file's tree); the models lump
+// holds models 1, 2, ... in order.
+struct Submodel {
+  uint32_t entity = kNoModelEntity;  // index into the entity lump's entities
+  Vec3 origin;                       // the entity's origin; the tree's coordinates are relative to it
+  Tree tree;
+};
+
+// The models lump (type 19, element size 1): the submodels in order, each tree encoded as a
+// complete .gbsp file of the current version without optional lumps (docs/gbsp-format.md).
+ExtraLump encodeModelsLump(std::span<const Submodel> models);
+
+struct GbspFile {
+  uint32_t version = kGbspVersion;  // as read
+  Tree tree;
+  std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order (the models lump too)
+  std::vector<LumpInfo> lumps;   // the directory, in file order
+  // The models lump decoded and validated like the file's own tree: model k + 1 is models[k].
+  std::vector<Submodel> models;
+};
+
+struct DecodeStatus {
+  bool ok = true;
+  std::string message;  // what is wrong and where (lump, record, field)
+};
+
+DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out);
+
+// Reads and decodes the .gbsp file at `path`: one call for a game or a tool. Never throws; a
+// file that cannot be read gives a status naming the path and the system's reason, a file
+// that does not decode gives "PATH: " and the decoder's message.
+DecodeStatus readGbspFile(const std::string& path, GbspFile& out);
+
+}  // namespace gbsp

@@ -1,0 +1,49 @@
+// Quake .map input (docs/quake-map.md): the dialects TrenchBroom writes — Quake 1 standard,
+// Valve 220 and Quake 2 (the three trailing content/surface/value numbers) — with `//`
+// comments, quoted strings with \" and \\ escapes and CRLF line ends. Quake 3 brushDef and
+// patchDef are rejected.
+//
+// Every brush becomes a Brush named as the shared OBJ levels name it: "brush_E_B" for the
+// world, "brush_E_B_<classname>" for brush entities (E, B: TrenchBroom's entity and brush
+// numbers, from 0), with its faces computed from its planes (brush_builder.h), texel UVs and
+// the raw texinfo, and its contents (model/contents.h). Point entities go to
+// Map::pointEntities; worldspawn and the brush entities (func_group too) go to
+// Map::entityComments keyed by their entity number, as the OBJ reader puts them, so the
+// entity lump holds every entity of the file.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "gbsp/model/diagnostics.h"
+#include "gbsp/model/map.h"
+
+namespace gbsp {
+
+namespace quake {
+inline constexpr size_t kMaxPlanesPerBrush = 256;
+inline constexpr size_t kMaxEntities = 65536;
+inline constexpr size_t kMaxBrushes = 1u << 20;
+inline constexpr double kMaxCoordinate = 1048576.0;  // 2^20: |plane point coordinate|
+inline constexpr double kMaxTextureNumber = 1e9;     // |offset|, |rotation|, |scale|, |axis component|
+// Side tests decided with rational arithmetic in the whole file (each costs microseconds; real
+// levels need a few per brush, only planes built to meet in one point need many).
+inline constexpr uint64_t kMaxExactDecisions = 1u << 18;
+}  // namespace quake
+
+struct QuakeMapOptions {
+  // Keep the faces of clip, trigger, hint, skip and origin brushes (by default the brush is
+  // kept with its contents but without faces, so it adds nothing visible to the tree).
+  bool keepInvisibleFaces = false;
+  uint64_t maxExactDecisions = quake::kMaxExactDecisions;
+  // When set, receives how many side tests needed exact arithmetic.
+  uint64_t* exactDecisions = nullptr;
+};
+
+// Parses .map text. Throws Error(BadInput) naming the file, line and column on malformed
+// input; brushes that cannot be built are dropped with a warning naming "entity E, brush B".
+Map parseQuakeMap(std::string_view text, const std::string& fileName, Diagnostics& diagnostics,
+                  const QuakeMapOptions& options = {});
+
+}  // namespace gbsp

@@ -1,0 +1,205 @@
+#include "gbsp/model/contents.h"
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "gbsp/model/map.h"
+
+namespace gbsp {
+
+namespace {
+
+constexpr std::array<std::string_view, kContentsCount> kNames = {
+    "empty", "solid", "water", "slime", "lava", "sky", "clip", "trigger", "hint", "skip", "origin", "detail"};
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(),
+                 [](unsigned char c) { return static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); });
+  return out;
+}
+
+bool startsWith(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+bool endsWith(std::string_view text, std::string_view suffix) {
+  return text.size() >= suffix.size() && text.substr(text.size() - suffix.size()) == suffix;
+}
+
+// A face's kind from its texture name.
+Contents contentsFromTextureName(std::string_view texture) {
+  const size_t slash = texture.find_last_of("/\\");
+  const std::string name = lower(slash == std::string_view::npos ? texture : texture.substr(slash + 1));
+  if (name == "origin") return Contents::Origin;
+  if (endsWith(name, "clip")) return Contents::Clip;
+  if (name == "trigger") return Contents::Trigger;
+  if (name == "hint") return Contents::Hint;
+  if (name == "skip") return Contents::Skip;
+  if (startsWith(name, "sky")) return Contents::Sky;
+  if (startsWith(name, "*")) {
+    if (name.find("lava") != std::string::npos) return Contents::Lava;
+    if (name.find("slime") != std::string::npos) return Contents::Slime;
+    return Contents::Water;
+  }
+  return Contents::Solid;
+}
+
+// A face's kind from its Quake 2 flags; Empty when no flag the rule knows is set.
+Contents contentsFromQuake2Flags(uint32_t contentFlags, uint32_t surfaceFlags) {
+  if (contentFlags & kQuake2ContentsOrigin) return Contents::Origin;
+  if (contentFlags & (kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip)) return Contents::Clip;
+  if (contentFlags & kQuake2ContentsTrigger) return Contents::Trigger;
+  if (surfaceFlags & kQuake2SurfaceSkip) return Contents::Skip;
+  if (surfaceFlags & kQuake2SurfaceHint) return Contents::Hint;
+  if (surfaceFlags & kQuake2SurfaceSky) return Contents::Sky;
+  if (contentFlags & kQuake2ContentsLava) return Contents::Lava;
+  if (contentFlags & kQuake2ContentsSlime) return Contents::Slime;
+  if (contentFlags & (kQuake2ContentsWater | kQuake2ContentsMist)) return Contents::Water;
+  if (contentFlags & kQuake2ContentsDetail) return Contents::Detail;
+  if (contentFlags & (kQuake2ContentsSolid | kQuake2ContentsWindow | kQuake2ContentsAux)) return Contents::Solid;
+  return Contents::Empty;
+}
+
+Contents faceKind(const FaceContentsSource& face) {
+  if (face.hasQuake2Flags) {
+    const Contents fromFlags = contentsFromQuake2Flags(face.contentFlags, face.surfaceFlags);
+    if (fromFlags != Contents::Empty) return fromFlags;
+  }
+  return contentsFromTextureName(face.texture);
+}
+
+std::string_view firstWord(std::string_view text) {
+  const size_t end = text.find_first_of(" \t");
+  return end == std::string_view::npos ? text : text.substr(0, end);
+}
+
+}  // namespace
+
+std::string_view contentsName(Contents contents) { return contentsName(static_cast<uint32_t>(contents)); }
+
+std::string_view contentsName(uint32_t contents) {
+  return contents < kContentsCount ? kNames[contents] : std::string_view("unknown");
+}
+
+int contentsStrength(Contents contents) {
+  switch (contents) {
+    case Contents::Solid:
+      return 11;
+    case Contents::Sky:
+      return 10;
+    case Contents::Detail:
+      return 9;
+    case Contents::Lava:
+      return 8;
+    case Contents::Slime:
+      return 7;
+    case Contents::Water:
+      return 6;
+    case Contents::Clip:
+      return 5;
+    case Contents::Trigger:
+      return 4;
+    case Contents::Hint:
+      return 3;
+    case Contents::Skip:
+      return 2;
+    case Contents::Origin:
+      return 1;
+    case Contents::Empty:
+      return 0;
+  }
+  return 0;
+}
+
+bool contentsOpaque(Contents contents) {
+  return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
+}
+
+bool contentsVisible(Contents contents) {
+  switch (contents) {
+    case Contents::Solid:
+    case Contents::Water:
+    case Contents::Slime:
+    case Contents::Lava:
+    case Contents::Sky:
+    case Contents::Detail:
+      return true;
+    default:
+      return false;
+  }
+}
+
+Contents decideContents(std::span<const FaceContentsSource> faces, std::string_view classname) {
+  bool anyOrigin = false, anyClip = false, anyHint = false, anySkip = false;
+  bool anyOther = false;
+  Contents strongest = Contents::Empty;
+  for (const FaceContentsSource& face : faces) {
+    const Contents kind = faceKind(face);
+    switch (kind) {
+      case Contents::Origin:
+        anyOrigin = true;
+        break;
+      case Contents::Clip:
+        anyClip = true;
+        break;
+      case Contents::Hint:
+        anyHint = true;
+        break;
+      case Contents::Skip:
+        anySkip = true;
+        break;
+      default:
+        if (!anyOther || contentsStrength(kind) > contentsStrength(strongest)) strongest = kind;
+        anyOther = true;
+        break;
+    }
+  }
+  Contents result = Contents::Solid;
+  if (anyOrigin) return Contents::Origin;
+  if (anyClip)
+    result = Contents::Clip;
+  else if (anyOther)
+    result = strongest;
+  else if (anyHint)
+    result = Contents::Hint;
+  else if (anySkip)
+    result = Contents::Skip;
+
+  const std::string name = lower(classname);
+  if (startsWith(name, "trigger_")) return Contents::Trigger;
+  if (startsWith(name, "func_detail") && result == Contents::Solid) return Contents::Detail;
+  return result;
+}
+
+bool mergesIntoWorld(std::string_view classname) {
+  const std::string name = lower(classname);
+  return name == "worldspawn" || name == "func_group" || startsWith(name, "func_detail");
+}
+
+Contents brushContents(const Map& map, const Brush& brush) {
+  std::vector<FaceContentsSource> faces;
+  faces.reserve(brush.faces.size());
+  for (const Face& face : brush.faces) {
+    FaceContentsSource source;
+    if (face.material < map.materials.size()) source.texture = map.materials[face.material];
+    source.hasQuake2Flags = face.texinfo.hasQuake2Flags;
+    source.contentFlags = face.texinfo.contentFlags;
+    source.surfaceFlags = face.texinfo.surfaceFlags;
+    faces.push_back(source);
+  }
+  // OBJ groups of the shared levels: "worldspawn special_clip".
+  std::string_view group = brush.group;
+  const std::string_view classname = firstWord(group);
+  for (size_t at = group.find("special_"); at != std::string_view::npos; at = group.find("special_", at + 1)) {
+    if (at != 0 && group[at - 1] != ' ' && group[at - 1] != '\t') continue;
+    const std::string_view kind = firstWord(group.substr(at + 8));
+    if (kind == "clip" || kind == "trigger" || kind == "hint" || kind == "skip" || kind == "origin") {
+      FaceContentsSource special;
+      special.texture = kind;  // the kind is its texture's name
+      return decideContents({&special, 1}, classname);
+    }
+  }
+  return decideContents(faces, classname);
+}
+
+}  // namespace gbsp

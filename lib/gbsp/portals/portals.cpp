@@ -1,0 +1,358 @@
+#include "gbsp/portals/portals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include "gbsp/model/contents.h"
+#include "gbsp/model/diagnostics.h"
+
+namespace gbsp {
+
+namespace {
+
+using Winding = std::vector<Vec3>;
+
+// Cuts `winding` by `plane` (splitConvexPoints); a winding within epsilon of the plane goes
+// whole to the front.
+void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Winding& back, Winding& front) {
+  if (splitConvexPoints(winding, plane, epsilon, back, front) == Classification::Coincident) front = winding;
+}
+
+// A square on `plane`, large enough to cover the box, wound counter-clockwise seen from the
+// plane's front.
+Winding baseWinding(const Plane& plane, const Box& box) {
+  const Vec3 n = plane.normal;
+  const Vec3 centre = (box.min + box.max) * 0.5;
+  const double radius = length(box.max - box.min) + 1.0;
+  const Vec3 onPlane = centre - n * plane.signedDistance(centre);
+  // Any vector not parallel to the normal: the axis it is least aligned with.
+  const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
+  const Vec3 axis = (ax <= ay && ax <= az) ? Vec3{1, 0, 0} : (ay <= az ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  Vec3 u = cross(n, axis);
+  u = u * (radius / length(u));
+  Vec3 v = cross(n, u);  // n × u: u, v, n right-handed, so u → v turns counter-clockwise about n
+  return {onPlane + u, onPlane + v, onPlane - u, onPlane - v};
+}
+
+Vec3 centroid(const Winding& winding) {
+  Vec3 sum{0, 0, 0};
+  for (const Vec3& p : winding) sum = sum + p;
+  return sum * (1.0 / double(winding.size()));
+}
+
+// The bounds of the tree's geometry, with a margin on every side.
+Box treeBox(const Tree& tree) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Box box{{inf, inf, inf}, {-inf, -inf, -inf}};
+  auto grow = [&box](const Vec3& p) {
+    box.min = {std::min(box.min.x, p.x), std::min(box.min.y, p.y), std::min(box.min.z, p.z)};
+    box.max = {std::max(box.max.x, p.x), std::max(box.max.y, p.y), std::max(box.max.z, p.z)};
+  };
+  for (const Vertex& v : tree.vertices) grow(v.position);
+  for (const Vec3& p : tree.outlineVertices) grow(p);
+  if (!(box.min.x <= box.max.x)) box = Box{{-1, -1, -1}, {1, 1, 1}};
+  const double margin = 8.0 + 1e-3 * length(box.max - box.min);
+  box.min = box.min - Vec3{margin, margin, margin};
+  box.max = box.max + Vec3{margin, margin, margin};
+  return box;
+}
+
+// The six faces of the box as portals between the root cell and the outside.
+void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& portals) {
+  const Vec3 lo = box.min, hi = box.max;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int upper = 0; upper < 2; ++upper) {
+      Vec3 normal{0, 0, 0};
+      (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
+      const double at = axis == 0 ? (upper ? hi.x : lo.x) : axis == 1 ? (upper ? hi.y : lo.y) : (upper ? hi.z : lo.z);
+      Portal portal;
+      portal.plane = Plane{normal, at};
+      // The inside is in front of the lower face and behind the upper one.
+      portal.cells =
+          upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
+      portal.winding = baseWinding(portal.plane, box);
+      Winding back, front;
+      // Clip the square to the face of the box: keep what lies within the other two slabs.
+      for (int other = 0; other < 3; ++other) {
+        if (other == axis) continue;
+        Vec3 n{0, 0, 0};
+        (other == 0 ? n.x : other == 1 ? n.y : n.z) = 1.0;
+        const double min = other == 0 ? lo.x : other == 1 ? lo.y : lo.z;
+        const double max = other == 0 ? hi.x : other == 1 ? hi.y : hi.z;
+        splitWinding(portal.winding, Plane{n, min}, 0.0, back, front);
+        portal.winding = front;
+        splitWinding(portal.winding, Plane{n, max}, 0.0, back, front);
+        portal.winding = back;
+      }
+      portals.push_back(std::move(portal));
+    }
+  }
+}
+
+}  // namespace
+
+uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p) {
+  if (!box.contains(p)) return kOutsideCell;
+  uint32_t child = tree.rootChild();
+  while (!isLeaf(child)) {
+    const Node& n = tree.nodes[child];
+    child = tree.planes[n.plane].signedDistance(p) >= 0.0 ? n.front : n.back;
+  }
+  return leafIndex(child);
+}
+
+bool sealsTheVoid(uint32_t contents) {
+  return contents == uint32_t(Contents::Solid) || contents == uint32_t(Contents::Sky);
+}
+
+std::vector<uint8_t> openLeaves(const Tree& tree) {
+  std::vector<uint8_t> open(tree.leaves.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) open[leaf] = !sealsTheVoid(tree.leaves[leaf].contents);
+  return open;
+}
+
+PortalGraph buildPortals(const Tree& tree) {
+  PortalGraph graph;
+  graph.box = treeBox(tree);
+  const uint32_t leafCount = static_cast<uint32_t>(tree.leaves.size());
+  graph.leafPortals.resize(leafCount);
+  if (tree.nodes.empty()) return graph;
+  const uint32_t nodeCount = static_cast<uint32_t>(tree.nodes.size());
+  const double epsilon = std::max(tree.epsilon, 1e-12);
+  // Cells: nodes still to be cut (their index) and leaves (nodeCount + leaf).
+  std::vector<std::vector<uint32_t>> cellPortals(size_t(nodeCount) + leafCount);
+  auto childCell = [&](uint32_t node, int side) {
+    const uint32_t child = side ? tree.nodes[node].front : tree.nodes[node].back;
+    return isLeaf(child) ? nodeCount + leafIndex(child) : child;
+  };
+  std::vector<Portal>& portals = graph.portals;
+  addBoxPortals(graph.box, 0, portals);
+  for (uint32_t i = 0; i < portals.size(); ++i) cellPortals[0].push_back(i);
+
+  std::vector<uint32_t> stack{0};
+  Winding back, front;
+  while (!stack.empty()) {
+    const uint32_t node = stack.back();
+    stack.pop_back();
+    const std::vector<uint32_t> boundary = std::move(cellPortals[node]);
+    cellPortals[node].clear();
+    const Plane& plane = tree.planes[tree.nodes[node].plane];
+    const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
+
+    // The node's plane within its cell: a portal between its two children.
+    Winding winding = baseWinding(plane, graph.box);
+    for (uint32_t id : boundary) {
+      if (winding.empty()) break;
+      const Portal& q = portals[id];
+      splitWinding(winding, q.plane, epsilon, back, front);
+      winding = q.cells[1] == node ? front : back;  // keep the cell's side of each boundary
+    }
+    // The cell's boundary portals, each to the child (or both children) it borders.
+    for (uint32_t id : boundary) {
+      const int mine = portals[id].cells[1] == node ? 1 : 0;
+      splitWinding(portals[id].winding, plane, epsilon, back, front);
+      if (front.empty() || back.empty()) {
+        const uint32_t cell = front.empty() ? backCell : frontCell;
+        portals[id].cells[mine] = cell;
+        cellPortals[cell].push_back(id);
+        continue;
+      }
+      Portal frontPart = portals[id];
+      frontPart.winding = front;
+      frontPart.cells[mine] = frontCell;
+      portals[id].winding = back;
+      portals[id].cells[mine] = backCell;
+      cellPortals[backCell].push_back(id);
+      const uint32_t other = frontPart.cells[1 - mine];
+      const uint32_t frontId = static_cast<uint32_t>(portals.size());
+      portals.push_back(std::move(frontPart));
+      cellPortals[frontCell].push_back(frontId);
+      if (other != kOutsideCell) cellPortals[other].push_back(frontId);
+    }
+    if (!winding.empty()) {
+      const uint32_t id = static_cast<uint32_t>(portals.size());
+      portals.push_back(Portal{node, plane, {backCell, frontCell}, std::move(winding)});
+      cellPortals[backCell].push_back(id);
+      cellPortals[frontCell].push_back(id);
+    }
+    if (!isLeaf(tree.nodes[node].front)) stack.push_back(tree.nodes[node].front);
+    if (!isLeaf(tree.nodes[node].back)) stack.push_back(tree.nodes[node].back);
+  }
+  // Every cell is a leaf now: number the portals' cells as leaves.
+  for (Portal& portal : portals) {
+    for (uint32_t& cell : portal.cells) {
+      if (cell != kOutsideCell) cell -= nodeCount;
+    }
+  }
+  for (uint32_t leaf = 0; leaf < leafCount; ++leaf) graph.leafPortals[leaf] = std::move(cellPortals[nodeCount + leaf]);
+  return graph;
+}
+
+namespace {
+
+// Breadth-first from the outside through portals between open cells: for each leaf reached,
+// the portal it was first reached through (kNoLeaf where not reached).
+std::vector<uint32_t> floodParents(const PortalGraph& graph, const std::vector<uint8_t>& open) {
+  std::vector<uint32_t> parent(graph.leafPortals.size(), kNoLeaf);
+  std::deque<uint32_t> queue;
+  for (uint32_t id = 0; id < graph.portals.size(); ++id) {
+    const Portal& portal = graph.portals[id];
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t leaf = portal.cells[side];
+      if (portal.cells[1 - side] == kOutsideCell && leaf != kOutsideCell && open[leaf] && parent[leaf] == kNoLeaf) {
+        parent[leaf] = id;
+        queue.push_back(leaf);
+      }
+    }
+  }
+  while (!queue.empty()) {
+    const uint32_t leaf = queue.front();
+    queue.pop_front();
+    for (uint32_t id : graph.leafPortals[leaf]) {
+      const Portal& portal = graph.portals[id];
+      const uint32_t next = portal.cells[0] == leaf ? portal.cells[1] : portal.cells[0];
+      if (next == kOutsideCell || !open[next] || parent[next] != kNoLeaf) continue;
+      parent[next] = id;
+      queue.push_back(next);
+    }
+  }
+  return parent;
+}
+
+}  // namespace
+
+std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<uint8_t>& open) {
+  const std::vector<uint32_t> parent = floodParents(graph, open);
+  std::vector<uint8_t> reached(parent.size(), 0);
+  for (size_t leaf = 0; leaf < parent.size(); ++leaf) reached[leaf] = parent[leaf] != kNoLeaf;
+  return reached;
+}
+
+namespace {
+
+// The leak from the flood's parent portals (floodParents): the first source the flood
+// reached, and its path back out.
+LeakReport leakFromFlood(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                         const std::vector<uint32_t>& parent, std::span<const LeakSource> sources) {
+  LeakReport report;
+  for (uint32_t s = 0; s < sources.size(); ++s) {
+    const Vec3 origin = sources[s].origin;
+    const uint32_t leaf = leafAt(tree, graph.box, origin);
+    if (leaf == kOutsideCell) {
+      report = LeakReport{true, s, {origin}, 0};
+      return report;
+    }
+    if (!open[leaf] || parent[leaf] == kNoLeaf) continue;
+    report.leaked = true;
+    report.source = s;
+    report.path.push_back(origin);
+    for (uint32_t at = leaf;;) {
+      const Portal& portal = graph.portals[parent[at]];
+      const Vec3 centre = centroid(portal.winding);
+      report.path.push_back(centre);
+      ++report.portalsCrossed;
+      const uint32_t next = portal.cells[0] == at ? portal.cells[1] : portal.cells[0];
+      if (next == kOutsideCell) {
+        // A last point beyond the box face, on the outside's side of it.
+        const double step = 16.0;
+        report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
+                                                              : centre + portal.plane.normal * step);
+        break;
+      }
+      at = next;
+    }
+    return report;
+  }
+  return report;
+}
+
+}  // namespace
+
+LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                    std::span<const LeakSource> sources) {
+  return leakFromFlood(tree, graph, open, floodParents(graph, open), sources);
+}
+
+SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources) {
+  SealCheck check;
+  const std::vector<uint8_t> open = openLeaves(tree);
+  const std::vector<uint32_t> parent = floodParents(graph, open);  // one flood for both answers
+  check.inside.resize(open.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) {
+    const bool reached = parent[leaf] != kNoLeaf;
+    check.inside[leaf] = open[leaf] && !reached;
+    check.outsideLeaves += reached;
+  }
+  check.sources = std::move(sources);
+  check.checked = !check.sources.empty();
+  if (!check.checked) return check;
+  // Entities beyond the bounds are strays when some entity is within them: not checked.
+  std::vector<LeakSource> within;
+  std::vector<uint32_t> index;
+  for (uint32_t s = 0; s < check.sources.size(); ++s) {
+    if (graph.box.contains(check.sources[s].origin)) {
+      within.push_back(check.sources[s]);
+      index.push_back(s);
+    }
+  }
+  if (within.empty()) {
+    check.leak = leakFromFlood(tree, graph, open, parent, check.sources);
+    return check;
+  }
+  for (uint32_t s = 0; s < check.sources.size(); ++s) {
+    if (!graph.box.contains(check.sources[s].origin)) check.strays.push_back(s);
+  }
+  check.leak = leakFromFlood(tree, graph, open, parent, within);
+  if (check.leak.leaked) check.leak.source = index[check.leak.source];
+  return check;
+}
+
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal) {
+  std::vector<uint8_t> outside;
+  if (!seal.checked || seal.leak.leaked || seal.inside.size() != tree.leaves.size()) return outside;
+  const std::vector<uint8_t> open = openLeaves(tree);
+  outside.resize(open.size());
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) outside[leaf] = open[leaf] && !seal.inside[leaf];
+  return outside;
+}
+
+std::string formatPointfile(std::span<const Vec3> path, double spacing) {
+  std::string text;
+  auto line = [&text](const Vec3& p) {
+    text += formatNumber(p.x) + " " + formatNumber(p.y) + " " + formatNumber(p.z) + "\n";
+  };
+  if (path.empty()) return text;
+  line(path[0]);
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Vec3 from = path[i - 1], to = path[i];
+    const double distance = length(to - from);
+    const int steps = std::max(1, int(std::ceil(distance / spacing)));
+    for (int k = 1; k <= steps; ++k) line(from + (to - from) * (double(k) / steps));
+  }
+  return text;
+}
+
+std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside) {
+  std::vector<uint32_t> number(inside.size(), kNoLeaf);
+  uint32_t leaves = 0;
+  for (size_t leaf = 0; leaf < inside.size(); ++leaf) {
+    if (inside[leaf]) number[leaf] = leaves++;
+  }
+  std::string body;
+  uint32_t portals = 0;
+  for (const Portal& portal : graph.portals) {
+    const uint32_t a = portal.cells[1], b = portal.cells[0];  // front leaf first: the winding faces it
+    if (a == kOutsideCell || b == kOutsideCell || !inside[a] || !inside[b]) continue;
+    ++portals;
+    body += std::to_string(portal.winding.size()) + " " + std::to_string(number[a]) + " " + std::to_string(number[b]);
+    for (const Vec3& p : portal.winding) {
+      body += " (" + formatNumber(p.x) + " " + formatNumber(p.y) + " " + formatNumber(p.z) + ")";
+    }
+    body += "\n";
+  }
+  return "PRT1\n" + std::to_string(leaves) + "\n" + std::to_string(portals) + "\n" + body;
+}
+
+}  // namespace gbsp

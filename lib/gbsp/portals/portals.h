@@ -1,0 +1,113 @@
+// Portals: the convex windings through which one leaf of the tree sees its neighbours, the
+// outside flood and the leak check built on them, and the two files editors read (a PRT1
+// portal file and a .pts leak line).
+//
+//   buildPortals    Tree → PortalGraph      every leaf's boundary, cut into shared windings
+//   floodOutside    graph + sealing leaves  the leaves the void reaches
+//   findLeak        + entity origins        the first entity the void reaches, and a path
+//
+// The tree is enclosed in a box a little larger than its geometry; what lies beyond the box
+// is one cell, the outside (kOutsideCell), bordering every leaf that reaches the box.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gbsp/bsp/tree.h"
+#include "gbsp/geom/plane.h"
+#include "gbsp/geom/vec.h"
+
+namespace gbsp {
+
+inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;       // "no leaf" in the portal tables
+inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bounding box
+
+// The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
+struct Box {
+  Vec3 min, max;
+  bool contains(const Vec3& p) const {
+    return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y && p.z <= max.z;
+  }
+};
+uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
+
+struct Portal {
+  uint32_t node = kNoNode;                          // the node whose plane it lies in (kNoNode: a face of the box)
+  Plane plane;                                      // cells[0] lies behind it, cells[1] in front
+  std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
+  std::vector<Vec3> winding;                        // convex, at least three points
+};
+
+struct PortalGraph {
+  Box box;                                         // the geometry's bounds with a margin
+  std::vector<Portal> portals;                     // in a deterministic order
+  std::vector<std::vector<uint32_t>> leafPortals;  // per leaf, the portals on its boundary
+};
+
+// Cuts every leaf's boundary into portals (the established way: each node's plane, clipped
+// to its cell, becomes a portal between its children; the cell's other portals are split by
+// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
+PortalGraph buildPortals(const Tree& tree);
+
+// The leaves reached from the outside through portals whose two cells are both open
+// (`open[leaf]`): 1 where reached.
+std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<uint8_t>& open);
+
+struct LeakSource {
+  std::string name;  // as messages name it ("info_player_start at (…)")
+  Vec3 origin;
+};
+
+struct LeakReport {
+  bool leaked = false;
+  uint32_t source = 0;     // the first source (in the order given) the outside reaches
+  std::vector<Vec3> path;  // from the source's origin through portal centres to a point outside
+  uint32_t portalsCrossed = 0;
+};
+
+// Whether the void reaches the open leaf of any source, and the shortest path (in portals)
+// from the first such source to the outside. Sources in closed leaves or beyond the box are
+// skipped (a source outside the box is reported as leaked, with a path of its own point).
+LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                    std::span<const LeakSource> sources);
+
+// Whether leaves of these contents stop the flood: solid and sky do; detail, liquids, clip
+// and the other editor brushes let it through (a gap closed only by a detail brush leaks).
+bool sealsTheVoid(uint32_t contents);
+
+// open[leaf]: the leaf's contents do not seal (Tree::leaves).
+std::vector<uint8_t> openLeaves(const Tree& tree);
+
+// The leak check of a compiled tree: the sources are the entities with an origin; the
+// outside flood decides `outside`, and `inside` is every open leaf the flood does not reach
+// (the leaves a sealed level is made of).
+struct SealCheck {
+  bool checked = false;  // false: no entity to check from (nothing can be said)
+  LeakReport leak;
+  std::vector<LeakSource> sources;
+  std::vector<uint8_t> inside;  // per leaf
+  uint32_t outsideLeaves = 0;   // open leaves the flood reaches
+  // Sources beyond the bounding box while another source lies within it: strays (an entity
+  // left in the void beside the level), not checked; indices into `sources`. When every
+  // source is beyond the box, the level has no inside and the first of them leaks.
+  std::vector<uint32_t> strays;
+};
+SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources);
+
+// Per leaf, whether it is outside a sealed level: open and reached by the outside flood, when
+// the check ran and found no leak; empty otherwise (nothing can be called outside).
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal);
+
+// A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
+// (editors draw the line through them).
+std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0);
+
+// A PRT1 portal file over the open leaves the outside does not reach (`inside[leaf]`): the
+// leaf count, the portal count, then per portal between two such leaves its point count, the
+// two leaves' numbers (the inside leaves numbered 0.. in leaf order) and its points.
+std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside);
+
+}  // namespace gbsp

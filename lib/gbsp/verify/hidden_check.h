@@ -1,0 +1,28 @@
+// The oracle's check of removed fragments (docs/verify.md), private to lib/gbsp/verify: every
+// hidden fragment (Tree::hiddenFragments) is pushed through the subtree on the side it faces,
+// each vertex classified exactly against each plane (with the tree's epsilon, as the build
+// classifies); no piece may reach a leaf that can be seen into (neither opaque nor outside).
+// The other checks run on the tree with the hidden fragments put back (withHiddenFragments),
+// so hidden and drawn fragments together must still tile their source polygons.
+#pragma once
+
+#include <vector>
+
+#include "gbsp/verify/verify.h"
+
+namespace gbsp::verify_hidden {
+
+struct Output {
+  CheckCount hidden;              // per hidden fragment
+  uint64_t exactEvaluations = 0;  // vertex-plane sides the float filter could not decide
+  std::vector<Violation> violations;
+};
+
+void checkHidden(const Tree& tree, double epsilon, Output& out);
+
+// The tree with every hidden fragment back in its node's part (drawn same-facing fragments,
+// then the hidden ones, then the same for the opposite part); `tree` when it hides none.
+// Hidden fragments naming no node are left out (the structure check of `tree` reports them).
+Tree withHiddenFragments(const Tree& tree);
+
+}  // namespace gbsp::verify_hidden

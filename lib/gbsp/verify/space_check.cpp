@@ -1,0 +1,583 @@
+// The oracle's space checks (lib/gbsp/verify/space_check.h).
+//
+// Leaf contents: for each leaf, a box far larger than the map is clipped by the planes of its
+// root path, one leaf at a time (no state shared between leaves), and the mean of the clipped
+// cell's vertices is the candidate point. It is certified with exact signs: strictly on the
+// required side of every plane on the path. The point is then classified exactly against every
+// brush that is closed and convex (the rule of docs/queries.md): inside when strictly behind
+// all its face planes, outside when strictly in front of one. The strongest contents
+// (contentsStrength) of the brushes holding it must be the leaf's.
+//
+// Traces: segments between pseudo-random points of the map's box. Each closed convex brush
+// clips the segment to an interval (half-space intersection, in doubles); between consecutive
+// interval ends the strongest contents decides whether the segment is in solid (the trace
+// mask). The trace must agree on start-solid, all-solid, whether it hits, and where (within
+// the tolerance: 8·epsilon + 1e-9·extent along the segment). Segments with a solid or open run
+// shorter than the tolerance are ambiguous and not compared.
+#include "gbsp/verify/space_check.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
+#include "gbsp/verify/exact.h"
+
+namespace gbsp::verify_space {
+
+namespace {
+
+// The exact sign of n·p − d: doubles with a proven error bound, rationals when undecided.
+int exactSign(const Plane& plane, const Vec3& p) {
+  const Vec3& n = plane.normal;
+  const double a = n.x * p.x, b = n.y * p.y, c = n.z * p.z;
+  const double s = a + b + c - plane.distance;
+  const double magnitude = std::abs(a) + std::abs(b) + std::abs(c) + std::abs(plane.distance);
+  const double bound = magnitude * 0x1p-49 + 0x1p-1068;  // as in verify.cpp's filter
+  if (std::isfinite(s) && std::isfinite(magnitude)) {
+    if (s > bound) return 1;
+    if (s < -bound) return -1;
+  }
+  return exact::classify(n, plane.distance, p, 0.0).sign;
+}
+
+struct Box {
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  void add(const Vec3& p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  bool contains(const Vec3& p) const {
+    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
+  }
+};
+
+struct BrushSolid {
+  uint32_t brush;
+  uint32_t contents;
+  Box box;  // of its vertices: a point outside it is outside the brush (exact comparisons)
+  std::vector<uint32_t> planes;
+};
+
+// Keeps the part of a convex polyhedron (faces as vertex loops) where n·x − d <= 0.
+std::vector<std::vector<Vec3>> keepBehind(const std::vector<std::vector<Vec3>>& faces, const Vec3& n, double d,
+                                          double tiny) {
+  std::vector<std::vector<Vec3>> out;
+  std::vector<Vec3> onPlane;
+  for (const std::vector<Vec3>& face : faces) {
+    std::vector<Vec3> kept;
+    for (size_t i = 0; i < face.size(); ++i) {
+      const Vec3& p = face[i];
+      const Vec3& q = face[(i + 1) % face.size()];
+      double sp = dot(n, p) - d, sq = dot(n, q) - d;
+      if (std::abs(sp) <= tiny) sp = 0.0;
+      if (std::abs(sq) <= tiny) sq = 0.0;
+      if (sp <= 0.0) kept.push_back(p);
+      if (sp == 0.0) onPlane.push_back(p);
+      if ((sp < 0.0 && sq > 0.0) || (sp > 0.0 && sq < 0.0)) {
+        const Vec3 x = p + (q - p) * (sp / (sp - sq));
+        kept.push_back(x);
+        onPlane.push_back(x);
+      }
+    }
+    bool allOn = true;
+    for (const Vec3& p : kept) allOn &= std::abs(dot(n, p) - d) <= tiny;
+    if (kept.size() >= 3 && !allOn) out.push_back(std::move(kept));
+  }
+  if (out.empty() || onPlane.size() < 3) return out;
+  // The new face: the points on the plane around their mean (the polygon is convex).
+  Vec3 mean;
+  for (const Vec3& p : onPlane) mean = mean + p;
+  mean = mean * (1.0 / double(onPlane.size()));
+  const Vec3 axis = std::abs(n.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
+  Vec3 u = cross(axis, n);
+  u = u * (1.0 / length(u));
+  const Vec3 v = cross(n, u);
+  std::sort(onPlane.begin(), onPlane.end(), [&](const Vec3& a, const Vec3& b) {
+    const double angleA = std::atan2(dot(a - mean, v), dot(a - mean, u));
+    const double angleB = std::atan2(dot(b - mean, v), dot(b - mean, u));
+    if (angleA != angleB) return angleA < angleB;
+    if (a.x != b.x) return a.x < b.x;
+    if (a.y != b.y) return a.y < b.y;
+    return a.z < b.z;
+  });
+  std::vector<Vec3> cap;
+  for (const Vec3& p : onPlane) {
+    if (cap.empty() || length(p - cap.back()) > tiny) cap.push_back(p);
+  }
+  while (cap.size() > 1 && length(cap.front() - cap.back()) <= tiny) cap.pop_back();
+  if (cap.size() >= 3) out.push_back(std::move(cap));
+  return out;
+}
+
+class SpaceChecker {
+ public:
+  SpaceChecker(const Tree& tree, double epsilon, const VerifyOptions& options, Output& out)
+      : tree_(tree), epsilon_(epsilon), options_(options), out_(out) {}
+
+  void run() {
+    if (!walkShape()) return;
+    out_.ran = true;
+    findBrushes();
+    checkLeafContents();
+    checkTraces();
+  }
+
+ private:
+  void violation(ViolationKind kind, std::string detail, uint32_t node = kNoIndex) {
+    Violation v;
+    v.kind = kind;
+    v.node = node;
+    v.detail = std::move(detail);
+    out_.violations.push_back(std::move(v));
+  }
+
+  // The leaf table against the tree's shape. False (no geometric checks) when the node links
+  // or planes are unsound: the structural checks report those.
+  bool walkShape() {
+    const size_t n = tree_.nodes.size();
+    for (const Plane& plane : tree_.planes) {
+      if (!isFinite(plane.normal) || !std::isfinite(plane.distance) ||
+          !(std::abs(dot(plane.normal, plane.normal) - 1.0) <= 1e-12)) {
+        return false;
+      }
+    }
+    parent_.assign(n, kNoIndex);
+    parentFront_.assign(n, 0);
+    depth_.assign(n, 0);
+    std::vector<uint8_t> reached(n, 0), leafSeen(tree_.leaves.size(), 0);
+    uint32_t next = 0;  // the pre-order number the next leaf slot must carry
+    bool sound = true;
+    auto leafSlot = [&](uint32_t child, uint32_t node, bool front) {
+      ++out_.leaves.tested;
+      const uint32_t leaf = leafIndex(child);
+      const std::string slot = node == kNoIndex
+                                   ? std::string("the root")
+                                   : std::string(front ? "front" : "back") + " slot of node " + std::to_string(node);
+      if (leaf >= tree_.leaves.size()) {
+        violation(ViolationKind::LeafIndex,
+                  slot + " names leaf " + std::to_string(leaf) + " of " + std::to_string(tree_.leaves.size()), node);
+        sound = false;
+      } else if (leafSeen[leaf]) {
+        violation(ViolationKind::LeafIndex,
+                  "leaf " + std::to_string(leaf) + " is reached twice (again from " + slot + ")", node);
+        sound = false;
+      } else {
+        leafSeen[leaf] = 1;
+        const Leaf& record = tree_.leaves[leaf];
+        if (leaf != next) {
+          violation(ViolationKind::LeafIndex,
+                    slot + " holds leaf " + std::to_string(leaf) + ", pre-order expects leaf " + std::to_string(next),
+                    node);
+        }
+        if (record.node != node || (node != kNoIndex && record.front != front)) {
+          violation(ViolationKind::LeafIndex,
+                    "leaf " + std::to_string(leaf) + " says it is the " + (record.front ? "front" : "back") +
+                        " slot of node " +
+                        (record.node == kNoIndex ? std::string("none") : std::to_string(record.node)) +
+                        ", but it is the " + slot,
+                    node);
+        }
+      }
+      ++next;
+    };
+    if (n == 0) {
+      leafSlot(leafChild(0), kNoIndex, false);
+    } else {
+      struct Visit {
+        uint32_t node;
+        bool frontSlot;
+      };
+      std::vector<Visit> visits{{0, false}};
+      reached[0] = 1;
+      auto enter = [&](uint32_t child, uint32_t parent, bool front) {
+        if (child >= n || reached[child]) {
+          sound = false;
+          return;
+        }
+        reached[child] = 1;
+        parent_[child] = parent;
+        parentFront_[child] = front ? 1 : 0;
+        depth_[child] = depth_[parent] + 1;
+        visits.push_back({child, false});
+      };
+      while (!visits.empty()) {
+        const Visit visit = visits.back();
+        visits.pop_back();
+        const Node& node = tree_.nodes[visit.node];
+        if (node.plane >= tree_.planes.size()) sound = false;
+        if (visit.frontSlot) {
+          if (isLeaf(node.front))
+            leafSlot(node.front, visit.node, true);
+          else
+            enter(node.front, visit.node, true);
+          continue;
+        }
+        visits.push_back({visit.node, true});
+        if (isLeaf(node.back))
+          leafSlot(node.back, visit.node, false);
+        else
+          enter(node.back, visit.node, false);
+      }
+    }
+    for (uint32_t leaf = 0; leaf < tree_.leaves.size(); ++leaf) {
+      if (!leafSeen[leaf]) {
+        ++out_.leaves.tested;
+        violation(ViolationKind::LeafIndex, "leaf " + std::to_string(leaf) + " is in no child slot");
+        sound = false;
+      }
+      if (tree_.leaves[leaf].contents >= kContentsCount) {
+        violation(ViolationKind::LeafIndex, "leaf " + std::to_string(leaf) + " has unknown contents " +
+                                                std::to_string(tree_.leaves[leaf].contents));
+        sound = false;
+      }
+    }
+    for (const SourcePolygon& s : tree_.sourcePolygons) {
+      if (s.plane >= tree_.planes.size() || s.brush >= tree_.brushes.size()) sound = false;
+    }
+    for (const BrushRecord& b : tree_.brushes) {
+      if (uint64_t(b.firstSourcePolygon) + b.sourcePolygonCount > tree_.sourcePolygons.size()) sound = false;
+    }
+    for (const Fragment& f : tree_.fragments) {
+      if (f.sourcePolygon >= tree_.sourcePolygons.size() ||
+          uint64_t(f.firstVertex) + f.vertexCount > tree_.vertices.size()) {
+        sound = false;
+      }
+    }
+    if (tree_.outlines.size() == tree_.sourcePolygons.size()) {
+      for (const Outline& o : tree_.outlines) {
+        if (uint64_t(o.firstVertex) + o.vertexCount > tree_.outlineVertices.size()) sound = false;
+      }
+    }
+    return sound;
+  }
+
+  // The closed convex brushes (docs/queries.md), with their vertices' box.
+  void findBrushes() {
+    const bool outlines = tree_.outlines.size() == tree_.sourcePolygons.size();
+    std::vector<std::vector<std::vector<Vec3>>> polygons(tree_.brushes.size());
+    if (outlines) {
+      for (uint32_t s = 0; s < tree_.sourcePolygons.size(); ++s) {
+        const Outline& o = tree_.outlines[s];
+        polygons[tree_.sourcePolygons[s].brush].push_back(
+            std::vector<Vec3>(tree_.outlineVertices.begin() + o.firstVertex,
+                              tree_.outlineVertices.begin() + o.firstVertex + o.vertexCount));
+      }
+    } else {
+      for (const Fragment& f : tree_.fragments) {
+        std::vector<Vec3> points;
+        for (uint32_t k = 0; k < f.vertexCount; ++k) points.push_back(tree_.vertices[f.firstVertex + k].position);
+        polygons[tree_.sourcePolygons[f.sourcePolygon].brush].push_back(std::move(points));
+      }
+    }
+    for (const Vertex& v : tree_.vertices) world_.add(v.position);
+    for (const Vec3& p : tree_.outlineVertices) world_.add(p);
+    if (!(world_.lo.x <= world_.hi.x)) world_.add(Vec3{}), world_.add(Vec3{1, 1, 1});
+    extent_ = std::max({world_.hi.x - world_.lo.x, world_.hi.y - world_.lo.y, world_.hi.z - world_.lo.z, 1.0});
+    const double scale = std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z),
+                                   std::abs(world_.hi.x), std::abs(world_.hi.y), std::abs(world_.hi.z), extent_});
+    const double tolerance = 4.0 * epsilon_ + scale * 1e-12;
+    for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
+      const BrushRecord& record = tree_.brushes[b];
+      if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
+      BrushSolid solid{b, record.contents, {}, {}};
+      Vec3 area;
+      double total = 0.0;
+      for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
+        solid.planes.push_back(tree_.sourcePolygons[s].plane);
+      }
+      for (const std::vector<Vec3>& polygon : polygons[b]) {
+        Vec3 polygonArea;
+        for (size_t i = 0; i + 2 < polygon.size(); ++i) {
+          polygonArea = polygonArea + cross(polygon[i + 1] - polygon[0], polygon[i + 2] - polygon[0]);
+        }
+        for (const Vec3& p : polygon) solid.box.add(p);
+        area = area + polygonArea;
+        total += length(polygonArea);
+      }
+      std::sort(solid.planes.begin(), solid.planes.end());
+      solid.planes.erase(std::unique(solid.planes.begin(), solid.planes.end()), solid.planes.end());
+      bool ok =
+          record.sourcePolygonCount >= 4 && solid.planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
+      for (uint32_t q : solid.planes) {
+        for (const std::vector<Vec3>& polygon : polygons[b]) {
+          for (const Vec3& p : polygon) ok &= tree_.planes[q].signedDistance(p) <= tolerance;
+        }
+      }
+      if (ok) brushes_.push_back(std::move(solid));
+    }
+    buildGrid();
+  }
+
+  // A uniform grid over the map's box: each brush is listed in every cell its vertex box
+  // meets. Cell indices are monotone in the coordinate (clamped), so a point inside a brush's
+  // box always finds the brush in its cell: the filter never drops a brush that holds it.
+  int cellOf(double value, int axis) const {
+    const double lo = world_.lo[axis], hi = world_.hi[axis];
+    const double t = hi > lo ? (value - lo) / (hi - lo) * gridSize_ : 0.0;
+    if (!(t > 0.0)) return 0;
+    return t >= gridSize_ - 1 ? gridSize_ - 1 : static_cast<int>(t);
+  }
+  size_t gridIndex(int x, int y, int z) const { return (size_t(x) * gridSize_ + size_t(y)) * gridSize_ + size_t(z); }
+  void buildGrid() {
+    gridSize_ = std::clamp(static_cast<int>(2.0 * std::cbrt(double(brushes_.size()))), 1, 48);
+    grid_.assign(size_t(gridSize_) * gridSize_ * gridSize_, {});
+    for (uint32_t k = 0; k < brushes_.size(); ++k) {
+      const Box& box = brushes_[k].box;
+      for (int x = cellOf(box.lo.x, 0); x <= cellOf(box.hi.x, 0); ++x) {
+        for (int y = cellOf(box.lo.y, 1); y <= cellOf(box.hi.y, 1); ++y) {
+          for (int z = cellOf(box.lo.z, 2); z <= cellOf(box.hi.z, 2); ++z) grid_[gridIndex(x, y, z)].push_back(k);
+        }
+      }
+    }
+  }
+
+  // Contents at p, exactly: false when p lies on the boundary of some brush.
+  bool contentsAt(const Vec3& p, uint32_t& contents) const {
+    int best = contentsStrength(Contents::Empty);
+    contents = uint32_t(Contents::Empty);
+    for (uint32_t k : grid_[gridIndex(cellOf(p.x, 0), cellOf(p.y, 1), cellOf(p.z, 2))]) {
+      const BrushSolid& brush = brushes_[k];
+      if (!brush.box.contains(p)) continue;
+      bool outside = false, onBoundary = false;
+      for (uint32_t q : brush.planes) {
+        const int sign = exactSign(tree_.planes[q], p);
+        if (sign > 0) {
+          outside = true;
+          break;
+        }
+        if (sign == 0) onBoundary = true;
+      }
+      if (outside) continue;
+      if (onBoundary) return false;
+      const int strength = contentsStrength(static_cast<Contents>(brush.contents));
+      if (strength > best) {
+        best = strength;
+        contents = brush.contents;
+      }
+    }
+    return true;
+  }
+
+  void checkLeafContents() {
+    // The work first: one clip per plane on each leaf's path.
+    uint64_t work = 0;
+    for (const Leaf& leaf : tree_.leaves) work += leaf.node == kNoNode ? 0 : depth_[leaf.node] + 1;
+    if (work > options_.maxLeafClips) {
+      violation(ViolationKind::WorkLimit, "the leaf-contents check would need " + std::to_string(work) +
+                                              " cell clips, more than the limit of " +
+                                              std::to_string(options_.maxLeafClips) + "; not run");
+      return;
+    }
+    const double margin = 2.0 * extent_;
+    const Vec3 lo = world_.lo - Vec3{margin, margin, margin}, hi = world_.hi + Vec3{margin, margin, margin};
+    const std::vector<std::vector<Vec3>> box = {
+        {{lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, lo.z}},
+        {{lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}},
+        {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}},
+        {{lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}},
+        {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}},
+        {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}};
+    const double tiny = extent_ * 1e-13;
+    struct Step {
+      uint32_t plane;
+      bool front;
+    };
+    // Each leaf on its own (in parallel: nothing is shared), the results reported in order.
+    struct Result {
+      Vec3 point;
+      uint32_t expected = 0;
+      bool certified = false;
+    };
+    std::vector<Result> results(tree_.leaves.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tree_.leaves.size(), 64),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        std::vector<Step> path;
+                        for (size_t leaf = range.begin(); leaf != range.end(); ++leaf) {
+                          const Leaf& record = tree_.leaves[leaf];
+                          path.clear();
+                          if (record.node != kNoNode) {
+                            path.push_back({tree_.nodes[record.node].plane, record.front});
+                            for (uint32_t x = record.node; parent_[x] != kNoIndex; x = parent_[x]) {
+                              path.push_back({tree_.nodes[parent_[x]].plane, parentFront_[x] != 0});
+                            }
+                          }
+                          std::vector<std::vector<Vec3>> cell = box;
+                          for (size_t k = path.size(); k-- > 0 && !cell.empty();) {
+                            const Plane& plane = tree_.planes[path[k].plane];
+                            // Keep the front: behind the flipped plane.
+                            cell = path[k].front ? keepBehind(cell, -plane.normal, -plane.distance, tiny)
+                                                 : keepBehind(cell, plane.normal, plane.distance, tiny);
+                          }
+                          Result& result = results[leaf];
+                          size_t count = 0;
+                          for (const std::vector<Vec3>& face : cell) {
+                            for (const Vec3& p : face) result.point = result.point + p;
+                            count += face.size();
+                          }
+                          bool certified = count > 0;
+                          if (certified) result.point = result.point * (1.0 / double(count));
+                          for (const Step& step : path) {
+                            if (!certified) break;
+                            const int sign = exactSign(tree_.planes[step.plane], result.point);
+                            certified = step.front ? sign > 0 : sign < 0;
+                          }
+                          result.certified = certified && contentsAt(result.point, result.expected);
+                        }
+                      });
+    for (uint32_t leaf = 0; leaf < tree_.leaves.size(); ++leaf) {
+      const Leaf& record = tree_.leaves[leaf];
+      const Result& result = results[leaf];
+      if (!result.certified) {
+        ++out_.leavesUncertified;
+        continue;
+      }
+      ++out_.leafContents.tested;
+      if (result.expected != record.contents) {
+        const Vec3& point = result.point;
+        violation(ViolationKind::LeafContents,
+                  "leaf " + std::to_string(leaf) + " has contents " + std::string(contentsName(record.contents)) +
+                      ", but its interior point (" + formatNumber(point.x) + ", " + formatNumber(point.y) + ", " +
+                      formatNumber(point.z) + ") is " + std::string(contentsName(result.expected)),
+                  record.node);
+      }
+    }
+  }
+
+  void checkTraces() {
+    if (options_.traceSegments == 0) return;
+    uint64_t state = 0x9E3779B97F4A7C15ull;  // splitmix64: the same segments on every run
+    auto next = [&state] {
+      uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      return double((z ^ (z >> 31)) >> 11) * 0x1p-53;
+    };
+    auto randomPoint = [&] {
+      return Vec3{lerp(world_.lo.x, world_.hi.x, next()), lerp(world_.lo.y, world_.hi.y, next()),
+                  lerp(world_.lo.z, world_.hi.z, next())};
+    };
+    const double scale = std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z),
+                                   std::abs(world_.hi.x), std::abs(world_.hi.y), std::abs(world_.hi.z), extent_});
+    const double tolerance = 8.0 * epsilon_ + 1e-9 * scale;
+    for (uint32_t k = 0; k < options_.traceSegments; ++k) {
+      const Vec3 a = randomPoint(), b = randomPoint();
+      const double length = gbsp::length(b - a);
+      if (!(length > 0.0)) continue;
+      const double slack = tolerance / length;
+      // Every brush's interval along the segment.
+      struct Interval {
+        double from, to;
+        uint32_t contents;
+      };
+      std::vector<Interval> intervals;
+      std::vector<double> breaks{0.0, 1.0};
+      for (const BrushSolid& brush : brushes_) {
+        double from = 0.0, to = 1.0;
+        for (uint32_t q : brush.planes) {
+          const Plane& plane = tree_.planes[q];
+          const double da = plane.signedDistance(a), db = plane.signedDistance(b);
+          if (da >= 0.0 && db >= 0.0) {
+            from = 2.0;
+            break;
+          }
+          if (da < 0.0 && db < 0.0) continue;
+          const double t = da / (da - db);
+          if (da >= 0.0)
+            from = std::max(from, t);  // entering
+          else
+            to = std::min(to, t);  // leaving
+        }
+        if (from < to) {
+          intervals.push_back({from, to, brush.contents});
+          breaks.push_back(from);
+          breaks.push_back(to);
+        }
+      }
+      std::sort(breaks.begin(), breaks.end());
+      // Runs of equal solidity.
+      struct Run {
+        double from, to;
+        bool solid;
+      };
+      std::vector<Run> runs;
+      for (size_t i = 0; i + 1 < breaks.size(); ++i) {
+        const double u = breaks[i], w = breaks[i + 1];
+        if (!(w > u)) continue;
+        const double mid = 0.5 * (u + w);
+        int best = contentsStrength(Contents::Empty);
+        uint32_t contents = uint32_t(Contents::Empty);
+        for (const Interval& interval : intervals) {
+          if (interval.from <= mid && mid <= interval.to) {
+            const int strength = contentsStrength(static_cast<Contents>(interval.contents));
+            if (strength > best) best = strength, contents = interval.contents;
+          }
+        }
+        const bool solid = (kTraceSolidMask & contentsBit(static_cast<Contents>(contents))) != 0;
+        if (!runs.empty() && runs.back().solid == solid)
+          runs.back().to = w;
+        else
+          runs.push_back({u, w, solid});
+      }
+      bool ambiguous = false;
+      for (const Run& run : runs) ambiguous |= (run.to - run.from) <= slack && run.to < 1.0;
+      if (ambiguous) {
+        ++out_.tracesAmbiguous;
+        continue;
+      }
+      const bool startSolid = !runs.empty() && runs.front().solid;
+      const bool allSolid = runs.size() == 1 && startSolid;
+      double firstHit = 2.0;
+      for (size_t i = 1; i < runs.size(); ++i) {
+        if (runs[i].solid && !runs[i - 1].solid) {
+          firstHit = runs[i].from;
+          break;
+        }
+      }
+      const TraceResult trace = traceLine(tree_, a, b);
+      ++out_.traces.tested;
+      const bool hit = firstHit <= 1.0;
+      std::string wrong;
+      if (trace.startSolid != startSolid)
+        wrong = std::string("start_solid ") + (trace.startSolid ? "true" : "false");
+      else if (trace.allSolid != allSolid)
+        wrong = std::string("all_solid ") + (trace.allSolid ? "true" : "false");
+      else if (trace.hit != hit)
+        wrong = trace.hit ? "a hit at " + formatNumber(trace.hitFraction) : std::string("no hit");
+      else if (hit && std::abs(trace.hitFraction - firstHit) > slack)
+        wrong = "a hit at " + formatNumber(trace.hitFraction);
+      if (!wrong.empty()) {
+        violation(ViolationKind::TraceMismatch,
+                  "segment " + std::to_string(k) + " (" + formatNumber(a.x) + ", " + formatNumber(a.y) + ", " +
+                      formatNumber(a.z) + ") to (" + formatNumber(b.x) + ", " + formatNumber(b.y) + ", " +
+                      formatNumber(b.z) + "): the tree gives " + wrong + ", the brushes give start_solid " +
+                      (startSolid ? "true" : "false") + ", " + (hit ? "a hit at " + formatNumber(firstHit) : "no hit"));
+      }
+    }
+  }
+
+  const Tree& tree_;
+  double epsilon_;
+  const VerifyOptions& options_;
+  Output& out_;
+  std::vector<uint32_t> parent_;
+  std::vector<uint8_t> parentFront_;
+  std::vector<uint32_t> depth_;
+  std::vector<BrushSolid> brushes_;
+  int gridSize_ = 1;
+  std::vector<std::vector<uint32_t>> grid_;
+  Box world_;
+  double extent_ = 1.0;
+};
+
+}  // namespace
+
+void checkSpace(const Tree& tree, double epsilon, const VerifyOptions& options, Output& out) {
+  SpaceChecker(tree, epsilon, options, out).run();
+}
+
+}  // namespace gbsp::verify_space

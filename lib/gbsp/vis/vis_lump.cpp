@@ -1,0 +1,161 @@
+// The Visibility lump's codec (lib/gbsp/vis/vis.h, docs/gbsp-format.md).
+#include <cstring>
+
+#include "gbsp/vis/vis.h"
+
+namespace gbsp {
+
+namespace {
+
+void putU32(std::vector<uint8_t>& out, uint32_t value) {
+  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(value >> (8 * i)));
+}
+
+uint32_t getU32(std::span<const uint8_t> bytes, size_t at) {
+  uint32_t value = 0;
+  for (int i = 0; i < 4; ++i) value |= uint32_t(bytes[at + i]) << (8 * i);
+  return value;
+}
+
+constexpr size_t kHeaderBytes = 8;  // leaf count, mode
+
+}  // namespace
+
+void compressRow(std::span<const uint8_t> row, std::vector<uint8_t>& out) {
+  for (size_t i = 0; i < row.size();) {
+    if (row[i] != 0) {
+      out.push_back(row[i++]);
+      continue;
+    }
+    size_t run = 0;
+    while (i < row.size() && row[i] == 0 && run < 255) ++i, ++run;
+    out.push_back(0);
+    out.push_back(uint8_t(run));
+  }
+}
+
+bool expandRow(std::span<const uint8_t> compressed, uint32_t rowBytes, std::vector<uint8_t>& out, size_t& used,
+               std::string& error) {
+  out.clear();
+  size_t at = 0;
+  while (out.size() < rowBytes) {
+    if (at >= compressed.size()) {
+      error = "the row ends after " + std::to_string(out.size()) + " of its " + std::to_string(rowBytes) + " bytes";
+      return false;
+    }
+    const uint8_t byte = compressed[at++];
+    if (byte != 0) {
+      out.push_back(byte);
+      continue;
+    }
+    if (at >= compressed.size()) {
+      error = "a zero byte at the end of the data has no run length";
+      return false;
+    }
+    const uint8_t run = compressed[at++];
+    if (run == 0) {
+      error = "a zero run of length 0";
+      return false;
+    }
+    if (out.size() + run > rowBytes) {
+      error =
+          "a zero run of " + std::to_string(run) + " bytes runs past the row's " + std::to_string(rowBytes) + " bytes";
+      return false;
+    }
+    out.insert(out.end(), run, 0);
+  }
+  used = at;
+  return true;
+}
+
+std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility) {
+  std::vector<uint8_t> data;
+  std::vector<uint32_t> offsets(visibility.leafCount, kNoVisRow);
+  for (uint32_t leaf = 0; leaf < visibility.leafCount; ++leaf) {
+    if (!visibility.hasRow[leaf]) continue;
+    offsets[leaf] = static_cast<uint32_t>(data.size());
+    compressRow(visibility.row(leaf), data);
+  }
+  std::vector<uint8_t> out;
+  out.reserve(kHeaderBytes + 4 * size_t(visibility.leafCount) + data.size());
+  putU32(out, visibility.leafCount);
+  putU32(out, uint32_t(visibility.mode));
+  for (uint32_t offset : offsets) putU32(out, offset);
+  out.insert(out.end(), data.begin(), data.end());
+  return out;
+}
+
+bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out, std::string& error) {
+  out = Visibility{};
+  if (bytes.size() < kHeaderBytes) {
+    error = "the lump is " + std::to_string(bytes.size()) + " bytes, shorter than its 8-byte header";
+    return false;
+  }
+  const uint32_t count = getU32(bytes, 0);
+  const uint32_t mode = getU32(bytes, 4);
+  if (count != leafCount) {
+    error = "the lump has rows for " + std::to_string(count) + " leaves, the tree has " + std::to_string(leafCount);
+    return false;
+  }
+  if (mode != uint32_t(VisMode::Fast) && mode != uint32_t(VisMode::Full)) {
+    error = "unknown mode " + std::to_string(mode) + " (expected 1, fast, or 2, full)";
+    return false;
+  }
+  if ((bytes.size() - kHeaderBytes) / 4 < count) {
+    error = "the offset table of " + std::to_string(count) + " leaves runs past the lump's " +
+            std::to_string(bytes.size()) + " bytes";
+    return false;
+  }
+  const std::span<const uint8_t> data = bytes.subspan(kHeaderBytes + 4 * size_t(count));
+  Visibility vis;
+  vis.mode = VisMode(mode);
+  vis.leafCount = count;
+  vis.rowBytes = (count + 7) / 8;
+  vis.hasRow.assign(count, 0);
+  vis.rows.assign(size_t(count) * vis.rowBytes, 0);
+  std::vector<uint8_t> row;
+  for (uint32_t leaf = 0; leaf < count; ++leaf) {
+    const uint32_t offset = getU32(bytes, kHeaderBytes + 4 * size_t(leaf));
+    if (offset == kNoVisRow) continue;
+    const std::string where = "leaf " + std::to_string(leaf) + "'s row (at data offset " + std::to_string(offset) + ")";
+    if (offset >= data.size()) {
+      error = where + " starts past the end of the " + std::to_string(data.size()) + " bytes of row data";
+      return false;
+    }
+    size_t used = 0;
+    std::string rowError;
+    if (!expandRow(data.subspan(offset), vis.rowBytes, row, used, rowError)) {
+      error = where + ": " + rowError;
+      return false;
+    }
+    if (count % 8 != 0 && (row.back() >> (count % 8)) != 0) {
+      error = where + " sets bits past the last leaf";
+      return false;
+    }
+    vis.hasRow[leaf] = 1;
+    std::memcpy(vis.rows.data() + size_t(leaf) * vis.rowBytes, row.data(), vis.rowBytes);
+  }
+  for (uint32_t leaf = 0; leaf < count; ++leaf) {
+    if (!vis.hasRow[leaf]) continue;
+    if (!vis.visible(leaf, leaf)) {
+      error = "leaf " + std::to_string(leaf) + "'s row does not hold the leaf itself";
+      return false;
+    }
+    const std::span<const uint8_t> bits = vis.row(leaf);
+    for (uint32_t byte = 0; byte < vis.rowBytes; ++byte) {
+      if (bits[byte] == 0) continue;
+      for (uint32_t bit = 0; bit < 8; ++bit) {
+        const uint32_t other = byte * 8 + bit;
+        if ((bits[byte] >> bit & 1) && !vis.hasRow[other]) {
+          error = "leaf " + std::to_string(leaf) + "'s row names leaf " + std::to_string(other) +
+                  ", which has no row (not an inside leaf)";
+          return false;
+        }
+      }
+    }
+  }
+  out = std::move(vis);
+  return true;
+}
+
+}  // namespace gbsp
