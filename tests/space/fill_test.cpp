@@ -97,8 +97,10 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
   EXPECT_GT(out.fill.outsideLeaves, 0u);
   EXPECT_GT(out.fill.hiddenFacingOutside, 0u);
   EXPECT_EQ(out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque,
-            out.fill.fragmentsBefore);
-  EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(), out.fill.fragmentsBefore);
+            out.fill.fragmentsBefore + out.fill.piecesAdded);
+  EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(), out.fill.fragmentsBefore + out.fill.piecesAdded);
+  // The walls behind the pillar are cut: the part the pillar covers is hidden, the rest drawn.
+  EXPECT_GT(out.fill.fragmentsCut, 0u);
   // Every hidden fragment faces no air; every drawn fragment faces some air.
   for (const HiddenFragment& h : tree.hiddenFragments) {
     for (const Vec3& p : samplesInFront(tree, h.fragment, h.opposite, 0.01)) {
@@ -156,6 +158,36 @@ TEST(fill, hiddenFragmentsAndOutsideLeavesSurviveTheFile) {
     EXPECT_EQ(file.tree.leaves[i].outside, out.tree.leaves[i].outside);
   EXPECT_TRUE(verifyTree(file.tree).ok());
   EXPECT_EQ(encodeGbsp(file.tree), encodeGbsp(out.tree));
+}
+
+TEST(fill, aCutFragmentsPiecesTileItAndTheOracleFindsTwoThatOverlap) {
+  const CompileOutput out = compileRoom(room(true));
+  const Tree& tree = out.tree;
+  ASSERT_GT(out.fill.fragmentsCut, 0u);
+  // Some source has two drawn pieces at one node, and each piece faces air or nothing but
+  // solid as a whole (checked by the test above); the oracle separates them by an edge line.
+  const VerifyReport clean = verifyTree(tree);
+  ASSERT_TRUE(clean.ok()) << formatVerifyReport(clean);
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<uint32_t>> byPolygonAndNode;
+  for (uint32_t f = 0; f < tree.fragments.size(); ++f)
+    byPolygonAndNode[{tree.fragments[f].sourcePolygon, tree.fragments[f].node}].push_back(f);
+  uint32_t piece = kNoIndex, other = kNoIndex;
+  for (const auto& [key, list] : byPolygonAndNode) {
+    if (list.size() >= 2) {
+      piece = list[0];
+      other = list[1];
+      break;
+    }
+  }
+  ASSERT_NE(piece, kNoIndex) << "no polygon has two drawn pieces at one node";
+  // Planted: the first piece takes the second's outline, so the two cover the same ground.
+  Tree planted = tree;
+  const Fragment& b = tree.fragments[other];
+  Fragment& a = planted.fragments[piece];
+  a.firstVertex = b.firstVertex;
+  a.vertexCount = b.vertexCount;
+  const VerifyReport report = verifyTree(planted);
+  EXPECT_GT(report.violationsByKind[size_t(ViolationKind::Overlap)], 0u) << formatVerifyReport(report);
 }
 
 TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {
@@ -217,8 +249,14 @@ void expectNothingVisibleRemoved(const std::string& path, size_t maxEntities) {
   for (size_t s = 0; s < sources.size() && eyes < maxEntities; s += 1 + sources.size() / maxEntities) {
     // Items and monsters stand on the floor (their origin often in its plane): the eye is
     // a little above. Entities inside brushes (lights in a wall) see nothing a player would.
+    // An eye on a brush's surface (a torch's origin on the edge of a detail brush) would look
+    // into the brush: the eye and the points a little around it must all be in open leaves.
     const Vec3 eye = sources[s].origin + Vec3{0, 0, 2.5};
-    if (!leafSeeThrough(tree.leaves[pointContents(tree, eye).leaf])) continue;
+    bool open = true;
+    for (const Vec3& offset : {Vec3{0, 0, 0}, Vec3{0.25, 0, 0}, Vec3{-0.25, 0, 0}, Vec3{0, 0.25, 0}, Vec3{0, -0.25, 0},
+                               Vec3{0, 0, 0.25}, Vec3{0, 0, -0.25}})
+      open = open && leafSeeThrough(tree.leaves[pointContents(tree, eye + offset).leaf]);
+    if (!open) continue;
     ++eyes;
     std::vector<uint32_t> order;
     for (uint32_t f : drawOrder(tree, eye)) order.push_back(index.at(tree.fragments[f].firstVertex));

@@ -69,6 +69,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"hidden_fragments", tree.hiddenFragments.size()},
                      {"hidden_facing_outside", output.fill.hiddenFacingOutside},
                      {"hidden_facing_opaque", output.fill.hiddenFacingOpaque},
+                     {"fragments_cut", output.fill.fragmentsCut},
+                     {"pieces_added", output.fill.piecesAdded},
                      {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace gbsp {
 
@@ -12,14 +14,33 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
   stats.nodes = static_cast<uint32_t>(tree.nodes.size());
   stats.brushes = static_cast<uint32_t>(tree.brushes.size());
   stats.planes = static_cast<uint32_t>(tree.planes.size());
-  stats.coincidentPolygons = stats.fragments > stats.nodes ? stats.fragments - stats.nodes : 0;
 
   std::vector<uint32_t> perSource(tree.sourcePolygons.size(), 0);
   for (const Fragment& fragment : tree.fragments) ++perSource[fragment.sourcePolygon];
-  // Drawn and hidden pieces together: what the splits made of each polygon.
-  std::vector<uint32_t> pieces = perSource;
+  // What the build's splits made of each polygon: its fragments, drawn and hidden, counted
+  // once per node (the pieces the fill cuts a fragment into stay at its node).
+  std::vector<std::pair<uint32_t, uint32_t>> sourceNode;
+  sourceNode.reserve(tree.fragments.size() + tree.hiddenFragments.size());
+  for (const Fragment& fragment : tree.fragments) sourceNode.emplace_back(fragment.sourcePolygon, fragment.node);
   for (const HiddenFragment& hidden : tree.hiddenFragments) {
-    if (hidden.fragment.sourcePolygon < pieces.size()) ++pieces[hidden.fragment.sourcePolygon];
+    if (hidden.fragment.sourcePolygon < perSource.size())
+      sourceNode.emplace_back(hidden.fragment.sourcePolygon, hidden.fragment.node);
+  }
+  {
+    // Drawn polygons per node beyond the splitter's own: pieces of one polygon count once.
+    std::vector<std::pair<uint32_t, uint32_t>> drawn(sourceNode.begin(), sourceNode.begin() + tree.fragments.size());
+    std::sort(drawn.begin(), drawn.end());
+    const size_t distinct = static_cast<size_t>(std::unique(drawn.begin(), drawn.end()) - drawn.begin());
+    stats.coincidentPolygons = distinct > stats.nodes ? static_cast<uint32_t>(distinct - stats.nodes) : 0;
+  }
+  std::sort(sourceNode.begin(), sourceNode.end());
+  std::vector<uint32_t> pieces(tree.sourcePolygons.size(), 0);
+  for (size_t k = 0; k < sourceNode.size(); ++k) {
+    if (k > 0 && sourceNode[k] == sourceNode[k - 1]) {
+      ++stats.fillPieces;
+      continue;
+    }
+    ++pieces[sourceNode[k].first];
   }
   stats.hiddenFragments = static_cast<uint32_t>(tree.hiddenFragments.size());
   for (const Leaf& leaf : tree.leaves) stats.outsideLeaves += leaf.outside;

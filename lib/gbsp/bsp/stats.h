@@ -19,13 +19,14 @@ struct BrushSplits {
 struct TreeStats {
   uint32_t inputPolygons = 0;
   uint32_t fragments = 0;
-  uint32_t polygonsSplit = 0;    // input polygons stored as more than one fragment
+  uint32_t polygonsSplit = 0;    // input polygons stored at more than one node (split by the build)
   uint32_t polygonsLost = 0;     // input polygons with no fragment, drawn or hidden (split into slivers only)
   uint32_t hiddenFragments = 0;  // fragments out of the draw order (Tree::hiddenFragments)
   uint32_t polygonsHidden = 0;   // input polygons whose every fragment is hidden
-  uint32_t outsideLeaves = 0;    // leaves flagged outside (Leaf::outside)
+  uint32_t fillPieces = 0;     // fragments beyond one per polygon and node: the fill's cuts into drawn and hidden parts
+  uint32_t outsideLeaves = 0;  // leaves flagged outside (Leaf::outside)
   uint32_t nodes = 0;
-  uint32_t coincidentPolygons = 0;  // fragments stored at a node besides its splitter
+  uint32_t coincidentPolygons = 0;  // drawn polygons stored at a node besides its splitter (a cut one counts once)
   uint32_t brushes = 0;
   uint32_t planes = 0;
   uint32_t maxDepth = 0;                 // root at depth 0

@@ -121,7 +121,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     return seal;
   });
   if (options.fill) {
-    out.fill = runStage(context, Stage::Fill, [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal)); });
+    out.fill = runStage(context, Stage::Fill,
+                        [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal), options.cut); });
   }
   if (out.seal.checked && !out.seal.leak.leaked && options.vis != "none")
     out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, out.vis); });

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -79,9 +80,104 @@ class Walker {
   std::vector<Vec3> back_, front_;
 };
 
+// A fragment's parts as seen from the side it faces. The fragment is pushed down that subtree
+// like the Walker does, but every piece is followed to its leaves; where a node's plane cuts
+// a piece, the two parts are kept apart only when one can be seen and the other not (or
+// either is itself cut), so a fragment is cut only along the planes that separate what is
+// seen from what is not, and a fragment seen wholly stays whole.
+class Cutter {
+ public:
+  struct Piece {
+    std::vector<Vertex> vertices;
+    bool visible = false;
+    bool facedOutside = false;
+  };
+  enum class Kind : uint8_t { Visible, Hidden, Cut };
+  struct Outcome {
+    Kind kind = Kind::Visible;
+    bool facedOutside = false;  // Hidden: an outside leaf was among those faced
+    std::vector<Piece> pieces;  // Cut: the parts, tiling the fragment
+  };
+
+  // Past this many leaves reached for one fragment, the cut is not attempted: the fragment is
+  // judged whole (the Walker's answer), which is conservative.
+  static constexpr uint32_t kLeafBudget = 512;
+
+  Cutter(const Tree& tree, const Plane& own, const Vec3& facing) : tree_(tree), own_(own), facing_(facing) {}
+
+  // nullopt when the budget ran out.
+  std::optional<Outcome> run(std::vector<Vertex> vertices, uint32_t child) {
+    Outcome outcome = classify(std::move(vertices), child);
+    if (budgetExceeded_) return std::nullopt;
+    return outcome;
+  }
+
+ private:
+  Outcome classify(std::vector<Vertex> vertices, uint32_t child) {
+    while (!isLeaf(child)) {
+      if (budgetExceeded_) return {};
+      const Node& at = tree_.nodes[child];
+      const Plane& plane = tree_.planes[at.plane];
+      switch (classifyPolygon(vertices, plane, tree_.epsilon)) {
+        case Classification::Coincident:
+          child = dot(facing_, plane.normal) >= 0.0 ? at.front : at.back;
+          break;
+        case Classification::Front:
+          child = at.front;
+          break;
+        case Classification::Back:
+          child = at.back;
+          break;
+        case Classification::Spanning: {
+          SplitResult parts = splitPolygon(vertices, plane, tree_.epsilon, &own_);
+          std::vector<std::pair<std::vector<Vertex>, uint32_t>> sides;
+          if (!parts.back.empty()) sides.emplace_back(std::move(parts.back), at.back);
+          for (std::vector<Vertex>& more : parts.moreBack) sides.emplace_back(std::move(more), at.back);
+          if (!parts.front.empty()) sides.emplace_back(std::move(parts.front), at.front);
+          for (std::vector<Vertex>& more : parts.moreFront) sides.emplace_back(std::move(more), at.front);
+          if (sides.empty()) return {};  // nothing left but slivers: seen, as far as anyone knows
+          std::vector<Outcome> outcomes;
+          outcomes.reserve(sides.size());
+          bool allVisible = true, allHidden = true, anyOutside = false;
+          for (auto& [part, next] : sides) {
+            outcomes.push_back(classify(part, next));
+            allVisible = allVisible && outcomes.back().kind == Kind::Visible;
+            allHidden = allHidden && outcomes.back().kind == Kind::Hidden;
+            anyOutside = anyOutside || outcomes.back().facedOutside;
+          }
+          if (allVisible) return {};
+          if (allHidden) return {Kind::Hidden, anyOutside, {}};
+          Outcome cut{Kind::Cut, false, {}};
+          for (size_t k = 0; k < sides.size(); ++k) {
+            Outcome& o = outcomes[k];
+            if (o.kind == Kind::Cut) {
+              for (Piece& piece : o.pieces) cut.pieces.push_back(std::move(piece));
+            } else {
+              cut.pieces.push_back({std::move(sides[k].first), o.kind == Kind::Visible, o.facedOutside});
+            }
+          }
+          return cut;
+        }
+      }
+    }
+    if (++leaves_ > kLeafBudget) {
+      budgetExceeded_ = true;
+      return {};
+    }
+    const uint32_t leaf = leafIndex(child);
+    if (leaf >= tree_.leaves.size() || leafSeeThrough(tree_.leaves[leaf])) return {};
+    return {Kind::Hidden, tree_.leaves[leaf].outside, {}};
+  }
+
+  const Tree& tree_;
+  const Plane& own_;
+  const Vec3 facing_;
+  uint32_t leaves_ = 0;
+  bool budgetExceeded_ = false;
+};
 }  // namespace
 
-FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside) {
+FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
   FillReport report;
   report.fragmentsBefore = static_cast<uint32_t>(tree.fragments.size());
   if (outside.size() == tree.leaves.size()) {
@@ -100,18 +196,55 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside) {
   for (const Node& node : tree.nodes) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
+  // Each fragment whole first (the Walker stops at the first leaf that can be seen into);
+  // then a fragment seen somewhere is cut, when parts of it are seen and parts are not.
   std::vector<Facing> facing(tree.fragments.size(), Facing::Visible);
+  std::vector<std::vector<Cutter::Piece>> cuts(tree.fragments.size());
   const Tree& view = tree;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, view.fragments.size(), 256),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      Walker walker(view);
-                      for (size_t f = r.begin(); f != r.end(); ++f)
-                        facing[f] = walker.facing(view.fragments[f], opposite[f]);
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, view.fragments.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+        Walker walker(view);
+        for (size_t f = r.begin(); f != r.end(); ++f) {
+          const Fragment& fragment = view.fragments[f];
+          facing[f] = walker.facing(fragment, opposite[f]);
+          if (!cut || facing[f] != Facing::Visible) continue;
+          const Node& node = view.nodes[fragment.node];
+          const Plane& nodePlane = view.planes[node.plane];
+          const Plane& own = fragment.sourcePolygon < view.sourcePolygons.size() &&
+                                     view.sourcePolygons[fragment.sourcePolygon].plane < view.planes.size()
+                                 ? view.planes[view.sourcePolygons[fragment.sourcePolygon].plane]
+                                 : nodePlane;
+          Cutter cutter(view, own, opposite[f] ? -nodePlane.normal : nodePlane.normal);
+          std::optional<Cutter::Outcome> outcome =
+              cutter.run(std::vector<Vertex>(view.vertices.begin() + fragment.firstVertex,
+                                             view.vertices.begin() + fragment.firstVertex + fragment.vertexCount),
+                         opposite[f] ? node.back : node.front);
+          // A whole fragment the cutter finds hidden where the walker saw a leaf to see into
+          // stays drawn: the two disagree only within epsilon, and drawing is the safe side.
+          if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = std::move(outcome->pieces);
+        }
+      });
 
-  std::vector<Fragment> kept;
+  // The new tables: drawn fragments node by node, then the hidden ones, each fragment's
+  // vertices in that order.
+  struct Out {
+    Fragment fragment;
+    std::span<const Vertex> vertices;
+  };
+  std::vector<Out> kept;
   kept.reserve(tree.fragments.size());
-  std::vector<HiddenFragment> hidden = std::move(tree.hiddenFragments);
+  struct OutHidden {
+    Out out;
+    bool opposite;
+    bool facedOutside;
+  };
+  std::vector<OutHidden> hidden;
+  for (const HiddenFragment& h : tree.hiddenFragments) {
+    hidden.push_back(
+        {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
+         h.opposite,
+         h.facedOutside});
+  }
   for (size_t n = 0; n < tree.nodes.size(); ++n) {
     Node& node = tree.nodes[n];
     const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
@@ -119,20 +252,56 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside) {
     node.sameCount = node.oppositeCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
       const uint32_t f = first + k;
+      const Fragment& fragment = tree.fragments[f];
+      const bool isOpposite = k >= same;
+      if (!cuts[f].empty()) {
+        ++report.fragmentsCut;
+        report.piecesAdded += static_cast<uint32_t>(cuts[f].size() - 1);
+        for (const Cutter::Piece& piece : cuts[f]) {
+          const Out out{fragment, piece.vertices};
+          if (piece.visible) {
+            kept.push_back(out);
+            ++(isOpposite ? node.oppositeCount : node.sameCount);
+          } else {
+            ++(piece.facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
+            hidden.push_back({out, isOpposite, piece.facedOutside});
+          }
+        }
+        continue;
+      }
+      const Out out{fragment,
+                    std::span<const Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount)};
       if (facing[f] == Facing::Visible) {
-        kept.push_back(tree.fragments[f]);
-        ++(k < same ? node.sameCount : node.oppositeCount);
+        kept.push_back(out);
+        ++(isOpposite ? node.oppositeCount : node.sameCount);
         continue;
       }
       const bool faceOutside = facing[f] == Facing::Outside;
       ++(faceOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
-      hidden.push_back({tree.fragments[f], k >= same, faceOutside});
+      hidden.push_back({out, isOpposite, faceOutside});
     }
   }
   std::stable_sort(hidden.begin(), hidden.end(),
-                   [](const HiddenFragment& a, const HiddenFragment& b) { return a.fragment.node < b.fragment.node; });
-  tree.fragments = std::move(kept);
-  tree.hiddenFragments = std::move(hidden);
+                   [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
+
+  std::vector<Vertex> vertices;
+  vertices.reserve(tree.vertices.size() + 4 * report.piecesAdded);
+  auto place = [&vertices](const Out& out) {
+    Fragment fragment = out.fragment;
+    fragment.firstVertex = static_cast<uint32_t>(vertices.size());
+    fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
+    vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
+    return fragment;
+  };
+  std::vector<Fragment> fragments;
+  fragments.reserve(kept.size());
+  for (const Out& out : kept) fragments.push_back(place(out));
+  std::vector<HiddenFragment> hiddenFragments;
+  hiddenFragments.reserve(hidden.size());
+  for (const OutHidden& h : hidden) hiddenFragments.push_back({place(h.out), h.opposite, h.facedOutside});
+  tree.fragments = std::move(fragments);
+  tree.hiddenFragments = std::move(hiddenFragments);
+  tree.vertices = std::move(vertices);
   report.fragmentsAfter = static_cast<uint32_t>(tree.fragments.size());
   return report;
 }

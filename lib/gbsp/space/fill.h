@@ -12,7 +12,11 @@
 // Hidden fragments leave the node's draw ranges for Tree::hiddenFragments (still in the file,
 // so the oracle can show that each tiles its share of its source polygon and faces nothing
 // visible). Outside leaves are flagged (Leaf::outside); their contents stay what the brushes
-// give. A fragment is removed whole or not at all: a fragment part of which is visible stays.
+// give. A fragment part of which is seen and part not is cut, along the planes of the subtree
+// it faces that separate the two, into pieces that are drawn and pieces that are hidden (all
+// with its source polygon, at its node; their vertices' attributes interpolated as the build's
+// splits do). A fragment is left whole when its facing subtree would take it to more than
+// 512 leaves (it is then drawn or hidden whole).
 #pragma once
 
 #include <cstdint>
@@ -27,12 +31,17 @@ struct FillReport {
   uint32_t outsideLeaves = 0;        // leaves flagged outside (0 unless the level is sealed)
   uint32_t hiddenFacingOutside = 0;  // removed: facing outside leaves (and perhaps opaque ones)
   uint32_t hiddenFacingOpaque = 0;   // removed: facing opaque leaves only
+  uint32_t fragmentsCut = 0;         // fragments cut into drawn and hidden pieces
+  uint32_t piecesAdded = 0;          // fragments the cuts added (pieces beyond one per cut fragment)
   uint32_t fragmentsAfter = 0;
+  // fragmentsAfter + hiddenFacingOutside + hiddenFacingOpaque = fragmentsBefore + piecesAdded
+  // (hidden fragments and pieces counted alike; fragments hidden before the call not at all).
 };
 
 // `outside[leaf]` (empty, or one per leaf): the leaves to flag outside. Fragments already
 // hidden stay hidden. Deterministic for any thread count (TBB over fragments).
-FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside);
+// `cut` false: fragments are hidden only whole (none is cut).
+FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut = true);
 
 // Whether a leaf can be seen into: not opaque and not outside.
 bool leafSeeThrough(const Leaf& leaf);

@@ -654,6 +654,40 @@ class Checker {
     }
   }
 
+  // Whether two fragments at one node are separated, within epsilon, by the line through an
+  // edge of one of them (in the node's plane): for convex polygons whose interiors do not
+  // meet, such an edge always exists.
+  bool separatedInPlane(uint32_t a, uint32_t b) const {
+    const Node& node = tree_.nodes[owner_[a]];
+    if (!planeUsable(node.plane)) return true;
+    const Vec3 n = tree_.planes[node.plane].normal;
+    auto separates = [&](std::span<const Vertex> from, std::span<const Vertex> other) {
+      Vec3 centre{0.0, 0.0, 0.0};
+      for (const Vertex& v : from) centre = centre + v.position;
+      centre = centre * (1.0 / static_cast<double>(from.size()));
+      for (size_t e = 0; e < from.size(); ++e) {
+        const Vec3 p = from[e].position, q = from[(e + 1) % from.size()].position;
+        Vec3 m = cross(q - p, n);
+        const double length = std::sqrt(dot(m, m));
+        if (!(length > 1e-12)) continue;
+        m = m * (1.0 / length);
+        if (dot(m, centre - p) > 0.0) m = -m;  // m points away from the polygon
+        bool all = true;
+        for (const Vertex& v : other) {
+          if (dot(m, v.position - p) < -epsilon_) {
+            all = false;
+            break;
+          }
+        }
+        if (all) return true;
+      }
+      return false;
+    };
+    const std::span<const Vertex> va = verticesOf(a), vb = verticesOf(b);
+    if (va.size() < 3 || vb.size() < 3) return true;
+    return separates(va, vb) || separates(vb, va);
+  }
+
   // --- per source polygon ----------------------------------------------------------------
   void checkOverlapWindingArea() {
     const size_t sourceCount = tree_.sourcePolygons.size();
@@ -675,23 +709,41 @@ class Checker {
 
     // Two fragments of one source are separated when their nodes lie in different subtrees
     // of their lowest common ancestor: both then lie within epsilon on opposite sides of its
-    // plane (checked by the walk). They are not when one node is the other or its ancestor.
+    // plane (checked by the walk). They are not when one node is the other's ancestor.
     // Subtree intervals are nested, so checking neighbours in tree order finds every case.
+    // Fragments of one source at one node (the pieces the fill cuts a fragment into) lie in
+    // one plane: each pair must be separated by a line through an edge of one of them.
+    auto overlapViolation = [&](uint32_t a, uint32_t b, std::string why) {
+      Violation v;
+      v.kind = ViolationKind::Overlap;
+      v.node = owner_[a];
+      v.fragment = a;
+      v.otherFragment = b;
+      v.sourcePolygon = sourceOf(a);
+      v.detail = "fragments " + std::to_string(a) + " (node " + std::to_string(owner_[a]) + ") and " +
+                 std::to_string(b) + " (node " + std::to_string(owner_[b]) + ") of one source polygon " + why;
+      add(std::move(v));
+    };
     for (size_t k = 0; k + 1 < items.size(); ++k) {
       if (items[k].source != items[k + 1].source) continue;
-      ++report_.overlap.tested;
       const uint32_t nodeA = owner_[items[k].fragment];
+      if (owner_[items[k + 1].fragment] == nodeA) {
+        if (k > 0 && items[k - 1].source == items[k].source && owner_[items[k - 1].fragment] == nodeA) continue;
+        size_t end = k + 1;
+        while (end < items.size() && items[end].source == items[k].source && owner_[items[end].fragment] == nodeA)
+          ++end;
+        for (size_t i = k; i < end; ++i) {
+          for (size_t j = i + 1; j < end; ++j) {
+            ++report_.overlap.tested;
+            if (!separatedInPlane(items[i].fragment, items[j].fragment))
+              overlapViolation(items[i].fragment, items[j].fragment, "at one node are not separated by any edge line");
+          }
+        }
+        continue;
+      }
+      ++report_.overlap.tested;
       if (items[k + 1].entry < items[k].entry + subtreeSize_[nodeA]) {
-        Violation v;
-        v.kind = ViolationKind::Overlap;
-        v.node = nodeA;
-        v.fragment = items[k].fragment;
-        v.otherFragment = items[k + 1].fragment;
-        v.sourcePolygon = items[k].source;
-        v.detail = "fragments " + std::to_string(items[k].fragment) + " (node " + std::to_string(nodeA) + ") and " +
-                   std::to_string(items[k + 1].fragment) + " (node " + std::to_string(owner_[items[k + 1].fragment]) +
-                   ") of one source polygon are not separated by any plane";
-        add(std::move(v));
+        overlapViolation(items[k].fragment, items[k + 1].fragment, "are not separated by any plane");
       }
     }
 

@@ -46,9 +46,9 @@ enum class ViolationKind : uint8_t {
   SplitterMissing,  // no fragment at the node lies on the node's plane by its own plane (autopartition)
   Facing,           // a fragment sits in the same-facing part but faces the other way, or vice versa
   OffPlane,         // a fragment vertex is farther than epsilon from its node's plane
-  WrongSide,     // a vertex in a back subtree is in front of an ancestor's plane by more than epsilon (or vice versa)
-  Overlap,       // two fragments of one source polygon are not separated by an ancestor plane
-  Winding,       // a fragment winds the opposite way to its source polygon
+  WrongSide,  // a vertex in a back subtree is in front of an ancestor's plane by more than epsilon (or vice versa)
+  Overlap,  // two fragments of one source polygon are not separated by an ancestor plane (at one node: by an edge line)
+  Winding,  // a fragment winds the opposite way to its source polygon
   AreaMismatch,  // the fragments' areas do not add up to the source polygon's area
   SourceCount,   // the original polygons given do not match the tree's source polygons
   WorkLimit,     // the side check would need more tests than VerifyOptions::maxSideTests (not run)
