@@ -4,6 +4,7 @@
 // oracle's hidden check catching a planted fault.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -96,8 +97,9 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
   ASSERT_FALSE(out.seal.leak.leaked);
   EXPECT_GT(out.fill.outsideLeaves, 0u);
   EXPECT_GT(out.fill.hiddenFacingOutside, 0u);
-  EXPECT_EQ(out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque,
-            out.fill.fragmentsBefore + out.fill.piecesAdded);
+  EXPECT_EQ(
+      out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
+      out.fill.fragmentsBefore + out.fill.piecesAdded);
   EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(), out.fill.fragmentsBefore + out.fill.piecesAdded);
   // The walls behind the pillar are cut: the part the pillar covers is hidden, the rest drawn.
   EXPECT_GT(out.fill.fragmentsCut, 0u);
@@ -188,6 +190,86 @@ TEST(fill, aCutFragmentsPiecesTileItAndTheOracleFindsTwoThatOverlap) {
   a.vertexCount = b.vertexCount;
   const VerifyReport report = verifyTree(planted);
   EXPECT_GT(report.violationsByKind[size_t(ViolationKind::Overlap)], 0u) << formatVerifyReport(report);
+}
+
+// Whether a point of the plane z = `z` lies inside a drawn fragment facing up (by its edges).
+uint32_t drawnUpFacingAt(const Tree& tree, double z, double x, double y) {
+  uint32_t hits = 0;
+  for (const Node& node : tree.nodes) {
+    for (uint32_t k = 0; k < node.fragmentCount(); ++k) {
+      const Fragment& f = tree.fragments[node.firstFragment + k];
+      if (facingOf(tree, f, k >= node.sameCount).z < 0.5 || std::abs(centroid(tree, f).z - z) > 1e-9) continue;
+      double sign = 0.0;
+      bool inside = true;
+      for (uint32_t e = 0; e < f.vertexCount && inside; ++e) {
+        const Vec3 a = tree.vertices[f.firstVertex + e].position;
+        const Vec3 b = tree.vertices[f.firstVertex + (e + 1) % f.vertexCount].position;
+        const double c = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
+        if (sign == 0.0) sign = c > 0 ? 1.0 : -1.0;
+        inside = c * sign > 0.0;
+      }
+      hits += inside;
+    }
+  }
+  return hits;
+}
+
+TEST(fill, twoOverlappingCratesSharingATopDrawItOnce) {
+  Map map = room(true);
+  map.brushes.push_back(boxBrush("crate_a", {50, 50, 0}, {70, 70, 20}));
+  map.brushes.push_back(boxBrush("crate_b", {60, 60, 0}, {80, 80, 20}));
+  const CompileOutput out = compileRoom(map);
+  const Tree& tree = out.tree;
+  EXPECT_GT(out.fill.hiddenCovered, 0u);
+  EXPECT_GT(out.fill.coplanarResolved, 0u);
+  EXPECT_EQ(
+      out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
+      out.fill.fragmentsBefore + out.fill.piecesAdded);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
+  EXPECT_GT(report.coplanar.tested, 0u);
+  EXPECT_GT(report.hiddenCovered, 0u);
+  // Brute force over the tops (off the fragments' edges): exactly one drawn fragment at each
+  // point of the union, none outside it.
+  for (double x = 50.25; x < 80; x += 0.5) {
+    for (double y = 50.25; y < 80; y += 0.5) {
+      const bool inA = x < 70 && y<70, inB = x> 60 && y > 60;
+      EXPECT_EQ(drawnUpFacingAt(tree, 20, x, y), (inA || inB) ? 1u : 0u) << x << " " << y;
+    }
+  }
+
+  // Planted: the covered parts drawn again. The oracle finds the z-fight.
+  Tree planted = tree;
+  std::vector<HiddenFragment> stillHidden;
+  std::vector<Fragment> fragments;
+  std::vector<std::vector<HiddenFragment>> back(tree.nodes.size());
+  for (const HiddenFragment& h : tree.hiddenFragments) {
+    const Vec3 c = centroid(tree, h.fragment);
+    if (!h.facedOutside && std::abs(c.z - 20) < 1e-9 && facingOf(tree, h.fragment, h.opposite).z > 0.5 && c.x > 55)
+      back[h.fragment.node].push_back(h);
+    else
+      stillHidden.push_back(h);
+  }
+  size_t returned = 0;
+  for (size_t n = 0; n < planted.nodes.size(); ++n) {
+    Node& node = planted.nodes[n];
+    const Node& old = tree.nodes[n];
+    node.firstFragment = uint32_t(fragments.size());
+    for (uint32_t k = 0; k < old.sameCount; ++k) fragments.push_back(tree.fragments[old.firstFragment + k]);
+    for (const HiddenFragment& h : back[n]) {
+      if (!h.opposite) fragments.push_back(h.fragment), ++node.sameCount, ++returned;
+    }
+    for (uint32_t k = 0; k < old.oppositeCount; ++k)
+      fragments.push_back(tree.fragments[old.firstFragment + old.sameCount + k]);
+    for (const HiddenFragment& h : back[n]) {
+      if (h.opposite) fragments.push_back(h.fragment), ++node.oppositeCount, ++returned;
+    }
+  }
+  planted.fragments = fragments;
+  planted.hiddenFragments = stillHidden;
+  ASSERT_GT(returned, 0u);
+  const VerifyReport fault = verifyTree(planted);
+  EXPECT_GT(fault.violationsByKind[size_t(ViolationKind::CoplanarOverlap)], 0u) << formatVerifyReport(fault);
 }
 
 TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {

@@ -71,6 +71,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"hidden_facing_opaque", output.fill.hiddenFacingOpaque},
                      {"fragments_cut", output.fill.fragmentsCut},
                      {"pieces_added", output.fill.piecesAdded},
+                     {"hidden_covered", output.fill.hiddenCovered},
                      {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};

@@ -422,6 +422,7 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
     j["checks"]["traces"] = check(report.traces);
   }
   if (report.hidden.tested) j["checks"]["hidden_fragments"] = check(report.hidden);
+  if (report.coplanar.tested) j["checks"]["coplanar"] = check(report.coplanar);
   if (report.visibilityChecked) j["checks"]["visibility"] = check(report.visibility);
   j["classifications"] = report.classifications;
   j["float_exact_disagreements"] = report.classificationDisagreements;

@@ -4,6 +4,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
+#include <deque>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -175,6 +177,147 @@ class Cutter {
   uint32_t leaves_ = 0;
   bool budgetExceeded_ = false;
 };
+// A fragment of the new tables: its record and its vertices (in the old table or a piece's).
+struct Out {
+  Fragment fragment;
+  std::span<const Vertex> vertices;
+};
+
+// Drawn fragments of different polygons overlapping in one node part lie in one plane and
+// face the same way: they would z-fight. They are resolved once: in order of strength (the
+// stronger contents, then the lower polygon index) each fragment keeps what no earlier one
+// covers; the part an earlier drawn fragment covers is cut away along that fragment's edge
+// lines and hidden. `part` is the node part's slice of drawn fragments; the result replaces
+// it, and `covered` receives the hidden parts. `arena` holds the new pieces' vertices.
+class CoplanarResolver {
+ public:
+  CoplanarResolver(const Tree& tree, std::deque<std::vector<Vertex>>& arena) : tree_(tree), arena_(arena) {}
+
+  // Returns the number of pieces added (beyond one per fragment cut).
+  uint32_t resolve(std::vector<Out>& part, const Vec3& facing, std::vector<Out>& covered) {
+    if (part.size() < 2) return 0;
+    std::vector<uint32_t> order(part.size());
+    for (uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    auto strength = [&](const Out& o) {
+      const SourcePolygon& s = tree_.sourcePolygons[o.fragment.sourcePolygon];
+      return s.brush < tree_.brushes.size() ? contentsStrength(static_cast<Contents>(tree_.brushes[s.brush].contents))
+                                            : 0;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      const int sa = strength(part[a]), sb = strength(part[b]);
+      if (sa != sb) return sa > sb;
+      return part[a].fragment.sourcePolygon < part[b].fragment.sourcePolygon;
+    });
+    struct Winner {
+      std::span<const Vertex> vertices;
+      uint32_t source;
+      Box box;
+    };
+    std::vector<Winner> winners;
+    std::vector<std::vector<std::span<const Vertex>>> drawn(part.size());
+    uint32_t added = 0;
+    for (uint32_t index : order) {
+      const Out& out = part[index];
+      std::vector<std::span<const Vertex>> pieces{out.vertices};
+      const Box box = boxOf(out.vertices);
+      const size_t coveredBefore = covered.size();
+      bool cut = false;
+      for (const Winner& w : winners) {
+        if (w.source == out.fragment.sourcePolygon || !w.box.meets(box, tree_.epsilon)) continue;
+        std::vector<std::span<const Vertex>> next;
+        for (std::span<const Vertex> piece : pieces) {
+          std::vector<std::span<const Vertex>> outside;
+          std::optional<std::span<const Vertex>> inside = clip(piece, w.vertices, facing, outside);
+          if (!inside) {
+            next.push_back(piece);
+            continue;
+          }
+          cut = true;
+          covered.push_back({out.fragment, *inside});
+          for (std::span<const Vertex> o : outside) next.push_back(o);
+        }
+        pieces = std::move(next);
+      }
+      if (cut) added += static_cast<uint32_t>(pieces.size() + (covered.size() - coveredBefore) - 1);
+      for (std::span<const Vertex> piece : pieces) winners.push_back({piece, out.fragment.sourcePolygon, boxOf(piece)});
+      drawn[index] = std::move(pieces);
+    }
+    std::vector<Out> result;
+    result.reserve(part.size());
+    for (size_t k = 0; k < part.size(); ++k) {
+      for (std::span<const Vertex> piece : drawn[k]) result.push_back({part[k].fragment, piece});
+    }
+    part = std::move(result);
+    return added;
+  }
+
+ private:
+  struct Box {
+    Vec3 lo, hi;
+    bool meets(const Box& o, double margin) const {
+      return lo.x <= o.hi.x + margin && o.lo.x <= hi.x + margin && lo.y <= o.hi.y + margin && o.lo.y <= hi.y + margin &&
+             lo.z <= o.hi.z + margin && o.lo.z <= hi.z + margin;
+    }
+  };
+  static Box boxOf(std::span<const Vertex> vertices) {
+    Box b{vertices[0].position, vertices[0].position};
+    for (const Vertex& v : vertices) {
+      b.lo = {std::min(b.lo.x, v.position.x), std::min(b.lo.y, v.position.y), std::min(b.lo.z, v.position.z)};
+      b.hi = {std::max(b.hi.x, v.position.x), std::max(b.hi.y, v.position.y), std::max(b.hi.z, v.position.z)};
+    }
+    return b;
+  }
+  std::span<const Vertex> keep(std::vector<Vertex> vertices) {
+    arena_.push_back(std::move(vertices));
+    return arena_.back();
+  }
+
+  // The part of `piece` inside the convex `cover` (its edge lines, perpendicular to the
+  // plane), when it has an area; `outside` then receives the rest, cut
+  // along the edge lines. nullopt (and `outside` untouched) when they meet in no more.
+  std::optional<std::span<const Vertex>> clip(std::span<const Vertex> piece, std::span<const Vertex> cover,
+                                              const Vec3& facing, std::vector<std::span<const Vertex>>& outside) {
+    Vec3 centre{0.0, 0.0, 0.0};
+    for (const Vertex& v : cover) centre = centre + v.position;
+    centre = centre * (1.0 / static_cast<double>(cover.size()));
+    std::vector<Vertex> rest(piece.begin(), piece.end());
+    std::vector<std::vector<Vertex>> parts;
+    for (size_t e = 0; e < cover.size() && !rest.empty(); ++e) {
+      const Vec3 p = cover[e].position, q = cover[(e + 1) % cover.size()].position;
+      Vec3 m = cross(q - p, facing);
+      const double length = std::sqrt(dot(m, m));
+      if (!(length > 1e-12)) continue;
+      m = m * (1.0 / length);
+      if (dot(m, centre - p) > 0.0) m = -m;  // front is outside the cover
+      const Plane edge{m, dot(m, p)};
+      switch (classifyPolygon(rest, edge, tree_.epsilon)) {
+        case Classification::Front:
+          return std::nullopt;  // wholly outside this edge: no overlap
+        case Classification::Back:
+        case Classification::Coincident:
+          break;
+        case Classification::Spanning: {
+          SplitResult split = splitPolygon(rest, edge, tree_.epsilon);
+          if (!split.moreBack.empty() || !split.moreFront.empty()) return std::nullopt;  // keep it whole
+          if (!split.front.empty()) parts.push_back(std::move(split.front));
+          rest = std::move(split.back);
+          break;
+        }
+      }
+    }
+    if (rest.size() < 3) return std::nullopt;
+    // Any overlap with an area is cut away (only a piece ON an edge line within epsilon
+    // stays whole): the pieces may be cut further, and the oracle's tolerance follows the
+    // smallest of them.
+    if (!(polygonArea(rest) > tree_.epsilon * tree_.epsilon)) return std::nullopt;
+    for (std::vector<Vertex>& part : parts) outside.push_back(keep(std::move(part)));
+    return keep(std::move(rest));
+  }
+
+  const Tree& tree_;
+  std::deque<std::vector<Vertex>>& arena_;
+};
+
 }  // namespace
 
 FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
@@ -227,10 +370,6 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
 
   // The new tables: drawn fragments node by node, then the hidden ones, each fragment's
   // vertices in that order.
-  struct Out {
-    Fragment fragment;
-    std::span<const Vertex> vertices;
-  };
   std::vector<Out> kept;
   kept.reserve(tree.fragments.size());
   struct OutHidden {
@@ -239,6 +378,8 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
     bool facedOutside;
   };
   std::vector<OutHidden> hidden;
+  std::deque<std::vector<Vertex>> arena;
+  CoplanarResolver resolver(tree, arena);
   for (const HiddenFragment& h : tree.hiddenFragments) {
     hidden.push_back(
         {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
@@ -279,6 +420,26 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
       const bool faceOutside = facing[f] == Facing::Outside;
       ++(faceOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
       hidden.push_back({out, isOpposite, faceOutside});
+    }
+    // Coplanar overlaps, in each part of the node.
+    const Vec3 normal = tree.planes[node.plane].normal;
+    for (int side = 0; side < 2; ++side) {
+      const size_t begin = node.firstFragment + (side ? node.sameCount : 0);
+      const size_t end = begin + (side ? node.oppositeCount : node.sameCount);
+      if (end - begin < 2) continue;
+      std::vector<Out> part(kept.begin() + begin, kept.begin() + end);
+      std::vector<Out> covered;
+      const uint32_t added = resolver.resolve(part, side ? -normal : normal, covered);
+      if (covered.empty()) continue;
+      report.piecesAdded += added;
+      report.hiddenCovered += static_cast<uint32_t>(covered.size());
+      ++report.coplanarResolved;
+      std::vector<Out> tail(kept.begin() + end, kept.end());
+      kept.resize(begin);
+      kept.insert(kept.end(), part.begin(), part.end());
+      kept.insert(kept.end(), tail.begin(), tail.end());
+      (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
+      for (const Out& c : covered) hidden.push_back({c, side == 1, false});
     }
   }
   std::stable_sort(hidden.begin(), hidden.end(),

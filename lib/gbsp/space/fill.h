@@ -17,6 +17,12 @@
 // with its source polygon, at its node; their vertices' attributes interpolated as the build's
 // splits do). A fragment is left whole when its facing subtree would take it to more than
 // 512 leaves (it is then drawn or hidden whole).
+//
+// Drawn fragments of different polygons that overlap in one plane, facing the same way (two
+// brushes sharing a face plane where they overlap), would z-fight: the stronger (contents,
+// then the lower polygon index) keeps the overlap, and the other's covered part is cut away
+// along the stronger one's edge lines and hidden (the oracle checks it lies within a drawn
+// fragment of its node part). This runs with `cut` false too.
 #pragma once
 
 #include <cstdint>
@@ -33,8 +39,10 @@ struct FillReport {
   uint32_t hiddenFacingOpaque = 0;   // removed: facing opaque leaves only
   uint32_t fragmentsCut = 0;         // fragments cut into drawn and hidden pieces
   uint32_t piecesAdded = 0;          // fragments the cuts added (pieces beyond one per cut fragment)
+  uint32_t coplanarResolved = 0;     // node parts where drawn fragments of different polygons overlapped
+  uint32_t hiddenCovered = 0;        // removed: covered by a stronger coplanar fragment facing the same way
   uint32_t fragmentsAfter = 0;
-  // fragmentsAfter + hiddenFacingOutside + hiddenFacingOpaque = fragmentsBefore + piecesAdded
+  // fragmentsAfter + hiddenFacingOutside + hiddenFacingOpaque + hiddenCovered = fragmentsBefore + piecesAdded
   // (hidden fragments and pieces counted alike; fragments hidden before the call not at all).
 };
 

@@ -1,10 +1,14 @@
 #include "gbsp/verify/hidden_check.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <span>
+#include <string>
 #include <utility>
 
 #include "gbsp/model/contents.h"
+#include "gbsp/model/diagnostics.h"
 #include "gbsp/verify/exact.h"
 
 namespace gbsp::verify_hidden {
@@ -27,6 +31,81 @@ Side sideOf(const Plane& plane, const Vec3& p, double epsilon, uint64_t& exactEv
 }
 
 bool seeThrough(const Leaf& leaf) { return !leaf.outside && !contentsOpaque(static_cast<Contents>(leaf.contents)); }
+
+std::span<const Vertex> verticesOf(const Tree& tree, const Fragment& f) {
+  if (f.vertexCount < 3 || uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size()) return {};
+  return std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
+}
+
+// Whether every point of `inner` lies within epsilon inside the convex `outer`'s edge lines
+// (in the plane whose normal is `n`).
+bool within(std::span<const Vertex> inner, std::span<const Vertex> outer, const Vec3& n, double epsilon) {
+  Vec3 centre{0.0, 0.0, 0.0};
+  for (const Vertex& v : outer) centre = centre + v.position;
+  centre = centre * (1.0 / static_cast<double>(outer.size()));
+  for (size_t e = 0; e < outer.size(); ++e) {
+    const Vec3 p = outer[e].position, q = outer[(e + 1) % outer.size()].position;
+    Vec3 m = cross(q - p, n);
+    const double length = std::sqrt(dot(m, m));
+    if (!(length > 1e-12)) continue;
+    m = m * (1.0 / length);
+    if (dot(m, centre - p) > 0.0) m = -m;  // m points out of `outer`
+    for (const Vertex& v : inner) {
+      if (dot(m, v.position - p) > epsilon) return false;
+    }
+  }
+  return true;
+}
+
+// A drawn fragment of the node part (`opposite`) of another polygon than `source` that holds
+// `piece`, or kNoIndex.
+uint32_t coveringFragment(const Tree& tree, const Fragment& piece, bool opposite, double epsilon) {
+  const Node& node = tree.nodes[piece.node];
+  const std::span<const Vertex> inner = verticesOf(tree, piece);
+  if (inner.empty()) return kNoIndex;
+  const uint64_t begin = uint64_t(node.firstFragment) + (opposite ? node.sameCount : 0);
+  const uint64_t end = begin + (opposite ? node.oppositeCount : node.sameCount);
+  for (uint64_t f = begin; f < end && f < tree.fragments.size(); ++f) {
+    const Fragment& drawn = tree.fragments[f];
+    if (drawn.sourcePolygon == piece.sourcePolygon) continue;
+    const std::span<const Vertex> outer = verticesOf(tree, drawn);
+    if (!outer.empty() && within(inner, outer, tree.planes[node.plane].normal, epsilon))
+      return static_cast<uint32_t>(f);
+  }
+  return kNoIndex;
+}
+
+// Twice the area of the intersection of two convex polygons given in 2D (u, v), by clipping.
+double intersectionTwiceArea(std::vector<std::pair<double, double>> subject,
+                             const std::vector<std::pair<double, double>>& clip) {
+  auto twiceArea = [](const std::vector<std::pair<double, double>>& p) {
+    double a = 0.0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const auto& x = p[i];
+      const auto& y = p[(i + 1) % p.size()];
+      a += x.first * y.second - y.first * x.second;
+    }
+    return a;
+  };
+  for (size_t i = 0; i < clip.size() && subject.size() >= 3; ++i) {
+    const auto a = clip[i], b = clip[(i + 1) % clip.size()];
+    auto side = [&](const std::pair<double, double>& p) {
+      return (b.first - a.first) * (p.second - a.second) - (b.second - a.second) * (p.first - a.first);
+    };
+    std::vector<std::pair<double, double>> out;
+    for (size_t k = 0; k < subject.size(); ++k) {
+      const auto p = subject[k], q = subject[(k + 1) % subject.size()];
+      const double sp = side(p), sq = side(q);
+      if (sp >= 0.0) out.push_back(p);
+      if ((sp >= 0.0) != (sq >= 0.0)) {
+        const double t = sp / (sp - sq);
+        out.emplace_back(p.first + t * (q.first - p.first), p.second + t * (q.second - p.second));
+      }
+    }
+    subject = std::move(out);
+  }
+  return subject.size() < 3 ? 0.0 : std::max(0.0, twiceArea(subject));
+}
 
 }  // namespace
 
@@ -105,6 +184,12 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
       }
     }
     if (!seen) continue;
+    // A piece covered by a drawn coplanar fragment of another polygon facing the same way
+    // (a z-fighting overlap the fill resolved) may face what can be seen: the cover is drawn.
+    if (seenLeaf != kNoIndex && coveringFragment(tree, f, hidden.opposite, epsilon) != kNoIndex) {
+      ++out.covered;
+      continue;
+    }
     ++out.hidden.violations;
     Violation v;
     v.kind = ViolationKind::HiddenVisible;
@@ -116,6 +201,77 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
                     ? std::string("a broken child link")
                     : "leaf " + std::to_string(seenLeaf) + ", which can be seen into (neither opaque nor outside)");
     out.violations.push_back(std::move(v));
+  }
+}
+
+void checkCoplanar(const Tree& tree, double epsilon, Output& out) {
+  struct Piece {
+    uint32_t fragment, source;
+    std::vector<std::pair<double, double>> points;
+    double lo[2], hi[2];
+    double perimeter;
+  };
+  std::vector<Piece> pieces;
+  for (uint32_t n = 0; n < tree.nodes.size(); ++n) {
+    const Node& node = tree.nodes[n];
+    if (node.plane >= tree.planes.size()) continue;
+    const Vec3 normal = tree.planes[node.plane].normal;
+    const double ax = std::abs(normal.x), ay = std::abs(normal.y), az = std::abs(normal.z);
+    const int drop = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
+    const int u = (drop + 1) % 3, v = (drop + 2) % 3;
+    for (int part = 0; part < 2; ++part) {
+      const uint64_t begin = uint64_t(node.firstFragment) + (part ? node.sameCount : 0);
+      const uint64_t count = part ? node.oppositeCount : node.sameCount;
+      if (count < 2 || begin + count > tree.fragments.size()) continue;
+      pieces.clear();
+      for (uint64_t f = begin; f < begin + count; ++f) {
+        const std::span<const Vertex> vertices = verticesOf(tree, tree.fragments[f]);
+        if (vertices.empty()) continue;
+        Piece piece{static_cast<uint32_t>(f), tree.fragments[f].sourcePolygon, {},
+                    {HUGE_VAL, HUGE_VAL},     {-HUGE_VAL, -HUGE_VAL},          0.0};
+        for (size_t k = 0; k < vertices.size(); ++k) {
+          const Vec3& p = vertices[k].position;
+          piece.points.emplace_back(p[u], p[v]);
+          piece.lo[0] = std::min(piece.lo[0], p[u]), piece.hi[0] = std::max(piece.hi[0], p[u]);
+          piece.lo[1] = std::min(piece.lo[1], p[v]), piece.hi[1] = std::max(piece.hi[1], p[v]);
+          const Vec3 d = vertices[(k + 1) % vertices.size()].position - p;
+          piece.perimeter += std::sqrt(dot(d, d));
+        }
+        double twice = 0.0;
+        for (size_t k = 0; k < piece.points.size(); ++k) {
+          const auto& a = piece.points[k];
+          const auto& b = piece.points[(k + 1) % piece.points.size()];
+          twice += a.first * b.second - b.first * a.second;
+        }
+        if (twice < 0.0) std::reverse(piece.points.begin(), piece.points.end());
+        pieces.push_back(std::move(piece));
+      }
+      for (size_t a = 0; a < pieces.size(); ++a) {
+        for (size_t b = a + 1; b < pieces.size(); ++b) {
+          if (pieces[a].source == pieces[b].source) continue;  // the per-polygon overlap check's
+          if (pieces[b].lo[0] > pieces[a].hi[0] || pieces[a].lo[0] > pieces[b].hi[0] ||
+              pieces[b].lo[1] > pieces[a].hi[1] || pieces[a].lo[1] > pieces[b].hi[1])
+            continue;
+          ++out.coplanar.tested;
+          const double twice = intersectionTwiceArea(pieces[a].points, pieces[b].points);
+          const double limit = 8.0 * epsilon * std::min(pieces[a].perimeter, pieces[b].perimeter) + 1e-9;
+          if (!(twice > limit)) continue;
+          ++out.coplanar.violations;
+          Violation violation;
+          violation.kind = ViolationKind::CoplanarOverlap;
+          violation.node = n;
+          violation.fragment = pieces[a].fragment;
+          violation.otherFragment = pieces[b].fragment;
+          violation.sourcePolygon = pieces[a].source;
+          violation.value = 0.5 * twice;
+          violation.limit = 0.5 * limit;
+          violation.detail = "drawn fragments " + std::to_string(pieces[a].fragment) + " and " +
+                             std::to_string(pieces[b].fragment) + " of different polygons overlap by " +
+                             formatNumber(0.5 * twice) + " (projected area) in one plane, facing the same way";
+          out.violations.push_back(std::move(violation));
+        }
+      }
+    }
   }
 }
 

@@ -62,6 +62,8 @@ const char* violationKindName(ViolationKind kind) {
       return "trace-mismatch";
     case ViolationKind::HiddenVisible:
       return "hidden-visible";
+    case ViolationKind::CoplanarOverlap:
+      return "z-fight";
     case ViolationKind::SourceCount:
       return "source-count";
     case ViolationKind::PvsMissing:
@@ -126,6 +128,7 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     }
   }
   if (report.hidden.tested) line(out, prefix, "  hidden fragments", report.hidden);
+  if (report.coplanar.tested) line(out, prefix, "  no z-fight", report.coplanar);
   if (report.visibilityChecked) line(out, prefix, "  pvs conservative", report.visibility);
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +
          ": float vs exact disagreements " + std::to_string(report.classificationDisagreements) + " (with epsilon), " +

@@ -1015,8 +1015,12 @@ VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options) {
   // face; the fragment numbers of the first checks are those of the tree with them put back.
   Checker(verify_hidden::withHiddenFragments(tree), options, report).run();
   verify_hidden::Output hidden;
-  verify_hidden::checkHidden(tree, report.epsilon > 0.0 ? report.epsilon : tree.epsilon, hidden);
+  const double epsilon = report.epsilon > 0.0 ? report.epsilon : tree.epsilon;
+  verify_hidden::checkHidden(tree, epsilon, hidden);
+  verify_hidden::checkCoplanar(tree, epsilon, hidden);
   report.hidden = hidden.hidden;
+  report.coplanar = hidden.coplanar;
+  report.hiddenCovered = hidden.covered;
   report.exactEvaluations += hidden.exactEvaluations;
   for (Violation& v : hidden.violations) {
     ++report.violationsByKind[static_cast<size_t>(v.kind)];

@@ -58,7 +58,8 @@ enum class ViolationKind : uint8_t {
   LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
   TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
   // Hidden fragments (only for a tree that hides some).
-  HiddenVisible,  // a hidden fragment faces a leaf that can be seen into (neither opaque nor outside)
+  HiddenVisible,    // a hidden fragment faces a leaf that can be seen into (neither opaque nor outside)
+  CoplanarOverlap,  // two drawn fragments of different polygons overlap in one plane, facing the same way
   // Visibility (only with VerifyOptions::visibility).
   PvsMissing,  // two points joined by an unblocked segment lie in leaves that do not see each other
 };
@@ -108,6 +109,8 @@ struct VerifyReport {
   CheckCount leafContents;              // per leaf with a certified interior point: its contents (exact)
   CheckCount traces;                    // per pseudo-random segment: tree trace against brute force
   CheckCount hidden;                    // per hidden fragment: nothing it faces can be seen into (exact)
+  CheckCount coplanar;                  // per pair of drawn coplanar fragments of different polygons: no z-fight
+  uint64_t hiddenCovered = 0;           // hidden fragments held by a drawn coplanar cover (passed)
   bool spaceChecked = false;            // the tree has a leaf table and a sound shape: the space checks ran
   uint32_t leavesUncertified = 0;       // leaves whose cell yielded no point proven strictly inside (not checked)
   uint32_t tracesAmbiguous = 0;         // segments passing within the tolerance of a brush boundary (not checked)
