@@ -58,6 +58,10 @@ endif()
 # Install into a temporary prefix and build tests/pipeline/consumer against it. Needs the
 # build finished (ctest runs after it), so it only reads this build tree.
 gbsp_pipeline_test(install_consumer install_consumer.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+# The reader component alone (gbsp::reader, gbsp-reader.pc): tests/pipeline/consumer_reader
+# built with the compiler's packages made unfindable, the archive's symbols, and the examples
+# of docs/library.md.
+gbsp_pipeline_test(install_reader install_reader.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
 
 # The Khronos glTF validator (npm package gltf-validator) on bspinfo --export-gltf output;
 # skipped when node is missing or the package cannot be installed.

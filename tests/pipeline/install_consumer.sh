@@ -10,7 +10,8 @@ prefix="$work/prefix"
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; finish; }
 for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/format/gbsp_format.h include/gbsp/formats/map_input.h \
          include/gbsp/geom/vec.h include/gbsp/model/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
-         lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspTargets.cmake lib/pkgconfig/gbsp.pc \
+         lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspReaderTargets.cmake lib/cmake/gbsp/gbspCompilerTargets.cmake \
+         lib/pkgconfig/gbsp.pc lib/pkgconfig/gbsp-reader.pc lib/libgbsp_reader.a \
          lib/libgbsp_core.a lib/libgbsp_formats.a share/man/man1/bspc.1 share/man/man1/bspinfo.1 share/doc/gbsp/gbsp-format.md share/doc/gbsp/cli.md; do
   [[ -e "$prefix/$f" ]] || fail "not installed: $f"
 done

@@ -45,10 +45,6 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
 EntityLump compileManifest(const std::string& file, std::string_view text, const ManifestOptions& options,
                            Diagnostics& diagnostics);
 
-// Checks a plugin descriptor's own fields (versions, super classes, non-empty class names,
-// no class listed twice); `file` and `place` locate it in errors.
-void checkPluginDescriptor(const PluginDescriptor& plugin, const std::string& file, const std::string& place);
-
 // "<map>.ents.json" beside `mapPath` (its extension replaced), the manifest found
 // automatically when none is named.
 std::string defaultManifestPath(const std::string& mapPath);

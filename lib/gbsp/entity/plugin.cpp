@@ -10,7 +10,6 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "gbsp/entity/manifest.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/diagnostics.h"
 
@@ -25,6 +24,28 @@ bool fileExists(const std::string& path) {
 }
 
 }  // namespace
+
+void checkPluginDescriptor(const PluginDescriptor& plugin, const std::string& file, const std::string& place) {
+  const auto fail = [&](const std::string& where, const std::string& message) {
+    throwInputError(file, 0, place + where, message);
+  };
+  const auto checkVersion = [&](uint32_t v, const std::string& where) {
+    if (v < kMinVersion || v > kMaxVersion) {
+      fail(where, "version " + std::to_string(v) + " is out of range [" + std::to_string(kMinVersion) + ", " +
+                      std::to_string(kMaxVersion) + "]");
+    }
+  };
+  if (plugin.title.empty()) fail("/title", "the plugin title is empty");
+  checkVersion(plugin.version, "/version");
+  for (size_t i = 0; i < plugin.classes.size(); ++i) {
+    const ClassDescriptor& c = plugin.classes[i];
+    const std::string where = "/classes/" + std::to_string(i);
+    if (c.className.empty()) fail(where + "/class_name", "the class name is empty");
+    if (!superClassName(c.superClass))
+      fail(where + "/super_class", "unknown super class id " + std::to_string(c.superClass));
+    checkVersion(c.version, where + "/version");
+  }
+}
 
 void requirePluginFile(const std::string& path) {
   struct stat info {};

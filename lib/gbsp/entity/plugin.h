@@ -44,6 +44,10 @@ PluginInfoData pluginInfoData(const GbspPluginInfo& info);
 std::string encodePluginInfoData(const PluginInfoData& data);
 bool decodePluginInfoData(std::string_view text, PluginInfoData& data, std::string& problem);
 
+// Checks a plugin descriptor's own fields (versions, super classes, non-empty class names);
+// `file` and `place` locate it in errors. describePlugin and the manifest compiler use it.
+void checkPluginDescriptor(const PluginDescriptor& plugin, const std::string& file, const std::string& place);
+
 // Converts and checks a plugin's descriptors (abi version, class count, versions, super
 // classes, every string valid UTF-8); throws Error(BadInput) naming `path`.
 PluginDescriptor describePlugin(const PluginInfoData& info, const std::string& path);

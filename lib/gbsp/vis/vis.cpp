@@ -36,62 +36,6 @@
 
 namespace gbsp {
 
-std::string_view visModeName(VisMode mode) {
-  switch (mode) {
-    case VisMode::None:
-      return "none";
-    case VisMode::Fast:
-      return "fast";
-    case VisMode::Full:
-      return "full";
-  }
-  return "unknown";
-}
-
-bool parseVisMode(std::string_view name, VisMode& mode) {
-  for (VisMode m : {VisMode::None, VisMode::Fast, VisMode::Full}) {
-    if (name == visModeName(m)) {
-      mode = m;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::vector<uint32_t> Visibility::visibleLeaves(uint32_t leaf) const {
-  std::vector<uint32_t> leaves;
-  if (leaf >= leafCount) return leaves;
-  const std::span<const uint8_t> bits = row(leaf);
-  for (uint32_t byte = 0; byte < rowBytes; ++byte) {
-    for (uint32_t bit = 0; bit < 8; ++bit) {
-      if (bits[byte] >> bit & 1) leaves.push_back(byte * 8 + bit);
-    }
-  }
-  return leaves;
-}
-
-uint32_t Visibility::visibleCount(uint32_t leaf) const {
-  if (leaf >= leafCount) return 0;
-  uint32_t count = 0;
-  for (uint8_t byte : row(leaf)) count += uint32_t(std::popcount(unsigned(byte)));
-  return count;
-}
-
-VisStats visibilityStats(const Visibility& visibility) {
-  VisStats stats;
-  if (visibility.empty()) return stats;
-  uint64_t total = 0;
-  for (uint32_t leaf = 0; leaf < visibility.leafCount; ++leaf) {
-    if (!visibility.hasRow[leaf]) continue;
-    const uint32_t count = visibility.visibleCount(leaf);
-    ++stats.leavesWithVis;
-    total += count;
-    stats.maxVisible = std::max(stats.maxVisible, count);
-  }
-  if (stats.leavesWithVis) stats.averageVisible = double(total) / double(stats.leavesWithVis);
-  return stats;
-}
-
 namespace {
 
 using Winding = std::vector<Vec3>;
