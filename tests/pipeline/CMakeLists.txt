@@ -50,6 +50,11 @@ endforeach()
 gbsp_pipeline_test(hardening hardening.sh ${CMAKE_CURRENT_BINARY_DIR}/hostile_plugins)
 add_custom_target(hostile_plugins ALL DEPENDS ${GBSP_HOSTILE_PLUGINS})
 gbsp_pipeline_test(man_help man_help.sh)
+# Relative names from another folder (../proj/build/maps/x.gbsp), depfiles followed from
+# there, outputs into folders that do not exist.
+gbsp_pipeline_test(relative_paths relative_paths.sh)
+# The format version the documents state is the one bspc writes.
+gbsp_pipeline_test(format_version format_version.sh)
 find_program(GBSP_MAKE_PROGRAM NAMES make gmake)
 if(GBSP_MAKE_PROGRAM)
   gbsp_pipeline_test(depfile depfile.sh)

@@ -1,4 +1,4 @@
-// The .gbsp file, version 3 (docs/gbsp-format.md; versions 1 and 2 are still read): a header, a directory of typed
+// The .gbsp file, version 4 (docs/gbsp-format.md; versions 1 to 3 are still read): a header, a directory of typed
 // lumps (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
 //
 // encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.

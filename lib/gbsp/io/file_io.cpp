@@ -180,7 +180,26 @@ AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
     fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_ >= 0 || errno != EEXIST) break;
   }
-  if (fd_ < 0) ioError(path_, std::string("cannot create a temporary file beside it: ") + std::strerror(errno));
+  if (fd_ < 0) {
+    // What is wrong with the destination's folder: the first part of it, as the path spells
+    // it, that does not exist or is not a folder.
+    const int error = errno;
+    if (error == ENOENT || error == ENOTDIR) {
+      for (size_t slash = folder.find('/', 1);; slash = folder.find('/', slash + 1)) {
+        const std::string part = folder.substr(0, slash);
+        struct stat info {};
+        if (::stat(part.c_str(), &info) != 0) {
+          if (errno == ENOENT) ioError(path_, "cannot create it: the folder '" + part + "' does not exist");
+          break;
+        }
+        if (!S_ISDIR(info.st_mode)) {
+          ioError(path_, "cannot create it: '" + part + "' is " + fileKindName(info.st_mode) + ", not a folder");
+        }
+        if (slash == std::string::npos) break;
+      }
+    }
+    ioError(path_, "cannot create a temporary file in the folder '" + folder + "': " + std::strerror(error));
+  }
   exists_ = true;
 }
 
