@@ -28,7 +28,7 @@ archive="$prefix/lib/libgbsp_reader.a"
 nm -C "$archive" >"$work/nm.txt" || fail "nm -C libgbsp_reader.a"
 if grep -E '(^|[^A-Za-z_])(tbb|OpenMesh|CGAL|draco|nlohmann)::' "$work/nm.txt" >"$work/foreign.txt"; then
   fail "libgbsp_reader.a has $(wc -l <"$work/foreign.txt") symbols of TBB, OpenMesh, CGAL, draco or nlohmann-json, e.g.:"
-  head -5 "$work/foreign.txt"
+  head -5 "$work/foreign.txt" | cut -c1-200
 else
   pass "libgbsp_reader.a: $(grep -c ' T ' "$work/nm.txt") functions, none of TBB, OpenMesh, CGAL, draco or nlohmann-json"
 fi
