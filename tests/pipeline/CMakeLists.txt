@@ -50,6 +50,11 @@ endforeach()
 gbsp_pipeline_test(hardening hardening.sh ${CMAKE_CURRENT_BINARY_DIR}/hostile_plugins)
 add_custom_target(hostile_plugins ALL DEPENDS ${GBSP_HOSTILE_PLUGINS})
 gbsp_pipeline_test(man_help man_help.sh)
+# Relative names from another folder (../proj/build/maps/x.gbsp), depfiles followed from
+# there, outputs into folders that do not exist.
+gbsp_pipeline_test(relative_paths relative_paths.sh)
+# The format version the documents state is the one bspc writes.
+gbsp_pipeline_test(format_version format_version.sh)
 find_program(GBSP_MAKE_PROGRAM NAMES make gmake)
 if(GBSP_MAKE_PROGRAM)
   gbsp_pipeline_test(depfile depfile.sh)
@@ -58,6 +63,10 @@ endif()
 # Install into a temporary prefix and build tests/pipeline/consumer against it. Needs the
 # build finished (ctest runs after it), so it only reads this build tree.
 gbsp_pipeline_test(install_consumer install_consumer.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
+# The reader component alone (gbsp::reader, gbsp-reader.pc): tests/pipeline/consumer_reader
+# built with the compiler's packages made unfindable, the archive's symbols, and the examples
+# of docs/library.md.
+gbsp_pipeline_test(install_reader install_reader.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR} ${CMAKE_CXX_COMPILER})
 
 # The Khronos glTF validator (npm package gltf-validator) on bspinfo --export-gltf output;
 # skipped when node is missing or the package cannot be installed.
