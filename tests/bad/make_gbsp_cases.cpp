@@ -21,6 +21,7 @@
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/obj/obj_reader.h"
 #include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/vis/vis.h"
 
 namespace {
 
@@ -506,8 +507,41 @@ int main(int argc, char** argv) {
                      Bytes& p = modelsLump(l);
                      p.resize(p.size() + 8, 0);
                    })});
+  // A visibility lump (type 18) beside the tree: leaves 0 and 8 see each other, every other
+  // leaf has no row. Each row is two non-zero bytes, so it compresses to itself and the data
+  // is 4 bytes: leaf 0's row at offset 0, leaf 8's at offset 2. Then that lump damaged.
+  gbsp::Visibility visibility;
+  visibility.mode = gbsp::VisMode::Fast;
+  visibility.leafCount = uint32_t(tree.leaves.size());
+  if (visibility.leafCount < 9 || visibility.leafCount > 16) {
+    std::fprintf(stderr, "make_gbsp_cases: the small map gave %u leaves, not 9 to 16\n", visibility.leafCount);
+    return 1;
+  }
+  visibility.rowBytes = (visibility.leafCount + 7) / 8;
+  visibility.hasRow.assign(visibility.leafCount, 0);
+  visibility.rows.assign(size_t(visibility.leafCount) * visibility.rowBytes, 0);
+  for (uint32_t from : {0u, 8u}) {
+    visibility.hasRow[from] = 1;
+    for (uint32_t to : {0u, 8u}) visibility.set(from, to);
+  }
+  const gbsp::ExtraLump visibilityLump{uint32_t(LumpType::Visibility), 1, gbsp::encodeVisibilityLump(visibility)};
+  const Bytes visibilityBase = gbsp::encodeGbsp(tree, std::span<const gbsp::ExtraLump>(&visibilityLump, 1));
+  writeFile(seedDir / "visibility.gbsp", visibilityBase);
+  const auto visibilityData = [](std::vector<Lump>& l) -> Bytes& { return lumpOf(l, LumpType::Visibility).payload; };
+  const size_t offsetOfLeaf8 = 8 + 4 * 8;  // after the leaf count and mode, the offset table
+  cases.push_back({"valid_visibility", visibilityBase});
+  cases.push_back({"visibility_row_past_end",
+                   withLumps(visibilityBase, [&](std::vector<Lump>& l) { visibilityData(l).pop_back(); })});
+  cases.push_back({"visibility_row_offset_past_end", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), offsetOfLeaf8, 100);
+                   })});
+  cases.push_back({"visibility_wrong_leaf_count", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), 0, visibility.leafCount + 1);
+                   })});
+  cases.push_back({"visibility_unknown_mode",
+                   withLumps(visibilityBase, [&](std::vector<Lump>& l) { putU32(visibilityData(l), 4, 7); })});
   for (const Case& c : cases) writeFile(badDir / (std::string(c.name) + ".gbsp"), c.bytes);
-  std::printf("make_gbsp_cases: %zu bad files in %s, 4 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
+  std::printf("make_gbsp_cases: %zu bad files in %s, 5 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
               badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);
   return 0;
 }

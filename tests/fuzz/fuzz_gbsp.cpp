@@ -1,5 +1,5 @@
 // libFuzzer target: the .gbsp decoder on arbitrary bytes. The decoder must return a status
-// (never throw, never read out of bounds); a file it accepts must be safe for every
+// (never throw, never read out of bounds); a file it accepts must pass its validation again, be safe for every
 // consumer of a decoded tree, the submodels' too (statistics, drawing order) and must encode and decode again
 // to the same tree bytes.
 #include <cstddef>
@@ -18,6 +18,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (status.message.empty()) __builtin_trap();  // a rejection must say why
     return 0;
   }
+  // The decoded tree (its leaves numbered, their children leaf values) passes the decoder's
+  // validation again.
+  if (!gbsp::validateGbsp(file).ok) __builtin_trap();
   (void)gbsp::computeStats(file.tree, 4);
   if (!file.tree.empty()) {
     (void)gbsp::drawOrder(file.tree, gbsp::Vec3{0.25, -0.5, 0.75});

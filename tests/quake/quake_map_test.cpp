@@ -143,7 +143,7 @@ TEST(quakeParser, errorsNameFileLineAndColumn) {
       {"{\n\"classname\" \"worldspawn\"\n{\n( 0 0 1e999 ) ( 0 1 0 ) ( 0 0 1 ) a 0 0 0 1 1\n", 4, 7,
        "number \"1e999\" for a plane point coordinate is out of range"},
       {"{\n\"classname\" \"worldspawn\"\n{\n( 0 0 2000000 ) ( 0 1 0 ) ( 0 0 1 ) a 0 0 0 1 1\n", 4, 7,
-       "is out of range (at most 1.04858e+06"},
+       "is out of range (at most 1048576"},
       {"{\n\"classname\" \"worldspawn\"\n{\n( 0 0 nan ) ( 0 1 0 ) ( 0 0 1 ) a 0 0 0 1 1\n", 4, 7,
        "a plane point coordinate \"nan\" is not a finite number"},
       {"{\n\"classname\" \"worldspawn\"\n{\n( 0 0 0 ) ( 0 1 0 ) ( 0 0 1 ) a 0 0 0 1 1 7 x 0\n", 4, 45,

@@ -3,11 +3,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
+#include "gbsp/format/byte_codec.h"
 #include "gbsp/format/crc32.h"
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/io/file_io.h"
@@ -324,6 +327,169 @@ TEST(atomicFileWriter, anUnwritableFolderIsAnIoErrorNamingThePath) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Io);
     EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/for/gbsp/out.gbsp"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gbsp
+
+namespace gbsp {
+namespace {
+
+TEST(byteCodec, writesLittleEndianFieldsAndReadsThemBack) {
+  ByteWriter w;
+  w.u32(0x04030201u);
+  w.i32(-2);
+  w.u64(0x0807060504030201ull);
+  w.f64(-0.0);
+  w.f64Canonical(-0.0);
+  w.chars("ab");
+  w.zeros(2);
+  const std::vector<uint8_t>& b = w.buffer();
+  ASSERT_EQ(b.size(), 4u + 4 + 8 + 8 + 8 + 2 + 2);
+  EXPECT_EQ(std::vector<uint8_t>(b.begin(), b.begin() + 4), (std::vector<uint8_t>{1, 2, 3, 4}));
+  EXPECT_EQ(std::vector<uint8_t>(b.begin() + 4, b.begin() + 8), (std::vector<uint8_t>{0xFE, 0xFF, 0xFF, 0xFF}));
+  EXPECT_EQ(b[16 + 7], 0x80u);  // -0.0 keeps its sign bit
+  EXPECT_EQ(b[24 + 7], 0x00u);  // the canonical form writes +0.0
+  ByteReader r(b);
+  EXPECT_EQ(r.u32(), 0x04030201u);
+  EXPECT_EQ(r.i32(), -2);
+  EXPECT_EQ(r.u64(), 0x0807060504030201ull);
+  EXPECT_TRUE(std::signbit(r.f64()));
+  EXPECT_FALSE(std::signbit(r.f64()));
+  const std::span<const uint8_t> chars = r.bytes(2);
+  EXPECT_EQ(std::string(chars.begin(), chars.end()), "ab");
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.remaining(), 2u);
+}
+
+TEST(byteCodec, aShortReadReadsNothingAndSaysWhere) {
+  const std::vector<uint8_t> b = {1, 2, 3, 4, 5, 6};
+  ByteReader r(b);
+  EXPECT_EQ(r.u32(), 0x04030201u);
+  EXPECT_EQ(r.u32(), 0u);  // two bytes left: nothing read
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.offset(), 4u);
+  EXPECT_EQ(r.error(), "truncated at offset 4 (a read of 4 bytes, 2 left)");
+  EXPECT_EQ(r.u8(), 0u);  // and every later read fails too
+  EXPECT_TRUE(r.bytes(1).empty());
+  ByteReader past(b, 7);
+  EXPECT_FALSE(past.ok());
+}
+
+TEST(stringTable, numbersInFirstUseOrderAndLaysOutBothForms) {
+  StringTable table;
+  EXPECT_EQ(table.intern("stone"), 0u);
+  EXPECT_EQ(table.intern(""), 1u);
+  EXPECT_EQ(table.intern("metal"), 2u);
+  EXPECT_EQ(table.intern("stone"), 0u);
+  EXPECT_EQ(table.size(), 3u);
+  // Terminated (the container): "stone\0" "\0" "metal\0"; bare (the entity lump): "stonemetal".
+  EXPECT_EQ(table.offsetOf(2, true), 7u);
+  EXPECT_EQ(table.offsetOf(2, false), 5u);
+  EXPECT_EQ(table.byteSize(true), 13u);
+  EXPECT_EQ(table.byteSize(false), 10u);
+  ByteWriter w;
+  table.write(w, true);
+  std::string name;
+  ASSERT_TRUE(readTerminatedString(w.buffer(), table.offsetOf(2, true), name));
+  EXPECT_EQ(name, "metal");
+  ASSERT_TRUE(readTerminatedString(w.buffer(), table.offsetOf(1, true), name));
+  EXPECT_EQ(name, "");
+  EXPECT_FALSE(readTerminatedString(w.buffer(), 13, name));
+  w.buffer().back() = 'x';
+  EXPECT_FALSE(readTerminatedString(w.buffer(), 7, name));  // no NUL after it
+}
+
+TEST(walkTreeLinks, reportsEachIssueInWalkOrderAndFollowsEachNodeOnce) {
+  // 0 -> (1, 2); 1's front names 2 again (a shared subtree); 3 is unreachable; 2's back names
+  // node 9 (out of range).
+  std::vector<Node> nodes(4);
+  nodes[0].back = 1;
+  nodes[0].front = 2;
+  nodes[1].front = 2;
+  nodes[2].back = 9;
+  TreeLinks links;
+  std::vector<LinkIssue> issues;
+  EXPECT_FALSE(walkTreeLinks(nodes, &links, [&](const LinkIssue& issue) {
+    issues.push_back(issue);
+    return true;
+  }));
+  ASSERT_EQ(issues.size(), 3u);
+  EXPECT_EQ(issues[0].kind, LinkIssueKind::ChildReachedTwice);
+  EXPECT_EQ(issues[0].node, 1u);
+  EXPECT_EQ(issues[0].child, 2u);
+  EXPECT_TRUE(issues[0].front);
+  EXPECT_EQ(issues[1].kind, LinkIssueKind::ChildOutOfRange);
+  EXPECT_EQ(issues[1].node, 2u);
+  EXPECT_EQ(issues[2].kind, LinkIssueKind::Unreachable);
+  EXPECT_EQ(issues[2].node, 3u);
+  EXPECT_EQ(links.order, (std::vector<uint32_t>{0, 1, 2}));
+  EXPECT_EQ(links.front[1], kNoNode);  // the second link to 2 is not followed
+  EXPECT_EQ(links.parent[2], 0u);
+  EXPECT_EQ(links.entry[3], kNoNode);
+  // Stopping at the first issue.
+  issues.clear();
+  walkTreeLinks(nodes, nullptr, [&](const LinkIssue& issue) {
+    issues.push_back(issue);
+    return false;
+  });
+  EXPECT_EQ(issues.size(), 1u);
+}
+
+TEST(walkTreeLinks, aTreeNumberedOutOfPreOrderIsATreeWithPositionsReported) {
+  // 0 -> (2, 1): a tree whose children come after their parents, but pre-order (back first)
+  // meets node 2 second.
+  std::vector<Node> nodes(3);
+  nodes[0].back = 2;
+  nodes[0].front = 1;
+  std::vector<LinkIssue> issues;
+  walkTreeLinks(nodes, nullptr, [&](const LinkIssue& issue) {
+    issues.push_back(issue);
+    return true;
+  });
+  ASSERT_EQ(issues.size(), 2u);
+  EXPECT_EQ(issues[0].kind, LinkIssueKind::NotPreOrder);
+  EXPECT_EQ(issues[0].node, 2u);
+  EXPECT_EQ(issues[0].position, 1u);
+  // A child numbered before its parent is followed and reported.
+  nodes[0] = Node{};
+  nodes[0].back = 2;
+  nodes[2].back = 1;
+  issues.clear();
+  EXPECT_FALSE(walkTreeLinks(nodes, nullptr, [&](const LinkIssue& issue) {
+    issues.push_back(issue);
+    return true;
+  }));
+  ASSERT_FALSE(issues.empty());
+  EXPECT_TRUE(std::any_of(issues.begin(), issues.end(), [](const LinkIssue& issue) {
+    return issue.kind == LinkIssueKind::ChildBeforeParent && issue.node == 2 && issue.child == 1;
+  }));
+}
+
+TEST(validateGbsp, aDecodedFilePassesAndEachBrokenRuleIsNamed) {
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(hallTree()), file).ok);
+  EXPECT_TRUE(validateGbsp(file).ok) << validateGbsp(file).message;
+  {
+    GbspFile broken = file;
+    broken.tree.nodes[1].front = 0;
+    EXPECT_EQ(validateGbsp(broken).message, "nodes record 1: child 0 is not a later node (pre-order)");
+  }
+  {
+    GbspFile broken = file;
+    broken.tree.fragments[0].sourcePolygon = 1u << 30;
+    EXPECT_EQ(validateGbsp(broken).message, "fragments record 0: source polygon index out of range");
+  }
+  {
+    GbspFile broken = file;
+    broken.tree.leaves[0].front = !broken.tree.leaves[0].front;
+    EXPECT_NE(validateGbsp(broken).message.find("leaves record 0: names the "), std::string::npos);
+  }
+  {
+    GbspFile broken = file;
+    broken.tree.leaves.pop_back();
+    EXPECT_NE(validateGbsp(broken).message.find("leaves lump holds"), std::string::npos);
   }
 }
 

@@ -128,6 +128,8 @@ void Progress::finish() {
 std::string Progress::formatLine(const std::string& tool, const std::string& stage, uint64_t done, uint64_t total,
                                  double elapsed, double secondsLeft, unsigned spinner) {
   static constexpr const char* kSpinner = "|/-\\";
+  // Times with one fixed decimal, not formatNumber's shortest round trip: a status line that
+  // redraws in place must keep its width, and a tenth of a second is all it needs to say.
   if (total == 0) return fmt::format("{}: {} {} {:.1f} s", tool, kSpinner[spinner % 4], stage, elapsed);
   const double fraction = std::clamp(double(done) / double(total), 0.0, 1.0);
   constexpr int kWidth = 20;

@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <chrono>
 #include <climits>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -147,11 +146,7 @@ entity::PluginDescriptor probePluginLibrary(const std::string& path) {
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
-  const std::string seconds = [] {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", timeLimitSeconds());
-    return std::string(text);
-  }();
+  const std::string seconds = formatNumber(timeLimitSeconds());
   if (timedOut)
     return fail("the plugin did not answer within " + seconds +
                 " s while its descriptors were read (it hangs?); it was stopped");

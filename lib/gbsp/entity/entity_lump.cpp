@@ -1,70 +1,17 @@
-// Encoder and checked decoder of the binary entity lump.
+// Encoder and checked decoder of the binary entity lump, in the little-endian fields of the
+// .gbsp codec (gbsp/format/byte_codec.h).
 #include "gbsp/entity/entity_lump.h"
 
-#include <bit>
 #include <cmath>
-#include <cstring>
-#include <unordered_map>
 
 #include "gbsp/entity/condition.h"
+#include "gbsp/format/byte_codec.h"
 
 namespace gbsp::entity {
-namespace {
-
-class Writer {
- public:
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  }
-  void i32(int32_t v) { u32(static_cast<uint32_t>(v)); }
-  void f64(double v) {
-    const uint64_t bits = std::bit_cast<uint64_t>(v);
-    u32(static_cast<uint32_t>(bits));
-    u32(static_cast<uint32_t>(bits >> 32));
-  }
-  std::vector<uint8_t> bytes;
-};
-
-class StringTable {
- public:
-  uint32_t intern(const std::string& text) {
-    auto [it, added] = index_.try_emplace(text, static_cast<uint32_t>(strings_.size()));
-    if (added) strings_.push_back(text);
-    return it->second;
-  }
-  const std::vector<std::string>& strings() const { return strings_; }
-
- private:
-  std::unordered_map<std::string, uint32_t> index_;
-  std::vector<std::string> strings_;
-};
-
-class Reader {
- public:
-  Reader(std::span<const uint8_t> bytes, size_t offset) : bytes_(bytes), offset_(offset) {}
-  uint32_t u32() {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(bytes_[offset_ + i]) << (8 * i);
-    offset_ += 4;
-    return v;
-  }
-  int32_t i32() { return static_cast<int32_t>(u32()); }
-  double f64() {
-    const uint64_t low = u32();
-    const uint64_t high = u32();
-    return std::bit_cast<double>(low | (high << 32));
-  }
-
- private:
-  std::span<const uint8_t> bytes_;
-  size_t offset_;
-};
-
-}  // namespace
 
 std::vector<uint8_t> encodeEntityLump(const EntityLump& lump) {
   StringTable strings;
-  Writer messages, plugins, classes, machines, states, transitions, handlers, code, names, entities, keyValues;
+  ByteWriter messages, plugins, classes, machines, states, transitions, handlers, code, names, entities, keyValues;
   uint32_t classCount = 0, stateCount = 0, transitionCount = 0, handlerCount = 0, codeCount = 0, nameCount = 0,
            keyValueCount = 0;
 
@@ -148,12 +95,12 @@ std::vector<uint8_t> encodeEntityLump(const EntityLump& lump) {
     }
   }
 
-  Writer out;
-  uint32_t stringBytes = 0;
-  for (const std::string& s : strings.strings()) stringBytes += static_cast<uint32_t>(s.size());
+  // The strings bare, one after another, behind a table of their start offsets.
+  ByteWriter out;
+  const uint32_t stringBytes = strings.byteSize(false);
   out.u32(kEntityLumpMagic);
   out.u32(kEntityLumpVersion);
-  out.u32(static_cast<uint32_t>(strings.strings().size()));
+  out.u32(static_cast<uint32_t>(strings.size()));
   out.u32(stringBytes);
   out.u32(static_cast<uint32_t>(lump.messages.size()));
   out.u32(static_cast<uint32_t>(lump.plugins.size()));
@@ -167,19 +114,15 @@ std::vector<uint8_t> encodeEntityLump(const EntityLump& lump) {
   out.u32(static_cast<uint32_t>(lump.entities.size()));
   out.u32(keyValueCount);
   out.u32(0);  // reserved
-  uint32_t offset = 0;
-  for (const std::string& s : strings.strings()) {
-    out.u32(offset);
-    offset += static_cast<uint32_t>(s.size());
+  for (uint32_t i = 0; i < strings.size(); ++i) out.u32(strings.offsetOf(i, false));
+  out.u32(stringBytes);
+  strings.write(out, false);
+  out.zeros((4 - out.size() % 4) % 4);
+  for (const ByteWriter* section : {&messages, &plugins, &classes, &machines, &states, &transitions, &handlers, &code,
+                                    &names, &entities, &keyValues}) {
+    out.bytes(section->buffer());
   }
-  out.u32(offset);
-  for (const std::string& s : strings.strings()) out.bytes.insert(out.bytes.end(), s.begin(), s.end());
-  while (out.bytes.size() % 4 != 0) out.bytes.push_back(0);
-  for (Writer* section : {&messages, &plugins, &classes, &machines, &states, &transitions, &handlers, &code, &names,
-                          &entities, &keyValues}) {
-    out.bytes.insert(out.bytes.end(), section->bytes.begin(), section->bytes.end());
-  }
-  return out.bytes;
+  return out.take();
 }
 
 EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& out) {
@@ -189,7 +132,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
     return bad(std::to_string(bytes.size()) + " bytes, shorter than the " + std::to_string(kEntityLumpHeaderSize) +
                "-byte header");
   }
-  Reader header(bytes, 0);
+  ByteReader header(bytes);
   const uint32_t magic = header.u32();
   const uint32_t version = header.u32();
   if (magic != kEntityLumpMagic) return bad("bad magic (not \"GENT\")");
@@ -232,7 +175,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
   // Strings.
   std::vector<std::string> strings(stringCount);
   {
-    Reader r(bytes, offsetsAt);
+    ByteReader r(bytes, offsetsAt);
     uint32_t previous = r.u32();
     if (previous != 0) return bad("string 0 does not start at offset 0");
     for (uint32_t i = 0; i < stringCount; ++i) {
@@ -272,7 +215,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
   };
 
   {
-    Reader r(bytes, messagesAt);
+    ByteReader r(bytes, messagesAt);
     for (uint32_t i = 0; i < messageCount; ++i) {
       Message m;
       m.name = str(r.u32(), "message " + std::to_string(i));
@@ -285,7 +228,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
     }
   }
   {
-    Reader r(bytes, pluginsAt);
+    ByteReader r(bytes, pluginsAt);
     for (uint32_t i = 0; i < pluginCount; ++i) {
       const std::string where = "plugin " + std::to_string(i);
       PluginDescriptor p;
@@ -299,7 +242,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
       const uint32_t first = r.u32();
       const uint32_t count = r.u32();
       if (range(first, count, classCount, where + " classes")) {
-        Reader c(bytes, classesAt + uint64_t{first} * kClassRecordSize);
+        ByteReader c(bytes, classesAt + uint64_t{first} * kClassRecordSize);
         for (uint32_t k = 0; k < count; ++k) {
           const std::string cwhere = "class " + std::to_string(first + k);
           ClassDescriptor d;
@@ -318,7 +261,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
     }
   }
   {
-    Reader r(bytes, machinesAt);
+    ByteReader r(bytes, machinesAt);
     for (uint32_t i = 0; i < machineCount && error.empty(); ++i) {
       const std::string where = "state machine " + std::to_string(i);
       StateMachine m;
@@ -340,13 +283,13 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
       if (m.initial >= count) return bad(where + ": initial state " + std::to_string(m.initial) + " out of range");
       if (m.global != kNone && m.global != count - 1) return bad(where + ": the global state is not the last state");
       if (m.global == m.initial) return bad(where + ": the initial state is the global state");
-      Reader n(bytes, namesAt + uint64_t{firstName} * 4);
+      ByteReader n(bytes, namesAt + uint64_t{firstName} * 4);
       for (uint32_t k = 0; k < conditionCount; ++k) m.conditions.push_back(str(n.u32(), where + " condition names"));
       for (uint32_t k = 0; k < actionCount; ++k) m.actions.push_back(str(n.u32(), where + " action names"));
       const auto stateIndexOk = [&](uint32_t s, bool allowNone) {
         return (allowNone && s == kNone) || (s < count && s != m.global);
       };
-      Reader sr(bytes, statesAt + uint64_t{firstState} * kStateRecordSize);
+      ByteReader sr(bytes, statesAt + uint64_t{firstState} * kStateRecordSize);
       for (uint32_t s = 0; s < count && error.empty(); ++s) {
         const std::string swhere = where + " state " + std::to_string(s);
         State state;
@@ -371,7 +314,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
           return bad(error);
         }
         if (rowCount != 0 && s == m.global) return bad(swhere + ": the global state has transition rows");
-        Reader tr(bytes, transitionsAt + uint64_t{firstRow} * kTransitionRecordSize);
+        ByteReader tr(bytes, transitionsAt + uint64_t{firstRow} * kTransitionRecordSize);
         for (uint32_t t = 0; t < rowCount; ++t) {
           const std::string twhere = swhere + " row " + std::to_string(t);
           Transition row;
@@ -382,13 +325,13 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
           if (!stateIndexOk(row.to, false))
             return bad(twhere + ": target state " + std::to_string(row.to) + " out of range");
           if (!range(firstCode, length, codeCount, twhere + " code")) return bad(error);
-          Reader cr(bytes, codeAt + uint64_t{firstCode} * 4);
+          ByteReader cr(bytes, codeAt + uint64_t{firstCode} * 4);
           for (uint32_t w = 0; w < length && w <= kMaxConditionLength; ++w) row.code.push_back(cr.u32());
           const std::string codeError = checkConditionCode(row.code, conditionCount);
           if (!codeError.empty()) return bad(twhere + ": " + codeError);
           m.transitions.push_back(std::move(row));
         }
-        Reader hr(bytes, handlersAt + uint64_t{firstHandler} * kHandlerRecordSize);
+        ByteReader hr(bytes, handlersAt + uint64_t{firstHandler} * kHandlerRecordSize);
         for (uint32_t h = 0; h < handlerCountOfState; ++h) {
           const std::string hwhere = swhere + " handler " + std::to_string(h);
           Handler handler;
@@ -411,7 +354,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
   }
   if (!error.empty()) return bad(error);
   {
-    Reader r(bytes, entitiesAt);
+    ByteReader r(bytes, entitiesAt);
     for (uint32_t i = 0; i < entityCount; ++i) {
       const std::string where = "entity " + std::to_string(i);
       Entity e;
@@ -431,7 +374,7 @@ EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& 
         error = where + ": state machine " + std::to_string(e.stateMachine) + " out of range";
       }
       if (range(firstKey, keyCount, keyValueCount, where + " keys")) {
-        Reader k(bytes, keyValuesAt + uint64_t{firstKey} * kKeyValueRecordSize);
+        ByteReader k(bytes, keyValuesAt + uint64_t{firstKey} * kKeyValueRecordSize);
         for (uint32_t j = 0; j < keyCount; ++j) {
           std::string key = str(k.u32(), where + " key");
           std::string value = str(k.u32(), where + " value");

@@ -1,14 +1,19 @@
 // .gbsp version 4 encoder and validating decoder (which also reads versions 1 to 3). The on-disk records are written
-// and read field by field in little-endian order here and nowhere else.
+// and read field by field in little-endian order here (through gbsp/format/byte_codec.h) and nowhere else.
+//
+// Decoding runs in three steps: the header and directory; one decoder per lump that only
+// parses its records into the tree (and fails only on what the tree cannot hold: a record
+// count that does not match the lump it parallels, a name that is not in the string lump,
+// unknown flag bits); then validateGbsp, one pass over the decoded tree that checks what the
+// records say (indices in range, finite values, the tree's shape, the leaf table).
 #include "gbsp/format/gbsp_format.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <map>
-#include <optional>
 
+#include "gbsp/format/byte_codec.h"
 #include "gbsp/format/crc32.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
@@ -41,36 +46,20 @@ constexpr uint32_t kOutlineVertexSize = 24;
 constexpr uint32_t kBrushContentsSize = 4;
 constexpr uint32_t kLeafSize = 12;
 
-// Writes little-endian fixed-width fields into a sink through a fixed buffer, keeping the
-// CRC-32 of everything written since the last restart.
-class Writer {
+// The encoder's output: a fixed buffer in front of a sink, keeping the CRC-32 of everything
+// written since the last restart.
+class BufferedSinkOutput {
  public:
-  explicit Writer(ByteSink& sink) : sink_(sink), buffer_(kBufferSize) {}
-  void u32(uint32_t v) { put(v); }
-  void u64(uint64_t v) { put(v); }
-  void f64(double v) {
-    // -0.0 and +0.0 compare equal; write +0.0 so equal trees give equal bytes.
-    if (v == 0.0) v = 0.0;
-    uint64_t bits;
-    std::memcpy(&bits, &v, 8);
-    put(bits);
-  }
-  void vec3(const Vec3& v) {
-    f64(v.x);
-    f64(v.y);
-    f64(v.z);
-  }
-  void bytes(std::span<const uint8_t> data) {
-    while (!data.empty()) {
+  explicit BufferedSinkOutput(ByteSink& sink) : sink_(sink), buffer_(kBufferSize) {}
+  void append(const uint8_t* data, size_t size) {
+    while (size > 0) {
       if (used_ == buffer_.size()) flush();
-      const size_t n = std::min(data.size(), buffer_.size() - used_);
-      std::memcpy(buffer_.data() + used_, data.data(), n);
+      const size_t n = std::min(size, buffer_.size() - used_);
+      std::memcpy(buffer_.data() + used_, data, n);
       used_ += n;
-      data = data.subspan(n);
+      data += n;
+      size -= n;
     }
-  }
-  void zeros(size_t count) {
-    for (size_t i = 0; i < count; ++i) put(uint8_t(0));
   }
   // Bytes written so far, and the checksum of those since restartChecksum().
   uint64_t offset() const { return flushed_ + used_; }
@@ -92,37 +81,11 @@ class Writer {
 
  private:
   static constexpr size_t kBufferSize = size_t(1) << 20;
-  template <typename T>
-  void put(T v) {
-    if (used_ + sizeof v > buffer_.size()) flush();
-    if constexpr (std::endian::native == std::endian::big) v = byteswap(v);
-    std::memcpy(buffer_.data() + used_, &v, sizeof v);
-    used_ += sizeof v;
-  }
-  template <typename T>
-  static T byteswap(T v) {
-    T out = 0;
-    for (size_t i = 0; i < sizeof v; ++i) out = T(out << 8) | T((v >> (8 * i)) & 0xFFu);
-    return out;
-  }
   ByteSink& sink_;
   std::vector<uint8_t> buffer_;
   size_t used_ = 0;
   uint64_t flushed_ = 0;
   uint32_t crc_ = 0;
-};
-
-// Little-endian fields into a small fixed array (a directory entry).
-template <size_t N>
-struct Record {
-  uint8_t bytes[N] = {};
-  size_t used = 0;
-  void u32(uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes[used++] = static_cast<uint8_t>(v >> (8 * i));
-  }
-  void u64(uint64_t v) {
-    for (int i = 0; i < 8; ++i) bytes[used++] = static_cast<uint8_t>(v >> (8 * i));
-  }
 };
 
 class VectorSink final : public ByteSink {
@@ -147,45 +110,43 @@ class FileSink final : public ByteSink {
   AtomicFileWriter& file_;
 };
 
-class Reader {
- public:
-  Reader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  uint32_t u32(size_t at) const {
-    uint32_t v = 0;
-    for (int i = 0; i < 4; ++i) v |= uint32_t(data_[at + i]) << (8 * i);
-    return v;
+// Calls visit(child, node, front) for every child slot that holds no node, in the pre-order
+// of the tree's shape (node, back subtree, front subtree): the order the leaves lump stores
+// them and attachLeaves numbers them. An empty tree has one slot, leaf 0 of no node. A link to
+// a node out of range or already entered (a tree built by hand) is neither followed nor a slot.
+template <typename Visit>
+void forEachLeafSlot(const std::vector<Node>& nodes, Visit&& visit) {
+  if (nodes.empty()) {
+    visit(leafChild(0), kNoNode, false);
+    return;
   }
-  uint64_t u64(size_t at) const {
-    uint64_t v = 0;
-    for (int i = 0; i < 8; ++i) v |= uint64_t(data_[at + i]) << (8 * i);
-    return v;
-  }
-  double f64(size_t at) const {
-    const uint64_t bits = u64(at);
-    double v;
-    std::memcpy(&v, &bits, 8);
-    return v;
-  }
-  Vec3 vec3(size_t at) const { return {f64(at), f64(at + 8), f64(at + 16)}; }
-  size_t size() const { return size_; }
-
- private:
-  const uint8_t* data_;
-  size_t size_;
-};
-
-struct StringTable {
-  std::vector<uint8_t> bytes;
-  std::map<std::string, uint32_t> offsets;
-  uint32_t add(const std::string& s) {
-    auto [it, added] = offsets.try_emplace(s, static_cast<uint32_t>(bytes.size()));
-    if (added) {
-      bytes.insert(bytes.end(), s.begin(), s.end());
-      bytes.push_back(0);
+  std::vector<uint8_t> reached(nodes.size(), 0);
+  struct Step {
+    uint32_t node;
+    bool frontSlot;  // false: enter the node (its back slot or back subtree first)
+  };
+  std::vector<Step> steps{{0, false}};
+  reached[0] = 1;
+  auto slotOrEnter = [&](uint32_t child, uint32_t node, bool front) {
+    if (isLeaf(child)) {
+      visit(child, node, front);
+    } else if (child < nodes.size() && !reached[child]) {
+      reached[child] = 1;
+      steps.push_back({child, false});
     }
-    return it->second;
+  };
+  while (!steps.empty()) {
+    const Step step = steps.back();
+    steps.pop_back();
+    const Node& n = nodes[step.node];
+    if (step.frontSlot) {
+      slotOrEnter(n.front, step.node, true);
+      continue;
+    }
+    steps.push_back({step.node, true});
+    slotOrEnter(n.back, step.node, false);
   }
-};
+}
 
 }  // namespace
 
@@ -237,43 +198,44 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   // is ever held twice, and the file is never held whole.
   constexpr size_t kTreeLumps = 14;
   const size_t lumpCount = kTreeLumps + extra.size();
-  Writer w(sink);
+  BasicByteWriter<BufferedSinkOutput> w(sink);
+  BufferedSinkOutput& out = w.output();
   w.bytes(kMagic);
   w.u32(kGbspVersion);
   w.u32(static_cast<uint32_t>(lumpCount));
   w.u32(0);
   w.zeros(kDirectoryEntrySize * lumpCount);
 
-  std::vector<uint8_t> directory;
+  ByteWriter directory;
   uint64_t start = 0;
   auto beginLump = [&] {
-    w.zeros(static_cast<size_t>(((w.offset() + 7) & ~uint64_t(7)) - w.offset()));  // 8-byte aligned
-    w.restartChecksum();
-    start = w.offset();
+    w.zeros(static_cast<size_t>(((out.offset() + 7) & ~uint64_t(7)) - out.offset()));  // 8-byte aligned
+    out.restartChecksum();
+    start = out.offset();
   };
   auto endLump = [&](uint32_t type, uint32_t elementSize) {
-    Record<kDirectoryEntrySize> entry;
-    entry.u32(type);
-    entry.u32(elementSize);
-    entry.u64(start);
-    entry.u64(w.offset() - start);
-    entry.u32(w.checksum());
-    entry.u32(0);
-    directory.insert(directory.end(), entry.bytes, entry.bytes + kDirectoryEntrySize);
+    directory.u32(type);
+    directory.u32(elementSize);
+    directory.u64(start);
+    directory.u64(out.offset() - start);
+    directory.u32(out.checksum());
+    directory.u32(0);
   };
   auto lump = [&](LumpType type, uint32_t elementSize) { endLump(static_cast<uint32_t>(type), elementSize); };
 
+  // Names are stored once each in the strings lump, NUL-terminated, by byte offset.
   StringTable strings;
+  auto name = [&](const std::string& text) { return strings.offsetOf(strings.intern(text), true); };
   beginLump();
-  w.f64(tree.epsilon);
+  w.f64Canonical(tree.epsilon);
   w.u32(tree.nodes.empty() ? kNoNode : 0u);
   w.u32(0);
   lump(LumpType::Info, kInfoSize);
 
   beginLump();
   for (const Plane& p : tree.planes) {
-    w.vec3(p.normal);
-    w.f64(p.distance);
+    w.vec3Canonical(p.normal);
+    w.f64Canonical(p.distance);
   }
   lump(LumpType::Planes, kPlaneSize);
 
@@ -293,10 +255,10 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 
   beginLump();
   for (const Vertex& v : tree.vertices) {
-    w.vec3(v.position);
-    w.vec3(v.normal);
-    w.f64(v.uv.u);
-    w.f64(v.uv.v);
+    w.vec3Canonical(v.position);
+    w.vec3Canonical(v.normal);
+    w.f64Canonical(v.uv.u);
+    w.f64Canonical(v.uv.v);
   }
   lump(LumpType::Vertices, kVertexSize);
 
@@ -308,18 +270,18 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 
   beginLump();
   for (const BrushRecord& b : tree.brushes) {
-    w.u32(strings.add(b.name));
+    w.u32(name(b.name));
     w.u32(b.firstSourcePolygon);
     w.u32(b.sourcePolygonCount);
   }
   lump(LumpType::Brushes, kBrushSize);
 
   beginLump();
-  for (const std::string& m : tree.materials) w.u32(strings.add(m));
+  for (const std::string& m : tree.materials) w.u32(name(m));
   lump(LumpType::Materials, kMaterialSize);
 
   beginLump();
-  w.bytes(strings.bytes);
+  strings.write(w, true);
   lump(LumpType::Strings, 1);
 
   // A tree without outlines (decoded from a version 1 file) is written with empty ones.
@@ -331,16 +293,13 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
       w.u32(o.vertexCount);
     }
   } else {
-    for (size_t i = 0; i < tree.sourcePolygons.size(); ++i) {
-      w.u32(0);
-      w.u32(0);
-    }
+    w.zeros(kOutlineSize * tree.sourcePolygons.size());
   }
   lump(LumpType::Outlines, kOutlineSize);
 
   beginLump();
   if (hasOutlines) {
-    for (const Vec3& v : tree.outlineVertices) w.vec3(v);
+    for (const Vec3& v : tree.outlineVertices) w.vec3Canonical(v);
   }
   lump(LumpType::OutlineVertices, kOutlineVertexSize);
 
@@ -351,47 +310,13 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   // Leaves in pre-order of the tree's shape (the decoder numbers the slots the same way):
   // contents from the leaf the slot names, empty for a slot naming none (a tree built by hand).
   beginLump();
-  auto leafRecord = [&](uint32_t child, uint32_t node, bool front) {
-    const uint32_t index = isLeaf(child) ? leafIndex(child) : kNoNode;
-    w.u32(index < tree.leaves.size() ? tree.leaves[index].contents : 0u);
+  forEachLeafSlot(tree.nodes, [&](uint32_t child, uint32_t node, bool front) {
+    const uint32_t index = leafIndex(child);
+    const bool known = index < tree.leaves.size();
+    w.u32(known ? tree.leaves[index].contents : 0u);
     w.u32(node);
-    const bool outside = index < tree.leaves.size() && tree.leaves[index].outside;
-    w.u32((front ? kLeafFront : 0u) | (outside ? kLeafOutside : 0u));
-  };
-  if (tree.nodes.empty()) {
-    leafRecord(tree.leaves.empty() ? kNoNode : leafChild(0), kNoNode, false);
-  } else {
-    std::vector<uint8_t> reached(tree.nodes.size(), 0);
-    struct Visit {
-      uint32_t node;
-      bool frontSlot;
-    };
-    std::vector<Visit> visits{{0, false}};
-    reached[0] = 1;
-    auto enter = [&](uint32_t child) {
-      if (child < tree.nodes.size() && !reached[child]) {
-        reached[child] = 1;
-        visits.push_back({child, false});
-      }
-    };
-    while (!visits.empty()) {
-      const Visit visit = visits.back();
-      visits.pop_back();
-      const Node& n = tree.nodes[visit.node];
-      if (visit.frontSlot) {
-        if (isLeaf(n.front))
-          leafRecord(n.front, visit.node, true);
-        else
-          enter(n.front);
-        continue;
-      }
-      visits.push_back({visit.node, true});
-      if (isLeaf(n.back))
-        leafRecord(n.back, visit.node, false);
-      else
-        enter(n.back);
-    }
-  }
+    w.u32((front ? kLeafFront : 0u) | (known && tree.leaves[index].outside ? kLeafOutside : 0u));
+  });
   lump(LumpType::Leaves, kLeafSize);
 
   beginLump();
@@ -407,9 +332,9 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
     w.bytes(e.bytes);
     endLump(e.type, e.elementSize);
   }
-  w.flush();
-  sink.overwrite(kHeaderSize, directory);
-  return w.offset();
+  out.flush();
+  sink.overwrite(kHeaderSize, directory.buffer());
+  return out.offset();
 }
 
 std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra) {
@@ -431,27 +356,32 @@ namespace {
 
 DecodeStatus failure(std::string message) { return DecodeStatus{false, std::move(message)}; }
 
+std::string at(const char* lump, uint64_t index) { return std::string(lump) + " record " + std::to_string(index); }
+
+// One tree lump's payload, its size a whole number of records.
 struct LumpView {
-  const uint8_t* data = nullptr;
-  uint64_t size = 0;
+  std::span<const uint8_t> bytes;
   uint64_t count = 0;
 };
 
-std::string at(const char* lump, uint64_t index) { return std::string(lump) + " record " + std::to_string(index); }
+// The reader's own message when a read ran short (the directory checks make every lump a
+// whole number of records, so this is a guard, not an expected failure).
+DecodeStatus readFailure(const char* lump, const ByteReader& reader) {
+  return failure(std::string("lump ") + lump + ": " + reader.error());
+}
 
-}  // namespace
+// --- the header and the directory -------------------------------------------------------
 
-namespace {
-
-// The container and its tree lumps; the optional lumps are kept as they are.
-DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
-  out = GbspFile{};
+// Reads the header and the directory, checks every entry (inside the file, past the
+// directory, a whole number of elements, its checksum), keeps the optional lumps in
+// `out.extra` and gives each tree lump of this version its view in `tree`.
+DecodeStatus decodeDirectory(std::span<const uint8_t> bytes, GbspFile& out, std::map<uint32_t, LumpView>& tree) {
   if (bytes.size() < kHeaderSize) {
     return failure("file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
   }
   if (std::memcmp(bytes.data(), kMagic, 4) != 0) return failure("not a .gbsp file (the magic is not \"GBSP\")");
-  const Reader file(bytes.data(), bytes.size());
-  const uint32_t version = file.u32(4);
+  ByteReader header(bytes, 4);
+  const uint32_t version = header.u32();
   if (version < kGbspOldestReadableVersion || version > kGbspVersion) {
     return failure("unsupported .gbsp version " + std::to_string(version) + " (this reader knows versions " +
                    std::to_string(kGbspOldestReadableVersion) + " to " + std::to_string(kGbspVersion) + ")");
@@ -461,8 +391,8 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
                                 : version >= 3 ? LumpType::Leaves
                                 : version >= 2 ? LumpType::BrushContents
                                                : LumpType::Strings;
-  const uint32_t lumpCount = file.u32(8);
-  if (file.u32(12) != 0) return failure("header: reserved field is not zero");
+  const uint32_t lumpCount = header.u32();
+  if (header.u32() != 0) return failure("header: reserved field is not zero");
   if (lumpCount > kMaxLumps) {
     return failure("directory lists " + std::to_string(lumpCount) + " lumps (at most " + std::to_string(kMaxLumps) +
                    ")");
@@ -470,14 +400,20 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
   const uint64_t directoryEnd = kHeaderSize + uint64_t(kDirectoryEntrySize) * lumpCount;
   if (directoryEnd > bytes.size()) return failure("file is truncated inside the lump directory");
 
-  std::map<uint32_t, LumpView> known;
+  ByteReader directory(bytes.first(size_t(directoryEnd)), kHeaderSize);
   for (uint32_t i = 0; i < lumpCount; ++i) {
-    const size_t e = kHeaderSize + size_t(kDirectoryEntrySize) * i;
-    LumpInfo info{file.u32(e), file.u32(e + 4), file.u64(e + 8), file.u64(e + 16), file.u32(e + 24)};
+    LumpInfo info;
+    info.type = directory.u32();
+    info.elementSize = directory.u32();
+    info.offset = directory.u64();
+    info.size = directory.u64();
+    info.checksum = directory.u32();
+    const uint32_t reserved = directory.u32();
+    if (!directory.ok()) return readFailure("directory", directory);
     // Named by its type, as everywhere else; the directory entry says which record it is.
     const std::string name = std::string("lump ") + lumpName(info.type) + " (type " + std::to_string(info.type) +
                              ", directory entry " + std::to_string(i) + ")";
-    if (file.u32(e + 28) != 0) return failure(name + ": reserved directory field is not zero");
+    if (reserved != 0) return failure(name + ": reserved directory field is not zero");
     if (info.offset > bytes.size() || info.size > bytes.size() - info.offset) {
       return failure(name + " lies outside the file (offset " + std::to_string(info.offset) + ", size " +
                      std::to_string(info.size) + ", file " + std::to_string(bytes.size()) + " bytes)");
@@ -487,7 +423,7 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
       return failure(name + " size " + std::to_string(info.size) + " is not a multiple of its element size " +
                      std::to_string(info.elementSize));
     }
-    const std::span<const uint8_t> payload = bytes.subspan(info.offset, info.size);
+    const std::span<const uint8_t> payload = bytes.subspan(size_t(info.offset), size_t(info.size));
     if (crc32(payload) != info.checksum) return failure(name + " checksum mismatch (the file is corrupted)");
     out.lumps.push_back(info);
     const bool isTreeLump = info.type >= uint32_t(LumpType::Info) && info.type <= uint32_t(lastTreeLump);
@@ -497,8 +433,8 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
       return failure(name + " is not defined in version " + std::to_string(version));
     }
     if (isTreeLump) {
-      if (known.count(info.type)) return failure(name + " appears twice");
-      known[info.type] = LumpView{payload.data(), info.size, info.size / info.elementSize};
+      if (tree.count(info.type)) return failure(name + " appears twice");
+      tree[info.type] = LumpView{payload, info.size / info.elementSize};
     } else {
       out.extra.push_back(ExtraLump{info.type, info.elementSize, std::vector<uint8_t>(payload.begin(), payload.end())});
     }
@@ -520,8 +456,9 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
                                                     {LumpType::HiddenFragments, kHiddenFragmentSize}};
   for (const auto& [type, elementSize] : required) {
     if (type > lastTreeLump) continue;  // not in this version
-    auto it = known.find(uint32_t(type));
-    if (it == known.end()) return failure(std::string("required lump ") + lumpName(uint32_t(type)) + " is missing");
+    if (!tree.count(uint32_t(type))) {
+      return failure(std::string("required lump ") + lumpName(uint32_t(type)) + " is missing");
+    }
     for (const LumpInfo& info : out.lumps) {
       if (info.type == uint32_t(type) && info.elementSize != elementSize) {
         return failure(std::string("lump ") + lumpName(info.type) + " has element size " +
@@ -529,262 +466,252 @@ DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
       }
     }
   }
-  auto view = [&](LumpType t) { return known[uint32_t(t)]; };
-  Tree& tree = out.tree;
+  return DecodeStatus{};
+}
 
-  const LumpView infoLump = view(LumpType::Info);
-  if (infoLump.count != 1) return failure("info lump must hold exactly one record");
-  const Reader info(infoLump.data, infoLump.size);
-  tree.epsilon = info.f64(0);
-  const uint32_t root = info.u32(8);
-  if (!(tree.epsilon > 0.0) || !std::isfinite(tree.epsilon))
-    return failure("info: epsilon is not a positive finite number");
+// --- one decoder per tree lump: records into the tree, nothing checked between them ------
 
-  const LumpView strings = view(LumpType::Strings);
-  auto readString = [&](uint32_t offset, std::string& s) -> bool {
-    if (offset >= strings.size) return false;
-    const void* end = std::memchr(strings.data + offset, 0, strings.size - offset);
-    if (!end) return false;
-    s.assign(reinterpret_cast<const char*>(strings.data + offset),
-             static_cast<const uint8_t*>(end) - (strings.data + offset));
-    return true;
-  };
+DecodeStatus decodeInfo(LumpView lump, uint64_t nodeCount, Tree& tree) {
+  if (lump.count != 1) return failure("info lump must hold exactly one record");
+  ByteReader r(lump.bytes);
+  tree.epsilon = r.f64();
+  const uint32_t root = r.u32();
+  if (!r.ok()) return readFailure("info", r);
+  // The root is implied by the nodes lump; the field only confirms it.
+  if (nodeCount == 0 ? root != kNoNode : root != 0)
+    return failure("info: root node must be 0 (or none for an empty tree)");
+  return DecodeStatus{};
+}
 
-  const LumpView planes = view(LumpType::Planes);
-  const Reader planeReader(planes.data, planes.size);
-  tree.planes.resize(planes.count);
-  for (uint64_t i = 0; i < planes.count; ++i) {
-    Plane& p = tree.planes[i];
-    p.normal = planeReader.vec3(i * kPlaneSize);
-    p.distance = planeReader.f64(i * kPlaneSize + 24);
-    const double len = length(p.normal);
-    if (!isFinite(p.normal) || !std::isfinite(p.distance) || !(std::abs(len - 1.0) < 1e-6)) {
-      return failure(at("planes", i) + ": not a finite plane with a unit normal");
-    }
+DecodeStatus decodePlanes(LumpView lump, std::vector<Plane>& planes) {
+  ByteReader r(lump.bytes);
+  planes.clear();
+  planes.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    const Vec3 normal = r.vec3();
+    planes.push_back(Plane{normal, r.f64()});
   }
+  return r.ok() ? DecodeStatus{} : readFailure("planes", r);
+}
 
-  const LumpView vertices = view(LumpType::Vertices);
-  const Reader vertexReader(vertices.data, vertices.size);
-  tree.vertices.resize(vertices.count);
-  for (uint64_t i = 0; i < vertices.count; ++i) {
-    const size_t o = i * kVertexSize;
-    Vertex& v = tree.vertices[i];
-    v.position = vertexReader.vec3(o);
-    v.normal = vertexReader.vec3(o + 24);
-    v.uv = Vec2{vertexReader.f64(o + 48), vertexReader.f64(o + 56)};
-    if (!isFinite(v.position)) return failure(at("vertices", i) + ": position is not finite");
+DecodeStatus decodeVertices(LumpView lump, std::vector<Vertex>& vertices) {
+  ByteReader r(lump.bytes);
+  vertices.clear();
+  vertices.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    Vertex& v = vertices.emplace_back();
+    v.position = r.vec3();
+    v.normal = r.vec3();
+    const double u = r.f64();
+    v.uv = Vec2{u, r.f64()};
   }
+  return r.ok() ? DecodeStatus{} : readFailure("vertices", r);
+}
 
-  const LumpView materials = view(LumpType::Materials);
-  const Reader materialReader(materials.data, materials.size);
-  tree.materials.resize(materials.count);
-  for (uint64_t i = 0; i < materials.count; ++i) {
-    if (!readString(materialReader.u32(i * kMaterialSize), tree.materials[i])) {
+DecodeStatus decodeMaterials(LumpView lump, std::span<const uint8_t> strings, std::vector<std::string>& materials) {
+  ByteReader r(lump.bytes);
+  materials.resize(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    if (!readTerminatedString(strings, r.u32(), materials[i])) {
       return failure(at("materials", i) + ": name offset is outside the string lump or unterminated");
     }
   }
+  return r.ok() ? DecodeStatus{} : readFailure("materials", r);
+}
 
-  const LumpView sources = view(LumpType::SourcePolygons);
-  const LumpView brushes = view(LumpType::Brushes);
-  const Reader brushReader(brushes.data, brushes.size);
-  tree.brushes.resize(brushes.count);
-  for (uint64_t i = 0; i < brushes.count; ++i) {
-    BrushRecord& b = tree.brushes[i];
-    const size_t o = i * kBrushSize;
-    if (!readString(brushReader.u32(o), b.name)) {
+DecodeStatus decodeBrushes(LumpView lump, std::span<const uint8_t> strings, std::vector<BrushRecord>& brushes) {
+  ByteReader r(lump.bytes);
+  brushes.resize(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    BrushRecord& b = brushes[i];
+    if (!readTerminatedString(strings, r.u32(), b.name)) {
       return failure(at("brushes", i) + ": name offset is outside the string lump or unterminated");
     }
-    b.firstSourcePolygon = brushReader.u32(o + 4);
-    b.sourcePolygonCount = brushReader.u32(o + 8);
-    if (uint64_t(b.firstSourcePolygon) + b.sourcePolygonCount > sources.count) {
-      return failure(at("brushes", i) + ": source polygon range is out of bounds");
-    }
+    b.firstSourcePolygon = r.u32();
+    b.sourcePolygonCount = r.u32();
   }
+  return r.ok() ? DecodeStatus{} : readFailure("brushes", r);
+}
 
+// Version 2: one record per brush.
+DecodeStatus decodeBrushContents(LumpView lump, std::vector<BrushRecord>& brushes) {
+  if (lump.count != brushes.size()) {
+    return failure("brush_contents lump holds " + std::to_string(lump.count) + " records for " +
+                   std::to_string(brushes.size()) + " brushes");
+  }
+  ByteReader r(lump.bytes);
+  for (BrushRecord& b : brushes) b.contents = r.u32();
+  return r.ok() ? DecodeStatus{} : readFailure("brush_contents", r);
+}
+
+// Version 2: one record per source polygon.
+DecodeStatus decodeOutlines(LumpView lump, uint64_t sourceCount, std::vector<Outline>& outlines) {
+  if (lump.count != sourceCount) {
+    return failure("outlines lump holds " + std::to_string(lump.count) + " records for " + std::to_string(sourceCount) +
+                   " source polygons");
+  }
+  ByteReader r(lump.bytes);
+  outlines.clear();
+  outlines.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    const uint32_t first = r.u32();
+    outlines.push_back(Outline{first, r.u32()});
+  }
+  return r.ok() ? DecodeStatus{} : readFailure("outlines", r);
+}
+
+DecodeStatus decodeOutlineVertices(LumpView lump, std::vector<Vec3>& positions) {
+  ByteReader r(lump.bytes);
+  positions.clear();
+  positions.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) positions.push_back(r.vec3());
+  return r.ok() ? DecodeStatus{} : readFailure("outline_vertices", r);
+}
+
+DecodeStatus decodeSourcePolygons(LumpView lump, std::vector<SourcePolygon>& sources) {
+  ByteReader r(lump.bytes);
+  sources.clear();
+  sources.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    SourcePolygon& s = sources.emplace_back();
+    s.brush = r.u32();
+    s.material = r.u32();
+    s.plane = r.u32();
+    s.attributes = r.u32();
+  }
+  return r.ok() ? DecodeStatus{} : readFailure("source_polygons", r);
+}
+
+DecodeStatus decodeNodes(LumpView lump, std::vector<Node>& nodes) {
+  ByteReader r(lump.bytes);
+  nodes.clear();
+  nodes.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    Node& n = nodes.emplace_back();
+    n.plane = r.u32();
+    n.back = r.u32();
+    n.front = r.u32();
+    n.firstFragment = r.u32();
+    n.sameCount = r.u32();
+    n.oppositeCount = r.u32();
+  }
+  return r.ok() ? DecodeStatus{} : readFailure("nodes", r);
+}
+
+Fragment readFragment(ByteReader& r) {
+  Fragment f;
+  f.firstVertex = r.u32();
+  f.vertexCount = r.u32();
+  f.sourcePolygon = r.u32();
+  f.node = r.u32();
+  return f;
+}
+
+DecodeStatus decodeFragments(LumpView lump, std::vector<Fragment>& fragments) {
+  ByteReader r(lump.bytes);
+  fragments.clear();
+  fragments.reserve(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) fragments.push_back(readFragment(r));
+  return r.ok() ? DecodeStatus{} : readFailure("fragments", r);
+}
+
+// Version 3: the records as stored (contents, the slot they name); validateGbsp compares
+// them with the tree's slots.
+DecodeStatus decodeLeaves(LumpView lump, uint32_t version, std::vector<Leaf>& leaves) {
+  ByteReader r(lump.bytes);
+  leaves.resize(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    Leaf& leaf = leaves[i];
+    leaf.contents = r.u32();
+    leaf.node = r.u32();
+    const uint32_t flags = r.u32();
+    if (flags & ~(version >= 4 ? kLeafFront | kLeafOutside : kLeafFront)) {
+      return failure(
+          at("leaves", i) + ": flags " + std::to_string(flags) +
+          (version >= 4 ? " set bits other than 1 (front) and 2 (outside)" : " is neither 0 (back) nor 1 (front)"));
+    }
+    leaf.front = (flags & kLeafFront) != 0;
+    leaf.outside = (flags & kLeafOutside) != 0;
+  }
+  return r.ok() ? DecodeStatus{} : readFailure("leaves", r);
+}
+
+// Version 4.
+DecodeStatus decodeHiddenFragments(LumpView lump, std::vector<HiddenFragment>& hidden) {
+  ByteReader r(lump.bytes);
+  hidden.resize(size_t(lump.count));
+  for (uint64_t i = 0; i < lump.count; ++i) {
+    HiddenFragment& h = hidden[i];
+    h.fragment = readFragment(r);
+    const uint32_t flags = r.u32();
+    if (flags & ~(kHiddenOpposite | kHiddenFacedOutside)) {
+      return failure(at("hidden_fragments", i) + ": flags " + std::to_string(flags) +
+                     " set bits other than 1 (opposite) and 2 (faced outside)");
+    }
+    h.opposite = (flags & kHiddenOpposite) != 0;
+    h.facedOutside = (flags & kHiddenFacedOutside) != 0;
+  }
+  return r.ok() ? DecodeStatus{} : readFailure("hidden_fragments", r);
+}
+
+// The tree lumps of `bytes`, parsed into `out` (leaves as their stored records).
+DecodeStatus decodeLumps(std::span<const uint8_t> bytes, GbspFile& out) {
+  std::map<uint32_t, LumpView> lumps;
+  DecodeStatus status = decodeDirectory(bytes, out, lumps);
+  if (!status.ok) return status;
+  auto view = [&](LumpType t) { return lumps[uint32_t(t)]; };
+  const uint32_t version = out.version;
+  Tree& tree = out.tree;
+  const std::span<const uint8_t> strings = view(LumpType::Strings).bytes;
+  auto run = [&](DecodeStatus next) {
+    if (status.ok) status = std::move(next);
+  };
+  run(decodeInfo(view(LumpType::Info), view(LumpType::Nodes).count, tree));
+  if (status.ok) run(decodePlanes(view(LumpType::Planes), tree.planes));
+  if (status.ok) run(decodeVertices(view(LumpType::Vertices), tree.vertices));
+  if (status.ok) run(decodeMaterials(view(LumpType::Materials), strings, tree.materials));
+  if (status.ok) run(decodeBrushes(view(LumpType::Brushes), strings, tree.brushes));
   if (version >= 2) {
-    const LumpView contents = view(LumpType::BrushContents);
-    if (contents.count != brushes.count) {
-      return failure("brush_contents lump holds " + std::to_string(contents.count) + " records for " +
-                     std::to_string(brushes.count) + " brushes");
-    }
-    const Reader contentsReader(contents.data, contents.size);
-    for (uint64_t i = 0; i < brushes.count; ++i) {
-      tree.brushes[i].contents = contentsReader.u32(i * kBrushContentsSize);
-      if (tree.brushes[i].contents >= kContentsCount) {
-        return failure(at("brush_contents", i) + ": unknown contents " + std::to_string(tree.brushes[i].contents));
-      }
-    }
-    const LumpView outlines = view(LumpType::Outlines);
-    const LumpView outlineVertices = view(LumpType::OutlineVertices);
-    if (outlines.count != sources.count) {
-      return failure("outlines lump holds " + std::to_string(outlines.count) + " records for " +
-                     std::to_string(sources.count) + " source polygons");
-    }
-    const Reader outlineReader(outlines.data, outlines.size);
-    const Reader outlineVertexReader(outlineVertices.data, outlineVertices.size);
-    tree.outlines.resize(outlines.count);
-    bool anyOutline = false;
-    for (uint64_t i = 0; i < outlines.count; ++i) {
-      Outline& o = tree.outlines[i];
-      o.firstVertex = outlineReader.u32(i * kOutlineSize);
-      o.vertexCount = outlineReader.u32(i * kOutlineSize + 4);
-      anyOutline |= o.vertexCount > 0;
-      if (uint64_t(o.firstVertex) + o.vertexCount > outlineVertices.count) {
-        return failure(at("outlines", i) + ": vertex range is out of bounds");
-      }
-    }
-    tree.outlineVertices.resize(outlineVertices.count);
-    for (uint64_t i = 0; i < outlineVertices.count; ++i) {
-      tree.outlineVertices[i] = outlineVertexReader.vec3(i * kOutlineVertexSize);
-      if (!isFinite(tree.outlineVertices[i])) return failure(at("outline_vertices", i) + ": position is not finite");
-    }
-    // A file written from a version 1 tree stores empty outlines: read as none.
-    if (!anyOutline) {
-      tree.outlines.clear();
-      tree.outlineVertices.clear();
-    }
+    if (status.ok) run(decodeBrushContents(view(LumpType::BrushContents), tree.brushes));
+    if (status.ok) run(decodeOutlines(view(LumpType::Outlines), view(LumpType::SourcePolygons).count, tree.outlines));
+    if (status.ok) run(decodeOutlineVertices(view(LumpType::OutlineVertices), tree.outlineVertices));
   }
+  if (status.ok) run(decodeSourcePolygons(view(LumpType::SourcePolygons), tree.sourcePolygons));
+  if (status.ok) run(decodeNodes(view(LumpType::Nodes), tree.nodes));
+  if (status.ok) run(decodeFragments(view(LumpType::Fragments), tree.fragments));
+  if (version >= 3 && status.ok) run(decodeLeaves(view(LumpType::Leaves), version, tree.leaves));
+  if (version >= 4 && status.ok) run(decodeHiddenFragments(view(LumpType::HiddenFragments), tree.hiddenFragments));
+  return status;
+}
 
-  const Reader sourceReader(sources.data, sources.size);
-  tree.sourcePolygons.resize(sources.count);
-  for (uint64_t i = 0; i < sources.count; ++i) {
-    SourcePolygon& s = tree.sourcePolygons[i];
-    const size_t o = i * kSourcePolygonSize;
-    s.brush = sourceReader.u32(o);
-    s.material = sourceReader.u32(o + 4);
-    s.plane = sourceReader.u32(o + 8);
-    s.attributes = sourceReader.u32(o + 12);
-    if (s.brush >= brushes.count) return failure(at("source_polygons", i) + ": brush index out of range");
-    if (s.material != 0xFFFFFFFFu && s.material >= materials.count) {
-      return failure(at("source_polygons", i) + ": material index out of range");
-    }
-    if (s.plane >= planes.count) return failure(at("source_polygons", i) + ": plane index out of range");
-  }
-
-  const LumpView nodes = view(LumpType::Nodes);
-  const LumpView fragments = view(LumpType::Fragments);
-  const Reader nodeReader(nodes.data, nodes.size);
-  tree.nodes.resize(nodes.count);
-  if (nodes.count == 0 ? root != kNoNode : root != 0)
-    return failure("info: root node must be 0 (or none for an empty tree)");
-  std::vector<uint8_t> hasParent(nodes.count, 0);
-  for (uint64_t i = 0; i < nodes.count; ++i) {
-    Node& n = tree.nodes[i];
-    const size_t o = i * kNodeSize;
-    n.plane = nodeReader.u32(o);
-    n.back = nodeReader.u32(o + 4);
-    n.front = nodeReader.u32(o + 8);
-    n.firstFragment = nodeReader.u32(o + 12);
-    n.sameCount = nodeReader.u32(o + 16);
-    n.oppositeCount = nodeReader.u32(o + 20);
-    if (n.plane >= planes.count) return failure(at("nodes", i) + ": plane index out of range");
-    for (uint32_t child : {n.back, n.front}) {
-      if (child == kNoNode) continue;
-      // Pre-order: children come after their parent, so the tree cannot have cycles.
-      if (child <= i || child >= nodes.count) {
-        return failure(at("nodes", i) + ": child " + std::to_string(child) + " is not a later node (pre-order)");
-      }
-      if (hasParent[child]) return failure(at("nodes", i) + ": child " + std::to_string(child) + " has two parents");
-      hasParent[child] = 1;
-    }
-    if (uint64_t(n.firstFragment) + n.sameCount + n.oppositeCount > fragments.count) {
-      return failure(at("nodes", i) + ": fragment range is out of bounds");
+// A validated tree made whole: the leaves numbered from its shape (their stored contents
+// kept), and outlines that are all empty (written from a version 1 tree) read as none.
+DecodeStatus completeTree(GbspFile& file) {
+  Tree& tree = file.tree;
+  std::vector<Leaf> stored = std::move(tree.leaves);
+  if (!attachLeaves(tree)) return failure("nodes: too many nodes for the leaf numbering");
+  if (file.version >= 3) {
+    for (size_t i = 0; i < tree.leaves.size(); ++i) {
+      tree.leaves[i].contents = stored[i].contents;
+      tree.leaves[i].outside = stored[i].outside;
     }
   }
-  for (uint64_t i = 1; i < nodes.count; ++i) {
-    if (!hasParent[i]) return failure(at("nodes", i) + ": not reachable from the root");
-  }
-
-  const Reader fragmentReader(fragments.data, fragments.size);
-  tree.fragments.resize(fragments.count);
-  for (uint64_t i = 0; i < fragments.count; ++i) {
-    Fragment& f = tree.fragments[i];
-    const size_t o = i * kFragmentSize;
-    f.firstVertex = fragmentReader.u32(o);
-    f.vertexCount = fragmentReader.u32(o + 4);
-    f.sourcePolygon = fragmentReader.u32(o + 8);
-    f.node = fragmentReader.u32(o + 12);
-    if (f.vertexCount < 3) return failure(at("fragments", i) + ": has fewer than 3 vertices");
-    if (uint64_t(f.firstVertex) + f.vertexCount > vertices.count) {
-      return failure(at("fragments", i) + ": vertex range is out of bounds");
-    }
-    if (f.sourcePolygon >= sources.count) return failure(at("fragments", i) + ": source polygon index out of range");
-    if (f.node >= nodes.count) return failure(at("fragments", i) + ": node index out of range");
-    const Node& n = tree.nodes[f.node];
-    if (i < n.firstFragment || i >= uint64_t(n.firstFragment) + n.fragmentCount()) {
-      return failure(at("fragments", i) + ": not inside the fragment range of its node " + std::to_string(f.node));
-    }
-  }
-
-  // Leaves: every empty child slot, numbered in pre-order (the checks above make the links a
-  // tree rooted at node 0). Version 3 gives each its contents and names its slot; versions 1
-  // and 2 have no contents: their leaves read as empty.
-  if (nodes.count >= kMaxTreeIndex || !attachLeaves(tree))
-    return failure("nodes: too many nodes for the leaf numbering");
-  if (version >= 3) {
-    const LumpView leaves = view(LumpType::Leaves);
-    if (leaves.count != tree.leaves.size()) {
-      return failure("leaves lump holds " + std::to_string(leaves.count) + " records for the tree's " +
-                     std::to_string(tree.leaves.size()) + " empty child slots");
-    }
-    const Reader leafReader(leaves.data, leaves.size);
-    for (uint64_t i = 0; i < leaves.count; ++i) {
-      Leaf& leaf = tree.leaves[i];
-      const size_t o = i * kLeafSize;
-      const uint32_t contents = leafReader.u32(o), node = leafReader.u32(o + 4), flags = leafReader.u32(o + 8);
-      const uint32_t side = flags & kLeafFront;
-      if (contents >= kContentsCount)
-        return failure(at("leaves", i) + ": unknown contents " + std::to_string(contents));
-      if (flags & ~(version >= 4 ? kLeafFront | kLeafOutside : kLeafFront)) {
-        return failure(
-            at("leaves", i) + ": flags " + std::to_string(flags) +
-            (version >= 4 ? " set bits other than 1 (front) and 2 (outside)" : " is neither 0 (back) nor 1 (front)"));
-      }
-      if (node != leaf.node || (side == 1) != leaf.front) {
-        return failure(at("leaves", i) + ": names the " + (side ? "front" : "back") + " slot of node " +
-                       (node == kNoNode ? std::string("none") : std::to_string(node)) + ", but pre-order leaf " +
-                       std::to_string(i) + " is the " + (leaf.front ? "front" : "back") + " slot of node " +
-                       (leaf.node == kNoNode ? std::string("none") : std::to_string(leaf.node)));
-      }
-      leaf.contents = contents;
-      leaf.outside = (flags & kLeafOutside) != 0;
-    }
-  }
-  if (version >= 4) {
-    // Hidden fragments: the same checks as drawn ones, ordered by node, each a fragment of
-    // the part of its node its flag names (the oracle puts them back there).
-    const LumpView hidden = view(LumpType::HiddenFragments);
-    const Reader hiddenReader(hidden.data, hidden.size);
-    tree.hiddenFragments.resize(hidden.count);
-    for (uint64_t i = 0; i < hidden.count; ++i) {
-      HiddenFragment& h = tree.hiddenFragments[i];
-      Fragment& f = h.fragment;
-      const size_t o = i * kHiddenFragmentSize;
-      f.firstVertex = hiddenReader.u32(o);
-      f.vertexCount = hiddenReader.u32(o + 4);
-      f.sourcePolygon = hiddenReader.u32(o + 8);
-      f.node = hiddenReader.u32(o + 12);
-      const uint32_t flags = hiddenReader.u32(o + 16);
-      if (f.vertexCount < 3) return failure(at("hidden_fragments", i) + ": has fewer than 3 vertices");
-      if (uint64_t(f.firstVertex) + f.vertexCount > vertices.count) {
-        return failure(at("hidden_fragments", i) + ": vertex range is out of bounds");
-      }
-      if (f.sourcePolygon >= sources.count) {
-        return failure(at("hidden_fragments", i) + ": source polygon index out of range");
-      }
-      if (f.node >= nodes.count) return failure(at("hidden_fragments", i) + ": node index out of range");
-      if (i > 0 && f.node < tree.hiddenFragments[i - 1].fragment.node) {
-        return failure(at("hidden_fragments", i) + ": not in node order");
-      }
-      if (flags & ~(kHiddenOpposite | kHiddenFacedOutside)) {
-        return failure(at("hidden_fragments", i) + ": flags " + std::to_string(flags) +
-                       " set bits other than 1 (opposite) and 2 (faced outside)");
-      }
-      h.opposite = (flags & kHiddenOpposite) != 0;
-      h.facedOutside = (flags & kHiddenFacedOutside) != 0;
-    }
+  const bool anyOutline =
+      std::any_of(tree.outlines.begin(), tree.outlines.end(), [](const Outline& o) { return o.vertexCount > 0; });
+  if (!anyOutline) {
+    tree.outlines.clear();
+    tree.outlineVertices.clear();
   }
   return DecodeStatus{};
+}
+
+// The container and its tree lumps; the optional lumps are kept as they are.
+DecodeStatus decodeContainer(std::span<const uint8_t> bytes, GbspFile& out) {
+  out = GbspFile{};
+  DecodeStatus status = decodeLumps(bytes, out);
+  if (status.ok) status = validateGbsp(out);
+  if (status.ok) status = completeTree(out);
+  return status;
 }
 
 constexpr size_t kModelsHeaderSize = 8;  // u32 model_count, u32 reserved
@@ -794,34 +721,30 @@ constexpr uint32_t kMaxModels = 1u << 20;
 size_t paddedTo8(size_t size) { return (size + 7) & ~size_t(7); }
 
 DecodeStatus decodeModels(std::span<const uint8_t> bytes, uint32_t version, std::vector<Submodel>& models) {
-  const Reader lump(bytes.data(), bytes.size());
   if (bytes.size() < kModelsHeaderSize) {
     return failure("lump models is " + std::to_string(bytes.size()) + " bytes, shorter than its 8-byte header");
   }
-  const uint32_t count = lump.u32(0);
-  if (lump.u32(4) != 0) return failure("lump models: reserved header field is not zero");
+  ByteReader lump(bytes);
+  const uint32_t count = lump.u32();
+  if (lump.u32() != 0) return failure("lump models: reserved header field is not zero");
   if (count > kMaxModels || uint64_t(count) * kModelRecordSize > bytes.size() - kModelsHeaderSize) {
     return failure("lump models lists " + std::to_string(count) + " models, more than its " +
                    std::to_string(bytes.size()) + " bytes can hold");
   }
-  size_t offset = kModelsHeaderSize;
   for (uint32_t k = 0; k < count; ++k) {
     const std::string name = "lump models, model " + std::to_string(k + 1);
-    if (bytes.size() - offset < kModelRecordSize) return failure(name + ": the lump ends inside its record");
+    if (lump.remaining() < kModelRecordSize) return failure(name + ": the lump ends inside its record");
     Submodel model;
-    model.entity = lump.u32(offset);
-    if (lump.u32(offset + 4) != 0) return failure(name + ": reserved field is not zero");
-    model.origin = lump.vec3(offset + 8);
-    if (!std::isfinite(model.origin.x) || !std::isfinite(model.origin.y) || !std::isfinite(model.origin.z)) {
-      return failure(name + ": origin is not finite");
-    }
-    const uint64_t size = lump.u64(offset + 32);
-    offset += kModelRecordSize;
-    if (size > bytes.size() - offset) {
+    model.entity = lump.u32();
+    if (lump.u32() != 0) return failure(name + ": reserved field is not zero");
+    model.origin = lump.vec3();
+    if (!isFinite(model.origin)) return failure(name + ": origin is not finite");
+    const uint64_t size = lump.u64();
+    if (size > lump.remaining()) {
       return failure(name + ": its tree of " + std::to_string(size) + " bytes runs past the lump's end");
     }
     GbspFile file;
-    const DecodeStatus status = decodeContainer(bytes.subspan(offset, size_t(size)), file);
+    const DecodeStatus status = decodeContainer(lump.bytes(size_t(size)), file);
     if (!status.ok) return failure(name + ": " + status.message);
     if (file.version != version) {
       return failure(name + ": its tree is version " + std::to_string(file.version) + ", the file version " +
@@ -833,48 +756,237 @@ DecodeStatus decodeModels(std::span<const uint8_t> bytes, uint32_t version, std:
     }
     model.tree = std::move(file.tree);
     models.push_back(std::move(model));
-    const size_t end = offset + size_t(size);
-    offset = std::min(paddedTo8(end), bytes.size());
-    for (size_t i = end; i < offset; ++i) {
-      if (bytes[i] != 0) return failure(name + ": padding after its tree is not zero");
+    const size_t end = lump.offset();
+    for (uint8_t padding : lump.bytes(std::min(paddedTo8(end), bytes.size()) - end)) {
+      if (padding != 0) return failure(name + ": padding after its tree is not zero");
     }
   }
-  if (offset != bytes.size()) {
-    return failure("lump models holds " + std::to_string(bytes.size() - offset) + " bytes after its last model");
+  if (!lump.ok()) return readFailure("models", lump);
+  if (lump.remaining() != 0) {
+    return failure("lump models holds " + std::to_string(lump.remaining()) + " bytes after its last model");
   }
   return DecodeStatus{};
 }
 
 }  // namespace
 
+bool walkTreeLinks(std::span<const Node> nodes, TreeLinks* links,
+                   const std::function<bool(const LinkIssue&)>& onIssue) {
+  const size_t n = nodes.size();
+  if (links) {
+    links->order.clear();
+    links->order.reserve(n);
+    links->back.assign(n, kNoNode);
+    links->front.assign(n, kNoNode);
+    links->parent.assign(n, kNoNode);
+    links->entry.assign(n, kNoNode);
+  }
+  if (n == 0) return true;
+  bool clean = true;
+  auto report = [&](const LinkIssue& issue) {
+    clean = false;
+    return onIssue(issue);
+  };
+  std::vector<uint8_t> reached(n, 0);
+  std::vector<uint32_t> stack{0};
+  reached[0] = 1;
+  uint32_t position = 0;
+  while (!stack.empty()) {
+    const uint32_t x = stack.back();
+    stack.pop_back();
+    if (links) {
+      links->entry[x] = position;
+      links->order.push_back(x);
+    }
+    if (position != x && !report({LinkIssueKind::NotPreOrder, x, kNoNode, false, position})) return false;
+    ++position;
+    uint32_t accepted[2] = {kNoNode, kNoNode};
+    const uint32_t children[2] = {nodes[x].back, nodes[x].front};
+    for (int k = 0; k < 2; ++k) {
+      const uint32_t c = children[k];
+      if (isLeaf(c)) continue;
+      const bool front = k == 1;
+      if (c >= n) {
+        if (!report({LinkIssueKind::ChildOutOfRange, x, c, front, 0})) return false;
+        continue;
+      }
+      if (reached[c]) {
+        if (!report({LinkIssueKind::ChildReachedTwice, x, c, front, 0})) return false;
+        continue;
+      }
+      if (c < x && !report({LinkIssueKind::ChildBeforeParent, x, c, front, 0})) return false;
+      reached[c] = 1;
+      accepted[k] = c;
+      if (links) links->parent[c] = x;
+    }
+    if (links) {
+      links->back[x] = accepted[0];
+      links->front[x] = accepted[1];
+    }
+    if (accepted[1] != kNoNode) stack.push_back(accepted[1]);
+    if (accepted[0] != kNoNode) stack.push_back(accepted[0]);
+  }
+  for (uint32_t x = 0; x < n; ++x) {
+    if (!reached[x] && !report({LinkIssueKind::Unreachable, x, kNoNode, false, 0})) return false;
+  }
+  return clean;
+}
+
+DecodeStatus validateGbsp(const GbspFile& file) {
+  const Tree& tree = file.tree;
+  if (!(tree.epsilon > 0.0) || !std::isfinite(tree.epsilon))
+    return failure("info: epsilon is not a positive finite number");
+
+  for (size_t i = 0; i < tree.planes.size(); ++i) {
+    const Plane& p = tree.planes[i];
+    if (!isFinite(p.normal) || !std::isfinite(p.distance) || !(std::abs(length(p.normal) - 1.0) < 1e-6)) {
+      return failure(at("planes", i) + ": not a finite plane with a unit normal");
+    }
+  }
+  for (size_t i = 0; i < tree.vertices.size(); ++i) {
+    if (!isFinite(tree.vertices[i].position)) return failure(at("vertices", i) + ": position is not finite");
+  }
+
+  const uint64_t sourceCount = tree.sourcePolygons.size();
+  for (size_t i = 0; i < tree.brushes.size(); ++i) {
+    const BrushRecord& b = tree.brushes[i];
+    if (uint64_t(b.firstSourcePolygon) + b.sourcePolygonCount > sourceCount) {
+      return failure(at("brushes", i) + ": source polygon range is out of bounds");
+    }
+  }
+  for (size_t i = 0; i < tree.brushes.size(); ++i) {
+    if (tree.brushes[i].contents >= kContentsCount) {
+      return failure(at("brush_contents", i) + ": unknown contents " + std::to_string(tree.brushes[i].contents));
+    }
+  }
+  for (size_t i = 0; i < tree.outlines.size(); ++i) {
+    const Outline& o = tree.outlines[i];
+    if (uint64_t(o.firstVertex) + o.vertexCount > tree.outlineVertices.size()) {
+      return failure(at("outlines", i) + ": vertex range is out of bounds");
+    }
+  }
+  for (size_t i = 0; i < tree.outlineVertices.size(); ++i) {
+    if (!isFinite(tree.outlineVertices[i])) return failure(at("outline_vertices", i) + ": position is not finite");
+  }
+
+  for (size_t i = 0; i < tree.sourcePolygons.size(); ++i) {
+    const SourcePolygon& s = tree.sourcePolygons[i];
+    if (s.brush >= tree.brushes.size()) return failure(at("source_polygons", i) + ": brush index out of range");
+    if (s.material != 0xFFFFFFFFu && s.material >= tree.materials.size()) {
+      return failure(at("source_polygons", i) + ": material index out of range");
+    }
+    if (s.plane >= tree.planes.size()) return failure(at("source_polygons", i) + ": plane index out of range");
+  }
+
+  // Nodes: each names a plane and a fragment range; the links must make a tree rooted at
+  // node 0 in which every child comes after its parent (the numbering need not be exactly
+  // pre-order; the oracle reports that).
+  const uint64_t fragmentCount = tree.fragments.size();
+  for (size_t i = 0; i < tree.nodes.size(); ++i) {
+    const Node& n = tree.nodes[i];
+    if (n.plane >= tree.planes.size()) return failure(at("nodes", i) + ": plane index out of range");
+    if (uint64_t(n.firstFragment) + n.sameCount + n.oppositeCount > fragmentCount) {
+      return failure(at("nodes", i) + ": fragment range is out of bounds");
+    }
+  }
+  std::string linkError;
+  walkTreeLinks(tree.nodes, nullptr, [&](const LinkIssue& issue) {
+    switch (issue.kind) {
+      case LinkIssueKind::NotPreOrder:
+        return true;
+      case LinkIssueKind::Unreachable:
+        linkError = at("nodes", issue.node) + ": not reachable from the root";
+        return false;
+      case LinkIssueKind::ChildReachedTwice:
+        if (issue.child > issue.node) {
+          linkError = at("nodes", issue.node) + ": child " + std::to_string(issue.child) + " has two parents";
+          return false;
+        }
+        break;
+      case LinkIssueKind::ChildOutOfRange:
+      case LinkIssueKind::ChildBeforeParent:
+        break;
+    }
+    linkError = at("nodes", issue.node) + ": child " + std::to_string(issue.child) + " is not a later node (pre-order)";
+    return false;
+  });
+  if (!linkError.empty()) return failure(linkError);
+
+  for (size_t i = 0; i < tree.fragments.size(); ++i) {
+    const Fragment& f = tree.fragments[i];
+    if (f.vertexCount < 3) return failure(at("fragments", i) + ": has fewer than 3 vertices");
+    if (uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size()) {
+      return failure(at("fragments", i) + ": vertex range is out of bounds");
+    }
+    if (f.sourcePolygon >= sourceCount) return failure(at("fragments", i) + ": source polygon index out of range");
+    if (f.node >= tree.nodes.size()) return failure(at("fragments", i) + ": node index out of range");
+    const Node& n = tree.nodes[f.node];
+    if (i < n.firstFragment || i >= uint64_t(n.firstFragment) + n.sameCount + n.oppositeCount) {
+      return failure(at("fragments", i) + ": not inside the fragment range of its node " + std::to_string(f.node));
+    }
+  }
+
+  // Leaves: every empty child slot, numbered in pre-order of the shape checked above. From
+  // version 3 each record gives its contents and names its slot; versions 1 and 2 have no
+  // records (their leaves read as empty).
+  if (tree.nodes.size() >= kMaxTreeIndex) return failure("nodes: too many nodes for the leaf numbering");
+  if (file.version >= 3 || !tree.leaves.empty()) {
+    const uint64_t slots = tree.nodes.size() + 1;  // a tree of n nodes has n + 1 empty child slots
+    if (tree.leaves.size() != slots) {
+      return failure("leaves lump holds " + std::to_string(tree.leaves.size()) + " records for the tree's " +
+                     std::to_string(slots) + " empty child slots");
+    }
+    std::string leafError;
+    uint64_t i = 0;
+    forEachLeafSlot(tree.nodes, [&](uint32_t, uint32_t node, bool front) {
+      const Leaf& leaf = tree.leaves[i];
+      if (leafError.empty() && leaf.contents >= kContentsCount) {
+        leafError = at("leaves", i) + ": unknown contents " + std::to_string(leaf.contents);
+      }
+      if (leafError.empty() && (leaf.node != node || leaf.front != front)) {
+        auto nodeName = [](uint32_t x) { return x == kNoNode ? std::string("none") : std::to_string(x); };
+        leafError = at("leaves", i) + ": names the " + (leaf.front ? "front" : "back") + " slot of node " +
+                    nodeName(leaf.node) + ", but pre-order leaf " + std::to_string(i) + " is the " +
+                    (front ? "front" : "back") + " slot of node " + nodeName(node);
+      }
+      ++i;
+    });
+    if (!leafError.empty()) return failure(leafError);
+  }
+
+  // Hidden fragments: the same checks as drawn ones, ordered by node (the oracle puts each
+  // back into the part of its node its flag names).
+  for (size_t i = 0; i < tree.hiddenFragments.size(); ++i) {
+    const Fragment& f = tree.hiddenFragments[i].fragment;
+    if (f.vertexCount < 3) return failure(at("hidden_fragments", i) + ": has fewer than 3 vertices");
+    if (uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size()) {
+      return failure(at("hidden_fragments", i) + ": vertex range is out of bounds");
+    }
+    if (f.sourcePolygon >= sourceCount) {
+      return failure(at("hidden_fragments", i) + ": source polygon index out of range");
+    }
+    if (f.node >= tree.nodes.size()) return failure(at("hidden_fragments", i) + ": node index out of range");
+    if (i > 0 && f.node < tree.hiddenFragments[i - 1].fragment.node) {
+      return failure(at("hidden_fragments", i) + ": not in node order");
+    }
+  }
+  return DecodeStatus{};
+}
+
 ExtraLump encodeModelsLump(std::span<const Submodel> models) {
-  std::vector<uint8_t> bytes;
-  auto u32 = [&](uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  };
-  auto u64 = [&](uint64_t v) {
-    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<uint8_t>(v >> (8 * i)));
-  };
-  auto f64 = [&](double v) {
-    if (v == 0.0) v = 0.0;  // -0 as +0
-    uint64_t bits;
-    std::memcpy(&bits, &v, 8);
-    u64(bits);
-  };
-  u32(static_cast<uint32_t>(models.size()));
-  u32(0);
+  ByteWriter w;
+  w.u32(static_cast<uint32_t>(models.size()));
+  w.u32(0);
   for (const Submodel& model : models) {
     const std::vector<uint8_t> tree = encodeGbsp(model.tree);
-    u32(model.entity);
-    u32(0);
-    f64(model.origin.x);
-    f64(model.origin.y);
-    f64(model.origin.z);
-    u64(tree.size());
-    bytes.insert(bytes.end(), tree.begin(), tree.end());
-    bytes.resize(paddedTo8(bytes.size()), 0);
+    w.u32(model.entity);
+    w.u32(0);
+    w.vec3Canonical(model.origin);
+    w.u64(tree.size());
+    w.bytes(tree);
+    w.zeros(paddedTo8(w.size()) - w.size());
   }
-  return ExtraLump{uint32_t(LumpType::Models), 1, std::move(bytes)};
+  return ExtraLump{uint32_t(LumpType::Models), 1, w.take()};
 }
 
 DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {

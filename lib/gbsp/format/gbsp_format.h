@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -109,6 +110,44 @@ struct DecodeStatus {
 };
 
 DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out);
+
+// The checks decodeGbsp runs once every lump is parsed, over the whole file: finite values,
+// every index and range inside its table, the nodes a tree rooted at node 0 whose children
+// come after their parents, the leaf records naming the tree's empty child slots in
+// pre-order, the hidden fragments in node order. The first failure is the status. A file
+// decodeGbsp returned passes (its submodels were checked when they were decoded).
+DecodeStatus validateGbsp(const GbspFile& file);
+
+// The tree's links, as validateGbsp checks them and the oracle (lib/gbsp/verify) reports
+// them: one walk from node 0 in pre-order (back subtree first) that follows each node once.
+enum class LinkIssueKind : uint8_t {
+  NotPreOrder,        // `node` is met at pre-order `position`, not at its own index
+  ChildOutOfRange,    // `child` is not a node index
+  ChildReachedTwice,  // `child` was met already (a cycle or a shared subtree); the link is not followed
+  ChildBeforeParent,  // `child` has a lower index than its parent (the link is followed)
+  Unreachable,        // `node` is not met from the root
+};
+
+struct LinkIssue {
+  LinkIssueKind kind = LinkIssueKind::NotPreOrder;
+  uint32_t node = kNoNode;   // the node met (Unreachable: the node never met)
+  uint32_t child = kNoNode;  // the child link at fault
+  bool front = false;        // which link of `node` it is
+  uint32_t position = 0;     // NotPreOrder: where the walk met the node
+};
+
+// What the walk followed: the nodes in the order met, and per node the links followed
+// (kNoNode for a leaf or a link not followed), its parent and where it was met (kNoNode for
+// a node never met).
+struct TreeLinks {
+  std::vector<uint32_t> order;
+  std::vector<uint32_t> back, front, parent, entry;
+};
+
+// Walks the links of `nodes`, calling `onIssue` for each issue in the order met (the
+// unreachable nodes last, by index); the walk stops when it returns false. Fills `links`
+// when given. Returns true when there was no issue.
+bool walkTreeLinks(std::span<const Node> nodes, TreeLinks* links, const std::function<bool(const LinkIssue&)>& onIssue);
 
 // Reads and decodes the .gbsp file at `path`: one call for a game or a tool. Never throws; a
 // file that cannot be read gives a status naming the path and the system's reason, a file

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "gbsp/bsp/prepare.h"
+#include "gbsp/format/gbsp_format.h"
 #include "gbsp/geom/tolerance.h"
 #include "gbsp/verify/exact.h"
 #include "gbsp/verify/hidden_check.h"
@@ -259,7 +260,7 @@ class Checker {
     epsilon_ = tree_.epsilon;
     report_.epsilon = epsilon_;
     if (!std::isfinite(epsilon_) || epsilon_ < 0.0) {
-      add(ViolationKind::BadEpsilon, "declared epsilon " + std::to_string(epsilon_) + " is not a finite number >= 0");
+      add(ViolationKind::BadEpsilon, "declared epsilon " + formatNumber(epsilon_) + " is not a finite number >= 0");
       epsilon_ = 0.0;  // the strictest reading: geometric checks still run
       return;
     }
@@ -298,7 +299,7 @@ class Checker {
       const double nn = dot(plane.normal, plane.normal);
       if (!isFinite(plane.normal) || !std::isfinite(plane.distance) || !(std::abs(nn - 1.0) <= 1e-12)) {
         add(ViolationKind::BadPlane, "plane " + std::to_string(i) + " has a normal of squared length " +
-                                         std::to_string(nn) + " or a non-finite value (unit normal expected)");
+                                         formatNumber(nn) + " or a non-finite value (unit normal expected)");
         continue;
       }
       filterPlanes_[i] = FilterPlane{plane.normal, plane.distance, lower, upper, true};
@@ -347,66 +348,48 @@ class Checker {
     }
   }
 
-  // Walks the child links from the root (pre-order, back first) accepting each node once;
-  // the accepted links form a tree that every later check follows.
+  // The child links, walked as the decoder validates them (walkTreeLinks, lib/gbsp/format): from
+  // the root in pre-order, back first, following each node once; the links followed form a
+  // tree that every later check follows. The oracle reports every issue, where the decoder
+  // stops at the first, and also a numbering that is not exactly pre-order.
   void checkShape() {
     const size_t n = tree_.nodes.size();
-    back_.assign(n, kNoIndex);
-    front_.assign(n, kNoIndex);
-    parent_.assign(n, kNoIndex);
-    entry_.assign(n, kNoIndex);
     subtreeSize_.assign(n, 0);
-    if (n == 0) return;
-    std::vector<uint8_t> reached(n, 0);
-    std::vector<uint32_t> stack{0};
-    reached[0] = 1;
-    while (!stack.empty()) {
-      const uint32_t x = stack.back();
-      stack.pop_back();
-      entry_[x] = static_cast<uint32_t>(order_.size());
-      order_.push_back(x);
-      ++report_.structure.tested;
-      if (entry_[x] != x) {
-        add(ViolationKind::NotPreOrder,
-            "node " + std::to_string(x) + " is at pre-order position " + std::to_string(entry_[x]), x);
+    TreeLinks links;
+    walkTreeLinks(tree_.nodes, &links, [&](const LinkIssue& issue) {
+      const uint32_t x = issue.node;
+      const std::string link = std::string(issue.front ? "front" : "back") + " child " + std::to_string(issue.child);
+      switch (issue.kind) {
+        case LinkIssueKind::NotPreOrder:
+          add(ViolationKind::NotPreOrder,
+              "node " + std::to_string(x) + " is at pre-order position " + std::to_string(issue.position), x);
+          break;
+        case LinkIssueKind::ChildOutOfRange:
+          add(ViolationKind::NodeIndex, link + " is out of range (" + std::to_string(n) + " nodes)", x);
+          break;
+        case LinkIssueKind::ChildReachedTwice:
+          add(ViolationKind::NodeReachedTwice, link + " was already reached (a cycle or a shared subtree)", x);
+          break;
+        case LinkIssueKind::ChildBeforeParent:
+          break;  // followed; a child numbered before its parent puts some node off its pre-order position
+        case LinkIssueKind::Unreachable:
+          ++report_.structure.tested;
+          add(ViolationKind::UnreachableNode, "node cannot be reached from the root", x);
+          break;
       }
+      return true;
+    });
+    order_ = std::move(links.order);
+    back_ = std::move(links.back);
+    front_ = std::move(links.front);
+    parent_ = std::move(links.parent);
+    entry_ = std::move(links.entry);
+    report_.structure.tested += order_.size();
+    for (uint32_t x : order_) {
       const Node& node = tree_.nodes[x];
       if (node.plane >= tree_.planes.size()) {
         add(ViolationKind::PlaneIndex,
             "node names plane " + std::to_string(node.plane) + " of " + std::to_string(tree_.planes.size()), x);
-      }
-      uint32_t accepted[2] = {kNoIndex, kNoIndex};
-      const uint32_t links[2] = {node.back, node.front};
-      for (int k = 0; k < 2; ++k) {
-        const uint32_t c = links[k];
-        if (isLeaf(c)) continue;  // a leaf (the space checks look at its index)
-        if (c >= n) {
-          add(ViolationKind::NodeIndex,
-              std::string(k ? "front" : "back") + " child " + std::to_string(c) + " is out of range (" +
-                  std::to_string(n) + " nodes)",
-              x);
-          continue;
-        }
-        if (reached[c]) {
-          add(ViolationKind::NodeReachedTwice,
-              std::string(k ? "front" : "back") + " child " + std::to_string(c) +
-                  " was already reached (a cycle or a shared subtree)",
-              x);
-          continue;
-        }
-        reached[c] = 1;
-        parent_[c] = x;
-        accepted[k] = c;
-      }
-      back_[x] = accepted[0];
-      front_[x] = accepted[1];
-      if (accepted[1] != kNoIndex) stack.push_back(accepted[1]);
-      if (accepted[0] != kNoIndex) stack.push_back(accepted[0]);
-    }
-    for (uint32_t x = 0; x < n; ++x) {
-      if (!reached[x]) {
-        ++report_.structure.tested;
-        add(ViolationKind::UnreachableNode, "node cannot be reached from the root", x);
       }
     }
     for (size_t k = order_.size(); k-- > 0;) {

@@ -1,21 +1,13 @@
-// The Visibility lump's codec (lib/gbsp/vis/vis.h, docs/gbsp-format.md).
+// The Visibility lump's codec (lib/gbsp/vis/vis.h, docs/gbsp-format.md), in the little-endian
+// fields of the .gbsp codec (gbsp/format/byte_codec.h).
 #include <cstring>
 
+#include "gbsp/format/byte_codec.h"
 #include "gbsp/vis/vis.h"
 
 namespace gbsp {
 
 namespace {
-
-void putU32(std::vector<uint8_t>& out, uint32_t value) {
-  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(value >> (8 * i)));
-}
-
-uint32_t getU32(std::span<const uint8_t> bytes, size_t at) {
-  uint32_t value = 0;
-  for (int i = 0; i < 4; ++i) value |= uint32_t(bytes[at + i]) << (8 * i);
-  return value;
-}
 
 constexpr size_t kHeaderBytes = 8;  // leaf count, mode
 
@@ -76,13 +68,13 @@ std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility) {
     offsets[leaf] = static_cast<uint32_t>(data.size());
     compressRow(visibility.row(leaf), data);
   }
-  std::vector<uint8_t> out;
-  out.reserve(kHeaderBytes + 4 * size_t(visibility.leafCount) + data.size());
-  putU32(out, visibility.leafCount);
-  putU32(out, uint32_t(visibility.mode));
-  for (uint32_t offset : offsets) putU32(out, offset);
-  out.insert(out.end(), data.begin(), data.end());
-  return out;
+  ByteWriter out;
+  out.buffer().reserve(kHeaderBytes + 4 * size_t(visibility.leafCount) + data.size());
+  out.u32(visibility.leafCount);
+  out.u32(uint32_t(visibility.mode));
+  for (uint32_t offset : offsets) out.u32(offset);
+  out.bytes(data);
+  return out.take();
 }
 
 bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out, std::string& error) {
@@ -91,8 +83,9 @@ bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Vi
     error = "the lump is " + std::to_string(bytes.size()) + " bytes, shorter than its 8-byte header";
     return false;
   }
-  const uint32_t count = getU32(bytes, 0);
-  const uint32_t mode = getU32(bytes, 4);
+  ByteReader header(bytes);
+  const uint32_t count = header.u32();
+  const uint32_t mode = header.u32();
   if (count != leafCount) {
     error = "the lump has rows for " + std::to_string(count) + " leaves, the tree has " + std::to_string(leafCount);
     return false;
@@ -106,6 +99,7 @@ bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Vi
             std::to_string(bytes.size()) + " bytes";
     return false;
   }
+  ByteReader offsets(bytes.subspan(kHeaderBytes, 4 * size_t(count)));
   const std::span<const uint8_t> data = bytes.subspan(kHeaderBytes + 4 * size_t(count));
   Visibility vis;
   vis.mode = VisMode(mode);
@@ -115,7 +109,7 @@ bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Vi
   vis.rows.assign(size_t(count) * vis.rowBytes, 0);
   std::vector<uint8_t> row;
   for (uint32_t leaf = 0; leaf < count; ++leaf) {
-    const uint32_t offset = getU32(bytes, kHeaderBytes + 4 * size_t(leaf));
+    const uint32_t offset = offsets.u32();
     if (offset == kNoVisRow) continue;
     const std::string where = "leaf " + std::to_string(leaf) + "'s row (at data offset " + std::to_string(offset) + ")";
     if (offset >= data.size()) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <optional>
 #include <utility>
 
@@ -11,6 +10,7 @@
 #include "gbsp/formats/quake/map_tokenizer.h"
 #include "gbsp/formats/quake/texture_projection.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/model/diagnostics.h"
 
 namespace gbsp {
 
@@ -182,10 +182,8 @@ class QuakeMapParser {
       tokens_.fail(token, std::string(what) + " \"" + quake::printable(text) + "\" is not a finite number");
     }
     if (std::abs(value) > limit) {
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%g", limit);
       tokens_.fail(token, "number \"" + quake::printable(text) + "\" for " + what + " is out of range (at most " +
-                              buffer + " in magnitude)");
+                              formatNumber(limit) + " in magnitude)");
     }
     return value == 0.0 ? 0.0 : value;
   }
