@@ -46,6 +46,20 @@ usage_error "--json --canonical-dump" --canonical-dump - --json
 usage_error "--json --entities" --entities --json
 usage_error "--json --fsm" --fsm knight --json
 usage_error "--json --svg" --svg "$work/written.svg" --json
+usage_error "--svg-leaves --svg" --svg-leaves contents
+usage_error "--svg-leaves --svg" --svg-leaves visible --export-gltf "$work/written.glb"
+usage_error "--svg-leaves contents visible" --svg "$work/written.svg" --svg-leaves depth
+usage_error "--gltf-leaves --export-gltf" --gltf-leaves
+usage_error "--gltf-leaves --export-gltf" --gltf-leaves --svg "$work/written.svg"
+# --svg-leaves visible draws the PVS rows: a file without a visibility lump is a usage error
+# that says so, and nothing is written.
+"$bspc" "$source/maps/knights/knights.obj" -o "$work/novis.gbsp" --vis none -q
+expect_code 2 "bspinfo novis.gbsp --svg-leaves visible" -- "$bspinfo" "$work/novis.gbsp" --svg "$work/written.svg" --svg-leaves visible
+grep -q '^bspinfo: error: --svg-leaves visible needs the file.s visibility lump' "$work/err" ||
+  fail "--svg-leaves visible without a visibility lump: $(cat "$work/err")"
+compgen -G "$work/written*" >/dev/null && fail "--svg-leaves visible without a visibility lump wrote a file"
+expect_code 0 "bspinfo novis.gbsp --svg-leaves contents" -- "$bspinfo" "$work/novis.gbsp" --svg "$work/novis.svg" --svg-leaves contents -q
+grep -q 'data-leaf="' "$work/novis.svg" || fail "--svg-leaves contents draws leaves without a visibility lump"
 
 # What goes together still works.
 ok() {
@@ -65,6 +79,10 @@ ok --entities --svg "$work/ok.svg" -q
 grep -q '"schema_version"' "$work/out" || fail "--entities --svg FILE prints the entities"
 ok --svg "$work/ok2.svg" --svg-cut 1 --draw-order 0,0,0
 ok --canonical-dump "$work/ok.gbsp" --canonical
+ok --svg "$work/leaves.svg" --svg-leaves visible -q
+grep -q 'data-visible="' "$work/leaves.svg" || fail "--svg-leaves visible gives leaves their visible count"
+ok --export-gltf "$work/leaves.gltf" --gltf-leaves -q
+grep -q '"name": "sky"' "$work/leaves.gltf" || fail "--gltf-leaves: the knights' sky leaves are a node named sky"
 
 # --help: every option's value placeholder is a word for users, no parser artefacts.
 "$bspinfo" --help >"$work/help"

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
@@ -24,6 +25,7 @@
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/portals/cells.h"
 #include "gbsp/verify/verify.h"
 #include "gbsp/viz/viz.h"
 
@@ -47,10 +49,12 @@ struct Options {
   std::string canonicalDump;                                 // write the canonical bytes there ("-": stdout)
   std::string svg;                                           // write the top-down SVG there
   double svgCut = std::numeric_limits<double>::quiet_NaN();  // --svg-cut Z (NaN: mid-height)
-  bool dot = false;                                          // print the top levels of the tree in DOT
+  std::string svgLeaves;  // --svg-leaves contents|visible: draw the leaves' cross-sections under the plan
+  bool dot = false;       // print the top levels of the tree in DOT
   uint32_t dotLevels = 4;
-  std::string gltf;       // write the fragments as glTF (.gltf or .glb) there
-  std::string pointfile;  // draw this leak path (a .pts file) in the SVG and the glTF export
+  std::string gltf;         // write the fragments as glTF (.gltf or .glb) there
+  bool gltfLeaves = false;  // add the leaves of other contents than empty and solid to the glTF export
+  std::string pointfile;    // draw this leak path (a .pts file) in the SVG and the glTF export
   bool quiet = false;
   bool verbose = false;
   bool depfile = false;
@@ -124,11 +128,24 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
     SvgOptions svgOptions;
     svgOptions.cutHeight = std::isfinite(options.svgCut) ? options.svgCut : defaultSvgCut(options, file);
     svgOptions.leakPath = leak;
+    // With the leaves, their edges show the partition: no splitting lines over them.
+    if (!options.svgLeaves.empty()) svgOptions.planes = false;
+    if (options.svgLeaves == "contents") svgOptions.leaves = SvgLeaves::Contents;
+    if (options.svgLeaves == "visible") {
+      svgOptions.leaves = SvgLeaves::Visible;
+      Visibility vis;
+      readVisibility(options.input, file, vis);  // run() made sure the file has the lump
+      svgOptions.visibleCounts.assign(file.tree.leaves.size(), kNoVisibleCount);
+      for (uint32_t leaf = 0; leaf < file.tree.leaves.size(); ++leaf) {
+        if (leaf < vis.hasRow.size() && vis.hasRow[leaf]) svgOptions.visibleCounts[leaf] = vis.visibleCount(leaf);
+      }
+    }
     outputs.add(options.svg, partitionSvg(file.tree, svgOptions));
   }
   if (!options.gltf.empty()) {
     const GltfContainer container = endsWith(options.gltf, ".glb") ? GltfContainer::Binary : GltfContainer::Text;
-    outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION, leak));
+    outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION, leak,
+                                            options.gltfLeaves));
   }
   bool ownsStdout = false;
   if (!options.canonicalDump.empty()) {
@@ -231,7 +248,7 @@ void printModelsText(const GbspFile& file, const entity::EntityLump& lump, const
 }
 
 ordered_json statsJson(const std::string& input, const GbspFile& file, const entity::EntityLump& lump,
-                       const TreeStats& s) {
+                       const TreeStats& s, const std::optional<Box>& volumeBox) {
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = file.tree.epsilon;
@@ -263,7 +280,7 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   if (file.version >= 2) {  // a version 1 file does not record contents
     j["by_contents"] = contentsJson(s);
   }
-  addLeafStatsJson(j, file, s);
+  addLeafStatsJson(j, file, s, volumeBox);
   if (!file.models.empty()) j["models"] = modelsJson(file, lump, s);
   addVisStatsJson(j, input, file);
   ordered_json lumps = ordered_json::array();
@@ -275,8 +292,8 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   return j;
 }
 
-void printStatsText(const std::string& input, const GbspFile& file, const entity::EntityLump& lump,
-                    const TreeStats& s) {
+void printStatsText(const std::string& input, const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s,
+                    const std::optional<Box>& volumeBox) {
   fmt::print("brushes              {}\n", s.brushes);
   fmt::print("input polygons       {}\n", s.inputPolygons);
   fmt::print("output fragments     {}\n", s.fragments);
@@ -318,7 +335,7 @@ void printStatsText(const std::string& input, const GbspFile& file, const entity
       fmt::print("  {:<8} {:>6}  {:>7}  {:>9}\n", contentsName(c.contents), c.brushes, c.polygons, c.fragments);
     }
   }
-  printLeafStatsText(file, s);
+  printLeafStatsText(file, s, volumeBox);
   if (!file.models.empty()) printModelsText(file, lump, s);
   printVisStatsText(input, file);
   fmt::print("lumps (type, name, count, bytes)\n");
@@ -478,6 +495,17 @@ int run(const Options& options) {
   if (!status.ok) throwInputError(options.input, 0, "", status.message);
   // Queries are answered alone (checkCombinations refuses another stdout output with them).
   if (options.query.requested()) return runQueries(options.query, options.input, file);
+  if (options.svgLeaves == "visible") {
+    Visibility vis;
+    if (!readVisibility(options.input, file, vis) || vis.empty()) {
+      printStderr(
+          "bspinfo: error: --svg-leaves visible needs the file's visibility lump, and {} has none (a sealed level "
+          "compiled with --vis fast or full has one; --svg-leaves contents needs none)\nRun with --help for more "
+          "information.\n",
+          options.input);
+      return kExitUsage;
+    }
+  }
   // --verify and --entities / --fsm run before any file is written: a violation or a bad
   // entity lump writes nothing.
   int code = kExitSuccess;
@@ -508,12 +536,20 @@ int run(const Options& options) {
     return kExitSuccess;
   }
   if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
-  const TreeStats stats = computeStats(file.tree, options.top);
+  TreeStats stats = computeStats(file.tree, options.top);
+  std::optional<Box> volumeBox;
+  if (file.version >= 3) {  // leaves with contents: their cells' volumes (lib/gbsp/portals/cells.h)
+    const LeafCells cells = leafCells(file.tree);
+    std::vector<double> volumes;
+    for (const LeafCell& cell : cells.cells) volumes.push_back(cellVolume(cell));
+    addLeafVolumes(stats, file.tree, volumes);
+    volumeBox = cells.box;
+  }
   const entity::EntityLump lump = file.models.empty() ? entity::EntityLump{} : decodeEntities(options, file);
   if (options.json)
-    fmt::print("{}\n", statsJson(options.input, file, lump, stats).dump(1));
+    fmt::print("{}\n", statsJson(options.input, file, lump, stats, volumeBox).dump(1));
   else
-    printStatsText(options.input, file, lump, stats);
+    printStatsText(options.input, file, lump, stats, volumeBox);
   return kExitSuccess;
 }
 
@@ -571,6 +607,8 @@ void checkCombinations(const CLI::App& app, const Options& options) {
     if (given(option) && !present) throw CLI::ValidationError(std::string(option) + " needs " + what);
   };
   needs("--svg-cut", given("--svg"), "--svg (it sets the picture's cut height)");
+  needs("--svg-leaves", given("--svg"), "--svg (it draws the leaves in the picture)");
+  needs("--gltf-leaves", given("--export-gltf"), "--export-gltf (it adds the leaves to the export)");
   needs("--pointfile", given("--svg") || given("--export-gltf"), "--svg or --export-gltf (it draws the leak there)");
   needs("--front-to-back", given("--draw-order"), "--draw-order");
   needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
@@ -631,11 +669,18 @@ int main(int argc, char** argv) {
                  "halfway up the map)")
       ->default_str("16 above the player start, else halfway up")
       ->type_name("Z");
+  app.add_option("--svg-leaves", options.svgLeaves,
+                 "with --svg: draw each leaf's cross-section at the cut under the plan, filled by its contents or by "
+                 "how many leaves it sees (visible: needs a visibility lump)")
+      ->type_name("contents|visible");
   app.add_flag("--dot", options.dot, "print the top levels of the tree as Graphviz DOT");
   app.add_option("--dot-levels", options.dotLevels, "with --dot: how many levels below the root to draw (default 4)")
       ->type_name("N");
   app.add_option("--export-gltf", options.gltf, "write the fragments coloured by node to FILE (.gltf or .glb)")
       ->type_name("FILE");
+  app.add_flag("--gltf-leaves", options.gltfLeaves,
+               "with --export-gltf: add the cells of the leaves neither empty nor solid (water, slime, lava, sky, "
+               "clip and the other kinds) as translucent meshes, one node per contents");
   app.add_option("--pointfile", options.pointfile,
                  "with --svg or --export-gltf: draw the leak path of FILE (the .pts file bspc writes for a leak)")
       ->type_name("FILE");
@@ -657,6 +702,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(int(argumentPointers.size()), argumentPointers.data());
     if (app.count("--draw-order") > 0) parseEye(options.eye);
+    if (app.count("--svg-leaves") > 0 && options.svgLeaves != "contents" && options.svgLeaves != "visible") {
+      throw CLI::ValidationError("--svg-leaves", "expects contents or visible, found '" + options.svgLeaves + "'");
+    }
     for (const char* name : {"--svg", "--export-gltf", "--canonical-dump", "--MF"}) {
       for (const std::string& value : app.get_option(name)->results()) {
         if (value.empty()) throw CLI::ValidationError(name, "the path is empty");

@@ -295,23 +295,52 @@ void printVisStatsText(const std::string& input, const GbspFile& file) {
              stats.leavesWithVis, stats.averageVisible, stats.maxVisible);
 }
 
-void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats) {
+namespace {
+
+// Volumes to a thousandth of a cubic unit, -0 as 0: stable for golden files.
+double roundVolume(double v) {
+  const double r = std::round(v * 1e3) / 1e3;
+  return r == 0.0 ? 0.0 : r;
+}
+
+}  // namespace
+
+void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats,
+                      const std::optional<Box>& volumeBox) {
   if (file.version < 3) return;
   json["leaves"] = stats.leaves;
   json["outside_leaves"] = stats.outsideLeaves;
   ordered_json list = ordered_json::array();
   for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
-    list.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
+    ordered_json item{{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}};
+    if (stats.hasVolumes) item["volume"] = roundVolume(c.volume);
+    list.push_back(std::move(item));
   }
   json["leaves_by_contents"] = list;
+  if (stats.hasVolumes && volumeBox) {
+    json["outside_volume"] = roundVolume(stats.outsideVolume);
+    json["volume_box"] = {{"min", vec(volumeBox->min)}, {"max", vec(volumeBox->max)}};
+  }
 }
 
-void printLeafStatsText(const GbspFile& file, const TreeStats& stats) {
+void printLeafStatsText(const GbspFile& file, const TreeStats& stats, const std::optional<Box>& volumeBox) {
   if (file.version < 3) return;
-  fmt::print("leaves               {}\n", stats.leaves);
-  if (stats.outsideLeaves) fmt::print("  outside  {:>9} (the void around the sealed level)\n", stats.outsideLeaves);
+  const bool volumes = stats.hasVolumes && volumeBox;
+  fmt::print("leaves               {}{}\n", stats.leaves, volumes ? " (count, volume)" : "");
+  auto volume = [&](double v) { return volumes ? fmt::format("  {:>16.1f}", roundVolume(v)) : std::string(); };
+  if (stats.outsideLeaves) {
+    fmt::print("  outside  {:>9}{} (the void around the sealed level)\n", stats.outsideLeaves,
+               volume(stats.outsideVolume));
+  }
   for (const TreeStats::LeafContentsCount& c : stats.leavesByContents) {
-    fmt::print("  {:<8} {:>9}\n", contentsName(c.contents), c.leaves);
+    fmt::print("  {:<8} {:>9}{}\n", contentsName(c.contents), c.leaves, volume(c.volume));
+  }
+  if (volumes) {
+    const Vec3 &lo = volumeBox->min, &hi = volumeBox->max;
+    fmt::print(
+        "  volumes: the leaves' cells clipped to the box ({:.3f} {:.3f} {:.3f}) to ({:.3f} {:.3f} {:.3f}), the "
+        "level's bounds with a margin\n",
+        lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
   }
 }
 

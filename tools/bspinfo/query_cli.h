@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,10 @@ void printVisStatsText(const std::string& input, const GbspFile& file);
 
 // The statistics' leaf lines: "leaves" and "leaves_by_contents" in the JSON, a table in text.
 // Nothing for a file before version 3 (its leaves have no contents).
-void addLeafStatsJson(nlohmann::ordered_json& json, const GbspFile& file, const TreeStats& stats);
-void printLeafStatsText(const GbspFile& file, const TreeStats& stats);
+// With the leaf volumes (stats.hasVolumes): each contents' volume, the outside leaves' volume,
+// and `volumeBox`, the box the cells are clipped to.
+void addLeafStatsJson(nlohmann::ordered_json& json, const GbspFile& file, const TreeStats& stats,
+                      const std::optional<Box>& volumeBox);
+void printLeafStatsText(const GbspFile& file, const TreeStats& stats, const std::optional<Box>& volumeBox);
 
 }  // namespace gbsp::tools

@@ -113,4 +113,18 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
   return stats;
 }
 
+void addLeafVolumes(TreeStats& stats, const Tree& tree, std::span<const double> leafVolumes) {
+  if (leafVolumes.size() != tree.leaves.size()) return;
+  for (TreeStats::LeafContentsCount& count : stats.leavesByContents) count.volume = 0.0;
+  stats.outsideVolume = 0.0;
+  for (size_t leaf = 0; leaf < tree.leaves.size(); ++leaf) {
+    auto it =
+        std::find_if(stats.leavesByContents.begin(), stats.leavesByContents.end(),
+                     [&](const TreeStats::LeafContentsCount& c) { return c.contents == tree.leaves[leaf].contents; });
+    if (it != stats.leavesByContents.end()) it->volume += leafVolumes[leaf];
+    if (tree.leaves[leaf].outside) stats.outsideVolume += leafVolumes[leaf];
+  }
+  stats.hasVolumes = true;
+}
+
 }  // namespace gbsp

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -51,11 +52,21 @@ struct TreeStats {
   struct LeafContentsCount {
     uint32_t contents = 0;
     uint32_t leaves = 0;
+    double volume = 0.0;  // the leaves' cells' total volume (set by addLeafVolumes)
   };
   std::vector<LeafContentsCount> leavesByContents;
+  // Whether addLeafVolumes ran: the volumes above and outsideVolume (the outside leaves' cells)
+  // are then known.
+  bool hasVolumes = false;
+  double outsideVolume = 0.0;
 };
 
 // `topBrushes` limits mostSplitBrushes (brushes with no split are never listed).
 TreeStats computeStats(const Tree& tree, size_t topBrushes = 10);
+
+// Sums `leafVolumes` (one per leaf of `tree`: its cell's volume, lib/gbsp/portals/cells.h) per
+// contents into stats.leavesByContents, and over the outside leaves into stats.outsideVolume,
+// in leaf order. Nothing happens when the sizes differ.
+void addLeafVolumes(TreeStats& stats, const Tree& tree, std::span<const double> leafVolumes);
 
 }  // namespace gbsp

@@ -3,4 +3,4 @@
 add_library(gbsp_viz viz.cpp)
 add_library(gbsp::viz ALIAS gbsp_viz)
 # nlohmann-json: the glTF document is JSON.
-target_link_libraries(gbsp_viz PUBLIC gbsp_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(gbsp_viz PUBLIC gbsp_core gbsp_portals PRIVATE nlohmann_json::nlohmann_json)

@@ -11,7 +11,9 @@
 #include <limits>
 
 #include "gbsp/bsp/traverse.h"
+#include "gbsp/model/contents.h"
 #include "gbsp/model/map.h"
+#include "gbsp/portals/cells.h"
 
 namespace gbsp {
 
@@ -186,6 +188,72 @@ bool extremeSegment(const std::vector<Point2>& points, double dx, double dy, Poi
 
 }  // namespace
 
+namespace {
+
+Rgb hexColor(uint32_t rgb) { return {((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0}; }
+
+// One fill per contents value (lib/gbsp/model/contents.h), in value order.
+Rgb contentsColor(uint32_t contents) {
+  static constexpr uint32_t kColors[kContentsCount] = {
+      0xfff8dc,  // empty: pale cream
+      0x8a7f73,  // solid: stone
+      0x3f7fd8,  // water
+      0x7cc43c,  // slime
+      0xe4572e,  // lava
+      0x9ad4f0,  // sky
+      0xc46fd0,  // clip
+      0xf0b43c,  // trigger
+      0xb8b8f0,  // hint
+      0xd0d0d0,  // skip
+      0xf08cc0,  // origin
+      0xc7a774,  // detail
+  };
+  return hexColor(contents < kContentsCount ? kColors[contents] : 0x000000);
+}
+
+// A sequential ramp from few (dark blue) to many (yellow), through the anchors of viridis.
+Rgb rampColor(double t) {
+  static constexpr uint32_t kAnchors[] = {0x440154, 0x3b528b, 0x21918c, 0x5ec962, 0xfde725};
+  constexpr int kLast = int(std::size(kAnchors)) - 1;
+  t = std::clamp(t, 0.0, 1.0) * kLast;
+  const int i = std::min(int(t), kLast - 1);
+  const Rgb a = hexColor(kAnchors[i]), b = hexColor(kAnchors[i + 1]);
+  const double f = t - i;
+  return {a.r + (b.r - a.r) * f, a.g + (b.g - a.g) * f, a.b + (b.b - a.b) * f};
+}
+
+// The visible-count classes of the legend: at most eight ranges of whole numbers, as even as
+// whole numbers allow, covering lowest..highest; starts[i] is the first count of class i.
+struct CountClasses {
+  std::vector<uint32_t> starts;
+  uint32_t highest = 0;
+  size_t classOf(uint32_t count) const {
+    size_t c = 0;
+    while (c + 1 < starts.size() && starts[c + 1] <= count) ++c;
+    return c;
+  }
+  uint32_t last(size_t c) const { return c + 1 < starts.size() ? starts[c + 1] - 1 : highest; }
+  Rgb color(size_t c) const { return rampColor(starts.size() > 1 ? double(c) / double(starts.size() - 1) : 0.0); }
+};
+
+CountClasses countClasses(const std::vector<uint32_t>& counts) {
+  CountClasses classes;
+  uint32_t lowest = kNoVisibleCount, highest = 0;
+  for (uint32_t count : counts) {
+    if (count == kNoVisibleCount) continue;
+    lowest = std::min(lowest, count);
+    highest = std::max(highest, count);
+  }
+  if (lowest == kNoVisibleCount) return classes;
+  const uint64_t span = uint64_t(highest) - lowest + 1;
+  const uint64_t n = std::min<uint64_t>(8, span);
+  for (uint64_t c = 0; c < n; ++c) classes.starts.push_back(uint32_t(lowest + (c * span + n - 1) / n));
+  classes.highest = highest;
+  return classes;
+}
+
+}  // namespace
+
 double svgCutHeight(const Tree& tree, const SvgOptions& options) {
   if (std::isfinite(options.cutHeight)) return options.cutHeight;
   const Bounds bounds = fragmentBounds(tree);
@@ -210,7 +278,8 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
   const double minY = levelMinY - margin, maxY = levelMaxY + margin;
   const double scale = options.width / (maxX - minX);  // pixels per map unit
   const double pixel = 1.0 / scale;                    // one pixel in map units
-  const double captionHeight = 38.0 * pixel, legendHeight = 28.0 * pixel;
+  const bool drawLeaves = options.leaves != SvgLeaves::None;
+  const double captionHeight = (drawLeaves ? 54.0 : 38.0) * pixel, legendHeight = (drawLeaves ? 52.0 : 28.0) * pixel;
   const double viewX = minX, viewY = -maxY - captionHeight;
   const double viewWidth = maxX - minX, viewHeight = (maxY - minY) + captionHeight + legendHeight;
   // Enough decimals for a hundredth of a pixel.
@@ -232,6 +301,96 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
          std::to_string(maxDepth) + "</title>\n";
   svg += "<rect x=\"" + num(viewX) + "\" y=\"" + num(viewY) + "\" width=\"" + num(viewWidth) + "\" height=\"" +
          num(viewHeight) + "\" fill=\"#ffffff\"/>\n";
+
+  // Leaves, under everything: each leaf's cell cut at the plan's height, clipped to the plan area.
+  std::string leafLegend;
+  if (drawLeaves && !tree.empty()) {
+    const LeafCells cells = leafCells(tree);
+    const double epsilon = std::max(tree.epsilon, 1e-12);
+    const bool byVisible = options.leaves == SvgLeaves::Visible;
+    const bool countsGiven = options.visibleCounts.size() == tree.leaves.size();
+    const CountClasses classes =
+        countClasses(byVisible && countsGiven ? options.visibleCounts : std::vector<uint32_t>{});
+    std::vector<uint8_t> contentsDrawn(kContentsCount + 1, 0);  // the last: an unknown value
+    bool outsideDrawn = false, rowlessDrawn = false;
+    std::string leafPolygons;
+    for (uint32_t leaf = 0; leaf < cells.cells.size() && leaf < tree.leaves.size(); ++leaf) {
+      const std::vector<Vec3> section = cellSection(cells.cells[leaf], cut, epsilon);
+      if (section.empty()) continue;
+      std::vector<Point2> plan;
+      for (const Vec3& p : section) plan.push_back({p.x, p.y});
+      plan = clipHalfPlane(plan, 1, 0, maxX);
+      plan = clipHalfPlane(plan, -1, 0, -minX);
+      plan = clipHalfPlane(plan, 0, 1, maxY);
+      plan = clipHalfPlane(plan, 0, -1, -minY);
+      if (plan.size() < 3) continue;
+      const Leaf& record = tree.leaves[leaf];
+      const std::string contents(contentsName(record.contents));
+      std::string fill, title = "leaf " + std::to_string(leaf) + ": " + contents, data;
+      if (record.outside) title += ", outside (the void around the sealed level)";
+      if (byVisible) {
+        const uint32_t count = countsGiven ? options.visibleCounts[leaf] : kNoVisibleCount;
+        if (count == kNoVisibleCount) {
+          fill = "none";
+          title += ", no visibility row";
+          rowlessDrawn = true;
+        } else {
+          fill = svgColor(classes.color(classes.classOf(count)));
+          title += ", sees " + std::to_string(count) + " lea" + (count == 1 ? "f" : "ves");
+          data = " data-visible=\"" + std::to_string(count) + "\"";
+        }
+      } else if (record.outside) {
+        fill = "url(#outside-hatch)";
+        outsideDrawn = true;
+      } else {
+        fill = svgColor(contentsColor(record.contents));
+        contentsDrawn[std::min<uint32_t>(record.contents, kContentsCount)] = 1;
+      }
+      std::string points;
+      for (const Point2& p : plan) points += (points.empty() ? "" : " ") + sx(p.x) + "," + sy(p.y);
+      leafPolygons += "<polygon data-leaf=\"" + std::to_string(leaf) + "\" data-contents=\"" + contents + "\"" + data +
+                      " points=\"" + points + "\" fill=\"" + fill + "\"><title>" + xmlText(title) +
+                      "</title></polygon>\n";
+    }
+    svg += "<defs><pattern id=\"outside-hatch\" patternUnits=\"userSpaceOnUse\" width=\"" + px(8) + "\" height=\"" +
+           px(8) + "\" patternTransform=\"rotate(45)\"><rect width=\"" + px(8) + "\" height=\"" + px(8) +
+           "\" fill=\"#e4e4e4\"/><rect width=\"" + px(3) + "\" height=\"" + px(8) +
+           "\" fill=\"#a0a0a0\"/></pattern></defs>\n";
+    svg += "<g id=\"leaves\" stroke=\"#a8a8a8\" stroke-width=\"" + px(0.5) + "\">\n" + leafPolygons + "</g>\n";
+
+    // Their legend: a row below the depth ramp.
+    const double rowTop = -minY + 28.0 * pixel;
+    leafLegend += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(rowTop + 18 * pixel) + "\" fill=\"#000000\">" +
+                  (byVisible ? "leaves seen" : "leaves") + "</text>\n";
+    double x = minX + 80.0 * pixel;
+    auto swatch = [&](const std::string& fill, const std::string& label, double labelPixels) {
+      leafLegend += "<rect x=\"" + num(x) + "\" y=\"" + num(rowTop + 6 * pixel) + "\" width=\"" + px(16) +
+                    "\" height=\"" + px(16) + "\" fill=\"" + fill + "\" stroke=\"#808080\" stroke-width=\"" + px(0.5) +
+                    "\"/>\n";
+      leafLegend += "<text x=\"" + num(x + 20 * pixel) + "\" y=\"" + num(rowTop + 18 * pixel) + "\" fill=\"#000000\">" +
+                    xmlText(label) + "</text>\n";
+      x += (24.0 + labelPixels) * pixel;
+    };
+    if (byVisible) {
+      for (size_t c = 0; c < classes.starts.size(); ++c) {
+        const uint32_t first = classes.starts[c], last = classes.last(c);
+        const std::string label =
+            first == last ? std::to_string(first) : std::to_string(first) + "\u2013" + std::to_string(last);
+        leafLegend += "<g data-visible-class=\"" + std::to_string(first) + " " + std::to_string(last) + "\">\n";
+        swatch(svgColor(classes.color(c)), label, 7.0 * double(label.size()) + 4.0);
+        leafLegend += "</g>\n";
+      }
+      if (rowlessDrawn) swatch("none", "no row", 45.0);
+    } else {
+      for (uint32_t c = 0; c < kContentsCount; ++c) {
+        if (!contentsDrawn[c]) continue;
+        const std::string name(contentsName(c));
+        swatch(svgColor(contentsColor(c)), name, 7.0 * double(name.size()) + 4.0);
+      }
+      if (contentsDrawn[kContentsCount]) swatch("#000000", "unknown", 53.0);
+      if (outsideDrawn) swatch("url(#outside-hatch)", "outside (the void)", 112.0);
+    }
+  }
 
   // The coordinate grid, in map units, across the plan area.
   const double step = gridStep(largest > 0.0 ? largest : 1.0);
@@ -311,8 +470,8 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
                   "</title></polygon>\n";
     }
   }
-  svg += "<g id=\"fragments\" stroke=\"#202020\" stroke-width=\"" + px(0.5) + "\" fill-opacity=\"0.85\">\n" + polygons +
-         "</g>\n";
+  svg += "<g id=\"fragments\" stroke=\"#202020\" stroke-width=\"" + px(0.5) + "\" fill-opacity=\"" +
+         (drawLeaves ? "0" : "0.85") + "\">\n" + polygons + "</g>\n";
   svg += "<g id=\"walls\" fill=\"none\" stroke-width=\"" + px(4) + "\" stroke-linecap=\"square\">\n" + walls + "</g>\n";
 
   // Splitting planes: a vertical plane is a line in this view; it is drawn across its node's
@@ -410,8 +569,18 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
          fixed(scale, scale >= 10    ? 1
                       : scale >= 0.1 ? 3
                                      : 6) +
-         " px; grid every " + formatNumber(step) +
-         " units; lines: vertical splitting planes across their node's region</text>\n";
+         " px; grid every " + formatNumber(step) + " units" +
+         (options.planes ? "; lines: vertical splitting planes across their node's region"
+          : drawLeaves   ? "; the leaves' edges show the partition"
+                         : "") +
+         "</text>\n";
+  if (drawLeaves) {
+    svg += "<text x=\"" + sx(minX + 4 * pixel) + "\" y=\"" + num(viewY + 47 * pixel) +
+           "\">under the fragments: each leaf's cell cut at z = " + formatNumber(cut) + ", filled by " +
+           (options.leaves == SvgLeaves::Visible ? "how many leaves its potentially visible set holds"
+                                                 : "its contents (hatched: outside the sealed level)") +
+           "</text>\n";
+  }
   svg += "</g>\n";
 
   // The legend: the depth colour ramp, each label in black or white, whichever reads on it.
@@ -430,7 +599,7 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
     svg += "<text x=\"" + num(x + 4 * pixel) + "\" y=\"" + num(legendTop + 18 * pixel) + "\" fill=\"" +
            readableTextColor(colour) + "\">" + std::to_string(d) + "</text>\n";
   }
-  svg += "</g>\n</svg>\n";
+  svg += leafLegend + "</g>\n</svg>\n";
   return svg;
 }
 
@@ -515,7 +684,7 @@ void appendU32(std::vector<uint8_t>& out, uint32_t value) {
 }  // namespace
 
 std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator,
-                                   std::span<const Vec3> leakPath) {
+                                   std::span<const Vec3> leakPath, bool leavesByContents) {
   using nlohmann::ordered_json;
   // One node per brush, in brush order and named after it, with its own mesh (none when the
   // brush has no fragments); the mesh has one primitive per material its fragments use (a glTF primitive has one
@@ -678,6 +847,90 @@ std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, co
          {"mesh", meshes.size() - 1},
          {"extras",
           {{"points", leakPath.size()}, {"from", {leakPath.front().x, leakPath.front().y, leakPath.front().z}}}}});
+  }
+
+  if (leavesByContents && !tree.empty()) {
+    // The leaves of each contents but empty and solid: where their cells meet other contents.
+    const LeafCells cells = leafCells(tree);
+    for (uint32_t contents = 0; contents < kContentsCount; ++contents) {
+      if (contents == uint32_t(Contents::Empty) || contents == uint32_t(Contents::Solid)) continue;
+      uint32_t leaves = 0, vertexCount = 0, indexCount = 0;
+      double volume = 0.0;
+      float minP[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                       std::numeric_limits<float>::max()};
+      float maxP[3] = {std::numeric_limits<float>::lowest(), std::numeric_limits<float>::lowest(),
+                       std::numeric_limits<float>::lowest()};
+      const size_t positionOffset = positions.size(), normalOffset = normals.size(), indexOffset = indices.size();
+      for (uint32_t leaf = 0; leaf < tree.leaves.size() && leaf < cells.cells.size(); ++leaf) {
+        if (tree.leaves[leaf].contents != contents) continue;
+        ++leaves;
+        volume += cellVolume(cells.cells[leaf]);
+        for (const CellFace& face : cells.cells[leaf].faces) {
+          const bool inner = face.neighbour < tree.leaves.size() && tree.leaves[face.neighbour].contents == contents;
+          if (inner) continue;
+          const float normal[3] = {float(face.outward.x), float(face.outward.z), float(-face.outward.y)};
+          for (const Vec3& p : face.polygon) {
+            const float q[3] = {float(p.x), float(p.z), float(-p.y)};
+            for (int k = 0; k < 3; ++k) {
+              appendFloat(positions, q[k]);
+              appendFloat(normals, normal[k]);
+              minP[k] = std::min(minP[k], q[k]);
+              maxP[k] = std::max(maxP[k], q[k]);
+            }
+          }
+          const uint32_t corners = uint32_t(face.polygon.size());
+          for (uint32_t v = 1; v + 1 < corners; ++v) {
+            appendU32(indices, vertexCount);
+            appendU32(indices, vertexCount + v);
+            appendU32(indices, vertexCount + v + 1);
+            indexCount += 3;
+          }
+          vertexCount += corners;
+        }
+      }
+      if (leaves == 0) continue;
+      const std::string name(contentsName(contents));
+      ordered_json extras = {{"contents", name}, {"leaves", leaves}, {"volume", volume}};
+      sceneNodes.push_back(nodes.size());
+      if (indexCount == 0) {
+        nodes.push_back({{"name", name}, {"extras", extras}});
+        continue;
+      }
+      accessors.push_back({{"bufferView", 0},
+                           {"byteOffset", positionOffset},
+                           {"componentType", 5126},
+                           {"count", vertexCount},
+                           {"type", "VEC3"},
+                           {"min", {minP[0], minP[1], minP[2]}},
+                           {"max", {maxP[0], maxP[1], maxP[2]}}});
+      const size_t positionAccessor = accessors.size() - 1;
+      accessors.push_back({{"bufferView", 1},
+                           {"byteOffset", normalOffset},
+                           {"componentType", 5126},
+                           {"count", vertexCount},
+                           {"type", "VEC3"}});
+      const size_t normalAccessor = accessors.size() - 1;
+      accessors.push_back({{"bufferView", 4},
+                           {"byteOffset", indexOffset},
+                           {"componentType", 5125},
+                           {"count", indexCount},
+                           {"type", "SCALAR"}});
+      const size_t indexAccessor = accessors.size() - 1;
+      const Rgb colour = contentsColor(contents);
+      materials.push_back({{"name", "leaves: " + name},
+                           {"pbrMetallicRoughness",
+                            {{"baseColorFactor", {colour.r, colour.g, colour.b, 0.35}},
+                             {"metallicFactor", 0.0},
+                             {"roughnessFactor", 1.0}}},
+                           {"alphaMode", "BLEND"},
+                           {"doubleSided", true}});
+      ordered_json primitive = {{"attributes", {{"POSITION", positionAccessor}, {"NORMAL", normalAccessor}}},
+                                {"indices", indexAccessor},
+                                {"material", materials.size() - 1},
+                                {"mode", 4}};
+      meshes.push_back({{"name", name}, {"primitives", ordered_json::array({primitive})}});
+      nodes.push_back({{"name", name}, {"mesh", meshes.size() - 1}, {"extras", extras}});
+    }
   }
 
   ordered_json gltf;

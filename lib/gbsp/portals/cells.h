@@ -1,0 +1,59 @@
+// Leaf cells: every leaf of a tree as the convex polyhedron it is, its faces the portals on its
+// boundary (buildPortals cuts them, so a cell's faces are exactly the windings the flood and
+// the PVS cross). The cells are clipped to the portal box (PortalGraph::box: the geometry's
+// bounds with a margin of 8 units plus a thousandth of their diagonal); together they tile it.
+//
+//   leafCells     PortalGraph (or the Tree) → one cell per leaf
+//   cellVolume    the cell's volume
+//   cellSection   the cell's cross-section at a height: a convex polygon, or nothing
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gbsp/bsp/tree.h"
+#include "gbsp/geom/vec.h"
+#include "gbsp/portals/portals.h"
+
+namespace gbsp {
+
+struct CellFace {
+  std::vector<Vec3> polygon;      // convex, counter-clockwise seen from outside the cell
+  Vec3 outward;                   // unit normal pointing out of the cell
+  uint32_t neighbour = kNoLeaf;   // the leaf beyond the face, or kOutsideCell beyond the box
+  bool pointsBelongHere = false;  // a point on the face lies in this cell by the point query's
+                                  // rule (on a node's plane: its front side)
+};
+
+struct LeafCell {
+  std::vector<CellFace> faces;  // none: the leaf's cell vanished (thinner than rounding)
+  Vec3 min, max;                // the bounds of its vertices (zero without faces)
+  bool empty() const { return faces.empty(); }
+};
+
+struct LeafCells {
+  Box box;                      // the box the cells tile
+  std::vector<LeafCell> cells;  // one per leaf, in Tree::leaves order
+};
+
+// The cells of the leaves of a tree from its portal graph (buildPortals).
+LeafCells leafCells(const PortalGraph& graph);
+// The same, building the portal graph.
+LeafCells leafCells(const Tree& tree);
+
+// The volume of a cell (0 for an empty one), from its faces (the divergence theorem about
+// the mean of its vertices).
+double cellVolume(const LeafCell& cell);
+
+// The cross-section of the cell by the horizontal plane at height `z`: a convex polygon,
+// counter-clockwise seen from above, its points at height z; empty when the plane misses the
+// cell. Vertices within `epsilon` of z count as on the plane. A plane through a horizontal face
+// of the cell (within epsilon) gives the face only to the cell the point query puts its points
+// in (CellFace::pointsBelongHere), so that the sections of all cells at one height tile the
+// box's cut without overlap, as the point query partitions it.
+std::vector<Vec3> cellSection(const LeafCell& cell, double z, double epsilon);
+
+// The area of a polygon projected on the xy plane (positive counter-clockwise from above).
+double planArea(const std::vector<Vec3>& polygon);
+
+}  // namespace gbsp
