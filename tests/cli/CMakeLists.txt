@@ -34,6 +34,16 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(cli.svg_level_scale PROPERTIES TIMEOUT 600)
 endif()
 
+# bspinfo --svg-leaves: the leaf polygons tile the plan, a point inside each is in its leaf
+# (bspinfo --query), visible counts and fills follow the PVS rows (the sample .map files and
+# the Quake levels when present).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.svg_leaves
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_svg_leaves.py $<TARGET_FILE:bspc>
+                   $<TARGET_FILE:bspinfo> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/svg_leaves ${GBSP_QUAKE_MAPS})
+  set_tests_properties(cli.svg_leaves PROPERTIES TIMEOUT 600)
+endif()
+
 # bspinfo --export-gltf loaded back with tinygltf: a named node per brush, materials, fragments.
 find_path(GBSP_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 add_executable(gbsp_gltf_export_tests gltf_export_test.cpp)

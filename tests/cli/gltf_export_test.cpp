@@ -5,7 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -193,6 +197,110 @@ TEST(exportGltf, oneNamedNodePerBrushOfARealLevel) {
   const std::string map = std::string(GBSP_QUAKE_MAPS) + "/qbspfeatures.obj";
   if (!std::filesystem::exists(map)) GTEST_SKIP() << map << " is absent";
   checkExport(map, objMaterials(map), false, objHasUvs(map));
+}
+
+// The positions of a primitive's indexed triangles, in glTF's frame.
+std::vector<std::array<double, 3>> trianglePoints(const tinygltf::Model& model, const tinygltf::Primitive& primitive) {
+  const tinygltf::Accessor& positions = model.accessors[primitive.attributes.at("POSITION")];
+  const tinygltf::BufferView& positionView = model.bufferViews[positions.bufferView];
+  const tinygltf::Accessor& indices = model.accessors[primitive.indices];
+  const tinygltf::BufferView& indexView = model.bufferViews[indices.bufferView];
+  const unsigned char* base = model.buffers[0].data.data();
+  const size_t stride = positionView.byteStride ? positionView.byteStride : 12;
+  std::vector<std::array<double, 3>> points;
+  for (size_t k = 0; k < indices.count; ++k) {
+    uint32_t index;
+    std::memcpy(&index, base + indexView.byteOffset + indices.byteOffset + 4 * k, 4);
+    float p[3];
+    std::memcpy(p, base + positionView.byteOffset + positions.byteOffset + stride * index, 12);
+    points.push_back({p[0], p[1], p[2]});
+  }
+  return points;
+}
+
+double triangleArea(const std::array<double, 3>& a, const std::array<double, 3>& b, const std::array<double, 3>& c) {
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+// --gltf-leaves: after the default export's nodes (unchanged), one translucent node per
+// contents other than empty and solid, named after it, whose mesh is the boundary of those
+// leaves' cells and whose volume is the statistics' volume of those leaves.
+void checkLeafNodes(const std::string& map, const std::string& tag) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gbsp_gltf_leaves_" + tag + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string gbsp = (dir / "map.gbsp").string();
+  const std::string plainPath = (dir / "plain.gltf").string(), leavesPath = (dir / "leaves.gltf").string();
+  ASSERT_EQ(run(std::string(BSPC_PATH) + " " + quote(map) + " -q -o " + quote(gbsp)).exitCode, 0) << map;
+  ASSERT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " -q --export-gltf " + quote(plainPath)).exitCode, 0);
+  ASSERT_EQ(run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " -q --gltf-leaves --export-gltf " + quote(leavesPath))
+                .exitCode,
+            0);
+  const tinygltf::Model plain = load(plainPath), leaves = load(leavesPath);
+  const Run stats = run(std::string(BSPINFO_PATH) + " " + quote(gbsp) + " --json");
+  ASSERT_EQ(stats.exitCode, 0);
+  std::map<std::string, std::pair<uint32_t, double>> expected;  // contents -> leaves, volume
+  const nlohmann::json document = nlohmann::json::parse(stats.output);
+  for (const auto& c : document["leaves_by_contents"]) {
+    if (c["contents"] != "empty" && c["contents"] != "solid") {
+      expected[c["contents"]] = {c["leaves"].get<uint32_t>(), c["volume"].get<double>()};
+    }
+  }
+  ASSERT_GE(leaves.nodes.size(), plain.nodes.size());
+  for (size_t n = 0; n < plain.nodes.size(); ++n) EXPECT_EQ(leaves.nodes[n].name, plain.nodes[n].name) << n;
+  for (const tinygltf::Material& material : plain.materials) {
+    EXPECT_EQ(material.name.rfind("leaves: ", 0), std::string::npos) << "the default export has leaves";
+  }
+  std::map<std::string, size_t> added;
+  for (size_t n = plain.nodes.size(); n < leaves.nodes.size(); ++n) added[leaves.nodes[n].name] = n;
+  ASSERT_EQ(added.size(), expected.size()) << map;
+  for (const auto& [contents, figures] : expected) {
+    SCOPED_TRACE(contents);
+    ASSERT_EQ(added.count(contents), 1u) << "no node named " << contents;
+    const tinygltf::Node& node = leaves.nodes[added[contents]];
+    EXPECT_EQ(node.extras.Get("contents").Get<std::string>(), contents);
+    EXPECT_EQ(uint32_t(node.extras.Get("leaves").GetNumberAsInt()), figures.first);
+    EXPECT_NEAR(node.extras.Get("volume").GetNumberAsDouble(), figures.second, 1e-3 + 1e-9 * figures.second);
+    ASSERT_GE(node.mesh, 0);
+    const tinygltf::Primitive& primitive = leaves.meshes[node.mesh].primitives.at(0);
+    const tinygltf::Material& material = leaves.materials[primitive.material];
+    EXPECT_EQ(material.name, "leaves: " + contents);
+    EXPECT_EQ(material.alphaMode, "BLEND");
+    EXPECT_LT(material.pbrMetallicRoughness.baseColorFactor[3], 1.0);
+    EXPECT_FALSE(trianglePoints(leaves, primitive).empty());
+  }
+}
+
+TEST(exportGltf, theHallsWaterIsANodeBoundingThePool) {
+  const std::string map = std::string(GBSP_SOURCE_DIR) + "/maps/hall.map";
+  checkLeafNodes(map, "hall");
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("gbsp_gltf_leaves_hall_" + std::to_string(getpid()));
+  const tinygltf::Model model = load((dir / "leaves.gltf").string());
+  const auto water =
+      std::find_if(model.nodes.begin(), model.nodes.end(), [](const auto& n) { return n.name == "water"; });
+  ASSERT_NE(water, model.nodes.end());
+  // maps/hall.map's pool: x 128..240, y 64..176, z 0..32; glTF is (x, z, −y).
+  const tinygltf::Primitive& primitive = model.meshes[water->mesh].primitives.at(0);
+  const tinygltf::Accessor& positions = model.accessors[primitive.attributes.at("POSITION")];
+  const std::vector<double> min{128, 0, -176}, max{240, 32, -64};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(positions.minValues[k], min[k], 1e-3);
+    EXPECT_NEAR(positions.maxValues[k], max[k], 1e-3);
+  }
+  // Only the boundary of the water: the pool's six faces, no face inside it.
+  const std::vector<std::array<double, 3>> points = trianglePoints(model, primitive);
+  double area = 0.0;
+  for (size_t k = 0; k + 2 < points.size(); k += 3) area += triangleArea(points[k], points[k + 1], points[k + 2]);
+  EXPECT_NEAR(area, 2 * 112.0 * 112 + 4 * 112.0 * 32, 1e-2);
+}
+
+TEST(exportGltf, theLiquidsOfASharedLevelAreNodesOfTheirContents) {
+  const std::string map = std::string(GBSP_QUAKE_MAPS) + "/q2_liquids.map";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << map << " is absent";
+  checkLeafNodes(map, "liquids");
 }
 
 }  // namespace
