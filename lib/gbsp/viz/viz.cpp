@@ -186,10 +186,6 @@ bool extremeSegment(const std::vector<Point2>& points, double dx, double dy, Poi
   return true;
 }
 
-}  // namespace
-
-namespace {
-
 Rgb hexColor(uint32_t rgb) { return {((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0}; }
 
 // One fill per contents value (lib/gbsp/model/contents.h), in value order.
