@@ -9,11 +9,16 @@
 
 #include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
+#include "gbsp/verify/clip2d.h"
 #include "gbsp/verify/exact.h"
 
 namespace gbsp::verify_hidden {
 
 namespace {
+
+using verify_clip::intersectionTwiceArea;
+using verify_clip::Point2;
+using verify_clip::twiceArea2;
 
 // The side of p with the tree's tolerance: a float filter with a rounding bound, then the
 // exact classification where the filter cannot decide.
@@ -73,38 +78,6 @@ uint32_t coveringFragment(const Tree& tree, const Fragment& piece, bool opposite
       return static_cast<uint32_t>(f);
   }
   return kNoIndex;
-}
-
-// Twice the area of the intersection of two convex polygons given in 2D (u, v), by clipping.
-double intersectionTwiceArea(std::vector<std::pair<double, double>> subject,
-                             const std::vector<std::pair<double, double>>& clip) {
-  auto twiceArea = [](const std::vector<std::pair<double, double>>& p) {
-    double a = 0.0;
-    for (size_t i = 0; i < p.size(); ++i) {
-      const auto& x = p[i];
-      const auto& y = p[(i + 1) % p.size()];
-      a += x.first * y.second - y.first * x.second;
-    }
-    return a;
-  };
-  for (size_t i = 0; i < clip.size() && subject.size() >= 3; ++i) {
-    const auto a = clip[i], b = clip[(i + 1) % clip.size()];
-    auto side = [&](const std::pair<double, double>& p) {
-      return (b.first - a.first) * (p.second - a.second) - (b.second - a.second) * (p.first - a.first);
-    };
-    std::vector<std::pair<double, double>> out;
-    for (size_t k = 0; k < subject.size(); ++k) {
-      const auto p = subject[k], q = subject[(k + 1) % subject.size()];
-      const double sp = side(p), sq = side(q);
-      if (sp >= 0.0) out.push_back(p);
-      if ((sp >= 0.0) != (sq >= 0.0)) {
-        const double t = sp / (sp - sq);
-        out.emplace_back(p.first + t * (q.first - p.first), p.second + t * (q.second - p.second));
-      }
-    }
-    subject = std::move(out);
-  }
-  return subject.size() < 3 ? 0.0 : std::max(0.0, twiceArea(subject));
 }
 
 }  // namespace
@@ -207,7 +180,7 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
 void checkCoplanar(const Tree& tree, double epsilon, Output& out) {
   struct Piece {
     uint32_t fragment, source;
-    std::vector<std::pair<double, double>> points;
+    std::vector<Point2> points;
     double lo[2], hi[2];
     double perimeter;
   };
@@ -231,19 +204,13 @@ void checkCoplanar(const Tree& tree, double epsilon, Output& out) {
                     {HUGE_VAL, HUGE_VAL},     {-HUGE_VAL, -HUGE_VAL},          0.0};
         for (size_t k = 0; k < vertices.size(); ++k) {
           const Vec3& p = vertices[k].position;
-          piece.points.emplace_back(p[u], p[v]);
+          piece.points.push_back(Point2{p[u], p[v]});
           piece.lo[0] = std::min(piece.lo[0], p[u]), piece.hi[0] = std::max(piece.hi[0], p[u]);
           piece.lo[1] = std::min(piece.lo[1], p[v]), piece.hi[1] = std::max(piece.hi[1], p[v]);
           const Vec3 d = vertices[(k + 1) % vertices.size()].position - p;
           piece.perimeter += std::sqrt(dot(d, d));
         }
-        double twice = 0.0;
-        for (size_t k = 0; k < piece.points.size(); ++k) {
-          const auto& a = piece.points[k];
-          const auto& b = piece.points[(k + 1) % piece.points.size()];
-          twice += a.first * b.second - b.first * a.second;
-        }
-        if (twice < 0.0) std::reverse(piece.points.begin(), piece.points.end());
+        if (twiceArea2(piece.points) < 0.0) std::reverse(piece.points.begin(), piece.points.end());
         pieces.push_back(std::move(piece));
       }
       for (size_t a = 0; a < pieces.size(); ++a) {
