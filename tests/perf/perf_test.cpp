@@ -16,6 +16,7 @@
 #include "gbsp/compile/compile.h"
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/model/contents.h"
 #include "mapgen/level_generator.h"
 #include "reference_score.h"
 
@@ -57,11 +58,18 @@ Tree referenceBuild(PreparedInput input) {
     return PlaneTable::coplanar(polygon.plane, planeId) ? Classification::Coincident
                                                         : classifyPolygon(polygon.vertices, planes[planeId], epsilon);
   };
+  // Detail brushes' planes are candidates only where no structural polygon is left.
+  auto isDetail = [&](const BuildPolygon& polygon) {
+    return input.brushes[input.sources[polygon.source].brush].contents == uint32_t(Contents::Detail);
+  };
   auto choose = [&](const std::vector<BuildPolygon>& polygons) {
     size_t best = 0;
     double bestScore = std::numeric_limits<double>::infinity();
     std::set<uint32_t> seen;
+    const bool structural =
+        std::any_of(polygons.begin(), polygons.end(), [&](const BuildPolygon& p) { return !isDetail(p); });
     for (size_t i = 0; i < polygons.size(); ++i) {
+      if (structural && isDetail(polygons[i])) continue;
       if (!seen.insert(polygons[i].plane >> 1).second) continue;
       int back = 0, front = 0, spanning = 0;
       for (const BuildPolygon& other : polygons) {

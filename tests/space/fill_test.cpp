@@ -16,6 +16,7 @@
 #include "gbsp/compile/compile.h"
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/verify/hidden_check.h"
@@ -270,6 +271,57 @@ TEST(fill, twoOverlappingCratesSharingATopDrawItOnce) {
   ASSERT_GT(returned, 0u);
   const VerifyReport fault = verifyTree(planted);
   EXPECT_GT(fault.violationsByKind[size_t(ViolationKind::CoplanarOverlap)], 0u) << formatVerifyReport(fault);
+}
+
+// Whether some node holding only detail polygons has a structural polygon below it (detail
+// cut the structure).
+bool detailCutsStructure(const Tree& tree) {
+  const Tree whole = verify_hidden::withHiddenFragments(tree);
+  auto isDetail = [&](const Fragment& f) {
+    return whole.brushes[whole.sourcePolygons[f.sourcePolygon].brush].contents == uint32_t(Contents::Detail);
+  };
+  std::vector<uint8_t> detailNode(whole.nodes.size(), 0);
+  for (size_t n = 0; n < whole.nodes.size(); ++n) {
+    const Node& node = whole.nodes[n];
+    bool all = node.fragmentCount() > 0;
+    for (uint32_t k = 0; k < node.fragmentCount(); ++k) all = all && isDetail(whole.fragments[node.firstFragment + k]);
+    detailNode[n] = all;
+  }
+  // Pre-order: a node's parent comes first; mark nodes below a detail node.
+  std::vector<uint8_t> below(whole.nodes.size(), 0);
+  for (size_t n = 0; n < whole.nodes.size(); ++n) {
+    const Node& node = whole.nodes[n];
+    for (uint32_t child : {node.back, node.front}) {
+      if (!isLeaf(child) && child < whole.nodes.size()) below[child] = below[n] || detailNode[n];
+    }
+  }
+  for (size_t n = 0; n < whole.nodes.size(); ++n) {
+    if (!below[n]) continue;
+    const Node& node = whole.nodes[n];
+    for (uint32_t k = 0; k < node.fragmentCount(); ++k) {
+      if (!isDetail(whole.fragments[node.firstFragment + k])) return true;
+    }
+  }
+  return false;
+}
+
+TEST(fill, detailBrushesCutOnlyWhatTheStructureLeaves) {
+  Map map = room(true);
+  // A detail column in the middle of the room, and a structural crate beside it.
+  map.brushes.push_back(testing::boxBrush("column", {40, 40, 0}, {45, 45, 100}, uint32_t(Contents::Detail)));
+  map.brushes.push_back(boxBrush("crate", {70, 20, 0}, {80, 30, 10}));
+  const CompileOutput out = compileRoom(map);
+  ASSERT_TRUE(verifyTree(out.tree).ok());
+  EXPECT_FALSE(detailCutsStructure(out.tree));
+  // Planted: the same room built with the column structural, then called detail: its planes
+  // now sit above structural faces, and the check sees it.
+  Map solid = map;
+  solid.brushes[solid.brushes.size() - 2].contents = uint32_t(Contents::Solid);
+  CompileOutput planted = compileRoom(solid);
+  for (BrushRecord& brush : planted.tree.brushes) {
+    if (brush.name == "column") brush.contents = uint32_t(Contents::Detail);
+  }
+  EXPECT_TRUE(detailCutsStructure(planted.tree));
 }
 
 TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {

@@ -11,6 +11,7 @@
 // once distributed. Vertices are never copied until the final splice, except the parts
 // created by splits, which go to a per-thread arena of fixed chunks.
 #include "gbsp/bsp/build.h"
+#include "gbsp/model/contents.h"
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
@@ -84,6 +85,10 @@ struct Shared {
   std::atomic<uint64_t> placed{0};
   std::atomic<int64_t> waiting{0};
   std::atomic<uint64_t> nodes{0};
+  // Per source polygon: 1 when its brush is detail (Contents::Detail). A node holding any
+  // structural polygon chooses among the structural ones' planes: detail brushes cut only
+  // what the structure leaves (the peers' detail), and structural faces never wait for them.
+  std::vector<uint8_t> detail;
 
   // A node kept `kept` of its `received` polygons and passed `passed` to its children.
   // Counted only for a progress callback: without one the build touches no shared counter.
@@ -122,7 +127,11 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
     scratch.generation = 1;
   }
   scratch.distinct.clear();
+  bool structural = shared.detail.empty();
+  for (size_t i = 0; i < polygons.size() && !structural; ++i) structural = !shared.detail[polygons[i].source];
+  const bool skipDetail = structural && !shared.detail.empty();
   for (size_t i = 0; i < polygons.size(); ++i) {
+    if (skipDetail && shared.detail[polygons[i].source]) continue;
     uint32_t& seen = scratch.stamp[polygons[i].plane >> 1];
     if (seen != scratch.generation) {
       seen = scratch.generation;
@@ -372,6 +381,14 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
     Shared shared{input.planes, input.tolerance.distance, options.weights, chooser, threads > 1, {}, {}, {}};
     if (options.progress) shared.progress = &options.progress;
+    bool anyDetail = false;
+    std::vector<uint8_t> detail(tree.sourcePolygons.size(), 0);
+    for (size_t i = 0; i < detail.size(); ++i) {
+      const uint32_t brush = tree.sourcePolygons[i].brush;
+      detail[i] = brush < tree.brushes.size() && tree.brushes[brush].contents == uint32_t(Contents::Detail);
+      anyDetail = anyDetail || detail[i];
+    }
+    if (anyDetail) shared.detail = std::move(detail);
     shared.waiting = int64_t(root.size());
     Piece rootPiece;
     // Never more threads than the process allows (TBB's max_allowed_parallelism, the cores
