@@ -88,7 +88,7 @@ struct Shared {
   // Per source polygon: 1 when its brush is detail (Contents::Detail). A node holding any
   // structural polygon chooses among the structural ones' planes: detail brushes cut only
   // what the structure leaves (the peers' detail), and structural faces never wait for them.
-  std::vector<uint8_t> detail;
+  std::vector<uint8_t> detail{};
 
   // A node kept `kept` of its `received` polygons and passed `passed` to its children.
   // Counted only for a progress callback: without one the build touches no shared counter.
