@@ -1,10 +1,15 @@
-// 2D convex clipping for the oracle's overlap checks (private to lib/gbsp/verify): the area
-// of the intersection of two projected fragments (counter-clockwise, convex up to epsilon),
-// by Sutherland–Hodgman.
+// Convex polygons in a plane for the oracle's overlap checks (private to lib/gbsp/verify): the
+// area of the intersection of two projected fragments (counter-clockwise, convex up to
+// epsilon) by Sutherland–Hodgman, and a polygon's outward edge lines.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <span>
 #include <vector>
+
+#include "gbsp/geom/plane.h"
+#include "gbsp/geom/polygon.h"
 
 namespace gbsp::verify_clip {
 
@@ -42,6 +47,26 @@ inline double intersectionTwiceArea(const std::vector<Point2>& subject, const st
     }
   }
   return output.size() < 3 ? 0.0 : std::max(0.0, twiceArea2(output));
+}
+
+// The lines through a convex polygon's edges in its plane (normal `n`), as planes
+// perpendicular to it whose fronts face away from the polygon; edges without length are left out.
+inline std::vector<Plane> outwardEdgeLines(std::span<const Vertex> polygon, const Vec3& n) {
+  Vec3 centre{0.0, 0.0, 0.0};
+  for (const Vertex& v : polygon) centre = centre + v.position;
+  centre = centre * (1.0 / static_cast<double>(polygon.size()));
+  std::vector<Plane> lines;
+  lines.reserve(polygon.size());
+  for (size_t e = 0; e < polygon.size(); ++e) {
+    const Vec3 p = polygon[e].position, q = polygon[(e + 1) % polygon.size()].position;
+    Vec3 m = cross(q - p, n);
+    const double length = std::sqrt(dot(m, m));
+    if (!(length > 1e-12)) continue;
+    m = m * (1.0 / length);
+    if (dot(m, centre - p) > 0.0) m = -m;
+    lines.push_back(Plane{m, dot(m, p)});
+  }
+  return lines;
 }
 
 }  // namespace gbsp::verify_clip

@@ -45,18 +45,9 @@ std::span<const Vertex> verticesOf(const Tree& tree, const Fragment& f) {
 // Whether every point of `inner` lies within epsilon inside the convex `outer`'s edge lines
 // (in the plane whose normal is `n`).
 bool within(std::span<const Vertex> inner, std::span<const Vertex> outer, const Vec3& n, double epsilon) {
-  Vec3 centre{0.0, 0.0, 0.0};
-  for (const Vertex& v : outer) centre = centre + v.position;
-  centre = centre * (1.0 / static_cast<double>(outer.size()));
-  for (size_t e = 0; e < outer.size(); ++e) {
-    const Vec3 p = outer[e].position, q = outer[(e + 1) % outer.size()].position;
-    Vec3 m = cross(q - p, n);
-    const double length = std::sqrt(dot(m, m));
-    if (!(length > 1e-12)) continue;
-    m = m * (1.0 / length);
-    if (dot(m, centre - p) > 0.0) m = -m;  // m points out of `outer`
+  for (const Plane& line : verify_clip::outwardEdgeLines(outer, n)) {
     for (const Vertex& v : inner) {
-      if (dot(m, v.position - p) > epsilon) return false;
+      if (line.signedDistance(v.position) > epsilon) return false;
     }
   }
   return true;

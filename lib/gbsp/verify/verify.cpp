@@ -612,24 +612,10 @@ class Checker {
     if (!planeUsable(node.plane)) return true;
     const Vec3 n = tree_.planes[node.plane].normal;
     auto separates = [&](std::span<const Vertex> from, std::span<const Vertex> other) {
-      Vec3 centre{0.0, 0.0, 0.0};
-      for (const Vertex& v : from) centre = centre + v.position;
-      centre = centre * (1.0 / static_cast<double>(from.size()));
-      for (size_t e = 0; e < from.size(); ++e) {
-        const Vec3 p = from[e].position, q = from[(e + 1) % from.size()].position;
-        Vec3 m = cross(q - p, n);
-        const double length = std::sqrt(dot(m, m));
-        if (!(length > 1e-12)) continue;
-        m = m * (1.0 / length);
-        if (dot(m, centre - p) > 0.0) m = -m;  // m points away from the polygon
-        bool all = true;
-        for (const Vertex& v : other) {
-          if (dot(m, v.position - p) < -epsilon_) {
-            all = false;
-            break;
-          }
-        }
-        if (all) return true;
+      for (const Plane& line : verify_clip::outwardEdgeLines(from, n)) {
+        if (std::all_of(other.begin(), other.end(),
+                        [&](const Vertex& v) { return line.signedDistance(v.position) >= -epsilon_; }))
+          return true;
       }
       return false;
     };
