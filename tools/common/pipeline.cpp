@@ -102,11 +102,14 @@ Progress::Progress(const char* tool, bool enabled)
 Progress::~Progress() { finish(); }
 
 void Progress::stage(const std::string& name) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  stage_ = name;
-  stageStart_ = std::chrono::steady_clock::now();
-  total_.store(0, std::memory_order_relaxed);
-  done_.store(0, std::memory_order_relaxed);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stage_ = name;
+    stageStart_ = std::chrono::steady_clock::now();
+    total_.store(0, std::memory_order_relaxed);
+    done_.store(0, std::memory_order_relaxed);
+  }
+  wake_.notify_all();  // the first stage's line is drawn at once, not at the next tick
 }
 
 void Progress::update(uint64_t done, uint64_t total) {
@@ -144,15 +147,23 @@ void Progress::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   // A zero delay draws at least once, however short the work (GBSP_PROGRESS_DELAY=0).
   if (delay_.count() > 0 && wake_.wait_for(lock, delay_, [this] { return stop_; })) return;
-  for (unsigned tick = 0; tick == 0 || !stop_; ++tick) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stageStart_).count();
-    const uint64_t total = total_.load(std::memory_order_relaxed);
-    const uint64_t done = std::min(done_.load(std::memory_order_relaxed), total);
-    // The time left at the stage's rate so far, once there is enough of it to go by.
-    double left = -1.0;
-    if (total > 0 && done > 0 && elapsed >= 1.0) left = elapsed * double(total - done) / double(done);
-    drawStatusLine(formatLine(tool_, stage_, done, total, elapsed, left, tick));
-    wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; });
+  // Nothing is drawn before the first stage is named (a line without a stage says nothing);
+  // once one is, the line is drawn at least once, even when the work stops at once.
+  bool drawn = false;
+  for (unsigned tick = 0;; ++tick) {
+    if (!stage_.empty()) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - stageStart_).count();
+      const uint64_t total = total_.load(std::memory_order_relaxed);
+      const uint64_t done = std::min(done_.load(std::memory_order_relaxed), total);
+      // The time left at the stage's rate so far, once there is enough of it to go by.
+      double left = -1.0;
+      if (total > 0 && done > 0 && elapsed >= 1.0) left = elapsed * double(total - done) / double(done);
+      drawStatusLine(formatLine(tool_, stage_, done, total, elapsed, left, tick));
+      drawn = true;
+    }
+    if (stop_) break;
+    wake_.wait_for(lock, std::chrono::milliseconds(100), [&] { return stop_ || (!drawn && !stage_.empty()); });
+    if (stop_ && (drawn || stage_.empty())) break;
   }
 }
 
