@@ -2,7 +2,7 @@
 // GBSP_QUERY_MAP names it; by default the largest shared Quake level, or a generated
 // 10,000-polygon level when the shared folder is absent. Each iteration answers one query;
 // the queries cycle through 4096 fixed pseudo-random ones in the level's box. Also the cost of
-// assigning the leaf contents (a compile stage).
+// assigning the leaf contents (a compile stage) and of building the box trace's hulls.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -24,6 +24,7 @@ using namespace gbsp;
 
 struct Level {
   Tree tree;
+  BoxHulls hulls;
   std::vector<Vec3> points;
   std::vector<std::pair<Vec3, Vec3>> segments;
 };
@@ -42,6 +43,7 @@ const Level& level() {
       map = mapgen::generateLevel(mapgen::LevelOptions{1, 10000});
     }
     l.tree = compileMap(map, unmergedOptions(), diagnostics).tree;
+    l.hulls = buildBoxHulls(l.tree);
     std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves\n", path.c_str(), l.tree.nodes.size(),
                  l.tree.leaves.size());
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -92,11 +94,25 @@ void boxTrace(benchmark::State& state) {
   const Vec3 mins{-16, -16, -24}, maxs{16, 16, 32};  // Quake's player box
   size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(traceBox(l.tree, mins, maxs, l.segments[k].first, l.segments[k].second));
+    benchmark::DoNotOptimize(traceBox(l.tree, l.hulls, mins, maxs, l.segments[k].first, l.segments[k].second));
     k = (k + 1) & 4095;
   }
 }
 BENCHMARK(boxTrace);
+
+// The same boxes through the grown cells alone (no bevel planes: not exact near the outer
+// edges and corners of solids), for the cost of the bevels.
+void boxTraceWithoutBevels(benchmark::State& state) {
+  const Level& l = level();
+  const BoxHulls none;
+  const Vec3 mins{-16, -16, -24}, maxs{16, 16, 32};
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(traceBox(l.tree, none, mins, maxs, l.segments[k].first, l.segments[k].second));
+    k = (k + 1) & 4095;
+  }
+}
+BENCHMARK(boxTraceWithoutBevels);
 
 // The compile stage that gives the leaves their contents (lib/gbsp/space/leaves.h), whole level.
 void leafContents(benchmark::State& state) {
@@ -104,6 +120,12 @@ void leafContents(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(assignLeafContents(tree));
 }
 BENCHMARK(leafContents)->Unit(benchmark::kMillisecond);
+
+// Building the box trace's hulls (once per tree a program box-traces), whole level.
+void boxHulls(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(buildBoxHulls(level().tree));
+}
+BENCHMARK(boxHulls)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

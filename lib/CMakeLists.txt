@@ -13,6 +13,7 @@ add_library(gbsp_reader
   gbsp/bsp/traverse.cpp
   gbsp/query/query.cpp
   gbsp/geom/polygon.cpp
+  gbsp/geom/convex_cell.cpp
   gbsp/geom/plane_table.cpp
   gbsp/model/diagnostics.cpp
   gbsp/model/contents.cpp

@@ -205,7 +205,8 @@ TEST(traceLine, startingInSolidGoesOnToTheNextSolid) {
 
 TEST(traceBox, stopsWhenTheBoxFaceReachesTheWall) {
   const Tree tree = compileMapOf(room());
-  const TraceResult trace = traceBox(tree, {-1, -1, -1}, {1, 1, 1}, {5, 5, 5}, {15, 5, 5});
+  const BoxHulls hulls = buildBoxHulls(tree);
+  const TraceResult trace = traceBox(tree, hulls, {-1, -1, -1}, {1, 1, 1}, {5, 5, 5}, {15, 5, 5});
   ASSERT_TRUE(trace.hit);
   EXPECT_FALSE(trace.startSolid);
   EXPECT_DOUBLE_EQ(trace.hitFraction, 0.4);
@@ -213,13 +214,13 @@ TEST(traceBox, stopsWhenTheBoxFaceReachesTheWall) {
   EXPECT_DOUBLE_EQ(trace.distance, -10.0);
   EXPECT_NEAR(trace.end.x, 9.0 - kTraceEpsilon, 1e-12);
   // An off-centre box: [0,2] in x reaches the wall when the point is at x = 8.
-  const TraceResult offset = traceBox(tree, {0, -1, -1}, {2, 1, 1}, {5, 5, 5}, {15, 5, 5});
+  const TraceResult offset = traceBox(tree, hulls, {0, -1, -1}, {2, 1, 1}, {5, 5, 5}, {15, 5, 5});
   EXPECT_DOUBLE_EQ(offset.hitFraction, 0.3);
   // A box that fits moves freely; one taller than the room starts in solid.
-  EXPECT_FALSE(traceBox(tree, {-1, -1, -1}, {1, 1, 1}, {3, 3, 3}, {7, 7, 7}).hit);
-  EXPECT_TRUE(traceBox(tree, {-1, -1, -6}, {1, 1, 6}, {5, 5, 5}, {6, 5, 5}).startSolid);
+  EXPECT_FALSE(traceBox(tree, hulls, {-1, -1, -1}, {1, 1, 1}, {3, 3, 3}, {7, 7, 7}).hit);
+  EXPECT_TRUE(traceBox(tree, hulls, {-1, -1, -6}, {1, 1, 6}, {5, 5, 5}, {6, 5, 5}).startSolid);
   // A zero-size box is a line trace.
-  EXPECT_DOUBLE_EQ(traceBox(tree, {}, {}, {5, 5, 5}, {15, 5, 5}).hitFraction, 0.5);
+  EXPECT_DOUBLE_EQ(traceBox(tree, hulls, {}, {}, {5, 5, 5}, {15, 5, 5}).hitFraction, 0.5);
 }
 
 // --- brute force -------------------------------------------------------------------------
@@ -364,6 +365,7 @@ TEST(traceBox, agreesWithBruteForceOnAnAxisAlignedMap) {
   Diagnostics diagnostics;
   const Map map = readMapFile(testing::sourcePath("maps/hall.obj"), InputOptions{}, diagnostics);
   const Tree tree = compileMapOf(map);
+  const BoxHulls hulls = buildBoxHulls(tree);
   const std::vector<BruteBrush> brushes = bruteBrushes(map);
   for (const BruteBrush& b : brushes) {
     for (const Plane& p : b.planes) ASSERT_EQ(std::abs(p.normal.x) + std::abs(p.normal.y) + std::abs(p.normal.z), 1.0);
@@ -402,7 +404,7 @@ TEST(traceBox, agreesWithBruteForceOnAnAxisAlignedMap) {
     }
     if (startSolid || graze) continue;
     ++compared;
-    const TraceResult trace = traceBox(tree, half * -1.0, half, a, b);
+    const TraceResult trace = traceBox(tree, hulls, half * -1.0, half, a, b);
     EXPECT_FALSE(trace.startSolid) << "segment " << k;
     EXPECT_EQ(trace.hit, first <= 1.0) << "segment " << k;
     if (trace.hit && first <= 1.0) {

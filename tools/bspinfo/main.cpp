@@ -437,6 +437,7 @@ std::string verifyText(const Options& options, const GbspFile& file, int& code) 
     j["checks"]["leaf_table"] = check(report.leaves);
     j["checks"]["leaf_contents"] = check(report.leafContents);
     j["checks"]["traces"] = check(report.traces);
+    if (report.boxTraces.tested) j["checks"]["box_traces"] = check(report.boxTraces);
   }
   if (report.hidden.tested) j["checks"]["hidden_fragments"] = check(report.hidden);
   if (report.coplanar.tested) j["checks"]["coplanar"] = check(report.coplanar);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <istream>
+#include <map>
 #include <sstream>
 
 #include "common/process.h"
@@ -96,10 +97,23 @@ ordered_json visibleJson(const Tree& tree, const Visibility& vis, const Vec3& fr
   return ordered_json{{"query", "visible"}, {"visible", vis.visible(a, b)}, {"from_leaf", a}, {"to_leaf", b}};
 }
 
+// The box trace's hulls of each tree asked, built when its first box query comes.
+class HullCache {
+ public:
+  const BoxHulls& of(const Tree& tree) {
+    auto [at, added] = hulls_.try_emplace(&tree);
+    if (added) at->second = buildBoxHulls(tree);
+    return at->second;
+  }
+
+ private:
+  std::map<const Tree*, BoxHulls> hulls_;
+};
+
 // One query line: false with `error` set when it is malformed. `vis` is null for a file
 // without a Visibility lump (pvs and visible queries are then an error).
-bool answerLine(const GbspFile& file, const Visibility* vis, const std::string& line, ordered_json& out,
-                std::string& error) {
+bool answerLine(const GbspFile& file, const Visibility* vis, HullCache& hulls, const std::string& line,
+                ordered_json& out, std::string& error) {
   std::istringstream words(line);
   std::vector<std::string> tokens;
   for (std::string word; words >> word;) tokens.push_back(word);
@@ -169,7 +183,7 @@ bool answerLine(const GbspFile& file, const Visibility* vis, const std::string& 
       error = "box minimum is above its maximum on some axis";
       return false;
     }
-    out = traceJson("box", traceBox(tree, mins, maxs, v(6), v(9)));
+    out = traceJson("box", traceBox(tree, hulls.of(tree), mins, maxs, v(6), v(9)));
   }
   if (model != 0) out["model"] = model;
   return true;
@@ -236,6 +250,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
   std::istream& in = fromStdin ? std::cin : stream;
   Visibility visibility;
   const bool hasVisibility = readVisibility(input, file, visibility);
+  HullCache hulls;
   std::string line, out;
   uint32_t number = 0;
   while (std::getline(in, line)) {
@@ -245,7 +260,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
     if (first == std::string::npos || line[first] == '#') continue;  // blank or a comment
     ordered_json answer;
     std::string error;
-    if (!answerLine(file, hasVisibility ? &visibility : nullptr, line, answer, error)) {
+    if (!answerLine(file, hasVisibility ? &visibility : nullptr, hulls, line, answer, error)) {
       std::fwrite(out.data(), 1, out.size(), stdout);
       printStderr("bspinfo: error: {}:{}: {}\n", name, number, error);
       return kExitUsage;

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <new>
 #include <type_traits>
+#include <utility>
 #include <vector>
+
+#include "gbsp/geom/convex_cell.h"
 
 namespace gbsp {
 
@@ -69,6 +72,81 @@ void finish(TraceResult& result, const Vec3& start, const Vec3& end) {
     result.fraction = std::clamp(result.hitFraction - back, 0.0, 1.0);
   }
   result.end = result.fraction == 1.0 ? end : at(start, end, result.fraction);
+}
+
+// The bevel planes of one cell (BoxHulls). `artificial` tells the points on the box the cells
+// were cut from.
+template <typename Artificial>
+void addBevels(const ConvexCell& cell, double tolerance, Artificial&& artificial, std::vector<Plane>& out) {
+  const Vec3 mean = meanPoint(cell);
+  std::vector<Vec3> faceNormals;  // outward
+  for (const std::vector<Vec3>& face : cell.faces) {
+    Vec3 n;
+    for (size_t i = 0; i < face.size(); ++i) n = n + cross(face[i], face[(i + 1) % face.size()]);
+    const double len = length(n);
+    if (!(len > 0.0)) continue;
+    n = n * (1.0 / len);
+    if (dot(n, mean - face[0]) > 0.0) n = -n;
+    faceNormals.push_back(n);
+  }
+  const size_t begin = out.size();
+  auto known = [&](const Vec3& n) {
+    for (const Vec3& m : faceNormals)
+      if (dot(m, n) > 1.0 - 1e-9) return true;
+    for (size_t k = begin; k < out.size(); ++k)
+      if (dot(out[k].normal, n) > 1.0 - 1e-9) return true;
+    return false;
+  };
+  // The supporting distance along n and whether it rests on the cutting box.
+  auto support = [&](const Vec3& n, bool& onBox) {
+    double best = -HUGE_VAL;
+    const Vec3* at = nullptr;
+    for (const std::vector<Vec3>& face : cell.faces) {
+      for (const Vec3& p : face) {
+        const double d = dot(n, p);
+        if (d > best) best = d, at = &p;
+      }
+    }
+    onBox = at == nullptr || artificial(*at);
+    return best;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {-1.0, 1.0}) {
+      Vec3 n;
+      (axis == 0 ? n.x : axis == 1 ? n.y : n.z) = sign;
+      if (known(n)) continue;
+      bool onBox = false;
+      const double d = support(n, onBox);
+      if (!onBox) out.push_back(Plane{n, d});
+    }
+  }
+  for (const std::vector<Vec3>& face : cell.faces) {
+    for (size_t i = 0; i < face.size(); ++i) {
+      const Vec3& a = face[i];
+      const Vec3& b = face[(i + 1) % face.size()];
+      if (artificial(a) || artificial(b)) continue;
+      const Vec3 edge = b - a;
+      const double edgeLength = length(edge);
+      if (!(edgeLength > tolerance)) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        Vec3 unit;
+        (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = 1.0;
+        Vec3 n = cross(edge, unit);
+        const double len = length(n);
+        if (!(len > 1e-9 * edgeLength)) continue;  // the edge runs along the axis
+        n = n * (1.0 / len);
+        for (const double sign : {-1.0, 1.0}) {
+          const Vec3 m = n * sign;
+          if (known(m)) continue;
+          bool onBox = false;
+          const double d = support(m, onBox);
+          // Only a plane that touches the cell along this edge bounds the grown cell.
+          if (onBox || dot(m, a) < d - tolerance || dot(m, b) < d - tolerance) continue;
+          out.push_back(Plane{m, d});
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -137,8 +215,59 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
   return result;
 }
 
-TraceResult traceBox(const Tree& tree, const Vec3& mins, const Vec3& maxs, const Vec3& start, const Vec3& end,
-                     uint32_t mask) {
+BoxHulls buildBoxHulls(const Tree& tree) {
+  BoxHulls hulls;
+  const size_t leaves = tree.leaves.size();
+  hulls.first.assign(leaves + 1, 0);
+  if (leaves == 0) return hulls;
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  auto add = [&](const Vec3& p) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  };
+  for (const Vertex& v : tree.vertices) add(v.position);
+  for (const Vec3& p : tree.outlineVertices) add(p);
+  if (!(lo.x <= hi.x)) lo = {}, hi = {1, 1, 1};
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1.0});
+  const double scale = std::max(
+      {std::abs(lo.x), std::abs(lo.y), std::abs(lo.z), std::abs(hi.x), std::abs(hi.y), std::abs(hi.z), extent});
+  const double cellEpsilon = scale * 1e-12, tolerance = scale * 1e-9;
+  // The cutting box: the geometry's bounds with a margin of the whole extent, so no point of
+  // the geometry lies within a quarter of the margin of it.
+  const double margin = extent;
+  const Vec3 boxLo = lo - Vec3{margin, margin, margin}, boxHi = hi + Vec3{margin, margin, margin};
+  const double near = margin * 0.25;
+  auto artificial = [&](const Vec3& p) {
+    return p.x - boxLo.x <= near || boxHi.x - p.x <= near || p.y - boxLo.y <= near || boxHi.y - p.y <= near ||
+           p.z - boxLo.z <= near || boxHi.z - p.z <= near;
+  };
+  std::vector<std::vector<Plane>> perLeaf(leaves);
+  std::vector<std::pair<uint32_t, ConvexCell>> stack;
+  stack.push_back({tree.rootChild(), boxCell(boxLo, boxHi)});
+  while (!stack.empty()) {
+    auto [child, cell] = std::move(stack.back());
+    stack.pop_back();
+    if (isLeaf(child)) {
+      const uint32_t leaf = leafIndex(child);
+      if (leaf < leaves && tree.leaves[leaf].contents != uint32_t(Contents::Empty) && !cell.empty())
+        addBevels(cell, tolerance, artificial, perLeaf[leaf]);
+      continue;
+    }
+    const Node& node = tree.nodes[child];
+    ConvexCell back, front;
+    splitCell(cell, tree.planes[node.plane], cellEpsilon, back, front);
+    stack.push_back({node.front, std::move(front)});
+    stack.push_back({node.back, std::move(back)});
+  }
+  for (size_t k = 0; k < leaves; ++k) {
+    hulls.first[k + 1] = hulls.first[k] + static_cast<uint32_t>(perLeaf[k].size());
+    hulls.planes.insert(hulls.planes.end(), perLeaf[k].begin(), perLeaf[k].end());
+  }
+  return hulls;
+}
+
+TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs, const Vec3& start,
+                     const Vec3& end, uint32_t mask) {
   // A box centred off the traced point: trace its centre instead.
   const Vec3 offset = (mins + maxs) * 0.5;
   const Vec3 half{std::abs(maxs.x - mins.x) * 0.5, std::abs(maxs.y - mins.y) * 0.5, std::abs(maxs.z - mins.z) * 0.5};
@@ -149,6 +278,7 @@ TraceResult traceBox(const Tree& tree, const Vec3& mins, const Vec3& maxs, const
     if (line.hit) line.distance -= dot(line.normal, offset);
     return line;
   }
+  const bool bevels = hulls.leafCount() == tree.leaves.size();
   TraceResult result;
   bool anyOpen = false;
   double best = 2.0;
@@ -166,19 +296,47 @@ TraceResult traceBox(const Tree& tree, const Vec3& mins, const Vec3& maxs, const
         anyOpen = true;
         continue;
       }
-      if (!piece.entered) {
+      // The walk has clipped the piece by the leaf's path planes moved out by the box; its
+      // bevel planes, moved out the same way, clip it to where the box really meets the cell.
+      double enter = piece.from, leave = piece.to;
+      bool entered = piece.entered;
+      Vec3 normal = piece.normal;
+      double distance = piece.distance;
+      const uint32_t leaf = leafIndex(piece.child);
+      bool miss = false;
+      if (bevels && leaf < hulls.leafCount()) {
+        for (uint32_t k = hulls.first[leaf]; k < hulls.first[leaf + 1]; ++k) {
+          const Plane& bevel = hulls.planes[k];
+          const Vec3& n = bevel.normal;
+          const double moved =
+              bevel.distance + std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
+          const double a = dot(n, from) - moved, b = dot(n, to - from);  // the centre's distance: a + b·t
+          if (b == 0.0) {
+            if (a > 0.0) miss = true;
+          } else if (b < 0.0) {
+            const double t = -a / b;
+            if (t > enter) enter = t, entered = true, normal = n, distance = moved;
+          } else {
+            leave = std::min(leave, -a / b);
+          }
+          if (miss || enter > leave) {
+            miss = true;
+            break;
+          }
+        }
+      }
+      if (miss || enter >= best) continue;
+      if (!entered) {
         // The box overlaps this solid at the start: ignored, as Quake 3 does.
-        if (!result.startSolid) result.contents = contents, result.leaf = leafIndex(piece.child);
+        if (!result.startSolid) result.contents = contents, result.leaf = leaf;
         result.startSolid = true;
         continue;
       }
-      if (piece.from < best) {
-        best = piece.from;
-        bestLeaf = leafIndex(piece.child);
-        bestContents = contents;
-        bestNormal = piece.normal;
-        bestDistance = piece.distance;
-      }
+      best = enter;
+      bestLeaf = leaf;
+      bestContents = contents;
+      bestNormal = normal;
+      bestDistance = distance;
       continue;
     }
     const Node& node = tree.nodes[piece.child];

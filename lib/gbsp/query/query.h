@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "gbsp/bsp/tree.h"
 #include "gbsp/geom/vec.h"
@@ -49,12 +50,36 @@ struct TraceResult {
 // lies kTraceEpsilon in front of the plane hit (never before the start). Iterative: any depth.
 TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint32_t mask = kTraceSolidMask);
 
-// The same for an axis-aligned box [mins, maxs] (relative to the traced point) swept from
-// start to end: every node plane is moved out by the box's support distance along its
-// normal (Quake 3's CM_Trace), so the box's centre is traced against the leaves grown by the
-// box. Near the outer edges and corners of a solid the grown cell reaches farther than the
-// true swept box (no bevel planes): the box may stop up to its half-diagonal early there.
-TraceResult traceBox(const Tree& tree, const Vec3& mins, const Vec3& maxs, const Vec3& start, const Vec3& end,
-                     uint32_t mask = kTraceSolidMask);
+// What the box trace needs beyond the tree: for each leaf that is not empty, the planes of
+// the cell grown by a box (the Minkowski sum) that its own face planes do not give. A convex
+// cell grown by an axis-aligned box is bounded by planes of three kinds: the cell's faces,
+// moved out by the box's support distance (those lie on the leaf's root path, and the trace
+// walk moves them as it goes), the six axis planes, and the planes through an edge of the
+// cell parallel to an axis (normal edge × axis) that touch the cell along that edge. The
+// hulls keep the last two kinds (the "bevel" planes), each as the cell's supporting plane in
+// that direction, n·x = distance with the cell behind it. Cells are cut from a box around the
+// tree's geometry with a margin of its whole extent; a bevel that would rest on that box
+// (where the cell really goes on without end) is left out, so far beyond the geometry a box
+// may stop short of the true swept box, never pass through solid.
+struct BoxHulls {
+  std::vector<uint32_t> first;  // one per leaf, plus one: leaf i's planes are [first[i], first[i + 1])
+  std::vector<Plane> planes;
+  size_t leafCount() const { return first.empty() ? 0 : first.size() - 1; }
+};
+
+// The hulls of every leaf of a tree with leaf contents (empty leaves get none). Deterministic;
+// single-threaded; on the largest shared level it takes a few milliseconds.
+BoxHulls buildBoxHulls(const Tree& tree);
+
+// The same as traceLine for an axis-aligned box [mins, maxs] (relative to the traced point,
+// any size) swept from start to end, exactly: the box's centre is traced through the leaves
+// grown by the box. At every node the plane is moved out by the box's support distance along
+// its normal (Quake 3's way with a tree), and in a leaf of the mask the centre's piece is
+// clipped by the leaf's bevel planes, each moved out the same way. The box stops where it
+// first touches a leaf of the mask; a leaf it overlaps at the start is passed (start_solid).
+// `hulls` must be buildBoxHulls(tree); with hulls of another tree (leafCount differs) the
+// bevels are skipped and near the outer edges and corners of a solid the box stops early.
+TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs, const Vec3& start,
+                     const Vec3& end, uint32_t mask = kTraceSolidMask);
 
 }  // namespace gbsp

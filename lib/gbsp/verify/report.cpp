@@ -60,6 +60,8 @@ const char* violationKindName(ViolationKind kind) {
       return "leaf-contents";
     case ViolationKind::TraceMismatch:
       return "trace-mismatch";
+    case ViolationKind::BoxTraceMismatch:
+      return "box-trace-mismatch";
     case ViolationKind::HiddenVisible:
       return "hidden-visible";
     case ViolationKind::CoplanarOverlap:
@@ -121,10 +123,12 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     line(out, prefix, "  leaf table", report.leaves);
     line(out, prefix, "  leaf contents", report.leafContents);
     line(out, prefix, "  traces", report.traces);
-    if (report.leavesUncertified || report.tracesAmbiguous) {
+    if (report.boxTraces.tested) line(out, prefix, "  box traces", report.boxTraces);
+    if (report.leavesUncertified || report.tracesAmbiguous || report.boxTracesAmbiguous) {
       out += prefix + "  not decided: " + std::to_string(report.leavesUncertified) +
              " leaves without a certified point, " + std::to_string(report.tracesAmbiguous) +
-             " traces within the tolerance of a boundary\n";
+             " traces within the tolerance of a boundary, " + std::to_string(report.boxTracesAmbiguous) +
+             " box traces near a boundary or a brush not swept\n";
     }
   }
   if (report.hidden.tested) line(out, prefix, "  hidden fragments", report.hidden);

@@ -15,6 +15,7 @@
 #include "gbsp/bsp/prepare.h"
 #include "gbsp/format/gbsp_format.h"
 #include "gbsp/geom/tolerance.h"
+#include "gbsp/verify/box_check.h"
 #include "gbsp/verify/clip2d.h"
 #include "gbsp/verify/exact.h"
 #include "gbsp/verify/hidden_check.h"
@@ -888,6 +889,12 @@ class Checker {
     report_.leavesUncertified = out.leavesUncertified;
     report_.tracesAmbiguous = out.tracesAmbiguous;
     for (Violation& v : out.violations) add(std::move(v));
+    if (!out.ran) return;
+    verify_box::Output boxes;
+    verify_box::checkBoxTraces(tree_, epsilon_, options_.boxTraceSegments, boxes);
+    report_.boxTraces.tested = boxes.traces.tested;
+    report_.boxTracesAmbiguous = boxes.ambiguous;
+    for (Violation& v : boxes.violations) add(std::move(v));
   }
 
   // --- visibility: the PVS is conservative (vis_check.cpp) --------------------------------
@@ -926,6 +933,7 @@ class Checker {
     report_.leaves.violations = sum({K::LeafIndex});
     report_.leafContents.violations = sum({K::LeafContents});
     report_.traces.violations = sum({K::TraceMismatch});
+    report_.boxTraces.violations = sum({K::BoxTraceMismatch});
     report_.visibility.violations = sum({K::PvsMissing});
   }
 

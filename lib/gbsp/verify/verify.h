@@ -53,10 +53,11 @@ enum class ViolationKind : uint8_t {
   SourceCount,   // the original polygons given do not match the tree's source polygons
   WorkLimit,     // the side check would need more tests than VerifyOptions::maxSideTests (not run)
   // Space (leaves; only for a tree with a leaf table).
-  LeafIndex,      // a leaf child names no leaf, a leaf is reached twice or never, names another slot, or has unknown
-                  // contents
-  LeafContents,   // a leaf's contents are not what the brushes give a point strictly inside its cell
-  TraceMismatch,  // a traced segment disagrees with the brute-force segment-brush intersection
+  LeafIndex,         // a leaf child names no leaf, a leaf is reached twice or never, names another slot, or has unknown
+                     // contents
+  LeafContents,      // a leaf's contents are not what the brushes give a point strictly inside its cell
+  TraceMismatch,     // a traced segment disagrees with the brute-force segment-brush intersection
+  BoxTraceMismatch,  // a swept box disagrees with the brute-force sweep against every brush
   // Hidden fragments (only for a tree that hides some).
   HiddenVisible,    // a hidden fragment faces a leaf that can be seen into (neither opaque nor outside)
   CoplanarOverlap,  // two drawn fragments of different polygons overlap in one plane, facing the same way
@@ -108,12 +109,15 @@ struct VerifyReport {
   CheckCount leaves;                    // per leaf: index, slot and contents range (structure of the leaf table)
   CheckCount leafContents;              // per leaf with a certified interior point: its contents (exact)
   CheckCount traces;                    // per pseudo-random segment: tree trace against brute force
+  CheckCount boxTraces;                 // per pseudo-random swept box: tree box trace against brute force
   CheckCount hidden;                    // per hidden fragment: nothing it faces can be seen into (exact)
   CheckCount coplanar;                  // per pair of drawn coplanar fragments of different polygons: no z-fight
   uint64_t hiddenCovered = 0;           // hidden fragments held by a drawn coplanar cover (passed)
   bool spaceChecked = false;            // the tree has a leaf table and a sound shape: the space checks ran
   uint32_t leavesUncertified = 0;       // leaves whose cell yielded no point proven strictly inside (not checked)
   uint32_t tracesAmbiguous = 0;         // segments passing within the tolerance of a brush boundary (not checked)
+  uint32_t boxTracesAmbiguous = 0;      // boxes within the tolerance of a brush boundary, or near a brush the
+                                        // brute force cannot sweep (not checked; docs/queries.md)
   CheckCount visibility;                // per unblocked pair of points: each in the other's PVS
   bool visibilityChecked = false;       // a PVS was given and the check ran
   uint64_t visibilityPairsBlocked = 0;  // pairs drawn whose segment is blocked (not tested)
@@ -154,6 +158,9 @@ struct VerifyOptions {
   // Pseudo-random segments (deterministic, in the map's box) traced through the tree and
   // against every brush (docs/queries.md); 0 turns the trace check off.
   uint32_t traceSegments = 256;
+  // Pseudo-random boxes swept along pseudo-random segments, traced with traceBox and against
+  // every closed convex brush (docs/queries.md); 0 turns the box-trace check off.
+  uint32_t boxTraceSegments = 256;
   // The leaf-contents check clips one cell per leaf by every plane on its path: at most this
   // many leaf-plane clips (the sum of the leaves' depths), else it is not run (a work-limit).
   uint64_t maxLeafClips = uint64_t(1) << 28;
