@@ -44,8 +44,8 @@ const Level& level() {
     }
     l.tree = compileMap(map, unmergedOptions(), diagnostics).tree;
     l.hulls = buildBoxHulls(l.tree);
-    std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves\n", path.c_str(), l.tree.nodes.size(),
-                 l.tree.leaves.size());
+    std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves, %zu bevel planes\n", path.c_str(),
+                 l.tree.nodes.size(), l.tree.leaves.size(), l.hulls.planes.size());
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
     for (const Vertex& v : l.tree.vertices) {
       lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};

@@ -2,7 +2,7 @@
 // hand-made wedge with a known answer, against a brute-force sweep of the box against every
 // brush of rotated-box scenes, and the oracle's box-trace check on the bundled and the shared
 // levels. Each comparison is also run without the bevels, to show it sees what they change.
-// GBSP_SPACE_QUERIES sets the random queries per map (default 2000).
+// GBSP_SPACE_QUERIES sets the random queries per map (default 10,000).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,7 +25,7 @@ using scenes::face;
 
 uint32_t queriesPerMap() {
   const char* text = std::getenv("GBSP_SPACE_QUERIES");
-  return text ? static_cast<uint32_t>(std::strtoul(text, nullptr, 10)) : 2000u;
+  return text ? static_cast<uint32_t>(std::strtoul(text, nullptr, 10)) : 10000u;
 }
 
 Tree compileMapOf(const Map& map) {

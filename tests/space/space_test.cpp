@@ -1,6 +1,6 @@
 // Leaves with contents and the point/trace queries (docs/queries.md), against hand-made maps
 // with known answers and against brute force on the bundled and the shared Quake levels.
-// GBSP_SPACE_QUERIES sets the random queries per map (default 2000).
+// GBSP_SPACE_QUERIES sets the random queries per map (default 10,000).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,7 +53,7 @@ std::string contentsAt(const Tree& tree, const Vec3& p) {
 
 uint32_t queriesPerMap() {
   const char* text = std::getenv("GBSP_SPACE_QUERIES");
-  return text ? static_cast<uint32_t>(std::strtoul(text, nullptr, 10)) : 2000u;
+  return text ? static_cast<uint32_t>(std::strtoul(text, nullptr, 10)) : 10000u;
 }
 
 TEST(leafContents, boxRoomIsEmptyInsideAndSolidInTheWalls) {
