@@ -1,6 +1,7 @@
 // libFuzzer target: the .gbsp decoder on arbitrary bytes. The decoder must return a status
 // (never throw, never read out of bounds); a file it accepts must pass its validation again, be safe for every
-// consumer of a decoded tree, the submodels' too (statistics, drawing order) and must encode and decode again
+// consumer of a decoded tree, the submodels' too (statistics, drawing order, the point, line and box queries with
+// the box trace's hulls) and must encode and decode again
 // to the same tree bytes.
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "gbsp/bsp/stats.h"
 #include "gbsp/bsp/traverse.h"
 #include "gbsp/format/gbsp_format.h"
+#include "gbsp/query/query.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gbsp::GbspFile file;
@@ -21,13 +23,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The decoded tree (its leaves numbered, their children leaf values) passes the decoder's
   // validation again.
   if (!gbsp::validateGbsp(file).ok) __builtin_trap();
+  auto queries = [](const gbsp::Tree& tree) {
+    const gbsp::BoxHulls hulls = gbsp::buildBoxHulls(tree);
+    const gbsp::Vec3 a{0.25, -0.5, 0.75}, b{40.5, 17.25, -9.0};
+    (void)gbsp::pointContents(tree, a);
+    (void)gbsp::traceLine(tree, a, b);
+    (void)gbsp::traceBox(tree, hulls, {-16, -16, -24}, {16, 16, 32}, a, b);
+  };
   (void)gbsp::computeStats(file.tree, 4);
   if (!file.tree.empty()) {
     (void)gbsp::drawOrder(file.tree, gbsp::Vec3{0.25, -0.5, 0.75});
   }
+  if (file.version >= 3) queries(file.tree);
   for (const gbsp::Submodel& model : file.models) {  // every submodel's tree is as safe
     (void)gbsp::computeStats(model.tree, 4);
     if (!model.tree.empty()) (void)gbsp::drawOrder(model.tree, gbsp::Vec3{0.25, -0.5, 0.75});
+    if (file.version >= 3) queries(model.tree);
   }
   const std::vector<uint8_t> again = gbsp::encodeGbsp(file.tree, file.extra);
   gbsp::GbspFile reread;

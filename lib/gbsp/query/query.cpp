@@ -74,6 +74,9 @@ void finish(TraceResult& result, const Vec3& start, const Vec3& end) {
   result.end = result.fraction == 1.0 ? end : at(start, end, result.fraction);
 }
 
+// Beyond this many face vertices a cell is not cut further (BoxHulls on a crafted tree).
+constexpr size_t kMaxCellVertices = 4096;
+
 // The bevel planes of one cell (BoxHulls). `artificial` tells the points on the box the cells
 // were cut from.
 template <typename Artificial>
@@ -241,6 +244,16 @@ BoxHulls buildBoxHulls(const Tree& tree) {
     return p.x - boxLo.x <= near || boxHi.x - p.x <= near || p.y - boxLo.y <= near || boxHi.y - p.y <= near ||
            p.z - boxLo.z <= near || boxHi.z - p.z <= near;
   };
+  // Subtree sizes (nodes are in pre-order: children after their parent), so that the walk
+  // goes down the smaller side first and keeps at most log2(nodes) cells waiting.
+  const size_t nodes = tree.nodes.size();
+  std::vector<uint32_t> size(nodes, 1);
+  for (size_t i = nodes; i-- > 0;) {
+    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+      if (!isLeaf(c) && c > i && c < nodes) size[i] += size[c];
+    }
+  }
+  auto weight = [&](uint32_t child) { return isLeaf(child) || child >= nodes ? 0u : size[child]; };
   std::vector<std::vector<Plane>> perLeaf(leaves);
   std::vector<std::pair<uint32_t, ConvexCell>> stack;
   stack.push_back({tree.rootChild(), boxCell(boxLo, boxHi)});
@@ -253,11 +266,18 @@ BoxHulls buildBoxHulls(const Tree& tree) {
         addBevels(cell, tolerance, artificial, perLeaf[leaf]);
       continue;
     }
+    if (child >= nodes) continue;
+    // A cell cut into more than kMaxCellVertices vertices (a crafted tree; real cells have
+    // dozens) is no longer carried: the leaves below it get no bevels.
+    size_t vertices = 0;
+    for (const std::vector<Vec3>& face : cell.faces) vertices += face.size();
+    if (vertices > kMaxCellVertices) cell.faces.clear();
     const Node& node = tree.nodes[child];
     ConvexCell back, front;
-    splitCell(cell, tree.planes[node.plane], cellEpsilon, back, front);
-    stack.push_back({node.front, std::move(front)});
-    stack.push_back({node.back, std::move(back)});
+    if (!cell.empty()) splitCell(cell, tree.planes[node.plane], cellEpsilon, back, front);
+    const bool backFirst = weight(node.back) <= weight(node.front);
+    stack.push_back(backFirst ? std::pair{node.front, std::move(front)} : std::pair{node.back, std::move(back)});
+    stack.push_back(backFirst ? std::pair{node.back, std::move(back)} : std::pair{node.front, std::move(front)});
   }
   for (size_t k = 0; k < leaves; ++k) {
     hulls.first[k + 1] = hulls.first[k] + static_cast<uint32_t>(perLeaf[k].size());
