@@ -23,14 +23,14 @@ point 72 0 48
 point 0 0 -48 model 1
 point 0 0 -48 model 0
 trace -40 0 -48 40 0 -48 model 1
-point 0 0 0 model 2
+point 0 0 32 model 2
 QUERIES
 expect_code 0 "queries with model N" -- "$bspinfo" "$work/door.gbsp" --query "$work/queries.txt"
 sed -n 1p "$work/out" | grep -q '^{"query":"point","contents":"empty","leaf":[0-9]*}$' && pass "the world is empty in the door" || fail "line 1: $(sed -n 1p "$work/out")"
 sed -n 2p "$work/out" | grep -q '^{"query":"point","contents":"solid","leaf":[0-9]*,"model":1}$' && pass "model 1 is solid there" || fail "line 2: $(sed -n 2p "$work/out")"
 sed -n 3p "$work/out" | grep -q '"contents":"empty"' && pass "model 0 is the world" || fail "line 3: $(sed -n 3p "$work/out")"
 sed -n 4p "$work/out" | grep -q '"fraction":0.399[0-9]*,"end":\[-8.03[0-9]*,0.0,-48.0\],"hit":true,"normal":\[-1.0,0.0,0.0\],"dist":8.0,"contents":"solid"' && pass "a trace hits the door's face" || fail "line 4: $(sed -n 4p "$work/out")"
-sed -n 5p "$work/out" | grep -q '"contents":"empty","leaf":0,"model":2' && pass "the trigger model has no solid" || fail "line 5: $(sed -n 5p "$work/out")"
+sed -n 5p "$work/out" | grep -q '"contents":"trigger","leaf":[0-9]*,"model":2' && pass "the trigger's brush is its model's touch volume" || fail "line 5: $(sed -n 5p "$work/out")"
 expect_code 0 "--point --model" -- "$bspinfo" "$work/door.gbsp" --point 0,0,-48 --model 1
 grep -q '"contents":"solid"' "$work/out" && pass "--model 1" || fail "--model: $(cat "$work/out")"
 

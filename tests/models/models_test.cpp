@@ -104,16 +104,20 @@ TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
   EXPECT_EQ(contentsAt(door.tree, Vec3{-184.0, -184.0, 64.0} - door.origin), uint32_t(Contents::Empty));
 }
 
-TEST(submodels, triggerModelHasItsBrushButNoFaceAndOneEmptyLeaf) {
+// A trigger's faces are never drawn, but they split its model's space: the brush's inside is
+// a trigger leaf (the touch volume), the rest empty.
+TEST(submodels, triggerModelsBrushIsATriggerLeafAndDrawsNothing) {
   const CompileOutput out = compileDoorMap();
   ASSERT_EQ(out.models.size(), 2u);
   const Model& trigger = out.models[1];
   EXPECT_EQ(trigger.classname, "trigger_once");
   ASSERT_EQ(trigger.tree.brushes.size(), 1u);
   EXPECT_EQ(trigger.tree.brushes[0].contents, uint32_t(Contents::Trigger));
-  EXPECT_TRUE(trigger.tree.empty());
-  EXPECT_EQ(trigger.tree.leaves.size(), 1u);
-  EXPECT_EQ(trigger.tree.epsilon, out.tree.epsilon);
+  EXPECT_TRUE(trigger.tree.fragments.empty()) << "nothing of a trigger is drawn";
+  EXPECT_EQ(trigger.tree.hiddenFragments.size(), 6u);
+  EXPECT_EQ(pointContents(trigger.tree, Vec3{0, 0, 32}).contents, uint32_t(Contents::Trigger));
+  EXPECT_EQ(pointContents(trigger.tree, Vec3{0, 0, 80}).contents, uint32_t(Contents::Empty));
+  EXPECT_EQ(pointContents(trigger.tree, Vec3{100, 0, 32}).contents, uint32_t(Contents::Empty));
 }
 
 TEST(submodels, modelsLumpRoundTripsEveryModelTree) {

@@ -58,18 +58,19 @@ Tree referenceBuild(PreparedInput input) {
     return PlaneTable::coplanar(polygon.plane, planeId) ? Classification::Coincident
                                                         : classifyPolygon(polygon.vertices, planes[planeId], epsilon);
   };
-  // Detail brushes' planes are candidates only where no structural polygon is left.
-  auto isDetail = [&](const BuildPolygon& polygon) {
-    return input.brushes[input.sources[polygon.source].brush].contents == uint32_t(Contents::Detail);
+  // A node's candidates are the planes of its polygons of the lowest split tier it holds
+  // (structure, then detail, then the never-drawn brushes: contentsSplitTier).
+  auto tierOf = [&](const BuildPolygon& polygon) {
+    return contentsSplitTier(static_cast<Contents>(input.brushes[input.sources[polygon.source].brush].contents));
   };
   auto choose = [&](const std::vector<BuildPolygon>& polygons) {
     size_t best = 0;
     double bestScore = std::numeric_limits<double>::infinity();
     std::set<uint32_t> seen;
-    const bool structural =
-        std::any_of(polygons.begin(), polygons.end(), [&](const BuildPolygon& p) { return !isDetail(p); });
+    int tier = 2;
+    for (const BuildPolygon& p : polygons) tier = std::min(tier, tierOf(p));
     for (size_t i = 0; i < polygons.size(); ++i) {
-      if (structural && isDetail(polygons[i])) continue;
+      if (tierOf(polygons[i]) != tier) continue;
       if (!seen.insert(polygons[i].plane >> 1).second) continue;
       int back = 0, front = 0, spanning = 0;
       for (const BuildPolygon& other : polygons) {

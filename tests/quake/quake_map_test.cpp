@@ -445,15 +445,21 @@ TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {
   ASSERT_EQ(map.brushes.size(), 4u);
   EXPECT_EQ(map.brushes[1].name, "brush_2_0_trigger_once");
   EXPECT_EQ(map.brushes[1].contents, static_cast<uint32_t>(Contents::Trigger));
-  EXPECT_TRUE(map.brushes[1].faces.empty());  // recorded, but nothing visible
+  EXPECT_EQ(map.brushes[1].faces.size(), 6u);  // never drawn, but its faces give its leaves their contents
   EXPECT_EQ(map.brushes[2].name, "brush_3_0_func_group");
   EXPECT_EQ(map.brushes[2].contents, static_cast<uint32_t>(Contents::Water));
   EXPECT_EQ(map.brushes[2].faces.size(), 6u);
   EXPECT_EQ(map.brushes[3].contents, static_cast<uint32_t>(Contents::Detail));
   EXPECT_TRUE(diagnostics.list().empty());
+  // Hint, skip and origin brushes are recorded without faces unless asked to keep them.
+  const std::string skip = world(boxBrush(0, 0, 0, 64, 64, 8) + boxBrush(0, 0, 8, 16, 16, 24, "skip"));
+  const Map skipped = parseQuakeMap(skip, "s.map", diagnostics);
+  ASSERT_EQ(skipped.brushes.size(), 2u);
+  EXPECT_EQ(skipped.brushes[1].contents, static_cast<uint32_t>(Contents::Skip));
+  EXPECT_TRUE(skipped.brushes[1].faces.empty());
   QuakeMapOptions keep;
   keep.keepInvisibleFaces = true;
-  EXPECT_EQ(parseQuakeMap(text, "t.map", diagnostics, keep).brushes[1].faces.size(), 6u);
+  EXPECT_EQ(parseQuakeMap(skip, "s.map", diagnostics, keep).brushes[1].faces.size(), 6u);
 }
 
 TEST(quakeSample, hallMapReads) {

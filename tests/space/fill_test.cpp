@@ -366,13 +366,19 @@ TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {
 }
 
 // From every entity of a level, six views: the drawn fragments in draw order give the same
-// picture as a depth buffer over the drawn and the hidden fragments together.
+// picture as a depth buffer over the drawn and the hidden fragments together (those of the
+// brushes that are never drawn, clip and trigger, left out: no one is to see them).
 void expectNothingVisibleRemoved(const std::string& path, size_t maxEntities) {
   Diagnostics diagnostics;
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
   const CompileOutput out = compileMap(map, CompileOptions{}, diagnostics);
   const Tree& tree = out.tree;
-  const Tree whole = verify_hidden::withHiddenFragments(tree);
+  Tree drawable = tree;
+  std::erase_if(drawable.hiddenFragments, [&](const HiddenFragment& h) {
+    const uint32_t brush = tree.sourcePolygons[h.fragment.sourcePolygon].brush;
+    return contentsNeverDrawn(static_cast<Contents>(tree.brushes[brush].contents));
+  });
+  const Tree whole = verify_hidden::withHiddenFragments(drawable);
   std::map<uint32_t, uint32_t> index;
   for (uint32_t f = 0; f < whole.fragments.size(); ++f) index[whole.fragments[f].firstVertex] = f;
   const std::vector<LeakSource> sources = leakSources(out.entities);
@@ -420,6 +426,72 @@ TEST(fill, noEntityOfASharedLevelSeesARemovedFragment) {
     expectNothingVisibleRemoved(path, 40);
   }
   if (!any) GTEST_SKIP() << "no shared levels";
+}
+
+}  // namespace
+}  // namespace gbsp
+
+namespace gbsp {
+namespace {
+
+// The drawn fragments' total area.
+double drawnArea(const Tree& tree) {
+  double area = 0.0;
+  for (const Fragment& f : tree.fragments) {
+    area += polygonArea(std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount));
+  }
+  return area;
+}
+
+// A clip brush in the room, across the pillar and against the floor: it blocks traces and
+// boxes, draws nothing, and cuts only cells without a drawn face: below a node on a clip
+// plane there is no drawn fragment, and the drawn area is the room's without it.
+TEST(fill, aClipBrushBlocksTracesAndChangesNothingDrawn) {
+  const CompileOutput plain = compileRoom(room(true));
+  Map map = room(true);
+  Brush clip = testing::boxBrush("clip", {15, 15, 0}, {45, 45, 70}, 1);
+  clip.contents = uint32_t(Contents::Clip);
+  map.brushes.push_back(clip);
+  const CompileOutput out = compileRoom(map);
+  const Tree& tree = out.tree;
+  EXPECT_EQ(contentsName(pointContents(tree, {40, 40, 30}).contents), "clip");
+  EXPECT_EQ(contentsName(pointContents(tree, {25, 25, 30}).contents), "solid");  // the pillar wins
+  const TraceResult line = traceLine(tree, {60, 60, 30}, {0, 0, 30});
+  ASSERT_TRUE(line.hit);
+  EXPECT_EQ(contentsName(line.contents), "clip");
+  EXPECT_NEAR(line.hitFraction, 15.0 / 60.0, 1e-12);  // x = y = 45
+  const TraceResult box = traceBox(tree, buildBoxHulls(tree), {-2, -2, -2}, {2, 2, 2}, {60, 60, 30}, {0, 0, 30});
+  ASSERT_TRUE(box.hit);
+  EXPECT_NEAR(box.hitFraction, 13.0 / 60.0, 1e-12);  // x = y = 47
+  // Nothing of the clip brush is drawn, and the drawn fragments are those without it.
+  const uint32_t clipBrush = static_cast<uint32_t>(map.brushes.size() - 1);
+  uint32_t clipHidden = 0;
+  for (const Fragment& f : tree.fragments) EXPECT_NE(tree.sourcePolygons[f.sourcePolygon].brush, clipBrush);
+  for (const HiddenFragment& h : tree.hiddenFragments)
+    clipHidden += tree.sourcePolygons[h.fragment.sourcePolygon].brush == clipBrush;
+  EXPECT_GE(clipHidden, 5u);
+  EXPECT_NEAR(drawnArea(tree), drawnArea(plain.tree), 1e-9 * drawnArea(plain.tree));
+  std::vector<uint8_t> clipNode(tree.nodes.size(), 1);  // every fragment at the node is the clip's
+  for (const Fragment& f : tree.fragments) clipNode[f.node] = 0;
+  for (const HiddenFragment& h : tree.hiddenFragments)
+    clipNode[h.fragment.node] &= tree.sourcePolygons[h.fragment.sourcePolygon].brush == clipBrush;
+  std::vector<uint8_t> drawnBelow(tree.nodes.size(), 0);  // pre-order: children after parents
+  for (const Fragment& f : tree.fragments) drawnBelow[f.node] = 1;
+  for (size_t n = tree.nodes.size(); n-- > 0;) {
+    for (const uint32_t c : {tree.nodes[n].back, tree.nodes[n].front})
+      if (!isLeaf(c)) drawnBelow[n] |= drawnBelow[c];
+  }
+  uint32_t clipNodes = 0;
+  for (size_t n = 0; n < tree.nodes.size(); ++n) {
+    if (!clipNode[n]) continue;
+    ++clipNodes;
+    EXPECT_FALSE(drawnBelow[n]) << "node " << n << " on a clip plane has a drawn fragment below it";
+  }
+  EXPECT_GE(clipNodes, 1u);
+  // The oracle: the clip fragments are placed as every fragment is, and nothing else hides.
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
+  EXPECT_EQ(report.hiddenNeverDrawn, clipHidden);
 }
 
 }  // namespace

@@ -85,9 +85,10 @@ struct Shared {
   std::atomic<uint64_t> placed{0};
   std::atomic<int64_t> waiting{0};
   std::atomic<uint64_t> nodes{0};
-  // Per source polygon: 1 when its brush is detail (Contents::Detail). A node holding any
-  // structural polygon chooses among the structural ones' planes: detail brushes cut only
-  // what the structure leaves (the peers' detail), and structural faces never wait for them.
+  // Per source polygon: its brush's split tier (contentsSplitTier: 0 structure, 1 detail, 2
+  // clip, trigger, skip, origin). A node chooses among the planes of its polygons of the
+  // lowest tier it holds: detail cuts only what the structure leaves (the peers' detail), and
+  // the never-drawn brushes only cells without a drawn face, so they split none.
   std::vector<uint8_t> detail{};
 
   // A node kept `kept` of its `received` polygons and passed `passed` to its children.
@@ -127,11 +128,13 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
     scratch.generation = 1;
   }
   scratch.distinct.clear();
-  bool structural = shared.detail.empty();
-  for (size_t i = 0; i < polygons.size() && !structural; ++i) structural = !shared.detail[polygons[i].source];
-  const bool skipDetail = structural && !shared.detail.empty();
+  uint8_t tier = 0;  // the lowest split tier among the node's polygons
+  if (!shared.detail.empty()) {
+    tier = 255;
+    for (size_t i = 0; i < polygons.size() && tier != 0; ++i) tier = std::min(tier, shared.detail[polygons[i].source]);
+  }
   for (size_t i = 0; i < polygons.size(); ++i) {
-    if (skipDetail && shared.detail[polygons[i].source]) continue;
+    if (!shared.detail.empty() && shared.detail[polygons[i].source] != tier) continue;
     uint32_t& seen = scratch.stamp[polygons[i].plane >> 1];
     if (seen != scratch.generation) {
       seen = scratch.generation;
@@ -348,6 +351,36 @@ void splice(Piece& root, Tree& tree) {
 
 }  // namespace
 
+// The fragments of brushes whose contents are never drawn (contentsNeverDrawn: clip,
+// trigger, hint, skip, origin) leave the nodes' draw ranges for Tree::hiddenFragments, in
+// node order; they split space as every fragment does.
+namespace {
+void hideNeverDrawn(Tree& tree) {
+  auto neverDrawn = [&](const Fragment& f) {
+    const uint32_t brush = tree.sourcePolygons[f.sourcePolygon].brush;
+    return brush < tree.brushes.size() && contentsNeverDrawn(static_cast<Contents>(tree.brushes[brush].contents));
+  };
+  if (std::none_of(tree.fragments.begin(), tree.fragments.end(), neverDrawn)) return;
+  std::vector<Fragment> kept;
+  kept.reserve(tree.fragments.size());
+  for (Node& node : tree.nodes) {
+    const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
+    node.firstFragment = static_cast<uint32_t>(kept.size());
+    node.sameCount = node.oppositeCount = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+      const Fragment& f = tree.fragments[first + k];
+      if (neverDrawn(f)) {
+        tree.hiddenFragments.push_back(HiddenFragment{f, k >= same, false});
+        continue;
+      }
+      kept.push_back(f);
+      ++(k >= same ? node.oppositeCount : node.sameCount);
+    }
+  }
+  tree.fragments = std::move(kept);
+}
+}  // namespace
+
 Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* report) {
   const SampledChooser defaultChooser;
   const SplitterChooser& chooser = options.chooser ? *options.chooser : defaultChooser;
@@ -385,7 +418,9 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     std::vector<uint8_t> detail(tree.sourcePolygons.size(), 0);
     for (size_t i = 0; i < detail.size(); ++i) {
       const uint32_t brush = tree.sourcePolygons[i].brush;
-      detail[i] = brush < tree.brushes.size() && tree.brushes[brush].contents == uint32_t(Contents::Detail);
+      detail[i] = brush < tree.brushes.size()
+                      ? uint8_t(contentsSplitTier(static_cast<Contents>(tree.brushes[brush].contents)))
+                      : uint8_t(0);
       anyDetail = anyDetail || detail[i];
     }
     if (anyDetail) shared.detail = std::move(detail);
@@ -413,6 +448,7 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
   }
 
   tree.planes = input.planes.planes();
+  hideNeverDrawn(tree);
   // Every empty child slot becomes a leaf (contents empty; lib/gbsp/space assigns them).
   if (!attachLeaves(tree)) throw std::logic_error("built tree is not a tree");
   if (report) *report = local;

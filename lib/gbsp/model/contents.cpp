@@ -115,6 +115,19 @@ bool contentsOpaque(Contents contents) {
   return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
 }
 
+bool contentsNeverDrawn(Contents contents) {
+  return contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Hint ||
+         contents == Contents::Skip || contents == Contents::Origin;
+}
+
+int contentsSplitTier(Contents contents) {
+  if (contents == Contents::Detail) return 1;
+  if (contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Skip ||
+      contents == Contents::Origin)
+    return 2;
+  return 0;
+}
+
 bool contentsVisible(Contents contents) {
   switch (contents) {
     case Contents::Solid:

@@ -45,6 +45,21 @@ int contentsStrength(Contents contents);
 // trigger, hint, skip, origin and empty.
 bool contentsVisible(Contents contents);
 
+// Whether the faces of brushes of these contents are never drawn, though they still split
+// space so that the leaves get the contents (a clip brush blocks traces, a trigger's leaves
+// are its touch volume): clip, trigger, hint, skip and origin. The build keeps their
+// fragments out of the draw order (Tree::hiddenFragments). Empty is not among them: a
+// hand-made brush of contents empty is drawn and fills nothing.
+bool contentsNeverDrawn(Contents contents);
+
+// In which order the faces of brushes of these contents cut space: a node chooses its
+// splitter among the planes of its polygons of the lowest tier it holds (lib/gbsp/bsp/build.h).
+//   0  the structure: solid, the liquids, sky, hint (hint faces are splitters by purpose), empty;
+//   1  detail: cuts only what the structure leaves;
+//   2  clip, trigger, skip, origin: never drawn, they cut only cells where no drawn face is
+//      left, so they never split a drawn face.
+int contentsSplitTier(Contents contents);
+
 // Whether a solid of these contents hides what lies inside it and behind it: solid, sky and
 // detail. Liquids are seen through; clip, trigger, hint, skip and origin are not drawn.
 bool contentsOpaque(Contents contents);

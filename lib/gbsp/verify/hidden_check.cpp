@@ -86,6 +86,15 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
     if (f.node >= tree.nodes.size() || f.vertexCount < 3 ||
         uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size())
       continue;
+    // A fragment of a brush that is never drawn (clip, trigger, ...) is out of the draw order
+    // by its contents, whatever it faces.
+    if (f.sourcePolygon < tree.sourcePolygons.size()) {
+      const uint32_t brush = tree.sourcePolygons[f.sourcePolygon].brush;
+      if (brush < tree.brushes.size() && contentsNeverDrawn(static_cast<Contents>(tree.brushes[brush].contents))) {
+        ++out.neverDrawn;
+        continue;
+      }
+    }
     ++out.hidden.tested;
     const Node& node = tree.nodes[f.node];
     if (node.plane >= tree.planes.size()) continue;

@@ -16,6 +16,7 @@ struct Output {
   CheckCount hidden;              // per hidden fragment
   CheckCount coplanar;            // per pair of drawn fragments of different polygons in one node part
   uint64_t covered = 0;           // hidden fragments that face what can be seen but a drawn cover holds
+  uint64_t neverDrawn = 0;        // hidden fragments of never-drawn brushes (clip, trigger, ...): not tested
   uint64_t exactEvaluations = 0;  // vertex-plane sides the float filter could not decide
   std::vector<Violation> violations;
 };

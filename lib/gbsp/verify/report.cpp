@@ -132,6 +132,10 @@ std::string formatVerifyReport(const VerifyReport& report, const std::string& pr
     }
   }
   if (report.hidden.tested) line(out, prefix, "  hidden fragments", report.hidden);
+  if (report.hiddenNeverDrawn) {
+    out += prefix + "  hidden fragments of never-drawn brushes (clip, trigger, ...), not tested: " +
+           std::to_string(report.hiddenNeverDrawn) + "\n";
+  }
   if (report.coplanar.tested) line(out, prefix, "  no z-fight", report.coplanar);
   if (report.visibilityChecked) line(out, prefix, "  pvs conservative", report.visibility);
   out += prefix + "  vertex-plane classifications " + std::to_string(report.classifications) +

@@ -961,10 +961,13 @@ VerifyReport verifyTree(const Tree& tree, const VerifyOptions& options) {
   verify_hidden::Output hidden;
   const double epsilon = report.epsilon > 0.0 ? report.epsilon : tree.epsilon;
   verify_hidden::checkHidden(tree, epsilon, hidden);
-  verify_hidden::checkCoplanar(tree, epsilon, hidden);
+  // The z-fight check is for a filled tree: one that hides more than its never-drawn
+  // brushes' fragments (those the build hides itself).
+  if (hidden.hidden.tested > 0) verify_hidden::checkCoplanar(tree, epsilon, hidden);
   report.hidden = hidden.hidden;
   report.coplanar = hidden.coplanar;
   report.hiddenCovered = hidden.covered;
+  report.hiddenNeverDrawn = hidden.neverDrawn;
   report.exactEvaluations += hidden.exactEvaluations;
   for (Violation& v : hidden.violations) {
     ++report.violationsByKind[static_cast<size_t>(v.kind)];

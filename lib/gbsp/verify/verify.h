@@ -113,6 +113,7 @@ struct VerifyReport {
   CheckCount hidden;                    // per hidden fragment: nothing it faces can be seen into (exact)
   CheckCount coplanar;                  // per pair of drawn coplanar fragments of different polygons: no z-fight
   uint64_t hiddenCovered = 0;           // hidden fragments held by a drawn coplanar cover (passed)
+  uint64_t hiddenNeverDrawn = 0;        // hidden fragments of brushes never drawn (clip, trigger, ...): not tested
   bool spaceChecked = false;            // the tree has a leaf table and a sound shape: the space checks ran
   uint32_t leavesUncertified = 0;       // leaves whose cell yielded no point proven strictly inside (not checked)
   uint32_t tracesAmbiguous = 0;         // segments passing within the tolerance of a brush boundary (not checked)

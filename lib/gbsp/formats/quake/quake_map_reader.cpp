@@ -392,7 +392,10 @@ class QuakeMapParser {
         }
       }
     }
-    if (!options_.keepInvisibleFaces && !contentsVisible(contents)) brush.faces.clear();
+    // Clip and trigger brushes keep their faces: never drawn, they split space so that their
+    // leaves block traces (clip) or are the entity's touch volume (trigger).
+    const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger;
+    if (!options_.keepInvisibleFaces && !contentsVisible(contents) && !splitsSpace) brush.faces.clear();
     map_.brushes.push_back(std::move(brush));
   }
 

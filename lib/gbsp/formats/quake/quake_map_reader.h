@@ -33,8 +33,9 @@ inline constexpr uint64_t kMaxExactDecisions = 1u << 18;
 }  // namespace quake
 
 struct QuakeMapOptions {
-  // Keep the faces of clip, trigger, hint, skip and origin brushes (by default the brush is
-  // kept with its contents but without faces, so it adds nothing visible to the tree).
+  // Keep the faces of hint, skip and origin brushes too (by default such a brush is kept with
+  // its contents but without faces, so it adds nothing to the tree). Clip and trigger brushes
+  // always keep theirs: never drawn (contentsNeverDrawn), they give their leaves contents.
   bool keepInvisibleFaces = false;
   uint64_t maxExactDecisions = quake::kMaxExactDecisions;
   // When set, receives how many side tests needed exact arithmetic.
