@@ -1,6 +1,6 @@
 # Solid space: leaf contents, point and trace queries against brute force, the .gbsp leaves
 # lump, and the oracle's space checks catching planted faults.
-add_executable(gbsp_space_tests space_test.cpp cells_test.cpp)
+add_executable(gbsp_space_tests space_test.cpp cells_test.cpp mesh_solids_test.cpp)
 target_link_libraries(gbsp_space_tests PRIVATE gbsp_compile gbsp_verify gbsp_formats gbsp_viz GTest::gtest GTest::gtest_main)
 target_include_directories(gbsp_space_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/verify ${CMAKE_SOURCE_DIR}/tests/unit)
 target_compile_definitions(gbsp_space_tests PRIVATE

@@ -446,10 +446,13 @@ TEST(spaceOracle, catchesATraceWithTheLeavesRightButTheTreeWrong) {
   Tree tree = compileMapOf(room());
   VerifyOptions options;
   options.traceSegments = 512;
-  // Move the root's plane: leaf contents stay as assigned, the walk now sends points wrong.
+  // Move the root's plane 3 units away from the room's middle (into the wall under it): leaf
+  // contents stay as assigned, the walk now sends points of that wall wrong. (Moved the other
+  // way, it moves the face planes of the brushes under it along, and they still agree.)
   const uint32_t plane = tree.nodes[0].plane;
-  tree.planes[plane].distance += 3.0;
-  tree.planes[plane ^ 1u].distance -= 3.0;
+  const double shift = tree.planes[plane].signedDistance({5, 5, 5}) > 0.0 ? -3.0 : 3.0;
+  tree.planes[plane].distance += shift;
+  tree.planes[plane ^ 1u].distance -= shift;
   const VerifyReport report = verifyTree(tree, options);
   EXPECT_GT(report.violationsByKind[size_t(ViolationKind::TraceMismatch)], 0u) << formatVerifyReport(report);
 }

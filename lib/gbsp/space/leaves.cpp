@@ -3,7 +3,9 @@
 #include "gbsp/space/leaves.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <tuple>
 
 #include "gbsp/model/contents.h"
@@ -23,12 +25,6 @@ struct Bounds {
     return min.x <= o.max.x + margin && o.min.x <= max.x + margin && min.y <= o.max.y + margin &&
            o.min.y <= max.y + margin && min.z <= o.max.z + margin && o.min.z <= max.z + margin;
   }
-};
-
-struct SolidBrush {
-  uint32_t brush = 0;
-  uint32_t contents = 0;
-  Bounds bounds;
 };
 
 using Polygon3 = std::vector<Vec3>;
@@ -126,6 +122,226 @@ Bounds boundsOf(const Cell& cell) {
   return b;
 }
 
+// --- closed meshes ------------------------------------------------------------------------
+
+// Why a brush that is not convex is (or is not) a solid: see leaves.h.
+enum class MeshShape { Closed, Open, Inverted, Flat };
+
+// A brush's surface as loops of welded vertices (the loops of its polygons, T-junctions split).
+struct WeldedSurface {
+  std::vector<Vec3> positions;               // one per welded vertex: the first one met
+  std::vector<std::vector<uint32_t>> loops;  // a loop per polygon with at least 3 distinct vertices
+};
+
+// Welds points within `tolerance` of a vertex met before (the lowest-numbered such vertex),
+// through a hash of cells `tolerance` wide: a point's match lies in its cell or a neighbour.
+class Welder {
+ public:
+  explicit Welder(double tolerance) : tolerance_(tolerance), cell_(std::max(tolerance, 1e-300)) {}
+  uint32_t add(const Vec3& p, std::vector<Vec3>& positions) {
+    const int64_t x = key(p.x), y = key(p.y), z = key(p.z);
+    uint32_t best = kNoNode;
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        for (int64_t dz = -1; dz <= 1; ++dz) {
+          const auto found = cells_.find(std::make_tuple(x + dx, y + dy, z + dz));
+          if (found == cells_.end()) continue;
+          for (uint32_t v : found->second) {
+            if (v < best && length(positions[v] - p) <= tolerance_) best = v;
+          }
+        }
+      }
+    }
+    if (best != kNoNode) return best;
+    const uint32_t index = static_cast<uint32_t>(positions.size());
+    positions.push_back(p);
+    cells_[std::make_tuple(x, y, z)].push_back(index);
+    return index;
+  }
+
+ private:
+  int64_t key(double value) const {
+    const double t = std::floor(value / cell_);
+    return static_cast<int64_t>(std::clamp(t, -0x1p62, 0x1p62));
+  }
+  double tolerance_, cell_;
+  std::map<std::tuple<int64_t, int64_t, int64_t>, std::vector<uint32_t>> cells_;
+};
+
+// The directed edges of the loops that have no partner running the other way, or that
+// appear more than once (each as (from, to), sorted).
+std::vector<std::pair<uint32_t, uint32_t>> unmatchedEdges(const WeldedSurface& surface) {
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (const std::vector<uint32_t>& loop : surface.loops) {
+    for (size_t i = 0; i < loop.size(); ++i) edges.push_back({loop[i], loop[(i + 1) % loop.size()]});
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<uint32_t, uint32_t>> unmatched;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const bool repeated = (i > 0 && edges[i - 1] == edges[i]) || (i + 1 < edges.size() && edges[i + 1] == edges[i]);
+    const std::pair<uint32_t, uint32_t> reverse{edges[i].second, edges[i].first};
+    const auto range = std::equal_range(edges.begin(), edges.end(), reverse);
+    if (repeated || range.second - range.first != 1) unmatched.push_back(edges[i]);
+  }
+  return unmatched;
+}
+
+// Splits every unmatched edge at the vertices (of other unmatched edges) that lie on it within
+// `tolerance`: a long edge against several short ones (a T-junction) then meets them edge for
+// edge. Only the ends of unmatched edges can lie on one; beyond kMaxRepairEdges none is tried.
+constexpr size_t kMaxRepairEdges = 4096;
+
+void splitTJunctions(WeldedSurface& surface, const std::vector<std::pair<uint32_t, uint32_t>>& unmatched,
+                     double tolerance) {
+  std::vector<uint32_t> ends;
+  for (const auto& [from, to] : unmatched) ends.push_back(from), ends.push_back(to);
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  for (std::vector<uint32_t>& loop : surface.loops) {
+    std::vector<uint32_t> split;
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const uint32_t from = loop[i], to = loop[(i + 1) % loop.size()];
+      split.push_back(from);
+      if (!std::binary_search(unmatched.begin(), unmatched.end(), std::make_pair(from, to))) continue;
+      const Vec3 a = surface.positions[from], d = surface.positions[to] - a;
+      const double lengthSquared = dot(d, d);
+      if (!(lengthSquared > 0.0)) continue;
+      std::vector<std::pair<double, uint32_t>> inner;
+      for (uint32_t w : ends) {
+        if (w == from || w == to) continue;
+        const Vec3 q = surface.positions[w] - a;
+        const double t = dot(q, d) / lengthSquared;
+        if (!(t > 0.0 && t < 1.0)) continue;
+        if (length(q - d * t) <= tolerance) inner.push_back({t, w});
+      }
+      std::sort(inner.begin(), inner.end());
+      for (const auto& [t, w] : inner) split.push_back(w);
+    }
+    loop = std::move(split);
+  }
+}
+
+// The shape of a brush's surface: welded within `tolerance`, closed when every directed edge
+// meets exactly one partner run the other way (after T-junctions are split), and then by the
+// sign of its volume: outward (Closed) when the volume exceeds tolerance × half the area (a
+// skin thicker than the tolerance), inward (Inverted) when below minus that, else Flat.
+MeshShape shapeOf(const std::vector<Polygon3>& polygons, double tolerance, WeldedSurface& surface) {
+  Welder welder(tolerance);
+  for (const Polygon3& polygon : polygons) {
+    std::vector<uint32_t> loop;
+    for (const Vec3& p : polygon) {
+      const uint32_t v = welder.add(p, surface.positions);
+      if (loop.empty() || loop.back() != v) loop.push_back(v);
+    }
+    while (loop.size() > 1 && loop.front() == loop.back()) loop.pop_back();
+    if (loop.size() >= 3) surface.loops.push_back(std::move(loop));
+  }
+  if (surface.loops.size() < 4) return MeshShape::Open;
+  std::vector<std::pair<uint32_t, uint32_t>> unmatched = unmatchedEdges(surface);
+  if (!unmatched.empty()) {
+    if (unmatched.size() > kMaxRepairEdges) return MeshShape::Open;
+    splitTJunctions(surface, unmatched, tolerance);
+    if (!unmatchedEdges(surface).empty()) return MeshShape::Open;
+  }
+  // The volume about the first vertex (small numbers), by fan triangles.
+  const Vec3 origin = surface.positions[surface.loops[0][0]];
+  double volume = 0.0, area = 0.0;
+  for (const std::vector<uint32_t>& loop : surface.loops) {
+    const Vec3 a = surface.positions[loop[0]] - origin;
+    for (size_t i = 1; i + 1 < loop.size(); ++i) {
+      const Vec3 b = surface.positions[loop[i]] - origin, c = surface.positions[loop[i + 1]] - origin;
+      volume += dot(a, cross(b, c)) / 6.0;
+      area += 0.5 * length(cross(b - a, c - a));
+    }
+  }
+  const double skin = tolerance * 0.5 * area;
+  if (volume > skin) return MeshShape::Closed;
+  if (volume < -skin) return MeshShape::Inverted;
+  return MeshShape::Flat;
+}
+
+// A closed mesh's fan triangles, binned by a grid over their (y, z) extent, for the inside
+// test: a ray from the point towards +x. Each triangle it pierces adds the sign of its normal's
+// x (leaving an outward surface: +1), so the sum over the triangles ahead is the winding number.
+class MeshInside {
+ public:
+  MeshInside(const WeldedSurface& surface, const Bounds& bounds) : bounds_(bounds) {
+    for (const std::vector<uint32_t>& loop : surface.loops) {
+      for (size_t i = 1; i + 1 < loop.size(); ++i) {
+        triangles_.push_back({surface.positions[loop[0]], surface.positions[loop[i]], surface.positions[loop[i + 1]]});
+      }
+    }
+    size_ = std::clamp(static_cast<int>(std::sqrt(double(triangles_.size()) / 2.0)), 1, 256);
+    std::vector<uint32_t> counts(size_t(size_) * size_ + 1, 0);
+    auto forCells = [&](const std::array<Vec3, 3>& t, auto&& visit) {
+      const double y0 = std::min({t[0].y, t[1].y, t[2].y}), y1 = std::max({t[0].y, t[1].y, t[2].y});
+      const double z0 = std::min({t[0].z, t[1].z, t[2].z}), z1 = std::max({t[0].z, t[1].z, t[2].z});
+      for (int y = cellOf(y0, bounds_.min.y, bounds_.max.y); y <= cellOf(y1, bounds_.min.y, bounds_.max.y); ++y) {
+        for (int z = cellOf(z0, bounds_.min.z, bounds_.max.z); z <= cellOf(z1, bounds_.min.z, bounds_.max.z); ++z)
+          visit(size_t(y) * size_ + size_t(z));
+      }
+    };
+    for (const auto& t : triangles_) forCells(t, [&](size_t cell) { ++counts[cell + 1]; });
+    for (size_t k = 1; k < counts.size(); ++k) counts[k] += counts[k - 1];
+    cellStart_ = counts;
+    cellTriangles_.resize(counts.back());
+    for (uint32_t k = 0; k < triangles_.size(); ++k) {
+      forCells(triangles_[k], [&](size_t cell) { cellTriangles_[counts[cell]++] = k; });
+    }
+  }
+
+  // Inside when the mesh winds around p at least once. Where the ray meets an edge or a vertex
+  // (in projection), the point counts as moved by (δ, δ²) in (y, z) for an infinitesimal δ:
+  // each edge's side is then a function of the edge alone and flips with its direction, so the
+  // two triangles of an edge never both (or neither) count a crossing.
+  bool contains(const Vec3& p) const {
+    if (p.y < bounds_.min.y || p.y > bounds_.max.y || p.z < bounds_.min.z || p.z > bounds_.max.z) return false;
+    if (p.x > bounds_.max.x) return false;
+    const size_t cell =
+        size_t(cellOf(p.y, bounds_.min.y, bounds_.max.y)) * size_ + size_t(cellOf(p.z, bounds_.min.z, bounds_.max.z));
+    int winding = 0;
+    for (uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {
+      const std::array<Vec3, 3>& t = triangles_[cellTriangles_[k]];
+      const Vec3 a = t[0] - p, b = t[1] - p, c = t[2] - p;
+      if (a.x < 0.0 && b.x < 0.0 && c.x < 0.0) continue;  // wholly behind
+      const int ab = side(a, b), bc = side(b, c), ca = side(c, a);
+      if (ab == 0 || ab != bc || bc != ca) continue;
+      const double eab = a.y * b.z - a.z * b.y, ebc = b.y * c.z - b.z * c.y, eca = c.y * a.z - c.z * a.y;
+      const double ahead = ebc * a.x + eca * b.x + eab * c.x;  // (hit x − p.x) × the projected area
+      if (ab > 0 ? ahead > 0.0 : ahead < 0.0) winding += ab;
+    }
+    return winding >= 1;
+  }
+
+ private:
+  // The side of the perturbed point of the projected edge u→v (positions relative to the point):
+  // the sign of u.y·v.z − u.z·v.y, else of u.z − v.z, else of v.y − u.y (see contains).
+  static int side(const Vec3& u, const Vec3& v) {
+    const double e = u.y * v.z - u.z * v.y;
+    if (e != 0.0) return e > 0.0 ? 1 : -1;
+    const double dz = u.z - v.z;
+    if (dz != 0.0) return dz > 0.0 ? 1 : -1;
+    const double dy = v.y - u.y;
+    return dy > 0.0 ? 1 : (dy < 0.0 ? -1 : 0);
+  }
+  int cellOf(double value, double lo, double hi) const {
+    const double t = hi > lo ? (value - lo) / (hi - lo) * size_ : 0.0;
+    if (!(t > 0.0)) return 0;
+    return t >= size_ - 1 ? size_ - 1 : static_cast<int>(t);
+  }
+  Bounds bounds_;
+  std::vector<std::array<Vec3, 3>> triangles_;
+  int size_ = 1;
+  std::vector<uint32_t> cellStart_, cellTriangles_;
+};
+
+struct SolidBrush {
+  uint32_t brush = 0;
+  uint32_t contents = 0;
+  Bounds bounds;
+  uint32_t mesh = kNoNode;  // into the closed meshes when not convex: the inside test is the ray's
+};
+
 // Calls visit(positions) for each polygon of brush b: the source outlines when the tree has
 // them, else the fragments (which tile the same outlines).
 template <typename Visit>
@@ -179,23 +395,24 @@ LeafContentsReport assignLeafContents(Tree& tree) {
   const double convexTolerance = 4.0 * tree.epsilon + scale * 1e-12;
 
   std::vector<SolidBrush> solids;
+  std::vector<MeshInside> meshes;
   for (uint32_t b = 0; b < tree.brushes.size(); ++b) {
     const BrushRecord& brush = tree.brushes[b];
     SolidBrush solid{b, brush.contents, {}};
     std::vector<uint32_t> planes;
     Vec3 areaSum;
     double areaTotal = 0.0;
-    std::vector<Vec3> points;
+    std::vector<Polygon3> polygons;
     forEachBrushPolygon(tree, fragmentsBySource, b, [&](uint32_t s, const std::vector<Vec3>& polygon) {
       planes.push_back(tree.sourcePolygons[s].plane);
       Vec3 area;
       for (size_t i = 0; i < polygon.size(); ++i) {
         area = area + cross(polygon[i] - polygon[0], polygon[(i + 1) % polygon.size()] - polygon[0]);
         solid.bounds.add(polygon[i]);
-        points.push_back(polygon[i]);
       }
       areaSum = areaSum + area;
       areaTotal += length(area);
+      polygons.push_back(polygon);
     });
     std::sort(planes.begin(), planes.end());
     planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
@@ -203,16 +420,29 @@ LeafContentsReport assignLeafContents(Tree& tree) {
         brush.sourcePolygonCount >= 4 && planes.size() >= 4 && areaTotal > 0.0 && length(areaSum) <= 1e-6 * areaTotal;
     for (size_t k = 0; closedConvex && k < planes.size(); ++k) {
       const Plane& plane = tree.planes[planes[k]];
-      for (const Vec3& p : points) {
-        if (plane.signedDistance(p) > convexTolerance) {
-          closedConvex = false;
-          break;
+      for (const Polygon3& polygon : polygons) {
+        for (const Vec3& p : polygon) {
+          if (plane.signedDistance(p) > convexTolerance) {
+            closedConvex = false;
+            break;
+          }
         }
+        if (!closedConvex) break;
       }
     }
     if (!closedConvex) {
-      ++report.surfaceBrushes;
-      continue;
+      // Not convex: a solid when its surface is a closed, outward mesh (the ray's inside test).
+      WeldedSurface surface;
+      const MeshShape shape = shapeOf(polygons, convexTolerance, surface);
+      if (shape != MeshShape::Closed) {
+        ++report.surfaceBrushes;
+        report.invertedBrushes += shape == MeshShape::Inverted;
+        continue;
+      }
+      if (brush.contents == uint32_t(Contents::Empty)) continue;
+      solid.mesh = static_cast<uint32_t>(meshes.size());
+      meshes.emplace_back(surface, solid.bounds);
+      ++report.meshBrushes;
     }
     if (brush.contents == uint32_t(Contents::Empty)) continue;
     ++report.solidBrushes;
@@ -253,17 +483,21 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       const int strength = contentsStrength(static_cast<Contents>(solids[k].contents));
       if (strength <= best) continue;
       bool inside = true;
-      for (uint32_t q : facePlanes[k]) {
-        const uint32_t at = pairDepth[q >> 1];
-        bool behind;
-        if (at != kNoNode && at < depth && (pathPlane[at] >> 1) == (q >> 1)) {
-          behind = (pathPlane[at] == q) != (pathFront[at] != 0);
-        } else {
-          behind = tree.planes[q].signedDistance(point) < 0.0;
-        }
-        if (!behind) {
-          inside = false;
-          break;
+      if (solids[k].mesh != kNoNode) {
+        inside = meshes[solids[k].mesh].contains(point);
+      } else {
+        for (uint32_t q : facePlanes[k]) {
+          const uint32_t at = pairDepth[q >> 1];
+          bool behind;
+          if (at != kNoNode && at < depth && (pathPlane[at] >> 1) == (q >> 1)) {
+            behind = (pathPlane[at] == q) != (pathFront[at] != 0);
+          } else {
+            behind = tree.planes[q].signedDistance(point) < 0.0;
+          }
+          if (!behind) {
+            inside = false;
+            break;
+          }
         }
       }
       if (inside) {

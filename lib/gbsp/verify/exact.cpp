@@ -20,7 +20,28 @@ Rational squaredLength(const Vec3& n) {
   return Rational(n.x) * Rational(n.x) + Rational(n.y) * Rational(n.y) + Rational(n.z) * Rational(n.z);
 }
 
+struct RationalVec {
+  Rational x, y, z;
+};
+
+RationalVec difference(const Vec3& a, const Vec3& p) {
+  return {Rational(a.x) - Rational(p.x), Rational(a.y) - Rational(p.y), Rational(a.z) - Rational(p.z)};
+}
+
+int determinantSign(const RationalVec& u, const RationalVec& v, const RationalVec& w) {
+  const Rational det = u.x * (v.y * w.z - v.z * w.y) - u.y * (v.x * w.z - v.z * w.x) + u.z * (v.x * w.y - v.y * w.x);
+  return CGAL::sign(det);
+}
+
 }  // namespace
+
+int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
+  return determinantSign(difference(a, p), difference(b, p), difference(c, p));
+}
+
+int rayOrientation(const Vec3& r, const Vec3& p, const Vec3& a, const Vec3& b) {
+  return determinantSign({Rational(r.x), Rational(r.y), Rational(r.z)}, difference(a, p), difference(b, p));
+}
 
 PointPlane classify(const Vec3& normal, double distance, const Vec3& p, double epsilon) {
   const Rational s = signedNumerator(normal, distance, p);

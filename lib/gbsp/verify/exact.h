@@ -20,4 +20,12 @@ PointPlane classify(const Vec3& normal, double distance, const Vec3& p, double e
 // (n·p − d)/|n| evaluated exactly and rounded to double once (for reports only).
 double signedDistance(const Vec3& normal, double distance, const Vec3& p);
 
+// The sign of det(a − p, b − p, c − p) = (a − p)·((b − a) × (c − a)): positive when p lies
+// behind the plane of the triangle abc (its normal by the right-hand rule), zero on it.
+int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p);
+
+// The sign of det(r, a − p, b − p): which side of the plane through p, spanned by the direction r
+// and the point a, the point b lies on (zero when the ray's line and the edge ab are coplanar).
+int rayOrientation(const Vec3& r, const Vec3& p, const Vec3& a, const Vec3& b);
+
 }  // namespace gbsp::exact

@@ -20,8 +20,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
@@ -61,7 +64,183 @@ struct BrushSolid {
   uint32_t contents;
   Box box;  // of its vertices: a point outside it is outside the brush (exact comparisons)
   std::vector<uint32_t> planes;
+  std::vector<std::array<Vec3, 3>> triangles;  // a closed non-convex brush's surface; else empty
 };
+
+// --- closed non-convex brushes: an exact ray-crossing count ---------------------------------
+
+using Triangle = std::array<Vec3, 3>;
+
+// det(u, v, w) in doubles, with its sign when the float filter decides it (else 2).
+int filteredDeterminantSign(const Vec3& u, const Vec3& v, const Vec3& w) {
+  const double m1 = v.y * w.z - v.z * w.y, m2 = v.x * w.z - v.z * w.x, m3 = v.x * w.y - v.y * w.x;
+  const double det = u.x * m1 - u.y * m2 + u.z * m3;
+  const double permanent = std::abs(u.x) * (std::abs(v.y * w.z) + std::abs(v.z * w.y)) +
+                           std::abs(u.y) * (std::abs(v.x * w.z) + std::abs(v.z * w.x)) +
+                           std::abs(u.z) * (std::abs(v.x * w.y) + std::abs(v.y * w.x));
+  // Shewchuk's orient3d bound is (7 + 56ε)ε of the permanent (differences rounded included).
+  if (!std::isfinite(det) || !std::isfinite(permanent) || !(permanent > 0x1p-900)) return 2;
+  const double bound = permanent * 0x1p-48;
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 2;
+}
+
+int orientationSign(const Triangle& t, const Vec3& p) {
+  const int s = filteredDeterminantSign(t[0] - p, t[1] - p, t[2] - p);
+  return s != 2 ? s : exact::orientation(t[0], t[1], t[2], p);
+}
+
+int rayOrientationSign(const Vec3& r, const Vec3& p, const Vec3& a, const Vec3& b) {
+  const int s = filteredDeterminantSign(r, a - p, b - p);
+  return s != 2 ? s : exact::rayOrientation(r, p, a, b);
+}
+
+enum class RayOutcome { Ok, Degenerate, OnSurface };
+
+struct RayHit {
+  double t;  // along the ray p + t·r (in doubles, for ordering)
+  int sign;  // +1 leaving the outward surface, −1 entering
+};
+
+// The triangles the ray p + t·r (t > 0) crosses, with exact signs: a crossing through an edge
+// or a vertex (the ray's line coplanar with an edge it touches) is Degenerate, p on a triangle
+// is OnSurface. The winding number at p is the sum of the hits' signs.
+RayOutcome castRay(const std::vector<Triangle>& triangles, const Vec3& p, const Vec3& r, std::vector<RayHit>& hits) {
+  hits.clear();
+  for (const Triangle& t : triangles) {
+    const int s0 = rayOrientationSign(r, p, t[0], t[1]);
+    const int s1 = rayOrientationSign(r, p, t[1], t[2]);
+    if (s0 != 0 && s1 != 0 && s0 != s1) continue;
+    const int s2 = rayOrientationSign(r, p, t[2], t[0]);
+    const int any = s0 != 0 ? s0 : (s1 != 0 ? s1 : s2);
+    if ((s2 != 0 && s2 != any) || (s0 != 0 && s0 != any) || (s1 != 0 && s1 != any)) continue;  // a miss
+    if (s0 == 0 || s1 == 0 || s2 == 0) return RayOutcome::Degenerate;                          // through an edge's line
+    // The line meets the triangle's interior; the sum of the three is r·n, of sign `any`.
+    const int behind = orientationSign(t, p);
+    if (behind == 0) return RayOutcome::OnSurface;
+    if (behind != any) continue;  // the crossing lies behind p
+    const Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+    hits.push_back({dot(t[0] - p, n) / dot(r, n), any});
+  }
+  return RayOutcome::Ok;
+}
+
+// Ray directions for the point test, tried in turn when one meets an edge: none is parallel to
+// a coordinate plane, none is a small-integer direction.
+constexpr std::array<Vec3, 6> kRayDirections{{{1.0, 0x1.3p-2, 0x1.7p-3},
+                                              {-0x1.1p-1, 1.0, 0x1.9p-2},
+                                              {0x1.5p-3, -0x1.dp-2, 1.0},
+                                              {-1.0, -0x1.bp-3, 0x1.3p-1},
+                                              {0x1.7p-1, -1.0, -0x1.1p-2},
+                                              {-0x1.3p-2, 0x1.5p-1, -1.0}}};
+
+// Welds the brush's polygon vertices (union of pairs within `tolerance`, each class named by its
+// lowest vertex in coordinate order), splits edges without a partner at the ends of other such
+// edges lying on them within `tolerance`, and returns the fan triangles when every directed
+// edge then has exactly one partner run the other way and the volume is positive beyond
+// tolerance × half the area (docs/queries.md); else no triangles.
+std::vector<Triangle> closedOutwardMesh(const std::vector<std::vector<Vec3>>& polygons, double tolerance) {
+  std::vector<Vec3> points;
+  for (const std::vector<Vec3>& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
+  auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  std::vector<Vec3> sorted = points;
+  std::sort(sorted.begin(), sorted.end(), less);
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // Union-find over the distinct points; pairs found by a sweep in x within the tolerance, the
+  // candidates of each sweep window sorted by y (so that a wall of equal x costs no square).
+  std::vector<uint32_t> parent(sorted.size());
+  for (uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  {
+    std::vector<uint32_t> byY(sorted.size());
+    for (uint32_t i = 0; i < byY.size(); ++i) byY[i] = i;
+    std::sort(byY.begin(), byY.end(),
+              [&](uint32_t a, uint32_t b) { return std::tie(sorted[a].y, a) < std::tie(sorted[b].y, b); });
+    for (size_t k = 0; k < byY.size(); ++k) {
+      const Vec3& a = sorted[byY[k]];
+      for (size_t m = k + 1; m < byY.size() && sorted[byY[m]].y - a.y <= tolerance; ++m) {
+        const Vec3& b = sorted[byY[m]];
+        if (std::abs(b.x - a.x) > tolerance || std::abs(b.z - a.z) > tolerance || length(b - a) > tolerance) continue;
+        const uint32_t ra = find(byY[k]), rb = find(byY[m]);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+  }
+  auto vertexOf = [&](const Vec3& p) {
+    return find(static_cast<uint32_t>(std::lower_bound(sorted.begin(), sorted.end(), p, less) - sorted.begin()));
+  };
+  std::vector<std::vector<uint32_t>> loops;
+  for (const std::vector<Vec3>& polygon : polygons) {
+    std::vector<uint32_t> loop;
+    for (const Vec3& p : polygon) {
+      const uint32_t v = vertexOf(p);
+      if (!loop.empty() && loop.back() == v) continue;
+      loop.push_back(v);
+    }
+    if (loop.size() > 1 && loop.front() == loop.back()) loop.pop_back();
+    if (loop.size() >= 3) loops.push_back(std::move(loop));
+  }
+  if (loops.size() < 4) return {};
+  using Edge = std::pair<uint32_t, uint32_t>;
+  auto openEdges = [&] {
+    std::map<Edge, int> count;
+    for (const std::vector<uint32_t>& loop : loops) {
+      for (size_t i = 0; i < loop.size(); ++i) ++count[{loop[i], loop[(i + 1) % loop.size()]}];
+    }
+    std::vector<Edge> open;
+    for (const auto& [edge, n] : count) {
+      const auto reverse = count.find({edge.second, edge.first});
+      if (n != 1 || reverse == count.end() || reverse->second != 1) open.push_back(edge);
+    }
+    return open;
+  };
+  std::vector<Edge> open = openEdges();
+  if (!open.empty()) {
+    if (open.size() > 4096) return {};
+    std::vector<uint32_t> ends;
+    for (const Edge& e : open) ends.push_back(e.first), ends.push_back(e.second);
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    for (std::vector<uint32_t>& loop : loops) {
+      std::vector<uint32_t> out;
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Edge e{loop[i], loop[(i + 1) % loop.size()]};
+        out.push_back(e.first);
+        if (!std::binary_search(open.begin(), open.end(), e)) continue;
+        const Vec3 from = sorted[e.first], along = sorted[e.second] - from;
+        std::vector<std::pair<double, uint32_t>> between;
+        for (uint32_t w : ends) {
+          if (w == e.first || w == e.second) continue;
+          const Vec3 q = sorted[w] - from;
+          const double t = dot(q, along) / dot(along, along);
+          if (t > 0.0 && t < 1.0 && length(q - along * t) <= tolerance) between.push_back({t, w});
+        }
+        std::sort(between.begin(), between.end());
+        for (const auto& [t, w] : between) out.push_back(w);
+      }
+      loop = std::move(out);
+    }
+    if (!openEdges().empty()) return {};
+  }
+  std::vector<Triangle> triangles;
+  const Vec3 origin = sorted[loops[0][0]];
+  double volume = 0.0, area = 0.0;
+  for (const std::vector<uint32_t>& loop : loops) {
+    for (size_t i = 1; i + 1 < loop.size(); ++i) {
+      const Triangle t{sorted[loop[0]], sorted[loop[i]], sorted[loop[i + 1]]};
+      const Vec3 a = t[0] - origin, b = t[1] - origin, c = t[2] - origin;
+      volume += dot(a, cross(b, c)) / 6.0;
+      area += 0.5 * length(cross(b - a, c - a));
+      triangles.push_back(t);
+    }
+  }
+  if (!(volume > tolerance * 0.5 * area)) return {};
+  return triangles;
+}
 
 // Keeps the part of a convex polyhedron (faces as vertex loops) where n·x − d <= 0.
 std::vector<std::vector<Vec3>> keepBehind(const std::vector<std::vector<Vec3>>& faces, const Vec3& n, double d,
@@ -284,7 +463,7 @@ class SpaceChecker {
     for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
       const BrushRecord& record = tree_.brushes[b];
       if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
-      BrushSolid solid{b, record.contents, {}, {}};
+      BrushSolid solid{b, record.contents, {}, {}, {}};
       Vec3 area;
       double total = 0.0;
       for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
@@ -307,6 +486,11 @@ class SpaceChecker {
         for (const std::vector<Vec3>& polygon : polygons[b]) {
           for (const Vec3& p : polygon) ok &= tree_.planes[q].signedDistance(p) <= tolerance;
         }
+      }
+      if (!ok) {
+        // Not convex: a solid when it is a closed outward mesh (its own inside test).
+        solid.triangles = closedOutwardMesh(polygons[b], tolerance);
+        ok = !solid.triangles.empty();
       }
       if (ok) brushes_.push_back(std::move(solid));
     }
@@ -340,11 +524,27 @@ class SpaceChecker {
   bool contentsAt(const Vec3& p, uint32_t& contents) const {
     int best = contentsStrength(Contents::Empty);
     contents = uint32_t(Contents::Empty);
+    const std::vector<uint32_t> noPlanes;  // a mesh brush's test is its ray's
     for (uint32_t k : grid_[gridIndex(cellOf(p.x, 0), cellOf(p.y, 1), cellOf(p.z, 2))]) {
       const BrushSolid& brush = brushes_[k];
       if (!brush.box.contains(p)) continue;
       bool outside = false, onBoundary = false;
-      for (uint32_t q : brush.planes) {
+      if (!brush.triangles.empty()) {
+        bool decided = false;
+        std::vector<RayHit> hits;
+        for (const Vec3& r : kRayDirections) {
+          const RayOutcome outcome = castRay(brush.triangles, p, r, hits);
+          if (outcome == RayOutcome::OnSurface) return false;
+          if (outcome == RayOutcome::Degenerate) continue;
+          int winding = 0;
+          for (const RayHit& hit : hits) winding += hit.sign;
+          outside = winding < 1;
+          decided = true;
+          break;
+        }
+        if (!decided) return false;  // every ray met an edge: uncertified
+      }
+      for (uint32_t q : brush.triangles.empty() ? brush.planes : noPlanes) {
         const int sign = exactSign(tree_.planes[q], p);
         if (sign > 0) {
           outside = true;
@@ -476,7 +676,44 @@ class SpaceChecker {
       };
       std::vector<Interval> intervals;
       std::vector<double> breaks{0.0, 1.0};
+      bool degenerate = false;
+      Box segmentBox;
+      segmentBox.add(a);
+      segmentBox.add(b);
       for (const BrushSolid& brush : brushes_) {
+        if (!brush.triangles.empty()) {
+          // Its crossings along the segment; the winding number between them is what is inside.
+          if (segmentBox.hi.x < brush.box.lo.x || segmentBox.lo.x > brush.box.hi.x ||
+              segmentBox.hi.y < brush.box.lo.y || segmentBox.lo.y > brush.box.hi.y ||
+              segmentBox.hi.z < brush.box.lo.z || segmentBox.lo.z > brush.box.hi.z)
+            continue;
+          std::vector<RayHit> hits;
+          if (castRay(brush.triangles, a, b - a, hits) != RayOutcome::Ok) {
+            degenerate = true;
+            break;
+          }
+          std::sort(hits.begin(), hits.end(), [](const RayHit& x, const RayHit& y) { return x.t < y.t; });
+          int winding = 0;
+          for (const RayHit& hit : hits) winding += hit.sign;
+          double from = winding >= 1 ? 0.0 : 2.0;
+          for (const RayHit& hit : hits) {
+            if (hit.t >= 1.0) break;
+            const bool wasInside = winding >= 1;
+            winding -= hit.sign;
+            if (wasInside && winding < 1) {
+              intervals.push_back({from, hit.t, brush.contents});
+              breaks.push_back(from);
+              breaks.push_back(hit.t);
+            } else if (!wasInside && winding >= 1) {
+              from = hit.t;
+            }
+          }
+          if (winding >= 1) {
+            intervals.push_back({from, 1.0, brush.contents});
+            breaks.push_back(from);
+          }
+          continue;
+        }
         double from = 0.0, to = 1.0;
         for (uint32_t q : brush.planes) {
           const Plane& plane = tree_.planes[q];
@@ -497,6 +734,10 @@ class SpaceChecker {
           breaks.push_back(from);
           breaks.push_back(to);
         }
+      }
+      if (degenerate) {  // the segment meets an edge of a mesh brush: its crossings are ambiguous
+        ++out_.tracesAmbiguous;
+        continue;
       }
       std::sort(breaks.begin(), breaks.end());
       // Runs of equal solidity.
