@@ -147,6 +147,20 @@ Brush lShapeWithLongWall(const Vec3& origin) {
   return brush;
 }
 
+// Every face's corners moved apart by up to `amount` on each axis (pseudo-random), as a glTF
+// exporter writing each triangle's own rounded copies of its corners would: only welding
+// within the tolerance closes the surface again.
+Brush jittered(Brush brush, double amount, uint64_t seed) {
+  scenes::Random random(seed);
+  for (Face& face : brush.faces) {
+    for (Vertex& v : face.vertices) {
+      v.position = v.position + Vec3{random.uniform(-amount, amount), random.uniform(-amount, amount),
+                                     random.uniform(-amount, amount)};
+    }
+  }
+  return brush;
+}
+
 Brush reversed(Brush brush) {
   for (Face& face : brush.faces) std::reverse(face.vertices.begin(), face.vertices.end());
   return brush;
@@ -331,6 +345,7 @@ std::vector<Scene> scenesWithMeshes() {
       {"ring", {ring({4.5, 4.25, 6.75})}},
       {"statue", {statue({6.1, 5.9, 5.7}, 3.3)}},
       {"long wall", {lShapeWithLongWall({3.125, 2.75, 4.5})}},
+      {"statue of unwelded corners", {jittered(statue({6.1, 5.9, 5.7}, 3.3), 1e-9, 3)}},
       {"together",
        {lShape({1.5, 1.5, 1.5}), ring({7.25, 1.5, 2.0}, Contents::Water), statue({6.0, 7.0, 7.5}, 2.6),
         scenes::box("crate", {2.0, 8.0, 2.0}, {4.5, 10.5, 4.5})}},
@@ -408,6 +423,56 @@ TEST(meshSolids, openAndInwardMeshesStaySurfaces) {
   EXPECT_EQ(std::string(contentsName(pointContents(tree, {-0.5, 6, 6}).contents)), "solid");
   const VerifyReport verify = verifyTree(tree);
   EXPECT_TRUE(verify.ok()) << formatVerifyReport(verify);
+}
+
+// Hidden-face removal follows from the leaf contents: the L's bottom, sunk into the floor, and a
+// crate wholly inside the L face only solid, so they are removed; the L's top faces the air.
+TEST(meshSolids, buriedMeshFacesAndWhatTheMeshHoldsAreHidden) {
+  Map map = roomWith({lShape({2, 2, -0.5}), scenes::box("crate", {2.25, 2.25, 0.75}, {2.75, 2.75, 1.25})});
+  map.brushes.back().contents = uint32_t(Contents::Solid);
+  PointEntity start;
+  start.keyValues = {{"classname", "info_player_start"}, {"origin", "9 9 9"}};
+  start.origin = {9, 9, 9};
+  map.pointEntities.push_back(start);
+  Diagnostics diagnostics;
+  CompileOptions options = unmergedOptions();
+  options.fill = true;
+  const CompileOutput out = compileMap(map, options, diagnostics);
+  const Tree& tree = out.tree;
+  EXPECT_EQ(out.leaves.meshBrushes, 1u);
+  auto brushName = [&](const Fragment& f) { return tree.brushes[tree.sourcePolygons[f.sourcePolygon].brush].name; };
+  auto centroidZ = [&](const Fragment& f) {
+    double z = 0.0;
+    for (uint32_t k = 0; k < f.vertexCount; ++k) z += tree.vertices[f.firstVertex + k].position.z;
+    return z / f.vertexCount;
+  };
+  auto area = [&](const Fragment& f) {
+    Vec3 sum;
+    const Vec3 a = tree.vertices[f.firstVertex].position;
+    for (uint32_t k = 1; k + 1 < f.vertexCount; ++k)
+      sum =
+          sum + cross(tree.vertices[f.firstVertex + k].position - a, tree.vertices[f.firstVertex + k + 1].position - a);
+    return 0.5 * length(sum);
+  };
+  double drawnTop = 0.0;
+  uint32_t hiddenBottom = 0, hiddenCrate = 0;
+  for (const Fragment& f : tree.fragments) {
+    EXPECT_NE(brushName(f), "crate") << "a fragment of the crate inside the L is drawn";
+    if (brushName(f) == "L") {
+      EXPECT_GT(centroidZ(f), -0.5) << "a fragment of the L's buried bottom is drawn";
+      if (centroidZ(f) == 1.5) drawnTop += area(f);
+    }
+  }
+  for (const HiddenFragment& h : tree.hiddenFragments) {
+    hiddenCrate += brushName(h.fragment) == "crate";
+    hiddenBottom += brushName(h.fragment) == "L" && centroidZ(h.fragment) == -0.5;
+  }
+  EXPECT_NEAR(drawnTop, 3.0, 1e-9);  // the top of the L, three unit squares, is drawn whole
+  EXPECT_GE(hiddenBottom, 3u);
+  EXPECT_GE(hiddenCrate, 6u);
+  const VerifyReport report = verifyTree(tree);
+  EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
+  EXPECT_EQ(report.hidden.tested, tree.hiddenFragments.size());
 }
 
 // Every leaf inside the L made empty: the oracle reports each one.

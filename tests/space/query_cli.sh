@@ -59,6 +59,20 @@ expect_code 2 "pvs without a visibility lump" -- "$bspinfo" "$work/hall.gbsp" --
 grep -q "vis.txt:1: 'pvs' needs the potentially visible set, and the file has no visibility lump" "$work/err" &&
   pass "says the lump is missing" || fail "message: $(cat "$work/err")"
 
+# A closed L-shaped OBJ object is a solid (docs/queries.md): the oracle verifies the tree with
+# 0 violations, a point in the L is solid, one in its notch empty, and a trace from the notch
+# stops at the L's inner wall (y = 1, pulled back 1/32).
+expect_code 0 "an L-shaped closed mesh with --verify" -- \
+  "$bspc" "$source/tests/space/data/l_block.obj" --verify -o "$work/l_block.gbsp"
+grep -q "exact oracle, epsilon [^:]*: 0 violations" "$work/err" && grep -qE "leaf contents +[1-9][0-9]* tested +0 violations" "$work/err" &&
+  pass "verified: 0 violations" || fail "verify: $(cat "$work/err")"
+printf 'point 0.5 1.5 0.5\npoint 1.5 1.5 0.5\ntrace 1.5 1.5 0.5 1.5 -1 0.5\n' >"$work/l.txt"
+expect_code 0 "queries on the L" -- "$bspinfo" "$work/l_block.gbsp" --query "$work/l.txt"
+sed -n 1p "$work/out" | grep -q '"contents":"solid"' && pass "inside the L is solid" || fail "line 1: $(sed -n 1p "$work/out")"
+sed -n 2p "$work/out" | grep -q '"contents":"empty"' && pass "the notch is empty" || fail "line 2: $(sed -n 2p "$work/out")"
+sed -n 3p "$work/out" | grep -q '^{"query":"trace","fraction":0.1875,"end":\[1.5,1.03125,0.5\],"hit":true,"normal":\[0.0,1.0,0.0\],"dist":1.0,"contents":"solid",' &&
+  pass "the trace stops at the L's inner wall" || fail "line 3: $(sed -n 3p "$work/out")"
+
 # A version 2 file has no leaf contents: refused, not answered as empty.
 expect_code 3 "a version 2 file" -- "$bspinfo" "$source/tests/bad/gbsp/valid_version_2.gbsp" --point 0,0,0
 grep -q "version 2 file has no leaf contents" "$work/err" && pass "says why" || fail "message: $(cat "$work/err")"

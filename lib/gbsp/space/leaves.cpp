@@ -5,8 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
+#include <cstring>
 #include <tuple>
+#include <unordered_map>
 
 #include "gbsp/model/contents.h"
 
@@ -134,17 +135,22 @@ struct WeldedSurface {
 };
 
 // Welds points within `tolerance` of a vertex met before (the lowest-numbered such vertex),
-// through a hash of cells `tolerance` wide: a point's match lies in its cell or a neighbour.
+// through a hash of cells four tolerances wide: a point's match lies in the cells its
+// tolerance box meets (one, mostly). A position met before takes its earlier answer.
 class Welder {
  public:
-  explicit Welder(double tolerance) : tolerance_(tolerance), cell_(std::max(tolerance, 1e-300)) {}
+  explicit Welder(double tolerance) : tolerance_(tolerance), cell_(std::max(4.0 * tolerance, 1e-300)) {}
   uint32_t add(const Vec3& p, std::vector<Vec3>& positions) {
-    const int64_t x = key(p.x), y = key(p.y), z = key(p.z);
+    const Key exact{bits(p.x), bits(p.y), bits(p.z)};
+    const auto known = seen_.find(exact);
+    if (known != seen_.end()) return known->second;
     uint32_t best = kNoNode;
-    for (int64_t dx = -1; dx <= 1; ++dx) {
-      for (int64_t dy = -1; dy <= 1; ++dy) {
-        for (int64_t dz = -1; dz <= 1; ++dz) {
-          const auto found = cells_.find(std::make_tuple(x + dx, y + dy, z + dz));
+    const Key lo{key(p.x - tolerance_), key(p.y - tolerance_), key(p.z - tolerance_)};
+    const Key hi{key(p.x + tolerance_), key(p.y + tolerance_), key(p.z + tolerance_)};
+    for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+      for (int64_t y = lo[1]; y <= hi[1]; ++y) {
+        for (int64_t z = lo[2]; z <= hi[2]; ++z) {
+          const auto found = cells_.find(Key{x, y, z});
           if (found == cells_.end()) continue;
           for (uint32_t v : found->second) {
             if (v < best && length(positions[v] - p) <= tolerance_) best = v;
@@ -152,20 +158,36 @@ class Welder {
         }
       }
     }
-    if (best != kNoNode) return best;
-    const uint32_t index = static_cast<uint32_t>(positions.size());
-    positions.push_back(p);
-    cells_[std::make_tuple(x, y, z)].push_back(index);
-    return index;
+    if (best == kNoNode) {
+      best = static_cast<uint32_t>(positions.size());
+      positions.push_back(p);
+      cells_[Key{key(p.x), key(p.y), key(p.z)}].push_back(best);
+    }
+    seen_.emplace(exact, best);
+    return best;
   }
 
  private:
+  using Key = std::array<int64_t, 3>;
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (int64_t v : k) h = (h ^ uint64_t(v)) * 0xBF58476D1CE4E5B9ull, h ^= h >> 31;
+      return size_t(h);
+    }
+  };
+  static int64_t bits(double value) {
+    int64_t b = 0;
+    std::memcpy(&b, &value, sizeof b);
+    return value == 0.0 ? 0 : b;  // −0 and +0 are one position
+  }
   int64_t key(double value) const {
     const double t = std::floor(value / cell_);
     return static_cast<int64_t>(std::clamp(t, -0x1p62, 0x1p62));
   }
   double tolerance_, cell_;
-  std::map<std::tuple<int64_t, int64_t, int64_t>, std::vector<uint32_t>> cells_;
+  std::unordered_map<Key, std::vector<uint32_t>, KeyHash> cells_;  // looked up only: no order
+  std::unordered_map<Key, uint32_t, KeyHash> seen_;
 };
 
 // The directed edges of the loops that have no partner running the other way, or that

@@ -4,16 +4,21 @@
 // root path, one leaf at a time (no state shared between leaves), and the mean of the clipped
 // cell's vertices is the candidate point. It is certified with exact signs: strictly on the
 // required side of every plane on the path. The point is then classified exactly against every
-// brush that is closed and convex (the rule of docs/queries.md): inside when strictly behind
-// all its face planes, outside when strictly in front of one. The strongest contents
-// (contentsStrength) of the brushes holding it must be the leaf's.
+// solid brush (the rule of docs/queries.md): a convex one is inside when strictly behind all its
+// face planes, outside when strictly in front of one; a closed non-convex mesh (welded and
+// checked here, on its own) by a ray's crossings with its fan triangles, every sign exact: the
+// signed crossings sum to the winding number; a ray through an edge or a vertex is replaced by
+// the next fixed direction. The strongest contents (contentsStrength) of the brushes holding it
+// must be the leaf's.
 //
-// Traces: segments between pseudo-random points of the map's box. Each closed convex brush
-// clips the segment to an interval (half-space intersection, in doubles); between consecutive
-// interval ends the strongest contents decides whether the segment is in solid (the trace
-// mask). The trace must agree on start-solid, all-solid, whether it hits, and where (within
-// the tolerance: 8·epsilon + 1e-9·extent along the segment). Segments with a solid or open run
-// shorter than the tolerance are ambiguous and not compared.
+// Traces: segments between pseudo-random points of the map's box. Each convex solid brush
+// clips the segment to an interval (half-space intersection, in doubles), each mesh solid to
+// the runs where its winding number is at least 1 (its crossings along the segment); between
+// consecutive interval ends the strongest contents decides whether the segment is in solid
+// (the trace mask). The trace must agree on start-solid, all-solid, whether it hits, and where
+// (within the tolerance: 8·epsilon + 1e-9·extent along the segment). Segments with a solid or
+// open run shorter than the tolerance, or through an edge of a mesh solid, are ambiguous and
+// not compared.
 #include "gbsp/verify/space_check.h"
 
 #include <tbb/blocked_range.h>
