@@ -475,6 +475,83 @@ TEST(meshSolids, buriedMeshFacesAndWhatTheMeshHoldsAreHidden) {
   EXPECT_EQ(report.hidden.tested, tree.hiddenFragments.size());
 }
 
+// Turns a brush about its vertex mean by the rotation that takes +z to `axis` (Rodrigues).
+Brush rotated(Brush brush, Vec3 axis) {
+  axis = axis * (1.0 / length(axis));
+  const Vec3 z{0, 0, 1};
+  Vec3 k = cross(z, axis);
+  const double sine = length(k), cosine = dot(z, axis);
+  if (sine > 0.0) k = k * (1.0 / sine);
+  Vec3 mean;
+  size_t count = 0;
+  for (const Face& f : brush.faces) {
+    for (const Vertex& v : f.vertices) mean = mean + v.position, ++count;
+  }
+  mean = mean * (1.0 / double(count));
+  for (Face& f : brush.faces) {
+    for (Vertex& v : f.vertices) {
+      const Vec3 p = v.position - mean;
+      v.position = mean + p * cosine + cross(k, p) * sine + k * (dot(k, p) * (1.0 - cosine));
+    }
+  }
+  return brush;
+}
+
+// Whether every edge of the brush's faces (by position) is run once each way.
+bool edgeManifold(const Brush& brush) {
+  std::map<std::pair<std::tuple<double, double, double>, std::tuple<double, double, double>>, int> edges;
+  auto key = [](const Vec3& p) { return std::make_tuple(p.x, p.y, p.z); };
+  for (const Face& f : brush.faces) {
+    for (size_t i = 0; i < f.vertices.size(); ++i) {
+      ++edges[{key(f.vertices[i].position), key(f.vertices[(i + 1) % f.vertices.size()].position)}];
+    }
+  }
+  for (const auto& [edge, n] : edges) {
+    const auto reverse = edges.find({edge.second, edge.first});
+    if (n != 1 || reverse == edges.end() || reverse->second != 1) return false;
+  }
+  return true;
+}
+
+// Random voxel blobs (any shape: holes, several parts, parts touching along an edge, which is
+// not a manifold), turned to a random axis: the tree and the oracle agree on every one, and
+// where the blob is a closed manifold, the points agree with its winding number.
+TEST(meshSolids, randomTurnedVoxelBlobsVerifyAndAgreeWithTheirWindingNumber) {
+  scenes::Random random(17);
+  uint32_t solids = 0, surfaces = 0;
+  for (int seed = 0; seed < 40; ++seed) {
+    // Grown from the middle voxel of a 3×3×3 block, face neighbour by face neighbour.
+    std::set<std::tuple<int, int, int>> voxels{{1, 1, 1}};
+    const int count = random.integer(3, 14);
+    while (static_cast<int>(voxels.size()) < count) {
+      auto it = voxels.begin();
+      std::advance(it, random.integer(0, static_cast<int>(voxels.size()) - 1));
+      auto [x, y, z] = *it;
+      const int axis = random.integer(0, 2), step = random.integer(0, 1) ? 1 : -1;
+      (axis == 0 ? x : axis == 1 ? y : z) += step;
+      if (x >= 0 && x <= 2 && y >= 0 && y <= 2 && z >= 0 && z <= 2) voxels.insert({x, y, z});
+    }
+    Brush blob = voxelBrush("blob", voxels, {4.6, 4.3, 4.1});
+    const bool manifold = edgeManifold(blob);
+    blob = rotated(blob, {random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(0.2, 1)});
+    const Map map = roomWith({blob});
+    Tree tree = compileMapOf(map);
+    const LeafContentsReport report = assignLeafContents(tree);
+    EXPECT_EQ(report.meshBrushes, manifold ? 1u : 0u) << "seed " << seed;
+    (manifold ? solids : surfaces) += 1;
+    const VerifyReport verify = verifyTree(tree);
+    EXPECT_TRUE(verify.ok()) << "seed " << seed << "\n" << formatVerifyReport(verify);
+    EXPECT_LE(verify.leavesUncertified, tree.leaves.size() / 50) << "seed " << seed;
+    if (!manifold) continue;
+    const std::vector<BruteSolid> all = bruteSolids(map.brushes), mesh = bruteSolids({blob});
+    const Agreement a = randomPoints(tree, all, mesh, {2, 2, 2}, {10, 10, 10}, 400, seed);
+    EXPECT_EQ(a.agreed, a.tested) << "seed " << seed;
+    EXPECT_GT(a.inMesh, 0u) << "seed " << seed;
+  }
+  EXPECT_GT(solids, 5u);
+  std::printf("%u closed blobs, %u not manifold\n", solids, surfaces);
+}
+
 // Every leaf inside the L made empty: the oracle reports each one.
 TEST(meshSolids, theOracleFindsALeafOfTheLPlantedEmpty) {
   Tree tree = compileMapOf(roomWith({lShape({2.25, 3.5, 1.125})}));

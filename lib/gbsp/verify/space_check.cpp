@@ -152,8 +152,8 @@ std::vector<Triangle> closedOutwardMesh(const std::vector<std::vector<Vec3>>& po
   std::vector<Vec3> sorted = points;
   std::sort(sorted.begin(), sorted.end(), less);
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
-  // Union-find over the distinct points; pairs found by a sweep in x within the tolerance, the
-  // candidates of each sweep window sorted by y (so that a wall of equal x costs no square).
+  // Union-find over the distinct points; the pairs within the tolerance are found in an ordered
+  // map of cells two tolerances wide (a pair lies in the same or neighbouring cells).
   std::vector<uint32_t> parent(sorted.size());
   for (uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
   auto find = [&](uint32_t i) {
@@ -161,18 +161,26 @@ std::vector<Triangle> closedOutwardMesh(const std::vector<std::vector<Vec3>>& po
     return i;
   };
   {
-    std::vector<uint32_t> byY(sorted.size());
-    for (uint32_t i = 0; i < byY.size(); ++i) byY[i] = i;
-    std::sort(byY.begin(), byY.end(),
-              [&](uint32_t a, uint32_t b) { return std::tie(sorted[a].y, a) < std::tie(sorted[b].y, b); });
-    for (size_t k = 0; k < byY.size(); ++k) {
-      const Vec3& a = sorted[byY[k]];
-      for (size_t m = k + 1; m < byY.size() && sorted[byY[m]].y - a.y <= tolerance; ++m) {
-        const Vec3& b = sorted[byY[m]];
-        if (std::abs(b.x - a.x) > tolerance || std::abs(b.z - a.z) > tolerance || length(b - a) > tolerance) continue;
-        const uint32_t ra = find(byY[k]), rb = find(byY[m]);
-        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    const double width = std::max(2.0 * tolerance, 1e-300);
+    auto cellOf = [&](double v) { return static_cast<int64_t>(std::clamp(std::floor(v / width), -0x1p62, 0x1p62)); };
+    std::map<std::tuple<int64_t, int64_t, int64_t>, std::vector<uint32_t>> cells;
+    for (uint32_t i = 0; i < sorted.size(); ++i) {
+      const Vec3& a = sorted[i];
+      const int64_t x = cellOf(a.x), y = cellOf(a.y), z = cellOf(a.z);
+      for (int64_t dx = -1; dx <= 1; ++dx) {
+        for (int64_t dy = -1; dy <= 1; ++dy) {
+          for (int64_t dz = -1; dz <= 1; ++dz) {
+            const auto found = cells.find({x + dx, y + dy, z + dz});
+            if (found == cells.end()) continue;
+            for (uint32_t j : found->second) {
+              if (length(sorted[j] - a) > tolerance) continue;
+              const uint32_t ra = find(i), rb = find(j);
+              if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+          }
+        }
       }
+      cells[{x, y, z}].push_back(i);
     }
   }
   auto vertexOf = [&](const Vec3& p) {
