@@ -412,7 +412,15 @@ TEST(meshSolids, theRingsHoleAndTheLsNotchAreEmpty) {
 TEST(meshSolids, openAndInwardMeshesStaySurfaces) {
   Brush open = statue({6, 6, 6}, 3);
   open.faces.erase(open.faces.begin() + 20, open.faces.begin() + 23);  // three triangles missing
-  Tree tree = compileMapOf(roomWith({open, reversed(lShape({2, 2, 2}))}));
+  Diagnostics diagnostics;
+  Tree tree = compileMap(roomWith({open, reversed(lShape({2, 2, 2}))}), unmergedOptions(), diagnostics).tree;
+  uint32_t inwardWarnings = 0, openWarnings = 0;
+  for (const Diagnostic& d : diagnostics.list()) {
+    inwardWarnings += d.message.find("brush faces inward") != std::string::npos;
+    openWarnings += d.message.find("brush is not closed") != std::string::npos;
+  }
+  EXPECT_EQ(inwardWarnings, 1u);
+  EXPECT_EQ(openWarnings, 1u);
   const LeafContentsReport report = assignLeafContents(tree);
   EXPECT_EQ(report.surfaceBrushes, 2u);
   EXPECT_EQ(report.invertedBrushes, 1u);

@@ -10,6 +10,7 @@
 
 #include "gbsp/bsp/brush_topology.h"
 #include "gbsp/bsp/convex_partition.h"
+#include "gbsp/model/contents.h"
 
 namespace gbsp {
 
@@ -263,6 +264,25 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
                                             : std::string()) +
                 " would share an edge with two other faces, run an edge the same way as its "
                 "neighbour (inconsistent winding) or meet the surface at a lone vertex");
+      }
+      if (topology.closed() && brush.contents != uint32_t(Contents::Empty)) {
+        // A closed surface whose faces all face inward is not a solid (docs/queries.md): its
+        // volume, by fan triangles about one corner, is below minus a skin of 4·epsilon.
+        const Vec3 origin = outlines[0][0];
+        double volume = 0.0, area = 0.0;
+        for (const std::vector<Vec3>& outline : outlines) {
+          const Vec3 a = outline[0] - origin;
+          for (size_t i = 1; i + 1 < outline.size(); ++i) {
+            const Vec3 b = outline[i] - origin, c = outline[i + 1] - origin;
+            volume += dot(a, cross(b, c)) / 6.0;
+            area += 0.5 * length(cross(b - a, c - a));
+          }
+        }
+        if (volume < -2.0 * epsilon * area) {
+          diagnostics.warn(map.sourceFile, brush.faces[outlineFace[0]].line, place,
+                           "brush faces inward (its closed surface encloses a negative volume): a surface only, it "
+                           "fills no leaf; reverse its faces' winding to make it a solid");
+        }
       }
     }
     record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
