@@ -578,5 +578,26 @@ TEST(meshSolids, theOracleFindsALeafOfTheLPlantedEmpty) {
   EXPECT_EQ(report.violationsByKind[size_t(ViolationKind::LeafContents)], planted) << formatVerifyReport(report);
 }
 
+// The ring's leaves made water (outside the trace mask, right in nothing else): the traces
+// through the ring no longer stop where the oracle's crossings say they must.
+TEST(meshSolids, theOracleFindsTracesThroughARingMadeWater) {
+  Tree tree = compileMapOf(roomWith({ring({3, 3, 5})}));
+  VerifyOptions options;
+  options.traceSegments = 512;
+  ASSERT_TRUE(verifyTree(tree, options).ok());
+  uint32_t changed = 0;
+  // The leaves holding the ring's eight voxel centres.
+  std::set<uint32_t> ringLeaves;
+  for (int x = 0; x < 3; ++x) {
+    for (int y = 0; y < 3; ++y) {
+      if (x != 1 || y != 1) ringLeaves.insert(pointContents(tree, {3.5 + x, 3.5 + y, 5.5}).leaf);
+    }
+  }
+  for (uint32_t leaf : ringLeaves) tree.leaves[leaf].contents = uint32_t(Contents::Water), ++changed;
+  const VerifyReport report = verifyTree(tree, options);
+  EXPECT_EQ(report.violationsByKind[size_t(ViolationKind::LeafContents)], changed) << formatVerifyReport(report);
+  EXPECT_GT(report.violationsByKind[size_t(ViolationKind::TraceMismatch)], 0u) << formatVerifyReport(report);
+}
+
 }  // namespace
 }  // namespace gbsp

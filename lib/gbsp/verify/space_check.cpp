@@ -448,7 +448,8 @@ class SpaceChecker {
     return sound;
   }
 
-  // The closed convex brushes (docs/queries.md), with their vertices' box.
+  // The solid brushes (docs/queries.md): closed convex ones by their planes, closed non-convex
+  // meshes by their triangles; with their vertices' box.
   void findBrushes() {
     const bool outlines = tree_.outlines.size() == tree_.sourcePolygons.size();
     std::vector<std::vector<std::vector<Vec3>>> polygons(tree_.brushes.size());
