@@ -64,14 +64,6 @@ struct Box {
   }
 };
 
-struct BrushSolid {
-  uint32_t brush;
-  uint32_t contents;
-  Box box;  // of its vertices: a point outside it is outside the brush (exact comparisons)
-  std::vector<uint32_t> planes;
-  std::vector<std::array<Vec3, 3>> triangles;  // a closed non-convex brush's surface; else empty
-};
-
 // --- closed non-convex brushes: an exact ray-crossing count ---------------------------------
 
 using Triangle = std::array<Vec3, 3>;
@@ -111,9 +103,12 @@ struct RayHit {
 // The triangles the ray p + t·r (t > 0) crosses, with exact signs: a crossing through an edge
 // or a vertex (the ray's line coplanar with an edge it touches) is Degenerate, p on a triangle
 // is OnSurface. The winding number at p is the sum of the hits' signs.
-RayOutcome castRay(const std::vector<Triangle>& triangles, const Vec3& p, const Vec3& r, std::vector<RayHit>& hits) {
+RayOutcome castRay(const std::vector<Triangle>& triangles, const uint32_t* candidates, size_t candidateCount,
+                   const Vec3& p, const Vec3& r, std::vector<RayHit>& hits) {
   hits.clear();
-  for (const Triangle& t : triangles) {
+  const size_t count = candidates ? candidateCount : triangles.size();
+  for (size_t k = 0; k < count; ++k) {
+    const Triangle& t = triangles[candidates ? candidates[k] : k];
     const int s0 = rayOrientationSign(r, p, t[0], t[1]);
     const int s1 = rayOrientationSign(r, p, t[1], t[2]);
     if (s0 != 0 && s1 != 0 && s0 != s1) continue;
@@ -139,6 +134,60 @@ constexpr std::array<Vec3, 6> kRayDirections{{{1.0, 0x1.3p-2, 0x1.7p-3},
                                               {-1.0, -0x1.bp-3, 0x1.3p-1},
                                               {0x1.7p-1, -1.0, -0x1.1p-2},
                                               {-0x1.3p-2, 0x1.5p-1, -1.0}}};
+
+// The triangles a ray along one fixed direction can cross, by a grid over their projection on
+// the plane across it: a filter only (every sign is still decided exactly), so the triangles'
+// boxes are grown by far more than the projection's rounding.
+class RayGrid {
+ public:
+  RayGrid(const std::vector<Triangle>& triangles, const Vec3& direction) {
+    const Vec3 helper = std::abs(direction.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    u_ = cross(direction, helper);
+    v_ = cross(direction, u_);
+    double extent = 0.0;
+    std::vector<std::array<double, 4>> boxes;  // u0, u1, v0, v1
+    for (const Triangle& t : triangles) {
+      std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+      for (const Vec3& q : t) {
+        const double a = dot(q, u_), b = dot(q, v_);
+        box = {std::min(box[0], a), std::max(box[1], a), std::min(box[2], b), std::max(box[3], b)};
+        extent = std::max({extent, std::abs(a), std::abs(b)});
+      }
+      boxes.push_back(box);
+      lo_[0] = std::min(lo_[0], box[0]), hi_[0] = std::max(hi_[0], box[1]);
+      lo_[1] = std::min(lo_[1], box[2]), hi_[1] = std::max(hi_[1], box[3]);
+    }
+    const double margin = extent * 1e-9 + 1e-300;
+    size_ = std::clamp(static_cast<int>(std::sqrt(double(triangles.size()) / 2.0)), 1, 256);
+    std::vector<uint32_t> counts(size_t(size_) * size_ + 1, 0);
+    auto forCells = [&](const std::array<double, 4>& box, auto&& visit) {
+      for (int a = cell(box[0] - margin, 0); a <= cell(box[1] + margin, 0); ++a) {
+        for (int b = cell(box[2] - margin, 1); b <= cell(box[3] + margin, 1); ++b) visit(size_t(a) * size_ + size_t(b));
+      }
+    };
+    for (const auto& box : boxes) forCells(box, [&](size_t c) { ++counts[c + 1]; });
+    for (size_t k = 1; k < counts.size(); ++k) counts[k] += counts[k - 1];
+    start_ = counts;
+    items_.resize(counts.back());
+    for (uint32_t k = 0; k < boxes.size(); ++k) forCells(boxes[k], [&](size_t c) { items_[counts[c]++] = k; });
+  }
+  // The candidates for a ray from p: a range of triangle indices.
+  std::pair<const uint32_t*, size_t> candidates(const Vec3& p) const {
+    const size_t c = size_t(cell(dot(p, u_), 0)) * size_ + size_t(cell(dot(p, v_), 1));
+    return {items_.data() + start_[c], start_[c + 1] - start_[c]};
+  }
+
+ private:
+  int cell(double value, int axis) const {
+    const double t = hi_[axis] > lo_[axis] ? (value - lo_[axis]) / (hi_[axis] - lo_[axis]) * size_ : 0.0;
+    if (!(t > 0.0)) return 0;
+    return t >= size_ - 1 ? size_ - 1 : static_cast<int>(t);
+  }
+  Vec3 u_, v_;
+  double lo_[2] = {HUGE_VAL, HUGE_VAL}, hi_[2] = {-HUGE_VAL, -HUGE_VAL};
+  int size_ = 1;
+  std::vector<uint32_t> start_, items_;
+};
 
 // Welds the brush's polygon vertices (union of pairs within `tolerance`, each class named by its
 // lowest vertex in coordinate order), splits edges without a partner at the ends of other such
@@ -254,6 +303,15 @@ std::vector<Triangle> closedOutwardMesh(const std::vector<std::vector<Vec3>>& po
   if (!(volume > tolerance * 0.5 * area)) return {};
   return triangles;
 }
+
+struct BrushSolid {
+  uint32_t brush;
+  uint32_t contents;
+  Box box;  // of its vertices: a point outside it is outside the brush (exact comparisons)
+  std::vector<uint32_t> planes;
+  std::vector<std::array<Vec3, 3>> triangles;  // a closed non-convex brush's surface; else empty
+  std::vector<RayGrid> grids;                  // one per kRayDirections, for the point test
+};
 
 // Keeps the part of a convex polyhedron (faces as vertex loops) where n·x − d <= 0.
 std::vector<std::vector<Vec3>> keepBehind(const std::vector<std::vector<Vec3>>& faces, const Vec3& n, double d,
@@ -477,7 +535,7 @@ class SpaceChecker {
     for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
       const BrushRecord& record = tree_.brushes[b];
       if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
-      BrushSolid solid{b, record.contents, {}, {}, {}};
+      BrushSolid solid{b, record.contents, {}, {}, {}, {}};
       Vec3 area;
       double total = 0.0;
       for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
@@ -496,15 +554,18 @@ class SpaceChecker {
       solid.planes.erase(std::unique(solid.planes.begin(), solid.planes.end()), solid.planes.end());
       bool ok =
           record.sourcePolygonCount >= 4 && solid.planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
-      for (uint32_t q : solid.planes) {
+      for (size_t k = 0; ok && k < solid.planes.size(); ++k) {  // stops at the first vertex in front
         for (const std::vector<Vec3>& polygon : polygons[b]) {
-          for (const Vec3& p : polygon) ok &= tree_.planes[q].signedDistance(p) <= tolerance;
+          for (const Vec3& p : polygon) ok &= tree_.planes[solid.planes[k]].signedDistance(p) <= tolerance;
+          if (!ok) break;
         }
       }
       if (!ok) {
         // Not convex: a solid when it is a closed outward mesh (its own inside test).
         solid.triangles = closedOutwardMesh(polygons[b], tolerance);
         ok = !solid.triangles.empty();
+        for (size_t k = 0; ok && k < kRayDirections.size(); ++k)
+          solid.grids.emplace_back(solid.triangles, kRayDirections[k]);
       }
       if (ok) brushes_.push_back(std::move(solid));
     }
@@ -546,8 +607,9 @@ class SpaceChecker {
       if (!brush.triangles.empty()) {
         bool decided = false;
         std::vector<RayHit> hits;
-        for (const Vec3& r : kRayDirections) {
-          const RayOutcome outcome = castRay(brush.triangles, p, r, hits);
+        for (size_t d = 0; d < kRayDirections.size(); ++d) {
+          const auto [candidates, count] = brush.grids[d].candidates(p);
+          const RayOutcome outcome = castRay(brush.triangles, candidates, count, p, kRayDirections[d], hits);
           if (outcome == RayOutcome::OnSurface) return false;
           if (outcome == RayOutcome::Degenerate) continue;
           int winding = 0;
@@ -702,7 +764,7 @@ class SpaceChecker {
               segmentBox.hi.z < brush.box.lo.z || segmentBox.lo.z > brush.box.hi.z)
             continue;
           std::vector<RayHit> hits;
-          if (castRay(brush.triangles, a, b - a, hits) != RayOutcome::Ok) {
+          if (castRay(brush.triangles, nullptr, 0, a, b - a, hits) != RayOutcome::Ok) {
             degenerate = true;
             break;
           }
