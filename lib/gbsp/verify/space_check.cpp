@@ -4,24 +4,32 @@
 // root path, one leaf at a time (no state shared between leaves), and the mean of the clipped
 // cell's vertices is the candidate point. It is certified with exact signs: strictly on the
 // required side of every plane on the path. The point is then classified exactly against every
-// brush that is closed and convex (the rule of docs/queries.md): inside when strictly behind
-// all its face planes, outside when strictly in front of one. The strongest contents
-// (contentsStrength) of the brushes holding it must be the leaf's.
+// solid brush (the rule of docs/queries.md): a convex one is inside when strictly behind all its
+// face planes, outside when strictly in front of one; a closed non-convex mesh (welded and
+// checked here, on its own) by a ray's crossings with its fan triangles, every sign exact: the
+// signed crossings sum to the winding number; a ray through an edge or a vertex is replaced by
+// the next fixed direction. The strongest contents (contentsStrength) of the brushes holding it
+// must be the leaf's.
 //
-// Traces: segments between pseudo-random points of the map's box. Each closed convex brush
-// clips the segment to an interval (half-space intersection, in doubles); between consecutive
-// interval ends the strongest contents decides whether the segment is in solid (the trace
-// mask). The trace must agree on start-solid, all-solid, whether it hits, and where (within
-// the tolerance: 8·epsilon + 1e-9·extent along the segment). Segments with a solid or open run
-// shorter than the tolerance are ambiguous and not compared.
+// Traces: segments between pseudo-random points of the map's box. Each convex solid brush
+// clips the segment to an interval (half-space intersection, in doubles), each mesh solid to
+// the runs where its winding number is at least 1 (its crossings along the segment); between
+// consecutive interval ends the strongest contents decides whether the segment is in solid
+// (the trace mask). The trace must agree on start-solid, all-solid, whether it hits, and where
+// (within the tolerance: 8·epsilon + 1e-9·extent along the segment). Segments with a solid or
+// open run shorter than the tolerance, or through an edge of a mesh solid, are ambiguous and
+// not compared.
 #include "gbsp/verify/space_check.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
@@ -56,11 +64,253 @@ struct Box {
   }
 };
 
+// --- closed non-convex brushes: an exact ray-crossing count ---------------------------------
+
+using Triangle = std::array<Vec3, 3>;
+
+// det(u, v, w) in doubles, with its sign when the float filter decides it (else 2).
+int filteredDeterminantSign(const Vec3& u, const Vec3& v, const Vec3& w) {
+  const double m1 = v.y * w.z - v.z * w.y, m2 = v.x * w.z - v.z * w.x, m3 = v.x * w.y - v.y * w.x;
+  const double det = u.x * m1 - u.y * m2 + u.z * m3;
+  const double permanent = std::abs(u.x) * (std::abs(v.y * w.z) + std::abs(v.z * w.y)) +
+                           std::abs(u.y) * (std::abs(v.x * w.z) + std::abs(v.z * w.x)) +
+                           std::abs(u.z) * (std::abs(v.x * w.y) + std::abs(v.y * w.x));
+  // Shewchuk's orient3d bound is (7 + 56ε)ε of the permanent (differences rounded included).
+  if (!std::isfinite(det) || !std::isfinite(permanent) || !(permanent > 0x1p-900)) return 2;
+  const double bound = permanent * 0x1p-48;
+  if (det > bound) return 1;
+  if (det < -bound) return -1;
+  return 2;
+}
+
+int orientationSign(const Triangle& t, const Vec3& p) {
+  const int s = filteredDeterminantSign(t[0] - p, t[1] - p, t[2] - p);
+  return s != 2 ? s : exact::orientation(t[0], t[1], t[2], p);
+}
+
+int rayOrientationSign(const Vec3& r, const Vec3& p, const Vec3& a, const Vec3& b) {
+  const int s = filteredDeterminantSign(r, a - p, b - p);
+  return s != 2 ? s : exact::rayOrientation(r, p, a, b);
+}
+
+enum class RayOutcome { Ok, Degenerate, OnSurface };
+
+struct RayHit {
+  double t;  // along the ray p + t·r (in doubles, for ordering)
+  int sign;  // +1 leaving the outward surface, −1 entering
+};
+
+// The triangles the ray p + t·r (t > 0) crosses, with exact signs: a crossing through an edge
+// or a vertex (the ray's line coplanar with an edge it touches) is Degenerate, p on a triangle
+// is OnSurface. The winding number at p is the sum of the hits' signs.
+RayOutcome castRay(const std::vector<Triangle>& triangles, const uint32_t* candidates, size_t candidateCount,
+                   const Vec3& p, const Vec3& r, std::vector<RayHit>& hits) {
+  hits.clear();
+  const size_t count = candidates ? candidateCount : triangles.size();
+  for (size_t k = 0; k < count; ++k) {
+    const Triangle& t = triangles[candidates ? candidates[k] : k];
+    const int s0 = rayOrientationSign(r, p, t[0], t[1]);
+    const int s1 = rayOrientationSign(r, p, t[1], t[2]);
+    if (s0 != 0 && s1 != 0 && s0 != s1) continue;
+    const int s2 = rayOrientationSign(r, p, t[2], t[0]);
+    const int any = s0 != 0 ? s0 : (s1 != 0 ? s1 : s2);
+    if ((s2 != 0 && s2 != any) || (s0 != 0 && s0 != any) || (s1 != 0 && s1 != any)) continue;  // a miss
+    if (s0 == 0 || s1 == 0 || s2 == 0) return RayOutcome::Degenerate;                          // through an edge's line
+    // The line meets the triangle's interior; the sum of the three is r·n, of sign `any`.
+    const int behind = orientationSign(t, p);
+    if (behind == 0) return RayOutcome::OnSurface;
+    if (behind != any) continue;  // the crossing lies behind p
+    const Vec3 n = cross(t[1] - t[0], t[2] - t[0]);
+    hits.push_back({dot(t[0] - p, n) / dot(r, n), any});
+  }
+  return RayOutcome::Ok;
+}
+
+// Ray directions for the point test, tried in turn when one meets an edge: none is parallel to
+// a coordinate plane, none is a small-integer direction.
+constexpr std::array<Vec3, 6> kRayDirections{{{1.0, 0x1.3p-2, 0x1.7p-3},
+                                              {-0x1.1p-1, 1.0, 0x1.9p-2},
+                                              {0x1.5p-3, -0x1.dp-2, 1.0},
+                                              {-1.0, -0x1.bp-3, 0x1.3p-1},
+                                              {0x1.7p-1, -1.0, -0x1.1p-2},
+                                              {-0x1.3p-2, 0x1.5p-1, -1.0}}};
+
+// The triangles a ray along one fixed direction can cross, by a grid over their projection on
+// the plane across it: a filter only (every sign is still decided exactly), so the triangles'
+// boxes are grown by far more than the projection's rounding.
+class RayGrid {
+ public:
+  RayGrid(const std::vector<Triangle>& triangles, const Vec3& direction) {
+    const Vec3 helper = std::abs(direction.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    u_ = cross(direction, helper);
+    v_ = cross(direction, u_);
+    double extent = 0.0;
+    std::vector<std::array<double, 4>> boxes;  // u0, u1, v0, v1
+    for (const Triangle& t : triangles) {
+      std::array<double, 4> box{HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+      for (const Vec3& q : t) {
+        const double a = dot(q, u_), b = dot(q, v_);
+        box = {std::min(box[0], a), std::max(box[1], a), std::min(box[2], b), std::max(box[3], b)};
+        extent = std::max({extent, std::abs(a), std::abs(b)});
+      }
+      boxes.push_back(box);
+      lo_[0] = std::min(lo_[0], box[0]), hi_[0] = std::max(hi_[0], box[1]);
+      lo_[1] = std::min(lo_[1], box[2]), hi_[1] = std::max(hi_[1], box[3]);
+    }
+    const double margin = extent * 1e-9 + 1e-300;
+    size_ = std::clamp(static_cast<int>(std::sqrt(double(triangles.size()) / 2.0)), 1, 256);
+    std::vector<uint32_t> counts(size_t(size_) * size_ + 1, 0);
+    auto forCells = [&](const std::array<double, 4>& box, auto&& visit) {
+      for (int a = cell(box[0] - margin, 0); a <= cell(box[1] + margin, 0); ++a) {
+        for (int b = cell(box[2] - margin, 1); b <= cell(box[3] + margin, 1); ++b) visit(size_t(a) * size_ + size_t(b));
+      }
+    };
+    for (const auto& box : boxes) forCells(box, [&](size_t c) { ++counts[c + 1]; });
+    for (size_t k = 1; k < counts.size(); ++k) counts[k] += counts[k - 1];
+    start_ = counts;
+    items_.resize(counts.back());
+    for (uint32_t k = 0; k < boxes.size(); ++k) forCells(boxes[k], [&](size_t c) { items_[counts[c]++] = k; });
+  }
+  // The candidates for a ray from p: a range of triangle indices.
+  std::pair<const uint32_t*, size_t> candidates(const Vec3& p) const {
+    const size_t c = size_t(cell(dot(p, u_), 0)) * size_ + size_t(cell(dot(p, v_), 1));
+    return {items_.data() + start_[c], start_[c + 1] - start_[c]};
+  }
+
+ private:
+  int cell(double value, int axis) const {
+    const double t = hi_[axis] > lo_[axis] ? (value - lo_[axis]) / (hi_[axis] - lo_[axis]) * size_ : 0.0;
+    if (!(t > 0.0)) return 0;
+    return t >= size_ - 1 ? size_ - 1 : static_cast<int>(t);
+  }
+  Vec3 u_, v_;
+  double lo_[2] = {HUGE_VAL, HUGE_VAL}, hi_[2] = {-HUGE_VAL, -HUGE_VAL};
+  int size_ = 1;
+  std::vector<uint32_t> start_, items_;
+};
+
+// Welds the brush's polygon vertices (union of pairs within `tolerance`, each class named by its
+// lowest vertex in coordinate order), splits edges without a partner at the ends of other such
+// edges lying on them within `tolerance`, and returns the fan triangles when every directed
+// edge then has exactly one partner run the other way and the volume is positive beyond
+// tolerance × half the area (docs/queries.md); else no triangles.
+std::vector<Triangle> closedOutwardMesh(const std::vector<std::vector<Vec3>>& polygons, double tolerance) {
+  std::vector<Vec3> points;
+  for (const std::vector<Vec3>& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
+  auto less = [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); };
+  std::vector<Vec3> sorted = points;
+  std::sort(sorted.begin(), sorted.end(), less);
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // Union-find over the distinct points; the pairs within the tolerance are found in an ordered
+  // map of cells two tolerances wide (a pair lies in the same or neighbouring cells).
+  std::vector<uint32_t> parent(sorted.size());
+  for (uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  {
+    const double width = std::max(2.0 * tolerance, 1e-300);
+    auto cellOf = [&](double v) { return static_cast<int64_t>(std::clamp(std::floor(v / width), -0x1p62, 0x1p62)); };
+    std::map<std::tuple<int64_t, int64_t, int64_t>, std::vector<uint32_t>> cells;
+    for (uint32_t i = 0; i < sorted.size(); ++i) {
+      const Vec3& a = sorted[i];
+      const int64_t x = cellOf(a.x), y = cellOf(a.y), z = cellOf(a.z);
+      for (int64_t dx = -1; dx <= 1; ++dx) {
+        for (int64_t dy = -1; dy <= 1; ++dy) {
+          for (int64_t dz = -1; dz <= 1; ++dz) {
+            const auto found = cells.find({x + dx, y + dy, z + dz});
+            if (found == cells.end()) continue;
+            for (uint32_t j : found->second) {
+              if (length(sorted[j] - a) > tolerance) continue;
+              const uint32_t ra = find(i), rb = find(j);
+              if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+          }
+        }
+      }
+      cells[{x, y, z}].push_back(i);
+    }
+  }
+  auto vertexOf = [&](const Vec3& p) {
+    return find(static_cast<uint32_t>(std::lower_bound(sorted.begin(), sorted.end(), p, less) - sorted.begin()));
+  };
+  std::vector<std::vector<uint32_t>> loops;
+  for (const std::vector<Vec3>& polygon : polygons) {
+    std::vector<uint32_t> loop;
+    for (const Vec3& p : polygon) {
+      const uint32_t v = vertexOf(p);
+      if (!loop.empty() && loop.back() == v) continue;
+      loop.push_back(v);
+    }
+    if (loop.size() > 1 && loop.front() == loop.back()) loop.pop_back();
+    if (loop.size() >= 3) loops.push_back(std::move(loop));
+  }
+  if (loops.size() < 4) return {};
+  using Edge = std::pair<uint32_t, uint32_t>;
+  auto openEdges = [&] {
+    std::map<Edge, int> count;
+    for (const std::vector<uint32_t>& loop : loops) {
+      for (size_t i = 0; i < loop.size(); ++i) ++count[{loop[i], loop[(i + 1) % loop.size()]}];
+    }
+    std::vector<Edge> open;
+    for (const auto& [edge, n] : count) {
+      const auto reverse = count.find({edge.second, edge.first});
+      if (n != 1 || reverse == count.end() || reverse->second != 1) open.push_back(edge);
+    }
+    return open;
+  };
+  std::vector<Edge> open = openEdges();
+  if (!open.empty()) {
+    if (open.size() > 4096) return {};
+    std::vector<uint32_t> ends;
+    for (const Edge& e : open) ends.push_back(e.first), ends.push_back(e.second);
+    std::sort(ends.begin(), ends.end());
+    ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+    for (std::vector<uint32_t>& loop : loops) {
+      std::vector<uint32_t> out;
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Edge e{loop[i], loop[(i + 1) % loop.size()]};
+        out.push_back(e.first);
+        if (!std::binary_search(open.begin(), open.end(), e)) continue;
+        const Vec3 from = sorted[e.first], along = sorted[e.second] - from;
+        std::vector<std::pair<double, uint32_t>> between;
+        for (uint32_t w : ends) {
+          if (w == e.first || w == e.second) continue;
+          const Vec3 q = sorted[w] - from;
+          const double t = dot(q, along) / dot(along, along);
+          if (t > 0.0 && t < 1.0 && length(q - along * t) <= tolerance) between.push_back({t, w});
+        }
+        std::sort(between.begin(), between.end());
+        for (const auto& [t, w] : between) out.push_back(w);
+      }
+      loop = std::move(out);
+    }
+    if (!openEdges().empty()) return {};
+  }
+  std::vector<Triangle> triangles;
+  const Vec3 origin = sorted[loops[0][0]];
+  double volume = 0.0, area = 0.0;
+  for (const std::vector<uint32_t>& loop : loops) {
+    for (size_t i = 1; i + 1 < loop.size(); ++i) {
+      const Triangle t{sorted[loop[0]], sorted[loop[i]], sorted[loop[i + 1]]};
+      const Vec3 a = t[0] - origin, b = t[1] - origin, c = t[2] - origin;
+      volume += dot(a, cross(b, c)) / 6.0;
+      area += 0.5 * length(cross(b - a, c - a));
+      triangles.push_back(t);
+    }
+  }
+  if (!(volume > tolerance * 0.5 * area)) return {};
+  return triangles;
+}
+
 struct BrushSolid {
   uint32_t brush;
   uint32_t contents;
   Box box;  // of its vertices: a point outside it is outside the brush (exact comparisons)
   std::vector<uint32_t> planes;
+  std::vector<std::array<Vec3, 3>> triangles;  // a closed non-convex brush's surface; else empty
+  std::vector<RayGrid> grids;                  // one per kRayDirections, for the point test
 };
 
 // Keeps the part of a convex polyhedron (faces as vertex loops) where n·x − d <= 0.
@@ -256,7 +506,8 @@ class SpaceChecker {
     return sound;
   }
 
-  // The closed convex brushes (docs/queries.md), with their vertices' box.
+  // The solid brushes (docs/queries.md): closed convex ones by their planes, closed non-convex
+  // meshes by their triangles; with their vertices' box.
   void findBrushes() {
     const bool outlines = tree_.outlines.size() == tree_.sourcePolygons.size();
     std::vector<std::vector<std::vector<Vec3>>> polygons(tree_.brushes.size());
@@ -284,7 +535,7 @@ class SpaceChecker {
     for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
       const BrushRecord& record = tree_.brushes[b];
       if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
-      BrushSolid solid{b, record.contents, {}, {}};
+      BrushSolid solid{b, record.contents, {}, {}, {}, {}};
       Vec3 area;
       double total = 0.0;
       for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
@@ -303,10 +554,18 @@ class SpaceChecker {
       solid.planes.erase(std::unique(solid.planes.begin(), solid.planes.end()), solid.planes.end());
       bool ok =
           record.sourcePolygonCount >= 4 && solid.planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
-      for (uint32_t q : solid.planes) {
+      for (size_t k = 0; ok && k < solid.planes.size(); ++k) {  // stops at the first vertex in front
         for (const std::vector<Vec3>& polygon : polygons[b]) {
-          for (const Vec3& p : polygon) ok &= tree_.planes[q].signedDistance(p) <= tolerance;
+          for (const Vec3& p : polygon) ok &= tree_.planes[solid.planes[k]].signedDistance(p) <= tolerance;
+          if (!ok) break;
         }
+      }
+      if (!ok) {
+        // Not convex: a solid when it is a closed outward mesh (its own inside test).
+        solid.triangles = closedOutwardMesh(polygons[b], tolerance);
+        ok = !solid.triangles.empty();
+        for (size_t k = 0; ok && k < kRayDirections.size(); ++k)
+          solid.grids.emplace_back(solid.triangles, kRayDirections[k]);
       }
       if (ok) brushes_.push_back(std::move(solid));
     }
@@ -340,11 +599,28 @@ class SpaceChecker {
   bool contentsAt(const Vec3& p, uint32_t& contents) const {
     int best = contentsStrength(Contents::Empty);
     contents = uint32_t(Contents::Empty);
+    const std::vector<uint32_t> noPlanes;  // a mesh brush's test is its ray's
     for (uint32_t k : grid_[gridIndex(cellOf(p.x, 0), cellOf(p.y, 1), cellOf(p.z, 2))]) {
       const BrushSolid& brush = brushes_[k];
       if (!brush.box.contains(p)) continue;
       bool outside = false, onBoundary = false;
-      for (uint32_t q : brush.planes) {
+      if (!brush.triangles.empty()) {
+        bool decided = false;
+        std::vector<RayHit> hits;
+        for (size_t d = 0; d < kRayDirections.size(); ++d) {
+          const auto [candidates, count] = brush.grids[d].candidates(p);
+          const RayOutcome outcome = castRay(brush.triangles, candidates, count, p, kRayDirections[d], hits);
+          if (outcome == RayOutcome::OnSurface) return false;
+          if (outcome == RayOutcome::Degenerate) continue;
+          int winding = 0;
+          for (const RayHit& hit : hits) winding += hit.sign;
+          outside = winding < 1;
+          decided = true;
+          break;
+        }
+        if (!decided) return false;  // every ray met an edge: uncertified
+      }
+      for (uint32_t q : brush.triangles.empty() ? brush.planes : noPlanes) {
         const int sign = exactSign(tree_.planes[q], p);
         if (sign > 0) {
           outside = true;
@@ -476,7 +752,44 @@ class SpaceChecker {
       };
       std::vector<Interval> intervals;
       std::vector<double> breaks{0.0, 1.0};
+      bool degenerate = false;
+      Box segmentBox;
+      segmentBox.add(a);
+      segmentBox.add(b);
       for (const BrushSolid& brush : brushes_) {
+        if (!brush.triangles.empty()) {
+          // Its crossings along the segment; the winding number between them is what is inside.
+          if (segmentBox.hi.x < brush.box.lo.x || segmentBox.lo.x > brush.box.hi.x ||
+              segmentBox.hi.y < brush.box.lo.y || segmentBox.lo.y > brush.box.hi.y ||
+              segmentBox.hi.z < brush.box.lo.z || segmentBox.lo.z > brush.box.hi.z)
+            continue;
+          std::vector<RayHit> hits;
+          if (castRay(brush.triangles, nullptr, 0, a, b - a, hits) != RayOutcome::Ok) {
+            degenerate = true;
+            break;
+          }
+          std::sort(hits.begin(), hits.end(), [](const RayHit& x, const RayHit& y) { return x.t < y.t; });
+          int winding = 0;
+          for (const RayHit& hit : hits) winding += hit.sign;
+          double from = winding >= 1 ? 0.0 : 2.0;
+          for (const RayHit& hit : hits) {
+            if (hit.t >= 1.0) break;
+            const bool wasInside = winding >= 1;
+            winding -= hit.sign;
+            if (wasInside && winding < 1) {
+              intervals.push_back({from, hit.t, brush.contents});
+              breaks.push_back(from);
+              breaks.push_back(hit.t);
+            } else if (!wasInside && winding >= 1) {
+              from = hit.t;
+            }
+          }
+          if (winding >= 1) {
+            intervals.push_back({from, 1.0, brush.contents});
+            breaks.push_back(from);
+          }
+          continue;
+        }
         double from = 0.0, to = 1.0;
         for (uint32_t q : brush.planes) {
           const Plane& plane = tree_.planes[q];
@@ -497,6 +810,10 @@ class SpaceChecker {
           breaks.push_back(from);
           breaks.push_back(to);
         }
+      }
+      if (degenerate) {  // the segment meets an edge of a mesh brush: its crossings are ambiguous
+        ++out_.tracesAmbiguous;
+        continue;
       }
       std::sort(breaks.begin(), breaks.end());
       // Runs of equal solidity.
