@@ -15,6 +15,15 @@ assert s["counts"]["models"] == 3, s["counts"]
 assert [m["classname"] for m in s["models"]] == ["worldspawn", "func_door", "trigger_once"], s["models"]
 assert s["models"][1]["fragments"] == 6 and s["models"][2]["fragments"] == 0, s["models"]
 assert s["verify"]["model_violations"] == 0
+door = s["models"][1]
+solid = [c for c in door["leaves_by_contents"] if c["contents"] == "solid"]
+assert len(solid) == 1 and abs(solid[0]["volume"] - 16 * 64 * 96) <= 1e-3, door  # the door brush: 16 x 64 x 96
+for m in s["models"]:
+    lo, hi = m["volume_box"]["min"], m["volume_box"]["max"]
+    box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])
+    total = sum(c["volume"] for c in m["leaves_by_contents"])
+    assert abs(total - box) <= 1e-6 * box + 1e-2, (m["index"], total, box)
+assert s["models"][0]["hidden_fragments"] > 0 and door["hidden_fragments"] == 0, s["models"]
 PY
 
 # Inside the door: (72, 0, 48) in the map is (0, 0, -48) in model 1 (origin 72 0 96).
@@ -50,8 +59,43 @@ grep -q "the file has only model 0 (the world)" "$work/err" && pass "no models" 
 
 # Statistics and --verify list every model.
 expect_code 0 "statistics" -- "$bspinfo" "$work/door.gbsp"
-grep -qE '^ +1  func_door +2 +6 +7  empty 6, solid 1$' "$work/out" && pass "model 1's line" || fail "statistics: $(cat "$work/out")"
+grep -qE '^ +1  func_door +2 +6 +0 +0 +7  empty 6, solid 1$' "$work/out" && pass "model 1's line" || fail "statistics: $(cat "$work/out")"
+sed -n '/^model volumes/,/^pvs/p' "$work/out" | sed -n '/func_door/,/trigger_once/p' | grep -qE '^ +solid +1 +98304\.0$' &&
+  pass "model 1's solid volume is the door brush's" || fail "model volumes: $(cat "$work/out")"
 grep -qE '^ +19  models ' "$work/out" && pass "the models lump is listed" || fail "lumps: $(cat "$work/out")"
+expect_code 0 "statistics --json" -- "$bspinfo" "$work/door.gbsp" --json
+python3 - "$work/out" "$work/stats.json" <<'PY' && pass "per-model volumes" || fail "bspinfo --json models: $(head -c 3000 "$work/out")"
+import json, sys
+d = json.load(open(sys.argv[1]))
+compiled = json.load(open(sys.argv[2]))
+models = d["models"]
+# The world's line repeats the file's figures, volumes included.
+world = models[0]
+assert world["leaves_by_contents"] == d["leaves_by_contents"], world
+assert world["volume_box"] == d["volume_box"] and world["outside_volume"] == d["outside_volume"]
+assert world["hidden_fragments"] == d["hidden_fragments"] > 0 and world["polygons_hidden"] == d["polygons_hidden"]
+# The door (model 1): its one solid leaf is the brush, 16 x 64 x 96, in the door's own box, the
+# door's bounds (x -8..8, y -32..32, z -96..0 about its origin) grown by the margin.
+door = models[1]
+volumes = {c["contents"]: c["volume"] for c in door["leaves_by_contents"]}
+assert abs(volumes["solid"] - 16 * 64 * 96) <= 1e-3, volumes
+margin = 8 + 1e-3 * (16 ** 2 + 64 ** 2 + 96 ** 2) ** 0.5
+expect_lo, expect_hi = [-8 - margin, -32 - margin, -96 - margin], [8 + margin, 32 + margin, margin]
+for got, want in zip(door["volume_box"]["min"] + door["volume_box"]["max"], expect_lo + expect_hi):
+    assert abs(got - want) <= 1e-9, (door["volume_box"], expect_lo, expect_hi)
+for m in models:
+    lo, hi = m["volume_box"]["min"], m["volume_box"]["max"]
+    box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])
+    total = sum(c["volume"] for c in m["leaves_by_contents"])
+    assert abs(total - box) <= 1e-6 * box + 1e-2, (m["index"], total, box)  # the cells tile the box
+    assert m["fragments"] + m["hidden_fragments"] >= 0 and m["outside_volume"] <= box
+# The trigger has no polygon: one empty leaf, its whole box.
+assert [c["contents"] for c in models[2]["leaves_by_contents"]] == ["empty"], models[2]
+# bspc --stats-json reports the same figures.
+for a, b in zip(models, compiled["models"]):
+    assert a["leaves_by_contents"] == b["leaves_by_contents"], (a, b)
+    assert a["volume_box"] == b["volume_box"] and a["hidden_fragments"] == b["hidden_fragments"], (a, b)
+PY
 expect_code 0 "--verify" -- "$bspinfo" "$work/door.gbsp" --verify
 grep -q "^model 2: 0 violations$" "$work/out" && pass "--verify checks model 2" || fail "verify: $(cat "$work/out")"
 expect_code 0 "--verify --json" -- "$bspinfo" "$work/door.gbsp" --verify --json

@@ -2,11 +2,15 @@
 
 #include <sys/resource.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include <tbb/info.h>
 
 #include "gbsp/bsp/stats.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/portals/cells.h"
 
 namespace gbsp::tools {
 
@@ -77,15 +81,32 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"output_bytes", outputBytes}};
   // Model 0 is the world (the counts above); then each brush entity's submodel.
   nlohmann::ordered_json models = nlohmann::ordered_json::array();
+  // Each model's drawn and hidden fragments and its leaves by contents with their volumes: the
+  // cells clipped to the model's own bounds with a margin (lib/gbsp/portals/cells.h), as
+  // bspinfo reports them.
   auto modelJson = [](uint32_t index, const std::string& classname, const Tree& modelTree, uint32_t maxDepth) {
-    return nlohmann::ordered_json{{"index", index},
-                                  {"classname", classname},
-                                  {"brushes", modelTree.brushes.size()},
-                                  {"input_polygons", modelTree.sourcePolygons.size()},
-                                  {"fragments", modelTree.fragments.size()},
-                                  {"nodes", modelTree.nodes.size()},
-                                  {"leaves", modelTree.leaves.size()},
-                                  {"max_depth", maxDepth}};
+    Box box;
+    const TreeStats figures = statsWithVolumes(modelTree, 0, box);
+    nlohmann::ordered_json leaves = nlohmann::ordered_json::array();
+    for (const TreeStats::LeafContentsCount& c : figures.leavesByContents) {
+      leaves.push_back({{"contents", std::string(contentsName(c.contents))},
+                        {"leaves", c.leaves},
+                        {"volume", std::round(c.volume * 1e3) / 1e3 + 0.0}});
+    }
+    return nlohmann::ordered_json{
+        {"index", index},
+        {"classname", classname},
+        {"brushes", modelTree.brushes.size()},
+        {"input_polygons", modelTree.sourcePolygons.size()},
+        {"fragments", modelTree.fragments.size()},
+        {"hidden_fragments", modelTree.hiddenFragments.size()},
+        {"polygons_hidden", figures.polygonsHidden},
+        {"nodes", modelTree.nodes.size()},
+        {"leaves", modelTree.leaves.size()},
+        {"max_depth", maxDepth},
+        {"leaves_by_contents", leaves},
+        {"outside_volume", std::round(figures.outsideVolume * 1e3) / 1e3 + 0.0},
+        {"volume_box", {{"min", {box.min.x, box.min.y, box.min.z}}, {"max", {box.max.x, box.max.y, box.max.z}}}}};
   };
   models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth));
   for (const Model& model : output.models) {

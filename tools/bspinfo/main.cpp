@@ -200,50 +200,100 @@ std::string modelClassname(const entity::EntityLump& lump, const Submodel& model
   return model.entity < lump.entities.size() ? lump.entities[model.entity].classname : std::string();
 }
 
-// The per-model lines: model 0 (the world) and each submodel, for a file that has submodels.
-ordered_json modelsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world) {
-  auto one = [&](uint32_t index, const std::string& classname, const Tree& tree, const TreeStats& s, const Vec3& origin,
-                 uint32_t entity) {
-    ordered_json j{{"index", index}, {"classname", classname}};
-    if (entity != kNoModelEntity) j["entity"] = entity;
-    j["origin"] = {origin.x, origin.y, origin.z};
-    j["brushes"] = s.brushes;
-    j["input_polygons"] = s.inputPolygons;
-    j["fragments"] = s.fragments;
-    j["nodes"] = s.nodes;
-    j["leaves"] = tree.leaves.size();
-    j["by_contents"] = contentsJson(s);
-    ordered_json leaves = ordered_json::array();
-    for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
-      leaves.push_back({{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}});
-    }
-    j["leaves_by_contents"] = leaves;
-    return j;
-  };
-  ordered_json list = ordered_json::array();
-  list.push_back(one(0, "worldspawn", file.tree, world, Vec3{}, kNoModelEntity));
+// One model's figures for the statistics: model 0 is the world, model k + 1 is file.models[k].
+struct ModelFigures {
+  uint32_t index = 0;
+  std::string classname;
+  const Tree* tree = nullptr;
+  Vec3 origin;
+  uint32_t entity = kNoModelEntity;
+  TreeStats stats;               // with the volumes when volumeBox is set
+  std::optional<Box> volumeBox;  // the model's own portal box its cells are clipped to
+};
+
+// Every model of the file: the world with `world` (its statistics as computed for the whole
+// file), then each submodel's statistics, with its leaves' volumes in its own box when the
+// world has them.
+std::vector<ModelFigures> modelFigures(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world,
+                                       const std::optional<Box>& worldBox) {
+  std::vector<ModelFigures> list;
+  list.push_back({0, "worldspawn", &file.tree, Vec3{}, kNoModelEntity, world, worldBox});
   for (size_t k = 0; k < file.models.size(); ++k) {
     const Submodel& model = file.models[k];
-    list.push_back(one(uint32_t(k + 1), modelClassname(lump, model), model.tree, computeStats(model.tree, 0),
-                       model.origin, model.entity));
+    ModelFigures figures{uint32_t(k + 1), modelClassname(lump, model), &model.tree, model.origin, model.entity, {}, {}};
+    if (worldBox) {
+      Box box;
+      figures.stats = statsWithVolumes(model.tree, 0, box);
+      figures.volumeBox = box;
+    } else {
+      figures.stats = computeStats(model.tree, 0);
+    }
+    list.push_back(std::move(figures));
   }
   return list;
 }
 
-void printModelsText(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world) {
-  fmt::print("models (index, classname, brushes, fragments, leaves; leaves by contents)\n");
-  auto one = [](uint32_t index, const std::string& classname, const Tree& tree, const TreeStats& s) {
+// The per-model lines: model 0 (the world) and each submodel, for a file that has submodels.
+ordered_json modelsJson(const std::vector<ModelFigures>& models) {
+  ordered_json list = ordered_json::array();
+  for (const ModelFigures& m : models) {
+    const TreeStats& s = m.stats;
+    const bool volumes = s.hasVolumes && m.volumeBox;
+    ordered_json j{{"index", m.index}, {"classname", m.classname}};
+    if (m.entity != kNoModelEntity) j["entity"] = m.entity;
+    j["origin"] = {m.origin.x, m.origin.y, m.origin.z};
+    j["brushes"] = s.brushes;
+    j["input_polygons"] = s.inputPolygons;
+    j["fragments"] = s.fragments;
+    j["hidden_fragments"] = s.hiddenFragments;
+    j["polygons_hidden"] = s.polygonsHidden;
+    j["nodes"] = s.nodes;
+    j["leaves"] = m.tree->leaves.size();
+    j["outside_leaves"] = s.outsideLeaves;
+    j["by_contents"] = contentsJson(s);
+    ordered_json leaves = ordered_json::array();
+    for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
+      ordered_json item{{"contents", std::string(contentsName(c.contents))}, {"leaves", c.leaves}};
+      if (volumes) item["volume"] = roundVolume(c.volume);
+      leaves.push_back(std::move(item));
+    }
+    j["leaves_by_contents"] = leaves;
+    if (volumes) {
+      j["outside_volume"] = roundVolume(s.outsideVolume);
+      j["volume_box"] = {{"min", {m.volumeBox->min.x, m.volumeBox->min.y, m.volumeBox->min.z}},
+                         {"max", {m.volumeBox->max.x, m.volumeBox->max.y, m.volumeBox->max.z}}};
+    }
+    list.push_back(std::move(j));
+  }
+  return list;
+}
+
+void printModelsText(const std::vector<ModelFigures>& models) {
+  fmt::print(
+      "models (index, classname, brushes, fragments drawn, hidden, polygons wholly hidden, leaves; leaves by "
+      "contents)\n");
+  for (const ModelFigures& m : models) {
+    const TreeStats& s = m.stats;
     std::string contents;
     for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
       contents += fmt::format("{}{} {}", contents.empty() ? "" : ", ", contentsName(c.contents), c.leaves);
     }
-    fmt::print("  {:>4}  {:<20} {:>6} {:>8} {:>7}  {}\n", index, classname.empty() ? "-" : classname, s.brushes,
-               s.fragments, tree.leaves.size(), contents);
-  };
-  one(0, "worldspawn", file.tree, world);
-  for (size_t k = 0; k < file.models.size(); ++k) {
-    const Tree& tree = file.models[k].tree;
-    one(uint32_t(k + 1), modelClassname(lump, file.models[k]), tree, computeStats(tree, 0));
+    fmt::print("  {:>4}  {:<20} {:>6} {:>8} {:>7} {:>6} {:>7}  {}\n", m.index, m.classname.empty() ? "-" : m.classname,
+               s.brushes, s.fragments, s.hiddenFragments, s.polygonsHidden, m.tree->leaves.size(), contents);
+  }
+  if (models.empty() || !models.front().volumeBox || !models.front().stats.hasVolumes) return;
+  fmt::print("model volumes (each model's leaf cells clipped to its own bounds with a margin: leaves, volume)\n");
+  for (const ModelFigures& m : models) {
+    const TreeStats& s = m.stats;
+    const Vec3 &lo = m.volumeBox->min, &hi = m.volumeBox->max;
+    fmt::print("  {:>4}  {:<20} box ({:.3f} {:.3f} {:.3f}) to ({:.3f} {:.3f} {:.3f})\n", m.index,
+               m.classname.empty() ? "-" : m.classname, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+    if (s.outsideLeaves) {
+      fmt::print("        outside  {:>9}  {:>16.1f}\n", s.outsideLeaves, roundVolume(s.outsideVolume));
+    }
+    for (const TreeStats::LeafContentsCount& c : s.leavesByContents) {
+      fmt::print("        {:<8} {:>9}  {:>16.1f}\n", contentsName(c.contents), c.leaves, roundVolume(c.volume));
+    }
   }
 }
 
@@ -281,7 +331,7 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
     j["by_contents"] = contentsJson(s);
   }
   addLeafStatsJson(j, file, s, volumeBox);
-  if (!file.models.empty()) j["models"] = modelsJson(file, lump, s);
+  if (!file.models.empty()) j["models"] = modelsJson(modelFigures(file, lump, s, volumeBox));
   addVisStatsJson(j, input, file);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
@@ -336,7 +386,7 @@ void printStatsText(const std::string& input, const GbspFile& file, const entity
     }
   }
   printLeafStatsText(file, s, volumeBox);
-  if (!file.models.empty()) printModelsText(file, lump, s);
+  if (!file.models.empty()) printModelsText(modelFigures(file, lump, s, volumeBox));
   printVisStatsText(input, file);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
@@ -537,14 +587,14 @@ int run(const Options& options) {
     return kExitSuccess;
   }
   if (ownsStdout || !options.outputs().empty()) return kExitSuccess;
-  TreeStats stats = computeStats(file.tree, options.top);
+  TreeStats stats;
   std::optional<Box> volumeBox;
   if (file.version >= 3) {  // leaves with contents: their cells' volumes (lib/gbsp/portals/cells.h)
-    const LeafCells cells = leafCells(file.tree);
-    std::vector<double> volumes;
-    for (const LeafCell& cell : cells.cells) volumes.push_back(cellVolume(cell));
-    addLeafVolumes(stats, file.tree, volumes);
-    volumeBox = cells.box;
+    Box box;
+    stats = statsWithVolumes(file.tree, options.top, box);
+    volumeBox = box;
+  } else {
+    stats = computeStats(file.tree, options.top);
   }
   const entity::EntityLump lump = file.models.empty() ? entity::EntityLump{} : decodeEntities(options, file);
   if (options.json)

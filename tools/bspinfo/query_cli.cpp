@@ -295,15 +295,10 @@ void printVisStatsText(const std::string& input, const GbspFile& file) {
              stats.leavesWithVis, stats.averageVisible, stats.maxVisible);
 }
 
-namespace {
-
-// Volumes to a thousandth of a cubic unit, -0 as 0: stable for golden files.
 double roundVolume(double v) {
   const double r = std::round(v * 1e3) / 1e3;
   return r == 0.0 ? 0.0 : r;
 }
-
-}  // namespace
 
 void addLeafStatsJson(ordered_json& json, const GbspFile& file, const TreeStats& stats,
                       const std::optional<Box>& volumeBox) {

@@ -54,4 +54,7 @@ void addLeafStatsJson(nlohmann::ordered_json& json, const GbspFile& file, const 
                       const std::optional<Box>& volumeBox);
 void printLeafStatsText(const GbspFile& file, const TreeStats& stats, const std::optional<Box>& volumeBox);
 
+// A volume to a thousandth of a cubic unit, -0 as 0 (stable for golden files).
+double roundVolume(double v);
+
 }  // namespace gbsp::tools

@@ -63,6 +63,22 @@ double cellVolume(const LeafCell& cell) {
   return volume;
 }
 
+TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox) {
+  TreeStats stats = computeStats(tree, topBrushes);
+  const LeafCells cells = leafCells(tree);
+  std::vector<double> volumes;
+  volumes.reserve(cells.cells.size());
+  for (const LeafCell& cell : cells.cells) volumes.push_back(cellVolume(cell));
+  // A tree without a node is one leaf, the whole box (the portal graph has no face for it).
+  if (tree.nodes.empty() && volumes.size() == 1) {
+    const Vec3 size = cells.box.max - cells.box.min;
+    volumes[0] = size.x * size.y * size.z;
+  }
+  addLeafVolumes(stats, tree, volumes);
+  volumeBox = cells.box;
+  return stats;
+}
+
 double planArea(const std::vector<Vec3>& polygon) {
   double twice = 0.0;
   for (size_t i = 0; i < polygon.size(); ++i) {

@@ -6,11 +6,13 @@
 //   leafCells     PortalGraph (or the Tree) → one cell per leaf
 //   cellVolume    the cell's volume
 //   cellSection   the cell's cross-section at a height: a convex polygon, or nothing
+//   statsWithVolumes  a tree's statistics with its leaves' volumes by contents
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "gbsp/bsp/stats.h"
 #include "gbsp/bsp/tree.h"
 #include "gbsp/geom/vec.h"
 #include "gbsp/portals/portals.h"
@@ -44,6 +46,13 @@ LeafCells leafCells(const Tree& tree);
 // The volume of a cell (0 for an empty one), from its faces (the divergence theorem about
 // the mean of its vertices).
 double cellVolume(const LeafCell& cell);
+
+// A tree's statistics (computeStats) with its leaves' volumes (addLeafVolumes): the cells of
+// leafCells(tree), clipped to the tree's own portal box (its geometry's bounds with the margin
+// above), which `volumeBox` receives. The world and each submodel get their own box, so a
+// model's volumes add up to the volume of its own box (a tree without a node is one leaf: the
+// whole box; a tree without geometry has the box of (-1 -1 -1) to (1 1 1) with the margin).
+TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox);
 
 // The cross-section of the cell by the horizontal plane at height `z`: a convex polygon,
 // counter-clockwise seen from above, its points at height z; empty when the plane misses the
