@@ -49,6 +49,7 @@ add_library(gbsp_core
   gbsp/compile/options.cpp
   gbsp/space/leaves.cpp
   gbsp/space/fill.cpp
+  gbsp/space/piece_merge.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 # Everything that linked gbsp_core before the reader was split off still gets the reader.

@@ -96,8 +96,10 @@ TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
   ASSERT_FALSE(context.buildProgress.empty());
   for (const auto& [done, total] : context.buildProgress) EXPECT_LE(done, total);
   // The last report says every fragment is placed: as many as the build made, which the
-  // fill then hides or cuts into pieces (the pieces it adds are counted apart).
-  const size_t pieces = output.tree.fragments.size() + output.tree.hiddenFragments.size() - output.fill.piecesAdded;
+  // fill then hides or cuts into pieces (the pieces it adds, and those it joins again, are
+  // counted apart).
+  const size_t pieces = output.tree.fragments.size() + output.tree.hiddenFragments.size() + output.fill.piecesMerged -
+                        output.fill.piecesAdded;
   EXPECT_EQ(pieces, output.fill.fragmentsBefore);
   EXPECT_EQ(context.buildProgress.back().first, pieces);
   EXPECT_EQ(context.buildProgress.back().second, pieces);

@@ -100,8 +100,9 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
   EXPECT_GT(out.fill.hiddenFacingOutside, 0u);
   EXPECT_EQ(
       out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
-      out.fill.fragmentsBefore + out.fill.piecesAdded);
-  EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(), out.fill.fragmentsBefore + out.fill.piecesAdded);
+      out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
+  EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(),
+            out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
   // The walls behind the pillar are cut: the part the pillar covers is hidden, the rest drawn.
   EXPECT_GT(out.fill.fragmentsCut, 0u);
   // Every hidden fragment faces no air; every drawn fragment faces some air.
@@ -225,7 +226,7 @@ TEST(fill, twoOverlappingCratesSharingATopDrawItOnce) {
   EXPECT_GT(out.fill.coplanarResolved, 0u);
   EXPECT_EQ(
       out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
-      out.fill.fragmentsBefore + out.fill.piecesAdded);
+      out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
   const VerifyReport report = verifyTree(tree);
   EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
   EXPECT_GT(report.coplanar.tested, 0u);

@@ -76,6 +76,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"fragments_cut", output.fill.fragmentsCut},
                      {"pieces_added", output.fill.piecesAdded},
                      {"hidden_covered", output.fill.hiddenCovered},
+                     {"pieces_merged", output.fill.piecesMerged},
                      {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};

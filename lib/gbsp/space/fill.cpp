@@ -12,6 +12,7 @@
 
 #include "gbsp/geom/polygon.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/space/piece_merge.h"
 
 namespace gbsp {
 
@@ -320,7 +321,7 @@ class CoplanarResolver {
 
 }  // namespace
 
-FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
+FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, bool merge) {
   FillReport report;
   report.fragmentsBefore = static_cast<uint32_t>(tree.fragments.size());
   if (outside.size() == tree.leaves.size()) {
@@ -376,6 +377,7 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
     Out out;
     bool opposite;
     bool facedOutside;
+    bool merges = false;  // a piece this call's cuts hid, which may join another of its kind
   };
   std::vector<OutHidden> hidden;
   std::deque<std::vector<Vertex>> arena;
@@ -384,13 +386,83 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
     hidden.push_back(
         {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
          h.opposite,
-         h.facedOutside});
+         h.facedOutside,
+         false});
   }
+  // After the cuts and the coplanar resolution, a node's pieces of one source polygon in one
+  // part that share a full edge and whose union is convex are joined again (piece_merge.h):
+  // the drawn ones, and the hidden ones this call cut with the same facing (never a covered
+  // piece, which must stay inside its one cover). Joined pieces cover what their parts did, so
+  // the draw order and what is hidden do not change. Each joined piece comes with the index of
+  // its first part, whose record and flags it keeps.
+  auto joinPieces = [&](std::span<const Out> pieces, std::span<const uint64_t> groups) {
+    std::vector<std::span<const Vertex>> spans;
+    spans.reserve(pieces.size());
+    for (const Out& o : pieces) spans.push_back(o.vertices);
+    std::vector<std::pair<uint32_t, Out>> result;
+    for (MergedPiece& m : mergeConvexPieces(spans, groups, tree.epsilon)) {
+      if (m.joined.size() == 1) {
+        result.emplace_back(m.first, pieces[m.first]);
+        continue;
+      }
+      arena.push_back(std::move(m.vertices));
+      result.emplace_back(m.first, Out{pieces[m.first].fragment, arena.back()});
+    }
+    return result;
+  };
+  auto mergeNodePieces = [&](Node& node, size_t firstHidden) {
+    std::vector<Out> joined;
+    const size_t sameEnd = node.firstFragment + node.sameCount;
+    for (int side = 0; side < 2; ++side) {
+      const size_t begin = side ? sameEnd : node.firstFragment;
+      const size_t end = side ? sameEnd + node.oppositeCount : sameEnd;
+      std::vector<uint64_t> groups;
+      for (size_t k = begin; k < end; ++k) groups.push_back(kept[k].fragment.sourcePolygon);
+      const auto part = joinPieces(std::span<const Out>(kept).subspan(begin, end - begin), groups);
+      report.piecesMerged += static_cast<uint32_t>((end - begin) - part.size());
+      (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
+      for (const auto& [first, out] : part) joined.push_back(out);
+    }
+    kept.resize(node.firstFragment);
+    kept.insert(kept.end(), joined.begin(), joined.end());
+    // Hidden pieces: one group per source polygon, part and facing; the others stay alone.
+    const size_t count = hidden.size() - firstHidden;
+    if (count < 2) return;
+    std::vector<Out> pieces;
+    std::vector<uint64_t> groups;
+    for (size_t k = firstHidden; k < hidden.size(); ++k) {
+      const OutHidden& h = hidden[k];
+      pieces.push_back(h.out);
+      groups.push_back(h.merges ? uint64_t(h.out.fragment.sourcePolygon) * 4 + 2 * h.opposite + h.facedOutside
+                                : (uint64_t(1) << 40) + k);
+    }
+    const auto merged = joinPieces(pieces, groups);
+    if (merged.size() == count) return;
+    std::vector<OutHidden> next;
+    next.reserve(merged.size());
+    for (const auto& [first, out] : merged) {
+      OutHidden h = hidden[firstHidden + first];
+      h.out = out;
+      next.push_back(h);
+    }
+    // Each join leaves one hidden piece fewer of its facing.
+    for (size_t k = firstHidden; k < hidden.size(); ++k) {
+      if (hidden[k].merges) --(hidden[k].facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
+    }
+    for (const OutHidden& h : next) {
+      if (h.merges) ++(h.facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
+    }
+    report.piecesMerged += static_cast<uint32_t>(count - merged.size());
+    hidden.resize(firstHidden);
+    hidden.insert(hidden.end(), next.begin(), next.end());
+  };
+
   for (size_t n = 0; n < tree.nodes.size(); ++n) {
     Node& node = tree.nodes[n];
     const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
     node.firstFragment = static_cast<uint32_t>(kept.size());
     node.sameCount = node.oppositeCount = 0;
+    const size_t firstHidden = hidden.size();
     for (uint32_t k = 0; k < count; ++k) {
       const uint32_t f = first + k;
       const Fragment& fragment = tree.fragments[f];
@@ -405,7 +477,7 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
             ++(isOpposite ? node.oppositeCount : node.sameCount);
           } else {
             ++(piece.facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
-            hidden.push_back({out, isOpposite, piece.facedOutside});
+            hidden.push_back({out, isOpposite, piece.facedOutside, true});
           }
         }
         continue;
@@ -439,8 +511,9 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut) {
       kept.insert(kept.end(), part.begin(), part.end());
       kept.insert(kept.end(), tail.begin(), tail.end());
       (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
-      for (const Out& c : covered) hidden.push_back({c, side == 1, false});
+      for (const Out& c : covered) hidden.push_back({c, side == 1, false, false});
     }
+    if (merge) mergeNodePieces(node, firstHidden);
   }
   std::stable_sort(hidden.begin(), hidden.end(),
                    [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });

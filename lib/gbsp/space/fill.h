@@ -23,6 +23,13 @@
 // then the lower polygon index) keeps the overlap, and the other's covered part is cut away
 // along the stronger one's edge lines and hidden (the oracle checks it lies within a drawn
 // fragment of its node part). This runs with `cut` false too.
+//
+// Last, the pieces the cuts and the coplanar resolution leave of one source polygon in one
+// node part are joined again where one convex polygon holds them (lib/gbsp/space/piece_merge.h:
+// a full shared edge, a union convex within epsilon, collinear corners removed), greedily in
+// their order: the drawn pieces, and the hidden pieces this call cut that face the same kind
+// of leaves (outside, or opaque only); a covered piece is never joined. `merge` false leaves
+// every piece as cut.
 #pragma once
 
 #include <cstdint>
@@ -41,15 +48,18 @@ struct FillReport {
   uint32_t piecesAdded = 0;          // fragments the cuts added (pieces beyond one per cut fragment)
   uint32_t coplanarResolved = 0;     // node parts where drawn fragments of different polygons overlapped
   uint32_t hiddenCovered = 0;        // removed: covered by a stronger coplanar fragment facing the same way
+  uint32_t piecesMerged = 0;         // pieces joined into another (each join leaves one piece fewer)
   uint32_t fragmentsAfter = 0;
-  // fragmentsAfter + hiddenFacingOutside + hiddenFacingOpaque + hiddenCovered = fragmentsBefore + piecesAdded
-  // (hidden fragments and pieces counted alike; fragments hidden before the call not at all).
+  // fragmentsAfter + hiddenFacingOutside + hiddenFacingOpaque + hiddenCovered
+  //   = fragmentsBefore + piecesAdded - piecesMerged
+  // (hidden fragments and pieces counted alike, after the joins; fragments hidden before the
+  // call not at all).
 };
 
 // `outside[leaf]` (empty, or one per leaf): the leaves to flag outside. Fragments already
 // hidden stay hidden. Deterministic for any thread count (TBB over fragments).
 // `cut` false: fragments are hidden only whole (none is cut).
-FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut = true);
+FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut = true, bool merge = true);
 
 // Whether a leaf can be seen into: not opaque and not outside.
 bool leafSeeThrough(const Leaf& leaf);
