@@ -89,8 +89,10 @@ for m in models:
     total = sum(c["volume"] for c in m["leaves_by_contents"])
     assert abs(total - box) <= 1e-6 * box + 1e-2, (m["index"], total, box)  # the cells tile the box
     assert m["fragments"] + m["hidden_fragments"] >= 0 and m["outside_volume"] <= box
-# The trigger has no polygon: one empty leaf, its whole box.
-assert [c["contents"] for c in models[2]["leaves_by_contents"]] == ["empty"], models[2]
+# The trigger's brush (128 x 128 x 64) is its model's trigger leaves; nothing of it is drawn.
+trigger = {c["contents"]: c["volume"] for c in models[2]["leaves_by_contents"]}
+assert sorted(trigger) == ["empty", "trigger"] and abs(trigger["trigger"] - 128 * 128 * 64) <= 1e-3, models[2]
+assert models[2]["fragments"] == 0 and models[2]["hidden_fragments"] == 6, models[2]
 # bspc --stats-json reports the same figures.
 for a, b in zip(models, compiled["models"]):
     assert a["leaves_by_contents"] == b["leaves_by_contents"], (a, b)

@@ -145,6 +145,15 @@ Tree referenceBuild(PreparedInput input) {
     if (!front.empty()) stack.push_back({std::move(front), index, true});
     if (!back.empty()) stack.push_back({std::move(back), index, false});
   }
+  // Never-drawn brushes' fragments leave the draw ranges, as buildTree does (the brush and
+  // source tables only as far as hideNeverDrawn reads them).
+  for (const auto& source : input.sources) tree.sourcePolygons.push_back(SourcePolygon{source.brush});
+  for (const auto& brush : input.brushes) {
+    BrushRecord record;
+    record.contents = brush.contents;
+    tree.brushes.push_back(record);
+  }
+  hideNeverDrawn(tree);
   attachLeaves(tree);  // the leaf numbering buildTree gives (pre-order)
   return tree;
 }
@@ -167,6 +176,11 @@ void expectSameTree(const Tree& expected, const Tree& actual) {
     ASSERT_EQ(expected.fragments[i].vertexCount, actual.fragments[i].vertexCount) << "fragment " << i;
   }
   EXPECT_TRUE(expected.vertices == actual.vertices);
+  ASSERT_EQ(expected.hiddenFragments.size(), actual.hiddenFragments.size());
+  for (size_t i = 0; i < expected.hiddenFragments.size(); ++i) {
+    ASSERT_EQ(expected.hiddenFragments[i].fragment.node, actual.hiddenFragments[i].fragment.node) << "hidden " << i;
+    ASSERT_EQ(expected.hiddenFragments[i].fragment.firstVertex, actual.hiddenFragments[i].fragment.firstVertex);
+  }
 }
 
 TEST(exhaustiveChooser, buildsTheSameTreeAsThePlainSeedAlgorithm) {

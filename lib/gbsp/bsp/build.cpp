@@ -351,10 +351,6 @@ void splice(Piece& root, Tree& tree) {
 
 }  // namespace
 
-// The fragments of brushes whose contents are never drawn (contentsNeverDrawn: clip,
-// trigger, hint, skip, origin) leave the nodes' draw ranges for Tree::hiddenFragments, in
-// node order; they split space as every fragment does.
-namespace {
 void hideNeverDrawn(Tree& tree) {
   auto neverDrawn = [&](const Fragment& f) {
     const uint32_t brush = tree.sourcePolygons[f.sourcePolygon].brush;
@@ -379,7 +375,6 @@ void hideNeverDrawn(Tree& tree) {
   }
   tree.fragments = std::move(kept);
 }
-}  // namespace
 
 Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* report) {
   const SampledChooser defaultChooser;

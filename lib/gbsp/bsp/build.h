@@ -47,7 +47,15 @@ struct BuildReport {
 //
 // Large subtrees are built as separate tasks into local trees, then spliced in pre-order, so
 // neither the node array nor the fragment order depends on scheduling. The chooser is called
-// concurrently and must be thread-safe (every chooser here is stateless).
+// concurrently and must be thread-safe (every chooser here is stateless). The fragments of
+// brushes that are never drawn (contentsNeverDrawn: clip, trigger, ...) end in
+// Tree::hiddenFragments (hideNeverDrawn).
 Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* report = nullptr);
+
+// Moves the fragments of brushes whose contents are never drawn (lib/gbsp/model/contents.h:
+// clip, trigger, hint, skip, origin) out of the nodes' draw ranges into Tree::hiddenFragments,
+// in node order, each in its part (same-facing or opposite). They still split space. A tree
+// without such fragments is left as it is.
+void hideNeverDrawn(Tree& tree);
 
 }  // namespace gbsp

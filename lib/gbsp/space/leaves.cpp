@@ -9,6 +9,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "gbsp/geom/convex_cell.h"
 #include "gbsp/model/contents.h"
 
 namespace gbsp {
@@ -30,90 +31,7 @@ struct Bounds {
 
 using Polygon3 = std::vector<Vec3>;
 
-// A convex cell: its faces (each a convex polygon, in no particular orientation).
-struct Cell {
-  std::vector<Polygon3> faces;
-  bool empty() const { return faces.empty(); }
-};
-
-// Splits a convex cell by a plane into the parts behind and in front of it. Vertices within
-// `epsilon` of the plane count as on it. A side with no vertex beyond epsilon gets an empty cell.
-void splitCell(const Cell& cell, const Plane& plane, double epsilon, Cell& back, Cell& front) {
-  back.faces.clear();
-  front.faces.clear();
-  bool anyBack = false, anyFront = false;
-  for (const Polygon3& face : cell.faces) {
-    for (const Vec3& p : face) {
-      const double d = plane.signedDistance(p);
-      anyBack |= d < -epsilon;
-      anyFront |= d > epsilon;
-    }
-  }
-  if (!anyFront) {
-    back = cell;
-    return;
-  }
-  if (!anyBack) {
-    front = cell;
-    return;
-  }
-  std::vector<Vec3> cut;  // the points on the plane: the cap's corners
-  Polygon3 backPart, frontPart;
-  for (const Polygon3& face : cell.faces) {
-    switch (splitConvexPoints(face, plane, epsilon, backPart, frontPart, &cut)) {
-      case Classification::Coincident:  // on the plane: the cap replaces it
-        break;
-      case Classification::Back:
-        back.faces.push_back(std::move(backPart));
-        break;
-      case Classification::Front:
-        front.faces.push_back(std::move(frontPart));
-        break;
-      case Classification::Spanning:
-        if (!backPart.empty()) back.faces.push_back(std::move(backPart));
-        if (!frontPart.empty()) front.faces.push_back(std::move(frontPart));
-        break;
-    }
-  }
-  // The cap: the cut points in angular order around their mean, on the plane.
-  if (cut.size() >= 3) {
-    Vec3 center;
-    for (const Vec3& p : cut) center = center + p;
-    center = center * (1.0 / double(cut.size()));
-    const Vec3& n = plane.normal;
-    const Vec3 helper = std::abs(n.x) < 0.6 ? Vec3{1, 0, 0} : (std::abs(n.y) < 0.6 ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
-    Vec3 u = cross(n, helper);
-    u = u * (1.0 / length(u));
-    const Vec3 v = cross(n, u);
-    std::vector<std::pair<double, Vec3>> ordered;
-    ordered.reserve(cut.size());
-    for (const Vec3& p : cut) ordered.push_back({std::atan2(dot(p - center, v), dot(p - center, u)), p});
-    std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) {
-      if (a.first != b.first) return a.first < b.first;
-      return std::tie(a.second.x, a.second.y, a.second.z) < std::tie(b.second.x, b.second.y, b.second.z);
-    });
-    Polygon3 cap;
-    for (const auto& [angle, p] : ordered) {
-      if (!cap.empty() && length(p - cap.back()) <= epsilon) continue;
-      cap.push_back(p);
-    }
-    while (cap.size() > 1 && length(cap.front() - cap.back()) <= epsilon) cap.pop_back();
-    if (cap.size() >= 3) {
-      back.faces.push_back(cap);
-      front.faces.push_back(std::move(cap));
-    }
-  }
-}
-
-Vec3 meanPoint(const Cell& cell) {
-  Vec3 sum;
-  size_t count = 0;
-  for (const Polygon3& face : cell.faces) {
-    for (const Vec3& p : face) sum = sum + p;
-    count += face.size();
-  }
-  return count ? sum * (1.0 / double(count)) : sum;
-}
+using Cell = ConvexCell;
 
 Bounds boundsOf(const Cell& cell) {
   Bounds b;
@@ -484,13 +402,7 @@ LeafContentsReport assignLeafContents(Tree& tree) {
   // The root cell: the map's box, 1% (and at least one unit) larger on every side.
   const double margin = std::max(extent * 0.01, 1.0);
   const Vec3 lo = world.min - Vec3{margin, margin, margin}, hi = world.max + Vec3{margin, margin, margin};
-  Cell root;
-  root.faces = {{{lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, lo.z}},
-                {{lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}},
-                {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}},
-                {{lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}},
-                {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}},
-                {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}};
+  Cell root = boxCell(lo, hi);
 
   // The path: pathPlane[k], pathFront[k] for the ancestors at depth k; pairDepth[plane pair]
   // is where that pair was last entered (valid when the path still holds it there).

@@ -23,6 +23,7 @@
 
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
+#include "gbsp/verify/splitmix.h"
 
 namespace gbsp::verify_box {
 
@@ -148,12 +149,7 @@ void checkBoxTraces(const Tree& tree, double epsilon, uint32_t count, Output& ou
   const BoxHulls hulls = buildBoxHulls(tree);
 
   uint64_t state = 0xD1B54A32D192ED03ull;  // splitmix64: the same boxes on every run
-  auto next = [&state] {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return double((z ^ (z >> 31)) >> 11) * 0x1p-53;
-  };
+  auto next = [&state] { return verify_random::unit(state); };
   auto randomPoint = [&] {
     return Vec3{lerp(world.lo.x, world.hi.x, next()), lerp(world.lo.y, world.hi.y, next()),
                 lerp(world.lo.z, world.hi.z, next())};

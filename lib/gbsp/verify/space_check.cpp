@@ -34,6 +34,7 @@
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/exact.h"
+#include "gbsp/verify/splitmix.h"
 
 namespace gbsp::verify_space {
 
@@ -727,12 +728,7 @@ class SpaceChecker {
   void checkTraces() {
     if (options_.traceSegments == 0) return;
     uint64_t state = 0x9E3779B97F4A7C15ull;  // splitmix64: the same segments on every run
-    auto next = [&state] {
-      uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-      return double((z ^ (z >> 31)) >> 11) * 0x1p-53;
-    };
+    auto next = [&state] { return verify_random::unit(state); };
     auto randomPoint = [&] {
       return Vec3{lerp(world_.lo.x, world_.hi.x, next()), lerp(world_.lo.y, world_.hi.y, next()),
                   lerp(world_.lo.z, world_.hi.z, next())};

@@ -17,19 +17,14 @@
 
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/query/query.h"
+#include "gbsp/verify/splitmix.h"
 
 namespace gbsp::verify_vis {
 
 namespace {
 
-uint64_t splitMix(uint64_t& state) {
-  uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double unit(uint64_t& state) { return double(splitMix(state) >> 11) * 0x1p-53; }
+using verify_random::splitMix;
+using verify_random::unit;
 
 std::string point(const Vec3& p) {
   return "(" + formatNumber(p.x) + " " + formatNumber(p.y) + " " + formatNumber(p.z) + ")";
