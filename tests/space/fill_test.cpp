@@ -435,14 +435,7 @@ TEST(fill, noEntityOfASharedLevelSeesARemovedFragment) {
 namespace gbsp {
 namespace {
 
-// The drawn fragments' total area.
-double drawnArea(const Tree& tree) {
-  double area = 0.0;
-  for (const Fragment& f : tree.fragments) {
-    area += polygonArea(std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount));
-  }
-  return area;
-}
+using testing::drawnArea;
 
 // A clip brush in the room, across the pillar and against the floor: it blocks traces and
 // boxes, draws nothing, and cuts only cells without a drawn face: below a node on a clip

@@ -19,6 +19,7 @@
 #include "gbsp/space/fill.h"
 #include "gbsp/space/piece_merge.h"
 #include "gbsp/verify/verify.h"
+#include "test_maps.h"
 
 namespace gbsp {
 namespace {
@@ -117,13 +118,7 @@ TEST(pieceMerge, piecesOfDifferentGroupsNeverJoin) {
   EXPECT_EQ(mergeAll(halves, {1, 2}).size(), 2u);
 }
 
-double drawnArea(const Tree& tree) {
-  double area = 0.0;
-  for (const Fragment& f : tree.fragments) {
-    area += polygonArea(std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount));
-  }
-  return area;
-}
+using testing::drawnArea;
 
 TEST(pieceMerge, theFillOfASharedLevelDrawsFewerPiecesOverTheSameArea) {
   const std::string path = std::string(GBSP_QUAKE_MAPS) + "/qbspfeatures.map";

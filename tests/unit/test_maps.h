@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "gbsp/compile/compile.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/geom/polygon.h"
 
 namespace gbsp::testing {
 
@@ -49,6 +51,15 @@ inline std::vector<std::string> bundledObjMaps() {
   }
   std::sort(maps.begin(), maps.end());
   return maps;
+}
+
+// The drawn fragments' total area.
+inline double drawnArea(const Tree& tree) {
+  double area = 0.0;
+  for (const Fragment& f : tree.fragments) {
+    area += polygonArea(std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount));
+  }
+  return area;
 }
 
 inline Tree compileFile(const std::string& path, const BuildOptions& build = {}) {
