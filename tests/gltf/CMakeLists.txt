@@ -29,3 +29,9 @@ if(GBSP_FUZZ)
   target_link_libraries(fuzz_gltf PRIVATE gbsp_gltf gbsp_mesh)
   target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer)
 endif()
+
+# The shared Quake levels as glTF (gltf_mapgen --round), compiled with --verify.
+add_test(NAME gltf.shared_levels
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shared_levels.sh $<TARGET_FILE:bspc> $<TARGET_FILE:bspinfo>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shared_levels $<TARGET_FILE:gltf_mapgen> ${GBSP_QUAKE_MAPS})
+set_tests_properties(gltf.shared_levels PROPERTIES LABELS gltf TIMEOUT 300)

@@ -1,6 +1,6 @@
 // gltf_mapgen: writes the glTF test maps and the bad-glTF corpus from OBJ brushes.
 //
-//   gltf_mapgen map IN.obj OUTDIR STEM [--external-bin]
+//   gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round]
 //     STEM.tri.obj        the brushes' faces as triangles, one OBJ object per brush
 //     STEM.gltf           the same triangles as glTF (buffer as a data: URI, or STEM.bin)
 //     STEM.glb            the same as binary glTF
@@ -17,7 +17,10 @@
 // indexed or not (k even/odd), with 8-, 16- or 32-bit indices, written as TRIANGLES or as
 // one TRIANGLE_FAN per face, placed by a translation, by a mirroring scale (the triangles
 // stored with reversed winding) or by a matrix under a translated parent node. All
-// coordinates must be exact in binary32; the program refuses maps where they are not.
+// coordinates must be exact in binary32; the program refuses maps where they are not, unless
+// --round puts every position on a 1/64 grid and every texture coordinate on a 1/1024 one
+// first (then STEM.tri.obj holds the rounded values, and the glTF files the same): the shared
+// Quake levels, whose coordinates are not all exact in binary32, as an exporter would write them.
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
@@ -451,9 +454,23 @@ class MapWriter {
   int lossyBits_;
 };
 
-void writeMap(const std::string& input, const std::string& folder, const std::string& stem, bool externalBin) {
+void writeMap(const std::string& input, const std::string& folder, const std::string& stem, bool externalBin,
+              bool round) {
   gbsp::Diagnostics diagnostics;
-  const gbsp::Map map = gbsp::readObjFile(input, diagnostics);
+  gbsp::Map map = gbsp::readObjFile(input, diagnostics);
+  if (round) {
+    // Positions to 1/64 unit, texture coordinates to 1/1024: exact in binary32 for a level
+    // within ±2^17 units, through the placements' translations and mirrorings too.
+    auto grid = [](double& v, double step) { v = std::nearbyint(v / step) * step; };
+    for (gbsp::Brush& brush : map.brushes) {
+      for (gbsp::Face& face : brush.faces) {
+        for (gbsp::Vertex& vertex : face.vertices) {
+          grid(vertex.position.x, 1.0 / 64), grid(vertex.position.y, 1.0 / 64), grid(vertex.position.z, 1.0 / 64);
+          grid(vertex.uv.u, 1.0 / 1024), grid(vertex.uv.v, 1.0 / 1024);
+        }
+      }
+    }
+  }
   const std::string base = folder + "/" + stem;
 
   GeneratedMap plain = MapWriter(map, false, 0).build();
@@ -623,14 +640,15 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.size() >= 4 && args[0] == "map") {
-      writeMap(args[1], args[2], args[3], args.size() > 4 && args[4] == "--external-bin");
+      writeMap(args[1], args[2], args[3], args.size() > 4 && args[4] == "--external-bin",
+               args.size() > 4 && args[4] == "--round");
       return 0;
     }
     if (args.size() == 2 && args[0] == "bad") {
       writeBad(args[1]);
       return 0;
     }
-    std::fprintf(stderr, "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin] | gltf_mapgen bad OUTDIR\n");
+    std::fprintf(stderr, "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round] | gltf_mapgen bad OUTDIR\n");
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "gltf_mapgen: error: %s\n", error.what());
