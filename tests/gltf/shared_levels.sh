@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The shared Quake levels in their glTF forms: gltf_mapgen writes each as .glb and as Draco
-# .glb (positions on a 1/64 grid, as an exporter writing binary32 would), and bspc compiles
+# The shared Quake levels in their glTF forms: gltf_mapgen writes each as .glb, as Draco .glb
+# and as the same triangles in OBJ (positions on a 1/64 grid, as an exporter writing binary32
+# would), and bspc compiles
 # them with leaves, CSG and --verify: 0 violations (box traces too), solid and empty leaves.
 # Skipped (exit 0, "skip") when the shared folder is absent.
 # usage: shared_levels.sh BSPC BSPINFO SOURCE WORK GLTF_MAPGEN QUAKE_MAPS
@@ -12,7 +13,7 @@ for level in qbspfeatures q1_mountain retrojam1_ericw; do
   levels=$((levels + 1))
   "$mapgen" map "$quake/$level.obj" "$work" "$level" --round >"$work/gen.out" 2>&1 ||
     { fail "$level: gltf_mapgen: $(cat "$work/gen.out")"; continue; }
-  for form in glb draco.glb; do
+  for form in tri.obj glb draco.glb; do
     expect_code 0 "$level.$form compiles and verifies" -- "$bspc" "$work/$level.$form" -o "$work/$level.gbsp" --verify \
       --stats-json "$work/$level.json"
     grep -q "exact oracle.*: 0 violations" "$work/err" && pass "$level.$form: 0 violations" ||

@@ -660,6 +660,9 @@ class SpaceChecker {
         {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}},
         {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}};
     const double tiny = extent_ * 1e-13;
+    const double sliver = 1e-12 * std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z),
+                                            std::abs(world_.hi.x), std::abs(world_.hi.y), std::abs(world_.hi.z),
+                                            extent_});
     struct Step {
       uint32_t plane;
       bool front;
@@ -702,6 +705,11 @@ class SpaceChecker {
                             if (!certified) break;
                             const int sign = exactSign(tree_.planes[step.plane], result.point);
                             certified = step.front ? sign > 0 : sign < 0;
+                            // A cell thinner than the build's rounding there (its point within
+                            // 1e-12 of the map's scale of a path plane) is one the leaf walk
+                            // cannot clip: its parent decides it (docs/queries.md). Not checked.
+                            certified = certified &&
+                                        std::abs(tree_.planes[step.plane].signedDistance(result.point)) > sliver;
                           }
                           result.certified = certified && contentsAt(result.point, result.expected);
                         }
