@@ -648,7 +648,8 @@ int main(int argc, char** argv) {
       writeBad(args[1]);
       return 0;
     }
-    std::fprintf(stderr, "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round] | gltf_mapgen bad OUTDIR\n");
+    std::fprintf(stderr,
+                 "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round] | gltf_mapgen bad OUTDIR\n");
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "gltf_mapgen: error: %s\n", error.what());

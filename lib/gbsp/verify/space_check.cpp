@@ -660,9 +660,9 @@ class SpaceChecker {
         {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}},
         {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}};
     const double tiny = extent_ * 1e-13;
-    const double sliver = 1e-12 * std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z),
-                                            std::abs(world_.hi.x), std::abs(world_.hi.y), std::abs(world_.hi.z),
-                                            extent_});
+    const double sliver =
+        1e-12 * std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z), std::abs(world_.hi.x),
+                          std::abs(world_.hi.y), std::abs(world_.hi.z), extent_});
     struct Step {
       uint32_t plane;
       bool front;
@@ -674,46 +674,45 @@ class SpaceChecker {
       bool certified = false;
     };
     std::vector<Result> results(tree_.leaves.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tree_.leaves.size(), 64),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        std::vector<Step> path;
-                        for (size_t leaf = range.begin(); leaf != range.end(); ++leaf) {
-                          const Leaf& record = tree_.leaves[leaf];
-                          path.clear();
-                          if (record.node != kNoNode) {
-                            path.push_back({tree_.nodes[record.node].plane, record.front});
-                            for (uint32_t x = record.node; parent_[x] != kNoIndex; x = parent_[x]) {
-                              path.push_back({tree_.nodes[parent_[x]].plane, parentFront_[x] != 0});
-                            }
-                          }
-                          std::vector<std::vector<Vec3>> cell = box;
-                          for (size_t k = path.size(); k-- > 0 && !cell.empty();) {
-                            const Plane& plane = tree_.planes[path[k].plane];
-                            // Keep the front: behind the flipped plane.
-                            cell = path[k].front ? keepBehind(cell, -plane.normal, -plane.distance, tiny)
-                                                 : keepBehind(cell, plane.normal, plane.distance, tiny);
-                          }
-                          Result& result = results[leaf];
-                          size_t count = 0;
-                          for (const std::vector<Vec3>& face : cell) {
-                            for (const Vec3& p : face) result.point = result.point + p;
-                            count += face.size();
-                          }
-                          bool certified = count > 0;
-                          if (certified) result.point = result.point * (1.0 / double(count));
-                          for (const Step& step : path) {
-                            if (!certified) break;
-                            const int sign = exactSign(tree_.planes[step.plane], result.point);
-                            certified = step.front ? sign > 0 : sign < 0;
-                            // A cell thinner than the build's rounding there (its point within
-                            // 1e-12 of the map's scale of a path plane) is one the leaf walk
-                            // cannot clip: its parent decides it (docs/queries.md). Not checked.
-                            certified = certified &&
-                                        std::abs(tree_.planes[step.plane].signedDistance(result.point)) > sliver;
-                          }
-                          result.certified = certified && contentsAt(result.point, result.expected);
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, tree_.leaves.size(), 64), [&](const tbb::blocked_range<size_t>& range) {
+          std::vector<Step> path;
+          for (size_t leaf = range.begin(); leaf != range.end(); ++leaf) {
+            const Leaf& record = tree_.leaves[leaf];
+            path.clear();
+            if (record.node != kNoNode) {
+              path.push_back({tree_.nodes[record.node].plane, record.front});
+              for (uint32_t x = record.node; parent_[x] != kNoIndex; x = parent_[x]) {
+                path.push_back({tree_.nodes[parent_[x]].plane, parentFront_[x] != 0});
+              }
+            }
+            std::vector<std::vector<Vec3>> cell = box;
+            for (size_t k = path.size(); k-- > 0 && !cell.empty();) {
+              const Plane& plane = tree_.planes[path[k].plane];
+              // Keep the front: behind the flipped plane.
+              cell = path[k].front ? keepBehind(cell, -plane.normal, -plane.distance, tiny)
+                                   : keepBehind(cell, plane.normal, plane.distance, tiny);
+            }
+            Result& result = results[leaf];
+            size_t count = 0;
+            for (const std::vector<Vec3>& face : cell) {
+              for (const Vec3& p : face) result.point = result.point + p;
+              count += face.size();
+            }
+            bool certified = count > 0;
+            if (certified) result.point = result.point * (1.0 / double(count));
+            for (const Step& step : path) {
+              if (!certified) break;
+              const int sign = exactSign(tree_.planes[step.plane], result.point);
+              certified = step.front ? sign > 0 : sign < 0;
+              // A cell thinner than the build's rounding there (its point within
+              // 1e-12 of the map's scale of a path plane) is one the leaf walk
+              // cannot clip: its parent decides it (docs/queries.md). Not checked.
+              certified = certified && std::abs(tree_.planes[step.plane].signedDistance(result.point)) > sliver;
+            }
+            result.certified = certified && contentsAt(result.point, result.expected);
+          }
+        });
     for (uint32_t leaf = 0; leaf < tree_.leaves.size(); ++leaf) {
       const Leaf& record = tree_.leaves[leaf];
       const Result& result = results[leaf];
