@@ -23,6 +23,7 @@
 
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
+#include "gbsp/verify/space_check.h"
 #include "gbsp/verify/splitmix.h"
 
 namespace gbsp::verify_box {
@@ -52,48 +53,31 @@ std::string text(const Vec3& v) {
   return "(" + formatNumber(v.x) + ", " + formatNumber(v.y) + ", " + formatNumber(v.z) + ")";
 }
 
-// The brushes, classified by the rule of docs/queries.md: closed (area vectors summing to
-// zero) and convex (every vertex behind every face plane) with at least four faces.
+// The brushes, classified by the rule of docs/queries.md (verify_space::closedConvexBrush).
 std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
   std::vector<SweptBrush> out;
   for (const BrushRecord& record : tree.brushes) {
     SweptBrush brush;
     brush.contents = record.contents;
-    std::vector<Vec3> points;
-    std::vector<std::pair<size_t, size_t>> faces;  // ranges of points
-    Vec3 areaSum;
-    double areaTotal = 0.0;
-    std::vector<Vec3> faceNormals;
+    std::vector<std::vector<Vec3>> faces;
     for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
       const Outline& outline = tree.outlines[s];
-      const size_t first = points.size();
-      for (uint32_t k = 0; k < outline.vertexCount; ++k) {
-        points.push_back(tree.outlineVertices[outline.firstVertex + k]);
-        brush.bounds.add(points.back());
-      }
-      faces.push_back({first, points.size()});
-      Vec3 area;
-      for (size_t k = first; k < points.size(); ++k)
-        area = area + cross(points[k], points[k + 1 < points.size() ? k + 1 : first]);
-      areaSum = areaSum + area;
-      areaTotal += length(area);
-      faceNormals.push_back(tree.planes[tree.sourcePolygons[s].plane].normal);
+      faces.emplace_back(tree.outlineVertices.begin() + outline.firstVertex,
+                         tree.outlineVertices.begin() + outline.firstVertex + outline.vertexCount);
+      for (const Vec3& p : faces.back()) brush.bounds.add(p);
     }
-    brush.convex = faces.size() >= 4 && areaTotal > 0.0 && length(areaSum) <= 1e-6 * areaTotal;
-    for (size_t f = 0; brush.convex && f < faces.size(); ++f) {
-      const Plane& plane = tree.planes[tree.sourcePolygons[record.firstSourcePolygon + f].plane];
-      for (const Vec3& p : points) brush.convex &= plane.signedDistance(p) <= convexTolerance;
-    }
+    std::vector<uint32_t> planes;
+    brush.convex = verify_space::closedConvexBrush(tree, record, faces, convexTolerance, planes);
     if (brush.convex) {
-      for (const Vec3& n : faceNormals) brush.normals.push_back(n);
+      for (const uint32_t q : planes) brush.normals.push_back(tree.planes[q].normal);
       for (int axis = 0; axis < 3; ++axis) {
         Vec3 unit;
         (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = 1.0;
         brush.normals.push_back(unit);
         brush.normals.push_back(-unit);
-        for (const auto& [first, end] : faces) {
-          for (size_t k = first; k < end; ++k) {
-            const Vec3 n = cross(points[k + 1 < end ? k + 1 : first] - points[k], unit);
+        for (const std::vector<Vec3>& face : faces) {
+          for (size_t k = 0; k < face.size(); ++k) {
+            const Vec3 n = cross(face[(k + 1) % face.size()] - face[k], unit);
             const double len = length(n);
             if (!(len > 0.0)) continue;
             brush.normals.push_back(n * (1.0 / len));
@@ -103,7 +87,9 @@ std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
       }
       for (const Vec3& n : brush.normals) {
         double h = -HUGE_VAL;
-        for (const Vec3& p : points) h = std::max(h, dot(n, p));
+        for (const std::vector<Vec3>& face : faces) {
+          for (const Vec3& p : face) h = std::max(h, dot(n, p));
+        }
         brush.support.push_back(h);
       }
     }

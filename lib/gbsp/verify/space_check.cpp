@@ -365,6 +365,38 @@ std::vector<std::vector<Vec3>> keepBehind(const std::vector<std::vector<Vec3>>& 
   return out;
 }
 
+}  // namespace
+
+bool closedConvexBrush(const Tree& tree, const BrushRecord& record, const std::vector<std::vector<Vec3>>& polygons,
+                       double tolerance, std::vector<uint32_t>& planes) {
+  planes.clear();
+  for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
+    planes.push_back(tree.sourcePolygons[s].plane);
+  }
+  std::sort(planes.begin(), planes.end());
+  planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+  Vec3 area;
+  double total = 0.0;
+  for (const std::vector<Vec3>& polygon : polygons) {
+    Vec3 polygonArea;
+    for (size_t i = 0; i + 2 < polygon.size(); ++i) {
+      polygonArea = polygonArea + cross(polygon[i + 1] - polygon[0], polygon[i + 2] - polygon[0]);
+    }
+    area = area + polygonArea;
+    total += length(polygonArea);
+  }
+  bool ok = record.sourcePolygonCount >= 4 && planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
+  for (size_t k = 0; ok && k < planes.size(); ++k) {  // stops at the first vertex in front
+    for (const std::vector<Vec3>& polygon : polygons) {
+      for (const Vec3& p : polygon) ok &= tree.planes[planes[k]].signedDistance(p) <= tolerance;
+      if (!ok) break;
+    }
+  }
+  return ok;
+}
+
+namespace {
+
 class SpaceChecker {
  public:
   SpaceChecker(const Tree& tree, double epsilon, const VerifyOptions& options, Output& out)
@@ -537,30 +569,10 @@ class SpaceChecker {
       const BrushRecord& record = tree_.brushes[b];
       if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
       BrushSolid solid{b, record.contents, {}, {}, {}, {}};
-      Vec3 area;
-      double total = 0.0;
-      for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
-        solid.planes.push_back(tree_.sourcePolygons[s].plane);
-      }
       for (const std::vector<Vec3>& polygon : polygons[b]) {
-        Vec3 polygonArea;
-        for (size_t i = 0; i + 2 < polygon.size(); ++i) {
-          polygonArea = polygonArea + cross(polygon[i + 1] - polygon[0], polygon[i + 2] - polygon[0]);
-        }
         for (const Vec3& p : polygon) solid.box.add(p);
-        area = area + polygonArea;
-        total += length(polygonArea);
       }
-      std::sort(solid.planes.begin(), solid.planes.end());
-      solid.planes.erase(std::unique(solid.planes.begin(), solid.planes.end()), solid.planes.end());
-      bool ok =
-          record.sourcePolygonCount >= 4 && solid.planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
-      for (size_t k = 0; ok && k < solid.planes.size(); ++k) {  // stops at the first vertex in front
-        for (const std::vector<Vec3>& polygon : polygons[b]) {
-          for (const Vec3& p : polygon) ok &= tree_.planes[solid.planes[k]].signedDistance(p) <= tolerance;
-          if (!ok) break;
-        }
-      }
+      bool ok = closedConvexBrush(tree_, record, polygons[b], tolerance, solid.planes);
       if (!ok) {
         // Not convex: a solid when it is a closed outward mesh (its own inside test).
         solid.triangles = closedOutwardMesh(polygons[b], tolerance);

@@ -20,4 +20,11 @@ struct Output {
 
 void checkSpace(const Tree& tree, double epsilon, const VerifyOptions& options, Output& out);
 
+// Whether a brush, given its polygons (its outlines, or its fragments), is closed and convex by
+// the rule of docs/queries.md: at least four faces on four distinct planes, area vectors summing
+// to zero within 1e-6 of their total, every vertex within `tolerance` behind every face plane.
+// `planes` receives the brush's distinct face planes (tree plane indices, sorted).
+bool closedConvexBrush(const Tree& tree, const BrushRecord& record, const std::vector<std::vector<Vec3>>& polygons,
+                       double tolerance, std::vector<uint32_t>& planes);
+
 }  // namespace gbsp::verify_space
