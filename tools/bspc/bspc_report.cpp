@@ -122,11 +122,14 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   const VisStats vis = visibilityStats(output.visibility);
   stats["vis"] = {{"mode", std::string(visModeName(output.visibility.mode))},
                   {"leaves_with_vis", vis.leavesWithVis},
-                  {"portals", output.vis.portals},
+                  {"clusters", output.visInput.clusters.count},
+                  {"portals", output.visInput.portals.portals.size()},
                   {"average_visible_leaves", vis.averageVisible},
                   {"max_visible_leaves", vis.maxVisible},
+                  {"average_visible_clusters", vis.averageVisibleClusters},
+                  {"max_visible_clusters", vis.maxVisibleClusters},
                   {"flow_steps", output.vis.flowSteps},
-                  {"portals_over_budget", output.vis.passagesOverBudget},
+                  {"flow_abandoned", output.vis.flowAbandoned},
                   {"seconds", context.seconds(Stage::Vis)}};
   if (output.verify) {
     const VerifyReport& report = *output.verify;

@@ -15,6 +15,7 @@
 #include "common/tool_context.h"
 #include "gbsp/compile/compile.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/vis/portal_file.h"
 
 namespace {
 
@@ -102,7 +103,7 @@ int run(const BspcOptions& options) {
       options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), output.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
-  if (!options.prt.empty()) outputs.add(options.prt, formatPrt1(output.portals, output.seal.inside));
+  if (!options.prt.empty()) outputs.add(options.prt, formatPortalFile(output.visInput));
   if (options.depfile) {
     outputs.add(depfilePath(options.output, options.depfileOut),
                 formatDepfile(options.depfileTarget.empty() ? options.output : options.depfileTarget, readFiles));

@@ -137,7 +137,7 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
       readVisibility(options.input, file, vis);  // run() made sure the file has the lump
       svgOptions.visibleCounts.assign(file.tree.leaves.size(), kNoVisibleCount);
       for (uint32_t leaf = 0; leaf < file.tree.leaves.size(); ++leaf) {
-        if (leaf < vis.hasRow.size() && vis.hasRow[leaf]) svgOptions.visibleCounts[leaf] = vis.visibleCount(leaf);
+        if (vis.hasRow(leaf)) svgOptions.visibleCounts[leaf] = vis.visibleCount(leaf);
       }
     }
     outputs.add(options.svg, partitionSvg(file.tree, svgOptions));

@@ -85,7 +85,7 @@ const Tree* modelTree(const GbspFile& file, int64_t model, std::string& error) {
 // or reached by the outside).
 ordered_json pvsJson(const Tree& tree, const Visibility& vis, const Vec3& p) {
   const uint32_t leaf = pointContents(tree, p).leaf;
-  const bool inside = leaf < vis.leafCount && vis.hasRow[leaf];
+  const bool inside = leaf < vis.leafCount && vis.hasRow(leaf);
   const std::vector<uint32_t> leaves = inside ? vis.visibleLeaves(leaf) : std::vector<uint32_t>{};
   return ordered_json{{"query", "pvs"},         {"leaf", leaf},
                       {"inside", inside},       {"mode", std::string(visModeName(vis.mode))},
@@ -281,7 +281,7 @@ bool readVisibility(const std::string& input, const GbspFile& file, Visibility& 
   for (const ExtraLump& lump : file.extra) {
     if (lump.type != uint32_t(LumpType::Visibility)) continue;
     std::string error;
-    if (!decodeVisibilityLump(lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), out, error)) {
+    if (!decodeVisibilityLump(lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), file.version, out, error)) {
       throwInputError(input, 0, "", "lump visibility (type 18): " + error);
     }
     return true;

@@ -119,6 +119,15 @@ void rejectUnusableMap(const Map& map) {
   }
 }
 
+bool isHintFace(const Map& map, const Face& face) {
+  FaceContentsSource source;
+  if (face.material < map.materials.size()) source.texture = map.materials[face.material];
+  source.hasQuake2Flags = face.texinfo.hasQuake2Flags;
+  source.contentFlags = face.texinfo.contentFlags;
+  source.surfaceFlags = face.texinfo.surfaceFlags;
+  return decideContents({&source, 1}, "") == Contents::Hint;
+}
+
 }  // namespace
 
 PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
@@ -147,8 +156,14 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
     std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
     std::vector<uint32_t> outlineFace;        // which face each outline is
+    // A hint brush's hint faces split space; its other faces (skip) split nothing. (A brush
+    // made hint by its OBJ group alone, with no hint texture, splits by all its faces.)
+    const bool hint = brush.contents == uint32_t(Contents::Hint);
+    const bool hintFacesOnly =
+        hint && std::any_of(brush.faces.begin(), brush.faces.end(), [&](const Face& f) { return isHintFace(map, f); });
     for (size_t f = 0; f < brush.faces.size(); ++f) {
       const Face& face = brush.faces[f];
+      if (hintFacesOnly && !isHintFace(map, face)) continue;
       auto warn = [&](const std::string& message) {
         diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f), message);
       };
@@ -245,7 +260,7 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     }
 
     // 4. The brush should be a closed solid; an open one still compiles (with a warning).
-    if (!outlines.empty()) {
+    if (!outlines.empty() && !hint) {  // a hint brush fills nothing: its faces need not close
       const BrushTopology topology = checkBrushTopology(outlines);
       const std::string place = "brush \"" + brush.name + "\"";
       if (topology.openEdges > 0) {

@@ -47,14 +47,24 @@ void releaseFaces(Map& map) {
   for (Brush& brush : map.brushes) std::vector<Face>().swap(brush.faces);
 }
 
-// The PVS of a sealed level's inside leaves (an unsealed level has no inside to see).
-Visibility visibilityOf(const CompileOutput& out, const CompileOptions& options, VisReport& report) {
+// The clusters and PVS of a sealed level's inside leaves (an unsealed level has no inside to see).
+Visibility visibilityOf(CompileOutput& out, const CompileOptions& options, Context& context,
+                        const std::string& sourceFile, VisReport& report) {
+  Diagnostics& diagnostics = context.diagnostics();
   VisOptions vis;
   if (!parseVisMode(options.vis, vis.mode)) throw std::invalid_argument("unknown vis mode '" + options.vis + "'");
   vis.epsilon = out.tree.epsilon;
   vis.threads = options.threads;
-  vis.maxFlowSteps = options.visSteps;
-  return computeVisibility(out.portals, out.seal.inside, vis, &report);
+  vis.maxFlowSteps = options.visLimit;
+  vis.progress = [&context](uint64_t done, uint64_t total) { context.progress(Stage::Vis, done, total); };
+  out.visInput = visInput(out.tree, out.portals, out.seal.inside);
+  Visibility visibility = computeVisibility(out.visInput, vis, &report);
+  if (report.flowAbandoned) {
+    diagnostics.warn(sourceFile, 0, "",
+                     "the portal flow passed --vis-limit (" + std::to_string(options.visLimit) +
+                         " clusters entered); the PVS is the fast mode's (conservative, looser)");
+  }
+  return visibility;
 }
 
 VerifyOptions verifyOptions(const CompileOutput& out) {
@@ -124,8 +134,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     out.fill = runStage(context, Stage::Fill,
                         [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal), options.cut); });
   }
-  if (out.seal.checked && !out.seal.leak.leaked && options.vis != "none")
-    out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, out.vis); });
+  if (out.seal.checked && !out.seal.leak.leaked)
+    out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models =

@@ -8,7 +8,7 @@
 //   portals    lib/gbsp/portals   the windings through which neighbouring leaves meet
 //   seal       lib/gbsp/portals   the flood from outside the bounds: does it reach an entity?
 //   fill       lib/gbsp/space     outside leaves flagged; fragments nothing visible faces removed
-//   vis        lib/gbsp/vis       the potentially visible set of a sealed level's inside leaves
+//   vis        lib/gbsp/vis       a sealed level's vis clusters, their portals and potentially visible set
 //   models     lib/gbsp/compile   each brush entity's own tree (models.h), when the map has any
 //   verify     lib/gbsp/verify    the exact oracle on the tree, when asked for
 //   lumps      lib/gbsp/format    the file's optional lumps: entities, visibility, models, provenance
@@ -67,6 +67,7 @@ struct CompileOutput {
   PortalGraph portals;
   SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
   FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
+  VisInput visInput;      // clusters and their portals: computed for a sealed level (even with vis none)
   Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;
   std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)

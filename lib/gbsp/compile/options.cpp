@@ -84,13 +84,13 @@ const CompileOptionSpec kSpecs[] = {
      {},
      true},
     {"vis", &CompileOptions::vis,
-     "the potentially visible set of a sealed level, stored in the file: fast (a portal flood), full (portal "
-     "flow with separating planes: tighter, much slower) or none",
+     "the potentially visible set of a sealed level's clusters, stored in the file: full (the portal flow "
+     "with separating planes), fast (a portal flood: looser, quicker) or none",
      "GBSP_VIS", true, 0.0, 0.0, kVisModes},
-    {"vis-steps",
-     &CompileOptions::visSteps,
-     "full vis: at most this many flow steps per portal direction (0: no limit); past it the portal takes "
-     "what the fast mode lets it see (looser, still conservative)",
+    {"vis-limit",
+     &CompileOptions::visLimit,
+     "full vis: the most work the portal flow may do, in clusters entered by its chains in all (0: no limit); "
+     "past it the level gets the fast mode's sets, with a warning",
      {},
      true,
      0.0,

@@ -17,7 +17,7 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kGbspVersion = 4;
+inline constexpr uint32_t kGbspVersion = 5;
 // The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents;
 // versions 1 and 2: no leaf contents, their leaves decode as empty).
 inline constexpr uint32_t kGbspOldestReadableVersion = 1;

@@ -115,13 +115,17 @@ bool contentsOpaque(Contents contents) {
   return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
 }
 
+bool contentsFillsSpace(Contents contents) { return contents != Contents::Empty && contents != Contents::Hint; }
+
 bool contentsNeverDrawn(Contents contents) {
   return contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Hint ||
          contents == Contents::Skip || contents == Contents::Origin;
 }
 
 int contentsSplitTier(Contents contents) {
-  if (contents == Contents::Detail) return 1;
+  if (contents == Contents::Detail || contents == Contents::Water || contents == Contents::Slime ||
+      contents == Contents::Lava)
+    return 1;
   if (contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Skip ||
       contents == Contents::Origin)
     return 2;

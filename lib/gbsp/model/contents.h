@@ -52,10 +52,16 @@ bool contentsVisible(Contents contents);
 // hand-made brush of contents empty is drawn and fills nothing.
 bool contentsNeverDrawn(Contents contents);
 
+// Whether the inside of a closed brush of these contents has them (gives its leaves those
+// contents): every kind but empty and hint (a hint brush only splits space; its inside stays
+// what the other brushes make it, as in the Quake compilers).
+bool contentsFillsSpace(Contents contents);
+
 // In which order the faces of brushes of these contents cut space: a node chooses its
 // splitter among the planes of its polygons of the lowest tier it holds (lib/gbsp/bsp/build.h).
-//   0  the structure: solid, the liquids, sky, hint (hint faces are splitters by purpose), empty;
-//   1  detail: cuts only what the structure leaves;
+//   0  the structure: solid, sky, hint (hint faces are splitters by purpose), empty;
+//   1  detail and the liquids: they cut only what the structure leaves, so they never split a
+//      vis cluster (the leaves below one structural leaf, lib/gbsp/vis/clusters.h);
 //   2  clip, trigger, skip, origin: never drawn, they cut only cells where no drawn face is
 //      left, so they never split a drawn face.
 int contentsSplitTier(Contents contents);

@@ -334,25 +334,4 @@ std::string formatPointfile(std::span<const Vec3> path, double spacing) {
   return text;
 }
 
-std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside) {
-  std::vector<uint32_t> number(inside.size(), kNoLeaf);
-  uint32_t leaves = 0;
-  for (size_t leaf = 0; leaf < inside.size(); ++leaf) {
-    if (inside[leaf]) number[leaf] = leaves++;
-  }
-  std::string body;
-  uint32_t portals = 0;
-  for (const Portal& portal : graph.portals) {
-    const uint32_t a = portal.cells[1], b = portal.cells[0];  // front leaf first: the winding faces it
-    if (a == kOutsideCell || b == kOutsideCell || !inside[a] || !inside[b]) continue;
-    ++portals;
-    body += std::to_string(portal.winding.size()) + " " + std::to_string(number[a]) + " " + std::to_string(number[b]);
-    for (const Vec3& p : portal.winding) {
-      body += " (" + formatNumber(p.x) + " " + formatNumber(p.y) + " " + formatNumber(p.z) + ")";
-    }
-    body += "\n";
-  }
-  return "PRT1\n" + std::to_string(leaves) + "\n" + std::to_string(portals) + "\n" + body;
-}
-
 }  // namespace gbsp

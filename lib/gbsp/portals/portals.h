@@ -1,6 +1,6 @@
 // Portals: the convex windings through which one leaf of the tree sees its neighbours, the
-// outside flood and the leak check built on them, and the two files editors read (a PRT1
-// portal file and a .pts leak line).
+// outside flood and the leak check built on them, and the .pts leak line editors draw (the
+// portal file editors read is written from the vis clusters: lib/gbsp/vis/portal_file.h).
 //
 //   buildPortals    Tree → PortalGraph      every leaf's boundary, cut into shared windings
 //   floodOutside    graph + sealing leaves  the leaves the void reaches
@@ -104,10 +104,5 @@ std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal);
 // A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
 // (editors draw the line through them).
 std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0);
-
-// A PRT1 portal file over the open leaves the outside does not reach (`inside[leaf]`): the
-// leaf count, the portal count, then per portal between two such leaves its point count, the
-// two leaves' numbers (the inside leaves numbered 0.. in leaf order) and its points.
-std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside);
 
 }  // namespace gbsp

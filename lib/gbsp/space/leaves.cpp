@@ -379,12 +379,12 @@ LeafContentsReport assignLeafContents(Tree& tree) {
         report.invertedBrushes += shape == MeshShape::Inverted;
         continue;
       }
-      if (brush.contents == uint32_t(Contents::Empty)) continue;
+      if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) continue;
       solid.mesh = static_cast<uint32_t>(meshes.size());
       meshes.emplace_back(surface, solid.bounds);
       ++report.meshBrushes;
     }
-    if (brush.contents == uint32_t(Contents::Empty)) continue;
+    if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) continue;
     ++report.solidBrushes;
     solids.push_back(solid);
   }

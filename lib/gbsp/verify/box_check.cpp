@@ -161,7 +161,7 @@ void checkBoxTraces(const Tree& tree, double epsilon, uint32_t count, Output& ou
     bool ambiguous = false;
     int weakestInMask = 1 << 30, strongestOutside = -1;
     for (const SweptBrush& brush : brushes) {
-      if (brush.contents == uint32_t(Contents::Empty) || !brush.bounds.meets(swept)) continue;
+      if (!contentsFillsSpace(static_cast<Contents>(brush.contents)) || !brush.bounds.meets(swept)) continue;
       const int strength = contentsStrength(static_cast<Contents>(brush.contents));
       if (!brush.convex) ambiguous = true;
       if (inMask(brush.contents))

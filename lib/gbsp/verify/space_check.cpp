@@ -567,7 +567,7 @@ class SpaceChecker {
     const double tolerance = 4.0 * epsilon_ + scale * 1e-12;
     for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
       const BrushRecord& record = tree_.brushes[b];
-      if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
+      if (record.contents >= kContentsCount || !contentsFillsSpace(static_cast<Contents>(record.contents))) continue;
       BrushSolid solid{b, record.contents, {}, {}, {}, {}};
       for (const std::vector<Vec3>& polygon : polygons[b]) {
         for (const Vec3& p : polygon) solid.box.add(p);

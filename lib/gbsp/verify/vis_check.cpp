@@ -68,7 +68,7 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
             ++chunk.drawn;
             const Vec3 p{lo.x + size.x * unit(state), lo.y + size.y * unit(state), lo.z + size.z * unit(state)};
             const uint32_t leaf = pointContents(tree, p).leaf;
-            if (leaf < visibility.leafCount && visibility.hasRow[leaf]) {
+            if (leaf < visibility.leafCount && visibility.hasRow(leaf)) {
               ends[e] = p;
               leaves[e] = leaf;
               found = true;

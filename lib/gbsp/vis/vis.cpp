@@ -1,25 +1,51 @@
-// The potentially visible set (lib/gbsp/vis/vis.h).
+// The potentially visible set (lib/gbsp/vis/vis.h), computed on the vis clusters and the
+// portals between them (lib/gbsp/vis/clusters.h).
 //
-// Passages: each portal between two inside leaves is used once in each direction, as a
-// passage from one leaf into the other, its plane's normal pointing into the leaf entered.
-// Leaves are numbered compactly (the inside leaves in leaf order) for the bit sets.
+// Passages: each portal is used once in each direction, as a passage from one cluster into the
+// other, its plane's normal pointing into the cluster entered.
 //
-// Fast mode, per passage p: a flood from the leaf p enters through every passage q that has
-// a point within tolerance in front of p's plane and that p has a point within tolerance
-// behind of (a line that crosses p and then q is in front of p after p, and behind q before
-// q). The set is the leaves the flood reaches ("might see" through p).
+// Might see (the fast mode's answer, and where the full mode starts), per passage p: a flood
+// from the cluster p enters through every passage q that has a point beyond the tolerance in
+// front of p's plane and that p has a point beyond it behind q's plane (a line that crosses p
+// and then q is in front of p after p, and behind q before q).
 //
-// Full mode, per leaf: for each passage p out of it, a depth-first flow through chains of
-// passages. The flow keeps the source (p's winding, clipped behind each passage of the chain)
-// and the pass (the last passage's winding, clipped in front of p and by the separating
-// planes of the previous source and pass). A separating plane runs through an edge of one
-// winding and a vertex of the other with the two windings on opposite sides: a line from the
-// source through the pass stays on the pass's side beyond it, so the next passage is clipped
-// to that side. A chain stops when its pass is clipped away, when it would enter a leaf it
-// already crossed (a line meets a convex leaf once), or when none of the leaves it could still
-// reach (the fast sets of its passages, intersected) is new to the leaf's row: skipping such a
-// chain cannot change the row, so the order leaves and passages are processed in does not
-// matter and the rows are the same for every thread count.
+// The flow (full mode), per passage p: a depth-first walk through the chains of passages a
+// line through p could follow, as in Quake's vis. A frame of the walk keeps the source (p's
+// winding, clipped behind each passage of the chain) and the pass (the last passage's winding,
+// clipped in front of p and by the separating planes of the frame before). A separating plane
+// runs through an edge of one winding and a corner of the other with the two windings on
+// opposite sides; a line from the source through the pass stays on the pass's side of every
+// such plane beyond the pass. Each frame computes its separating planes once and uses them
+// twice:
+//   - each passage out of the frame's cluster is clipped by them: what of it a line of the
+//     chain can reach is the next frame's pass;
+//   - the clusters the chain could still add are culled: a cluster whose every portal lies
+//     wholly behind the pass or behind one separating plane cannot be entered by a line of the
+//     chain (every line into a cluster crosses one of its portals), so it leaves the frame's
+//     might-see set for every chain that continues from here (a far tighter bound than each
+//     frame's own planes, which Quake's vis relies on alone).
+// A chain stops when its pass is clipped away, when it would enter a cluster it already
+// crossed (a line meets a convex cell once), or when none of the clusters it could still
+// reach is new to the passage's set.
+//
+// What a chain could still reach is narrowed at every step by three sets, each a superset of
+// the truth: the might-see set of the passage crossed (its finished set once its flow is done),
+// the clusters the cluster entered may see at all (see `possible` in flowSets: symmetric, and a
+// finished cluster's row once it has one), and at the start what the first pass of a depth-3
+// flow found. A passage's set starts with the clusters known to see its cluster (a finished
+// cluster whose row holds it: the rows are made symmetric in the end, so the pair is in the
+// answer whatever this flow finds), which spares the chains that would find only those.
+//
+// Passages are processed in waves of a fixed size, the clusters whose passages might see least
+// first, each cluster's passages together (so clusters finish early and narrow the others);
+// every set the flow reads changes only between waves, so the answer is the same for every
+// thread count. There is no budget that changes the answer: the walk finishes;
+// VisOptions::maxFlowSteps only bounds the total work, past which the flow stops and the level
+// gets the might-see sets, with VisReport::flowAbandoned set (the caller warns).
+//
+// Every clip keeps what lies within the tree's tolerance of the kept side, and every cull
+// needs a portal beyond the tolerance, so rounding can only widen the result. Rows are made
+// symmetric (a sees b exactly when b sees a) and every cluster sees itself.
 #include "gbsp/vis/vis.h"
 
 #include <tbb/blocked_range.h>
@@ -30,7 +56,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 
@@ -41,24 +66,56 @@ namespace {
 using Winding = std::vector<Vec3>;
 using Word = uint64_t;
 
+struct Bounds {
+  Vec3 min{HUGE_VAL, HUGE_VAL, HUGE_VAL};
+  Vec3 max{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  void add(const Vec3& p) {
+    min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
+    max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
+  }
+  // Whether the whole box lies more than epsilon behind the plane.
+  bool behind(const Plane& plane, double epsilon) const {
+    const Vec3& n = plane.normal;
+    const Vec3 far{n.x >= 0 ? max.x : min.x, n.y >= 0 ? max.y : min.y, n.z >= 0 ? max.z : min.z};
+    return plane.signedDistance(far) < -epsilon;
+  }
+};
+
 struct Passage {
-  uint32_t from = 0, to = 0;  // compact leaf numbers
+  uint32_t from = 0, to = 0;  // clusters
   Plane plane;                // normal into `to`
-  Winding winding;
+  Winding winding;            // counter-clockwise seen from `to`
   Vec3 centre;
   double radius = 0.0;  // every point within it of the centre
 };
 
-// A fixed-width bit set over the compact leaves, stored in a shared table.
+// A fixed-width bit set over the clusters, per row of a table.
 struct BitTable {
   uint32_t words = 0;
   std::vector<Word> bits;
+  void resize(size_t rows, uint32_t rowWords) {
+    words = rowWords;
+    bits.assign(rows * rowWords, 0);
+  }
   Word* row(size_t i) { return bits.data() + i * words; }
   const Word* row(size_t i) const { return bits.data() + i * words; }
 };
 
 inline bool test(const Word* bits, uint32_t i) { return (bits[i / 64] >> (i % 64) & 1) != 0; }
 inline void mark(Word* bits, uint32_t i) { bits[i / 64] |= Word(1) << (i % 64); }
+inline void unmark(Word* bits, uint32_t i) { bits[i / 64] &= ~(Word(1) << (i % 64)); }
+inline uint32_t count(const Word* bits, uint32_t words) {
+  uint32_t n = 0;
+  for (uint32_t w = 0; w < words; ++w) n += uint32_t(std::popcount(bits[w]));
+  return n;
+}
+// Calls f(i) for every set bit i of `bits` (`words` words).
+template <typename F>
+void forEachBit(const Word* bits, uint32_t words, F&& f) {
+  for (uint32_t w = 0; w < words; ++w) {
+    for (Word b = bits[w]; b; b &= b - 1) f(w * 64 + uint32_t(std::countr_zero(b)));
+  }
+}
 
 // Keeps the part of `in` where side·(n·x − d) >= −epsilon (side +1: the front, −1: the back),
 // into `out`. Returns false when nothing of area is left.
@@ -101,6 +158,24 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
   return true;
 }
 
+// Clips `target` to the front of every plane, in place (a plane it lies wholly in front of
+// copies nothing); false when nothing is left.
+bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch) {
+  for (const Plane& plane : planes) {
+    bool allKept = true;
+    for (const Vec3& p : target) {
+      if (plane.signedDistance(p) + epsilon < 0.0) {
+        allKept = false;
+        break;
+      }
+    }
+    if (allKept) continue;
+    if (!clipKeep(target, plane, 1.0, epsilon, scratch)) return false;
+    target.swap(scratch);
+  }
+  return target.size() >= 3;
+}
+
 // Whether some point of `w` lies more than `epsilon` on `side` of `plane`, with the passage's
 // bounding sphere deciding most cases.
 bool partlyOnSide(const Passage& w, const Plane& plane, double side, double epsilon) {
@@ -120,56 +195,69 @@ bool mayFollow(const Passage& p, const Passage& q, double epsilon) {
   return partlyOnSide(q, p.plane, 1.0, epsilon) && partlyOnSide(p, q.plane, -1.0, epsilon);
 }
 
+double windingArea(const Winding& w) {
+  Vec3 sum{0, 0, 0};
+  for (size_t k = 1; k + 1 < w.size(); ++k) sum = sum + cross(w[k] - w[0], w[k + 1] - w[0]);
+  return 0.5 * length(sum);
+}
+
 struct Graph {
-  uint32_t leaves = 0;
-  std::vector<uint32_t> leafOf;  // compact → tree leaf
+  uint32_t clusters = 0;
+  uint32_t words = 0;  // of a bit set over the clusters
   std::vector<Passage> passages;
-  std::vector<std::vector<uint32_t>> out;  // per compact leaf, its passages
+  std::vector<std::vector<uint32_t>> out;  // per cluster, its passages, the largest first
+  std::vector<std::vector<uint32_t>> in;   // per cluster, the passages into it
+  std::vector<Bounds> entryBox;            // per cluster, the bounds of its portals
 };
 
-Graph passageGraph(const PortalGraph& graph, const std::vector<uint8_t>& inside) {
+Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
   Graph g;
-  std::vector<uint32_t> compact(graph.leafPortals.size(), kNoLeaf);
-  for (uint32_t leaf = 0; leaf < graph.leafPortals.size(); ++leaf) {
-    if (leaf < inside.size() && inside[leaf]) {
-      compact[leaf] = g.leaves++;
-      g.leafOf.push_back(leaf);
-    }
-  }
-  g.out.resize(g.leaves);
-  auto isInside = [&](uint32_t cell) {
-    return cell != kOutsideCell && cell < compact.size() && compact[cell] != kNoLeaf;
-  };
+  g.clusters = clusters;
+  g.words = (clusters + 63) / 64;
+  g.out.resize(clusters);
+  g.in.resize(clusters);
+  g.entryBox.resize(clusters);
   for (const Portal& portal : graph.portals) {
-    if (!isInside(portal.cells[0]) || !isInside(portal.cells[1]) || portal.winding.size() < 3) continue;
+    if (portal.winding.size() < 3) continue;
+    if (portal.cells[0] >= clusters || portal.cells[1] >= clusters || portal.cells[0] == portal.cells[1]) continue;
     for (int direction = 0; direction < 2; ++direction) {
       Passage p;
-      p.from = compact[portal.cells[direction]];
-      p.to = compact[portal.cells[1 - direction]];
-      if (p.from == p.to) continue;
+      p.from = portal.cells[direction];
+      p.to = portal.cells[1 - direction];
       p.plane = direction == 0 ? portal.plane : portal.plane.flipped();
       p.winding = portal.winding;
       if (direction == 1) std::reverse(p.winding.begin(), p.winding.end());
       Vec3 sum{0, 0, 0};
       for (const Vec3& v : p.winding) sum = sum + v;
       p.centre = sum * (1.0 / double(p.winding.size()));
-      for (const Vec3& v : p.winding) p.radius = std::max(p.radius, length(v - p.centre));
-      g.out[p.from].push_back(uint32_t(g.passages.size()));
+      for (const Vec3& v : p.winding) {
+        p.radius = std::max(p.radius, length(v - p.centre));
+        g.entryBox[p.to].add(v);
+      }
+      const uint32_t id = uint32_t(g.passages.size());
+      g.out[p.from].push_back(id);
+      g.in[p.to].push_back(id);
       g.passages.push_back(std::move(p));
     }
+  }
+  // The largest passages first: the clusters a flow finds early spare the chains after them.
+  std::vector<double> area(g.passages.size());
+  for (size_t i = 0; i < g.passages.size(); ++i) area[i] = windingArea(g.passages[i].winding);
+  for (std::vector<uint32_t>& out : g.out) {
+    std::stable_sort(out.begin(), out.end(), [&](uint32_t x, uint32_t y) { return area[x] > area[y]; });
   }
   return g;
 }
 
-// The fast set of passage `id` into `reached` (zeroed, the compact leaves' words).
+// The might-see set of passage `id` into `reached` (zeroed, the clusters' words).
 void floodPassage(const Graph& g, size_t id, double epsilon, Word* reached, std::vector<uint32_t>& stack) {
   const Passage& p = g.passages[id];
   mark(reached, p.to);
   stack.assign(1, p.to);
   while (!stack.empty()) {
-    const uint32_t leaf = stack.back();
+    const uint32_t cluster = stack.back();
     stack.pop_back();
-    for (uint32_t qid : g.out[leaf]) {
+    for (uint32_t qid : g.out[cluster]) {
       const Passage& q = g.passages[qid];
       if (test(reached, q.to) || !mayFollow(p, q, epsilon)) continue;
       mark(reached, q.to);
@@ -178,11 +266,10 @@ void floodPassage(const Graph& g, size_t id, double epsilon, Word* reached, std:
   }
 }
 
-// The fast set of every passage (BitTable rows by passage), for the full mode.
-BitTable fastSets(const Graph& g, double epsilon) {
+// The might-see set of every passage (rows by passage).
+BitTable mightSets(const Graph& g, double epsilon) {
   BitTable table;
-  table.words = (g.leaves + 63) / 64;
-  table.bits.assign(g.passages.size() * table.words, 0);
+  table.resize(g.passages.size(), g.words);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, g.passages.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<uint32_t> stack;
     for (size_t id = r.begin(); id != r.end(); ++id) floodPassage(g, id, epsilon, table.row(id), stack);
@@ -190,121 +277,193 @@ BitTable fastSets(const Graph& g, double epsilon) {
   return table;
 }
 
-// Fast mode's leaf rows directly, one passage's set at a time (no table of every passage's
-// set: a row per leaf is all the memory it needs).
-BitTable fastRows(const Graph& g, double epsilon) {
-  BitTable rows;
-  rows.words = (g.leaves + 63) / 64;
-  rows.bits.assign(size_t(g.leaves) * rows.words, 0);
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, g.leaves, 4), [&](const tbb::blocked_range<uint32_t>& r) {
-    std::vector<uint32_t> stack;
-    std::vector<Word> reached(rows.words);
-    for (uint32_t leaf = r.begin(); leaf != r.end(); ++leaf) {
-      Word* row = rows.row(leaf);
-      mark(row, leaf);
-      for (uint32_t id : g.out[leaf]) {
-        std::fill(reached.begin(), reached.end(), 0);
-        floodPassage(g, id, epsilon, reached.data(), stack);
-        for (uint32_t w = 0; w < rows.words; ++w) row[w] |= reached[w];
-      }
-    }
-  });
-  return rows;
-}
-
-// Planes through an edge of `a` and a vertex of `b` that have all of `a` on their back
-// and all of `b` in front (within epsilon, some of b strictly): `target` is clipped to the
-// front of each (to the back when `flip`). Returns false when nothing is left.
-bool clipToSeparators(const Winding& a, const Winding& b, bool flip, double epsilon, Winding& target,
-                      Winding& scratch) {
+// Planes through an edge of `a` and a corner of `b` that have all of `a` behind them and all of
+// `b` in front (within epsilon, some of b strictly), appended to `planes` facing the side to
+// keep: their front, or their back when `flip`.
+//
+// Per edge of a, such a plane touches b at its extreme corner: seen along the edge, a lies in
+// one direction from the edge's line (a is convex and planar) and b to one side of a's plane,
+// and the plane through the line that has b wholly on its far side is the one through the
+// corner of b at the smallest angle from a's plane. So each edge needs one pass over b to find
+// that corner and one to confirm the plane, both in the plane across the edge (O(|a|·|b|) in
+// all); planes through other corners, which cut into b, are never formed.
+void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon, std::vector<Plane>& planes) {
   const size_t na = a.size(), nb = b.size();
+  if (na < 3 || nb < 3) return;
+  Vec3 centre{0, 0, 0};  // which way a lies from each of its edges
+  for (const Vec3& p : a) centre = centre + p;
+  centre = centre * (1.0 / double(na));
+  double xs[64], ys[64];
+  std::vector<double> heap;
+  double* x = xs;
+  double* y = ys;
+  if (nb > 64) {
+    heap.resize(2 * nb);
+    x = heap.data();
+    y = heap.data() + nb;
+  }
   for (size_t i = 0; i < na; ++i) {
     const Vec3& a0 = a[i];
-    const Vec3& a1 = a[(i + 1) % na];
-    const Vec3 edge = a1 - a0;
+    const Vec3 edge = a[(i + 1) % na] - a0;
     const double edgeLength = length(edge);
     if (edgeLength <= epsilon) continue;
+    const Vec3 d = edge * (1.0 / edgeLength);
+    // The plane across the edge: e1 from the edge towards a (in a's plane), e2 = d × e1.
+    Vec3 e1 = centre - a0;
+    e1 = e1 - d * dot(e1, d);
+    const double inward = length(e1);
+    if (inward <= epsilon) continue;
+    e1 = e1 * (1.0 / inward);
+    Vec3 e2 = cross(d, e1);
+    int above = 0, below = 0;
     for (size_t j = 0; j < nb; ++j) {
-      const Vec3 toB = b[j] - a0;
-      Vec3 normal = cross(edge, toB);
-      const double normalLength = length(normal);
-      // Nearly collinear: the plane's direction is not defined well enough to clip by.
-      if (normalLength <= 1e-9 * edgeLength * length(toB) || normalLength == 0.0) continue;
-      normal = normal * (1.0 / normalLength);
-      Plane plane{normal, dot(normal, b[j])};
-      // Which side of the plane `a` lies on (it must lie on one side, not on the plane).
-      int aSide = 0;
-      bool mixed = false;
-      for (size_t k = 0; k < na; ++k) {
-        if (k == i || k == (i + 1) % na) continue;
-        const double d = plane.signedDistance(a[k]);
-        const int s = d > epsilon ? 1 : (d < -epsilon ? -1 : 0);
-        if (s == 0) continue;
-        if (aSide == 0)
-          aSide = s;
-        else if (s != aSide)
-          mixed = true;
-      }
-      if (aSide == 0 || mixed) continue;
-      if (aSide > 0) plane = plane.flipped();  // a behind
-      // All of b in front (within epsilon), some of it strictly.
-      bool separates = true, strictly = false;
-      for (size_t k = 0; k < nb; ++k) {
-        if (k == j) continue;
-        const double d = plane.signedDistance(b[k]);
-        if (d < -epsilon) {
-          separates = false;
-          break;
-        }
-        if (d > epsilon) strictly = true;
-      }
-      if (!separates || !strictly) continue;
-      if (!clipKeep(target, plane, flip ? -1.0 : 1.0, epsilon, scratch)) return false;
-      target.swap(scratch);
+      const Vec3 v = b[j] - a0;
+      x[j] = dot(v, e1);
+      y[j] = dot(v, e2);
+      above += y[j] > epsilon;
+      below += y[j] < -epsilon;
     }
+    if ((above > 0) == (below > 0)) continue;  // b on both sides of a's plane, or in it
+    if (below > 0) {                           // mirrored, so that b lies above
+      e2 = -e2;
+      for (size_t j = 0; j < nb; ++j) y[j] = -y[j];
+    }
+    // The corner at the smallest angle from e1 (the most clockwise in the (e1, e2) plane).
+    size_t t = 0;
+    for (size_t j = 1; j < nb; ++j) {
+      if (x[t] * y[j] - y[t] * x[j] < 0.0) t = j;
+    }
+    const double lengthT = std::sqrt(x[t] * x[t] + y[t] * y[t]);
+    if (y[t] <= epsilon || lengthT <= 1e-9 * edgeLength) continue;  // the plane would be a's own
+    // Normal −y·e1 + x·e2: a (along e1) behind, b (counter-clockwise from t) in front; a point
+    // (x, y) of the cross plane lies (x_t·y − y_t·x) / |t| in front of it.
+    const double inverse = 1.0 / lengthT;
+    bool separates = true, strictly = false;
+    for (size_t k = 0; k < nb && separates; ++k) {
+      const double dist = (x[t] * y[k] - y[t] * x[k]) * inverse;
+      if (dist < -epsilon) separates = false;
+      if (dist > epsilon) strictly = true;
+    }
+    if (!separates || !strictly) continue;
+    // a behind beyond the tolerance: its centroid lies `inward` along e1, its deepest corner
+    // deeper still.
+    if (y[t] * inward * inverse <= epsilon) {
+      double deepest = 0.0;
+      for (size_t k = 0; k < na; ++k) deepest = std::max(deepest, dot(a[k] - a0, e1));
+      if (y[t] * deepest * inverse <= epsilon) continue;
+    }
+    const Vec3 normal = e1 * (-y[t] * inverse) + e2 * (x[t] * inverse);
+    const Plane plane{normal, dot(normal, b[t])};
+    planes.push_back(flip ? plane.flipped() : plane);
   }
-  return true;
+}
+
+// The planes a line from `source` through `pass` stays in front of beyond the pass.
+void separatorsOf(const Winding& source, const Winding& pass, double epsilon, std::vector<Plane>& planes) {
+  planes.clear();
+  addSeparators(source, pass, false, epsilon, planes);
+  addSeparators(pass, source, true, epsilon, planes);
 }
 
 struct Frame {
-  Winding source, pass;
+  uint32_t cluster = 0;
+  uint32_t passage = 0;  // the passage crossed into the cluster
+  uint32_t next = 0;     // the next of the cluster's passages to try
+  bool ready = false;    // separators computed and might-see culled
+  Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
   std::vector<Word> might;
-  uint32_t passage = 0;  // the passage this frame crossed
+  std::vector<Plane> separators;
 };
 
 struct FlowScratch {
-  std::vector<Frame> frames;  // by depth
+  std::vector<Frame> frames;  // by depth, reused
   std::vector<uint8_t> onPath;
   Winding clipped;
-  uint64_t steps = 0;
-  uint64_t leafSteps = 0;  // steps of the leaf being computed
-  bool cut = false;        // that leaf ran out of its budget
-  uint32_t cutLeaves = 0;
 };
 
 class Flow {
  public:
-  // `sets`: per passage, its fast set, replaced by its full set once its wave is done.
-  Flow(const Graph& g, const BitTable& sets, double epsilon, uint64_t budget)
-      : g_(g), sets_(sets), epsilon_(epsilon), budget_(budget) {}
+  // `sets`: per passage, what it might see (its finished set once its flow is done);
+  // `possible`: per cluster, the clusters it may see at all. `maxDepth`: chains stop there and
+  // what they could still reach counts as seen (a quick, looser first pass).
+  Flow(const Graph& g, const BitTable& sets, const BitTable& possible, double epsilon, size_t maxDepth)
+      : g_(g), sets_(sets), possible_(possible), epsilon_(epsilon), maxDepth_(maxDepth) {}
 
-  // The full set of passage `pid` into `row` (words of the compact leaves).
-  void passageRow(uint32_t pid, Word* row, FlowScratch& s) const {
-    const uint32_t words = sets_.words;
+  // The set of passage `pid` into `row` (which holds what is known beforehand). Returns the
+  // frames entered.
+  uint64_t passageRow(uint32_t pid, Word* row, FlowScratch& s) const {
+    const uint32_t words = g_.words;
     const Passage& p = g_.passages[pid];
-    if (s.onPath.size() != g_.leaves) s.onPath.assign(g_.leaves, 0);
+    if (s.onPath.size() != g_.clusters) s.onPath.assign(g_.clusters, 0);
+    uint64_t steps = 0;
     s.onPath[p.from] = 1;
-    s.leafSteps = 0;
-    s.cut = false;
+    s.onPath[p.to] = 1;
+    mark(row, p.to);
     Frame& base = frame(s, 0);
+    base.cluster = p.to;
+    base.passage = pid;
+    base.next = 0;
+    base.ready = true;  // no pass: nothing to separate yet
     base.source = p.winding;
     base.pass.clear();
+    base.might.resize(words);
     const Word* might = sets_.row(pid);
-    base.might.assign(might, might + words);
-    base.passage = pid;
-    recurse(p, p.to, 0, row, s);
+    const Word* fromPossible = possible_.row(p.from);
+    const Word* toPossible = possible_.row(p.to);
+    for (uint32_t w = 0; w < words; ++w) base.might[w] = might[w] & fromPossible[w] & toPossible[w];
+    size_t depth = 0;
+    for (;;) {
+      Frame& here = s.frames[depth];
+      if (!here.ready) {
+        here.ready = true;
+        separatorsOf(here.source, here.pass, epsilon_, here.separators);
+        if (!cull(here, row)) {
+          if (!pop(s, depth)) break;
+          continue;
+        }
+      }
+      const std::vector<uint32_t>& out = g_.out[here.cluster];
+      if (here.next == out.size()) {
+        if (!pop(s, depth)) break;
+        continue;
+      }
+      const uint32_t qid = out[here.next++];
+      const Passage& q = g_.passages[qid];
+      if (s.onPath[q.to] || !test(here.might.data(), q.to)) continue;
+      Frame& next = frame(s, depth + 1);  // may move the frames: take `here` again
+      const Frame& at = s.frames[depth];
+      // What a line through q can reach: what q might see, and what q's cluster may see.
+      const Word* qMight = sets_.row(qid);
+      const Word* qPossible = possible_.row(q.to);
+      next.might.resize(words);
+      bool fresh = false;
+      for (uint32_t w = 0; w < words; ++w) {
+        next.might[w] = at.might[w] & qMight[w] & qPossible[w];
+        fresh |= (next.might[w] & ~row[w]) != 0;
+      }
+      if (!fresh) continue;
+      // The pass: q in front of the chain's first passage, within the frame's separators.
+      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass)) continue;
+      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped)) continue;
+      // The source: behind q.
+      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
+      mark(row, q.to);
+      ++steps;
+      next.passage = qid;
+      if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
+        separatorsOf(next.source, next.pass, epsilon_, next.separators);
+        cull(next, row);
+        for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
+        continue;
+      }
+      next.cluster = q.to;
+      next.next = 0;
+      next.ready = false;
+      s.onPath[q.to] = 1;
+      ++depth;
+    }
     s.onPath[p.from] = 0;
-    s.cutLeaves += s.cut;
+    return steps;
   }
 
  private:
@@ -313,152 +472,228 @@ class Flow {
     return s.frames[depth];
   }
 
-  // The flow has entered `leaf` through frame `depth`'s passage (p is the chain's first).
-  void recurse(const Passage& p, uint32_t leaf, size_t depth, Word* row, FlowScratch& s) const {
-    const uint32_t words = sets_.words;
-    mark(row, leaf);
-    ++s.steps;
-    ++s.leafSteps;
-    s.onPath[leaf] = 1;
-    for (uint32_t qid : g_.out[leaf]) {
-      const Passage& q = g_.passages[qid];
-      if (s.onPath[q.to]) continue;
-      // frames may grow below: take references only after frame() for the next depth.
-      Frame& next = frame(s, depth + 1);
-      const Frame& here = s.frames[depth];
-      if (!test(here.might.data(), q.to)) continue;
-      // What a line through q can reach: q's full set when known, else its fast set.
-      const Word* qMight = sets_.row(qid);
-      next.might.resize(words);
-      bool fresh = false;
-      for (uint32_t w = 0; w < words; ++w) {
-        next.might[w] = here.might[w] & qMight[w];
-        fresh |= (next.might[w] & ~row[w]) != 0;
+  // Leaves the frame at `depth`; false when it was the first.
+  static bool pop(FlowScratch& s, size_t& depth) {
+    s.onPath[s.frames[depth].cluster] = 0;
+    if (depth == 0) return false;
+    --depth;
+    return true;
+  }
+
+  // Removes from the frame's might-see set the clusters not yet in `row` that no line of the
+  // chain can enter. False when no cluster new to the row is left.
+  bool cull(Frame& f, const Word* row) const {
+    const Plane& passPlane = g_.passages[f.passage].plane;
+    bool fresh = false;
+    for (uint32_t w = 0; w < g_.words; ++w) {
+      for (Word bits = f.might[w] & ~row[w]; bits; bits &= bits - 1) {
+        const uint32_t c = w * 64 + uint32_t(std::countr_zero(bits));
+        if (unreachable(c, passPlane, f.separators))
+          unmark(f.might.data(), c);
+        else
+          fresh = true;
       }
-      if (!fresh) continue;
-      // The pass: q in front of the chain's first passage.
-      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass)) continue;
-      // The source: behind q.
-      if (!clipKeep(here.source, q.plane, -1.0, epsilon_, next.source)) continue;
-      if (depth > 0) {
-        if (!clipToSeparators(here.source, here.pass, false, epsilon_, next.pass, s.clipped)) continue;
-        if (!clipToSeparators(here.pass, here.source, true, epsilon_, next.pass, s.clipped)) continue;
-        // The same seen backwards: from the new pass through the last one to the source.
-        if (!clipToSeparators(next.pass, here.pass, false, epsilon_, next.source, s.clipped)) continue;
-        if (!clipToSeparators(here.pass, next.pass, true, epsilon_, next.source, s.clipped)) continue;
-      }
-      if (s.leafSteps >= budget_) {
-        // Out of work for this passage: whatever the chain could still reach is taken as seen.
-        for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
-        s.cut = true;
-        continue;
-      }
-      next.passage = qid;
-      recurse(p, q.to, depth + 1, row, s);
     }
-    s.onPath[leaf] = 0;
+    return fresh;
+  }
+
+  // Whether every portal into `cluster` lies wholly behind the pass or behind one separator
+  // (the portals' bounding box first).
+  bool unreachable(uint32_t cluster, const Plane& passPlane, const std::vector<Plane>& separators) const {
+    const Bounds& box = g_.entryBox[cluster];
+    if (box.behind(passPlane, epsilon_)) return true;
+    for (const Plane& plane : separators) {
+      if (box.behind(plane, epsilon_)) return true;
+    }
+    for (uint32_t rid : g_.in[cluster]) {
+      const Passage& r = g_.passages[rid];
+      bool excluded = !partlyOnSide(r, passPlane, 1.0, -epsilon_);
+      for (size_t k = 0; k < separators.size() && !excluded; ++k) {
+        excluded = !partlyOnSide(r, separators[k], 1.0, -epsilon_);
+      }
+      if (!excluded) return false;
+    }
+    return true;
   }
 
   const Graph& g_;
   const BitTable& sets_;
+  const BitTable& possible_;
   double epsilon_;
-  uint64_t budget_;
+  size_t maxDepth_;
 };
 
-// Leaf rows from per-passage sets: each leaf sees itself and what its passages reach.
-BitTable leafRowsFromPassages(const Graph& g, const BitTable& sets) {
+// Cluster rows from per-passage sets: each cluster sees itself and what its passages reach.
+BitTable rowsFromPassages(const Graph& g, const BitTable& sets) {
   BitTable rows;
-  rows.words = sets.words;
-  rows.bits.assign(size_t(g.leaves) * rows.words, 0);
-  for (uint32_t leaf = 0; leaf < g.leaves; ++leaf) {
-    Word* row = rows.row(leaf);
-    mark(row, leaf);
-    for (uint32_t pid : g.out[leaf]) {
+  rows.resize(g.clusters, g.words);
+  for (uint32_t c = 0; c < g.clusters; ++c) {
+    Word* row = rows.row(c);
+    mark(row, c);
+    for (uint32_t pid : g.out[c]) {
       const Word* set = sets.row(pid);
-      for (uint32_t w = 0; w < rows.words; ++w) row[w] |= set[w];
+      for (uint32_t w = 0; w < g.words; ++w) row[w] |= set[w];
     }
   }
   return rows;
 }
 
+// Clears bit b of row a and bit a of row b wherever the two differ: what a cannot see does not
+// see a.
+void intersectWithTranspose(BitTable& rows, uint32_t clusters) {
+  for (uint32_t a = 0; a < clusters; ++a) {
+    for (uint32_t b = a + 1; b < clusters; ++b) {
+      if (test(rows.row(a), b) != test(rows.row(b), a)) {
+        unmark(rows.row(a), b);
+        unmark(rows.row(b), a);
+      }
+    }
+  }
+}
+
+// The flow over every passage (see the file comment), `sets` becoming each passage's set.
+// `maxDepth`: the chains' depth cap (SIZE_MAX: none). `budget`: the total frames the flow may
+// enter (0: no limit); false when it ran out (`sets` then holds a mix and must not be used).
+//
+// `possible`, per cluster, the clusters it may see at all: a line through a cluster that
+// reaches T shows T from that cluster, so a chain entering the cluster keeps only those. At
+// first it is what the cluster's own passages might see, made symmetric; once every passage
+// out of a cluster is done, its row, and the clusters not in that row drop it from theirs.
+// `known`, per cluster, the finished clusters whose rows hold it.
+bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, uint64_t budget,
+              const std::function<void(uint64_t, uint64_t)>& progress, uint64_t& steps) {
+  const uint32_t words = g.words;
+  BitTable possible = rowsFromPassages(g, sets);
+  intersectWithTranspose(possible, g.clusters);
+  // The order: clusters by the largest set one of their passages might see, then each
+  // cluster's passages by theirs.
+  std::vector<uint32_t> mightCount(g.passages.size());
+  for (uint32_t id = 0; id < g.passages.size(); ++id) mightCount[id] = count(sets.row(id), words);
+  std::vector<uint32_t> largest(g.clusters, 0);
+  for (uint32_t c = 0; c < g.clusters; ++c) {
+    for (uint32_t q : g.out[c]) largest[c] = std::max(largest[c], mightCount[q]);
+  }
+  std::vector<uint32_t> order(g.passages.size());
+  for (uint32_t id = 0; id < order.size(); ++id) order[id] = id;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    const uint32_t cx = g.passages[x].from, cy = g.passages[y].from;
+    if (largest[cx] != largest[cy]) return largest[cx] < largest[cy];
+    if (cx != cy) return cx < cy;
+    return mightCount[x] < mightCount[y];
+  });
+
+  BitTable known, full;
+  known.resize(g.clusters, words);
+  full.resize(g.passages.size(), words);
+  std::vector<uint32_t> remaining(g.clusters);
+  for (uint32_t c = 0; c < g.clusters; ++c) remaining[c] = static_cast<uint32_t>(g.out[c].size());
+  const Flow flow(g, sets, possible, epsilon, maxDepth);
+  tbb::enumerable_thread_specific<FlowScratch> scratch;
+  constexpr size_t kWave = 64;
+  std::vector<uint64_t> waveSteps(kWave);
+  std::vector<Word> row(words);
+  for (size_t begin = 0; begin < order.size(); begin += kWave) {
+    const size_t end = std::min(order.size(), begin + kWave);
+    tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1), [&](const tbb::blocked_range<size_t>& r) {
+      FlowScratch& s = scratch.local();
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        const uint32_t pid = order[i];
+        Word* set = full.row(pid);
+        const Word* seen = known.row(g.passages[pid].from);
+        const Word* might = sets.row(pid);
+        for (uint32_t w = 0; w < words; ++w) set[w] = seen[w] & might[w];
+        waveSteps[i - begin] = flow.passageRow(pid, set, s);
+      }
+    });
+    for (size_t i = begin; i < end; ++i) {
+      const uint32_t pid = order[i];
+      std::copy(full.row(pid), full.row(pid) + words, sets.row(pid));
+      steps += waveSteps[i - begin];
+      const uint32_t c = g.passages[pid].from;
+      if (--remaining[c] != 0) continue;
+      // Cluster c is finished: its row is what it may see, and it is known to those it sees.
+      std::fill(row.begin(), row.end(), 0);
+      mark(row.data(), c);
+      for (uint32_t q : g.out[c]) {
+        for (uint32_t w = 0; w < words; ++w) row[w] |= full.row(q)[w];
+      }
+      forEachBit(row.data(), words, [&](uint32_t other) { mark(known.row(other), c); });
+      Word* mine = possible.row(c);
+      for (uint32_t w = 0; w < words; ++w) {
+        for (Word gone = mine[w] & ~row[w]; gone; gone &= gone - 1) {
+          unmark(possible.row(w * 64 + uint32_t(std::countr_zero(gone))), c);
+        }
+        mine[w] &= row[w];
+      }
+    }
+    if (progress) progress(end, order.size());
+    if (budget && steps > budget) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-Visibility computeVisibility(const PortalGraph& graph, const std::vector<uint8_t>& inside, const VisOptions& options,
-                             VisReport* report) {
+VisInput visInput(const Tree& tree, const PortalGraph& leafPortals, const std::vector<uint8_t>& inside) {
+  VisInput input;
+  input.clusters = clusterLeaves(tree, inside);
+  input.portals = clusterPortals(tree, leafPortals, input.clusters, inside);
+  return input;
+}
+
+Visibility computeVisibility(const VisInput& input, const VisOptions& options, VisReport* report) {
   Visibility vis;
   if (options.mode == VisMode::None) return vis;
-  const uint32_t leafCount = static_cast<uint32_t>(graph.leafPortals.size());
   vis.mode = options.mode;
-  vis.leafCount = leafCount;
-  vis.rowBytes = (leafCount + 7) / 8;
-  vis.hasRow.assign(leafCount, 0);
-  vis.rows.assign(size_t(leafCount) * vis.rowBytes, 0);
+  vis.leafCount = static_cast<uint32_t>(input.clusters.leafCluster.size());
+  vis.clusterCount = input.clusters.count;
+  vis.leafCluster = input.clusters.leafCluster;
   const double epsilon = std::max(options.epsilon, 1e-9);
 
-  const Graph g = passageGraph(graph, inside);
+  const Graph g = passageGraph(input.portals, input.clusters.count);
   BitTable rows;
   uint64_t steps = 0;
-  uint32_t cutLeaves = 0;
+  bool abandoned = false;
   const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
   const unsigned allowed =
       static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
   arena.execute([&] {
-    if (options.mode == VisMode::Fast) {
-      rows = fastRows(g, epsilon);
-      return;
-    }
-    const BitTable fast = fastSets(g, epsilon);
-    // Passages with the smallest fast sets first, in waves of a fixed size: a wave's flows
-    // use the full sets of the waves before it (tighter than the fast sets, so less work),
-    // and never those of their own wave, so the result does not depend on the threads.
-    std::vector<uint32_t> order(g.passages.size());
-    std::vector<uint32_t> fastCount(g.passages.size());
-    for (uint32_t id = 0; id < order.size(); ++id) {
-      order[id] = id;
-      for (uint32_t w = 0; w < fast.words; ++w) fastCount[id] += uint32_t(std::popcount(fast.row(id)[w]));
-    }
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return fastCount[x] < fastCount[y]; });
-    BitTable sets = fast;  // each row becomes the passage's full set when its wave ends
-    BitTable full;
-    full.words = fast.words;
-    full.bits.assign(fast.bits.size(), 0);
-    const Flow flow(g, sets, epsilon, options.maxFlowSteps ? options.maxFlowSteps : UINT64_MAX);
-    tbb::enumerable_thread_specific<FlowScratch> scratch;
-    constexpr size_t kWave = 64;
-    for (size_t begin = 0; begin < order.size(); begin += kWave) {
-      const size_t end = std::min(order.size(), begin + kWave);
-      tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1), [&](const tbb::blocked_range<size_t>& r) {
-        FlowScratch& s = scratch.local();
-        for (size_t i = r.begin(); i != r.end(); ++i) flow.passageRow(order[i], full.row(order[i]), s);
-      });
-      for (size_t i = begin; i < end; ++i) {
-        std::copy(full.row(order[i]), full.row(order[i]) + full.words, sets.row(order[i]));
+    BitTable sets = mightSets(g, epsilon);
+    if (options.mode == VisMode::Full) {
+      const BitTable might = sets;  // kept to fall back on
+      // A first pass with chains cut at depth 3 (cheap, conservative) narrows every passage's
+      // set before the exact flow.
+      constexpr size_t kFirstPassDepth = 3;
+      const bool finished = flowSets(g, sets, epsilon, kFirstPassDepth, options.maxFlowSteps, {}, steps) &&
+                            flowSets(g, sets, epsilon, SIZE_MAX, options.maxFlowSteps, options.progress, steps);
+      if (!finished) {
+        abandoned = true;
+        sets = might;
       }
     }
-    rows = leafRowsFromPassages(g, full);
-    for (const FlowScratch& s : scratch) steps += s.steps, cutLeaves += s.cutLeaves;
+    rows = rowsFromPassages(g, sets);
   });
 
-  // Into the tree's leaf numbering, made symmetric.
-  for (uint32_t a = 0; a < g.leaves; ++a) {
-    const uint32_t leafA = g.leafOf[a];
-    vis.hasRow[leafA] = 1;
-    const Word* row = rows.row(a);
-    for (uint32_t w = 0; w < rows.words; ++w) {
-      for (Word bits = row[w]; bits; bits &= bits - 1) {
-        const uint32_t b = w * 64 + uint32_t(std::countr_zero(bits));
-        const uint32_t leafB = g.leafOf[b];
-        vis.set(leafA, leafB);
-        vis.set(leafB, leafA);
-      }
-    }
+  // Symmetric (a sees b exactly when b sees a), then each row compressed as stored.
+  for (uint32_t a = 0; a < g.clusters; ++a) {
+    forEachBit(rows.row(a), rows.words, [&](uint32_t b) { mark(rows.row(b), a); });
   }
+  std::vector<uint8_t> bytes(vis.rowBytes());
+  vis.rowStart.assign(size_t(vis.clusterCount) + 1, 0);
+  for (uint32_t c = 0; c < vis.clusterCount; ++c) {
+    const Word* row = rows.row(c);
+    for (uint32_t i = 0; i < bytes.size(); ++i) bytes[i] = uint8_t(row[i / 8] >> (8 * (i % 8)));
+    vis.rowStart[c] = static_cast<uint32_t>(vis.compressed.size());
+    compressRow(bytes, vis.compressed);
+  }
+  vis.rowStart[vis.clusterCount] = static_cast<uint32_t>(vis.compressed.size());
   if (report) {
-    report->insideLeaves = g.leaves;
+    report->insideLeaves = input.clusters.leavesInClusters;
+    report->clusters = g.clusters;
     report->portals = static_cast<uint32_t>(g.passages.size() / 2);
     report->flowSteps = steps;
-    report->passagesOverBudget = cutLeaves;
+    report->flowAbandoned = abandoned;
   }
   return vis;
 }

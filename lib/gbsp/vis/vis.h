@@ -1,32 +1,31 @@
-// The potentially visible set (PVS): for each leaf a level is made of (SealCheck::inside),
-// the leaves a viewer anywhere in it might see, computed from the portals between them.
+// The potentially visible set (PVS): for each vis cluster of a sealed level (the leaves below
+// one structural leaf, lib/gbsp/vis/clusters.h), the clusters a viewer anywhere in it might
+// see, computed from the portals between clusters.
 //
-//   computeVisibility   PortalGraph + inside leaves → one bit row per leaf
+//   visInput            Tree + leaf portals + inside leaves → clusters and their portals
+//   computeVisibility   → one bit row per cluster
 //   encode/decode       the rows, zero-run compressed, as the .gbsp Visibility lump
 //                       (gbsp/vis/visibility.h: the part a game reading a .gbsp needs)
 //
-// Two modes, both conservative (a leaf that some unblocked segment reaches is never left
+// Two modes, both conservative (a cluster that some unblocked segment reaches is never left
 // out):
 //   fast   per directed portal, a flood through the portals that reach beyond the tolerance
-//          in front of it and that it reaches beyond the tolerance behind (the only ones a
-//          line through it can cross later, but for lines within the tolerance of its plane)
-//   full   the portal flow with separating planes: a line from the source portal through
-//          each portal of the chain bounds where the next portal can be seen, and the
-//          windings are clipped accordingly (Quake's vis, within the fast mode's sets), with
-//          a bounded amount of work per leaf
-// Every clip of the full mode keeps what lies within the tree's tolerance of the kept side,
-// so rounding can only widen its result. Rows are made symmetric (a sees b exactly when b sees a) and every
-// inside leaf sees itself. Deterministic for any thread count (each directed portal's flow
-// is independent of the others').
+//          in front of it and that it reaches beyond the tolerance behind ("might see")
+//   full   the portal flow with separating planes (Quake's vis), which walks every chain of
+//          portals a line could follow and finishes; vis.cpp describes it
+// Rows are made symmetric (a sees b exactly when b sees a) and every cluster sees itself.
+// Deterministic for any thread count.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "gbsp/portals/portals.h"
+#include "gbsp/vis/clusters.h"
 #include "gbsp/vis/visibility.h"
 
 namespace gbsp {
@@ -35,22 +34,33 @@ struct VisOptions {
   VisMode mode = VisMode::Full;
   double epsilon = 0.0;  // the tree's distance tolerance (Tree::epsilon)
   uint32_t threads = 0;  // 0: all cores; the result never depends on it
-  // Full mode: at most this many flow steps (leaves entered) per passage (0: no limit). A
-  // passage that runs out takes every leaf its open chains could still reach (by the sets
-  // known) as visible: looser, still conservative, and the same for any thread count.
-  uint64_t maxFlowSteps = 4096;
+  // Full mode: at most this many frames (clusters entered by a chain) in all (0: no limit).
+  // Past it the flow stops and every cluster gets its might-see set (the fast mode's answer),
+  // with VisReport::flowAbandoned set; the limit never makes the flow's own answer looser.
+  uint64_t maxFlowSteps = 0;
+  // Full mode: called after each wave of portals with the portal directions done and their
+  // number (for a progress line). May be empty.
+  std::function<void(uint64_t, uint64_t)> progress;
 };
 
 struct VisReport {
-  uint32_t insideLeaves = 0;        // leaves with a row
-  uint32_t portals = 0;             // portals between two inside leaves
-  uint64_t flowSteps = 0;           // full mode: portals entered by the flow (a measure of its work)
-  uint32_t passagesOverBudget = 0;  // full mode: passages whose flow stopped at VisOptions::maxFlowSteps
+  uint32_t insideLeaves = 0;   // leaves with a cluster
+  uint32_t clusters = 0;       // clusters (rows)
+  uint32_t portals = 0;        // portals between two clusters
+  uint64_t flowSteps = 0;      // full mode: frames the flow entered (a measure of its work)
+  bool flowAbandoned = false;  // full mode: the flow passed VisOptions::maxFlowSteps (fast sets kept)
 };
 
-// The PVS of the inside leaves (`inside[leaf]`, one entry per leaf of the graph). Mode None
-// gives an empty Visibility. Never prints; uses its own TBB arena when threads is set.
-Visibility computeVisibility(const PortalGraph& graph, const std::vector<uint8_t>& inside, const VisOptions& options,
-                             VisReport* report = nullptr);
+// What the PVS is computed on: the inside leaves' clusters and the portals between clusters
+// (lib/gbsp/vis/clusters.h), from the tree, its leaf portals and SealCheck::inside.
+struct VisInput {
+  LeafClusters clusters;
+  PortalGraph portals;  // its "leaves" are the clusters
+};
+VisInput visInput(const Tree& tree, const PortalGraph& leafPortals, const std::vector<uint8_t>& inside);
+
+// The PVS of the clusters. Mode None gives an empty Visibility. Never prints; uses its own TBB
+// arena when threads is set.
+Visibility computeVisibility(const VisInput& input, const VisOptions& options, VisReport* report = nullptr);
 
 }  // namespace gbsp

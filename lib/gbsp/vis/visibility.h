@@ -1,4 +1,4 @@
-// The potentially visible set as a .gbsp file holds it: one bit row per leaf, and the
+// The potentially visible set as a .gbsp file holds it: one bit row per vis cluster, and the
 // Visibility lump's codec. This is the part of lib/gbsp/vis a program that reads a .gbsp
 // needs (it is in gbsp_reader); computing the rows from the portals is gbsp/vis/vis.h.
 #pragma once
@@ -21,46 +21,70 @@ enum class VisMode : uint32_t {
 std::string_view visModeName(VisMode mode);
 bool parseVisMode(std::string_view name, VisMode& mode);
 
-// One bit row per leaf of the tree: bit b of row a (byte b / 8, bit b % 8, least
-// significant first) is set when leaf b is potentially visible from leaf a. Leaves that are
-// not inside (solid, sky, or reached by the outside) have a row of zeros and appear in no
-// row.
+inline constexpr uint32_t kNoCluster = 0xFFFFFFFFu;  // a leaf without a PVS row (solid, sky, outside)
+
+// The potentially visible set of a level, per vis cluster (lib/gbsp/vis/clusters.h: the leaves
+// below one structural leaf). Each inside leaf belongs to one cluster; each cluster has one bit
+// row over the clusters: bit b of cluster a's row (byte b / 8, bit b % 8, least significant
+// first) is set when cluster b is potentially visible from cluster a. Leaves that are not
+// inside (solid, sky, reached by the outside) have no cluster and appear in no row.
+//
+// The rows are kept as stored, zero-run compressed (see the lump below), and read on demand:
+// the memory is the lump's size, not clusters² bits, and a look-up scans one compressed row.
 struct Visibility {
   VisMode mode = VisMode::None;
   uint32_t leafCount = 0;
-  uint32_t rowBytes = 0;        // (leafCount + 7) / 8
-  std::vector<uint8_t> hasRow;  // per leaf: 1 for an inside leaf
-  std::vector<uint8_t> rows;    // leafCount × rowBytes
+  uint32_t clusterCount = 0;
+  std::vector<uint32_t> leafCluster;  // per leaf: its cluster, or kNoCluster
+  std::vector<uint32_t> rowStart;     // per cluster and one more: row c is compressed[rowStart[c], rowStart[c + 1])
+  std::vector<uint8_t> compressed;
 
   bool empty() const { return mode == VisMode::None; }
-  std::span<const uint8_t> row(uint32_t leaf) const { return {rows.data() + size_t(leaf) * rowBytes, rowBytes}; }
-  bool visible(uint32_t from, uint32_t to) const {
-    return from < leafCount && to < leafCount && (rows[size_t(from) * rowBytes + to / 8] >> (to % 8) & 1) != 0;
-  }
-  void set(uint32_t from, uint32_t to) { rows[size_t(from) * rowBytes + to / 8] |= uint8_t(1u << (to % 8)); }
-  void clear(uint32_t from, uint32_t to) { rows[size_t(from) * rowBytes + to / 8] &= uint8_t(~(1u << (to % 8))); }
-  // The leaves visible from `leaf`, in increasing order.
+  uint32_t rowBytes() const { return (clusterCount + 7) / 8; }
+  bool hasRow(uint32_t leaf) const { return cluster(leaf) != kNoCluster; }
+  uint32_t cluster(uint32_t leaf) const { return leaf < leafCluster.size() ? leafCluster[leaf] : kNoCluster; }
+  // Whether cluster `to` is potentially visible from cluster `from` (false out of range).
+  bool clusterVisible(uint32_t from, uint32_t to) const;
+  // Whether leaf `to` is potentially visible from leaf `from`: their clusters are (false when
+  // either has none).
+  bool visible(uint32_t from, uint32_t to) const { return clusterVisible(cluster(from), cluster(to)); }
+  // Cluster c's row, expanded (rowBytes() bytes; all zero for a cluster out of range).
+  void expandClusterRow(uint32_t cluster, std::vector<uint8_t>& bits) const;
+  std::vector<uint32_t> visibleClusters(uint32_t cluster) const;  // increasing
+  // The leaves visible from `leaf` (every leaf of every visible cluster), increasing.
   std::vector<uint32_t> visibleLeaves(uint32_t leaf) const;
-  uint32_t visibleCount(uint32_t leaf) const;
+  uint32_t visibleCount(uint32_t leaf) const;  // visibleLeaves(leaf).size()
+  std::vector<uint32_t> clusterLeaves(uint32_t cluster) const;  // the leaves of one cluster, increasing
+
+  // Sets the rows from a dense table (clusterCount rows of rowBytes() bytes each), compressing
+  // them; leafCluster and clusterCount must be set.
+  void setRows(std::span<const uint8_t> dense);
 };
 
 // The figures bspc and bspinfo report.
 struct VisStats {
   uint32_t leavesWithVis = 0;
-  double averageVisible = 0.0;  // over the leaves with a row
+  uint32_t clusters = 0;
+  double averageVisible = 0.0;  // leaves, over the leaves with a row
   uint32_t maxVisible = 0;
+  double averageVisibleClusters = 0.0;  // over the clusters
+  uint32_t maxVisibleClusters = 0;
 };
 VisStats visibilityStats(const Visibility& visibility);
 
-// The Visibility lump (docs/gbsp-format.md): leaf count, mode, one offset per leaf into the
-// compressed rows (kNoVisRow for a leaf without a row), then the rows, each a run of bytes in
-// which a zero byte is followed by the number (1–255) of zero bytes it stands for.
+// The Visibility lump (docs/gbsp-format.md), version 5: leaf count, mode, cluster count, each
+// leaf's cluster (kNoCluster for none), each cluster's offset into the row data, then the rows,
+// each a run of bytes in which a zero byte is followed by the number (1–255) of zero bytes it
+// stands for. A version 4 file's lump has a row per leaf instead (no clusters); it decodes as
+// one cluster per leaf with a row.
 inline constexpr uint32_t kNoVisRow = 0xFFFFFFFFu;
 std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility);
-// Decodes and validates the whole lump against a tree of `leafCount` leaves: every offset and
-// run in range, every row exactly its length, no bit past the last leaf, each row's own bit
-// set and no bit of a leaf without a row. False with `error` saying what and where.
-bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out, std::string& error);
+// Decodes and validates the whole lump of a file of `fileVersion` against a tree of
+// `leafCount` leaves: every cluster and offset in range, every cluster holding a leaf, every
+// row exactly its length, no bit past the last cluster, each row's own bit set. False with
+// `error` saying what and where. The rows stay compressed (no clusters² allocation).
+bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, uint32_t fileVersion, Visibility& out,
+                          std::string& error);
 
 // Zero-run compression of one row, and its inverse (false when `compressed` does not expand
 // to exactly `rowBytes` bytes; `used` receives the bytes read).

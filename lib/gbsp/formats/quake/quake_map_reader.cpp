@@ -393,8 +393,9 @@ class QuakeMapParser {
       }
     }
     // Clip and trigger brushes keep their faces: never drawn, they split space so that their
-    // leaves block traces (clip) or are the entity's touch volume (trigger).
-    const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger;
+    // leaves block traces (clip) or are the entity's touch volume (trigger); hint brushes keep
+    // theirs to split vis clusters (their skip faces are left out when prepared).
+    const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Hint;
     if (!options_.keepInvisibleFaces && !contentsVisible(contents) && !splitsSpace) brush.faces.clear();
     map_.brushes.push_back(std::move(brush));
   }
