@@ -507,9 +507,11 @@ int main(int argc, char** argv) {
                      Bytes& p = modelsLump(l);
                      p.resize(p.size() + 8, 0);
                    })});
-  // A visibility lump (type 18) beside the tree: leaves 0 and 8 see each other, every other
-  // leaf has no row. Each row is two non-zero bytes, so it compresses to itself and the data
-  // is 4 bytes: leaf 0's row at offset 0, leaf 8's at offset 2. Then that lump damaged.
+  // A cluster visibility lump (type 20) beside the tree: leaves 0 and 8 are clusters 0 and 1,
+  // which see each other; every other leaf has no cluster. Each row is one non-zero byte (bits
+  // 0 and 1), so the row data is 2 bytes: cluster 0's row at offset 0, cluster 1's at offset 1.
+  // (The leaf-row visibility lumps, type 18, older files hold are kept as the
+  // leaf_visibility_* cases, which this program no longer writes.) Then that lump damaged.
   gbsp::Visibility visibility;
   visibility.mode = gbsp::VisMode::Fast;
   visibility.leafCount = uint32_t(tree.leaves.size());
@@ -517,29 +519,41 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "make_gbsp_cases: the small map gave %u leaves, not 9 to 16\n", visibility.leafCount);
     return 1;
   }
-  visibility.rowBytes = (visibility.leafCount + 7) / 8;
-  visibility.hasRow.assign(visibility.leafCount, 0);
-  visibility.rows.assign(size_t(visibility.leafCount) * visibility.rowBytes, 0);
-  for (uint32_t from : {0u, 8u}) {
-    visibility.hasRow[from] = 1;
-    for (uint32_t to : {0u, 8u}) visibility.set(from, to);
-  }
-  const gbsp::ExtraLump visibilityLump{uint32_t(LumpType::Visibility), 1, gbsp::encodeVisibilityLump(visibility)};
+  visibility.clusterCount = 2;
+  visibility.leafCluster.assign(visibility.leafCount, gbsp::kNoCluster);
+  visibility.leafCluster[0] = 0;
+  visibility.leafCluster[8] = 1;
+  visibility.setRows(std::vector<uint8_t>{3, 3});
+  const gbsp::ExtraLump visibilityLump{uint32_t(LumpType::ClusterVisibility), 1,
+                                       gbsp::encodeVisibilityLump(visibility)};
   const Bytes visibilityBase = gbsp::encodeGbsp(tree, std::span<const gbsp::ExtraLump>(&visibilityLump, 1));
   writeFile(seedDir / "visibility.gbsp", visibilityBase);
-  const auto visibilityData = [](std::vector<Lump>& l) -> Bytes& { return lumpOf(l, LumpType::Visibility).payload; };
-  const size_t offsetOfLeaf8 = 8 + 4 * 8;  // after the leaf count and mode, the offset table
-  cases.push_back({"valid_visibility", visibilityBase});
-  cases.push_back({"visibility_row_past_end",
+  const auto visibilityData = [](std::vector<Lump>& l) -> Bytes& {
+    return lumpOf(l, LumpType::ClusterVisibility).payload;
+  };
+  // After the leaf count, mode and cluster count: a cluster per leaf, then an offset per cluster.
+  const size_t clusterOfLeaf8 = 12 + 4 * 8;
+  const size_t offsetOfCluster1 = 12 + 4 * size_t(visibility.leafCount) + 4;
+  cases.push_back({"valid_cluster_visibility", visibilityBase});
+  cases.push_back({"cluster_visibility_row_past_end",
                    withLumps(visibilityBase, [&](std::vector<Lump>& l) { visibilityData(l).pop_back(); })});
-  cases.push_back({"visibility_row_offset_past_end", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
-                     putU32(visibilityData(l), offsetOfLeaf8, 100);
+  cases.push_back({"cluster_visibility_row_offset_past_end", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), offsetOfCluster1, 100);
                    })});
-  cases.push_back({"visibility_wrong_leaf_count", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+  cases.push_back({"cluster_visibility_wrong_leaf_count", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
                      putU32(visibilityData(l), 0, visibility.leafCount + 1);
                    })});
-  cases.push_back({"visibility_unknown_mode",
+  cases.push_back({"cluster_visibility_unknown_mode",
                    withLumps(visibilityBase, [&](std::vector<Lump>& l) { putU32(visibilityData(l), 4, 7); })});
+  cases.push_back({"cluster_visibility_cluster_out_of_range", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), clusterOfLeaf8, 2);
+                   })});
+  cases.push_back({"cluster_visibility_cluster_without_leaves", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), clusterOfLeaf8, 0);
+                   })});
+  cases.push_back({"cluster_visibility_too_many_clusters", withLumps(visibilityBase, [&](std::vector<Lump>& l) {
+                     putU32(visibilityData(l), 8, visibility.leafCount + 1);
+                   })});
   for (const Case& c : cases) writeFile(badDir / (std::string(c.name) + ".gbsp"), c.bytes);
   std::printf("make_gbsp_cases: %zu bad files in %s, 5 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
               badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);

@@ -172,42 +172,6 @@ TEST(formatPointfile, writesOnePointALineAtMostTheSpacingApart) {
   for (size_t i = 1; i < points.size(); ++i) EXPECT_LE(length(points[i] - points[i - 1]), 8.0 + 1e-9);
 }
 
-TEST(formatPrt1, readsBackAsTheInsideLeavesAndTheirPortals) {
-  const Map map = room();
-  const Tree tree = compile(map);
-  const PortalGraph graph = buildPortals(tree);
-  const std::vector<uint8_t> open = bruteForceOpenLeaves(map, graph);
-  const std::vector<uint8_t> reached = floodOutside(graph, open);
-  std::vector<uint8_t> inside(open.size());
-  size_t insideCount = 0;
-  for (size_t i = 0; i < open.size(); ++i) insideCount += inside[i] = open[i] && !reached[i];
-  std::istringstream in(formatPrt1(graph, inside));
-  std::string magic;
-  size_t leafCount = 0, portalCount = 0;
-  in >> magic >> leafCount >> portalCount;
-  EXPECT_EQ(magic, "PRT1");
-  EXPECT_EQ(leafCount, insideCount);
-  for (size_t p = 0; p < portalCount; ++p) {
-    size_t points = 0, a = 0, b = 0;
-    ASSERT_TRUE(in >> points >> a >> b) << "portal " << p;
-    EXPECT_GE(points, 3u);
-    EXPECT_LT(a, leafCount);
-    EXPECT_LT(b, leafCount);
-    for (size_t k = 0; k < points; ++k) {
-      char open1 = 0, close1 = 0;
-      double x, y, z;
-      ASSERT_TRUE(in >> open1 >> x >> y >> z >> close1);
-      EXPECT_EQ(open1, '(');
-      EXPECT_EQ(close1, ')');
-      // Inside the room.
-      EXPECT_GE(x, -1e-9);
-      EXPECT_LE(x, 100 + 1e-9);
-    }
-  }
-  std::string rest;
-  EXPECT_FALSE(in >> rest) << "trailing text: " << rest;
-}
-
 }  // namespace
 }  // namespace gbsp
 

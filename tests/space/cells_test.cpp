@@ -276,7 +276,7 @@ TEST(partitionSvg, visibleCountsFollowThePvsRows) {
     options.leaves = SvgLeaves::Visible;
     options.visibleCounts.assign(out.tree.leaves.size(), kNoVisibleCount);
     for (uint32_t leaf = 0; leaf < out.tree.leaves.size(); ++leaf) {
-      if (out.visibility.hasRow[leaf]) options.visibleCounts[leaf] = out.visibility.visibleCount(leaf);
+      if (out.visibility.hasRow(leaf)) options.visibleCounts[leaf] = out.visibility.visibleCount(leaf);
     }
     const std::string svg = partitionSvg(out.tree, options);
     // The legend's classes: first and last count, and their swatch's fill.
@@ -288,7 +288,7 @@ TEST(partitionSvg, visibleCountsFollowThePvsRows) {
     ASSERT_FALSE(classes.empty());
     uint32_t withRow = 0;
     for (const DrawnLeaf& d : drawnLeaves(svg)) {
-      if (!out.visibility.hasRow[d.leaf]) {
+      if (!out.visibility.hasRow(d.leaf)) {
         EXPECT_EQ(d.fill, "none") << "leaf " << d.leaf;
         EXPECT_EQ(d.visible, -1);
         continue;

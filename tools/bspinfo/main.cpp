@@ -135,9 +135,10 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
       svgOptions.leaves = SvgLeaves::Visible;
       Visibility vis;
       readVisibility(options.input, file, vis);  // run() made sure the file has the lump
+      const std::vector<uint32_t> counts = vis.visibleCounts();
       svgOptions.visibleCounts.assign(file.tree.leaves.size(), kNoVisibleCount);
-      for (uint32_t leaf = 0; leaf < file.tree.leaves.size(); ++leaf) {
-        if (vis.hasRow(leaf)) svgOptions.visibleCounts[leaf] = vis.visibleCount(leaf);
+      for (uint32_t leaf = 0; leaf < file.tree.leaves.size() && leaf < counts.size(); ++leaf) {
+        if (vis.hasRow(leaf)) svgOptions.visibleCounts[leaf] = counts[leaf];
       }
     }
     outputs.add(options.svg, partitionSvg(file.tree, svgOptions));

@@ -85,16 +85,28 @@ const Tree* modelTree(const GbspFile& file, int64_t model, std::string& error) {
 // or reached by the outside).
 ordered_json pvsJson(const Tree& tree, const Visibility& vis, const Vec3& p) {
   const uint32_t leaf = pointContents(tree, p).leaf;
-  const bool inside = leaf < vis.leafCount && vis.hasRow(leaf);
+  const bool inside = vis.hasRow(leaf);
   const std::vector<uint32_t> leaves = inside ? vis.visibleLeaves(leaf) : std::vector<uint32_t>{};
-  return ordered_json{{"query", "pvs"},         {"leaf", leaf},
-                      {"inside", inside},       {"mode", std::string(visModeName(vis.mode))},
-                      {"count", leaves.size()}, {"leaves", leaves}};
+  const std::vector<uint32_t> clusters = inside ? vis.visibleClusters(vis.cluster(leaf)) : std::vector<uint32_t>{};
+  return ordered_json{{"query", "pvs"},
+                      {"leaf", leaf},
+                      {"inside", inside},
+                      {"cluster", inside ? ordered_json(vis.cluster(leaf)) : ordered_json(nullptr)},
+                      {"mode", std::string(visModeName(vis.mode))},
+                      {"count", leaves.size()},
+                      {"leaves", leaves},
+                      {"cluster_count", clusters.size()},
+                      {"clusters", clusters}};
+}
+
+ordered_json clusterJson(const Visibility& vis, uint32_t leaf) {
+  return vis.hasRow(leaf) ? ordered_json(vis.cluster(leaf)) : ordered_json(nullptr);
 }
 
 ordered_json visibleJson(const Tree& tree, const Visibility& vis, const Vec3& from, const Vec3& to) {
   const uint32_t a = pointContents(tree, from).leaf, b = pointContents(tree, to).leaf;
-  return ordered_json{{"query", "visible"}, {"visible", vis.visible(a, b)}, {"from_leaf", a}, {"to_leaf", b}};
+  return ordered_json{{"query", "visible"}, {"visible", vis.visible(a, b)},        {"from_leaf", a},
+                      {"to_leaf", b},       {"from_cluster", clusterJson(vis, a)}, {"to_cluster", clusterJson(vis, b)}};
 }
 
 // The box trace's hulls of each tree asked, built when its first box query comes.
@@ -278,13 +290,16 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
 }
 
 bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out) {
-  for (const ExtraLump& lump : file.extra) {
-    if (lump.type != uint32_t(LumpType::Visibility)) continue;
-    std::string error;
-    if (!decodeVisibilityLump(lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), file.version, out, error)) {
-      throwInputError(input, 0, "", "lump visibility (type 18): " + error);
+  // The cluster rows (type 20), else the leaf rows older files hold (type 18).
+  for (const uint32_t type : {kClusterVisibilityLump, kLeafVisibilityLump}) {
+    for (const ExtraLump& lump : file.extra) {
+      if (lump.type != type) continue;
+      std::string error;
+      if (!decodeVisibilityLump(type, lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), out, error)) {
+        throwInputError(input, 0, "", fmt::format("lump {} (type {}): {}", lumpName(type), type, error));
+      }
+      return true;
     }
-    return true;
   }
   return false;
 }
@@ -295,8 +310,11 @@ void addVisStatsJson(ordered_json& json, const std::string& input, const GbspFil
   const VisStats stats = visibilityStats(vis);
   json["pvs"] = {{"mode", std::string(visModeName(vis.mode))},
                  {"leaves_with_vis", stats.leavesWithVis},
+                 {"clusters", stats.clusters},
                  {"average_visible_leaves", std::round(stats.averageVisible * 1e6) / 1e6},
-                 {"max_visible_leaves", stats.maxVisible}};
+                 {"max_visible_leaves", stats.maxVisible},
+                 {"average_visible_clusters", std::round(stats.averageVisibleClusters * 1e6) / 1e6},
+                 {"max_visible_clusters", stats.maxVisibleClusters}};
 }
 
 void printVisStatsText(const std::string& input, const GbspFile& file) {
@@ -306,8 +324,11 @@ void printVisStatsText(const std::string& input, const GbspFile& file) {
     return;
   }
   const VisStats stats = visibilityStats(vis);
-  fmt::print("pvs                  {}: {} leaves, {:.1f} visible on average, {} at most\n", visModeName(vis.mode),
-             stats.leavesWithVis, stats.averageVisible, stats.maxVisible);
+  fmt::print(
+      "pvs                  {}: {} leaves in {} clusters, {:.1f} leaves ({:.1f} clusters) visible on average, "
+      "{} at most\n",
+      visModeName(vis.mode), stats.leavesWithVis, stats.clusters, stats.averageVisible, stats.averageVisibleClusters,
+      stats.maxVisible);
 }
 
 double roundVolume(double v) {

@@ -35,7 +35,8 @@ std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const V
                                      const std::vector<Model>& models, const CompileInput& input) {
   std::vector<ExtraLump> lumps;
   if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
-  if (!visibility.empty()) lumps.push_back({uint32_t(LumpType::Visibility), 1, encodeVisibilityLump(visibility)});
+  if (!visibility.empty())
+    lumps.push_back({uint32_t(LumpType::ClusterVisibility), 1, encodeVisibilityLump(visibility)});
   if (!models.empty()) lumps.push_back(modelsLump(models));
   if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
   return lumps;
@@ -135,7 +136,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
                         [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal), options.cut); });
   }
   if (out.seal.checked && !out.seal.leak.leaked)
-    out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
+    out.visibility =
+        runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models =

@@ -37,8 +37,8 @@ struct CompileOptions {
   bool verify = false;      // run the exact oracle on the tree (lib/gbsp/verify)
   bool mapEntities = true;  // the geometry source's entities join the manifest's
   bool allowUnknownClasses = false;
-  std::string vis = "full";  // the PVS of a sealed level: none, fast or full (lib/gbsp/vis; docs/benchmarks.md)
-  uint64_t visLimit = 4000000000;  // full vis: the flow's total work (VisOptions::maxFlowSteps)
+  std::string vis = "full";       // the PVS of a sealed level: none, fast or full (lib/gbsp/vis; docs/benchmarks.md)
+  uint64_t visLimit = 200000000;  // full vis: the flow's total work (VisOptions::maxFlowSteps)
   // A chooser object to use instead of the one `chooser` names (a program's own, a test's);
   // not an option users set, so not in the table.
   const SplitterChooser* chooserObject = nullptr;

@@ -186,6 +186,8 @@ const char* lumpName(uint32_t type) {
       return "provenance";
     case LumpType::Visibility:
       return "visibility";
+    case LumpType::ClusterVisibility:
+      return "cluster_visibility";
     case LumpType::Models:
       return "models";
   }

@@ -17,7 +17,7 @@
 
 namespace gbsp {
 
-inline constexpr uint32_t kGbspVersion = 5;
+inline constexpr uint32_t kGbspVersion = 4;
 // The oldest version decodeGbsp still reads (version 1: no outlines, no brush contents;
 // versions 1 and 2: no leaf contents, their leaves decode as empty).
 inline constexpr uint32_t kGbspOldestReadableVersion = 1;
@@ -32,15 +32,16 @@ enum class LumpType : uint32_t {
   Brushes = 7,
   Materials = 8,
   Strings = 9,
-  Outlines = 10,         // version 2: per source polygon, its outline's vertex range
-  OutlineVertices = 11,  // version 2: the outlines' positions
-  BrushContents = 12,    // version 2: per brush, its contents (lib/gbsp/model/contents.h)
-  Leaves = 13,           // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
-  HiddenFragments = 14,  // version 4: fragments nothing visible faces, out of the draw order
-  Entities = 16,         // compiled entity lump (docs/gbsp-format.md)
-  Provenance = 17,       // tool version and options; skipped by canonical comparisons
-  Visibility = 18,       // the potentially visible set, compressed rows per leaf (lib/gbsp/vis)
-  Models = 19,           // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
+  Outlines = 10,           // version 2: per source polygon, its outline's vertex range
+  OutlineVertices = 11,    // version 2: the outlines' positions
+  BrushContents = 12,      // version 2: per brush, its contents (lib/gbsp/model/contents.h)
+  Leaves = 13,             // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
+  HiddenFragments = 14,    // version 4: fragments nothing visible faces, out of the draw order
+  Entities = 16,           // compiled entity lump (docs/gbsp-format.md)
+  Provenance = 17,         // tool version and options; skipped by canonical comparisons
+  Visibility = 18,         // the potentially visible set as rows per leaf: read from older files, no longer written
+  ClusterVisibility = 20,  // the potentially visible set per vis cluster, compressed rows (lib/gbsp/vis)
+  Models = 19,             // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
 };
 
 const char* lumpName(uint32_t type);

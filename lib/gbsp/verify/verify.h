@@ -62,7 +62,8 @@ enum class ViolationKind : uint8_t {
   HiddenVisible,    // a hidden fragment faces a leaf that can be seen into (neither opaque nor outside)
   CoplanarOverlap,  // two drawn fragments of different polygons overlap in one plane, facing the same way
   // Visibility (only with VerifyOptions::visibility).
-  PvsMissing,  // two points joined by an unblocked segment lie in leaves that do not see each other
+  PvsMissing,  // two points joined by an unblocked segment lie in leaves that do not see each other,
+               // or a leaf a viewer can stand in (inside a sealed, filled level) has no PVS cluster
 };
 inline constexpr size_t kViolationKindCount = static_cast<size_t>(ViolationKind::PvsMissing) + 1;
 

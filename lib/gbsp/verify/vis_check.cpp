@@ -15,6 +15,7 @@
 #include <cmath>
 #include <string>
 
+#include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/splitmix.h"
@@ -46,6 +47,16 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
     hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
   }
   const Vec3 size = hi - lo;
+  // Where a viewer can stand: a leaf that is not solid or sky and, when the fill has flagged the
+  // outside (a sealed, filled level), not outside either. Such a leaf must have a row; without
+  // the flags only the leaves with a row are drawn from.
+  const bool filled = std::any_of(tree.leaves.begin(), tree.leaves.end(), [](const Leaf& l) { return l.outside; });
+  auto standable = [&](uint32_t leaf) {
+    if (leaf >= tree.leaves.size()) return false;
+    if (!filled) return visibility.hasRow(leaf);
+    const Contents contents = static_cast<Contents>(tree.leaves[leaf].contents);
+    return !tree.leaves[leaf].outside && contents != Contents::Solid && contents != Contents::Sky;
+  };
   // Points in open leaves: a bounded number of draws each, so a level with (almost) no open
   // space ends the check rather than the program.
   constexpr int kDrawsPerPoint = 256;
@@ -68,12 +79,22 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
             ++chunk.drawn;
             const Vec3 p{lo.x + size.x * unit(state), lo.y + size.y * unit(state), lo.z + size.z * unit(state)};
             const uint32_t leaf = pointContents(tree, p).leaf;
-            if (leaf < visibility.leafCount && visibility.hasRow(leaf)) {
-              ends[e] = p;
-              leaves[e] = leaf;
-              found = true;
-              break;
+            if (!standable(leaf)) continue;
+            if (!visibility.hasRow(leaf)) {
+              ++chunk.violations;
+              if (chunk.stored.size() < 100) {
+                Violation v;
+                v.kind = ViolationKind::PvsMissing;
+                v.detail = "leaf " + std::to_string(leaf) + " (holding " + point(p) +
+                           ") is inside the sealed level but has no PVS cluster";
+                chunk.stored.push_back(std::move(v));
+              }
+              continue;
             }
+            ends[e] = p;
+            leaves[e] = leaf;
+            found = true;
+            break;
           }
         }
         if (!found) continue;

@@ -28,9 +28,9 @@ namespace gbsp {
 std::vector<uint8_t> structuralNodes(const Tree& tree);
 
 struct LeafClusters {
-  uint32_t count = 0;                // clusters holding an inside leaf, numbered 0.. in leaf order
+  uint32_t count = 0;                 // clusters holding an inside leaf, numbered 0.. in leaf order
   std::vector<uint32_t> leafCluster;  // per leaf: its cluster, or kNoCluster (not inside)
-  uint32_t leavesInClusters = 0;     // inside leaves
+  uint32_t leavesInClusters = 0;      // inside leaves
   bool anyShared() const { return leavesInClusters > count; }  // some cluster holds several leaves
 };
 

@@ -92,6 +92,26 @@ std::vector<uint32_t> Visibility::visibleLeaves(uint32_t leaf) const {
 
 uint32_t Visibility::visibleCount(uint32_t leaf) const { return static_cast<uint32_t>(visibleLeaves(leaf).size()); }
 
+std::vector<uint32_t> Visibility::visibleCounts() const {
+  std::vector<uint32_t> leavesOf(clusterCount, 0);
+  for (uint32_t c : leafCluster) {
+    if (c < clusterCount) ++leavesOf[c];
+  }
+  std::vector<uint32_t> perCluster(clusterCount, 0);
+  std::vector<uint8_t> bits;
+  for (uint32_t c = 0; c < clusterCount; ++c) {
+    expandClusterRow(c, bits);
+    for (uint32_t other = 0; other < clusterCount; ++other) {
+      if (bits[other / 8] >> (other % 8) & 1) perCluster[c] += leavesOf[other];
+    }
+  }
+  std::vector<uint32_t> counts(leafCluster.size(), 0);
+  for (size_t leaf = 0; leaf < leafCluster.size(); ++leaf) {
+    if (leafCluster[leaf] < clusterCount) counts[leaf] = perCluster[leafCluster[leaf]];
+  }
+  return counts;
+}
+
 std::vector<uint32_t> Visibility::clusterLeaves(uint32_t cluster) const {
   std::vector<uint32_t> leaves;
   for (uint32_t leaf = 0; leaf < leafCluster.size(); ++leaf) {
@@ -141,8 +161,10 @@ VisStats visibilityStats(const Visibility& visibility) {
 
 namespace {
 
-constexpr size_t kHeaderBytes = 12;     // leaf count, mode, cluster count
-constexpr size_t kOldHeaderBytes = 8;  // version 4: leaf count, mode
+constexpr size_t kHeaderBytes = 12;    // leaf count, mode, cluster count
+constexpr size_t kOldHeaderBytes = 8;  // the leaf rows' lump (type 18): leaf count, mode
+
+std::string byteCount(size_t bytes) { return std::to_string(bytes) + (bytes == 1 ? " byte" : " bytes"); }
 
 bool knownMode(uint32_t mode, std::string& error) {
   if (mode == uint32_t(VisMode::Fast) || mode == uint32_t(VisMode::Full)) return true;
@@ -150,7 +172,7 @@ bool knownMode(uint32_t mode, std::string& error) {
   return false;
 }
 
-// Version 4's lump: a row over the leaves per leaf with a row. Decoded as one cluster per
+// The leaf rows' lump (type 18): a row over the leaves per leaf with a row. Decoded as one cluster per
 // such leaf (in leaf order), the rows mapped onto the clusters.
 bool decodeLeafRows(std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& vis, std::string& error);
 
@@ -220,8 +242,8 @@ namespace {
 
 // Expands every row once to check it (one row's bytes at a time), and records where each
 // starts and ends in `vis.compressed`.
-bool checkRows(std::span<const uint8_t> data, std::span<const uint32_t> offsets, Visibility& vis,
-               const char* unit, std::string& error) {
+bool checkRows(std::span<const uint8_t> data, std::span<const uint32_t> offsets, Visibility& vis, const char* unit,
+               std::string& error) {
   const uint32_t rows = static_cast<uint32_t>(offsets.size());
   const uint32_t bits = vis.clusterCount;
   std::vector<uint8_t> row;
@@ -231,7 +253,7 @@ bool checkRows(std::span<const uint8_t> data, std::span<const uint32_t> offsets,
     const std::string where =
         std::string(unit) + " " + std::to_string(c) + "'s row (at data offset " + std::to_string(offset) + ")";
     if (offset >= data.size()) {
-      error = where + " starts past the end of the " + std::to_string(data.size()) + " bytes of row data";
+      error = where + " starts past the end of the " + byteCount(data.size()) + " of row data";
       return false;
     }
     size_t used = 0;
@@ -303,7 +325,7 @@ bool decodeLeafRows(std::span<const uint8_t> bytes, uint32_t leafCount, Visibili
     const uint32_t offset = rowOffsets[c];
     const std::string where = "leaf " + std::to_string(leaf) + "'s row (at data offset " + std::to_string(offset) + ")";
     if (offset >= data.size()) {
-      error = where + " starts past the end of the " + std::to_string(data.size()) + " bytes of row data";
+      error = where + " starts past the end of the " + byteCount(data.size()) + " of row data";
       return false;
     }
     size_t used = 0;
@@ -342,11 +364,11 @@ bool decodeLeafRows(std::span<const uint8_t> bytes, uint32_t leafCount, Visibili
 
 }  // namespace
 
-bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, uint32_t fileVersion, Visibility& out,
+bool decodeVisibilityLump(uint32_t lumpType, std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out,
                           std::string& error) {
   out = Visibility{};
   Visibility vis;
-  if (fileVersion < 5) {
+  if (lumpType == kLeafVisibilityLump) {
     if (!decodeLeafRows(bytes, leafCount, vis, error)) return false;
     out = std::move(vis);
     return true;
@@ -383,8 +405,8 @@ bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, ui
   for (uint32_t leaf = 0; leaf < count; ++leaf) {
     const uint32_t c = tables.u32();
     if (c != kNoCluster && c >= clusters) {
-      error = "leaf " + std::to_string(leaf) + " names cluster " + std::to_string(c) + " of " +
-              std::to_string(clusters);
+      error =
+          "leaf " + std::to_string(leaf) + " names cluster " + std::to_string(c) + " of " + std::to_string(clusters);
       return false;
     }
     vis.leafCluster[leaf] = c;

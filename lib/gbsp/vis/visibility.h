@@ -54,6 +54,8 @@ struct Visibility {
   // The leaves visible from `leaf` (every leaf of every visible cluster), increasing.
   std::vector<uint32_t> visibleLeaves(uint32_t leaf) const;
   uint32_t visibleCount(uint32_t leaf) const;  // visibleLeaves(leaf).size()
+  // visibleCount of every leaf at once (0 for a leaf without a cluster), each row read once.
+  std::vector<uint32_t> visibleCounts() const;
   std::vector<uint32_t> clusterLeaves(uint32_t cluster) const;  // the leaves of one cluster, increasing
 
   // Sets the rows from a dense table (clusterCount rows of rowBytes() bytes each), compressing
@@ -72,18 +74,19 @@ struct VisStats {
 };
 VisStats visibilityStats(const Visibility& visibility);
 
-// The Visibility lump (docs/gbsp-format.md), version 5: leaf count, mode, cluster count, each
-// leaf's cluster (kNoCluster for none), each cluster's offset into the row data, then the rows,
-// each a run of bytes in which a zero byte is followed by the number (1–255) of zero bytes it
-// stands for. A version 4 file's lump has a row per leaf instead (no clusters); it decodes as
-// one cluster per leaf with a row.
+// The cluster visibility lump (docs/gbsp-format.md, type 20): leaf count, mode, cluster count,
+// each leaf's cluster (kNoCluster for none), each cluster's offset into the row data, then the
+// rows, each a run of bytes in which a zero byte is followed by the number (1–255) of zero
+// bytes it stands for. Files written before it hold the visibility lump (type 18) instead: a
+// row per leaf, no clusters; it decodes as one cluster per leaf with a row.
+inline constexpr uint32_t kClusterVisibilityLump = 20, kLeafVisibilityLump = 18;
 inline constexpr uint32_t kNoVisRow = 0xFFFFFFFFu;
-std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility);
-// Decodes and validates the whole lump of a file of `fileVersion` against a tree of
+std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility);  // type 20
+// Decodes and validates the whole lump of type `lumpType` (20 or 18) against a tree of
 // `leafCount` leaves: every cluster and offset in range, every cluster holding a leaf, every
 // row exactly its length, no bit past the last cluster, each row's own bit set. False with
 // `error` saying what and where. The rows stay compressed (no clusters² allocation).
-bool decodeVisibilityLump(std::span<const uint8_t> bytes, uint32_t leafCount, uint32_t fileVersion, Visibility& out,
+bool decodeVisibilityLump(uint32_t lumpType, std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out,
                           std::string& error);
 
 // Zero-run compression of one row, and its inverse (false when `compressed` does not expand
