@@ -1,6 +1,6 @@
 // gltf_mapgen: writes the glTF test maps and the bad-glTF corpus from OBJ brushes.
 //
-//   gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round]
+//   gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round | --exporter [--entities E.json]]
 //     STEM.tri.obj        the brushes' faces as triangles, one OBJ object per brush
 //     STEM.gltf           the same triangles as glTF (buffer as a data: URI, or STEM.bin)
 //     STEM.glb            the same as binary glTF
@@ -21,6 +21,16 @@
 // --round puts every position on a 1/64 grid and every texture coordinate on a 1/1024 one
 // first (then STEM.tri.obj holds the rounded values, and the glTF files the same): the shared
 // Quake levels, whose coordinates are not all exact in binary32, as an exporter would write them.
+//
+// --exporter writes what a modelling tool's exporter writes instead: every brush a node
+// translated to its centre (the mean of its face corners, a binary32 value, as exporters store transforms),
+// its positions and texture coordinates binary32 values relative to it (rounded, not checked);
+// the world positions the reader computes (translation + local, in doubles) are then no
+// binary32 values and carry the rounding of the local ones. Writes STEM.glb, STEM.draco.glb
+// (lossless) and STEM.shuffled.glb (each primitive's triangles in a scrambled order and each
+// triangle's corners rotated, as an encoder may reorder them; the same triangles), no OBJ.
+// --entities E.json adds the point entities of a shared level's NAME.entities.json as
+// mesh-less nodes at their origins, their key/values in the node extras.
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 
@@ -153,9 +163,24 @@ struct GeneratedMap {
   std::string triObj;
 };
 
+// What --exporter adds to a map's writing (see the file comment).
+struct ExporterStyle {
+  bool enabled = false;
+  bool shuffled = false;   // scramble each primitive's triangles and rotate their corners
+  Json entityNodes;        // mesh-less nodes of point entities (an array, or null)
+};
+
+// Through a volatile: GCC 12's SLP vectorizer at -O3 drops a double → float → double round
+// trip of neighbouring values.
+double toFloat(double value) {
+  volatile float narrowed = static_cast<float>(value);
+  return static_cast<double>(narrowed);
+}
+
 class MapWriter {
  public:
-  MapWriter(const gbsp::Map& map, bool draco, int lossyBits) : map_(map), draco_(draco), lossyBits_(lossyBits) {}
+  MapWriter(const gbsp::Map& map, bool draco, int lossyBits, ExporterStyle exporter = {})
+      : map_(map), draco_(draco), lossyBits_(lossyBits), exporter_(std::move(exporter)) {}
 
   GeneratedMap build() {
     GeneratedMap out;
@@ -173,8 +198,19 @@ class MapWriter {
           ++corners;
         }
       }
-      const Vec3 t{std::floor(minimum.x), std::floor(minimum.y), std::floor(minimum.z)};
+      Vec3 sum{0, 0, 0};
+      for (const gbsp::Face& face : brush.faces) {
+        for (const Vertex& v : face.vertices) sum = sum + v.position;
+      }
+      // An exporter places the node at the brush's centre (the mean of its corners, as
+      // binary32); the generated maps at the integer corner below it, so that every local
+      // position stays exact.
+      const Vec3 centre = sum * (1.0 / double(std::max<size_t>(1, corners)));
+      const Vec3 t = exporter_.enabled
+                         ? Vec3{toFloat(centre.x), toFloat(centre.y), toFloat(centre.z)}
+                         : Vec3{std::floor(minimum.x), std::floor(minimum.y), std::floor(minimum.z)};
       BrushStyle style = styleFor(k, corners);
+      if (exporter_.enabled) style.placement = Placement::Translate, style.fan = false;
       const bool mirror = style.placement == Placement::Mirror;
       auto toLocal = [&](const Vertex& w) {
         Vertex l = w;
@@ -182,6 +218,11 @@ class MapWriter {
         if (mirror) {
           l.position.x = -l.position.x;
           l.normal.x = -l.normal.x;
+        }
+        if (exporter_.enabled) {
+          l.position = Vec3{toFloat(l.position.x), toFloat(l.position.y), toFloat(l.position.z)};
+          l.normal = Vec3{toFloat(l.normal.x), toFloat(l.normal.y), toFloat(l.normal.z)};
+          l.uv.u = toFloat(l.uv.u), l.uv.v = toFloat(l.uv.v);
         }
         return l;
       };
@@ -231,6 +272,9 @@ class MapWriter {
           }
         }
       }
+      if (exporter_.shuffled) {
+        for (LocalPrimitive& primitive : primitives) shuffle(primitive, k);
+      }
       if (style.indexed || draco_) {
         for (LocalPrimitive& primitive : primitives) weld(primitive);
       }
@@ -260,6 +304,12 @@ class MapWriter {
         nodes.push_back(node);
       }
     }
+    if (exporter_.entityNodes.is_array()) {
+      for (const Json& node : exporter_.entityNodes) {
+        rootNodes.push_back(nodes.size());
+        nodes.push_back(node);
+      }
+    }
     Json materials = Json::array();
     for (const std::string& name : map_.materials) materials.push_back(Json{{"name", name}});
 
@@ -285,6 +335,30 @@ class MapWriter {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.9g", v);
     return buffer;
+  }
+
+  // The primitive's triangles in a scrambled order (a fixed permutation from the brush
+  // number), each with its corners rotated by one or two places (the same winding).
+  static void shuffle(LocalPrimitive& primitive, size_t brush) {
+    if (primitive.mode != 4) return;
+    std::vector<std::array<uint32_t, 3>> triangles = primitive.triangles;
+    uint64_t state = 0x9E3779B97F4A7C15ull * (brush + 1);
+    for (size_t i = triangles.size(); i > 1; --i) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      std::swap(triangles[i - 1], triangles[(state >> 33) % i]);
+    }
+    std::vector<Vertex> vertices;
+    for (size_t f = 0; f < triangles.size(); ++f) {
+      const size_t turn = 1 + f % 2;
+      std::array<uint32_t, 3> rotated{};
+      for (size_t c = 0; c < 3; ++c) {
+        vertices.push_back(primitive.vertices[triangles[f][(c + turn) % 3]]);
+        rotated[c] = static_cast<uint32_t>(vertices.size() - 1);
+      }
+      triangles[f] = rotated;
+    }
+    primitive.vertices = std::move(vertices);
+    primitive.triangles = std::move(triangles);
   }
 
   static void weld(LocalPrimitive& primitive) {
@@ -452,12 +526,59 @@ class MapWriter {
   const gbsp::Map& map_;
   bool draco_;
   int lossyBits_;
+  ExporterStyle exporter_;
 };
 
+// The point entities of a shared level's NAME.entities.json ([{"index", "classname",
+// "origin": [x, y, z], "keys": {...}}, ...]) as mesh-less nodes: translated to the origin,
+// the key/values in the extras (classname first), as an exporter writes empties.
+Json entityNodes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  const Json entities = Json::parse(in);
+  Json nodes = Json::array();
+  for (const Json& e : entities) {
+    const std::string classname = e.at("classname").get<std::string>();
+    Json extras = {{"classname", classname}};
+    if (e.contains("keys")) {
+      for (auto it = e["keys"].begin(); it != e["keys"].end(); ++it) {
+        if (it.key() != "classname") extras[it.key()] = it.value();
+      }
+    }
+    const Json& origin = e.at("origin");
+    nodes.push_back(Json{{"name", classname + "_" + std::to_string(e.value("index", 0))},
+                         {"translation", {toFloat(origin[0].get<double>()), toFloat(origin[1].get<double>()),
+                                          toFloat(origin[2].get<double>())}},
+                         {"extras", extras}});
+  }
+  return nodes;
+}
+
+// --exporter: STEM.glb, STEM.draco.glb and STEM.shuffled.glb (see the file comment).
+void writeExported(const gbsp::Map& map, const std::string& base, const std::string& entities) {
+  ExporterStyle style;
+  style.enabled = true;
+  if (!entities.empty()) style.entityNodes = entityNodes(entities);
+  auto write = [&](bool draco, bool shuffled, const std::string& suffix) {
+    ExporterStyle s = style;
+    s.shuffled = shuffled;
+    GeneratedMap out = MapWriter(map, draco, 0, s).build();
+    out.document["buffers"] = {Json{{"byteLength", out.buffer.bytes.size()}}};
+    writeBytes(base + suffix, glb(out.document, out.buffer.bytes));
+  };
+  write(false, false, ".glb");
+  write(true, false, ".draco.glb");
+  write(false, true, ".shuffled.glb");
+}
+
 void writeMap(const std::string& input, const std::string& folder, const std::string& stem, bool externalBin,
-              bool round) {
+              bool round, bool exporter = false, const std::string& entities = "") {
   gbsp::Diagnostics diagnostics;
   gbsp::Map map = gbsp::readObjFile(input, diagnostics);
+  if (exporter) {
+    writeExported(map, folder + "/" + stem, entities);
+    return;
+  }
   if (round) {
     // Positions to 1/64 unit, texture coordinates to 1/1024: exact in binary32 for a level
     // within ±2^17 units, through the placements' translations and mirrorings too.
@@ -640,8 +761,12 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.size() >= 4 && args[0] == "map") {
+      const bool exporter = args.size() > 4 && args[4] == "--exporter";
+      std::string entities;
+      if (exporter && args.size() == 7 && args[5] == "--entities") entities = args[6];
+      if (args.size() > (exporter ? (entities.empty() ? 5u : 7u) : 5u)) throw std::runtime_error("unexpected arguments");
       writeMap(args[1], args[2], args[3], args.size() > 4 && args[4] == "--external-bin",
-               args.size() > 4 && args[4] == "--round");
+               args.size() > 4 && args[4] == "--round", exporter, entities);
       return 0;
     }
     if (args.size() == 2 && args[0] == "bad") {
@@ -649,7 +774,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::fprintf(stderr,
-                 "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round] | gltf_mapgen bad OUTDIR\n");
+                 "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round | --exporter [--entities E.json]] | "
+                 "gltf_mapgen bad OUTDIR\n");
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "gltf_mapgen: error: %s\n", error.what());

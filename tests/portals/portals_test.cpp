@@ -3,6 +3,7 @@
 // hole, and the PRT1 and pointfile text read back.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -231,11 +232,12 @@ std::vector<LeakSource> levelEntities(const std::string& objPath) {
   return sources;
 }
 
-// The sealing brushes of a map (solid and sky; the others let the flood through).
+// The sealing brushes of a map (solid and sky, skip filling as solid; the others let the
+// flood through).
 Map sealingBrushes(const Map& map) {
   Map sealing;
   for (const Brush& b : map.brushes) {
-    const Contents c = brushContents(map, b);
+    const Contents c = filledContents(brushContents(map, b));
     if (c == Contents::Solid || c == Contents::Sky) sealing.brushes.push_back(b);
   }
   return sealing;
@@ -311,11 +313,15 @@ SealCheck sealOf(Map map, std::vector<LeakSource> sources) {
 }
 
 TEST(checkSeal, aPlayerStartOutsideAClosedRoomLeaks) {
-  // Beyond the bounds: the level has no inside at all.
+  // Beyond the bounds: the level has no inside at all; the point file is a line from the
+  // entity 16 units on into the void, away from the level (east here).
   SealCheck beyond = sealOf(room(), {{"info_player_start", {500, 50, 50}}});
   ASSERT_TRUE(beyond.leak.leaked);
-  ASSERT_EQ(beyond.leak.path.size(), 1u);
+  ASSERT_EQ(beyond.leak.path.size(), 2u);
   EXPECT_EQ(beyond.leak.path.front(), (Vec3{500, 50, 50}));
+  EXPECT_EQ(beyond.leak.path.back(), (Vec3{516, 50, 50}));
+  EXPECT_FALSE(beyond.checked && !beyond.leak.leaked);
+  EXPECT_EQ(std::count(beyond.inside.begin(), beyond.inside.end(), 1), 0);
   // Within the bounds (a pillar far east widens them), in the void beside the room: a path
   // from its leaf to beyond the bounds.
   Map wide = room();

@@ -451,15 +451,21 @@ TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {
   EXPECT_EQ(map.brushes[2].faces.size(), 6u);
   EXPECT_EQ(map.brushes[3].contents, static_cast<uint32_t>(Contents::Detail));
   EXPECT_TRUE(diagnostics.list().empty());
-  // Hint, skip and origin brushes are recorded without faces unless asked to keep them.
+  // Skip brushes keep their faces (never drawn, a solid: docs/quake-map.md); hint and origin
+  // brushes are recorded without faces unless asked to keep them.
   const std::string skip = world(boxBrush(0, 0, 0, 64, 64, 8) + boxBrush(0, 0, 8, 16, 16, 24, "skip"));
   const Map skipped = parseQuakeMap(skip, "s.map", diagnostics);
   ASSERT_EQ(skipped.brushes.size(), 2u);
   EXPECT_EQ(skipped.brushes[1].contents, static_cast<uint32_t>(Contents::Skip));
-  EXPECT_TRUE(skipped.brushes[1].faces.empty());
+  EXPECT_EQ(skipped.brushes[1].faces.size(), 6u);
+  const std::string origin = world(boxBrush(0, 0, 0, 64, 64, 8) + boxBrush(0, 0, 8, 16, 16, 24, "origin"));
+  const Map dropped = parseQuakeMap(origin, "o.map", diagnostics);
+  ASSERT_EQ(dropped.brushes.size(), 2u);
+  EXPECT_EQ(dropped.brushes[1].contents, static_cast<uint32_t>(Contents::Origin));
+  EXPECT_TRUE(dropped.brushes[1].faces.empty());
   QuakeMapOptions keep;
   keep.keepInvisibleFaces = true;
-  EXPECT_EQ(parseQuakeMap(skip, "s.map", diagnostics, keep).brushes[1].faces.size(), 6u);
+  EXPECT_EQ(parseQuakeMap(origin, "o.map", diagnostics, keep).brushes[1].faces.size(), 6u);
 }
 
 TEST(quakeSample, hallMapReads) {

@@ -46,22 +46,43 @@ struct ExportOptions {
   double translation = 1e4;  // each axis uniform in ±translation
   bool roundToFloat32 = true;
   bool triangulate = true;
+  // Each brush a node at its centre (the mean of its corners, as binary32), its positions
+  // binary32 values relative to it; the world position is the node's translation plus the
+  // local position, in doubles, as the glTF reader computes it (no binary32 value then).
+  bool nodeTransforms = false;
 };
 
-// The map as an exporter would write it (see the file comment).
+// The map as an exporter would write it (see the file comment); its point entities moved
+// with it (their origins rounded to binary32 like the brushes' positions).
 inline Map exportLike(Map map, uint64_t seed, const ExportOptions& options = {}) {
   scenes::Random r(seed ^ 0xF10A7F10A7ull);
   const Rotation rotation = randomRotation(r);
   const Vec3 offset{r.uniform(-options.translation, options.translation),
                     r.uniform(-options.translation, options.translation),
                     r.uniform(-options.translation, options.translation)};
+  auto place = [&](const Vec3& position) { return (options.rotate ? rotation.apply(position) : position) + offset; };
+  auto round = [](const Vec3& p) { return Vec3{roundToFloat(p.x), roundToFloat(p.y), roundToFloat(p.z)}; };
+  for (PointEntity& entity : map.pointEntities) {
+    entity.origin = options.roundToFloat32 ? round(place(entity.origin)) : place(entity.origin);
+  }
   for (Brush& brush : map.brushes) {
+    Vec3 node{0, 0, 0};
+    if (options.nodeTransforms) {
+      size_t corners = 0;
+      for (const Face& face : brush.faces) {
+        for (const Vertex& v : face.vertices) node = node + place(v.position), ++corners;
+      }
+      node = round(node * (1.0 / double(std::max<size_t>(1, corners))));
+    }
     std::vector<Face> faces;
     for (Face& face : brush.faces) {
       for (Vertex& v : face.vertices) {
-        Vec3 p = options.rotate ? rotation.apply(v.position) : v.position;
-        p = p + offset;
-        if (options.roundToFloat32) p = {roundToFloat(p.x), roundToFloat(p.y), roundToFloat(p.z)};
+        Vec3 p = place(v.position);
+        if (options.nodeTransforms) {
+          p = node + round(p - node);
+        } else if (options.roundToFloat32) {
+          p = round(p);
+        }
         v.position = p;
         if (options.rotate) v.normal = rotation.apply(v.normal);
       }
@@ -77,6 +98,8 @@ inline Map exportLike(Map map, uint64_t seed, const ExportOptions& options = {})
     }
     brush.faces = std::move(faces);
   }
+  // What the glTF reader finds in such a file's local positions (Map::float32Rounded).
+  if (options.nodeTransforms && options.roundToFloat32) map.float32Rounded = true;
   return map;
 }
 

@@ -6,7 +6,9 @@
 // the slow tier sets GBSP_FLOAT32_SCENES=2500 (10,000 scenes; docs/verify.md has the figures).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 
 #include "float32_scenes.h"
@@ -63,6 +65,16 @@ void runScenes(const char* name, const std::function<Map(uint64_t)>& generate) {
 
 TEST(float32Scenes, roomsRotatedAndRounded) {
   runScenes("rooms", [](uint64_t seed) { return float32::exportLike(float32::rooms(seed), seed); });
+}
+
+TEST(float32Scenes, roomsWithNodeTransforms) {
+  // Each brush placed by a node at its centre (what exporters write): the world coordinates
+  // are no binary32 values, the map says they carry binary32 rounding (Map::float32Rounded).
+  runScenes("rooms-nodes", [](uint64_t seed) {
+    float32::ExportOptions options;
+    options.nodeTransforms = true;
+    return float32::exportLike(float32::rooms(seed), seed, options);
+  });
 }
 
 TEST(float32Scenes, generatedLevelsRotatedAndRounded) {
@@ -126,5 +138,63 @@ TEST(float32Levels, quakeLevelsRotatedAndRoundedVerifyAndKeepTheirSize) {
   }
 }
 
+// The point entities of a shared level (NAME.entities.json beside NAME.obj), as the map's own.
+void addLevelEntities(const std::string& objPath, Map& map) {
+  std::ifstream in(objPath.substr(0, objPath.size() - 4) + ".entities.json");
+  std::string line;
+  while (std::getline(in, line)) {
+    const size_t c = line.find("\"classname\": \""), o = line.find("\"origin\": [");
+    if (c == std::string::npos || o == std::string::npos) continue;
+    PointEntity entity;
+    const std::string classname = line.substr(c + 14, line.find('"', c + 14) - c - 14);
+    std::sscanf(line.c_str() + o + 11, "%lf, %lf, %lf", &entity.origin.x, &entity.origin.y, &entity.origin.z);
+    entity.keyValues = {{"classname", classname}};
+    map.pointEntities.push_back(std::move(entity));
+  }
+}
+
+// The shared levels as an exporter writes them with node transforms (each brush a node at its
+// centre, its positions binary32 relative to it), on the axes as authored (seed 0) and rotated
+// and moved to 1e4 (seed 1), with their point entities, compiled as bspc does with
+// --verify: 0 violations, and each level qbsp seals stays sealed. Without the float32
+// tolerance (the world coordinates are no binary32 values, so only Map::float32Rounded tells)
+// every rotated level leaked and some failed the oracle. q1_mountain leaks in qbsp too (a
+// crack 0.05 to 0.3 units wide between its terrain brushes brush_2_85 and brush_2_302, at the
+// scale of the float32 tolerance of a level at 1e4): as authored it seals here, rotated it need
+// not.
+TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
+  const std::vector<std::string> levels = verifytest::objFiles(GBSP_QUAKE_MAPS, false);
+  if (levels.empty()) GTEST_SKIP() << "no Quake levels at " << GBSP_QUAKE_MAPS;
+  for (const std::string& level : levels) {
+    Diagnostics diagnostics;
+    Map authored = readMapFile(level, InputOptions{}, diagnostics);
+    addLevelEntities(level, authored);
+    ASSERT_FALSE(authored.pointEntities.empty()) << level;
+    const bool crackedInQbsp = level.find("q1_mountain") != std::string::npos;
+    for (uint64_t seed : {0u, 1u}) {
+      float32::ExportOptions options;
+      options.nodeTransforms = true;
+      if (seed == 0) options.rotate = false, options.translation = 0;
+      CompileOptions compile;
+      compile.verify = true;
+      Diagnostics quiet;
+      const CompileOutput out = compileMap(float32::exportLike(authored, seed, options), compile, quiet);
+      EXPECT_TRUE(out.seal.checked) << level;
+      if (seed == 0 || !crackedInQbsp) {
+        EXPECT_FALSE(out.seal.leak.leaked)
+            << level << " seed " << seed << ": the void reaches "
+            << (out.seal.leak.leaked ? out.seal.sources[out.seal.leak.source].name : "");
+      }
+      ASSERT_TRUE(out.verify.has_value());
+      EXPECT_TRUE(out.verify->ok()) << level << " seed " << seed << "\n" << formatVerifyReport(*out.verify);
+      EXPECT_GT(out.verify->boxTraces.tested, 0u) << level;
+      std::printf("%s seed %llu: epsilon %g, %zu fragments, %s, %u inside leaves\n", level.c_str(),
+                  (unsigned long long)seed, out.tree.epsilon, out.tree.fragments.size(),
+                  out.seal.leak.leaked ? "leaks" : "sealed", out.seal.insideLeaves);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gbsp
+

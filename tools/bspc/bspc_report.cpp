@@ -69,6 +69,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"leaves", tree.leaves.size()},
                      {"portals", output.portals.portals.size()},
                      {"outside_leaves", output.seal.outsideLeaves},
+                     {"inside_leaves", output.seal.insideLeaves},
+                     {"unreached_leaves", output.seal.unreachedLeaves},
                      {"filled_leaves", output.fill.outsideLeaves},
                      {"hidden_fragments", tree.hiddenFragments.size()},
                      {"hidden_facing_outside", output.fill.hiddenFacingOutside},

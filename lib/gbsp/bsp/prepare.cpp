@@ -99,6 +99,47 @@ std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double e
   return vertices;
 }
 
+// The lexicographic order of vertices: position, then normal, then texture coordinate (x
+// before y before z; -0 equal to 0, as in ==).
+int compareVertices(const Vertex& a, const Vertex& b) {
+  const double left[8] = {a.position.x, a.position.y, a.position.z, a.normal.x, a.normal.y, a.normal.z, a.uv.u, a.uv.v};
+  const double right[8] = {b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z, b.uv.u, b.uv.v};
+  for (int k = 0; k < 8; ++k) {
+    if (left[k] < right[k]) return -1;
+    if (left[k] > right[k]) return 1;
+  }
+  return 0;
+}
+
+// The face's vertex ring started at its least vertex (of equal ones, the start whose ring
+// is least): the same ring whichever corner the input started from.
+std::vector<Vertex> canonicalRing(const std::vector<Vertex>& vertices) {
+  const size_t n = vertices.size();
+  size_t best = 0;
+  for (size_t start = 1; start < n; ++start) {
+    int order = compareVertices(vertices[start], vertices[best]);
+    for (size_t k = 1; order == 0 && k < n; ++k) order = compareVertices(vertices[(start + k) % n], vertices[(best + k) % n]);
+    if (order < 0) best = start;
+  }
+  std::vector<Vertex> ring;
+  ring.reserve(n);
+  for (size_t k = 0; k < n; ++k) ring.push_back(vertices[(best + k) % n]);
+  return ring;
+}
+
+// The canonical order of a brush's faces: their canonical rings lexicographically, then
+// material name and attributes (faces that are the same polygon twice keep their order).
+bool canonicalFaceLess(const std::vector<Vertex>& a, const std::string& materialA, uint32_t attributesA,
+                       const std::vector<Vertex>& b, const std::string& materialB, uint32_t attributesB) {
+  for (size_t k = 0; k < a.size() && k < b.size(); ++k) {
+    const int order = compareVertices(a[k], b[k]);
+    if (order != 0) return order < 0;
+  }
+  if (a.size() != b.size()) return a.size() < b.size();
+  if (materialA != materialB) return materialA < materialB;
+  return attributesA < attributesB;
+}
+
 // Errors first: a non-finite coordinate anywhere, or nothing to compile.
 void rejectUnusableMap(const Map& map) {
   for (const Brush& brush : map.brushes) {
@@ -132,11 +173,18 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
   const double epsilon = input.tolerance.distance;
   input.planes = PlaneTable(epsilon);
 
-  auto addPolygon = [&](std::vector<Vertex> vertices, const Plane& plane, uint32_t brushIndex, const Face& face) {
-    const uint32_t planeId = input.planes.insert(plane, vertices);
-    const uint32_t source = static_cast<uint32_t>(input.sources.size());
-    input.sources.push_back(SourcePolygon{brushIndex, face.material, planeId, face.attributes});
-    input.polygons.push_back(BuildPolygon{std::move(vertices), planeId, source});
+  // A brush's polygons wait here, per face, until its faces are done; they then enter the
+  // plane table and the source list in the faces' canonical order (canonicalFaceLess), so
+  // that the tree does not depend on the order of a brush's faces or on the corner each
+  // starts from (a Draco encoder reorders both).
+  struct Pending {
+    std::vector<Vertex> vertices;
+    Plane plane;
+  };
+  std::vector<std::vector<Pending>> pending;
+  std::vector<std::vector<Vertex>> rings;
+  auto addPolygon = [&](std::vector<Vertex> vertices, const Plane& plane, size_t faceIndex) {
+    pending[faceIndex].push_back(Pending{std::move(vertices), plane});
   };
 
   for (uint32_t b = 0; b < map.brushes.size(); ++b) {
@@ -147,16 +195,19 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
     record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
     std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
     std::vector<uint32_t> outlineFace;        // which face each outline is
+    pending.assign(brush.faces.size(), {});
+    rings.resize(brush.faces.size());
     for (size_t f = 0; f < brush.faces.size(); ++f) {
       const Face& face = brush.faces[f];
       auto warn = [&](const std::string& message) {
         diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f), message);
       };
       ++input.inputFaces;
+      rings[f] = canonicalRing(face.vertices);
 
       // 1. Repeated and straight corners: merged or removed (the covered area is the same).
       uint32_t merged = 0, straight = 0;
-      std::vector<Vertex> welded = weldNearDuplicates(face.vertices, epsilon, merged);
+      std::vector<Vertex> welded = weldNearDuplicates(rings[f], epsilon, merged);
       const size_t weldedCount = welded.size();
       std::vector<Vertex> vertices = removeStraightCorners(std::move(welded), epsilon, straight, merged);
       const std::optional<Plane> plane = polygonPlane(vertices);
@@ -194,7 +245,7 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
         outlines.emplace_back();
         for (const Vertex& v : vertices) outlines.back().push_back(v.position);
         outlineFace.push_back(static_cast<uint32_t>(f));
-        addPolygon(std::move(vertices), *plane, b, face);
+        addPolygon(std::move(vertices), *plane, f);
         continue;
       }
 
@@ -235,13 +286,34 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
         for (uint32_t i : piece) pieceVertices.push_back(vertices[i]);
         const std::optional<Plane> piecePlane = planar ? plane : polygonPlane(pieceVertices);
         if (!piecePlane) continue;  // a piece without area adds nothing to the cover
-        addPolygon(std::move(pieceVertices), *piecePlane, b, face);
+        addPolygon(std::move(pieceVertices), *piecePlane, f);
         ++kept;
       }
       warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
                   : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
                         formatNumber(0.5 * epsilon) + "); split into " +
                         plural(kept, "planar convex piece", "planar convex pieces"));
+    }
+
+    // The brush's polygons, its faces in canonical order.
+    std::vector<uint32_t> order(brush.faces.size());
+    for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+    auto materialName = [&](const Face& face) {
+      return face.material < map.materials.size() ? map.materials[face.material] : std::string();
+    };
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+      const Face& a = brush.faces[x];
+      const Face& c = brush.faces[y];
+      return canonicalFaceLess(rings[x], materialName(a), a.attributes, rings[y], materialName(c), c.attributes);
+    });
+    for (uint32_t f : order) {
+      const Face& face = brush.faces[f];
+      for (Pending& polygon : pending[f]) {
+        const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
+        const uint32_t source = static_cast<uint32_t>(input.sources.size());
+        input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
+        input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
+      }
     }
 
     // 4. The brush should be a closed solid; an open one still compiles (with a warning).

@@ -118,18 +118,24 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       diagnostics.warn(map.sourceFile, 0, "",
                        seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
     }
+    if (!seal.checked && seal.sourcesInSolid > 0) {
+      diagnostics.warn(map.sourceFile, 0, "",
+                       "every entity lies in a solid (" + seal.sources[0].name +
+                           " and the others); the level is not checked for leaks and not filled");
+    }
     return seal;
   });
   if (options.fill) {
-    out.fill = runStage(context, Stage::Fill,
-                        [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal), options.cut); });
+    out.fill = runStage(context, Stage::Fill, [&] {
+      return fillAndHide(out.tree, sealedOutside(out.tree, out.seal, options.fillUnreached), options.cut);
+    });
   }
   if (out.seal.checked && !out.seal.leak.leaked && options.vis != "none")
     out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, out.vis); });
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models =
-          buildModels(context, std::move(submodels), buildOptions(options, *chooser, context), out.tree.epsilon);
+          buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
       if (options.mapEntities) nameModelsInEntityLump(models, map.entityComments, out.entities);
       return models;
     });

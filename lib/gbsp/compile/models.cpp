@@ -39,10 +39,12 @@ Vec3 commentOrigin(const Map& map, const std::string& entity, const std::string&
   return {clean(xyz[0]), clean(xyz[1]), clean(xyz[2])};
 }
 
-// A tree without faces: the brush records and one leaf, all of space, empty.
-Tree faceLessTree(const Map& map, double epsilon) {
+// A tree without faces: the brush records and one leaf, all of space, empty. Its epsilon is
+// the one its own (absent) geometry gets, as a model with faces gets the one of its faces
+// (the world's could exceed what the oracle allows a file without vertices).
+Tree faceLessTree(const Map& map) {
   Tree tree;
-  tree.epsilon = epsilon;
+  tree.epsilon = mapTolerance(map).distance;
   for (const Brush& brush : map.brushes) tree.brushes.push_back(BrushRecord{brush.name, 0, 0, brush.contents});
   attachLeaves(tree);
   return tree;
@@ -64,6 +66,7 @@ std::vector<ModelSource> takeSubmodels(Map& world) {
       source.sourceEntity = brush.entity;
       source.classname = brush.group;
       source.map.sourceFile = world.sourceFile;
+      source.map.float32Rounded = world.float32Rounded;
     }
     // The model's own material table: the materials its faces use, in first use.
     for (Face& face : brush.faces) {
@@ -88,8 +91,7 @@ std::vector<ModelSource> takeSubmodels(Map& world) {
   return sources;
 }
 
-std::vector<Model> buildModels(Context& context, std::vector<ModelSource> sources, const BuildOptions& build,
-                               double epsilon) {
+std::vector<Model> buildModels(Context& context, std::vector<ModelSource> sources, const BuildOptions& build) {
   BuildOptions quiet = build;
   quiet.progress = nullptr;
   std::vector<Model> models;
@@ -108,7 +110,7 @@ std::vector<Model> buildModels(Context& context, std::vector<ModelSource> source
       }
     }
     if (source.map.faceCount() == 0) {
-      model.tree = faceLessTree(source.map, epsilon);
+      model.tree = faceLessTree(source.map);
     } else {
       PreparedInput prepared = prepareInput(source.map, context.diagnostics());
       model.inputFaces = prepared.inputFaces;

@@ -115,6 +115,12 @@ bool contentsOpaque(Contents contents) {
   return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
 }
 
+Contents filledContents(Contents brush) { return brush == Contents::Skip ? Contents::Solid : brush; }
+
+uint32_t filledContents(uint32_t brush) {
+  return brush == uint32_t(Contents::Skip) ? uint32_t(Contents::Solid) : brush;
+}
+
 bool contentsNeverDrawn(Contents contents) {
   return contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Hint ||
          contents == Contents::Skip || contents == Contents::Origin;

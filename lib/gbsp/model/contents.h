@@ -60,6 +60,13 @@ bool contentsNeverDrawn(Contents contents);
 //      left, so they never split a drawn face.
 int contentsSplitTier(Contents contents);
 
+// What a closed brush of these contents gives the leaves it holds: skip gives solid (a brush
+// textured only with skip is a solid whose faces are never drawn: it seals, blocks traces and
+// hides what it covers, as in qbsp); every other kind gives itself. The build's leaf contents
+// (lib/gbsp/space/leaves.h) and the oracle's (lib/gbsp/verify) both apply it.
+Contents filledContents(Contents brush);
+uint32_t filledContents(uint32_t brush);
+
 // Whether a solid of these contents hides what lies inside it and behind it: solid, sky and
 // detail. Liquids are seen through; clip, trigger, hint, skip and origin are not drawn.
 bool contentsOpaque(Contents contents);

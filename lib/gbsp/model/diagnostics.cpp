@@ -78,8 +78,19 @@ std::string printableExcerpt(std::string_view text) {
   return out;
 }
 
+bool showsFloat32Rounding(float value) {
+  // The lowest 8 of the 23 stored mantissa bits: zero for every integer below 2^16 and every
+  // multiple of 1/256 below 2^7; set in most values rounded from real numbers.
+  if ((std::bit_cast<uint32_t>(value) & 0xFFu) == 0) return false;
+  // A multiple of 1/8 (an integer, a Quake grid position) at any magnitude is not taken for
+  // rounding. value * 8 is exact in double.
+  const double eighths = static_cast<double>(value) * 8.0;
+  return eighths != std::floor(eighths);
+}
+
 bool hasFloat32RoundedCoordinates(const Map& map) {
-  bool anyLowBits = false;
+  if (map.float32Rounded) return true;
+  bool anyRounded = false;
   for (const Brush& brush : map.brushes) {
     for (const Face& face : brush.faces) {
       for (const Vertex& v : face.vertices) {
@@ -91,14 +102,12 @@ bool hasFloat32RoundedCoordinates(const Map& map) {
           volatile float narrowed = static_cast<float>(x);
           const float single = narrowed;
           if (static_cast<double>(single) != x) return false;
-          // The lowest 8 of the 23 stored mantissa bits: zero for every integer below 2^15 and
-          // every multiple of 1/256 below 2^7; set in most values rounded from real numbers.
-          anyLowBits |= (std::bit_cast<uint32_t>(single) & 0xFFu) != 0;
+          anyRounded = anyRounded || showsFloat32Rounding(single);
         }
       }
     }
   }
-  return anyLowBits;
+  return anyRounded;
 }
 
 Tolerance mapTolerance(const Map& map) {

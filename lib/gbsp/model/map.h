@@ -79,15 +79,27 @@ struct Map {
   // them (OBJ "# entity N {...}" comments).
   std::vector<std::pair<std::string, std::string>> entityComments;
 
+  // Whether the positions came from binary32 values that show rounding (showsFloat32Rounding)
+  // and were then moved by a transform (a glTF node's): the world coordinates carry that
+  // rounding though they are no binary32 values themselves. Set by the glTF reader; the
+  // tolerance is then the float32 one (docs/epsilon-policy.md).
+  bool float32Rounded = false;
+
   // The index of material `name`, added on first use.
   uint32_t internMaterial(const std::string& name);
   std::unordered_map<std::string, uint32_t> materialIndex;
   size_t faceCount() const;
 };
 
-// Whether the map's coordinates carry float32 rounding: every finite coordinate is a float32
-// value, and some use the low bits of a float32 mantissa (values rounded from real numbers
-// do; integer and short grid coordinates, which float32 holds exactly, do not).
+// Whether a binary32 value looks rounded from a real number: it uses the lowest 8 of its 23
+// stored mantissa bits and is not a multiple of 1/8. Integers and the 1/8-unit grid of a
+// Quake level are never taken for rounding, whatever their size (past 2^16 an integer uses
+// those bits; past 2^20 every binary32 value is a multiple of 1/8, so rounding there cannot
+// be told from a grid: docs/epsilon-policy.md).
+bool showsFloat32Rounding(float value);
+
+// Whether the map's coordinates carry float32 rounding: Map::float32Rounded, or every finite
+// coordinate is a float32 value and some show rounding (showsFloat32Rounding).
 bool hasFloat32RoundedCoordinates(const Map& map);
 
 // The map's geometric tolerance (docs/epsilon-policy.md): from its largest finite coordinate

@@ -103,6 +103,28 @@ uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p) {
   return leafIndex(child);
 }
 
+void leavesNear(const Tree& tree, const Box& box, const Vec3& p, double tolerance, std::vector<uint32_t>& out) {
+  out.clear();
+  if (!box.contains(p)) {
+    out.push_back(kOutsideCell);
+    return;
+  }
+  std::vector<uint32_t> stack{tree.rootChild()};
+  while (!stack.empty()) {
+    const uint32_t child = stack.back();
+    stack.pop_back();
+    if (isLeaf(child)) {
+      out.push_back(leafIndex(child));
+      continue;
+    }
+    const Node& n = tree.nodes[child];
+    const double distance = tree.planes[n.plane].signedDistance(p);
+    // Back pushed first: the front side (where leafAt goes) comes first in `out`.
+    if (distance <= tolerance) stack.push_back(n.back);
+    if (distance >= -tolerance) stack.push_back(n.front);
+  }
+}
+
 bool sealsTheVoid(uint32_t contents) {
   return contents == uint32_t(Contents::Solid) || contents == uint32_t(Contents::Sky);
 }
@@ -232,38 +254,93 @@ std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<ui
 
 namespace {
 
+// Where a source stands (docs/quake-map.md, "Entities and the seal"): the leaves within the
+// tree's tolerance of its origin (one, unless it lies on a node's plane), judged against the
+// outside flood.
+enum class Standing : uint8_t {
+  Beyond,    // beyond the box: in the void
+  Void,      // every leaf near it is open and reached by the outside flood
+  Solid,     // a leaf near it seals (solid, sky) and none is open and unreached: in a wall
+  Occupant,  // an open leaf near it is not reached by the outside flood: it occupies those
+};
+
+struct Placement {
+  Standing standing = Standing::Void;
+  uint32_t leaf = kNoLeaf;  // Void: the leaf the path starts from
+};
+
+Placement placeSource(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
+                      const std::vector<uint32_t>& parent, const Vec3& origin, std::vector<uint32_t>& near,
+                      std::vector<uint32_t>* occupied) {
+  leavesNear(tree, graph.box, origin, tree.epsilon, near);
+  if (near.size() == 1 && near[0] == kOutsideCell) return {Standing::Beyond, kOutsideCell};
+  Placement placement;
+  bool sealing = false;
+  for (uint32_t leaf : near) {
+    if (!open[leaf]) {
+      sealing = true;
+    } else if (parent[leaf] == kNoLeaf) {
+      placement.standing = Standing::Occupant;
+      if (occupied) occupied->push_back(leaf);
+    } else if (placement.leaf == kNoLeaf) {
+      placement.leaf = leaf;
+    }
+  }
+  if (placement.standing != Standing::Occupant && sealing) placement.standing = Standing::Solid;
+  return placement;
+}
+
+// The void beside a source beyond the box: from its origin 16 units on, away from the box.
+std::vector<Vec3> lineIntoTheVoid(const Box& box, const Vec3& origin) {
+  const Vec3 nearest{std::clamp(origin.x, box.min.x, box.max.x), std::clamp(origin.y, box.min.y, box.max.y),
+                     std::clamp(origin.z, box.min.z, box.max.z)};
+  const Vec3 away = origin - nearest;
+  const double distance = length(away);
+  const Vec3 direction = distance > 0.0 ? away * (1.0 / distance) : Vec3{0, 0, 1};
+  return {origin, origin + direction * 16.0};
+}
+
+// The path from `leaf`, reached by the flood, back out through the flood's parent portals.
+void appendPathOut(const PortalGraph& graph, const std::vector<uint32_t>& parent, uint32_t leaf, LeakReport& report) {
+  for (uint32_t at = leaf;;) {
+    const Portal& portal = graph.portals[parent[at]];
+    const Vec3 centre = centroid(portal.winding);
+    report.path.push_back(centre);
+    ++report.portalsCrossed;
+    const uint32_t next = portal.cells[0] == at ? portal.cells[1] : portal.cells[0];
+    if (next == kOutsideCell) {
+      // A last point beyond the box face, on the outside's side of it.
+      const double step = 16.0;
+      report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
+                                                            : centre + portal.plane.normal * step);
+      return;
+    }
+    at = next;
+  }
+}
+
 // The leak from the flood's parent portals (floodParents): the first source the flood
-// reached, and its path back out.
+// reaches, and its path back out. `occupied` (may be null) gets the leaves the sources
+// occupy; `inSolid` counts the sources in a sealing leaf.
 LeakReport leakFromFlood(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
-                         const std::vector<uint32_t>& parent, std::span<const LeakSource> sources) {
+                         const std::vector<uint32_t>& parent, std::span<const LeakSource> sources,
+                         std::vector<uint32_t>* occupied = nullptr, uint32_t* inSolid = nullptr) {
   LeakReport report;
+  std::vector<uint32_t> near;
   for (uint32_t s = 0; s < sources.size(); ++s) {
     const Vec3 origin = sources[s].origin;
-    const uint32_t leaf = leafAt(tree, graph.box, origin);
-    if (leaf == kOutsideCell) {
-      report = LeakReport{true, s, {origin}, 0};
-      return report;
-    }
-    if (!open[leaf] || parent[leaf] == kNoLeaf) continue;
+    const Placement placement = placeSource(tree, graph, open, parent, origin, near, occupied);
+    if (placement.standing == Standing::Solid && inSolid) ++*inSolid;
+    if (report.leaked || (placement.standing != Standing::Beyond && placement.standing != Standing::Void)) continue;
     report.leaked = true;
     report.source = s;
-    report.path.push_back(origin);
-    for (uint32_t at = leaf;;) {
-      const Portal& portal = graph.portals[parent[at]];
-      const Vec3 centre = centroid(portal.winding);
-      report.path.push_back(centre);
-      ++report.portalsCrossed;
-      const uint32_t next = portal.cells[0] == at ? portal.cells[1] : portal.cells[0];
-      if (next == kOutsideCell) {
-        // A last point beyond the box face, on the outside's side of it.
-        const double step = 16.0;
-        report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
-                                                              : centre + portal.plane.normal * step);
-        break;
-      }
-      at = next;
+    if (placement.standing == Standing::Beyond) {
+      report.path = lineIntoTheVoid(graph.box, origin);
+    } else {
+      report.path.push_back(origin);
+      appendPathOut(graph, parent, placement.leaf, report);
     }
-    return report;
+    if (!occupied && !inSolid) return report;
   }
   return report;
 }
@@ -278,16 +355,12 @@ LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vecto
 SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources) {
   SealCheck check;
   const std::vector<uint8_t> open = openLeaves(tree);
-  const std::vector<uint32_t> parent = floodParents(graph, open);  // one flood for both answers
-  check.inside.resize(open.size());
-  for (size_t leaf = 0; leaf < open.size(); ++leaf) {
-    const bool reached = parent[leaf] != kNoLeaf;
-    check.inside[leaf] = open[leaf] && !reached;
-    check.outsideLeaves += reached;
-  }
+  const std::vector<uint32_t> parent = floodParents(graph, open);  // one flood for every answer
+  const size_t leafCount = open.size();
+  check.inside.assign(leafCount, 0);
+  check.unreached.assign(leafCount, 0);
+  for (size_t leaf = 0; leaf < leafCount; ++leaf) check.outsideLeaves += parent[leaf] != kNoLeaf;
   check.sources = std::move(sources);
-  check.checked = !check.sources.empty();
-  if (!check.checked) return check;
   // Entities beyond the bounds are strays when some entity is within them: not checked.
   std::vector<LeakSource> within;
   std::vector<uint32_t> index;
@@ -297,24 +370,58 @@ SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<Leak
       index.push_back(s);
     }
   }
+  std::vector<uint32_t> occupied;
   if (within.empty()) {
     check.leak = leakFromFlood(tree, graph, open, parent, check.sources);
-    return check;
+  } else {
+    for (uint32_t s = 0; s < check.sources.size(); ++s) {
+      if (!graph.box.contains(check.sources[s].origin)) check.strays.push_back(s);
+    }
+    check.leak = leakFromFlood(tree, graph, open, parent, within, &occupied, &check.sourcesInSolid);
+    if (check.leak.leaked) check.leak.source = index[check.leak.source];
   }
-  for (uint32_t s = 0; s < check.sources.size(); ++s) {
-    if (!graph.box.contains(check.sources[s].origin)) check.strays.push_back(s);
+  // Checked: some source leaks or stands in open space (a level whose every entity is in a
+  // wall has nothing to be checked from).
+  check.checked = check.leak.leaked || !occupied.empty();
+  if (!check.checked || check.leak.leaked) return check;
+  // Inside: what the occupied leaves reach through open portals (never the outside flood's
+  // leaves: those would have made it a leak).
+  std::deque<uint32_t> queue;
+  for (uint32_t leaf : occupied) {
+    if (check.inside[leaf]) continue;
+    check.inside[leaf] = 1;
+    queue.push_back(leaf);
   }
-  check.leak = leakFromFlood(tree, graph, open, parent, within);
-  if (check.leak.leaked) check.leak.source = index[check.leak.source];
+  check.occupiedLeaves = static_cast<uint32_t>(queue.size());
+  while (!queue.empty()) {
+    const uint32_t leaf = queue.front();
+    queue.pop_front();
+    for (uint32_t id : graph.leafPortals[leaf]) {
+      const Portal& portal = graph.portals[id];
+      const uint32_t next = portal.cells[0] == leaf ? portal.cells[1] : portal.cells[0];
+      if (next == kOutsideCell || !open[next] || check.inside[next]) continue;
+      check.inside[next] = 1;
+      queue.push_back(next);
+    }
+  }
+  for (size_t leaf = 0; leaf < leafCount; ++leaf) {
+    check.insideLeaves += check.inside[leaf];
+    check.unreached[leaf] = open[leaf] && !check.inside[leaf] && parent[leaf] == kNoLeaf;
+    check.unreachedLeaves += check.unreached[leaf];
+  }
   return check;
 }
 
-std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal) {
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal, bool fillUnreached) {
   std::vector<uint8_t> outside;
-  if (!seal.checked || seal.leak.leaked || seal.inside.size() != tree.leaves.size()) return outside;
+  if (!seal.checked || seal.leak.leaked || seal.inside.size() != tree.leaves.size() ||
+      seal.unreached.size() != tree.leaves.size())
+    return outside;
   const std::vector<uint8_t> open = openLeaves(tree);
   outside.resize(open.size());
-  for (size_t leaf = 0; leaf < open.size(); ++leaf) outside[leaf] = open[leaf] && !seal.inside[leaf];
+  for (size_t leaf = 0; leaf < open.size(); ++leaf) {
+    outside[leaf] = open[leaf] && !seal.inside[leaf] && (fillUnreached || !seal.unreached[leaf]);
+  }
   return outside;
 }
 

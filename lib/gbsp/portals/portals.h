@@ -68,9 +68,18 @@ struct LeakReport {
   uint32_t portalsCrossed = 0;
 };
 
-// Whether the void reaches the open leaf of any source, and the shortest path (in portals)
-// from the first such source to the outside. Sources in closed leaves or beyond the box are
-// skipped (a source outside the box is reported as leaked, with a path of its own point).
+// Every leaf within `tolerance` of `p` (one, unless p lies within it of a node's plane: then
+// the leaves on both sides), front sides first; {kOutsideCell} beyond `box`.
+void leavesNear(const Tree& tree, const Box& box, const Vec3& p, double tolerance, std::vector<uint32_t>& out);
+
+// Whether the void reaches any source, and the shortest path (in portals) from the first
+// such source to the outside. A source stands in the leaves within the tree's epsilon of its
+// origin (leavesNear): it is in the void only when every one of them is open and reached by
+// the outside flood; when one is open and not reached it occupies it, and when one seals
+// (solid, sky) and none is open and unreached it is in a wall. So an entity on a wall's outer
+// face plane is decided on the wall's side, as in qbsp (docs/quake-map.md). Sources in a wall
+// are skipped; a source beyond the box is in the void, its path a 16-unit line from its origin
+// away from the box.
 LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
                     std::span<const LeakSource> sources);
 
@@ -81,15 +90,27 @@ bool sealsTheVoid(uint32_t contents);
 // open[leaf]: the leaf's contents do not seal (Tree::leaves).
 std::vector<uint8_t> openLeaves(const Tree& tree);
 
-// The leak check of a compiled tree: the sources are the entities with an origin; the
-// outside flood decides `outside`, and `inside` is every open leaf the flood does not reach
-// (the leaves a sealed level is made of).
+// The leak check of a compiled tree, the sources being the entities with an origin. Three
+// floods decide every open leaf (docs/cli.md, "Leaks"):
+//   outside    the flood from beyond the box reaches it (outsideLeaves);
+//   inside     the flood from the leaves the sources occupy (findLeak's rule) reaches it:
+//              the level a player can stand in, which the PVS and the portal file cover;
+//   unreached  neither: a sealed pocket no entity is in (unreachedLeaves), which the fill
+//              treats like the outside unless told to keep it (sealedOutside).
+// A level that leaks has no inside and no unreached leaves.
 struct SealCheck {
-  bool checked = false;  // false: no entity to check from (nothing can be said)
+  // false: no source stands in open space or leaks (no entity, or every one in a wall);
+  // nothing can be said, nothing is inside.
+  bool checked = false;
   LeakReport leak;
   std::vector<LeakSource> sources;
-  std::vector<uint8_t> inside;  // per leaf
-  uint32_t outsideLeaves = 0;   // open leaves the flood reaches
+  std::vector<uint8_t> inside;     // per leaf
+  std::vector<uint8_t> unreached;  // per leaf
+  uint32_t outsideLeaves = 0;      // open leaves the outside flood reaches
+  uint32_t insideLeaves = 0;
+  uint32_t unreachedLeaves = 0;
+  uint32_t occupiedLeaves = 0;   // leaves a source stands in (the inside flood's seeds)
+  uint32_t sourcesInSolid = 0;   // sources within the bounds standing in a wall (not checked)
   // Sources beyond the bounding box while another source lies within it: strays (an entity
   // left in the void beside the level), not checked; indices into `sources`. When every
   // source is beyond the box, the level has no inside and the first of them leaks.
@@ -97,9 +118,10 @@ struct SealCheck {
 };
 SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<LeakSource> sources);
 
-// Per leaf, whether it is outside a sealed level: open and reached by the outside flood, when
-// the check ran and found no leak; empty otherwise (nothing can be called outside).
-std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal);
+// Per leaf, whether the fill treats it as outside a sealed level: open and not inside (the
+// outside flood's leaves, and the unreached ones unless `fillUnreached` is false), when the
+// check ran and found no leak; empty otherwise (nothing can be called outside).
+std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal, bool fillUnreached = true);
 
 // A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
 // (editors draw the line through them).

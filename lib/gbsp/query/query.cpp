@@ -84,10 +84,18 @@ void addBevels(const ConvexCell& cell, double tolerance, Artificial&& artificial
   const Vec3 mean = meanPoint(cell);
   std::vector<Vec3> faceNormals;  // outward
   for (const std::vector<Vec3>& face : cell.faces) {
+    // A face thinner than the tolerance (a sliver or a point the cuts left) has no direction to
+    // trust: rounding gives it any normal, which must not stand for a missing bevel (an extra
+    // bevel is always sound: it supports the cell).
     Vec3 n;
-    for (size_t i = 0; i < face.size(); ++i) n = n + cross(face[i], face[(i + 1) % face.size()]);
+    double perimeter = 0.0;
+    for (size_t i = 0; i < face.size(); ++i) {
+      const Vec3& next = face[(i + 1) % face.size()];
+      n = n + cross(face[i] - face[0], next - face[0]);
+      perimeter += length(next - face[i]);
+    }
     const double len = length(n);
-    if (!(len > 0.0)) continue;
+    if (!(len > tolerance * perimeter)) continue;
     n = n * (1.0 / len);
     if (dot(n, mean - face[0]) > 0.0) n = -n;
     faceNormals.push_back(n);

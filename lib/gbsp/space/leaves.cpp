@@ -338,7 +338,7 @@ LeafContentsReport assignLeafContents(Tree& tree) {
   std::vector<MeshInside> meshes;
   for (uint32_t b = 0; b < tree.brushes.size(); ++b) {
     const BrushRecord& brush = tree.brushes[b];
-    SolidBrush solid{b, brush.contents, {}};
+    SolidBrush solid{b, filledContents(brush.contents), {}};
     std::vector<uint32_t> planes;
     Vec3 areaSum;
     double areaTotal = 0.0;

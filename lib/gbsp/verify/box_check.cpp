@@ -58,7 +58,7 @@ std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
   std::vector<SweptBrush> out;
   for (const BrushRecord& record : tree.brushes) {
     SweptBrush brush;
-    brush.contents = record.contents;
+    brush.contents = filledContents(record.contents);
     std::vector<std::vector<Vec3>> faces;
     for (uint32_t s = record.firstSourcePolygon; s < record.firstSourcePolygon + record.sourcePolygonCount; ++s) {
       const Outline& outline = tree.outlines[s];

@@ -568,7 +568,7 @@ class SpaceChecker {
     for (uint32_t b = 0; b < tree_.brushes.size(); ++b) {
       const BrushRecord& record = tree_.brushes[b];
       if (record.contents == uint32_t(Contents::Empty) || record.contents >= kContentsCount) continue;
-      BrushSolid solid{b, record.contents, {}, {}, {}, {}};
+      BrushSolid solid{b, filledContents(record.contents), {}, {}, {}, {}};
       for (const std::vector<Vec3>& polygon : polygons[b]) {
         for (const Vec3& p : polygon) solid.box.add(p);
       }

@@ -1071,6 +1071,16 @@ class GltfReader {
                                      ? readDracoPrimitive(primitive, draco->second, path)
                                      : readPlainPrimitive(primitive, indicesAccessor(meshIndex, p, path), path);
       const uint32_t attributes = (data.normals.empty() ? 0u : kHasNormal) | (data.uvs.empty() ? 0u : kHasUv);
+      // Binary32 positions that show rounding keep it through the node's transform, which
+      // makes the world coordinates no binary32 values: the map says so (Map::float32Rounded).
+      for (size_t v = 0; v < data.positions.size() && !map_.float32Rounded; ++v) {
+        for (const double x : {data.positions[v].x, data.positions[v].y, data.positions[v].z}) {
+          volatile float narrowed = static_cast<float>(x);  // see hasFloat32RoundedCoordinates
+          const float single = narrowed;
+          if (std::isfinite(x) && static_cast<double>(single) == x && showsFloat32Rounding(single))
+            map_.float32Rounded = true;
+        }
+      }
       for (const std::array<uint32_t, 3>& t : triangles(data, mode, path)) {
         Face face;
         face.material = material;

@@ -392,9 +392,9 @@ class QuakeMapParser {
         }
       }
     }
-    // Clip and trigger brushes keep their faces: never drawn, they split space so that their
-    // leaves block traces (clip) or are the entity's touch volume (trigger).
-    const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger;
+    // Clip, trigger and skip brushes keep their faces: never drawn, they split space so that
+    // their leaves block traces (clip), are the entity's touch volume (trigger) or are solid (skip).
+    const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Skip;
     if (!options_.keepInvisibleFaces && !contentsVisible(contents) && !splitsSpace) brush.faces.clear();
     map_.brushes.push_back(std::move(brush));
   }
