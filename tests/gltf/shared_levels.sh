@@ -2,7 +2,9 @@
 # The shared Quake levels in their glTF forms: gltf_mapgen writes each as .glb, as Draco .glb
 # and as the same triangles in OBJ (positions on a 1/64 grid, as an exporter writing binary32
 # would), and bspc compiles
-# them with leaves, CSG and --verify: 0 violations (box traces too), solid and empty leaves.
+# them with leaves, CSG and --verify: 0 violations (box traces too), solid and empty leaves; and
+# each as an exporter writes it (gltf_mapgen --exporter: node transforms, entities as nodes),
+# which must seal and verify, its Draco and reordered versions giving the same bytes.
 # Skipped (exit 0, "skip") when the shared folder is absent.
 # usage: shared_levels.sh BSPC BSPINFO SOURCE WORK GLTF_MAPGEN QUAKE_MAPS
 source "$(dirname "$0")/../pipeline/common.sh"
@@ -29,6 +31,28 @@ assert s["counts"]["fragments"] > 0 and "hidden_fragments" in s["counts"], s["co
 assert s["verify"]["total_violations"] == 0, s["verify"]
 PY
   done
+  # As an exporter writes the level: every brush a node at its centre, its positions binary32
+  # relative to it, the point entities as nodes with extras. It seals (as its .map and .obj do),
+  # verifies, and the Draco-lossless and the shuffled-triangle versions give the same bytes.
+  [[ -f "$quake/$level.entities.json" ]] || continue
+  "$mapgen" map "$quake/$level.obj" "$work" "$level-exported" --exporter --entities "$quake/$level.entities.json" \
+    >"$work/gen.out" 2>&1 || { fail "$level: gltf_mapgen --exporter: $(cat "$work/gen.out")"; continue; }
+  hashes=()
+  for form in glb draco.glb shuffled.glb; do
+    expect_code 0 "$level-exported.$form seals, compiles and verifies" -- "$bspc" "$work/$level-exported.$form" \
+      -o "$work/$level-exported.gbsp" --verify --stats-json "$work/$level-exported.json"
+    python3 - "$work/$level-exported.json" <<'PY' && pass "$level-exported.$form: sealed, 0 violations" || fail "$level-exported.$form: $(head -c 600 "$work/$level-exported.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["leak"] == {"checked": True, "leaked": False}, s["leak"]
+assert s["counts"]["inside_leaves"] > 100 and s["counts"]["filled_leaves"] > 0, s["counts"]
+assert s["verify"]["total_violations"] == 0, s["verify"]
+PY
+    hashes+=("$("$bspinfo" "$work/$level-exported.gbsp" --canonical)")
+  done
+  [[ "${hashes[0]}" == "${hashes[1]}" && "${hashes[0]}" == "${hashes[2]}" ]] &&
+    pass "$level-exported: plain, Draco and shuffled give the same bytes" ||
+    fail "$level-exported: canonical hashes differ: ${hashes[*]}"
 done
 [[ $levels -gt 0 ]] || { echo "skip: no shared levels in $quake"; exit 0; }
 finish

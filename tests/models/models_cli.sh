@@ -119,4 +119,35 @@ open(sys.argv[2], "wb").write(data)
 PY
 expect_code 3 "a damaged models lump" -- "$bspinfo" "$work/damaged.gbsp"
 grep -q "damaged.gbsp: lump models, model 3: the lump ends inside its record" "$work/err" && pass "names the lump" || fail "message: $(cat "$work/err")"
+# A brush entity without drawn faces (a func_wall of an origin brush only) in a hall 8192
+# units long: its model has no geometry and gets the epsilon of none, so --verify passes (it
+# once declared the world's 4.1e-6, above the 3.8e-6 the oracle allows a file without
+# vertices) in bspc and in bspinfo.
+box() {  # x0 y0 z0 x1 y1 z1 texture: a box brush, Quake standard format
+  echo "{"
+  echo "( $1 0 0 ) ( $1 1 0 ) ( $1 0 1 ) $7 0 0 0 1 1"
+  echo "( $4 0 0 ) ( $4 0 1 ) ( $4 1 0 ) $7 0 0 0 1 1"
+  echo "( 0 $2 0 ) ( 0 $2 1 ) ( 1 $2 0 ) $7 0 0 0 1 1"
+  echo "( 0 $5 0 ) ( 1 $5 0 ) ( 0 $5 1 ) $7 0 0 0 1 1"
+  echo "( 0 0 $3 ) ( 1 0 $3 ) ( 0 1 $3 ) $7 0 0 0 1 1"
+  echo "( 0 0 $6 ) ( 0 1 $6 ) ( 1 0 $6 ) $7 0 0 0 1 1"
+  echo "}"
+}
+{
+  echo '{ "classname" "worldspawn"'  # a closed hall 8192 long, its walls 16 thick
+  box -4096 -80 -80 4096 80 -64 wall
+  box -4096 -80 64 4096 80 80 wall
+  box -4096 -80 -64 -4080 80 64 wall
+  box 4080 -80 -64 4096 80 64 wall
+  box -4080 -80 -64 4080 -64 64 wall
+  box -4080 64 -64 4080 80 64 wall
+  echo '}'
+  echo '{ "classname" "func_wall"'
+  box 0 0 0 16 16 16 origin
+  echo '}'
+} >"$work/faceless.map"
+expect_code 0 "a faceless brush entity verifies in bspc" -- "$bspc" "$work/faceless.map" -o "$work/faceless.gbsp" --verify
+grep -q "model 1 (func_wall): 0 violations" "$work/err" && pass "bspc: the faceless model has 0 violations" ||
+  fail "bspc: $(cat "$work/err")"
+expect_code 0 "a faceless brush entity verifies in bspinfo" -- "$bspinfo" "$work/faceless.gbsp" --verify
 finish

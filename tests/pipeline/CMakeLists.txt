@@ -7,7 +7,8 @@ set(GBSP_PIPELINE_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_executable(gbsp_pipeline_tests pictures_test.cpp driver_test.cpp)
 target_link_libraries(gbsp_pipeline_tests PRIVATE gbsp_viz gbsp_toolcommon gbsp_compile nlohmann_json::nlohmann_json
                       GTest::gtest GTest::gtest_main)
-target_compile_definitions(gbsp_pipeline_tests PRIVATE GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_BSPC="$<TARGET_FILE:bspc>")
+target_compile_definitions(gbsp_pipeline_tests PRIVATE GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_BSPC="$<TARGET_FILE:bspc>"
+                           GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
 add_dependencies(gbsp_pipeline_tests bspc)
 gtest_discover_tests(gbsp_pipeline_tests TEST_PREFIX "pipeline." DISCOVERY_TIMEOUT 60)
 

@@ -3,6 +3,7 @@
 // build's progress and each warning while its stage runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -138,6 +139,50 @@ TEST(compileDriver, runsTheOracleWhenAskedAndReportsItsFindings) {
   ASSERT_TRUE(output.verify.has_value());
   EXPECT_TRUE(output.verify->ok());
   EXPECT_TRUE(context.ran(Stage::Verify));
+}
+
+// The map with each brush's faces in another order and each face's corners starting
+// elsewhere (what a Draco encoder does to a glTF mesh); the same polygons.
+Map shuffledFaces(Map map) {
+  uint64_t state = 0x5EED5EEDull;
+  auto next = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 33;
+  };
+  for (Brush& brush : map.brushes) {
+    for (size_t i = brush.faces.size(); i > 1; --i) std::swap(brush.faces[i - 1], brush.faces[next() % i]);
+    for (Face& face : brush.faces) {
+      const size_t turn = face.vertices.empty() ? 0 : next() % face.vertices.size();
+      std::rotate(face.vertices.begin(), face.vertices.begin() + long(turn), face.vertices.end());
+    }
+  }
+  return map;
+}
+
+TEST(compileDriver, theOrderOfABrushsFacesAndCornersDoesNotChangeTheBytes) {
+  std::vector<std::string> maps{kSource + "/maps/hall.obj", kSource + "/maps/door.map"};
+  for (const char* level : {"qbspfeatures.map", "retrojam1_ericw.obj"}) {
+    const std::string path = std::string(GBSP_QUAKE_MAPS) + "/" + level;
+    if (std::filesystem::exists(path)) maps.push_back(path);
+  }
+  for (const std::string& path : maps) {
+    Diagnostics diagnostics;
+    const Map map = readMapFile(path, InputOptions{}, diagnostics);
+    const Map shuffled = shuffledFaces(map);
+    size_t moved = 0;
+    for (size_t b = 0; b < map.brushes.size(); ++b) {
+      for (size_t f = 0; f < map.brushes[b].faces.size(); ++f)
+        moved += !(map.brushes[b].faces[f].vertices == shuffled.brushes[b].faces[f].vertices);
+    }
+    ASSERT_GT(moved, map.brushes.size()) << path << ": the faces were not reordered";
+    for (const bool merge : {true, false}) {
+      CompileOptions options;
+      options.merge = merge;
+      const CompileOutput a = compileMap(map, options, diagnostics), b = compileMap(shuffled, options, diagnostics);
+      EXPECT_EQ(withoutProvenance(a.tree, a.lumps), withoutProvenance(b.tree, b.lumps))
+          << path << (merge ? "" : " --no-merge");
+    }
+  }
 }
 
 TEST(compileOptionTable, namesEveryOptionOnceAndRecordsTheTreeShapingOnes) {

@@ -12,6 +12,7 @@
 
 #include "gbsp/model/contents.h"
 #include "gbsp/portals/portals.h"
+#include "verify/float32_scenes.h"
 #include "unit/test_maps.h"
 
 namespace gbsp {
@@ -364,6 +365,149 @@ TEST(checkSeal, aGapClosedOnlyByADetailBrushLeaks) {
   // The same brush solid seals the room.
   map.brushes.back().contents = uint32_t(Contents::Solid);
   EXPECT_FALSE(sealOf(map, {{"info_player_start", {50, 50, 50}}}).leak.leaked);
+}
+
+// A generated level (float32::rooms: a grid of closed rooms sharing their walls, floors and
+// ceilings, with pillars, steps and ramps) with solid brushes, and a point inside its first
+// room, up by its west and south walls under the ceiling.
+Map solidLevel(uint64_t seed, Vec3& insideRoom) {
+  Map map = float32::rooms(seed);
+  double ceiling = 1e300;
+  for (Brush& brush : map.brushes) {
+    brush.contents = uint32_t(Contents::Solid);
+    if (brush.name != "room0_0_ceiling") continue;
+    for (const Face& face : brush.faces) {
+      for (const Vertex& v : face.vertices) ceiling = std::min(ceiling, v.position.z);
+    }
+  }
+  insideRoom = Vec3{20, 20, ceiling - 8};
+  return map;
+}
+
+Vec3 faceCentroid(const Face& face) {
+  Vec3 sum{0, 0, 0};
+  for (const Vertex& v : face.vertices) sum = sum + v.position;
+  return sum * (1.0 / double(face.vertices.size()));
+}
+
+TEST(checkSeal, anEntityOnAnyFacePlaneOfAGeneratedLevelIsNotALeak) {
+  // An entity at the middle of every face of every brush: on the plane (within rounding) of
+  // every wall's outer face, of every inner face and of every face pressed against another.
+  // The one on an outer face stands on the wall's side (qbsp's rule), so the level stays
+  // sealed; by the front-side point rule alone many of them would be in the void.
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    Vec3 player;
+    const Map map = solidLevel(seed, player);
+    const Tree tree = compile(map);
+    const PortalGraph graph = buildPortals(tree);
+    std::vector<LeakSource> sources{{"info_player_start", player}};
+    for (const Brush& brush : map.brushes) {
+      for (const Face& face : brush.faces) sources.push_back({"light on " + brush.name, faceCentroid(face)});
+    }
+    const SealCheck alone = checkSeal(tree, graph, {sources[0]});
+    ASSERT_TRUE(alone.checked) << "seed " << seed;
+    ASSERT_FALSE(alone.leak.leaked) << "seed " << seed << ": the generated level is sealed";
+    const std::vector<uint8_t> open = openLeaves(tree);
+    const std::vector<uint8_t> reached = floodOutside(graph, open);
+    size_t inTheVoidByTheFrontRule = 0;
+    for (size_t s = 1; s < sources.size(); ++s) {
+      const uint32_t leaf = leafAt(tree, graph.box, sources[s].origin);
+      inTheVoidByTheFrontRule += leaf != kOutsideCell && open[leaf] && reached[leaf];
+    }
+    EXPECT_GT(inTheVoidByTheFrontRule, 10u) << "seed " << seed << ": the test puts entities on outer faces";
+    const SealCheck all = checkSeal(tree, graph, sources);
+    EXPECT_TRUE(all.checked);
+    EXPECT_FALSE(all.leak.leaked) << "seed " << seed << ": the void reaches " << all.sources[all.leak.source].name;
+    EXPECT_GT(all.sourcesInWalls, 0u);
+    // The entities on inner faces stand in the rooms: the first room is inside either way, and
+    // with them the other rooms too, which no entity reached before (unreached pockets).
+    for (size_t leaf = 0; leaf < alone.inside.size(); ++leaf) {
+      if (alone.inside[leaf]) EXPECT_TRUE(all.inside[leaf]) << "seed " << seed << " leaf " << leaf;
+      if (alone.unreached[leaf]) EXPECT_TRUE(all.inside[leaf] || all.unreached[leaf]);
+    }
+    EXPECT_EQ(all.unreachedLeaves + all.insideLeaves, alone.unreachedLeaves + alone.insideLeaves);
+  }
+}
+
+TEST(checkSeal, anEntityOnAWallsPlaneBeyondTheWallIsALeak) {
+  // On the plane x = 110 of the east wall's outer face, but north of every brush (in the
+  // void the bounds' margin leaves): no sealing leaf is near it, so it leaks.
+  Map wide = room();
+  wide.brushes.push_back(boxBrush("pillar", {300, 0, 0}, {310, 10, 100}));
+  const SealCheck onWall = sealOf(wide, {{"info_player_start", {50, 50, 50}}, {"light", {110, 50, 50}}});
+  EXPECT_FALSE(onWall.leak.leaked);
+  EXPECT_EQ(onWall.sourcesInWalls, 1u);
+  const SealCheck beside = sealOf(wide, {{"info_player_start", {50, 50, 50}}, {"light", {110, 114, 50}}});
+  ASSERT_TRUE(beside.leak.leaked);
+  EXPECT_EQ(beside.leak.source, 1u);
+  // On the inner face's plane (x = 100) it stands in the room.
+  const SealCheck inner = sealOf(wide, {{"light", {100, 50, 50}}});
+  EXPECT_TRUE(inner.checked);
+  EXPECT_FALSE(inner.leak.leaked);
+  EXPECT_EQ(inner.sourcesInWalls, 0u);
+  EXPECT_GT(inner.insideLeaves, 0u);
+}
+
+TEST(checkSeal, anUnreachedSealedRoomIsNeitherInsideNorOutside) {
+  // Two closed rooms; the only entity is in the first. The second is a sealed pocket no
+  // entity reaches: unreached, filled like the outside unless asked to keep it.
+  Map map = room();
+  for (Brush brush : room().brushes) {
+    for (Face& face : brush.faces) {
+      for (Vertex& v : face.vertices) v.position.x += 300;
+    }
+    brush.name += "_2";
+    map.brushes.push_back(brush);
+  }
+  const SealCheck check = sealOf(map, {{"info_player_start", {50, 50, 50}}});
+  ASSERT_TRUE(check.checked);
+  ASSERT_FALSE(check.leak.leaked);
+  EXPECT_GT(check.insideLeaves, 0u);
+  EXPECT_GT(check.unreachedLeaves, 0u);
+  for (size_t leaf = 0; leaf < check.inside.size(); ++leaf) EXPECT_FALSE(check.inside[leaf] && check.unreached[leaf]);
+  for (Brush& brush : map.brushes) brush.contents = uint32_t(Contents::Solid);
+  const Tree tree = compile(map);
+  const PortalGraph graph = buildPortals(tree);
+  const SealCheck seal = checkSeal(tree, graph, {{"info_player_start", {50, 50, 50}}});
+  const uint32_t first = leafAt(tree, graph.box, {50, 50, 50}), second = leafAt(tree, graph.box, {350, 50, 50});
+  EXPECT_TRUE(seal.inside[first]);
+  EXPECT_FALSE(seal.unreached[first]);
+  EXPECT_FALSE(seal.inside[second]);
+  EXPECT_TRUE(seal.unreached[second]);
+  EXPECT_TRUE(sealedOutside(tree, seal)[second]);
+  EXPECT_FALSE(sealedOutside(tree, seal, false)[second]);
+  EXPECT_FALSE(sealedOutside(tree, seal)[first]);
+  // The portal file covers the inside only: the first room's leaves.
+  std::istringstream prt(formatPrt1(graph, seal.inside));
+  std::string magic;
+  uint32_t leaves = 0;
+  prt >> magic >> leaves;
+  EXPECT_EQ(leaves, seal.insideLeaves);
+}
+
+TEST(checkSeal, entitiesOnlyOnTheFloorOfARoomOpenToTheVoidLeak) {
+  // No entity stands in open space the outside does not reach: the ones on a wall's plane are
+  // then decided on their open side, else a level whose entities all stand on the floor (the
+  // origin of a Quake item is its bottom) would never be checked.
+  const SealCheck open = sealOf(room(1), {{"item_shells", {50, 50, 0}}, {"item_health", {20, 20, 0}}});
+  ASSERT_TRUE(open.leak.leaked);
+  EXPECT_EQ(open.leak.source, 0u);
+  ASSERT_GE(open.leak.path.size(), 3u);
+  EXPECT_EQ(open.leak.path.front(), (Vec3{50, 50, 0}));
+  // The same room closed: they stand in it.
+  const SealCheck closed = sealOf(room(), {{"item_shells", {50, 50, 0}}, {"item_health", {20, 20, 0}}});
+  EXPECT_TRUE(closed.checked);
+  EXPECT_FALSE(closed.leak.leaked);
+  EXPECT_EQ(closed.sourcesInWalls, 0u);
+  EXPECT_GT(closed.insideLeaves, 0u);
+}
+
+TEST(checkSeal, entitiesAllInWallsCheckNothing) {
+  const SealCheck check = sealOf(room(), {{"light", {-5, 50, 50}}, {"light", {50, 50, 105}}});
+  EXPECT_FALSE(check.checked);
+  EXPECT_FALSE(check.leak.leaked);
+  EXPECT_EQ(check.sourcesInWalls, 2u);
+  EXPECT_EQ(check.insideLeaves, 0u);
 }
 
 }  // namespace

@@ -488,5 +488,107 @@ TEST(fill, aClipBrushBlocksTracesAndChangesNothingDrawn) {
   EXPECT_EQ(report.hiddenNeverDrawn, clipHidden);
 }
 
+// The room, and a second closed room 300 units east that no entity is in: a sealed pocket
+// nothing reaches. qbsp fills it like the void; so does bspc unless --no-fill-unreached.
+TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
+  Map map = room(true);
+  const size_t firstRoom = map.brushes.size();
+  for (size_t b = 0; b < firstRoom; ++b) {
+    Brush brush = map.brushes[b];
+    for (Face& face : brush.faces) {
+      for (Vertex& v : face.vertices) v.position.x += 300;
+    }
+    brush.name += "_east";
+    map.brushes.push_back(brush);
+  }
+  auto compile = [&](bool fillUnreached) {
+    Diagnostics diagnostics;
+    CompileOptions options = unmergedOptions();
+    options.fill = true;
+    options.fillUnreached = fillUnreached;
+    options.verify = true;
+    options.vis = "fast";
+    return compileMap(map, options, diagnostics);
+  };
+  const CompileOutput filled = compile(true), kept = compile(false);
+  for (const CompileOutput* out : {&filled, &kept}) {
+    ASSERT_TRUE(out->seal.checked);
+    ASSERT_FALSE(out->seal.leak.leaked);
+    EXPECT_GT(out->seal.unreachedLeaves, 0u);
+    ASSERT_TRUE(out->verify.has_value());
+    EXPECT_TRUE(out->verify->ok()) << formatVerifyReport(*out->verify);
+  }
+  const Tree& tree = filled.tree;
+  // The east room's air is outside; its faces are hidden; the west room is drawn as alone.
+  const uint32_t east = pointContents(tree, {360, 60, 40}).leaf, west = pointContents(tree, {60, 60, 40}).leaf;
+  EXPECT_TRUE(tree.leaves[east].outside);
+  EXPECT_FALSE(tree.leaves[west].outside);
+  EXPECT_EQ(filled.fill.outsideLeaves, filled.seal.outsideLeaves + filled.seal.unreachedLeaves);
+  auto drawnEast = [](const Tree& t) {
+    double area = 0.0;
+    for (const Fragment& f : t.fragments) {
+      if (centroid(t, f).x > 200)
+        area += polygonArea(std::span<const Vertex>(t.vertices).subspan(f.firstVertex, f.vertexCount));
+    }
+    return area;
+  };
+  EXPECT_EQ(drawnEast(tree), 0.0);
+  const CompileOutput alone = compileRoom(room(true));
+  EXPECT_NEAR(drawnArea(tree), drawnArea(alone.tree), 1e-9 * drawnArea(alone.tree));
+  // The PVS has rows for the inside only.
+  ASSERT_FALSE(filled.visibility.empty());
+  EXPECT_TRUE(filled.visibility.hasRow[west]);
+  EXPECT_FALSE(filled.visibility.hasRow[east]);
+  for (size_t leaf = 0; leaf < tree.leaves.size(); ++leaf)
+    EXPECT_EQ(filled.visibility.hasRow[leaf] != 0, filled.seal.inside[leaf] != 0) << "leaf " << leaf;
+  // Kept: the east room is drawn as the west one is, flagged neither outside nor inside.
+  EXPECT_FALSE(kept.tree.leaves[pointContents(kept.tree, {360, 60, 40}).leaf].outside);
+  EXPECT_FALSE(kept.seal.inside[pointContents(kept.tree, {360, 60, 40}).leaf]);
+  EXPECT_NEAR(drawnEast(kept.tree), drawnArea(alone.tree), 1e-9 * drawnArea(alone.tree));
+}
+
+// A room whose six walls are skip brushes (qbsp: solid, never drawn): it seals, its walls are
+// solid leaves that stop traces, nothing of them is drawn, and the pillar in it is.
+TEST(fill, aSkipWalledRoomSealsBlocksAndDrawsNothingOfItsWalls) {
+  Map map = room(true);
+  for (Brush& brush : map.brushes) {
+    if (brush.name != "pillar") brush.contents = uint32_t(Contents::Skip);
+  }
+  Diagnostics diagnostics;
+  CompileOptions options = unmergedOptions();
+  options.fill = true;
+  options.verify = true;
+  const CompileOutput out = compileMap(map, options, diagnostics);
+  ASSERT_TRUE(out.seal.checked);
+  EXPECT_FALSE(out.seal.leak.leaked);
+  EXPECT_GT(out.seal.insideLeaves, 0u);
+  const Tree& tree = out.tree;
+  EXPECT_EQ(contentsName(pointContents(tree, {-5, 50, 50}).contents), "solid");
+  EXPECT_EQ(contentsName(pointContents(tree, {50, 50, 105}).contents), "solid");
+  const TraceResult line = traceLine(tree, {60, 60, 40}, {200, 60, 40});
+  ASSERT_TRUE(line.hit);
+  EXPECT_NEAR(line.hitFraction, 40.0 / 140.0, 1e-12);  // the east wall at x = 100
+  const uint32_t pillar = static_cast<uint32_t>(map.brushes.size() - 1);
+  size_t pillarDrawn = 0;
+  for (const Fragment& f : tree.fragments) {
+    EXPECT_EQ(tree.sourcePolygons[f.sourcePolygon].brush, pillar) << "a skip wall's fragment is drawn";
+    pillarDrawn += tree.sourcePolygons[f.sourcePolygon].brush == pillar;
+  }
+  EXPECT_GE(pillarDrawn, 5u);  // its four sides and its top
+  ASSERT_TRUE(out.verify.has_value());
+  EXPECT_TRUE(out.verify->ok()) << formatVerifyReport(*out.verify);
+  // Without its entity the room is not checked, and a map of skip brushes alone compiles to
+  // a level with nothing drawn.
+  Map walls = room(false);
+  walls.brushes.pop_back();
+  for (Brush& brush : walls.brushes) brush.contents = uint32_t(Contents::Skip);
+  const CompileOutput empty = compileMap(walls, options, diagnostics);
+  EXPECT_TRUE(empty.tree.fragments.empty());
+  EXPECT_FALSE(empty.tree.hiddenFragments.empty());
+  EXPECT_EQ(contentsName(pointContents(empty.tree, {-5, 50, 50}).contents), "solid");
+  ASSERT_TRUE(empty.verify.has_value());
+  EXPECT_TRUE(empty.verify->ok()) << formatVerifyReport(*empty.verify);
+}
+
 }  // namespace
 }  // namespace gbsp

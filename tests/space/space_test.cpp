@@ -235,7 +235,7 @@ std::vector<BruteBrush> bruteBrushes(const Map& map) {
   std::vector<BruteBrush> out;
   for (const Brush& brush : map.brushes) {
     if (brush.contents == uint32_t(Contents::Empty) || brush.faces.size() < 4) continue;
-    BruteBrush b{{}, brush.contents};
+    BruteBrush b{{}, filledContents(brush.contents)};  // a skip brush is a solid (docs/quake-map.md)
     Vec3 sum;
     double total = 0.0;
     for (const Face& face : brush.faces) {

@@ -12,6 +12,8 @@
 #include <functional>
 
 #include "float32_scenes.h"
+#include "gbsp/formats/obj/obj_reader.h"
+#include "gbsp/formats/quake/quake_map_reader.h"
 #include "gbsp/mesh/merge_coplanar.h"
 #include "mapgen/level_generator.h"
 #include "verify_helpers.h"
@@ -195,6 +197,66 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
   }
 }
 
+// Which binary32 values count as rounded (showsFloat32Rounding): a value using the low bits of
+// its mantissa that is not a multiple of 1/8. Integers past 2^16 use those bits too and were
+// once taken for rounding, widening the tolerance of a large integer level 2^18-fold.
+TEST(float32Detection, integersAndTheEighthGridAreNeverTakenForRounding) {
+  for (const float v : {65537.0f, 199999.0f, 1000001.0f, 16777215.0f, 100000.125f, 70000.375f, -524287.5f, 3.0f}) {
+    EXPECT_FALSE(showsFloat32Rounding(v)) << v;
+  }
+  for (const float v : {0.1f, 1234.5678f, 70000.3f, -4096.123f, 3.0000002f}) EXPECT_TRUE(showsFloat32Rounding(v)) << v;
+}
+
+// A .map box at x = 1,000,000 with a 2-unit brush beside it (integer planes): the fine
+// tolerance (1e-9 of the extent, 0.001 units), the small brush kept, 0 violations.
+TEST(float32Detection, aLargeIntegerLevelKeepsTheFineTolerance) {
+  auto box = [](int x0, int y0, int z0, int x1, int y1, int z1) {
+    std::string out = "{\n";
+    auto plane = [&](const std::string& a, const std::string& b, const std::string& c) {
+      out += "( " + a + " ) ( " + b + " ) ( " + c + " ) wall 0 0 0 1 1\n";
+    };
+    const std::string X0 = std::to_string(x0), X1 = std::to_string(x1), Y0 = std::to_string(y0),
+                      Y1 = std::to_string(y1), Z0 = std::to_string(z0), Z1 = std::to_string(z1);
+    plane(X0 + " 0 0", X0 + " 1 0", X0 + " 0 1");
+    plane(X1 + " 0 0", X1 + " 0 1", X1 + " 1 0");
+    plane("0 " + Y0 + " 0", "0 " + Y0 + " 1", "1 " + Y0 + " 0");
+    plane("0 " + Y1 + " 0", "1 " + Y1 + " 0", "0 " + Y1 + " 1");
+    plane("0 0 " + Z0, "1 0 " + Z0, "0 1 " + Z0);
+    plane("0 0 " + Z1, "0 1 " + Z1, "1 0 " + Z1);
+    return out + "}\n";
+  };
+  const std::string text = "{\n\"classname\" \"worldspawn\"\n" + box(999936, -64, -64, 1000001, 64, 64) +
+                           box(1000001, 0, 0, 1000003, 2, 2) + "}\n";
+  Diagnostics diagnostics;
+  const Map map = parseQuakeMap(text, "far.map", diagnostics);
+  ASSERT_EQ(map.brushes.size(), 2u);
+  EXPECT_FALSE(hasFloat32RoundedCoordinates(map));
+  EXPECT_NEAR(mapTolerance(map).distance, 1e-9 * 1000003, 1e-12);
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput out = compileMap(map, options, diagnostics);
+  EXPECT_EQ(out.droppedFaces, 0u);
+  ASSERT_EQ(out.tree.brushes.size(), 2u);
+  EXPECT_EQ(out.tree.brushes[1].sourcePolygonCount, 6u) << "the 2-unit brush";
+  ASSERT_TRUE(out.verify.has_value());
+  EXPECT_TRUE(out.verify->ok()) << formatVerifyReport(*out.verify);
+}
+
+// An OBJ of unit triangles out to x = 199,999 (integers): every triangle compiles.
+TEST(float32Detection, unitTrianglesOutTo200000Compile) {
+  std::string text;
+  for (int k = 0; k < 200; ++k) {
+    const int x = 999 + 1000 * k;  // the last at 199,999
+    text += "o tri" + std::to_string(k) + "\nv " + std::to_string(x - 1) + " 0 0\nv " + std::to_string(x) +
+            " 0 0\nv " + std::to_string(x - 1) + " 1 0\nf -3 -2 -1\n";
+  }
+  Diagnostics diagnostics;
+  const Map map = parseObj(text, "triangles.obj", diagnostics);
+  EXPECT_FALSE(hasFloat32RoundedCoordinates(map));
+  const CompileOutput out = compileMap(map, CompileOptions{}, diagnostics);
+  EXPECT_EQ(out.droppedFaces, 0u);
+  EXPECT_EQ(out.tree.sourcePolygons.size(), 200u);
+}
+
 }  // namespace
 }  // namespace gbsp
-

@@ -118,10 +118,11 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       diagnostics.warn(map.sourceFile, 0, "",
                        seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
     }
-    if (!seal.checked && seal.sourcesInSolid > 0) {
+    if (!seal.checked && seal.sourcesInWalls > 0) {
       diagnostics.warn(map.sourceFile, 0, "",
-                       "every entity lies in a solid (" + seal.sources[0].name +
-                           " and the others); the level is not checked for leaks and not filled");
+                       "every entity within the level's bounds lies inside a solid (" +
+                           std::to_string(seal.sourcesInWalls) +
+                           " of them); the level is not checked for leaks and not filled");
     }
     return seal;
   });

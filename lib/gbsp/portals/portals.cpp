@@ -254,19 +254,20 @@ std::vector<uint8_t> floodOutside(const PortalGraph& graph, const std::vector<ui
 
 namespace {
 
-// Where a source stands (docs/quake-map.md, "Entities and the seal"): the leaves within the
-// tree's tolerance of its origin (one, unless it lies on a node's plane), judged against the
-// outside flood.
+// Where a source stands (docs/cli.md, "Leaks"): the leaves within the tree's tolerance of its
+// origin (one, unless it lies on a node's plane), judged against the outside flood.
 enum class Standing : uint8_t {
   Beyond,    // beyond the box: in the void
   Void,      // every leaf near it is open and reached by the outside flood
-  Solid,     // a leaf near it seals (solid, sky) and none is open and unreached: in a wall
+  OnWall,    // near a sealing leaf (solid, sky) and open leaves the outside flood reaches only:
+             // on the outer face of a wall, or on the floor of a room that leaks
+  InWall,    // every leaf near it seals
   Occupant,  // an open leaf near it is not reached by the outside flood: it occupies those
 };
 
 struct Placement {
   Standing standing = Standing::Void;
-  uint32_t leaf = kNoLeaf;  // Void: the leaf the path starts from
+  uint32_t leaf = kNoLeaf;  // Void, OnWall: the open leaf a path out would start from
 };
 
 Placement placeSource(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
@@ -286,7 +287,8 @@ Placement placeSource(const Tree& tree, const PortalGraph& graph, const std::vec
       placement.leaf = leaf;
     }
   }
-  if (placement.standing != Standing::Occupant && sealing) placement.standing = Standing::Solid;
+  if (placement.standing == Standing::Occupant || !sealing) return placement;
+  placement.standing = placement.leaf == kNoLeaf ? Standing::InWall : Standing::OnWall;
   return placement;
 }
 
@@ -319,29 +321,41 @@ void appendPathOut(const PortalGraph& graph, const std::vector<uint32_t>& parent
   }
 }
 
-// The leak from the flood's parent portals (floodParents): the first source the flood
-// reaches, and its path back out. `occupied` (may be null) gets the leaves the sources
-// occupy; `inSolid` counts the sources in a sealing leaf.
+// The leak from the flood's parent portals (floodParents): the first source in the void, and
+// its path back out. A source on a wall (Standing::OnWall) stands on the wall's side, as qbsp
+// decides a point on a plane, when some source stands in open space the outside does not
+// reach; when none does, nothing would be inside, and the first source on a wall leaks
+// through its open side (entities standing on the floor of a room open to the void).
+// `occupied` (may be null) gets the leaves the sources occupy; `inWalls` counts the sources on
+// or in a wall.
 LeakReport leakFromFlood(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
                          const std::vector<uint32_t>& parent, std::span<const LeakSource> sources,
-                         std::vector<uint32_t>* occupied = nullptr, uint32_t* inSolid = nullptr) {
+                         std::vector<uint32_t>* occupied = nullptr, uint32_t* inWalls = nullptr) {
   LeakReport report;
-  std::vector<uint32_t> near;
-  for (uint32_t s = 0; s < sources.size(); ++s) {
-    const Vec3 origin = sources[s].origin;
-    const Placement placement = placeSource(tree, graph, open, parent, origin, near, occupied);
-    if (placement.standing == Standing::Solid && inSolid) ++*inSolid;
-    if (report.leaked || (placement.standing != Standing::Beyond && placement.standing != Standing::Void)) continue;
+  std::vector<uint32_t> near, found;
+  std::vector<uint32_t>& occupants = occupied ? *occupied : found;
+  uint32_t firstOnWall = kNoLeaf, onWallLeaf = kNoLeaf, walls = 0;
+  auto leak = [&](uint32_t s, const Placement& placement) {
     report.leaked = true;
     report.source = s;
     if (placement.standing == Standing::Beyond) {
-      report.path = lineIntoTheVoid(graph.box, origin);
+      report.path = lineIntoTheVoid(graph.box, sources[s].origin);
     } else {
-      report.path.push_back(origin);
+      report.path.push_back(sources[s].origin);
       appendPathOut(graph, parent, placement.leaf, report);
     }
-    if (!occupied && !inSolid) return report;
+  };
+  for (uint32_t s = 0; s < sources.size(); ++s) {
+    const Placement placement = placeSource(tree, graph, open, parent, sources[s].origin, near, &occupants);
+    if (placement.standing == Standing::Beyond || placement.standing == Standing::Void) {
+      leak(s, placement);
+      return report;
+    }
+    if (placement.standing == Standing::OnWall || placement.standing == Standing::InWall) ++walls;
+    if (placement.standing == Standing::OnWall && firstOnWall == kNoLeaf) firstOnWall = s, onWallLeaf = placement.leaf;
   }
+  if (inWalls) *inWalls = walls;
+  if (occupants.empty() && firstOnWall != kNoLeaf) leak(firstOnWall, Placement{Standing::OnWall, onWallLeaf});
   return report;
 }
 
@@ -377,7 +391,7 @@ SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<Leak
     for (uint32_t s = 0; s < check.sources.size(); ++s) {
       if (!graph.box.contains(check.sources[s].origin)) check.strays.push_back(s);
     }
-    check.leak = leakFromFlood(tree, graph, open, parent, within, &occupied, &check.sourcesInSolid);
+    check.leak = leakFromFlood(tree, graph, open, parent, within, &occupied, &check.sourcesInWalls);
     if (check.leak.leaked) check.leak.source = index[check.leak.source];
   }
   // Checked: some source leaks or stands in open space (a level whose every entity is in a

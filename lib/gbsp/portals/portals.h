@@ -74,12 +74,14 @@ void leavesNear(const Tree& tree, const Box& box, const Vec3& p, double toleranc
 
 // Whether the void reaches any source, and the shortest path (in portals) from the first
 // such source to the outside. A source stands in the leaves within the tree's epsilon of its
-// origin (leavesNear): it is in the void only when every one of them is open and reached by
-// the outside flood; when one is open and not reached it occupies it, and when one seals
-// (solid, sky) and none is open and unreached it is in a wall. So an entity on a wall's outer
-// face plane is decided on the wall's side, as in qbsp (docs/quake-map.md). Sources in a wall
-// are skipped; a source beyond the box is in the void, its path a 16-unit line from its origin
-// away from the box.
+// origin (leavesNear): when one of them is open and the outside flood does not reach it, it
+// occupies it; when every one is open and reached, it is in the void; when one seals (solid,
+// sky) and the open ones (if any) are reached, it is on (or in) a wall. A source on a wall is
+// decided on the wall's side, as qbsp decides a point on a plane, so an entity on a wall's
+// outer face plane is no leak; but when no source occupies a leaf (every one is on or in a
+// wall), the first one on a wall leaks through its open side (entities standing on the
+// floor of a room open to the void). A source beyond the box is in the void, its path a
+// 16-unit line from its origin away from the box.
 LeakReport findLeak(const Tree& tree, const PortalGraph& graph, const std::vector<uint8_t>& open,
                     std::span<const LeakSource> sources);
 
@@ -99,7 +101,7 @@ std::vector<uint8_t> openLeaves(const Tree& tree);
 //              treats like the outside unless told to keep it (sealedOutside).
 // A level that leaks has no inside and no unreached leaves.
 struct SealCheck {
-  // false: no source stands in open space or leaks (no entity, or every one in a wall);
+  // false: no source stands in open space or leaks (no entity, or every one inside a wall);
   // nothing can be said, nothing is inside.
   bool checked = false;
   LeakReport leak;
@@ -110,7 +112,7 @@ struct SealCheck {
   uint32_t insideLeaves = 0;
   uint32_t unreachedLeaves = 0;
   uint32_t occupiedLeaves = 0;   // leaves a source stands in (the inside flood's seeds)
-  uint32_t sourcesInSolid = 0;   // sources within the bounds standing in a wall (not checked)
+  uint32_t sourcesInWalls = 0;   // sources within the bounds on or in a wall (findLeak's rule), not checked
   // Sources beyond the bounding box while another source lies within it: strays (an entity
   // left in the void beside the level), not checked; indices into `sources`. When every
   // source is beyond the box, the level has no inside and the first of them leaks.
