@@ -151,6 +151,32 @@ TEST_F(GltfFiles, appliesTheNodeHierarchyInWorldSpace) {
   EXPECT_NEAR(polygonArea(map.brushes[0].faces[0].vertices), 2.0, 1e-12);
 }
 
+// Binary32 positions that show rounding (0.1 is no binary32 value) keep it through a node's
+// translation, after which the world coordinates are no binary32 values: the map says so
+// (Map::float32Rounded), so that it gets the float32 tolerance. Integer and 1/8-grid positions
+// do not, so a level on a grid keeps the fine tolerance however it is placed.
+TEST_F(GltfFiles, marksPositionsRoundedToBinary32BeforeTheirTransform) {
+  auto squareAt = [](const std::vector<float>& corners, double x) {
+    Doc doc;
+    const size_t position = doc.accessor(corners, 5126, "VEC3", 4);
+    const size_t index = doc.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 5123, "SCALAR", 6);
+    doc.node(Json{{"name", "square"},
+                  {"translation", {x, 0.0, 0.0}},
+                  {"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}))}});
+    return doc;
+  };
+  const std::vector<float> rounded = {0, 0, 0, 0.1f, 0, 0, 0.1f, 0.3f, 0, 0, 0.3f, 0};
+  const std::vector<float> grid = {0, 0, 0, 0.125f, 0, 0, 0.125f, 70000.5f, 0, 0, 70000.5f, 0};
+  const Map placed = load(squareAt(rounded, 1234.0625));
+  EXPECT_TRUE(placed.float32Rounded);
+  const double x = placed.brushes[0].faces[0].vertices[1].position.x;  // 1234.0625 + 0.1f
+  EXPECT_NE(static_cast<double>(static_cast<float>(x)), x) << "the world coordinate is no binary32 value";
+  EXPECT_TRUE(hasFloat32RoundedCoordinates(placed));
+  EXPECT_FALSE(load(squareAt(grid, 1234.0625)).float32Rounded);
+  EXPECT_FALSE(load(squareAt(kSquare, 0.1)).float32Rounded);
+  EXPECT_FALSE(hasFloat32RoundedCoordinates(load(squareAt(kSquare, 0.1))));
+}
+
 TEST_F(GltfFiles, mirroringTransformReversesTheWindingSoFacesStillPointOut) {
   // A unit cube, outward-facing, mirrored in z by the node's matrix.
   const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 1, 1, 1};

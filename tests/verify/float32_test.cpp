@@ -157,7 +157,7 @@ void addLevelEntities(const std::string& objPath, Map& map) {
 
 // The shared levels as an exporter writes them with node transforms (each brush a node at its
 // centre, its positions binary32 relative to it), on the axes as authored (seed 0) and rotated
-// and moved to 1e4 (seed 1), with their point entities, compiled as bspc does with
+// and moved to 1e4 (seed 2), with their point entities, compiled as bspc does with
 // --verify: 0 violations, and each level qbsp seals stays sealed. Without the float32
 // tolerance (the world coordinates are no binary32 values, so only Map::float32Rounded tells)
 // every rotated level leaked and some failed the oracle. q1_mountain leaks in qbsp too (a
@@ -173,7 +173,7 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
     addLevelEntities(level, authored);
     ASSERT_FALSE(authored.pointEntities.empty()) << level;
     const bool crackedInQbsp = level.find("q1_mountain") != std::string::npos;
-    for (uint64_t seed : {0u, 1u}) {
+    for (uint64_t seed : {0u, 2u}) {
       float32::ExportOptions options;
       options.nodeTransforms = true;
       if (seed == 0) options.rotate = false, options.translation = 0;
