@@ -72,4 +72,42 @@ expect_code 0 "--allow-leak" -- "$bspc" "$work/open.obj" --entities "$knights/kn
 grep -q 'warning: .*leaks' "$work/err" || fail "--allow-leak warns"
 [[ "$(head -c 4 "$work/open.gbsp")" != old ]] || fail "--allow-leak writes the output"
 expect_code 0 "the sealed knights level" -- "$bspc" "$knights/knights.obj" -o "$work/knights.gbsp" -q
+
+# A closed box (walls 16 thick around 0..128) with a light inside and one on the outer face
+# plane of its east wall (x = 144): sealed, exit 0; the same light 8 units further out leaks.
+# Skip walls seal like solid ones, and a map of skip brushes only compiles, nothing drawn.
+box() {  # x0 y0 z0 x1 y1 z1 texture
+  echo "{"
+  echo "( $1 0 0 ) ( $1 1 0 ) ( $1 0 1 ) $7 0 0 0 1 1"
+  echo "( $4 0 0 ) ( $4 0 1 ) ( $4 1 0 ) $7 0 0 0 1 1"
+  echo "( 0 $2 0 ) ( 0 $2 1 ) ( 1 $2 0 ) $7 0 0 0 1 1"
+  echo "( 0 $5 0 ) ( 1 $5 0 ) ( 0 $5 1 ) $7 0 0 0 1 1"
+  echo "( 0 0 $3 ) ( 1 0 $3 ) ( 0 1 $3 ) $7 0 0 0 1 1"
+  echo "( 0 0 $6 ) ( 0 1 $6 ) ( 1 0 $6 ) $7 0 0 0 1 1"
+  echo "}"
+}
+closedBox() {  # texture, then the entities' origins
+  local texture=$1
+  shift
+  echo '{ "classname" "worldspawn"'
+  box -16 -16 -16 144 144 0 "$texture"
+  box -16 -16 128 144 144 144 "$texture"
+  box -16 -16 0 0 144 128 "$texture"
+  box 128 -16 0 144 144 128 "$texture"
+  box 0 -16 0 128 0 128 "$texture"
+  box 0 128 0 128 144 128 "$texture"
+  echo '}'
+  for origin in "$@"; do printf '{ "classname" "light" "origin" "%s" }\n' "$origin"; done
+}
+closedBox wall "64 64 64" "144 64 64" >"$work/onwall.map"
+expect_code 0 "an entity on a wall's outer face plane" -- "$bspc" "$work/onwall.map" -o "$work/onwall.gbsp" -q
+closedBox wall "64 64 64" "152 64 64" "400 64 64" >"$work/beyond.map"
+expect_code 6 "an entity beside the wall" -- "$bspc" "$work/beyond.map" -o "$work/beyond.gbsp" -q
+grep -q 'reaches light at (152 64 64)' "$work/err" || fail "the leak names the light beside the wall: $(cat "$work/err")"
+closedBox skip "64 64 64" >"$work/skipbox.map"
+expect_code 0 "a room of skip walls" -- "$bspc" "$work/skipbox.map" -o "$work/skipbox.gbsp" --stats-json "$work/skipbox.json" -q
+grep -q '"leaked": false' "$work/skipbox.json" && grep -q '"fragments": 0,' "$work/skipbox.json" ||
+  fail "a room of skip walls seals and draws nothing: $(head -c 300 "$work/skipbox.json")"
+closedBox skip >"$work/skiponly.map"
+expect_code 0 "a map of skip brushes only" -- "$bspc" "$work/skiponly.map" -o "$work/skiponly.gbsp" -q
 finish

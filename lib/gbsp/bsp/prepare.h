@@ -34,7 +34,11 @@ struct PreparedInput {
 // and non-planar faces into planar convex pieces (the pieces cover the face exactly),
 // self-intersecting faces dropped; a brush that is not a closed, consistently wound surface
 // is kept with a warning naming an open edge. Every diagnostic names the file, the line and
-// the brush and face.
+// the brush and face. A brush's polygons enter the plane table and the source list in a
+// canonical order of its faces (each face's corners started at its least vertex, the faces
+// ordered by their corners, then material name and attributes), so the tree does not depend
+// on the order of a brush's faces or the corner each starts from (a Draco encoder changes
+// both); brushes keep their order.
 PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics);
 
 }  // namespace gbsp

@@ -72,8 +72,9 @@ struct Leaf {
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h)
   uint32_t node = kNoNode;
   bool front = false;
-  // Of a sealed level, a leaf the outside flood reaches: nothing in the level sees into it
-  // (lib/gbsp/space/fill.h). Its contents stay what the brushes give.
+  // Of a sealed level, a leaf the outside flood reaches, or a sealed pocket no entity reaches
+  // filled like it: nothing in the level sees into it (lib/gbsp/space/fill.h). Its contents
+  // stay what the brushes give.
   bool outside = false;
 };
 

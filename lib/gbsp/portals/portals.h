@@ -129,7 +129,7 @@ std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal, bool
 // (editors draw the line through them).
 std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0);
 
-// A PRT1 portal file over the open leaves the outside does not reach (`inside[leaf]`): the
+// A PRT1 portal file over the inside leaves (`inside[leaf]`, SealCheck::inside): the
 // leaf count, the portal count, then per portal between two such leaves its point count, the
 // two leaves' numbers (the inside leaves numbered 0.. in leaf order) and its points.
 std::string formatPrt1(const PortalGraph& graph, const std::vector<uint8_t>& inside);

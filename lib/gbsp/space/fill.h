@@ -6,8 +6,9 @@
 //
 //   opaque   a solid of contents solid, sky or detail (lib/gbsp/model/contents.h, isOpaque): the
 //            faces buried in a brush, or between two touching brushes;
-//   outside  of a sealed level, a leaf the outside flood reaches (lib/gbsp/portals checkSeal):
-//            the faces only the void sees.
+//   outside  of a sealed level, a leaf the outside flood reaches or, unless kept, one no entity
+//            reaches (lib/gbsp/portals sealedOutside): the faces only the void or a sealed
+//            pocket sees.
 //
 // Hidden fragments leave the node's draw ranges for Tree::hiddenFragments (still in the file,
 // so the oracle can show that each tiles its share of its source polygon and faces nothing
@@ -41,7 +42,8 @@ namespace gbsp {
 
 struct FillReport {
   uint32_t fragmentsBefore = 0;
-  uint32_t outsideLeaves = 0;        // leaves flagged outside (0 unless the level is sealed)
+  uint32_t outsideLeaves = 0;        // leaves flagged outside (0 unless the level is sealed): the void's
+                                     // and the unreached pockets' (SealCheck)
   uint32_t hiddenFacingOutside = 0;  // removed: facing outside leaves (and perhaps opaque ones)
   uint32_t hiddenFacingOpaque = 0;   // removed: facing opaque leaves only
   uint32_t fragmentsCut = 0;         // fragments cut into drawn and hidden pieces
