@@ -166,8 +166,8 @@ struct GeneratedMap {
 // What --exporter adds to a map's writing (see the file comment).
 struct ExporterStyle {
   bool enabled = false;
-  bool shuffled = false;   // scramble each primitive's triangles and rotate their corners
-  Json entityNodes;        // mesh-less nodes of point entities (an array, or null)
+  bool shuffled = false;  // scramble each primitive's triangles and rotate their corners
+  Json entityNodes;       // mesh-less nodes of point entities (an array, or null)
 };
 
 // Through a volatile: GCC 12's SLP vectorizer at -O3 drops a double → float → double round
@@ -206,9 +206,8 @@ class MapWriter {
       // binary32); the generated maps at the integer corner below it, so that every local
       // position stays exact.
       const Vec3 centre = sum * (1.0 / double(std::max<size_t>(1, corners)));
-      const Vec3 t = exporter_.enabled
-                         ? Vec3{toFloat(centre.x), toFloat(centre.y), toFloat(centre.z)}
-                         : Vec3{std::floor(minimum.x), std::floor(minimum.y), std::floor(minimum.z)};
+      const Vec3 t = exporter_.enabled ? Vec3{toFloat(centre.x), toFloat(centre.y), toFloat(centre.z)}
+                                       : Vec3{std::floor(minimum.x), std::floor(minimum.y), std::floor(minimum.z)};
       BrushStyle style = styleFor(k, corners);
       if (exporter_.enabled) style.placement = Placement::Translate, style.fan = false;
       const bool mirror = style.placement == Placement::Mirror;
@@ -546,10 +545,11 @@ Json entityNodes(const std::string& path) {
       }
     }
     const Json& origin = e.at("origin");
-    nodes.push_back(Json{{"name", classname + "_" + std::to_string(e.value("index", 0))},
-                         {"translation", {toFloat(origin[0].get<double>()), toFloat(origin[1].get<double>()),
-                                          toFloat(origin[2].get<double>())}},
-                         {"extras", extras}});
+    nodes.push_back(
+        Json{{"name", classname + "_" + std::to_string(e.value("index", 0))},
+             {"translation",
+              {toFloat(origin[0].get<double>()), toFloat(origin[1].get<double>()), toFloat(origin[2].get<double>())}},
+             {"extras", extras}});
   }
   return nodes;
 }
@@ -764,7 +764,8 @@ int main(int argc, char** argv) {
       const bool exporter = args.size() > 4 && args[4] == "--exporter";
       std::string entities;
       if (exporter && args.size() == 7 && args[5] == "--entities") entities = args[6];
-      if (args.size() > (exporter ? (entities.empty() ? 5u : 7u) : 5u)) throw std::runtime_error("unexpected arguments");
+      if (args.size() > (exporter ? (entities.empty() ? 5u : 7u) : 5u))
+        throw std::runtime_error("unexpected arguments");
       writeMap(args[1], args[2], args[3], args.size() > 4 && args[4] == "--external-bin",
                args.size() > 4 && args[4] == "--round", exporter, entities);
       return 0;
@@ -773,9 +774,10 @@ int main(int argc, char** argv) {
       writeBad(args[1]);
       return 0;
     }
-    std::fprintf(stderr,
-                 "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round | --exporter [--entities E.json]] | "
-                 "gltf_mapgen bad OUTDIR\n");
+    std::fprintf(
+        stderr,
+        "usage: gltf_mapgen map IN.obj OUTDIR STEM [--external-bin | --round | --exporter [--entities E.json]] | "
+        "gltf_mapgen bad OUTDIR\n");
     return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "gltf_mapgen: error: %s\n", error.what());

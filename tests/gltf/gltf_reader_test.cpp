@@ -160,9 +160,10 @@ TEST_F(GltfFiles, marksPositionsRoundedToBinary32BeforeTheirTransform) {
     Doc doc;
     const size_t position = doc.accessor(corners, 5126, "VEC3", 4);
     const size_t index = doc.accessor(std::vector<uint16_t>{0, 1, 2, 0, 2, 3}, 5123, "SCALAR", 6);
-    doc.node(Json{{"name", "square"},
-                  {"translation", {x, 0.0, 0.0}},
-                  {"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}))}});
+    doc.node(
+        Json{{"name", "square"},
+             {"translation", {x, 0.0, 0.0}},
+             {"mesh", doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}))}});
     return doc;
   };
   const std::vector<float> rounded = {0, 0, 0, 0.1f, 0, 0, 0.1f, 0.3f, 0, 0, 0.3f, 0};

@@ -12,8 +12,8 @@
 
 #include "gbsp/model/contents.h"
 #include "gbsp/portals/portals.h"
-#include "verify/float32_scenes.h"
 #include "unit/test_maps.h"
+#include "verify/float32_scenes.h"
 
 namespace gbsp {
 namespace {

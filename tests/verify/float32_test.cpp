@@ -183,9 +183,8 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
       const CompileOutput out = compileMap(float32::exportLike(authored, seed, options), compile, quiet);
       EXPECT_TRUE(out.seal.checked) << level;
       if (seed == 0 || !crackedInQbsp) {
-        EXPECT_FALSE(out.seal.leak.leaked)
-            << level << " seed " << seed << ": the void reaches "
-            << (out.seal.leak.leaked ? out.seal.sources[out.seal.leak.source].name : "");
+        EXPECT_FALSE(out.seal.leak.leaked) << level << " seed " << seed << ": the void reaches "
+                                           << (out.seal.leak.leaked ? out.seal.sources[out.seal.leak.source].name : "");
       }
       ASSERT_TRUE(out.verify.has_value());
       EXPECT_TRUE(out.verify->ok()) << level << " seed " << seed << "\n" << formatVerifyReport(*out.verify);
@@ -247,8 +246,8 @@ TEST(float32Detection, unitTrianglesOutTo200000Compile) {
   std::string text;
   for (int k = 0; k < 200; ++k) {
     const int x = 999 + 1000 * k;  // the last at 199,999
-    text += "o tri" + std::to_string(k) + "\nv " + std::to_string(x - 1) + " 0 0\nv " + std::to_string(x) +
-            " 0 0\nv " + std::to_string(x - 1) + " 1 0\nf -3 -2 -1\n";
+    text += "o tri" + std::to_string(k) + "\nv " + std::to_string(x - 1) + " 0 0\nv " + std::to_string(x) + " 0 0\nv " +
+            std::to_string(x - 1) + " 1 0\nf -3 -2 -1\n";
   }
   Diagnostics diagnostics;
   const Map map = parseObj(text, "triangles.obj", diagnostics);

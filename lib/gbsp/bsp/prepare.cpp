@@ -103,7 +103,8 @@ std::vector<Vertex> removeStraightCorners(std::vector<Vertex> vertices, double e
 // before y before z; -0 equal to 0, as in ==).
 int compareVertices(const Vertex& a, const Vertex& b) {
   const double left[8] = {a.position.x, a.position.y, a.position.z, a.normal.x, a.normal.y, a.normal.z, a.uv.u, a.uv.v};
-  const double right[8] = {b.position.x, b.position.y, b.position.z, b.normal.x, b.normal.y, b.normal.z, b.uv.u, b.uv.v};
+  const double right[8] = {b.position.x, b.position.y, b.position.z, b.normal.x,
+                           b.normal.y,   b.normal.z,   b.uv.u,       b.uv.v};
   for (int k = 0; k < 8; ++k) {
     if (left[k] < right[k]) return -1;
     if (left[k] > right[k]) return 1;
@@ -118,7 +119,8 @@ std::vector<Vertex> canonicalRing(const std::vector<Vertex>& vertices) {
   size_t best = 0;
   for (size_t start = 1; start < n; ++start) {
     int order = compareVertices(vertices[start], vertices[best]);
-    for (size_t k = 1; order == 0 && k < n; ++k) order = compareVertices(vertices[(start + k) % n], vertices[(best + k) % n]);
+    for (size_t k = 1; order == 0 && k < n; ++k)
+      order = compareVertices(vertices[(start + k) % n], vertices[(best + k) % n]);
     if (order < 0) best = start;
   }
   std::vector<Vertex> ring;

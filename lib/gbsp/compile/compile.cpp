@@ -135,8 +135,7 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     out.visibility = runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, out.vis); });
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
-      std::vector<Model> models =
-          buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
+      std::vector<Model> models = buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
       if (options.mapEntities) nameModelsInEntityLump(models, map.entityComments, out.entities);
       return models;
     });

@@ -62,9 +62,9 @@ std::vector<ModelSource> takeSubmodels(Map& world);
 
 // Builds each source into a model: its brushes moved by -origin, prepared, built with
 // `build` (its progress is not reported), its leaves given their contents. A model without
-// faces (only brushes whose faces the reader drops, such as origin brushes) gets an empty tree of one empty leaf with its brush records
-// and the epsilon of a map without coordinates (docs/epsilon-policy.md). Reports progress
-// to `context` as Stage::Models.
+// faces (only brushes whose faces the reader drops, such as origin brushes) gets an empty
+// tree of one empty leaf with its brush records and the epsilon of a map without
+// coordinates (docs/epsilon-policy.md). Reports progress to `context` as Stage::Models.
 std::vector<Model> buildModels(Context& context, std::vector<ModelSource> sources, const BuildOptions& build);
 
 // Names each model in the entity lump: the entity whose Map::entityComments entry has the

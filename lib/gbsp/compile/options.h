@@ -21,7 +21,8 @@ struct CompileOptions {
   bool merge = true;  // merge coplanar adjacent triangles of a brush before partitioning
   bool fill = true;   // remove the fragments nothing visible faces; flag the outside of a sealed level
   bool cut = true;    // fill: cut a fragment partly seen into drawn and hidden pieces (else only whole ones go)
-  bool fillUnreached = true;  // fill: treat the sealed pockets no entity reaches like the outside
+  // fill: treat the sealed pockets no entity reaches like the outside (else keep them as they are)
+  bool fillUnreached = true;
   // Splitter choice (docs/benchmarks.md has what each setting costs and buys).
   std::string chooser = "sampled";
   double splitWeight = SplitWeights{}.split;

@@ -111,8 +111,8 @@ struct SealCheck {
   uint32_t outsideLeaves = 0;      // open leaves the outside flood reaches
   uint32_t insideLeaves = 0;
   uint32_t unreachedLeaves = 0;
-  uint32_t occupiedLeaves = 0;   // leaves a source stands in (the inside flood's seeds)
-  uint32_t sourcesInWalls = 0;   // sources within the bounds on or in a wall (findLeak's rule), not checked
+  uint32_t occupiedLeaves = 0;  // leaves a source stands in (the inside flood's seeds)
+  uint32_t sourcesInWalls = 0;  // sources within the bounds on or in a wall (findLeak's rule), not checked
   // Sources beyond the bounding box while another source lies within it: strays (an entity
   // left in the void beside the level), not checked; indices into `sources`. When every
   // source is beyond the box, the level has no inside and the first of them leaks.
