@@ -129,19 +129,25 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       diagnostics.warn(map.sourceFile, 0, "",
                        seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
     }
+    if (!seal.checked && seal.sourcesInWalls > 0) {
+      diagnostics.warn(map.sourceFile, 0, "",
+                       "every entity within the level's bounds lies inside a solid (" +
+                           std::to_string(seal.sourcesInWalls) +
+                           " of them); the level is not checked for leaks and not filled");
+    }
     return seal;
   });
   if (options.fill) {
-    out.fill = runStage(context, Stage::Fill,
-                        [&] { return fillAndHide(out.tree, sealedOutside(out.tree, out.seal), options.cut); });
+    out.fill = runStage(context, Stage::Fill, [&] {
+      return fillAndHide(out.tree, sealedOutside(out.tree, out.seal, options.fillUnreached), options.cut);
+    });
   }
   if (out.seal.checked && !out.seal.leak.leaked)
     out.visibility =
         runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
-      std::vector<Model> models =
-          buildModels(context, std::move(submodels), buildOptions(options, *chooser, context), out.tree.epsilon);
+      std::vector<Model> models = buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
       if (options.mapEntities) nameModelsInEntityLump(models, map.entityComments, out.entities);
       return models;
     });
