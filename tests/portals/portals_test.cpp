@@ -1,6 +1,6 @@
 // Portals tile every leaf's boundary (each leaf's portals close around it, and the leaves'
 // volumes add up to the box), the flood and the leak check on rooms with and without a
-// hole, and the PRT1 and pointfile text read back.
+// hole, and the pointfile text read back (the portal file: tests/vis/portal_file_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "gbsp/model/contents.h"
+#include "gbsp/vis/portal_file.h"
 #include "gbsp/portals/portals.h"
 #include "unit/test_maps.h"
 #include "verify/float32_scenes.h"
@@ -442,7 +443,7 @@ TEST(checkSeal, anUnreachedSealedRoomIsNeitherInsideNorOutside) {
   EXPECT_FALSE(sealedOutside(tree, seal, false)[second]);
   EXPECT_FALSE(sealedOutside(tree, seal)[first]);
   // The portal file covers the inside only: the first room's leaves.
-  std::istringstream prt(formatPrt1(graph, seal.inside));
+  std::istringstream prt(formatPortalFile(visInput(tree, graph, seal.inside)));
   std::string magic;
   uint32_t leaves = 0;
   prt >> magic >> leaves;

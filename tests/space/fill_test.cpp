@@ -537,10 +537,10 @@ TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
   EXPECT_NEAR(drawnArea(tree), drawnArea(alone.tree), 1e-9 * drawnArea(alone.tree));
   // The PVS has rows for the inside only.
   ASSERT_FALSE(filled.visibility.empty());
-  EXPECT_TRUE(filled.visibility.hasRow[west]);
-  EXPECT_FALSE(filled.visibility.hasRow[east]);
+  EXPECT_TRUE(filled.visibility.hasRow(west));
+  EXPECT_FALSE(filled.visibility.hasRow(east));
   for (size_t leaf = 0; leaf < tree.leaves.size(); ++leaf)
-    EXPECT_EQ(filled.visibility.hasRow[leaf] != 0, filled.seal.inside[leaf] != 0) << "leaf " << leaf;
+    EXPECT_EQ(filled.visibility.hasRow(uint32_t(leaf)), filled.seal.inside[leaf] != 0) << "leaf " << leaf;
   // Kept: the east room is drawn as the west one is, flagged neither outside nor inside.
   EXPECT_FALSE(kept.tree.leaves[pointContents(kept.tree, {360, 60, 40}).leaf].outside);
   EXPECT_FALSE(kept.seal.inside[pointContents(kept.tree, {360, 60, 40}).leaf]);
