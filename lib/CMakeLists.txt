@@ -51,6 +51,7 @@ add_library(gbsp_core
   gbsp/space/leaves.cpp
   gbsp/space/fill.cpp
   gbsp/space/piece_merge.cpp
+  gbsp/space/tjunctions.cpp
 )
 add_library(gbsp::core ALIAS gbsp_core)
 # Everything that linked gbsp_core before the reader was split off still gets the reader.

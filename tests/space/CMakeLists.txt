@@ -7,7 +7,8 @@ target_compile_definitions(gbsp_space_tests PRIVATE
   GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
 gtest_discover_tests(gbsp_space_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(gbsp_fill_tests fill_test.cpp piece_merge_test.cpp ${CMAKE_SOURCE_DIR}/tests/unit/raster.cpp)
+add_executable(gbsp_fill_tests fill_test.cpp piece_merge_test.cpp tjunction_test.cpp ${CMAKE_SOURCE_DIR}/tests/unit/raster.cpp
+                               ${CMAKE_SOURCE_DIR}/tests/unit/coverage_raster.cpp)
 target_link_libraries(gbsp_fill_tests PRIVATE gbsp_compile gbsp_verify gbsp_formats GTest::gtest GTest::gtest_main)
 target_include_directories(gbsp_fill_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)
 target_compile_definitions(gbsp_fill_tests PRIVATE

@@ -47,6 +47,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"fill", context.seconds(Stage::Fill)},
                       {"vis", context.seconds(Stage::Vis)},
                       {"models", context.seconds(Stage::Models)},
+                      {"tjunctions", context.seconds(Stage::TJunctions)},
                       {"verify", context.seconds(Stage::Verify)},
                       {"write", times.writeSeconds},
                       {"total", times.totalSeconds}};
@@ -77,6 +78,9 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"pieces_added", output.fill.piecesAdded},
                      {"hidden_covered", output.fill.hiddenCovered},
                      {"pieces_merged", output.fill.piecesMerged},
+                     {"tjunction_vertices_added", output.tjunctions.verticesAdded},
+                     {"tjunction_fragments_touched", output.tjunctions.fragmentsTouched},
+                     {"tjunction_candidates_rejected", output.tjunctions.candidatesRejected},
                      {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};
@@ -85,7 +89,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   // Each model's drawn and hidden fragments and its leaves by contents with their volumes: the
   // cells clipped to the model's own bounds with a margin (lib/gbsp/portals/cells.h), as
   // bspinfo reports them.
-  auto modelJson = [](uint32_t index, const std::string& classname, const Tree& modelTree, uint32_t maxDepth) {
+  auto modelJson = [](uint32_t index, const std::string& classname, const Tree& modelTree, uint32_t maxDepth,
+                      const TJunctionReport& tjunctions) {
     Box box;
     const TreeStats figures = statsWithVolumes(modelTree, 0, box);
     nlohmann::ordered_json leaves = nlohmann::ordered_json::array();
@@ -105,13 +110,15 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
         {"nodes", modelTree.nodes.size()},
         {"leaves", modelTree.leaves.size()},
         {"max_depth", maxDepth},
+        {"tjunction_vertices_added", tjunctions.verticesAdded},
+        {"tjunction_fragments_touched", tjunctions.fragmentsTouched},
         {"leaves_by_contents", leaves},
         {"outside_volume", std::round(figures.outsideVolume * 1e3) / 1e3 + 0.0},
         {"volume_box", {{"min", {box.min.x, box.min.y, box.min.z}}, {"max", {box.max.x, box.max.y, box.max.z}}}}};
   };
-  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth));
+  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth, output.tjunctions));
   for (const Model& model : output.models) {
-    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth));
+    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions));
   }
   stats["models"] = models;
   stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};

@@ -311,6 +311,8 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   j["polygons_hidden"] = s.polygonsHidden;
   j["nodes"] = s.nodes;
   j["coincident_polygons"] = s.coincidentPolygons;
+  j["edge_vertices"] = s.edgeVertices;
+  j["fragments_with_edge_vertices"] = s.fragmentsWithEdgeVertices;
   j["planes"] = s.planes;
   j["depth"] = {{"max", s.maxDepth},
                 {"mean", round6(s.meanDepth)},
@@ -355,6 +357,10 @@ void printStatsText(const std::string& input, const GbspFile& file, const entity
   }
   fmt::print("nodes                {}\n", s.nodes);
   fmt::print("coincident polygons  {}\n", s.coincidentPolygons);
+  if (s.edgeVertices) {
+    fmt::print("vertices on edges    {} in {} fragments (neighbours' corners: T-junctions repaired)\n", s.edgeVertices,
+               s.fragmentsWithEdgeVertices);
+  }
   fmt::print("planes               {}\n", s.planes);
   fmt::print("epsilon              {}\n", formatNumber(file.tree.epsilon));
   fmt::print("depth                max {}, mean {:.3f} (per fragment {:.3f})\n", s.maxDepth, s.meanDepth,

@@ -43,6 +43,22 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
     ++pieces[sourceNode[k].first];
   }
   stats.hiddenFragments = static_cast<uint32_t>(tree.hiddenFragments.size());
+  for (const Fragment& fragment : tree.fragments) {
+    if (fragment.vertexCount < 4 || uint64_t(fragment.firstVertex) + fragment.vertexCount > tree.vertices.size())
+      continue;
+    uint32_t onEdge = 0;
+    for (uint32_t k = 0; k < fragment.vertexCount; ++k) {
+      const Vec3& u = tree.vertices[fragment.firstVertex + (k + fragment.vertexCount - 1) % fragment.vertexCount].position;
+      const Vec3& v = tree.vertices[fragment.firstVertex + k].position;
+      const Vec3& w = tree.vertices[fragment.firstVertex + (k + 1) % fragment.vertexCount].position;
+      const Vec3 chord = w - u, offset = v - u;
+      const double length2 = dot(chord, chord), along = dot(offset, chord);
+      const Vec3 c = cross(chord, offset);
+      onEdge += length2 > 0.0 && along > 0.0 && along < length2 && dot(c, c) <= tree.epsilon * tree.epsilon * length2;
+    }
+    stats.edgeVertices += onEdge;
+    stats.fragmentsWithEdgeVertices += onEdge > 0;
+  }
   for (const Leaf& leaf : tree.leaves) stats.outsideLeaves += leaf.outside;
 
   std::vector<TreeStats::ContentsCount> byContents;

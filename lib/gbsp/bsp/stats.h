@@ -28,6 +28,11 @@ struct TreeStats {
   uint32_t outsideLeaves = 0;  // leaves flagged outside (Leaf::outside)
   uint32_t nodes = 0;
   uint32_t coincidentPolygons = 0;  // drawn polygons stored at a node besides its splitter (a cut one counts once)
+  // Drawn fragments' vertices lying on an edge, within epsilon of the segment between their
+  // neighbours (the corners of neighbouring fragments the T-junction repair adds,
+  // lib/gbsp/space/tjunctions.h), and the drawn fragments that have one.
+  uint64_t edgeVertices = 0;
+  uint32_t fragmentsWithEdgeVertices = 0;
   uint32_t brushes = 0;
   uint32_t planes = 0;
   uint32_t maxDepth = 0;                 // root at depth 0

@@ -57,6 +57,12 @@ Visibility visibilityOf(const CompileOutput& out, const CompileOptions& options,
   return computeVisibility(out.portals, out.seal.inside, vis, &report);
 }
 
+// T-junctions repaired in the world and in each submodel (lib/gbsp/space/tjunctions.h).
+void repairAllTJunctions(CompileOutput& out, uint32_t threads) {
+  out.tjunctions = repairTJunctions(out.tree, threads);
+  for (Model& model : out.models) model.tjunctions = repairTJunctions(model.tree, threads);
+}
+
 VerifyOptions verifyOptions(const CompileOutput& out) {
   VerifyOptions verify;
   if (!out.visibility.empty()) verify.visibility = &out.visibility;
@@ -134,6 +140,7 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       return models;
     });
   }
+  if (options.tjunctions) runStage(context, Stage::TJunctions, [&] { repairAllTJunctions(out, options.threads); });
   if (options.verify) {
     out.verify = runStage(context, Stage::Verify, [&] {
       for (Model& model : out.models) model.verify = verifyTree(model.tree);
@@ -164,6 +171,7 @@ CompileOptions unmergedOptions(const BuildOptions& build) {
   CompileOptions options;
   options.merge = false;
   options.fill = false;
+  options.tjunctions = false;
   options.splitWeight = build.weights.split;
   options.balanceWeight = build.weights.balance;
   options.coplanarWeight = build.weights.coplanar;

@@ -10,6 +10,7 @@
 //   fill       lib/gbsp/space     outside leaves flagged; fragments nothing visible faces removed
 //   vis        lib/gbsp/vis       the potentially visible set of a sealed level's inside leaves
 //   models     lib/gbsp/compile   each brush entity's own tree (models.h), when the map has any
+//   tjunctions lib/gbsp/space     the corners on a drawn neighbour's edge added to it (world and models)
 //   verify     lib/gbsp/verify    the exact oracle on the tree, when asked for
 //   lumps      lib/gbsp/format    the file's optional lumps: entities, visibility, models, provenance
 //
@@ -35,6 +36,7 @@
 #include "gbsp/portals/portals.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
+#include "gbsp/space/tjunctions.h"
 #include "gbsp/verify/verify.h"
 #include "gbsp/vis/vis.h"
 
@@ -69,6 +71,7 @@ struct CompileOutput {
   FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
   Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;
+  TJunctionReport tjunctions;  // the world's T-junction repair (CompileOptions::tjunctions; each model has its own)
   std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)
   // Whether every verified tree (the world's and each model's) has no violation.
   bool verified() const;

@@ -24,6 +24,8 @@ std::string_view stageName(Stage stage) {
       return "computing visibility";
     case Stage::Models:
       return "building submodels";
+    case Stage::TJunctions:
+      return "repairing T-junctions";
     case Stage::Verify:
       return "verifying";
     case Stage::Lumps:

@@ -25,6 +25,7 @@
 #include "gbsp/geom/vec.h"
 #include "gbsp/model/map.h"
 #include "gbsp/space/leaves.h"
+#include "gbsp/space/tjunctions.h"
 #include "gbsp/verify/verify.h"
 
 namespace gbsp {
@@ -50,6 +51,7 @@ struct Model {
   uint32_t repairedFaces = 0;
   BuildReport build;
   LeafContentsReport leaves;
+  TJunctionReport tjunctions;          // when CompileOptions::tjunctions
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 

@@ -1,6 +1,13 @@
 // Convex polygons in a plane for the oracle's overlap checks (private to lib/gbsp/verify): the
 // area of the intersection of two projected fragments (counter-clockwise, convex up to
-// epsilon) by Sutherland–Hodgman, and a polygon's outward edge lines.
+// epsilon) by Sutherland–Hodgman, a polygon's corners, and its outward edge lines.
+//
+// A fragment may have vertices on its edges: the T-junction repair (lib/gbsp/space/
+// tjunctions.h) adds there the corners of neighbouring fragments, each within epsilon of the
+// edge's line. Such a vertex is a point of the edge, not a corner: the edge's line is the one
+// through the corners at its ends. A line through a short piece of the edge (from a corner to a
+// vertex just beside it, off the line by rounding) would point anywhere, so the checks take a
+// polygon's edge lines, and clip by it, through its corners only.
 #pragma once
 
 #include <algorithm>
@@ -27,6 +34,35 @@ inline double twiceArea2(const std::vector<Point2>& polygon) {
   return sum;
 }
 
+// The corners of a polygon (convex up to epsilon): its vertices without those lying within
+// `epsilon` of the segment between their neighbouring corners (removed one at a time until
+// none is left), never fewer than three (a sliver thinner than epsilon keeps three).
+inline std::vector<Vertex> cornersOf(std::span<const Vertex> polygon, double epsilon) {
+  std::vector<Vertex> corners(polygon.begin(), polygon.end());
+  auto onChord = [&](const Vec3& u, const Vec3& v, const Vec3& w) {
+    const Vec3 chord = w - u, offset = v - u;
+    const double length2 = dot(chord, chord);
+    if (!(length2 > 0.0)) return v == u;
+    const double t = dot(offset, chord) / length2;
+    if (!(t >= 0.0 && t <= 1.0)) return false;
+    const Vec3 c = cross(chord, offset);
+    return dot(c, c) <= epsilon * epsilon * length2;
+  };
+  for (bool removed = true; removed;) {
+    removed = false;
+    for (size_t k = 0; k < corners.size() && corners.size() > 3;) {
+      const size_t m = corners.size();
+      if (onChord(corners[(k + m - 1) % m].position, corners[k].position, corners[(k + 1) % m].position)) {
+        corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(k));
+        removed = true;
+      } else {
+        ++k;
+      }
+    }
+  }
+  return corners;
+}
+
 inline double intersectionTwiceArea(const std::vector<Point2>& subject, const std::vector<Point2>& clip) {
   std::vector<Point2> output = subject, input;
   for (size_t i = 0; i < clip.size() && !output.empty(); ++i) {
@@ -50,7 +86,8 @@ inline double intersectionTwiceArea(const std::vector<Point2>& subject, const st
 }
 
 // The lines through a convex polygon's edges in its plane (normal `n`), as planes
-// perpendicular to it whose fronts face away from the polygon; edges without length are left out.
+// perpendicular to it whose fronts face away from the polygon; edges without length are left
+// out. `polygon` should be its corners (cornersOf).
 inline std::vector<Plane> outwardEdgeLines(std::span<const Vertex> polygon, const Vec3& n) {
   Vec3 centre{0.0, 0.0, 0.0};
   for (const Vertex& v : polygon) centre = centre + v.position;

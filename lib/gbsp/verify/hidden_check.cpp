@@ -43,9 +43,9 @@ std::span<const Vertex> verticesOf(const Tree& tree, const Fragment& f) {
 }
 
 // Whether every point of `inner` lies within epsilon inside the convex `outer`'s edge lines
-// (in the plane whose normal is `n`).
+// (in the plane whose normal is `n`; the lines through its corners).
 bool within(std::span<const Vertex> inner, std::span<const Vertex> outer, const Vec3& n, double epsilon) {
-  for (const Plane& line : verify_clip::outwardEdgeLines(outer, n)) {
+  for (const Plane& line : verify_clip::outwardEdgeLines(verify_clip::cornersOf(outer, epsilon), n)) {
     for (const Vertex& v : inner) {
       if (line.signedDistance(v.position) > epsilon) return false;
     }
@@ -202,9 +202,12 @@ void checkCoplanar(const Tree& tree, double epsilon, Output& out) {
         if (vertices.empty()) continue;
         Piece piece{static_cast<uint32_t>(f), tree.fragments[f].sourcePolygon, {},
                     {HUGE_VAL, HUGE_VAL},     {-HUGE_VAL, -HUGE_VAL},          0.0};
+        for (const Vertex& corner : verify_clip::cornersOf(vertices, epsilon)) {
+          const Vec3& p = corner.position;
+          piece.points.push_back(Point2{p[u], p[v]});
+        }
         for (size_t k = 0; k < vertices.size(); ++k) {
           const Vec3& p = vertices[k].position;
-          piece.points.push_back(Point2{p[u], p[v]});
           piece.lo[0] = std::min(piece.lo[0], p[u]), piece.hi[0] = std::max(piece.hi[0], p[u]);
           piece.lo[1] = std::min(piece.lo[1], p[v]), piece.hi[1] = std::max(piece.hi[1], p[v]);
           const Vec3 d = vertices[(k + 1) % vertices.size()].position - p;

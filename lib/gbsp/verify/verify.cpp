@@ -613,7 +613,7 @@ class Checker {
     if (!planeUsable(node.plane)) return true;
     const Vec3 n = tree_.planes[node.plane].normal;
     auto separates = [&](std::span<const Vertex> from, std::span<const Vertex> other) {
-      for (const Plane& line : verify_clip::outwardEdgeLines(from, n)) {
+      for (const Plane& line : verify_clip::outwardEdgeLines(verify_clip::cornersOf(from, epsilon_), n)) {
         if (std::all_of(other.begin(), other.end(),
                         [&](const Vertex& v) { return line.signedDistance(v.position) >= -epsilon_; }))
           return true;
@@ -799,7 +799,7 @@ class Checker {
       if (!fragmentOk_[f] || !allVerticesFinite(f)) continue;
       Piece piece{f, {}, {HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}, 0.0, 0.0};
       const std::span<const Vertex> vertices = verticesOf(f);
-      for (const Vertex& vertex : vertices) {
+      for (const Vertex& vertex : verify_clip::cornersOf(vertices, epsilon_)) {
         const Point2 point{vertex.position[projection.u], vertex.position[projection.v]};
         piece.points.push_back(point);
         piece.lo[0] = std::min(piece.lo[0], point.u), piece.hi[0] = std::max(piece.hi[0], point.u);

@@ -1,0 +1,441 @@
+// T-junction repair (lib/gbsp/space/tjunctions.h).
+#include "gbsp/space/tjunctions.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <span>
+#include <tuple>
+#include <vector>
+
+namespace gbsp {
+
+namespace {
+
+bool lexicographicallyLess(const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); }
+
+// Cell coordinates take 21 bits each.
+constexpr int64_t kCellsPerAxis = int64_t(1) << 21;
+
+uint64_t packCell(int64_t x, int64_t y, int64_t z) { return (uint64_t(x) << 42) | (uint64_t(y) << 21) | uint64_t(z); }
+
+uint64_t mix(uint64_t x) {
+  x ^= x >> 31;
+  x *= 0x7fb5d329728ea185ull;
+  x ^= x >> 27;
+  x *= 0x81dadef4bc2dd44dull;
+  x ^= x >> 33;
+  return x;
+}
+
+// The drawn vertices' positions, listed per grid cell: each in every cell its box of
+// `margin` meets (one cell mostly, at most eight).
+class PositionGrid {
+ public:
+  PositionGrid(const Tree& tree, double cellSize, double margin, const Vec3& lo) : size_(cellSize), lo_(lo) {
+    std::vector<Entry> entries;
+    entries.reserve(tree.vertices.size() + tree.vertices.size() / 16);
+    for (const Fragment& f : tree.fragments) {
+      for (uint32_t v = f.firstVertex; v < f.firstVertex + f.vertexCount; ++v) {
+        const Vec3& p = tree.vertices[v].position;
+        const std::array<int64_t, 3> a = cellOf(p - Vec3{margin, margin, margin});
+        const std::array<int64_t, 3> b = cellOf(p + Vec3{margin, margin, margin});
+        for (int64_t x = a[0]; x <= b[0]; ++x)
+          for (int64_t y = a[1]; y <= b[1]; ++y)
+            for (int64_t z = a[2]; z <= b[2]; ++z) entries.push_back({packCell(x, y, z), v});
+      }
+    }
+    // A total order (cell, then vertex index): the sorted list does not depend on the sort's
+    // schedule.
+    tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+      return a.cell != b.cell ? a.cell < b.cell : a.vertex < b.vertex;
+    });
+    size_t cells = 0;
+    for (size_t i = 0; i < entries.size(); ++i) cells += i == 0 || entries[i].cell != entries[i - 1].cell;
+    size_t capacity = 16;
+    while (capacity < 2 * cells) capacity *= 2;
+    slots_.assign(capacity, Slot{});
+    positions_.reserve(entries.size() / 4);
+    std::vector<Vec3> cell;
+    for (size_t i = 0; i < entries.size();) {
+      size_t end = i + 1;
+      while (end < entries.size() && entries[end].cell == entries[i].cell) ++end;
+      // The cell's distinct positions, in lexicographic order.
+      cell.clear();
+      for (size_t k = i; k < end; ++k) cell.push_back(tree.vertices[entries[k].vertex].position);
+      std::sort(cell.begin(), cell.end(), lexicographicallyLess);
+      cell.erase(std::unique(cell.begin(), cell.end()), cell.end());
+      size_t s = mix(entries[i].cell) & (capacity - 1);
+      while (slots_[s].cell != kEmpty) s = (s + 1) & (capacity - 1);
+      slots_[s] = Slot{entries[i].cell, uint32_t(positions_.size()), uint32_t(positions_.size() + cell.size())};
+      positions_.insert(positions_.end(), cell.begin(), cell.end());
+      i = end;
+    }
+  }
+
+  std::array<int64_t, 3> cellOf(const Vec3& p) const {
+    std::array<int64_t, 3> c{};
+    for (int axis = 0; axis < 3; ++axis) c[axis] = clampCell(std::floor((p[axis] - lo_[axis]) / size_));
+    return c;
+  }
+
+  // The positions listed in cell c.
+  std::span<const Vec3> at(const std::array<int64_t, 3>& c) const {
+    const uint64_t key = packCell(c[0], c[1], c[2]);
+    for (size_t s = mix(key) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
+      if (slots_[s].cell == key) return std::span<const Vec3>(positions_).subspan(slots_[s].begin, slots_[s].end - slots_[s].begin);
+      if (slots_[s].cell == kEmpty) return {};
+    }
+  }
+
+  // Calls visit(cell) for every cell of a walk from a's cell to b's along the segment (3D DDA):
+  // each step moves one axis one cell towards b's cell, the axis whose next boundary the
+  // segment meets first, so the walk ends in b's cell after exactly the cells' Manhattan
+  // distance steps whatever the rounding.
+  template <class Visit>
+  void walk(const Vec3& a, const Vec3& b, Visit&& visit) const {
+    std::array<int64_t, 3> cell = cellOf(a);
+    const std::array<int64_t, 3> last = cellOf(b);
+    std::array<double, 3> next{}, delta{};
+    std::array<int64_t, 3> step{};
+    for (int axis = 0; axis < 3; ++axis) {
+      const double ga = (a[axis] - lo_[axis]) / size_, gb = (b[axis] - lo_[axis]) / size_;
+      const double d = gb - ga;
+      step[axis] = last[axis] > cell[axis] ? 1 : (last[axis] < cell[axis] ? -1 : 0);
+      if (step[axis] == 0 || d == 0.0) {
+        next[axis] = delta[axis] = 0.0;
+        continue;
+      }
+      const double boundary = double(step[axis] > 0 ? cell[axis] + 1 : cell[axis]);
+      next[axis] = (boundary - ga) / d;
+      delta[axis] = 1.0 / std::abs(d);
+    }
+    visit(cell);
+    while (cell != last) {
+      int best = -1;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (cell[axis] == last[axis]) continue;
+        if (best < 0 || next[axis] < next[best]) best = axis;
+      }
+      cell[best] += step[best];
+      next[best] += delta[best];
+      visit(cell);
+    }
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t(0);
+  struct Entry {
+    uint64_t cell;
+    uint32_t vertex;  // into Tree::vertices
+  };
+  struct Slot {
+    uint64_t cell = kEmpty;
+    uint32_t begin = 0, end = 0;
+  };
+  static int64_t clampCell(double v) {
+    if (!(v > 0.0)) return 0;
+    if (v >= double(kCellsPerAxis - 1)) return kCellsPerAxis - 1;
+    return int64_t(v);
+  }
+  double size_;
+  Vec3 lo_;
+  std::vector<Vec3> positions_;
+  std::vector<Slot> slots_;
+};
+
+struct Candidate {
+  uint32_t edge = 0;
+  double t = 0.0;      // along the edge from its first corner
+  double dist2 = 0.0;  // squared distance from the edge's line
+  Vec3 position;
+};
+
+// The side a node lies on of each ancestor: parent and which child, per node.
+struct Ancestry {
+  std::vector<uint32_t> parent;
+  std::vector<uint8_t> front;  // the node is its parent's front child
+  explicit Ancestry(const Tree& tree) : parent(tree.nodes.size(), kNoNode), front(tree.nodes.size(), 0) {
+    for (uint32_t n = 0; n < tree.nodes.size(); ++n) {
+      const Node& node = tree.nodes[n];
+      if (!isLeaf(node.back) && node.back < tree.nodes.size()) parent[node.back] = n;
+      if (!isLeaf(node.front) && node.front < tree.nodes.size()) {
+        parent[node.front] = n;
+        front[node.front] = 1;
+      }
+    }
+  }
+};
+
+// A position to insert into edge `edge` (from vertex `edge` to the next) of a fragment.
+struct Insert {
+  uint32_t edge = 0;
+  Vec3 position;
+};
+
+class Repairer {
+ public:
+  Repairer(const Tree& tree, const PositionGrid& grid, const Ancestry& ancestry)
+      : tree_(tree), grid_(grid), ancestry_(ancestry), tolerance_(tree.epsilon) {}
+
+  // Appends to `out` the positions to insert into the fragment's edges, by edge and then along
+  // each edge; returns how many. `rejected` counts the candidates left out.
+  uint32_t find(const Fragment& fragment, uint64_t& rejected, std::vector<Insert>& out) {
+    const std::span<const Vertex> polygon =
+        std::span<const Vertex>(tree_.vertices).subspan(fragment.firstVertex, fragment.vertexCount);
+    const size_t n = polygon.size();
+    candidates_.clear();
+    for (uint32_t e = 0; e < n; ++e) findOnEdge(e, polygon[e].position, polygon[(e + 1) % n].position);
+    if (candidates_.empty()) return 0;
+    // One entry per position: the nearest edge's (then the first edge's).
+    std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.position != b.position) return lexicographicallyLess(a.position, b.position);
+      return a.dist2 != b.dist2 ? a.dist2 < b.dist2 : a.edge < b.edge;
+    });
+    candidates_.erase(std::unique(candidates_.begin(), candidates_.end(),
+                                  [](const Candidate& a, const Candidate& b) { return a.position == b.position; }),
+                      candidates_.end());
+    std::erase_if(candidates_, [&](const Candidate& c) {
+      for (const Vertex& v : polygon) {
+        if (v.position == c.position) return true;
+      }
+      if (!placedWhereTheOracleWantsIt(fragment.node, c.position)) {
+        ++rejected;
+        return true;
+      }
+      return false;
+    });
+    std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+      if (a.edge != b.edge) return a.edge < b.edge;
+      if (a.t != b.t) return a.t < b.t;
+      return lexicographicallyLess(a.position, b.position);
+    });
+    for (const Candidate& c : candidates_) out.push_back({c.edge, c.position});
+    return static_cast<uint32_t>(candidates_.size());
+  }
+
+ private:
+  void findOnEdge(uint32_t edge, const Vec3& a, const Vec3& b) {
+    const Vec3 d = b - a;
+    const double length2 = dot(d, d);
+    if (!(length2 > 0.0)) return;
+    const double length = std::sqrt(length2);
+    const double tol = tolerance_, tol2 = tol * tol;
+    if (!(length > 2.0 * tol)) return;
+    const Vec3 lo{std::min(a.x, b.x) - tol, std::min(a.y, b.y) - tol, std::min(a.z, b.z) - tol};
+    const Vec3 hi{std::max(a.x, b.x) + tol, std::max(a.y, b.y) + tol, std::max(a.z, b.z) + tol};
+    grid_.walk(a, b, [&](const std::array<int64_t, 3>& cell) {
+      for (const Vec3& p : grid_.at(cell)) {
+        if (p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y || p.z < lo.z || p.z > hi.z) continue;
+        if (p == a || p == b) continue;
+        const Vec3 w = p - a;
+        const double along = dot(w, d) / length;  // distance along the edge from a
+        if (!(along > tol) || !(length - along > tol)) continue;
+        const double t = along / length;
+        const Vec3 off = w - d * t;
+        const double dist2 = dot(off, off);
+        if (!(dist2 <= tol2)) continue;
+        candidates_.push_back({edge, t, dist2, p});
+      }
+    });
+  }
+
+  // Within half of epsilon of the node's plane, and not more than half of epsilon on the
+  // wrong side of any ancestor's plane (the oracle allows epsilon; the half leaves room for
+  // its exact evaluation of what the floats say here).
+  bool placedWhereTheOracleWantsIt(uint32_t node, const Vec3& p) const {
+    const double half = 0.5 * tolerance_;
+    if (!(std::abs(tree_.planes[tree_.nodes[node].plane].signedDistance(p)) <= half)) return false;
+    for (uint32_t x = node; ancestry_.parent[x] != kNoNode; x = ancestry_.parent[x]) {
+      const double s = tree_.planes[tree_.nodes[ancestry_.parent[x]].plane].signedDistance(p);
+      if (ancestry_.front[x] ? !(s >= -half) : !(s <= half)) return false;
+    }
+    return true;
+  }
+
+  const Tree& tree_;
+  const PositionGrid& grid_;
+  const Ancestry& ancestry_;
+  double tolerance_;
+  std::vector<Candidate> candidates_;
+};
+
+// The vertex at `position` on edge a → b: its attributes interpolated from the
+// lexicographically smaller endpoint, at the position's parameter.
+Vertex onEdge(const Vertex& a, const Vertex& b, const Vec3& position) {
+  const bool swap = lexicographicallyLess(b.position, a.position);
+  const Vertex& from = swap ? b : a;
+  const Vertex& to = swap ? a : b;
+  const Vec3 d = to.position - from.position;
+  const double t = std::clamp(dot(position - from.position, d) / dot(d, d), 0.0, 1.0);
+  return Vertex{position, lerp(from.normal, to.normal, t), lerp(from.uv, to.uv, t)};
+}
+
+// Writes `polygon` with its inserts (by edge, in order along each) to `out`.
+void writeRepaired(std::span<const Vertex> polygon, std::span<const Insert> inserts, Vertex* out) {
+  size_t c = 0;
+  for (uint32_t e = 0; e < polygon.size(); ++e) {
+    const Vertex& a = polygon[e];
+    const Vertex& b = polygon[(e + 1) % polygon.size()];
+    *out++ = a;
+    for (; c < inserts.size() && inserts[c].edge == e; ++c) *out++ = onEdge(a, b, inserts[c].position);
+  }
+}
+
+// Fragments are looked at in blocks of this many, each block's inserts in its own list.
+constexpr uint32_t kBlock = 1024;
+
+}  // namespace
+
+TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
+  TJunctionReport report;
+  report.fragments = static_cast<uint32_t>(tree.fragments.size());
+  if (tree.fragments.empty() || tree.nodes.empty() || !(tree.epsilon > 0.0)) return report;
+
+  // The grid: over the drawn vertices' box, cells the mean edge length (at least 4 epsilon,
+  // and few enough to number in 21 bits per axis).
+  Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+  double edgeLength = 0.0;
+  uint64_t edges = 0;
+  for (const Fragment& f : tree.fragments) {
+    for (uint32_t k = 0; k < f.vertexCount; ++k) {
+      const Vec3& p = tree.vertices[f.firstVertex + k].position;
+      const Vec3& q = tree.vertices[f.firstVertex + (k + 1) % f.vertexCount].position;
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+      edgeLength += length(q - p);
+      ++edges;
+    }
+  }
+  if (!(edges > 0) || !isFinite(lo) || !isFinite(hi)) return report;
+  const double epsilon = tree.epsilon;
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, epsilon});
+  const double cellSize =
+      std::max({edgeLength / double(edges), 4.0 * epsilon, 4.0 * extent / double(kCellsPerAxis)});
+  const Vec3 origin = lo - Vec3{4.0 * epsilon, 4.0 * epsilon, 4.0 * epsilon};
+
+  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
+  const unsigned allowed =
+      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
+
+  // Per fragment: how many positions go into its edges, and where they start in its block's list.
+  const uint32_t fragmentCount = static_cast<uint32_t>(tree.fragments.size());
+  const uint32_t blockCount = (fragmentCount + kBlock - 1) / kBlock;
+  std::vector<uint32_t> insertCount(fragmentCount, 0), insertFirst(fragmentCount, 0);
+  std::vector<std::vector<Insert>> blockInserts(blockCount);
+  std::vector<uint64_t> blockRejected(blockCount, 0);
+  arena.execute([&] {
+    const PositionGrid grid(tree, cellSize, 2.0 * epsilon, origin);
+    const Ancestry ancestry(tree);
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, blockCount, 1), [&](const tbb::blocked_range<uint32_t>& range) {
+      Repairer repairer(tree, grid, ancestry);
+      for (uint32_t block = range.begin(); block != range.end(); ++block) {
+        std::vector<Insert>& inserts = blockInserts[block];
+        for (uint32_t f = block * kBlock; f < std::min(fragmentCount, (block + 1) * kBlock); ++f) {
+          insertFirst[f] = static_cast<uint32_t>(inserts.size());
+          insertCount[f] = repairer.find(tree.fragments[f], blockRejected[block], inserts);
+        }
+      }
+    });
+  });
+  for (uint32_t block = 0; block < blockCount; ++block) {
+    report.candidatesRejected += blockRejected[block];
+    report.verticesAdded += blockInserts[block].size();
+  }
+  for (uint32_t f = 0; f < fragmentCount; ++f) report.fragmentsTouched += insertCount[f] > 0;
+  if (report.verticesAdded == 0) return report;
+  auto insertsOf = [&](uint32_t f) {
+    return std::span<const Insert>(blockInserts[f / kBlock]).subspan(insertFirst[f], insertCount[f]);
+  };
+
+  // The new vertex table: every fragment's range, drawn and hidden, in the order of the old
+  // table, the repaired fragments' lists longer.
+  struct Range {
+    uint32_t first;  // in the old table
+    uint32_t count;
+    uint32_t drawn;  // a drawn fragment's index, or kNoNode for a hidden one
+    uint32_t hidden;
+  };
+  std::vector<Range> ranges;
+  ranges.reserve(tree.fragments.size() + tree.hiddenFragments.size());
+  for (uint32_t f = 0; f < fragmentCount; ++f)
+    ranges.push_back({tree.fragments[f].firstVertex, tree.fragments[f].vertexCount, f, kNoNode});
+  for (uint32_t h = 0; h < tree.hiddenFragments.size(); ++h) {
+    const Fragment& fragment = tree.hiddenFragments[h].fragment;
+    ranges.push_back({fragment.firstVertex, fragment.vertexCount, kNoNode, h});
+  }
+  auto byFirst = [](const Range& a, const Range& b) { return a.first < b.first; };
+  if (!std::is_sorted(ranges.begin(), ranges.end(), byFirst)) std::stable_sort(ranges.begin(), ranges.end(), byFirst);
+  auto fragmentOf = [&](const Range& r) -> Fragment& {
+    return r.drawn != kNoNode ? tree.fragments[r.drawn] : tree.hiddenFragments[r.hidden].fragment;
+  };
+  auto added = [&](const Range& r) { return r.drawn != kNoNode ? insertCount[r.drawn] : 0u; };
+
+  // When the old table is the ranges end to end (the build and the fill write it so) and has
+  // room for the new vertices, it grows in place: each range moves towards the end by the
+  // vertices added before it, the last range first. Otherwise a new table is written.
+  uint64_t expected = 0;
+  bool contiguous = true;
+  for (const Range& r : ranges) {
+    contiguous = contiguous && r.first == expected;
+    expected += r.count;
+  }
+  contiguous = contiguous && expected == tree.vertices.size();
+  const uint64_t newSize = expected + report.verticesAdded;
+  if (newSize > std::numeric_limits<uint32_t>::max()) {  // vertices are numbered in 32 bits: left as it is
+    report.fragmentsTouched = 0;
+    report.verticesAdded = 0;
+    return report;
+  }
+  std::vector<Vertex> polygon;
+  if (contiguous && tree.vertices.capacity() >= newSize) {
+    tree.vertices.resize(newSize);
+    uint64_t end = newSize;
+    for (size_t i = ranges.size(); i-- > 0;) {
+      const Range& r = ranges[i];
+      const uint32_t grown = r.count + added(r);
+      const uint64_t first = end - grown;
+      Vertex* base = tree.vertices.data();
+      if (added(r) == 0) {
+        std::copy_backward(base + r.first, base + r.first + r.count, base + end);
+      } else {
+        polygon.assign(base + r.first, base + r.first + r.count);
+        writeRepaired(polygon, insertsOf(r.drawn), base + first);
+      }
+      Fragment& fragment = fragmentOf(r);
+      fragment.firstVertex = static_cast<uint32_t>(first);
+      fragment.vertexCount = grown;
+      end = first;
+    }
+  } else {
+    std::vector<Vertex> vertices;
+    vertices.reserve(newSize);
+    for (const Range& r : ranges) {
+      const std::span<const Vertex> old = std::span<const Vertex>(tree.vertices).subspan(r.first, r.count);
+      Fragment& fragment = fragmentOf(r);
+      fragment.firstVertex = static_cast<uint32_t>(vertices.size());
+      if (added(r) == 0) {
+        vertices.insert(vertices.end(), old.begin(), old.end());
+      } else {
+        polygon.resize(r.count + added(r));
+        writeRepaired(old, insertsOf(r.drawn), polygon.data());
+        vertices.insert(vertices.end(), polygon.begin(), polygon.end());
+      }
+      fragment.vertexCount = static_cast<uint32_t>(vertices.size()) - fragment.firstVertex;
+    }
+    tree.vertices = std::move(vertices);
+  }
+  return report;
+}
+
+}  // namespace gbsp
