@@ -18,6 +18,7 @@
 #include "coverage_raster.h"
 #include "gbsp/compile/compile.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/space/fill.h"
@@ -83,6 +84,12 @@ std::vector<Vec3> openEyes(const Tree& tree, const std::vector<Vec3>& origins, u
 constexpr uint32_t kDrawnSolidMask =
     contentsBit(Contents::Solid) | contentsBit(Contents::Detail) | contentsBit(Contents::Sky);
 
+// The six views of each eye are a cube turned off the axes: looking along an axis, the edges
+// of an axis-aligned level run straight across the screen or straight up it and round alike
+// whatever their corners; turned, they run at every angle, as they do in a game.
+constexpr double kViewYaw = 0.3927;    // 22.5°
+constexpr double kViewPitch = 0.2094;  // 12°
+
 // Six views from each eye; every uncovered pixel is traced from the eye through its centre.
 CrackCount countCracks(const Tree& tree, const std::vector<Vec3>& eyes, int width, int height,
                        const std::string& label = {}) {
@@ -98,7 +105,8 @@ CrackCount countCracks(const Tree& tree, const std::vector<Vec3>& eyes, int widt
     ++count.eyes;
     uint64_t eyeCracks = 0;
     for (int direction = 0; direction < 6; ++direction) {
-      const testing::CoverageView view = testing::CoverageView::axis(eye, direction, width, height);
+      const testing::CoverageView view =
+          testing::CoverageView::cube(eye, direction, width, height, kViewYaw, kViewPitch);
       const std::vector<uint8_t> covered = testing::renderCoverage(tree, drawn, view);
       count.pixels += covered.size();
       for (int y = 0; y < height; ++y) {
@@ -132,14 +140,34 @@ struct LevelRun {
   uint32_t skipped = 0;
 };
 
-LevelRun compileLevel(const std::string& path, bool tjunctions) {
-  Diagnostics diagnostics;
-  Map map = readMapFile(path, InputOptions{}, diagnostics);
+// Eyes for a map without entities: the points of a 4 × 4 × 4 lattice inside its box that lie
+// in open space (as openEyes decides).
+std::vector<Vec3> latticeEyes(const Tree& tree, uint32_t& skipped) {
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const Vertex& v : tree.vertices) {
+    lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
+    hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  }
+  std::vector<Vec3> points;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k)
+        points.push_back(lo + Vec3{(hi.x - lo.x) * (i + 0.5) / 4, (hi.y - lo.y) * (j + 0.5) / 4,
+                                   (hi.z - lo.z) * (k + 0.5) / 4 - 2.5031});
+  return openEyes(tree, points, skipped);
+}
+
+LevelRun compileLevel(const std::string& path, bool tjunctions, const std::string& manifest = {}) {
+  Context context;
+  CompileInput input;
+  input.map = readMapFile(path, InputOptions{}, context.diagnostics());
+  if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
   CompileOptions options;
   options.tjunctions = tjunctions;
   LevelRun run;
-  run.out = compileMap(std::move(map), options, diagnostics);
-  run.eyes = openEyes(run.out.tree, entityOrigins(path, run.out), run.skipped);
+  run.out = compile(context, std::move(input), options);
+  const std::vector<Vec3> origins = entityOrigins(path, run.out);
+  run.eyes = origins.empty() ? latticeEyes(run.out.tree, run.skipped) : openEyes(run.out.tree, origins, run.skipped);
   return run;
 }
 
@@ -153,25 +181,70 @@ std::vector<std::string> sharedLevels() {
   return levels;
 }
 
-void printCount(const std::string& path, bool tjunctions, const CrackCount& c) {
-  std::fprintf(stderr, "%s %s: %u eyes (%u skipped), %llu pixels, %llu uncovered, %llu cracks (%u eyes), %llu void\n",
-               std::filesystem::path(path).filename().c_str(), tjunctions ? "tjunc" : "no-tjunc", c.eyes,
-               c.eyesSkipped, (unsigned long long)c.pixels, (unsigned long long)c.uncovered,
-               (unsigned long long)c.cracks, c.eyesWithCracks, (unsigned long long)c.voidPixels);
+void printCount(const std::string& path, bool tjunctions, const CrackCount& c, const CompileOutput& out) {
+  std::fprintf(stderr,
+               "%s%s: %u eyes (%u skipped), %llu pixels, %llu uncovered: %llu cracks (from %u eyes), %llu void; "
+               "%llu vertices added to %u fragments\n",
+               std::filesystem::path(path).filename().c_str(), tjunctions ? "" : " --no-tjunc", c.eyes, c.eyesSkipped,
+               (unsigned long long)c.pixels, (unsigned long long)c.uncovered, (unsigned long long)c.cracks,
+               c.eyesWithCracks, (unsigned long long)c.voidPixels, (unsigned long long)out.tjunctions.verticesAdded,
+               out.tjunctions.fragmentsTouched);
 }
 
-TEST(tjunctions, noEyeOfASharedLevelSeesACrackAndWithoutTheStageSomeDo) {
+// The resolution of the views: 120 × 90 unless GBSP_TJUNC_WIDTH says otherwise (the height is
+// three quarters of it).
+int viewWidth() {
+  const char* width = std::getenv("GBSP_TJUNC_WIDTH");
+  return width ? std::max(8, std::atoi(width)) : 120;
+}
+
+CrackCount renderLevel(const std::string& path, bool tjunctions, const std::string& manifest = {}) {
+  const LevelRun run = compileLevel(path, tjunctions, manifest);
+  const int width = viewWidth();
+  CrackCount c = countCracks(run.out.tree, run.eyes, width, width * 3 / 4, path);
+  c.eyesSkipped = run.skipped;
+  printCount(path, tjunctions, c, run.out);
+  return c;
+}
+
+TEST(tjunctions, noEntityEyeOfASharedLevelSeesACrack) {
   const std::vector<std::string> levels = sharedLevels();
   if (levels.empty()) GTEST_SKIP() << "no shared levels in " << GBSP_QUAKE_MAPS;
-  const int width = 120, height = 90;
   for (const std::string& path : levels) {
     SCOPED_TRACE(path);
-    for (bool tjunctions : {true, false}) {
-      const LevelRun run = compileLevel(path, tjunctions);
-      CrackCount c = countCracks(run.out.tree, run.eyes, width, height, path);
-      c.eyesSkipped = run.skipped;
-      printCount(path, tjunctions, c);
-    }
+    const CrackCount c = renderLevel(path, true);
+    EXPECT_GT(c.eyes, 0u);
+    EXPECT_GT(c.pixels, 0u);
+    EXPECT_EQ(c.cracks, 0u) << "pixels where a trace from an eye runs into solid and no fragment is drawn";
+  }
+}
+
+TEST(tjunctions, withoutTheStageTheSameRenderingFindsCracks) {
+  const std::vector<std::string> levels = sharedLevels();
+  if (levels.empty()) GTEST_SKIP() << "no shared levels in " << GBSP_QUAKE_MAPS;
+  uint64_t cracks = 0;
+  for (const std::string& path : levels) cracks += renderLevel(path, false).cracks;
+  EXPECT_GT(cracks, 0u) << "--no-tjunc: the rendering finds no crack on any shared level";
+  const std::string retrojam = std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.map";
+  if (std::filesystem::exists(retrojam)) {
+    const LevelRun run = compileLevel(retrojam, false);
+    EXPECT_GT(countCracks(run.out.tree, run.eyes, 120, 90).cracks, 0u) << retrojam;
+  }
+}
+
+TEST(tjunctions, noEyeOfABundledMapSeesACrack) {
+  const std::string maps = testing::sourcePath("maps");
+  const std::pair<std::string, std::string> bundled[] = {{maps + "/hall.map", ""},
+                                                         {maps + "/door.map", ""},
+                                                         {maps + "/hall.obj", ""},
+                                                         {maps + "/knights/knights.obj", maps + "/knights/knights.ents.json"},
+                                                         {maps + "/gltf/hall.glb", ""},
+                                                         {maps + "/gltf/hall.draco-lossy.glb", ""}};
+  for (const auto& [path, manifest] : bundled) {
+    SCOPED_TRACE(path);
+    const CrackCount c = renderLevel(path, true, manifest);
+    EXPECT_GT(c.eyes, 0u);
+    EXPECT_EQ(c.cracks, 0u);
   }
 }
 

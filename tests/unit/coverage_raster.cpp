@@ -92,14 +92,21 @@ void fillTriangle(const int64_t (&xIn)[3], const int64_t (&yIn)[3], int width, i
 
 }  // namespace
 
-CoverageView CoverageView::axis(const Vec3& eye, int direction, int width, int height) {
+CoverageView CoverageView::cube(const Vec3& eye, int direction, int width, int height, double yaw, double pitch) {
   static const Vec3 kForward[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  // The turn: pitch about x, then yaw about z.
+  auto turn = [&](const Vec3& v) {
+    const Vec3 p{v.x, v.y * std::cos(pitch) - v.z * std::sin(pitch), v.y * std::sin(pitch) + v.z * std::cos(pitch)};
+    return Vec3{p.x * std::cos(yaw) - p.y * std::sin(yaw), p.x * std::sin(yaw) + p.y * std::cos(yaw), p.z};
+  };
   CoverageView view;
   view.eye = eye;
-  view.forward = kForward[direction];
+  const Vec3 forward = kForward[direction];
   const Vec3 worldUp = direction >= 4 ? Vec3{0, 1, 0} : Vec3{0, 0, 1};
-  view.right = cross(view.forward, worldUp);
-  view.up = cross(view.right, view.forward);
+  const Vec3 right = cross(forward, worldUp);
+  view.forward = turn(forward);
+  view.right = turn(right);
+  view.up = turn(cross(right, forward));
   view.width = width;
   view.height = height;
   return view;

@@ -81,6 +81,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"tjunction_vertices_added", output.tjunctions.verticesAdded},
                      {"tjunction_fragments_touched", output.tjunctions.fragmentsTouched},
                      {"tjunction_candidates_rejected", output.tjunctions.candidatesRejected},
+                     {"tjunction_vertices_welded", output.tjunctions.verticesWelded},
+                     {"tjunction_welds_refused", output.tjunctions.weldsRefused},
                      {"models", output.models.size() + 1},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};

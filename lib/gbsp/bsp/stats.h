@@ -28,9 +28,10 @@ struct TreeStats {
   uint32_t outsideLeaves = 0;  // leaves flagged outside (Leaf::outside)
   uint32_t nodes = 0;
   uint32_t coincidentPolygons = 0;  // drawn polygons stored at a node besides its splitter (a cut one counts once)
-  // Drawn fragments' vertices lying on an edge, within epsilon of the segment between their
-  // neighbours (the corners of neighbouring fragments the T-junction repair adds,
-  // lib/gbsp/space/tjunctions.h), and the drawn fragments that have one.
+  // Drawn fragments' vertices lying on an edge, within epsilon of the segment between the
+  // corners beside them (the corners of neighbouring fragments the T-junction repair adds,
+  // lib/gbsp/space/tjunctions.h; the oracle's rule, docs/verify.md), and the drawn fragments
+  // that have one.
   uint64_t edgeVertices = 0;
   uint32_t fragmentsWithEdgeVertices = 0;
   uint32_t brushes = 0;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <span>
@@ -97,6 +98,44 @@ class PositionGrid {
     }
   }
 
+  // For every listed position with a lexicographically smaller one within `distance` (at most
+  // the margin: such a neighbour is listed in the position's own cell), the pair (position,
+  // the smallest such one); sorted by position.
+  std::vector<std::pair<Vec3, Vec3>> closePairs(double distance) const {
+    std::vector<std::pair<Vec3, Vec3>> pairs;
+    for (const Slot& slot : slots_) {
+      if (slot.cell == kEmpty) continue;
+      const std::array<int64_t, 3> here{int64_t(slot.cell >> 42), int64_t((slot.cell >> 21) & (kCellsPerAxis - 1)),
+                                        int64_t(slot.cell & (kCellsPerAxis - 1))};
+      const std::span<const Vec3> cell = std::span<const Vec3>(positions_).subspan(slot.begin, slot.end - slot.begin);
+      for (size_t k = 0; k < cell.size(); ++k) {
+        const Vec3& p = cell[k];
+        if (cellOf(p) != here) continue;  // a margin copy: its own cell looks at it
+        // The cell is in lexicographic order: the candidates are the earlier positions whose x
+        // is within `distance`, the first one close enough being the smallest.
+        size_t q = std::lower_bound(cell.begin(), cell.begin() + static_cast<std::ptrdiff_t>(k), p.x - distance,
+                                    [](const Vec3& a, double x) { return a.x < x; }) -
+                   cell.begin();
+        for (; q < k; ++q) {
+          const Vec3 d = cell[q] - p;
+          if (dot(d, d) <= distance * distance) {
+            pairs.emplace_back(p, cell[q]);
+            break;
+          }
+        }
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const auto& a, const auto& b) { return lexicographicallyLess(a.first, b.first); });
+    return pairs;
+  }
+
+  // Lists `to(p)` in place of every listed position p.
+  template <class Map>
+  void replace(Map&& to) {
+    for (Vec3& p : positions_) p = to(p);
+  }
+
   // Calls visit(cell) for every cell of a walk from a's cell to b's along the segment (3D DDA):
   // each step moves one axis one cell towards b's cell, the axis whose next boundary the
   // segment meets first, so the walk ends in b's cell after exactly the cells' Manhattan
@@ -153,6 +192,50 @@ class PositionGrid {
   std::vector<Slot> slots_;
 };
 
+// Positions welded to another: a hash table from a position (its bits) to the one it becomes.
+class WeldMap {
+ public:
+  explicit WeldMap(const std::vector<std::pair<Vec3, Vec3>>& pairs) {
+    size_t capacity = 16;
+    while (capacity < 2 * pairs.size()) capacity *= 2;
+    slots_.assign(capacity, Slot{});
+    for (const auto& [from, to] : pairs) {
+      size_t s = hash(from) & (capacity - 1);
+      while (slots_[s].used) s = (s + 1) & (capacity - 1);
+      slots_[s] = Slot{from, to, true};
+    }
+    // A position welded to one that is welded in turn goes straight to the end of the chain
+    // (each step is to a smaller position, so chains end).
+    for (Slot& slot : slots_) {
+      if (!slot.used) continue;
+      for (const Vec3* next = find(slot.to); next; next = find(slot.to)) slot.to = *next;
+    }
+    empty_ = pairs.empty();
+  }
+  bool empty() const { return empty_; }
+  // The position p becomes, or null when it stays.
+  const Vec3* find(const Vec3& p) const {
+    for (size_t s = hash(p) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
+      if (!slots_[s].used) return nullptr;
+      if (slots_[s].from == p) return &slots_[s].to;
+    }
+  }
+
+ private:
+  struct Slot {
+    Vec3 from, to;
+    bool used = false;
+  };
+  static uint64_t hash(const Vec3& p) {
+    const double coordinates[3] = {p.x + 0.0, p.y + 0.0, p.z + 0.0};  // −0 as 0: they compare equal
+    uint64_t bits[3];
+    std::memcpy(bits, coordinates, sizeof bits);
+    return mix(bits[0] ^ mix(bits[1] ^ mix(bits[2])));
+  }
+  std::vector<Slot> slots_;
+  bool empty_ = true;
+};
+
 struct Candidate {
   uint32_t edge = 0;
   double t = 0.0;      // along the edge from its first corner
@@ -164,6 +247,19 @@ struct Candidate {
 struct Ancestry {
   std::vector<uint32_t> parent;
   std::vector<uint8_t> front;  // the node is its parent's front child
+
+  // Whether a vertex at p of a fragment at `node` is where the oracle wants it, with room to
+  // spare: within `limit` of the node's plane, and not more than `limit` on the wrong side of
+  // any ancestor's plane. The oracle allows epsilon, exactly; a limit below it by a thousandth
+  // of it or more leaves room for the rounding of these float distances.
+  bool holds(const Tree& tree, uint32_t node, const Vec3& p, double limit) const {
+    if (!(std::abs(tree.planes[tree.nodes[node].plane].signedDistance(p)) <= limit)) return false;
+    for (uint32_t x = node; parent[x] != kNoNode; x = parent[x]) {
+      const double s = tree.planes[tree.nodes[parent[x]].plane].signedDistance(p);
+      if (front[x] ? !(s >= -limit) : !(s <= limit)) return false;
+    }
+    return true;
+  }
   explicit Ancestry(const Tree& tree) : parent(tree.nodes.size(), kNoNode), front(tree.nodes.size(), 0) {
     for (uint32_t n = 0; n < tree.nodes.size(); ++n) {
       const Node& node = tree.nodes[n];
@@ -208,7 +304,7 @@ class Repairer {
       for (const Vertex& v : polygon) {
         if (v.position == c.position) return true;
       }
-      if (!placedWhereTheOracleWantsIt(fragment.node, c.position)) {
+      if (!ancestry_.holds(tree_, fragment.node, c.position, 0.5 * tolerance_)) {
         ++rejected;
         return true;
       }
@@ -230,7 +326,6 @@ class Repairer {
     if (!(length2 > 0.0)) return;
     const double length = std::sqrt(length2);
     const double tol = tolerance_, tol2 = tol * tol;
-    if (!(length > 2.0 * tol)) return;
     const Vec3 lo{std::min(a.x, b.x) - tol, std::min(a.y, b.y) - tol, std::min(a.z, b.z) - tol};
     const Vec3 hi{std::max(a.x, b.x) + tol, std::max(a.y, b.y) + tol, std::max(a.z, b.z) + tol};
     grid_.walk(a, b, [&](const std::array<int64_t, 3>& cell) {
@@ -239,7 +334,7 @@ class Repairer {
         if (p == a || p == b) continue;
         const Vec3 w = p - a;
         const double along = dot(w, d) / length;  // distance along the edge from a
-        if (!(along > tol) || !(length - along > tol)) continue;
+        if (!(along > 0.0) || !(along < length)) continue;
         const double t = along / length;
         const Vec3 off = w - d * t;
         const double dist2 = dot(off, off);
@@ -247,19 +342,6 @@ class Repairer {
         candidates_.push_back({edge, t, dist2, p});
       }
     });
-  }
-
-  // Within half of epsilon of the node's plane, and not more than half of epsilon on the
-  // wrong side of any ancestor's plane (the oracle allows epsilon; the half leaves room for
-  // its exact evaluation of what the floats say here).
-  bool placedWhereTheOracleWantsIt(uint32_t node, const Vec3& p) const {
-    const double half = 0.5 * tolerance_;
-    if (!(std::abs(tree_.planes[tree_.nodes[node].plane].signedDistance(p)) <= half)) return false;
-    for (uint32_t x = node; ancestry_.parent[x] != kNoNode; x = ancestry_.parent[x]) {
-      const double s = tree_.planes[tree_.nodes[ancestry_.parent[x]].plane].signedDistance(p);
-      if (ancestry_.front[x] ? !(s >= -half) : !(s <= half)) return false;
-    }
-    return true;
   }
 
   const Tree& tree_;
@@ -293,6 +375,9 @@ void writeRepaired(std::span<const Vertex> polygon, std::span<const Insert> inse
 
 // Fragments are looked at in blocks of this many, each block's inserts in its own list.
 constexpr uint32_t kBlock = 1024;
+
+// Positions this share of epsilon apart are one point (welded).
+constexpr double kWeldShare = 1e-3;
 
 }  // namespace
 
@@ -334,9 +419,48 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
   std::vector<uint32_t> insertCount(fragmentCount, 0), insertFirst(fragmentCount, 0);
   std::vector<std::vector<Insert>> blockInserts(blockCount);
   std::vector<uint64_t> blockRejected(blockCount, 0);
+  std::vector<uint32_t> welded(blockCount, 0), weldsRefused(blockCount, 0);
   arena.execute([&] {
-    const PositionGrid grid(tree, cellSize, 2.0 * epsilon, origin);
+    PositionGrid grid(tree, cellSize, 2.0 * epsilon, origin);
     const Ancestry ancestry(tree);
+    // Welding: drawn positions within a thousandth of epsilon of a smaller one become it.
+    const WeldMap welds(grid.closePairs(kWeldShare * epsilon));
+    if (!welds.empty()) {
+      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, blockCount, 1), [&](const tbb::blocked_range<uint32_t>& range) {
+        std::vector<Vec3> moved;
+        for (uint32_t block = range.begin(); block != range.end(); ++block) {
+          for (uint32_t f = block * kBlock; f < std::min(fragmentCount, (block + 1) * kBlock); ++f) {
+            const Fragment& fragment = tree.fragments[f];
+            const std::span<Vertex> polygon =
+                std::span<Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount);
+            moved.clear();
+            uint32_t count = 0;
+            bool refused = false;
+            for (const Vertex& v : polygon) {
+              const Vec3* to = welds.find(v.position);
+              moved.push_back(to ? *to : v.position);
+              if (!to) continue;
+              ++count;
+              refused = refused || !ancestry.holds(tree, fragment.node, *to, (1.0 - kWeldShare) * epsilon);
+            }
+            if (count == 0) continue;
+            // Two corners welded into one would leave an edge without length: such a
+            // fragment, or one a moved corner would take off its planes, keeps its positions.
+            for (size_t k = 0; k < moved.size() && !refused; ++k) refused = moved[k] == moved[(k + 1) % moved.size()];
+            if (refused) {
+              weldsRefused[block] += count;
+              continue;
+            }
+            for (size_t k = 0; k < moved.size(); ++k) polygon[k].position = moved[k];
+            welded[block] += count;
+          }
+        }
+      });
+      grid.replace([&](const Vec3& p) {
+        const Vec3* to = welds.find(p);
+        return to ? *to : p;
+      });
+    }
     tbb::parallel_for(tbb::blocked_range<uint32_t>(0, blockCount, 1), [&](const tbb::blocked_range<uint32_t>& range) {
       Repairer repairer(tree, grid, ancestry);
       for (uint32_t block = range.begin(); block != range.end(); ++block) {
@@ -349,6 +473,8 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
     });
   });
   for (uint32_t block = 0; block < blockCount; ++block) {
+    report.verticesWelded += welded[block];
+    report.weldsRefused += weldsRefused[block];
     report.candidatesRejected += blockRejected[block];
     report.verticesAdded += blockInserts[block].size();
   }

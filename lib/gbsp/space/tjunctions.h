@@ -7,16 +7,25 @@
 // view moves). The repair makes every such corner a vertex of the edge too, so each stretch of
 // the shared line is one edge of both fragments, with the same two positions bit for bit.
 //
-// For each drawn fragment and each of its edges A → B, every position of a drawn fragment's
+// First, positions of one point reached by different roundings (the corners of two brushes
+// computed from their own planes, a few ulps apart) become one: a drawn vertex whose position
+// lies within a thousandth of epsilon of a lexicographically smaller drawn position takes that
+// position (the smallest such, followed to the end of a chain). A fragment keeps its positions
+// when a welded one would be more than 0.999 epsilon off its node's plane or on the wrong side
+// of an ancestor's, or two of its corners would become one (counted).
+//
+// Then, for each drawn fragment and each of its edges A → B, every position of a drawn fragment's
 // vertex (of the same tree) that
 //   - lies within epsilon (the tree's ON tolerance) of the line through A and B,
-//   - between them, farther than epsilon from each (a position that close to a corner is that
-//     corner, not a new one), and
+//   - strictly between them (its projection on the line), and
 //   - is not already a vertex of the fragment,
 // is inserted into the edge, in order along it, at its own position (so the two fragments
 // hold the same double triple); its normal and texture coordinates are interpolated along
 // A → B at its parameter (from the lexicographically smaller endpoint, as the build's cuts do).
-// A position near two edges of the fragment goes to the nearer one only.
+// A position near two edges of the fragment (beside a corner) goes to the nearer one only.
+// Positions close to a corner but farther than the welding distance are inserted too: each
+// neighbour then finds its own corner on the edge, and where a neighbour's corner lies a little
+// beyond the fragment's, the fragment's corner goes into the neighbour's edge in turn.
 //
 // An inserted vertex must keep the fragment where the oracle requires it (lib/gbsp/verify):
 // within half of epsilon of its node's plane, and not more than half of epsilon on the wrong
@@ -24,8 +33,8 @@
 // fragment stays convex and planar within epsilon (a vertex on an edge is not a corner), its
 // area and its place in the draw order do not change, and hidden fragments are not touched.
 //
-// The positions are found through a hash grid: each position is listed in the cells its
-// box of twice epsilon meets, and each edge walks the cells its segment passes through (3D
+// The positions are found through a hash grid (welding looks in it too): each position is
+// listed in the cells its box of twice epsilon meets, and each edge walks the cells its segment passes through (3D
 // DDA). The work is linear in the vertices and in the edges' lengths over the cell size (the
 // mean edge length). Fragments are processed in parallel, each on its own; the result does
 // not depend on the thread count.
@@ -42,6 +51,8 @@ struct TJunctionReport {
   uint32_t fragmentsTouched = 0;  // drawn fragments that gained at least one vertex
   uint64_t verticesAdded = 0;     // vertices inserted into edges
   uint64_t candidatesRejected = 0;  // positions on an edge left out (off the node's plane or an ancestor's side)
+  uint64_t verticesWelded = 0;  // drawn vertices moved onto another position a thousandth of epsilon away or less
+  uint64_t weldsRefused = 0;    // drawn vertices that would have been welded but are not (see above)
 };
 
 // Repairs the T-junctions among `tree`'s drawn fragments. `threads` 0: all cores (never more
