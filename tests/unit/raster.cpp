@@ -16,17 +16,43 @@ struct ScreenPolygon {
   bool valid = false;
 };
 
+// A fragment's corners: its vertices without those within the tree's epsilon of the segment
+// between the corners beside them (the corners of neighbours the T-junction repair puts on its
+// edges, lib/gbsp/space/tjunctions.h), never fewer than three. A vertex just beside a corner
+// would otherwise give an edge line pointing anywhere, and the inside test below cuts by
+// every edge line.
+std::vector<Vec3> cornersOf(const Tree& tree, const Fragment& fragment) {
+  std::vector<Vec3> corners;
+  for (uint32_t i = 0; i < fragment.vertexCount; ++i) corners.push_back(tree.vertices[fragment.firstVertex + i].position);
+  const double epsilon = tree.epsilon;
+  for (bool removed = true; removed;) {
+    removed = false;
+    for (size_t k = 0; k < corners.size() && corners.size() > 3;) {
+      const size_t m = corners.size();
+      const Vec3 u = corners[(k + m - 1) % m], v = corners[k], w = corners[(k + 1) % m];
+      const Vec3 chord = w - u, offset = v - u;
+      const double length2 = dot(chord, chord), t = length2 > 0.0 ? dot(offset, chord) / length2 : -1.0;
+      const Vec3 c = cross(chord, offset);
+      if (t >= 0.0 && t <= 1.0 && dot(c, c) <= epsilon * epsilon * length2) {
+        corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(k));
+        removed = true;
+      } else {
+        ++k;
+      }
+    }
+  }
+  return corners;
+}
+
 // Clips to the near plane in camera space and projects to pixels.
 ScreenPolygon project(const Tree& tree, const Fragment& fragment, const Camera& c) {
   struct CameraPoint {
     double x, y, z;
   };
   std::vector<CameraPoint> in, out;
-  std::vector<Vertex> world;
-  for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
-    const Vec3 d = tree.vertices[fragment.firstVertex + i].position - c.eye;
+  for (const Vec3& corner : cornersOf(tree, fragment)) {
+    const Vec3 d = corner - c.eye;
     in.push_back({dot(d, c.right), dot(d, c.up), dot(d, c.forward)});
-    world.push_back(tree.vertices[fragment.firstVertex + i]);
   }
   const double zNear = 1e-4;
   for (size_t i = 0; i < in.size(); ++i) {

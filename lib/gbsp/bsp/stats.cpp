@@ -7,38 +7,6 @@
 
 namespace gbsp {
 
-namespace {
-
-// Removes from a polygon the vertices within `epsilon` of the segment between their
-// neighbouring corners, one at a time until none is left, keeping at least three (the rule of
-// the oracle's corners, lib/gbsp/verify/clip2d.h); returns how many are left.
-uint32_t removeEdgeVertices(std::vector<Vec3>& polygon, double epsilon) {
-  auto onChord = [&](const Vec3& u, const Vec3& v, const Vec3& w) {
-    const Vec3 chord = w - u, offset = v - u;
-    const double length2 = dot(chord, chord);
-    if (!(length2 > 0.0)) return v == u;
-    const double t = dot(offset, chord) / length2;
-    if (!(t >= 0.0 && t <= 1.0)) return false;
-    const Vec3 c = cross(chord, offset);
-    return dot(c, c) <= epsilon * epsilon * length2;
-  };
-  for (bool removed = true; removed;) {
-    removed = false;
-    for (size_t k = 0; k < polygon.size() && polygon.size() > 3;) {
-      const size_t m = polygon.size();
-      if (onChord(polygon[(k + m - 1) % m], polygon[k], polygon[(k + 1) % m])) {
-        polygon.erase(polygon.begin() + static_cast<std::ptrdiff_t>(k));
-        removed = true;
-      } else {
-        ++k;
-      }
-    }
-  }
-  return static_cast<uint32_t>(polygon.size());
-}
-
-}  // namespace
-
 TreeStats computeStats(const Tree& tree, size_t topBrushes) {
   TreeStats stats;
   stats.inputPolygons = static_cast<uint32_t>(tree.sourcePolygons.size());
@@ -81,7 +49,7 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
       continue;
     corners.clear();
     for (uint32_t k = 0; k < fragment.vertexCount; ++k) corners.push_back(tree.vertices[fragment.firstVertex + k].position);
-    const uint32_t onEdge = fragment.vertexCount - removeEdgeVertices(corners, tree.epsilon);
+    const uint32_t onEdge = fragment.vertexCount - static_cast<uint32_t>(polygonCorners(corners, tree.epsilon).size());
     stats.edgeVertices += onEdge;
     stats.fragmentsWithEdgeVertices += onEdge > 0;
   }

@@ -203,6 +203,33 @@ Vertex edgeIntersection(const Vertex& a, const Vertex& b, const Plane& plane) {
   return cutEdge(a, b, plane.signedDistance(a.position), plane.signedDistance(b.position));
 }
 
+std::vector<uint32_t> polygonCorners(std::span<const Vec3> positions, double epsilon) {
+  std::vector<uint32_t> corners(positions.size());
+  for (uint32_t k = 0; k < corners.size(); ++k) corners[k] = k;
+  auto onChord = [&](const Vec3& u, const Vec3& v, const Vec3& w) {
+    const Vec3 chord = w - u, offset = v - u;
+    const double length2 = dot(chord, chord);
+    if (!(length2 > 0.0)) return v == u;
+    const double t = dot(offset, chord) / length2;
+    if (!(t >= 0.0 && t <= 1.0)) return false;
+    const Vec3 c = cross(chord, offset);
+    return dot(c, c) <= epsilon * epsilon * length2;
+  };
+  for (bool removed = true; removed;) {
+    removed = false;
+    for (size_t k = 0; k < corners.size() && corners.size() > 3;) {
+      const size_t m = corners.size();
+      if (onChord(positions[corners[(k + m - 1) % m]], positions[corners[k]], positions[corners[(k + 1) % m]])) {
+        corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(k));
+        removed = true;
+      } else {
+        ++k;
+      }
+    }
+  }
+  return corners;
+}
+
 std::vector<Vertex> removeDuplicateVertices(std::span<const Vertex> vertices) {
   std::vector<Vertex> out;
   out.reserve(vertices.size());

@@ -85,6 +85,14 @@ Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plan
 // computed from the lexicographically smaller endpoint.
 Vertex edgeIntersection(const Vertex& a, const Vertex& b, const Plane& plane);
 
+// The corners of a polygon convex within epsilon, as indices into `positions` (ascending):
+// its vertices without those lying within `epsilon` of the segment between the corners beside
+// them (a vertex on an edge: the T-junction repair, lib/gbsp/space/tjunctions.h, puts the
+// corners of neighbouring fragments there). Going round from the first vertex, each such vertex
+// is removed as it is met, and the round is repeated until none is left; never fewer than
+// three remain. The oracle applies the same rule (lib/gbsp/verify/clip2d.h).
+std::vector<uint32_t> polygonCorners(std::span<const Vec3> positions, double epsilon);
+
 // Drops consecutive duplicate positions (cyclically). Returns the cleaned list.
 std::vector<Vertex> removeDuplicateVertices(std::span<const Vertex> vertices);
 

@@ -315,6 +315,22 @@ class Repairer {
       if (a.t != b.t) return a.t < b.t;
       return lexicographicallyLess(a.position, b.position);
     });
+    // The fragment's corners stay its corners: every inserted position is a point of an edge by
+    // the corners rule (polygonCorners, which the oracle applies too), and no corner becomes
+    // one. Mostly all the candidates pass together; otherwise each is tried in order and kept
+    // when the corners are still the same.
+    corners(polygon, {}, base_);
+    if (!cornersAre(polygon, candidates_, base_)) {
+      chosen_.clear();
+      for (const Candidate& c : candidates_) {
+        chosen_.push_back(c);
+        if (!cornersAre(polygon, chosen_, base_)) {
+          chosen_.pop_back();
+          ++rejected;
+        }
+      }
+      candidates_.swap(chosen_);
+    }
     for (const Candidate& c : candidates_) out.push_back({c.edge, c.position});
     return static_cast<uint32_t>(candidates_.size());
   }
@@ -344,11 +360,28 @@ class Repairer {
     });
   }
 
+  // The corners' positions of the polygon with `inserts` (by edge, in order) put into its edges.
+  void corners(std::span<const Vertex> polygon, std::span<const Candidate> inserts, std::vector<Vec3>& out) {
+    trial_.clear();
+    size_t c = 0;
+    for (uint32_t e = 0; e < polygon.size(); ++e) {
+      trial_.push_back(polygon[e].position);
+      for (; c < inserts.size() && inserts[c].edge == e; ++c) trial_.push_back(inserts[c].position);
+    }
+    out.clear();
+    for (uint32_t k : polygonCorners(trial_, tolerance_)) out.push_back(trial_[k]);
+  }
+  bool cornersAre(std::span<const Vertex> polygon, std::span<const Candidate> inserts, const std::vector<Vec3>& base) {
+    corners(polygon, inserts, scratch_);
+    return scratch_ == base;
+  }
+
   const Tree& tree_;
   const PositionGrid& grid_;
   const Ancestry& ancestry_;
   double tolerance_;
-  std::vector<Candidate> candidates_;
+  std::vector<Candidate> candidates_, chosen_;
+  std::vector<Vec3> trial_, base_, scratch_;
 };
 
 // The vertex at `position` on edge a → b: its attributes interpolated from the

@@ -29,9 +29,14 @@
 //
 // An inserted vertex must keep the fragment where the oracle requires it (lib/gbsp/verify):
 // within half of epsilon of its node's plane, and not more than half of epsilon on the wrong
-// side of any ancestor's plane. A candidate failing this is left out and counted. The
-// fragment stays convex and planar within epsilon (a vertex on an edge is not a corner), its
-// area and its place in the draw order do not change, and hidden fragments are not touched.
+// side of any ancestor's plane; and the fragment's corners (polygonCorners, lib/gbsp/geom/
+// polygon.h: the vertices not within epsilon of the segment between the corners beside them,
+// the rule the oracle takes its edge lines by) must stay exactly its corners before, so that
+// the inserted vertex is a point of an edge and no corner gives way to it (a neighbour's corner
+// within epsilon of the fragment's outline but beside its corner, on input rounded to float32,
+// could otherwise take that corner's place). A candidate failing either is left out and
+// counted. The fragment stays convex and planar within epsilon, its area and its place in the
+// draw order do not change, and hidden fragments are not touched.
 //
 // The positions are found through a hash grid (welding looks in it too): each position is
 // listed in the cells its box of twice epsilon meets, and each edge walks the cells its segment passes through (3D
