@@ -34,4 +34,8 @@ if(GBSP_BUILD_TESTS AND GBSP_PYTHON3)
   add_test(NAME bench.endToEndScriptRunsOnce
            COMMAND env RUNS=1 QUAKE_MAPS=/nonexistent EXHAUSTIVE_MAX=3000 FIRST_MAX=3000
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.sh ${CMAKE_BINARY_DIR} 2000)
+  # The T-junction table's script once on a bundled map.
+  add_test(NAME bench.tjunctionScriptRunsOnce
+           COMMAND env RUNS=1 ${GBSP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tjunctions.py ${CMAKE_BINARY_DIR}
+                   ${CMAKE_SOURCE_DIR}/maps/hall.map)
 endif()

@@ -76,6 +76,7 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare, Stage::Build,
                             Stage::Leaves, Stage::Portals,  Stage::Seal,    Stage::Fill};
   if (output.seal.checked && !output.seal.leak.leaked) stages.push_back(Stage::Vis);
+  stages.push_back(Stage::TJunctions);
   stages.push_back(Stage::Lumps);
   EXPECT_EQ(context.begun, stages) << map;
 }

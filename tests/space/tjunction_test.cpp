@@ -7,15 +7,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <span>
-#include <tuple>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <span>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "coverage_raster.h"
@@ -37,11 +37,11 @@ namespace {
 
 // What the renderings of one level found.
 struct CrackCount {
-  uint32_t eyes = 0;        // eyes in open space (see below)
+  uint32_t eyes = 0;         // eyes in open space (see below)
   uint32_t eyesSkipped = 0;  // entity origins in solid or in the void outside a sealed level
   uint64_t pixels = 0;
-  uint64_t uncovered = 0;  // pixels no drawn fragment covers
-  uint64_t cracks = 0;     // of those, pixels whose ray runs into solid: something should be drawn there
+  uint64_t uncovered = 0;   // pixels no drawn fragment covers
+  uint64_t cracks = 0;      // of those, pixels whose ray runs into solid: something should be drawn there
   uint64_t voidPixels = 0;  // uncovered pixels whose ray leaves the level (an open level's sky)
   uint32_t eyesWithCracks = 0;
 };
@@ -75,8 +75,8 @@ std::vector<Vec3> openEyes(const Tree& tree, const std::vector<Vec3>& origins, u
   for (const Vec3& origin : origins) {
     const Vec3 eye = origin + Vec3{0.0137, 0.0219, 2.5031};
     bool open = true;
-    for (const Vec3& offset : {Vec3{0, 0, 0}, Vec3{0.25, 0, 0}, Vec3{-0.25, 0, 0}, Vec3{0, 0.25, 0},
-                               Vec3{0, -0.25, 0}, Vec3{0, 0, 0.25}, Vec3{0, 0, -0.25}})
+    for (const Vec3& offset : {Vec3{0, 0, 0}, Vec3{0.25, 0, 0}, Vec3{-0.25, 0, 0}, Vec3{0, 0.25, 0}, Vec3{0, -0.25, 0},
+                               Vec3{0, 0, 0.25}, Vec3{0, 0, -0.25}})
       open = open && leafSeeThrough(tree.leaves[pointContents(tree, eye + offset).leaf]);
     if (open)
       eyes.push_back(eye);
@@ -127,8 +127,8 @@ CrackCount countCracks(const Tree& tree, const std::vector<Vec3>& eyes, int widt
             ++eyeCracks;
             if (std::getenv("GBSP_TJUNC_DEBUG")) {
               const Vec3 at = eye + (eye + ray * (reach / length(ray)) - eye) * trace.hitFraction;
-              std::fprintf(stderr, "%s: crack from (%g %g %g) view %d pixel %d,%d at (%.4f %.4f %.4f)\n",
-                           label.c_str(), eye.x, eye.y, eye.z, direction, x, y, at.x, at.y, at.z);
+              std::fprintf(stderr, "%s: crack from (%g %g %g) view %d pixel %d,%d at (%.4f %.4f %.4f)\n", label.c_str(),
+                           eye.x, eye.y, eye.z, direction, x, y, at.x, at.y, at.z);
             }
           } else {
             ++count.voidPixels;
@@ -242,12 +242,10 @@ TEST(tjunctions, withoutTheStageTheSameRenderingFindsCracks) {
 
 TEST(tjunctions, noEyeOfABundledMapSeesACrack) {
   const std::string maps = testing::sourcePath("maps");
-  const std::pair<std::string, std::string> bundled[] = {{maps + "/hall.map", ""},
-                                                         {maps + "/door.map", ""},
-                                                         {maps + "/hall.obj", ""},
-                                                         {maps + "/knights/knights.obj", maps + "/knights/knights.ents.json"},
-                                                         {maps + "/gltf/hall.glb", ""},
-                                                         {maps + "/gltf/hall.draco-lossy.glb", ""}};
+  const std::pair<std::string, std::string> bundled[] = {
+      {maps + "/hall.map", ""},      {maps + "/door.map", ""},
+      {maps + "/hall.obj", ""},      {maps + "/knights/knights.obj", maps + "/knights/knights.ents.json"},
+      {maps + "/gltf/hall.glb", ""}, {maps + "/gltf/hall.draco-lossy.glb", ""}};
   for (const auto& [path, manifest] : bundled) {
     SCOPED_TRACE(path);
     const CrackCount c = renderLevel(path, true, manifest);
@@ -321,7 +319,8 @@ uint64_t cornersInsideEdges(const Tree& tree) {
   uint64_t found = 0;
   const double eps = tree.epsilon;
   for (const Fragment& f : tree.fragments) {
-    const std::span<const Vertex> polygon = std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
+    const std::span<const Vertex> polygon =
+        std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
     for (size_t e = 0; e < polygon.size(); ++e) {
       const Vec3 a = polygon[e].position, b = polygon[(e + 1) % polygon.size()].position;
       const Vec3 d = b - a;
@@ -352,7 +351,8 @@ CompileOutput compileWith(const std::string& path, bool tjunctions, uint32_t thr
 // Small maps the brute force can afford: the bundled ones and the small shared levels.
 std::vector<std::string> smallMaps() {
   std::vector<std::string> maps{testing::sourcePath("maps/hall.map"), testing::sourcePath("maps/door.map"),
-                                testing::sourcePath("maps/hall.obj"), testing::sourcePath("maps/gltf/hall.draco-lossy.glb")};
+                                testing::sourcePath("maps/hall.obj"),
+                                testing::sourcePath("maps/gltf/hall.draco-lossy.glb")};
   for (const char* name : {"q2_liquids.map", "qbspfeatures.map", "hl_basic.map"}) {
     const std::string path = std::string(GBSP_QUAKE_MAPS) + "/" + name;
     if (std::filesystem::exists(path)) maps.push_back(path);
@@ -411,8 +411,8 @@ TEST(tjunctions, addedVerticesLieOnTheEdgesTheyJoinAndNothingElseChanges) {
         EXPECT_EQ(kept.uv, corner.uv);
         EXPECT_EQ(kept.normal, corner.normal);
         double last = 0.0;
-        for (++k; k < fb.vertexCount && (i + 1 == fa.vertexCount || length(b.vertices[fb.firstVertex + k].position -
-                                                                                next.position) > weld);
+        for (++k; k < fb.vertexCount &&
+                  (i + 1 == fa.vertexCount || length(b.vertices[fb.firstVertex + k].position - next.position) > weld);
              ++k) {
           const Vertex& inserted = b.vertices[fb.firstVertex + k];
           const auto [t, off] = alongAndOff(corner.position, next.position, inserted.position);
@@ -469,11 +469,12 @@ Map crateRoom() {
   Map map;
   map.sourceFile = "crates";
   auto solid = [](const std::string& name, Vec3 lo, Vec3 hi) { return testing::boxBrush(name, lo, hi, 1); };
-  for (const Brush& b : {solid("floor", {-10, -10, -10}, {110, 110, 0}), solid("ceiling", {-10, -10, 100}, {110, 110, 110}),
-                         solid("west", {-10, -10, 0}, {0, 110, 100}), solid("east", {100, -10, 0}, {110, 110, 100}),
-                         solid("south", {0, -10, 0}, {100, 0, 100}), solid("north", {0, 100, 0}, {100, 110, 100}),
-                         solid("pillar", {20, 20, 0}, {30, 30, 60}), solid("crate_a", {50, 50, 0}, {70, 70, 20}),
-                         solid("crate_b", {60, 60, 0}, {80, 80, 20})})
+  for (const Brush& b :
+       {solid("floor", {-10, -10, -10}, {110, 110, 0}), solid("ceiling", {-10, -10, 100}, {110, 110, 110}),
+        solid("west", {-10, -10, 0}, {0, 110, 100}), solid("east", {100, -10, 0}, {110, 110, 100}),
+        solid("south", {0, -10, 0}, {100, 0, 100}), solid("north", {0, 100, 0}, {100, 110, 100}),
+        solid("pillar", {20, 20, 0}, {30, 30, 60}), solid("crate_a", {50, 50, 0}, {70, 70, 20}),
+        solid("crate_b", {60, 60, 0}, {80, 80, 20})})
     map.brushes.push_back(b);
   PointEntity start;
   start.keyValues = {{"classname", "info_player_start"}, {"origin", "40 70 40"}};
@@ -519,7 +520,8 @@ TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
         const Vec3 p = tree.vertices[fragment.firstVertex + k].position;
         bool old = false;
         const Fragment& before = plain.tree.fragments[f];
-        for (uint32_t i = 0; i < before.vertexCount; ++i) old = old || plain.tree.vertices[before.firstVertex + i].position == p;
+        for (uint32_t i = 0; i < before.vertexCount; ++i)
+          old = old || plain.tree.vertices[before.firstVertex + i].position == p;
         if (old) continue;
         planted.vertices[fragment.firstVertex + k].position =
             p + tree.planes[tree.nodes[fragment.node].plane].normal * (100 * tree.epsilon);
@@ -617,7 +619,8 @@ TEST(polygonCorners, theOracleFindsTheSameCornersAsTheStage) {
     const Tree tree = compileWith(path, true).tree;
     uint64_t onEdges = 0;
     for (const Fragment& f : tree.fragments) {
-      const std::span<const Vertex> polygon = std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
+      const std::span<const Vertex> polygon =
+          std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
       std::vector<Vec3> positions;
       for (const Vertex& v : polygon) positions.push_back(v.position);
       std::vector<Vec3> stage;

@@ -33,8 +33,7 @@ struct CoverageView {
   // A view from `eye` along one of the six axis directions (0: +x, 1: −x, 2: +y, 3: −y, 4: +z,
   // 5: −z), up being +z (or +y looking up or down), the whole set of six turned by `yaw`
   // about z and then `pitch` about the turned x axis (radians; 0, 0: the axes themselves).
-  static CoverageView cube(const Vec3& eye, int direction, int width, int height, double yaw = 0.0,
-                           double pitch = 0.0);
+  static CoverageView cube(const Vec3& eye, int direction, int width, int height, double yaw = 0.0, double pitch = 0.0);
   // The world direction through the centre of pixel (x, y) (not unit).
   Vec3 pixelRay(int x, int y) const;
 };

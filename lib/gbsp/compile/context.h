@@ -26,9 +26,10 @@ enum class Stage : uint8_t {
   Fill,      // outside leaves flagged, hidden fragments removed (lib/gbsp/space/fill)
   Vis,       // the potentially visible set of a sealed level (lib/gbsp/vis)
   Models,    // each brush entity's own tree (compile/models.h), when the map has any
-  TJunctions,  // corners on neighbours' edges added to them (lib/gbsp/space/tjunctions)
-  Verify,    // the exact oracle (lib/gbsp/verify), when asked for
-  Lumps,     // the optional lumps of the file: entities, visibility, models, provenance
+  // Corners of drawn fragments on their neighbours' edges added to them (lib/gbsp/space/tjunctions).
+  TJunctions,
+  Verify,  // the exact oracle (lib/gbsp/verify), when asked for
+  Lumps,   // the optional lumps of the file: entities, visibility, models, provenance
 };
 inline constexpr size_t kStageCount = static_cast<size_t>(Stage::Lumps) + 1;  // Lumps is the last
 

@@ -21,7 +21,8 @@ struct CompileOptions {
   bool merge = true;  // merge coplanar adjacent triangles of a brush before partitioning
   bool fill = true;   // remove the fragments nothing visible faces; flag the outside of a sealed level
   bool cut = true;    // fill: cut a fragment partly seen into drawn and hidden pieces (else only whole ones go)
-  bool tjunctions = true;  // add the corners of drawn fragments lying on a drawn neighbour's edge to that edge
+  // Add the corners of drawn fragments lying on a drawn neighbour's edge to that edge (lib/gbsp/space/tjunctions.h).
+  bool tjunctions = true;
   // Splitter choice (docs/benchmarks.md has what each setting costs and buys).
   std::string chooser = "sampled";
   double splitWeight = SplitWeights{}.split;

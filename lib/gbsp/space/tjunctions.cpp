@@ -93,7 +93,8 @@ class PositionGrid {
   std::span<const Vec3> at(const std::array<int64_t, 3>& c) const {
     const uint64_t key = packCell(c[0], c[1], c[2]);
     for (size_t s = mix(key) & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
-      if (slots_[s].cell == key) return std::span<const Vec3>(positions_).subspan(slots_[s].begin, slots_[s].end - slots_[s].begin);
+      if (slots_[s].cell == key)
+        return std::span<const Vec3>(positions_).subspan(slots_[s].begin, slots_[s].end - slots_[s].begin);
       if (slots_[s].cell == kEmpty) return {};
     }
   }
@@ -437,8 +438,7 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
   if (!(edges > 0) || !isFinite(lo) || !isFinite(hi)) return report;
   const double epsilon = tree.epsilon;
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, epsilon});
-  const double cellSize =
-      std::max({edgeLength / double(edges), 4.0 * epsilon, 4.0 * extent / double(kCellsPerAxis)});
+  const double cellSize = std::max({edgeLength / double(edges), 4.0 * epsilon, 4.0 * extent / double(kCellsPerAxis)});
   const Vec3 origin = lo - Vec3{4.0 * epsilon, 4.0 * epsilon, 4.0 * epsilon};
 
   const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());

@@ -52,12 +52,12 @@
 namespace gbsp {
 
 struct TJunctionReport {
-  uint32_t fragments = 0;         // drawn fragments looked at
-  uint32_t fragmentsTouched = 0;  // drawn fragments that gained at least one vertex
-  uint64_t verticesAdded = 0;     // vertices inserted into edges
+  uint32_t fragments = 0;           // drawn fragments looked at
+  uint32_t fragmentsTouched = 0;    // drawn fragments that gained at least one vertex
+  uint64_t verticesAdded = 0;       // vertices inserted into edges
   uint64_t candidatesRejected = 0;  // positions on an edge left out (off the node's plane or an ancestor's side)
-  uint64_t verticesWelded = 0;  // drawn vertices moved onto another position a thousandth of epsilon away or less
-  uint64_t weldsRefused = 0;    // drawn vertices that would have been welded but are not (see above)
+  uint64_t verticesWelded = 0;      // drawn vertices moved onto another position a thousandth of epsilon away or less
+  uint64_t weldsRefused = 0;        // drawn vertices that would have been welded but are not (see above)
 };
 
 // Repairs the T-junctions among `tree`'s drawn fragments. `threads` 0: all cores (never more
