@@ -234,8 +234,8 @@ TEST(tjunctions, withoutTheStageTheSameRenderingFindsCracks) {
   for (const std::string& path : levels) {
     const uint64_t found = renderLevel(path, false).cracks;
     cracks += found;
-    // The largest level has cracks seen from several of its entities.
-    if (std::filesystem::path(path).filename() == "retrojam1_ericw.map") EXPECT_GT(found, 0u) << path;
+    // The largest level, in both forms, has cracks seen from several of its entities.
+    if (std::filesystem::path(path).stem() == "retrojam1_ericw") EXPECT_GT(found, 0u) << path;
   }
   EXPECT_GT(cracks, 0u) << "--no-tjunc: the rendering finds no crack on any shared level";
 }

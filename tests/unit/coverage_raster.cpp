@@ -140,6 +140,12 @@ std::vector<uint8_t> renderCoverage(const Tree& tree, std::span<const uint32_t> 
   std::vector<int64_t> sx, sy;
   for (uint32_t f : fragments) {
     const Fragment& fragment = tree.fragments[f];
+    if (fragment.node < tree.nodes.size()) {
+      const Node& node = tree.nodes[fragment.node];
+      const double side = tree.planes[node.plane].signedDistance(view.eye);
+      const bool same = f < node.firstFragment + node.sameCount;
+      if (!(same ? side > 0.0 : side < 0.0)) continue;  // facing away, or seen edge-on
+    }
     polygon.clear();
     for (uint32_t k = 0; k < fragment.vertexCount; ++k) {
       const Vec3 d = tree.vertices[fragment.firstVertex + k].position - view.eye;

@@ -1,16 +1,20 @@
 // A watertight coverage rasterizer: which pixels of a view no drawn fragment covers.
 //
 // It renders the way graphics hardware does, so that a crack it finds is one a renderer would
-// show. Fragments are clipped in camera space by the near plane and by a guard band twice the
-// view's width (a cut point of an edge is computed from its endpoints in one fixed order, so
-// two fragments sharing the edge get the same point), projected, and their corners rounded to
-// a fixed-point grid of 1/256 pixel. Coverage is decided by edge functions in exact integer
-// arithmetic with the top-left fill rule: a pixel centre on an edge belongs to the fragment for
-// which the edge is a top or a left edge, so two fragments sharing an edge (the same two
-// corners) never both cover a pixel centre on it and never both leave it. A fragment whose
-// edge runs past a corner of its neighbour (a T-junction) does not share that edge, and the
-// two edges round to slightly different lines: pixel centres between them are covered by
-// neither. No depth test: a pixel is covered when any fragment covers it, facing either way.
+// show. A fragment facing away from the eye is culled (the side it faces is its node's plane's
+// front for the node's same-facing fragments, its back for the others; a tree without nodes
+// draws every fragment). Fragments are clipped in camera space by the near plane and by a
+// guard band twice the view's width (a cut point of an edge is computed from its endpoints in
+// one fixed order, so two fragments sharing the edge get the same point), projected, their
+// corners rounded to a fixed-point grid of 1/256 pixel, and drawn as fans of triangles.
+// Coverage is decided by edge functions in exact integer arithmetic with the top-left fill
+// rule: a pixel centre on an edge belongs to the triangle for which the edge is a top or a left
+// edge, so two fragments sharing an edge (the same two corners) never both cover a pixel centre
+// on it and never both leave it. A fragment whose edge runs past a corner of its neighbour (a
+// T-junction) does not share that edge, and the two edges round to slightly different lines:
+// pixel centres between them are covered by neither, and what lies behind shows through (in a
+// sealed level, nothing: the void). No depth test: a pixel is covered when any fragment facing
+// the eye covers it.
 #pragma once
 
 #include <cstdint>
