@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-
 #include <span>
 #include <tuple>
 #include <vector>
