@@ -23,6 +23,8 @@ struct CompileOptions {
   bool cut = true;    // fill: cut a fragment partly seen into drawn and hidden pieces (else only whole ones go)
   // fill: treat the sealed pockets no entity reaches like the outside (else keep them as they are)
   bool fillUnreached = true;
+  // Add the corners of drawn fragments lying on a drawn neighbour's edge to that edge (lib/gbsp/space/tjunctions.h).
+  bool tjunctions = true;
   // Splitter choice (docs/benchmarks.md has what each setting costs and buys).
   std::string chooser = "sampled";
   double splitWeight = SplitWeights{}.split;
