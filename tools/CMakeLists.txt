@@ -7,7 +7,7 @@ add_executable(bspc bspc/main.cpp bspc/bspc_options.cpp bspc/bspc_report.cpp)
 # gbsp_compile: the compile driver (lib/gbsp/compile), which brings every stage's library.
 target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_compile)
 
-add_executable(bspinfo bspinfo/main.cpp bspinfo/query_cli.cpp)
+add_executable(bspinfo bspinfo/main.cpp bspinfo/query_cli.cpp bspinfo/html_output.cpp)
 target_link_libraries(bspinfo PRIVATE gbsp_toolcommon gbsp_viz gbsp_entity)
 target_link_libraries(bspinfo PRIVATE gbsp_verify)
 

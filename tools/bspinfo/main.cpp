@@ -13,6 +13,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "bspinfo/html_output.h"
 #include "bspinfo/query_cli.h"
 #include "common/outputs.h"
 #include "common/pipeline.h"
@@ -54,7 +55,8 @@ struct Options {
   uint32_t dotLevels = 4;
   std::string gltf;         // write the fragments as glTF (.gltf or .glb) there
   bool gltfLeaves = false;  // add the leaves of other contents than empty and solid to the glTF export
-  std::string pointfile;    // draw this leak path (a .pts file) in the SVG and the glTF export
+  std::string pointfile;    // draw this leak path (a .pts file) in the SVG, the glTF export and the page
+  std::string html;         // write the viewer page there (bspinfo/html_output.h)
   bool quiet = false;
   bool verbose = false;
   bool depfile = false;
@@ -67,7 +69,7 @@ struct Options {
   // The files this run writes, in order; the first is the depfile's target.
   std::vector<std::string> outputs() const {
     std::vector<std::string> out;
-    for (const std::string* path : {&svg, &gltf, &canonicalDump}) {
+    for (const std::string* path : {&svg, &gltf, &html, &canonicalDump}) {
       if (!path->empty() && *path != "-") out.push_back(*path);
     }
     return out;
@@ -146,6 +148,10 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
     const GltfContainer container = endsWith(options.gltf, ".glb") ? GltfContainer::Binary : GltfContainer::Text;
     outputs.add(options.gltf, fragmentsGltf(file.tree, container, std::string("gbsp bspinfo ") + GBSP_VERSION, leak,
                                             options.gltfLeaves));
+  }
+  if (!options.html.empty()) {
+    const std::string pts = options.pointfile.empty() ? pointfileBeside(options.input, file) : options.pointfile;
+    outputs.add(options.html, viewerPage(options.input, file, pts.empty() ? std::vector<Vec3>{} : readPointfile(pts), pts));
   }
   bool ownsStdout = false;
   if (!options.canonicalDump.empty()) {
@@ -661,7 +667,8 @@ void checkCombinations(const CLI::App& app, const Options& options) {
   needs("--svg-cut", given("--svg"), "--svg (it sets the picture's cut height)");
   needs("--svg-leaves", given("--svg"), "--svg (it draws the leaves in the picture)");
   needs("--gltf-leaves", given("--export-gltf"), "--export-gltf (it adds the leaves to the export)");
-  needs("--pointfile", given("--svg") || given("--export-gltf"), "--svg or --export-gltf (it draws the leak there)");
+  needs("--pointfile", given("--svg") || given("--export-gltf") || given("--html"),
+        "--svg, --export-gltf or --html (it draws the leak there)");
   needs("--front-to-back", given("--draw-order"), "--draw-order");
   needs("--dot-levels", output == "--dot", "--dot (the tree; --fsm draws a whole state machine)");
   needs("--model", given("--point") || given("--trace"), "--point or --trace (a --query line names its model itself)");
@@ -669,6 +676,7 @@ void checkCombinations(const CLI::App& app, const Options& options) {
   const std::string other = !output.empty()          ? output
                             : given("--svg")         ? "--svg"
                             : given("--export-gltf") ? "--export-gltf"
+                            : given("--html")        ? "--html"
                                                      : "--canonical-dump";
   if (given("--top") && !statistics) {
     throw CLI::ValidationError("--top and " + other +
@@ -733,8 +741,13 @@ int main(int argc, char** argv) {
   app.add_flag("--gltf-leaves", options.gltfLeaves,
                "with --export-gltf: add the cells of the leaves neither empty nor solid (water, slime, lava, sky, "
                "clip and the other kinds) as translucent meshes, one node per contents");
+  app.add_option("--html", options.html,
+                 "write the level viewer to FILE: one self-contained page drawing the level in 3D (WebGL; "
+                 "docs/viewer.md)")
+      ->type_name("FILE");
   app.add_option("--pointfile", options.pointfile,
-                 "with --svg or --export-gltf: draw the leak path of FILE (the .pts file bspc writes for a leak)")
+                 "with --svg, --export-gltf or --html: draw the leak path of FILE (the .pts file bspc writes for a "
+                 "leak; --html finds one beside a level written with --allow-leak)")
       ->type_name("FILE");
   app.add_flag("--entities", options.entities, "print the entity lump as JSON (the canonical form of its manifest)");
   app.add_option("--fsm", options.fsm,
@@ -757,7 +770,7 @@ int main(int argc, char** argv) {
     if (app.count("--svg-leaves") > 0 && options.svgLeaves != "contents" && options.svgLeaves != "visible") {
       throw CLI::ValidationError("--svg-leaves", "expects contents or visible, found '" + options.svgLeaves + "'");
     }
-    for (const char* name : {"--svg", "--export-gltf", "--canonical-dump", "--MF"}) {
+    for (const char* name : {"--svg", "--export-gltf", "--html", "--canonical-dump", "--MF"}) {
       for (const std::string& value : app.get_option(name)->results()) {
         if (value.empty()) throw CLI::ValidationError(name, "the path is empty");
       }
@@ -776,6 +789,7 @@ int main(int argc, char** argv) {
     std::vector<RolePath> outputs;
     if (!options.svg.empty()) outputs.push_back({"picture (--svg)", options.svg});
     if (!options.gltf.empty()) outputs.push_back({"glTF export (--export-gltf)", options.gltf});
+    if (!options.html.empty()) outputs.push_back({"viewer page (--html)", options.html});
     if (!options.canonicalDump.empty() && options.canonicalDump != "-") {
       outputs.push_back({"canonical dump (--canonical-dump)", options.canonicalDump});
     }

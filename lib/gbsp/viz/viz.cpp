@@ -17,6 +17,24 @@
 
 namespace gbsp {
 
+uint32_t contentsColorRgb(uint32_t contents) {
+  static constexpr uint32_t kColors[kContentsCount] = {
+      0xfff8dc,  // empty: pale cream
+      0x8a7f73,  // solid: stone
+      0x3f7fd8,  // water
+      0x7cc43c,  // slime
+      0xe4572e,  // lava
+      0x9ad4f0,  // sky
+      0xc46fd0,  // clip
+      0xf0b43c,  // trigger
+      0xb8b8f0,  // hint
+      0xd0d0d0,  // skip
+      0xf08cc0,  // origin
+      0xc7a774,  // detail
+  };
+  return contents < kContentsCount ? kColors[contents] : 0x000000;
+}
+
 namespace {
 
 // Fixed-point text with `decimals` digits, "-0.00" written as "0.00".
@@ -189,23 +207,7 @@ bool extremeSegment(const std::vector<Point2>& points, double dx, double dy, Poi
 Rgb hexColor(uint32_t rgb) { return {((rgb >> 16) & 255) / 255.0, ((rgb >> 8) & 255) / 255.0, (rgb & 255) / 255.0}; }
 
 // One fill per contents value (lib/gbsp/model/contents.h), in value order.
-Rgb contentsColor(uint32_t contents) {
-  static constexpr uint32_t kColors[kContentsCount] = {
-      0xfff8dc,  // empty: pale cream
-      0x8a7f73,  // solid: stone
-      0x3f7fd8,  // water
-      0x7cc43c,  // slime
-      0xe4572e,  // lava
-      0x9ad4f0,  // sky
-      0xc46fd0,  // clip
-      0xf0b43c,  // trigger
-      0xb8b8f0,  // hint
-      0xd0d0d0,  // skip
-      0xf08cc0,  // origin
-      0xc7a774,  // detail
-  };
-  return hexColor(contents < kContentsCount ? kColors[contents] : 0x000000);
-}
+Rgb contentsColor(uint32_t contents) { return hexColor(contentsColorRgb(contents)); }
 
 // A sequential ramp from few (dark blue) to many (yellow), through the anchors of viridis.
 Rgb rampColor(double t) {

@@ -77,6 +77,9 @@ enum class GltfContainer : uint8_t { Text, Binary };  // .gltf (JSON, data: URI 
 std::vector<uint8_t> fragmentsGltf(const Tree& tree, GltfContainer container, const std::string& generator,
                                    std::span<const Vec3> leakPath = {}, bool leavesByContents = false);
 
+// The colour of a contents value in every picture (0xRRGGBB; black for an unknown value).
+uint32_t contentsColorRgb(uint32_t contents);
+
 // Depth of every node (root 0), from the pre-order tables.
 std::vector<uint32_t> nodeDepths(const Tree& tree);
 

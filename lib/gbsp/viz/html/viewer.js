@@ -1,0 +1,1309 @@
+// The gbsp level viewer (docs/viewer.md). Everything it shows comes from the two data elements
+// of this page: #gbsp-meta (JSON: names, entities, models, where each table lies) and #gbsp-data
+// (base64: the tables as little-endian typed arrays). It fetches nothing and draws only when
+// something changed (a key held, a drag, a step of the draw order playing): a page left open
+// does no work.
+'use strict';
+(() => {
+  const timings = {script: performance.now()};
+  const kLeafBit = 0x80000000;
+  const kNoRow = 0xffffffff;
+  const kTextureWidth = 4096;  // polygons per row of the per-polygon textures
+  const kEyeHeight = 22;       // a Quake player's eyes above his origin
+  const kNear = 1;
+  const kBackground = [0.105, 0.114, 0.133];
+  const kStateShown = 255, kStateDimmed = 96, kStateCulled = 0;
+  const kFlagHidden = 1, kFlagFacedOutside = 2, kModelShift = 2;
+  const kLeakColour = [255, 0, 0, 255];  // no lit surface is pure red: the tests look for it
+
+  const failure = (message) => {
+    const box = document.getElementById('failure');
+    box.textContent = message;
+    box.hidden = false;
+  };
+
+  // ---- the data ----------------------------------------------------------------------------
+
+  const meta = JSON.parse(document.getElementById('gbsp-meta').textContent);
+  // The tables: base64 of their zlib stream, inflated by the browser.
+  const inflate = async () => {
+    const text = document.getElementById('gbsp-data').textContent.trim();
+    let packed;
+    if (typeof Uint8Array.fromBase64 === 'function') {
+      packed = Uint8Array.fromBase64(text);
+    } else {
+      const binary = atob(text);
+      packed = new Uint8Array(binary.length);
+      for (let i = 0; i < binary.length; ++i) packed[i] = binary.charCodeAt(i);
+    }
+    if (typeof DecompressionStream !== 'function') {
+      throw new Error('This page needs a browser with DecompressionStream (Chrome 80, Firefox 113, Safari 16.4 or newer).');
+    }
+    const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream('deflate'));
+    return new Uint8Array(await new Response(stream).arrayBuffer());
+  };
+  // Resolves to window.gbspViewer once the first frame is drawn.
+  window.gbspViewerReady = inflate().then(run).catch((error) => {
+    failure(String(error && error.message || error));
+    throw error;
+  });
+
+  function run(bytes) {
+    timings.decoded = performance.now();
+    const table = (name) => {
+      const section = meta.sections[name];
+      const Type = {u8: Uint8Array, u32: Uint32Array, f32: Float32Array, f64: Float64Array}[section.type];
+      return new Type(bytes.buffer, bytes.byteOffset + section.offset, section.count);
+    };
+    const vertices = table('vertices');
+    const polygons = table('polygons');  // 6 per polygon
+    const sources = table('sources');    // 2 per source polygon
+    const sourceNormals = table('source_normals');
+    const brushContents = table('brush_contents');
+    const nodes = table('nodes');  // 6 per node
+    const planes = table('planes');
+    const leafContents = table('leaf_contents');
+    const leafFlags = table('leaf_flags');
+    const facedStart = table('faced_start');
+    const facedLeaves = table('faced_leaves');
+    const pvsRowOfLeaf = table('pvs_row_of_leaf');
+    const pvsColumns = table('pvs_columns');
+    const pvsRows = table('pvs_rows');
+    const portals = table('portals');  // 4 per portal
+    const portalVertices = table('portal_vertices');
+    const modelLeafStart = table('model_leaf_start');
+    const modelLeafContents = table('model_leaf_contents');
+
+    const polygonCount = polygons.length / 6;
+    const nodeCount = nodes.length / 6;
+    const leafCount = leafContents.length;
+    const portalCount = portals.length / 4;
+    const portalFirst = new Uint32Array(portalCount + 1);
+    for (let q = 0; q < portalCount; ++q) portalFirst[q + 1] = portalFirst[q] + portals[q * 4];
+    const models = meta.models;
+    const world = models[0];
+    const worldDrawn = world.drawn;
+    const hasPvs = pvsRowOfLeaf.length === leafCount && leafCount > 0 && !!meta.pvs;
+    const contents = meta.contents;
+
+    const polygonModel = (p) => polygons[p * 6 + 5] >>> kModelShift;
+    const polygonHidden = (p) => (polygons[p * 6 + 5] & kFlagHidden) !== 0;
+    const sourceBrush = (s) => sources[s * 2];
+    const sourceMaterial = (s) => sources[s * 2 + 1];
+    const polygonContents = (p) => brushContents[sourceBrush(polygons[p * 6 + 2])];
+    const contentsName = (c) => (c < contents.length ? contents[c].name : 'unknown');
+
+    // The level's bounds: the world's drawn geometry, else every vertex.
+    const bounds = (() => {
+      const box = world.bounds || models.find((m) => m.bounds)?.bounds;
+      return box || [[-64, -64, -64], [64, 64, 64]];
+    })();
+    const diagonal = Math.hypot(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1], bounds[1][2] - bounds[0][2]);
+    const far = Math.max(4096, 3 * diagonal);
+
+    // ---- the tree: the camera's leaf, the draw order --------------------------------------------
+
+    const planeDistance = (plane, p) =>
+      planes[plane * 4] * p[0] + planes[plane * 4 + 1] * p[1] + planes[plane * 4 + 2] * p[2] - planes[plane * 4 + 3];
+
+    // The leaf holding p (on a plane: its front side), as the point query finds it.
+    const leafAt = (p) => {
+      let child = nodeCount ? 0 : kLeafBit;
+      while (child < kLeafBit) {
+        const n = child * 6;
+        child = planeDistance(nodes[n], p) >= 0 ? nodes[n + 2] : nodes[n + 1];
+      }
+      return child - kLeafBit;
+    };
+
+    // The world's drawn fragments back to front from `eye`: at each node with the eye in front
+    // of the plane, the back subtree, the node's fragments (those facing away first), then the
+    // front subtree; with the eye behind or on it, the reverse (lib/gbsp/bsp/traverse.h).
+    const drawOrder = (eye) => {
+      const out = [];
+      if (!nodeCount) return out;
+      const stack = [];
+      let current = 0;
+      for (;;) {
+        while (current < kLeafBit) {
+          const n = current * 6;
+          const farIsBack = planeDistance(nodes[n], eye) > 0;
+          stack.push(current, farIsBack);
+          current = farIsBack ? nodes[n + 1] : nodes[n + 2];
+        }
+        if (!stack.length) break;
+        const farIsBack = stack.pop();
+        const n = stack.pop() * 6;
+        const first = nodes[n + 3], same = nodes[n + 4], opposite = nodes[n + 5];
+        if (farIsBack) {
+          for (let f = first + same; f < first + same + opposite; ++f) out.push(f);
+          for (let f = first; f < first + same; ++f) out.push(f);
+        } else {
+          for (let f = first; f < first + same + opposite; ++f) out.push(f);
+        }
+        current = farIsBack ? nodes[n + 2] : nodes[n + 1];
+      }
+      return out;
+    };
+
+    // ---- the PVS --------------------------------------------------------------------------------
+
+    // The leaves leaf `leaf` sees (its row decoded), or null for a leaf without a row.
+    const visibleLeaves = (leaf) => {
+      if (!hasPvs || leaf >= leafCount || pvsRowOfLeaf[leaf] === kNoRow) return null;
+      const rowBytes = meta.pvs.row_bytes, at = pvsRowOfLeaf[leaf] * rowBytes;
+      const out = [];
+      for (let c = 0; c < pvsColumns.length; ++c) {
+        if (pvsRows[at + (c >> 3)] & (1 << (c & 7))) out.push(pvsColumns[c]);
+      }
+      return out;
+    };
+    const leavesWithRow = (() => {
+      let count = 0;
+      if (hasPvs) for (let l = 0; l < leafCount; ++l) if (pvsRowOfLeaf[l] !== kNoRow) ++count;
+      return count;
+    })();
+
+    // ---- colours --------------------------------------------------------------------------------
+
+    const hsl = (h, s, l) => {
+      const a = s * Math.min(l, 1 - l);
+      const f = (n) => {
+        const k = (n + h / 30) % 12;
+        return l - a * Math.max(-1, Math.min(k - 3, 9 - k, 1));
+      };
+      return [f(0), f(8), f(4)];
+    };
+    // A stable colour per name: FNV-1a of its UTF-16 code units picks hue, saturation, lightness.
+    const nameColour = (name) => {
+      let h = 0x811c9dc5;
+      for (let i = 0; i < name.length; ++i) h = Math.imul(h ^ name.charCodeAt(i), 0x01000193) >>> 0;
+      return hsl(h % 360, 0.35 + ((h >>> 9) % 30) / 100, 0.42 + ((h >>> 17) % 24) / 100);
+    };
+    const hexColour = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
+    const materialColours = meta.materials.map(nameColour);
+    const contentsColours = contents.map((c) => hexColour(c.colour));
+    const noMaterial = [0.6, 0.6, 0.6];
+
+    const polygonColour = (p, mode) => {
+      const source = polygons[p * 6 + 2];
+      let rgb;
+      if (mode === 'contents') {
+        rgb = contentsColours[brushContents[sourceBrush(source)]] || noMaterial;
+      } else if (mode === 'brush') {
+        rgb = hsl((sourceBrush(source) * 137.50776405) % 360, 0.55, 0.55);
+      } else {
+        const m = sourceMaterial(source);
+        rgb = m < materialColours.length ? materialColours[m] : noMaterial;
+      }
+      const flags = polygons[p * 6 + 5];
+      if (flags & kFlagHidden) {
+        // Hidden fragments: magenta where the void faced them, orange where only solids did.
+        const tint = flags & kFlagFacedOutside ? [0.95, 0.2, 0.85] : [0.95, 0.55, 0.15];
+        rgb = rgb.map((v, i) => 0.35 * v + 0.65 * tint[i]);
+      }
+      return rgb;
+    };
+
+    // ---- WebGL ----------------------------------------------------------------------------------
+
+    const canvas = document.getElementById('view');
+    const gl = canvas.getContext('webgl2', {antialias: false, preserveDrawingBuffer: true, depth: true});
+    if (!gl) {
+      failure('This page needs WebGL 2, which this browser does not offer.');
+      return;
+    }
+
+    const compile = (vertexSource, fragmentSource) => {
+      const program = gl.createProgram();
+      for (const [type, text] of [[gl.VERTEX_SHADER, vertexSource], [gl.FRAGMENT_SHADER, fragmentSource]]) {
+        const shader = gl.createShader(type);
+        gl.shaderSource(shader, text);
+        gl.compileShader(shader);
+        if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS)) throw new Error('shader: ' + gl.getShaderInfoLog(shader));
+        gl.attachShader(program, shader);
+      }
+      gl.linkProgram(program);
+      if (!gl.getProgramParameter(program, gl.LINK_STATUS)) throw new Error('program: ' + gl.getProgramInfoLog(program));
+      const uniforms = {};
+      const count = gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS);
+      for (let i = 0; i < count; ++i) {
+        const name = gl.getActiveUniform(program, i).name;
+        uniforms[name] = gl.getUniformLocation(program, name);
+      }
+      return {program, uniforms};
+    };
+
+    // Both programs write the eye-space distance as depth, linear over [near, far], so the depth
+    // test resolves surfaces a few thousandths of a unit apart anywhere in the level.
+    const sceneProgram = compile(
+        `#version 300 es
+  layout(location = 0) in vec3 aPosition;
+  layout(location = 1) in uint aPolygon;
+  layout(location = 2) in vec3 aNormal;
+  uniform mat4 uViewProjection;
+  uniform mat4 uView;
+  flat out uint vPolygon;
+  flat out vec3 vNormal;
+  out float vDepth;
+  void main() {
+    vec4 p = vec4(aPosition, 1.0);
+    gl_Position = uViewProjection * p;
+    vDepth = -(uView * p).z;
+    vPolygon = aPolygon;
+    vNormal = aNormal;
+  }`,
+        `#version 300 es
+  precision highp float;
+  precision highp int;
+  uniform highp sampler2D uColours;
+  uniform highp sampler2D uState;
+  uniform int uIdMode;
+  uniform int uSelected;
+  uniform float uNear;
+  uniform float uFar;
+  flat in uint vPolygon;
+  flat in vec3 vNormal;
+  in float vDepth;
+  out vec4 outColour;
+  void main() {
+    ivec2 at = ivec2(int(vPolygon & 4095u), int(vPolygon >> 12));
+    float state = texelFetch(uState, at, 0).r;
+    if (state < 0.1) discard;
+    gl_FragDepth = clamp((vDepth - uNear) / (uFar - uNear), 0.0, 1.0);
+    if (uIdMode == 1) {
+      uint id = vPolygon + 1u;
+      outColour = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u), 255.0) / 255.0;
+      return;
+    }
+    vec3 colour = texelFetch(uColours, at, 0).rgb;
+    colour *= 0.5 + 0.5 * abs(dot(vNormal, vec3(0.3665, 0.5759, 0.7330)));
+    if (state < 0.6) colour = mix(colour, vec3(0.08, 0.09, 0.11), 0.75);
+    if (int(vPolygon) == uSelected) colour = mix(colour, vec3(1.0, 0.85, 0.1), 0.6);
+    outColour = vec4(colour, 1.0);
+  }`);
+
+    const overlayProgram = compile(
+        `#version 300 es
+  layout(location = 0) in vec3 aPosition;
+  layout(location = 1) in vec4 aColour;
+  uniform mat4 uViewProjection;
+  uniform mat4 uView;
+  out vec4 vColour;
+  out float vDepth;
+  void main() {
+    vec4 p = vec4(aPosition, 1.0);
+    gl_Position = uViewProjection * p;
+    vDepth = -(uView * p).z;
+    vColour = aColour;
+  }`,
+        `#version 300 es
+  precision highp float;
+  uniform float uNear;
+  uniform float uFar;
+  uniform float uAlpha;
+  in vec4 vColour;
+  in float vDepth;
+  out vec4 outColour;
+  void main() {
+    gl_FragDepth = clamp((vDepth - uNear) / (uFar - uNear), 0.0, 1.0);
+    outColour = vec4(vColour.rgb, vColour.a * uAlpha);
+  }`);
+
+    // Per polygon: its triangles (a fan) in one index buffer, in polygon order, so each model's
+    // drawn and hidden polygons are one range each.
+    const vertexCount = vertices.length / 3;
+    const vertexPolygon = new Uint32Array(vertexCount);
+    const vertexNormal = new Float32Array(vertexCount * 3);
+    const polygonIndexStart = new Uint32Array(polygonCount + 1);
+    {
+      let triangles = 0;
+      for (let p = 0; p < polygonCount; ++p) {
+        polygonIndexStart[p] = triangles * 3;
+        triangles += Math.max(0, polygons[p * 6 + 1] - 2);
+      }
+      polygonIndexStart[polygonCount] = triangles * 3;
+    }
+    const indices = new Uint32Array(polygonIndexStart[polygonCount]);
+    for (let p = 0; p < polygonCount; ++p) {
+      const first = polygons[p * 6], count = polygons[p * 6 + 1], source = polygons[p * 6 + 2];
+      let at = polygonIndexStart[p];
+      for (let v = 0; v < count; ++v) {
+        vertexPolygon[first + v] = p;
+        vertexNormal.set(sourceNormals.subarray(source * 3, source * 3 + 3), (first + v) * 3);
+      }
+      for (let v = 1; v + 1 < count; ++v) {
+        indices[at++] = first;
+        indices[at++] = first + v;
+        indices[at++] = first + v + 1;
+      }
+    }
+
+    timings.triangles = performance.now();
+    const buffer = (target, data, usage = gl.STATIC_DRAW) => {
+      const b = gl.createBuffer();
+      gl.bindBuffer(target, b);
+      gl.bufferData(target, data, usage);
+      return b;
+    };
+    const positionBuffer = buffer(gl.ARRAY_BUFFER, vertices);
+    const polygonBuffer = buffer(gl.ARRAY_BUFFER, vertexPolygon);
+    const normalBuffer = buffer(gl.ARRAY_BUFFER, vertexNormal);
+    // Two vertex arrays on the same vertices: the scene's (its index buffer in polygon order) and
+    // the draw order's (its index buffer rewritten for each eye).
+    const polygonVao = (elements) => {
+      const vao = gl.createVertexArray();
+      gl.bindVertexArray(vao);
+      gl.bindBuffer(gl.ARRAY_BUFFER, positionBuffer);
+      gl.enableVertexAttribArray(0);
+      gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+      gl.bindBuffer(gl.ARRAY_BUFFER, polygonBuffer);
+      gl.enableVertexAttribArray(1);
+      gl.vertexAttribIPointer(1, 1, gl.UNSIGNED_INT, 0, 0);
+      gl.bindBuffer(gl.ARRAY_BUFFER, normalBuffer);
+      gl.enableVertexAttribArray(2);
+      gl.vertexAttribPointer(2, 3, gl.FLOAT, false, 0, 0);
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, elements);
+      gl.bindVertexArray(null);
+      return vao;
+    };
+    const sceneVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, indices));
+    const orderVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(indices.length), gl.DYNAMIC_DRAW));
+
+    // Per-polygon textures: colour (RGBA8) and state (R8: shown, dimmed, culled).
+    const textureRows = Math.max(1, Math.ceil(polygonCount / kTextureWidth));
+    const makeTexture = (format, internal, components) => {
+      const texture = gl.createTexture();
+      gl.bindTexture(gl.TEXTURE_2D, texture);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+      gl.texImage2D(gl.TEXTURE_2D, 0, internal, kTextureWidth, textureRows, 0, format, gl.UNSIGNED_BYTE,
+                    new Uint8Array(kTextureWidth * textureRows * components));
+      return texture;
+    };
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    const colourTexture = makeTexture(gl.RGBA, gl.RGBA8, 4);
+    const stateTexture = makeTexture(gl.RED, gl.R8, 1);
+    const polygonState = new Uint8Array(kTextureWidth * textureRows).fill(kStateShown);
+
+    const uploadColours = (mode) => {
+      const data = new Uint8Array(kTextureWidth * textureRows * 4);
+      for (let p = 0; p < polygonCount; ++p) {
+        const rgb = polygonColour(p, mode);
+        data[p * 4] = Math.round(rgb[0] * 255);
+        data[p * 4 + 1] = Math.round(rgb[1] * 255);
+        data[p * 4 + 2] = Math.round(rgb[2] * 255);
+        data[p * 4 + 3] = 255;
+      }
+      gl.bindTexture(gl.TEXTURE_2D, colourTexture);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, kTextureWidth, textureRows, gl.RGBA, gl.UNSIGNED_BYTE, data);
+    };
+    const uploadState = () => {
+      gl.bindTexture(gl.TEXTURE_2D, stateTexture);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, kTextureWidth, textureRows, gl.RED, gl.UNSIGNED_BYTE, polygonState);
+    };
+
+    // Overlays: coloured triangles and lines (volumes, portals, the leak, the camera's leaf).
+    // A list of coloured vertices that grows as it is filled, and its vertex array.
+    class Lines {
+      constructor() {
+        this.positions = new Float32Array(3 * 1024);
+        this.colours = new Uint8Array(4 * 1024);
+        this.count = 0;
+        this.vao = gl.createVertexArray();
+        this.positionBuffer = gl.createBuffer();
+        this.colourBuffer = gl.createBuffer();
+        gl.bindVertexArray(this.vao);
+        gl.bindBuffer(gl.ARRAY_BUFFER, this.positionBuffer);
+        gl.enableVertexAttribArray(0);
+        gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+        gl.bindBuffer(gl.ARRAY_BUFFER, this.colourBuffer);
+        gl.enableVertexAttribArray(1);
+        gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 0, 0);
+        gl.bindVertexArray(null);
+      }
+      add(x, y, z, rgba) {
+        if (this.count * 3 === this.positions.length) {
+          const positions = new Float32Array(this.positions.length * 2), colours = new Uint8Array(this.colours.length * 2);
+          positions.set(this.positions);
+          colours.set(this.colours);
+          this.positions = positions;
+          this.colours = colours;
+        }
+        const p = this.count * 3, c = this.count * 4;
+        this.positions[p] = x;
+        this.positions[p + 1] = y;
+        this.positions[p + 2] = z;
+        this.colours[c] = rgba[0];
+        this.colours[c + 1] = rgba[1];
+        this.colours[c + 2] = rgba[2];
+        this.colours[c + 3] = rgba[3];
+        ++this.count;
+      }
+      begin() {
+        return {first: this.count, count: 0, end: this};
+      }
+      upload() {
+        gl.bindBuffer(gl.ARRAY_BUFFER, this.positionBuffer);
+        gl.bufferData(gl.ARRAY_BUFFER, this.positions.subarray(0, this.count * 3), gl.STATIC_DRAW);
+        gl.bindBuffer(gl.ARRAY_BUFFER, this.colourBuffer);
+        gl.bufferData(gl.ARRAY_BUFFER, this.colours.subarray(0, this.count * 4), gl.STATIC_DRAW);
+      }
+    }
+
+    // Overlays: the volumes, the portals and the leak (built once), and the camera's leaf (its
+    // cell's faces, rebuilt when the camera changes leaf).
+    const overlay = (() => {
+      const fixedLines = new Lines(), leafLines = new Lines();
+      const ranges = {};
+      const close = (range) => {
+        range.count = range.end.count - range.first;
+        return range;
+      };
+      const addPortalPoint = (list, v, rgba) =>
+          list.add(portalVertices[v * 3], portalVertices[v * 3 + 1], portalVertices[v * 3 + 2], rgba);
+      const cellContents = (model, cell) => {
+        if (model === 0) return cell < leafCount ? leafContents[cell] : -1;
+        const first = modelLeafStart[model - 1], end = modelLeafStart[model];
+        return cell < end - first ? modelLeafContents[first + cell] : -1;
+      };
+      const isVolume = (c) => c > 1 && c < contents.length;  // neither empty nor solid
+      const openInside = (cell) =>
+          cell < leafCount && !(leafFlags[cell] & 1) && !contents[leafContents[cell]]?.opaque;
+      const fan = (list, portal, rgba) => {
+        const first = portalFirst[portal], count = portals[portal * 4];
+        for (let v = 1; v + 1 < count; ++v) {
+          addPortalPoint(list, first, rgba);
+          addPortalPoint(list, first + v, rgba);
+          addPortalPoint(list, first + v + 1, rgba);
+        }
+      };
+      const edges = (list, portal, rgba) => {
+        const first = portalFirst[portal], count = portals[portal * 4];
+        for (let v = 0; v < count; ++v) {
+          addPortalPoint(list, first + v, rgba);
+          addPortalPoint(list, first + (v + 1) % count, rgba);
+        }
+      };
+      ranges.volumes = fixedLines.begin();
+      const volumeCount = {};
+      for (let q = 0; q < portalCount; ++q) {
+        const model = portals[q * 4 + 1];
+        const a = cellContents(model, portals[q * 4 + 2]), b = cellContents(model, portals[q * 4 + 3]);
+        if (a === b) continue;
+        const c = isVolume(a) ? a : isVolume(b) ? b : -1;
+        if (c < 0) continue;
+        const rgb = contentsColours[c];
+        fan(fixedLines, q, [rgb[0] * 255, rgb[1] * 255, rgb[2] * 255, 90]);
+        volumeCount[c] = (volumeCount[c] || 0) + 1;
+      }
+      close(ranges.volumes);
+      const insidePortals = [];
+      for (let q = 0; q < portalCount; ++q) {
+        if (portals[q * 4 + 1] === 0 && openInside(portals[q * 4 + 2]) && openInside(portals[q * 4 + 3])) {
+          insidePortals.push(q);
+        }
+      }
+      ranges.portal_faces = fixedLines.begin();
+      for (const q of insidePortals) fan(fixedLines, q, [90, 170, 255, 40]);
+      close(ranges.portal_faces);
+      ranges.portal_edges = fixedLines.begin();
+      for (const q of insidePortals) edges(fixedLines, q, [120, 190, 255, 200]);
+      close(ranges.portal_edges);
+      ranges.leak = fixedLines.begin();
+      const leakPoints = meta.leak ? meta.leak.points : [];
+      for (let i = 0; i + 1 < leakPoints.length; ++i) {
+        fixedLines.add(leakPoints[i][0], leakPoints[i][1], leakPoints[i][2], kLeakColour);
+        fixedLines.add(leakPoints[i + 1][0], leakPoints[i + 1][1], leakPoints[i + 1][2], kLeakColour);
+      }
+      close(ranges.leak);
+      fixedLines.upload();
+      // The portals of each world leaf, for its cell's outline.
+      const leafPortalStart = new Uint32Array(leafCount + 1);
+      for (let q = 0; q < portalCount; ++q) {
+        if (portals[q * 4 + 1] !== 0) continue;
+        if (portals[q * 4 + 2] < leafCount) ++leafPortalStart[portals[q * 4 + 2] + 1];
+        if (portals[q * 4 + 3] < leafCount) ++leafPortalStart[portals[q * 4 + 3] + 1];
+      }
+      for (let l = 0; l < leafCount; ++l) leafPortalStart[l + 1] += leafPortalStart[l];
+      const leafPortalList = new Uint32Array(leafPortalStart[leafCount]);
+      {
+        const fillAt = leafPortalStart.slice(0, leafCount);
+        for (let q = 0; q < portalCount; ++q) {
+          if (portals[q * 4 + 1] !== 0) continue;
+          if (portals[q * 4 + 2] < leafCount) leafPortalList[fillAt[portals[q * 4 + 2]]++] = q;
+          if (portals[q * 4 + 3] < leafCount) leafPortalList[fillAt[portals[q * 4 + 3]]++] = q;
+        }
+      }
+      const setLeaf = (leaf) => {
+        leafLines.count = 0;
+        const list = leaf < leafCount ? leafPortalList.subarray(leafPortalStart[leaf], leafPortalStart[leaf + 1]) : [];
+        ranges.leaf_faces = leafLines.begin();
+        for (const q of list) fan(leafLines, q, [255, 220, 60, 28]);
+        close(ranges.leaf_faces);
+        ranges.leaf_edges = leafLines.begin();
+        for (const q of list) edges(leafLines, q, [255, 220, 60, 255]);
+        close(ranges.leaf_edges);
+        leafLines.upload();
+      };
+      const vaoOf = (range) => range.end.vao;
+      return {vaoOf, ranges, setLeaf, volumeCount, insidePortals: insidePortals.length, leakPoints};
+    })();
+
+    timings.overlays = performance.now();
+    // Offscreen targets of a given size: the draw order's two views and the id images.
+    const targets = new Map();
+    const target = (name, width, height) => {
+      let t = targets.get(name);
+      if (t && t.width === width && t.height === height) return t;
+      if (t) {
+        gl.deleteFramebuffer(t.framebuffer);
+        gl.deleteRenderbuffer(t.colour);
+        gl.deleteRenderbuffer(t.depth);
+      }
+      t = {width, height, framebuffer: gl.createFramebuffer(), colour: gl.createRenderbuffer(), depth: gl.createRenderbuffer()};
+      gl.bindRenderbuffer(gl.RENDERBUFFER, t.colour);
+      gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, width, height);
+      gl.bindRenderbuffer(gl.RENDERBUFFER, t.depth);
+      gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT32F, width, height);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, t.framebuffer);
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, t.colour);
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, t.depth);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      targets.set(name, t);
+      return t;
+    };
+
+    // ---- the camera -----------------------------------------------------------------------------
+
+    const camera = {position: [0, 0, 0], yaw: 0, pitch: 0};
+    const radians = Math.PI / 180;
+    const forward = () => {
+      const y = camera.yaw * radians, p = camera.pitch * radians;
+      return [Math.cos(p) * Math.cos(y), Math.cos(p) * Math.sin(y), Math.sin(p)];
+    };
+    // Column-major matrices, as WebGL takes them. The map's frame is z up.
+    const viewMatrix = () => {
+      const f = forward();
+      const r = [f[1], -f[0], 0];
+      const rl = Math.hypot(r[0], r[1]) || 1;
+      r[0] /= rl;
+      r[1] /= rl;
+      const u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]];
+      const e = camera.position;
+      const dot = (a) => a[0] * e[0] + a[1] * e[1] + a[2] * e[2];
+      return [r[0], u[0], -f[0], 0, r[1], u[1], -f[1], 0, r[2], u[2], -f[2], 0, -dot(r), -dot(u), dot(f), 1];
+    };
+    const projectionMatrix = (aspect) => {
+      const t = 1 / Math.tan((70 * radians) / 2);
+      const a = (far + kNear) / (kNear - far), b = (2 * far * kNear) / (kNear - far);
+      return [t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, a, -1, 0, 0, b, 0];
+    };
+    const multiply = (a, b) => {
+      const out = new Array(16).fill(0);
+      for (let c = 0; c < 4; ++c) {
+        for (let r = 0; r < 4; ++r) {
+          for (let k = 0; k < 4; ++k) out[c * 4 + r] += a[k * 4 + r] * b[c * 4 + k];
+        }
+      }
+      return out;
+    };
+
+    // ---- state ----------------------------------------------------------------------------------
+
+    const options = {colour: 'material', hidden: false, submodels: true, volumes: false, portals: false, leaf: true,
+                     leak: true, pvs: 'off'};
+    const order = {on: false, list: [], prefix: new Uint32Array(1), step: 0, eye: null, playing: false};
+    let cameraLeaf = -1;
+    let pvsLeaves = null;  // the camera leaf's visible leaves, or null
+    let pvsShown = worldDrawn;
+    let selected = -1;
+
+    const updatePvs = () => {
+      const leaf = leafAt(camera.position);
+      if (leaf === cameraLeaf && !updatePvs.dirty) return;
+      updatePvs.dirty = false;
+      if (leaf !== cameraLeaf) overlay.setLeaf(leaf);
+      cameraLeaf = leaf;
+      pvsLeaves = visibleLeaves(leaf);
+      polygonState.fill(kStateShown);
+      pvsShown = worldDrawn;
+      if (pvsLeaves && options.pvs !== 'off') {
+        const sees = new Uint8Array(leafCount);
+        for (const l of pvsLeaves) sees[l] = 1;
+        const culled = options.pvs === 'dim' ? kStateDimmed : kStateCulled;
+        pvsShown = 0;
+        for (let f = 0; f < worldDrawn; ++f) {
+          let visible = false;
+          for (let k = facedStart[f]; k < facedStart[f + 1] && !visible; ++k) visible = sees[facedLeaves[k]] === 1;
+          if (visible) ++pvsShown;
+          else polygonState[f] = culled;
+        }
+      }
+      uploadState();
+    };
+    updatePvs.dirty = true;
+
+    // The draw order from the current eye: the order, and per step the index count drawn.
+    const updateOrder = () => {
+      const eye = camera.position;
+      if (order.eye && order.eye[0] === eye[0] && order.eye[1] === eye[1] && order.eye[2] === eye[2]) return;
+      order.eye = eye.slice();
+      order.list = drawOrder(eye);
+      const data = new Uint32Array(indices.length);
+      order.prefix = new Uint32Array(order.list.length + 1);
+      let at = 0;
+      order.list.forEach((f, k) => {
+        const from = polygonIndexStart[f], to = polygonIndexStart[f + 1];
+        data.set(indices.subarray(from, to), at);
+        at += to - from;
+        order.prefix[k + 1] = at;
+      });
+      gl.bindVertexArray(orderVao);
+      gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, 0, data);
+      gl.bindVertexArray(null);
+      order.step = Math.min(order.step, order.list.length);
+    };
+
+    // ---- drawing --------------------------------------------------------------------------------
+
+    const setSceneUniforms = (program, aspect, idMode) => {
+      gl.useProgram(program.program);
+      const view = viewMatrix();
+      gl.uniformMatrix4fv(program.uniforms.uViewProjection, false, multiply(projectionMatrix(aspect), view));
+      gl.uniformMatrix4fv(program.uniforms.uView, false, view);
+      gl.uniform1f(program.uniforms.uNear, kNear);
+      gl.uniform1f(program.uniforms.uFar, far);
+      if (program === sceneProgram) {
+        gl.uniform1i(program.uniforms.uIdMode, idMode ? 1 : 0);
+        gl.uniform1i(program.uniforms.uSelected, idMode ? -1 : selected);
+        gl.activeTexture(gl.TEXTURE0);
+        gl.bindTexture(gl.TEXTURE_2D, colourTexture);
+        gl.uniform1i(program.uniforms.uColours, 0);
+        gl.activeTexture(gl.TEXTURE1);
+        gl.bindTexture(gl.TEXTURE_2D, stateTexture);
+        gl.uniform1i(program.uniforms.uState, 1);
+      }
+    };
+    const begin = (framebuffer, width, height, idMode) => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.viewport(0, 0, width, height);
+      if (idMode) gl.clearColor(0, 0, 0, 0);
+      else gl.clearColor(kBackground[0], kBackground[1], kBackground[2], 1);
+      gl.clearDepth(1);
+      gl.depthMask(true);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      gl.enable(gl.CULL_FACE);
+      gl.cullFace(gl.BACK);
+      gl.frontFace(gl.CCW);
+      gl.disable(gl.BLEND);
+      gl.disable(gl.POLYGON_OFFSET_FILL);
+    };
+    const drawRange = (from, to) => {
+      if (to > from) gl.drawElements(gl.TRIANGLES, to - from, gl.UNSIGNED_INT, from * 4);
+    };
+
+    // The level as the camera sees it, with the depth buffer.
+    const drawScene = (framebuffer, width, height, idMode) => {
+      begin(framebuffer, width, height, idMode);
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LESS);
+      setSceneUniforms(sceneProgram, width / height, idMode);
+      gl.bindVertexArray(sceneVao);
+      for (const m of models) {
+        if (m.index !== 0 && !options.submodels) continue;
+        drawRange(polygonIndexStart[m.first_polygon], polygonIndexStart[m.first_polygon + m.drawn]);
+      }
+      if (options.hidden) {
+        // Behind the drawn faces they share a plane with.
+        gl.enable(gl.POLYGON_OFFSET_FILL);
+        gl.polygonOffset(1, 1);
+        for (const m of models) {
+          if (m.index !== 0 && !options.submodels) continue;
+          const first = m.first_polygon + m.drawn;
+          drawRange(polygonIndexStart[first], polygonIndexStart[first + m.hidden]);
+        }
+        gl.disable(gl.POLYGON_OFFSET_FILL);
+      }
+      if (!idMode) drawOverlays(width / height);
+      gl.bindVertexArray(null);
+    };
+
+    const drawOverlays = (aspect) => {
+      setSceneUniforms(overlayProgram, aspect, false);
+      const r = overlay.ranges;
+      const draw = (mode, range, alpha) => {
+        if (!range || !range.count) return;
+        gl.bindVertexArray(overlay.vaoOf(range));
+        gl.uniform1f(overlayProgram.uniforms.uAlpha, alpha);
+        gl.drawArrays(mode, range.first, range.count);
+      };
+      gl.disable(gl.CULL_FACE);
+      gl.enable(gl.BLEND);
+      gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+      gl.depthMask(false);
+      if (options.volumes) draw(gl.TRIANGLES, r.volumes, 1);
+      if (options.portals) {
+        draw(gl.TRIANGLES, r.portal_faces, 1);
+        draw(gl.LINES, r.portal_edges, 1);
+      }
+      gl.disable(gl.DEPTH_TEST);
+      if (options.leaf) {
+        draw(gl.TRIANGLES, r.leaf_faces, 1);
+        draw(gl.LINES, r.leaf_edges, 0.8);
+      }
+      gl.disable(gl.BLEND);
+      if (options.leak) draw(gl.LINES, r.leak, 1);
+      gl.depthMask(true);
+      gl.enable(gl.CULL_FACE);
+      gl.enable(gl.DEPTH_TEST);
+    };
+
+    // The draw order's two views: the first `step` polygons of the order painted in order without
+    // a depth test, and the same polygons with the depth buffer. Both agree pixel for pixel at
+    // every step (the order is back to front).
+    const drawOrderView = (framebuffer, width, height, painter, idMode) => {
+      begin(framebuffer, width, height, idMode);
+      if (painter) gl.disable(gl.DEPTH_TEST);
+      else {
+        gl.enable(gl.DEPTH_TEST);
+        gl.depthFunc(gl.LESS);
+      }
+      setSceneUniforms(sceneProgram, width / height, idMode);
+      gl.bindVertexArray(orderVao);
+      const count = order.prefix[order.step];
+      if (count) gl.drawElements(gl.TRIANGLES, count, gl.UNSIGNED_INT, 0);
+      gl.bindVertexArray(null);
+      if (painter && !idMode && order.step > 0 && order.step < order.list.length) {
+        outlinePolygon(order.list[order.step - 1], width / height);
+      }
+    };
+    // The newest polygon of the painter's view, outlined.
+    const outline = {vao: gl.createVertexArray(), positions: gl.createBuffer(), colours: gl.createBuffer()};
+    gl.bindVertexArray(outline.vao);
+    gl.bindBuffer(gl.ARRAY_BUFFER, outline.positions);
+    gl.enableVertexAttribArray(0);
+    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+    gl.bindBuffer(gl.ARRAY_BUFFER, outline.colours);
+    gl.enableVertexAttribArray(1);
+    gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 0, 0);
+    gl.bindVertexArray(null);
+    const outlinePolygon = (p, aspect) => {
+      const first = polygons[p * 6], count = polygons[p * 6 + 1];
+      gl.bindBuffer(gl.ARRAY_BUFFER, outline.positions);
+      gl.bufferData(gl.ARRAY_BUFFER, vertices.subarray(first * 3, (first + count) * 3), gl.DYNAMIC_DRAW);
+      gl.bindBuffer(gl.ARRAY_BUFFER, outline.colours);
+      gl.bufferData(gl.ARRAY_BUFFER, new Uint8Array(count * 4).fill(255), gl.DYNAMIC_DRAW);
+      setSceneUniforms(overlayProgram, aspect, false);
+      gl.uniform1f(overlayProgram.uniforms.uAlpha, 1);
+      gl.disable(gl.DEPTH_TEST);
+      gl.bindVertexArray(outline.vao);
+      gl.drawArrays(gl.LINE_LOOP, 0, count);
+      gl.bindVertexArray(null);
+    };
+
+    const resize = () => {
+      const ratio = window.devicePixelRatio || 1;
+      const width = Math.max(2, Math.round(canvas.clientWidth * ratio));
+      const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
+      if (canvas.width !== width || canvas.height !== height) {
+        canvas.width = width;
+        canvas.height = height;
+      }
+    };
+    const halfWidth = () => Math.floor(canvas.width / 2);
+
+    const render = () => {
+      resize();
+      updatePvs();
+      const width = canvas.width, height = canvas.height;
+      if (!order.on) {
+        drawScene(null, width, height, false);
+      } else {
+        updateOrder();
+        const half = halfWidth();
+        const painter = target('painter', half, height), depth = target('depth', half, height);
+        drawOrderView(painter.framebuffer, half, height, true, false);
+        drawOrderView(depth.framebuffer, half, height, false, false);
+        gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+        gl.clearColor(0, 0, 0, 1);
+        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+        gl.bindFramebuffer(gl.READ_FRAMEBUFFER, painter.framebuffer);
+        gl.blitFramebuffer(0, 0, half, height, 0, 0, half, height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+        gl.bindFramebuffer(gl.READ_FRAMEBUFFER, depth.framebuffer);
+        gl.blitFramebuffer(0, 0, half, height, width - half, 0, width, height, gl.COLOR_BUFFER_BIT, gl.NEAREST);
+        gl.bindFramebuffer(gl.READ_FRAMEBUFFER, null);
+      }
+      updateText();
+    };
+
+    // The polygon ids of a view (id + 1 per pixel, 0 where nothing is drawn), rendered now.
+    // view: 'scene' (the normal view), 'painter' or 'depth' (the draw order's two views).
+    const readIds = (view) => {
+      resize();
+      updatePvs();
+      const scene = view === 'scene';
+      const width = scene ? canvas.width : halfWidth(), height = canvas.height;
+      const t = target('ids', width, height);
+      if (scene) drawScene(t.framebuffer, width, height, true);
+      else {
+        updateOrder();
+        drawOrderView(t.framebuffer, width, height, view === 'painter', true);
+      }
+      gl.bindFramebuffer(gl.FRAMEBUFFER, t.framebuffer);
+      const pixels = new Uint8Array(width * height * 4);
+      gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      return {width, height, pixels};
+    };
+    const idAt = (pixels, width, x, y) => {
+      const i = (y * width + x) * 4;
+      return pixels[i] + pixels[i + 1] * 256 + pixels[i + 2] * 65536 - 1;
+    };
+
+    // ---- what a face is -------------------------------------------------------------------------
+
+    const describe = (p) => {
+      if (p < 0 || p >= polygonCount) return null;
+      const model = models[polygonModel(p)];
+      const source = polygons[p * 6 + 2];
+      const brush = sourceBrush(source), material = sourceMaterial(source);
+      const info = {
+        polygon: p,
+        model: model.index,
+        hidden: polygonHidden(p),
+        fragment: polygons[p * 6 + 4],
+        source_polygon: source - model.first_source,
+        brush: brush - model.first_brush,
+        brush_name: meta.brush_names[brush],
+        material: material < meta.materials.length ? meta.materials[material] : '',
+        contents: contentsName(brushContents[brush]),
+        node: polygons[p * 6 + 3],
+        vertices: polygons[p * 6 + 1],
+      };
+      if (model.index !== 0 && model.entity !== undefined) info.entity = meta.entities[model.entity]?.classname;
+      if (model.index === 0 && !info.hidden) {
+        info.faced_leaves = Array.from(facedLeaves.subarray(facedStart[p], facedStart[p + 1]));
+      }
+      return info;
+    };
+
+    // ---- text -----------------------------------------------------------------------------------
+
+    const element = (id) => document.getElementById(id);
+    const fixed = (v) => (Math.abs(v) < 0.05 ? '0' : v.toFixed(1));
+    const updateText = () => {
+      const p = camera.position;
+      const leafText = cameraLeaf < leafCount ? `leaf ${cameraLeaf} ${contentsName(leafContents[cameraLeaf])}` +
+          (leafFlags[cameraLeaf] & 1 ? ' (outside)' : '') : 'no leaf';
+      element('hud').textContent = `${fixed(p[0])} ${fixed(p[1])} ${fixed(p[2])}  yaw ${fixed(camera.yaw)} pitch ` +
+          `${fixed(camera.pitch)}\n${leafText}`;
+      let pvsText;
+      if (!hasPvs) pvsText = 'The file has no PVS (a sealed level compiled with --vis fast or full has one).';
+      else if (!pvsLeaves) pvsText = `The camera's leaf ${cameraLeaf} has no PVS row (solid, sky or outside): everything is drawn.`;
+      else {
+        pvsText = `Leaf ${cameraLeaf} (cluster ${pvsRowOfLeaf[cameraLeaf]}) sees ${pvsLeaves.length} of the ` +
+            `${leavesWithRow} leaves with a row (${meta.pvs.mode} PVS); ${pvsShown} of ${worldDrawn} world polygons ` +
+            (options.pvs === 'off' ? 'face a leaf it sees.' : 'drawn.');
+      }
+      element('pvs-status').textContent = pvsText;
+      if (order.on) {
+        const n = order.list.length, k = order.step;
+        const step = element('order-step');
+        step.max = n;
+        step.value = k;
+        let text = `${k} of ${n} polygons painted, from the eye at ${p.map(fixed).join(' ')}.`;
+        if (k > 0) {
+          const f = order.list[k - 1];
+          text += ` The last: fragment ${f} (node ${polygons[f * 6 + 3]}, brush ${meta.brush_names[sourceBrush(polygons[f * 6 + 2])]}).`;
+        }
+        element('order-status').textContent = text;
+        element('order-play').textContent = order.playing ? 'pause' : 'play';
+      }
+    };
+    const showSelection = (info) => {
+      const box = element('selection');
+      box.textContent = '';
+      if (!info) {
+        box.innerHTML = '<p>Nothing there.</p>';
+        return;
+      }
+      const rows = [
+        ['polygon', info.hidden ? `hidden fragment ${info.fragment}` : `fragment ${info.fragment}`],
+        ['model', info.model === 0 ? '0 (the world)' : `${info.model}${info.entity ? ' (' + info.entity + ')' : ''}`],
+        ['source polygon', info.source_polygon],
+        ['brush', `${info.brush} ${info.brush_name}`],
+        ['material', info.material || '(none)'],
+        ['contents', info.contents],
+        ['tree node', info.node],
+        ['vertices', info.vertices],
+      ];
+      if (info.faced_leaves) {
+        const list = info.faced_leaves;
+        rows.push(['faces leaves', list.slice(0, 12).join(' ') + (list.length > 12 ? ` ... (${list.length})` : '')]);
+      }
+      const tableElement = document.createElement('table');
+      for (const [name, value] of rows) {
+        const row = tableElement.insertRow();
+        row.insertCell().textContent = name;
+        row.insertCell().textContent = String(value);
+      }
+      box.appendChild(tableElement);
+    };
+
+    // ---- moving ---------------------------------------------------------------------------------
+
+    const start = {position: [0, 0, 0], yaw: 0, pitch: 0, what: ''};
+    {
+      const leak = overlay.leakPoints;
+      const player = meta.entities.find((e) => e.classname === 'info_player_start');
+      if (leak.length) {
+        // Just above the path's start, looking along it.
+        const a = leak[0];
+        const b = leak.find((q) => Math.hypot(q[0] - a[0], q[1] - a[1], q[2] - a[2]) >= 48) || leak[leak.length - 1];
+        start.position = [a[0], a[1], a[2] + 16];
+        const d = [b[0] - a[0], b[1] - a[1], b[2] - a[2] - 16];
+        start.yaw = Math.atan2(d[1], d[0]) / radians;
+        start.pitch = Math.atan2(d[2], Math.hypot(d[0], d[1])) / radians;
+        start.what = 'the start of the leak path';
+      } else if (player) {
+        start.position = [player.origin[0], player.origin[1], player.origin[2] + kEyeHeight];
+        start.yaw = player.yaw;
+        start.what = 'info_player_start';
+      } else {
+        // Above the level, looking down at it.
+        const c = [0, 1, 2].map((k) => (bounds[0][k] + bounds[1][k]) / 2);
+        start.position = [c[0] - diagonal * 0.45, c[1] - diagonal * 0.45, c[2] + diagonal * 0.4];
+        start.yaw = 45;
+        start.pitch = -32;
+        start.what = 'a view of the whole level';
+      }
+    }
+    const setCamera = (position, yaw, pitch) => {
+      camera.position = position.slice(0, 3).map(Number);
+      camera.yaw = Number(yaw) || 0;
+      camera.pitch = Math.max(-89.9, Math.min(89.9, Number(pitch) || 0));
+    };
+    setCamera(start.position, start.yaw, start.pitch);
+
+    const speedSlider = element('speed');
+    const speed = () => 20 * Math.pow(250, speedSlider.value / 100);  // 20 to 5000 units a second
+    const held = new Set();
+    const moveKeys = {
+      KeyW: [1, 0, 0], ArrowUp: [1, 0, 0], KeyS: [-1, 0, 0], ArrowDown: [-1, 0, 0],
+      KeyA: [0, 1, 0], ArrowLeft: [0, 1, 0], KeyD: [0, -1, 0], ArrowRight: [0, -1, 0],
+      KeyE: [0, 0, 1], PageUp: [0, 0, 1], KeyQ: [0, 0, -1], PageDown: [0, 0, -1],
+    };
+    const moving = () => [...held].some((k) => k in moveKeys);
+    const move = (seconds) => {
+      const f = forward();
+      const left = [-f[1], f[0], 0];
+      const ll = Math.hypot(left[0], left[1]) || 1;
+      let d = [0, 0, 0];
+      for (const k of held) {
+        const m = moveKeys[k];
+        if (!m) continue;
+        for (let i = 0; i < 3; ++i) d[i] += m[0] * f[i] + (m[1] * left[i]) / ll + (i === 2 ? m[2] : 0);
+      }
+      const length = Math.hypot(d[0], d[1], d[2]);
+      if (!length) return;
+      const distance = speed() * seconds * (held.has('ShiftLeft') || held.has('ShiftRight') ? 4 : 1);
+      camera.position = camera.position.map((v, i) => v + (d[i] / length) * distance);
+    };
+
+    // Frames only on demand: one requestAnimationFrame per change, a chain of them only while a
+    // movement key is held or the draw order plays.
+    let frameRequested = false, lastTime = 0;
+    const requestFrame = () => {
+      if (frameRequested) return;
+      frameRequested = true;
+      requestAnimationFrame(frame);
+    };
+    const frame = (time) => {
+      frameRequested = false;
+      const seconds = lastTime ? Math.min(0.1, (time - lastTime) / 1000) : 0;
+      const keepGoing = moving() || order.playing;
+      if (moving()) move(seconds);
+      if (order.playing) {
+        const n = order.list.length;
+        order.step = Math.min(n, order.step + Math.max(1, Math.round(n / 600)));
+        if (order.step >= n) order.playing = false;
+      }
+      render();
+      if (keepGoing && (moving() || order.playing)) {
+        lastTime = time;
+        requestFrame();
+      } else {
+        lastTime = 0;
+      }
+    };
+
+    // ---- the controls ---------------------------------------------------------------------------
+
+    const setOption = (name, value) => {
+      if (!(name in options)) throw new Error('no option ' + name);
+      options[name] = value;
+      if (name === 'colour') uploadColours(value);
+      if (name === 'pvs') updatePvs.dirty = true;
+      const box = {hidden: 'show-hidden', submodels: 'show-submodels', volumes: 'show-volumes', portals: 'show-portals',
+                   leaf: 'show-leaf', leak: 'show-leak'}[name];
+      if (box) element(box).checked = !!value;
+      if (name === 'colour') element('colour').value = value;
+      if (name === 'pvs') element('pvs').value = value;
+      updateLegend();
+      requestFrame();
+    };
+    const updateLegend = () => {
+      const legend = element('legend');
+      legend.textContent = '';
+      const swatch = (rgb, label) => {
+        const s = document.createElement('span');
+        s.className = 'swatch';
+        s.style.background = `rgb(${rgb.map((v) => Math.round(v * 255)).join(',')})`;
+        legend.append(s, label);
+      };
+      if (options.colour === 'contents') {
+        const present = new Set();
+        for (let p = 0; p < polygonCount; ++p) present.add(polygonContents(p));
+        for (const c of [...present].sort((a, b) => a - b)) swatch(contentsColours[c] || noMaterial, contentsName(c));
+      } else if (options.colour === 'material') {
+        legend.append(`${meta.materials.length} materials, one colour each (click a face for its name).`);
+      } else {
+        legend.append('One colour per brush.');
+      }
+      if (options.hidden) {
+        legend.append(document.createElement('br'));
+        swatch([0.95, 0.2, 0.85], 'hidden, faced the void');
+        swatch([0.95, 0.55, 0.15], 'hidden, faced only solids');
+      }
+      if (options.volumes) {
+        legend.append(document.createElement('br'));
+        const kinds = Object.keys(overlay.volumeCount).map(Number).sort((a, b) => a - b);
+        if (!kinds.length) legend.append('No leaf of other contents than empty and solid.');
+        for (const c of kinds) swatch(contentsColours[c], contentsName(c));
+      }
+      if (options.portals) {
+        legend.append(document.createElement('br'));
+        legend.append(`${overlay.insidePortals} portals between the leaves one can stand in.`);
+      }
+    };
+
+    const bind = (id, option) => element(id).addEventListener('change', (e) => setOption(option, e.target.checked));
+    bind('show-hidden', 'hidden');
+    bind('show-submodels', 'submodels');
+    bind('show-volumes', 'volumes');
+    bind('show-portals', 'portals');
+    bind('show-leaf', 'leaf');
+    bind('show-leak', 'leak');
+    element('show-leak').disabled = !overlay.leakPoints.length;
+    element('colour').addEventListener('change', (e) => setOption('colour', e.target.value));
+    element('pvs').addEventListener('change', (e) => setOption('pvs', e.target.value));
+    element('pvs').disabled = !hasPvs;
+    const showSpeed = () => (element('speed-value').textContent = `${Math.round(speed())} units/s`);
+    speedSlider.addEventListener('input', showSpeed);
+    showSpeed();
+
+    // Jump to an entity: a point entity's origin at eye height, a brush entity's model seen from
+    // a little way off.
+    const jump = element('jump');
+    meta.entities.forEach((e, i) => {
+      if (e.classname === 'worldspawn') return;
+      const option = document.createElement('option');
+      option.value = String(i);
+      option.textContent = `${e.classname}${e.name ? ' ' + e.name : ''} (${e.origin.map(Math.round).join(' ')})`;
+      jump.appendChild(option);
+    });
+    const jumpTo = (i) => {
+      const e = meta.entities[i];
+      if (!e) return;
+      const model = e.model !== undefined ? models.find((m) => m.index === e.model) : null;
+      if (model && model.bounds) {
+        const b = model.bounds;
+        const c = [0, 1, 2].map((k) => (b[0][k] + b[1][k]) / 2);
+        const size = Math.hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]);
+        const y = e.yaw * radians;
+        setCamera([c[0] - Math.cos(y) * (size + 64), c[1] - Math.sin(y) * (size + 64), c[2] + 16], e.yaw, 0);
+      } else {
+        setCamera([e.origin[0], e.origin[1], e.origin[2] + kEyeHeight], e.yaw, 0);
+      }
+      requestFrame();
+    };
+    jump.addEventListener('change', () => {
+      jumpTo(Number(jump.value));
+      jump.blur();
+    });
+    element('home').addEventListener('click', () => {
+      setCamera(start.position, start.yaw, start.pitch);
+      requestFrame();
+    });
+
+    const setOrder = (on) => {
+      order.on = on;
+      order.playing = false;
+      element('order-controls').hidden = !on;
+      element('order-labels').hidden = !on;
+      element('order-toggle').textContent = on ? 'Back to the view' : 'Draw order from here';
+      if (on) {
+        order.eye = null;
+        updateOrder();
+        order.step = order.list.length;
+      }
+      requestFrame();
+    };
+    const stepTo = (k) => {
+      order.step = Math.max(0, Math.min(order.list.length, k));
+      requestFrame();
+    };
+    element('order-toggle').addEventListener('click', () => setOrder(!order.on));
+    element('order-first').addEventListener('click', () => stepTo(0));
+    element('order-back').addEventListener('click', () => stepTo(order.step - 1));
+    element('order-forward').addEventListener('click', () => stepTo(order.step + 1));
+    element('order-last').addEventListener('click', () => stepTo(order.list.length));
+    element('order-step').addEventListener('input', (e) => stepTo(Number(e.target.value)));
+    element('order-play').addEventListener('click', () => {
+      if (order.step >= order.list.length) order.step = 0;
+      order.playing = !order.playing;
+      requestFrame();
+    });
+
+    const typing = (e) => e.target instanceof HTMLInputElement && e.target.type !== 'checkbox' && e.target.type !== 'range' ||
+        e.target instanceof HTMLSelectElement;
+    const toggles = {KeyH: 'hidden', KeyM: 'submodels', KeyV: 'volumes', KeyP: 'portals', KeyL: 'leaf', KeyK: 'leak'};
+    window.addEventListener('keydown', (e) => {
+      if (typing(e) || e.ctrlKey || e.metaKey || e.altKey) return;
+      if (e.code in moveKeys || e.code.startsWith('Shift')) {
+        held.add(e.code);
+        e.preventDefault();
+        requestFrame();
+      } else if (e.code in toggles) {
+        setOption(toggles[e.code], !options[toggles[e.code]]);
+      } else if (e.code === 'KeyO') {
+        setOrder(!order.on);
+      } else if (e.code === 'BracketLeft' && order.on) {
+        stepTo(order.step - 1);
+      } else if (e.code === 'BracketRight' && order.on) {
+        stepTo(order.step + 1);
+      }
+    });
+    window.addEventListener('keyup', (e) => held.delete(e.code));
+    window.addEventListener('blur', () => held.clear());
+    window.addEventListener('resize', requestFrame);
+
+    // Drag to look; a click that does not drag picks the face under it.
+    let drag = null;
+    canvas.addEventListener('pointerdown', (e) => {
+      drag = {x: e.clientX, y: e.clientY, moved: false, yaw: camera.yaw, pitch: camera.pitch};
+      canvas.setPointerCapture(e.pointerId);
+    });
+    canvas.addEventListener('pointermove', (e) => {
+      if (!drag) return;
+      const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+      if (!drag.moved && Math.hypot(dx, dy) < 4) return;
+      drag.moved = true;
+      setCamera(camera.position, drag.yaw - dx * 0.25, drag.pitch - dy * 0.25);
+      requestFrame();
+    });
+    canvas.addEventListener('pointerup', (e) => {
+      if (drag && !drag.moved) {
+        const box = canvas.getBoundingClientRect();
+        const ratio = canvas.width / box.width;
+        const info = pickAt(Math.floor((e.clientX - box.left) * ratio), Math.floor((e.clientY - box.top) * ratio));
+        selected = info ? info.polygon : -1;
+        showSelection(info);
+        requestFrame();
+      }
+      drag = null;
+    });
+    canvas.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      speedSlider.value = Math.max(0, Math.min(100, Number(speedSlider.value) - Math.sign(e.deltaY) * 4));
+      showSpeed();
+    }, {passive: false});
+
+    // The face under canvas pixel (x, y), counted from the top left; in the draw order's views,
+    // in the half clicked.
+    const pickAt = (x, y) => {
+      let view = 'scene';
+      if (order.on) {
+        view = x < halfWidth() ? 'painter' : 'depth';
+        if (view === 'depth') x -= canvas.width - halfWidth();
+      }
+      const ids = readIds(view);
+      if (x < 0 || x >= ids.width || y < 0 || y >= ids.height) return null;
+      return describe(idAt(ids.pixels, ids.width, x, ids.height - 1 - y));
+    };
+
+    // ---- start ----------------------------------------------------------------------------------
+
+    element('summary').textContent = `${worldDrawn} polygons drawn in the world (${world.hidden} hidden), ` +
+        `${nodeCount} nodes, ${leafCount} leaves, ${models.length - 1} submodels, ${meta.entities.length} entities. ` +
+        `The camera starts at ${start.what}.` + (meta.leak ? ` Leak path from ${meta.leak.source}: ` +
+        `${overlay.leakPoints.length} points.` : '');
+    uploadColours(options.colour);
+    updateLegend();
+    timings.controls = performance.now();
+    render();
+    // The first frame, finished: what the page's load time is measured to.
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+    timings.frame = performance.now();
+
+    const toBase64 = (array) => {
+      let text = '';
+      for (let i = 0; i < array.length; i += 0x8000) text += String.fromCharCode.apply(null, array.subarray(i, i + 0x8000));
+      return btoa(text);
+    };
+
+    // For scripts and the tests (docs/viewer.md, "Scripting the page"): everything a user can do,
+    // and what the page computed.
+    window.gbspViewer = {
+      loadMilliseconds: timings.frame,
+      timings,
+      meta,
+      state: () => ({
+        camera: {position: camera.position.slice(), yaw: camera.yaw, pitch: camera.pitch},
+        start: start.what,
+        leaf: cameraLeaf,
+        cluster: hasPvs && cameraLeaf < leafCount && pvsRowOfLeaf[cameraLeaf] !== kNoRow ? pvsRowOfLeaf[cameraLeaf] : null,
+        pvs_leaves: pvsLeaves ? pvsLeaves.length : null,
+        pvs_shown: pvsShown,
+        world_drawn: worldDrawn,
+        polygons: polygonCount,
+        options: {...options},
+        order: {on: order.on, step: order.step, length: order.list.length},
+        leak_points: overlay.leakPoints.length,
+        canvas: [canvas.width, canvas.height],
+      }),
+      setCamera: (position, yaw, pitch) => {
+        setCamera(position, yaw, pitch);
+        render();
+      },
+      set: (name, value) => {
+        setOption(name, value);
+        render();
+      },
+      jumpTo: (entity) => {
+        jumpTo(entity);
+        render();
+      },
+      drawOrder: () => drawOrder(camera.position),
+      setOrder: (on, step) => {
+        setOrder(!!on);
+        if (step !== undefined) order.step = Math.max(0, Math.min(order.list.length, step));
+        render();
+      },
+      pvsLeaves: () => (pvsLeaves ? pvsLeaves.slice() : null),
+      // World fragments the PVS option leaves drawn in full (all of them with the option off).
+      polygonStates: () => Array.from(polygonState.subarray(0, worldDrawn)),
+      readIds: (view) => {
+        const ids = readIds(view || 'scene');
+        return {width: ids.width, height: ids.height, base64: toBase64(ids.pixels)};
+      },
+      pick: (x, y) => pickAt(x, y),
+      describe,
+      render,
+    };
+    return window.gbspViewer;
+  }
+})();

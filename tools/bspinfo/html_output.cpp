@@ -1,0 +1,75 @@
+#include "bspinfo/html_output.h"
+
+#include <filesystem>
+#include <map>
+
+#include "bspinfo/query_cli.h"
+#include "gbsp/entity/entity_lump.h"
+#include "gbsp/model/diagnostics.h"
+#include "gbsp/viz/html_viewer.h"
+
+namespace gbsp::tools {
+
+namespace {
+
+// The PVS rows for the page, leaves with the same row sharing one. Every use of the file's
+// Visibility is here.
+ViewerVisibility pvsRowsForPage(const Visibility& vis) {
+  ViewerVisibility out;
+  if (vis.empty()) return out;
+  out.mode = std::string(visModeName(vis.mode));
+  out.rowOfLeaf.assign(vis.leafCount, kNoViewerRow);
+  std::map<std::vector<uint32_t>, uint32_t> rowIndex;
+  for (uint32_t leaf = 0; leaf < vis.leafCount; ++leaf) {
+    if (!vis.hasRow[leaf]) continue;
+    std::vector<uint32_t> row = vis.visibleLeaves(leaf);
+    const auto [at, added] = rowIndex.try_emplace(row, uint32_t(out.rows.size()));
+    if (added) out.rows.push_back(std::move(row));
+    out.rowOfLeaf[leaf] = at->second;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string viewerPage(const std::string& input, const GbspFile& file, const std::vector<Vec3>& leakPath,
+                       const std::string& leakSource) {
+  ViewerInput page;
+  page.title = std::filesystem::path(input).filename().string();
+  page.world = &file.tree;
+  for (const Submodel& model : file.models) page.submodels.push_back({&model.tree, model.origin, model.entity});
+  for (const ExtraLump& extra : file.extra) {
+    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
+    entity::EntityLump lump;
+    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
+    if (!status.ok) throwInputError(input, 0, "", status.message);
+    for (const entity::Entity& e : lump.entities) {
+      page.entities.push_back(
+          {e.classname, e.name, Vec3{e.origin[0], e.origin[1], e.origin[2]}, e.angles[1], kNoViewerModel});
+    }
+  }
+  for (size_t k = 0; k < file.models.size(); ++k) {
+    const uint32_t entity = file.models[k].entity;
+    if (entity < page.entities.size()) page.entities[entity].model = uint32_t(k + 1);
+  }
+  Visibility vis;
+  if (readVisibility(input, file, vis)) page.visibility = pvsRowsForPage(vis);
+  page.leakPath = leakPath;
+  page.leakSource = leakPath.empty() ? std::string() : std::filesystem::path(leakSource).filename().string();
+  return viewerHtml(page);
+}
+
+std::string pointfileBeside(const std::string& input, const GbspFile& file) {
+  for (const Leaf& leaf : file.tree.leaves) {
+    if (leaf.outside) return "";
+  }
+  for (const ExtraLump& extra : file.extra) {
+    if (extra.type == static_cast<uint32_t>(LumpType::Visibility)) return "";
+  }
+  std::filesystem::path path(input);
+  path.replace_extension(".pts");
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error) ? path.string() : std::string();
+}
+
+}  // namespace gbsp::tools
