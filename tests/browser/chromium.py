@@ -197,7 +197,9 @@ class Page:
         return result.get("result", {}).get("value")
 
     def screenshot(self):
-        return base64.b64decode(self.send("Page.captureScreenshot", {"format": "png"})["data"])
+        """A PNG of the page as shown. optimizeForSpeed: Chromium then filters every row with
+        "up", which decode_png undoes quickly."""
+        return base64.b64decode(self.send("Page.captureScreenshot", {"format": "png", "optimizeForSpeed": True})["data"])
 
     def click(self, x, y):
         for kind in ("mousePressed", "mouseReleased"):
@@ -230,9 +232,22 @@ def decode_png(data):
     raw = zlib.decompress(idat)
     stride = width * channels
     rows, previous = [], bytearray(stride)
+    low, high = int.from_bytes(b"\x7f" * stride, "big"), int.from_bytes(b"\x80" * stride, "big")
     for y in range(height):
         kind = raw[y * (stride + 1)]
         line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        if kind == 0:
+            rows.append(bytes(line))
+            previous = line
+            continue
+        if kind == 2:
+            # Bytewise sums modulo 256 of the line and the one above, all at once: the low seven
+            # bits of each byte add without a carry out of the byte, the high bit is an xor.
+            a, b = int.from_bytes(line, "big"), int.from_bytes(previous, "big")
+            line = bytearray((((a & low) + (b & low)) ^ ((a ^ b) & high)).to_bytes(stride, "big"))
+            rows.append(bytes(line))
+            previous = line
+            continue
         for i in range(stride):
             left = line[i - channels] if i >= channels else 0
             up = previous[i]

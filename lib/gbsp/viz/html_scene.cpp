@@ -190,8 +190,8 @@ std::vector<uint32_t> fragmentFacedLeaves(const Tree& tree, uint32_t fragmentInd
     front.clear();
     switch (splitConvexPoints(piece.points, plane, tree.epsilon, back, front)) {
       case Classification::Coincident:
-        // In the plane: it faces the side its normal points to.
-        stack.push_back({dot(facing, plane.normal) > 0.0 ? at.front : at.back, std::move(piece.points)});
+        // In the plane: it faces the side its normal points to (as the fill decides, space/fill.cpp).
+        stack.push_back({dot(facing, plane.normal) >= 0.0 ? at.front : at.back, std::move(piece.points)});
         break;
       case Classification::Back:
         stack.push_back({at.back, std::move(piece.points)});

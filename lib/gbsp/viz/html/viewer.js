@@ -234,51 +234,57 @@
       return {program, uniforms};
     };
 
-    // Both programs write the eye-space distance as depth, linear over [near, far], so the depth
-    // test resolves surfaces a few thousandths of a unit apart anywhere in the level.
+    // Depth is the eye-space distance, linear over [near, far]. A polygon's comes from its plane
+    // (the node's, for the world's) where the pixel's ray meets it, not from its corners: the
+    // coplanar pieces of a node then have the very same depth at a pixel where they meet, the
+    // later one drawn wins it (LEQUAL) as in the painter's order, and the depth buffer and the
+    // painter's order agree pixel for pixel.
     const sceneProgram = compile(
         `#version 300 es
   layout(location = 0) in vec3 aPosition;
   layout(location = 1) in uint aPolygon;
-  layout(location = 2) in vec3 aNormal;
   uniform mat4 uViewProjection;
-  uniform mat4 uView;
   flat out uint vPolygon;
-  flat out vec3 vNormal;
-  out float vDepth;
   void main() {
-    vec4 p = vec4(aPosition, 1.0);
-    gl_Position = uViewProjection * p;
-    vDepth = -(uView * p).z;
+    gl_Position = uViewProjection * vec4(aPosition, 1.0);
     vPolygon = aPolygon;
-    vNormal = aNormal;
   }`,
         `#version 300 es
   precision highp float;
   precision highp int;
   uniform highp sampler2D uColours;
   uniform highp sampler2D uState;
+  uniform highp sampler2D uPlanes;
+  uniform mat4 uView;
+  uniform vec2 uViewport;
+  uniform vec2 uProjectionScale;
   uniform int uIdMode;
   uniform int uSelected;
   uniform float uNear;
   uniform float uFar;
+  uniform float uDepthBias;
   flat in uint vPolygon;
-  flat in vec3 vNormal;
-  in float vDepth;
   out vec4 outColour;
   void main() {
     ivec2 at = ivec2(int(vPolygon & 4095u), int(vPolygon >> 12));
     float state = texelFetch(uState, at, 0).r;
     if (state < 0.1) discard;
-    gl_FragDepth = clamp((vDepth - uNear) / (uFar - uNear), 0.0, 1.0);
+    vec4 plane = texelFetch(uPlanes, at, 0);
+    vec3 normal = mat3(uView) * plane.xyz;
+    float distance = plane.w + dot(normal, uView[3].xyz);
+    vec2 ndc = gl_FragCoord.xy / uViewport * 2.0 - 1.0;
+    vec3 ray = vec3(ndc / uProjectionScale, -1.0);
+    float depth = distance / dot(normal, ray);
+    gl_FragDepth = clamp((depth - uNear) / (uFar - uNear) + uDepthBias, 0.0, 1.0);
     if (uIdMode == 1) {
       uint id = vPolygon + 1u;
       outColour = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u), 255.0) / 255.0;
       return;
     }
     vec3 colour = texelFetch(uColours, at, 0).rgb;
-    colour *= 0.5 + 0.5 * abs(dot(vNormal, vec3(0.3665, 0.5759, 0.7330)));
+    colour *= 0.5 + 0.5 * abs(dot(plane.xyz, vec3(0.3665, 0.5759, 0.7330)));
     if (state < 0.6) colour = mix(colour, vec3(0.08, 0.09, 0.11), 0.75);
+    if (!gl_FrontFacing) colour = mix(colour, vec3(0.35, 0.0, 0.0), 0.7);
     if (int(vPolygon) == uSelected) colour = mix(colour, vec3(1.0, 0.85, 0.1), 0.6);
     outColour = vec4(colour, 1.0);
   }`);
@@ -314,7 +320,6 @@
     // drawn and hidden polygons are one range each.
     const vertexCount = vertices.length / 3;
     const vertexPolygon = new Uint32Array(vertexCount);
-    const vertexNormal = new Float32Array(vertexCount * 3);
     const polygonIndexStart = new Uint32Array(polygonCount + 1);
     {
       let triangles = 0;
@@ -326,11 +331,10 @@
     }
     const indices = new Uint32Array(polygonIndexStart[polygonCount]);
     for (let p = 0; p < polygonCount; ++p) {
-      const first = polygons[p * 6], count = polygons[p * 6 + 1], source = polygons[p * 6 + 2];
+      const first = polygons[p * 6], count = polygons[p * 6 + 1];
       let at = polygonIndexStart[p];
       for (let v = 0; v < count; ++v) {
         vertexPolygon[first + v] = p;
-        vertexNormal.set(sourceNormals.subarray(source * 3, source * 3 + 3), (first + v) * 3);
       }
       for (let v = 1; v + 1 < count; ++v) {
         indices[at++] = first;
@@ -348,8 +352,7 @@
     };
     const positionBuffer = buffer(gl.ARRAY_BUFFER, vertices);
     const polygonBuffer = buffer(gl.ARRAY_BUFFER, vertexPolygon);
-    const normalBuffer = buffer(gl.ARRAY_BUFFER, vertexNormal);
-    // Two vertex arrays on the same vertices: the scene's (its index buffer in polygon order) and
+      // Two vertex arrays on the same vertices: the scene's (its index buffer in polygon order) and
     // the draw order's (its index buffer rewritten for each eye).
     const polygonVao = (elements) => {
       const vao = gl.createVertexArray();
@@ -360,9 +363,6 @@
       gl.bindBuffer(gl.ARRAY_BUFFER, polygonBuffer);
       gl.enableVertexAttribArray(1);
       gl.vertexAttribIPointer(1, 1, gl.UNSIGNED_INT, 0, 0);
-      gl.bindBuffer(gl.ARRAY_BUFFER, normalBuffer);
-      gl.enableVertexAttribArray(2);
-      gl.vertexAttribPointer(2, 3, gl.FLOAT, false, 0, 0);
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, elements);
       gl.bindVertexArray(null);
       return vao;
@@ -372,20 +372,36 @@
 
     // Per-polygon textures: colour (RGBA8) and state (R8: shown, dimmed, culled).
     const textureRows = Math.max(1, Math.ceil(polygonCount / kTextureWidth));
-    const makeTexture = (format, internal, components) => {
+    const makeTexture = (format, internal, components, type = gl.UNSIGNED_BYTE, data = null) => {
       const texture = gl.createTexture();
       gl.bindTexture(gl.TEXTURE_2D, texture);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-      gl.texImage2D(gl.TEXTURE_2D, 0, internal, kTextureWidth, textureRows, 0, format, gl.UNSIGNED_BYTE,
-                    new Uint8Array(kTextureWidth * textureRows * components));
+      gl.texImage2D(gl.TEXTURE_2D, 0, internal, kTextureWidth, textureRows, 0, format, type,
+                    data || new Uint8Array(kTextureWidth * textureRows * components));
       return texture;
     };
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     const colourTexture = makeTexture(gl.RGBA, gl.RGBA8, 4);
     const stateTexture = makeTexture(gl.RED, gl.R8, 1);
+    // Each polygon's plane (normal, distance): the world's the plane of their node, exactly the
+    // same for every fragment of the node; a submodel's its source polygon's through its first
+    // corner.
+    const polygonPlanes = new Float32Array(kTextureWidth * textureRows * 4);
+    for (let p = 0; p < polygonCount; ++p) {
+      if (polygonModel(p) === 0 && polygons[p * 6 + 3] < nodeCount) {
+        const plane = nodes[polygons[p * 6 + 3] * 6] * 4;
+        for (let k = 0; k < 4; ++k) polygonPlanes[p * 4 + k] = planes[plane + k];
+      } else {
+        const source = polygons[p * 6 + 2], v = polygons[p * 6] * 3;
+        const n = sourceNormals.subarray(source * 3, source * 3 + 3);
+        polygonPlanes.set(n, p * 4);
+        polygonPlanes[p * 4 + 3] = n[0] * vertices[v] + n[1] * vertices[v + 1] + n[2] * vertices[v + 2];
+      }
+    }
+    const planeTexture = makeTexture(gl.RGBA, gl.RGBA32F, 4, gl.FLOAT, polygonPlanes);
     const polygonState = new Uint8Array(kTextureWidth * textureRows).fill(kStateShown);
 
     const uploadColours = (mode) => {
@@ -540,9 +556,6 @@
       const setLeaf = (leaf) => {
         leafLines.count = 0;
         const list = leaf < leafCount ? leafPortalList.subarray(leafPortalStart[leaf], leafPortalStart[leaf + 1]) : [];
-        ranges.leaf_faces = leafLines.begin();
-        for (const q of list) fan(leafLines, q, [255, 220, 60, 28]);
-        close(ranges.leaf_faces);
         ranges.leaf_edges = leafLines.begin();
         for (const q of list) edges(leafLines, q, [255, 220, 60, 255]);
         close(ranges.leaf_edges);
@@ -614,26 +627,31 @@
     // ---- state ----------------------------------------------------------------------------------
 
     const options = {colour: 'material', hidden: false, submodels: true, volumes: false, portals: false, leaf: true,
-                     leak: true, pvs: 'off'};
+                     leak: true, backFaces: true, pvs: 'off', pvsLock: false};
     const order = {on: false, list: [], prefix: new Uint32Array(1), step: 0, eye: null, playing: false};
     let cameraLeaf = -1;
     let pvsLeaves = null;  // the camera leaf's visible leaves, or null
     let pvsShown = worldDrawn;
     let selected = -1;
 
+    // The PVS of the camera's leaf, or of the leaf it was locked in (options.pvsLock).
+    let pvsLeaf = -1;
     const updatePvs = () => {
       const leaf = leafAt(camera.position);
-      if (leaf === cameraLeaf && !updatePvs.dirty) return;
+      const from = options.pvsLock && pvsLeaf >= 0 ? pvsLeaf : leaf;
+      const changed = leaf !== cameraLeaf || from !== pvsLeaf;
+      if (!changed && !updatePvs.dirty) return;
       updatePvs.dirty = false;
-      if (leaf !== cameraLeaf) overlay.setLeaf(leaf);
+      if (from !== pvsLeaf) overlay.setLeaf(from);
       cameraLeaf = leaf;
-      pvsLeaves = visibleLeaves(leaf);
+      pvsLeaf = from;
+      pvsLeaves = visibleLeaves(from);
       polygonState.fill(kStateShown);
       pvsShown = worldDrawn;
-      if (pvsLeaves && options.pvs !== 'off') {
+      if (pvsLeaves) {
         const sees = new Uint8Array(leafCount);
         for (const l of pvsLeaves) sees[l] = 1;
-        const culled = options.pvs === 'dim' ? kStateDimmed : kStateCulled;
+        const culled = options.pvs === 'dim' ? kStateDimmed : options.pvs === 'hide' ? kStateCulled : kStateShown;
         pvsShown = 0;
         for (let f = 0; f < worldDrawn; ++f) {
           let visible = false;
@@ -669,14 +687,20 @@
 
     // ---- drawing --------------------------------------------------------------------------------
 
-    const setSceneUniforms = (program, aspect, idMode) => {
+    const setSceneUniforms = (program, width, height, idMode) => {
       gl.useProgram(program.program);
-      const view = viewMatrix();
-      gl.uniformMatrix4fv(program.uniforms.uViewProjection, false, multiply(projectionMatrix(aspect), view));
+      const view = viewMatrix(), projection = projectionMatrix(width / height);
+      gl.uniformMatrix4fv(program.uniforms.uViewProjection, false, multiply(projection, view));
       gl.uniformMatrix4fv(program.uniforms.uView, false, view);
       gl.uniform1f(program.uniforms.uNear, kNear);
       gl.uniform1f(program.uniforms.uFar, far);
       if (program === sceneProgram) {
+        gl.uniform2f(program.uniforms.uViewport, width, height);
+        gl.uniform2f(program.uniforms.uProjectionScale, projection[0], projection[5]);
+        gl.uniform1f(program.uniforms.uDepthBias, 0);
+        gl.activeTexture(gl.TEXTURE2);
+        gl.bindTexture(gl.TEXTURE_2D, planeTexture);
+        gl.uniform1i(program.uniforms.uPlanes, 2);
         gl.uniform1i(program.uniforms.uIdMode, idMode ? 1 : 0);
         gl.uniform1i(program.uniforms.uSelected, idMode ? -1 : selected);
         gl.activeTexture(gl.TEXTURE0);
@@ -695,11 +719,11 @@
       gl.clearDepth(1);
       gl.depthMask(true);
       gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-      gl.enable(gl.CULL_FACE);
+      if (options.backFaces) gl.disable(gl.CULL_FACE);
+      else gl.enable(gl.CULL_FACE);
       gl.cullFace(gl.BACK);
       gl.frontFace(gl.CCW);
       gl.disable(gl.BLEND);
-      gl.disable(gl.POLYGON_OFFSET_FILL);
     };
     const drawRange = (from, to) => {
       if (to > from) gl.drawElements(gl.TRIANGLES, to - from, gl.UNSIGNED_INT, from * 4);
@@ -709,30 +733,28 @@
     const drawScene = (framebuffer, width, height, idMode) => {
       begin(framebuffer, width, height, idMode);
       gl.enable(gl.DEPTH_TEST);
-      gl.depthFunc(gl.LESS);
-      setSceneUniforms(sceneProgram, width / height, idMode);
+      gl.depthFunc(gl.LEQUAL);
+      setSceneUniforms(sceneProgram, width, height, idMode);
       gl.bindVertexArray(sceneVao);
       for (const m of models) {
         if (m.index !== 0 && !options.submodels) continue;
         drawRange(polygonIndexStart[m.first_polygon], polygonIndexStart[m.first_polygon + m.drawn]);
       }
       if (options.hidden) {
-        // Behind the drawn faces they share a plane with.
-        gl.enable(gl.POLYGON_OFFSET_FILL);
-        gl.polygonOffset(1, 1);
+        // A little behind the drawn faces they share a plane with.
+        gl.uniform1f(sceneProgram.uniforms.uDepthBias, 2e-6);
         for (const m of models) {
           if (m.index !== 0 && !options.submodels) continue;
           const first = m.first_polygon + m.drawn;
           drawRange(polygonIndexStart[first], polygonIndexStart[first + m.hidden]);
         }
-        gl.disable(gl.POLYGON_OFFSET_FILL);
       }
-      if (!idMode) drawOverlays(width / height);
+      if (!idMode) drawOverlays(width, height);
       gl.bindVertexArray(null);
     };
 
-    const drawOverlays = (aspect) => {
-      setSceneUniforms(overlayProgram, aspect, false);
+    const drawOverlays = (width, height) => {
+      setSceneUniforms(overlayProgram, width, height, false);
       const r = overlay.ranges;
       const draw = (mode, range, alpha) => {
         if (!range || !range.count) return;
@@ -751,13 +773,12 @@
       }
       gl.disable(gl.DEPTH_TEST);
       if (options.leaf) {
-        draw(gl.TRIANGLES, r.leaf_faces, 1);
         draw(gl.LINES, r.leaf_edges, 0.8);
       }
       gl.disable(gl.BLEND);
       if (options.leak) draw(gl.LINES, r.leak, 1);
       gl.depthMask(true);
-      gl.enable(gl.CULL_FACE);
+      if (!options.backFaces) gl.enable(gl.CULL_FACE);
       gl.enable(gl.DEPTH_TEST);
     };
 
@@ -769,15 +790,15 @@
       if (painter) gl.disable(gl.DEPTH_TEST);
       else {
         gl.enable(gl.DEPTH_TEST);
-        gl.depthFunc(gl.LESS);
+        gl.depthFunc(gl.LEQUAL);
       }
-      setSceneUniforms(sceneProgram, width / height, idMode);
+      setSceneUniforms(sceneProgram, width, height, idMode);
       gl.bindVertexArray(orderVao);
       const count = order.prefix[order.step];
       if (count) gl.drawElements(gl.TRIANGLES, count, gl.UNSIGNED_INT, 0);
       gl.bindVertexArray(null);
       if (painter && !idMode && order.step > 0 && order.step < order.list.length) {
-        outlinePolygon(order.list[order.step - 1], width / height);
+        outlinePolygon(order.list[order.step - 1], width, height);
       }
     };
     // The newest polygon of the painter's view, outlined.
@@ -790,13 +811,13 @@
     gl.enableVertexAttribArray(1);
     gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 0, 0);
     gl.bindVertexArray(null);
-    const outlinePolygon = (p, aspect) => {
+    const outlinePolygon = (p, width, height) => {
       const first = polygons[p * 6], count = polygons[p * 6 + 1];
       gl.bindBuffer(gl.ARRAY_BUFFER, outline.positions);
       gl.bufferData(gl.ARRAY_BUFFER, vertices.subarray(first * 3, (first + count) * 3), gl.DYNAMIC_DRAW);
       gl.bindBuffer(gl.ARRAY_BUFFER, outline.colours);
       gl.bufferData(gl.ARRAY_BUFFER, new Uint8Array(count * 4).fill(255), gl.DYNAMIC_DRAW);
-      setSceneUniforms(overlayProgram, aspect, false);
+      setSceneUniforms(overlayProgram, width, height, false);
       gl.uniform1f(overlayProgram.uniforms.uAlpha, 1);
       gl.disable(gl.DEPTH_TEST);
       gl.bindVertexArray(outline.vao);
@@ -902,11 +923,12 @@
           `${fixed(camera.pitch)}\n${leafText}`;
       let pvsText;
       if (!hasPvs) pvsText = 'The file has no PVS (a sealed level compiled with --vis fast or full has one).';
-      else if (!pvsLeaves) pvsText = `The camera's leaf ${cameraLeaf} has no PVS row (solid, sky or outside): everything is drawn.`;
+      else if (!pvsLeaves) pvsText = `Leaf ${pvsLeaf} has no PVS row (solid, sky or outside): everything is drawn.`;
       else {
-        pvsText = `Leaf ${cameraLeaf} (cluster ${pvsRowOfLeaf[cameraLeaf]}) sees ${pvsLeaves.length} of the ` +
-            `${leavesWithRow} leaves with a row (${meta.pvs.mode} PVS); ${pvsShown} of ${worldDrawn} world polygons ` +
-            (options.pvs === 'off' ? 'face a leaf it sees.' : 'drawn.');
+        pvsText = `${options.pvsLock ? 'Locked at leaf' : 'Leaf'} ${pvsLeaf} (cluster ${pvsRowOfLeaf[pvsLeaf]}) sees ` +
+            `${pvsLeaves.length} of the ${leavesWithRow} leaves with a row (${meta.pvs.mode} PVS); ${pvsShown} of ` +
+            `${worldDrawn} world polygons face a leaf it sees` +
+            (options.pvs === 'off' ? '.' : `, the other ${worldDrawn - pvsShown} ${options.pvs === 'dim' ? 'dimmed' : 'hidden'}.`);
       }
       element('pvs-status').textContent = pvsText;
       if (order.on) {
@@ -956,25 +978,39 @@
     // ---- moving ---------------------------------------------------------------------------------
 
     const start = {position: [0, 0, 0], yaw: 0, pitch: 0, what: ''};
+    const leakLift = Math.min(16, diagonal / 64);
+    const centre = [0, 1, 2].map((k) => (bounds[0][k] + bounds[1][k]) / 2);
+    // Whether one can stand at p: its leaf is neither opaque nor outside.
+    const openAt = (p) => {
+      if (!nodeCount) return false;
+      const leaf = leafAt(p);
+      return !(leafFlags[leaf] & 1) && !contents[leafContents[leaf]]?.opaque;
+    };
     {
       const leak = overlay.leakPoints;
       const player = meta.entities.find((e) => e.classname === 'info_player_start');
       if (leak.length) {
-        // Just above the path's start, looking along it.
-        const a = leak[0];
-        const b = leak.find((q) => Math.hypot(q[0] - a[0], q[1] - a[1], q[2] - a[2]) >= 48) || leak[leak.length - 1];
-        start.position = [a[0], a[1], a[2] + 16];
-        const d = [b[0] - a[0], b[1] - a[1], b[2] - a[2] - 16];
+        // Just above the path's start (16 units, less in a small level), looking along it.
+        const a = leak[0], lift = leakLift;
+        const b = leak.find((q) => Math.hypot(q[0] - a[0], q[1] - a[1], q[2] - a[2]) >= 3 * lift) || leak[leak.length - 1];
+        start.position = [a[0], a[1], a[2] + lift];
+        const d = [b[0] - a[0], b[1] - a[1], b[2] - a[2] - lift];
         start.yaw = Math.atan2(d[1], d[0]) / radians;
-        start.pitch = Math.atan2(d[2], Math.hypot(d[0], d[1])) / radians;
+        // Level enough to keep the walls around in view when the path climbs or falls.
+        start.pitch = Math.max(-30, Math.min(30, Math.atan2(d[2], Math.hypot(d[0], d[1])) / radians));
         start.what = 'the start of the leak path';
       } else if (player) {
         start.position = [player.origin[0], player.origin[1], player.origin[2] + kEyeHeight];
         start.yaw = player.yaw;
         start.what = 'info_player_start';
+      } else if (openAt(centre)) {
+        // The middle of the level, looking along its longer side.
+        start.position = centre;
+        start.yaw = bounds[1][0] - bounds[0][0] >= bounds[1][1] - bounds[0][1] ? 0 : 90;
+        start.what = 'the middle of the level';
       } else {
         // Above the level, looking down at it.
-        const c = [0, 1, 2].map((k) => (bounds[0][k] + bounds[1][k]) / 2);
+        const c = centre;
         start.position = [c[0] - diagonal * 0.45, c[1] - diagonal * 0.45, c[2] + diagonal * 0.4];
         start.yaw = 45;
         start.pitch = -32;
@@ -1046,9 +1082,10 @@
       if (!(name in options)) throw new Error('no option ' + name);
       options[name] = value;
       if (name === 'colour') uploadColours(value);
-      if (name === 'pvs') updatePvs.dirty = true;
+      if (name === 'pvs' || name === 'pvsLock') updatePvs.dirty = true;
+    if (name === 'pvsLock' && value) pvsLeaf = leafAt(camera.position);
       const box = {hidden: 'show-hidden', submodels: 'show-submodels', volumes: 'show-volumes', portals: 'show-portals',
-                   leaf: 'show-leaf', leak: 'show-leak'}[name];
+                   leaf: 'show-leaf', leak: 'show-leak', backFaces: 'show-backfaces', pvsLock: 'pvs-lock'}[name];
       if (box) element(box).checked = !!value;
       if (name === 'colour') element('colour').value = value;
       if (name === 'pvs') element('pvs').value = value;
@@ -1097,6 +1134,9 @@
     bind('show-portals', 'portals');
     bind('show-leaf', 'leaf');
     bind('show-leak', 'leak');
+    bind('show-backfaces', 'backFaces');
+    bind('pvs-lock', 'pvsLock');
+    element('pvs-lock').disabled = !hasPvs;
     element('show-leak').disabled = !overlay.leakPoints.length;
     element('colour').addEventListener('change', (e) => setOption('colour', e.target.value));
     element('pvs').addEventListener('change', (e) => setOption('pvs', e.target.value));
@@ -1170,7 +1210,8 @@
 
     const typing = (e) => e.target instanceof HTMLInputElement && e.target.type !== 'checkbox' && e.target.type !== 'range' ||
         e.target instanceof HTMLSelectElement;
-    const toggles = {KeyH: 'hidden', KeyM: 'submodels', KeyV: 'volumes', KeyP: 'portals', KeyL: 'leaf', KeyK: 'leak'};
+    const toggles = {KeyH: 'hidden', KeyM: 'submodels', KeyV: 'volumes', KeyP: 'portals', KeyL: 'leaf', KeyK: 'leak',
+                     KeyB: 'backFaces', KeyF: 'pvsLock'};
     window.addEventListener('keydown', (e) => {
       if (typing(e) || e.ctrlKey || e.metaKey || e.altKey) return;
       if (e.code in moveKeys || e.code.startsWith('Shift')) {
@@ -1265,7 +1306,8 @@
         camera: {position: camera.position.slice(), yaw: camera.yaw, pitch: camera.pitch},
         start: start.what,
         leaf: cameraLeaf,
-        cluster: hasPvs && cameraLeaf < leafCount && pvsRowOfLeaf[cameraLeaf] !== kNoRow ? pvsRowOfLeaf[cameraLeaf] : null,
+        pvs_leaf: pvsLeaf,
+        cluster: hasPvs && pvsLeaf < leafCount && pvsRowOfLeaf[pvsLeaf] !== kNoRow ? pvsRowOfLeaf[pvsLeaf] : null,
         pvs_leaves: pvsLeaves ? pvsLeaves.length : null,
         pvs_shown: pvsShown,
         world_drawn: worldDrawn,
@@ -1299,6 +1341,13 @@
       readIds: (view) => {
         const ids = readIds(view || 'scene');
         return {width: ids.width, height: ids.height, base64: toBase64(ids.pixels)};
+      },
+      // The canvas as shown (RGBA, bottom row first).
+      readCanvas: () => {
+        const pixels = new Uint8Array(canvas.width * canvas.height * 4);
+        gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+        gl.readPixels(0, 0, canvas.width, canvas.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+        return {width: canvas.width, height: canvas.height, base64: toBase64(pixels)};
       },
       pick: (x, y) => pickAt(x, y),
       describe,
