@@ -14,6 +14,7 @@ packages=(
   libtbb-dev zlib1g-dev
   python3 python3-jsonschema
   clang libclang-rt-14-dev clang-format
+  chromium  # the viewer page's tests run it headless (tests/browser/chromium.py)
 )
 
 missing=()

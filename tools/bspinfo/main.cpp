@@ -757,7 +757,7 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
   app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
   app.add_flag("--MD", options.depfile,
-               "-MD: write a depfile for the first file written (--svg, --export-gltf or --canonical-dump FILE)");
+               "-MD: write a depfile for the first file written (--svg, --export-gltf, --html or --canonical-dump FILE)");
   app.add_option("--MF", options.depfileOut,
                  "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD")
       ->type_name("FILE");
@@ -777,7 +777,7 @@ int main(int argc, char** argv) {
     }
     if (!options.depfileOut.empty()) options.depfile = true;
     if (options.depfile && options.outputs().empty()) {
-      throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf or --canonical-dump FILE)");
+      throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf, --html or --canonical-dump FILE)");
     }
     checkCombinations(app, options);
   } catch (const CLI::ParseError& error) {

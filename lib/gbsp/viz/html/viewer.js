@@ -1,20 +1,19 @@
 // The gbsp level viewer (docs/viewer.md). Everything it shows comes from the two data elements
 // of this page: #gbsp-meta (JSON: names, entities, models, where each table lies) and #gbsp-data
-// (base64: the tables as little-endian typed arrays). It fetches nothing and draws only when
-// something changed (a key held, a drag, a step of the draw order playing): a page left open
-// does no work.
+// (base64 of the zlib stream of the tables, little-endian typed arrays). It fetches nothing and
+// draws only when something changed (a key held, a drag, a step of the draw order playing): a
+// page left open does no work.
 'use strict';
 (() => {
   const timings = {script: performance.now()};
   const kLeafBit = 0x80000000;
   const kNoRow = 0xffffffff;
   const kTextureWidth = 4096;  // polygons per row of the per-polygon textures
-  const kEyeHeight = 22;       // a Quake player's eyes above his origin
-  const kNear = 1;
   const kBackground = [0.105, 0.114, 0.133];
   const kStateShown = 255, kStateDimmed = 96, kStateCulled = 0;
   const kFlagHidden = 1, kFlagFacedOutside = 2, kModelShift = 2;
   const kLeakColour = [255, 0, 0, 255];  // no lit surface is pure red: the tests look for it
+  const kFieldOfView = 70;               // degrees, vertical
 
   const failure = (message) => {
     const box = document.getElementById('failure');
@@ -22,9 +21,6 @@
     box.hidden = false;
   };
 
-  // ---- the data ----------------------------------------------------------------------------
-
-  const meta = JSON.parse(document.getElementById('gbsp-meta').textContent);
   // The tables: base64 of their zlib stream, inflated by the browser.
   const inflate = async () => {
     const text = document.getElementById('gbsp-data').textContent.trim();
@@ -42,25 +38,30 @@
     const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream('deflate'));
     return new Uint8Array(await new Response(stream).arrayBuffer());
   };
+
   // Resolves to window.gbspViewer once the first frame is drawn.
   window.gbspViewerReady = inflate().then(run).catch((error) => {
-    failure(String(error && error.message || error));
+    failure(String((error && error.message) || error));
     throw error;
   });
 
   function run(bytes) {
     timings.decoded = performance.now();
+
+    // ---- the data ----------------------------------------------------------------------------
+
+    const meta = JSON.parse(document.getElementById('gbsp-meta').textContent);
     const table = (name) => {
       const section = meta.sections[name];
       const Type = {u8: Uint8Array, u32: Uint32Array, f32: Float32Array, f64: Float64Array}[section.type];
       return new Type(bytes.buffer, bytes.byteOffset + section.offset, section.count);
     };
     const vertices = table('vertices');
-    const polygons = table('polygons');  // 6 per polygon
-    const sources = table('sources');    // 2 per source polygon
+    const polygons = table('polygons');  // 6 per polygon: first vertex, count, source, node, index, model word
+    const sources = table('sources');    // 2 per source polygon: brush, material
     const sourceNormals = table('source_normals');
     const brushContents = table('brush_contents');
-    const nodes = table('nodes');  // 6 per node
+    const nodes = table('nodes');  // 6 per node: plane, back, front, first fragment, same count, opposite count
     const planes = table('planes');
     const leafContents = table('leaf_contents');
     const leafFlags = table('leaf_flags');
@@ -69,7 +70,7 @@
     const pvsRowOfLeaf = table('pvs_row_of_leaf');
     const pvsColumns = table('pvs_columns');
     const pvsRows = table('pvs_rows');
-    const portals = table('portals');  // 4 per portal
+    const portals = table('portals');  // 4 per portal: vertex count, model, cell 0, cell 1
     const portalVertices = table('portal_vertices');
     const modelLeafStart = table('model_leaf_start');
     const modelLeafContents = table('model_leaf_contents');
@@ -85,6 +86,9 @@
     const worldDrawn = world.drawn;
     const hasPvs = pvsRowOfLeaf.length === leafCount && leafCount > 0 && !!meta.pvs;
     const contents = meta.contents;
+    // A sealed level (its outside flagged): back faces are culled, so that from outside one sees
+    // into it; in an open one (walls seen from both sides) they are drawn, dark red.
+    const sealed = leafFlags.some((f) => f & 1);
 
     const polygonModel = (p) => polygons[p * 6 + 5] >>> kModelShift;
     const polygonHidden = (p) => (polygons[p * 6 + 5] & kFlagHidden) !== 0;
@@ -93,13 +97,14 @@
     const polygonContents = (p) => brushContents[sourceBrush(polygons[p * 6 + 2])];
     const contentsName = (c) => (c < contents.length ? contents[c].name : 'unknown');
 
-    // The level's bounds: the world's drawn geometry, else every vertex.
-    const bounds = (() => {
-      const box = world.bounds || models.find((m) => m.bounds)?.bounds;
-      return box || [[-64, -64, -64], [64, 64, 64]];
-    })();
-    const diagonal = Math.hypot(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1], bounds[1][2] - bounds[0][2]);
-    const far = Math.max(4096, 3 * diagonal);
+    // The level's size sets the near plane, the eye height and the speeds: a Quake level is
+    // thousands of units across, a test map a few.
+    const bounds = world.bounds || models.find((m) => m.bounds)?.bounds || [[-64, -64, -64], [64, 64, 64]];
+    const diagonal = Math.max(1e-3, Math.hypot(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1],
+                                               bounds[1][2] - bounds[0][2]));
+    const near = Math.min(1, diagonal / 1000);
+    const far = Math.max(100 * near, 3 * diagonal);
+    const eyeHeight = Math.min(22, diagonal / 100);  // a Quake player's eyes are 22 units above his origin
 
     // ---- the tree: the camera's leaf, the draw order --------------------------------------------
 
@@ -151,18 +156,15 @@
     // The leaves leaf `leaf` sees (its row decoded), or null for a leaf without a row.
     const visibleLeaves = (leaf) => {
       if (!hasPvs || leaf >= leafCount || pvsRowOfLeaf[leaf] === kNoRow) return null;
-      const rowBytes = meta.pvs.row_bytes, at = pvsRowOfLeaf[leaf] * rowBytes;
+      const at = pvsRowOfLeaf[leaf] * meta.pvs.row_bytes;
       const out = [];
       for (let c = 0; c < pvsColumns.length; ++c) {
         if (pvsRows[at + (c >> 3)] & (1 << (c & 7))) out.push(pvsColumns[c]);
       }
       return out;
     };
-    const leavesWithRow = (() => {
-      let count = 0;
-      if (hasPvs) for (let l = 0; l < leafCount; ++l) if (pvsRowOfLeaf[l] !== kNoRow) ++count;
-      return count;
-    })();
+    let leavesWithRow = 0;
+    if (hasPvs) for (let l = 0; l < leafCount; ++l) leavesWithRow += pvsRowOfLeaf[l] !== kNoRow ? 1 : 0;
 
     // ---- colours --------------------------------------------------------------------------------
 
@@ -184,6 +186,7 @@
     const materialColours = meta.materials.map(nameColour);
     const contentsColours = contents.map((c) => hexColour(c.colour));
     const noMaterial = [0.6, 0.6, 0.6];
+    const kHiddenOutside = [0.95, 0.2, 0.85], kHiddenOpaque = [0.95, 0.55, 0.15];
 
     const polygonColour = (p, mode) => {
       const source = polygons[p * 6 + 2];
@@ -199,8 +202,8 @@
       const flags = polygons[p * 6 + 5];
       if (flags & kFlagHidden) {
         // Hidden fragments: magenta where the void faced them, orange where only solids did.
-        const tint = flags & kFlagFacedOutside ? [0.95, 0.2, 0.85] : [0.95, 0.55, 0.15];
-        rgb = rgb.map((v, i) => 0.35 * v + 0.65 * tint[i]);
+        const tint = flags & kFlagFacedOutside ? kHiddenOutside : kHiddenOpaque;
+        rgb = [0, 1, 2].map((i) => 0.35 * rgb[i] + 0.65 * tint[i]);
       }
       return rgb;
     };
@@ -211,7 +214,7 @@
     const gl = canvas.getContext('webgl2', {antialias: false, preserveDrawingBuffer: true, depth: true});
     if (!gl) {
       failure('This page needs WebGL 2, which this browser does not offer.');
-      return;
+      return undefined;
     }
 
     const compile = (vertexSource, fragmentSource) => {
@@ -234,90 +237,79 @@
       return {program, uniforms};
     };
 
-    // Depth is the eye-space distance, linear over [near, far]. A polygon's comes from its plane
-    // (the node's, for the world's) where the pixel's ray meets it, not from its corners: the
-    // coplanar pieces of a node then have the very same depth at a pixel where they meet, the
-    // later one drawn wins it (LEQUAL) as in the painter's order, and the depth buffer and the
-    // painter's order agree pixel for pixel.
-    const sceneProgram = compile(
-        `#version 300 es
-  layout(location = 0) in vec3 aPosition;
-  layout(location = 1) in uint aPolygon;
-  uniform mat4 uViewProjection;
-  flat out uint vPolygon;
-  void main() {
-    gl_Position = uViewProjection * vec4(aPosition, 1.0);
-    vPolygon = aPolygon;
-  }`,
-        `#version 300 es
-  precision highp float;
-  precision highp int;
-  uniform highp sampler2D uColours;
-  uniform highp sampler2D uState;
-  uniform highp sampler2D uPlanes;
-  uniform mat4 uView;
-  uniform vec2 uViewport;
-  uniform vec2 uProjectionScale;
-  uniform int uIdMode;
-  uniform int uSelected;
-  uniform float uNear;
-  uniform float uFar;
-  uniform float uDepthBias;
-  flat in uint vPolygon;
-  out vec4 outColour;
-  void main() {
-    ivec2 at = ivec2(int(vPolygon & 4095u), int(vPolygon >> 12));
-    float state = texelFetch(uState, at, 0).r;
-    if (state < 0.1) discard;
-    vec4 plane = texelFetch(uPlanes, at, 0);
-    vec3 normal = mat3(uView) * plane.xyz;
-    float distance = plane.w + dot(normal, uView[3].xyz);
-    vec2 ndc = gl_FragCoord.xy / uViewport * 2.0 - 1.0;
-    vec3 ray = vec3(ndc / uProjectionScale, -1.0);
-    float depth = distance / dot(normal, ray);
-    gl_FragDepth = clamp((depth - uNear) / (uFar - uNear) + uDepthBias, 0.0, 1.0);
-    if (uIdMode == 1) {
-      uint id = vPolygon + 1u;
-      outColour = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u), 255.0) / 255.0;
-      return;
-    }
-    vec3 colour = texelFetch(uColours, at, 0).rgb;
-    colour *= 0.5 + 0.5 * abs(dot(plane.xyz, vec3(0.3665, 0.5759, 0.7330)));
-    if (state < 0.6) colour = mix(colour, vec3(0.08, 0.09, 0.11), 0.75);
-    if (!gl_FrontFacing) colour = mix(colour, vec3(0.35, 0.0, 0.0), 0.7);
-    if (int(vPolygon) == uSelected) colour = mix(colour, vec3(1.0, 0.85, 0.1), 0.6);
-    outColour = vec4(colour, 1.0);
-  }`);
+    const polygonVertexShader = `#version 300 es
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in uint aPolygon;
+uniform mat4 uViewProjection;
+flat out uint vPolygon;
+void main() {
+  gl_Position = uViewProjection * vec4(aPosition, 1.0);
+  vPolygon = aPolygon;
+}`;
+    // The polygons' fragment shader: colour by the per-polygon textures, lit by its plane's
+    // normal; or its id (id + 1 in RGB) for picking and the tests. With planeDepth, the depth is
+    // the eye-space distance, linear over [near, far], where the pixel's ray meets the polygon's
+    // plane (the node's, for the world's), not interpolated from its corners: the coplanar pieces
+    // of a node then have the very same depth at a pixel where they meet, the later one drawn
+    // wins it (LEQUAL) as in the painter's order, and the draw order's two views agree pixel for
+    // pixel. Without it (the normal view) the depth is the rasterizer's, which lets the depth
+    // test run before the shader.
+    const polygonFragmentShader = (planeDepth) => `#version 300 es
+precision highp float;
+precision highp int;
+uniform highp sampler2D uColours;
+uniform highp sampler2D uState;
+uniform highp sampler2D uPlanes;
+uniform mat4 uView;
+uniform vec2 uViewport;
+uniform vec2 uProjectionScale;
+uniform int uIdMode;
+uniform int uSelected;
+uniform float uNear;
+uniform float uFar;
+flat in uint vPolygon;
+out vec4 outColour;
+void main() {
+  ivec2 at = ivec2(int(vPolygon & 4095u), int(vPolygon >> 12));
+  vec4 plane = texelFetch(uPlanes, at, 0);
+${planeDepth ? `  vec3 normal = mat3(uView) * plane.xyz;
+  float distance = plane.w + dot(normal, uView[3].xyz);
+  vec2 ndc = gl_FragCoord.xy / uViewport * 2.0 - 1.0;
+  float depth = distance / dot(normal, vec3(ndc / uProjectionScale, -1.0));
+  gl_FragDepth = clamp((depth - uNear) / (uFar - uNear), 0.0, 1.0);
+` : ''}  if (uIdMode == 1) {
+    uint id = vPolygon + 1u;
+    outColour = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u), 255.0) / 255.0;
+    return;
+  }
+  vec3 colour = texelFetch(uColours, at, 0).rgb;
+  colour *= 0.5 + 0.5 * abs(dot(plane.xyz, vec3(0.3665, 0.5759, 0.7330)));
+  if (texelFetch(uState, at, 0).r < 0.6) colour = mix(colour, vec3(0.08, 0.09, 0.11), 0.75);
+  if (!gl_FrontFacing) colour = mix(colour, vec3(0.35, 0.0, 0.0), 0.7);
+  if (int(vPolygon) == uSelected) colour = mix(colour, vec3(1.0, 0.85, 0.1), 0.6);
+  outColour = vec4(colour, 1.0);
+}`;
+    const sceneProgram = compile(polygonVertexShader, polygonFragmentShader(false));
+    const planeDepthProgram = compile(polygonVertexShader, polygonFragmentShader(true));
+    const overlayProgram = compile(`#version 300 es
+layout(location = 0) in vec3 aPosition;
+layout(location = 1) in vec4 aColour;
+uniform mat4 uViewProjection;
+out vec4 vColour;
+void main() {
+  gl_Position = uViewProjection * vec4(aPosition, 1.0);
+  vColour = aColour;
+}`, `#version 300 es
+precision highp float;
+uniform float uAlpha;
+in vec4 vColour;
+out vec4 outColour;
+void main() {
+  outColour = vec4(vColour.rgb, vColour.a * uAlpha);
+}`);
 
-    const overlayProgram = compile(
-        `#version 300 es
-  layout(location = 0) in vec3 aPosition;
-  layout(location = 1) in vec4 aColour;
-  uniform mat4 uViewProjection;
-  uniform mat4 uView;
-  out vec4 vColour;
-  out float vDepth;
-  void main() {
-    vec4 p = vec4(aPosition, 1.0);
-    gl_Position = uViewProjection * p;
-    vDepth = -(uView * p).z;
-    vColour = aColour;
-  }`,
-        `#version 300 es
-  precision highp float;
-  uniform float uNear;
-  uniform float uFar;
-  uniform float uAlpha;
-  in vec4 vColour;
-  in float vDepth;
-  out vec4 outColour;
-  void main() {
-    gl_FragDepth = clamp((vDepth - uNear) / (uFar - uNear), 0.0, 1.0);
-    outColour = vec4(vColour.rgb, vColour.a * uAlpha);
-  }`);
-
-    // Per polygon: its triangles (a fan) in one index buffer, in polygon order, so each model's
-    // drawn and hidden polygons are one range each.
+    // Per polygon: its triangles (a fan), in polygon order, so each model's drawn and hidden
+    // polygons are one range each.
     const vertexCount = vertices.length / 3;
     const vertexPolygon = new Uint32Array(vertexCount);
     const polygonIndexStart = new Uint32Array(polygonCount + 1);
@@ -333,17 +325,15 @@
     for (let p = 0; p < polygonCount; ++p) {
       const first = polygons[p * 6], count = polygons[p * 6 + 1];
       let at = polygonIndexStart[p];
-      for (let v = 0; v < count; ++v) {
-        vertexPolygon[first + v] = p;
-      }
+      for (let v = 0; v < count; ++v) vertexPolygon[first + v] = p;
       for (let v = 1; v + 1 < count; ++v) {
         indices[at++] = first;
         indices[at++] = first + v;
         indices[at++] = first + v + 1;
       }
     }
-
     timings.triangles = performance.now();
+
     const buffer = (target, data, usage = gl.STATIC_DRAW) => {
       const b = gl.createBuffer();
       gl.bindBuffer(target, b);
@@ -352,8 +342,10 @@
     };
     const positionBuffer = buffer(gl.ARRAY_BUFFER, vertices);
     const polygonBuffer = buffer(gl.ARRAY_BUFFER, vertexPolygon);
-      // Two vertex arrays on the same vertices: the scene's (its index buffer in polygon order) and
-    // the draw order's (its index buffer rewritten for each eye).
+    // Vertex arrays on the same vertices, each with its index buffer: polygon order (the hidden
+    // fragments, the submodels), the world front to back (the normal view: the nearest first,
+    // so the depth test skips most of what lies behind) and back to front (the draw order's
+    // views), the last two rewritten for each eye.
     const polygonVao = (elements) => {
       const vao = gl.createVertexArray();
       gl.bindVertexArray(vao);
@@ -367,28 +359,29 @@
       gl.bindVertexArray(null);
       return vao;
     };
-    const sceneVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, indices));
-    const orderVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, new Uint32Array(indices.length), gl.DYNAMIC_DRAW));
+    const polygonOrderVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, indices));
+    const worldIndexCount = polygonIndexStart[worldDrawn];
+    const nearFirstVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, worldIndexCount * 4, gl.DYNAMIC_DRAW));
+    const farFirstVao = polygonVao(buffer(gl.ELEMENT_ARRAY_BUFFER, worldIndexCount * 4, gl.DYNAMIC_DRAW));
 
-    // Per-polygon textures: colour (RGBA8) and state (R8: shown, dimmed, culled).
+    // Per-polygon textures: colour (RGBA8), state (R8: shown, dimmed) and plane (RGBA32F).
     const textureRows = Math.max(1, Math.ceil(polygonCount / kTextureWidth));
-    const makeTexture = (format, internal, components, type = gl.UNSIGNED_BYTE, data = null) => {
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    const makeTexture = (internal, format, type, data) => {
       const texture = gl.createTexture();
       gl.bindTexture(gl.TEXTURE_2D, texture);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-      gl.texImage2D(gl.TEXTURE_2D, 0, internal, kTextureWidth, textureRows, 0, format, type,
-                    data || new Uint8Array(kTextureWidth * textureRows * components));
+      gl.texImage2D(gl.TEXTURE_2D, 0, internal, kTextureWidth, textureRows, 0, format, type, data);
       return texture;
     };
-    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
-    const colourTexture = makeTexture(gl.RGBA, gl.RGBA8, 4);
-    const stateTexture = makeTexture(gl.RED, gl.R8, 1);
-    // Each polygon's plane (normal, distance): the world's the plane of their node, exactly the
-    // same for every fragment of the node; a submodel's its source polygon's through its first
-    // corner.
+    const colourTexture = makeTexture(gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(kTextureWidth * textureRows * 4));
+    const polygonState = new Uint8Array(kTextureWidth * textureRows).fill(kStateShown);
+    const stateTexture = makeTexture(gl.R8, gl.RED, gl.UNSIGNED_BYTE, polygonState);
+    // Each polygon's plane (normal, distance): the world's the plane of their node, the very same
+    // for every fragment of the node; a submodel's its source polygon's through its first corner.
     const polygonPlanes = new Float32Array(kTextureWidth * textureRows * 4);
     for (let p = 0; p < polygonCount; ++p) {
       if (polygonModel(p) === 0 && polygons[p * 6 + 3] < nodeCount) {
@@ -396,13 +389,12 @@
         for (let k = 0; k < 4; ++k) polygonPlanes[p * 4 + k] = planes[plane + k];
       } else {
         const source = polygons[p * 6 + 2], v = polygons[p * 6] * 3;
-        const n = sourceNormals.subarray(source * 3, source * 3 + 3);
+        const n = [sourceNormals[source * 3], sourceNormals[source * 3 + 1], sourceNormals[source * 3 + 2]];
         polygonPlanes.set(n, p * 4);
         polygonPlanes[p * 4 + 3] = n[0] * vertices[v] + n[1] * vertices[v + 1] + n[2] * vertices[v + 2];
       }
     }
-    const planeTexture = makeTexture(gl.RGBA, gl.RGBA32F, 4, gl.FLOAT, polygonPlanes);
-    const polygonState = new Uint8Array(kTextureWidth * textureRows).fill(kStateShown);
+    const planeTexture = makeTexture(gl.RGBA32F, gl.RGBA, gl.FLOAT, polygonPlanes);
 
     const uploadColours = (mode) => {
       const data = new Uint8Array(kTextureWidth * textureRows * 4);
@@ -421,7 +413,6 @@
       gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, kTextureWidth, textureRows, gl.RED, gl.UNSIGNED_BYTE, polygonState);
     };
 
-    // Overlays: coloured triangles and lines (volumes, portals, the leak, the camera's leaf).
     // A list of coloured vertices that grows as it is filled, and its vertex array.
     class Lines {
       constructor() {
@@ -459,7 +450,11 @@
         ++this.count;
       }
       begin() {
-        return {first: this.count, count: 0, end: this};
+        return {first: this.count, count: 0, lines: this};
+      }
+      close(range) {
+        range.count = this.count - range.first;
+        return range;
       }
       upload() {
         gl.bindBuffer(gl.ARRAY_BUFFER, this.positionBuffer);
@@ -469,25 +464,20 @@
       }
     }
 
-    // Overlays: the volumes, the portals and the leak (built once), and the camera's leaf (its
-    // cell's faces, rebuilt when the camera changes leaf).
+    // Overlays: the volumes and the portals (built the first time one is shown), the leak, and
+    // the edges of the camera's leaf (rebuilt when it changes).
     const overlay = (() => {
-      const fixedLines = new Lines(), leafLines = new Lines();
+      const fixedLines = new Lines(), leafLines = new Lines(), leakLines = new Lines();
       const ranges = {};
-      const close = (range) => {
-        range.count = range.end.count - range.first;
-        return range;
-      };
       const addPortalPoint = (list, v, rgba) =>
-          list.add(portalVertices[v * 3], portalVertices[v * 3 + 1], portalVertices[v * 3 + 2], rgba);
+        list.add(portalVertices[v * 3], portalVertices[v * 3 + 1], portalVertices[v * 3 + 2], rgba);
       const cellContents = (model, cell) => {
         if (model === 0) return cell < leafCount ? leafContents[cell] : -1;
         const first = modelLeafStart[model - 1], end = modelLeafStart[model];
         return cell < end - first ? modelLeafContents[first + cell] : -1;
       };
       const isVolume = (c) => c > 1 && c < contents.length;  // neither empty nor solid
-      const openInside = (cell) =>
-          cell < leafCount && !(leafFlags[cell] & 1) && !contents[leafContents[cell]]?.opaque;
+      const openInside = (cell) => cell < leafCount && !(leafFlags[cell] & 1) && !contents[leafContents[cell]]?.opaque;
       const fan = (list, portal, rgba) => {
         const first = portalFirst[portal], count = portals[portal * 4];
         for (let v = 1; v + 1 < count; ++v) {
@@ -500,42 +490,47 @@
         const first = portalFirst[portal], count = portals[portal * 4];
         for (let v = 0; v < count; ++v) {
           addPortalPoint(list, first + v, rgba);
-          addPortalPoint(list, first + (v + 1) % count, rgba);
+          addPortalPoint(list, first + ((v + 1) % count), rgba);
         }
       };
-      ranges.volumes = fixedLines.begin();
-      const volumeCount = {};
-      for (let q = 0; q < portalCount; ++q) {
-        const model = portals[q * 4 + 1];
-        const a = cellContents(model, portals[q * 4 + 2]), b = cellContents(model, portals[q * 4 + 3]);
-        if (a === b) continue;
-        const c = isVolume(a) ? a : isVolume(b) ? b : -1;
-        if (c < 0) continue;
-        const rgb = contentsColours[c];
-        fan(fixedLines, q, [rgb[0] * 255, rgb[1] * 255, rgb[2] * 255, 90]);
-        volumeCount[c] = (volumeCount[c] || 0) + 1;
-      }
-      close(ranges.volumes);
-      const insidePortals = [];
-      for (let q = 0; q < portalCount; ++q) {
-        if (portals[q * 4 + 1] === 0 && openInside(portals[q * 4 + 2]) && openInside(portals[q * 4 + 3])) {
-          insidePortals.push(q);
+      const counts = {volumes: {}, insidePortals: 0};
+      let built = false;
+      const build = () => {
+        if (built) return;
+        built = true;
+        ranges.volumes = fixedLines.begin();
+        for (let q = 0; q < portalCount; ++q) {
+          const model = portals[q * 4 + 1];
+          const a = cellContents(model, portals[q * 4 + 2]), b = cellContents(model, portals[q * 4 + 3]);
+          if (a === b) continue;
+          const c = isVolume(a) ? a : isVolume(b) ? b : -1;
+          if (c < 0) continue;
+          const rgb = contentsColours[c];
+          fan(fixedLines, q, [rgb[0] * 255, rgb[1] * 255, rgb[2] * 255, 90]);
+          counts.volumes[c] = (counts.volumes[c] || 0) + 1;
         }
-      }
-      ranges.portal_faces = fixedLines.begin();
-      for (const q of insidePortals) fan(fixedLines, q, [90, 170, 255, 40]);
-      close(ranges.portal_faces);
-      ranges.portal_edges = fixedLines.begin();
-      for (const q of insidePortals) edges(fixedLines, q, [120, 190, 255, 200]);
-      close(ranges.portal_edges);
-      ranges.leak = fixedLines.begin();
+        fixedLines.close(ranges.volumes);
+        const inside = [];
+        for (let q = 0; q < portalCount; ++q) {
+          if (portals[q * 4 + 1] === 0 && openInside(portals[q * 4 + 2]) && openInside(portals[q * 4 + 3])) inside.push(q);
+        }
+        counts.insidePortals = inside.length;
+        ranges.portal_faces = fixedLines.begin();
+        for (const q of inside) fan(fixedLines, q, [90, 170, 255, 40]);
+        fixedLines.close(ranges.portal_faces);
+        ranges.portal_edges = fixedLines.begin();
+        for (const q of inside) edges(fixedLines, q, [120, 190, 255, 200]);
+        fixedLines.close(ranges.portal_edges);
+        fixedLines.upload();
+      };
       const leakPoints = meta.leak ? meta.leak.points : [];
+      ranges.leak = leakLines.begin();
       for (let i = 0; i + 1 < leakPoints.length; ++i) {
-        fixedLines.add(leakPoints[i][0], leakPoints[i][1], leakPoints[i][2], kLeakColour);
-        fixedLines.add(leakPoints[i + 1][0], leakPoints[i + 1][1], leakPoints[i + 1][2], kLeakColour);
+        leakLines.add(leakPoints[i][0], leakPoints[i][1], leakPoints[i][2], kLeakColour);
+        leakLines.add(leakPoints[i + 1][0], leakPoints[i + 1][1], leakPoints[i + 1][2], kLeakColour);
       }
-      close(ranges.leak);
-      fixedLines.upload();
+      leakLines.close(ranges.leak);
+      leakLines.upload();
       // The portals of each world leaf, for its cell's outline.
       const leafPortalStart = new Uint32Array(leafCount + 1);
       for (let q = 0; q < portalCount; ++q) {
@@ -555,17 +550,19 @@
       }
       const setLeaf = (leaf) => {
         leafLines.count = 0;
-        const list = leaf < leafCount ? leafPortalList.subarray(leafPortalStart[leaf], leafPortalStart[leaf + 1]) : [];
         ranges.leaf_edges = leafLines.begin();
-        for (const q of list) edges(leafLines, q, [255, 220, 60, 255]);
-        close(ranges.leaf_edges);
+        if (leaf >= 0 && leaf < leafCount) {
+          for (let k = leafPortalStart[leaf]; k < leafPortalStart[leaf + 1]; ++k) {
+            edges(leafLines, leafPortalList[k], [255, 220, 60, 255]);
+          }
+        }
+        leafLines.close(ranges.leaf_edges);
         leafLines.upload();
       };
-      const vaoOf = (range) => range.end.vao;
-      return {vaoOf, ranges, setLeaf, volumeCount, insidePortals: insidePortals.length, leakPoints};
+      return {ranges, setLeaf, build, counts, leakPoints};
     })();
-
     timings.overlays = performance.now();
+
     // Offscreen targets of a given size: the draw order's two views and the id images.
     const targets = new Map();
     const target = (name, width, height) => {
@@ -600,18 +597,16 @@
     // Column-major matrices, as WebGL takes them. The map's frame is z up.
     const viewMatrix = () => {
       const f = forward();
-      const r = [f[1], -f[0], 0];
-      const rl = Math.hypot(r[0], r[1]) || 1;
-      r[0] /= rl;
-      r[1] /= rl;
+      const rl = Math.hypot(f[0], f[1]) || 1;
+      const r = [f[1] / rl, -f[0] / rl, 0];
       const u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]];
       const e = camera.position;
       const dot = (a) => a[0] * e[0] + a[1] * e[1] + a[2] * e[2];
       return [r[0], u[0], -f[0], 0, r[1], u[1], -f[1], 0, r[2], u[2], -f[2], 0, -dot(r), -dot(u), dot(f), 1];
     };
     const projectionMatrix = (aspect) => {
-      const t = 1 / Math.tan((70 * radians) / 2);
-      const a = (far + kNear) / (kNear - far), b = (2 * far * kNear) / (kNear - far);
+      const t = 1 / Math.tan((kFieldOfView * radians) / 2);
+      const a = (far + near) / (near - far), b = (2 * far * near) / (near - far);
       return [t / aspect, 0, 0, 0, 0, t, 0, 0, 0, 0, a, -1, 0, 0, b, 0];
     };
     const multiply = (a, b) => {
@@ -627,20 +622,19 @@
     // ---- state ----------------------------------------------------------------------------------
 
     const options = {colour: 'material', hidden: false, submodels: true, volumes: false, portals: false, leaf: true,
-                     leak: true, backFaces: true, pvs: 'off', pvsLock: false};
-    const order = {on: false, list: [], prefix: new Uint32Array(1), step: 0, eye: null, playing: false};
+                     leak: true, backFaces: !sealed, pvs: 'off', pvsLock: false};
+    const order = {on: false, step: 0, playing: false};
     let cameraLeaf = -1;
-    let pvsLeaves = null;  // the camera leaf's visible leaves, or null
+    let pvsLeaf = -1;      // the leaf whose PVS is shown: the camera's, or where it was locked
+    let pvsLeaves = null;  // its visible leaves, or null
     let pvsShown = worldDrawn;
+    let stateVersion = 0;  // counts the changes of which polygons the PVS culls
     let selected = -1;
 
-    // The PVS of the camera's leaf, or of the leaf it was locked in (options.pvsLock).
-    let pvsLeaf = -1;
     const updatePvs = () => {
       const leaf = leafAt(camera.position);
       const from = options.pvsLock && pvsLeaf >= 0 ? pvsLeaf : leaf;
-      const changed = leaf !== cameraLeaf || from !== pvsLeaf;
-      if (!changed && !updatePvs.dirty) return;
+      if (leaf === cameraLeaf && from === pvsLeaf && !updatePvs.dirty) return;
       updatePvs.dirty = false;
       if (from !== pvsLeaf) overlay.setLeaf(from);
       cameraLeaf = leaf;
@@ -660,56 +654,75 @@
           else polygonState[f] = culled;
         }
       }
+      ++stateVersion;
       uploadState();
     };
     updatePvs.dirty = true;
 
-    // The draw order from the current eye: the order, and per step the index count drawn.
+    // The world's order from the current eye, and the two index buffers made from it (the
+    // polygons the PVS culls left out): the far-first one with the index count of each step.
+    const sorted = {eye: null, version: -1, list: [], prefix: new Uint32Array(1)};
     const updateOrder = () => {
       const eye = camera.position;
-      if (order.eye && order.eye[0] === eye[0] && order.eye[1] === eye[1] && order.eye[2] === eye[2]) return;
-      order.eye = eye.slice();
-      order.list = drawOrder(eye);
-      const data = new Uint32Array(indices.length);
-      order.prefix = new Uint32Array(order.list.length + 1);
+      const sameEye = sorted.eye && sorted.eye[0] === eye[0] && sorted.eye[1] === eye[1] && sorted.eye[2] === eye[2];
+      if (sameEye && sorted.version === stateVersion) return;
+      if (!sameEye) {
+        sorted.eye = eye.slice();
+        sorted.list = drawOrder(eye);
+      }
+      sorted.version = stateVersion;
+      const list = sorted.list;
+      const farFirst = new Uint32Array(worldIndexCount), nearFirst = new Uint32Array(worldIndexCount);
+      sorted.prefix = new Uint32Array(list.length + 1);
       let at = 0;
-      order.list.forEach((f, k) => {
+      for (let k = 0; k < list.length; ++k) {
+        const f = list[k];
+        if (polygonState[f] !== kStateCulled) {
+          const from = polygonIndexStart[f], to = polygonIndexStart[f + 1];
+          farFirst.set(indices.subarray(from, to), at);
+          at += to - from;
+        }
+        sorted.prefix[k + 1] = at;
+      }
+      for (let k = list.length - 1, n = 0; k >= 0; --k) {
+        const f = list[k];
+        if (polygonState[f] === kStateCulled) continue;
         const from = polygonIndexStart[f], to = polygonIndexStart[f + 1];
-        data.set(indices.subarray(from, to), at);
-        at += to - from;
-        order.prefix[k + 1] = at;
-      });
-      gl.bindVertexArray(orderVao);
-      gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, 0, data);
+        nearFirst.set(indices.subarray(from, to), n);
+        n += to - from;
+      }
+      sorted.count = at;
+      gl.bindVertexArray(farFirstVao);
+      gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, 0, farFirst.subarray(0, at));
+      gl.bindVertexArray(nearFirstVao);
+      gl.bufferSubData(gl.ELEMENT_ARRAY_BUFFER, 0, nearFirst.subarray(0, at));
       gl.bindVertexArray(null);
-      order.step = Math.min(order.step, order.list.length);
+      order.step = Math.min(order.step, list.length);
     };
 
     // ---- drawing --------------------------------------------------------------------------------
 
-    const setSceneUniforms = (program, width, height, idMode) => {
+    const setUniforms = (program, width, height, idMode) => {
       gl.useProgram(program.program);
       const view = viewMatrix(), projection = projectionMatrix(width / height);
       gl.uniformMatrix4fv(program.uniforms.uViewProjection, false, multiply(projection, view));
+      if (program === overlayProgram) return;
       gl.uniformMatrix4fv(program.uniforms.uView, false, view);
-      gl.uniform1f(program.uniforms.uNear, kNear);
+      gl.uniform1f(program.uniforms.uNear, near);
       gl.uniform1f(program.uniforms.uFar, far);
-      if (program === sceneProgram) {
-        gl.uniform2f(program.uniforms.uViewport, width, height);
-        gl.uniform2f(program.uniforms.uProjectionScale, projection[0], projection[5]);
-        gl.uniform1f(program.uniforms.uDepthBias, 0);
-        gl.activeTexture(gl.TEXTURE2);
-        gl.bindTexture(gl.TEXTURE_2D, planeTexture);
-        gl.uniform1i(program.uniforms.uPlanes, 2);
-        gl.uniform1i(program.uniforms.uIdMode, idMode ? 1 : 0);
-        gl.uniform1i(program.uniforms.uSelected, idMode ? -1 : selected);
-        gl.activeTexture(gl.TEXTURE0);
-        gl.bindTexture(gl.TEXTURE_2D, colourTexture);
-        gl.uniform1i(program.uniforms.uColours, 0);
-        gl.activeTexture(gl.TEXTURE1);
-        gl.bindTexture(gl.TEXTURE_2D, stateTexture);
-        gl.uniform1i(program.uniforms.uState, 1);
-      }
+      gl.uniform2f(program.uniforms.uViewport, width, height);
+      gl.uniform2f(program.uniforms.uProjectionScale, projection[0], projection[5]);
+      gl.uniform1i(program.uniforms.uIdMode, idMode ? 1 : 0);
+      gl.uniform1i(program.uniforms.uSelected, idMode ? -1 : selected);
+      gl.activeTexture(gl.TEXTURE0);
+      gl.bindTexture(gl.TEXTURE_2D, colourTexture);
+      gl.uniform1i(program.uniforms.uColours, 0);
+      gl.activeTexture(gl.TEXTURE1);
+      gl.bindTexture(gl.TEXTURE_2D, stateTexture);
+      gl.uniform1i(program.uniforms.uState, 1);
+      gl.activeTexture(gl.TEXTURE2);
+      gl.bindTexture(gl.TEXTURE_2D, planeTexture);
+      gl.uniform1i(program.uniforms.uPlanes, 2);
     };
     const begin = (framebuffer, width, height, idMode) => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
@@ -724,6 +737,7 @@
       gl.cullFace(gl.BACK);
       gl.frontFace(gl.CCW);
       gl.disable(gl.BLEND);
+      gl.disable(gl.POLYGON_OFFSET_FILL);
     };
     const drawRange = (from, to) => {
       if (to > from) gl.drawElements(gl.TRIANGLES, to - from, gl.UNSIGNED_INT, from * 4);
@@ -731,34 +745,40 @@
 
     // The level as the camera sees it, with the depth buffer.
     const drawScene = (framebuffer, width, height, idMode) => {
+      updateOrder();
       begin(framebuffer, width, height, idMode);
       gl.enable(gl.DEPTH_TEST);
-      gl.depthFunc(gl.LEQUAL);
-      setSceneUniforms(sceneProgram, width, height, idMode);
-      gl.bindVertexArray(sceneVao);
+      gl.depthFunc(gl.LESS);
+      setUniforms(sceneProgram, width, height, idMode);
+      gl.bindVertexArray(nearFirstVao);
+      drawRange(0, sorted.count);
+      gl.bindVertexArray(polygonOrderVao);
       for (const m of models) {
-        if (m.index !== 0 && !options.submodels) continue;
-        drawRange(polygonIndexStart[m.first_polygon], polygonIndexStart[m.first_polygon + m.drawn]);
+        if (m.index !== 0 && options.submodels) {
+          drawRange(polygonIndexStart[m.first_polygon], polygonIndexStart[m.first_polygon + m.drawn]);
+        }
       }
       if (options.hidden) {
         // A little behind the drawn faces they share a plane with.
-        gl.uniform1f(sceneProgram.uniforms.uDepthBias, 2e-6);
+        gl.enable(gl.POLYGON_OFFSET_FILL);
+        gl.polygonOffset(1, 2);
         for (const m of models) {
           if (m.index !== 0 && !options.submodels) continue;
           const first = m.first_polygon + m.drawn;
           drawRange(polygonIndexStart[first], polygonIndexStart[first + m.hidden]);
         }
+        gl.disable(gl.POLYGON_OFFSET_FILL);
       }
-      if (!idMode) drawOverlays(width, height);
       gl.bindVertexArray(null);
+      if (!idMode) drawOverlays(width, height);
     };
 
     const drawOverlays = (width, height) => {
-      setSceneUniforms(overlayProgram, width, height, false);
+      setUniforms(overlayProgram, width, height, false);
       const r = overlay.ranges;
       const draw = (mode, range, alpha) => {
         if (!range || !range.count) return;
-        gl.bindVertexArray(overlay.vaoOf(range));
+        gl.bindVertexArray(range.lines.vao);
         gl.uniform1f(overlayProgram.uniforms.uAlpha, alpha);
         gl.drawArrays(mode, range.first, range.count);
       };
@@ -772,52 +792,44 @@
         draw(gl.LINES, r.portal_edges, 1);
       }
       gl.disable(gl.DEPTH_TEST);
-      if (options.leaf) {
-        draw(gl.LINES, r.leaf_edges, 0.8);
-      }
+      if (options.leaf) draw(gl.LINES, r.leaf_edges, 0.8);
       gl.disable(gl.BLEND);
       if (options.leak) draw(gl.LINES, r.leak, 1);
       gl.depthMask(true);
-      if (!options.backFaces) gl.enable(gl.CULL_FACE);
-      gl.enable(gl.DEPTH_TEST);
+      gl.bindVertexArray(null);
     };
 
     // The draw order's two views: the first `step` polygons of the order painted in order without
-    // a depth test, and the same polygons with the depth buffer. Both agree pixel for pixel at
-    // every step (the order is back to front).
+    // a depth test, and the same polygons with the depth buffer (plane depths). Both agree pixel
+    // for pixel at every step, the order being back to front.
     const drawOrderView = (framebuffer, width, height, painter, idMode) => {
+      updateOrder();
       begin(framebuffer, width, height, idMode);
-      if (painter) gl.disable(gl.DEPTH_TEST);
-      else {
+      if (painter) {
+        gl.disable(gl.DEPTH_TEST);
+        setUniforms(sceneProgram, width, height, idMode);
+      } else {
         gl.enable(gl.DEPTH_TEST);
         gl.depthFunc(gl.LEQUAL);
+        setUniforms(planeDepthProgram, width, height, idMode);
       }
-      setSceneUniforms(sceneProgram, width, height, idMode);
-      gl.bindVertexArray(orderVao);
-      const count = order.prefix[order.step];
-      if (count) gl.drawElements(gl.TRIANGLES, count, gl.UNSIGNED_INT, 0);
+      gl.bindVertexArray(farFirstVao);
+      drawRange(0, sorted.prefix[order.step]);
       gl.bindVertexArray(null);
-      if (painter && !idMode && order.step > 0 && order.step < order.list.length) {
-        outlinePolygon(order.list[order.step - 1], width, height);
+      if (painter && !idMode && order.step > 0 && order.step < sorted.list.length) {
+        outlinePolygon(sorted.list[order.step - 1], width, height);
       }
     };
     // The newest polygon of the painter's view, outlined.
-    const outline = {vao: gl.createVertexArray(), positions: gl.createBuffer(), colours: gl.createBuffer()};
-    gl.bindVertexArray(outline.vao);
-    gl.bindBuffer(gl.ARRAY_BUFFER, outline.positions);
-    gl.enableVertexAttribArray(0);
-    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
-    gl.bindBuffer(gl.ARRAY_BUFFER, outline.colours);
-    gl.enableVertexAttribArray(1);
-    gl.vertexAttribPointer(1, 4, gl.UNSIGNED_BYTE, true, 0, 0);
-    gl.bindVertexArray(null);
+    const outline = new Lines();
     const outlinePolygon = (p, width, height) => {
+      outline.count = 0;
       const first = polygons[p * 6], count = polygons[p * 6 + 1];
-      gl.bindBuffer(gl.ARRAY_BUFFER, outline.positions);
-      gl.bufferData(gl.ARRAY_BUFFER, vertices.subarray(first * 3, (first + count) * 3), gl.DYNAMIC_DRAW);
-      gl.bindBuffer(gl.ARRAY_BUFFER, outline.colours);
-      gl.bufferData(gl.ARRAY_BUFFER, new Uint8Array(count * 4).fill(255), gl.DYNAMIC_DRAW);
-      setSceneUniforms(overlayProgram, width, height, false);
+      for (let v = 0; v < count; ++v) {
+        outline.add(vertices[(first + v) * 3], vertices[(first + v) * 3 + 1], vertices[(first + v) * 3 + 2], [255, 255, 255, 255]);
+      }
+      outline.upload();
+      setUniforms(overlayProgram, width, height, false);
       gl.uniform1f(overlayProgram.uniforms.uAlpha, 1);
       gl.disable(gl.DEPTH_TEST);
       gl.bindVertexArray(outline.vao);
@@ -843,7 +855,6 @@
       if (!order.on) {
         drawScene(null, width, height, false);
       } else {
-        updateOrder();
         const half = halfWidth();
         const painter = target('painter', half, height), depth = target('depth', half, height);
         drawOrderView(painter.framebuffer, half, height, true, false);
@@ -869,10 +880,7 @@
       const width = scene ? canvas.width : halfWidth(), height = canvas.height;
       const t = target('ids', width, height);
       if (scene) drawScene(t.framebuffer, width, height, true);
-      else {
-        updateOrder();
-        drawOrderView(t.framebuffer, width, height, view === 'painter', true);
-      }
+      else drawOrderView(t.framebuffer, width, height, view === 'painter', true);
       gl.bindFramebuffer(gl.FRAMEBUFFER, t.framebuffer);
       const pixels = new Uint8Array(width * height * 4);
       gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
@@ -887,7 +895,7 @@
     // ---- what a face is -------------------------------------------------------------------------
 
     const describe = (p) => {
-      if (p < 0 || p >= polygonCount) return null;
+      if (!(p >= 0 && p < polygonCount)) return null;
       const model = models[polygonModel(p)];
       const source = polygons[p * 6 + 2];
       const brush = sourceBrush(source), material = sourceMaterial(source);
@@ -917,29 +925,33 @@
     const fixed = (v) => (Math.abs(v) < 0.05 ? '0' : v.toFixed(1));
     const updateText = () => {
       const p = camera.position;
-      const leafText = cameraLeaf < leafCount ? `leaf ${cameraLeaf} ${contentsName(leafContents[cameraLeaf])}` +
-          (leafFlags[cameraLeaf] & 1 ? ' (outside)' : '') : 'no leaf';
+      const leafText = cameraLeaf >= 0 && cameraLeaf < leafCount ?
+        `leaf ${cameraLeaf} ${contentsName(leafContents[cameraLeaf])}${leafFlags[cameraLeaf] & 1 ? ' (outside)' : ''}` :
+        'no leaf';
       element('hud').textContent = `${fixed(p[0])} ${fixed(p[1])} ${fixed(p[2])}  yaw ${fixed(camera.yaw)} pitch ` +
-          `${fixed(camera.pitch)}\n${leafText}`;
+        `${fixed(camera.pitch)}\n${leafText}`;
       let pvsText;
-      if (!hasPvs) pvsText = 'The file has no PVS (a sealed level compiled with --vis fast or full has one).';
-      else if (!pvsLeaves) pvsText = `Leaf ${pvsLeaf} has no PVS row (solid, sky or outside): everything is drawn.`;
-      else {
-        pvsText = `${options.pvsLock ? 'Locked at leaf' : 'Leaf'} ${pvsLeaf} (cluster ${pvsRowOfLeaf[pvsLeaf]}) sees ` +
-            `${pvsLeaves.length} of the ${leavesWithRow} leaves with a row (${meta.pvs.mode} PVS); ${pvsShown} of ` +
-            `${worldDrawn} world polygons face a leaf it sees` +
-            (options.pvs === 'off' ? '.' : `, the other ${worldDrawn - pvsShown} ${options.pvs === 'dim' ? 'dimmed' : 'hidden'}.`);
+      if (!hasPvs) {
+        pvsText = 'The file has no PVS (a sealed level compiled with --vis fast or full has one).';
+      } else if (!pvsLeaves) {
+        pvsText = `Leaf ${pvsLeaf} has no PVS row (solid, sky or outside): everything is drawn.`;
+      } else {
+        pvsText = `${options.pvsLock ? 'Kept at leaf' : 'Leaf'} ${pvsLeaf} (cluster ${pvsRowOfLeaf[pvsLeaf]}) sees ` +
+          `${pvsLeaves.length} of the ${leavesWithRow} leaves with a row (${meta.pvs.mode} PVS); ${pvsShown} of ` +
+          `${worldDrawn} world polygons face a leaf it sees` +
+          (options.pvs === 'off' ? '.' : `, the other ${worldDrawn - pvsShown} ${options.pvs === 'dim' ? 'dimmed' : 'hidden'}.`);
       }
       element('pvs-status').textContent = pvsText;
       if (order.on) {
-        const n = order.list.length, k = order.step;
+        const n = sorted.list.length, k = order.step;
         const step = element('order-step');
         step.max = n;
         step.value = k;
         let text = `${k} of ${n} polygons painted, from the eye at ${p.map(fixed).join(' ')}.`;
         if (k > 0) {
-          const f = order.list[k - 1];
-          text += ` The last: fragment ${f} (node ${polygons[f * 6 + 3]}, brush ${meta.brush_names[sourceBrush(polygons[f * 6 + 2])]}).`;
+          const f = sorted.list[k - 1];
+          text += ` The last: fragment ${f} (node ${polygons[f * 6 + 3]}, brush ` +
+            `${meta.brush_names[sourceBrush(polygons[f * 6 + 2])]}).`;
         }
         element('order-status').textContent = text;
         element('order-play').textContent = order.playing ? 'pause' : 'play';
@@ -948,8 +960,11 @@
     const showSelection = (info) => {
       const box = element('selection');
       box.textContent = '';
+      box.hidden = false;
       if (!info) {
-        box.innerHTML = '<p>Nothing there.</p>';
+        const p = document.createElement('p');
+        p.textContent = 'Nothing there.';
+        box.appendChild(p);
         return;
       }
       const rows = [
@@ -975,10 +990,9 @@
       box.appendChild(tableElement);
     };
 
-    // ---- moving ---------------------------------------------------------------------------------
+    // ---- where the camera starts ------------------------------------------------------------------
 
     const start = {position: [0, 0, 0], yaw: 0, pitch: 0, what: ''};
-    const leakLift = Math.min(16, diagonal / 64);
     const centre = [0, 1, 2].map((k) => (bounds[0][k] + bounds[1][k]) / 2);
     // Whether one can stand at p: its leaf is neither opaque nor outside.
     const openAt = (p) => {
@@ -990,17 +1004,17 @@
       const leak = overlay.leakPoints;
       const player = meta.entities.find((e) => e.classname === 'info_player_start');
       if (leak.length) {
-        // Just above the path's start (16 units, less in a small level), looking along it.
-        const a = leak[0], lift = leakLift;
+        // Just above the path's start (16 units, less in a small level), looking along it, level
+        // enough to keep the walls around in view when the path climbs or falls.
+        const a = leak[0], lift = Math.min(16, diagonal / 64);
         const b = leak.find((q) => Math.hypot(q[0] - a[0], q[1] - a[1], q[2] - a[2]) >= 3 * lift) || leak[leak.length - 1];
         start.position = [a[0], a[1], a[2] + lift];
         const d = [b[0] - a[0], b[1] - a[1], b[2] - a[2] - lift];
         start.yaw = Math.atan2(d[1], d[0]) / radians;
-        // Level enough to keep the walls around in view when the path climbs or falls.
         start.pitch = Math.max(-30, Math.min(30, Math.atan2(d[2], Math.hypot(d[0], d[1])) / radians));
         start.what = 'the start of the leak path';
       } else if (player) {
-        start.position = [player.origin[0], player.origin[1], player.origin[2] + kEyeHeight];
+        start.position = [player.origin[0], player.origin[1], player.origin[2] + eyeHeight];
         start.yaw = player.yaw;
         start.what = 'info_player_start';
       } else if (openAt(centre)) {
@@ -1010,8 +1024,7 @@
         start.what = 'the middle of the level';
       } else {
         // Above the level, looking down at it.
-        const c = centre;
-        start.position = [c[0] - diagonal * 0.45, c[1] - diagonal * 0.45, c[2] + diagonal * 0.4];
+        start.position = [centre[0] - diagonal * 0.45, centre[1] - diagonal * 0.45, centre[2] + diagonal * 0.4];
         start.yaw = 45;
         start.pitch = -32;
         start.what = 'a view of the whole level';
@@ -1024,8 +1037,11 @@
     };
     setCamera(start.position, start.yaw, start.pitch);
 
+    // ---- moving ---------------------------------------------------------------------------------
+
     const speedSlider = element('speed');
-    const speed = () => 20 * Math.pow(250, speedSlider.value / 100);  // 20 to 5000 units a second
+    // From a 500th of the level's diagonal a second to its length in a second and a half.
+    const speed = () => (diagonal / 500) * Math.pow(333, speedSlider.value / 100);
     const held = new Set();
     const moveKeys = {
       KeyW: [1, 0, 0], ArrowUp: [1, 0, 0], KeyS: [-1, 0, 0], ArrowDown: [-1, 0, 0],
@@ -1035,13 +1051,13 @@
     const moving = () => [...held].some((k) => k in moveKeys);
     const move = (seconds) => {
       const f = forward();
-      const left = [-f[1], f[0], 0];
-      const ll = Math.hypot(left[0], left[1]) || 1;
-      let d = [0, 0, 0];
+      const ll = Math.hypot(f[0], f[1]) || 1;
+      const left = [-f[1] / ll, f[0] / ll, 0];
+      const d = [0, 0, 0];
       for (const k of held) {
         const m = moveKeys[k];
         if (!m) continue;
-        for (let i = 0; i < 3; ++i) d[i] += m[0] * f[i] + (m[1] * left[i]) / ll + (i === 2 ? m[2] : 0);
+        for (let i = 0; i < 3; ++i) d[i] += m[0] * f[i] + m[1] * left[i] + (i === 2 ? m[2] : 0);
       }
       const length = Math.hypot(d[0], d[1], d[2]);
       if (!length) return;
@@ -1060,15 +1076,14 @@
     const frame = (time) => {
       frameRequested = false;
       const seconds = lastTime ? Math.min(0.1, (time - lastTime) / 1000) : 0;
-      const keepGoing = moving() || order.playing;
       if (moving()) move(seconds);
       if (order.playing) {
-        const n = order.list.length;
+        const n = sorted.list.length;
         order.step = Math.min(n, order.step + Math.max(1, Math.round(n / 600)));
         if (order.step >= n) order.playing = false;
       }
       render();
-      if (keepGoing && (moving() || order.playing)) {
+      if (moving() || order.playing) {
         lastTime = time;
         requestFrame();
       } else {
@@ -1078,15 +1093,17 @@
 
     // ---- the controls ---------------------------------------------------------------------------
 
+    const checkboxes = {hidden: 'show-hidden', submodels: 'show-submodels', volumes: 'show-volumes',
+                        portals: 'show-portals', leaf: 'show-leaf', leak: 'show-leak', backFaces: 'show-backfaces',
+                        pvsLock: 'pvs-lock'};
     const setOption = (name, value) => {
       if (!(name in options)) throw new Error('no option ' + name);
       options[name] = value;
       if (name === 'colour') uploadColours(value);
+      if ((name === 'volumes' || name === 'portals') && value) overlay.build();
       if (name === 'pvs' || name === 'pvsLock') updatePvs.dirty = true;
-    if (name === 'pvsLock' && value) pvsLeaf = leafAt(camera.position);
-      const box = {hidden: 'show-hidden', submodels: 'show-submodels', volumes: 'show-volumes', portals: 'show-portals',
-                   leaf: 'show-leaf', leak: 'show-leak', backFaces: 'show-backfaces', pvsLock: 'pvs-lock'}[name];
-      if (box) element(box).checked = !!value;
+      if (name === 'pvsLock' && value) pvsLeaf = leafAt(camera.position);
+      if (checkboxes[name]) element(checkboxes[name]).checked = !!value;
       if (name === 'colour') element('colour').value = value;
       if (name === 'pvs') element('pvs').value = value;
       updateLegend();
@@ -1112,36 +1129,31 @@
       }
       if (options.hidden) {
         legend.append(document.createElement('br'));
-        swatch([0.95, 0.2, 0.85], 'hidden, faced the void');
-        swatch([0.95, 0.55, 0.15], 'hidden, faced only solids');
+        swatch(kHiddenOutside, 'hidden, faced the void');
+        swatch(kHiddenOpaque, 'hidden, faced only solids');
       }
       if (options.volumes) {
         legend.append(document.createElement('br'));
-        const kinds = Object.keys(overlay.volumeCount).map(Number).sort((a, b) => a - b);
+        const kinds = Object.keys(overlay.counts.volumes).map(Number).sort((a, b) => a - b);
         if (!kinds.length) legend.append('No leaf of other contents than empty and solid.');
         for (const c of kinds) swatch(contentsColours[c], contentsName(c));
       }
       if (options.portals) {
         legend.append(document.createElement('br'));
-        legend.append(`${overlay.insidePortals} portals between the leaves one can stand in.`);
+        legend.append(`${overlay.counts.insidePortals} portals between the leaves one can stand in.`);
       }
     };
 
-    const bind = (id, option) => element(id).addEventListener('change', (e) => setOption(option, e.target.checked));
-    bind('show-hidden', 'hidden');
-    bind('show-submodels', 'submodels');
-    bind('show-volumes', 'volumes');
-    bind('show-portals', 'portals');
-    bind('show-leaf', 'leaf');
-    bind('show-leak', 'leak');
-    bind('show-backfaces', 'backFaces');
-    bind('pvs-lock', 'pvsLock');
-    element('pvs-lock').disabled = !hasPvs;
+    for (const [name, id] of Object.entries(checkboxes)) {
+      element(id).checked = !!options[name];
+      element(id).addEventListener('change', (e) => setOption(name, e.target.checked));
+    }
     element('show-leak').disabled = !overlay.leakPoints.length;
+    element('pvs-lock').disabled = !hasPvs;
     element('colour').addEventListener('change', (e) => setOption('colour', e.target.value));
     element('pvs').addEventListener('change', (e) => setOption('pvs', e.target.value));
     element('pvs').disabled = !hasPvs;
-    const showSpeed = () => (element('speed-value').textContent = `${Math.round(speed())} units/s`);
+    const showSpeed = () => (element('speed-value').textContent = `${speed().toPrecision(3)} units/s`);
     speedSlider.addEventListener('input', showSpeed);
     showSpeed();
 
@@ -1163,10 +1175,10 @@
         const b = model.bounds;
         const c = [0, 1, 2].map((k) => (b[0][k] + b[1][k]) / 2);
         const size = Math.hypot(b[1][0] - b[0][0], b[1][1] - b[0][1], b[1][2] - b[0][2]);
-        const y = e.yaw * radians;
-        setCamera([c[0] - Math.cos(y) * (size + 64), c[1] - Math.sin(y) * (size + 64), c[2] + 16], e.yaw, 0);
+        const y = e.yaw * radians, off = size + 4 * eyeHeight;
+        setCamera([c[0] - Math.cos(y) * off, c[1] - Math.sin(y) * off, c[2] + eyeHeight], e.yaw, 0);
       } else {
-        setCamera([e.origin[0], e.origin[1], e.origin[2] + kEyeHeight], e.yaw, 0);
+        setCamera([e.origin[0], e.origin[1], e.origin[2] + eyeHeight], e.yaw, 0);
       }
       requestFrame();
     };
@@ -1186,30 +1198,29 @@
       element('order-labels').hidden = !on;
       element('order-toggle').textContent = on ? 'Back to the view' : 'Draw order from here';
       if (on) {
-        order.eye = null;
         updateOrder();
-        order.step = order.list.length;
+        order.step = sorted.list.length;
       }
       requestFrame();
     };
     const stepTo = (k) => {
-      order.step = Math.max(0, Math.min(order.list.length, k));
+      order.step = Math.max(0, Math.min(sorted.list.length, k));
       requestFrame();
     };
     element('order-toggle').addEventListener('click', () => setOrder(!order.on));
     element('order-first').addEventListener('click', () => stepTo(0));
     element('order-back').addEventListener('click', () => stepTo(order.step - 1));
     element('order-forward').addEventListener('click', () => stepTo(order.step + 1));
-    element('order-last').addEventListener('click', () => stepTo(order.list.length));
+    element('order-last').addEventListener('click', () => stepTo(sorted.list.length));
     element('order-step').addEventListener('input', (e) => stepTo(Number(e.target.value)));
     element('order-play').addEventListener('click', () => {
-      if (order.step >= order.list.length) order.step = 0;
+      if (order.step >= sorted.list.length) order.step = 0;
       order.playing = !order.playing;
       requestFrame();
     });
 
-    const typing = (e) => e.target instanceof HTMLInputElement && e.target.type !== 'checkbox' && e.target.type !== 'range' ||
-        e.target instanceof HTMLSelectElement;
+    const typing = (e) => (e.target instanceof HTMLInputElement && e.target.type !== 'checkbox' &&
+                           e.target.type !== 'range') || e.target instanceof HTMLSelectElement;
     const toggles = {KeyH: 'hidden', KeyM: 'submodels', KeyV: 'volumes', KeyP: 'portals', KeyL: 'leaf', KeyK: 'leak',
                      KeyB: 'backFaces', KeyF: 'pvsLock'};
     window.addEventListener('keydown', (e) => {
@@ -1220,6 +1231,10 @@
         requestFrame();
       } else if (e.code in toggles) {
         setOption(toggles[e.code], !options[toggles[e.code]]);
+      } else if (e.code === 'Escape') {
+        selected = -1;
+        element('selection').hidden = true;
+        requestFrame();
       } else if (e.code === 'KeyO') {
         setOrder(!order.on);
       } else if (e.code === 'BracketLeft' && order.on) {
@@ -1231,6 +1246,19 @@
     window.addEventListener('keyup', (e) => held.delete(e.code));
     window.addEventListener('blur', () => held.clear());
     window.addEventListener('resize', requestFrame);
+
+    // The face under canvas pixel (x, y), counted from the top left; in the draw order's views,
+    // in the half clicked.
+    const pickAt = (x, y) => {
+      let view = 'scene';
+      if (order.on) {
+        view = x < halfWidth() ? 'painter' : 'depth';
+        if (view === 'depth') x -= canvas.width - halfWidth();
+      }
+      const ids = readIds(view);
+      if (x < 0 || x >= ids.width || y < 0 || y >= ids.height) return null;
+      return describe(idAt(ids.pixels, ids.width, x, ids.height - 1 - y));
+    };
 
     // Drag to look; a click that does not drag picks the face under it.
     let drag = null;
@@ -1263,25 +1291,12 @@
       showSpeed();
     }, {passive: false});
 
-    // The face under canvas pixel (x, y), counted from the top left; in the draw order's views,
-    // in the half clicked.
-    const pickAt = (x, y) => {
-      let view = 'scene';
-      if (order.on) {
-        view = x < halfWidth() ? 'painter' : 'depth';
-        if (view === 'depth') x -= canvas.width - halfWidth();
-      }
-      const ids = readIds(view);
-      if (x < 0 || x >= ids.width || y < 0 || y >= ids.height) return null;
-      return describe(idAt(ids.pixels, ids.width, x, ids.height - 1 - y));
-    };
-
     // ---- start ----------------------------------------------------------------------------------
 
     element('summary').textContent = `${worldDrawn} polygons drawn in the world (${world.hidden} hidden), ` +
-        `${nodeCount} nodes, ${leafCount} leaves, ${models.length - 1} submodels, ${meta.entities.length} entities. ` +
-        `The camera starts at ${start.what}.` + (meta.leak ? ` Leak path from ${meta.leak.source}: ` +
-        `${overlay.leakPoints.length} points.` : '');
+      `${nodeCount} nodes, ${leafCount} leaves, ${models.length - 1} submodels, ${meta.entities.length} entities. ` +
+      `The camera starts at ${start.what}.` +
+      (meta.leak ? ` Leak path from ${meta.leak.source}: ${overlay.leakPoints.length} points.` : '');
     uploadColours(options.colour);
     updateLegend();
     timings.controls = performance.now();
@@ -1307,13 +1322,13 @@
         start: start.what,
         leaf: cameraLeaf,
         pvs_leaf: pvsLeaf,
-        cluster: hasPvs && pvsLeaf < leafCount && pvsRowOfLeaf[pvsLeaf] !== kNoRow ? pvsRowOfLeaf[pvsLeaf] : null,
+        cluster: hasPvs && pvsLeaf >= 0 && pvsRowOfLeaf[pvsLeaf] !== kNoRow ? pvsRowOfLeaf[pvsLeaf] : null,
         pvs_leaves: pvsLeaves ? pvsLeaves.length : null,
         pvs_shown: pvsShown,
         world_drawn: worldDrawn,
         polygons: polygonCount,
         options: {...options},
-        order: {on: order.on, step: order.step, length: order.list.length},
+        order: {on: order.on, step: order.step, length: sorted.list.length},
         leak_points: overlay.leakPoints.length,
         canvas: [canvas.width, canvas.height],
       }),
@@ -1332,11 +1347,11 @@
       drawOrder: () => drawOrder(camera.position),
       setOrder: (on, step) => {
         setOrder(!!on);
-        if (step !== undefined) order.step = Math.max(0, Math.min(order.list.length, step));
+        if (step !== undefined) order.step = Math.max(0, Math.min(sorted.list.length, step));
         render();
       },
       pvsLeaves: () => (pvsLeaves ? pvsLeaves.slice() : null),
-      // World fragments the PVS option leaves drawn in full (all of them with the option off).
+      // Per world fragment, 255 (drawn), 96 (dimmed) or 0 (hidden) by the PVS option.
       polygonStates: () => Array.from(polygonState.subarray(0, worldDrawn)),
       readIds: (view) => {
         const ids = readIds(view || 'scene');
