@@ -219,16 +219,17 @@ def inside_eyes(gbsp, meta, count):
     """Up to `count` eyes in leaves one can stand in: the player start and other entities at eye
     height, then a grid over the level's bounds."""
     candidates = []
+    bounds = meta["models"][0].get("bounds")
+    lift = min(22, math.dist(bounds[0], bounds[1]) / 100) if bounds else 22  # as the page puts the eyes
     for e in meta["entities"]:
         if e["classname"] == "worldspawn" or "model" in e:
             continue
         o = e["origin"]
-        point = [o[0], o[1], o[2] + 22]
+        point = [o[0], o[1], o[2] + lift]
         if e["classname"] == "info_player_start":
             candidates.insert(0, point)
         else:
             candidates.append(point)
-    bounds = meta["models"][0].get("bounds")
     if bounds:
         lo, hi = bounds
         for fz in (0.3, 0.5):
@@ -532,7 +533,7 @@ def check_click(name, page, gbsp, eye, yaw, pitch):
     page.evaluate(f"gbspViewer.setCamera({json.dumps(eye)}, {yaw}, {pitch})")
     left, top, w, h = page.evaluate("(() => { const r = document.getElementById('view').getBoundingClientRect(); "
                                     "return [r.left, r.top, r.width, r.height]; })()")
-    x, y = int(w // 2), int(h // 2)
+    x, y = int(w * 0.35), int(h * 0.3)  # off the centre, so a view read upside down picks another face
     width, height, ids = image(page, "gbspViewer.readIds('scene')")
     i = ((height - 1 - y) * width + x) * 4
     under = (ids[i] | ids[i + 1] << 8 | ids[i + 2] << 16) - 1
