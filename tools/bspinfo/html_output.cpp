@@ -66,10 +66,13 @@ std::string pointfileBeside(const std::string& input, const GbspFile& file) {
   for (const ExtraLump& extra : file.extra) {
     if (extra.type == static_cast<uint32_t>(LumpType::Visibility)) return "";
   }
-  std::filesystem::path path(input);
-  path.replace_extension(".pts");
+  const std::string path = besidePointfilePath(input);
   std::error_code error;
-  return std::filesystem::is_regular_file(path, error) ? path.string() : std::string();
+  return std::filesystem::is_regular_file(path, error) ? path : std::string();
+}
+
+std::string besidePointfilePath(const std::string& input) {
+  return std::filesystem::path(input).replace_extension(".pts").string();
 }
 
 }  // namespace gbsp::tools

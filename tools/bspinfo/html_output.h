@@ -20,4 +20,8 @@ std::string viewerPage(const std::string& input, const GbspFile& file, const std
 // written with --allow-leak is); "" otherwise. A sealed level's stale point file is not used.
 std::string pointfileBeside(const std::string& input, const GbspFile& file);
 
+// Where bspc writes the point file of `input`: its name with .pts (an input of --html, which no
+// output may replace).
+std::string besidePointfilePath(const std::string& input);
+
 }  // namespace gbsp::tools

@@ -151,7 +151,8 @@ bool writeRequestedOutputs(const Options& options, const GbspFile& file, OutputS
   }
   if (!options.html.empty()) {
     const std::string pts = options.pointfile.empty() ? pointfileBeside(options.input, file) : options.pointfile;
-    outputs.add(options.html, viewerPage(options.input, file, pts.empty() ? std::vector<Vec3>{} : readPointfile(pts), pts));
+    outputs.add(options.html,
+                viewerPage(options.input, file, pts.empty() ? std::vector<Vec3>{} : readPointfile(pts), pts));
   }
   bool ownsStdout = false;
   if (!options.canonicalDump.empty()) {
@@ -574,10 +575,13 @@ int run(const Options& options) {
   OutputSet outputs;
   const bool ownsStdout = writeRequestedOutputs(options, file, outputs);
   if (options.depfile) {
+    // The point file read: --pointfile's, or the one --html found beside the input.
+    const std::string pts = !options.pointfile.empty() ? options.pointfile
+                            : options.html.empty()     ? std::string()
+                                                       : pointfileBeside(options.input, file);
     outputs.add(depfilePath(options.outputs().front(), options.depfileOut),
-                formatDepfile(options.outputs().front(),
-                              options.pointfile.empty() ? std::vector<std::string>{options.input}
-                                                        : std::vector<std::string>{options.input, options.pointfile}));
+                formatDepfile(options.outputs().front(), pts.empty() ? std::vector<std::string>{options.input}
+                                                                     : std::vector<std::string>{options.input, pts}));
   }
   if (code == kExitSuccess) {
     outputs.commit();
@@ -756,8 +760,9 @@ int main(int argc, char** argv) {
   addQueryOptions(app, options.query);
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics and the requested data");
   app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
-  app.add_flag("--MD", options.depfile,
-               "-MD: write a depfile for the first file written (--svg, --export-gltf, --html or --canonical-dump FILE)");
+  app.add_flag(
+      "--MD", options.depfile,
+      "-MD: write a depfile for the first file written (--svg, --export-gltf, --html or --canonical-dump FILE)");
   app.add_option("--MF", options.depfileOut,
                  "-MF FILE: the depfile's path (default: that file's name + .d); implies -MD")
       ->type_name("FILE");
@@ -777,7 +782,8 @@ int main(int argc, char** argv) {
     }
     if (!options.depfileOut.empty()) options.depfile = true;
     if (options.depfile && options.outputs().empty()) {
-      throw CLI::ValidationError("-MD", "needs a file to write (--svg, --export-gltf, --html or --canonical-dump FILE)");
+      throw CLI::ValidationError("-MD",
+                                 "needs a file to write (--svg, --export-gltf, --html or --canonical-dump FILE)");
     }
     checkCombinations(app, options);
   } catch (const CLI::ParseError& error) {
@@ -798,6 +804,9 @@ int main(int argc, char** argv) {
     }
     std::vector<RolePath> inputs{{"input", options.input}};
     if (!options.pointfile.empty()) inputs.push_back({"point file (--pointfile)", options.pointfile});
+    if (!options.html.empty() && options.pointfile.empty()) {
+      inputs.push_back({"point file beside the input (--html)", besidePointfilePath(options.input)});
+    }
     if (const auto collision = findPathCollision(inputs, outputs)) {
       printStderr("bspinfo: error: {}\nRun with --help for more information.\n", *collision);
       return kExitUsage;

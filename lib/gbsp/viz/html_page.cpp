@@ -1,6 +1,6 @@
 // The viewer page: the template (lib/gbsp/viz/html/viewer.html) with the style, the script and
-// the level's tables put in (the binary sections deflated, then base64). The three files are embedded when the library is built
-// (html/embed.cmake writes viewer_assets.h).
+// the level's tables put in (the binary sections deflated, then base64). The three files are embedded when the library
+// is built (html/embed.cmake writes viewer_assets.h).
 #include <zlib.h>
 
 #include <stdexcept>
@@ -13,9 +13,7 @@ namespace gbsp {
 
 namespace {
 
-std::string_view asset(const unsigned char* bytes, size_t size) {
-  return {reinterpret_cast<const char*>(bytes), size};
-}
+std::string_view asset(const unsigned char* bytes, size_t size) { return {reinterpret_cast<const char*>(bytes), size}; }
 
 std::string escapeHtml(std::string_view text) {
   std::string out;

@@ -70,7 +70,8 @@ struct Collector {
   std::vector<std::string> materials;
   std::map<std::string, uint32_t> materialIndex;
   std::vector<float> portalVertices;
-  std::vector<uint32_t> portals;  // 4 per portal: vertexCount, model, cell 0, cell 1 (its vertices follow the previous')
+  std::vector<uint32_t>
+      portals;  // 4 per portal: vertexCount, model, cell 0, cell 1 (its vertices follow the previous')
 
   uint32_t polygonCount() const { return uint32_t(polygons.size() / 6); }
 
@@ -235,7 +236,8 @@ ViewerTables viewerTables(const ViewerInput& input) {
   std::vector<uint32_t> nodes;
   nodes.reserve(world.nodes.size() * 6);
   for (const Node& node : world.nodes) {
-    nodes.insert(nodes.end(), {node.plane, node.back, node.front, node.firstFragment, node.sameCount, node.oppositeCount});
+    nodes.insert(nodes.end(),
+                 {node.plane, node.back, node.front, node.firstFragment, node.sameCount, node.oppositeCount});
   }
   std::vector<double> planes;
   planes.reserve(world.planes.size() * 4);
@@ -314,7 +316,8 @@ ViewerTables viewerTables(const ViewerInput& input) {
   std::vector<uint8_t> modelLeafContents;
   for (const ViewerModel& model : input.submodels) {
     if (model.tree) {
-      for (const Leaf& leaf : model.tree->leaves) modelLeafContents.push_back(uint8_t(std::min<uint32_t>(leaf.contents, 255)));
+      for (const Leaf& leaf : model.tree->leaves)
+        modelLeafContents.push_back(uint8_t(std::min<uint32_t>(leaf.contents, 255)));
     }
     modelLeafStart.push_back(uint32_t(modelLeafContents.size()));
   }
@@ -323,7 +326,8 @@ ViewerTables viewerTables(const ViewerInput& input) {
   for (uint32_t c = 0; c < kContentsCount; ++c) {
     char colour[8];
     std::snprintf(colour, sizeof colour, "#%06x", unsigned(contentsColorRgb(c)));
-    contents.push_back({{"name", std::string(contentsName(c))}, {"colour", colour}, {"opaque", contentsOpaque(Contents(c))}});
+    contents.push_back(
+        {{"name", std::string(contentsName(c))}, {"colour", colour}, {"opaque", contentsOpaque(Contents(c))}});
   }
   meta["contents"] = contents;
   meta["materials"] = collect.materials;

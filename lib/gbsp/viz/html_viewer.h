@@ -47,9 +47,9 @@ struct ViewerModel {
 // The potentially visible set as the page holds it: per world leaf the row it uses (leaves
 // with the same row share it: a cluster), and per row the leaves it sees, in increasing order.
 struct ViewerVisibility {
-  std::string mode;                           // "fast", "full"; empty: the file has no PVS
-  std::vector<uint32_t> rowOfLeaf;            // one per world leaf, or empty
-  std::vector<std::vector<uint32_t>> rows;    // visible leaves per row
+  std::string mode;                         // "fast", "full"; empty: the file has no PVS
+  std::vector<uint32_t> rowOfLeaf;          // one per world leaf, or empty
+  std::vector<std::vector<uint32_t>> rows;  // visible leaves per row
 };
 
 struct ViewerInput {
