@@ -117,6 +117,10 @@ else:
         sys.exit(77)
     LEVELS = [(m, os.path.join(levels_dir, m + ".map"), [], 2)
               for m in ("qbspfeatures", "q1_mountain", "retrojam1_ericw", "hl_basic", "q2_liquids")]
+    # The levels' OBJ forms, with their point entities.
+    LEVELS += [(m + "_obj", os.path.join(levels_dir, m + ".obj"),
+                ["--entities", os.path.join(levels_dir, m + ".entities.json")], 0)
+               for m in ("qbspfeatures", "q1_mountain", "retrojam1_ericw")]
 
 if os.environ.get("GBSP_VIEWER_ONLY"):
     LEVELS = [level for level in LEVELS if level[0] in os.environ["GBSP_VIEWER_ONLY"].split(",")]
