@@ -12,11 +12,12 @@ namespace gbsp::tools {
 
 namespace {
 
-// The PVS rows for the page, leaves with the same row sharing one. Every use of the file's
-// Visibility is here.
-ViewerVisibility pvsRowsForPage(const Visibility& vis) {
+// The file's PVS rows for the page, leaves with the same row sharing one (none without a
+// visibility lump). Every use of the Visibility type is here.
+ViewerVisibility pvsRowsForPage(const std::string& input, const GbspFile& file) {
   ViewerVisibility out;
-  if (vis.empty()) return out;
+  Visibility vis;
+  if (!readVisibility(input, file, vis) || vis.empty()) return out;
   out.mode = std::string(visModeName(vis.mode));
   out.rowOfLeaf.assign(vis.leafCount, kNoViewerRow);
   std::map<std::vector<uint32_t>, uint32_t> rowIndex;
@@ -52,8 +53,7 @@ std::string viewerPage(const std::string& input, const GbspFile& file, const std
     const uint32_t entity = file.models[k].entity;
     if (entity < page.entities.size()) page.entities[entity].model = uint32_t(k + 1);
   }
-  Visibility vis;
-  if (readVisibility(input, file, vis)) page.visibility = pvsRowsForPage(vis);
+  page.visibility = pvsRowsForPage(input, file);
   page.leakPath = leakPath;
   page.leakSource = leakPath.empty() ? std::string() : std::filesystem::path(leakSource).filename().string();
   return viewerHtml(page);
