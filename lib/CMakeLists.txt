@@ -15,6 +15,7 @@ add_library(gbsp_reader
   gbsp/geom/polygon.cpp
   gbsp/geom/convex_cell.cpp
   gbsp/geom/plane_table.cpp
+  gbsp/geom/polyline.cpp
   gbsp/model/diagnostics.cpp
   gbsp/model/contents.cpp
   gbsp/io/file_io.cpp

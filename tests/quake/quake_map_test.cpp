@@ -438,10 +438,11 @@ TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {
   EXPECT_EQ(map.pointEntities[0].origin, (Vec3{1, -2, 3.5}));
   ASSERT_EQ(map.pointEntities[0].keyValues.size(), 3u);
   EXPECT_EQ(map.pointEntities[0].keyValues[2], (std::pair<std::string, std::string>{"_color", "1 0 0"}));
-  ASSERT_EQ(map.entityComments.size(), 4u);
-  EXPECT_EQ(map.entityComments[0].first, "0");
-  EXPECT_EQ(map.entityComments[1].first, "2");
-  EXPECT_EQ(map.entityComments[1].second, "{\"classname\": \"trigger_once\", \"target\": \"t1\"}");
+  ASSERT_EQ(map.entityKeys.size(), 4u);
+  EXPECT_EQ(map.entityKeys[0].entity, "0");
+  EXPECT_EQ(map.entityKeys[1].entity, "2");
+  EXPECT_EQ(map.entityKeys[1].keyValues, (std::vector<std::pair<std::string, std::string>>{
+                                             {"classname", "trigger_once"}, {"target", "t1"}}));
   ASSERT_EQ(map.brushes.size(), 4u);
   EXPECT_EQ(map.brushes[1].name, "brush_2_0_trigger_once");
   EXPECT_EQ(map.brushes[1].contents, static_cast<uint32_t>(Contents::Trigger));
@@ -582,7 +583,7 @@ TEST(quakeSharedLevels, retrojam1MatchesItsObjAndHoldsEveryEntity) {
   EXPECT_LE(c.worstUv, 1e-2);
   Diagnostics diagnostics;
   const Map map = parseQuakeMap(readText(std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.map"), "r.map", diagnostics);
-  EXPECT_EQ(map.pointEntities.size() + map.entityComments.size(), 351u);
+  EXPECT_EQ(map.pointEntities.size() + map.entityKeys.size(), 351u);
   EXPECT_TRUE(diagnostics.list().empty());
 }
 

@@ -188,10 +188,14 @@ std::vector<RolePath> bspcOutputs(const BspcOptions& options) {
 }
 
 std::string pointfilePath(const BspcOptions& options) {
-  // Beside the output; beside the input when the output is standard output; none when both
-  // are standard streams.
+  // Beside the output, named after it; beside the input, named after it without its extension,
+  // when the output is standard output; none when both are standard streams.
   if (options.output == "-" && options.input == "-") return "";
-  const std::string& output = options.output == "-" ? options.input : options.output;
+  if (options.output == "-") {
+    const std::string named = defaultOutput(options.input);  // INPUT without its extension, .gbsp
+    return named.substr(0, named.size() - 5) + ".pts";
+  }
+  const std::string& output = options.output;
   const bool gbsp = output.size() > 5 && output.compare(output.size() - 5, 5, ".gbsp") == 0;
   return (gbsp ? output.substr(0, output.size() - 5) : output) + ".pts";
 }

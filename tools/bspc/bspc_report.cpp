@@ -4,11 +4,13 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <tbb/info.h>
 
 #include "gbsp/bsp/stats.h"
+#include "gbsp/geom/polyline.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/portals/cells.h"
 
@@ -151,11 +153,15 @@ std::string leakMessage(const BspcOptions& options, const SealCheck& seal) {
       options.input + ": the level leaks: the void beyond its bounds reaches " + seal.sources[leak.source].name;
   text += leak.portalsCrossed > 0 ? " through " + std::to_string(leak.portalsCrossed) + " portal(s)"
                                   : " (the entity lies outside the level's bounds)";
+  // The path's full length: the point file holds at most kMaxPointfilePoints points of it.
+  const std::string length = fmt::format("{:.1f}", polylineLength(leak.path));
   text += pointfilePath(options).empty()
-              ? std::string("; no point file (the input and the output are standard streams); ")
-              : "; the path is in " + pointfilePath(options) + " (load it in the editor as a point file); ";
-  text += options.allowLeak ? options.output + " is written unfilled (--allow-leak)"
-                            : options.output + " not written (--allow-leak writes it anyway)";
+              ? "; the path is " + length + " units long; no point file (the input and the output are standard streams); "
+              : "; the path, " + length + " units long, is in " + pointfilePath(options) +
+                    " (load it in the editor as a point file); ";
+  const std::string output = options.output == "-" ? std::string("standard output") : options.output;
+  text += options.allowLeak ? output + " is written unfilled (--allow-leak)"
+                            : output + " not written (--allow-leak writes it anyway)";
   if (options.allowLeak && !options.prt.empty()) text += "; the portal file holds no leaf of a leaking level";
   return text;
 }

@@ -28,6 +28,11 @@ int run(const BspcOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   ToolContext context("bspc", !options.quiet);
   RunTimes times;
+  // A missing or read-only output folder, or an output that is a folder or a device, is found
+  // before the map is read, not after the compile (the point file only on a leak, below).
+  std::vector<RolePath> destinations = bspcOutputs(options);
+  std::erase_if(destinations, [&](const RolePath& o) { return o.path == pointfilePath(options); });
+  checkOutputDestinations(destinations);
   context.toolStage("reading " + options.input);
   CompileInput input = readBspcInput(options, context.diagnostics());
   times.readSeconds = secondsSince(start);
@@ -83,24 +88,28 @@ int run(const BspcOptions& options) {
     }
   }
 
-  if (output.seal.leak.leaked) {  // the path to the hole first, whatever happens next
-    if (!pointfilePath(options).empty()) {
-      OutputSet pointfile;
-      pointfile.add(pointfilePath(options), formatPointfile(output.seal.leak.path));
-      pointfile.commit();
-    }
-    printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, output.seal));
-    if (!options.allowLeak) return kExitLeak;
-  }
-  // Every output of the run is committed together or not at all (common/outputs.h).
+  // Every output of the run is committed together or not at all (common/outputs.h), the
+  // point file of a leak included: a run that cannot write one of them replaces none.
   OutputSet outputs;
+  const bool leaked = output.seal.leak.leaked;
+  const std::string pointfile = leaked ? pointfilePath(options) : std::string();
+  if (leaked) {  // reported first, whatever happens to the files next
+    printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, output.seal));
+    if (!options.allowLeak) {
+      if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(output.seal.leak.path));
+      outputs.commit();
+      return kExitLeak;
+    }
+  }
   const auto writeStart = std::chrono::steady_clock::now();
-  // -o -: the file goes to standard output after every other output is committed.
+  // -o -: the file goes to standard output after every other output is committed. Otherwise
+  // it is the first output added, renamed last.
   std::vector<uint8_t> streamed;
   if (options.output == "-") streamed = encodeGbsp(output.tree, output.lumps);
   const uint64_t bytes =
       options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), output.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
+  if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(output.seal.leak.path));
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
   if (!options.prt.empty()) outputs.add(options.prt, formatPrt1(output.portals, output.seal.inside));
   if (options.depfile) {

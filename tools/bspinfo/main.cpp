@@ -771,9 +771,10 @@ int main(int argc, char** argv) {
     return reportParseError("bspinfo", app, error) == 0 ? kExitSuccess : kExitUsage;
   }
   if (options.verbose) printEffectiveOptions("bspinfo", app, int(argumentPointers.size()), argumentPointers.data());
+  // An output that is the input or another output: a usage error, before any work; one that
+  // cannot be written (a missing folder): an I/O error, before any work too.
+  std::vector<RolePath> outputs;
   {
-    // An output that is the input or another output: a usage error, before any work.
-    std::vector<RolePath> outputs;
     if (!options.svg.empty()) outputs.push_back({"picture (--svg)", options.svg});
     if (!options.gltf.empty()) outputs.push_back({"glTF export (--export-gltf)", options.gltf});
     if (!options.canonicalDump.empty() && options.canonicalDump != "-") {
@@ -789,5 +790,8 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
-  return runGuarded("bspinfo", [&] { return runChecked(options); });
+  return runGuarded("bspinfo", [&] {
+    checkOutputDestinations(outputs);
+    return runChecked(options);
+  });
 }

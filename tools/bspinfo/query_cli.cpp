@@ -3,17 +3,20 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <iostream>
-#include <istream>
+#include <cstring>
 #include <map>
-#include <sstream>
 
 #include "common/process.h"
 #include "common/tool_common.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/io/file_io.h"
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/query/query.h"
 
@@ -97,26 +100,39 @@ ordered_json visibleJson(const Tree& tree, const Visibility& vis, const Vec3& fr
   return ordered_json{{"query", "visible"}, {"visible", vis.visible(a, b)}, {"from_leaf", a}, {"to_leaf", b}};
 }
 
-// The box trace's hulls of each tree asked, built when its first box query comes.
-class HullCache {
- public:
-  const BoxHulls& of(const Tree& tree) {
-    auto [at, added] = hulls_.try_emplace(&tree);
-    if (added) at->second = buildBoxHulls(tree);
-    return at->second;
+}  // namespace
+
+std::vector<std::string_view> queryTokens(std::string_view line) {
+  // The blanks of the C locale: a line of form feeds, vertical tabs or carriage returns alone
+  // (a CR CR LF line end) is blank.
+  constexpr std::string_view kBlanks = " \t\n\v\f\r";
+  std::vector<std::string_view> tokens;
+  for (size_t at = line.find_first_not_of(kBlanks); at != std::string_view::npos;
+       at = line.find_first_not_of(kBlanks, at)) {
+    const size_t end = std::min(line.find_first_of(kBlanks, at), line.size());
+    tokens.push_back(line.substr(at, end - at));
+    at = end;
   }
+  return tokens;
+}
 
- private:
-  std::map<const Tree*, BoxHulls> hulls_;
-};
+QueryAnswerer::QueryAnswerer(const GbspFile& file, const Visibility* visibility)
+    : file_(file), visibility_(visibility) {}
 
-// One query line: false with `error` set when it is malformed. `vis` is null for a file
-// without a Visibility lump (pvs and visible queries are then an error).
-bool answerLine(const GbspFile& file, const Visibility* vis, HullCache& hulls, const std::string& line,
-                ordered_json& out, std::string& error) {
-  std::istringstream words(line);
-  std::vector<std::string> tokens;
-  for (std::string word; words >> word;) tokens.push_back(word);
+QueryAnswerer::~QueryAnswerer() = default;
+
+const BoxHulls& QueryAnswerer::hullsOf(const Tree& tree) {
+  auto [at, added] = hulls_.try_emplace(&tree);
+  if (added) at->second = buildBoxHulls(tree);
+  return at->second;
+}
+
+QueryAnswerer::Outcome QueryAnswerer::answer(std::string_view line, ordered_json& out, std::string& error) {
+  std::vector<std::string_view> words = queryTokens(line);
+  if (words.empty() || words[0][0] == '#') return Outcome::Blank;  // blank or a comment
+  const GbspFile& file = file_;
+  const Visibility* vis = visibility_;
+  std::vector<std::string> tokens(words.begin(), words.end());
   // An optional trailing "model N": the model to ask (0, the world, when absent).
   const Tree* chosen = &file.tree;
   int64_t model = 0;
@@ -125,13 +141,17 @@ bool answerLine(const GbspFile& file, const Visibility* vis, HullCache& hulls, c
     const auto [end, status] = std::from_chars(number.data(), number.data() + number.size(), model);
     if (status != std::errc() || end != number.data() + number.size()) {
       error = "'model " + printableExcerpt(number) + "': the model is not a whole number";
-      return false;
+      return Outcome::Error;
     }
-    if (!(chosen = modelTree(file, model, error))) return false;
+    if (!(chosen = modelTree(file, model, error))) return Outcome::Error;
     tokens.resize(tokens.size() - 2);
+    if (tokens.empty()) {
+      error = "'model N' names the model a query asks; it follows a query (point, trace, box, pvs or visible)";
+      return Outcome::Error;
+    }
   }
   const Tree& tree = *chosen;
-  const std::string& kind = tokens[0];
+  const std::string kind = tokens[0];
   size_t expected = 0;
   if (kind == "point")
     expected = 3;
@@ -145,29 +165,29 @@ bool answerLine(const GbspFile& file, const Visibility* vis, HullCache& hulls, c
     expected = 6;
   else {
     error = "unknown query '" + printableExcerpt(kind) + "' (expected point, trace, box, pvs or visible)";
-    return false;
+    return Outcome::Error;
   }
   if (tokens.size() != expected + 1) {
     error = fmt::format("'{}' takes {} numbers, found {}", kind, expected, tokens.size() - 1);
-    return false;
+    return Outcome::Error;
   }
   std::vector<double> numbers(expected);
   for (size_t i = 0; i < expected; ++i) {
     if (!parseNumber(tokens[i + 1], numbers[i])) {
       error = "'" + printableExcerpt(tokens[i + 1]) + "' is not a finite number";
-      return false;
+      return Outcome::Error;
     }
   }
   auto v = [&](size_t i) { return Vec3{numbers[i], numbers[i + 1], numbers[i + 2]}; };
   if ((kind == "pvs" || kind == "visible") && model != 0) {
     error = "'" + kind + "' asks the world's potentially visible set: it takes no model";
-    return false;
+    return Outcome::Error;
   }
   if ((kind == "pvs" || kind == "visible") && !vis) {
     error = "'" + kind +
             "' needs the potentially visible set, and the file has no visibility lump (bspc stores one for a "
             "sealed level unless --vis none)";
-    return false;
+    return Outcome::Error;
   }
   if (kind == "point")
     out = pointJson(tree, v(0));
@@ -181,15 +201,14 @@ bool answerLine(const GbspFile& file, const Visibility* vis, HullCache& hulls, c
     const Vec3 mins = v(0), maxs = v(3);
     if (mins.x > maxs.x || mins.y > maxs.y || mins.z > maxs.z) {
       error = "box minimum is above its maximum on some axis";
-      return false;
+      return Outcome::Error;
     }
-    out = traceJson("box", traceBox(tree, hulls.of(tree), mins, maxs, v(6), v(9)));
+    out = traceJson("box", traceBox(tree, hullsOf(tree), mins, maxs, v(6), v(9)));
   }
   if (model != 0) out["model"] = model;
-  return true;
+  return Outcome::Answer;
 }
 
-}  // namespace
 
 void addQueryOptions(CLI::App& app, QueryOptions& options) {
   app.add_option("--query", options.queryFile,
@@ -238,43 +257,118 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
     fmt::print("{}\n", withModel(traceJson("trace", traceLine(tree, a, b))).dump());
   }
   if (options.queryFile.empty()) return kExitSuccess;
-  std::ifstream stream;
   const bool fromStdin = options.queryFile == "-";
   const std::string name = fromStdin ? "standard input" : options.queryFile;
-  if (!fromStdin) {
-    stream.open(options.queryFile, std::ios::binary);
-    if (!stream) {
-      throw Error(ErrorKind::Io, Diagnostic{Severity::Error, options.queryFile, 0, "", "cannot open the query file"});
-    }
-  }
-  std::istream& in = fromStdin ? std::cin : stream;
+  FileQuerySource source(fromStdin ? std::string() : options.queryFile);
   Visibility visibility;
   const bool hasVisibility = readVisibility(input, file, visibility);
-  HullCache hulls;
+  QueryAnswerer answerer(file, hasVisibility ? &visibility : nullptr);
+  const QueryStreamStatus status = answerQueryStream(
+      source, answerer, [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); });
+  if (!status.ok) {
+    printStderr("bspinfo: error: {}:{}: {}\n", name, status.line, status.error);
+    return kExitUsage;
+  }
+  return kExitSuccess;
+}
+
+FileQuerySource::FileQuerySource(const std::string& path) : path_(path.empty() ? "standard input" : path) {
+  if (path.empty()) return;  // standard input: a pipe or a terminal is what it is for
+  // Opened without blocking (a FIFO without a writer would wait forever) and checked before a
+  // byte is read: only a regular file is read, as every input (docs/exit-codes.md, "Files").
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd_ < 0) {
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "",
+                                          std::string("cannot open the query file: ") + std::strerror(errno)});
+  }
+  struct stat info {};
+  std::string problem;
+  if (::fstat(fd_, &info) != 0) {
+    problem = std::string("cannot read the query file: ") + std::strerror(errno);
+  } else if (!S_ISREG(info.st_mode)) {
+    problem = "the query file is " + fileKindName(info.st_mode) +
+              ", not a regular file (only regular files are read; --query - reads a pipe)";
+  }
+  if (!problem.empty()) {
+    ::close(fd_);
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path, 0, "", problem});
+  }
+  const int flags = ::fcntl(fd_, F_GETFL);
+  if (flags >= 0) ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK);
+  owned_ = true;
+}
+
+FileQuerySource::~FileQuerySource() {
+  if (owned_) ::close(fd_);
+}
+
+size_t FileQuerySource::read(char* buffer, size_t size) {
+  for (;;) {
+    const ssize_t got = ::read(fd_, buffer, size);
+    if (got >= 0) return static_cast<size_t>(got);
+    if (errno == EINTR) continue;
+    throw Error(ErrorKind::Io,
+                Diagnostic{Severity::Error, path_, 0, "", std::string("cannot read the query file: ") + std::strerror(errno)});
+  }
+}
+
+QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answerer,
+                                    const std::function<void(std::string_view)>& emit) {
+  QueryStreamStatus status;
   std::string line, out;
-  uint32_t number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;  // blank or a comment
+  std::vector<char> buffer(size_t(1) << 16);
+  size_t at = 0, filled = 0;
+  bool end = false;
+  // Answers the line held in `line`; false at a malformed one (the answers before it emitted).
+  auto answerLine = [&]() {
+    ++status.line;
     ordered_json answer;
-    std::string error;
-    if (!answerLine(file, hasVisibility ? &visibility : nullptr, hulls, line, answer, error)) {
-      std::fwrite(out.data(), 1, out.size(), stdout);
-      printStderr("bspinfo: error: {}:{}: {}\n", name, number, error);
-      return kExitUsage;
+    switch (answerer.answer(line, answer, status.error)) {
+      case QueryAnswerer::Outcome::Blank:
+        return true;
+      case QueryAnswerer::Outcome::Error:
+        status.ok = false;
+        return false;
+      case QueryAnswerer::Outcome::Answer:
+        break;
     }
     out += answer.dump();
     out += '\n';
     if (out.size() > (size_t(1) << 16)) {
-      std::fwrite(out.data(), 1, out.size(), stdout);
+      emit(out);
       out.clear();
     }
+    return true;
+  };
+  while (status.ok) {
+    if (at == filled) {
+      if (end) break;
+      filled = source.read(buffer.data(), buffer.size());
+      at = 0;
+      if (filled == 0) {
+        end = true;
+        if (!line.empty()) answerLine();  // a last line without a line end
+        break;
+      }
+    }
+    const char* begin = buffer.data() + at;
+    const char* newline = static_cast<const char*>(std::memchr(begin, '\n', filled - at));
+    const size_t take = newline ? size_t(newline - begin) : filled - at;
+    if (line.size() + take > kMaxQueryLineBytes) {
+      ++status.line;
+      status.ok = false;
+      status.error = fmt::format("the line is longer than {} bytes (the limit for a query line)", kMaxQueryLineBytes);
+      break;
+    }
+    line.append(begin, take);
+    at += take;
+    if (!newline) continue;
+    ++at;  // the line end
+    if (!answerLine()) break;
+    line.clear();
   }
-  if (in.bad()) throw Error(ErrorKind::Io, Diagnostic{Severity::Error, name, number, "", "cannot read the query file"});
-  std::fwrite(out.data(), 1, out.size(), stdout);
-  return kExitSuccess;
+  if (!out.empty()) emit(out);
+  return status;
 }
 
 bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out) {

@@ -6,12 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gbsp/bsp/stats.h"
 #include "gbsp/format/gbsp_format.h"
+#include "gbsp/query/query.h"
 #include "gbsp/vis/vis.h"
 
 namespace gbsp::tools {
@@ -33,9 +37,76 @@ bool parseTriple(const std::string& text, Vec3& out);
 
 // Answers the queries on stdout, each against the world (model 0) or the model it names
 // ("model N" at the end of a line, --model N). Returns the exit code: 0, or 2 for a malformed
-// query or a model the file does not have (the message, naming the file and line, on stderr). Throws gbsp::Error (bad
-// input) for a file written before format version 3, whose leaves have no contents.
+// query or a model the file does not have (the message, naming the file and line, on stderr).
+// Throws gbsp::Error (bad input) for a file written before format version 3, whose leaves
+// have no contents, and Error(Io) for a query file that cannot be read or is not a regular
+// file (a FIFO, a device: --query - reads a pipe).
 int runQueries(const QueryOptions& options, const std::string& input, const GbspFile& file);
+
+// A query line holds at most this many bytes (its line end excluded); a longer one is a
+// malformed query (docs/queries.md), so no input makes a line grow without bound.
+inline constexpr size_t kMaxQueryLineBytes = 65536;
+
+// The words of a query line: split at the C locale's blanks (space, tab, line feed, vertical
+// tab, form feed, carriage return).
+std::vector<std::string_view> queryTokens(std::string_view line);
+
+// Answers query lines against one file: `visibility` is its decoded Visibility lump, or null
+// when it has none (pvs and visible queries are then an error). Box hulls are built for a
+// tree when its first box query comes.
+class QueryAnswerer {
+ public:
+  QueryAnswerer(const GbspFile& file, const Visibility* visibility);
+  ~QueryAnswerer();
+  QueryAnswerer(const QueryAnswerer&) = delete;
+  QueryAnswerer& operator=(const QueryAnswerer&) = delete;
+
+  enum class Outcome { Blank, Answer, Error };
+  // Blank: a line of blanks or a comment ('#' first); Answer: `out` holds the answer; Error:
+  // `error` says what is wrong with the line.
+  Outcome answer(std::string_view line, nlohmann::ordered_json& out, std::string& error);
+
+ private:
+  const BoxHulls& hullsOf(const Tree& tree);
+  const GbspFile& file_;
+  const Visibility* visibility_;
+  std::map<const Tree*, BoxHulls> hulls_;
+};
+
+// Where query lines come from: read() gives up to `size` bytes, 0 at the end; throws Error(Io).
+class QueryByteSource {
+ public:
+  virtual ~QueryByteSource() = default;
+  virtual size_t read(char* buffer, size_t size) = 0;
+};
+
+// A query file (a regular file only, checked before a byte is read, without blocking on a
+// FIFO), or standard input for an empty path. Throws Error(Io) naming the path.
+class FileQuerySource final : public QueryByteSource {
+ public:
+  explicit FileQuerySource(const std::string& path);
+  ~FileQuerySource() override;
+  FileQuerySource(const FileQuerySource&) = delete;
+  FileQuerySource& operator=(const FileQuerySource&) = delete;
+  size_t read(char* buffer, size_t size) override;
+
+ private:
+  std::string path_;
+  int fd_ = 0;  // standard input unless a file is opened
+  bool owned_ = false;
+};
+
+struct QueryStreamStatus {
+  bool ok = true;
+  uint64_t line = 0;  // the malformed line's number (from 1) when !ok
+  std::string error;
+};
+
+// Answers the lines of `source` in order (a line ends at '\n'; the last one may have no line
+// end), handing the answer lines to `emit` a few dozen KiB at a time. Stops at the first
+// malformed line or one longer than kMaxQueryLineBytes, after emitting the answers before it.
+QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answerer,
+                                    const std::function<void(std::string_view)>& emit);
 
 // The file's Visibility lump, decoded (false when it has none). Throws gbsp::Error (bad
 // input) naming `input` and what is wrong for a damaged lump.

@@ -76,6 +76,10 @@ std::optional<std::string> findPathCollision(const std::vector<RolePath>& inputs
   return std::nullopt;
 }
 
+void checkOutputDestinations(const std::vector<RolePath>& outputs) {
+  for (const RolePath& output : outputs) requireWritableDestination(output.path, output.role.c_str());
+}
+
 OutputSet::~OutputSet() {
   files_.clear();  // removes every temporary not renamed
   hold_.reset();   // then a held signal ends the process

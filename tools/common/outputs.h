@@ -28,6 +28,12 @@ struct RolePath {
 // their normalized path (the real path of the folder, then the name).
 std::optional<std::string> findPathCollision(const std::vector<RolePath>& inputs, const std::vector<RolePath>& outputs);
 
+// Before any work: each output could be written (its folder exists and is writable, the path
+// is no folder, device or FIFO); throws Error(Io) naming the first that could not, as the
+// write would at the end (docs/exit-codes.md, "Files"). Outputs written only on some outcomes
+// (a leak's point file) are not checked here: their failure is reported when they are written.
+void checkOutputDestinations(const std::vector<RolePath>& outputs);
+
 // Every output of one run. Each file goes to its own temporary file; commit() flushes every
 // one and only then renames them all into place, the first one added (the main output,
 // whose time stamp Make looks at) last. If anything fails before, or the object is destroyed

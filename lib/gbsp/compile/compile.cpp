@@ -130,7 +130,7 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models =
           buildModels(context, std::move(submodels), buildOptions(options, *chooser, context), out.tree.epsilon);
-      if (options.mapEntities) nameModelsInEntityLump(models, map.entityComments, out.entities);
+      if (options.mapEntities) nameModelsInEntityLump(models, mapEntityNumbers(map), out.entities);
       return models;
     });
   }

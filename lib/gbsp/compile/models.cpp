@@ -15,6 +15,22 @@ namespace gbsp {
 
 namespace {
 
+// An entity's "origin" value as three numbers (its model is built around it).
+Vec3 parseOrigin(const Map& map, const std::string& place, const std::string& value) {
+  double xyz[3];
+  int consumed = 0;
+  if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &xyz[0], &xyz[1], &xyz[2], &consumed) != 3 ||
+      static_cast<size_t>(consumed) != value.size() || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) ||
+      !std::isfinite(xyz[2])) {
+    throwInputError(
+        map.sourceFile, 0, place,
+        "the brush entity's \"origin\" \"" + printableExcerpt(value) +
+            "\" is not three numbers (its model is built around it)");
+  }
+  auto clean = [](double v) { return v == 0.0 ? 0.0 : v; };
+  return {clean(xyz[0]), clean(xyz[1]), clean(xyz[2])};
+}
+
 // The "origin" of the entity whose comment is `text`: (0, 0, 0) without one.
 Vec3 commentOrigin(const Map& map, const std::string& entity, const std::string& text) {
   const std::string place = "entity " + entity;
@@ -25,18 +41,7 @@ Vec3 commentOrigin(const Map& map, const std::string& entity, const std::string&
   if (!keys.is_object()) throwInputError(map.sourceFile, 0, place, "the entity's key/values are not a JSON object");
   const auto it = keys.find("origin");
   if (it == keys.end()) return {};
-  const std::string value = it->is_string() ? it->get<std::string>() : it->dump();
-  double xyz[3];
-  int consumed = 0;
-  if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &xyz[0], &xyz[1], &xyz[2], &consumed) != 3 ||
-      static_cast<size_t>(consumed) != value.size() || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) ||
-      !std::isfinite(xyz[2])) {
-    throwInputError(
-        map.sourceFile, 0, place,
-        "the brush entity's \"origin\" \"" + value + "\" is not three numbers (its model is built around it)");
-  }
-  auto clean = [](double v) { return v == 0.0 ? 0.0 : v; };
-  return {clean(xyz[0]), clean(xyz[1]), clean(xyz[2])};
+  return parseOrigin(map, place, it->is_string() ? it->get<std::string>() : it->dump());
 }
 
 // A tree without faces: the brush records and one leaf, all of space, empty.
@@ -77,12 +82,19 @@ std::vector<ModelSource> takeSubmodels(Map& world) {
 
   std::map<std::string, const std::string*> comments;
   for (const auto& [entity, text] : world.entityComments) comments.emplace(entity, &text);
+  std::map<std::string, const Map::EntityKeys*> keyed;
+  for (const Map::EntityKeys& keys : world.entityKeys) keyed.emplace(keys.entity, &keys);
   std::vector<ModelSource> sources;
   sources.reserve(byEntity.size());
   for (auto& [entity, source] : byEntity) {
     const std::string key = std::to_string(entity);
-    if (const auto it = comments.find(key); it != comments.end())
+    if (const auto it = comments.find(key); it != comments.end()) {
       source.origin = commentOrigin(world, key, *it->second);
+    } else if (const auto found = keyed.find(key); found != keyed.end()) {
+      for (const auto& [name, value] : found->second->keyValues) {
+        if (name == "origin") source.origin = parseOrigin(world, "entity " + key, value);
+      }
+    }
     sources.push_back(std::move(source));
   }
   return sources;
@@ -124,13 +136,20 @@ std::vector<Model> buildModels(Context& context, std::vector<ModelSource> source
   return models;
 }
 
-void nameModelsInEntityLump(std::vector<Model>& models,
-                            const std::vector<std::pair<std::string, std::string>>& comments,
+std::vector<std::string> mapEntityNumbers(const Map& map) {
+  std::vector<std::string> numbers;
+  numbers.reserve(map.entityComments.size() + map.entityKeys.size());
+  for (const auto& [entity, text] : map.entityComments) numbers.push_back(entity);
+  for (const Map::EntityKeys& keys : map.entityKeys) numbers.push_back(keys.entity);
+  return numbers;
+}
+
+void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::string>& entityNumbers,
                             entity::EntityLump& lump) {
-  if (lump.entities.size() < comments.size()) return;
-  const size_t first = lump.entities.size() - comments.size();
+  if (lump.entities.size() < entityNumbers.size()) return;
+  const size_t first = lump.entities.size() - entityNumbers.size();
   std::map<std::string, size_t> byNumber;
-  for (size_t k = 0; k < comments.size(); ++k) byNumber.emplace(comments[k].first, first + k);
+  for (size_t k = 0; k < entityNumbers.size(); ++k) byNumber.emplace(entityNumbers[k], first + k);
   for (Model& model : models) {
     const auto it = byNumber.find(std::to_string(model.sourceEntity));
     if (it == byNumber.end()) continue;

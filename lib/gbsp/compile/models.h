@@ -56,8 +56,9 @@ struct Model {
 // Moves the brushes of every brush entity that is not part of the world (mergesIntoWorld,
 // lib/gbsp/model/contents.h) out of `world`, one ModelSource per entity in entity-number order.
 // The world keeps its other brushes in their order and its materials. An entity's origin is
-// read from its Map::entityComments entry; an entry that is not a JSON object, or an
-// "origin" that is not three numbers, is an Error naming the file and the entity.
+// read from its Map::entityComments entry (an entry that is not a JSON object is an Error) or
+// its Map::entityKeys entry; an "origin" that is not three numbers is an Error naming the file
+// and the entity.
 std::vector<ModelSource> takeSubmodels(Map& world);
 
 // Builds each source into a model: its brushes moved by -origin, prepared, built with
@@ -67,13 +68,16 @@ std::vector<ModelSource> takeSubmodels(Map& world);
 std::vector<Model> buildModels(Context& context, std::vector<ModelSource> sources, const BuildOptions& build,
                                double epsilon);
 
-// Names each model in the entity lump: the entity whose Map::entityComments entry has the
-// model's source entity number gets "model" "*N" (replacing a "model" key it had) and
-// Model::entity its index. `comments` are the entries compileEntities turned into the last
-// comments.size() entities of `lump` (nothing is named when the map's entities are not in
-// the lump).
-void nameModelsInEntityLump(std::vector<Model>& models,
-                            const std::vector<std::pair<std::string, std::string>>& comments, entity::EntityLump& lump);
+// The entity numbers of the map's entities that compileEntities puts last in the lump, in
+// their order there: those of Map::entityComments, then those of Map::entityKeys.
+std::vector<std::string> mapEntityNumbers(const Map& map);
+
+// Names each model in the entity lump: the entity numbered as the model's source entity
+// (mapEntityNumbers: the numbers of the last entityNumbers.size() entities of `lump`) gets
+// "model" "*N" (replacing a "model" key it had) and Model::entity its index (nothing is named
+// when the map's entities are not in the lump).
+void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::string>& entityNumbers,
+                            entity::EntityLump& lump);
 
 // The models lump of the compiled models (encodeModelsLump, lib/gbsp/format/gbsp_format.h).
 ExtraLump modelsLump(const std::vector<Model>& models);

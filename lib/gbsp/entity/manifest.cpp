@@ -152,18 +152,106 @@ struct JsonProblem {
   bool located = false;
 };
 
+// Builds the document nlohmann's own parser would (an object given a member twice keeps the
+// member's first place and its last value), in time linear in the text: nlohmann's ordered
+// object looks a new member up among those so far, so an object of N members would cost N²
+// (an entity of 100,000 keys: seconds). Here each open object has a hash of its member names.
+class LinearDomBuilder final : public nlohmann::json_sax<Json> {
+ public:
+  explicit LinearDomBuilder(Json& root) : root_(root) {}
+
+  bool null() override { return put(Json(nullptr)); }
+  bool boolean(bool value) override { return put(Json(value)); }
+  bool number_integer(number_integer_t value) override { return put(Json(value)); }
+  bool number_unsigned(number_unsigned_t value) override { return put(Json(value)); }
+  bool number_float(number_float_t value, const string_t&) override { return put(Json(value)); }
+  bool string(string_t& value) override { return put(Json(std::move(value))); }
+  bool binary(binary_t& value) override { return put(Json::binary(std::move(value))); }
+  bool start_object(std::size_t) override { return open(Json::object()); }
+  bool key(string_t& name) override {
+    Frame& frame = stack_.back();
+    auto& members = static_cast<Json::object_t::Container&>(frame.value->get_ref<Json::object_t&>());
+    const auto [at, added] = frame.names.try_emplace(name, members.size());
+    if (added) members.emplace_back(std::move(name), Json());
+    frame.slot = at->second;
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(Json::array()); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& error) override {
+    error_ = error.what();
+    byte_ = 0;
+    if (const auto* parse = dynamic_cast<const nlohmann::detail::parse_error*>(&error)) {
+      byte_ = parse->byte;
+      isParseError_ = true;
+    }
+    return false;
+  }
+
+  const std::string& error() const { return error_; }
+  size_t byte() const { return byte_; }
+  bool isParseError() const { return isParseError_; }
+
+ private:
+  struct Frame {
+    Json* value;
+    std::unordered_map<std::string, size_t> names;  // objects: member name -> its place
+    size_t slot = 0;                                // objects: the member the next value is for
+  };
+  // Where the next value goes: the root, the end of the open array, the open object's member.
+  Json* place() {
+    if (stack_.empty()) return &root_;
+    Frame& frame = stack_.back();
+    if (frame.value->is_array()) {
+      auto& items = frame.value->get_ref<Json::array_t&>();
+      items.emplace_back();
+      return &items.back();
+    }
+    auto& members = static_cast<Json::object_t::Container&>(frame.value->get_ref<Json::object_t&>());
+    return &members[frame.slot].second;
+  }
+  bool put(Json value) {
+    *place() = std::move(value);
+    return true;
+  }
+  bool open(Json value) {
+    Json* at = place();
+    *at = std::move(value);
+    stack_.push_back(Frame{at, {}, 0});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  Json& root_;
+  std::vector<Frame> stack_;
+  std::string error_;
+  size_t byte_ = 0;
+  bool isParseError_ = false;
+};
+
 // Parses JSON text that has passed checkJsonText. A syntax error, or an object with the same
 // member twice (nlohmann would keep the last silently), gives a problem with its line and
 // column counted from 1 (nlohmann counts the column of an error at a line's end as 0).
 std::optional<JsonProblem> parseJson(std::string_view text, Json& root) {
+  LinearDomBuilder builder(root);
+  bool parsed = false;
   try {
-    root = Json::parse(text.begin(), text.end());
-  } catch (const Json::parse_error& error) {
+    parsed = Json::sax_parse(text.begin(), text.end(), &builder);
+  } catch (const Json::exception& error) {
+    return JsonProblem{1, 1, error.what(), true};
+  }
+  if (!parsed && !builder.isParseError()) return JsonProblem{1, 1, builder.error(), true};
+  if (!parsed) {
     // error.byte counts the characters read; the offending one is the last of them.
-    const auto [line, column] = lineAndColumn(text, error.byte > 0 ? error.byte - 1 : 0);
+    const size_t byte = builder.byte();
+    const auto [line, column] = lineAndColumn(text, byte > 0 ? byte - 1 : 0);
     // nlohmann's message says "parse error at line L, column C: ..."; its tag "[json...] " is
     // dropped and its position replaced by ours.
-    std::string what = error.what();
+    std::string what = builder.error();
     const size_t tag = what.find("] ");
     if (tag != std::string::npos) what = what.substr(tag + 2);
     const size_t at = what.find(" at line ");
@@ -171,8 +259,6 @@ std::optional<JsonProblem> parseJson(std::string_view text, Json& root) {
     const std::string position = " at line " + std::to_string(line) + ", column " + std::to_string(column);
     what = end == std::string::npos ? what + position : what.substr(0, at) + position + what.substr(end);
     return JsonProblem{line, column, what, true};
-  } catch (const Json::exception& error) {
-    return JsonProblem{1, 1, error.what(), true};
   }
   // A member given twice: nlohmann keeps one silently, so the parsed object is smaller than
   // the text's. (A scan and a walk of the document: linear, unlike a parser callback.)
@@ -837,6 +923,12 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
         keyValues.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
       }
       lump.entities.push_back(entityFromKeys(keyValues, map.sourceFile, place));
+      origins.entities.emplace_back(map.sourceFile, place);
+    }
+    // Key/values a reader kept as text (Quake .map): taken as they are, bytes and all.
+    for (const Map::EntityKeys& keys : map.entityKeys) {
+      const std::string place = "entity " + keys.entity;
+      lump.entities.push_back(entityFromKeys(keys.keyValues, map.sourceFile, place));
       origins.entities.emplace_back(map.sourceFile, place);
     }
   }

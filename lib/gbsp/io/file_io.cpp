@@ -82,6 +82,23 @@ std::string joinPath(const std::string& folder, const std::string& name) {
   return folder + "/" + name;
 }
 
+// Throws Error(Io) for `path` naming the first part of `folder`, as the path spells it, that
+// does not exist or is not a folder; returns when every part is a folder.
+void requireFolderChain(const std::string& path, const std::string& folder) {
+  for (size_t slash = folder.find('/', 1);; slash = folder.find('/', slash + 1)) {
+    const std::string part = folder.substr(0, slash);
+    struct stat info {};
+    if (::stat(part.c_str(), &info) != 0) {
+      if (errno == ENOENT) ioError(path, "cannot create it: the folder '" + part + "' does not exist");
+      return;
+    }
+    if (!S_ISDIR(info.st_mode)) {
+      ioError(path, "cannot create it: '" + part + "' is " + fileKindName(info.st_mode) + ", not a folder");
+    }
+    if (slash == std::string::npos) return;
+  }
+}
+
 std::string randomHex() {
   uint8_t bytes[8] = {};
   size_t got = 0;
@@ -129,6 +146,17 @@ void requireRegularOrAbsent(const std::string& path, const char* role) {
   if (!S_ISREG(info.st_mode)) {
     ioError(path, std::string("the ") + role + " is " + fileKindName(info.st_mode) +
                       ", not a regular file; refusing to replace it (write to a regular file or a new path)");
+  }
+}
+
+void requireWritableDestination(const std::string& path, const char* role) {
+  if (path.empty()) ioError(path, std::string("the ") + role + " path is empty");
+  if (path.back() == '/') ioError(path, std::string("the ") + role + " path names a folder, not a file");
+  requireRegularOrAbsent(path, role);
+  const std::string folder = folderOf(path);
+  requireFolderChain(path, folder);
+  if (::access(folder.c_str(), W_OK | X_OK) != 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) {
+    ioError(path, "cannot create it: the folder '" + folder + "' is not writable: " + std::strerror(errno));
   }
 }
 
@@ -181,23 +209,8 @@ AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path) {
     if (fd_ >= 0 || errno != EEXIST) break;
   }
   if (fd_ < 0) {
-    // What is wrong with the destination's folder: the first part of it, as the path spells
-    // it, that does not exist or is not a folder.
     const int error = errno;
-    if (error == ENOENT || error == ENOTDIR) {
-      for (size_t slash = folder.find('/', 1);; slash = folder.find('/', slash + 1)) {
-        const std::string part = folder.substr(0, slash);
-        struct stat info {};
-        if (::stat(part.c_str(), &info) != 0) {
-          if (errno == ENOENT) ioError(path_, "cannot create it: the folder '" + part + "' does not exist");
-          break;
-        }
-        if (!S_ISDIR(info.st_mode)) {
-          ioError(path_, "cannot create it: '" + part + "' is " + fileKindName(info.st_mode) + ", not a folder");
-        }
-        if (slash == std::string::npos) break;
-      }
-    }
+    if (error == ENOENT || error == ENOTDIR) requireFolderChain(path_, folder);
     ioError(path_, "cannot create a temporary file in the folder '" + folder + "': " + std::strerror(error));
   }
   exists_ = true;

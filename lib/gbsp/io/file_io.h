@@ -35,6 +35,12 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 // "is a character device", ...); `role` says what the file is for in the message ("input",
 // "output"). Does nothing when the path does not exist.
 void requireRegularOrAbsent(const std::string& path, const char* role);
+// Throws Error(Io) naming `path` when a file could not be written there: the path is empty or
+// ends in '/', it exists and is not a regular file, a part of its folder does not exist or is
+// not a folder ("cannot create it: the folder 'no' does not exist"), or the folder is not
+// writable. Creates nothing: the tools check every output this way before any work, so a
+// typo in an output path costs no compile (docs/exit-codes.md, "Files").
+void requireWritableDestination(const std::string& path, const char* role);
 // What kind of file `mode` (st_mode) is, for messages: "a folder", "a FIFO", ...
 std::string fileKindName(unsigned mode);
 

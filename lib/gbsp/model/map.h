@@ -78,6 +78,16 @@ struct Map {
   // Brush entities' key/values as JSON text keyed by their object name, when a reader finds
   // them (OBJ "# entity N {...}" comments).
   std::vector<std::pair<std::string, std::string>> entityComments;
+  // Brush entities' key/values as read, when a reader has them as text (Quake .map: worldspawn
+  // and every entity with brushes, in file order), keyed by their entity number as
+  // entityComments is. Keys and values are the file's bytes (Quake's high-bit characters
+  // included); each key appears once (a repeated key keeps its first place and its last value,
+  // as Quake reads it). The entity lump lists entityComments' entities, then these.
+  struct EntityKeys {
+    std::string entity;
+    std::vector<std::pair<std::string, std::string>> keyValues;
+  };
+  std::vector<EntityKeys> entityKeys;
 
   // The index of material `name`, added on first use.
   uint32_t internMaterial(const std::string& name);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <limits>
 
+#include "gbsp/geom/polyline.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
 
@@ -318,18 +319,33 @@ std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal) {
   return outside;
 }
 
-std::string formatPointfile(std::span<const Vec3> path, double spacing) {
+std::string formatPointfile(std::span<const Vec3> path, double spacing, size_t maxPoints) {
   std::string text;
+  if (path.empty()) return text;
+  maxPoints = std::max<size_t>(maxPoints, 2);
+  // The path's shape in at most maxPoints corners: straight runs (the portals of a corridor)
+  // become one segment; beyond that, the corners that matter least go.
+  Vec3 lo = path[0], hi = path[0];
+  for (const Vec3& p : path) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const std::vector<Vec3> corners = simplifyPolyline(path, maxPoints, 1e-9 * std::max(length(hi - lo), 1.0));
+  // Then points along each segment at most `spacing` apart, the spacing widened so that the
+  // whole file keeps within maxPoints.
+  const double total = polylineLength(corners);
+  const size_t spare = maxPoints - corners.size();
+  const double step = spare == 0 ? HUGE_VAL : std::max(spacing, total / double(spare));
   auto line = [&text](const Vec3& p) {
     text += formatNumber(p.x) + " " + formatNumber(p.y) + " " + formatNumber(p.z) + "\n";
   };
-  if (path.empty()) return text;
-  line(path[0]);
-  for (size_t i = 1; i < path.size(); ++i) {
-    const Vec3 from = path[i - 1], to = path[i];
+  line(corners[0]);
+  for (size_t i = 1; i < corners.size(); ++i) {
+    const Vec3 from = corners[i - 1], to = corners[i];
     const double distance = length(to - from);
-    const int steps = std::max(1, int(std::ceil(distance / spacing)));
-    for (int k = 1; k <= steps; ++k) line(from + (to - from) * (double(k) / steps));
+    const double steps = std::max(1.0, std::ceil(distance / step));
+    const int count = steps < 1e9 ? int(steps) : 1;
+    for (int k = 1; k <= count; ++k) line(k == count ? to : from + (to - from) * (double(k) / count));
   }
   return text;
 }

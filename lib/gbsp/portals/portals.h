@@ -101,9 +101,14 @@ SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<Leak
 // the check ran and found no leak; empty otherwise (nothing can be called outside).
 std::vector<uint8_t> sealedOutside(const Tree& tree, const SealCheck& seal);
 
-// A pointfile: one "x y z" line per point, points at most `spacing` apart along the path
-// (editors draw the line through them).
-std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0);
+// A point file: one "x y z" line per point (editors draw the line through them; Quake's
+// `pointfile` command puts a particle at each). The path's corners, simplified to at most
+// `maxPoints` (straight runs first, then the corners that matter least: simplifyPolyline,
+// geom/polyline.h), with points between them at most `spacing` apart, the spacing widened
+// where that would pass maxPoints in all. The path's first and last points are kept; a path of
+// any length writes at most maxPoints lines.
+inline constexpr size_t kMaxPointfilePoints = 4096;
+std::string formatPointfile(std::span<const Vec3> path, double spacing = 8.0, size_t maxPoints = kMaxPointfilePoints);
 
 // A PRT1 portal file over the open leaves the outside does not reach (`inside[leaf]`): the
 // leaf count, the portal count, then per portal between two such leaves its point count, the

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 #include "gbsp/formats/quake/brush_builder.h"
@@ -30,25 +31,6 @@ struct RawBrush {
   std::vector<RawPlane> planes;
   uint32_t line = 0, column = 0;
 };
-
-std::string jsonString(std::string_view text) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "\"";
-  for (const char c : text) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20) {
-      out += "\\u00";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 class QuakeMapParser {
  public:
@@ -84,6 +66,7 @@ class QuakeMapParser {
 
   void parseEntity(const Token& open) {
     std::vector<std::pair<std::string, std::string>> keyValues;
+    std::unordered_map<std::string, size_t> keyIndex;  // key -> its place in keyValues
     std::vector<RawBrush> brushes;
     while (true) {
       Token token = tokens_.next();
@@ -98,7 +81,13 @@ class QuakeMapParser {
           tokens_.fail(value, "expected the value of key \"" + quake::printable(token.text) +
                                   "\" as a quoted string, found " + quake::describe(value));
         }
-        keyValues.emplace_back(std::move(token.text), std::move(value.text));
+        // A repeated key keeps its first place and takes the last value, as Quake reads it.
+        const auto [at, added] = keyIndex.try_emplace(token.text, keyValues.size());
+        if (added) {
+          keyValues.emplace_back(std::move(token.text), std::move(value.text));
+        } else {
+          keyValues[at->second].second = std::move(value.text);
+        }
         continue;
       }
       if (token.kind == TokenKind::OpenBrace) {
@@ -312,12 +301,7 @@ class QuakeMapParser {
       }
       if (!replaced) keyValues.emplace_back("origin", origin);
     }
-    std::string json = "{";
-    for (size_t k = 0; k < keyValues.size(); ++k) {
-      json += (k == 0 ? "" : ", ") + jsonString(keyValues[k].first) + ": " + jsonString(keyValues[k].second);
-    }
-    json += "}";
-    map_.entityComments.emplace_back(std::to_string(entity), std::move(json));
+    map_.entityKeys.push_back(Map::EntityKeys{std::to_string(entity), std::move(keyValues)});
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {

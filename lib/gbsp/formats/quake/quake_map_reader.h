@@ -8,8 +8,9 @@
 // numbers, from 0), with its faces computed from its planes (brush_builder.h), texel UVs and
 // the raw texinfo, and its contents (model/contents.h). Point entities go to
 // Map::pointEntities; worldspawn and the brush entities (func_group too) go to
-// Map::entityComments keyed by their entity number, as the OBJ reader puts them, so the
-// entity lump holds every entity of the file.
+// Map::entityKeys keyed by their entity number, so the entity lump holds every entity of the
+// file. Keys and values are kept as the file's bytes; a repeated key keeps its first place
+// and takes its last value (as Quake reads an entity).
 #pragma once
 
 #include <cstdint>
