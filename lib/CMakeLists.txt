@@ -16,6 +16,7 @@ add_library(gbsp_reader
   gbsp/geom/convex_cell.cpp
   gbsp/geom/plane_table.cpp
   gbsp/geom/polyline.cpp
+  gbsp/geom/plane_index.cpp
   gbsp/model/diagnostics.cpp
   gbsp/model/contents.cpp
   gbsp/io/file_io.cpp

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <memory>
 
+#include "gbsp/geom/plane_index.h"
 #include "gbsp/geom/polyline.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
@@ -14,6 +16,10 @@ namespace gbsp {
 namespace {
 
 using Winding = std::vector<Vec3>;
+
+// A cell with more boundary portals than this keeps them in a PlaneQueryIndex (plane_index.h):
+// cutting it then looks only at the portals the plane reaches.
+constexpr size_t kPortalIndexThreshold = 48;
 
 // Cuts `winding` by `plane` (splitConvexPoints); a winding within epsilon of the plane goes
 // whole to the front.
@@ -121,43 +127,154 @@ PortalGraph buildPortals(const Tree& tree) {
   graph.leafPortals.resize(leafCount);
   if (tree.nodes.empty()) return graph;
   const uint32_t nodeCount = static_cast<uint32_t>(tree.nodes.size());
+  const uint32_t cellCount = nodeCount + leafCount;
   const double epsilon = std::max(tree.epsilon, 1e-12);
   // Cells: nodes still to be cut (their index) and leaves (nodeCount + leaf).
-  std::vector<std::vector<uint32_t>> cellPortals(size_t(nodeCount) + leafCount);
+  std::vector<std::vector<uint32_t>> cellPortals(cellCount);
   auto childCell = [&](uint32_t node, int side) {
     const uint32_t child = side ? tree.nodes[node].front : tree.nodes[node].back;
     return isLeaf(child) ? nodeCount + leafIndex(child) : child;
   };
+  // Subtree sizes (nodes are in pre-order: children after their parent): a large cell's
+  // portals stay in an index that passes down to its heavier child.
+  std::vector<uint32_t> weight(nodeCount, 1);
+  for (uint32_t i = nodeCount; i-- > 0;) {
+    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+      if (!isLeaf(c) && c > i && c < nodeCount) weight[i] += weight[c];
+    }
+  }
+  auto cellWeight = [&](uint32_t cell) { return cell < nodeCount ? weight[cell] : 0u; };
+  // A cell whose index went to its child is an alias of that child: portal sides naming it are
+  // read as the child (resolve), so the portals that stay need no update.
+  std::vector<uint32_t> alias(cellCount, kNoLeaf);
+  auto resolve = [&](uint32_t cell) {
+    if (cell == kOutsideCell || cell >= cellCount) return cell;
+    uint32_t root = cell;
+    while (alias[root] != kNoLeaf) root = alias[root];
+    while (alias[cell] != kNoLeaf) {
+      const uint32_t next = alias[cell];
+      alias[cell] = root;
+      cell = next;
+    }
+    return root;
+  };
   std::vector<Portal>& portals = graph.portals;
+  std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf(cellCount);
+  auto borders = [&](uint32_t id, uint32_t cell) {
+    return resolve(portals[id].cells[0]) == cell || resolve(portals[id].cells[1]) == cell;
+  };
+  // Index entries: each names a portal, the side of it the indexed cell is on, and the bounds
+  // its winding had when it was entered; a portal whose winding shrank is entered again with
+  // its new bounds, and only the latest entry of a portal's side counts.
+  std::vector<uint32_t> entryKey;        // per entry: 2 × portal + side
+  std::vector<uint32_t> latestEntry;     // per 2 × portal + side (kNoLeaf: none)
+  std::vector<Vec3> entryMin, entryMax;  // per entry: the bounds entered
+  auto current = [&](uint32_t entry, uint32_t cell) {
+    const uint32_t key = entryKey[entry];
+    return latestEntry[key] == entry && resolve(portals[key >> 1].cells[key & 1]) == cell;
+  };
+  auto windingBounds = [](const Winding& w, Vec3& lo, Vec3& hi) {
+    lo = hi = w.empty() ? Vec3{} : w[0];
+    for (const Vec3& p : w) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+  };
+  auto sideIn = [&](uint32_t id, uint32_t cell) { return resolve(portals[id].cells[1]) == cell ? 1u : 0u; };
+  auto indexInsert = [&](uint32_t cell, uint32_t id) {
+    Vec3 lo, hi;
+    windingBounds(portals[id].winding, lo, hi);
+    const uint32_t entry = static_cast<uint32_t>(entryKey.size());
+    const uint32_t key = 2 * id + sideIn(id, cell);
+    entryKey.push_back(key);
+    entryMin.push_back(lo);
+    entryMax.push_back(hi);
+    if (latestEntry.size() <= key) latestEntry.resize(size_t(key) + 2, kNoLeaf);
+    latestEntry[key] = entry;
+    indexOf[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
+  };
+  // An indexed portal that stays: entered again when its winding shrank since its entry, so
+  // that planes missing it stop finding it.
+  auto refresh = [&](uint32_t cell, uint32_t id) {
+    Vec3 lo, hi;
+    windingBounds(portals[id].winding, lo, hi);
+    const uint32_t key = 2 * id + sideIn(id, cell);
+    const uint32_t entry = key < latestEntry.size() ? latestEntry[key] : kNoLeaf;
+    if (entry == kNoLeaf || !(lo == entryMin[entry] && hi == entryMax[entry])) indexInsert(cell, id);
+  };
+  // A portal now bordering `cell` (its side already says so).
+  auto addToCell = [&](uint32_t cell, uint32_t id) {
+    cell = resolve(cell);
+    if (cell == kOutsideCell) return;
+    if (indexOf[cell])
+      indexInsert(cell, id);
+    else
+      cellPortals[cell].push_back(id);
+  };
   addBoxPortals(graph.box, 0, portals);
   for (uint32_t i = 0; i < portals.size(); ++i) cellPortals[0].push_back(i);
 
   std::vector<uint32_t> stack{0};
   Winding back, front;
+  std::vector<std::pair<uint32_t, int>> boundary;  // (portal, the side of it the cell is on)
   while (!stack.empty()) {
     const uint32_t node = stack.back();
     stack.pop_back();
-    const std::vector<uint32_t> boundary = std::move(cellPortals[node]);
-    cellPortals[node].clear();
     const Plane& plane = tree.planes[tree.nodes[node].plane];
     const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
-
-    // The node's plane within its cell: a portal between its two children.
-    Winding winding = baseWinding(plane, graph.box);
-    for (uint32_t id : boundary) {
-      if (winding.empty()) break;
-      const Portal& q = portals[id];
-      splitWinding(winding, q.plane, epsilon, back, front);
-      winding = q.cells[1] == node ? front : back;  // keep the cell's side of each boundary
+    const bool heavyBack = cellWeight(backCell) >= cellWeight(frontCell);
+    const uint32_t heavy = heavyBack ? backCell : frontCell;
+    if (!indexOf[node] && cellPortals[node].size() > kPortalIndexThreshold) {
+      indexOf[node] = std::make_unique<PlaneQueryIndex>();
+      for (uint32_t id : cellPortals[node]) indexInsert(node, id);
+      std::vector<uint32_t>().swap(cellPortals[node]);
     }
+    boundary.clear();
+    const bool indexed = indexOf[node] != nullptr;
+    if (indexed) {
+      // Only the portals reaching the lighter child's side (or within epsilon of the plane)
+      // are looked at; the others stay in the index, which the heavier child inherits. The
+      // node's plane within the cell is bounded by these alone: a boundary portal wholly on
+      // one side of the plane does not meet it.
+      const Plane toward = heavyBack ? plane : plane.flipped();
+      indexOf[node]->query(toward, -epsilon, [&](uint32_t entry) { return current(entry, node); },
+                           [&](uint32_t entry) { boundary.push_back({entryKey[entry] >> 1, 0}); });
+      std::sort(boundary.begin(), boundary.end());
+      indexOf[heavy] = std::move(indexOf[node]);
+      alias[node] = heavy;
+    } else {
+      for (uint32_t id : cellPortals[node]) boundary.push_back({id, 0});
+      std::vector<uint32_t>().swap(cellPortals[node]);
+    }
+    for (auto& [id, mine] : boundary) mine = resolve(portals[id].cells[1]) == (indexed ? heavy : node) ? 1 : 0;
+
+    // The node's plane within its cell: a portal between its two children (none when the
+    // plane misses the cell: no boundary portal reaches it).
+    Winding winding = indexed && boundary.empty() ? Winding{} : baseWinding(plane, graph.box);
+    for (const auto& [id, mine] : boundary) {
+      if (winding.empty()) break;
+      splitWinding(winding, portals[id].plane, epsilon, back, front);
+      winding = mine == 1 ? front : back;  // keep the cell's side of each boundary
+    }
+    // A piece of the cell's boundary now bordering `cell`: the heavier child's pieces of an
+    // indexed cell stay in (or join) the index it inherited.
+    auto place = [&](uint32_t id, uint32_t cell, bool isNew) {
+      if (indexed && cell == heavy) {
+        if (isNew)
+          indexInsert(heavy, id);
+        else
+          refresh(heavy, id);
+        return;
+      }
+      cellPortals[cell].push_back(id);
+    };
     // The cell's boundary portals, each to the child (or both children) it borders.
-    for (uint32_t id : boundary) {
-      const int mine = portals[id].cells[1] == node ? 1 : 0;
+    for (const auto& [id, mine] : boundary) {
       splitWinding(portals[id].winding, plane, epsilon, back, front);
       if (front.empty() || back.empty()) {
         const uint32_t cell = front.empty() ? backCell : frontCell;
         portals[id].cells[mine] = cell;
-        cellPortals[cell].push_back(id);
+        place(id, cell, false);
         continue;
       }
       Portal frontPart = portals[id];
@@ -165,18 +282,18 @@ PortalGraph buildPortals(const Tree& tree) {
       frontPart.cells[mine] = frontCell;
       portals[id].winding = back;
       portals[id].cells[mine] = backCell;
-      cellPortals[backCell].push_back(id);
+      place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
       const uint32_t frontId = static_cast<uint32_t>(portals.size());
       portals.push_back(std::move(frontPart));
-      cellPortals[frontCell].push_back(frontId);
-      if (other != kOutsideCell) cellPortals[other].push_back(frontId);
+      place(frontId, frontCell, true);
+      addToCell(other, frontId);
     }
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals.size());
       portals.push_back(Portal{node, plane, {backCell, frontCell}, std::move(winding)});
-      cellPortals[backCell].push_back(id);
-      cellPortals[frontCell].push_back(id);
+      place(id, backCell, true);
+      place(id, frontCell, true);
     }
     if (!isLeaf(tree.nodes[node].front)) stack.push_back(tree.nodes[node].front);
     if (!isLeaf(tree.nodes[node].back)) stack.push_back(tree.nodes[node].back);
@@ -184,10 +301,27 @@ PortalGraph buildPortals(const Tree& tree) {
   // Every cell is a leaf now: number the portals' cells as leaves.
   for (Portal& portal : portals) {
     for (uint32_t& cell : portal.cells) {
+      cell = resolve(cell);
       if (cell != kOutsideCell) cell -= nodeCount;
     }
   }
-  for (uint32_t leaf = 0; leaf < leafCount; ++leaf) graph.leafPortals[leaf] = std::move(cellPortals[nodeCount + leaf]);
+  for (uint32_t leaf = 0; leaf < leafCount; ++leaf) {
+    const uint32_t cell = nodeCount + leaf;
+    if (indexOf[cell]) {
+      std::vector<uint32_t>& list = graph.leafPortals[leaf];
+      indexOf[cell]->forEach(
+          [&](uint32_t entry) {
+            const uint32_t key = entryKey[entry];
+            return latestEntry[key] == entry && portals[key >> 1].cells[key & 1] == leaf;
+          },
+          [&](uint32_t entry) { list.push_back(entryKey[entry] >> 1); });
+      list.insert(list.end(), cellPortals[cell].begin(), cellPortals[cell].end());
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+    } else {
+      graph.leafPortals[leaf] = std::move(cellPortals[cell]);
+    }
+  }
   return graph;
 }
 

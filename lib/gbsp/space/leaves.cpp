@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "gbsp/geom/convex_cell.h"
+#include "gbsp/geom/plane_index.h"
 #include "gbsp/model/contents.h"
 
 namespace gbsp {
@@ -358,17 +359,13 @@ LeafContentsReport assignLeafContents(Tree& tree) {
     planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
     bool closedConvex =
         brush.sourcePolygonCount >= 4 && planes.size() >= 4 && areaTotal > 0.0 && length(areaSum) <= 1e-6 * areaTotal;
-    for (size_t k = 0; closedConvex && k < planes.size(); ++k) {
-      const Plane& plane = tree.planes[planes[k]];
-      for (const Polygon3& polygon : polygons) {
-        for (const Vec3& p : polygon) {
-          if (plane.signedDistance(p) > convexTolerance) {
-            closedConvex = false;
-            break;
-          }
-        }
-        if (!closedConvex) break;
-      }
+    if (closedConvex) {
+      std::vector<Plane> facePlanesOf;
+      facePlanesOf.reserve(planes.size());
+      for (uint32_t q : planes) facePlanesOf.push_back(tree.planes[q]);
+      std::vector<Vec3> points;
+      for (const Polygon3& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
+      closedConvex = allBehind(facePlanesOf, points, convexTolerance);
     }
     if (!closedConvex) {
       // Not convex: a solid when its surface is a closed, outward mesh (the ray's inside test).
@@ -410,6 +407,19 @@ LeafContentsReport assignLeafContents(Tree& tree) {
   std::vector<uint8_t> pathFront;
   std::vector<uint32_t> pairDepth((tree.planes.size() + 1) / 2, kNoNode);
 
+  // Whether the leaf's parent plane (at path depth `at`) is a face plane of convex solid k with
+  // the leaf in front of it: then the leaf is outside k, decided as the full test below would
+  // decide it, without going through k's other planes (a convex brush of N faces builds a
+  // chain whose N leaves each lie in front of one face).
+  auto leavesByParentPlane = [&](uint32_t k, size_t at) {
+    const uint32_t p = pathPlane[at];
+    for (const uint32_t q : {p & ~1u, p | 1u}) {
+      if (!std::binary_search(facePlanes[k].begin(), facePlanes[k].end(), q)) continue;
+      const bool behind = (p == q) != (pathFront[at] != 0);
+      if (!behind) return true;
+    }
+    return false;
+  };
   auto classify = [&](uint32_t leaf, const Vec3& point, const std::vector<uint32_t>& candidates, size_t depth) {
     int best = contentsStrength(Contents::Empty);
     uint32_t contents = uint32_t(Contents::Empty);
@@ -419,6 +429,8 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       bool inside = true;
       if (solids[k].mesh != kNoNode) {
         inside = meshes[solids[k].mesh].contains(point);
+      } else if (depth > 0 && leavesByParentPlane(k, depth - 1)) {
+        inside = false;
       } else {
         for (uint32_t q : facePlanes[k]) {
           const uint32_t at = pairDepth[q >> 1];
@@ -442,6 +454,18 @@ LeafContentsReport assignLeafContents(Tree& tree) {
     tree.leaves[leaf].contents = contents;
   };
 
+  // Subtree sizes (nodes are in pre-order: children after their parent): the walk carries one
+  // cell down each node's heavier child with a CellCutter (geom/convex_cell.h) and sets the
+  // other child's part aside, so that a chain as deep as the polygon count (a convex brush of
+  // many faces) costs about N log N, not N².
+  const size_t nodeCount = tree.nodes.size();
+  std::vector<uint32_t> weight(nodeCount, 1);
+  for (size_t i = nodeCount; i-- > 0;) {
+    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+      if (!isLeaf(c) && c > i && c < nodeCount) weight[i] += weight[c];
+    }
+  }
+  auto childWeight = [&](uint32_t child) { return isLeaf(child) || child >= nodeCount ? 0u : weight[child]; };
   struct Entry {
     uint32_t child;
     uint32_t depth;
@@ -449,6 +473,13 @@ LeafContentsReport assignLeafContents(Tree& tree) {
     Cell cell;
     std::vector<uint32_t> candidates;
     bool degenerate;
+  };
+  auto filtered = [&](const std::vector<uint32_t>& from, const Bounds& bounds) {
+    std::vector<uint32_t> candidates;
+    for (uint32_t k : from) {
+      if (solids[k].bounds.meets(bounds, convexTolerance)) candidates.push_back(k);
+    }
+    return candidates;
   };
   std::vector<uint32_t> all(solids.size());
   for (uint32_t k = 0; k < all.size(); ++k) all[k] = k;
@@ -465,41 +496,61 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       classify(leaf, meanPoint(entry.cell), entry.candidates, entry.depth);
       continue;
     }
-    if (entry.child >= tree.nodes.size()) continue;
-    const Node& node = tree.nodes[entry.child];
-    if (node.plane >= tree.planes.size()) continue;
-    pathPlane.resize(entry.depth + 1);
-    pathFront.resize(entry.depth + 1);
-    pathPlane[entry.depth] = node.plane;
-    pairDepth[node.plane >> 1] = entry.depth;
-    Cell back, front;
-    splitCell(entry.cell, tree.planes[node.plane], cellEpsilon, back, front);
-    // A leaf child is decided at once (the stack then holds only nodes: a chain as deep as
-    // the polygon count keeps no cells for its leaves); a node child waits on the stack.
-    auto child = [&](Cell& part, bool isFront) {
-      bool degenerate = entry.degenerate;
-      if (part.empty()) {
-        part = entry.cell;  // vanished: the parent's cell stands in
-        degenerate = true;
+    // Down the heavier children from this node; each lighter child's part waits on the stack
+    // (a leaf is decided at once, so a chain keeps no cells for its leaves).
+    CellCutter cutter(std::move(entry.cell));
+    uint32_t child = entry.child, depth = entry.depth;
+    std::vector<uint32_t> candidates = std::move(entry.candidates);
+    bool degenerate = entry.degenerate;
+    for (;;) {
+      if (child >= tree.nodes.size()) break;
+      const Node& node = tree.nodes[child];
+      if (node.plane >= tree.planes.size()) break;
+      pathPlane.resize(depth + 1);
+      pathFront.resize(depth + 1);
+      pathPlane[depth] = node.plane;
+      pairDepth[node.plane >> 1] = depth;
+      const bool heavyFront = childWeight(node.front) > childWeight(node.back);
+      bool keptEmpty = false;
+      Cell light = cutter.cut(tree.planes[node.plane], cellEpsilon, heavyFront, keptEmpty);
+      // The lighter child. A part that vanished (thinner than rounding): the parent's cell
+      // stands in.
+      bool lightDegenerate = degenerate;
+      if (light.empty()) {
+        light = cutter.cell();
+        lightDegenerate = true;
       }
-      const Bounds bounds = boundsOf(part);
-      std::vector<uint32_t> candidates;
-      for (uint32_t k : entry.candidates) {
-        if (solids[k].bounds.meets(bounds, convexTolerance)) candidates.push_back(k);
+      const uint32_t lightSlot = heavyFront ? node.back : node.front;
+      std::vector<uint32_t> lightCandidates = filtered(candidates, boundsOf(light));
+      if (isLeaf(lightSlot)) {
+        const uint32_t leaf = leafIndex(lightSlot);
+        if (leaf < tree.leaves.size()) {
+          pathFront[depth] = heavyFront ? 0 : 1;
+          if (lightDegenerate) ++report.degenerateLeaves;
+          classify(leaf, meanPoint(light), lightCandidates, depth + 1);
+        }
+      } else {
+        stack.push_back(Entry{lightSlot, depth + 1, !heavyFront, std::move(light), std::move(lightCandidates),
+                              lightDegenerate});
       }
-      const uint32_t slot = isFront ? node.front : node.back;
-      if (isLeaf(slot)) {
-        const uint32_t leaf = leafIndex(slot);
-        if (leaf >= tree.leaves.size()) return;
-        pathFront[entry.depth] = isFront ? 1 : 0;
-        if (degenerate) ++report.degenerateLeaves;
-        classify(leaf, meanPoint(part), candidates, entry.depth + 1);
-        return;
+      // The heavier child: the cutter's cell (left whole when its part vanished).
+      degenerate = degenerate || keptEmpty;
+      Bounds heavyBounds;
+      cutter.bounds(heavyBounds.min, heavyBounds.max);
+      candidates = filtered(candidates, heavyBounds);
+      const uint32_t heavySlot = heavyFront ? node.front : node.back;
+      pathFront[depth] = heavyFront ? 1 : 0;
+      if (isLeaf(heavySlot)) {
+        const uint32_t leaf = leafIndex(heavySlot);
+        if (leaf < tree.leaves.size()) {
+          if (degenerate) ++report.degenerateLeaves;
+          classify(leaf, meanPoint(cutter.cell()), candidates, depth + 1);
+        }
+        break;
       }
-      stack.push_back(Entry{slot, entry.depth + 1, isFront, std::move(part), std::move(candidates), degenerate});
-    };
-    child(front, true);
-    child(back, false);
+      child = heavySlot;
+      ++depth;
+    }
   }
   return report;
 }
