@@ -190,6 +190,7 @@ ConvexCell CellCutter::cut(const Plane& plane, double epsilon, bool keepFront, b
   }
   bool anyKept = reached.size() < live_, anyOther = false;
   for (uint32_t slot : reached) {
+    work_ += faces_[slot].size();
     for (const Vec3& p : faces_[slot]) {
       const double d = plane.signedDistance(p);
       (keepFront ? anyKept : anyOther) |= d > epsilon;

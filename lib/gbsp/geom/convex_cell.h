@@ -53,6 +53,8 @@ class CellCutter {
   bool empty() const { return live_ == 0; }
   // The bounds of the cell's vertices (false for an empty cell).
   bool bounds(Vec3& lo, Vec3& hi) const;
+  // The face vertices the cuts have looked at so far (a measure of their work).
+  uint64_t work() const { return work_; }
 
  private:
   void add(std::vector<Vec3> face);                // a new face, last in order
@@ -69,6 +71,7 @@ class CellCutter {
   std::vector<uint32_t> entrySlot_, slotEntry_;  // index entries and each slot's latest
   std::vector<Vec3> slotMin_, slotMax_;          // each live slot's bounds
   std::multiset<double> lo_[3], hi_[3];          // the live faces' bounds, per axis
+  uint64_t work_ = 0;
 };
 
 }  // namespace gbsp

@@ -70,6 +70,16 @@ void PlaneQueryIndex::build(Level& level, std::vector<Item> items) {
   }
 }
 
+void PlaneQueryIndex::assign(std::vector<Item> items) {
+  buffer_.clear();
+  levels_.clear();
+  count_ = items.size();
+  size_t k = 0;
+  while ((kBuffer << k) < items.size()) ++k;
+  levels_.resize(k + 1);
+  build(levels_[k], std::move(items));
+}
+
 bool PlaneQueryIndex::bounds(Vec3& min, Vec3& max) const {
   bool any = false;
   auto add = [&](const Vec3& lo, const Vec3& hi) {
@@ -87,6 +97,13 @@ bool PlaneQueryIndex::bounds(Vec3& min, Vec3& max) const {
   return any;
 }
 
+std::vector<PlaneQueryIndex::Item> pointItems(std::span<const Vec3> points) {
+  std::vector<PlaneQueryIndex::Item> items;
+  items.reserve(points.size());
+  for (uint32_t k = 0; k < points.size(); ++k) items.push_back({points[k], points[k], k});
+  return items;
+}
+
 bool allBehind(std::span<const Plane> planes, std::span<const Vec3> points, double tolerance) {
   if (planes.size() * points.size() <= 4096) {
     for (const Plane& plane : planes) {
@@ -98,11 +115,10 @@ bool allBehind(std::span<const Plane> planes, std::span<const Vec3> points, doub
   }
   PlaneQueryIndex index;
   auto always = [](uint32_t) { return true; };
-  for (uint32_t k = 0; k < points.size(); ++k) index.insert(k, points[k], points[k], always);
+  index.assign(pointItems(points));
   for (const Plane& plane : planes) {
-    bool front = false;
-    index.query(plane, tolerance, always, [&](uint32_t k) { front = front || plane.signedDistance(points[k]) > tolerance; });
-    if (front) return false;
+    if (index.any(plane, tolerance, always, [&](uint32_t k) { return plane.signedDistance(points[k]) > tolerance; }))
+      return false;
   }
   return true;
 }

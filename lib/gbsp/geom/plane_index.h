@@ -36,6 +36,10 @@ class PlaneQueryIndex {
   // Items held, dead ones not yet dropped included.
   size_t size() const { return count_; }
 
+  // Replaces the contents by `items`, in one hierarchy (the fastest to query: for a set that
+  // does not change).
+  void assign(std::vector<Item> items);
+
   // Adds an item whose box is [min, max]. `live(id)` is asked about items already held when
   // the insertion rebuilds part of the index (dead ones are dropped then).
   template <typename Live>
@@ -78,6 +82,74 @@ class PlaneQueryIndex {
       }
       if (level.deadSeen > level.items.size()) rebuild(level, live);
     }
+  }
+
+  // Whether some live item whose box may reach above `threshold` passes `accept(id)`: the
+  // query above stopping at the first one that does.
+  template <typename Live, typename Accept>
+  bool any(const Plane& plane, double threshold, Live&& live, Accept&& accept) const {
+    for (const Item& item : buffer_) {
+      if (reaches(plane, threshold, item.min, item.max) && live(item.id) && accept(item.id)) return true;
+    }
+    std::vector<uint32_t> stack;
+    for (const Level& level : levels_) {
+      if (level.items.empty()) continue;
+      stack.assign(1, 0);
+      while (!stack.empty()) {
+        const Node& node = level.nodes[stack.back()];
+        stack.pop_back();
+        if (!reaches(plane, threshold, node.min, node.max)) continue;
+        if (node.count > 0) {
+          for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+            const Item& item = level.items[k];
+            if (reaches(plane, threshold, item.min, item.max) && live(item.id) && accept(item.id)) return true;
+          }
+        } else {
+          stack.push_back(node.right);
+          stack.push_back(node.left);
+        }
+      }
+    }
+    return false;
+  }
+
+  // The largest value(id) over the items, for `value` no larger than n·x anywhere in the
+  // item's box (the item's own point's n·x, for an index of points): the hierarchies are
+  // searched best bound first and a part whose box cannot beat the best so far is skipped.
+  // `atLeast`: a value some item is known to reach (it prunes from the start); the result is
+  // -HUGE_VAL for an empty index. Dead items are not told apart: use it on an index without.
+  template <typename Value>
+  double maximum(const Vec3& n, Value&& value, double atLeast = -HUGE_VAL) const {
+    double best = atLeast;
+    auto bound = [&](const Vec3& min, const Vec3& max) {
+      const Vec3 c = (min + max) * 0.5, h = (max - min) * 0.5;
+      const double spread = std::fabs(n.x) * h.x + std::fabs(n.y) * h.y + std::fabs(n.z) * h.z;
+      const double scale = std::fabs(n.x) * (std::fabs(c.x) + h.x) + std::fabs(n.y) * (std::fabs(c.y) + h.y) +
+                           std::fabs(n.z) * (std::fabs(c.z) + h.z);
+      return dot(n, c) + spread + 1e-12 * scale;
+    };
+    for (const Item& item : buffer_) best = std::max(best, double(value(item.id)));
+    std::vector<uint32_t> stack;
+    for (const Level& level : levels_) {
+      if (level.items.empty()) continue;
+      stack.assign(1, 0);
+      while (!stack.empty()) {
+        const Node& node = level.nodes[stack.back()];
+        stack.pop_back();
+        if (bound(node.min, node.max) < best) continue;
+        if (node.count > 0) {
+          for (uint32_t k = node.first; k < node.first + node.count; ++k)
+            best = std::max(best, double(value(level.items[k].id)));
+        } else {
+          const Node& l = level.nodes[node.left];
+          const Node& r = level.nodes[node.right];
+          const bool leftFirst = bound(l.min, l.max) >= bound(r.min, r.max);
+          stack.push_back(leftFirst ? node.right : node.left);
+          stack.push_back(leftFirst ? node.left : node.right);
+        }
+      }
+    }
+    return best;
   }
 
   // Calls visit(id) for every live item, in the order of the index.
@@ -167,6 +239,9 @@ class PlaneQueryIndex {
   std::vector<uint32_t> stack_;
   size_t count_ = 0;
 };
+
+// The points as items of zero extent, each with its index as id (for PlaneQueryIndex::assign).
+std::vector<PlaneQueryIndex::Item> pointItems(std::span<const Vec3> points);
 
 // Whether no point lies more than `tolerance` in front of any plane (signedDistance(p) >
 // tolerance for none): the decision of testing every pair, found through an index of the

@@ -3,13 +3,16 @@
 #include "gbsp/query/query.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <new>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "gbsp/geom/convex_cell.h"
+#include "gbsp/geom/plane_index.h"
 
 namespace gbsp {
 
@@ -74,8 +77,9 @@ void finish(TraceResult& result, const Vec3& start, const Vec3& end) {
   result.end = result.fraction == 1.0 ? end : at(start, end, result.fraction);
 }
 
-// Beyond this many face vertices a cell is not cut further (BoxHulls on a crafted tree).
-constexpr size_t kMaxCellVertices = 4096;
+// The vertices the cell cuts of buildBoxHulls may visit in all (kMaxHullCutWork, query.h).
+// A cell of more face vertices than kIndexedBevelVertices finds its bevels through an index.
+constexpr size_t kIndexedBevelVertices = 512;
 
 // The bevel planes of one cell (BoxHulls). `artificial` tells the points on the box the cells
 // were cut from.
@@ -146,6 +150,123 @@ void addBevels(const ConvexCell& cell, double tolerance, Artificial&& artificial
           // Only a plane that touches the cell along this edge bounds the grown cell.
           if (onBox || dot(m, a) < d - tolerance || dot(m, b) < d - tolerance) continue;
           out.push_back(Plane{m, d});
+        }
+      }
+    }
+  }
+}
+
+// The same planes as addBevels for a cell of many vertices (a convex brush of N faces leaves
+// one cell of N faces), in about V log V instead of V² for V vertices: the face and bevel
+// normals met so far are found in a hash of their directions, and an edge's candidate plane
+// asks an index of the vertices for those above the edge instead of going through them all.
+template <typename Artificial>
+void addBevelsIndexed(const ConvexCell& cell, double tolerance, Artificial&& artificial, std::vector<Plane>& out) {
+  const Vec3 mean = meanPoint(cell);
+  std::vector<Vec3> vertices;  // every face's vertices, in face order (a vertex once per face)
+  for (const std::vector<Vec3>& face : cell.faces) vertices.insert(vertices.end(), face.begin(), face.end());
+  // Directions within 1e-9 of each other in dot product lie less than 4.48e-5 apart: a grid of
+  // cells 5e-5 wide holds any match of a direction in the 27 cells around it.
+  constexpr double kCell = 5e-5;
+  struct KeyHash {
+    size_t operator()(const std::array<int64_t, 3>& k) const {
+      uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (int64_t v : k) h = (h ^ uint64_t(v)) * 0xBF58476D1CE4E5B9ull, h ^= h >> 31;
+      return size_t(h);
+    }
+  };
+  std::unordered_map<std::array<int64_t, 3>, std::vector<Vec3>, KeyHash> directions;
+  auto keyOf = [](const Vec3& n) {
+    return std::array<int64_t, 3>{int64_t(std::floor(n.x / kCell)), int64_t(std::floor(n.y / kCell)),
+                                  int64_t(std::floor(n.z / kCell))};
+  };
+  auto remember = [&](const Vec3& n) { directions[keyOf(n)].push_back(n); };
+  auto known = [&](const Vec3& n) {
+    const std::array<int64_t, 3> k = keyOf(n);
+    for (int64_t x = k[0] - 1; x <= k[0] + 1; ++x) {
+      for (int64_t y = k[1] - 1; y <= k[1] + 1; ++y) {
+        for (int64_t z = k[2] - 1; z <= k[2] + 1; ++z) {
+          const auto found = directions.find({x, y, z});
+          if (found == directions.end()) continue;
+          for (const Vec3& m : found->second) {
+            if (dot(m, n) > 1.0 - 1e-9) return true;
+          }
+        }
+      }
+    }
+    return false;
+  };
+  for (const std::vector<Vec3>& face : cell.faces) {
+    Vec3 n;
+    for (size_t i = 0; i < face.size(); ++i) n = n + cross(face[i], face[(i + 1) % face.size()]);
+    const double len = length(n);
+    if (!(len > 0.0)) continue;
+    n = n * (1.0 / len);
+    if (dot(n, mean - face[0]) > 0.0) n = -n;
+    remember(n);
+  }
+  PlaneQueryIndex index;
+  auto always = [](uint32_t) { return true; };
+  index.assign(pointItems(vertices));
+  // The supporting distance along n from the vertices above `floor` (the first vertex of the
+  // greatest dot product, as a scan in face order finds it), or `floor` when none is above it.
+  auto supportAbove = [&](const Vec3& n, double floor, const Vec3*& at) {
+    double best = floor;
+    uint32_t bestIndex = 0xFFFFFFFFu;
+    index.query(Plane{n, 0.0}, floor, always, [&](uint32_t k) {
+      const double d = dot(n, vertices[k]);
+      if (d > best || (d == best && k < bestIndex && bestIndex != 0xFFFFFFFFu)) best = d, bestIndex = k;
+    });
+    at = bestIndex == 0xFFFFFFFFu ? nullptr : &vertices[bestIndex];
+    return best;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {-1.0, 1.0}) {
+      Vec3 n;
+      (axis == 0 ? n.x : axis == 1 ? n.y : n.z) = sign;
+      if (known(n)) continue;
+      double best = -HUGE_VAL;
+      const Vec3* at = nullptr;
+      for (const Vec3& p : vertices) {
+        const double d = dot(n, p);
+        if (d > best) best = d, at = &p;
+      }
+      if (at != nullptr && !artificial(*at)) {
+        out.push_back(Plane{n, best});
+        remember(n);
+      }
+    }
+  }
+  for (const std::vector<Vec3>& face : cell.faces) {
+    for (size_t i = 0; i < face.size(); ++i) {
+      const Vec3& a = face[i];
+      const Vec3& b = face[(i + 1) % face.size()];
+      if (artificial(a) || artificial(b)) continue;
+      const Vec3 edge = b - a;
+      const double edgeLength = length(edge);
+      if (!(edgeLength > tolerance)) continue;
+      for (int axis = 0; axis < 3; ++axis) {
+        Vec3 unit;
+        (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = 1.0;
+        Vec3 n = cross(edge, unit);
+        const double len = length(n);
+        if (!(len > 1e-9 * edgeLength)) continue;  // the edge runs along the axis
+        n = n * (1.0 / len);
+        for (const double sign : {-1.0, 1.0}) {
+          const Vec3 m = n * sign;
+          if (known(m)) continue;
+          const double ma = dot(m, a), mb = dot(m, b);
+          // Only a plane that touches the cell along this edge bounds the grown cell: no vertex
+          // lies more than the tolerance above either end.
+          const double ceiling = std::min(ma, mb) + tolerance;
+          if (index.any(Plane{m, 0.0}, ceiling, always, [&](uint32_t k) { return dot(m, vertices[k]) > ceiling; }))
+            continue;
+          const Vec3* at = nullptr;
+          double d = std::max(ma, mb);
+          d = supportAbove(m, d, at);
+          if (at != nullptr && artificial(*at)) continue;
+          out.push_back(Plane{m, d});
+          remember(m);
         }
       }
     }
@@ -244,8 +365,10 @@ BoxHulls buildBoxHulls(const Tree& tree) {
     return p.x - boxLo.x <= near || boxHi.x - p.x <= near || p.y - boxLo.y <= near || boxHi.y - p.y <= near ||
            p.z - boxLo.z <= near || boxHi.z - p.z <= near;
   };
-  // Subtree sizes (nodes are in pre-order: children after their parent), so that the walk
-  // goes down the smaller side first and keeps at most log2(nodes) cells waiting.
+  // Subtree sizes (nodes are in pre-order: children after their parent): the walk carries one
+  // cell down each node's heavier child (a CellCutter, geom/convex_cell.h) and sets the other
+  // child's part aside, so that a chain of N nodes (a convex brush of N faces) costs about
+  // N log N and at most log2(nodes) parts wait at a time.
   const size_t nodes = tree.nodes.size();
   std::vector<uint32_t> size(nodes, 1);
   for (size_t i = nodes; i-- > 0;) {
@@ -255,29 +378,49 @@ BoxHulls buildBoxHulls(const Tree& tree) {
   }
   auto weight = [&](uint32_t child) { return isLeaf(child) || child >= nodes ? 0u : size[child]; };
   std::vector<std::vector<Plane>> perLeaf(leaves);
+  auto leafBevels = [&](uint32_t child, const ConvexCell& cell) {
+    const uint32_t leaf = leafIndex(child);
+    if (leaf >= leaves || tree.leaves[leaf].contents == uint32_t(Contents::Empty) || cell.empty()) return;
+    size_t vertices = 0;
+    for (const std::vector<Vec3>& face : cell.faces) vertices += face.size();
+    if (vertices > kIndexedBevelVertices)
+      addBevelsIndexed(cell, tolerance, artificial, perLeaf[leaf]);
+    else
+      addBevels(cell, tolerance, artificial, perLeaf[leaf]);
+  };
+  uint64_t work = 0;  // face vertices visited by the cuts: at most kMaxHullCutWork
   std::vector<std::pair<uint32_t, ConvexCell>> stack;
   stack.push_back({tree.rootChild(), boxCell(boxLo, boxHi)});
   while (!stack.empty()) {
     auto [child, cell] = std::move(stack.back());
     stack.pop_back();
     if (isLeaf(child)) {
-      const uint32_t leaf = leafIndex(child);
-      if (leaf < leaves && tree.leaves[leaf].contents != uint32_t(Contents::Empty) && !cell.empty())
-        addBevels(cell, tolerance, artificial, perLeaf[leaf]);
+      leafBevels(child, cell);
       continue;
     }
-    if (child >= nodes) continue;
-    // A cell cut into more than kMaxCellVertices vertices (a crafted tree; real cells have
-    // dozens) is no longer carried: the leaves below it get no bevels.
-    size_t vertices = 0;
-    for (const std::vector<Vec3>& face : cell.faces) vertices += face.size();
-    if (vertices > kMaxCellVertices) cell.faces.clear();
-    const Node& node = tree.nodes[child];
-    ConvexCell back, front;
-    if (!cell.empty()) splitCell(cell, tree.planes[node.plane], cellEpsilon, back, front);
-    const bool backFirst = weight(node.back) <= weight(node.front);
-    stack.push_back(backFirst ? std::pair{node.front, std::move(front)} : std::pair{node.back, std::move(back)});
-    stack.push_back(backFirst ? std::pair{node.back, std::move(back)} : std::pair{node.front, std::move(front)});
+    CellCutter cutter(std::move(cell));
+    while (!isLeaf(child) && child < nodes) {
+      const Node& node = tree.nodes[child];
+      const bool heavyFront = weight(node.front) > weight(node.back);
+      // Past the work limit (a crafted tree) cells are no longer cut: the leaves not reached
+      // yet get no bevels.
+      if (work > kMaxHullCutWork) cutter = CellCutter(ConvexCell{});
+      bool keptEmpty = false;
+      ConvexCell light;
+      if (!cutter.empty()) {
+        const uint64_t before = cutter.work();
+        light = cutter.cut(tree.planes[node.plane], cellEpsilon, heavyFront, keptEmpty);
+        work += cutter.work() - before;
+      }
+      if (keptEmpty) cutter = CellCutter(ConvexCell{});  // the heavier side vanished
+      const uint32_t lightChild = heavyFront ? node.back : node.front;
+      if (isLeaf(lightChild))
+        leafBevels(lightChild, light);
+      else
+        stack.push_back({lightChild, std::move(light)});
+      child = heavyFront ? node.front : node.back;
+    }
+    if (isLeaf(child)) leafBevels(child, cutter.cell());
   }
   for (size_t k = 0; k < leaves; ++k) {
     hulls.first[k + 1] = hulls.first[k] + static_cast<uint32_t>(perLeaf[k].size());

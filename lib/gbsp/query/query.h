@@ -60,9 +60,11 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
 // that direction, n·x = distance with the cell behind it. Cells are cut from a box around the
 // tree's geometry with a margin of its whole extent; a bevel that would rest on that box
 // (where the cell really goes on without end) is left out, so far beyond the geometry a box
-// may stop short of the true swept box, never pass through solid. The same for the leaves
-// under a cell cut into more than 4,096 vertices (only a crafted tree has one), which is not
-// cut further.
+// may stop short of the true swept box, never pass through solid. The cells are cut along
+// each node's heavier child (geom/convex_cell.h CellCutter), so a chain of N nodes (a convex
+// brush of N faces) costs about N log N; the cuts visit at most kMaxHullCutWork face vertices
+// in all (only a crafted tree needs more), and the leaves not reached by then get no bevels.
+inline constexpr uint64_t kMaxHullCutWork = uint64_t(1) << 28;
 struct BoxHulls {
   std::vector<uint32_t> first;  // one per leaf, plus one: leaf i's planes are [first[i], first[i + 1])
   std::vector<Plane> planes;

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <string>
 
+#include "gbsp/geom/plane_index.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/space_check.h"
@@ -70,11 +71,15 @@ std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
     brush.convex = verify_space::closedConvexBrush(tree, record, faces, convexTolerance, planes);
     if (brush.convex) {
       for (const uint32_t q : planes) brush.normals.push_back(tree.planes[q].normal);
+      std::vector<Vec3> onBrush(brush.normals.size());  // a vertex each direction reaches at least
+      for (size_t k = 0; k < brush.normals.size(); ++k) onBrush[k] = faces.empty() ? Vec3{} : faces[0][0];
       for (int axis = 0; axis < 3; ++axis) {
         Vec3 unit;
         (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = 1.0;
         brush.normals.push_back(unit);
         brush.normals.push_back(-unit);
+        onBrush.push_back(faces[0][0]);
+        onBrush.push_back(faces[0][0]);
         for (const std::vector<Vec3>& face : faces) {
           for (size_t k = 0; k < face.size(); ++k) {
             const Vec3 n = cross(face[(k + 1) % face.size()] - face[k], unit);
@@ -82,15 +87,21 @@ std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
             if (!(len > 0.0)) continue;
             brush.normals.push_back(n * (1.0 / len));
             brush.normals.push_back(n * (-1.0 / len));
+            onBrush.push_back(face[k]);
+            onBrush.push_back(face[k]);
           }
         }
       }
-      for (const Vec3& n : brush.normals) {
-        double h = -HUGE_VAL;
-        for (const std::vector<Vec3>& face : faces) {
-          for (const Vec3& p : face) h = std::max(h, dot(n, p));
-        }
-        brush.support.push_back(h);
+      // Each direction's supporting distance: the largest n·p over the vertices, found
+      // through an index of them (geom/plane_index.h: a brush of N faces has about 18N
+      // directions, N log N instead of N²).
+      std::vector<Vec3> points;
+      for (const std::vector<Vec3>& face : faces) points.insert(points.end(), face.begin(), face.end());
+      PlaneQueryIndex index;
+      index.assign(pointItems(points));
+      for (size_t k = 0; k < brush.normals.size(); ++k) {
+        const Vec3& n = brush.normals[k];
+        brush.support.push_back(index.maximum(n, [&](uint32_t i) { return dot(n, points[i]); }, dot(n, onBrush[k])));
       }
     }
     out.push_back(std::move(brush));

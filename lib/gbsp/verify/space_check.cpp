@@ -31,6 +31,8 @@
 #include <string>
 #include <tuple>
 
+#include "gbsp/geom/convex_cell.h"
+#include "gbsp/geom/plane_index.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/exact.h"
@@ -314,57 +316,6 @@ struct BrushSolid {
   std::vector<RayGrid> grids;                  // one per kRayDirections, for the point test
 };
 
-// Keeps the part of a convex polyhedron (faces as vertex loops) where n·x − d <= 0.
-std::vector<std::vector<Vec3>> keepBehind(const std::vector<std::vector<Vec3>>& faces, const Vec3& n, double d,
-                                          double tiny) {
-  std::vector<std::vector<Vec3>> out;
-  std::vector<Vec3> onPlane;
-  for (const std::vector<Vec3>& face : faces) {
-    std::vector<Vec3> kept;
-    for (size_t i = 0; i < face.size(); ++i) {
-      const Vec3& p = face[i];
-      const Vec3& q = face[(i + 1) % face.size()];
-      double sp = dot(n, p) - d, sq = dot(n, q) - d;
-      if (std::abs(sp) <= tiny) sp = 0.0;
-      if (std::abs(sq) <= tiny) sq = 0.0;
-      if (sp <= 0.0) kept.push_back(p);
-      if (sp == 0.0) onPlane.push_back(p);
-      if ((sp < 0.0 && sq > 0.0) || (sp > 0.0 && sq < 0.0)) {
-        const Vec3 x = p + (q - p) * (sp / (sp - sq));
-        kept.push_back(x);
-        onPlane.push_back(x);
-      }
-    }
-    bool allOn = true;
-    for (const Vec3& p : kept) allOn &= std::abs(dot(n, p) - d) <= tiny;
-    if (kept.size() >= 3 && !allOn) out.push_back(std::move(kept));
-  }
-  if (out.empty() || onPlane.size() < 3) return out;
-  // The new face: the points on the plane around their mean (the polygon is convex).
-  Vec3 mean;
-  for (const Vec3& p : onPlane) mean = mean + p;
-  mean = mean * (1.0 / double(onPlane.size()));
-  const Vec3 axis = std::abs(n.z) < 0.9 ? Vec3{0, 0, 1} : Vec3{1, 0, 0};
-  Vec3 u = cross(axis, n);
-  u = u * (1.0 / length(u));
-  const Vec3 v = cross(n, u);
-  std::sort(onPlane.begin(), onPlane.end(), [&](const Vec3& a, const Vec3& b) {
-    const double angleA = std::atan2(dot(a - mean, v), dot(a - mean, u));
-    const double angleB = std::atan2(dot(b - mean, v), dot(b - mean, u));
-    if (angleA != angleB) return angleA < angleB;
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-  });
-  std::vector<Vec3> cap;
-  for (const Vec3& p : onPlane) {
-    if (cap.empty() || length(p - cap.back()) > tiny) cap.push_back(p);
-  }
-  while (cap.size() > 1 && length(cap.front() - cap.back()) <= tiny) cap.pop_back();
-  if (cap.size() >= 3) out.push_back(std::move(cap));
-  return out;
-}
-
 }  // namespace
 
 bool closedConvexBrush(const Tree& tree, const BrushRecord& record, const std::vector<std::vector<Vec3>>& polygons,
@@ -386,13 +337,15 @@ bool closedConvexBrush(const Tree& tree, const BrushRecord& record, const std::v
     total += length(polygonArea);
   }
   bool ok = record.sourcePolygonCount >= 4 && planes.size() >= 4 && total > 0.0 && length(area) <= 1e-6 * total;
-  for (size_t k = 0; ok && k < planes.size(); ++k) {  // stops at the first vertex in front
-    for (const std::vector<Vec3>& polygon : polygons) {
-      for (const Vec3& p : polygon) ok &= tree.planes[planes[k]].signedDistance(p) <= tolerance;
-      if (!ok) break;
-    }
-  }
-  return ok;
+  if (!ok) return false;
+  // Every vertex behind every face plane, through an index of the vertices (geom/plane_index.h:
+  // a convex brush of N faces costs N log N, not N²).
+  std::vector<Plane> facePlanes;
+  facePlanes.reserve(planes.size());
+  for (uint32_t q : planes) facePlanes.push_back(tree.planes[q]);
+  std::vector<Vec3> points;
+  for (const std::vector<Vec3>& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
+  return allBehind(facePlanes, points, tolerance);
 }
 
 namespace {
@@ -608,8 +561,11 @@ class SpaceChecker {
     }
   }
 
-  // Contents at p, exactly: false when p lies on the boundary of some brush.
-  bool contentsAt(const Vec3& p, uint32_t& contents) const {
+  // Contents at p, exactly: false when p lies on the boundary of some brush. `hint`: a plane
+  // (or kNoIndex) tried first against each convex brush having it or its opposite as a face
+  // plane: p strictly in front of it is outside that brush, decided as the full test would
+  // (a point just outside one face of a convex brush of N faces needs one test, not N).
+  bool contentsAt(const Vec3& p, uint32_t& contents, uint32_t hint = kNoIndex) const {
     int best = contentsStrength(Contents::Empty);
     contents = uint32_t(Contents::Empty);
     const std::vector<uint32_t> noPlanes;  // a mesh brush's test is its ray's
@@ -632,6 +588,15 @@ class SpaceChecker {
           break;
         }
         if (!decided) return false;  // every ray met an edge: uncertified
+      }
+      if (brush.triangles.empty() && hint != kNoIndex) {
+        for (const uint32_t q : {hint & ~1u, hint | 1u}) {
+          if (q < tree_.planes.size() && std::binary_search(brush.planes.begin(), brush.planes.end(), q) &&
+              exactSign(tree_.planes[q], p) > 0) {
+            outside = true;
+          }
+        }
+        if (outside) continue;
       }
       for (uint32_t q : brush.triangles.empty() ? brush.planes : noPlanes) {
         const int sign = exactSign(tree_.planes[q], p);
@@ -664,13 +629,6 @@ class SpaceChecker {
     }
     const double margin = 2.0 * extent_;
     const Vec3 lo = world_.lo - Vec3{margin, margin, margin}, hi = world_.hi + Vec3{margin, margin, margin};
-    const std::vector<std::vector<Vec3>> box = {
-        {{lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, lo.z}},
-        {{lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z}},
-        {{lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z}, {lo.x, lo.y, hi.z}},
-        {{lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z}},
-        {{lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, {lo.x, hi.y, lo.z}},
-        {{hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z}}};
     const double tiny = extent_ * 1e-13;
     const double sliver =
         1e-12 * std::max({std::abs(world_.lo.x), std::abs(world_.lo.y), std::abs(world_.lo.z), std::abs(world_.hi.x),
@@ -679,18 +637,68 @@ class SpaceChecker {
       uint32_t plane;
       bool front;
     };
-    // Each leaf on its own (in parallel: nothing is shared), the results reported in order.
     struct Result {
       Vec3 point;
       uint32_t expected = 0;
+      bool hasPoint = false;  // its cell did not vanish when cut
       bool certified = false;
     };
     std::vector<Result> results(tree_.leaves.size());
+    // Each leaf's point: the mean of its cell's vertices, the cells cut top-down from a box
+    // twice the map's extent beyond it, along each node's heavier child (geom/convex_cell.h:
+    // a chain of N nodes costs N log N). A cell that vanishes leaves its leaves without a point.
+    {
+      const size_t n = tree_.nodes.size();
+      std::vector<uint32_t> weight(n, 1);
+      for (size_t i = n; i-- > 0;) {
+        for (const uint32_t c : {tree_.nodes[i].back, tree_.nodes[i].front}) {
+          if (!isLeaf(c) && c > i && c < n) weight[i] += weight[c];
+        }
+      }
+      auto childWeight = [&](uint32_t c) { return isLeaf(c) || c >= n ? 0u : weight[c]; };
+      auto atLeaf = [&](uint32_t child, const ConvexCell& cell) {
+        const uint32_t leaf = leafIndex(child);
+        if (leaf >= results.size() || cell.empty()) return;
+        results[leaf].point = meanPoint(cell);
+        results[leaf].hasPoint = true;
+      };
+      std::vector<std::pair<uint32_t, ConvexCell>> stack;
+      stack.push_back({tree_.rootChild(), boxCell(lo, hi)});
+      while (!stack.empty()) {
+        auto [child, cell] = std::move(stack.back());
+        stack.pop_back();
+        if (isLeaf(child)) {
+          atLeaf(child, cell);
+          continue;
+        }
+        if (cell.empty()) continue;  // vanished: no point for the leaves below
+        CellCutter cutter(std::move(cell));
+        while (!isLeaf(child) && child < n) {
+          const Node& node = tree_.nodes[child];
+          const bool heavyFront = childWeight(node.front) > childWeight(node.back);
+          bool keptEmpty = false;
+          ConvexCell light = cutter.cut(tree_.planes[node.plane], tiny, heavyFront, keptEmpty);
+          const uint32_t lightChild = heavyFront ? node.back : node.front;
+          if (isLeaf(lightChild))
+            atLeaf(lightChild, light);
+          else if (!light.empty())
+            stack.push_back({lightChild, std::move(light)});
+          child = heavyFront ? node.front : node.back;
+          if (keptEmpty) break;  // the heavier side vanished
+        }
+        if (isLeaf(child) && !cutter.empty()) atLeaf(child, cutter.cell());
+      }
+    }
+    // Each leaf certified on its own (in parallel: nothing is shared), the results reported in
+    // order: its point strictly on its side of every plane on its path (exactly), then the
+    // brushes' contents there.
     tbb::parallel_for(
         tbb::blocked_range<size_t>(0, tree_.leaves.size(), 64), [&](const tbb::blocked_range<size_t>& range) {
           std::vector<Step> path;
           for (size_t leaf = range.begin(); leaf != range.end(); ++leaf) {
             const Leaf& record = tree_.leaves[leaf];
+            Result& result = results[leaf];
+            if (!result.hasPoint) continue;
             path.clear();
             if (record.node != kNoNode) {
               path.push_back({tree_.nodes[record.node].plane, record.front});
@@ -698,21 +706,7 @@ class SpaceChecker {
                 path.push_back({tree_.nodes[parent_[x]].plane, parentFront_[x] != 0});
               }
             }
-            std::vector<std::vector<Vec3>> cell = box;
-            for (size_t k = path.size(); k-- > 0 && !cell.empty();) {
-              const Plane& plane = tree_.planes[path[k].plane];
-              // Keep the front: behind the flipped plane.
-              cell = path[k].front ? keepBehind(cell, -plane.normal, -plane.distance, tiny)
-                                   : keepBehind(cell, plane.normal, plane.distance, tiny);
-            }
-            Result& result = results[leaf];
-            size_t count = 0;
-            for (const std::vector<Vec3>& face : cell) {
-              for (const Vec3& p : face) result.point = result.point + p;
-              count += face.size();
-            }
-            bool certified = count > 0;
-            if (certified) result.point = result.point * (1.0 / double(count));
+            bool certified = true;
             for (const Step& step : path) {
               if (!certified) break;
               const int sign = exactSign(tree_.planes[step.plane], result.point);
@@ -722,7 +716,8 @@ class SpaceChecker {
               // cannot clip: its parent decides it (docs/queries.md). Not checked.
               certified = certified && std::abs(tree_.planes[step.plane].signedDistance(result.point)) > sliver;
             }
-            result.certified = certified && contentsAt(result.point, result.expected);
+            const uint32_t hint = record.node != kNoNode ? tree_.nodes[record.node].plane : kNoIndex;
+            result.certified = certified && contentsAt(result.point, result.expected, hint);
           }
         });
     for (uint32_t leaf = 0; leaf < tree_.leaves.size(); ++leaf) {
