@@ -12,13 +12,15 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" 2>&1 | tee build/ctest-s
 # GBSP_SKIP_SANITIZE=1 skips this stage.
 if [[ "${GBSP_SKIP_SANITIZE:-0}" != 1 ]]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGBSP_SANITIZE=ON -DGBSP_BUILD_BENCHMARKS=OFF
-  cmake --build build-asan -j"$(nproc)" --target gbsp_unit_tests gbsp_robust_input_tests fuzz_obj_replay fuzz_gbsp_replay fuzz_map_replay
+  cmake --build build-asan -j"$(nproc)" --target gbsp_unit_tests gbsp_robust_input_tests fuzz_obj_replay fuzz_gbsp_replay fuzz_map_replay fuzz_map_values_replay fuzz_query_replay
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   build-asan/tests/gbsp_unit_tests --gtest_brief=1
   build-asan/tests/robust_input/gbsp_robust_input_tests --gtest_brief=1
   build-asan/tests/fuzz/fuzz_obj_replay tests/fuzz/corpus/obj $(ls -d tests/fuzz/crashes/obj 2>/dev/null)
   build-asan/tests/fuzz/fuzz_gbsp_replay tests/fuzz/corpus/gbsp $(ls -d tests/fuzz/crashes/gbsp 2>/dev/null)
   build-asan/tests/fuzz/fuzz_map_replay tests/fuzz/corpus/map tests/bad/map
+  build-asan/tests/fuzz/fuzz_map_values_replay tests/fuzz/corpus/map_values
+  build-asan/tests/fuzz/fuzz_query_replay tests/fuzz/corpus/query
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
 
@@ -27,7 +29,7 @@ fi
 if [[ "${GBSP_SKIP_FUZZ:-0}" != 1 ]]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGBSP_FUZZ=ON \
     -DGBSP_BUILD_BENCHMARKS=OFF
-  cmake --build build-fuzz -j"$(nproc)" --target fuzz_obj fuzz_gbsp fuzz_map
+  cmake --build build-fuzz -j"$(nproc)" --target fuzz_obj fuzz_gbsp fuzz_map fuzz_map_values fuzz_query
   bash tests/fuzz/run_fuzzers.sh build-fuzz "${GBSP_FUZZ_SECONDS:-30}"
 fi
 

@@ -411,6 +411,14 @@ int main(int argc, char** argv) {
                                })},
       {"vertex_infinite",
        withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 16, -HUGE_VAL); })},
+      // A vertex of 1.7e308 (finite, but its volumes overflow), a NaN texture coordinate, an
+      // infinite normal: refused, so no statistic or glTF export meets them.
+      {"vertex_beyond_limit",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 0, 1.7e308); })},
+      {"vertex_uv_nan",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 48, std::nan("")); })},
+      {"vertex_normal_infinite",
+       withLumps(base, [](std::vector<Lump>& l) { putF64(lumpOf(l, LumpType::Vertices).payload, 24, HUGE_VAL); })},
       {"material_name_out_of_range",
        withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Materials).payload, 0, 100000); })},
       {"strings_unterminated",

@@ -12,13 +12,13 @@ work=$(mktemp -d)
 crashes=${3:-$work/crashes}
 mkdir -p "$crashes"
 status=0
-for target in obj gbsp map; do
+for target in obj gbsp map map_values query; do
   corpus="$work/corpus_$target"
   mkdir -p "$corpus"
   cp "$here/corpus/$target"/* "$corpus"/
   [[ -d "$here/crashes/$target" ]] && cp "$here/crashes/$target"/* "$corpus"/ 2>/dev/null
   # The bad-input corpus of the same format is a good start too.
-  cp "$here/../bad/$target"/* "$corpus"/ 2>/dev/null
+  [[ -d "$here/../bad/$target" ]] && cp "$here/../bad/$target"/* "$corpus"/ 2>/dev/null
   dict=()
   [[ -f "$here/$target.dict" ]] && dict=(-dict="$here/$target.dict")
   echo "fuzz_$target: ${seconds}s from $(ls "$corpus" | wc -l) seeds"

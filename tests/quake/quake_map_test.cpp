@@ -441,8 +441,8 @@ TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {
   ASSERT_EQ(map.entityKeys.size(), 4u);
   EXPECT_EQ(map.entityKeys[0].entity, "0");
   EXPECT_EQ(map.entityKeys[1].entity, "2");
-  EXPECT_EQ(map.entityKeys[1].keyValues, (std::vector<std::pair<std::string, std::string>>{
-                                             {"classname", "trigger_once"}, {"target", "t1"}}));
+  EXPECT_EQ(map.entityKeys[1].keyValues,
+            (std::vector<std::pair<std::string, std::string>>{{"classname", "trigger_once"}, {"target", "t1"}}));
   ASSERT_EQ(map.brushes.size(), 4u);
   EXPECT_EQ(map.brushes[1].name, "brush_2_0_trigger_once");
   EXPECT_EQ(map.brushes[1].contents, static_cast<uint32_t>(Contents::Trigger));

@@ -22,6 +22,8 @@ namespace gbsp::tools {
 namespace {
 
 constexpr const char* kStandardInputName = "<stdin>";
+// A map read from standard input is held whole: at most this many bytes.
+constexpr size_t kMaxStandardInputBytes = size_t(1) << 30;
 
 bool standardOutputIsTerminal() { return isatty(STDOUT_FILENO) == 1; }
 
@@ -30,6 +32,12 @@ std::vector<uint8_t> readStandardInput() {
   uint8_t buffer[1 << 16];
   for (;;) {
     const size_t n = std::fread(buffer, 1, sizeof buffer, stdin);
+    if (bytes.size() + n > kMaxStandardInputBytes) {
+      throw Error(ErrorKind::BadInput,
+                  Diagnostic{Severity::Error, kStandardInputName, 0, "",
+                             "standard input holds more than " + std::to_string(kMaxStandardInputBytes >> 20) +
+                                 " MiB (the limit for a map read from standard input; name the file instead)"});
+    }
     bytes.insert(bytes.end(), buffer, buffer + n);
     if (n < sizeof buffer) break;
   }

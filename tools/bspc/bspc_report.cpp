@@ -155,10 +155,11 @@ std::string leakMessage(const BspcOptions& options, const SealCheck& seal) {
                                   : " (the entity lies outside the level's bounds)";
   // The path's full length: the point file holds at most kMaxPointfilePoints points of it.
   const std::string length = fmt::format("{:.1f}", polylineLength(leak.path));
-  text += pointfilePath(options).empty()
-              ? "; the path is " + length + " units long; no point file (the input and the output are standard streams); "
-              : "; the path, " + length + " units long, is in " + pointfilePath(options) +
-                    " (load it in the editor as a point file); ";
+  text +=
+      pointfilePath(options).empty()
+          ? "; the path is " + length + " units long; no point file (the input and the output are standard streams); "
+          : "; the path, " + length + " units long, is in " + pointfilePath(options) +
+                " (load it in the editor as a point file); ";
   const std::string output = options.output == "-" ? std::string("standard output") : options.output;
   text += options.allowLeak ? output + " is written unfilled (--allow-leak)"
                             : output + " not written (--allow-leak writes it anyway)";

@@ -28,7 +28,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                            const RunTimes& times, uint64_t outputBytes);
 
 // "maps/x.obj: the level leaks: the void beyond its bounds reaches ENTITY through N portals;
-// the path is in x.pts (...)", and what happens to the output.
+// the path, L units long, is in x.pts (...)", and what happens to the output. L is the whole
+// path's length (the point file holds at most kMaxPointfilePoints points of it).
 std::string leakMessage(const BspcOptions& options, const SealCheck& seal);
 
 }  // namespace gbsp::tools

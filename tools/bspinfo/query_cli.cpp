@@ -15,8 +15,8 @@
 
 #include "common/process.h"
 #include "common/tool_common.h"
-#include "gbsp/model/contents.h"
 #include "gbsp/io/file_io.h"
+#include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/query/query.h"
 
@@ -209,7 +209,6 @@ QueryAnswerer::Outcome QueryAnswerer::answer(std::string_view line, ordered_json
   return Outcome::Answer;
 }
 
-
 void addQueryOptions(CLI::App& app, QueryOptions& options) {
   app.add_option("--query", options.queryFile,
                  "answer the point/trace/box queries in FILE (- for stdin), one JSON line each (docs/queries.md)")
@@ -307,8 +306,8 @@ size_t FileQuerySource::read(char* buffer, size_t size) {
     const ssize_t got = ::read(fd_, buffer, size);
     if (got >= 0) return static_cast<size_t>(got);
     if (errno == EINTR) continue;
-    throw Error(ErrorKind::Io,
-                Diagnostic{Severity::Error, path_, 0, "", std::string("cannot read the query file: ") + std::strerror(errno)});
+    throw Error(ErrorKind::Io, Diagnostic{Severity::Error, path_, 0, "",
+                                          std::string("cannot read the query file: ") + std::strerror(errno)});
   }
 }
 

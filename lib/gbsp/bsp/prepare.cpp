@@ -110,6 +110,14 @@ void rejectUnusableMap(const Map& map) {
                           "vertex " + std::to_string(k + 1) + " has a coordinate that is not a finite number " +
                               point(p) + "; coordinates must be finite");
         }
+        const Vec2& uv = brush.faces[f].vertices[k].uv;
+        const double largest = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), std::abs(uv.u), std::abs(uv.v)});
+        if (!(largest <= kMaxCoordinateMagnitude)) {
+          throwInputError(map.sourceFile, brush.faces[f].line, faceLabel(brush, f),
+                          "vertex " + std::to_string(k + 1) + " has a coordinate or texture coordinate of magnitude " +
+                              formatNumber(largest) + ", beyond " + formatNumber(kMaxCoordinateMagnitude) +
+                              " (the coordinate limit)");
+        }
       }
     }
   }

@@ -22,10 +22,9 @@ Vec3 parseOrigin(const Map& map, const std::string& place, const std::string& va
   if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &xyz[0], &xyz[1], &xyz[2], &consumed) != 3 ||
       static_cast<size_t>(consumed) != value.size() || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) ||
       !std::isfinite(xyz[2])) {
-    throwInputError(
-        map.sourceFile, 0, place,
-        "the brush entity's \"origin\" \"" + printableExcerpt(value) +
-            "\" is not three numbers (its model is built around it)");
+    throwInputError(map.sourceFile, 0, place,
+                    "the brush entity's \"origin\" \"" + printableExcerpt(value) +
+                        "\" is not three numbers (its model is built around it)");
   }
   auto clean = [](double v) { return v == 0.0 ? 0.0 : v; };
   return {clean(xyz[0]), clean(xyz[1]), clean(xyz[2])};

@@ -843,8 +843,24 @@ DecodeStatus validateGbsp(const GbspFile& file) {
       return failure(at("planes", i) + ": not a finite plane with a unit normal");
     }
   }
+  // Coordinates within ±kMaxCoordinateMagnitude (every reader keeps to it), so that volumes,
+  // box traces and the glTF export's 32-bit floats stay finite.
+  auto withinLimit = [](const Vec3& p) {
+    return std::abs(p.x) <= kMaxCoordinateMagnitude && std::abs(p.y) <= kMaxCoordinateMagnitude &&
+           std::abs(p.z) <= kMaxCoordinateMagnitude;
+  };
+  const std::string beyond = " is beyond ±" + formatNumber(kMaxCoordinateMagnitude) + " (the coordinate limit)";
   for (size_t i = 0; i < tree.vertices.size(); ++i) {
-    if (!isFinite(tree.vertices[i].position)) return failure(at("vertices", i) + ": position is not finite");
+    const Vertex& v = tree.vertices[i];
+    if (!isFinite(v.position)) return failure(at("vertices", i) + ": position is not finite");
+    if (!withinLimit(v.position)) return failure(at("vertices", i) + ": position" + beyond);
+    if (!isFinite(v.normal)) return failure(at("vertices", i) + ": normal is not finite");
+    if (!std::isfinite(v.uv.u) || !std::isfinite(v.uv.v)) {
+      return failure(at("vertices", i) + ": texture coordinate is not finite");
+    }
+    if (!(std::abs(v.uv.u) <= kMaxCoordinateMagnitude && std::abs(v.uv.v) <= kMaxCoordinateMagnitude)) {
+      return failure(at("vertices", i) + ": texture coordinate" + beyond);
+    }
   }
 
   const uint64_t sourceCount = tree.sourcePolygons.size();
@@ -867,6 +883,7 @@ DecodeStatus validateGbsp(const GbspFile& file) {
   }
   for (size_t i = 0; i < tree.outlineVertices.size(); ++i) {
     if (!isFinite(tree.outlineVertices[i])) return failure(at("outline_vertices", i) + ": position is not finite");
+    if (!withinLimit(tree.outlineVertices[i])) return failure(at("outline_vertices", i) + ": position" + beyond);
   }
 
   for (size_t i = 0; i < tree.sourcePolygons.size(); ++i) {

@@ -180,8 +180,9 @@ ConvexCell CellCutter::cut(const Plane& plane, double epsilon, bool keepFront, b
   // lie wholly beyond epsilon on the kept side and stay as they are.
   std::vector<uint32_t> reached;
   if (indexed_) {
-    index_.query(keepFront ? plane.flipped() : plane, -epsilon, [this](uint32_t e) { return current(e); },
-                 [&](uint32_t e) { reached.push_back(entrySlot_[e]); });
+    index_.query(
+        keepFront ? plane.flipped() : plane, -epsilon, [this](uint32_t e) { return current(e); },
+        [&](uint32_t e) { reached.push_back(entrySlot_[e]); });
     std::sort(reached.begin(), reached.end());
   } else {
     for (uint32_t slot = 0; slot < faces_.size(); ++slot) {

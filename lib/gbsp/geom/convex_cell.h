@@ -37,7 +37,7 @@ Vec3 meanPoint(const ConvexCell& cell);
 // splitCell, face for face and bit for bit, but a cell of many faces keeps them in a
 // PlaneQueryIndex, so a cut looks only at the faces the plane reaches. A convex brush of N
 // faces builds a chain of N nodes whose cell has up to N faces: N cuts then cost about N log N
-// instead of N² (docs/limits.md, "Growth").
+// instead of N² (docs/exit-codes.md, "Growth").
 class CellCutter {
  public:
   explicit CellCutter(ConvexCell cell);
@@ -57,10 +57,10 @@ class CellCutter {
   uint64_t work() const { return work_; }
 
  private:
-  void add(std::vector<Vec3> face);                // a new face, last in order
+  void add(std::vector<Vec3> face);  // a new face, last in order
   void replace(uint32_t slot, std::vector<Vec3> face);
   void remove(uint32_t slot);
-  void enter(uint32_t slot);                       // into the index, with the face's bounds
+  void enter(uint32_t slot);  // into the index, with the face's bounds
   void indexAll();
   bool current(uint32_t entry) const { return slotEntry_[entrySlot_[entry]] == entry; }
 

@@ -2,7 +2,7 @@
 // that finds those reaching beyond a plane without looking at the others, so that cutting a
 // cell of N faces by a plane that meets a few of them costs about log N, not N. Carrying one
 // cell down a chain of N nodes (a convex brush of N faces builds one) then costs N log N in
-// all instead of N² (docs/limits.md, "Growth").
+// all instead of N² (docs/exit-codes.md, "Growth").
 //
 // Items are ids with boxes, added one at a time. An item leaves when the caller says it no
 // longer counts (the `live` predicate of insert and query): dead items are dropped when their

@@ -6,6 +6,11 @@
 
 namespace gbsp {
 
+// The largest magnitude of a coordinate (position or texture coordinate) in a level: the
+// readers refuse larger ones and the .gbsp decoder too, so that every figure derived from
+// them stays finite (volumes are cubes of lengths; glTF stores 32-bit floats, at most 3.4e38).
+inline constexpr double kMaxCoordinateMagnitude = 1e30;
+
 struct Vec2 {
   double u = 0.0;
   double v = 0.0;

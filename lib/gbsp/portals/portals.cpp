@@ -237,8 +237,11 @@ PortalGraph buildPortals(const Tree& tree) {
       // node's plane within the cell is bounded by these alone: a boundary portal wholly on
       // one side of the plane does not meet it.
       const Plane toward = heavyBack ? plane : plane.flipped();
-      indexOf[node]->query(toward, -epsilon, [&](uint32_t entry) { return current(entry, node); },
-                           [&](uint32_t entry) { boundary.push_back({entryKey[entry] >> 1, 0}); });
+      indexOf[node]->query(
+          toward, -epsilon, [&](uint32_t entry) { return current(entry, node); },
+          [&](uint32_t entry) {
+            boundary.push_back({entryKey[entry] >> 1, 0});
+          });
       std::sort(boundary.begin(), boundary.end());
       indexOf[heavy] = std::move(indexOf[node]);
       alias[node] = heavy;

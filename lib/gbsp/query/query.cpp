@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <new>
 #include <type_traits>
 #include <unordered_map>
@@ -67,14 +68,34 @@ class PieceStack {
   std::vector<Piece> overflow_;
 };
 
-void finish(TraceResult& result, const Vec3& start, const Vec3& end) {
+// Positions are walked multiplied by `scale` (a power of two, 1 but for coordinates beyond
+// kScaledAbove, traceScale): plane distances are then taken as distance × scale, and lengths
+// given back are divided by it.
+void finish(TraceResult& result, const Vec3& start, const Vec3& end, double scale) {
   if (result.hit) {
     // Pull back so the end lies kTraceEpsilon in front of the plane (Quake's DIST_EPSILON).
     const double change = std::abs(dot(result.normal, end - start));
-    const double back = change > 0.0 ? kTraceEpsilon / change : 0.0;
+    const double back = change > 0.0 ? kTraceEpsilon * scale / change : 0.0;
     result.fraction = std::clamp(result.hitFraction - back, 0.0, 1.0);
   }
-  result.end = result.fraction == 1.0 ? end : at(start, end, result.fraction);
+  result.end = (result.fraction == 1.0 ? end : at(start, end, result.fraction)) * (1.0 / scale);
+}
+
+// Coordinates up to this magnitude are walked as they are; beyond it (a query out to ±1e308,
+// whose differences and products would overflow to infinity and give NaN fractions), the
+// positions are scaled down by a power of two, which changes no side of any plane and no
+// fraction.
+constexpr double kScaledAbove = 1e100;
+
+double traceScale(std::initializer_list<Vec3> points) {
+  double largest = 0.0;
+  for (const Vec3& p : points) largest = std::max({largest, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  if (!(largest > kScaledAbove) || !std::isfinite(largest)) return 1.0;
+  return std::ldexp(1.0, 300 - std::ilogb(largest));  // the largest becomes about 2^300
+}
+
+double scaledDistance(const Plane& plane, const Vec3& p, double scale) {
+  return scale == 1.0 ? plane.signedDistance(p) : dot(plane.normal, p) - plane.distance * scale;
 }
 
 // The vertices the cell cuts of buildBoxHulls may visit in all (kMaxHullCutWork, query.h).
@@ -284,7 +305,9 @@ PointContents pointContents(const Tree& tree, const Vec3& point) {
   return PointContents{leafContents(tree, child), leafIndex(child)};
 }
 
-TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint32_t mask) {
+namespace {
+
+TraceResult traceLineScaled(const Tree& tree, const Vec3& start, const Vec3& end, uint32_t mask, double scale) {
   TraceResult result;
   result.allSolid = true;
   bool first = true, previousSolid = false;
@@ -306,7 +329,7 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
         result.hitFraction = piece.from;
         result.normal = piece.normal;
         result.distance = piece.distance;
-        finish(result, start, end);
+        finish(result, start, end, scale);
         return result;
       }
       if (!solid) result.allSolid = false;
@@ -315,8 +338,8 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
     }
     const Node& node = tree.nodes[piece.child];
     const Plane& plane = tree.planes[node.plane];
-    const double d0 = plane.signedDistance(at(start, end, piece.from));
-    const double d1 = plane.signedDistance(at(start, end, piece.to));
+    const double d0 = scaledDistance(plane, at(start, end, piece.from), scale);
+    const double d1 = scaledDistance(plane, at(start, end, piece.to), scale);
     if (d0 >= 0.0 && d1 >= 0.0) {
       stack.push(Piece{node.front, piece.from, piece.to, piece.entered, piece.normal, piece.distance});
     } else if (d0 < 0.0 && d1 < 0.0) {
@@ -335,7 +358,17 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
     result.fraction = 0.0;
     result.hitFraction = 0.0;
   }
-  finish(result, start, end);
+  finish(result, start, end, scale);
+  return result;
+}
+
+}  // namespace
+
+TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint32_t mask) {
+  const double scale = traceScale({start, end});
+  if (scale == 1.0) return traceLineScaled(tree, start, end, mask, 1.0);
+  TraceResult result = traceLineScaled(tree, start * scale, end * scale, mask, scale);
+  if (result.fraction == 1.0) result.end = end;
   return result;
 }
 
@@ -429,16 +462,20 @@ BoxHulls buildBoxHulls(const Tree& tree) {
   return hulls;
 }
 
-TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs, const Vec3& start,
-                     const Vec3& end, uint32_t mask) {
+namespace {
+
+// traceBox with its positions and sizes multiplied by `scale` (finish).
+TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs,
+                           const Vec3& start, const Vec3& end, uint32_t mask, double scale) {
   // A box centred off the traced point: trace its centre instead.
-  const Vec3 offset = (mins + maxs) * 0.5;
-  const Vec3 half{std::abs(maxs.x - mins.x) * 0.5, std::abs(maxs.y - mins.y) * 0.5, std::abs(maxs.z - mins.z) * 0.5};
+  const Vec3 offset = mins * 0.5 + maxs * 0.5;
+  const Vec3 half{std::abs(maxs.x * 0.5 - mins.x * 0.5), std::abs(maxs.y * 0.5 - mins.y * 0.5),
+                  std::abs(maxs.z * 0.5 - mins.z * 0.5)};
   const Vec3 from = start + offset, to = end + offset;
   if (half.x == 0.0 && half.y == 0.0 && half.z == 0.0) {
-    TraceResult line = traceLine(tree, from, to, mask);
-    line.end = line.end - offset;
-    if (line.hit) line.distance -= dot(line.normal, offset);
+    TraceResult line = traceLineScaled(tree, from, to, mask, scale);
+    line.end = line.end - offset * (1.0 / scale);
+    if (line.hit) line.distance -= dot(line.normal, offset) / scale;
     return line;
   }
   const bool bevels = hulls.leafCount() == tree.leaves.size();
@@ -472,7 +509,7 @@ TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, 
           const Plane& bevel = hulls.planes[k];
           const Vec3& n = bevel.normal;
           const double moved =
-              bevel.distance + std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
+              bevel.distance * scale + std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
           const double a = dot(n, from) - moved, b = dot(n, to - from);  // the centre's distance: a + b·t
           if (b == 0.0) {
             if (a > 0.0) miss = true;
@@ -506,8 +543,8 @@ TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, 
     const Plane& plane = tree.planes[node.plane];
     const Vec3& n = plane.normal;
     const double r = std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
-    const double d0 = plane.signedDistance(at(from, to, piece.from));
-    const double d1 = plane.signedDistance(at(from, to, piece.to));
+    const double d0 = scaledDistance(plane, at(from, to, piece.from), scale);
+    const double d1 = scaledDistance(plane, at(from, to, piece.to), scale);
     if (d0 >= r && d1 >= r) {
       stack.push(Piece{node.front, piece.from, piece.to, piece.entered, piece.normal, piece.distance});
       continue;
@@ -532,7 +569,12 @@ TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, 
     const double enterFar = whereDistance(towardBack ? r : -r);
     const uint32_t nearChild = towardBack ? node.front : node.back, farChild = towardBack ? node.back : node.front;
     const bool straddlesAtStart = towardBack ? d0 < r : d0 > -r;
-    Piece far{farChild, enterFar, piece.to, true, towardBack ? n : -n, towardBack ? plane.distance : -plane.distance};
+    Piece far{farChild,
+              enterFar,
+              piece.to,
+              true,
+              towardBack ? n : -n,
+              (towardBack ? plane.distance : -plane.distance) * scale};
     if (straddlesAtStart && enterFar == piece.from) {
       far.entered = piece.entered;
       far.normal = piece.normal;
@@ -556,20 +598,35 @@ TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, 
     result.normal = bestNormal;
     result.distance = bestDistance;
   }
-  finish(result, from, to);
-  result.end = result.end - offset;
+  finish(result, from, to, scale);
+  const Vec3 centreEnd = result.fraction == 1.0 ? to : at(from, to, result.fraction);  // scaled
+  result.end = result.end - offset * (1.0 / scale);
   if (result.hit) {
     // Report the solid's own plane (the node's), not the one moved out by r that the centre met.
     const Vec3& nn = result.normal;
     const double r = std::abs(nn.x) * half.x + std::abs(nn.y) * half.y + std::abs(nn.z) * half.z;
-    result.distance = result.distance - r;
+    result.distance = (result.distance - r) / scale;
   }
   if (!result.hit && !result.allSolid) {
-    const PointContents atEnd = pointContents(tree, result.end + offset);  // where the centre ends
-    result.contents = atEnd.contents;
-    result.leaf = atEnd.leaf;
+    // Where the centre ends.
+    uint32_t child = tree.rootChild();
+    while (!isLeaf(child)) {
+      const Node& node = tree.nodes[child];
+      child = scaledDistance(tree.planes[node.plane], centreEnd, scale) >= 0.0 ? node.front : node.back;
+    }
+    result.contents = leafContents(tree, child);
+    result.leaf = leafIndex(child);
   }
   return result;
+}
+
+}  // namespace
+
+TraceResult traceBox(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs, const Vec3& start,
+                     const Vec3& end, uint32_t mask) {
+  const double scale = traceScale({mins, maxs, start, end});
+  if (scale == 1.0) return traceBoxScaled(tree, hulls, mins, maxs, start, end, mask, 1.0);
+  return traceBoxScaled(tree, hulls, mins * scale, maxs * scale, start * scale, end * scale, mask, scale);
 }
 
 }  // namespace gbsp

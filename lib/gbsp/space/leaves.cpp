@@ -530,8 +530,8 @@ LeafContentsReport assignLeafContents(Tree& tree) {
           classify(leaf, meanPoint(light), lightCandidates, depth + 1);
         }
       } else {
-        stack.push_back(Entry{lightSlot, depth + 1, !heavyFront, std::move(light), std::move(lightCandidates),
-                              lightDegenerate});
+        stack.push_back(
+            Entry{lightSlot, depth + 1, !heavyFront, std::move(light), std::move(lightCandidates), lightDegenerate});
       }
       // The heavier child: the cutter's cell (left whole when its part vanished).
       degenerate = degenerate || keptEmpty;

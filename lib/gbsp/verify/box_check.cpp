@@ -101,7 +101,8 @@ std::vector<SweptBrush> sweptBrushes(const Tree& tree, double convexTolerance) {
       index.assign(pointItems(points));
       for (size_t k = 0; k < brush.normals.size(); ++k) {
         const Vec3& n = brush.normals[k];
-        brush.support.push_back(index.maximum(n, [&](uint32_t i) { return dot(n, points[i]); }, dot(n, onBrush[k])));
+        brush.support.push_back(index.maximum(
+            n, [&](uint32_t i) { return dot(n, points[i]); }, dot(n, onBrush[k])));
       }
     }
     out.push_back(std::move(brush));

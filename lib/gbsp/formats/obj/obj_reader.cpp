@@ -107,6 +107,10 @@ class ObjParser {
     if (!std::isfinite(value)) {
       fail(std::string(what) + " \"" + printable(token) + "\" is not a finite number; coordinates must be finite");
     }
+    if (std::abs(value) > kMaxCoordinateMagnitude) {
+      fail(std::string("number \"") + printable(token) + "\" for " + what + " is out of range (at most " +
+           formatNumber(kMaxCoordinateMagnitude) + " in magnitude)");
+    }
     return value;
   }
 

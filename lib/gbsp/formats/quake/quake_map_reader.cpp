@@ -81,6 +81,11 @@ class QuakeMapParser {
           tokens_.fail(value, "expected the value of key \"" + quake::printable(token.text) +
                                   "\" as a quoted string, found " + quake::describe(value));
         }
+        entityBytes_ += token.text.size() + value.text.size();
+        if (entityBytes_ > quake::kMaxEntityBytes) {
+          tokens_.fail(token, "the entities' keys and values hold more than " +
+                                  std::to_string(quake::kMaxEntityBytes >> 20) + " MiB (the limit)");
+        }
         // A repeated key keeps its first place and takes the last value, as Quake reads it.
         const auto [at, added] = keyIndex.try_emplace(token.text, keyValues.size());
         if (added) {
@@ -147,6 +152,20 @@ class QuakeMapParser {
   void expect(TokenKind kind, const char* what) {
     const Token token = tokens_.next();
     if (token.kind != kind) tokens_.fail(token, std::string("expected ") + what + ", found " + quake::describe(token));
+  }
+
+  // A texture scale: 0 (which means 1) or at least quake::kMinTextureScale in magnitude, so
+  // that the texel coordinates (position / scale) stay finite numbers a float holds.
+  double textureScale() {
+    const Token token = tokens_.peek();  // a copy: the next token replaces the peeked one
+    const double value = number("a texture scale", quake::kMaxTextureNumber);
+    if (value != 0.0 && std::abs(value) < quake::kMinTextureScale) {
+      tokens_.fail(token, "texture scale \"" + quake::printable(token.text) +
+                              "\" is too small: a scale is 0 (meaning 1) or at least " +
+                              formatNumber(quake::kMinTextureScale) +
+                              " in magnitude (texture coordinates are positions divided by it)");
+    }
+    return value;
   }
 
   double number(const char* what, double limit) {
@@ -239,8 +258,8 @@ class QuakeMapParser {
       info.vOffset = number("a texture offset", kLimit);
     }
     info.rotation = number("the texture rotation", kLimit);
-    info.uScale = number("a texture scale", kLimit);
-    info.vScale = number("a texture scale", kLimit);
+    info.uScale = textureScale();
+    info.vScale = textureScale();
     const Token& next = tokens_.peek();
     if (next.kind == TokenKind::Word && !next.text.empty() &&
         (next.text[0] == '-' || next.text[0] == '+' || (next.text[0] >= '0' && next.text[0] <= '9'))) {
@@ -390,6 +409,7 @@ class QuakeMapParser {
   Map map_;
   quake::BrushBuilder builder_;
   uint32_t entityCount_ = 0;
+  size_t entityBytes_ = 0;  // the keys and values read so far
   // The bounds of the current entity's origin brushes, when it has any.
   std::optional<std::pair<Vec3, Vec3>> originBounds_;
   size_t brushCount_ = 0;

@@ -28,6 +28,11 @@ inline constexpr size_t kMaxEntities = 65536;
 inline constexpr size_t kMaxBrushes = 1u << 20;
 inline constexpr double kMaxCoordinate = 1048576.0;  // 2^20: |plane point coordinate|
 inline constexpr double kMaxTextureNumber = 1e9;     // |offset|, |rotation|, |scale|, |axis component|
+// |scale| unless 0: texel coordinates stay below 1e9 × 2^20 × √3 / 1e-9 ≈ 2e24 + 1e9, finite
+// as floats (a scale of 1e-300 would give infinities).
+inline constexpr double kMinTextureScale = 1e-9;
+// The bytes of every key and value of the file together (real maps hold a few MB).
+inline constexpr size_t kMaxEntityBytes = size_t(256) << 20;
 // Side tests decided with rational arithmetic in the whole file (each costs microseconds; real
 // levels need a few per brush, only planes built to meet in one point need many).
 inline constexpr uint64_t kMaxExactDecisions = 1u << 18;
