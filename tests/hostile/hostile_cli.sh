@@ -72,6 +72,13 @@ expect_code 5 "--allow-leak, --prt /dev/full" -- "$bspc" leak.map --allow-leak -
 expect_code 5 "--allow-leak, the .gbsp beyond ulimit -f" -- sh -c "ulimit -f 1; exec \"$bspc\" leak.map --allow-leak -o leak.gbsp"
 grep -q "warning: leak.map: the level leaks" "$work/err" && pass "the leak reported" || fail "message: $(cat "$work/err")"
 [[ "$(cat leak.pts)" == OLD && ! -e leak.gbsp ]] && pass "nothing replaced" || fail "an output was replaced"
+# A failure after the point file's temporary is written: the depfile (a target of 64 KB) is
+# beyond the file size limit (40 KiB), the .gbsp (29 KB) and the point file are not.
+target=$(head -c 65536 /dev/zero | tr '\0' t)
+expect_code 5 "--allow-leak, the depfile beyond ulimit -f" -- \
+  bash -c "ulimit -f 40; exec \"$bspc\" leak.map --allow-leak -o leak.gbsp --MT $target --MF leak.d"
+grep -q "leak.d: cannot write: File too large" "$work/err" && pass "the depfile failed" || fail "message: $(head -c 300 "$work/err")"
+[[ "$(cat leak.pts)" == OLD && ! -e leak.gbsp && ! -e leak.d ]] && pass "nothing replaced" || fail "an output was replaced"
 if ls -a | grep -q gbsp-tmp; then fail "temporaries left: $(ls -a)"; else pass "no temporary left"; fi
 expect_code 0 "--allow-leak" -- "$bspc" leak.map --allow-leak -o leak.gbsp --prt leak.prt -q
 [[ "$(cat leak.pts)" != OLD && -s leak.gbsp && -s leak.prt ]] && pass "every output written" || fail "$(ls -l)"
