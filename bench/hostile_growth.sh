@@ -3,11 +3,12 @@
 # nodes) through bspc's leaf contents and portals, bspinfo's statistics (the leaves' volumes:
 # the portals again) and bspinfo --verify; CPU seconds (user + system) and peak memory from
 # /usr/bin/time. The tree is built with --chooser first (the build of a chain is N² with it and
-# worse with the sampled chooser; not what is measured here); the stage times come from
-# --stats-json.
+# worse with the sampled chooser; not what is measured here); the leaves and portals stage
+# times (wall clock, so they count other load on the machine) come from --stats-json.
 #
 # Usage: bench/hostile_growth.sh BUILD_DIR [N...]   (default N: 2000 4000 8000 16000 32000)
-#        BSPC=... BSPINFO=... override the tools (to measure another build on the same trees).
+#        BSPC=... BSPINFO=... override the tools (to measure another build on the same trees);
+#        TIMEOUT=SECONDS stops each command after that long (its figure then reads "> SECONDS").
 set -euo pipefail
 build=$1
 shift
@@ -21,11 +22,18 @@ trap 'rm -rf "$work"' EXIT
 cpu() {  # cpu OUT -- COMMAND...: CPU seconds and peak MiB of COMMAND into OUT
   local out=$1
   shift 2
-  /usr/bin/time -f "%U %S %M" -o "$work/time" "$@" >"$work/stdout" 2>"$work/stderr" || true
-  read -r user system kib <"$work/time"
-  printf '%.2f %.0f' "$(echo "$user + $system" | bc)" "$(echo "$kib / 1024" | bc)" >"$out"
+  local limit=()
+  [[ -n "${TIMEOUT:-}" ]] && limit=(timeout "$TIMEOUT")
+  local code=0
+  /usr/bin/time -f "%U %S %M" -o "$work/time" "${limit[@]}" "$@" >"$work/stdout" 2>"$work/stderr" || code=$?
+  read -r user system kib < <(tail -1 "$work/time")  # after "Command exited with non-zero status N"
+  if [[ $code -eq 124 ]]; then
+    printf '>%s ?\n' "$TIMEOUT" >"$out"
+  else
+    printf '%.2f %.0f\n' "$(echo "$user + $system" | bc)" "$(echo "$kib / 1024" | bc)" >"$out"
+  fi
 }
-echo "| faces N | bspc leaves s | bspc portals s | bspc CPU s | bspc MiB | bspinfo statistics CPU s | bspinfo --verify CPU s | verify MiB | violations |"
+echo "| faces N | bspc CPU s | bspc MiB | leaves s | portals s | bspinfo statistics CPU s | bspinfo --verify CPU s | verify MiB | violations |"
 echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 for n in "${sizes[@]}"; do
   "$make_hostile" convex "$n" "$work/c.obj"
@@ -38,5 +46,5 @@ for n in "${sizes[@]}"; do
   cpu "$work/verify" -- "$bspinfo" "$work/c.gbsp" --verify
   read -r verifyCpu verifyMiB <"$work/verify"
   violations=$(cat "$work/stdout" "$work/stderr" | sed -n 's/^exact oracle, epsilon [^:]*: \([0-9]*\) violations.*/\1/p' | head -1)
-  echo "| $n | $leaves | $portals | $bspcCpu | $bspcMiB | $statsCpu | $verifyCpu | $verifyMiB | ${violations:-?} |"
+  echo "| $n | $bspcCpu | $bspcMiB | $leaves | $portals | $statsCpu | $verifyCpu | $verifyMiB | ${violations:-?} |"
 done

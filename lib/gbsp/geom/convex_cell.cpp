@@ -109,7 +109,25 @@ CellCutter::CellCutter(ConvexCell cell) {
 void CellCutter::indexAll() {
   indexed_ = true;
   for (uint32_t slot = 0; slot < faces_.size(); ++slot) {
-    if (!faces_[slot].empty()) enter(slot);
+    if (faces_[slot].empty()) continue;
+    enter(slot);
+    track(slot, true);
+  }
+}
+
+// The per-axis bounds of the live faces, kept only for an indexed cell (a small one is scanned).
+void CellCutter::track(uint32_t slot, bool added) {
+  const Vec3 lo = slotMin_[slot], hi = slotMax_[slot];
+  for (int axis = 0; axis < 3; ++axis) {
+    const double a = axis == 0 ? lo.x : axis == 1 ? lo.y : lo.z;
+    const double b = axis == 0 ? hi.x : axis == 1 ? hi.y : hi.z;
+    if (added) {
+      lo_[axis].insert(a);
+      hi_[axis].insert(b);
+    } else {
+      lo_[axis].erase(lo_[axis].find(a));
+      hi_[axis].erase(hi_[axis].find(b));
+    }
   }
 }
 
@@ -139,20 +157,15 @@ void CellCutter::replace(uint32_t slot, std::vector<Vec3> face) {
   faces_[slot] = std::move(face);
   slotMin_[slot] = lo;
   slotMax_[slot] = hi;
-  for (int axis = 0; axis < 3; ++axis) {
-    lo_[axis].insert(axis == 0 ? lo.x : axis == 1 ? lo.y : lo.z);
-    hi_[axis].insert(axis == 0 ? hi.x : axis == 1 ? hi.y : hi.z);
-  }
   ++live_;
-  if (indexed_) enter(slot);
+  if (indexed_) {
+    enter(slot);
+    track(slot, true);
+  }
 }
 
 void CellCutter::remove(uint32_t slot) {
-  const Vec3 lo = slotMin_[slot], hi = slotMax_[slot];
-  for (int axis = 0; axis < 3; ++axis) {
-    lo_[axis].erase(lo_[axis].find(axis == 0 ? lo.x : axis == 1 ? lo.y : lo.z));
-    hi_[axis].erase(hi_[axis].find(axis == 0 ? hi.x : axis == 1 ? hi.y : hi.z));
-  }
+  if (indexed_) track(slot, false);
   std::vector<Vec3>().swap(faces_[slot]);
   slotEntry_[slot] = 0xFFFFFFFFu;  // its entries no longer count
   --live_;
@@ -160,8 +173,22 @@ void CellCutter::remove(uint32_t slot) {
 
 bool CellCutter::bounds(Vec3& lo, Vec3& hi) const {
   if (live_ == 0) return false;
-  lo = {*lo_[0].begin(), *lo_[1].begin(), *lo_[2].begin()};
-  hi = {*hi_[0].rbegin(), *hi_[1].rbegin(), *hi_[2].rbegin()};
+  if (indexed_) {
+    lo = {*lo_[0].begin(), *lo_[1].begin(), *lo_[2].begin()};
+    hi = {*hi_[0].rbegin(), *hi_[1].rbegin(), *hi_[2].rbegin()};
+    return true;
+  }
+  bool first = true;
+  for (uint32_t slot = 0; slot < faces_.size(); ++slot) {
+    if (faces_[slot].empty()) continue;
+    const Vec3 &a = slotMin_[slot], &b = slotMax_[slot];
+    if (first) {
+      lo = a, hi = b, first = false;
+      continue;
+    }
+    lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
+    hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
+  }
   return true;
 }
 

@@ -69,8 +69,8 @@ class PieceStack {
 };
 
 // Positions are walked multiplied by `scale` (a power of two, 1 but for coordinates beyond
-// kScaledAbove, traceScale): plane distances are then taken as distance × scale, and lengths
-// given back are divided by it.
+// kScaledAbove, traceScale): plane distances are then taken as distance × scale, and the end
+// is left scaled (the caller divides it by the scale once it is back within range).
 void finish(TraceResult& result, const Vec3& start, const Vec3& end, double scale) {
   if (result.hit) {
     // Pull back so the end lies kTraceEpsilon in front of the plane (Quake's DIST_EPSILON).
@@ -78,7 +78,7 @@ void finish(TraceResult& result, const Vec3& start, const Vec3& end, double scal
     const double back = change > 0.0 ? kTraceEpsilon * scale / change : 0.0;
     result.fraction = std::clamp(result.hitFraction - back, 0.0, 1.0);
   }
-  result.end = (result.fraction == 1.0 ? end : at(start, end, result.fraction)) * (1.0 / scale);
+  result.end = result.fraction == 1.0 ? end : at(start, end, result.fraction);
 }
 
 // Coordinates up to this magnitude are walked as they are; beyond it (a query out to ±1e308,
@@ -368,7 +368,7 @@ TraceResult traceLine(const Tree& tree, const Vec3& start, const Vec3& end, uint
   const double scale = traceScale({start, end});
   if (scale == 1.0) return traceLineScaled(tree, start, end, mask, 1.0);
   TraceResult result = traceLineScaled(tree, start * scale, end * scale, mask, scale);
-  if (result.fraction == 1.0) result.end = end;
+  result.end = result.fraction == 1.0 ? end : result.end * (1.0 / scale);
   return result;
 }
 
@@ -474,7 +474,9 @@ TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& 
   const Vec3 from = start + offset, to = end + offset;
   if (half.x == 0.0 && half.y == 0.0 && half.z == 0.0) {
     TraceResult line = traceLineScaled(tree, from, to, mask, scale);
-    line.end = line.end - offset * (1.0 / scale);
+    line.end = scale == 1.0           ? line.end - offset
+               : line.fraction == 1.0 ? end * (1.0 / scale)
+                                      : at(start, end, line.fraction) * (1.0 / scale);
     if (line.hit) line.distance -= dot(line.normal, offset) / scale;
     return line;
   }
@@ -599,8 +601,12 @@ TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& 
     result.distance = bestDistance;
   }
   finish(result, from, to, scale);
-  const Vec3 centreEnd = result.fraction == 1.0 ? to : at(from, to, result.fraction);  // scaled
-  result.end = result.end - offset * (1.0 / scale);
+  const Vec3 centreEnd = result.end;  // scaled
+  // The traced point's end. Scaled, from its own start and end: through the centre, an offset
+  // of 1e307 would leave nothing of a coordinate of 64.
+  result.end = scale == 1.0             ? centreEnd - offset
+               : result.fraction == 1.0 ? end * (1.0 / scale)
+                                        : at(start, end, result.fraction) * (1.0 / scale);
   if (result.hit) {
     // Report the solid's own plane (the node's), not the one moved out by r that the centre met.
     const Vec3& nn = result.normal;

@@ -162,9 +162,11 @@ struct VerifyOptions {
   // Pseudo-random boxes swept along pseudo-random segments, traced with traceBox and against
   // every closed convex brush (docs/queries.md); 0 turns the box-trace check off.
   uint32_t boxTraceSegments = 256;
-  // The leaf-contents check clips one cell per leaf by every plane on its path: at most this
-  // many leaf-plane clips (the sum of the leaves' depths), else it is not run (a work-limit).
-  uint64_t maxLeafClips = uint64_t(1) << 28;
+  // The leaf-contents check tests each leaf's point exactly against every plane on its path:
+  // at most this many leaf-plane tests (the sum of the leaves' depths), else it is not run (a
+  // work-limit). Each costs the same at any depth (the cells are cut once, top-down): a
+  // convex brush of 60,000 faces (a chain) needs 1.8e9.
+  uint64_t maxLeafClips = uint64_t(1) << 31;
   // The PVS to check (null: none): pairs of pseudo-random points in leaves with a row, drawn
   // from `visibilitySeed`, whose segment is unblocked, must see each other's leaves.
   const Visibility* visibility = nullptr;
