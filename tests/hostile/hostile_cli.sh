@@ -40,6 +40,12 @@ if grep -q null "$work/out"; then fail "a null in: $(cat "$work/out")"; else pas
 [[ $(grep -c '"hit":true,.*"start_solid":false' "$work/out") -eq 2 ]] && pass "both hit a wall from a clear start" ||
   fail "answers: $(cat "$work/out")"
 
+# A point file (--pointfile) beyond the coordinate limit: refused, so no infinity reaches glTF.
+printf '0 0 0\n1e300 0 0\n' >far.pts
+expect_code 3 "a point file out to 1e300" -- "$bspinfo" hall.gbsp --export-gltf far.glb --pointfile far.pts
+grep -q "far.pts:2: the point \"1e300 0 0\" lies beyond ±1e+30 (the coordinate limit)" "$work/err" &&
+  pass "names the point" || fail "message: $(cat "$work/err")"
+
 # --- leaks and the point file --------------------------------------------------------------
 "$make_hostile" corridor 40 1000000 corridor.map
 expect_code 6 "a corridor of 40 legs of a million units leaks" -- "$bspc" corridor.map -o corridor.gbsp

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -114,6 +115,11 @@ std::vector<Vec3> readPointfile(const std::string& path) {
     if (!(fields >> p.x >> p.y >> p.z) || (fields >> rest) || !isFinite(p)) {
       throwInputError(path, number, "",
                       "expected a point \"x y z\" (three finite numbers), found \"" + printableExcerpt(line) + "\"");
+    }
+    if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinateMagnitude) {
+      throwInputError(path, number, "",
+                      "the point \"" + printableExcerpt(line) + "\" lies beyond ±" +
+                          formatNumber(kMaxCoordinateMagnitude) + " (the coordinate limit)");
     }
     points.push_back(p);
   }
