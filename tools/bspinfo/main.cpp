@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -116,6 +117,11 @@ std::vector<Vec3> readPointfile(const std::string& path) {
     if (!(fields >> p.x >> p.y >> p.z) || (fields >> rest) || !isFinite(p)) {
       throwInputError(path, number, "",
                       "expected a point \"x y z\" (three finite numbers), found \"" + printableExcerpt(line) + "\"");
+    }
+    if (std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)}) > kMaxCoordinateMagnitude) {
+      throwInputError(path, number, "",
+                      "the point \"" + printableExcerpt(line) + "\" lies beyond ±" +
+                          formatNumber(kMaxCoordinateMagnitude) + " (the coordinate limit)");
     }
     points.push_back(p);
   }
@@ -797,9 +803,10 @@ int main(int argc, char** argv) {
     return reportParseError("bspinfo", app, error) == 0 ? kExitSuccess : kExitUsage;
   }
   if (options.verbose) printEffectiveOptions("bspinfo", app, int(argumentPointers.size()), argumentPointers.data());
+  // An output that is the input or another output: a usage error, before any work; one that
+  // cannot be written (a missing folder): an I/O error, before any work too.
+  std::vector<RolePath> outputs;
   {
-    // An output that is the input or another output: a usage error, before any work.
-    std::vector<RolePath> outputs;
     if (!options.svg.empty()) outputs.push_back({"picture (--svg)", options.svg});
     if (!options.gltf.empty()) outputs.push_back({"glTF export (--export-gltf)", options.gltf});
     if (!options.html.empty()) outputs.push_back({"viewer page (--html)", options.html});
@@ -819,5 +826,8 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
-  return runGuarded("bspinfo", [&] { return runChecked(options); });
+  return runGuarded("bspinfo", [&] {
+    checkOutputDestinations(outputs);
+    return runChecked(options);
+  });
 }

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 
 #include "gbsp/formats/quake/brush_builder.h"
@@ -30,25 +31,6 @@ struct RawBrush {
   std::vector<RawPlane> planes;
   uint32_t line = 0, column = 0;
 };
-
-std::string jsonString(std::string_view text) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "\"";
-  for (const char c : text) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (u < 0x20) {
-      out += "\\u00";
-      out += kHex[u >> 4];
-      out += kHex[u & 15];
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 class QuakeMapParser {
  public:
@@ -84,6 +66,7 @@ class QuakeMapParser {
 
   void parseEntity(const Token& open) {
     std::vector<std::pair<std::string, std::string>> keyValues;
+    std::unordered_map<std::string, size_t> keyIndex;  // key -> its place in keyValues
     std::vector<RawBrush> brushes;
     while (true) {
       Token token = tokens_.next();
@@ -98,7 +81,18 @@ class QuakeMapParser {
           tokens_.fail(value, "expected the value of key \"" + quake::printable(token.text) +
                                   "\" as a quoted string, found " + quake::describe(value));
         }
-        keyValues.emplace_back(std::move(token.text), std::move(value.text));
+        entityBytes_ += token.text.size() + value.text.size();
+        if (entityBytes_ > quake::kMaxEntityBytes) {
+          tokens_.fail(token, "the entities' keys and values hold more than " +
+                                  std::to_string(quake::kMaxEntityBytes >> 20) + " MiB (the limit)");
+        }
+        // A repeated key keeps its first place and takes the last value, as Quake reads it.
+        const auto [at, added] = keyIndex.try_emplace(token.text, keyValues.size());
+        if (added) {
+          keyValues.emplace_back(std::move(token.text), std::move(value.text));
+        } else {
+          keyValues[at->second].second = std::move(value.text);
+        }
         continue;
       }
       if (token.kind == TokenKind::OpenBrace) {
@@ -158,6 +152,20 @@ class QuakeMapParser {
   void expect(TokenKind kind, const char* what) {
     const Token token = tokens_.next();
     if (token.kind != kind) tokens_.fail(token, std::string("expected ") + what + ", found " + quake::describe(token));
+  }
+
+  // A texture scale: 0 (which means 1) or at least quake::kMinTextureScale in magnitude, so
+  // that the texel coordinates (position / scale) stay finite numbers a float holds.
+  double textureScale() {
+    const Token token = tokens_.peek();  // a copy: the next token replaces the peeked one
+    const double value = number("a texture scale", quake::kMaxTextureNumber);
+    if (value != 0.0 && std::abs(value) < quake::kMinTextureScale) {
+      tokens_.fail(token, "texture scale \"" + quake::printable(token.text) +
+                              "\" is too small: a scale is 0 (meaning 1) or at least " +
+                              formatNumber(quake::kMinTextureScale) +
+                              " in magnitude (texture coordinates are positions divided by it)");
+    }
+    return value;
   }
 
   double number(const char* what, double limit) {
@@ -250,8 +258,8 @@ class QuakeMapParser {
       info.vOffset = number("a texture offset", kLimit);
     }
     info.rotation = number("the texture rotation", kLimit);
-    info.uScale = number("a texture scale", kLimit);
-    info.vScale = number("a texture scale", kLimit);
+    info.uScale = textureScale();
+    info.vScale = textureScale();
     const Token& next = tokens_.peek();
     if (next.kind == TokenKind::Word && !next.text.empty() &&
         (next.text[0] == '-' || next.text[0] == '+' || (next.text[0] >= '0' && next.text[0] <= '9'))) {
@@ -312,12 +320,7 @@ class QuakeMapParser {
       }
       if (!replaced) keyValues.emplace_back("origin", origin);
     }
-    std::string json = "{";
-    for (size_t k = 0; k < keyValues.size(); ++k) {
-      json += (k == 0 ? "" : ", ") + jsonString(keyValues[k].first) + ": " + jsonString(keyValues[k].second);
-    }
-    json += "}";
-    map_.entityComments.emplace_back(std::to_string(entity), std::move(json));
+    map_.entityKeys.push_back(Map::EntityKeys{std::to_string(entity), std::move(keyValues)});
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {
@@ -408,6 +411,7 @@ class QuakeMapParser {
   Map map_;
   quake::BrushBuilder builder_;
   uint32_t entityCount_ = 0;
+  size_t entityBytes_ = 0;  // the keys and values read so far
   // The bounds of the current entity's origin brushes, when it has any.
   std::optional<std::pair<Vec3, Vec3>> originBounds_;
   size_t brushCount_ = 0;
