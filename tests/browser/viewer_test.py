@@ -445,7 +445,9 @@ def check_pvs(name, page, gbsp, eye):
              f"({pvs['count']})")
     visible = set(pvs["leaves"])
     fragments = fragments_json(gbsp, eye)
-    # Each fragment's front point: its centroid a little along the way it faces. A sliver
+    # Each fragment's front point: its centroid a little along the way it faces (1e-3 units: far
+    # above the tree's tolerance, and below the thinnest leaves the levels have in front of a
+    # face; 0.05 steps through a 0.03-unit leaf on retrojam1 into the room behind it). A sliver
     # (area / perimeter below SLIVER units: thinner than the tree's epsilon around it) has no
     # well-defined leaf in front of it and is left out.
     ordered, fronts = [], []
@@ -456,7 +458,7 @@ def check_pvs(name, page, gbsp, eye):
         if area(points) / perimeter < SLIVER:
             continue
         ordered.append(f)
-        fronts.append([c[k] + 0.05 * n[k] for k in range(3)])
+        fronts.append([c[k] + 1e-3 * n[k] for k in range(3)])
     front_leaves = [a["leaf"] for a in queries(gbsp, [f"point {p[0]!r} {p[1]!r} {p[2]!r}" for p in fronts])]
     page.evaluate("gbspViewer.set('pvs', 'off')")
     _, _, ids_off = image(page, "gbspViewer.readIds('scene')")

@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "gbsp/model/contents.h"
-#include "gbsp/vis/portal_file.h"
 #include "gbsp/portals/portals.h"
+#include "gbsp/vis/portal_file.h"
 #include "unit/test_maps.h"
 #include "verify/float32_scenes.h"
 

@@ -48,12 +48,13 @@ expect_code 5 "a missing query file" -- "$bspinfo" "$work/hall.gbsp" --query "$w
 "$bspc" "$source/maps/knights/knights.obj" -q -o "$work/knights.gbsp"
 printf 'pvs 3 1 0.5\nvisible 3 1 0.5 3 1 0.5\npvs 1e6 0 0\n' >"$work/vis.txt"
 expect_code 0 "pvs and visible" -- "$bspinfo" "$work/knights.gbsp" --query "$work/vis.txt"
-leaf=$(sed -n 1p "$work/out" | sed -n 's/^{"query":"pvs","leaf":\([0-9]*\),"inside":true,"mode":"fast","count":[1-9][0-9]*,"leaves":\[.*\]}$/\1/p')
+leaf=$(sed -n 1p "$work/out" | sed -n 's/^{"query":"pvs","leaf":\([0-9]*\),"inside":true,"cluster":[0-9]*,"mode":"full","count":[1-9][0-9]*,"leaves":\[.*\],"cluster_count":[1-9][0-9]*,"clusters":\[.*\]}$/\1/p')
+cluster=$(sed -n 1p "$work/out" | sed -n 's/^.*"cluster":\([0-9]*\),.*$/\1/p')
 [[ -n "$leaf" ]] && sed -n 1p "$work/out" | grep -qE "[[,]$leaf[],]" && pass "the knight's leaf sees itself" ||
   fail "line 1: $(sed -n 1p "$work/out")"
-[[ "$(sed -n 2p "$work/out")" == "{\"query\":\"visible\",\"visible\":true,\"from_leaf\":$leaf,\"to_leaf\":$leaf}" ]] &&
+[[ "$(sed -n 2p "$work/out")" == "{\"query\":\"visible\",\"visible\":true,\"from_leaf\":$leaf,\"to_leaf\":$leaf,\"from_cluster\":$cluster,\"to_cluster\":$cluster}" ]] &&
   pass "visible from its own leaf" || fail "line 2: $(sed -n 2p "$work/out")"
-sed -n 3p "$work/out" | grep -q '"inside":false,"mode":"fast","count":0,"leaves":\[\]}$' && pass "no row outside" ||
+sed -n 3p "$work/out" | grep -q '"inside":false,"cluster":null,"mode":"full","count":0,"leaves":\[\],"cluster_count":0,"clusters":\[\]}$' && pass "no row outside" ||
   fail "line 3: $(sed -n 3p "$work/out")"
 expect_code 2 "pvs without a visibility lump" -- "$bspinfo" "$work/hall.gbsp" --query "$work/vis.txt"
 grep -q "vis.txt:1: 'pvs' needs the potentially visible set, and the file has no visibility lump" "$work/err" &&

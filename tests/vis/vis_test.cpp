@@ -564,6 +564,20 @@ TEST(visibilityCheck, failsWhenAnInsideLeafHasNoCluster) {
   EXPECT_GT(planted.visibility.violations, 0u);
   ASSERT_FALSE(planted.violations.empty());
   EXPECT_NE(planted.violations[0].detail.find("has no PVS cluster"), std::string::npos) << planted.violations[0].detail;
+  // Every other inside leaf without its cluster while the rest keep theirs: such a leaf sees
+  // leaves with clusters, so it is no pocket kept unfilled (--no-fill-unreached).
+  Visibility half = out.visibility;
+  bool take = false;
+  for (uint32_t leaf = 0; leaf < half.leafCount; ++leaf) {
+    if (!half.hasRow(leaf)) continue;
+    if (take) half.leafCluster[leaf] = kNoCluster;
+    take = !take;
+  }
+  const VerifyReport halfMissing = visibilityCheck(out.tree, half, 2000);
+  EXPECT_GT(halfMissing.visibility.violations, 0u);
+  ASSERT_FALSE(halfMissing.violations.empty());
+  EXPECT_NE(halfMissing.violations[0].detail.find("has no PVS cluster: the segment from it"), std::string::npos)
+      << halfMissing.violations[0].detail;
 }
 
 // The conservative check with the default number of pairs, in full mode, and fast mode holding

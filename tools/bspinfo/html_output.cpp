@@ -70,7 +70,9 @@ std::string pointfileBeside(const std::string& input, const GbspFile& file) {
     if (leaf.outside) return "";
   }
   for (const ExtraLump& extra : file.extra) {
-    if (extra.type == static_cast<uint32_t>(LumpType::Visibility)) return "";
+    if (extra.type == static_cast<uint32_t>(LumpType::Visibility) ||
+        extra.type == static_cast<uint32_t>(LumpType::ClusterVisibility))
+      return "";
   }
   const std::string path = besidePointfilePath(input);
   std::error_code error;

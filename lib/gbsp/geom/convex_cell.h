@@ -60,7 +60,7 @@ class CellCutter {
   void add(std::vector<Vec3> face);  // a new face, last in order
   void replace(uint32_t slot, std::vector<Vec3> face);
   void remove(uint32_t slot);
-  void enter(uint32_t slot);  // into the index, with the face's bounds
+  void enter(uint32_t slot);              // into the index, with the face's bounds
   void track(uint32_t slot, bool added);  // the per-axis bounds of an indexed cell
   void indexAll();
   bool current(uint32_t entry) const { return slotEntry_[entrySlot_[entry]] == entry; }

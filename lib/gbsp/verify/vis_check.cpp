@@ -48,8 +48,9 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
   }
   const Vec3 size = hi - lo;
   // Where a viewer can stand: a leaf that is not solid or sky and, when the fill has flagged the
-  // outside (a sealed, filled level), not outside either. Such a leaf must have a row; without
-  // the flags only the leaves with a row are drawn from.
+  // outside (a sealed, filled level), not outside either. Such a leaf must have a cluster when
+  // it sees a leaf that has one (a pocket no entity reaches may be kept, unfilled and without
+  // clusters: --no-fill-unreached); without the flags only the leaves with a row are drawn from.
   const bool filled = std::any_of(tree.leaves.begin(), tree.leaves.end(), [](const Leaf& l) { return l.outside; });
   auto standable = [&](uint32_t leaf) {
     if (leaf >= tree.leaves.size()) return false;
@@ -57,6 +58,18 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
     const Contents contents = static_cast<Contents>(tree.leaves[leaf].contents);
     return !tree.leaves[leaf].outside && contents != Contents::Solid && contents != Contents::Sky;
   };
+  if (filled && visibility.clusterCount == 0) {
+    for (uint32_t leaf = 0; leaf < tree.leaves.size(); ++leaf) {
+      if (!standable(leaf)) continue;
+      Violation v;
+      v.kind = ViolationKind::PvsMissing;
+      v.detail = "leaf " + std::to_string(leaf) +
+                 " is inside the sealed level and has no PVS cluster: the PVS has none at all";
+      out.violations.push_back(std::move(v));
+      ++out.pairs.violations;
+      return;
+    }
+  }
   // Points in open leaves: a bounded number of draws each, so a level with (almost) no open
   // space ends the check rather than the program.
   constexpr int kDrawsPerPoint = 256;
@@ -80,17 +93,6 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
             const Vec3 p{lo.x + size.x * unit(state), lo.y + size.y * unit(state), lo.z + size.z * unit(state)};
             const uint32_t leaf = pointContents(tree, p).leaf;
             if (!standable(leaf)) continue;
-            if (!visibility.hasRow(leaf)) {
-              ++chunk.violations;
-              if (chunk.stored.size() < 100) {
-                Violation v;
-                v.kind = ViolationKind::PvsMissing;
-                v.detail = "leaf " + std::to_string(leaf) + " (holding " + point(p) +
-                           ") is inside the sealed level but has no PVS cluster";
-                chunk.stored.push_back(std::move(v));
-              }
-              continue;
-            }
             ends[e] = p;
             leaves[e] = leaf;
             found = true;
@@ -104,6 +106,22 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
           continue;
         }
         ++chunk.tested;
+        const bool rows[2] = {visibility.hasRow(leaves[0]), visibility.hasRow(leaves[1])};
+        if (!rows[0] && !rows[1]) continue;  // a pocket no entity reaches, kept unfilled
+        if (rows[0] != rows[1]) {
+          // A leaf without a cluster that sees one with a cluster is part of the level's inside.
+          const int e = rows[0] ? 1 : 0;
+          ++chunk.violations;
+          if (chunk.stored.size() < 100) {
+            Violation v;
+            v.kind = ViolationKind::PvsMissing;
+            v.detail = "leaf " + std::to_string(leaves[e]) + " (holding " + point(ends[e]) +
+                       ") is inside the sealed level but has no PVS cluster: the segment from it to leaf " +
+                       std::to_string(leaves[1 - e]) + " (holding " + point(ends[1 - e]) + ") is unblocked";
+            chunk.stored.push_back(std::move(v));
+          }
+          continue;
+        }
         for (int e = 0; e < 2; ++e) {
           const uint32_t from = leaves[e], to = leaves[1 - e];
           if (visibility.visible(from, to)) continue;
