@@ -105,6 +105,8 @@ def blocks(faces, classname):
             kinds.add(name if not name.endswith('clip') else 'clip')
         else:
             kinds.add('solid')
+    if kinds == {'skip'}:
+        return True  # a brush of only skip faces is a solid that is never drawn (as qbsp keeps it)
     return 'solid' in kinds and not kinds & {'origin', 'clip', 'trigger', 'liquid', 'nonsolid'}
 
 

@@ -390,8 +390,10 @@ class Flow {
       : g_(g), sets_(sets), possible_(possible), epsilon_(epsilon), maxDepth_(maxDepth) {}
 
   // The set of passage `pid` into `row` (which holds what is known beforehand). Returns the
-  // frames entered.
-  uint64_t passageRow(uint32_t pid, Word* row, FlowScratch& s) const {
+  // frames entered. With a `cap` (0: none) the walk stops once it has entered more frames than
+  // that and sets `stopped` (the row is then unfinished and must not be used).
+  uint64_t passageRow(uint32_t pid, Word* row, FlowScratch& s, uint64_t cap, bool& stopped) const {
+    stopped = false;
     const uint32_t words = g_.words;
     const Passage& p = g_.passages[pid];
     if (s.onPath.size() != g_.clusters) s.onPath.assign(g_.clusters, 0);
@@ -449,6 +451,11 @@ class Flow {
       if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
       mark(row, q.to);
       ++steps;
+      if (cap && steps > cap) {
+        stopped = true;
+        for (size_t d = 0; d <= depth; ++d) s.onPath[s.frames[d].cluster] = 0;
+        break;
+      }
       next.passage = qid;
       if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
         separatorsOf(next.source, next.pass, epsilon_, next.separators);
@@ -591,9 +598,18 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
   tbb::enumerable_thread_specific<FlowScratch> scratch;
   constexpr size_t kWave = 64;
   std::vector<uint64_t> waveSteps(kWave);
+  std::vector<uint8_t> waveStopped(kWave);
   std::vector<Word> row(words);
-  for (size_t begin = 0; begin < order.size(); begin += kWave) {
-    const size_t end = std::min(order.size(), begin + kWave);
+  // A passage whose walk runs past kDeferAfter frames is stopped and walked again once every
+  // other passage is done: by then the clusters around it have their rows, `possible` holds
+  // only what they see, and the chains that could find nothing new end at once. (One passage
+  // of retrojam1 took 48 of the flow's 52 million frames in its first place in the order; with
+  // the deferral the whole flow takes 4.0 million, and q1_mountain's 6.4 instead of 10.4.)
+  constexpr uint64_t kDeferAfter = 20000;
+  const size_t firstOrder = order.size();
+  for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
+    end = std::min(begin < firstOrder ? firstOrder : order.size(), begin + kWave);
+    const uint64_t cap = begin < firstOrder && maxDepth == SIZE_MAX ? kDeferAfter : 0;
     tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1), [&](const tbb::blocked_range<size_t>& r) {
       FlowScratch& s = scratch.local();
       for (size_t i = r.begin(); i != r.end(); ++i) {
@@ -602,13 +618,19 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
         const Word* seen = known.row(g.passages[pid].from);
         const Word* might = sets.row(pid);
         for (uint32_t w = 0; w < words; ++w) set[w] = seen[w] & might[w];
-        waveSteps[i - begin] = flow.passageRow(pid, set, s);
+        bool stopped = false;
+        waveSteps[i - begin] = flow.passageRow(pid, set, s, cap, stopped);
+        waveStopped[i - begin] = stopped;
       }
     });
     for (size_t i = begin; i < end; ++i) {
       const uint32_t pid = order[i];
-      std::copy(full.row(pid), full.row(pid) + words, sets.row(pid));
       steps += waveSteps[i - begin];
+      if (waveStopped[i - begin]) {
+        order.push_back(pid);  // walked again after the rest (see kDeferAfter)
+        continue;
+      }
+      std::copy(full.row(pid), full.row(pid) + words, sets.row(pid));
       const uint32_t c = g.passages[pid].from;
       if (--remaining[c] != 0) continue;
       // Cluster c is finished: its row is what it may see, and it is known to those it sees.
@@ -626,7 +648,7 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
         mine[w] &= row[w];
       }
     }
-    if (progress) progress(end, order.size());
+    if (progress) progress(std::min(end, firstOrder), firstOrder);
     if (budget && steps > budget) return false;
   }
   return true;
