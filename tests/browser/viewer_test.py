@@ -620,7 +620,9 @@ def main():
             if path is None:
                 path = knights_open(work)
             gbsp = os.path.join(work, name + ".gbsp")
-            result = subprocess.run([bspc, path, "-o", gbsp, "-q", *options], capture_output=True, text=True)
+            # The page shows any PVS; the quick one spares minutes of flow on the shared levels.
+            result = subprocess.run([bspc, path, "-o", gbsp, "-q", "--vis", "fast", *options], capture_output=True,
+                                    text=True)
             if result.returncode != 0:
                 fail(f"{name}: bspc exit {result.returncode}: {result.stderr[-500:]}")
                 continue

@@ -76,7 +76,7 @@ def leaf_polygons(svg_path):
 def check(map_path):
     name = os.path.basename(map_path).replace(".", "_")
     gbsp = f"{work}/{name}.gbsp"
-    compiled = run([bspc, map_path, "-o", gbsp, "-q", "--allow-leak"])
+    compiled = run([bspc, map_path, "-o", gbsp, "-q", "--allow-leak", "--vis", "fast"])
     if compiled.returncode != 0:
         return
     stats = json.loads(run([bspinfo, gbsp, "--json"]).stdout)

@@ -17,7 +17,7 @@ for level in qbspfeatures q1_mountain retrojam1_ericw; do
     { fail "$level: gltf_mapgen: $(cat "$work/gen.out")"; continue; }
   for form in tri.obj glb draco.glb; do
     expect_code 0 "$level.$form compiles and verifies" -- "$bspc" "$work/$level.$form" -o "$work/$level.gbsp" --verify \
-      --stats-json "$work/$level.json"
+      --vis fast --stats-json "$work/$level.json"
     grep -q "exact oracle.*: 0 violations" "$work/err" && pass "$level.$form: 0 violations" ||
       fail "$level.$form: $(grep 'exact oracle' "$work/err")"
     grep -qE "box traces +[1-9][0-9]* tested +0 violations" "$work/err" && pass "$level.$form: box traces checked" ||
@@ -40,7 +40,7 @@ PY
   hashes=()
   for form in glb draco.glb shuffled.glb; do
     expect_code 0 "$level-exported.$form seals, compiles and verifies" -- "$bspc" "$work/$level-exported.$form" \
-      -o "$work/$level-exported.gbsp" --verify --stats-json "$work/$level-exported.json"
+      -o "$work/$level-exported.gbsp" --verify --vis fast --stats-json "$work/$level-exported.json"
     python3 - "$work/$level-exported.json" <<'PY' && pass "$level-exported.$form: sealed, 0 violations" || fail "$level-exported.$form: $(head -c 600 "$work/$level-exported.json")"
 import json, sys
 s = json.load(open(sys.argv[1]))

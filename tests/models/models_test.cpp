@@ -287,6 +287,7 @@ TEST(submodelsSharedLevels, retrojam1HasOneModelPerBrushEntityAndAll351Entities)
   }
   EXPECT_EQ(brushEntities.size(), 27u);  // 16 doors, 6 buttons, 3 triggers, a func_plat, a func_wall
   CompileOptions options;
+  options.vis = "fast";  // the models are what is looked at
   options.verify = true;
   const CompileOutput out = compileMap(map, options, diagnostics);
   EXPECT_EQ(out.models.size(), brushEntities.size());

@@ -30,7 +30,9 @@ uint32_t queriesPerMap() {
 
 Tree compileMapOf(const Map& map) {
   Diagnostics diagnostics;
-  return compileMap(map, unmergedOptions(), diagnostics).tree;
+  CompileOptions options = unmergedOptions();
+  options.vis = "none";  // the tree alone is returned
+  return compileMap(map, options, diagnostics).tree;
 }
 
 Brush solid(Brush brush) {

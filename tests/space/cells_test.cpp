@@ -29,7 +29,9 @@ namespace {
 CompileOutput compileLevel(const std::string& path) {
   Diagnostics diagnostics;
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
-  return compileMap(map, CompileOptions{}, diagnostics);
+  CompileOptions options;
+  options.vis = "fast";  // the cells and pictures, not the flow, are what these tests look at
+  return compileMap(map, options, diagnostics);
 }
 
 // The sample .map files, then the shared Quake levels present.

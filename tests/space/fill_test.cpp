@@ -372,7 +372,9 @@ TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {
 void expectNothingVisibleRemoved(const std::string& path, size_t maxEntities) {
   Diagnostics diagnostics;
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
-  const CompileOutput out = compileMap(map, CompileOptions{}, diagnostics);
+  CompileOptions options;
+  options.vis = "none";  // the fill is what is looked at
+  const CompileOutput out = compileMap(map, options, diagnostics);
   const Tree& tree = out.tree;
   Tree drawable = tree;
   std::erase_if(drawable.hiddenFragments, [&](const HiddenFragment& h) {

@@ -65,7 +65,9 @@ inline double drawnArea(const Tree& tree) {
 inline Tree compileFile(const std::string& path, const BuildOptions& build = {}) {
   Diagnostics diagnostics;
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
-  return compileMap(map, unmergedOptions(build), diagnostics).tree;
+  CompileOptions options = unmergedOptions(build);
+  options.vis = "none";  // the tree alone is returned
+  return compileMap(map, options, diagnostics).tree;
 }
 
 }  // namespace gbsp::testing

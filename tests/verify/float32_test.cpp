@@ -179,6 +179,7 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
       if (seed == 0) options.rotate = false, options.translation = 0;
       CompileOptions compile;
       compile.verify = true;
+      compile.vis = "fast";  // the seal and the oracle's geometry checks are what is looked at
       Diagnostics quiet;
       const CompileOutput out = compileMap(float32::exportLike(authored, seed, options), compile, quiet);
       EXPECT_TRUE(out.seal.checked) << level;

@@ -343,6 +343,40 @@ TEST(computeVisibility, aFlowPastItsLimitFallsBackToTheFastSets) {
   EXPECT_GT(report.flowSteps, 1u);
 }
 
+// The might-see flood past its limit: every cluster sees every cluster, in both modes, the
+// same for any thread count; below the limit the answer is the flood's.
+TEST(computeVisibility, aFloodPastItsLimitMakesEveryClusterSeeEveryOther) {
+  const Level level = levelOf(corridor());
+  for (VisMode mode : {VisMode::Fast, VisMode::Full}) {
+    VisOptions options;
+    options.mode = mode;
+    options.epsilon = level.tree.epsilon;
+    VisReport report;
+    const Visibility normal = computeVisibility(level.input, options, &report);
+    EXPECT_FALSE(report.floodAbandoned);
+    ASSERT_GT(report.floodTests, 2u);
+    const uint64_t tests = report.floodTests;
+    options.maxFloodTests = tests;  // exactly the work it needs: not past the limit
+    EXPECT_EQ(computeVisibility(level.input, options, &report).compressed, normal.compressed);
+    EXPECT_FALSE(report.floodAbandoned);
+    for (uint32_t threads : {1u, 2u}) {
+      options.threads = threads;
+      options.maxFloodTests = tests - 1;
+      const Visibility limited = computeVisibility(level.input, options, &report);
+      EXPECT_TRUE(report.floodAbandoned);
+      ASSERT_EQ(limited.clusterCount, normal.clusterCount);
+      for (uint32_t c = 0; c < limited.clusterCount; ++c) {
+        EXPECT_EQ(limited.visibleClusters(c).size(), limited.clusterCount) << "cluster " << c;
+      }
+    }
+  }
+  // The corridor's rooms do not all see each other, so the flood's answer is not the fallback.
+  const Visibility fast = visOf(level, VisMode::Fast);
+  bool someHidden = false;
+  for (uint32_t c = 0; c < fast.clusterCount; ++c) someHidden |= fast.visibleClusters(c).size() < fast.clusterCount;
+  EXPECT_TRUE(someHidden);
+}
+
 TEST(visibilityLump, compressesZeroRunsAndExpandsBack) {
   std::mt19937 random(7);
   for (int trial = 0; trial < 200; ++trial) {

@@ -143,6 +143,8 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                   {"max_visible_clusters", vis.maxVisibleClusters},
                   {"flow_steps", output.vis.flowSteps},
                   {"flow_abandoned", output.vis.flowAbandoned},
+                  {"flood_tests", output.vis.floodTests},
+                  {"flood_abandoned", output.vis.floodAbandoned},
                   {"seconds", context.seconds(Stage::Vis)}};
   if (output.verify) {
     const VerifyReport& report = *output.verify;

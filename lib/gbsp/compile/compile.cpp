@@ -60,6 +60,11 @@ Visibility visibilityOf(CompileOutput& out, const CompileOptions& options, Conte
   vis.progress = [&context](uint64_t done, uint64_t total) { context.progress(Stage::Vis, done, total); };
   out.visInput = visInput(out.tree, out.portals, out.seal.inside);
   Visibility visibility = computeVisibility(out.visInput, vis, &report);
+  if (report.floodAbandoned) {
+    diagnostics.warn(sourceFile, 0, "",
+                     "the might-see flood passed " + std::to_string(vis.maxFloodTests) +
+                         " portal pairs tested (the limit); every vis cluster sees every other (conservative)");
+  }
   if (report.flowAbandoned) {
     diagnostics.warn(sourceFile, 0, "",
                      "the portal flow passed --vis-limit (" + std::to_string(options.visLimit) +

@@ -56,6 +56,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 
@@ -249,8 +250,10 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
   return g;
 }
 
-// The might-see set of passage `id` into `reached` (zeroed, the clusters' words).
-void floodPassage(const Graph& g, size_t id, double epsilon, Word* reached, std::vector<uint32_t>& stack) {
+// The might-see set of passage `id` into `reached` (zeroed, the clusters' words). Returns the
+// passage pairs tested.
+uint64_t floodPassage(const Graph& g, size_t id, double epsilon, Word* reached, std::vector<uint32_t>& stack) {
+  uint64_t tests = 0;
   const Passage& p = g.passages[id];
   mark(reached, p.to);
   stack.assign(1, p.to);
@@ -259,22 +262,34 @@ void floodPassage(const Graph& g, size_t id, double epsilon, Word* reached, std:
     stack.pop_back();
     for (uint32_t qid : g.out[cluster]) {
       const Passage& q = g.passages[qid];
-      if (test(reached, q.to) || !mayFollow(p, q, epsilon)) continue;
+      if (test(reached, q.to)) continue;
+      ++tests;
+      if (!mayFollow(p, q, epsilon)) continue;
       mark(reached, q.to);
       stack.push_back(q.to);
     }
   }
+  return tests;
 }
 
-// The might-see set of every passage (rows by passage).
-BitTable mightSets(const Graph& g, double epsilon) {
-  BitTable table;
+// The might-see set of every passage (rows by passage), and in `tests` the pairs tested. With a
+// `limit` (0: none) the flood stops once more than that many were tested and returns false.
+// Each passage's count is fixed by the input, so whether the total passes the limit does not
+// depend on the threads (only how far past it the count is when they stop).
+bool mightSets(const Graph& g, double epsilon, uint64_t limit, BitTable& table, uint64_t& tests) {
   table.resize(g.passages.size(), g.words);
+  std::atomic<uint64_t> total{0};
+  std::atomic<bool> over{false};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, g.passages.size(), 16), [&](const tbb::blocked_range<size_t>& r) {
     std::vector<uint32_t> stack;
-    for (size_t id = r.begin(); id != r.end(); ++id) floodPassage(g, id, epsilon, table.row(id), stack);
+    for (size_t id = r.begin(); id != r.end(); ++id) {
+      if (over.load(std::memory_order_relaxed)) return;
+      const uint64_t n = floodPassage(g, id, epsilon, table.row(id), stack);
+      if (total.fetch_add(n) + n > limit && limit) over.store(true);
+    }
   });
-  return table;
+  tests = total.load();
+  return !over.load();
 }
 
 // Planes through an edge of `a` and a corner of `b` that have all of `a` behind them and all of
@@ -680,9 +695,16 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
   const unsigned allowed =
       static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
+  bool floodAbandoned = false;
+  uint64_t floodTests = 0;
   arena.execute([&] {
-    BitTable sets = mightSets(g, epsilon);
-    if (options.mode == VisMode::Full) {
+    BitTable sets;
+    if (!mightSets(g, epsilon, options.maxFloodTests, sets, floodTests)) {
+      floodAbandoned = true;
+      for (size_t id = 0; id < g.passages.size(); ++id) {
+        for (uint32_t c = 0; c < g.clusters; ++c) mark(sets.row(id), c);
+      }
+    } else if (options.mode == VisMode::Full) {
       const BitTable might = sets;  // kept to fall back on
       // A first pass with chains cut at depth 3 (cheap, conservative) narrows every passage's
       // set before the exact flow.
@@ -716,6 +738,8 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
     report->portals = static_cast<uint32_t>(g.passages.size() / 2);
     report->flowSteps = steps;
     report->flowAbandoned = abandoned;
+    report->floodTests = floodTests;
+    report->floodAbandoned = floodAbandoned;
   }
   return vis;
 }

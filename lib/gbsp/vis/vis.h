@@ -38,17 +38,25 @@ struct VisOptions {
   // Past it the flow stops and every cluster gets its might-see set (the fast mode's answer),
   // with VisReport::flowAbandoned set; the limit never makes the flow's own answer looser.
   uint64_t maxFlowSteps = 0;
+  // Both modes: at most this many portal pairs tested by the might-see flood in all (0: no
+  // limit). Past it the flood stops, every cluster sees every other (conservative, and what a
+  // level that costs this much mostly is: open space that sees itself) and
+  // VisReport::floodAbandoned is set. The flood tests up to portals² pairs.
+  uint64_t maxFloodTests = kDefaultFloodTests;
+  static constexpr uint64_t kDefaultFloodTests = uint64_t(1) << 31;
   // Full mode: called after each wave of portals with the portal directions done and their
   // number (for a progress line). May be empty.
   std::function<void(uint64_t, uint64_t)> progress;
 };
 
 struct VisReport {
-  uint32_t insideLeaves = 0;   // leaves with a cluster
-  uint32_t clusters = 0;       // clusters (rows)
-  uint32_t portals = 0;        // portals between two clusters
-  uint64_t flowSteps = 0;      // full mode: frames the flow entered (a measure of its work)
-  bool flowAbandoned = false;  // full mode: the flow passed VisOptions::maxFlowSteps (fast sets kept)
+  uint32_t insideLeaves = 0;    // leaves with a cluster
+  uint32_t clusters = 0;        // clusters (rows)
+  uint32_t portals = 0;         // portals between two clusters
+  uint64_t flowSteps = 0;       // full mode: frames the flow entered (a measure of its work)
+  bool flowAbandoned = false;   // full mode: the flow passed VisOptions::maxFlowSteps (fast sets kept)
+  uint64_t floodTests = 0;      // portal pairs the might-see flood tested (its work)
+  bool floodAbandoned = false;  // the flood passed VisOptions::maxFloodTests (every cluster sees all)
 };
 
 // What the PVS is computed on: the inside leaves' clusters and the portals between clusters
