@@ -97,7 +97,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string_view line(answers.data() + from, end - from);
     const nlohmann::json answer = nlohmann::json::parse(line, nullptr, false);
     if (!answer.is_object() || !answer.contains("query")) __builtin_trap();
-    if (line.find("null") != std::string_view::npos) __builtin_trap();  // a NaN or an infinity
+    // No NaN or infinity (printed null); a leaf without a vis cluster is the one null meant.
+    std::string numbers(line);
+    for (const std::string_view allowed : {"\"cluster\":null", "\"from_cluster\":null", "\"to_cluster\":null"}) {
+      for (size_t at; (at = numbers.find(allowed)) != std::string::npos;) numbers.erase(at, allowed.size());
+    }
+    if (numbers.find("null") != std::string::npos) __builtin_trap();
     from = end + 1;
   }
   return 0;
