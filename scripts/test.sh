@@ -20,7 +20,7 @@ if [[ "${GBSP_SKIP_SANITIZE:-0}" != 1 ]]; then
   build-asan/tests/fuzz/fuzz_gbsp_replay tests/fuzz/corpus/gbsp $(ls -d tests/fuzz/crashes/gbsp 2>/dev/null)
   build-asan/tests/fuzz/fuzz_map_replay tests/fuzz/corpus/map tests/bad/map
   build-asan/tests/fuzz/fuzz_map_values_replay tests/fuzz/corpus/map_values
-  build-asan/tests/fuzz/fuzz_query_replay tests/fuzz/corpus/query
+  build-asan/tests/fuzz/fuzz_query_replay tests/fuzz/corpus/query $(ls -d tests/fuzz/crashes/query 2>/dev/null)
   unset ASAN_OPTIONS UBSAN_OPTIONS
 fi
 
