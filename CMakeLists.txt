@@ -56,3 +56,7 @@ endif()
 if(GBSP_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+# Last, so that ctest knows every test when it reads the `slow` labels (tests/slow/).
+if(GBSP_BUILD_TESTS)
+  add_subdirectory(tests/slow)
+endif()

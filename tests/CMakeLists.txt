@@ -1,5 +1,6 @@
 # Tests run by ctest. tests/unit/*.cpp form one GoogleTest binary; every subfolder of
-# tests/ with a CMakeLists.txt adds its own tests (so areas stay out of each other's way).
+# tests/ with a CMakeLists.txt adds its own tests (so areas stay out of each other's way),
+# except tests/slow/ (the `slow` label), which the root CMakeLists.txt adds after everything.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -15,7 +16,7 @@ gtest_discover_tests(gbsp_unit_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB GBSP_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${GBSP_TEST_AREAS})
-  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
+  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt AND NOT area MATCHES "/slow$")
     add_subdirectory(${area})
   endif()
 endforeach()
