@@ -12,6 +12,7 @@ packages=(
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtbb-dev zlib1g-dev
+  libssl-dev  # libcrypto's SHA-256 for bspinfo --canonical
   python3 python3-jsonschema
   clang libclang-rt-14-dev clang-format
   chromium  # the viewer page's tests run it headless (tests/browser/chromium.py)

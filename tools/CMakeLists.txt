@@ -1,7 +1,11 @@
 add_library(gbsp_toolcommon STATIC common/tool_common.cpp common/pipeline.cpp common/process.cpp common/outputs.cpp common/plugin_probe.cpp)
 target_compile_definitions(gbsp_toolcommon PUBLIC GBSP_VERSION="${PROJECT_VERSION}")
 target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# OpenSSL's libcrypto (Debian's libssl-dev): the SHA-256 of `bspinfo --canonical`, from a
+# well-kept, FIPS 180-4 tested implementation rather than one of our own.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(gbsp_toolcommon PUBLIC gbsp_formats gbsp_entity fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gbsp_toolcommon PRIVATE OpenSSL::Crypto)
 
 add_executable(bspc bspc/main.cpp bspc/bspc_options.cpp bspc/bspc_report.cpp)
 # gbsp_compile: the compile driver (lib/gbsp/compile), which brings every stage's library.

@@ -112,7 +112,7 @@ int reportParseError(const char* tool, const CLI::App& app, const CLI::ParseErro
 // the same geometry options have the same canonical bytes whatever their provenance says.
 std::vector<uint8_t> canonicalBytes(const GbspFile& file);
 
-// SHA-256 (FIPS 180-4) of `bytes`, 64 lowercase hex digits.
+// SHA-256 (FIPS 180-4) of `bytes`, 64 lowercase hex digits (OpenSSL's libcrypto).
 std::string sha256Hex(std::span<const uint8_t> bytes);
 
 }  // namespace gbsp::tools
