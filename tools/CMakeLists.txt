@@ -1,4 +1,13 @@
-add_library(gbsp_toolcommon STATIC common/tool_common.cpp common/pipeline.cpp common/process.cpp common/outputs.cpp common/plugin_probe.cpp)
+add_library(gbsp_toolcommon STATIC
+  common/tool_common.cpp
+  common/command_line.cpp
+  common/depfile.cpp
+  common/terminal.cpp
+  common/progress.cpp
+  common/canonical.cpp
+  common/process.cpp
+  common/outputs.cpp
+  common/plugin_probe.cpp)
 target_compile_definitions(gbsp_toolcommon PUBLIC GBSP_VERSION="${PROJECT_VERSION}")
 target_include_directories(gbsp_toolcommon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenSSL's libcrypto (Debian's libssl-dev): the SHA-256 of `bspinfo --canonical`, from a
@@ -11,7 +20,18 @@ add_executable(bspc bspc/main.cpp bspc/bspc_options.cpp bspc/bspc_report.cpp)
 # gbsp_compile: the compile driver (lib/gbsp/compile), which brings every stage's library.
 target_link_libraries(bspc PRIVATE gbsp_toolcommon gbsp_compile)
 
-add_executable(bspinfo bspinfo/main.cpp bspinfo/query_cli.cpp bspinfo/html_output.cpp)
+# One file per output (bspinfo/main.cpp reads the file and picks them).
+add_executable(bspinfo
+  bspinfo/main.cpp
+  bspinfo/bspinfo_options.cpp
+  bspinfo/pointfile.cpp
+  bspinfo/pictures.cpp
+  bspinfo/statistics.cpp
+  bspinfo/draw_order.cpp
+  bspinfo/entities.cpp
+  bspinfo/verify_report.cpp
+  bspinfo/query_cli.cpp
+  bspinfo/html_output.cpp)
 target_link_libraries(bspinfo PRIVATE gbsp_toolcommon gbsp_viz gbsp_entity)
 target_link_libraries(bspinfo PRIVATE gbsp_verify)
 

@@ -1,0 +1,32 @@
+#include "bspinfo/entities.h"
+
+#include "common/tool_common.h"
+#include "gbsp/entity/canonical.h"
+
+namespace gbsp::tools {
+
+entity::EntityLump decodeEntities(const BspinfoOptions& options, const GbspFile& file) {
+  entity::EntityLump lump;
+  for (const ExtraLump& extra : file.extra) {
+    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
+    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
+    if (!status.ok) throwInputError(options.input, 0, "", status.message);
+  }
+  return lump;
+}
+
+std::string runEntities(const BspinfoOptions& options, const GbspFile& file) {
+  const entity::EntityLump lump = decodeEntities(options, file);
+  if (options.fsm.empty()) return entity::canonicalManifest(lump);
+  const uint32_t index = lump.findStateMachine(options.fsm);
+  if (index == entity::kNone) {
+    std::string names;
+    for (const entity::StateMachine& m : lump.stateMachines) names += (names.empty() ? "" : ", ") + m.name;
+    throwInputError(options.input, 0, "",
+                    "no state machine named '" + options.fsm +
+                        "' (the map has: " + (names.empty() ? std::string("none") : names) + ")");
+  }
+  return entity::stateMachineDot(lump, lump.stateMachines[index]);
+}
+
+}  // namespace gbsp::tools
