@@ -42,6 +42,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 
 add_subdirectory(lib)
+# The input readers (OBJ, glTF, Quake .map), above the library: formats/.
+add_subdirectory(formats)
 add_subdirectory(tools)
 # Install rules, the CMake package and the pkg-config file (cmake/GbspInstall.cmake).
 include(cmake/GbspInstall.cmake)

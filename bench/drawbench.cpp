@@ -13,7 +13,7 @@
 
 #include "bench_common.h"
 #include "gbsp/bsp/traverse.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 
 int main(int argc, char** argv) {

@@ -2,8 +2,8 @@
 #
 #   bin/bspc, bin/bspinfo                   the tools
 #   lib/libgbsp_*.a                         every library target under lib/
-#   include/gbsp/...                        the headers, keeping the lib/gbsp/ layout:
-#                                           #include <gbsp/bsp/tree.h>, <gbsp/format/gbsp_format.h>
+#   include/gbsp/...                        the headers, keeping the lib/gbsp/ layout (formats/ as gbsp/formats/):
+#                                           #include <gbsp/bsp/tree.h>, <gbsp/gbspfile/gbsp_format.h>
 #   lib/cmake/gbsp/gbspConfig.cmake, gbspConfigVersion.cmake
 #   lib/cmake/gbsp/gbspReaderTargets.cmake  component "reader": gbsp::reader
 #   lib/cmake/gbsp/gbspCompilerTargets.cmake
@@ -39,6 +39,9 @@ function(gbsp_collect_libraries dir out)
 endfunction()
 
 gbsp_collect_libraries(${PROJECT_SOURCE_DIR}/lib GBSP_EXPORTED_LIBRARIES)
+# The input readers (formats/) are part of the compiler component.
+gbsp_collect_libraries(${PROJECT_SOURCE_DIR}/formats GBSP_FORMAT_LIBRARIES)
+list(APPEND GBSP_EXPORTED_LIBRARIES ${GBSP_FORMAT_LIBRARIES})
 
 # Each exported target is also known by its short name in the gbsp:: namespace
 # (gbsp_core → gbsp::core). Include directories given as plain source paths (without a
@@ -93,6 +96,9 @@ endforeach()
 # Every header under one prefix: a consumer's include path gets include/, never generic
 # roots such as geom/ or io/.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/gbsp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
+# The readers' headers under the same prefix: <gbsp/formats/map_input.h>, <gbsp/formats/obj/...>.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/formats/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gbsp/formats
         FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 
 # The gbsp:: names of a list of targets, space-separated.

@@ -1,14 +1,14 @@
 # The gbsp library, in two layers.
 #
 # gbsp_reader: what a program that reads a compiled .gbsp needs at run time: the codec
-# (format/), the tree and its traversal (bsp/tree, bsp/traverse), the queries (query/), the
+# (gbspfile/), the tree and its traversal (bsp/tree, bsp/traverse), the queries (query/), the
 # geometry they use (geom/), contents and diagnostics (model/), file reading (io/), the
 # stored PVS (vis/visibility) and the entity lump with its run-time side (entity/: no
 # manifest compiler). Its link interface is zlib and dl only, so find_package(gbsp
 # COMPONENTS reader) looks for nothing else; tests/pipeline/install_reader.sh checks it.
 add_library(gbsp_reader
-  gbsp/format/gbsp_format.cpp
-  gbsp/format/crc32.cpp
+  gbsp/gbspfile/gbsp_format.cpp
+  gbsp/gbspfile/crc32.cpp
   gbsp/bsp/tree.cpp
   gbsp/bsp/traverse.cpp
   gbsp/query/query.cpp
@@ -33,7 +33,7 @@ target_compile_features(gbsp_reader PUBLIC cxx_std_20)
 target_include_directories(gbsp_reader PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# zlib: its crc32 is the lump checksum of the .gbsp codec (gbsp/format/), several times faster than a
+# zlib: its crc32 is the lump checksum of the .gbsp codec (gbsp/gbspfile/), several times faster than a
 # byte-at-a-time table (a 1M-polygon map writes about 400 MB of lumps).
 find_package(ZLIB REQUIRED)
 # dl: dlopen/dlsym for plugin libraries (gbsp/entity/plugin.cpp).
@@ -67,8 +67,8 @@ find_package(OpenMesh CONFIG REQUIRED)
 target_link_libraries(gbsp_core PRIVATE OpenMeshCore)
 set_source_files_properties(gbsp/bsp/brush_topology.cpp PROPERTIES COMPILE_DEFINITIONS _USE_MATH_DEFINES)
 
-# Further library parts (gbsp/verify/, gbsp/entity/, the readers in gbsp/formats/, ...) each
-# bring their own CMakeLists.txt.
+# Further library parts (gbsp/verify/, gbsp/entity/, ...) each bring their own CMakeLists.txt.
+# The input readers are not among them: they sit above the library, in formats/.
 file(GLOB GBSP_LIB_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/gbsp/*)
 foreach(part ${GBSP_LIB_PARTS})
   if(IS_DIRECTORY ${part} AND EXISTS ${part}/CMakeLists.txt)

@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "gbsp/compile/compile.h"
-#include "gbsp/format/crc32.h"
-#include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/obj/obj_reader.h"
 #include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/gbspfile/crc32.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/vis/vis.h"
 
 namespace {

@@ -4,7 +4,7 @@
 
 #include "gbsp/entity/manifest.h"
 #include "gbsp/entity/runtime.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;

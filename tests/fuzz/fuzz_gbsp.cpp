@@ -10,7 +10,7 @@
 
 #include "gbsp/bsp/stats.h"
 #include "gbsp/bsp/traverse.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/query/query.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

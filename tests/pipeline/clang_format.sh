@@ -11,7 +11,7 @@ while IFS= read -r -d '' file; do
     bad=$((bad + 1))
     [[ $bad -le 5 ]] && clang-format --dry-run "$file" 2>&1 | head -4
   fi
-done < <(find lib tools tests bench examples \( -name '*.cpp' -o -name '*.h' \) -print0 2>/dev/null | sort -z)
-checked=$(find lib tools tests bench examples \( -name '*.cpp' -o -name '*.h' \) 2>/dev/null | wc -l)
+done < <(find lib formats tools tests bench examples \( -name '*.cpp' -o -name '*.h' \) -print0 2>/dev/null | sort -z)
+checked=$(find lib formats tools tests bench examples \( -name '*.cpp' -o -name '*.h' \) 2>/dev/null | wc -l)
 echo "clang_format: $checked files, $bad not formatted (run: clang-format -i FILE)"
 [[ $bad -eq 0 ]]

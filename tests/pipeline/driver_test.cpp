@@ -13,8 +13,8 @@
 
 #include "common/pipeline.h"
 #include "gbsp/compile/compile.h"
-#include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 
 namespace gbsp {

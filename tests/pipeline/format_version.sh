@@ -6,7 +6,7 @@ source "$(dirname "$0")/common.sh"
 
 "$bspc" "$source/maps/hall.obj" -o "$work/hall.gbsp" -q || { fail "bspc maps/hall.obj"; finish; }
 written=$(od -An -tu4 -j4 -N4 "$work/hall.gbsp" | tr -d ' ')
-header="$source/lib/gbsp/format/gbsp_format.h"
+header="$source/lib/gbsp/gbspfile/gbsp_format.h"
 constant=$(sed -n 's/^inline constexpr uint32_t kGbspVersion = \([0-9]*\);$/\1/p' "$header")
 oldest=$(sed -n 's/^inline constexpr uint32_t kGbspOldestReadableVersion = \([0-9]*\);$/\1/p' "$header")
 [[ -n $written && $written == "$constant" ]] && pass "bspc writes version $written (kGbspVersion)" ||
@@ -25,5 +25,5 @@ check() {  # check FILE TEXT: FILE holds the line fragment TEXT
 check docs/gbsp-format.md "# The .gbsp file format, version $written"
 check docs/gbsp-format.md "| 4 | u32 | version | $written ($range) |"
 check README.md "\`docs/gbsp-format.md\` — the .gbsp file format, version $written ($older)."
-check lib/gbsp/format/gbsp_format.h "// The .gbsp file, version $written (docs/gbsp-format.md; $older)"
+check lib/gbsp/gbspfile/gbsp_format.h "// The .gbsp file, version $written (docs/gbsp-format.md; $older)"
 finish

@@ -8,7 +8,7 @@ build=$5 generator=$6 cxx=$7
 prefix="$work/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; finish; }
-for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/format/gbsp_format.h include/gbsp/formats/map_input.h \
+for f in bin/bspc bin/bspinfo include/gbsp/bsp/tree.h include/gbsp/bsp/traverse.h include/gbsp/gbspfile/gbsp_format.h include/gbsp/formats/map_input.h \
          include/gbsp/geom/vec.h include/gbsp/model/diagnostics.h lib/cmake/gbsp/gbspConfig.cmake \
          lib/cmake/gbsp/gbspConfigVersion.cmake lib/cmake/gbsp/gbspReaderTargets.cmake lib/cmake/gbsp/gbspCompilerTargets.cmake \
          lib/pkgconfig/gbsp.pc lib/pkgconfig/gbsp-reader.pc lib/libgbsp_reader.a \

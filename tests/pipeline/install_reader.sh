@@ -17,7 +17,7 @@ disabled=(-DCMAKE_DISABLE_FIND_PACKAGE_CGAL=ON -DCMAKE_DISABLE_FIND_PACKAGE_TBB=
 
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "cmake --install"; finish; }
 for f in lib/libgbsp_reader.a lib/cmake/gbsp/gbspReaderTargets.cmake lib/cmake/gbsp/gbspCompilerTargets.cmake \
-         lib/pkgconfig/gbsp-reader.pc include/gbsp/format/gbsp_format.h include/gbsp/query/query.h \
+         lib/pkgconfig/gbsp-reader.pc include/gbsp/gbspfile/gbsp_format.h include/gbsp/query/query.h \
          include/gbsp/vis/visibility.h include/gbsp/entity/runtime.h; do
   [[ -e "$prefix/$f" ]] || fail "not installed: $f"
 done

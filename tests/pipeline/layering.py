@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""The layering rules (CONTRIBUTING.md), checked on the sources:
+"""The layering rules (CONTRIBUTING.md, docs/architecture.md), checked on the sources:
 
 - no cycle between folders: a folder never includes (directly or through others) a folder
   that includes it;
-- the library (lib/gbsp/X) never includes a reader (lib/gbsp/formats/) or a tool (tools/):
-  the library stands alone, readers and tools are built on it; a reader never includes a tool;
-- the library never prints, exits, or touches process-wide state: no stdout/stderr writes,
-  no exit/abort, no signal handlers, no TBB global_control objects.
+- the library (lib/gbsp/X) never includes a reader (formats/) or a tool (tools/): the
+  library stands alone, readers and tools are built on it; a reader never includes a tool;
+- the layout: the readers sit in formats/ (included as "gbsp/formats/..."), the .gbsp codec
+  in lib/gbsp/gbspfile/; no lib/gbsp/formats/ or lib/gbsp/format/ folder comes back, and
+  every "gbsp/..." include names a file of lib/gbsp/ or formats/;
+- the library and the readers never print, exit, or touch process-wide state: no
+  stdout/stderr writes, no exit/abort, no signal handlers, no TBB global_control objects.
 
 usage: layering.py SOURCE_DIR"""
 import os
@@ -23,31 +26,39 @@ def fail(message):
     print(f"layering: FAIL: {message}")
 
 
-# A folder is a library part (lib/gbsp/X: "lib/X"), a reader (lib/gbsp/formats/X:
-# "formats/X", or "formats" for its top-level files such as map_input.h) or a tool
-# (tools/X). The readers are part of the installed library but sit above it.
+# A folder is a library part (lib/gbsp/X: "lib/X"), a reader (formats/X: "formats/X", or
+# "formats" for its top-level files such as map_input.h) or a tool (tools/X). The readers are
+# part of the installed library but sit above it.
 def folder_of(path):
     parts = path.split("/")
-    if parts[:3] == ["lib", "gbsp", "formats"]:
-        return "formats/" + parts[3] if len(parts) > 4 else "formats"
+    if parts[0] == "formats":
+        return "formats/" + parts[1] if len(parts) > 2 else "formats"
     if parts[:2] == ["lib", "gbsp"] and len(parts) > 3:
         return "lib/" + parts[2]
     return "/".join(parts[:2]) if len(parts) > 2 else parts[0]
 
 
-# Where an include resolves: every library header is "gbsp/..." (lib/gbsp/...); anything
-# else with a folder is a tool's (tools/x).
+# Where an include resolves: a reader's header is "gbsp/formats/..." (formats/...), every other
+# library header "gbsp/..." (lib/gbsp/...); anything else with a folder is a tool's (tools/x).
+# A "gbsp/..." include that names no file: "missing".
 def resolve(include):
     parts = include.split("/")
-    if parts[0] == "gbsp" and os.path.isfile(os.path.join(source, "lib", include)):
-        return folder_of("lib/" + include)
+    if parts[:2] == ["gbsp", "formats"]:
+        rest = "/".join(parts[2:])
+        return folder_of("formats/" + rest) if os.path.isfile(os.path.join(source, "formats", rest)) else "missing"
+    if parts[0] == "gbsp" and len(parts) > 1:
+        return folder_of("lib/" + include) if os.path.isfile(os.path.join(source, "lib", include)) else "missing"
     if len(parts) > 1 and os.path.isdir(os.path.join(source, "tools", parts[0])):
         return "tools/" + parts[0]
     return None
 
 
+for old, new in (("lib/gbsp/formats", "formats/"), ("lib/gbsp/format", "lib/gbsp/gbspfile/")):
+    if os.path.isdir(os.path.join(source, old)):
+        fail(f"{old}/ exists: its files belong in {new}")
+
 edges = {}
-for root in ("lib", "tools"):
+for root in ("lib", "formats", "tools"):
     for directory, _, files in os.walk(os.path.join(source, root)):
         for name in files:
             if not name.endswith((".h", ".cpp")):
@@ -57,20 +68,23 @@ for root in ("lib", "tools"):
             text = open(os.path.join(source, path), encoding="utf-8").read()
             for include in re.findall(r'#include "([^"]+)"', text):
                 there = resolve(include)
+                if there == "missing":
+                    fail(f"{path} includes {include}, which is no file of lib/ or formats/")
+                    continue
                 if there and there != here:
                     edges.setdefault(here, set()).add(there)
                     if here.startswith("lib") and not there.startswith("lib"):
                         fail(f"{path} includes {include} ({there}): the library includes no reader or tool")
                     if here.startswith("formats") and there.startswith("tools"):
                         fail(f"{path} includes {include} ({there}): a reader includes no tool")
-            if here.startswith("lib/"):
+            if here.startswith(("lib/", "formats")):
                 code = re.sub(r"//.*", "", text)
                 for pattern, what in ((r"std::cout|std::cerr|\bprintf\s*\(|\bfprintf\s*\(|\bputs\s*\(", "prints"),
                                       (r"\bstd::exit\b|[^_\w]exit\s*\(|\babort\s*\(", "exits"),
                                       (r"\bsigaction\b|\bstd::signal\b|[^_\w]signal\s*\(", "handles signals"),
                                       (r"global_control\s+\w+\s*[({]|global_control\s*[({]", "sets TBB's process-wide limits")):
                     if re.search(pattern, code):
-                        fail(f"{path} {what}: the library never does (the tools do)")
+                        fail(f"{path} {what}: the library and the readers never do (the tools do)")
 
 
 # Cycles between folders.

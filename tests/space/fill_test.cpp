@@ -14,8 +14,8 @@
 
 #include "gbsp/bsp/traverse.h"
 #include "gbsp/compile/compile.h"
-#include "gbsp/format/gbsp_format.h"
 #include "gbsp/formats/map_input.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/space/fill.h"

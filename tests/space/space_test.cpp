@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gbsp/compile/compile.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/space/leaves.h"

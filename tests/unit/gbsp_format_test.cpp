@@ -1,4 +1,4 @@
-// The .gbsp encoder and the validating decoder (lib/gbsp/format).
+// The .gbsp encoder and the validating decoder (lib/gbsp/gbspfile).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <fstream>
 #include <random>
 
-#include "gbsp/format/byte_codec.h"
-#include "gbsp/format/crc32.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/byte_codec.h"
+#include "gbsp/gbspfile/crc32.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 #include "test_maps.h"
 

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <random>
 
-#include "gbsp/format/byte_codec.h"
+#include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/verify.h"

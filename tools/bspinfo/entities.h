@@ -6,7 +6,7 @@
 
 #include "bspinfo/bspinfo_options.h"
 #include "gbsp/entity/entity_lump.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace gbsp::tools {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/geom/vec.h"
 
 namespace gbsp::tools {

@@ -24,7 +24,7 @@
 #include "common/outputs.h"
 #include "common/process.h"
 #include "common/tool_common.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 
 namespace {

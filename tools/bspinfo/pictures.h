@@ -4,7 +4,7 @@
 
 #include "bspinfo/bspinfo_options.h"
 #include "common/outputs.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace gbsp::tools {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "gbsp/bsp/stats.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/query/query.h"
 #include "gbsp/vis/vis.h"
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "bspinfo/bspinfo_options.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace gbsp::tools {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "bspinfo/bspinfo_options.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace gbsp::tools {
 

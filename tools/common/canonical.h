@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace gbsp::tools {
 

@@ -10,7 +10,7 @@
 
 #include "common/process.h"
 #include "gbsp/bsp/tree.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 
 namespace gbsp::tools {

@@ -38,7 +38,7 @@ void prepareProcess() {
 }
 
 namespace {
-// The status line (tools/common/pipeline.h, Progress) shares stderr with every message: a
+// The status line (tools/common/progress.h, Progress) shares stderr with every message: a
 // message first erases it, and the progress thread draws it again on its next tick.
 std::mutex gStderrMutex;
 bool gStatusLineDrawn = false;

@@ -1,5 +1,5 @@
 // The compiled tree: flat tables referenced by 32-bit index, the same shape as the .gbsp
-// lumps (lib/gbsp/format converts between this and the on-disk structs at one point).
+// lumps (lib/gbsp/gbspfile converts between this and the on-disk structs at one point).
 //
 // Nodes are stored in pre-order: node 0 is the root, a node's back subtree follows it, then
 // its front subtree. Each node keeps the fragments that lie on its plane, those facing the

@@ -12,7 +12,7 @@
 //   models     lib/gbsp/compile   each brush entity's own tree (models.h), when the map has any
 //   tjunctions lib/gbsp/space     the corners on a drawn neighbour's edge added to it (world and models)
 //   verify     lib/gbsp/verify    the exact oracle on the tree, when asked for
-//   lumps      lib/gbsp/format    the file's optional lumps: entities, visibility, models, provenance
+//   lumps      lib/gbsp/gbspfile    the file's optional lumps: entities, visibility, models, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -30,7 +30,7 @@
 #include "gbsp/compile/options.h"
 #include "gbsp/entity/entity_model.h"
 #include "gbsp/entity/manifest.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/mesh/merge_coplanar.h"
 #include "gbsp/model/map.h"
 #include "gbsp/portals/portals.h"

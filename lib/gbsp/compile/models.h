@@ -21,7 +21,7 @@
 #include "gbsp/compile/context.h"
 #include "gbsp/compile/options.h"
 #include "gbsp/entity/entity_model.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/geom/vec.h"
 #include "gbsp/model/map.h"
 #include "gbsp/space/leaves.h"
@@ -81,7 +81,7 @@ std::vector<std::string> mapEntityNumbers(const Map& map);
 void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::string>& entityNumbers,
                             entity::EntityLump& lump);
 
-// The models lump of the compiled models (encodeModelsLump, lib/gbsp/format/gbsp_format.h).
+// The models lump of the compiled models (encodeModelsLump, lib/gbsp/gbspfile/gbsp_format.h).
 ExtraLump modelsLump(const std::vector<Model>& models);
 
 }  // namespace gbsp

@@ -1,11 +1,11 @@
 // Encoder and checked decoder of the binary entity lump, in the little-endian fields of the
-// .gbsp codec (gbsp/format/byte_codec.h).
+// .gbsp codec (gbsp/gbspfile/byte_codec.h).
 #include "gbsp/entity/entity_lump.h"
 
 #include <cmath>
 
 #include "gbsp/entity/condition.h"
-#include "gbsp/format/byte_codec.h"
+#include "gbsp/gbspfile/byte_codec.h"
 
 namespace gbsp::entity {
 

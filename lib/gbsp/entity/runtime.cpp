@@ -2,7 +2,7 @@
 #include "gbsp/entity/runtime.h"
 
 #include "gbsp/entity/condition.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/diagnostics.h"
 

@@ -22,7 +22,7 @@ enum AttributeFlags : uint32_t {
   kHasUv = 1u << 1,
 };
 
-// The texture alignment of a Quake .map face as written (lib/gbsp/formats/quake, docs/quake-map.md):
+// The texture alignment of a Quake .map face as written (formats/quake, docs/quake-map.md):
 // the standard projection (offsets, rotation, scale on an axis-aligned texture plane) or
 // Valve 220 axes, and the three Quake 2 numbers when the face has them.
 struct TextureInfo {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "gbsp/bsp/prepare.h"
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/geom/tolerance.h"
 #include "gbsp/verify/box_check.h"
 #include "gbsp/verify/clip2d.h"
@@ -316,7 +316,7 @@ class Checker {
     }
   }
 
-  // The child links, walked as the decoder validates them (walkTreeLinks, lib/gbsp/format): from
+  // The child links, walked as the decoder validates them (walkTreeLinks, lib/gbsp/gbspfile): from
   // the root in pre-order, back first, following each node once; the links followed form a
   // tree that every later check follows. The oracle reports every issue, where the decoder
   // stops at the first, and also a numbering that is not exactly pre-order.

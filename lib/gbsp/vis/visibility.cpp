@@ -7,7 +7,7 @@
 #include <bit>
 #include <cstring>
 
-#include "gbsp/format/byte_codec.h"
+#include "gbsp/gbspfile/byte_codec.h"
 
 namespace gbsp {
 

@@ -1,5 +1,5 @@
 # A program outside the gbsp tree that uses the installed package: find_package(gbsp),
-# link gbsp::formats (which brings gbsp::core), include <gbsp/format/gbsp_format.h>, <gbsp/bsp/traverse.h>.
+# link gbsp::formats (which brings gbsp::core), include <gbsp/gbspfile/gbsp_format.h>, <gbsp/bsp/traverse.h>.
 cmake_minimum_required(VERSION 3.20)
 project(gbsp_consumer LANGUAGES CXX)
 # No language standard set here: the gbsp targets carry their C++20 requirement.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <gbsp/bsp/traverse.h>
-#include <gbsp/format/gbsp_format.h>
+#include <gbsp/gbspfile/gbsp_format.h>
 
 int main(int argc, char** argv) {
   if (argc != 5) {

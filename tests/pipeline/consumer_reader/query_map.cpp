@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include <gbsp/format/gbsp_format.h>
+#include <gbsp/gbspfile/gbsp_format.h>
 #include <gbsp/model/contents.h>
 #include <gbsp/query/query.h>
 

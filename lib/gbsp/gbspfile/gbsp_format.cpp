@@ -1,20 +1,20 @@
 // .gbsp version 4 encoder and validating decoder (which also reads versions 1 to 3). The on-disk records are written
-// and read field by field in little-endian order here (through gbsp/format/byte_codec.h) and nowhere else.
+// and read field by field in little-endian order here (through gbsp/gbspfile/byte_codec.h) and nowhere else.
 //
 // Decoding runs in three steps: the header and directory; one decoder per lump that only
 // parses its records into the tree (and fails only on what the tree cannot hold: a record
 // count that does not match the lump it parallels, a name that is not in the string lump,
 // unknown flag bits); then validateGbsp, one pass over the decoded tree that checks what the
 // records say (indices in range, finite values, the tree's shape, the leaf table).
-#include "gbsp/format/gbsp_format.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
 
-#include "gbsp/format/byte_codec.h"
-#include "gbsp/format/crc32.h"
+#include "gbsp/gbspfile/byte_codec.h"
+#include "gbsp/gbspfile/crc32.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"

@@ -1,4 +1,4 @@
-// Exact predicates on Quake brush planes (the only translation unit of lib/gbsp/formats/quake that
+// Exact predicates on Quake brush planes (the only translation unit of formats/quake that
 // includes CGAL). A plane is given by the three points written in the .map; its normal is
 // (c − a) × (b − a) and the brush lies behind it: n·x ≤ n·a. Every double is a rational
 // number, so with rational arithmetic (CGAL::Gmpq) the answers below carry no rounding.

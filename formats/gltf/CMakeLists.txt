@@ -9,7 +9,8 @@ find_package(draco CONFIG REQUIRED)
 
 add_library(gbsp_gltf gltf_reader.cpp gltf_draco.cpp gltf_security.cpp tinygltf_impl.cpp)
 add_library(gbsp::gltf ALIAS gbsp_gltf)
+target_include_directories(gbsp_gltf PUBLIC $<BUILD_INTERFACE:${GBSP_FORMATS_INCLUDE_DIR}>)
 target_include_directories(gbsp_gltf SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(gbsp_gltf PUBLIC gbsp_core PRIVATE nlohmann_json::nlohmann_json draco::draco)
-# gbsp_formats dispatches .gltf/.glb here (lib/gbsp/formats/map_input.cpp).
+# gbsp_formats dispatches .gltf/.glb here (formats/map_input.cpp).
 target_link_libraries(gbsp_formats PUBLIC gbsp_gltf)

@@ -1,4 +1,4 @@
-// The only file of lib/gbsp/formats/quake that includes CGAL (slow to compile).
+// The only file of formats/quake that includes CGAL (slow to compile).
 #include "gbsp/formats/quake/exact_planes.h"
 
 #include <CGAL/Gmpq.h>

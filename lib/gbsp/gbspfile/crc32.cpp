@@ -1,4 +1,4 @@
-#include "gbsp/format/crc32.h"
+#include "gbsp/gbspfile/crc32.h"
 
 #include <zlib.h>
 
