@@ -34,4 +34,6 @@ endif()
 add_test(NAME gltf.shared_levels
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shared_levels.sh $<TARGET_FILE:bspc> $<TARGET_FILE:bspinfo>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/shared_levels $<TARGET_FILE:gltf_mapgen> ${GBSP_QUAKE_MAPS})
-set_tests_properties(gltf.shared_levels PROPERTIES LABELS gltf TIMEOUT 300)
+# Six compiles of retrojam1 with --verify, three of them sealed (the PVS and its check): about
+# 140 s each on a loaded 2-core machine, so the limit leaves room (a hang still ends).
+set_tests_properties(gltf.shared_levels PROPERTIES LABELS gltf TIMEOUT 900)
