@@ -42,6 +42,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 
 add_subdirectory(lib)
+# The input readers (OBJ, glTF, Quake .map), above the library: formats/.
+add_subdirectory(formats)
 add_subdirectory(tools)
 # Install rules, the CMake package and the pkg-config file (cmake/GbspInstall.cmake).
 include(cmake/GbspInstall.cmake)
@@ -55,4 +57,8 @@ if(GBSP_BUILD_TESTS)
 endif()
 if(GBSP_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+# Last, so that ctest knows every test when it reads the `slow` labels (tests/slow/).
+if(GBSP_BUILD_TESTS)
+  add_subdirectory(tests/slow)
 endif()
