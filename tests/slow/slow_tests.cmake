@@ -17,6 +17,7 @@ set(GBSP_SLOW_TESTS
     browser.viewer_levels
     browser.viewer_bundled
     bench.endToEndScriptRunsOnce
+    bench.visScriptRunsOnce
     # the command-line tools over every document and the shared levels
     cli.doc_examples
     cli.svg_leaves

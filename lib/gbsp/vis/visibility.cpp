@@ -1,6 +1,6 @@
 // The potentially visible set as stored: the bit rows' look-ups and the Visibility lump's
 // codec (lib/gbsp/vis/visibility.h, docs/gbsp-format.md), in the little-endian fields of the
-// .gbsp codec (gbsp/format/byte_codec.h).
+// .gbsp codec (gbsp/gbspfile/byte_codec.h).
 #include "gbsp/vis/visibility.h"
 
 #include <algorithm>
