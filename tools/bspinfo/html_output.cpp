@@ -69,11 +69,7 @@ std::string pointfileBeside(const std::string& input, const GbspFile& file) {
   for (const Leaf& leaf : file.tree.leaves) {
     if (leaf.outside) return "";
   }
-  for (const ExtraLump& extra : file.extra) {
-    if (extra.type == static_cast<uint32_t>(LumpType::Visibility) ||
-        extra.type == static_cast<uint32_t>(LumpType::ClusterVisibility))
-      return "";
-  }
+  if (hasVisibilityLump(file)) return "";
   const std::string path = besidePointfilePath(input);
   std::error_code error;
   return std::filesystem::is_regular_file(path, error) ? path : std::string();

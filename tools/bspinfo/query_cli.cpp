@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -380,6 +381,12 @@ QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answ
   }
   if (!out.empty()) emit(out);
   return status;
+}
+
+bool hasVisibilityLump(const GbspFile& file) {
+  return std::any_of(file.extra.begin(), file.extra.end(), [](const ExtraLump& lump) {
+    return lump.type == kClusterVisibilityLump || lump.type == kLeafVisibilityLump;
+  });
 }
 
 bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out) {

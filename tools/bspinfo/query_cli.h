@@ -111,6 +111,8 @@ QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answ
 // The file's Visibility lump, decoded (false when it has none). Throws gbsp::Error (bad
 // input) naming `input` and what is wrong for a damaged lump.
 bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out);
+// Whether the file holds a visibility lump of either type (20, or 18 of older files).
+bool hasVisibilityLump(const GbspFile& file);
 
 // The statistics' PVS lines: "pvs" in the JSON (mode none without a Visibility lump), a line
 // in text.
