@@ -15,6 +15,7 @@ packages=(
   libssl-dev  # libcrypto's SHA-256 for bspinfo --canonical
   python3 python3-jsonschema
   clang libclang-rt-14-dev clang-format
+  universal-ctags  # function lengths for tests/pipeline/function_length.py
   chromium  # the viewer page's tests run it headless (tests/browser/chromium.py)
 )
 

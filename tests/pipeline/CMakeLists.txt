@@ -29,6 +29,11 @@ endforeach()
 # prints, exits or touches process-wide state (tests/pipeline/layering.py).
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME pipeline.layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${CMAKE_SOURCE_DIR})
+# No function of lib/ or formats/ over 150 lines (tests/pipeline/function_length.py), measured
+# by Universal Ctags (scripts/setup.sh installs it); without it the test fails and says so.
+find_program(GBSP_CTAGS NAMES ctags-universal universal-ctags ctags)
+add_test(NAME pipeline.function_length COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py
+                                               ${CMAKE_SOURCE_DIR} ${GBSP_CTAGS})
 # Every C++ source formatted with the root .clang-format.
 add_test(NAME pipeline.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clang_format.sh ${CMAKE_SOURCE_DIR})
 gbsp_pipeline_test(determinism determinism.sh ${GBSP_DETERMINISM_EXTRA})
