@@ -472,6 +472,61 @@ BoxHulls buildBoxHulls(const Tree& tree) {
 
 namespace {
 
+// Clips the piece [enter, leave] of the box's centre from `from` to `to` by the bevel planes of
+// leaf `leaf`, each moved out by the box's half extents `half`: the entering plane replaces
+// (normal, distance) and sets `entered`. False when the box misses the leaf's cell.
+bool clipByBevels(const BoxHulls& hulls, uint32_t leaf, const Vec3& from, const Vec3& to, const Vec3& half,
+                  double scale, double& enter, double& leave, bool& entered, Vec3& normal, double& distance) {
+  for (uint32_t k = hulls.first[leaf]; k < hulls.first[leaf + 1]; ++k) {
+    const Plane& bevel = hulls.planes[k];
+    const Vec3& n = bevel.normal;
+    const double moved =
+        bevel.distance * scale + std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
+    const double a = dot(n, from) - moved, b = dot(n, to - from);  // the centre's distance: a + b·t
+    if (b == 0.0) {
+      if (a > 0.0) return false;
+    } else if (b < 0.0) {
+      const double t = -a / b;
+      if (t > enter) enter = t, entered = true, normal = n, distance = moved;
+    } else {
+      leave = std::min(leave, -a / b);
+    }
+    if (enter > leave) return false;
+  }
+  return true;
+}
+
+// A piece whose box crosses `node`'s plane (its centre's scaled distances d0 at the start and d1
+// at the end, the box's reach r): the near side keeps it until the box has wholly crossed, the
+// far side is entered where the box first touches the plane.
+void pushCrossingPieces(const Piece& piece, const Node& node, const Plane& plane, double r, double d0, double d1,
+                        double scale, PieceStack& stack) {
+  const Vec3& n = plane.normal;
+  // Where the centre's distance is +r and -r along the piece (clamped to it).
+  auto whereDistance = [&](double value) {
+    return std::clamp(piece.from + (piece.to - piece.from) * ((d0 - value) / (d0 - d1)), piece.from, piece.to);
+  };
+  const bool towardBack = d0 > d1;
+  // The side the piece starts on keeps it until the box has wholly crossed; the other side
+  // is entered where the box first touches the plane (unless it already straddles it).
+  const double leaveNear = whereDistance(towardBack ? -r : r);
+  const double enterFar = whereDistance(towardBack ? r : -r);
+  const uint32_t nearChild = towardBack ? node.front : node.back, farChild = towardBack ? node.back : node.front;
+  const bool straddlesAtStart = towardBack ? d0 < r : d0 > -r;
+  Piece far{
+      farChild, enterFar, piece.to, true, towardBack ? n : -n, (towardBack ? plane.distance : -plane.distance) * scale};
+  if (straddlesAtStart && enterFar == piece.from) {
+    far.entered = piece.entered;
+    far.normal = piece.normal;
+    far.distance = piece.distance;
+  } else {
+    // The plane the centre meets: the node's plane moved out by r toward the start.
+    far.distance += r;
+  }
+  stack.push(far);
+  stack.push(Piece{nearChild, piece.from, leaveNear, piece.entered, piece.normal, piece.distance});
+}
+
 // traceBox with its positions and sizes multiplied by `scale` (finish).
 TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& mins, const Vec3& maxs,
                            const Vec3& start, const Vec3& end, uint32_t mask, double scale) {
@@ -513,28 +568,8 @@ TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& 
       Vec3 normal = piece.normal;
       double distance = piece.distance;
       const uint32_t leaf = leafIndex(piece.child);
-      bool miss = false;
-      if (bevels && leaf < hulls.leafCount()) {
-        for (uint32_t k = hulls.first[leaf]; k < hulls.first[leaf + 1]; ++k) {
-          const Plane& bevel = hulls.planes[k];
-          const Vec3& n = bevel.normal;
-          const double moved =
-              bevel.distance * scale + std::abs(n.x) * half.x + std::abs(n.y) * half.y + std::abs(n.z) * half.z;
-          const double a = dot(n, from) - moved, b = dot(n, to - from);  // the centre's distance: a + b·t
-          if (b == 0.0) {
-            if (a > 0.0) miss = true;
-          } else if (b < 0.0) {
-            const double t = -a / b;
-            if (t > enter) enter = t, entered = true, normal = n, distance = moved;
-          } else {
-            leave = std::min(leave, -a / b);
-          }
-          if (miss || enter > leave) {
-            miss = true;
-            break;
-          }
-        }
-      }
+      const bool miss = bevels && leaf < hulls.leafCount() &&
+                        !clipByBevels(hulls, leaf, from, to, half, scale, enter, leave, entered, normal, distance);
       if (miss || enter >= best) continue;
       if (!entered) {
         // The box overlaps this solid at the start: ignored, as Quake 3 does.
@@ -568,33 +603,7 @@ TraceResult traceBoxScaled(const Tree& tree, const BoxHulls& hulls, const Vec3& 
       stack.push(Piece{node.back, piece.from, piece.to, piece.entered, piece.normal, piece.distance});
       continue;
     }
-    // Where the centre's distance is +r and -r along the piece (clamped to it).
-    auto whereDistance = [&](double value) {
-      return std::clamp(piece.from + (piece.to - piece.from) * ((d0 - value) / (d0 - d1)), piece.from, piece.to);
-    };
-    const bool towardBack = d0 > d1;
-    // The side the piece starts on keeps it until the box has wholly crossed; the other side
-    // is entered where the box first touches the plane (unless it already straddles it).
-    const double leaveNear = whereDistance(towardBack ? -r : r);
-    const double enterFar = whereDistance(towardBack ? r : -r);
-    const uint32_t nearChild = towardBack ? node.front : node.back, farChild = towardBack ? node.back : node.front;
-    const bool straddlesAtStart = towardBack ? d0 < r : d0 > -r;
-    Piece far{farChild,
-              enterFar,
-              piece.to,
-              true,
-              towardBack ? n : -n,
-              (towardBack ? plane.distance : -plane.distance) * scale};
-    if (straddlesAtStart && enterFar == piece.from) {
-      far.entered = piece.entered;
-      far.normal = piece.normal;
-      far.distance = piece.distance;
-    } else {
-      // The plane the centre meets: the node's plane moved out by r toward the start.
-      far.distance += r;
-    }
-    stack.push(far);
-    stack.push(Piece{nearChild, piece.from, leaveNear, piece.entered, piece.normal, piece.distance});
+    pushCrossingPieces(piece, node, plane, r, d0, d1, scale, stack);
   }
   result.allSolid = result.startSolid && !anyOpen;
   if (result.allSolid) {

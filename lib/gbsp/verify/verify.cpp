@@ -626,6 +626,56 @@ class Checker {
   }
 
   // --- per source polygon ----------------------------------------------------------------
+  // The original polygons indexed by source, when they match the tree one to one (else empty,
+  // and a SourceCount violation says why). Given by the caller, or else the outlines the tree
+  // carries (a version 2 file keeps them), built into `fromOutlines`; `originals` receives
+  // the list used.
+  std::vector<const BuildPolygon*> originalPolygons(std::vector<BuildPolygon>& fromOutlines,
+                                                    std::span<const BuildPolygon>& originals) {
+    const size_t sourceCount = tree_.sourcePolygons.size();
+    originals = options_.originals;
+    if (originals.empty() && !tree_.outlines.empty()) {
+      if (tree_.outlines.size() != sourceCount) {
+        add(ViolationKind::SourceCount, std::to_string(tree_.outlines.size()) + " outlines for " +
+                                            std::to_string(sourceCount) + " source polygons");
+      } else {
+        fromOutlines.resize(sourceCount);
+        for (uint32_t s = 0; s < sourceCount; ++s) {
+          const Outline& o = tree_.outlines[s];
+          fromOutlines[s].source = s;
+          if (uint64_t(o.firstVertex) + o.vertexCount > tree_.outlineVertices.size()) {
+            add(ViolationKind::SourceCount, "outline of source polygon " + std::to_string(s) + " runs past the table");
+            fromOutlines.clear();
+            break;
+          }
+          for (uint32_t k = 0; k < o.vertexCount; ++k) {
+            fromOutlines[s].vertices.push_back(Vertex{tree_.outlineVertices[o.firstVertex + k], {}, {}});
+          }
+        }
+        originals = fromOutlines;
+      }
+    }
+    std::vector<const BuildPolygon*> original;
+    if (!originals.empty()) {
+      original.assign(sourceCount, nullptr);
+      bool match = originals.size() == sourceCount;
+      for (const BuildPolygon& polygon : originals) {
+        if (!match) break;
+        if (polygon.source >= sourceCount || original[polygon.source])
+          match = false;
+        else
+          original[polygon.source] = &polygon;
+      }
+      if (!match) {
+        add(ViolationKind::SourceCount, std::to_string(originals.size()) +
+                                            " original polygons do not match the tree's " +
+                                            std::to_string(sourceCount) + " source polygons one to one");
+        original.clear();
+      }
+    }
+    return original;
+  }
+
   void checkOverlapWindingArea() {
     const size_t sourceCount = tree_.sourcePolygons.size();
     // Fragments of each source in tree order (entry time of the storing node).
@@ -684,49 +734,9 @@ class Checker {
       }
     }
 
-    // Originals: indexed by source, when they match the tree. Given by the caller, or else
-    // the outlines the tree carries (a version 2 file keeps them).
     std::vector<BuildPolygon> fromOutlines;
-    std::span<const BuildPolygon> originals = options_.originals;
-    if (originals.empty() && !tree_.outlines.empty()) {
-      if (tree_.outlines.size() != sourceCount) {
-        add(ViolationKind::SourceCount, std::to_string(tree_.outlines.size()) + " outlines for " +
-                                            std::to_string(sourceCount) + " source polygons");
-      } else {
-        fromOutlines.resize(sourceCount);
-        for (uint32_t s = 0; s < sourceCount; ++s) {
-          const Outline& o = tree_.outlines[s];
-          fromOutlines[s].source = s;
-          if (uint64_t(o.firstVertex) + o.vertexCount > tree_.outlineVertices.size()) {
-            add(ViolationKind::SourceCount, "outline of source polygon " + std::to_string(s) + " runs past the table");
-            fromOutlines.clear();
-            break;
-          }
-          for (uint32_t k = 0; k < o.vertexCount; ++k) {
-            fromOutlines[s].vertices.push_back(Vertex{tree_.outlineVertices[o.firstVertex + k], {}, {}});
-          }
-        }
-        originals = fromOutlines;
-      }
-    }
-    std::vector<const BuildPolygon*> original;
-    if (!originals.empty()) {
-      original.assign(sourceCount, nullptr);
-      bool match = originals.size() == sourceCount;
-      for (const BuildPolygon& polygon : originals) {
-        if (!match) break;
-        if (polygon.source >= sourceCount || original[polygon.source])
-          match = false;
-        else
-          original[polygon.source] = &polygon;
-      }
-      if (!match) {
-        add(ViolationKind::SourceCount, std::to_string(originals.size()) +
-                                            " original polygons do not match the tree's " +
-                                            std::to_string(sourceCount) + " source polygons one to one");
-        original.clear();
-      }
-    }
+    std::span<const BuildPolygon> originals;
+    const std::vector<const BuildPolygon*> original = originalPolygons(fromOutlines, originals);
     report_.coverageChecked = !original.empty() || (sourceCount == 0 && !originals.empty());
 
     std::vector<uint32_t> stamp(tree_.nodes.size(), kNoIndex);

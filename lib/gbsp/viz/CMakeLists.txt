@@ -10,7 +10,7 @@ add_custom_command(
           -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/html/viewer.js -P ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
   DEPENDS ${GBSP_VIEWER_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/html/embed.cmake
   COMMENT "Embedding the viewer page's template, style and script")
-add_library(gbsp_viz viz.cpp html_scene.cpp html_page.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.h)
+add_library(gbsp_viz viz_common.cpp partition_svg.cpp tree_dot.cpp fragments_gltf.cpp html_scene.cpp html_page.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.h)
 add_library(gbsp::viz ALIAS gbsp_viz)
 # The generated viewer_assets.h: private to the library, never installed.
 target_include_directories(gbsp_viz PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

@@ -211,6 +211,79 @@ std::vector<uint32_t> fragmentFacedLeaves(const Tree& tree, uint32_t fragmentInd
   return leaves;
 }
 
+namespace {
+
+// The PVS tables of the page: each leaf's row, the leaves some row holds (the columns), and the
+// rows as bit sets over the columns.
+struct PvsTables {
+  bool present = false;
+  std::vector<uint32_t> rowOfLeaf, columns;
+  std::vector<uint8_t> rows;
+  size_t rowBytes = 0;
+};
+
+PvsTables pvsTables(const ViewerVisibility& vis, size_t leafCount) {
+  PvsTables out;
+  std::vector<uint32_t>&pvsRowOfLeaf = out.rowOfLeaf, &pvsColumns = out.columns;
+  std::vector<uint8_t>& pvsRows = out.rows;
+  if (!vis.mode.empty() && vis.rowOfLeaf.size() == leafCount) {
+    out.present = true;
+    pvsRowOfLeaf = vis.rowOfLeaf;
+    std::vector<uint32_t> columnOf(leafCount, 0xFFFFFFFFu);
+    for (const std::vector<uint32_t>& row : vis.rows) {
+      for (const uint32_t leaf : row) {
+        if (leaf < columnOf.size()) columnOf[leaf] = 0;
+      }
+    }
+    for (uint32_t leaf = 0; leaf < columnOf.size(); ++leaf) {
+      if (columnOf[leaf] == 0) {
+        columnOf[leaf] = uint32_t(pvsColumns.size());
+        pvsColumns.push_back(leaf);
+      }
+    }
+    const size_t rowBytes = (pvsColumns.size() + 7) / 8;
+    out.rowBytes = rowBytes;
+    pvsRows.assign(rowBytes * vis.rows.size(), 0);
+    for (size_t r = 0; r < vis.rows.size(); ++r) {
+      for (const uint32_t leaf : vis.rows[r]) {
+        if (leaf >= columnOf.size()) continue;
+        const uint32_t column = columnOf[leaf];
+        pvsRows[r * rowBytes + column / 8] |= uint8_t(1u << (column % 8));
+      }
+    }
+  }
+
+  return out;
+}
+
+// The portals: the world's around every leaf one can stand in (the cell of the camera's leaf,
+// the windings the PVS flows through, the faces of the volumes), and the faces of each
+// submodel's volumes (a trigger's touch volume, a clip brush).
+void collectPortals(const ViewerInput& input, const Tree& world, Collector& collect) {
+  if (!world.empty()) {
+    const PortalGraph graph = buildPortals(world);
+    for (const Portal& portal : graph.portals) {
+      if (openInside(world, portal.cells[0]) || openInside(world, portal.cells[1])) {
+        collect.addPortal(portal, Vec3{}, 0);
+      }
+    }
+  }
+  for (size_t k = 0; k < input.submodels.size(); ++k) {
+    const ViewerModel& model = input.submodels[k];
+    if (!model.tree || model.tree->empty()) continue;
+    const Tree& tree = *model.tree;
+    const PortalGraph graph = buildPortals(tree);
+    for (const Portal& portal : graph.portals) {
+      const bool boundary = cellContents(tree, portal.cells[0]) != cellContents(tree, portal.cells[1]);
+      if (boundary && (volumeLeaf(tree, portal.cells[0]) || volumeLeaf(tree, portal.cells[1]))) {
+        collect.addPortal(portal, model.origin, uint32_t(k + 1));
+      }
+    }
+  }
+}
+
+}  // namespace
+
 ViewerTables viewerTables(const ViewerInput& input) {
   static const Tree kEmptyTree = [] {
     Tree tree;
@@ -259,58 +332,11 @@ ViewerTables viewerTables(const ViewerInput& input) {
   }
 
   // The PVS rows: bit sets over the leaves some row holds (the columns), one per distinct row.
-  std::vector<uint32_t> pvsRowOfLeaf, pvsColumns;
-  std::vector<uint8_t> pvsRows;
-  const ViewerVisibility& vis = input.visibility;
-  if (!vis.mode.empty() && vis.rowOfLeaf.size() == world.leaves.size()) {
-    pvsRowOfLeaf = vis.rowOfLeaf;
-    std::vector<uint32_t> columnOf(world.leaves.size(), 0xFFFFFFFFu);
-    for (const std::vector<uint32_t>& row : vis.rows) {
-      for (const uint32_t leaf : row) {
-        if (leaf < columnOf.size()) columnOf[leaf] = 0;
-      }
-    }
-    for (uint32_t leaf = 0; leaf < columnOf.size(); ++leaf) {
-      if (columnOf[leaf] == 0) {
-        columnOf[leaf] = uint32_t(pvsColumns.size());
-        pvsColumns.push_back(leaf);
-      }
-    }
-    const size_t rowBytes = (pvsColumns.size() + 7) / 8;
-    pvsRows.assign(rowBytes * vis.rows.size(), 0);
-    for (size_t r = 0; r < vis.rows.size(); ++r) {
-      for (const uint32_t leaf : vis.rows[r]) {
-        if (leaf >= columnOf.size()) continue;
-        const uint32_t column = columnOf[leaf];
-        pvsRows[r * rowBytes + column / 8] |= uint8_t(1u << (column % 8));
-      }
-    }
-    meta["pvs"] = {{"mode", vis.mode}, {"rows", vis.rows.size()}, {"row_bytes", rowBytes}};
-  }
-
-  // The portals: the world's around every leaf one can stand in (the cell of the camera's leaf,
-  // the windings the PVS flows through, the faces of the volumes), and the faces of each
-  // submodel's volumes (a trigger's touch volume, a clip brush).
-  if (!world.empty()) {
-    const PortalGraph graph = buildPortals(world);
-    for (const Portal& portal : graph.portals) {
-      if (openInside(world, portal.cells[0]) || openInside(world, portal.cells[1])) {
-        collect.addPortal(portal, Vec3{}, 0);
-      }
-    }
-  }
-  for (size_t k = 0; k < input.submodels.size(); ++k) {
-    const ViewerModel& model = input.submodels[k];
-    if (!model.tree || model.tree->empty()) continue;
-    const Tree& tree = *model.tree;
-    const PortalGraph graph = buildPortals(tree);
-    for (const Portal& portal : graph.portals) {
-      const bool boundary = cellContents(tree, portal.cells[0]) != cellContents(tree, portal.cells[1]);
-      if (boundary && (volumeLeaf(tree, portal.cells[0]) || volumeLeaf(tree, portal.cells[1]))) {
-        collect.addPortal(portal, model.origin, uint32_t(k + 1));
-      }
-    }
-  }
+  const PvsTables pvs = pvsTables(input.visibility, world.leaves.size());
+  if (pvs.present)
+    meta["pvs"] = {
+        {"mode", input.visibility.mode}, {"rows", input.visibility.rows.size()}, {"row_bytes", pvs.rowBytes}};
+  collectPortals(input, world, collect);
   // Of each submodel, its leaves' contents (the volumes' colours).
   std::vector<uint32_t> modelLeafStart{0};
   std::vector<uint8_t> modelLeafContents;
@@ -358,9 +384,9 @@ ViewerTables viewerTables(const ViewerInput& input) {
   sections.add("leaf_flags", "u8", leafFlags);
   sections.add("faced_start", "u32", facedStart);
   sections.add("faced_leaves", "u32", facedLeaves);
-  sections.add("pvs_row_of_leaf", "u32", pvsRowOfLeaf);
-  sections.add("pvs_columns", "u32", pvsColumns);
-  sections.add("pvs_rows", "u8", pvsRows);
+  sections.add("pvs_row_of_leaf", "u32", pvs.rowOfLeaf);
+  sections.add("pvs_columns", "u32", pvs.columns);
+  sections.add("pvs_rows", "u8", pvs.rows);
   sections.add("portals", "u32", collect.portals);
   sections.add("portal_vertices", "f32", collect.portalVertices);
   sections.add("model_leaf_start", "u32", modelLeafStart);
