@@ -1,13 +1,19 @@
 # The gbsp library, in two layers.
 #
 # gbsp_reader: what a program that reads a compiled .gbsp needs at run time: the codec
-# (gbspfile/), the tree and its traversal (bsp/tree, bsp/traverse), the queries (query/), the
+# (gbspfile/: the container and every lump's codec), the tree and its traversal (bsp/tree, bsp/traverse), the queries (query/), the
 # geometry they use (geom/), contents and diagnostics (model/), file reading (io/), the
 # stored PVS (vis/visibility) and the entity lump with its run-time side (entity/: no
 # manifest compiler). Its link interface is zlib and dl only, so find_package(gbsp
 # COMPONENTS reader) looks for nothing else; tests/pipeline/install_reader.sh checks it.
 add_library(gbsp_reader
-  gbsp/gbspfile/gbsp_format.cpp
+  gbsp/gbspfile/gbsp_encode.cpp
+  gbsp/gbspfile/gbsp_decode.cpp
+  gbsp/gbspfile/gbsp_validate.cpp
+  gbsp/gbspfile/entity_lump_encode.cpp
+  gbsp/gbspfile/entity_lump_decode.cpp
+  gbsp/gbspfile/visibility_lump_encode.cpp
+  gbsp/gbspfile/visibility_lump_decode.cpp
   gbsp/gbspfile/crc32.cpp
   gbsp/bsp/tree.cpp
   gbsp/bsp/traverse.cpp
@@ -23,7 +29,6 @@ add_library(gbsp_reader
   gbsp/vis/visibility.cpp
   gbsp/entity/entity_model.cpp
   gbsp/entity/condition.cpp
-  gbsp/entity/entity_lump.cpp
   gbsp/entity/plugin.cpp
   gbsp/entity/runtime.cpp
 )

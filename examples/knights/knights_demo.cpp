@@ -13,6 +13,7 @@
 #include "common/tool_common.h"
 #include "gbsp/entity/plugin.h"
 #include "gbsp/entity/runtime.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 
 namespace {
 
@@ -137,9 +138,10 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitSuccess : kExitUsage;
   }
   return runGuarded("knights_demo", [&] {
-    EntityMap map;
-    const EntityDecodeStatus status = EntityMap::fromGbspFile(mapPath, map);
+    GbspFile file;
+    const DecodeStatus status = readGbspFile(mapPath, file);
     if (!status.ok) throwInputError(mapPath, 0, "", status.message);
+    const EntityMap map(file.entities ? std::move(*file.entities) : EntityLump{});
     PluginManager plugins;
     plugins.loadForMap(map.lump(), pluginFolder);
     {

@@ -21,6 +21,7 @@
 #include "gbsp/formats/quake/quake_map_reader.h"
 #include "gbsp/gbspfile/crc32.h"
 #include "gbsp/gbspfile/gbsp_format.h"
+#include "gbsp/gbspfile/visibility_lump.h"
 #include "gbsp/vis/vis.h"
 
 namespace {

@@ -12,14 +12,14 @@
 #include <vector>
 
 #include "gbsp/entity/canonical.h"
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/entity/manifest.h"
+#include "gbsp/gbspfile/entity_lump.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace gbsp::entity;
   {
     EntityLump lump;
-    const EntityDecodeStatus status = decodeEntityLump(std::span<const uint8_t>(data, size), lump);
+    const gbsp::DecodeStatus status = decodeEntityLump(std::span<const uint8_t>(data, size), lump);
     if (status.ok) {
       (void)canonicalManifest(lump);
       for (const StateMachine& m : lump.stateMachines) (void)stateMachineDot(lump, m);

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "gbsp/entity/canonical.h"
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/entity/manifest.h"
+#include "gbsp/gbspfile/entity_lump.h"
 
 using namespace gbsp;
 using namespace gbsp::entity;
@@ -31,7 +31,7 @@ TEST(encodeEntityLump, isDeterministicAndDecodesToTheSameLump) {
   EXPECT_EQ(bytes, encodeEntityLump(knights()));
   EXPECT_EQ(bytes.size() % 4, 0u);
   EntityLump decoded;
-  const EntityDecodeStatus status = decodeEntityLump(bytes, decoded);
+  const DecodeStatus status = decodeEntityLump(bytes, decoded);
   ASSERT_TRUE(status.ok) << status.message;
   EXPECT_EQ(decoded, lump);
 }
@@ -80,7 +80,7 @@ TEST(decodeEntityLump, rejectsEveryTruncatedPrefix) {
   const std::vector<uint8_t> bytes = encodeEntityLump(knights());
   for (size_t size = 0; size < bytes.size(); ++size) {
     EntityLump out;
-    const EntityDecodeStatus status = decodeEntityLump(std::span(bytes).first(size), out);
+    const DecodeStatus status = decodeEntityLump(std::span(bytes).first(size), out);
     EXPECT_FALSE(status.ok) << size;
     EXPECT_FALSE(status.message.empty());
   }
@@ -95,7 +95,7 @@ TEST(decodeEntityLump, survivesEverySingleByteCorruption) {
       std::vector<uint8_t> copy = bytes;
       copy[i] = value;
       EntityLump out;
-      const EntityDecodeStatus status = decodeEntityLump(copy, out);
+      const DecodeStatus status = decodeEntityLump(copy, out);
       if (!status.ok) {
         ++rejected;
         continue;
@@ -115,7 +115,7 @@ TEST(decodeEntityLump, rejectsAnUndeclaredMessageInAHandler) {
   lump.messages.erase(lump.messages.begin() + 1);  // WeaponsGiven, still handled by the knight
   bytes = encodeEntityLump(lump);
   EntityLump out;
-  const EntityDecodeStatus status = decodeEntityLump(bytes, out);
+  const DecodeStatus status = decodeEntityLump(bytes, out);
   EXPECT_FALSE(status.ok);
   EXPECT_NE(status.message.find("undeclared message id 2"), std::string::npos) << status.message;
 }

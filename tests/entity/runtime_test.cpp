@@ -113,15 +113,17 @@ TEST(FsmInstance, refusesUnboundNames) {
   }
 }
 
-TEST(EntityMap, loadsTheEntityLumpOfAGbspImage) {
+TEST(EntityMap, holdsTheEntityLumpAGbspImageDecodesTo) {
   const EntityLump lump = guardLump();
-  Tree tree;
-  tree.epsilon = 1e-6;
-  const ExtraLump extra{static_cast<uint32_t>(LumpType::Entities), 1, encodeEntityLump(lump)};
-  const std::vector<uint8_t> bytes = encodeGbsp(tree, std::span(&extra, 1));
-  EntityMap map;
-  const EntityDecodeStatus status = EntityMap::fromGbspBytes(bytes, map);
+  GbspFile written;
+  written.tree.epsilon = 1e-6;
+  written.entities = lump;
+  const std::vector<uint8_t> bytes = encodeGbsp(written);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(bytes, file);
   ASSERT_TRUE(status.ok) << status.message;
+  ASSERT_TRUE(file.entities.has_value());
+  const EntityMap map(std::move(*file.entities));
   EXPECT_EQ(map.lump(), lump);
   EXPECT_EQ(map.findEntity("g"), 0u);
   EXPECT_EQ(map.findEntity("nobody"), kNone);
@@ -129,9 +131,9 @@ TEST(EntityMap, loadsTheEntityLumpOfAGbspImage) {
   ASSERT_NE(map.stateMachineOf(0), nullptr);
   EXPECT_EQ(map.stateMachineOf(0)->name, "guard");
 
-  EntityMap missing;
-  EXPECT_FALSE(EntityMap::fromGbspFile("/nonexistent/map.gbsp", missing).ok);
+  GbspFile missing;
+  EXPECT_FALSE(readGbspFile("/nonexistent/map.gbsp", missing).ok);
   std::vector<uint8_t> broken = bytes;
   broken.resize(broken.size() - 3);
-  EXPECT_FALSE(EntityMap::fromGbspBytes(broken, missing).ok);
+  EXPECT_FALSE(decodeGbsp(broken, missing).ok);
 }

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/entity/manifest.h"
 #include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/gbspfile/entity_lump.h"
 
 namespace {
 

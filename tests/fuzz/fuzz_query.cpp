@@ -53,7 +53,8 @@ const Level& level() {
     auto level = std::make_unique<Level>();
     const std::vector<uint8_t> bytes = gbsp::encodeGbsp(output.tree, output.lumps);
     if (!gbsp::decodeGbsp(bytes, level->file).ok) __builtin_trap();
-    level->hasVisibility = gbsp::tools::readVisibility("fuzz_query.gbsp", level->file, level->visibility);
+    level->visibility = level->file.visibility;
+    level->hasVisibility = !level->visibility.empty();
     if (!level->hasVisibility || level->file.models.empty()) __builtin_trap();  // the level must have both
     return level;
   }();

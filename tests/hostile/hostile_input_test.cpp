@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "gbsp/compile/compile.h"
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/formats/map_input.h"
 #include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/gbspfile/entity_lump.h"
 #include "gbsp/geom/polyline.h"
 #include "gbsp/portals/portals.h"
 #include "gbsp/query/query.h"

@@ -132,8 +132,8 @@ TEST(submodels, modelsLumpRoundTripsEveryModelTree) {
     EXPECT_EQ(file.models[k].origin.z, out.models[k].origin.z);
     EXPECT_EQ(encodeGbsp(file.models[k].tree), encodeGbsp(out.models[k].tree)) << "model " << k + 1;
   }
-  // The lump is kept among the optional lumps, so the file re-encodes to the same bytes.
-  EXPECT_EQ(encodeGbsp(file.tree, file.extra), bytes);
+  // Every lump decodes (the entity lump, the models), so the file re-encodes to the same bytes.
+  EXPECT_EQ(encodeGbsp(file), bytes);
 }
 
 TEST(submodels, everyModelVerifiesAndTheBytesDoNotDependOnThreads) {
@@ -235,7 +235,10 @@ std::string decodeWithModelsLump(const std::vector<uint8_t>& lump) {
 
 std::vector<uint8_t> goodModelsLump() {
   const CompileOutput out = compileDoorMap();
-  return modelsLump(out.models).bytes;
+  for (const ExtraLump& lump : out.lumps) {
+    if (lump.type == uint32_t(LumpType::Models)) return lump.bytes;
+  }
+  return {};
 }
 
 TEST(submodels, damagedModelsLumpIsADecodeErrorNamingTheLumpAndModel) {

@@ -72,7 +72,7 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   input.map = readMapFile(map, InputOptions{}, context.diagnostics());
   if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
-  EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
+  EXPECT_EQ(withoutProvenance(output.tree, output.lumps), canonicalBytes(written)) << map;
   // The PVS stage runs for a sealed level only.
   std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare, Stage::Build,
                             Stage::Leaves, Stage::Portals,  Stage::Seal,    Stage::Fill};

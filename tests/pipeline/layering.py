@@ -9,7 +9,14 @@
   in lib/gbsp/gbspfile/; no lib/gbsp/formats/ or lib/gbsp/format/ folder comes back, and
   every "gbsp/..." include names a file of lib/gbsp/ or formats/;
 - the library and the readers never print, exit, or touch process-wide state: no
-  stdout/stderr writes, no exit/abort, no signal handlers, no TBB global_control objects.
+  stdout/stderr writes, no exit/abort, no signal handlers, no TBB global_control objects;
+- one .gbsp codec: every lump's codec lives in lib/gbsp/gbspfile/ (the container, the
+  entity lump, the visibility lumps, the models lump), and nothing outside that folder reads
+  or writes lump bytes: no other file includes its little-endian field codec (byte_codec.h),
+  uses ByteReader/ByteWriter, or calls a single lump's codec (decodeEntityLump,
+  decodeVisibilityLump, encodeEntityLump, encodeVisibilityLump, encodeModelsLump); the tools
+  and the rest of the library go through GbspFile (decodeGbsp, encodeGbsp,
+  encodeOptionalLumps).
 
 usage: layering.py SOURCE_DIR"""
 import os
@@ -57,6 +64,17 @@ for old, new in (("lib/gbsp/formats", "formats/"), ("lib/gbsp/format", "lib/gbsp
     if os.path.isdir(os.path.join(source, old)):
         fail(f"{old}/ exists: its files belong in {new}")
 
+CODEC = "lib/gbsp/gbspfile"
+for codec in ("entity_lump.h", "visibility_lump.h", "gbsp_format.h", "byte_codec.h"):
+    if not os.path.isfile(os.path.join(source, CODEC, codec)):
+        fail(f"{CODEC}/{codec} is missing: every lump's codec lives in {CODEC}/")
+for stray in ("lib/gbsp/entity/entity_lump.h", "lib/gbsp/entity/entity_lump.cpp", "lib/gbsp/vis/visibility_lump.h"):
+    if os.path.exists(os.path.join(source, stray)):
+        fail(f"{stray} exists: a lump's codec belongs in {CODEC}/")
+LUMP_BYTES = re.compile(r'"gbsp/gbspfile/byte_codec\.h"|\bByte(?:Reader|Writer)\b|'
+                        r"\b(?:decodeEntityLump|decodeVisibilityLump|encodeEntityLump|encodeVisibilityLump|"
+                        r"encodeModelsLump)\s*\(")
+
 edges = {}
 for root in ("lib", "formats", "tools"):
     for directory, _, files in os.walk(os.path.join(source, root)):
@@ -77,6 +95,11 @@ for root in ("lib", "formats", "tools"):
                         fail(f"{path} includes {include} ({there}): the library includes no reader or tool")
                     if here.startswith("formats") and there.startswith("tools"):
                         fail(f"{path} includes {include} ({there}): a reader includes no tool")
+            if not path.startswith(CODEC + "/"):
+                found = LUMP_BYTES.search(re.sub(r"//.*", "", text))
+                if found:
+                    fail(f"{path} uses {found.group(0).strip()}: only {CODEC}/ reads or writes lump bytes "
+                         "(go through GbspFile: decodeGbsp, encodeGbsp, encodeOptionalLumps)")
             if here.startswith(("lib/", "formats")):
                 code = re.sub(r"//.*", "", text)
                 for pattern, what in ((r"std::cout|std::cerr|\bprintf\s*\(|\bfprintf\s*\(|\bputs\s*\(", "prints"),

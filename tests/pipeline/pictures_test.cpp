@@ -247,11 +247,11 @@ TEST(canonicalBytes, dropsOnlyTheProvenanceLump) {
   ASSERT_NE(plain, withProvenance);
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(withProvenance, file).ok);
-  EXPECT_EQ(tools::canonicalBytes(file), plain);
+  EXPECT_EQ(canonicalBytes(file), plain);
   // An unknown lump is kept: it may carry meaning.
   GbspFile both;
   ASSERT_TRUE(decodeGbsp(encodeGbsp(tree, std::vector<ExtraLump>{provenance, other}), both).ok);
-  EXPECT_EQ(tools::canonicalBytes(both), encodeGbsp(tree, std::vector<ExtraLump>{other}));
+  EXPECT_EQ(canonicalBytes(both), encodeGbsp(tree, std::vector<ExtraLump>{other}));
 }
 
 TEST(formatDepfile, escapesForMakeAndAddsEmptyRules) {

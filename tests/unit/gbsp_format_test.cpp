@@ -12,7 +12,9 @@
 
 #include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/gbspfile/crc32.h"
+#include "gbsp/gbspfile/entity_lump.h"
 #include "gbsp/gbspfile/gbsp_format.h"
+#include "gbsp/gbspfile/visibility_lump.h"
 #include "gbsp/io/file_io.h"
 #include "test_maps.h"
 
@@ -81,16 +83,127 @@ TEST(readGbspFile, readsAWrittenFileAndNamesThePathInEveryFailure) {
   EXPECT_EQ(corrupt.message.rfind(junk + ": ", 0), 0u) << corrupt.message;
 }
 
+// A file holding every kind of optional lump: an entity lump, the cluster visibility, a model,
+// provenance and a lump of a type the codec does not know.
+GbspFile fullFile() {
+  GbspFile file;
+  file.tree = hallTree();
+  entity::EntityLump entities;
+  entity::Entity player;
+  player.classname = "info_player_start";
+  player.origin = {1.0, 2.0, 3.0};
+  player.keys = {{"angle", "90"}};
+  entities.entities.push_back(player);
+  file.entities = entities;
+  Visibility& vis = file.visibility;
+  vis.mode = VisMode::Fast;
+  vis.leafCount = uint32_t(file.tree.leaves.size());
+  vis.clusterCount = 1;
+  vis.leafCluster.assign(vis.leafCount, kNoCluster);
+  vis.leafCluster[0] = 0;
+  vis.setRows(std::vector<uint8_t>{1});
+  file.models.push_back(Submodel{0, Vec3{0, 0, 8}, hallTree()});
+  file.provenance = provenanceText({{"tool", "bspc"}, {"version", "9.9"}});
+  file.unknown.push_back(ExtraLump{900, 4, {1, 2, 3, 4}});
+  return file;
+}
+
+TEST(gbspFile, everyLumpDecodesToWhatWasEncodedAndEncodesToTheSameBytes) {
+  const GbspFile written = fullFile();
+  const std::vector<uint8_t> bytes = encodeGbsp(written);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(bytes, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  ASSERT_TRUE(file.entities.has_value());
+  EXPECT_EQ(*file.entities, *written.entities);
+  EXPECT_EQ(file.visibility.mode, VisMode::Fast);
+  EXPECT_EQ(file.visibility.leafCluster, written.visibility.leafCluster);
+  EXPECT_TRUE(file.visibility.visible(0, 0));
+  ASSERT_EQ(file.models.size(), 1u);
+  EXPECT_EQ(file.models[0].origin.z, 8.0);
+  EXPECT_EQ(encodeGbsp(file.models[0].tree), encodeGbsp(written.models[0].tree));
+  EXPECT_EQ(file.provenance, written.provenance);
+  ASSERT_EQ(file.unknown.size(), 1u);
+  EXPECT_EQ(file.unknown[0].bytes, written.unknown[0].bytes);
+  EXPECT_EQ(encodeGbsp(file), bytes);
+  // The optional lumps in their order: entities, visibility, models, provenance, the rest.
+  std::vector<uint32_t> order;
+  for (const LumpInfo& lump : file.lumps) {
+    if (lump.type > uint32_t(LumpType::HiddenFragments)) order.push_back(lump.type);
+  }
+  EXPECT_EQ(order, (std::vector<uint32_t>{16, 20, 19, 17, 900}));
+  // The canonical bytes leave out the provenance and nothing else.
+  GbspFile withoutProvenance = file;
+  withoutProvenance.provenance.reset();
+  EXPECT_EQ(canonicalBytes(file), encodeGbsp(withoutProvenance));
+}
+
+TEST(gbspFile, aDamagedOptionalLumpFailsTheDecodeNamingTheLump) {
+  GbspFile written = fullFile();
+  const Tree tree = written.tree;
+  std::vector<ExtraLump> lumps = encodeOptionalLumps(written);
+  auto decodeWith = [&](const std::vector<ExtraLump>& extra) {
+    GbspFile file;
+    return decodeGbsp(encodeGbsp(tree, extra), file).message;
+  };
+  std::vector<ExtraLump> brokenEntities = lumps;
+  brokenEntities[0].bytes[0] ^= 1;  // the entity lump's magic
+  EXPECT_EQ(decodeWith(brokenEntities), "entity lump: bad magic (not \"GENT\")");
+  std::vector<ExtraLump> brokenVisibility = lumps;
+  brokenVisibility[1].bytes[4] = 7;  // the mode
+  EXPECT_EQ(decodeWith(brokenVisibility),
+            "lump cluster_visibility (type 20): unknown mode 7 (expected 1, fast, or 2, full)");
+  std::vector<ExtraLump> twice = lumps;
+  twice.push_back(lumps[0]);
+  EXPECT_EQ(decodeWith(twice), "lump entities (type 16) appears twice");
+  std::vector<ExtraLump> wideProvenance = lumps;
+  wideProvenance[3].elementSize = 2;
+  wideProvenance[3].bytes.resize(wideProvenance[3].bytes.size() & ~size_t(1));
+  EXPECT_EQ(decodeWith(wideProvenance), "lump provenance (type 17) has element size 2, expected 1");
+}
+
+TEST(gbspFile, theLeafRowsOfAnOlderFileAreReadUnlessClusterRowsAreThereToo) {
+  const Tree tree = hallTree();
+  const uint32_t leaves = uint32_t(tree.leaves.size());
+  // The leaf rows (type 18): leaf 0 alone has a row, which holds itself.
+  std::vector<uint8_t> leafRows;
+  auto u32 = [&](uint32_t v) {
+    for (int i = 0; i < 4; ++i) leafRows.push_back(uint8_t(v >> (8 * i)));
+  };
+  u32(leaves);
+  u32(uint32_t(VisMode::Full));
+  u32(0);
+  for (uint32_t leaf = 1; leaf < leaves; ++leaf) u32(kNoVisRow);
+  std::vector<uint8_t> row((leaves + 7) / 8, 0);
+  row[0] = 1;
+  compressRow(row, leafRows);
+  GbspFile old;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(tree, std::vector<ExtraLump>{{kLeafVisibilityLump, 1, leafRows}}), old).ok);
+  EXPECT_EQ(old.visibility.mode, VisMode::Full);
+  EXPECT_EQ(old.visibility.clusterCount, 1u);
+  EXPECT_TRUE(old.visibility.visible(0, 0));
+  // Both: the cluster rows are the file's PVS.
+  GbspFile cluster = fullFile();
+  std::vector<ExtraLump> both = encodeOptionalLumps(cluster);
+  both.push_back({kLeafVisibilityLump, 1, leafRows});
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(encodeGbsp(cluster.tree, both), file);
+  ASSERT_TRUE(status.ok) << status.message;
+  EXPECT_EQ(file.visibility.mode, VisMode::Fast);
+}
+
 TEST(gbspFormat, unknownLumpsAreSkippedAndKept) {
   const Tree tree = hallTree();
   const ExtraLump future{900, 4, {1, 2, 3, 4, 5, 6, 7, 8}};
   const std::vector<uint8_t> bytes = encodeGbsp(tree, std::span<const ExtraLump>(&future, 1));
   GbspFile file;
   ASSERT_TRUE(decodeGbsp(bytes, file).ok);
-  ASSERT_EQ(file.extra.size(), 1u);
-  EXPECT_EQ(file.extra[0].type, 900u);
-  EXPECT_EQ(file.extra[0].bytes, future.bytes);
+  ASSERT_EQ(file.unknown.size(), 1u);
+  EXPECT_EQ(file.unknown[0].type, 900u);
+  EXPECT_EQ(file.unknown[0].elementSize, 4u);
+  EXPECT_EQ(file.unknown[0].bytes, future.bytes);
   expectSameTree(tree, file.tree);
+  EXPECT_EQ(encodeGbsp(file), bytes);
 }
 
 TEST(gbspFormat, everyTruncatedPrefixIsRejected) {
@@ -285,8 +398,8 @@ TEST(gbspFormat, streamedFileEqualsTheEncodedBytes) {
   const DecodeStatus status = decodeGbsp(written, file);
   ASSERT_TRUE(status.ok) << status.message;
   expectSameTree(tree, file.tree);
-  ASSERT_EQ(file.extra.size(), extra.size());
-  for (size_t i = 0; i < extra.size(); ++i) EXPECT_EQ(file.extra[i].bytes, extra[i].bytes) << "lump " << i;
+  ASSERT_EQ(file.unknown.size(), extra.size());
+  for (size_t i = 0; i < extra.size(); ++i) EXPECT_EQ(file.unknown[i].bytes, extra[i].bytes) << "lump " << i;
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()), 1)
       << "only the output is left in the folder";
   std::filesystem::remove_all(folder);

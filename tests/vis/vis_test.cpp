@@ -12,6 +12,7 @@
 #include <random>
 
 #include "gbsp/gbspfile/byte_codec.h"
+#include "gbsp/gbspfile/visibility_lump.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/verify.h"
@@ -20,6 +21,13 @@
 
 namespace gbsp {
 namespace {
+
+// decodeVisibilityLump, its message in `error`.
+bool decodeLump(uint32_t type, std::span<const uint8_t> bytes, uint32_t leaves, Visibility& out, std::string& error) {
+  const DecodeStatus status = decodeVisibilityLump(type, bytes, leaves, out);
+  error = status.message;
+  return status.ok;
+}
 
 // A solid box (testing::boxBrush).
 Brush boxBrush(const std::string& name, Vec3 lo, Vec3 hi, Contents contents = Contents::Solid) {
@@ -417,7 +425,7 @@ TEST(visibilityLump, roundTripsTheRowsOfBothModes) {
     const std::vector<uint8_t> bytes = encodeVisibilityLump(vis);
     Visibility back;
     std::string error;
-    ASSERT_TRUE(decodeVisibilityLump(kClusterVisibilityLump, bytes, vis.leafCount, back, error)) << error;
+    ASSERT_TRUE(decodeLump(kClusterVisibilityLump, bytes, vis.leafCount, back, error)) << error;
     EXPECT_EQ(back.mode, mode);
     EXPECT_EQ(back.clusterCount, vis.clusterCount);
     EXPECT_EQ(back.leafCluster, vis.leafCluster);
@@ -450,7 +458,7 @@ TEST(visibilityLump, readsTheLeafRowsOfOlderFilesAsOneClusterPerLeaf) {
   const std::vector<uint8_t> bytes = leafRowLump(5, {{}, {1, 2}, {1, 2, 4}, {}, {2, 4}});
   Visibility vis;
   std::string error;
-  ASSERT_TRUE(decodeVisibilityLump(kLeafVisibilityLump, bytes, 5, vis, error)) << error;
+  ASSERT_TRUE(decodeLump(kLeafVisibilityLump, bytes, 5, vis, error)) << error;
   EXPECT_EQ(vis.clusterCount, 3u);
   EXPECT_EQ(vis.leafCluster, (std::vector<uint32_t>{kNoCluster, 0, 1, kNoCluster, 2}));
   EXPECT_TRUE(vis.visible(1, 2));
@@ -459,7 +467,7 @@ TEST(visibilityLump, readsTheLeafRowsOfOlderFilesAsOneClusterPerLeaf) {
   EXPECT_FALSE(vis.visible(0, 1));
   EXPECT_EQ(vis.visibleLeaves(2), (std::vector<uint32_t>{1, 2, 4}));
   // A row naming a leaf without one is refused, as before.
-  EXPECT_FALSE(decodeVisibilityLump(kLeafVisibilityLump, leafRowLump(5, {{}, {1, 3}, {2}, {}, {4}}), 5, vis, error));
+  EXPECT_FALSE(decodeLump(kLeafVisibilityLump, leafRowLump(5, {{}, {1, 3}, {2}, {}, {4}}), 5, vis, error));
   EXPECT_NE(error.find("which has no row"), std::string::npos) << error;
 }
 
@@ -514,20 +522,20 @@ TEST(visibilityLump, rejectsADamagedLumpWithAMessage) {
   for (const Damage& damage : cases) {
     Visibility out;
     std::string error;
-    EXPECT_FALSE(decodeVisibilityLump(kClusterVisibilityLump, damage.bytes, vis.leafCount, out, error)) << damage.what;
+    EXPECT_FALSE(decodeLump(kClusterVisibilityLump, damage.bytes, vis.leafCount, out, error)) << damage.what;
     EXPECT_NE(error.find(damage.expected), std::string::npos) << damage.what << ": " << error;
     EXPECT_TRUE(out.empty()) << damage.what;
   }
   Visibility out;
   std::string error;
-  EXPECT_FALSE(decodeVisibilityLump(kClusterVisibilityLump, good, vis.leafCount + 1, out, error));
+  EXPECT_FALSE(decodeLump(kClusterVisibilityLump, good, vis.leafCount + 1, out, error));
   EXPECT_NE(error.find("the tree has"), std::string::npos) << error;
   // Any single damaged byte: a clear answer either way, never a crash.
   std::mt19937 random(3);
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<uint8_t> bytes = good;
     bytes[random() % bytes.size()] ^= uint8_t(1 + random() % 255);
-    if (!decodeVisibilityLump(kClusterVisibilityLump, bytes, vis.leafCount, out, error)) {
+    if (!decodeLump(kClusterVisibilityLump, bytes, vis.leafCount, out, error)) {
       EXPECT_FALSE(error.empty());
     } else {
       for (uint32_t a = 0; a < out.clusterCount; ++a) (void)out.visibleClusters(a);
@@ -548,7 +556,7 @@ TEST(visibilityLump, holdsOnlyTheCompressedRowsInMemory) {
   const std::vector<uint8_t> bytes = out.take();
   Visibility vis;
   std::string error;
-  ASSERT_TRUE(decodeVisibilityLump(kClusterVisibilityLump, bytes, leaves, vis, error)) << error;
+  ASSERT_TRUE(decodeLump(kClusterVisibilityLump, bytes, leaves, vis, error)) << error;
   EXPECT_EQ(vis.compressed.size(), 1u);
   EXPECT_TRUE(vis.visible(17, 199999));
 }

@@ -5,18 +5,8 @@
 
 namespace gbsp::tools {
 
-entity::EntityLump decodeEntities(const BspinfoOptions& options, const GbspFile& file) {
-  entity::EntityLump lump;
-  for (const ExtraLump& extra : file.extra) {
-    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
-    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
-    if (!status.ok) throwInputError(options.input, 0, "", status.message);
-  }
-  return lump;
-}
-
 std::string runEntities(const BspinfoOptions& options, const GbspFile& file) {
-  const entity::EntityLump lump = decodeEntities(options, file);
+  const entity::EntityLump lump = file.entities.value_or(entity::EntityLump{});
   if (options.fsm.empty()) return entity::canonicalManifest(lump);
   const uint32_t index = lump.findStateMachine(options.fsm);
   if (index == entity::kNone) {

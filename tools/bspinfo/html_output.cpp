@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "bspinfo/query_cli.h"
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/viz/html_viewer.h"
 
@@ -15,10 +14,10 @@ namespace {
 // The file's PVS rows for the page: a row per vis cluster (its leaves share it), the leaves of
 // the clusters it sees (none without a visibility lump). Every use of the Visibility type is
 // here.
-ViewerVisibility pvsRowsForPage(const std::string& input, const GbspFile& file) {
+ViewerVisibility pvsRowsForPage(const GbspFile& file) {
   ViewerVisibility out;
-  Visibility vis;
-  if (!readVisibility(input, file, vis) || vis.empty()) return out;
+  const Visibility& vis = file.visibility;
+  if (vis.empty()) return out;
   out.mode = std::string(visModeName(vis.mode));
   out.rowOfLeaf.assign(vis.leafCount, kNoViewerRow);
   std::vector<std::vector<uint32_t>> leavesOf(vis.clusterCount);
@@ -45,12 +44,8 @@ std::string viewerPage(const std::string& input, const GbspFile& file, const std
   page.title = std::filesystem::path(input).filename().string();
   page.world = &file.tree;
   for (const Submodel& model : file.models) page.submodels.push_back({&model.tree, model.origin, model.entity});
-  for (const ExtraLump& extra : file.extra) {
-    if (extra.type != static_cast<uint32_t>(LumpType::Entities)) continue;
-    entity::EntityLump lump;
-    const entity::EntityDecodeStatus status = entity::decodeEntityLump(extra.bytes, lump);
-    if (!status.ok) throwInputError(input, 0, "", status.message);
-    for (const entity::Entity& e : lump.entities) {
+  if (file.entities) {
+    for (const entity::Entity& e : file.entities->entities) {
       page.entities.push_back(
           {e.classname, e.name, Vec3{e.origin[0], e.origin[1], e.origin[2]}, e.angles[1], kNoViewerModel});
     }
@@ -59,7 +54,7 @@ std::string viewerPage(const std::string& input, const GbspFile& file, const std
     const uint32_t entity = file.models[k].entity;
     if (entity < page.entities.size()) page.entities[entity].model = uint32_t(k + 1);
   }
-  page.visibility = pvsRowsForPage(input, file);
+  page.visibility = pvsRowsForPage(file);
   page.leakPath = leakPath;
   page.leakSource = leakPath.empty() ? std::string() : std::filesystem::path(leakSource).filename().string();
   return viewerHtml(page);
@@ -69,7 +64,7 @@ std::string pointfileBeside(const std::string& input, const GbspFile& file) {
   for (const Leaf& leaf : file.tree.leaves) {
     if (leaf.outside) return "";
   }
-  if (hasVisibilityLump(file)) return "";
+  if (!file.visibility.empty()) return "";
   const std::string path = besidePointfilePath(input);
   std::error_code error;
   return std::filesystem::is_regular_file(path, error) ? path : std::string();

@@ -39,8 +39,7 @@ int run(const BspinfoOptions& options) {
   // Queries are answered alone (checkCombinations refuses another stdout output with them).
   if (options.query.requested()) return runQueries(options.query, options.input, file);
   if (options.svgLeaves == "visible") {
-    Visibility vis;
-    if (!readVisibility(options.input, file, vis) || vis.empty()) {
+    if (file.visibility.empty()) {
       printStderr(
           "bspinfo: error: --svg-leaves visible needs the file's visibility lump, and {} has none (a sealed level "
           "compiled with --vis fast or full has one; --svg-leaves contents needs none)\nRun with --help for more "

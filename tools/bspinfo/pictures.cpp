@@ -28,8 +28,9 @@ bool endsWith(const std::string& text, const std::string& suffix) {
 // (halfway up the map).
 constexpr double kCutAbovePlayerStart = 16.0;
 
-double defaultSvgCut(const BspinfoOptions& options, const GbspFile& file) {
-  for (const entity::Entity& e : decodeEntities(options, file).entities) {
+double defaultSvgCut(const GbspFile& file) {
+  if (!file.entities) return std::numeric_limits<double>::quiet_NaN();
+  for (const entity::Entity& e : file.entities->entities) {
     if (e.classname == "info_player_start") return e.origin[2] + kCutAbovePlayerStart;
   }
   return std::numeric_limits<double>::quiet_NaN();
@@ -41,15 +42,14 @@ bool runPictures(const BspinfoOptions& options, const GbspFile& file, OutputSet&
   const std::vector<Vec3> leak = options.pointfile.empty() ? std::vector<Vec3>{} : readPointfile(options.pointfile);
   if (!options.svg.empty()) {
     SvgOptions svgOptions;
-    svgOptions.cutHeight = std::isfinite(options.svgCut) ? options.svgCut : defaultSvgCut(options, file);
+    svgOptions.cutHeight = std::isfinite(options.svgCut) ? options.svgCut : defaultSvgCut(file);
     svgOptions.leakPath = leak;
     // With the leaves, their edges show the partition: no splitting lines over them.
     if (!options.svgLeaves.empty()) svgOptions.planes = false;
     if (options.svgLeaves == "contents") svgOptions.leaves = SvgLeaves::Contents;
     if (options.svgLeaves == "visible") {
       svgOptions.leaves = SvgLeaves::Visible;
-      Visibility vis;
-      readVisibility(options.input, file, vis);  // run() made sure the file has the lump
+      const Visibility& vis = file.visibility;  // run() made sure the file has one
       const std::vector<uint32_t> counts = vis.visibleCounts();
       svgOptions.visibleCounts.assign(file.tree.leaves.size(), kNoVisibleCount);
       for (uint32_t leaf = 0; leaf < file.tree.leaves.size() && leaf < counts.size(); ++leaf) {

@@ -272,9 +272,7 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
   const bool fromStdin = options.queryFile == "-";
   const std::string name = fromStdin ? "standard input" : options.queryFile;
   FileQuerySource source(fromStdin ? std::string() : options.queryFile);
-  Visibility visibility;
-  const bool hasVisibility = readVisibility(input, file, visibility);
-  QueryAnswerer answerer(file, hasVisibility ? &visibility : nullptr);
+  QueryAnswerer answerer(file, file.visibility.empty() ? nullptr : &file.visibility);
   const QueryStreamStatus status = answerQueryStream(
       source, answerer, [](std::string_view text) { std::fwrite(text.data(), 1, text.size(), stdout); });
   if (!status.ok) {
@@ -383,30 +381,8 @@ QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answ
   return status;
 }
 
-bool hasVisibilityLump(const GbspFile& file) {
-  return std::any_of(file.extra.begin(), file.extra.end(), [](const ExtraLump& lump) {
-    return lump.type == kClusterVisibilityLump || lump.type == kLeafVisibilityLump;
-  });
-}
-
-bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out) {
-  // The cluster rows (type 20), else the leaf rows older files hold (type 18).
-  for (const uint32_t type : {kClusterVisibilityLump, kLeafVisibilityLump}) {
-    for (const ExtraLump& lump : file.extra) {
-      if (lump.type != type) continue;
-      std::string error;
-      if (!decodeVisibilityLump(type, lump.bytes, static_cast<uint32_t>(file.tree.leaves.size()), out, error)) {
-        throwInputError(input, 0, "", fmt::format("lump {} (type {}): {}", lumpName(type), type, error));
-      }
-      return true;
-    }
-  }
-  return false;
-}
-
-void addVisStatsJson(ordered_json& json, const std::string& input, const GbspFile& file) {
-  Visibility vis;
-  readVisibility(input, file, vis);
+void addVisStatsJson(ordered_json& json, const GbspFile& file) {
+  const Visibility& vis = file.visibility;
   const VisStats stats = visibilityStats(vis);
   json["pvs"] = {{"mode", std::string(visModeName(vis.mode))},
                  {"leaves_with_vis", stats.leavesWithVis},
@@ -417,9 +393,9 @@ void addVisStatsJson(ordered_json& json, const std::string& input, const GbspFil
                  {"max_visible_clusters", stats.maxVisibleClusters}};
 }
 
-void printVisStatsText(const std::string& input, const GbspFile& file) {
-  Visibility vis;
-  if (!readVisibility(input, file, vis)) {
+void printVisStatsText(const GbspFile& file) {
+  const Visibility& vis = file.visibility;
+  if (vis.empty()) {
     fmt::print("pvs                  none\n");
     return;
   }

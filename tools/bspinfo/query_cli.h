@@ -108,16 +108,10 @@ struct QueryStreamStatus {
 QueryStreamStatus answerQueryStream(QueryByteSource& source, QueryAnswerer& answerer,
                                     const std::function<void(std::string_view)>& emit);
 
-// The file's Visibility lump, decoded (false when it has none). Throws gbsp::Error (bad
-// input) naming `input` and what is wrong for a damaged lump.
-bool readVisibility(const std::string& input, const GbspFile& file, Visibility& out);
-// Whether the file holds a visibility lump of either type (20, or 18 of older files).
-bool hasVisibilityLump(const GbspFile& file);
-
 // The statistics' PVS lines: "pvs" in the JSON (mode none without a Visibility lump), a line
 // in text.
-void addVisStatsJson(nlohmann::ordered_json& json, const std::string& input, const GbspFile& file);
-void printVisStatsText(const std::string& input, const GbspFile& file);
+void addVisStatsJson(nlohmann::ordered_json& json, const GbspFile& file);
+void printVisStatsText(const GbspFile& file);
 
 // The statistics' leaf lines: "leaves" and "leaves_by_contents" in the JSON, a table in text.
 // Nothing for a file before version 3 (its leaves have no contents).

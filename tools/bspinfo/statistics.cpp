@@ -143,8 +143,8 @@ void printModelsText(const std::vector<ModelFigures>& models) {
   }
 }
 
-ordered_json statsJson(const std::string& input, const GbspFile& file, const entity::EntityLump& lump,
-                       const TreeStats& s, const std::optional<Box>& volumeBox) {
+ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s,
+                       const std::optional<Box>& volumeBox) {
   ordered_json j;
   j["schema_version"] = kJsonSchemaVersion;
   j["epsilon"] = file.tree.epsilon;
@@ -180,7 +180,7 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   }
   addLeafStatsJson(j, file, s, volumeBox);
   if (!file.models.empty()) j["models"] = modelsJson(modelFigures(file, lump, s, volumeBox));
-  addVisStatsJson(j, input, file);
+  addVisStatsJson(j, file);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back(
@@ -190,7 +190,7 @@ ordered_json statsJson(const std::string& input, const GbspFile& file, const ent
   return j;
 }
 
-void printStatsText(const std::string& input, const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s,
+void printStatsText(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s,
                     const std::optional<Box>& volumeBox) {
   fmt::print("brushes              {}\n", s.brushes);
   fmt::print("input polygons       {}\n", s.inputPolygons);
@@ -239,7 +239,7 @@ void printStatsText(const std::string& input, const GbspFile& file, const entity
   }
   printLeafStatsText(file, s, volumeBox);
   if (!file.models.empty()) printModelsText(modelFigures(file, lump, s, volumeBox));
-  printVisStatsText(input, file);
+  printVisStatsText(file);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);
@@ -258,11 +258,12 @@ void runStatistics(const BspinfoOptions& options, const GbspFile& file) {
   } else {
     stats = computeStats(file.tree, options.top);
   }
-  const entity::EntityLump lump = file.models.empty() ? entity::EntityLump{} : decodeEntities(options, file);
+  const entity::EntityLump lump =
+      file.models.empty() ? entity::EntityLump{} : file.entities.value_or(entity::EntityLump{});
   if (options.json)
-    fmt::print("{}\n", statsJson(options.input, file, lump, stats, volumeBox).dump(1));
+    fmt::print("{}\n", statsJson(file, lump, stats, volumeBox).dump(1));
   else
-    printStatsText(options.input, file, lump, stats, volumeBox);
+    printStatsText(file, lump, stats, volumeBox);
 }
 
 }  // namespace gbsp::tools

@@ -16,9 +16,8 @@ namespace gbsp::tools {
 using nlohmann::ordered_json;
 
 std::string runVerify(const BspinfoOptions& options, const GbspFile& file, int& code) {
-  Visibility visibility;
   VerifyOptions verifyOptions;
-  if (readVisibility(options.input, file, visibility)) verifyOptions.visibility = &visibility;
+  if (!file.visibility.empty()) verifyOptions.visibility = &file.visibility;
   const VerifyReport report = verifyTree(file.tree, verifyOptions);
   // Each submodel's tree too (the world's report is the document's; the models' are listed).
   std::vector<VerifyReport> models;

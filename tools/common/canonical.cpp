@@ -7,14 +7,6 @@
 
 namespace gbsp::tools {
 
-std::vector<uint8_t> canonicalBytes(const GbspFile& file) {
-  std::vector<ExtraLump> kept;
-  for (const ExtraLump& lump : file.extra) {
-    if (lump.type != uint32_t(LumpType::Provenance)) kept.push_back(lump);
-  }
-  return encodeGbsp(file.tree, kept);
-}
-
 std::string sha256Hex(std::span<const uint8_t> bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;

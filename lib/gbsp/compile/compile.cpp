@@ -1,7 +1,6 @@
 #include "gbsp/compile/compile.h"
 
 #include "gbsp/bsp/prepare.h"
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
 
@@ -31,15 +30,15 @@ entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, 
   return entity::compileEntities(sources, manifestOptions, diagnostics);
 }
 
-std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const Visibility& visibility,
-                                     const std::vector<Model>& models, const CompileInput& input) {
-  std::vector<ExtraLump> lumps;
-  if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
-  if (!visibility.empty())
-    lumps.push_back({uint32_t(LumpType::ClusterVisibility), 1, encodeVisibilityLump(visibility)});
-  if (!models.empty()) lumps.push_back(modelsLump(models));
-  if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
-  return lumps;
+// The file's optional lumps, each encoded by the .gbsp codec: a GbspFile of what the stages
+// gave (its tree aside: the tools stream it, encodeGbsp(tree, lumps, sink)).
+std::vector<ExtraLump> optionalLumps(const CompileOutput& out, const CompileInput& input) {
+  GbspFile file;
+  if (!out.entities.empty()) file.entities = out.entities;
+  file.visibility = out.visibility;
+  for (const Model& model : out.models) file.models.push_back(Submodel{model.entity, model.origin, model.tree});
+  if (!input.provenance.empty()) file.provenance = provenanceText(input.provenance);
+  return encodeOptionalLumps(file);
 }
 
 // Frees the faces of every brush: after preparation the prepared polygons are the only copy
@@ -101,8 +100,7 @@ std::vector<LeakSource> leakSources(const entity::EntityLump& entities) {
 }
 
 ExtraLump provenanceLump(const std::vector<std::pair<std::string, std::string>>& entries) {
-  std::string text;
-  for (const auto& [key, value] : entries) text += key + "=" + value + "\n";
+  const std::string text = provenanceText(entries);
   return ExtraLump{uint32_t(LumpType::Provenance), 1, std::vector<uint8_t>(text.begin(), text.end())};
 }
 
@@ -170,8 +168,7 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
       return verifyTree(out.tree, verifyOptions(out));
     });
   }
-  out.lumps =
-      runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, out.visibility, out.models, input); });
+  out.lumps = runStage(context, Stage::Lumps, [&] { return optionalLumps(out, input); });
   return out;
 }
 

@@ -167,11 +167,4 @@ void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::s
   }
 }
 
-ExtraLump modelsLump(const std::vector<Model>& models) {
-  std::vector<Submodel> records;
-  records.reserve(models.size());
-  for (const Model& model : models) records.push_back(Submodel{model.entity, model.origin, model.tree});
-  return encodeModelsLump(records);
-}
-
 }  // namespace gbsp

@@ -81,7 +81,4 @@ std::vector<std::string> mapEntityNumbers(const Map& map);
 void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::string>& entityNumbers,
                             entity::EntityLump& lump);
 
-// The models lump of the compiled models (encodeModelsLump, lib/gbsp/gbspfile/gbsp_format.h).
-ExtraLump modelsLump(const std::vector<Model>& models);
-
 }  // namespace gbsp

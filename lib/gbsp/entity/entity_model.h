@@ -3,7 +3,7 @@
 // condition code over condition ids) and the plugin and class descriptors a map names.
 //
 // The same structure is produced by the manifest compiler (manifest.h), written and read by the
-// lump codec (entity_lump.h) and printed as the canonical manifest (canonical.h). Every table is
+// lump codec (gbsp/gbspfile/entity_lump.h) and printed as the canonical manifest (canonical.h). Every table is
 // in its canonical order (see canonicalizeStateMachine), so equal content gives equal bytes.
 //
 // The state machine model follows the FSM article of the seed document: each state has enter,

@@ -1,35 +1,10 @@
-// The run-time side of the entity lump: map loading and state machine instances.
+// The run-time side of the entity lump: entity look-ups and state machine instances.
 #include "gbsp/entity/runtime.h"
 
 #include "gbsp/entity/condition.h"
-#include "gbsp/gbspfile/gbsp_format.h"
-#include "gbsp/io/file_io.h"
 #include "gbsp/model/diagnostics.h"
 
 namespace gbsp::entity {
-
-EntityDecodeStatus EntityMap::fromGbspBytes(std::span<const uint8_t> bytes, EntityMap& out) {
-  out.lump_ = EntityLump{};
-  GbspFile file;
-  const DecodeStatus status = decodeGbsp(bytes, file);
-  if (!status.ok) return {false, status.message};
-  for (const ExtraLump& lump : file.extra) {
-    if (lump.type == static_cast<uint32_t>(LumpType::Entities)) return decodeEntityLump(lump.bytes, out.lump_);
-  }
-  return {};
-}
-
-EntityDecodeStatus EntityMap::fromGbspFile(const std::string& path, EntityMap& out) {
-  std::vector<uint8_t> bytes;
-  try {
-    bytes = readFileBytes(path);
-  } catch (const Error& error) {
-    return {false, error.diagnostic().format()};
-  }
-  EntityDecodeStatus status = fromGbspBytes(bytes, out);
-  if (!status.ok) status.message = path + ": " + status.message;
-  return status;
-}
 
 std::vector<uint32_t> EntityMap::entitiesOfClass(std::string_view classname) const {
   std::vector<uint32_t> out;

@@ -1,5 +1,5 @@
-// What a game needs at run time from a compiled map's entity lump: the map loaded read-only
-// (from memory or a file), entity look-ups, and state machine instances driven the way the
+// What a game needs at run time from a compiled map's entity lump: the map read-only (from
+// the lump the .gbsp codec decoded), entity look-ups, and state machine instances driven the way the
 // seed's CStateMachine drives them:
 //
 //   update():         the global state's execute action, then the current state's, then the
@@ -16,9 +16,9 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "gbsp/entity/entity_lump.h"
 #include "gbsp/entity/entity_model.h"
 #include "gbsp/entity/gbsp_plugin_abi.h"
 
@@ -28,10 +28,10 @@ using MessageEvent = GbspMessage;
 
 class EntityMap {
  public:
-  // Decodes a .gbsp file image and its entity lump (a file without one has no entities).
-  // Never throws; the status says what is wrong.
-  static EntityDecodeStatus fromGbspBytes(std::span<const uint8_t> bytes, EntityMap& out);
-  static EntityDecodeStatus fromGbspFile(const std::string& path, EntityMap& out);
+  // The entities of a decoded file's entity lump (gbsp/gbspfile/gbsp_format.h: readGbspFile
+  // or decodeGbsp gives GbspFile::entities; a file without one has no entities).
+  EntityMap() = default;
+  explicit EntityMap(EntityLump lump) : lump_(std::move(lump)) {}
 
   const EntityLump& lump() const { return lump_; }
   const Entity& entity(uint32_t index) const { return lump_.entities[index]; }

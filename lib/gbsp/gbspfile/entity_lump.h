@@ -1,4 +1,4 @@
-// The binary entity lump (LumpType::Entities, docs/gbsp-format.md "The entity lump"): a
+// The binary entity lump's codec (LumpType::Entities, docs/gbsp-format.md "The entity lump"): a
 // header of counts, a string table, then fixed-size little-endian records — messages, plugins,
 // classes, state machines, states, transition rows, message handlers, condition code, bound
 // names, entities and key/values. Records refer to each other and to strings by 32-bit index.
@@ -10,10 +10,10 @@
 
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "gbsp/entity/entity_model.h"
+#include "gbsp/gbspfile/decode_status.h"
 
 namespace gbsp::entity {
 
@@ -35,11 +35,7 @@ inline constexpr uint32_t kKeyValueRecordSize = 8;
 // `lump` must be valid (as compileEntities or decodeEntityLump return it).
 std::vector<uint8_t> encodeEntityLump(const EntityLump& lump);
 
-struct EntityDecodeStatus {
-  bool ok = true;
-  std::string message;  // what is wrong and where (section, record, field)
-};
-
-EntityDecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& out);
+// A failure's message starts "entity lump: " and names the section, record and field.
+DecodeStatus decodeEntityLump(std::span<const uint8_t> bytes, EntityLump& out);
 
 }  // namespace gbsp::entity

@@ -1,19 +1,31 @@
 // The .gbsp file, version 4 (docs/gbsp-format.md; versions 1 to 3 are still read): a header, a directory of typed
 // lumps (type, element size, offset, size, CRC-32) and the lumps, all little-endian fixed width.
 //
-// encodeGbsp is deterministic: the same tree and extra lumps give the same bytes.
+// The one codec of the file: GbspFile holds everything a file holds, decoded (the tree, the
+// models, the entity lump, the visibility, the provenance, and the lumps of types it does not
+// know as bytes); encodeGbsp writes it and decodeGbsp reads it, every lump through its codec
+// in this folder (gbsp/gbspfile/entity_lump.h, gbsp/gbspfile/visibility_lump.h, the models
+// lump below). The sources are split by direction: gbsp_encode.cpp, gbsp_decode.cpp,
+// gbsp_validate.cpp (and entity_lump_*.cpp, visibility_lump_*.cpp).
+//
+// encodeGbsp is deterministic: the same file gives the same bytes.
 // decodeGbsp treats its input as untrusted: every offset, size, count and index is checked
-// before use, and a bad file yields a status with a message, never an exception or a read
-// out of bounds.
+// before use, and a bad file yields a DecodeStatus with a message, never an exception or a
+// read out of bounds.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gbsp/bsp/tree.h"
+#include "gbsp/entity/entity_model.h"
+#include "gbsp/gbspfile/decode_status.h"
+#include "gbsp/vis/visibility.h"
 
 namespace gbsp {
 
@@ -46,7 +58,8 @@ enum class LumpType : uint32_t {
 
 const char* lumpName(uint32_t type);
 
-// A lump the tree tables do not cover (entities, provenance, or one of a newer writer).
+// A lump the tree tables do not cover, as bytes: an optional lump encoded (encodeOptionalLumps)
+// or one of a type this codec does not know (GbspFile::unknown).
 struct ExtraLump {
   uint32_t type = 0;
   uint32_t elementSize = 1;
@@ -71,8 +84,9 @@ class ByteSink {
   virtual void overwrite(uint64_t offset, std::span<const uint8_t> bytes) = 0;
 };
 
-// Extra lumps are written after the tree lumps, in the order given. The streaming form goes
-// through a 1 MiB buffer and returns the file's size.
+// The container alone: the tree's lumps, then `extra` in the order given. The streaming form
+// goes through a 1 MiB buffer and returns the file's size. encodeGbsp(const GbspFile&) is
+// this with extra = encodeOptionalLumps(file).
 std::vector<uint8_t> encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra = {});
 uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink& sink);
 
@@ -96,23 +110,48 @@ struct Submodel {
 // complete .gbsp file of the current version without optional lumps (docs/gbsp-format.md).
 ExtraLump encodeModelsLump(std::span<const Submodel> models);
 
+// Everything a .gbsp file holds, decoded.
 struct GbspFile {
-  uint32_t version = kGbspVersion;  // as read
-  Tree tree;
-  std::vector<ExtraLump> extra;  // lumps other than the tree's, in file order (the models lump too)
-  std::vector<LumpInfo> lumps;   // the directory, in file order
-  // The models lump decoded and validated like the file's own tree: model k + 1 is models[k].
+  uint32_t version = kGbspVersion;  // as read (encodeGbsp writes kGbspVersion)
+  Tree tree;                        // the world, model 0
+  // The models lump (type 19), decoded and validated like the file's own tree: model k + 1
+  // is models[k]. Empty: no models lump.
   std::vector<Submodel> models;
+  std::optional<entity::EntityLump> entities;  // the entity lump (type 16), when the file has one
+  // The potentially visible set: the cluster visibility lump (type 20), or the leaf rows of
+  // an older file (type 18) decoded into clusters; mode None when the file has neither.
+  Visibility visibility;
+  // The provenance lump's text (type 17: "key=value" lines, provenanceText), when present.
+  std::optional<std::string> provenance;
+  std::vector<ExtraLump> unknown;  // the lumps of types this codec does not know, in file order
+  std::vector<LumpInfo> lumps;     // the directory as read, in file order
 };
 
-struct DecodeStatus {
-  bool ok = true;
-  std::string message;  // what is wrong and where (lump, record, field)
-};
+// The optional lumps of `file` in the order encodeGbsp writes them: entities, cluster
+// visibility, models, provenance, then the unknown lumps in their order. The tree is not read
+// (the compiler encodes these beside a tree it streams to its output).
+std::vector<ExtraLump> encodeOptionalLumps(const GbspFile& file);
 
+// The whole file. Deterministic; decodeGbsp(encodeGbsp(f)) gives f back (the version the
+// current one, the leaf rows of an old file as a cluster visibility lump).
+std::vector<uint8_t> encodeGbsp(const GbspFile& file);
+uint64_t encodeGbsp(const GbspFile& file, ByteSink& sink);
+
+// The file's bytes without what varies between runs of the same command (the provenance
+// lump): two files compiled from the same input with the same options have the same
+// canonical bytes (bspinfo --canonical).
+std::vector<uint8_t> canonicalBytes(const GbspFile& file);
+
+// The provenance lump's text: one "key=value" line per entry, in the order given.
+std::string provenanceText(const std::vector<std::pair<std::string, std::string>>& entries);
+
+// Decodes every lump: the tree, then the optional lumps through their codecs (a failure names
+// the lump: "lump cluster_visibility (type 20): ..."; the entity lump's own messages start
+// "entity lump: "). A known optional lump appears once (the two visibility lumps count as
+// one) with element size 1.
 DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out);
 
-// The checks decodeGbsp runs once every lump is parsed, over the whole file: finite values,
+// The checks decodeGbsp runs once every tree lump is parsed, over the tree: finite values,
 // every index and range inside its table, the nodes a tree rooted at node 0 whose children
 // come after their parents, the leaf records naming the tree's empty child slots in
 // pre-order, the hidden fragments in node order. The first failure is the status. A file

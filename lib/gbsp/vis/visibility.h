@@ -1,6 +1,7 @@
-// The potentially visible set as a .gbsp file holds it: one bit row per vis cluster, and the
-// Visibility lump's codec. This is the part of lib/gbsp/vis a program that reads a .gbsp
-// needs (it is in gbsp_reader); computing the rows from the portals is gbsp/vis/vis.h.
+// The potentially visible set as a .gbsp file holds it: one bit row per vis cluster, zero-run
+// compressed. This is the part of lib/gbsp/vis a program that reads a .gbsp needs (it is in
+// gbsp_reader); computing the rows from the portals is gbsp/vis/vis.h, the lump's codec
+// gbsp/gbspfile/visibility_lump.h.
 #pragma once
 
 #include <cstdint>
@@ -73,21 +74,6 @@ struct VisStats {
   uint32_t maxVisibleClusters = 0;
 };
 VisStats visibilityStats(const Visibility& visibility);
-
-// The cluster visibility lump (docs/gbsp-format.md, type 20): leaf count, mode, cluster count,
-// each leaf's cluster (kNoCluster for none), each cluster's offset into the row data, then the
-// rows, each a run of bytes in which a zero byte is followed by the number (1–255) of zero
-// bytes it stands for. Files written before it hold the visibility lump (type 18) instead: a
-// row per leaf, no clusters; it decodes as one cluster per leaf with a row.
-inline constexpr uint32_t kClusterVisibilityLump = 20, kLeafVisibilityLump = 18;
-inline constexpr uint32_t kNoVisRow = 0xFFFFFFFFu;
-std::vector<uint8_t> encodeVisibilityLump(const Visibility& visibility);  // type 20
-// Decodes and validates the whole lump of type `lumpType` (20 or 18) against a tree of
-// `leafCount` leaves: every cluster and offset in range, every cluster holding a leaf, every
-// row exactly its length, no bit past the last cluster, each row's own bit set. False with
-// `error` saying what and where. The rows stay compressed (no clusters² allocation).
-bool decodeVisibilityLump(uint32_t lumpType, std::span<const uint8_t> bytes, uint32_t leafCount, Visibility& out,
-                          std::string& error);
 
 // Zero-run compression of one row, and its inverse (false when `compressed` does not expand
 // to exactly `rowBytes` bytes; `used` receives the bytes read).
