@@ -450,9 +450,8 @@ std::string lumpLabel(uint32_t type) {
 // none knows is kept as bytes. A file holding both visibility lumps is read by its cluster
 // lump (type 20); the leaf rows (type 18) are then left unread.
 DecodeStatus decodeOptionalLumps(const std::vector<OptionalLump>& optional, GbspFile& out) {
-  const bool hasClusterRows = std::any_of(optional.begin(), optional.end(), [](const OptionalLump& lump) {
-    return lump.type == kClusterVisibilityLump;
-  });
+  const bool hasClusterRows = std::any_of(optional.begin(), optional.end(),
+                                          [](const OptionalLump& lump) { return lump.type == kClusterVisibilityLump; });
   bool seenModels = false, seenVisibility = false;
   for (const OptionalLump& lump : optional) {
     if (lump.type == kLeafVisibilityLump && hasClusterRows) continue;
