@@ -537,6 +537,25 @@ int main(int argc, char** argv) {
                                        gbsp::encodeVisibilityLump(visibility)};
   const Bytes visibilityBase = gbsp::encodeGbsp(tree, std::span<const gbsp::ExtraLump>(&visibilityLump, 1));
   writeFile(seedDir / "visibility.gbsp", visibilityBase);
+  // A seed with every optional lump the codec knows (the submodel map's entity lump and model,
+  // a cluster visibility lump over its world, provenance) and one it does not.
+  {
+    gbsp::GbspFile all;
+    if (!gbsp::decodeGbsp(modelsBase, all).ok) {
+      std::fprintf(stderr, "make_gbsp_cases: the submodel seed does not decode\n");
+      return 1;
+    }
+    gbsp::Visibility& vis = all.visibility;
+    vis.mode = gbsp::VisMode::Full;
+    vis.leafCount = uint32_t(all.tree.leaves.size());
+    vis.clusterCount = 1;
+    vis.leafCluster.assign(vis.leafCount, gbsp::kNoCluster);
+    vis.leafCluster[0] = 0;
+    vis.setRows(std::vector<uint8_t>{1});
+    all.provenance = gbsp::provenanceText({{"tool", "make_gbsp_cases"}});
+    all.unknown.push_back(extra);
+    writeFile(seedDir / "all_lumps.gbsp", gbsp::encodeGbsp(all));
+  }
   const auto visibilityData = [](std::vector<Lump>& l) -> Bytes& {
     return lumpOf(l, LumpType::ClusterVisibility).payload;
   };
@@ -564,7 +583,7 @@ int main(int argc, char** argv) {
                      putU32(visibilityData(l), 8, visibility.leafCount + 1);
                    })});
   for (const Case& c : cases) writeFile(badDir / (std::string(c.name) + ".gbsp"), c.bytes);
-  std::printf("make_gbsp_cases: %zu bad files in %s, 5 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
+  std::printf("make_gbsp_cases: %zu bad files in %s, 6 seeds in %s (base tree: %u nodes, %u fragments)\n", cases.size(),
               badDir.c_str(), seedDir.c_str(), nodeCount, fragmentCount);
   return 0;
 }
