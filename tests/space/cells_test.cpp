@@ -125,6 +125,33 @@ TEST(leafCells, volumesAddUpToTheBox) {
   }
 }
 
+// leafVolumes reads the portal graph without making cells: bit for bit cellVolume of each cell;
+// statsWithVolumes from the compile's own graph gives exactly what it gives building it again
+// (bspc --stats-json takes the compile's graph).
+TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
+  for (const auto& [path, out] : levels()) {
+    SCOPED_TRACE(path);
+    const LeafCells cells = leafCells(out.portals);
+    const std::vector<double> volumes = leafVolumes(out.portals);
+    ASSERT_EQ(volumes.size(), cells.cells.size());
+    for (size_t leaf = 0; leaf < volumes.size(); ++leaf) EXPECT_EQ(volumes[leaf], cellVolume(cells.cells[leaf]));
+    const Box box = portalBox(out.tree);  // the compile's graph is the final tree's own
+    EXPECT_EQ(box.min, out.portals.box.min);
+    EXPECT_EQ(box.max, out.portals.box.max);
+    Box rebuiltBox, givenBox;
+    const TreeStats rebuilt = statsWithVolumes(out.tree, 0, rebuiltBox);
+    const TreeStats given = statsWithVolumes(out.tree, &out.portals, 0, givenBox);
+    EXPECT_EQ(givenBox.min, rebuiltBox.min);
+    EXPECT_EQ(givenBox.max, rebuiltBox.max);
+    EXPECT_EQ(given.outsideVolume, rebuilt.outsideVolume);
+    ASSERT_EQ(given.leavesByContents.size(), rebuilt.leavesByContents.size());
+    for (size_t c = 0; c < given.leavesByContents.size(); ++c) {
+      EXPECT_EQ(given.leavesByContents[c].leaves, rebuilt.leavesByContents[c].leaves);
+      EXPECT_EQ(given.leavesByContents[c].volume, rebuilt.leavesByContents[c].volume);
+    }
+  }
+}
+
 TEST(leafCells, theHallsVolumesPerContentsAreItsBrushes) {
   const CompileOutput out = compileLevel(testing::sourcePath("maps/hall.map"));
   ASSERT_FALSE(out.seal.leak.leaked);

@@ -23,14 +23,71 @@ double processCpuSeconds() {
          1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
-double processPeakMemoryMiB() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return double(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+namespace {
+
+// The stages of a run in order, each with its seconds and peak MiB (0 when it did not run):
+// the tool's reading, the driver's stages, writing and the statistics.
+struct StageFigure {
+  const char* key;
+  double seconds;
+  double peakMiB;
+};
+
+std::vector<StageFigure> stageFigures(const ToolContext& context, const RunTimes& times) {
+  auto stage = [&](const char* key, Stage s) { return StageFigure{key, context.seconds(s), context.peakMiB(s)}; };
+  return {{"read", times.readSeconds, times.readPeakMiB},
+          stage("merge", Stage::Merge),
+          stage("entities", Stage::Entities),
+          stage("prepare", Stage::Prepare),
+          stage("build", Stage::Build),
+          stage("leaves", Stage::Leaves),
+          stage("portals", Stage::Portals),
+          stage("seal", Stage::Seal),
+          stage("fill", Stage::Fill),
+          stage("vis", Stage::Vis),
+          stage("models", Stage::Models),
+          stage("tjunctions", Stage::TJunctions),
+          stage("verify", Stage::Verify),
+          stage("lumps", Stage::Lumps),
+          {"write", times.writeSeconds, times.writePeakMiB},
+          {"statistics", times.statisticsSeconds, times.statisticsPeakMiB}};
 }
 
-std::string statisticsJson(const BspcOptions& options, const Context& context, const CompileOutput& output,
-                           const RunTimes& times, uint64_t outputBytes) {
+// The run's seconds in no stage above (the driver's locals freed, the checks between stages).
+double otherSeconds(const std::vector<StageFigure>& stages, double total) {
+  double sum = 0.0;
+  for (const StageFigure& s : stages) sum += s.seconds;
+  return std::max(0.0, total - sum);
+}
+
+}  // namespace
+
+StatisticsFigures computeStatistics(const CompileOutput& output) {
+  StatisticsFigures figures;
+  auto add = [&](const Tree& tree, const PortalGraph* graph) {
+    StatisticsFigures::ModelFigures model;
+    model.stats = statsWithVolumes(tree, graph, 0, model.volumeBox);
+    figures.models.push_back(std::move(model));
+  };
+  add(output.tree, &output.portals);
+  for (const Model& model : output.models) add(model.tree, nullptr);
+  return figures;
+}
+
+std::string formatStageTable(const ToolContext& context, const RunTimes& times) {
+  const std::vector<StageFigure> stages = stageFigures(context, times);
+  std::string text;
+  for (const StageFigure& s : stages) {
+    if (s.seconds == 0.0 && s.peakMiB == 0.0) continue;
+    text += fmt::format("bspc: stage {:<11} {:8.3f} s  peak {:7.1f} MiB\n", s.key, s.seconds, s.peakMiB);
+  }
+  text += fmt::format("bspc: stage {:<11} {:8.3f} s\n", "other", otherSeconds(stages, times.totalSeconds));
+  text += fmt::format("bspc: total       {:8.3f} s  peak {:7.1f} MiB\n", times.totalSeconds, times.peakMemoryMiB);
+  return text;
+}
+
+std::string statisticsJson(const BspcOptions& options, const ToolContext& context, const CompileOutput& output,
+                           const StatisticsFigures& figures, const RunTimes& times, uint64_t outputBytes) {
   const Tree& tree = output.tree;
   nlohmann::ordered_json stats;
   stats["schema_version"] = 1;
@@ -38,21 +95,15 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   stats["chooser"] = options.compile.chooser;
   stats["threads"] = options.compile.threads ? options.compile.threads : unsigned(tbb::info::default_concurrency());
   stats["threads_requested"] = options.compile.threads;
-  stats["seconds"] = {{"read", times.readSeconds},
-                      {"merge", context.seconds(Stage::Merge)},
-                      {"entities", context.seconds(Stage::Entities)},
-                      {"prepare", context.seconds(Stage::Prepare)},
-                      {"build", context.seconds(Stage::Build)},
-                      {"leaves", context.seconds(Stage::Leaves)},
-                      {"portals", context.seconds(Stage::Portals)},
-                      {"seal", context.seconds(Stage::Seal)},
-                      {"fill", context.seconds(Stage::Fill)},
-                      {"vis", context.seconds(Stage::Vis)},
-                      {"models", context.seconds(Stage::Models)},
-                      {"tjunctions", context.seconds(Stage::TJunctions)},
-                      {"verify", context.seconds(Stage::Verify)},
-                      {"write", times.writeSeconds},
-                      {"total", times.totalSeconds}};
+  const std::vector<StageFigure> stages = stageFigures(context, times);
+  nlohmann::ordered_json seconds, peaks;
+  for (const StageFigure& stage : stages) {
+    seconds[stage.key] = stage.seconds;
+    peaks[stage.key] = stage.peakMiB;
+  }
+  seconds["other"] = otherSeconds(stages, times.totalSeconds);
+  seconds["total"] = times.totalSeconds;
+  stats["seconds"] = seconds;
   stats["counts"] = {{"input_triangles", output.merge.inputTriangles},
                      {"merged_polygons", output.merge.mergedPolygons},
                      {"input_faces", output.inputFaces},
@@ -64,7 +115,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"nodes", tree.nodes.size()},
                      {"fragments", tree.fragments.size()},
                      {"vertices", tree.vertices.size()},
-                     {"polygons_split", computeStats(tree).polygonsSplit},
+                     {"polygons_split", figures.models.front().stats.polygonsSplit},
                      {"split_operations", output.build.splits},
                      {"dropped_slivers", output.build.droppedSlivers},
                      {"reclassified_splits", output.build.reclassifiedSplits},
@@ -96,9 +147,9 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   // cells clipped to the model's own bounds with a margin (lib/gbsp/portals/cells.h), as
   // bspinfo reports them.
   auto modelJson = [](uint32_t index, const std::string& classname, const Tree& modelTree, uint32_t maxDepth,
-                      const TJunctionReport& tjunctions) {
-    Box box;
-    const TreeStats figures = statsWithVolumes(modelTree, 0, box);
+                      const TJunctionReport& tjunctions, const StatisticsFigures::ModelFigures& model) {
+    const TreeStats& figures = model.stats;
+    const Box& box = model.volumeBox;
     nlohmann::ordered_json leaves = nlohmann::ordered_json::array();
     for (const TreeStats::LeafContentsCount& c : figures.leavesByContents) {
       leaves.push_back({{"contents", std::string(contentsName(c.contents))},
@@ -122,9 +173,11 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
         {"outside_volume", std::round(figures.outsideVolume * 1e3) / 1e3 + 0.0},
         {"volume_box", {{"min", {box.min.x, box.min.y, box.min.z}}, {"max", {box.max.x, box.max.y, box.max.z}}}}};
   };
-  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth, output.tjunctions));
-  for (const Model& model : output.models) {
-    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions));
+  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth, output.tjunctions, figures.models[0]));
+  for (size_t m = 0; m < output.models.size(); ++m) {
+    const Model& model = output.models[m];
+    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions,
+                               figures.models[m + 1]));
   }
   stats["models"] = models;
   stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};
@@ -160,6 +213,7 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
   }
   stats["cpu_seconds"] = {{"compile", times.compileCpuSeconds}, {"total", times.cpuSeconds}};
   stats["peak_memory_mib"] = times.peakMemoryMiB;
+  stats["peak_memory_mib_by_stage"] = peaks;
   return stats.dump(2) + "\n";
 }
 

@@ -35,12 +35,18 @@ int run(const BspcOptions& options) {
   std::erase_if(destinations, [&](const RolePath& o) { return o.path == pointfilePath(options); });
   checkOutputDestinations(destinations);
   context.toolStage("reading " + options.input);
+  context.peaks().begin();
   CompileInput input = readBspcInput(options, context.diagnostics());
   times.readSeconds = secondsSince(start);
+  times.readPeakMiB = context.peaks().end();
   const std::vector<std::string> readFiles = bspcFilesRead(options, input);
 
   const double cpuBefore = processCpuSeconds();
-  const CompileOutput output = compile(context, std::move(input), options.compile);
+  // The compiled level lives until the process ends: freeing its millions of blocks one by one
+  // would cost seconds of a large level's run after the last output is written.
+  static const CompileOutput* kept = nullptr;
+  kept = new CompileOutput(compile(context, std::move(input), options.compile));
+  const CompileOutput& output = *kept;
   times.compileCpuSeconds = processCpuSeconds() - cpuBefore;
   context.finish();
   if (output.merge.mergedPolygons < output.merge.inputTriangles && !options.quiet) {
@@ -48,10 +54,16 @@ int run(const BspcOptions& options) {
                 output.merge.mergedPolygons, output.merge.otherFaces);
   }
   auto statistics = [&](uint64_t bytes) {
+    const auto statisticsStart = std::chrono::steady_clock::now();
+    context.toolStage("computing statistics");
+    context.peaks().begin();
+    const StatisticsFigures figures = computeStatistics(output);
+    times.statisticsSeconds = secondsSince(statisticsStart);
+    times.statisticsPeakMiB = context.peaks().end();
     times.totalSeconds = secondsSince(start);
     times.cpuSeconds = processCpuSeconds();
-    times.peakMemoryMiB = processPeakMemoryMiB();
-    return statisticsJson(options, context, output, times, bytes);
+    times.peakMemoryMiB = context.peaks().runPeak();
+    return statisticsJson(options, context, output, figures, times, bytes);
   };
   std::vector<RolePath> reads = bspcInputs(options);
   for (const std::string& path : readFiles) reads.push_back({"input", path});
@@ -103,6 +115,7 @@ int run(const BspcOptions& options) {
     }
   }
   const auto writeStart = std::chrono::steady_clock::now();
+  context.peaks().begin();
   // -o -: the file goes to standard output after every other output is committed. Otherwise
   // it is the first output added, renamed last.
   std::vector<uint8_t> streamed;
@@ -110,6 +123,7 @@ int run(const BspcOptions& options) {
   const uint64_t bytes =
       options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), output.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
+  times.writePeakMiB = context.peaks().end();
   if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(output.seal.leak.path));
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
   if (!options.prt.empty()) outputs.add(options.prt, formatPortalFile(output.visInput));
@@ -119,6 +133,13 @@ int run(const BspcOptions& options) {
   }
   outputs.commit();
   if (!streamed.empty()) writeStandardOutput(streamed);
+  if (options.verbose) {
+    if (times.totalSeconds == 0.0) {
+      times.totalSeconds = secondsSince(start);
+      times.peakMemoryMiB = context.peaks().runPeak();
+    }
+    printStderr("{}", formatStageTable(context, times));
+  }
   if (!options.quiet) {
     printStderr(
         "bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}{}\n", options.input,

@@ -1,12 +1,16 @@
 #include "common/process.h"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <mutex>
+#include <string>
 
 #include "gbsp/model/diagnostics.h"
 
@@ -105,5 +109,44 @@ InterruptHold::~InterruptHold() {
 }
 
 int InterruptHold::pending() const { return gDeferredSignal; }
+
+double peakMemoryMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // in kB
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024.0;  // KiB on Linux
+}
+
+bool resetPeakMemory() {
+  const int fd = ::open("/proc/self/clear_refs", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool written = ::write(fd, "5", 1) == 1;
+  ::close(fd);
+  return written;
+}
+
+void StagePeaks::begin() {
+  const double now = peakMemoryMiB();
+  for (double& peak : open_) peak = std::max(peak, now);
+  runPeak_ = std::max(runPeak_, now);
+  resetPeakMemory();
+  open_.push_back(0.0);
+}
+
+double StagePeaks::end() {
+  const double now = peakMemoryMiB();
+  runPeak_ = std::max(runPeak_, now);
+  if (open_.empty()) return now;
+  const double peak = std::max(open_.back(), now);
+  open_.pop_back();
+  for (double& outer : open_) outer = std::max(outer, peak);
+  return peak;
+}
+
+double StagePeaks::runPeak() const { return std::max(runPeak_, peakMemoryMiB()); }
 
 }  // namespace gbsp::tools

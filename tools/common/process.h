@@ -11,6 +11,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace gbsp::tools {
 
@@ -59,6 +60,30 @@ class InterruptHold {
   static constexpr int kCount = 3;
   struct sigaction previous_[kCount];
   bool installed_[kCount] = {};
+};
+
+// The peak resident memory of this process (MiB) since the last resetPeakMemory (VmHWM of
+// /proc/self/status; the process's ru_maxrss where that cannot be read).
+double peakMemoryMiB();
+// Starts a new peak: the high-water mark becomes the current resident set (Linux's
+// /proc/self/clear_refs, 5). Returns false where the kernel does not allow it: the peak then
+// keeps counting from the start of the process. It also resets the process's ru_maxrss, so a
+// tool that resets keeps the largest peak itself (StagePeaks).
+bool resetPeakMemory();
+
+// The peak memory of each stage of a run and of the whole run: begin() before a stage starts
+// a new peak, end() after it reads it. A stage may run inside another (the submodels' builds):
+// the outer one's peak then includes the inner one's.
+class StagePeaks {
+ public:
+  void begin();
+  double end();  // the peak in MiB of the stage begun last and not ended
+  // The largest peak of the run so far, the running stages' included.
+  double runPeak() const;
+
+ private:
+  std::vector<double> open_;  // per stage begun and not ended: its peak before the last reset
+  double runPeak_ = 0.0;
 };
 
 }  // namespace gbsp::tools

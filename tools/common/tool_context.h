@@ -1,10 +1,14 @@
 // The compile context of a tool (lib/gbsp/compile/context.h): warnings printed as they arrive
-// (at most kMaxWarningsOfAKind of a kind), the stage and its progress on the status line.
+// (at most kMaxWarningsOfAKind of a kind), the stage and its progress on the status line, and
+// the peak resident memory of each stage (common/process.h, StagePeaks).
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <string>
 
 #include "common/pipeline.h"
+#include "common/process.h"
 #include "common/tool_common.h"
 #include "gbsp/compile/context.h"
 
@@ -22,15 +26,26 @@ class ToolContext final : public Context {
     progress_.finish();
     printer_.finish();
   }
+  // The peak resident memory (MiB) of a driver stage (0 when it did not run), and the peaks of
+  // the tool's own stages and of the whole run.
+  double peakMiB(Stage stage) const { return peak_[size_t(stage)]; }
+  StagePeaks& peaks() { return peaks_; }
+  const StagePeaks& peaks() const { return peaks_; }
 
  protected:
-  void onStageBegin(Stage stage) override { progress_.stage(std::string(stageName(stage))); }
+  void onStageBegin(Stage stage) override {
+    progress_.stage(std::string(stageName(stage)));
+    peaks_.begin();
+  }
+  void onStageEnd(Stage stage, double) override { peak_[size_t(stage)] = std::max(peak_[size_t(stage)], peaks_.end()); }
   void onProgress(Stage, uint64_t done, uint64_t total) override { progress_.update(done, total); }
   void onDiagnostic(const Diagnostic& diagnostic) override { printer_.print(diagnostic); }
 
  private:
   DiagnosticPrinter printer_;
   Progress progress_;
+  StagePeaks peaks_;
+  std::array<double, kStageCount> peak_{};
 };
 
 }  // namespace gbsp::tools

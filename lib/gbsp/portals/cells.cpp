@@ -63,20 +63,68 @@ double cellVolume(const LeafCell& cell) {
   return volume;
 }
 
-TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox) {
+std::vector<double> leafVolumes(const PortalGraph& graph) {
+  // cellVolume of each cell of leafCells(graph), the same operations in the same order,
+  // without copying the windings into cells.
+  std::vector<double> volumes(graph.leafPortals.size(), 0.0);
+  for (size_t leaf = 0; leaf < graph.leafPortals.size(); ++leaf) {
+    Vec3 centre;
+    size_t count = 0;
+    for (uint32_t id : graph.leafPortals[leaf]) {
+      const std::vector<Vec3>& w = graph.portals[id].winding;
+      if (w.size() < 3) continue;
+      if (graph.portals[id].cells[0] == leaf) {
+        for (const Vec3& p : w) centre = centre + p;
+      } else {
+        for (size_t i = w.size(); i-- > 0;) centre = centre + w[i];
+      }
+      count += w.size();
+    }
+    if (count == 0) continue;
+    centre = centre * (1.0 / double(count));
+    double volume = 0.0;
+    for (uint32_t id : graph.leafPortals[leaf]) {
+      const Portal& portal = graph.portals[id];
+      const std::vector<Vec3>& w = portal.winding;
+      if (w.size() < 3) continue;
+      const bool behind = portal.cells[0] == leaf;
+      const size_t n = w.size();
+      auto at = [&](size_t i) -> const Vec3& { return behind ? w[i] : w[n - 1 - i]; };
+      const double normalLength = length(portal.plane.normal);
+      const Vec3 outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
+      Vec3 areaVector;
+      for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(at(i) - at(0), at(i + 1) - at(0));
+      const double area = 0.5 * std::fabs(dot(areaVector, outward));
+      volume += dot(at(0) - centre, outward) * area / 3.0;
+    }
+    volumes[leaf] = volume;
+  }
+  return volumes;
+}
+
+TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, size_t topBrushes, Box& volumeBox) {
   TreeStats stats = computeStats(tree, topBrushes);
-  const LeafCells cells = leafCells(tree);
-  std::vector<double> volumes;
-  volumes.reserve(cells.cells.size());
-  for (const LeafCell& cell : cells.cells) volumes.push_back(cellVolume(cell));
+  // The graph given serves when it is the tree's own: the same leaves and the same box (the
+  // windings are a function of the nodes and the box).
+  const Box box = portalBox(tree);
+  const bool own = graph && graph->leafPortals.size() == tree.leaves.size() && graph->box.min == box.min &&
+                   graph->box.max == box.max;
+  PortalGraph built;
+  if (!own) built = buildPortals(tree);
+  const PortalGraph& used = own ? *graph : built;
+  std::vector<double> volumes = leafVolumes(used);
   // A tree without a node is one leaf, the whole box (the portal graph has no face for it).
   if (tree.nodes.empty() && volumes.size() == 1) {
-    const Vec3 size = cells.box.max - cells.box.min;
+    const Vec3 size = used.box.max - used.box.min;
     volumes[0] = size.x * size.y * size.z;
   }
   addLeafVolumes(stats, tree, volumes);
-  volumeBox = cells.box;
+  volumeBox = used.box;
   return stats;
+}
+
+TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox) {
+  return statsWithVolumes(tree, nullptr, topBrushes, volumeBox);
 }
 
 double planArea(const std::vector<Vec3>& polygon) {

@@ -6,6 +6,7 @@
 //   leafCells     PortalGraph (or the Tree) → one cell per leaf
 //   cellVolume    the cell's volume
 //   cellSection   the cell's cross-section at a height: a convex polygon, or nothing
+//   leafVolumes   every cell's volume straight from the portal graph
 //   statsWithVolumes  a tree's statistics with its leaves' volumes by contents
 #pragma once
 
@@ -53,6 +54,12 @@ double cellVolume(const LeafCell& cell);
 // model's volumes add up to the volume of its own box (a tree without a node is one leaf: the
 // whole box; a tree without geometry has the box of (-1 -1 -1) to (1 1 1) with the margin).
 TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox);
+// The same from `graph` when it is the tree's own portal graph (buildPortals(tree): the same
+// leaves and portal box), which saves building it again; otherwise (or null) as above.
+TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, size_t topBrushes, Box& volumeBox);
+
+// cellVolume of every cell of leafCells(graph), in leaf order, without making the cells.
+std::vector<double> leafVolumes(const PortalGraph& graph);
 
 // The cross-section of the cell by the horizontal plane at height `z`: a convex polygon,
 // counter-clockwise seen from above, its points at height z; empty when the plane misses the

@@ -142,6 +142,8 @@ std::vector<uint8_t> openLeaves(const Tree& tree) {
   return open;
 }
 
+Box portalBox(const Tree& tree) { return treeBox(tree); }
+
 PortalGraph buildPortals(const Tree& tree) {
   PortalGraph graph;
   graph.box = treeBox(tree);

@@ -51,6 +51,9 @@ struct PortalGraph {
 // to its cell, becomes a portal between its children; the cell's other portals are split by
 // it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
 PortalGraph buildPortals(const Tree& tree);
+// The box buildPortals(tree) clips to: the bounds of the tree's vertices and outlines with a
+// margin of 8 units plus a thousandth of their diagonal.
+Box portalBox(const Tree& tree);
 
 // The leaves reached from the outside through portals whose two cells are both open
 // (`open[leaf]`): 1 where reached.
