@@ -140,7 +140,15 @@ TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
     EXPECT_EQ(box.max, out.portals.box.max);
     Box rebuiltBox, givenBox;
     const TreeStats rebuilt = statsWithVolumes(out.tree, 0, rebuiltBox);
-    const TreeStats given = statsWithVolumes(out.tree, &out.portals, 0, givenBox);
+    const TreeStats given = statsWithVolumes(out.tree, &out.portals, nullptr, 0, givenBox);
+    Box volumesBox;
+    const PortalGraph emptied{out.portals.box, {}, {}};
+    const TreeStats fromVolumes = statsWithVolumes(out.tree, &emptied, &volumes, 0, volumesBox);
+    EXPECT_EQ(volumesBox.min, rebuiltBox.min);
+    EXPECT_EQ(fromVolumes.outsideVolume, rebuilt.outsideVolume);
+    ASSERT_EQ(fromVolumes.leavesByContents.size(), rebuilt.leavesByContents.size());
+    for (size_t c = 0; c < fromVolumes.leavesByContents.size(); ++c)
+      EXPECT_EQ(fromVolumes.leavesByContents[c].volume, rebuilt.leavesByContents[c].volume);
     EXPECT_EQ(givenBox.min, rebuiltBox.min);
     EXPECT_EQ(givenBox.max, rebuiltBox.max);
     EXPECT_EQ(given.outsideVolume, rebuilt.outsideVolume);

@@ -64,13 +64,13 @@ double otherSeconds(const std::vector<StageFigure>& stages, double total) {
 
 StatisticsFigures computeStatistics(const CompileOutput& output) {
   StatisticsFigures figures;
-  auto add = [&](const Tree& tree, const PortalGraph* graph) {
+  auto add = [&](const Tree& tree, const PortalGraph* graph, const std::vector<double>* volumes) {
     StatisticsFigures::ModelFigures model;
-    model.stats = statsWithVolumes(tree, graph, 0, model.volumeBox);
+    model.stats = statsWithVolumes(tree, graph, volumes, 0, model.volumeBox);
     figures.models.push_back(std::move(model));
   };
-  add(output.tree, &output.portals);
-  for (const Model& model : output.models) add(model.tree, nullptr);
+  add(output.tree, &output.portals, &output.leafVolumes);
+  for (const Model& model : output.models) add(model.tree, nullptr, nullptr);
   return figures;
 }
 
@@ -121,7 +121,7 @@ std::string statisticsJson(const BspcOptions& options, const ToolContext& contex
                      {"reclassified_splits", output.build.reclassifiedSplits},
                      {"max_depth", output.build.maxDepth},
                      {"leaves", tree.leaves.size()},
-                     {"portals", output.portals.portals.size()},
+                     {"portals", output.portalCount},
                      {"outside_leaves", output.seal.outsideLeaves},
                      {"inside_leaves", output.seal.insideLeaves},
                      {"unreached_leaves", output.seal.unreachedLeaves},

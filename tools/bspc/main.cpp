@@ -45,7 +45,10 @@ int run(const BspcOptions& options) {
   // The compiled level lives until the process ends: freeing its millions of blocks one by one
   // would cost seconds of a large level's run after the last output is written.
   static const CompileOutput* kept = nullptr;
-  kept = new CompileOutput(compile(context, std::move(input), options.compile));
+  CompileOptions compileOptions = options.compile;
+  compileOptions.keepPortals = false;  // the portal graph is not written; its volumes only for the statistics
+  compileOptions.leafVolumes = !options.statsJson.empty();
+  kept = new CompileOutput(compile(context, std::move(input), compileOptions));
   const CompileOutput& output = *kept;
   times.compileCpuSeconds = processCpuSeconds() - cpuBefore;
   context.finish();

@@ -2,6 +2,7 @@
 
 #include "gbsp/bsp/prepare.h"
 #include "gbsp/entity/entity_lump.h"
+#include "gbsp/portals/cells.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
 
@@ -133,7 +134,12 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);
   });
   out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
-  out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
+  out.portals = runStage(context, Stage::Portals, [&] {
+    PortalGraph graph = buildPortals(out.tree);
+    out.portalCount = graph.portals.size();
+    if (options.leafVolumes) out.leafVolumes = leafVolumes(graph);
+    return graph;
+  });
   out.seal = runStage(context, Stage::Seal, [&] {
     SealCheck seal = checkSeal(out.tree, out.portals, leakSources(out.entities));
     for (uint32_t s : seal.strays) {
@@ -156,6 +162,9 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   if (out.seal.checked && !out.seal.leak.leaked)
     out.visibility =
         runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
+  if (!options.keepPortals) {  // vis was the graph's last reader
+    runStage(context, Stage::Portals, [&] { out.portals = PortalGraph{out.portals.box, {}, {}}; });
+  }
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models = buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));

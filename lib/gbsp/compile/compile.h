@@ -66,7 +66,9 @@ struct CompileOutput {
   uint32_t repairedFaces = 0;  // faces split into several polygons
   BuildReport build;
   LeafContentsReport leaves;
-  PortalGraph portals;
+  PortalGraph portals;              // only its box without CompileOptions::keepPortals
+  uint64_t portalCount = 0;         // portals.portals.size() when it was cut
+  std::vector<double> leafVolumes;  // leafVolumes(portals) with CompileOptions::leafVolumes, else empty
   SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
   FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
   VisInput visInput;      // clusters and their portals: computed for a sealed level (even with vis none)

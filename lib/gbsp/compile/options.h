@@ -46,6 +46,12 @@ struct CompileOptions {
   // A chooser object to use instead of the one `chooser` names (a program's own, a test's);
   // not an option users set, so not in the table.
   const SplitterChooser* chooserObject = nullptr;
+  // What the output keeps (never changes the file). keepPortals false frees
+  // CompileOutput::portals after the last stage that reads it (vis), keeping its box; leafVolumes
+  // fills CompileOutput::leafVolumes while the graph is alive. A program that only writes the
+  // file needs neither the graph nor the volumes (bspc: the volumes for --stats-json).
+  bool keepPortals = true;
+  bool leafVolumes = false;
 
   SplitWeights weights() const { return {balanceWeight, splitWeight, coplanarWeight, axialBonus}; }
   SampledChooserConfig sampledConfig() const { return {candidates, exhaustiveBelow, exhaustiveWork, scoreSample}; }

@@ -102,29 +102,32 @@ std::vector<double> leafVolumes(const PortalGraph& graph) {
   return volumes;
 }
 
-TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, size_t topBrushes, Box& volumeBox) {
+TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std::vector<double>* volumes,
+                           size_t topBrushes, Box& volumeBox) {
   TreeStats stats = computeStats(tree, topBrushes);
-  // The graph given serves when it is the tree's own: the same leaves and the same box (the
+  // What is given serves when it is the tree's own: the same leaves and the same box (the
   // windings are a function of the nodes and the box).
   const Box box = portalBox(tree);
-  const bool own = graph && graph->leafPortals.size() == tree.leaves.size() && graph->box.min == box.min &&
-                   graph->box.max == box.max;
-  PortalGraph built;
-  if (!own) built = buildPortals(tree);
-  const PortalGraph& used = own ? *graph : built;
-  std::vector<double> volumes = leafVolumes(used);
+  const bool own = graph && graph->box.min == box.min && graph->box.max == box.max;
+  const bool ownVolumes = own && volumes && volumes->size() == tree.leaves.size();
+  const bool ownGraph = own && graph->leafPortals.size() == tree.leaves.size();
+  std::vector<double> computed;
+  if (!ownVolumes) computed = ownGraph ? leafVolumes(*graph) : leafVolumes(buildPortals(tree));
+  const std::vector<double>* leaves = ownVolumes ? volumes : &computed;
   // A tree without a node is one leaf, the whole box (the portal graph has no face for it).
-  if (tree.nodes.empty() && volumes.size() == 1) {
-    const Vec3 size = used.box.max - used.box.min;
-    volumes[0] = size.x * size.y * size.z;
+  std::vector<double> whole;
+  if (tree.nodes.empty() && leaves->size() == 1) {
+    const Vec3 size = box.max - box.min;
+    whole = {size.x * size.y * size.z};
+    leaves = &whole;
   }
-  addLeafVolumes(stats, tree, volumes);
-  volumeBox = used.box;
+  addLeafVolumes(stats, tree, *leaves);
+  volumeBox = box;
   return stats;
 }
 
 TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox) {
-  return statsWithVolumes(tree, nullptr, topBrushes, volumeBox);
+  return statsWithVolumes(tree, nullptr, nullptr, topBrushes, volumeBox);
 }
 
 double planArea(const std::vector<Vec3>& polygon) {

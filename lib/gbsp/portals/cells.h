@@ -54,9 +54,12 @@ double cellVolume(const LeafCell& cell);
 // model's volumes add up to the volume of its own box (a tree without a node is one leaf: the
 // whole box; a tree without geometry has the box of (-1 -1 -1) to (1 1 1) with the margin).
 TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox);
-// The same from `graph` when it is the tree's own portal graph (buildPortals(tree): the same
-// leaves and portal box), which saves building it again; otherwise (or null) as above.
-TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, size_t topBrushes, Box& volumeBox);
+// The same from the leaves' volumes given (leafVolumes of the tree's own portal graph) or from
+// `graph` when it is the tree's own (buildPortals(tree): the same leaves and portal box; the
+// volumes may have been cut from a graph since emptied to its box), which saves building the
+// graph again; otherwise (or null) as above.
+TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std::vector<double>* volumes,
+                           size_t topBrushes, Box& volumeBox);
 
 // cellVolume of every cell of leafCells(graph), in leaf order, without making the cells.
 std::vector<double> leafVolumes(const PortalGraph& graph);
