@@ -1,6 +1,7 @@
 #include "common/process.h"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -148,5 +149,11 @@ double StagePeaks::end() {
 }
 
 double StagePeaks::runPeak() const { return std::max(runPeak_, peakMemoryMiB()); }
+
+void releaseFreeMemory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
 
 }  // namespace gbsp::tools

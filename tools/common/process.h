@@ -71,6 +71,10 @@ double peakMemoryMiB();
 // tool that resets keeps the largest peak itself (StagePeaks).
 bool resetPeakMemory();
 
+// Returns the heap's free memory to the system (glibc's malloc_trim): a stage's freed working
+// set would otherwise stay resident in the allocator's arenas under the next stage's.
+void releaseFreeMemory();
+
 // The peak memory of each stage of a run and of the whole run: begin() before a stage starts
 // a new peak, end() after it reads it. A stage may run inside another (the submodels' builds):
 // the outer one's peak then includes the inner one's.

@@ -154,16 +154,21 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     }
     return seal;
   });
+  const bool sealed = out.seal.checked && !out.seal.leak.leaked;
+  auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
+    if (!options.keepPortals)
+      runStage(context, Stage::Portals, [&] { out.portals = PortalGraph{out.portals.box, {}, {}}; });
+  };
+  if (!sealed) releasePortals();
   if (options.fill) {
     out.fill = runStage(context, Stage::Fill, [&] {
       return fillAndHide(out.tree, sealedOutside(out.tree, out.seal, options.fillUnreached), options.cut);
     });
   }
-  if (out.seal.checked && !out.seal.leak.leaked)
+  if (sealed) {
     out.visibility =
         runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
-  if (!options.keepPortals) {  // vis was the graph's last reader
-    runStage(context, Stage::Portals, [&] { out.portals = PortalGraph{out.portals.box, {}, {}}; });
+    releasePortals();
   }
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {

@@ -518,8 +518,14 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, b
   std::stable_sort(hidden.begin(), hidden.end(),
                    [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
 
+  // The table holds the fragments end to end with room behind them for the T-junction repair
+  // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
+  // table beside it: half the drawn vertices again. Room never written is never made resident.
+  size_t drawnVertices = 0, hiddenVertices = 0;
+  for (const Out& out : kept) drawnVertices += out.vertices.size();
+  for (const OutHidden& h : hidden) hiddenVertices += h.out.vertices.size();
   std::vector<Vertex> vertices;
-  vertices.reserve(tree.vertices.size() + 4 * report.piecesAdded);
+  vertices.reserve(drawnVertices + hiddenVertices + drawnVertices / 2);
   auto place = [&vertices](const Out& out) {
     Fragment fragment = out.fragment;
     fragment.firstVertex = static_cast<uint32_t>(vertices.size());

@@ -414,13 +414,18 @@ constexpr double kWeldShare = 1e-3;
 
 }  // namespace
 
-TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
-  TJunctionReport report;
-  report.fragments = static_cast<uint32_t>(tree.fragments.size());
-  if (tree.fragments.empty() || tree.nodes.empty() || !(tree.epsilon > 0.0)) return report;
+namespace {
 
-  // The grid: over the drawn vertices' box, cells the mean edge length (at least 4 epsilon,
-  // and few enough to number in 21 bits per axis).
+// Where the position grid lies: its corner and cell size, over the drawn vertices' box (cells
+// the mean edge length, at least 4 epsilon, and few enough to number in 21 bits per axis).
+struct GridFrame {
+  bool usable = false;  // some drawn edge, all positions finite
+  Vec3 origin;
+  double cellSize = 0.0;
+};
+
+GridFrame gridFrame(const Tree& tree) {
+  GridFrame frame;
   Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
   double edgeLength = 0.0;
   uint64_t edges = 0;
@@ -434,24 +439,53 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
       ++edges;
     }
   }
-  if (!(edges > 0) || !isFinite(lo) || !isFinite(hi)) return report;
+  if (!(edges > 0) || !isFinite(lo) || !isFinite(hi)) return frame;
   const double epsilon = tree.epsilon;
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, epsilon});
-  const double cellSize = std::max({edgeLength / double(edges), 4.0 * epsilon, 4.0 * extent / double(kCellsPerAxis)});
-  const Vec3 origin = lo - Vec3{4.0 * epsilon, 4.0 * epsilon, 4.0 * epsilon};
+  frame.usable = true;
+  frame.cellSize = std::max({edgeLength / double(edges), 4.0 * epsilon, 4.0 * extent / double(kCellsPerAxis)});
+  frame.origin = lo - Vec3{4.0 * epsilon, 4.0 * epsilon, 4.0 * epsilon};
+  return frame;
+}
 
+// What the search finds, per block of kBlock fragments: the positions to insert into each
+// fragment's edges (insertCount of them from insertFirst in its block's list), and the counts.
+struct FoundInserts {
+  std::vector<uint32_t> insertCount, insertFirst;  // per fragment
+  std::vector<std::vector<Insert>> blockInserts;
+  std::vector<uint64_t> blockRejected;
+  std::vector<uint32_t> welded, weldsRefused;
+  std::span<const Insert> of(uint32_t f) const {
+    return std::span<const Insert>(blockInserts[f / kBlock]).subspan(insertFirst[f], insertCount[f]);
+  }
+};
+
+// Welds the drawn positions within a thousandth of epsilon of a smaller one into it, then finds
+// every fragment's inserts, on `threads` threads (0: all cores).
+FoundInserts weldAndFind(Tree& tree, const GridFrame& frame, uint32_t threads) {
+  const double epsilon = tree.epsilon;
+  const double cellSize = frame.cellSize;
+  const Vec3 origin = frame.origin;
   const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
   const unsigned allowed =
       static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
 
-  // Per fragment: how many positions go into its edges, and where they start in its block's list.
   const uint32_t fragmentCount = static_cast<uint32_t>(tree.fragments.size());
   const uint32_t blockCount = (fragmentCount + kBlock - 1) / kBlock;
-  std::vector<uint32_t> insertCount(fragmentCount, 0), insertFirst(fragmentCount, 0);
-  std::vector<std::vector<Insert>> blockInserts(blockCount);
-  std::vector<uint64_t> blockRejected(blockCount, 0);
-  std::vector<uint32_t> welded(blockCount, 0), weldsRefused(blockCount, 0);
+  FoundInserts found;
+  found.insertCount.assign(fragmentCount, 0);
+  found.insertFirst.assign(fragmentCount, 0);
+  found.blockInserts.resize(blockCount);
+  found.blockRejected.assign(blockCount, 0);
+  found.welded.assign(blockCount, 0);
+  found.weldsRefused.assign(blockCount, 0);
+  std::vector<uint32_t>& insertCount = found.insertCount;
+  std::vector<uint32_t>& insertFirst = found.insertFirst;
+  std::vector<std::vector<Insert>>& blockInserts = found.blockInserts;
+  std::vector<uint64_t>& blockRejected = found.blockRejected;
+  std::vector<uint32_t>& welded = found.welded;
+  std::vector<uint32_t>& weldsRefused = found.weldsRefused;
   arena.execute([&] {
     PositionGrid grid(tree, cellSize, 2.0 * epsilon, origin);
     const Ancestry ancestry(tree);
@@ -504,18 +538,16 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
       }
     });
   });
-  for (uint32_t block = 0; block < blockCount; ++block) {
-    report.verticesWelded += welded[block];
-    report.weldsRefused += weldsRefused[block];
-    report.candidatesRejected += blockRejected[block];
-    report.verticesAdded += blockInserts[block].size();
-  }
-  for (uint32_t f = 0; f < fragmentCount; ++f) report.fragmentsTouched += insertCount[f] > 0;
-  if (report.verticesAdded == 0) return report;
-  auto insertsOf = [&](uint32_t f) {
-    return std::span<const Insert>(blockInserts[f / kBlock]).subspan(insertFirst[f], insertCount[f]);
-  };
+  return found;
+}
 
+// Writes the repaired fragments' longer vertex lists (every fragment's range, drawn and hidden,
+// in the order of the old table), in place when the table has room, else into a new table.
+// Returns false, changing nothing, when the new table would need more than 32-bit numbers.
+bool rewriteVertexTable(Tree& tree, const FoundInserts& found, uint64_t verticesAdded) {
+  const uint32_t fragmentCount = static_cast<uint32_t>(tree.fragments.size());
+  const std::vector<uint32_t>& insertCount = found.insertCount;
+  auto insertsOf = [&](uint32_t f) { return found.of(f); };
   // The new vertex table: every fragment's range, drawn and hidden, in the order of the old
   // table, the repaired fragments' lists longer.
   struct Range {
@@ -549,12 +581,8 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
     expected += r.count;
   }
   contiguous = contiguous && expected == tree.vertices.size();
-  const uint64_t newSize = expected + report.verticesAdded;
-  if (newSize > std::numeric_limits<uint32_t>::max()) {  // vertices are numbered in 32 bits: left as it is
-    report.fragmentsTouched = 0;
-    report.verticesAdded = 0;
-    return report;
-  }
+  const uint64_t newSize = expected + verticesAdded;
+  if (newSize > std::numeric_limits<uint32_t>::max()) return false;  // vertices are numbered in 32 bits
   std::vector<Vertex> polygon;
   if (contiguous && tree.vertices.capacity() >= newSize) {
     tree.vertices.resize(newSize);
@@ -592,6 +620,31 @@ TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
       fragment.vertexCount = static_cast<uint32_t>(vertices.size()) - fragment.firstVertex;
     }
     tree.vertices = std::move(vertices);
+  }
+  return true;
+}
+
+}  // namespace
+
+TJunctionReport repairTJunctions(Tree& tree, uint32_t threads) {
+  TJunctionReport report;
+  report.fragments = static_cast<uint32_t>(tree.fragments.size());
+  if (tree.fragments.empty() || tree.nodes.empty() || !(tree.epsilon > 0.0)) return report;
+  const GridFrame frame = gridFrame(tree);
+  if (!frame.usable) return report;
+  const FoundInserts found = weldAndFind(tree, frame, threads);
+  const uint32_t fragmentCount = static_cast<uint32_t>(tree.fragments.size());
+  for (uint32_t block = 0; block < found.blockInserts.size(); ++block) {
+    report.verticesWelded += found.welded[block];
+    report.weldsRefused += found.weldsRefused[block];
+    report.candidatesRejected += found.blockRejected[block];
+    report.verticesAdded += found.blockInserts[block].size();
+  }
+  for (uint32_t f = 0; f < fragmentCount; ++f) report.fragmentsTouched += found.insertCount[f] > 0;
+  if (report.verticesAdded == 0) return report;
+  if (!rewriteVertexTable(tree, found, report.verticesAdded)) {  // left as it is
+    report.fragmentsTouched = 0;
+    report.verticesAdded = 0;
   }
   return report;
 }
