@@ -32,13 +32,18 @@ endif()
 find_program(GBSP_PYTHON3 python3)
 if(GBSP_BUILD_TESTS AND GBSP_PYTHON3)
   add_test(NAME bench.endToEndScriptRunsOnce
-           COMMAND env RUNS=1 QUAKE_MAPS=/nonexistent EXHAUSTIVE_MAX=3000 FIRST_MAX=3000
+           COMMAND env RUNS=1 QUAKE_MAPS=/nonexistent EXHAUSTIVE_MAX=3000 FIRST_MAX=3000 SCALE=0
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/run_benchmarks.sh ${CMAKE_BINARY_DIR} 2000)
   # The PVS table's script once on a small sealed map, without the peer.
   add_test(NAME bench.visScriptRunsOnce
            COMMAND env RUNS=1 PAIRS=200 PEER=/nonexistent QUAKE_MAPS=${CMAKE_SOURCE_DIR}/tests/maps LEVELS=two_rooms
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/vis_benchmark.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(bench.visScriptRunsOnce PROPERTIES PASS_REGULAR_EXPRESSION "two_rooms +\\| full +\\| +[1-9][0-9]* +\\| +[1-9]")
+  # The scale table's script once on two small generated levels: a row of stage figures each.
+  add_test(NAME bench.scaleScriptRunsOnce
+           COMMAND env RUNS=1 bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_benchmark.sh ${CMAKE_BINARY_DIR} 1000 2000)
+  set_tests_properties(bench.scaleScriptRunsOnce PROPERTIES PASS_REGULAR_EXPRESSION
+                       "\\| 2,0[0-9][0-9] \\| [0-9.]+ / [1-9][0-9]* \\|.*\\| 2,0[0-9][0-9] \\| [0-9]")
   # The T-junction table's script once on a bundled map.
   add_test(NAME bench.tjunctionScriptRunsOnce
            COMMAND env RUNS=1 ${GBSP_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tjunctions.py ${CMAKE_BINARY_DIR}

@@ -10,7 +10,9 @@
 # usage: bench/run_benchmarks.sh [BUILD_DIR] [SIZE...]
 #   BUILD_DIR  a configured and built tree (default: build)
 #   SIZE       generated level sizes in polygons (default: 7500 10000 22000 30000 100000 300000 1000000)
-# Then the PVS table of bench/vis_benchmark.sh on the same build (VIS=0 leaves it out).
+# Then the scale table of bench/scale_benchmark.sh (seconds and peak memory per stage, 10k to 1M
+# polygons; SCALE=0 leaves it out, SCALE_SIZES sets the sizes) and the PVS table of
+# bench/vis_benchmark.sh on the same build (VIS=0 leaves it out).
 # Environment: RUNS (default 3) runs per row; THREADS (default: all cores);
 #   EXHAUSTIVE_MAX (default 30000) largest N compiled with the exhaustive chooser;
 #   FIRST_MAX (default 30000) the same for the first-polygon chooser;
@@ -78,6 +80,11 @@ done
 
 # The PVS: the default full flow and --vis fast on each shared level, beside ericw's qbsp and
 # vis when the peer is present (bench/vis_benchmark.sh says how it measures).
+if [[ ${SCALE:-1} != 0 ]]; then
+  echo
+  # shellcheck disable=SC2086
+  RUNS=$RUNS bash bench/scale_benchmark.sh "$BUILD" ${SCALE_SIZES:-10000 30000 100000 300000 1000000}
+fi
 if [[ ${VIS:-1} != 0 ]]; then
   echo
   RUNS=$RUNS QUAKE_MAPS=$QUAKE_MAPS bash bench/vis_benchmark.sh "$BUILD"

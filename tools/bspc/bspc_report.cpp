@@ -50,6 +50,7 @@ std::vector<StageFigure> stageFigures(const ToolContext& context, const RunTimes
           stage("verify", Stage::Verify),
           stage("lumps", Stage::Lumps),
           {"write", times.writeSeconds, times.writePeakMiB},
+          {"release", context.releaseSeconds(), 0.0},
           {"statistics", times.statisticsSeconds, times.statisticsPeakMiB}};
 }
 

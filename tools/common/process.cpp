@@ -150,9 +150,14 @@ double StagePeaks::end() {
 
 double StagePeaks::runPeak() const { return std::max(runPeak_, peakMemoryMiB()); }
 
-void releaseFreeMemory() {
+bool releaseFreeMemory() {
 #if defined(__GLIBC__)
+  const struct mallinfo2 info = mallinfo2();
+  if (info.fordblks < (size_t(64) << 20)) return false;
   malloc_trim(0);
+  return true;
+#else
+  return false;
 #endif
 }
 

@@ -3,8 +3,11 @@
 // the peak resident memory of each stage (common/process.h, StagePeaks).
 #pragma once
 
+#include <malloc.h>
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <cstdio>
 #include <string>
 
 #include "common/pipeline.h"
@@ -31,13 +34,21 @@ class ToolContext final : public Context {
   double peakMiB(Stage stage) const { return peak_[size_t(stage)]; }
   StagePeaks& peaks() { return peaks_; }
   const StagePeaks& peaks() const { return peaks_; }
+  // Seconds spent returning freed memory to the system between stages (releaseFreeMemory).
+  double releaseSeconds() const { return releaseSeconds_; }
 
  protected:
   void onStageBegin(Stage stage) override {
     progress_.stage(std::string(stageName(stage)));
     peaks_.begin();
   }
-  void onStageEnd(Stage stage, double) override { peak_[size_t(stage)] = std::max(peak_[size_t(stage)], peaks_.end()); }
+  void onStageEnd(Stage stage, double) override {
+    peak_[size_t(stage)] = std::max(peak_[size_t(stage)], peaks_.end());
+    // What the stage freed goes back to the system before the next one grows (timed apart).
+    const auto start = std::chrono::steady_clock::now();
+    if (releaseFreeMemory())
+      releaseSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   void onProgress(Stage, uint64_t done, uint64_t total) override { progress_.update(done, total); }
   void onDiagnostic(const Diagnostic& diagnostic) override { printer_.print(diagnostic); }
 
@@ -46,6 +57,7 @@ class ToolContext final : public Context {
   Progress progress_;
   StagePeaks peaks_;
   std::array<double, kStageCount> peak_{};
+  double releaseSeconds_ = 0.0;
 };
 
 }  // namespace gbsp::tools
