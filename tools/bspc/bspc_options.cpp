@@ -128,7 +128,8 @@ void addBspcOptions(CLI::App& app, BspcOptions& options) {
       ->option_text("FILE");
   app.add_flag("--werror", options.werror, "treat warnings as errors (exit 3, nothing written)");
   app.add_flag("-q,--quiet", options.quiet, "print nothing but diagnostics");
-  app.add_flag("-v,--verbose", options.verbose, "print the effective options and where each came from");
+  app.add_flag("-v,--verbose", options.verbose,
+               "print the effective options and where each came from, and each stage's seconds and peak memory");
   app.add_flag("--MD", options.depfile, "-MD: write a Make/Ninja depfile listing every input read");
   app.add_option("--MF", options.depfileOut, "-MF FILE: the depfile's path (default: OUTPUT.d); implies -MD")
       ->option_text("FILE");

@@ -144,144 +144,187 @@ std::vector<uint8_t> openLeaves(const Tree& tree) {
 
 Box portalBox(const Tree& tree) { return treeBox(tree); }
 
-PortalGraph buildPortals(const Tree& tree) {
-  PortalGraph graph;
-  graph.box = treeBox(tree);
-  const uint32_t leafCount = static_cast<uint32_t>(tree.leaves.size());
-  graph.leafPortals.resize(leafCount);
-  if (tree.nodes.empty()) return graph;
-  const uint32_t nodeCount = static_cast<uint32_t>(tree.nodes.size());
-  const uint32_t cellCount = nodeCount + leafCount;
-  const double epsilon = std::max(tree.epsilon, 1e-12);
-  // Cells: nodes still to be cut (their index) and leaves (nodeCount + leaf).
-  std::vector<std::vector<uint32_t>> cellPortals(cellCount);
-  auto childCell = [&](uint32_t node, int side) {
-    const uint32_t child = side ? tree.nodes[node].front : tree.nodes[node].back;
-    return isLeaf(child) ? nodeCount + leafIndex(child) : child;
-  };
-  // Subtree sizes (nodes are in pre-order: children after their parent): a large cell's
-  // portals stay in an index that passes down to its heavier child.
-  std::vector<uint32_t> weight(nodeCount, 1);
-  for (uint32_t i = nodeCount; i-- > 0;) {
-    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
-      if (!isLeaf(c) && c > i && c < nodeCount) weight[i] += weight[c];
+namespace {
+
+// The walk of buildPortals: the cells still to be cut (nodes, by their index) and the leaves
+// (nodeCount + leaf), each with its boundary portals in a list or, for a large cell, in an
+// index that passes down to its heavier child.
+class PortalCutter {
+ public:
+  PortalCutter(const Tree& tree, PortalGraph& graph)
+      : tree_(tree),
+        graph_(graph),
+        portals_(graph.portals),
+        nodeCount_(static_cast<uint32_t>(tree.nodes.size())),
+        leafCount_(static_cast<uint32_t>(tree.leaves.size())),
+        cellCount_(nodeCount_ + leafCount_),
+        epsilon_(std::max(tree.epsilon, 1e-12)),
+        cellPortals_(cellCount_),
+        weight_(nodeCount_, 1),
+        alias_(cellCount_, kNoLeaf),
+        indexOf_(cellCount_) {
+    // Subtree sizes (nodes are in pre-order: children after their parent).
+    for (uint32_t i = nodeCount_; i-- > 0;) {
+      for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+        if (!isLeaf(c) && c > i && c < nodeCount_) weight_[i] += weight_[c];
+      }
+    }
+    addBoxPortals(graph.box, 0, portals_);
+    for (uint32_t i = 0; i < portals_.size(); ++i) cellPortals_[0].push_back(i);
+  }
+
+  // Cuts every node's cell by its plane, from the root down.
+  void cutAll() {
+    std::vector<uint32_t> stack{0};
+    while (!stack.empty()) {
+      const uint32_t node = stack.back();
+      stack.pop_back();
+      cutNode(node);
+      if (!isLeaf(tree_.nodes[node].front)) stack.push_back(tree_.nodes[node].front);
+      if (!isLeaf(tree_.nodes[node].back)) stack.push_back(tree_.nodes[node].back);
     }
   }
-  auto cellWeight = [&](uint32_t cell) { return cell < nodeCount ? weight[cell] : 0u; };
+
+  // Every cell is a leaf now: numbers the portals' cells as leaves and lists each leaf's portals.
+  void numberLeaves() {
+    for (Portal& portal : portals_) {
+      for (uint32_t& cell : portal.cells) {
+        cell = resolve(cell);
+        if (cell != kOutsideCell) cell -= nodeCount_;
+      }
+    }
+    for (uint32_t leaf = 0; leaf < leafCount_; ++leaf) {
+      const uint32_t cell = nodeCount_ + leaf;
+      if (indexOf_[cell]) {
+        std::vector<uint32_t>& list = graph_.leafPortals[leaf];
+        indexOf_[cell]->forEach(
+            [&](uint32_t entry) {
+              const uint32_t key = entryKey_[entry];
+              return latestEntry_[key] == entry && portals_[key >> 1].cells[key & 1] == leaf;
+            },
+            [&](uint32_t entry) { list.push_back(entryKey_[entry] >> 1); });
+        list.insert(list.end(), cellPortals_[cell].begin(), cellPortals_[cell].end());
+        std::sort(list.begin(), list.end());
+        list.erase(std::unique(list.begin(), list.end()), list.end());
+      } else {
+        graph_.leafPortals[leaf] = std::move(cellPortals_[cell]);
+      }
+    }
+  }
+
+ private:
+  uint32_t childCell(uint32_t node, int side) const {
+    const uint32_t child = side ? tree_.nodes[node].front : tree_.nodes[node].back;
+    return isLeaf(child) ? nodeCount_ + leafIndex(child) : child;
+  }
+  uint32_t cellWeight(uint32_t cell) const { return cell < nodeCount_ ? weight_[cell] : 0u; }
   // A cell whose index went to its child is an alias of that child: portal sides naming it are
-  // read as the child (resolve), so the portals that stay need no update.
-  std::vector<uint32_t> alias(cellCount, kNoLeaf);
-  auto resolve = [&](uint32_t cell) {
-    if (cell == kOutsideCell || cell >= cellCount) return cell;
+  // read as the child, so the portals that stay need no update.
+  uint32_t resolve(uint32_t cell) {
+    if (cell == kOutsideCell || cell >= cellCount_) return cell;
     uint32_t root = cell;
-    while (alias[root] != kNoLeaf) root = alias[root];
-    while (alias[cell] != kNoLeaf) {
-      const uint32_t next = alias[cell];
-      alias[cell] = root;
+    while (alias_[root] != kNoLeaf) root = alias_[root];
+    while (alias_[cell] != kNoLeaf) {
+      const uint32_t next = alias_[cell];
+      alias_[cell] = root;
       cell = next;
     }
     return root;
-  };
-  std::vector<Portal>& portals = graph.portals;
-  std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf(cellCount);
-  auto borders = [&](uint32_t id, uint32_t cell) {
-    return resolve(portals[id].cells[0]) == cell || resolve(portals[id].cells[1]) == cell;
-  };
+  }
   // Index entries: each names a portal, the side of it the indexed cell is on, and the bounds
   // its winding had when it was entered; a portal whose winding shrank is entered again with
   // its new bounds, and only the latest entry of a portal's side counts.
-  std::vector<uint32_t> entryKey;        // per entry: 2 × portal + side
-  std::vector<uint32_t> latestEntry;     // per 2 × portal + side (kNoLeaf: none)
-  std::vector<Vec3> entryMin, entryMax;  // per entry: the bounds entered
-  auto current = [&](uint32_t entry, uint32_t cell) {
-    const uint32_t key = entryKey[entry];
-    return latestEntry[key] == entry && resolve(portals[key >> 1].cells[key & 1]) == cell;
-  };
-  auto windingBounds = [](const Winding& w, Vec3& lo, Vec3& hi) {
+  bool current(uint32_t entry, uint32_t cell) {
+    const uint32_t key = entryKey_[entry];
+    return latestEntry_[key] == entry && resolve(portals_[key >> 1].cells[key & 1]) == cell;
+  }
+  static void windingBounds(const Winding& w, Vec3& lo, Vec3& hi) {
     lo = hi = w.empty() ? Vec3{} : w[0];
     for (const Vec3& p : w) {
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
-  };
-  auto sideIn = [&](uint32_t id, uint32_t cell) { return resolve(portals[id].cells[1]) == cell ? 1u : 0u; };
-  auto indexInsert = [&](uint32_t cell, uint32_t id) {
+  }
+  uint32_t sideIn(uint32_t id, uint32_t cell) { return resolve(portals_[id].cells[1]) == cell ? 1u : 0u; }
+  void indexInsert(uint32_t cell, uint32_t id) {
     Vec3 lo, hi;
-    windingBounds(portals[id].winding, lo, hi);
-    const uint32_t entry = static_cast<uint32_t>(entryKey.size());
+    windingBounds(portals_[id].winding, lo, hi);
+    const uint32_t entry = static_cast<uint32_t>(entryKey_.size());
     const uint32_t key = 2 * id + sideIn(id, cell);
-    entryKey.push_back(key);
-    entryMin.push_back(lo);
-    entryMax.push_back(hi);
-    if (latestEntry.size() <= key) latestEntry.resize(size_t(key) + 2, kNoLeaf);
-    latestEntry[key] = entry;
-    indexOf[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
-  };
+    entryKey_.push_back(key);
+    entryMin_.push_back(lo);
+    entryMax_.push_back(hi);
+    if (latestEntry_.size() <= key) latestEntry_.resize(size_t(key) + 2, kNoLeaf);
+    latestEntry_[key] = entry;
+    indexOf_[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
+  }
   // An indexed portal that stays: entered again when its winding shrank since its entry, so
   // that planes missing it stop finding it.
-  auto refresh = [&](uint32_t cell, uint32_t id) {
+  void refresh(uint32_t cell, uint32_t id) {
     Vec3 lo, hi;
-    windingBounds(portals[id].winding, lo, hi);
+    windingBounds(portals_[id].winding, lo, hi);
     const uint32_t key = 2 * id + sideIn(id, cell);
-    const uint32_t entry = key < latestEntry.size() ? latestEntry[key] : kNoLeaf;
-    if (entry == kNoLeaf || !(lo == entryMin[entry] && hi == entryMax[entry])) indexInsert(cell, id);
-  };
+    const uint32_t entry = key < latestEntry_.size() ? latestEntry_[key] : kNoLeaf;
+    if (entry == kNoLeaf || !(lo == entryMin_[entry] && hi == entryMax_[entry])) indexInsert(cell, id);
+  }
   // A portal now bordering `cell` (its side already says so).
-  auto addToCell = [&](uint32_t cell, uint32_t id) {
+  void addToCell(uint32_t cell, uint32_t id) {
     cell = resolve(cell);
     if (cell == kOutsideCell) return;
-    if (indexOf[cell])
+    if (indexOf_[cell])
       indexInsert(cell, id);
     else
-      cellPortals[cell].push_back(id);
-  };
-  addBoxPortals(graph.box, 0, portals);
-  for (uint32_t i = 0; i < portals.size(); ++i) cellPortals[0].push_back(i);
+      cellPortals_[cell].push_back(id);
+  }
 
-  std::vector<uint32_t> stack{0};
-  Winding back, front;
-  std::vector<std::pair<uint32_t, int>> boundary;  // (portal, the side of it the cell is on)
-  while (!stack.empty()) {
-    const uint32_t node = stack.back();
-    stack.pop_back();
-    const Plane& plane = tree.planes[tree.nodes[node].plane];
-    const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
-    const bool heavyBack = cellWeight(backCell) >= cellWeight(frontCell);
-    const uint32_t heavy = heavyBack ? backCell : frontCell;
-    if (!indexOf[node] && cellPortals[node].size() > kPortalIndexThreshold) {
-      indexOf[node] = std::make_unique<PlaneQueryIndex>();
-      for (uint32_t id : cellPortals[node]) indexInsert(node, id);
-      std::vector<uint32_t>().swap(cellPortals[node]);
+  // The boundary portals of the node's cell that its plane may meet, each with the side of it
+  // the cell is on; an indexed cell's index passes to the heavier child.
+  void collectBoundary(uint32_t node, const Plane& plane, bool heavyBack, uint32_t heavy) {
+    if (!indexOf_[node] && cellPortals_[node].size() > kPortalIndexThreshold) {
+      indexOf_[node] = std::make_unique<PlaneQueryIndex>();
+      for (uint32_t id : cellPortals_[node]) indexInsert(node, id);
+      std::vector<uint32_t>().swap(cellPortals_[node]);
     }
-    boundary.clear();
-    const bool indexed = indexOf[node] != nullptr;
+    boundary_.clear();
+    const bool indexed = indexOf_[node] != nullptr;
     if (indexed) {
       // Only the portals reaching the lighter child's side (or within epsilon of the plane)
       // are looked at; the others stay in the index, which the heavier child inherits. The
       // node's plane within the cell is bounded by these alone: a boundary portal wholly on
       // one side of the plane does not meet it.
       const Plane toward = heavyBack ? plane : plane.flipped();
-      indexOf[node]->query(
-          toward, -epsilon, [&](uint32_t entry) { return current(entry, node); },
+      indexOf_[node]->query(
+          toward, -epsilon_, [&](uint32_t entry) { return current(entry, node); },
           [&](uint32_t entry) {
-            boundary.push_back({entryKey[entry] >> 1, 0});
+            boundary_.push_back({entryKey_[entry] >> 1, 0});
           });
-      std::sort(boundary.begin(), boundary.end());
-      indexOf[heavy] = std::move(indexOf[node]);
-      alias[node] = heavy;
+      std::sort(boundary_.begin(), boundary_.end());
+      indexOf_[heavy] = std::move(indexOf_[node]);
+      alias_[node] = heavy;
     } else {
-      for (uint32_t id : cellPortals[node]) boundary.push_back({id, 0});
-      std::vector<uint32_t>().swap(cellPortals[node]);
+      for (uint32_t id : cellPortals_[node]) boundary_.push_back({id, 0});
+      std::vector<uint32_t>().swap(cellPortals_[node]);
     }
-    for (auto& [id, mine] : boundary) mine = resolve(portals[id].cells[1]) == (indexed ? heavy : node) ? 1 : 0;
+    for (auto& [id, mine] : boundary_) mine = resolve(portals_[id].cells[1]) == (indexed ? heavy : node) ? 1 : 0;
+  }
+
+  // One node: its plane within its cell becomes a portal between its children, and the cell's
+  // boundary portals go to the child (or both children) they border.
+  void cutNode(uint32_t node) {
+    const Plane& plane = tree_.planes[tree_.nodes[node].plane];
+    const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
+    const bool heavyBack = cellWeight(backCell) >= cellWeight(frontCell);
+    const uint32_t heavy = heavyBack ? backCell : frontCell;
+    const bool indexed = indexOf_[node] != nullptr || cellPortals_[node].size() > kPortalIndexThreshold;
+    collectBoundary(node, plane, heavyBack, heavy);
 
     // The node's plane within its cell: a portal between its two children (none when the
     // plane misses the cell: no boundary portal reaches it).
-    Winding winding = indexed && boundary.empty() ? Winding{} : baseWinding(plane, graph.box);
-    for (const auto& [id, mine] : boundary) {
+    Winding winding = indexed && boundary_.empty() ? Winding{} : baseWinding(plane, graph_.box);
+    for (const auto& [id, mine] : boundary_) {
       if (winding.empty()) break;
-      splitWinding(winding, portals[id].plane, epsilon, back, front);
-      winding = mine == 1 ? front : back;  // keep the cell's side of each boundary
+      splitWinding(winding, portals_[id].plane, epsilon_, back_, front_);
+      winding = mine == 1 ? front_ : back_;  // keep the cell's side of each boundary
     }
     // A piece of the cell's boundary now bordering `cell`: the heavier child's pieces of an
     // indexed cell stay in (or join) the index it inherited.
@@ -293,62 +336,62 @@ PortalGraph buildPortals(const Tree& tree) {
           refresh(heavy, id);
         return;
       }
-      cellPortals[cell].push_back(id);
+      cellPortals_[cell].push_back(id);
     };
-    // The cell's boundary portals, each to the child (or both children) it borders.
-    for (const auto& [id, mine] : boundary) {
-      splitWinding(portals[id].winding, plane, epsilon, back, front);
-      if (front.empty() || back.empty()) {
-        const uint32_t cell = front.empty() ? backCell : frontCell;
-        portals[id].cells[mine] = cell;
+    for (const auto& [id, mine] : boundary_) {
+      splitWinding(portals_[id].winding, plane, epsilon_, back_, front_);
+      if (front_.empty() || back_.empty()) {
+        const uint32_t cell = front_.empty() ? backCell : frontCell;
+        portals_[id].cells[mine] = cell;
         place(id, cell, false);
         continue;
       }
-      Portal frontPart = portals[id];
-      frontPart.winding = front;
+      Portal frontPart = portals_[id];
+      frontPart.winding = front_;
       frontPart.cells[mine] = frontCell;
-      portals[id].winding = back;
-      portals[id].cells[mine] = backCell;
+      portals_[id].winding = back_;
+      portals_[id].cells[mine] = backCell;
       place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
-      const uint32_t frontId = static_cast<uint32_t>(portals.size());
-      portals.push_back(std::move(frontPart));
+      const uint32_t frontId = static_cast<uint32_t>(portals_.size());
+      portals_.push_back(std::move(frontPart));
       place(frontId, frontCell, true);
       addToCell(other, frontId);
     }
     if (!winding.empty()) {
-      const uint32_t id = static_cast<uint32_t>(portals.size());
-      portals.push_back(Portal{node, plane, {backCell, frontCell}, std::move(winding)});
+      const uint32_t id = static_cast<uint32_t>(portals_.size());
+      portals_.push_back(Portal{node, plane, {backCell, frontCell}, std::move(winding)});
       place(id, backCell, true);
       place(id, frontCell, true);
     }
-    if (!isLeaf(tree.nodes[node].front)) stack.push_back(tree.nodes[node].front);
-    if (!isLeaf(tree.nodes[node].back)) stack.push_back(tree.nodes[node].back);
   }
-  // Every cell is a leaf now: number the portals' cells as leaves.
-  for (Portal& portal : portals) {
-    for (uint32_t& cell : portal.cells) {
-      cell = resolve(cell);
-      if (cell != kOutsideCell) cell -= nodeCount;
-    }
-  }
-  for (uint32_t leaf = 0; leaf < leafCount; ++leaf) {
-    const uint32_t cell = nodeCount + leaf;
-    if (indexOf[cell]) {
-      std::vector<uint32_t>& list = graph.leafPortals[leaf];
-      indexOf[cell]->forEach(
-          [&](uint32_t entry) {
-            const uint32_t key = entryKey[entry];
-            return latestEntry[key] == entry && portals[key >> 1].cells[key & 1] == leaf;
-          },
-          [&](uint32_t entry) { list.push_back(entryKey[entry] >> 1); });
-      list.insert(list.end(), cellPortals[cell].begin(), cellPortals[cell].end());
-      std::sort(list.begin(), list.end());
-      list.erase(std::unique(list.begin(), list.end()), list.end());
-    } else {
-      graph.leafPortals[leaf] = std::move(cellPortals[cell]);
-    }
-  }
+
+  const Tree& tree_;
+  PortalGraph& graph_;
+  std::vector<Portal>& portals_;
+  const uint32_t nodeCount_, leafCount_, cellCount_;
+  const double epsilon_;
+  std::vector<std::vector<uint32_t>> cellPortals_;
+  std::vector<uint32_t> weight_;  // per node: its subtree's node count
+  std::vector<uint32_t> alias_;
+  std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf_;
+  std::vector<uint32_t> entryKey_;         // per entry: 2 × portal + side
+  std::vector<uint32_t> latestEntry_;      // per 2 × portal + side (kNoLeaf: none)
+  std::vector<Vec3> entryMin_, entryMax_;  // per entry: the bounds entered
+  Winding back_, front_;
+  std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
+};
+
+}  // namespace
+
+PortalGraph buildPortals(const Tree& tree) {
+  PortalGraph graph;
+  graph.box = treeBox(tree);
+  graph.leafPortals.resize(tree.leaves.size());
+  if (tree.nodes.empty()) return graph;
+  PortalCutter cutter(tree, graph);
+  cutter.cutAll();
+  cutter.numberLeaves();
   return graph;
 }
 
