@@ -69,10 +69,10 @@ struct CompileOutput {
   PortalGraph portals;              // only its box without CompileOptions::keepPortals
   uint64_t portalCount = 0;         // portals.portals.size() when it was cut
   std::vector<double> leafVolumes;  // leafVolumes(portals) with CompileOptions::leafVolumes, else empty
-  SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
-  FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
-  VisInput visInput;      // clusters and their portals: computed for a sealed level (even with vis none)
-  Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
+  SealCheck seal;                   // seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;                  // outside leaves and hidden fragments (CompileOptions::fill)
+  VisInput visInput;                // clusters and their portals: computed for a sealed level (even with vis none)
+  Visibility visibility;            // empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;
   TJunctionReport tjunctions;  // the world's T-junction repair (CompileOptions::tjunctions; each model has its own)
   std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)
