@@ -1,6 +1,7 @@
 #include "gbsp/compile/compile.h"
 
 #include "gbsp/bsp/prepare.h"
+#include "gbsp/portals/cells.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
 
@@ -131,7 +132,12 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);
   });
   out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
-  out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
+  out.portals = runStage(context, Stage::Portals, [&] {
+    PortalGraph graph = buildPortals(out.tree);
+    out.portalCount = graph.portals.size();
+    if (options.leafVolumes) out.leafVolumes = leafVolumes(graph);
+    return graph;
+  });
   out.seal = runStage(context, Stage::Seal, [&] {
     SealCheck seal = checkSeal(out.tree, out.portals, leakSources(out.entities));
     for (uint32_t s : seal.strays) {
@@ -146,14 +152,22 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     }
     return seal;
   });
+  const bool sealed = out.seal.checked && !out.seal.leak.leaked;
+  auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
+    if (!options.keepPortals)
+      runStage(context, Stage::Portals, [&] { out.portals = PortalGraph{out.portals.box, {}, {}}; });
+  };
+  if (!sealed) releasePortals();
   if (options.fill) {
     out.fill = runStage(context, Stage::Fill, [&] {
       return fillAndHide(out.tree, sealedOutside(out.tree, out.seal, options.fillUnreached), options.cut);
     });
   }
-  if (out.seal.checked && !out.seal.leak.leaked)
+  if (sealed) {
     out.visibility =
         runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
+    releasePortals();
+  }
   if (!submodels.empty()) {
     out.models = runStage(context, Stage::Models, [&] {
       std::vector<Model> models = buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
