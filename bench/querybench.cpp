@@ -42,7 +42,7 @@ const Level& level() {
       path = "generated level of 10000 polygons";
       map = mapgen::generateLevel(mapgen::LevelOptions{1, 10000});
     }
-    l.tree = compileMap(map, unmergedOptions(), diagnostics).tree;
+    l.tree = compileMap(map, unmergedOptions(), diagnostics).world().tree;
     l.hulls = buildBoxHulls(l.tree);
     std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves, %zu bevel planes\n", path.c_str(),
                  l.tree.nodes.size(), l.tree.leaves.size(), l.hulls.planes.size());

@@ -13,7 +13,9 @@ add_library(gbsp_formats
 )
 add_library(gbsp::formats ALIAS gbsp_formats)
 target_include_directories(gbsp_formats PUBLIC $<BUILD_INTERFACE:${GBSP_FORMATS_INCLUDE_DIR}>)
-target_link_libraries(gbsp_formats PUBLIC gbsp_core)
+# gbsp_entity: the OBJ reader parses its "# entity N {json}" comments with the entity
+# compiler's JSON reader (entityKeysFromJson: the same limits and messages as a manifest's).
+target_link_libraries(gbsp_formats PUBLIC gbsp_core PRIVATE gbsp_entity)
 
 # Further readers (gltf/, ...) each bring their own CMakeLists.txt.
 file(GLOB GBSP_FORMAT_PARTS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

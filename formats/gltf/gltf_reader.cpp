@@ -844,11 +844,12 @@ class GltfReader {
         brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // model/contents.h
         map_.brushes.push_back(std::move(brush));
       } else if (!keyValues.empty()) {
-        PointEntity entity;
+        MapEntity entity;
         entity.name = uniqueName(visit, entityNames);
+        entity.location = SourceLocation{map_.sourceFile, 0};
         entity.keyValues = std::move(keyValues);
         entity.origin = transformPoint(visit.world, Vec3{});
-        map_.pointEntities.push_back(std::move(entity));
+        map_.entities.push_back(std::move(entity));
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "gbsp/entity/manifest.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
 
@@ -261,7 +262,15 @@ class ObjParser {
     const std::string_view index = nextToken(rest);
     const std::string_view json = trim(rest);
     if (index.empty() || json.empty() || json.front() != '{') return;
-    map_.entityComments.emplace_back(std::string(index), std::string(json));
+    MapEntity entity;
+    uint32_t number = 0;
+    const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), number);
+    if (error == std::errc() && end == index.data() + index.size() && number != kNoEntity) entity.number = number;
+    entity.place = "entity " + std::string(index);
+    entity.location = SourceLocation{file_, line_};
+    entity.keyValues = entity::entityKeysFromJson(json, file_, line_, entity.place);
+    if (const std::string* origin = entity.find("origin")) entity.origin = parseOriginValue(*origin);
+    map_.entities.push_back(std::move(entity));
   }
 
   std::string_view text_;

@@ -56,6 +56,9 @@ class QuakeMapParser {
       throwInputError(file_, 0, "",
                       "the file holds no entities (expected a Quake .map: { \"classname\" \"worldspawn\" ... })");
     }
+    // The entity lump lists the point entities first, then worldspawn and the brush entities.
+    map_.entities = std::move(pointEntities_);
+    for (MapEntity& e : brushEntities_) map_.entities.push_back(std::move(e));
     return std::move(map_);
   }
 
@@ -285,28 +288,28 @@ class QuakeMapParser {
       tokens_.fail(open, "entity " + std::to_string(entity) + " has no \"classname\"");
     }
     const bool world = classname == "worldspawn";
+    MapEntity mapEntity;
+    mapEntity.number = entity;
+    mapEntity.location = SourceLocation{file_, open.line};
+    mapEntity.place = "entity " + std::to_string(entity);
     if (!world && brushes.empty()) {
-      PointEntity point;
-      point.keyValues = std::move(keyValues);
-      for (const auto& [key, value] : point.keyValues) {
-        if (key != "origin") continue;
-        double xyz[3];
-        int consumed = 0;
-        if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &xyz[0], &xyz[1], &xyz[2], &consumed) == 3 &&
-            static_cast<size_t>(consumed) == value.size() && std::isfinite(xyz[0]) && std::isfinite(xyz[1]) &&
-            std::isfinite(xyz[2])) {
-          point.origin = {xyz[0], xyz[1], xyz[2]};
-        } else {
-          diagnostics_.warn(file_, open.line, "entity " + std::to_string(entity),
-                            "\"origin\" \"" + quake::printable(value) + "\" is not three numbers; (0, 0, 0) used");
+      mapEntity.keyValues = std::move(keyValues);
+      if (const std::string* origin = mapEntity.find("origin")) {
+        mapEntity.origin = parseOriginValue(*origin);
+        if (!mapEntity.origin) {
+          diagnostics_.warn(file_, open.line, mapEntity.place,
+                            "\"origin\" \"" + quake::printable(*origin) + "\" is not three numbers; (0, 0, 0) used");
         }
-        break;
       }
-      map_.pointEntities.push_back(std::move(point));
+      pointEntities_.push_back(std::move(mapEntity));
       return;
     }
     originBounds_.reset();
-    for (size_t b = 0; b < brushes.size(); ++b) addBrush(entity, b, classname, world, brushes[b]);
+    for (size_t b = 0; b < brushes.size(); ++b) {
+      const size_t before = map_.brushes.size();
+      addBrush(entity, b, classname, world, brushes[b]);
+      if (map_.brushes.size() > before) mapEntity.brushes.push_back(static_cast<uint32_t>(before));
+    }
     // An origin brush: its centre is the entity's origin (replacing an "origin" key), the
     // point its submodel is built around (docs/quake-map.md).
     if (!mergesIntoWorld(classname) && originBounds_) {
@@ -320,7 +323,9 @@ class QuakeMapParser {
       }
       if (!replaced) keyValues.emplace_back("origin", origin);
     }
-    map_.entityKeys.push_back(Map::EntityKeys{std::to_string(entity), std::move(keyValues)});
+    mapEntity.keyValues = std::move(keyValues);
+    if (const std::string* origin = mapEntity.find("origin")) mapEntity.origin = parseOriginValue(*origin);
+    brushEntities_.push_back(std::move(mapEntity));
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {
@@ -411,6 +416,8 @@ class QuakeMapParser {
   Map map_;
   quake::BrushBuilder builder_;
   uint32_t entityCount_ = 0;
+  std::vector<MapEntity> pointEntities_;  // in file order
+  std::vector<MapEntity> brushEntities_;  // worldspawn and the brush entities, in file order
   size_t entityBytes_ = 0;  // the keys and values read so far
   // The bounds of the current entity's origin brushes, when it has any.
   std::optional<std::pair<Vec3, Vec3>> originBounds_;

@@ -6,11 +6,11 @@
 // Every brush becomes a Brush named as the shared OBJ levels name it: "brush_E_B" for the
 // world, "brush_E_B_<classname>" for brush entities (E, B: TrenchBroom's entity and brush
 // numbers, from 0), with its faces computed from its planes (brush_builder.h), texel UVs and
-// the raw texinfo, and its contents (model/contents.h). Point entities go to
-// Map::pointEntities; worldspawn and the brush entities (func_group too) go to
-// Map::entityKeys keyed by their entity number, so the entity lump holds every entity of the
-// file. Keys and values are kept as the file's bytes; a repeated key keeps its first place
-// and takes its last value (as Quake reads an entity).
+// the raw texinfo, and its contents (model/contents.h). Every entity becomes a MapEntity
+// (Map::entities: its number, key/values, origin, the line of its '{', its brushes): the
+// point entities first, then worldspawn and the brush entities (func_group too), so the
+// entity lump holds every entity of the file. Keys and values are kept as the file's bytes; a
+// repeated key keeps its first place and takes its last value (as Quake reads an entity).
 #pragma once
 
 #include <cstdint>

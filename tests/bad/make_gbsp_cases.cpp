@@ -228,7 +228,7 @@ int main(int argc, char** argv) {
 
   gbsp::Diagnostics diagnostics;
   const gbsp::Map map = gbsp::parseObj(kSmallMap, "small.obj", diagnostics);
-  const gbsp::Tree tree = gbsp::compileMap(map, gbsp::unmergedOptions(), diagnostics).tree;
+  const gbsp::Tree tree = gbsp::compileMap(map, gbsp::unmergedOptions(), diagnostics).world().tree;
   if (tree.nodes.size() < 3 || tree.fragments.size() < 3) {
     std::fprintf(stderr, "make_gbsp_cases: the small map gave too small a tree\n");
     return 1;
@@ -495,11 +495,11 @@ int main(int argc, char** argv) {
   // and that lump damaged.
   const gbsp::CompileOutput withModels = gbsp::compileMap(
       gbsp::parseQuakeMap(kSubmodelMap, "submodel.map", diagnostics), gbsp::unmergedOptions(), diagnostics);
-  if (withModels.models.size() != 1) {
+  if (withModels.models.size() != 2) {  // the world and the submodel
     std::fprintf(stderr, "make_gbsp_cases: the submodel map gave %zu models\n", withModels.models.size());
     return 1;
   }
-  const Bytes modelsBase = gbsp::encodeGbsp(withModels.tree, withModels.lumps);
+  const Bytes modelsBase = gbsp::encodeGbsp(withModels.world().tree, withModels.lumps);
   writeFile(seedDir / "submodel.gbsp", modelsBase);
   const auto modelsLump = [](std::vector<Lump>& l) -> Bytes& { return lumpOf(l, LumpType::Models).payload; };
   cases.push_back({"valid_submodel", modelsBase});

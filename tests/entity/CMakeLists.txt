@@ -46,13 +46,13 @@ add_test(NAME fuzz_replay.entities
 set_tests_properties(fuzz_replay.entities PROPERTIES LABELS "fuzz")
 # The geometry sources' JSON (OBJ entity comments, glTF node extras): fuzz_map_entities.
 add_executable(fuzz_map_entities_replay fuzz_map_entities.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
-target_link_libraries(fuzz_map_entities_replay PRIVATE gbsp_entity gbsp_gltf)
+target_link_libraries(fuzz_map_entities_replay PRIVATE gbsp_entity gbsp_gltf gbsp_formats)
 add_test(NAME fuzz_replay.map_entities
   COMMAND fuzz_map_entities_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus_map_entities)
 set_tests_properties(fuzz_replay.map_entities PROPERTIES LABELS "fuzz")
 if(GBSP_FUZZ)
   add_executable(fuzz_map_entities fuzz_map_entities.cpp)
-  target_link_libraries(fuzz_map_entities PRIVATE gbsp_entity gbsp_gltf)
+  target_link_libraries(fuzz_map_entities PRIVATE gbsp_entity gbsp_gltf gbsp_formats)
   target_link_options(fuzz_map_entities PRIVATE -fsanitize=fuzzer)
   add_executable(fuzz_entities fuzz_entities.cpp)
   target_link_libraries(fuzz_entities PRIVATE gbsp_entity)

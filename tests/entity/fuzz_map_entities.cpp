@@ -1,6 +1,7 @@
 // libFuzzer target: the JSON entry points of the geometry sources (issue 13), on arbitrary
 // bytes taken as JSON text:
-//  1. as the JSON of an OBJ "# entity N {json}" comment, compiled with compileEntities;
+//  1. as the JSON of an OBJ "# entity N {json}" comment, read by parseObj and compiled with
+//     compileEntities;
 //  2. as the extras of a glTF node in a minimal document, read by parseGltf and compiled.
 // Both may only throw gbsp::Error (nesting beyond 64 levels, numbers beyond a double, bad
 // keys); a crash, a stack overflow or another exception is a bug. (Manifests are fuzzed by
@@ -12,6 +13,7 @@
 
 #include "gbsp/entity/manifest.h"
 #include "gbsp/formats/gltf/gltf_reader.h"
+#include "gbsp/formats/obj/obj_reader.h"
 
 namespace {
 
@@ -29,10 +31,10 @@ void compile(const gbsp::Map& map) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    gbsp::Map map;
-    map.sourceFile = "fuzz.obj";
-    map.entityComments.emplace_back("1", text);
-    compile(map);
+    // One line: the comment ends at the first line break, as the OBJ reader reads it.
+    std::string comment = "# entity 1 " + text.substr(0, text.find_first_of("\r\n")) + "\n";
+    gbsp::Diagnostics diagnostics;
+    compile(gbsp::parseObj(comment, "fuzz.obj", diagnostics));
   } catch (const gbsp::Error&) {
   }
   try {

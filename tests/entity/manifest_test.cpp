@@ -177,16 +177,27 @@ TEST(compileManifest, warnsAboutUnreachableStatesAndStatesWithNoWayOut) {
 TEST(compileEntities, joinsTheMapsEntitiesAfterTheManifests) {
   Map map;
   map.sourceFile = "level.obj";
-  map.pointEntities.push_back({"lamp", {{"classname", "light"}, {"light", "300"}}, Vec3{1, 2, 3}});
-  map.entityComments.emplace_back("0", R"({"classname": "worldspawn", "wad": "base.wad"})");
+  MapEntity lamp;
+  lamp.name = "lamp";
+  lamp.keyValues = {{"classname", "light"}, {"light", "300"}};
+  lamp.origin = Vec3{1, 2, 3};
+  map.entities.push_back(lamp);
+  MapEntity world;
+  world.number = 0;
+  world.place = "entity 0";
+  world.keyValues = entityKeysFromJson(R"({"classname": "worldspawn", "wad": "base.wad"})", "level.obj", 1, "entity 0");
+  map.entities.push_back(world);
   EntitySources sources;
   sources.manifestFile = "m.json";
   sources.manifestText =
       R"([{"index": 5, "classname": "info_player_start", "origin": [8, 0, 24], "keys": {"classname": "info_player_start", "origin": "8 0 24"}}])";
   sources.map = &map;
   Diagnostics diagnostics;
-  const EntityLump lump = compileEntities(sources, ManifestOptions{}, diagnostics);
+  EntityNumbers numbers;
+  const EntityLump lump = compileEntities(sources, ManifestOptions{}, diagnostics, &numbers);
   ASSERT_EQ(lump.entities.size(), 3u);
+  // The numbered map entity's lump index (the lamp has no number).
+  EXPECT_EQ(numbers, (EntityNumbers{{0u, 2u}}));
   EXPECT_EQ(lump.entities[0].classname, "info_player_start");
   EXPECT_EQ(lump.entities[0].origin, (std::array<double, 3>{8, 0, 24}));
   EXPECT_EQ(lump.entities[0].keys.size(), 1u);  // "origin"; the classname key is the classname

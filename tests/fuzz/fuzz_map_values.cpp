@@ -93,7 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gbsp::entity::EntityLump decoded;
   if (!gbsp::entity::decodeEntityLump(gbsp::entity::encodeEntityLump(lump), decoded).ok) __builtin_trap();
   if (decoded.entities.size() != 3) __builtin_trap();
-  // The lump lists the point entity first, then worldspawn and the func_wall (Map::entityKeys).
+  // The lump lists the point entity first, then worldspawn and the func_wall (Map::entities).
   const int order[3] = {2, 0, 1};
   for (int k = 0; k < 3; ++k) {
     const gbsp::entity::Entity& entity = decoded.entities[k];

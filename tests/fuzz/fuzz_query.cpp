@@ -51,7 +51,7 @@ const Level& level() {
     gbsp::Context context(&diagnostics);
     const gbsp::CompileOutput output = gbsp::compile(context, std::move(input), gbsp::CompileOptions{});
     auto level = std::make_unique<Level>();
-    const std::vector<uint8_t> bytes = gbsp::encodeGbsp(output.tree, output.lumps);
+    const std::vector<uint8_t> bytes = gbsp::encodeGbsp(output.world().tree, output.lumps);
     if (!gbsp::decodeGbsp(bytes, level->file).ok) __builtin_trap();
     level->hasVisibility = gbsp::tools::readVisibility("fuzz_query.gbsp", level->file, level->visibility);
     if (!level->hasVisibility || level->file.models.empty()) __builtin_trap();  // the level must have both

@@ -64,14 +64,14 @@ void expectSameMapGeometry(const Map& expected, const Map& actual, const std::st
 }
 
 void expectSameTree(const CompileOutput& expected, const CompileOutput& actual, const std::string& label) {
-  EXPECT_EQ(expected.tree.nodes.size(), actual.tree.nodes.size()) << label;
-  EXPECT_EQ(expected.tree.fragments.size(), actual.tree.fragments.size()) << label;
-  EXPECT_EQ(expected.tree.sourcePolygons.size(), actual.tree.sourcePolygons.size()) << label;
-  EXPECT_EQ(expected.tree.planes.size(), actual.tree.planes.size()) << label;
-  EXPECT_EQ(expected.build.splits, actual.build.splits) << label;
-  EXPECT_EQ(expected.build.maxDepth, actual.build.maxDepth) << label;
-  for (const Vec3& eye : eyes(expected.tree)) {
-    EXPECT_EQ(drawOrder(expected.tree, eye), drawOrder(actual.tree, eye))
+  EXPECT_EQ(expected.world().tree.nodes.size(), actual.world().tree.nodes.size()) << label;
+  EXPECT_EQ(expected.world().tree.fragments.size(), actual.world().tree.fragments.size()) << label;
+  EXPECT_EQ(expected.world().tree.sourcePolygons.size(), actual.world().tree.sourcePolygons.size()) << label;
+  EXPECT_EQ(expected.world().tree.planes.size(), actual.world().tree.planes.size()) << label;
+  EXPECT_EQ(expected.world().build.splits, actual.world().build.splits) << label;
+  EXPECT_EQ(expected.world().build.maxDepth, actual.world().build.maxDepth) << label;
+  for (const Vec3& eye : eyes(expected.world().tree)) {
+    EXPECT_EQ(drawOrder(expected.world().tree, eye), drawOrder(actual.world().tree, eye))
         << label << " eye " << eye.x << "," << eye.y << "," << eye.z;
   }
 }
@@ -82,7 +82,7 @@ TEST_P(GltfMaps, gltfGlbAndDracoGiveTheTreeOfTheSameTrianglesFromObj) {
   const std::string stem = GetParam();
   const Map obj = read(stem + ".tri.obj");
   const CompileOutput reference = compile(obj);
-  ASSERT_FALSE(reference.tree.empty());
+  ASSERT_FALSE(reference.world().tree.empty());
   for (const std::string suffix : {".gltf", ".glb", ".draco.glb"}) {
     SCOPED_TRACE(stem + suffix);
     const Map map = read(stem + suffix);

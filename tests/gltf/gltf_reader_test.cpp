@@ -361,10 +361,11 @@ TEST_F(GltfFiles, namesBrushesByNodeOrByPathAndKeepsMaterialsAndEntities) {
   EXPECT_EQ(map.brushes[3].group, "func_door");
   EXPECT_EQ(map.brushes[3].entityKeyValues, (std::vector<std::pair<std::string, std::string>>{
                                                 {"classname", "func_door"}, {"speed", "100"}, {"target", "t1"}}));
-  ASSERT_EQ(map.pointEntities.size(), 1u);
-  EXPECT_EQ(map.pointEntities[0].name, "start");
-  EXPECT_EQ(map.pointEntities[0].origin, (Vec3{1, 2, 3}));
-  EXPECT_EQ(map.pointEntities[0].keyValues,
+  ASSERT_EQ(map.entities.size(), 1u);
+  EXPECT_EQ(map.entities[0].name, "start");
+  EXPECT_EQ(map.entities[0].number, kNoEntity);
+  EXPECT_EQ(map.entities[0].origin, (Vec3{1, 2, 3}));
+  EXPECT_EQ(map.entities[0].keyValues,
             (std::vector<std::pair<std::string, std::string>>{
                 {"classname", "info_player_start"}, {"angle", "90"}, {"origin_hint", "1 2.5 3"}}));
 }

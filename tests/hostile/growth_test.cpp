@@ -205,16 +205,16 @@ CompileOutput compileConvex(size_t n, bool verify) {
 // traces stopping short of the brush (box-trace-mismatch) on valid input.
 TEST(convexBrush, twoThousandFacesVerifyWithoutViolationsBoxTracesIncluded) {
   const CompileOutput output = compileConvex(2000, true);
-  ASSERT_TRUE(output.verify.has_value());
-  EXPECT_EQ(output.verify->totalViolations, 0u) << formatVerifyReport(*output.verify);
-  EXPECT_GT(output.verify->boxTraces.tested, 0u);
-  EXPECT_GT(output.verify->leafContents.tested, 1999u);
+  ASSERT_TRUE(output.world().verify.has_value());
+  EXPECT_EQ(output.world().verify->totalViolations, 0u) << formatVerifyReport(*output.world().verify);
+  EXPECT_GT(output.world().verify->boxTraces.tested, 0u);
+  EXPECT_GT(output.world().verify->leafContents.tested, 1999u);
   size_t solid = 0;
-  for (const Leaf& leaf : output.tree.leaves) solid += leaf.contents == uint32_t(Contents::Solid);
+  for (const Leaf& leaf : output.world().tree.leaves) solid += leaf.contents == uint32_t(Contents::Solid);
   EXPECT_EQ(solid, 1u);  // the inside of the chain
   // The solid leaf has its bevels: a box swept at the brush stops where it touches it.
-  const BoxHulls hulls = buildBoxHulls(output.tree);
-  const TraceResult hit = traceBox(output.tree, hulls, {-10, -10, -10}, {10, 10, 10}, {0, 0, 3000}, {0, 0, 0});
+  const BoxHulls hulls = buildBoxHulls(output.world().tree);
+  const TraceResult hit = traceBox(output.world().tree, hulls, {-10, -10, -10}, {10, 10, 10}, {0, 0, 3000}, {0, 0, 0});
   EXPECT_TRUE(hit.hit);
   EXPECT_NEAR(hit.end.z, 1010.0, 2.0);  // the brush reaches 1000 (a tangent plane's distance) along z
 }
@@ -222,7 +222,7 @@ TEST(convexBrush, twoThousandFacesVerifyWithoutViolationsBoxTracesIncluded) {
 // The leaf cells of the chain tile the portal box: their volumes add up to the box's.
 TEST(convexBrush, leafCellsOfItsChainTileThePortalBox) {
   const CompileOutput output = compileConvex(1500, false);
-  const LeafCells cells = leafCells(output.portals);
+  const LeafCells cells = leafCells(output.world().portals);
   double total = 0.0;
   size_t withFaces = 0;
   for (const LeafCell& cell : cells.cells) {

@@ -65,8 +65,8 @@ TEST(simplifyPolyline, keepsItsEndsJoinsStraightRunsAndStaysWithinTheCount) {
 // units): the point file once held a point every 8 units (208 MB); it holds at most 4,096.
 TEST(pointfile, aCorridorOfFortyMillionUnitsWritesAtMostFourThousandPoints) {
   const CompileOutput output = compileMapText(hostile::corridorMap(40, 1e6), "corridor.map");
-  ASSERT_TRUE(output.seal.leak.leaked);
-  const std::vector<Vec3>& path = output.seal.leak.path;
+  ASSERT_TRUE(output.world().seal.leak.leaked);
+  const std::vector<Vec3>& path = output.world().seal.leak.path;
   const double total = polylineLength(path);
   EXPECT_GT(total, 3.8e7);
   const std::vector<Vec3> points = readPoints(formatPointfile(path));
@@ -150,7 +150,7 @@ TEST(quakeMap, aTextureScaleOfOneEMinus300IsRefusedAtItsToken) {
 
 TEST(coordinates, aDecodedVertexBeyondTheLimitIsRefused) {
   const CompileOutput output = compileMapText(hostile::keysMap(1), "box.map");
-  Tree tree = output.tree;
+  Tree tree = output.world().tree;
   ASSERT_FALSE(tree.vertices.empty());
   for (const double bad : {1.7e308, -2e30}) {
     tree.vertices[0].position.x = bad;
@@ -159,7 +159,7 @@ TEST(coordinates, aDecodedVertexBeyondTheLimitIsRefused) {
     EXPECT_FALSE(status.ok);
     EXPECT_NE(status.message.find("vertices record 0: position is beyond"), std::string::npos) << status.message;
   }
-  tree.vertices[0].position = output.tree.vertices[0].position;
+  tree.vertices[0].position = output.world().tree.vertices[0].position;
   tree.vertices[0].uv.u = std::nan("");
   GbspFile file;
   const DecodeStatus status = decodeGbsp(encodeGbsp(tree, {}), file);
@@ -171,7 +171,7 @@ TEST(coordinates, aDecodedVertexBeyondTheLimitIsRefused) {
 // clear start, and the hit on the near wall, as a short trace along the same line finds it.
 TEST(queries, tracesOutToTheLargestDoublesHitTheWallsAShortTraceHits) {
   const CompileOutput output = compileMapText(hostile::keysMap(1), "box.map");
-  const Tree& tree = output.tree;
+  const Tree& tree = output.world().tree;
   const BoxHulls hulls = buildBoxHulls(tree);
   for (const double z : {32.0, 128.0, 200.0}) {
     const TraceResult huge = traceLine(tree, {-1e308, 128, z}, {1e308, 128, z});

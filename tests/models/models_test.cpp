@@ -53,8 +53,10 @@ uint32_t contentsAt(const Tree& tree, const Vec3& p) { return pointContents(tree
 
 TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
   const CompileOutput out = compileDoorMap();
-  ASSERT_EQ(out.models.size(), 2u);  // the door, the trigger; func_group and func_detail stay in the world
-  const Model& door = out.models[0];
+  ASSERT_EQ(out.models.size(), 3u);  // the world, the door, the trigger; func_group and func_detail stay in the world
+  EXPECT_EQ(out.models[0].index, 0u);
+  EXPECT_EQ(out.models[0].classname, "worldspawn");
+  const Model& door = out.models[1];
   EXPECT_EQ(door.index, 1u);
   EXPECT_EQ(door.classname, "func_door");
   // The origin brush spans (64, -8, 88)-(80, 8, 104): its centre.
@@ -63,11 +65,11 @@ TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
   EXPECT_EQ(door.origin.z, 96.0);
   // The door's brushes (the door and its origin brush) are the model's, none is the world's.
   ASSERT_EQ(door.tree.brushes.size(), 2u);
-  for (const BrushRecord& brush : out.tree.brushes) {
+  for (const BrushRecord& brush : out.world().tree.brushes) {
     EXPECT_EQ(brush.name.find("func_door"), std::string::npos) << brush.name;
     EXPECT_EQ(brush.name.find("trigger_once"), std::string::npos) << brush.name;
   }
-  EXPECT_EQ(out.tree.brushes.size(), 8u);  // six walls, the func_group pillar, the func_detail crate
+  EXPECT_EQ(out.world().tree.brushes.size(), 8u);  // six walls, the func_group pillar, the func_detail crate
   // The origin brush gives no fragment: the door box's six faces are all the model has.
   EXPECT_EQ(door.tree.fragments.size(), 6u);
   EXPECT_EQ(door.tree.brushes[1].contents, uint32_t(Contents::Origin));
@@ -97,10 +99,10 @@ TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
   // Inside the door: solid in model 1 (its own coordinates), empty in the world.
   const Vec3 inDoor{72.0, 0.0, 48.0};
   EXPECT_EQ(contentsAt(door.tree, inDoor - door.origin), uint32_t(Contents::Solid));
-  EXPECT_EQ(contentsAt(out.tree, inDoor), uint32_t(Contents::Empty));
+  EXPECT_EQ(contentsAt(out.world().tree, inDoor), uint32_t(Contents::Empty));
   // The pillar (func_group) and the crate (func_detail) are the world's.
-  EXPECT_EQ(contentsAt(out.tree, Vec3{-184.0, -184.0, 64.0}), uint32_t(Contents::Solid));
-  EXPECT_EQ(contentsAt(out.tree, Vec3{176.0, 176.0, 16.0}), uint32_t(Contents::Detail));
+  EXPECT_EQ(contentsAt(out.world().tree, Vec3{-184.0, -184.0, 64.0}), uint32_t(Contents::Solid));
+  EXPECT_EQ(contentsAt(out.world().tree, Vec3{176.0, 176.0, 16.0}), uint32_t(Contents::Detail));
   EXPECT_EQ(contentsAt(door.tree, Vec3{-184.0, -184.0, 64.0} - door.origin), uint32_t(Contents::Empty));
 }
 
@@ -108,8 +110,8 @@ TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
 // a trigger leaf (the touch volume), the rest empty.
 TEST(submodels, triggerModelsBrushIsATriggerLeafAndDrawsNothing) {
   const CompileOutput out = compileDoorMap();
-  ASSERT_EQ(out.models.size(), 2u);
-  const Model& trigger = out.models[1];
+  ASSERT_EQ(out.models.size(), 3u);
+  const Model& trigger = out.models[2];
   EXPECT_EQ(trigger.classname, "trigger_once");
   ASSERT_EQ(trigger.tree.brushes.size(), 1u);
   EXPECT_EQ(trigger.tree.brushes[0].contents, uint32_t(Contents::Trigger));
@@ -122,15 +124,15 @@ TEST(submodels, triggerModelsBrushIsATriggerLeafAndDrawsNothing) {
 
 TEST(submodels, modelsLumpRoundTripsEveryModelTree) {
   const CompileOutput out = compileDoorMap();
-  const std::vector<uint8_t> bytes = encodeGbsp(out.tree, out.lumps);
+  const std::vector<uint8_t> bytes = encodeGbsp(out.world().tree, out.lumps);
   GbspFile file;
   const DecodeStatus status = decodeGbsp(bytes, file);
   ASSERT_TRUE(status.ok) << status.message;
-  ASSERT_EQ(file.models.size(), out.models.size());
-  for (size_t k = 0; k < out.models.size(); ++k) {
-    EXPECT_EQ(file.models[k].entity, out.models[k].entity);
-    EXPECT_EQ(file.models[k].origin.z, out.models[k].origin.z);
-    EXPECT_EQ(encodeGbsp(file.models[k].tree), encodeGbsp(out.models[k].tree)) << "model " << k + 1;
+  ASSERT_EQ(file.models.size() + 1, out.models.size());  // the world is the file's tree
+  for (size_t k = 0; k < file.models.size(); ++k) {
+    EXPECT_EQ(file.models[k].entity, out.models[k + 1].entity);
+    EXPECT_EQ(file.models[k].origin.z, out.models[k + 1].origin.z);
+    EXPECT_EQ(encodeGbsp(file.models[k].tree), encodeGbsp(out.models[k + 1].tree)) << "model " << k + 1;
   }
   // The lump is kept among the optional lumps, so the file re-encodes to the same bytes.
   EXPECT_EQ(encodeGbsp(file.tree, file.extra), bytes);
@@ -138,21 +140,21 @@ TEST(submodels, modelsLumpRoundTripsEveryModelTree) {
 
 TEST(submodels, everyModelVerifiesAndTheBytesDoNotDependOnThreads) {
   const CompileOutput one = compileDoorMap(true, 1);
-  ASSERT_TRUE(one.verify.has_value());
+  ASSERT_TRUE(one.world().verify.has_value());
   for (const Model& model : one.models) {
     ASSERT_TRUE(model.verify.has_value()) << model.index;
     EXPECT_EQ(model.verify->totalViolations, 0u) << model.index;
   }
   EXPECT_TRUE(one.verified());
   const CompileOutput two = compileDoorMap(false, 2);
-  EXPECT_EQ(encodeGbsp(one.tree, one.lumps), encodeGbsp(two.tree, two.lumps));
+  EXPECT_EQ(encodeGbsp(one.world().tree, one.lumps), encodeGbsp(two.world().tree, two.lumps));
 }
 
 TEST(submodels, objAndWorldOnlyMapsHaveNoModelsLump) {
   Diagnostics diagnostics;
   const CompileOutput obj =
       compileMap(readMapFile(kSource + "/maps/hall.obj", InputOptions{}, diagnostics), unmergedOptions(), diagnostics);
-  EXPECT_TRUE(obj.models.empty());
+  EXPECT_EQ(obj.models.size(), 1u);  // the world alone
   for (const ExtraLump& lump : obj.lumps) EXPECT_NE(lump.type, uint32_t(LumpType::Models));
   const std::string text = R"({
 "classname" "worldspawn"
@@ -178,8 +180,8 @@ TEST(submodels, objAndWorldOnlyMapsHaveNoModelsLump) {
 }
 )";
   const CompileOutput world = compileMap(parseQuakeMap(text, "w.map", diagnostics), unmergedOptions(), diagnostics);
-  EXPECT_TRUE(world.models.empty());
-  EXPECT_EQ(world.tree.brushes.size(), 2u);
+  EXPECT_EQ(world.models.size(), 1u);
+  EXPECT_EQ(world.world().tree.brushes.size(), 2u);
 }
 
 TEST(submodels, brushEntityOriginThatIsNotThreeNumbersIsAnErrorNamingTheEntity) {
@@ -229,7 +231,7 @@ std::string decodeWithModelsLump(const std::vector<uint8_t>& lump) {
       extra.push_back(e);
   }
   GbspFile file;
-  const DecodeStatus status = decodeGbsp(encodeGbsp(out.tree, extra), file);
+  const DecodeStatus status = decodeGbsp(encodeGbsp(out.world().tree, extra), file);
   return status.ok ? std::string("(decoded)") : status.message;
 }
 
@@ -290,27 +292,28 @@ TEST(submodelsSharedLevels, retrojam1HasOneModelPerBrushEntityAndAll351Entities)
   options.vis = "fast";  // the models are what is looked at
   options.verify = true;
   const CompileOutput out = compileMap(map, options, diagnostics);
-  EXPECT_EQ(out.models.size(), brushEntities.size());
+  EXPECT_EQ(out.models.size(), brushEntities.size() + 1);  // the world first
   EXPECT_EQ(out.entities.entities.size(), 351u);
-  ASSERT_TRUE(out.verify.has_value());
-  EXPECT_EQ(out.verify->totalViolations, 0u);
+  ASSERT_TRUE(out.world().verify.has_value());
+  EXPECT_EQ(out.world().verify->totalViolations, 0u);
   std::set<std::string> named;
   for (const Model& model : out.models) {
     ASSERT_TRUE(model.verify.has_value());
     EXPECT_EQ(model.verify->totalViolations, 0u) << "model " << model.index;
+    if (model.index == 0) continue;  // the world: worldspawn, not named
     ASSERT_LT(model.entity, out.entities.entities.size());
     const entity::Entity& e = out.entities.entities[model.entity];
     EXPECT_EQ(e.classname, model.classname);
     EXPECT_EQ(keyValue(e, "model"), "*" + std::to_string(model.index));
     named.insert(keyValue(e, "model"));
   }
-  EXPECT_EQ(named.size(), out.models.size());
-  for (const BrushRecord& brush : out.tree.brushes) {
+  EXPECT_EQ(named.size(), out.models.size() - 1);
+  for (const BrushRecord& brush : out.world().tree.brushes) {
     for (const char* moved : {"func_door", "func_button", "func_plat", "func_wall", "trigger_"}) {
       EXPECT_EQ(brush.name.find(moved), std::string::npos) << brush.name;
     }
   }
-  EXPECT_FALSE(out.seal.leak.leaked);
+  EXPECT_FALSE(out.world().seal.leak.leaked);
 }
 
 }  // namespace

@@ -72,11 +72,11 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   input.map = readMapFile(map, InputOptions{}, context.diagnostics());
   if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
-  EXPECT_EQ(withoutProvenance(output.tree, output.lumps), tools::canonicalBytes(written)) << map;
+  EXPECT_EQ(withoutProvenance(output.world().tree, output.lumps), tools::canonicalBytes(written)) << map;
   // The PVS stage runs for a sealed level only.
   std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare, Stage::Build,
                             Stage::Leaves, Stage::Portals,  Stage::Seal,    Stage::Fill};
-  if (output.seal.checked && !output.seal.leak.leaked) stages.push_back(Stage::Vis);
+  if (output.world().seal.checked && !output.world().seal.leak.leaked) stages.push_back(Stage::Vis);
   stages.push_back(Stage::TJunctions);
   stages.push_back(Stage::Lumps);
   EXPECT_EQ(context.begun, stages) << map;
@@ -100,9 +100,9 @@ TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
   // The last report says every fragment is placed: as many as the build made, which the
   // fill then hides or cuts into pieces (the pieces it adds, and those it joins again, are
   // counted apart).
-  const size_t pieces = output.tree.fragments.size() + output.tree.hiddenFragments.size() + output.fill.piecesMerged -
-                        output.fill.piecesAdded;
-  EXPECT_EQ(pieces, output.fill.fragmentsBefore);
+  const size_t pieces = output.world().tree.fragments.size() + output.world().tree.hiddenFragments.size() + output.world().fill.piecesMerged -
+                        output.world().fill.piecesAdded;
+  EXPECT_EQ(pieces, output.world().fill.fragmentsBefore);
   EXPECT_EQ(context.buildProgress.back().first, pieces);
   EXPECT_EQ(context.buildProgress.back().second, pieces);
 }
@@ -137,8 +137,8 @@ TEST(compileDriver, runsTheOracleWhenAskedAndReportsItsFindings) {
   CompileOptions options;
   options.verify = true;
   const CompileOutput output = compile(context, std::move(input), options);
-  ASSERT_TRUE(output.verify.has_value());
-  EXPECT_TRUE(output.verify->ok());
+  ASSERT_TRUE(output.world().verify.has_value());
+  EXPECT_TRUE(output.world().verify->ok());
   EXPECT_TRUE(context.ran(Stage::Verify));
 }
 
@@ -180,7 +180,7 @@ TEST(compileDriver, theOrderOfABrushsFacesAndCornersDoesNotChangeTheBytes) {
       CompileOptions options;
       options.merge = merge;
       const CompileOutput a = compileMap(map, options, diagnostics), b = compileMap(shuffled, options, diagnostics);
-      EXPECT_EQ(withoutProvenance(a.tree, a.lumps), withoutProvenance(b.tree, b.lumps))
+      EXPECT_EQ(withoutProvenance(a.world().tree, a.lumps), withoutProvenance(b.world().tree, b.lumps))
           << path << (merge ? "" : " --no-merge");
     }
   }

@@ -37,7 +37,7 @@ Map room(int skipWall = -1) {
 
 Tree compile(const Map& map) {
   Diagnostics diagnostics;
-  return compileMap(map, unmergedOptions(), diagnostics).tree;
+  return compileMap(map, unmergedOptions(), diagnostics).world().tree;
 }
 
 // Signed area vector of a winding (parallel to its plane's normal when wound counter-clockwise about it).

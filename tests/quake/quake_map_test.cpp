@@ -434,15 +434,29 @@ TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {
                            boxBrush(32, 32, 8, 48, 48, 24) + "}\n";
   Diagnostics diagnostics;
   const Map map = parseQuakeMap(text, "t.map", diagnostics);
-  ASSERT_EQ(map.pointEntities.size(), 1u);
-  EXPECT_EQ(map.pointEntities[0].origin, (Vec3{1, -2, 3.5}));
-  ASSERT_EQ(map.pointEntities[0].keyValues.size(), 3u);
-  EXPECT_EQ(map.pointEntities[0].keyValues[2], (std::pair<std::string, std::string>{"_color", "1 0 0"}));
-  ASSERT_EQ(map.entityKeys.size(), 4u);
-  EXPECT_EQ(map.entityKeys[0].entity, "0");
-  EXPECT_EQ(map.entityKeys[1].entity, "2");
-  EXPECT_EQ(map.entityKeys[1].keyValues,
+  // The point entity first (the lump's order), then worldspawn and the brush entities.
+  ASSERT_EQ(map.entities.size(), 5u);
+  const MapEntity& light = map.entities[0];
+  EXPECT_EQ(light.number, 1u);
+  EXPECT_EQ(light.place, "entity 1");
+  EXPECT_EQ(light.location.file, "t.map");
+  EXPECT_GT(light.location.line, 1u);
+  ASSERT_TRUE(light.origin.has_value());
+  EXPECT_EQ(*light.origin, (Vec3{1, -2, 3.5}));
+  EXPECT_TRUE(light.brushes.empty());
+  ASSERT_EQ(light.keyValues.size(), 3u);
+  EXPECT_EQ(light.keyValues[2], (std::pair<std::string, std::string>{"_color", "1 0 0"}));
+  EXPECT_EQ(map.entities[1].number, 0u);
+  EXPECT_EQ(map.entities[1].location.line, 1u);
+  EXPECT_EQ(map.entities[1].brushes, (std::vector<uint32_t>{0}));
+  const MapEntity& trigger = map.entities[2];
+  EXPECT_EQ(trigger.number, 2u);
+  EXPECT_EQ(trigger.keyValues,
             (std::vector<std::pair<std::string, std::string>>{{"classname", "trigger_once"}, {"target", "t1"}}));
+  EXPECT_FALSE(trigger.origin.has_value());
+  EXPECT_LT(light.location.line, trigger.location.line);
+  ASSERT_EQ(trigger.brushes.size(), 1u);
+  EXPECT_EQ(map.brushes[trigger.brushes[0]].entity, 2u);
   ASSERT_EQ(map.brushes.size(), 4u);
   EXPECT_EQ(map.brushes[1].name, "brush_2_0_trigger_once");
   EXPECT_EQ(map.brushes[1].contents, static_cast<uint32_t>(Contents::Trigger));
@@ -481,7 +495,9 @@ TEST(quakeSample, hallMapReads) {
   EXPECT_GE(kinds[static_cast<uint32_t>(Contents::Solid)], 6);
   EXPECT_EQ(kinds[static_cast<uint32_t>(Contents::Water)], 1);
   EXPECT_EQ(kinds[static_cast<uint32_t>(Contents::Trigger)], 1);
-  EXPECT_EQ(map.pointEntities.size(), 2u);
+  EXPECT_EQ(std::count_if(map.entities.begin(), map.entities.end(),
+                          [](const MapEntity& e) { return e.brushes.empty() && e.number != 0; }),
+            2);
 }
 
 // ---- the shared levels --------------------------------------------------------------------
@@ -589,7 +605,7 @@ TEST(quakeSharedLevels, retrojam1MatchesItsObjAndHoldsEveryEntity) {
   EXPECT_LE(c.worstUv, 1e-2);
   Diagnostics diagnostics;
   const Map map = parseQuakeMap(readText(std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.map"), "r.map", diagnostics);
-  EXPECT_EQ(map.pointEntities.size() + map.entityKeys.size(), 351u);
+  EXPECT_EQ(map.entities.size(), 351u);
   EXPECT_TRUE(diagnostics.list().empty());
 }
 
@@ -598,7 +614,8 @@ TEST(quakeSharedLevels, otherDialectsRead) {
   Diagnostics diagnostics;
   const Map hl = parseQuakeMap(readText(std::string(GBSP_QUAKE_MAPS) + "/hl_basic.map"), "hl.map", diagnostics);
   EXPECT_EQ(hl.brushes.size(), 6u);
-  EXPECT_EQ(hl.pointEntities.size(), 2u);
+  EXPECT_EQ(std::count_if(hl.entities.begin(), hl.entities.end(), [](const MapEntity& e) { return e.brushes.empty(); }),
+            2);
   EXPECT_TRUE(hl.brushes[0].faces[0].texinfo.valve);
   const Map q2 = parseQuakeMap(readText(std::string(GBSP_QUAKE_MAPS) + "/q2_liquids.map"), "q2.map", diagnostics);
   EXPECT_EQ(q2.brushes.size(), 28u);

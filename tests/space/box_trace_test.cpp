@@ -32,7 +32,7 @@ Tree compileMapOf(const Map& map) {
   Diagnostics diagnostics;
   CompileOptions options = unmergedOptions();
   options.vis = "none";  // the tree alone is returned
-  return compileMap(map, options, diagnostics).tree;
+  return compileMap(map, options, diagnostics).world().tree;
 }
 
 Brush solid(Brush brush) {

@@ -107,8 +107,8 @@ bool interiorPoint(const std::vector<Vec3>& polygon, double margin, Vec3& point)
 TEST(leafCells, volumesAddUpToTheBox) {
   for (const auto& [path, out] : levels()) {
     SCOPED_TRACE(path);
-    const LeafCells cells = leafCells(out.portals);
-    ASSERT_EQ(cells.cells.size(), out.tree.leaves.size());
+    const LeafCells cells = leafCells(out.world().portals);
+    ASSERT_EQ(cells.cells.size(), out.world().tree.leaves.size());
     double total = 0.0;
     uint32_t nonEmpty = 0;
     for (const LeafCell& cell : cells.cells) {
@@ -117,7 +117,7 @@ TEST(leafCells, volumesAddUpToTheBox) {
       total += volume;
       nonEmpty += !cell.empty();
     }
-    EXPECT_GT(nonEmpty, out.tree.leaves.size() * 9 / 10);
+    EXPECT_GT(nonEmpty, out.world().tree.leaves.size() * 9 / 10);
     EXPECT_NEAR(total, boxVolume(cells.box), 1e-7 * boxVolume(cells.box));
     std::printf("%s: %zu leaves, %u cells, volume %.6g of the box's %.6g (relative difference %.2g)\n", path.c_str(),
                 cells.cells.size(), nonEmpty, total, boxVolume(cells.box),
@@ -127,12 +127,12 @@ TEST(leafCells, volumesAddUpToTheBox) {
 
 TEST(leafCells, theHallsVolumesPerContentsAreItsBrushes) {
   const CompileOutput out = compileLevel(testing::sourcePath("maps/hall.map"));
-  ASSERT_FALSE(out.seal.leak.leaked);
-  const LeafCells cells = leafCells(out.portals);
+  ASSERT_FALSE(out.world().seal.leak.leaked);
+  const LeafCells cells = leafCells(out.world().portals);
   std::map<std::string, double> volume;
   double outside = 0.0;
   for (size_t leaf = 0; leaf < cells.cells.size(); ++leaf) {
-    const Leaf& record = out.tree.leaves[leaf];
+    const Leaf& record = out.world().tree.leaves[leaf];
     const double v = cellVolume(cells.cells[leaf]);
     volume[std::string(contentsName(record.contents))] += v;
     if (record.outside) outside += v;
@@ -150,13 +150,13 @@ TEST(leafCells, theHallsVolumesPerContentsAreItsBrushes) {
 TEST(cellSection, sectionsAtAHeightTileTheBoxesCut) {
   for (const auto& [path, out] : levels()) {
     SCOPED_TRACE(path);
-    const LeafCells cells = leafCells(out.portals);
+    const LeafCells cells = leafCells(out.world().portals);
     const double cutArea = (cells.box.max.x - cells.box.min.x) * (cells.box.max.y - cells.box.min.y);
-    for (double z : cutHeights(out.tree, cells.box)) {
+    for (double z : cutHeights(out.world().tree, cells.box)) {
       SCOPED_TRACE("z = " + std::to_string(z));
       double area = 0.0;
       for (const LeafCell& cell : cells.cells) {
-        const std::vector<Vec3> section = cellSection(cell, z, epsilonOf(out.tree));
+        const std::vector<Vec3> section = cellSection(cell, z, epsilonOf(out.world().tree));
         if (section.empty()) continue;
         const double a = planArea(section);
         EXPECT_GT(a, 0.0) << "a section not counter-clockwise from above";
@@ -171,18 +171,18 @@ TEST(cellSection, sectionsAtAHeightTileTheBoxesCut) {
 TEST(cellSection, aPointInsideEachSectionIsInItsLeaf) {
   for (const auto& [path, out] : levels()) {
     SCOPED_TRACE(path);
-    const LeafCells cells = leafCells(out.portals);
+    const LeafCells cells = leafCells(out.world().portals);
     const double size = length(cells.box.max - cells.box.min);
     uint32_t sections = 0, checked = 0;
-    for (double z : cutHeights(out.tree, cells.box)) {
+    for (double z : cutHeights(out.world().tree, cells.box)) {
       for (uint32_t leaf = 0; leaf < cells.cells.size(); ++leaf) {
-        const std::vector<Vec3> section = cellSection(cells.cells[leaf], z, epsilonOf(out.tree));
+        const std::vector<Vec3> section = cellSection(cells.cells[leaf], z, epsilonOf(out.world().tree));
         if (section.empty()) continue;
         ++sections;
         Vec3 point;
         if (!interiorPoint(section, 1e-7 * size, point)) continue;
         ++checked;
-        EXPECT_EQ(pointContents(out.tree, point).leaf, leaf)
+        EXPECT_EQ(pointContents(out.world().tree, point).leaf, leaf)
             << "(" << point.x << ", " << point.y << ", " << point.z << ")";
       }
     }
@@ -221,14 +221,14 @@ Box planRect(const std::string& svg) {
 TEST(partitionSvg, drawsOneLeafPolygonPerLeafTheCutMeets) {
   for (const auto& [path, out] : levels()) {
     SCOPED_TRACE(path);
-    const LeafCells cells = leafCells(out.portals);
+    const LeafCells cells = leafCells(out.world().portals);
     SvgOptions options;
     options.leaves = SvgLeaves::Contents;
     options.planes = false;
     // A height through the cells' interiors, not on a vertex: the cut meets a leaf when its
     // cell reaches above and below it.
     options.cutHeight = cells.box.min.z + (cells.box.max.z - cells.box.min.z) * 0.4142;
-    const std::string svg = partitionSvg(out.tree, options);
+    const std::string svg = partitionSvg(out.world().tree, options);
     const Box plan = planRect(svg);
     std::set<uint32_t> expected;
     for (uint32_t leaf = 0; leaf < cells.cells.size(); ++leaf) {
@@ -246,8 +246,8 @@ TEST(partitionSvg, drawsOneLeafPolygonPerLeafTheCutMeets) {
     std::map<std::string, std::string> fillOf;  // per contents name
     for (const DrawnLeaf& d : drawn) {
       EXPECT_TRUE(got.insert(d.leaf).second) << "leaf " << d.leaf << " drawn twice";
-      ASSERT_LT(d.leaf, out.tree.leaves.size());
-      const Leaf& record = out.tree.leaves[d.leaf];
+      ASSERT_LT(d.leaf, out.world().tree.leaves.size());
+      const Leaf& record = out.world().tree.leaves[d.leaf];
       EXPECT_EQ(d.contents, contentsName(record.contents));
       EXPECT_EQ(d.title.rfind("leaf " + std::to_string(d.leaf) + ": " + d.contents, 0), 0u) << d.title;
       if (record.outside) {
@@ -272,15 +272,15 @@ TEST(partitionSvg, drawsOneLeafPolygonPerLeafTheCutMeets) {
 
 TEST(partitionSvg, visibleCountsFollowThePvsRows) {
   for (const auto& [path, out] : levels()) {
-    if (out.visibility.empty()) continue;
+    if (out.world().visibility.empty()) continue;
     SCOPED_TRACE(path);
     SvgOptions options;
     options.leaves = SvgLeaves::Visible;
-    options.visibleCounts.assign(out.tree.leaves.size(), kNoVisibleCount);
-    for (uint32_t leaf = 0; leaf < out.tree.leaves.size(); ++leaf) {
-      if (out.visibility.hasRow(leaf)) options.visibleCounts[leaf] = out.visibility.visibleCount(leaf);
+    options.visibleCounts.assign(out.world().tree.leaves.size(), kNoVisibleCount);
+    for (uint32_t leaf = 0; leaf < out.world().tree.leaves.size(); ++leaf) {
+      if (out.world().visibility.hasRow(leaf)) options.visibleCounts[leaf] = out.world().visibility.visibleCount(leaf);
     }
-    const std::string svg = partitionSvg(out.tree, options);
+    const std::string svg = partitionSvg(out.world().tree, options);
     // The legend's classes: first and last count, and their swatch's fill.
     static const std::regex classRegex("<g data-visible-class=\"(\\d+) (\\d+)\">\n<rect [^>]* fill=\"(#[0-9a-f]{6})\"");
     std::vector<std::tuple<long, long, std::string>> classes;
@@ -290,13 +290,13 @@ TEST(partitionSvg, visibleCountsFollowThePvsRows) {
     ASSERT_FALSE(classes.empty());
     uint32_t withRow = 0;
     for (const DrawnLeaf& d : drawnLeaves(svg)) {
-      if (!out.visibility.hasRow(d.leaf)) {
+      if (!out.world().visibility.hasRow(d.leaf)) {
         EXPECT_EQ(d.fill, "none") << "leaf " << d.leaf;
         EXPECT_EQ(d.visible, -1);
         continue;
       }
       ++withRow;
-      const long count = long(out.visibility.visibleLeaves(d.leaf).size());
+      const long count = long(out.world().visibility.visibleLeaves(d.leaf).size());
       EXPECT_EQ(d.visible, count) << "leaf " << d.leaf;
       EXPECT_NE(d.title.find("sees " + std::to_string(count) + " lea"), std::string::npos) << d.title;
       const auto in = std::find_if(classes.begin(), classes.end(),

@@ -44,10 +44,10 @@ Map room(bool entity, int skipWall = -1) {
   }
   map.brushes.push_back(boxBrush("pillar", {20, 20, 0}, {30, 30, 60}));
   if (entity) {
-    PointEntity start;
+    MapEntity start;
     start.keyValues = {{"classname", "info_player_start"}, {"origin", "60 60 40"}};
-    start.origin = {60, 60, 40};
-    map.pointEntities.push_back(start);
+    start.origin = Vec3{60, 60, 40};
+    map.entities.push_back(start);
   }
   return map;
 }
@@ -93,18 +93,18 @@ std::vector<Vec3> samplesInFront(const Tree& tree, const Fragment& f, bool oppos
 
 TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
   const CompileOutput out = compileRoom(room(true));
-  const Tree& tree = out.tree;
-  ASSERT_TRUE(out.seal.checked);
-  ASSERT_FALSE(out.seal.leak.leaked);
-  EXPECT_GT(out.fill.outsideLeaves, 0u);
-  EXPECT_GT(out.fill.hiddenFacingOutside, 0u);
+  const Tree& tree = out.world().tree;
+  ASSERT_TRUE(out.world().seal.checked);
+  ASSERT_FALSE(out.world().seal.leak.leaked);
+  EXPECT_GT(out.world().fill.outsideLeaves, 0u);
+  EXPECT_GT(out.world().fill.hiddenFacingOutside, 0u);
   EXPECT_EQ(
-      out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
-      out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
+      out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside + out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
+      out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(),
-            out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
+            out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   // The walls behind the pillar are cut: the part the pillar covers is hidden, the rest drawn.
-  EXPECT_GT(out.fill.fragmentsCut, 0u);
+  EXPECT_GT(out.world().fill.fragmentsCut, 0u);
   // Every hidden fragment faces no air; every drawn fragment faces some air.
   for (const HiddenFragment& h : tree.hiddenFragments) {
     for (const Vec3& p : samplesInFront(tree, h.fragment, h.opposite, 0.01)) {
@@ -120,7 +120,7 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
     }
   }
   // The pillar's bottom lies on the floor: hidden, facing solid only.
-  EXPECT_GT(out.fill.hiddenFacingOpaque, 0u);
+  EXPECT_GT(out.world().fill.hiddenFacingOpaque, 0u);
   VerifyOptions options;
   const VerifyReport report = verifyTree(tree, options);
   EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
@@ -132,42 +132,42 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
 TEST(fill, withoutAnEntityOrWithALeakOnlyBuriedFragmentsGo) {
   for (const Map& map : {room(false), room(true, 3)}) {
     const CompileOutput out = compileRoom(map);
-    EXPECT_EQ(out.fill.outsideLeaves, 0u);
-    EXPECT_EQ(out.fill.hiddenFacingOutside, 0u);
-    EXPECT_GT(out.fill.hiddenFacingOpaque, 0u);
-    for (const Leaf& leaf : out.tree.leaves) EXPECT_FALSE(leaf.outside);
-    EXPECT_TRUE(verifyTree(out.tree).ok());
+    EXPECT_EQ(out.world().fill.outsideLeaves, 0u);
+    EXPECT_EQ(out.world().fill.hiddenFacingOutside, 0u);
+    EXPECT_GT(out.world().fill.hiddenFacingOpaque, 0u);
+    for (const Leaf& leaf : out.world().tree.leaves) EXPECT_FALSE(leaf.outside);
+    EXPECT_TRUE(verifyTree(out.world().tree).ok());
   }
   const CompileOutput kept = compileRoom(room(true), false);
-  EXPECT_TRUE(kept.tree.hiddenFragments.empty());
-  EXPECT_EQ(kept.fill.fragmentsBefore, 0u);  // the stage did not run
+  EXPECT_TRUE(kept.world().tree.hiddenFragments.empty());
+  EXPECT_EQ(kept.world().fill.fragmentsBefore, 0u);  // the stage did not run
 }
 
 TEST(fill, hiddenFragmentsAndOutsideLeavesSurviveTheFile) {
   const CompileOutput out = compileRoom(room(true));
-  ASSERT_FALSE(out.tree.hiddenFragments.empty());
+  ASSERT_FALSE(out.world().tree.hiddenFragments.empty());
   GbspFile file;
-  ASSERT_TRUE(decodeGbsp(encodeGbsp(out.tree), file).ok);
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(out.world().tree), file).ok);
   EXPECT_EQ(file.version, kGbspVersion);
-  ASSERT_EQ(file.tree.hiddenFragments.size(), out.tree.hiddenFragments.size());
+  ASSERT_EQ(file.tree.hiddenFragments.size(), out.world().tree.hiddenFragments.size());
   for (size_t i = 0; i < file.tree.hiddenFragments.size(); ++i) {
-    const HiddenFragment &a = file.tree.hiddenFragments[i], &b = out.tree.hiddenFragments[i];
+    const HiddenFragment &a = file.tree.hiddenFragments[i], &b = out.world().tree.hiddenFragments[i];
     EXPECT_EQ(a.fragment.firstVertex, b.fragment.firstVertex);
     EXPECT_EQ(a.fragment.node, b.fragment.node);
     EXPECT_EQ(a.opposite, b.opposite);
     EXPECT_EQ(a.facedOutside, b.facedOutside);
   }
-  ASSERT_EQ(file.tree.leaves.size(), out.tree.leaves.size());
+  ASSERT_EQ(file.tree.leaves.size(), out.world().tree.leaves.size());
   for (size_t i = 0; i < file.tree.leaves.size(); ++i)
-    EXPECT_EQ(file.tree.leaves[i].outside, out.tree.leaves[i].outside);
+    EXPECT_EQ(file.tree.leaves[i].outside, out.world().tree.leaves[i].outside);
   EXPECT_TRUE(verifyTree(file.tree).ok());
-  EXPECT_EQ(encodeGbsp(file.tree), encodeGbsp(out.tree));
+  EXPECT_EQ(encodeGbsp(file.tree), encodeGbsp(out.world().tree));
 }
 
 TEST(fill, aCutFragmentsPiecesTileItAndTheOracleFindsTwoThatOverlap) {
   const CompileOutput out = compileRoom(room(true));
-  const Tree& tree = out.tree;
-  ASSERT_GT(out.fill.fragmentsCut, 0u);
+  const Tree& tree = out.world().tree;
+  ASSERT_GT(out.world().fill.fragmentsCut, 0u);
   // Some source has two drawn pieces at one node, and each piece faces air or nothing but
   // solid as a whole (checked by the test above); the oracle separates them by an edge line.
   const VerifyReport clean = verifyTree(tree);
@@ -221,12 +221,12 @@ TEST(fill, twoOverlappingCratesSharingATopDrawItOnce) {
   map.brushes.push_back(boxBrush("crate_a", {50, 50, 0}, {70, 70, 20}));
   map.brushes.push_back(boxBrush("crate_b", {60, 60, 0}, {80, 80, 20}));
   const CompileOutput out = compileRoom(map);
-  const Tree& tree = out.tree;
-  EXPECT_GT(out.fill.hiddenCovered, 0u);
-  EXPECT_GT(out.fill.coplanarResolved, 0u);
+  const Tree& tree = out.world().tree;
+  EXPECT_GT(out.world().fill.hiddenCovered, 0u);
+  EXPECT_GT(out.world().fill.coplanarResolved, 0u);
   EXPECT_EQ(
-      out.fill.fragmentsAfter + out.fill.hiddenFacingOutside + out.fill.hiddenFacingOpaque + out.fill.hiddenCovered,
-      out.fill.fragmentsBefore + out.fill.piecesAdded - out.fill.piecesMerged);
+      out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside + out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
+      out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   const VerifyReport report = verifyTree(tree);
   EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
   EXPECT_GT(report.coplanar.tested, 0u);
@@ -312,22 +312,22 @@ TEST(fill, detailBrushesCutOnlyWhatTheStructureLeaves) {
   map.brushes.push_back(testing::boxBrush("column", {40, 40, 0}, {45, 45, 100}, uint32_t(Contents::Detail)));
   map.brushes.push_back(boxBrush("crate", {70, 20, 0}, {80, 30, 10}));
   const CompileOutput out = compileRoom(map);
-  ASSERT_TRUE(verifyTree(out.tree).ok());
-  EXPECT_FALSE(detailCutsStructure(out.tree));
+  ASSERT_TRUE(verifyTree(out.world().tree).ok());
+  EXPECT_FALSE(detailCutsStructure(out.world().tree));
   // Planted: the same room built with the column structural, then called detail: its planes
   // now sit above structural faces, and the check sees it.
   Map solid = map;
   solid.brushes[solid.brushes.size() - 2].contents = uint32_t(Contents::Solid);
   CompileOutput planted = compileRoom(solid);
-  for (BrushRecord& brush : planted.tree.brushes) {
+  for (BrushRecord& brush : planted.world().tree.brushes) {
     if (brush.name == "column") brush.contents = uint32_t(Contents::Detail);
   }
-  EXPECT_TRUE(detailCutsStructure(planted.tree));
+  EXPECT_TRUE(detailCutsStructure(planted.world().tree));
 }
 
 TEST(fill, theOracleFindsADrawnFragmentMarkedHidden) {
   CompileOutput out = compileRoom(room(true));
-  Tree& tree = out.tree;
+  Tree& tree = out.world().tree;
   // Hide the drawn fragments of the floor's top (they face the room's air).
   Tree planted = tree;
   std::vector<Fragment> kept;
@@ -375,7 +375,7 @@ void expectNothingVisibleRemoved(const std::string& path, size_t maxEntities) {
   CompileOptions options;
   options.vis = "none";  // the fill is what is looked at
   const CompileOutput out = compileMap(map, options, diagnostics);
-  const Tree& tree = out.tree;
+  const Tree& tree = out.world().tree;
   Tree drawable = tree;
   std::erase_if(drawable.hiddenFragments, [&](const HiddenFragment& h) {
     const uint32_t brush = tree.sourcePolygons[h.fragment.sourcePolygon].brush;
@@ -449,7 +449,7 @@ TEST(fill, aClipBrushBlocksTracesAndChangesNothingDrawn) {
   clip.contents = uint32_t(Contents::Clip);
   map.brushes.push_back(clip);
   const CompileOutput out = compileRoom(map);
-  const Tree& tree = out.tree;
+  const Tree& tree = out.world().tree;
   EXPECT_EQ(contentsName(pointContents(tree, {40, 40, 30}).contents), "clip");
   EXPECT_EQ(contentsName(pointContents(tree, {25, 25, 30}).contents), "solid");  // the pillar wins
   const TraceResult line = traceLine(tree, {60, 60, 30}, {0, 0, 30});
@@ -466,7 +466,7 @@ TEST(fill, aClipBrushBlocksTracesAndChangesNothingDrawn) {
   for (const HiddenFragment& h : tree.hiddenFragments)
     clipHidden += tree.sourcePolygons[h.fragment.sourcePolygon].brush == clipBrush;
   EXPECT_GE(clipHidden, 5u);
-  EXPECT_NEAR(drawnArea(tree), drawnArea(plain.tree), 1e-9 * drawnArea(plain.tree));
+  EXPECT_NEAR(drawnArea(tree), drawnArea(plain.world().tree), 1e-9 * drawnArea(plain.world().tree));
   std::vector<uint8_t> clipNode(tree.nodes.size(), 1);  // every fragment at the node is the clip's
   for (const Fragment& f : tree.fragments) clipNode[f.node] = 0;
   for (const HiddenFragment& h : tree.hiddenFragments)
@@ -514,18 +514,18 @@ TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
   };
   const CompileOutput filled = compile(true), kept = compile(false);
   for (const CompileOutput* out : {&filled, &kept}) {
-    ASSERT_TRUE(out->seal.checked);
-    ASSERT_FALSE(out->seal.leak.leaked);
-    EXPECT_GT(out->seal.unreachedLeaves, 0u);
-    ASSERT_TRUE(out->verify.has_value());
-    EXPECT_TRUE(out->verify->ok()) << formatVerifyReport(*out->verify);
+    ASSERT_TRUE(out->world().seal.checked);
+    ASSERT_FALSE(out->world().seal.leak.leaked);
+    EXPECT_GT(out->world().seal.unreachedLeaves, 0u);
+    ASSERT_TRUE(out->world().verify.has_value());
+    EXPECT_TRUE(out->world().verify->ok()) << formatVerifyReport(*out->world().verify);
   }
-  const Tree& tree = filled.tree;
+  const Tree& tree = filled.world().tree;
   // The east room's air is outside; its faces are hidden; the west room is drawn as alone.
   const uint32_t east = pointContents(tree, {360, 60, 40}).leaf, west = pointContents(tree, {60, 60, 40}).leaf;
   EXPECT_TRUE(tree.leaves[east].outside);
   EXPECT_FALSE(tree.leaves[west].outside);
-  EXPECT_EQ(filled.fill.outsideLeaves, filled.seal.outsideLeaves + filled.seal.unreachedLeaves);
+  EXPECT_EQ(filled.world().fill.outsideLeaves, filled.world().seal.outsideLeaves + filled.world().seal.unreachedLeaves);
   auto drawnEast = [](const Tree& t) {
     double area = 0.0;
     for (const Fragment& f : t.fragments) {
@@ -536,17 +536,17 @@ TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
   };
   EXPECT_EQ(drawnEast(tree), 0.0);
   const CompileOutput alone = compileRoom(room(true));
-  EXPECT_NEAR(drawnArea(tree), drawnArea(alone.tree), 1e-9 * drawnArea(alone.tree));
+  EXPECT_NEAR(drawnArea(tree), drawnArea(alone.world().tree), 1e-9 * drawnArea(alone.world().tree));
   // The PVS has rows for the inside only.
-  ASSERT_FALSE(filled.visibility.empty());
-  EXPECT_TRUE(filled.visibility.hasRow(west));
-  EXPECT_FALSE(filled.visibility.hasRow(east));
+  ASSERT_FALSE(filled.world().visibility.empty());
+  EXPECT_TRUE(filled.world().visibility.hasRow(west));
+  EXPECT_FALSE(filled.world().visibility.hasRow(east));
   for (size_t leaf = 0; leaf < tree.leaves.size(); ++leaf)
-    EXPECT_EQ(filled.visibility.hasRow(uint32_t(leaf)), filled.seal.inside[leaf] != 0) << "leaf " << leaf;
+    EXPECT_EQ(filled.world().visibility.hasRow(uint32_t(leaf)), filled.world().seal.inside[leaf] != 0) << "leaf " << leaf;
   // Kept: the east room is drawn as the west one is, flagged neither outside nor inside.
-  EXPECT_FALSE(kept.tree.leaves[pointContents(kept.tree, {360, 60, 40}).leaf].outside);
-  EXPECT_FALSE(kept.seal.inside[pointContents(kept.tree, {360, 60, 40}).leaf]);
-  EXPECT_NEAR(drawnEast(kept.tree), drawnArea(alone.tree), 1e-9 * drawnArea(alone.tree));
+  EXPECT_FALSE(kept.world().tree.leaves[pointContents(kept.world().tree, {360, 60, 40}).leaf].outside);
+  EXPECT_FALSE(kept.world().seal.inside[pointContents(kept.world().tree, {360, 60, 40}).leaf]);
+  EXPECT_NEAR(drawnEast(kept.world().tree), drawnArea(alone.world().tree), 1e-9 * drawnArea(alone.world().tree));
 }
 
 // A room whose six walls are skip brushes (qbsp: solid, never drawn): it seals, its walls are
@@ -561,10 +561,10 @@ TEST(fill, aSkipWalledRoomSealsBlocksAndDrawsNothingOfItsWalls) {
   options.fill = true;
   options.verify = true;
   const CompileOutput out = compileMap(map, options, diagnostics);
-  ASSERT_TRUE(out.seal.checked);
-  EXPECT_FALSE(out.seal.leak.leaked);
-  EXPECT_GT(out.seal.insideLeaves, 0u);
-  const Tree& tree = out.tree;
+  ASSERT_TRUE(out.world().seal.checked);
+  EXPECT_FALSE(out.world().seal.leak.leaked);
+  EXPECT_GT(out.world().seal.insideLeaves, 0u);
+  const Tree& tree = out.world().tree;
   EXPECT_EQ(contentsName(pointContents(tree, {-5, 50, 50}).contents), "solid");
   EXPECT_EQ(contentsName(pointContents(tree, {50, 50, 105}).contents), "solid");
   const TraceResult line = traceLine(tree, {60, 60, 40}, {200, 60, 40});
@@ -577,19 +577,19 @@ TEST(fill, aSkipWalledRoomSealsBlocksAndDrawsNothingOfItsWalls) {
     pillarDrawn += tree.sourcePolygons[f.sourcePolygon].brush == pillar;
   }
   EXPECT_GE(pillarDrawn, 5u);  // its four sides and its top
-  ASSERT_TRUE(out.verify.has_value());
-  EXPECT_TRUE(out.verify->ok()) << formatVerifyReport(*out.verify);
+  ASSERT_TRUE(out.world().verify.has_value());
+  EXPECT_TRUE(out.world().verify->ok()) << formatVerifyReport(*out.world().verify);
   // Without its entity the room is not checked, and a map of skip brushes alone compiles to
   // a level with nothing drawn.
   Map walls = room(false);
   walls.brushes.pop_back();
   for (Brush& brush : walls.brushes) brush.contents = uint32_t(Contents::Skip);
   const CompileOutput empty = compileMap(walls, options, diagnostics);
-  EXPECT_TRUE(empty.tree.fragments.empty());
-  EXPECT_FALSE(empty.tree.hiddenFragments.empty());
-  EXPECT_EQ(contentsName(pointContents(empty.tree, {-5, 50, 50}).contents), "solid");
-  ASSERT_TRUE(empty.verify.has_value());
-  EXPECT_TRUE(empty.verify->ok()) << formatVerifyReport(*empty.verify);
+  EXPECT_TRUE(empty.world().tree.fragments.empty());
+  EXPECT_FALSE(empty.world().tree.hiddenFragments.empty());
+  EXPECT_EQ(contentsName(pointContents(empty.world().tree, {-5, 50, 50}).contents), "solid");
+  ASSERT_TRUE(empty.world().verify.has_value());
+  EXPECT_TRUE(empty.world().verify->ok()) << formatVerifyReport(*empty.world().verify);
 }
 
 }  // namespace

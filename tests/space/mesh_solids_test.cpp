@@ -179,7 +179,7 @@ Map roomWith(std::vector<Brush> extra) {
 
 Tree compileMapOf(const Map& map) {
   Diagnostics diagnostics;
-  return compileMap(map, unmergedOptions(), diagnostics).tree;
+  return compileMap(map, unmergedOptions(), diagnostics).world().tree;
 }
 
 // --- brute force: generalized winding numbers of the input faces ----------------------------
@@ -413,7 +413,7 @@ TEST(meshSolids, openAndInwardMeshesStaySurfaces) {
   Brush open = statue({6, 6, 6}, 3);
   open.faces.erase(open.faces.begin() + 20, open.faces.begin() + 23);  // three triangles missing
   Diagnostics diagnostics;
-  Tree tree = compileMap(roomWith({open, reversed(lShape({2, 2, 2}))}), unmergedOptions(), diagnostics).tree;
+  Tree tree = compileMap(roomWith({open, reversed(lShape({2, 2, 2}))}), unmergedOptions(), diagnostics).world().tree;
   uint32_t inwardWarnings = 0, openWarnings = 0;
   for (const Diagnostic& d : diagnostics.list()) {
     inwardWarnings += d.message.find("brush faces inward") != std::string::npos;
@@ -438,16 +438,16 @@ TEST(meshSolids, openAndInwardMeshesStaySurfaces) {
 TEST(meshSolids, buriedMeshFacesAndWhatTheMeshHoldsAreHidden) {
   Map map = roomWith({lShape({2, 2, -0.5}), scenes::box("crate", {2.25, 2.25, 0.75}, {2.75, 2.75, 1.25})});
   map.brushes.back().contents = uint32_t(Contents::Solid);
-  PointEntity start;
+  MapEntity start;
   start.keyValues = {{"classname", "info_player_start"}, {"origin", "9 9 9"}};
-  start.origin = {9, 9, 9};
-  map.pointEntities.push_back(start);
+  start.origin = Vec3{9, 9, 9};
+  map.entities.push_back(start);
   Diagnostics diagnostics;
   CompileOptions options = unmergedOptions();
   options.fill = true;
   const CompileOutput out = compileMap(map, options, diagnostics);
-  const Tree& tree = out.tree;
-  EXPECT_EQ(out.leaves.meshBrushes, 1u);
+  const Tree& tree = out.world().tree;
+  EXPECT_EQ(out.world().leaves.meshBrushes, 1u);
   auto brushName = [&](const Fragment& f) { return tree.brushes[tree.sourcePolygons[f.sourcePolygon].brush].name; };
   auto centroidZ = [&](const Fragment& f) {
     double z = 0.0;

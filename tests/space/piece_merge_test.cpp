@@ -128,8 +128,8 @@ TEST(pieceMerge, theFillOfASharedLevelDrawsFewerPiecesOverTheSameArea) {
   options.fill = false;
   options.vis = "none";
   const CompileOutput out = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
-  const std::vector<uint8_t> outside = sealedOutside(out.tree, out.seal);
-  Tree cut = out.tree, joined = out.tree;
+  const std::vector<uint8_t> outside = sealedOutside(out.world().tree, out.world().seal);
+  Tree cut = out.world().tree, joined = out.world().tree;
   const FillReport cutReport = fillAndHide(cut, outside, true, false);
   const FillReport report = fillAndHide(joined, outside, true, true);
   EXPECT_EQ(cutReport.piecesMerged, 0u);

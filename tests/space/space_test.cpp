@@ -30,7 +30,7 @@ Brush withContents(Brush brush, Contents contents) {
 
 Tree compileMapOf(const Map& map) {
   Diagnostics diagnostics;
-  return compileMap(map, unmergedOptions(), diagnostics).tree;
+  return compileMap(map, unmergedOptions(), diagnostics).world().tree;
 }
 
 // A closed room: the inside is [0,10]^3, the walls one unit thick.

@@ -175,7 +175,7 @@ LevelRun compileLevel(const std::string& path, bool tjunctions, const std::strin
   LevelRun run;
   run.out = compile(context, std::move(input), options);
   const std::vector<Vec3> origins = entityOrigins(path, run.out);
-  run.eyes = origins.empty() ? latticeEyes(run.out.tree, run.skipped) : openEyes(run.out.tree, origins, run.skipped);
+  run.eyes = origins.empty() ? latticeEyes(run.out.world().tree, run.skipped) : openEyes(run.out.world().tree, origins, run.skipped);
   return run;
 }
 
@@ -195,8 +195,8 @@ void printCount(const std::string& path, bool tjunctions, const CrackCount& c, c
                "%llu vertices added to %u fragments\n",
                std::filesystem::path(path).filename().c_str(), tjunctions ? "" : " --no-tjunc", c.eyes, c.eyesSkipped,
                (unsigned long long)c.pixels, (unsigned long long)c.uncovered, (unsigned long long)c.cracks,
-               c.eyesWithCracks, (unsigned long long)c.voidPixels, (unsigned long long)out.tjunctions.verticesAdded,
-               out.tjunctions.fragmentsTouched);
+               c.eyesWithCracks, (unsigned long long)c.voidPixels, (unsigned long long)out.world().tjunctions.verticesAdded,
+               out.world().tjunctions.fragmentsTouched);
 }
 
 // The resolution of the views: 120 × 90 unless GBSP_TJUNC_WIDTH says otherwise (the height is
@@ -209,7 +209,7 @@ int viewWidth() {
 CrackCount renderLevel(const std::string& path, bool tjunctions, const std::string& manifest = {}) {
   const LevelRun run = compileLevel(path, tjunctions, manifest);
   const int width = viewWidth();
-  CrackCount c = countCracks(run.out.tree, run.eyes, width, width * 3 / 4, path);
+  CrackCount c = countCracks(run.out.world().tree, run.eyes, width, width * 3 / 4, path);
   c.eyesSkipped = run.skipped;
   printCount(path, tjunctions, c, run.out);
   return c;
@@ -365,11 +365,11 @@ TEST(tjunctions, everyDrawnCornerOnADrawnEdgeIsAVertexOfThatEdge) {
   for (const std::string& path : smallMaps()) {
     SCOPED_TRACE(path);
     const CompileOutput out = compileWith(path, true);
-    EXPECT_EQ(out.tjunctions.candidatesRejected, 0u);
-    EXPECT_EQ(cornersInsideEdges(out.tree), 0u);
+    EXPECT_EQ(out.world().tjunctions.candidatesRejected, 0u);
+    EXPECT_EQ(cornersInsideEdges(out.world().tree), 0u);
     for (const Model& model : out.models) EXPECT_EQ(cornersInsideEdges(model.tree), 0u) << model.classname;
     // The brute force finds them when the stage does not run.
-    before += cornersInsideEdges(compileWith(path, false).tree);
+    before += cornersInsideEdges(compileWith(path, false).world().tree);
   }
   EXPECT_GT(before, 0u);
 }
@@ -385,7 +385,7 @@ TEST(tjunctions, addedVerticesLieOnTheEdgesTheyJoinAndNothingElseChanges) {
   for (const std::string& path : smallMaps()) {
     SCOPED_TRACE(path);
     const CompileOutput plain = compileWith(path, false), out = compileWith(path, true);
-    const Tree &a = plain.tree, &b = out.tree;
+    const Tree &a = plain.world().tree, &b = out.world().tree;
     const double eps = b.epsilon, weld = 1e-3 * eps;
     ASSERT_EQ(a.fragments.size(), b.fragments.size());
     ASSERT_EQ(a.hiddenFragments.size(), b.hiddenFragments.size());
@@ -428,8 +428,8 @@ TEST(tjunctions, addedVerticesLieOnTheEdgesTheyJoinAndNothingElseChanges) {
       }
       EXPECT_EQ(k, fb.vertexCount);
     }
-    EXPECT_EQ(added, out.tjunctions.verticesAdded);
-    EXPECT_EQ(touched, out.tjunctions.fragmentsTouched);
+    EXPECT_EQ(added, out.world().tjunctions.verticesAdded);
+    EXPECT_EQ(touched, out.world().tjunctions.fragmentsTouched);
     EXPECT_EQ(computeStats(b).edgeVertices, added);
     EXPECT_EQ(computeStats(b).fragmentsWithEdgeVertices, touched);
     EXPECT_EQ(computeStats(a).edgeVertices, 0u);
@@ -452,12 +452,12 @@ TEST(tjunctions, theOutputIsTheSameForAnyThreadCount) {
   std::string path = std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.map";
   if (!std::filesystem::exists(path)) path = testing::sourcePath("maps/hall.map");
   const CompileOutput one = compileWith(path, true, 1);
-  ASSERT_GT(one.tjunctions.verticesAdded, 0u);
+  ASSERT_GT(one.world().tjunctions.verticesAdded, 0u);
   for (uint32_t threads : {2u, 3u, 8u}) {
     const CompileOutput many = compileWith(path, true, threads);
-    EXPECT_EQ(encodeGbsp(many.tree), encodeGbsp(one.tree)) << threads << " threads";
-    EXPECT_EQ(many.tjunctions.verticesAdded, one.tjunctions.verticesAdded);
-    EXPECT_EQ(many.tjunctions.verticesWelded, one.tjunctions.verticesWelded);
+    EXPECT_EQ(encodeGbsp(many.world().tree), encodeGbsp(one.world().tree)) << threads << " threads";
+    EXPECT_EQ(many.world().tjunctions.verticesAdded, one.world().tjunctions.verticesAdded);
+    EXPECT_EQ(many.world().tjunctions.verticesWelded, one.world().tjunctions.verticesWelded);
   }
 }
 
@@ -476,10 +476,10 @@ Map crateRoom() {
         solid("pillar", {20, 20, 0}, {30, 30, 60}), solid("crate_a", {50, 50, 0}, {70, 70, 20}),
         solid("crate_b", {60, 60, 0}, {80, 80, 20})})
     map.brushes.push_back(b);
-  PointEntity start;
+  MapEntity start;
   start.keyValues = {{"classname", "info_player_start"}, {"origin", "40 70 40"}};
-  start.origin = {40, 70, 40};
-  map.pointEntities.push_back(start);
+  start.origin = Vec3{40, 70, 40};
+  map.entities.push_back(start);
   return map;
 }
 
@@ -494,9 +494,9 @@ CompileOutput compileCrates(bool tjunctions) {
 TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
   const CompileOutput out = compileCrates(true);
   const CompileOutput plain = compileCrates(false);
-  const Tree& tree = out.tree;
-  ASSERT_GT(out.tjunctions.verticesAdded, 0u);
-  ASSERT_GT(out.fill.hiddenCovered, 0u);
+  const Tree& tree = out.world().tree;
+  ASSERT_GT(out.world().tjunctions.verticesAdded, 0u);
+  ASSERT_GT(out.world().fill.hiddenCovered, 0u);
   const VerifyReport clean = verifyTree(tree);
   ASSERT_TRUE(clean.ok()) << formatVerifyReport(clean);
   EXPECT_GT(clean.hiddenCovered, 0u);
@@ -505,7 +505,7 @@ TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
   for (const HiddenFragment& h : tree.hiddenFragments) {
     const Node& node = tree.nodes[h.fragment.node];
     for (uint32_t f = node.firstFragment; f < node.firstFragment + node.fragmentCount(); ++f)
-      coverRepaired = coverRepaired || tree.fragments[f].vertexCount > plain.tree.fragments[f].vertexCount;
+      coverRepaired = coverRepaired || tree.fragments[f].vertexCount > plain.world().tree.fragments[f].vertexCount;
   }
   EXPECT_TRUE(coverRepaired);
 
@@ -514,14 +514,14 @@ TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
     Tree planted = tree;
     bool moved = false;
     for (size_t f = 0; f < tree.fragments.size() && !moved; ++f) {
-      if (tree.fragments[f].vertexCount == plain.tree.fragments[f].vertexCount) continue;
+      if (tree.fragments[f].vertexCount == plain.world().tree.fragments[f].vertexCount) continue;
       const Fragment& fragment = tree.fragments[f];
       for (uint32_t k = 0; k < fragment.vertexCount && !moved; ++k) {
         const Vec3 p = tree.vertices[fragment.firstVertex + k].position;
         bool old = false;
-        const Fragment& before = plain.tree.fragments[f];
+        const Fragment& before = plain.world().tree.fragments[f];
         for (uint32_t i = 0; i < before.vertexCount; ++i)
-          old = old || plain.tree.vertices[before.firstVertex + i].position == p;
+          old = old || plain.world().tree.vertices[before.firstVertex + i].position == p;
         if (old) continue;
         planted.vertices[fragment.firstVertex + k].position =
             p + tree.planes[tree.nodes[fragment.node].plane].normal * (100 * tree.epsilon);
@@ -616,7 +616,7 @@ TEST(polygonCorners, theOracleFindsTheSameCornersAsTheStage) {
   const std::string retrojam = std::string(GBSP_QUAKE_MAPS) + "/retrojam1_ericw.map";
   if (std::filesystem::exists(retrojam)) maps.push_back(retrojam);
   for (const std::string& path : maps) {
-    const Tree tree = compileWith(path, true).tree;
+    const Tree tree = compileWith(path, true).world().tree;
     uint64_t onEdges = 0;
     for (const Fragment& f : tree.fragments) {
       const std::span<const Vertex> polygon =

@@ -203,7 +203,7 @@ TEST(drawOrder, validForRandomIntersectingTriangles) {
       map.brushes.push_back(brush);
     }
     Diagnostics diagnostics;
-    const Tree tree = compileMap(map, unmergedOptions(), diagnostics).tree;
+    const Tree tree = compileMap(map, unmergedOptions(), diagnostics).world().tree;
     expectValidOrders(tree, 6, seed);
   }
 }
@@ -241,9 +241,9 @@ TEST(buildTree, deepConvexChainDoesNotOverflowTheStack) {
   FirstPolygonChooser first;
   options.chooserObject = &first;
   const CompileOutput result = compileMap(map, options, diagnostics);
-  EXPECT_EQ(result.tree.fragments.size(), size_t(sides));
-  EXPECT_EQ(result.build.maxDepth, uint32_t(sides - 1));
-  EXPECT_EQ(drawOrder(result.tree, Vec3{0, 0, 5}).size(), size_t(sides));
+  EXPECT_EQ(result.world().tree.fragments.size(), size_t(sides));
+  EXPECT_EQ(result.world().build.maxDepth, uint32_t(sides - 1));
+  EXPECT_EQ(drawOrder(result.world().tree, Vec3{0, 0, 5}).size(), size_t(sides));
 }
 
 }  // namespace

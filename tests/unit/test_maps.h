@@ -67,7 +67,7 @@ inline Tree compileFile(const std::string& path, const BuildOptions& build = {})
   const Map map = readMapFile(path, InputOptions{}, diagnostics);
   CompileOptions options = unmergedOptions(build);
   options.vis = "none";  // the tree alone is returned
-  return compileMap(map, options, diagnostics).tree;
+  return compileMap(map, options, diagnostics).world().tree;
 }
 
 }  // namespace gbsp::testing

@@ -62,8 +62,9 @@ inline Map exportLike(Map map, uint64_t seed, const ExportOptions& options = {})
                     r.uniform(-options.translation, options.translation)};
   auto place = [&](const Vec3& position) { return (options.rotate ? rotation.apply(position) : position) + offset; };
   auto round = [](const Vec3& p) { return Vec3{roundToFloat(p.x), roundToFloat(p.y), roundToFloat(p.z)}; };
-  for (PointEntity& entity : map.pointEntities) {
-    entity.origin = options.roundToFloat32 ? round(place(entity.origin)) : place(entity.origin);
+  for (MapEntity& entity : map.entities) {
+    if (!entity.origin) continue;
+    entity.origin = options.roundToFloat32 ? round(place(*entity.origin)) : place(*entity.origin);
   }
   for (Brush& brush : map.brushes) {
     Vec3 node{0, 0, 0};

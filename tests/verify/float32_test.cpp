@@ -44,9 +44,9 @@ Result compileAndVerify(Map map) {
   Diagnostics diagnostics;
   CompileOutput compiled = compileMap(merged, unmergedOptions(), diagnostics);
   Result result;
-  result.report = verifyCompiled(merged, compiled.tree);
-  result.polygons = uint32_t(compiled.tree.sourcePolygons.size());
-  result.tree = std::move(compiled.tree);
+  result.report = verifyCompiled(merged, compiled.world().tree);
+  result.polygons = uint32_t(compiled.world().tree.sourcePolygons.size());
+  result.tree = std::move(compiled.world().tree);
   return result;
 }
 
@@ -147,11 +147,13 @@ void addLevelEntities(const std::string& objPath, Map& map) {
   while (std::getline(in, line)) {
     const size_t c = line.find("\"classname\": \""), o = line.find("\"origin\": [");
     if (c == std::string::npos || o == std::string::npos) continue;
-    PointEntity entity;
+    MapEntity entity;
     const std::string classname = line.substr(c + 14, line.find('"', c + 14) - c - 14);
-    std::sscanf(line.c_str() + o + 11, "%lf, %lf, %lf", &entity.origin.x, &entity.origin.y, &entity.origin.z);
+    Vec3 origin;
+    std::sscanf(line.c_str() + o + 11, "%lf, %lf, %lf", &origin.x, &origin.y, &origin.z);
+    entity.origin = origin;
     entity.keyValues = {{"classname", classname}};
-    map.pointEntities.push_back(std::move(entity));
+    map.entities.push_back(std::move(entity));
   }
 }
 
@@ -171,7 +173,7 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
     Diagnostics diagnostics;
     Map authored = readMapFile(level, InputOptions{}, diagnostics);
     addLevelEntities(level, authored);
-    ASSERT_FALSE(authored.pointEntities.empty()) << level;
+    ASSERT_FALSE(authored.entities.empty()) << level;
     const bool crackedInQbsp = level.find("q1_mountain") != std::string::npos;
     for (uint64_t seed : {0u, 2u}) {
       float32::ExportOptions options;
@@ -182,17 +184,17 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
       compile.vis = "fast";  // the seal and the oracle's geometry checks are what is looked at
       Diagnostics quiet;
       const CompileOutput out = compileMap(float32::exportLike(authored, seed, options), compile, quiet);
-      EXPECT_TRUE(out.seal.checked) << level;
+      EXPECT_TRUE(out.world().seal.checked) << level;
       if (seed == 0 || !crackedInQbsp) {
-        EXPECT_FALSE(out.seal.leak.leaked) << level << " seed " << seed << ": the void reaches "
-                                           << (out.seal.leak.leaked ? out.seal.sources[out.seal.leak.source].name : "");
+        EXPECT_FALSE(out.world().seal.leak.leaked) << level << " seed " << seed << ": the void reaches "
+                                           << (out.world().seal.leak.leaked ? out.world().seal.sources[out.world().seal.leak.source].name : "");
       }
-      ASSERT_TRUE(out.verify.has_value());
-      EXPECT_TRUE(out.verify->ok()) << level << " seed " << seed << "\n" << formatVerifyReport(*out.verify);
-      EXPECT_GT(out.verify->boxTraces.tested, 0u) << level;
+      ASSERT_TRUE(out.world().verify.has_value());
+      EXPECT_TRUE(out.world().verify->ok()) << level << " seed " << seed << "\n" << formatVerifyReport(*out.world().verify);
+      EXPECT_GT(out.world().verify->boxTraces.tested, 0u) << level;
       std::printf("%s seed %llu: epsilon %g, %zu fragments, %s, %u inside leaves\n", level.c_str(),
-                  (unsigned long long)seed, out.tree.epsilon, out.tree.fragments.size(),
-                  out.seal.leak.leaked ? "leaks" : "sealed", out.seal.insideLeaves);
+                  (unsigned long long)seed, out.world().tree.epsilon, out.world().tree.fragments.size(),
+                  out.world().seal.leak.leaked ? "leaks" : "sealed", out.world().seal.insideLeaves);
     }
   }
 }
@@ -235,11 +237,11 @@ TEST(float32Detection, aLargeIntegerLevelKeepsTheFineTolerance) {
   CompileOptions options;
   options.verify = true;
   const CompileOutput out = compileMap(map, options, diagnostics);
-  EXPECT_EQ(out.droppedFaces, 0u);
-  ASSERT_EQ(out.tree.brushes.size(), 2u);
-  EXPECT_EQ(out.tree.brushes[1].sourcePolygonCount, 6u) << "the 2-unit brush";
-  ASSERT_TRUE(out.verify.has_value());
-  EXPECT_TRUE(out.verify->ok()) << formatVerifyReport(*out.verify);
+  EXPECT_EQ(out.world().droppedFaces, 0u);
+  ASSERT_EQ(out.world().tree.brushes.size(), 2u);
+  EXPECT_EQ(out.world().tree.brushes[1].sourcePolygonCount, 6u) << "the 2-unit brush";
+  ASSERT_TRUE(out.world().verify.has_value());
+  EXPECT_TRUE(out.world().verify->ok()) << formatVerifyReport(*out.world().verify);
 }
 
 // An OBJ of unit triangles out to x = 199,999 (integers): every triangle compiles.
@@ -254,8 +256,8 @@ TEST(float32Detection, unitTrianglesOutTo200000Compile) {
   const Map map = parseObj(text, "triangles.obj", diagnostics);
   EXPECT_FALSE(hasFloat32RoundedCoordinates(map));
   const CompileOutput out = compileMap(map, CompileOptions{}, diagnostics);
-  EXPECT_EQ(out.droppedFaces, 0u);
-  EXPECT_EQ(out.tree.sourcePolygons.size(), 200u);
+  EXPECT_EQ(out.world().droppedFaces, 0u);
+  EXPECT_EQ(out.world().tree.sourcePolygons.size(), 200u);
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ struct Compiled {
 inline Compiled compile(Map map) {
   Diagnostics diagnostics;
   CompileOutput result = compileMap(map, unmergedOptions(), diagnostics);
-  return Compiled{std::move(map), std::move(result.tree)};
+  return Compiled{std::move(map), std::move(result.world().tree)};
 }
 
 inline Compiled compileFile(const std::string& path) {

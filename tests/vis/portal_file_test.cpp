@@ -68,8 +68,8 @@ PortalFile readPortalFile(const std::string& text) {
 
 // The checks of the file comment on one compiled level; returns the portals probed.
 uint32_t expectReadableTheWayVisReadsIt(const CompileOutput& out, const std::string& label) {
-  const LeafClusters& clusters = out.visInput.clusters;
-  const PortalFile file = readPortalFile(formatPortalFile(out.visInput));
+  const LeafClusters& clusters = out.world().visInput.clusters;
+  const PortalFile file = readPortalFile(formatPortalFile(out.world().visInput));
   EXPECT_EQ(file.format, clusters.anyShared() ? "PRT2" : "PRT1") << label;
   EXPECT_EQ(file.leaves, clusters.leavesInClusters) << label;
   const uint32_t units = file.format == "PRT2" ? file.clusters : file.leaves;
@@ -106,8 +106,8 @@ uint32_t expectReadableTheWayVisReadsIt(const CompileOutput& out, const std::str
     for (const Vec3& p : w) centre = centre + p;
     centre = centre * (1.0 / double(w.size()));
     const double hair = 1e-3;
-    const uint32_t ahead = pointContents(out.tree, centre + normal * hair).leaf;
-    const uint32_t behind = pointContents(out.tree, centre - normal * hair).leaf;
+    const uint32_t ahead = pointContents(out.world().tree, centre + normal * hair).leaf;
+    const uint32_t behind = pointContents(out.world().tree, centre - normal * hair).leaf;
     const uint32_t aheadCluster = clusters.leafCluster[ahead], behindCluster = clusters.leafCluster[behind];
     if (aheadCluster == kNoCluster || behindCluster == kNoCluster) {
       ++undecided;  // the centre of a portal on detail's edge
@@ -130,14 +130,14 @@ CompileOutput compileFile(const std::string& path) {
 
 TEST(formatPortalFile, writesPrt1ForALevelWithoutDetailTheWayVisReadsIt) {
   const CompileOutput out = compileFile(testing::sourcePath("tests/maps/two_rooms.map"));
-  ASSERT_GT(out.visInput.clusters.count, 1u);
-  ASSERT_FALSE(out.visInput.clusters.anyShared());
+  ASSERT_GT(out.world().visInput.clusters.count, 1u);
+  ASSERT_FALSE(out.world().visInput.clusters.anyShared());
   EXPECT_GT(expectReadableTheWayVisReadsIt(out, "two_rooms.map"), 0u);
 }
 
 TEST(formatPortalFile, writesPrt2ForALevelWithDetailTheWayVisReadsIt) {
   const CompileOutput out = compileFile(testing::sourcePath("tests/maps/detail_rooms.map"));
-  ASSERT_TRUE(out.visInput.clusters.anyShared());
+  ASSERT_TRUE(out.world().visInput.clusters.anyShared());
   EXPECT_GT(expectReadableTheWayVisReadsIt(out, "detail_rooms.map"), 0u);
 }
 
@@ -147,9 +147,9 @@ TEST(formatPortalFile, theSharedLevelsAreReadableTheWayVisReadsThem) {
     const std::string map = obj.substr(0, obj.size() - 4) + ".map";
     if (!std::filesystem::exists(map)) continue;
     const CompileOutput out = compileFile(map);
-    if (out.visInput.clusters.count == 0) continue;  // a leaking level has no portal file
+    if (out.world().visInput.clusters.count == 0) continue;  // a leaking level has no portal file
     any = true;
-    EXPECT_GT(expectReadableTheWayVisReadsIt(out, map), out.visInput.portals.portals.size() * 9 / 10) << map;
+    EXPECT_GT(expectReadableTheWayVisReadsIt(out, map), out.world().visInput.portals.portals.size() * 9 / 10) << map;
   }
   if (!any) GTEST_SKIP() << "no shared levels";
 }
@@ -158,7 +158,7 @@ TEST(formatPortalFile, startsEachWindingAtItsBestConditionedCorner) {
   // vis takes the plane from the first three points: they must not be (nearly) collinear, even
   // where a hull keeps a corner almost on the line of its neighbours.
   const CompileOutput out = compileFile(testing::sourcePath("tests/maps/detail_rooms.map"));
-  const PortalFile file = readPortalFile(formatPortalFile(out.visInput));
+  const PortalFile file = readPortalFile(formatPortalFile(out.world().visInput));
   for (const PortalLine& portal : file.portals) {
     const std::vector<Vec3>& w = portal.points;
     const double first = length(cross(w[0] - w[1], w[2] - w[1]));

@@ -85,7 +85,7 @@ struct Level {
 Level levelOf(const Map& map) {
   Diagnostics diagnostics;
   Level level;
-  level.tree = compileMap(map, unmergedOptions(), diagnostics).tree;
+  level.tree = compileMap(map, unmergedOptions(), diagnostics).world().tree;
   level.graph = buildPortals(level.tree);
   const std::vector<uint8_t> open = openLeaves(level.tree);
   const std::vector<uint8_t> outside = floodOutside(level.graph, open);
@@ -246,21 +246,21 @@ TEST(clusterLeaves, aQuakeHintBrushSplitsByItsHintFaceOnly) {
   // tests/maps/hint_room.map: the hint face at x = 200 splits the room into two clusters; the
   // brush's skip faces (x = 199, and on the walls, floor and ceiling) are no node's plane.
   const CompileOutput out = compileFeatureMap("hint_room.map");
-  ASSERT_TRUE(out.seal.checked && !out.seal.leak.leaked);
-  const Visibility& vis = out.visibility;
-  const uint32_t west = pointContents(out.tree, {100, 100, 50}).leaf;
-  const uint32_t east = pointContents(out.tree, {300, 100, 50}).leaf;
+  ASSERT_TRUE(out.world().seal.checked && !out.world().seal.leak.leaked);
+  const Visibility& vis = out.world().visibility;
+  const uint32_t west = pointContents(out.world().tree, {100, 100, 50}).leaf;
+  const uint32_t east = pointContents(out.world().tree, {300, 100, 50}).leaf;
   ASSERT_TRUE(vis.hasRow(west) && vis.hasRow(east));
   EXPECT_NE(vis.cluster(west), vis.cluster(east));
   EXPECT_TRUE(vis.visible(west, east));
   bool hintPlane = false;
-  for (const Node& node : out.tree.nodes) {
-    const Plane& plane = out.tree.planes[node.plane];
+  for (const Node& node : out.world().tree.nodes) {
+    const Plane& plane = out.world().tree.planes[node.plane];
     hintPlane |= std::abs(plane.normal.x) == 1.0 && std::abs(plane.distance) == 200.0;
     EXPECT_FALSE(std::abs(plane.normal.x) == 1.0 && std::abs(plane.distance) == 199.0) << "a skip face splits";
   }
   EXPECT_TRUE(hintPlane);
-  EXPECT_EQ(pointContents(out.tree, {199.5, 100, 50}).contents, uint32_t(Contents::Empty));
+  EXPECT_EQ(pointContents(out.world().tree, {199.5, 100, 50}).contents, uint32_t(Contents::Empty));
   // Without the hint brush the room is one cluster.
   Diagnostics diagnostics;
   Map map = readMapFile(testing::sourcePath("tests/maps/hint_room.map"), InputOptions{}, diagnostics);
@@ -268,9 +268,9 @@ TEST(clusterLeaves, aQuakeHintBrushSplitsByItsHintFaceOnly) {
                                    [](const Brush& b) { return b.contents == uint32_t(Contents::Hint); }),
                     map.brushes.end());
   const CompileOutput plain = compileMap(std::move(map), CompileOptions{}, diagnostics);
-  const Visibility& one = plain.visibility;
-  EXPECT_EQ(one.cluster(pointContents(plain.tree, {100, 100, 50}).leaf),
-            one.cluster(pointContents(plain.tree, {300, 100, 50}).leaf));
+  const Visibility& one = plain.world().visibility;
+  EXPECT_EQ(one.cluster(pointContents(plain.world().tree, {100, 100, 50}).leaf),
+            one.cluster(pointContents(plain.world().tree, {300, 100, 50}).leaf));
 }
 
 TEST(computeVisibility, rowsAreSymmetricAndHoldTheirOwnCluster) {
@@ -587,27 +587,27 @@ TEST(visibilityCheck, failsWhenAnInsideLeafHasNoCluster) {
   CompileOptions options;
   const std::string path = testing::sourcePath("maps/hall.map");
   CompileOutput out = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
-  ASSERT_FALSE(out.visibility.empty());
-  const VerifyReport sound = visibilityCheck(out.tree, out.visibility, 2000);
+  ASSERT_FALSE(out.world().visibility.empty());
+  const VerifyReport sound = visibilityCheck(out.world().tree, out.world().visibility, 2000);
   EXPECT_EQ(sound.visibility.violations, 0u) << formatVerifyReport(sound);
-  Visibility none = out.visibility;
+  Visibility none = out.world().visibility;
   none.clusterCount = 0;
   none.leafCluster.assign(none.leafCount, kNoCluster);
   none.setRows({});
-  const VerifyReport planted = visibilityCheck(out.tree, none, 2000);
+  const VerifyReport planted = visibilityCheck(out.world().tree, none, 2000);
   EXPECT_GT(planted.visibility.violations, 0u);
   ASSERT_FALSE(planted.violations.empty());
   EXPECT_NE(planted.violations[0].detail.find("has no PVS cluster"), std::string::npos) << planted.violations[0].detail;
   // Every other inside leaf without its cluster while the rest keep theirs: such a leaf sees
   // leaves with clusters, so it is no pocket kept unfilled (--no-fill-unreached).
-  Visibility half = out.visibility;
+  Visibility half = out.world().visibility;
   bool take = false;
   for (uint32_t leaf = 0; leaf < half.leafCount; ++leaf) {
     if (!half.hasRow(leaf)) continue;
     if (take) half.leafCluster[leaf] = kNoCluster;
     take = !take;
   }
-  const VerifyReport halfMissing = visibilityCheck(out.tree, half, 2000);
+  const VerifyReport halfMissing = visibilityCheck(out.world().tree, half, 2000);
   EXPECT_GT(halfMissing.visibility.violations, 0u);
   ASSERT_FALSE(halfMissing.violations.empty());
   EXPECT_NE(halfMissing.violations[0].detail.find("has no PVS cluster: the segment from it"), std::string::npos)
@@ -658,20 +658,20 @@ TEST(compileDriver, storesTheVisibilityOfASealedLevelOnly) {
   Diagnostics diagnostics;
   CompileOptions options = unmergedOptions();
   const CompileOutput sealed = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
-  ASSERT_TRUE(sealed.seal.checked && !sealed.seal.leak.leaked);
-  EXPECT_EQ(sealed.visibility.mode, VisMode::Full);  // the default
-  EXPECT_GT(sealed.visInput.clusters.count, 0u);
+  ASSERT_TRUE(sealed.world().seal.checked && !sealed.world().seal.leak.leaked);
+  EXPECT_EQ(sealed.world().visibility.mode, VisMode::Full);  // the default
+  EXPECT_GT(sealed.world().visInput.clusters.count, 0u);
   bool stored = false;
   for (const ExtraLump& lump : sealed.lumps) stored |= lump.type == uint32_t(LumpType::ClusterVisibility);
   EXPECT_TRUE(stored);
   options.vis = "none";
   const CompileOutput none = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
-  EXPECT_TRUE(none.visibility.empty());
-  EXPECT_EQ(none.visInput.clusters.count, sealed.visInput.clusters.count);  // the portal file still has them
+  EXPECT_TRUE(none.world().visibility.empty());
+  EXPECT_EQ(none.world().visInput.clusters.count, sealed.world().visInput.clusters.count);  // the portal file still has them
   for (const ExtraLump& lump : none.lumps) EXPECT_NE(lump.type, uint32_t(LumpType::ClusterVisibility));
   const CompileOutput open = compileMap(corridor(), unmergedOptions(), diagnostics);
-  EXPECT_FALSE(open.seal.checked);
-  EXPECT_TRUE(open.visibility.empty());
+  EXPECT_FALSE(open.world().seal.checked);
+  EXPECT_TRUE(open.world().visibility.empty());
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ double processPeakMemoryMiB() {
 
 std::string statisticsJson(const BspcOptions& options, const Context& context, const CompileOutput& output,
                            const RunTimes& times, uint64_t outputBytes) {
-  const Tree& tree = output.tree;
+  const Model& world = output.world();
+  const Tree& tree = world.tree;
   nlohmann::ordered_json stats;
   stats["schema_version"] = 1;
   stats["input"] = options.input;
@@ -55,9 +56,9 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                       {"total", times.totalSeconds}};
   stats["counts"] = {{"input_triangles", output.merge.inputTriangles},
                      {"merged_polygons", output.merge.mergedPolygons},
-                     {"input_faces", output.inputFaces},
-                     {"dropped_faces", output.droppedFaces},
-                     {"repaired_faces", output.repairedFaces},
+                     {"input_faces", world.inputFaces},
+                     {"dropped_faces", world.droppedFaces},
+                     {"repaired_faces", world.repairedFaces},
                      {"brushes", tree.brushes.size()},
                      {"input_polygons", tree.sourcePolygons.size()},
                      {"planes", tree.planes.size()},
@@ -65,29 +66,29 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                      {"fragments", tree.fragments.size()},
                      {"vertices", tree.vertices.size()},
                      {"polygons_split", computeStats(tree).polygonsSplit},
-                     {"split_operations", output.build.splits},
-                     {"dropped_slivers", output.build.droppedSlivers},
-                     {"reclassified_splits", output.build.reclassifiedSplits},
-                     {"max_depth", output.build.maxDepth},
+                     {"split_operations", world.build.splits},
+                     {"dropped_slivers", world.build.droppedSlivers},
+                     {"reclassified_splits", world.build.reclassifiedSplits},
+                     {"max_depth", world.build.maxDepth},
                      {"leaves", tree.leaves.size()},
-                     {"portals", output.portals.portals.size()},
-                     {"outside_leaves", output.seal.outsideLeaves},
-                     {"inside_leaves", output.seal.insideLeaves},
-                     {"unreached_leaves", output.seal.unreachedLeaves},
-                     {"filled_leaves", output.fill.outsideLeaves},
+                     {"portals", world.portals.portals.size()},
+                     {"outside_leaves", world.seal.outsideLeaves},
+                     {"inside_leaves", world.seal.insideLeaves},
+                     {"unreached_leaves", world.seal.unreachedLeaves},
+                     {"filled_leaves", world.fill.outsideLeaves},
                      {"hidden_fragments", tree.hiddenFragments.size()},
-                     {"hidden_facing_outside", output.fill.hiddenFacingOutside},
-                     {"hidden_facing_opaque", output.fill.hiddenFacingOpaque},
-                     {"fragments_cut", output.fill.fragmentsCut},
-                     {"pieces_added", output.fill.piecesAdded},
-                     {"hidden_covered", output.fill.hiddenCovered},
-                     {"pieces_merged", output.fill.piecesMerged},
-                     {"tjunction_vertices_added", output.tjunctions.verticesAdded},
-                     {"tjunction_fragments_touched", output.tjunctions.fragmentsTouched},
-                     {"tjunction_candidates_rejected", output.tjunctions.candidatesRejected},
-                     {"tjunction_vertices_welded", output.tjunctions.verticesWelded},
-                     {"tjunction_welds_refused", output.tjunctions.weldsRefused},
-                     {"models", output.models.size() + 1},
+                     {"hidden_facing_outside", world.fill.hiddenFacingOutside},
+                     {"hidden_facing_opaque", world.fill.hiddenFacingOpaque},
+                     {"fragments_cut", world.fill.fragmentsCut},
+                     {"pieces_added", world.fill.piecesAdded},
+                     {"hidden_covered", world.fill.hiddenCovered},
+                     {"pieces_merged", world.fill.piecesMerged},
+                     {"tjunction_vertices_added", world.tjunctions.verticesAdded},
+                     {"tjunction_fragments_touched", world.tjunctions.fragmentsTouched},
+                     {"tjunction_candidates_rejected", world.tjunctions.candidatesRejected},
+                     {"tjunction_vertices_welded", world.tjunctions.verticesWelded},
+                     {"tjunction_welds_refused", world.tjunctions.weldsRefused},
+                     {"models", output.models.size()},
                      {"warnings", context.diagnostics().warningCount()},
                      {"output_bytes", outputBytes}};
   // Model 0 is the world (the counts above); then each brush entity's submodel.
@@ -122,32 +123,31 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
         {"outside_volume", std::round(figures.outsideVolume * 1e3) / 1e3 + 0.0},
         {"volume_box", {{"min", {box.min.x, box.min.y, box.min.z}}, {"max", {box.max.x, box.max.y, box.max.z}}}}};
   };
-  models.push_back(modelJson(0, "worldspawn", tree, output.build.maxDepth, output.tjunctions));
   for (const Model& model : output.models) {
     models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions));
   }
   stats["models"] = models;
-  stats["leak"] = {{"checked", output.seal.checked}, {"leaked", output.seal.leak.leaked}};
-  if (output.seal.leak.leaked) {
-    stats["leak"]["entity"] = output.seal.sources[output.seal.leak.source].name;
-    stats["leak"]["portals_crossed"] = output.seal.leak.portalsCrossed;
+  stats["leak"] = {{"checked", world.seal.checked}, {"leaked", world.seal.leak.leaked}};
+  if (world.seal.leak.leaked) {
+    stats["leak"]["entity"] = world.seal.sources[world.seal.leak.source].name;
+    stats["leak"]["portals_crossed"] = world.seal.leak.portalsCrossed;
   }
-  const VisStats vis = visibilityStats(output.visibility);
-  stats["vis"] = {{"mode", std::string(visModeName(output.visibility.mode))},
+  const VisStats vis = visibilityStats(world.visibility);
+  stats["vis"] = {{"mode", std::string(visModeName(world.visibility.mode))},
                   {"leaves_with_vis", vis.leavesWithVis},
-                  {"clusters", output.visInput.clusters.count},
-                  {"portals", output.visInput.portals.portals.size()},
+                  {"clusters", world.visInput.clusters.count},
+                  {"portals", world.visInput.portals.portals.size()},
                   {"average_visible_leaves", vis.averageVisible},
                   {"max_visible_leaves", vis.maxVisible},
                   {"average_visible_clusters", vis.averageVisibleClusters},
                   {"max_visible_clusters", vis.maxVisibleClusters},
-                  {"flow_steps", output.vis.flowSteps},
-                  {"flow_abandoned", output.vis.flowAbandoned},
-                  {"flood_tests", output.vis.floodTests},
-                  {"flood_abandoned", output.vis.floodAbandoned},
+                  {"flow_steps", world.vis.flowSteps},
+                  {"flow_abandoned", world.vis.flowAbandoned},
+                  {"flood_tests", world.vis.floodTests},
+                  {"flood_abandoned", world.vis.floodAbandoned},
                   {"seconds", context.seconds(Stage::Vis)}};
-  if (output.verify) {
-    const VerifyReport& report = *output.verify;
+  if (world.verify) {
+    const VerifyReport& report = *world.verify;
     stats["verify"] = {{"total_violations", report.totalViolations},
                        {"classifications", report.classifications},
                        {"float_exact_disagreements", report.classificationDisagreements},
@@ -155,7 +155,10 @@ std::string statisticsJson(const BspcOptions& options, const Context& context, c
                        {"expansion_evaluations", report.expansionEvaluations},
                        {"rational_evaluations", report.exactEvaluations}};
     uint64_t modelViolations = 0;
-    for (const Model& model : output.models) modelViolations += model.verify ? model.verify->totalViolations : 0;
+    for (size_t k = 1; k < output.models.size(); ++k) {
+      const Model& model = output.models[k];
+      modelViolations += model.verify ? model.verify->totalViolations : 0;
+    }
     stats["verify"]["model_violations"] = modelViolations;
   }
   stats["cpu_seconds"] = {{"compile", times.compileCpuSeconds}, {"total", times.cpuSeconds}};

@@ -64,14 +64,14 @@ int run(const BspcOptions& options) {
                 context.diagnostics().warningCount(), options.output);
     return kExitBadInput;
   }
-  if (output.verify) {
-    const VerifyReport& report = *output.verify;
-    if (!report.ok() || !options.quiet) printStderr("{}", formatVerifyReport(report, "bspc: verify: "));
-    uint64_t violations = report.totalViolations;
-    for (const Model& model : output.models) {  // each submodel's tree, one summary line unless it fails
+  if (options.compile.verify) {
+    uint64_t violations = 0;
+    for (const Model& model : output.models) {  // the world's report, then one summary line per submodel unless it fails
       if (!model.verify) continue;
-      const std::string prefix = fmt::format("bspc: verify: model {} ({}): ", model.index, model.classname);
-      if (!model.verify->ok()) {
+      const std::string prefix =
+          model.index == 0 ? std::string("bspc: verify: ")
+                           : fmt::format("bspc: verify: model {} ({}): ", model.index, model.classname);
+      if (!model.verify->ok() || (!options.quiet && model.index == 0)) {
         printStderr("{}", formatVerifyReport(*model.verify, prefix));
       } else if (!options.quiet) {
         printStderr("{}0 violations\n", prefix);
@@ -92,12 +92,13 @@ int run(const BspcOptions& options) {
   // Every output of the run is committed together or not at all (common/outputs.h), the
   // point file of a leak included: a run that cannot write one of them replaces none.
   OutputSet outputs;
-  const bool leaked = output.seal.leak.leaked;
+  const Model& world = output.world();
+  const bool leaked = world.seal.leak.leaked;
   const std::string pointfile = leaked ? pointfilePath(options) : std::string();
   if (leaked) {  // reported first, whatever happens to the files next
-    printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, output.seal));
+    printStderr("bspc: {}: {}\n", options.allowLeak ? "warning" : "error", leakMessage(options, world.seal));
     if (!options.allowLeak) {
-      if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(output.seal.leak.path));
+      if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(world.seal.leak.path));
       outputs.commit();
       return kExitLeak;
     }
@@ -106,13 +107,13 @@ int run(const BspcOptions& options) {
   // -o -: the file goes to standard output after every other output is committed. Otherwise
   // it is the first output added, renamed last.
   std::vector<uint8_t> streamed;
-  if (options.output == "-") streamed = encodeGbsp(output.tree, output.lumps);
+  if (options.output == "-") streamed = encodeGbsp(world.tree, output.lumps);
   const uint64_t bytes =
-      options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), output.tree, output.lumps);
+      options.output == "-" ? streamed.size() : writeGbsp(outputs.create(options.output), world.tree, output.lumps);
   times.writeSeconds = secondsSince(writeStart);
-  if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(output.seal.leak.path));
+  if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(world.seal.leak.path));
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
-  if (!options.prt.empty()) outputs.add(options.prt, formatPortalFile(output.visInput));
+  if (!options.prt.empty()) outputs.add(options.prt, formatPortalFile(world.visInput));
   if (options.depfile) {
     outputs.add(depfilePath(options.output, options.depfileOut),
                 formatDepfile(options.depfileTarget.empty() ? options.output : options.depfileTarget, readFiles));
@@ -122,11 +123,11 @@ int run(const BspcOptions& options) {
   if (!options.quiet) {
     printStderr(
         "bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}{}\n", options.input,
-        options.output, output.tree.brushes.size(), output.tree.sourcePolygons.size(), output.tree.fragments.size(),
-        output.tree.hiddenFragments.size(), output.tree.nodes.size(), output.build.maxDepth,
-        output.models.empty()
-            ? std::string()
-            : fmt::format(" (the world), {} submodel{}", output.models.size(), output.models.size() == 1 ? "" : "s"));
+        options.output, world.tree.brushes.size(), world.tree.sourcePolygons.size(), world.tree.fragments.size(),
+        world.tree.hiddenFragments.size(), world.tree.nodes.size(), world.build.maxDepth,
+        output.models.size() == 1 ? std::string()
+                                  : fmt::format(" (the world), {} submodel{}", output.models.size() - 1,
+                                                output.models.size() == 2 ? "" : "s"));
   }
   return kExitSuccess;
 }

@@ -20,7 +20,7 @@ BuildOptions buildOptions(const CompileOptions& options, const SplitterChooser& 
 }
 
 entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, const CompileOptions& options,
-                                     Diagnostics& diagnostics) {
+                                     Diagnostics& diagnostics, entity::EntityNumbers& numbers) {
   entity::EntitySources sources;
   sources.manifestFile = input.manifestFile;
   sources.manifestText = input.manifestText;
@@ -28,7 +28,7 @@ entity::EntityLump compileEntityLump(const CompileInput& input, const Map& map, 
   if (options.mapEntities) sources.map = &map;
   entity::ManifestOptions manifestOptions;
   manifestOptions.allowUnknownClasses = options.allowUnknownClasses;
-  return entity::compileEntities(sources, manifestOptions, diagnostics);
+  return entity::compileEntities(sources, manifestOptions, diagnostics, &numbers);
 }
 
 std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const Visibility& visibility,
@@ -37,7 +37,7 @@ std::vector<ExtraLump> optionalLumps(const entity::EntityLump& entities, const V
   if (!entities.empty()) lumps.push_back({uint32_t(LumpType::Entities), 1, entity::encodeEntityLump(entities)});
   if (!visibility.empty())
     lumps.push_back({uint32_t(LumpType::ClusterVisibility), 1, encodeVisibilityLump(visibility)});
-  if (!models.empty()) lumps.push_back(modelsLump(models));
+  if (models.size() > 1) lumps.push_back(modelsLump(models));
   if (!input.provenance.empty()) lumps.push_back(provenanceLump(input.provenance));
   return lumps;
 }
@@ -49,8 +49,8 @@ void releaseFaces(Map& map) {
 }
 
 // The clusters and PVS of a sealed level's inside leaves (an unsealed level has no inside to see).
-Visibility visibilityOf(CompileOutput& out, const CompileOptions& options, Context& context,
-                        const std::string& sourceFile, VisReport& report) {
+Visibility visibilityOf(Model& out, const CompileOptions& options, Context& context, const std::string& sourceFile,
+                        VisReport& report) {
   Diagnostics& diagnostics = context.diagnostics();
   VisOptions vis;
   if (!parseVisMode(options.vis, vis.mode)) throw std::invalid_argument("unknown vis mode '" + options.vis + "'");
@@ -73,16 +73,41 @@ Visibility visibilityOf(CompileOutput& out, const CompileOptions& options, Conte
   return visibility;
 }
 
-// T-junctions repaired in the world and in each submodel (lib/gbsp/space/tjunctions.h).
-void repairAllTJunctions(CompileOutput& out, uint32_t threads) {
-  out.tjunctions = repairTJunctions(out.tree, threads);
-  for (Model& model : out.models) model.tjunctions = repairTJunctions(model.tree, threads);
+VerifyOptions verifyOptions(const Model& model) {
+  VerifyOptions verify;
+  if (!model.visibility.empty()) verify.visibility = &model.visibility;
+  return verify;
 }
 
-VerifyOptions verifyOptions(const CompileOutput& out) {
-  VerifyOptions verify;
-  if (!out.visibility.empty()) verify.visibility = &out.visibility;
-  return verify;
+// Runs `body` as stage `stage` of the context for the world; a submodel's stages run inside
+// the caller's Stage::Models.
+template <class Body>
+decltype(auto) modelStage(Context& context, const Model& model, Stage stage, Body&& body) {
+  if (model.index == 0) return runStage(context, stage, std::forward<Body>(body));
+  return body();
+}
+
+// The world's leak check (SealCheck), its warnings reported.
+SealCheck sealOf(const Model& world, const std::vector<LeakSource>& sources, const std::string& sourceFile,
+                 Diagnostics& diagnostics) {
+  SealCheck seal = checkSeal(world.tree, world.portals, sources);
+  for (uint32_t s : seal.strays) {
+    diagnostics.warn(sourceFile, 0, "", seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
+  }
+  if (!seal.checked && seal.sourcesInWalls > 0) {
+    diagnostics.warn(sourceFile, 0, "",
+                     "every entity within the level's bounds lies inside a solid (" +
+                         std::to_string(seal.sourcesInWalls) +
+                         " of them); the level is not checked for leaks and not filled");
+  }
+  return seal;
+}
+
+const SplitterChooser& chooserOf(const CompileOptions& options, std::unique_ptr<SplitterChooser>& named) {
+  if (options.chooserObject) return *options.chooserObject;
+  named = makeChooser(options);
+  if (!named) throw std::invalid_argument("unknown splitter chooser '" + options.chooser + "'");
+  return *named;
 }
 
 }  // namespace
@@ -110,73 +135,100 @@ std::unique_ptr<SplitterChooser> makeChooser(const CompileOptions& options) {
   return makeChooser(options.chooser, options.sampledConfig());
 }
 
+Model compileModel(Context& context, ModelInput input, const CompileOptions& options) {
+  Diagnostics& diagnostics = context.diagnostics();
+  std::unique_ptr<SplitterChooser> named;
+  const SplitterChooser& chooser = chooserOf(options, named);
+  Model model;
+  model.index = input.index;
+  model.sourceEntity = input.sourceEntity;
+  model.classname = std::move(input.classname);
+  model.origin = input.origin;
+  const bool world = model.index == 0;
+  Map& map = input.map;
+  if (model.origin.x != 0.0 || model.origin.y != 0.0 || model.origin.z != 0.0) {
+    const Vec3 shift = Vec3{} - model.origin;
+    for (Brush& brush : map.brushes) {
+      for (Face& face : brush.faces) {
+        for (Vertex& v : face.vertices) v.position = v.position + shift;
+      }
+    }
+  }
+
+  if (!world && map.faceCount() == 0) {
+    model.tree = faceLessTree(map);
+  } else {
+    PreparedInput prepared = modelStage(context, model, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
+    releaseFaces(map);
+    model.inputFaces = prepared.inputFaces;
+    model.droppedFaces = prepared.droppedFaces;
+    model.repairedFaces = prepared.repairedFaces;
+    BuildOptions build = buildOptions(options, chooser, context);
+    if (!world) build.progress = nullptr;  // a submodel's progress is its place in Stage::Models
+    model.tree = modelStage(context, model, Stage::Build,
+                            [&] { return buildTree(std::move(prepared), build, &model.build); });
+  }
+  model.leaves = modelStage(context, model, Stage::Leaves, [&] { return assignLeafContents(model.tree); });
+  std::vector<uint8_t> outside;  // a submodel has no outside: only its buried faces are hidden
+  if (world) {
+    model.portals = runStage(context, Stage::Portals, [&] { return buildPortals(model.tree); });
+    model.seal =
+        runStage(context, Stage::Seal, [&] { return sealOf(model, input.leakSources, map.sourceFile, diagnostics); });
+    if (options.fill) outside = sealedOutside(model.tree, model.seal, options.fillUnreached);
+  }
+  if (options.fill) {
+    model.fill = modelStage(context, model, Stage::Fill, [&] { return fillAndHide(model.tree, outside, options.cut); });
+  }
+  if (world && model.seal.checked && !model.seal.leak.leaked) {
+    model.visibility = runStage(context, Stage::Vis,
+                                [&] { return visibilityOf(model, options, context, map.sourceFile, model.vis); });
+  }
+  if (options.tjunctions) {
+    model.tjunctions = modelStage(context, model, Stage::TJunctions,
+                                  [&] { return repairTJunctions(model.tree, options.threads); });
+  }
+  if (options.verify) {
+    model.verify = modelStage(context, model, Stage::Verify, [&] { return verifyTree(model.tree, verifyOptions(model)); });
+  }
+  return model;
+}
+
 CompileOutput compile(Context& context, CompileInput input, const CompileOptions& options) {
   Diagnostics& diagnostics = context.diagnostics();
-  const std::unique_ptr<SplitterChooser> named = options.chooserObject ? nullptr : makeChooser(options);
-  const SplitterChooser* chooser = options.chooserObject ? options.chooserObject : named.get();
-  if (!chooser) throw std::invalid_argument("unknown splitter chooser '" + options.chooser + "'");
+  std::unique_ptr<SplitterChooser> named;
+  CompileOptions shared = options;  // every model builds with the one chooser
+  shared.chooserObject = &chooserOf(options, named);
   CompileOutput out;
   out.inputFiles = input.map.inputFiles;
 
   Map map = runStage(context, Stage::Merge, [&] {
     return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
   });
-  std::vector<ModelSource> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
-  out.entities =
-      runStage(context, Stage::Entities, [&] { return compileEntityLump(input, map, options, diagnostics); });
-  PreparedInput prepared = runStage(context, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
-  releaseFaces(map);
-  out.inputFaces = prepared.inputFaces;
-  out.droppedFaces = prepared.droppedFaces;
-  out.repairedFaces = prepared.repairedFaces;
-  out.tree = runStage(context, Stage::Build, [&] {
-    return buildTree(std::move(prepared), buildOptions(options, *chooser, context), &out.build);
-  });
-  out.leaves = runStage(context, Stage::Leaves, [&] { return assignLeafContents(out.tree); });
-  out.portals = runStage(context, Stage::Portals, [&] { return buildPortals(out.tree); });
-  out.seal = runStage(context, Stage::Seal, [&] {
-    SealCheck seal = checkSeal(out.tree, out.portals, leakSources(out.entities));
-    for (uint32_t s : seal.strays) {
-      diagnostics.warn(map.sourceFile, 0, "",
-                       seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
-    }
-    if (!seal.checked && seal.sourcesInWalls > 0) {
-      diagnostics.warn(map.sourceFile, 0, "",
-                       "every entity within the level's bounds lies inside a solid (" +
-                           std::to_string(seal.sourcesInWalls) +
-                           " of them); the level is not checked for leaks and not filled");
-    }
-    return seal;
-  });
-  if (options.fill) {
-    out.fill = runStage(context, Stage::Fill, [&] {
-      return fillAndHide(out.tree, sealedOutside(out.tree, out.seal, options.fillUnreached), options.cut);
-    });
-  }
-  if (out.seal.checked && !out.seal.leak.leaked)
-    out.visibility =
-        runStage(context, Stage::Vis, [&] { return visibilityOf(out, options, context, map.sourceFile, out.vis); });
+  std::vector<ModelInput> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
+  entity::EntityNumbers entityNumbers;                     // each map entity's index in the lump
+  out.entities = runStage(context, Stage::Entities,
+                          [&] { return compileEntityLump(input, map, options, diagnostics, entityNumbers); });
+
+  ModelInput world;
+  world.classname = "worldspawn";
+  world.leakSources = leakSources(out.entities);
+  world.map = std::move(map);
+  out.models.push_back(compileModel(context, std::move(world), shared));
   if (!submodels.empty()) {
-    out.models = runStage(context, Stage::Models, [&] {
-      std::vector<Model> models = buildModels(context, std::move(submodels), buildOptions(options, *chooser, context));
-      if (options.mapEntities) nameModelsInEntityLump(models, mapEntityNumbers(map), out.entities);
-      return models;
+    runStage(context, Stage::Models, [&] {
+      for (size_t k = 0; k < submodels.size(); ++k) {
+        out.models.push_back(compileModel(context, std::move(submodels[k]), shared));
+        context.progress(Stage::Models, k + 1, submodels.size());
+      }
+      nameModelsInEntityLump(out.models, entityNumbers, out.entities);
     });
   }
-  if (options.tjunctions) runStage(context, Stage::TJunctions, [&] { repairAllTJunctions(out, options.threads); });
-  if (options.verify) {
-    out.verify = runStage(context, Stage::Verify, [&] {
-      for (Model& model : out.models) model.verify = verifyTree(model.tree);
-      return verifyTree(out.tree, verifyOptions(out));
-    });
-  }
-  out.lumps =
-      runStage(context, Stage::Lumps, [&] { return optionalLumps(out.entities, out.visibility, out.models, input); });
+  out.lumps = runStage(context, Stage::Lumps,
+                       [&] { return optionalLumps(out.entities, out.world().visibility, out.models, input); });
   return out;
 }
 
 bool CompileOutput::verified() const {
-  if (verify && !verify->ok()) return false;
   for (const Model& model : models) {
     if (model.verify && !model.verify->ok()) return false;
   }

@@ -2,17 +2,19 @@
 //
 //   merge      lib/gbsp/mesh      coplanar adjacent triangles of a brush into convex polygons
 //   entities   lib/gbsp/entity    manifest, map entities, plugin descriptors → the entity lump
+//   then compileModel on the world, model 0:
 //   prepare    lib/gbsp/bsp       validate and repair faces, tolerance, plane table
 //   build      lib/gbsp/bsp       the autopartition (every splitter an input polygon's plane)
 //   leaves     lib/gbsp/space     each leaf's contents: the strongest brush that holds its cell
-//   portals    lib/gbsp/portals   the windings through which neighbouring leaves meet
-//   seal       lib/gbsp/portals   the flood from outside the bounds: does it reach an entity?
+//   portals    lib/gbsp/portals   the windings through which neighbouring leaves meet (the world's)
+//   seal       lib/gbsp/portals   the flood from outside the bounds: does it reach an entity? (the world's)
 //   fill       lib/gbsp/space     outside leaves flagged; fragments nothing visible faces removed
 //   vis        lib/gbsp/vis       a sealed level's vis clusters, their portals and potentially visible set
-//   models     lib/gbsp/compile   each brush entity's own tree (models.h), when the map has any
-//   tjunctions lib/gbsp/space     the corners on a drawn neighbour's edge added to it (world and models)
+//   tjunctions lib/gbsp/space     the corners on a drawn neighbour's edge added to it
 //   verify     lib/gbsp/verify    the exact oracle on the tree, when asked for
-//   lumps      lib/gbsp/gbspfile    the file's optional lumps: entities, visibility, models, provenance
+//   models     lib/gbsp/compile   compileModel on each brush entity (models.h): prepare, build,
+//                                 leaves, fill, tjunctions, verify of its own tree
+//   lumps      lib/gbsp/compile   the file's optional lumps: entities, visibility, models, provenance
 //
 // bspc is this driver between reading the input and writing the file; the tests compile
 // through it too. Every stage reports to the Context (diagnostics, timers, progress).
@@ -55,28 +57,26 @@ struct CompileInput {
 };
 
 struct CompileOutput {
-  Tree tree;                     // the world, model 0
-  std::vector<Model> models;     // the brush entities' submodels, models 1, 2, ... (compile/models.h)
+  // Every model, the world first (models[0], its classname "worldspawn"), then the brush
+  // entities' submodels 1, 2, ... (compile/models.h). Each holds the report of its stages.
+  std::vector<Model> models;
   std::vector<ExtraLump> lumps;  // the optional lumps, in file order
   entity::EntityLump entities;
   std::vector<std::string> inputFiles;  // every file the reader read (Map::inputFiles)
   MergeReport merge;
-  uint32_t inputFaces = 0;     // faces after merging, before preparation
-  uint32_t droppedFaces = 0;   // degenerate faces removed
-  uint32_t repairedFaces = 0;  // faces split into several polygons
-  BuildReport build;
-  LeafContentsReport leaves;
-  PortalGraph portals;
-  SealCheck seal;         // seal.leak.leaked: the level is open to the void (the caller decides)
-  FillReport fill;        // outside leaves and hidden fragments (CompileOptions::fill)
-  VisInput visInput;      // clusters and their portals: computed for a sealed level (even with vis none)
-  Visibility visibility;  // empty unless the level is sealed and CompileOptions::vis is not none
-  VisReport vis;
-  TJunctionReport tjunctions;  // the world's T-junction repair (CompileOptions::tjunctions; each model has its own)
-  std::optional<VerifyReport> verify;  // when CompileOptions::verify (the world; each model has its own)
+  Model& world() { return models.front(); }
+  const Model& world() const { return models.front(); }
   // Whether every verified tree (the world's and each model's) has no violation.
   bool verified() const;
 };
+
+// Compiles one model through the stages (the world, index 0, adds portals, the leak check
+// from input.leakSources, the outside fill and vis; every stage of the world runs as a stage
+// of `context`, a submodel's run quietly inside the caller's Stage::Models). Its brushes are
+// moved by -input.origin first. Taken by value: the faces are released once prepared (a
+// lower peak on large maps). Throws gbsp::Error for a world without usable faces; a submodel
+// without faces gets faceLessTree.
+Model compileModel(Context& context, ModelInput input, const CompileOptions& options);
 
 // Compiles `input` with `options`, reporting to `context`. Throws gbsp::Error for input that
 // cannot be compiled (no usable faces, a broken entity rule); a failed verification and a

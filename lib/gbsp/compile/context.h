@@ -14,7 +14,7 @@
 
 namespace gbsp {
 
-// The driver's stages, in the order it runs them.
+// The driver's stages, in the order it runs them (Prepare to Verify are the world's).
 enum class Stage : uint8_t {
   Merge,     // coplanar triangles into polygons (lib/gbsp/mesh)
   Entities,  // manifest, map entities and plugin descriptors into the entity lump (lib/gbsp/entity)
@@ -25,11 +25,13 @@ enum class Stage : uint8_t {
   Seal,      // the outside flood and the leak check (lib/gbsp/portals)
   Fill,      // outside leaves flagged, hidden fragments removed (lib/gbsp/space/fill)
   Vis,       // the potentially visible set of a sealed level (lib/gbsp/vis)
-  Models,    // each brush entity's own tree (compile/models.h), when the map has any
   // Corners of drawn fragments on their neighbours' edges added to them (lib/gbsp/space/tjunctions).
   TJunctions,
   Verify,  // the exact oracle (lib/gbsp/verify), when asked for
-  Lumps,   // the optional lumps of the file: entities, visibility, models, provenance
+  // Each brush entity through compileModel, its stages inside this one (compile/models.h),
+  // when the map has any; its progress counts the models compiled.
+  Models,
+  Lumps,  // the optional lumps of the file: entities, visibility, models, provenance
 };
 inline constexpr size_t kStageCount = static_cast<size_t>(Stage::Lumps) + 1;  // Lumps is the last
 

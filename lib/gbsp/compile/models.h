@@ -1,9 +1,11 @@
-// Submodels: the brush entities of a map (doors, lifts, buttons, triggers) as models of their
-// own, as in Quake. The world is model 0: the brushes of worldspawn, func_group and every
-// func_detail* class, and every brush whose reader names no entity (OBJ, glTF). Each other
-// brush entity with brushes becomes model 1, 2, ... in the order of its entity number, with a
-// tree of its own built by the same stages and options as the world's (prepare, build, leaf
-// contents; the leak check and portals are the world's alone). docs/quake-map.md.
+// Models: the world and the brush entities of a map (doors, lifts, buttons, triggers) as
+// models of their own, as in Quake. The world is model 0: the brushes of worldspawn,
+// func_group and every func_detail* class, and every brush whose reader names no entity (OBJ,
+// glTF). Each other brush entity with brushes becomes model 1, 2, ... in the order of its
+// entity number. Every model runs through the same stages (compileModel, compile.h): prepare,
+// build, leaf contents, the fill (a submodel's faces buried in its own brushes are hidden),
+// T-junctions, the oracle; the world adds portals, the leak check, the outside fill and vis.
+// docs/quake-map.md.
 //
 // A model's coordinates are relative to its entity's "origin" (the centre of its origin brush
 // when it has one; the .map reader writes that key): its brushes are moved by -origin before
@@ -21,67 +23,75 @@
 #include "gbsp/compile/context.h"
 #include "gbsp/compile/options.h"
 #include "gbsp/entity/entity_model.h"
+#include "gbsp/entity/manifest.h"
 #include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/geom/vec.h"
 #include "gbsp/model/map.h"
+#include "gbsp/portals/portals.h"
+#include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
 #include "gbsp/space/tjunctions.h"
 #include "gbsp/verify/verify.h"
+#include "gbsp/vis/vis.h"
 
 namespace gbsp {
 
-// The brushes of one brush entity, taken out of the world.
-struct ModelSource {
+// What compileModel compiles: the world or one brush entity's brushes.
+struct ModelInput {
+  uint32_t index = 0;                 // 0: the world; 1, 2, ...: the submodels
   uint32_t sourceEntity = kNoEntity;  // Brush::entity: the entity's number in the source file
-  std::string classname;
-  Vec3 origin;  // the entity's "origin" key, or (0, 0, 0)
-  Map map;      // its brushes (still in map coordinates) and the materials they use
+  std::string classname;              // the entity's ("worldspawn" for the world)
+  Vec3 origin;                        // the entity's origin, or (0, 0, 0); the world's is (0, 0, 0)
+  Map map;                            // its brushes (in map coordinates) and the materials they use
+  std::vector<LeakSource> leakSources;  // the world's: the entities the leak check floods from
 };
 
-// A compiled submodel.
+// One compiled model, the world's or a submodel's: the one report of every stage that ran on
+// it. The world-only stages (portals, seal, vis) leave their fields empty on a submodel.
 struct Model {
-  uint32_t index = 0;                 // 1, 2, ...: the world is model 0
+  uint32_t index = 0;                 // 0: the world; 1, 2, ...: the submodels
   uint32_t sourceEntity = kNoEntity;  // the entity's number in the source file
   uint32_t entity = kNoModelEntity;   // the entity's index in the entity lump, when it is there
   std::string classname;
   Vec3 origin;
-  Tree tree;  // coordinates relative to origin
-  uint32_t inputFaces = 0;
-  uint32_t droppedFaces = 0;
-  uint32_t repairedFaces = 0;
+  Tree tree;                   // coordinates relative to origin
+  uint32_t inputFaces = 0;     // faces after merging, before preparation
+  uint32_t droppedFaces = 0;   // degenerate faces removed
+  uint32_t repairedFaces = 0;  // faces split into several polygons
   BuildReport build;
   LeafContentsReport leaves;
+  PortalGraph portals;    // the world's
+  SealCheck seal;         // the world's; seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;        // hidden fragments (CompileOptions::fill); the world's outside leaves too
+  VisInput visInput;      // the world's clusters and their portals: computed for a sealed level (even with vis none)
+  Visibility visibility;  // the world's PVS: empty unless the level is sealed and CompileOptions::vis is not none
+  VisReport vis;
   TJunctionReport tjunctions;          // when CompileOptions::tjunctions
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 
 // Moves the brushes of every brush entity that is not part of the world (mergesIntoWorld,
-// lib/gbsp/model/contents.h) out of `world`, one ModelSource per entity in entity-number order.
+// lib/gbsp/model/contents.h) out of `world`, one ModelInput per entity in entity-number order
+// (indexed 1, 2, ...).
 // The world keeps its other brushes in their order and its materials. An entity's origin is
-// read from its Map::entityComments entry (an entry that is not a JSON object is an Error) or
-// its Map::entityKeys entry; an "origin" that is not three numbers is an Error naming the file
-// and the entity.
-std::vector<ModelSource> takeSubmodels(Map& world);
+// its MapEntity's (Map::entities, found by Brush::entity); an "origin" key that is not three
+// numbers is an Error naming the file, the entity's line and the entity.
+std::vector<ModelInput> takeSubmodels(Map& world);
 
-// Builds each source into a model: its brushes moved by -origin, prepared, built with
-// `build` (its progress is not reported), its leaves given their contents. A model without
-// faces (only brushes whose faces the reader drops, such as origin brushes) gets an empty
-// tree of one empty leaf with its brush records and the epsilon of a map without
-// coordinates (docs/epsilon-policy.md). Reports progress to `context` as Stage::Models.
-std::vector<Model> buildModels(Context& context, std::vector<ModelSource> sources, const BuildOptions& build);
+// A tree without faces, for a model whose brushes have none (only brushes whose faces the
+// reader drops, such as origin brushes): its brush records and one leaf, all of space, empty,
+// with the epsilon of a map without coordinates (docs/epsilon-policy.md).
+Tree faceLessTree(const Map& map);
 
-// The entity numbers of the map's entities that compileEntities puts last in the lump, in
-// their order there: those of Map::entityComments, then those of Map::entityKeys.
-std::vector<std::string> mapEntityNumbers(const Map& map);
-
-// Names each model in the entity lump: the entity numbered as the model's source entity
-// (mapEntityNumbers: the numbers of the last entityNumbers.size() entities of `lump`) gets
-// "model" "*N" (replacing a "model" key it had) and Model::entity its index (nothing is named
-// when the map's entities are not in the lump).
-void nameModelsInEntityLump(std::vector<Model>& models, const std::vector<std::string>& entityNumbers,
+// Names each model in the entity lump: the entity whose number (MapEntity::number) is the
+// model's source entity, at its index in `numbers` (compileEntities), gets "model" "*N"
+// (replacing a "model" key it had) and Model::entity its index. Nothing is named for a model
+// whose entity is not in the lump (the map's entities left out).
+void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumbers& numbers,
                             entity::EntityLump& lump);
 
-// The models lump of the compiled models (encodeModelsLump, lib/gbsp/gbspfile/gbsp_format.h).
+// The models lump of the compiled submodels (encodeModelsLump, lib/gbsp/gbspfile/gbsp_format.h):
+// every model but the world (models[0]).
 ExtraLump modelsLump(const std::vector<Model>& models);
 
 }  // namespace gbsp

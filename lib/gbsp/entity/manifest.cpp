@@ -854,36 +854,23 @@ std::string describeDifference(const PluginDescriptor& declared, const PluginDes
   return "the descriptors differ";
 }
 
-// Key/values of the map's own entities: classname becomes the entity's classname, an
-// "origin" of three numbers its origin; every other key is kept as text.
+// Key/values of the map's own entities: classname becomes the entity's classname; every other
+// key is kept as text (the origin is the MapEntity's, which its reader parsed).
 Entity entityFromKeys(const std::vector<std::pair<std::string, std::string>>& keyValues, const std::string& file,
-                      const std::string& place) {
+                      uint32_t line, const std::string& place) {
   Entity entity;
   for (const auto& [key, value] : keyValues) {
-    if (key == "classname") {
-      entity.classname = value;
-      continue;
-    }
-    if (key == "origin") {
-      std::array<double, 3> origin{};
-      int consumed = 0;
-      if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &origin[0], &origin[1], &origin[2], &consumed) == 3 &&
-          static_cast<size_t>(consumed) == value.size() && std::isfinite(origin[0]) && std::isfinite(origin[1]) &&
-          std::isfinite(origin[2])) {
-        for (double& d : origin)
-          if (d == 0.0) d = 0.0;
-        entity.origin = origin;
-      }
-    }
-    entity.keys.emplace_back(key, value);
+    if (key == "classname") entity.classname = value;
+    else entity.keys.emplace_back(key, value);
   }
-  if (entity.classname.empty()) throwInputError(file, 0, place, "the entity has no classname");
+  if (entity.classname.empty()) throwInputError(file, line, place, "the entity has no classname");
   return entity;
 }
 
 }  // namespace
 
-EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& options, Diagnostics& diagnostics) {
+EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& options, Diagnostics& diagnostics,
+                           EntityNumbers* numbers) {
   EntityLump lump;
   Origins origins;
   if (!sources.manifestFile.empty()) {
@@ -895,41 +882,18 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
   // The map's own entities.
   if (sources.map) {
     const Map& map = *sources.map;
-    for (const PointEntity& point : map.pointEntities) {
-      const std::string place = "node " + quote(point.name);
-      Entity entity = entityFromKeys(point.keyValues, map.sourceFile, place);
-      entity.name = point.name;
-      entity.origin = {point.origin.x == 0.0 ? 0.0 : point.origin.x, point.origin.y == 0.0 ? 0.0 : point.origin.y,
-                       point.origin.z == 0.0 ? 0.0 : point.origin.z};
+    for (const MapEntity& mapEntity : map.entities) {
+      const std::string& file = mapEntity.location.file.empty() ? map.sourceFile : mapEntity.location.file;
+      const std::string place = mapEntity.place.empty() ? "node " + quote(mapEntity.name) : mapEntity.place;
+      Entity entity = entityFromKeys(mapEntity.keyValues, file, mapEntity.location.line, place);
+      entity.name = mapEntity.name;
+      const Vec3 origin = mapEntity.origin.value_or(Vec3{});
+      entity.origin = {origin.x == 0.0 ? 0.0 : origin.x, origin.y == 0.0 ? 0.0 : origin.y,
+                       origin.z == 0.0 ? 0.0 : origin.z};
+      if (numbers && mapEntity.number != kNoEntity)
+        numbers->emplace(mapEntity.number, static_cast<uint32_t>(lump.entities.size()));
       lump.entities.push_back(std::move(entity));
-      origins.entities.emplace_back(map.sourceFile, place);
-    }
-    for (const auto& [index, text] : map.entityComments) {
-      const std::string place = "entity " + index;
-      nlohmann::ordered_json keys;
-      if (auto problem = checkJsonText(text)) {
-        throwInputError(map.sourceFile, 0, place, "the entity comment is not valid JSON: " + problem->format());
-      }
-      if (auto problem = parseJson(text, keys)) {
-        throwInputError(map.sourceFile, 0, place,
-                        "the entity comment is not valid JSON: " +
-                            (problem->located ? problem->message
-                                              : "line " + std::to_string(problem->line) + ", column " +
-                                                    std::to_string(problem->column) + ": " + problem->message));
-      }
-      if (!keys.is_object()) throwInputError(map.sourceFile, 0, place, "the entity comment is not a JSON object");
-      std::vector<std::pair<std::string, std::string>> keyValues;
-      for (const auto& [key, value] : keys.items()) {
-        keyValues.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
-      }
-      lump.entities.push_back(entityFromKeys(keyValues, map.sourceFile, place));
-      origins.entities.emplace_back(map.sourceFile, place);
-    }
-    // Key/values a reader kept as text (Quake .map): taken as they are, bytes and all.
-    for (const Map::EntityKeys& keys : map.entityKeys) {
-      const std::string place = "entity " + keys.entity;
-      lump.entities.push_back(entityFromKeys(keys.keyValues, map.sourceFile, place));
-      origins.entities.emplace_back(map.sourceFile, place);
+      origins.entities.emplace_back(file, place);
     }
   }
 
@@ -992,6 +956,27 @@ EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& 
 
   for (StateMachine& machine : lump.stateMachines) canonicalize(machine);
   return lump;
+}
+
+std::vector<std::pair<std::string, std::string>> entityKeysFromJson(std::string_view text, const std::string& file,
+                                                                    uint32_t line, const std::string& place) {
+  if (auto problem = checkJsonText(text)) {
+    throwInputError(file, line, place, "the entity comment is not valid JSON: " + problem->format());
+  }
+  nlohmann::ordered_json keys;
+  if (auto problem = parseJson(text, keys)) {
+    throwInputError(file, line, place,
+                    "the entity comment is not valid JSON: " +
+                        (problem->located ? problem->message
+                                          : "line " + std::to_string(problem->line) + ", column " +
+                                                std::to_string(problem->column) + ": " + problem->message));
+  }
+  if (!keys.is_object()) throwInputError(file, line, place, "the entity comment is not a JSON object");
+  std::vector<std::pair<std::string, std::string>> keyValues;
+  for (const auto& [key, value] : keys.items()) {
+    keyValues.emplace_back(key, value.is_string() ? value.get<std::string>() : value.dump());
+  }
+  return keyValues;
 }
 
 EntityLump compileManifest(const std::string& file, std::string_view text, const ManifestOptions& options,

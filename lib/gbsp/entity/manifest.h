@@ -1,6 +1,6 @@
 // The entity manifest compiler: reads a manifest (JSON, docs/schemas/entity-manifest.schema.json),
-// joins the entities the map's geometry carries (glTF node extras, OBJ "# entity N {...}"
-// comments) and the descriptors of plugins loaded from shared libraries, validates
+// joins the entities the map carries (Map::entities: Quake .map entities, glTF node extras,
+// OBJ "# entity N {...}" comments) and the descriptors of plugins loaded from shared libraries, validates
 // everything, and returns the lump in canonical order.
 //
 // Errors (thrown as gbsp::Error, kind BadInput) name the manifest file and the JSON path of
@@ -8,6 +8,8 @@
 // column 9: ...". Warnings (unreachable states, states with no way out) go to Diagnostics.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,9 +39,21 @@ struct EntitySources {
   std::vector<LoadedPlugin> plugins;
 };
 
+// Where each numbered entity of the map (MapEntity::number) is in the lump: number → index.
+using EntityNumbers = std::map<uint32_t, uint32_t>;
+
 // Compiles and validates all sources into one lump. Entities keep this order: the manifest's,
-// then the map's point entities (glTF), then the map's entity comments (OBJ).
-EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& options, Diagnostics& diagnostics);
+// then the map's (Map::entities, in their order). When `numbers` is given it receives the
+// lump index of each map entity with a number (the first, when a number comes twice).
+EntityLump compileEntities(const EntitySources& sources, const ManifestOptions& options, Diagnostics& diagnostics,
+                           EntityNumbers* numbers = nullptr);
+
+// An entity's key/values from the JSON object `text` (an OBJ "# entity N {json}" comment), in
+// document order; string values as they are, other values as JSON text. Text that is not a
+// JSON object (too deep, a number beyond a double, a syntax error, a member given twice) is
+// an Error naming `file`, `line` and `place`.
+std::vector<std::pair<std::string, std::string>> entityKeysFromJson(std::string_view text, const std::string& file,
+                                                                    uint32_t line, const std::string& place);
 
 // The manifest alone (no map, no loaded plugins).
 EntityLump compileManifest(const std::string& file, std::string_view text, const ManifestOptions& options,

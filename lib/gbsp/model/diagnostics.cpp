@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 #include "gbsp/model/map.h"
 
@@ -53,6 +54,25 @@ uint32_t Map::internMaterial(const std::string& name) {
   auto [it, added] = materialIndex.try_emplace(name, static_cast<uint32_t>(materials.size()));
   if (added) materials.push_back(name);
   return it->second;
+}
+
+const std::string* MapEntity::find(std::string_view key) const {
+  for (const auto& [name, value] : keyValues) {
+    if (name == key) return &value;
+  }
+  return nullptr;
+}
+
+std::optional<Vec3> parseOriginValue(const std::string& value) {
+  double xyz[3];
+  int consumed = 0;
+  if (std::sscanf(value.c_str(), "%lf %lf %lf%n", &xyz[0], &xyz[1], &xyz[2], &consumed) != 3 ||
+      static_cast<size_t>(consumed) != value.size() || !std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) ||
+      !std::isfinite(xyz[2])) {
+    return std::nullopt;
+  }
+  auto clean = [](double v) { return v == 0.0 ? 0.0 : v; };
+  return Vec3{clean(xyz[0]), clean(xyz[1]), clean(xyz[2])};
 }
 
 size_t Map::faceCount() const {

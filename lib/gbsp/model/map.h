@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -53,41 +55,60 @@ struct Brush {
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h); 0 is Contents::Empty
   // The key/values of the brush entity this brush belongs to, when the reader finds them on
   // the brush itself (glTF node extras with a "classname"; classname first, then document
-  // order; docs/gltf.md). Empty for world geometry and for OBJ (see Map::entityComments).
+  // order; docs/gltf.md). Empty for world geometry, for OBJ and for Quake (whose entities are
+  // Map::entities).
   std::vector<std::pair<std::string, std::string>> entityKeyValues{};
-  // The entity the brush belongs to, by its number in the source file (Quake .map: TrenchBroom's
-  // entity number, the key of its Map::entityComments entry), or kNoEntity. Only brushes with
-  // an entity can leave the world for a submodel of their own (lib/gbsp/compile/models.h).
+  // The entity the brush belongs to, by its number in the source file (MapEntity::number), or
+  // kNoEntity. Only brushes with an entity can leave the world for a submodel of their own
+  // (lib/gbsp/compile/models.h).
   uint32_t entity = kNoEntity;
 };
 
-// A point entity found in the geometry source (glTF node extras); key/values are kept as
-// text in input order.
-struct PointEntity {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> keyValues;
-  Vec3 origin;
+// Where something is in an input file: the file as named and its line (0: not known).
+struct SourceLocation {
+  std::string file;
+  uint32_t line = 0;
 };
+
+// An entity of the input file as its reader found it: Quake .map entities (point entities,
+// worldspawn, brush entities), OBJ "# entity N {json}" comments, glTF nodes whose extras carry
+// a "classname" without a mesh. The entity compiler (lib/gbsp/entity/manifest.h) makes the
+// entity lump of them; the models compiler (lib/gbsp/compile/models.h) takes each brush
+// entity's brushes and origin from them.
+struct MapEntity {
+  // Its number in the source file: TrenchBroom's entity number from 0 (Quake), the N of
+  // "# entity N" (OBJ), kNoEntity when the source numbers none (glTF, an OBJ N that is not a
+  // number). Brush::entity refers to it.
+  uint32_t number = kNoEntity;
+  std::string name;  // the glTF node's name; empty for Quake and OBJ
+  // The key/values in the file's order, each key once (Quake: a repeated key keeps its first
+  // place and its last value); Quake's bytes as they are (high-bit characters included).
+  std::vector<std::pair<std::string, std::string>> keyValues;
+  // Where the reader places it: a glTF node's world position, or the "origin" key when it is
+  // three finite numbers (a Quake brush entity's origin brush writes that key). None when
+  // the key is missing or is not three numbers (parseOriginValue).
+  std::optional<Vec3> origin;
+  SourceLocation location;  // the file and the line where the entity starts (0: unknown)
+  // How messages name it: "entity 3" (Quake, OBJ); empty for a glTF node, which the entity
+  // compiler names "node 'door'" by its name.
+  std::string place;
+  std::vector<uint32_t> brushes;  // its brushes when the reader knows them: indices in Map::brushes
+
+  // The value of `key`, or null.
+  const std::string* find(std::string_view key) const;
+};
+
+// An "origin" value as three finite numbers (negative zeros made positive), or none.
+std::optional<Vec3> parseOriginValue(const std::string& value);
 
 struct Map {
   std::string sourceFile;               // as given on the command line
   std::vector<std::string> inputFiles;  // every file read (for depfiles), sourceFile first
   std::vector<Brush> brushes;
   std::vector<std::string> materials;
-  std::vector<PointEntity> pointEntities;
-  // Brush entities' key/values as JSON text keyed by their object name, when a reader finds
-  // them (OBJ "# entity N {...}" comments).
-  std::vector<std::pair<std::string, std::string>> entityComments;
-  // Brush entities' key/values as read, when a reader has them as text (Quake .map: worldspawn
-  // and every entity with brushes, in file order), keyed by their entity number as
-  // entityComments is. Keys and values are the file's bytes (Quake's high-bit characters
-  // included); each key appears once (a repeated key keeps its first place and its last value,
-  // as Quake reads it). The entity lump lists entityComments' entities, then these.
-  struct EntityKeys {
-    std::string entity;
-    std::vector<std::pair<std::string, std::string>> keyValues;
-  };
-  std::vector<EntityKeys> entityKeys;
+  // The file's entities in the order the entity lump lists them (docs/entities.md; Quake:
+  // the point entities, then worldspawn and the brush entities, each in file order).
+  std::vector<MapEntity> entities;
 
   // Whether the positions came from binary32 values that show rounding (showsFloat32Rounding)
   // and were then moved by a transform (a glTF node's): the world coordinates carry that
