@@ -26,6 +26,19 @@ for m in s["models"]:
 assert s["models"][0]["hidden_fragments"] > 0 and door["hidden_fragments"] == 0, s["models"]
 PY
 
+# A door of two touching boxes (tests/maps/buried_door.map): the faces buried between them are
+# hidden in its submodel, and --verify finds no violation in either model.
+expect_code 0 "compile the buried door" -- "$bspc" "$source/tests/maps/buried_door.map" -o "$work/buried.gbsp" \
+  --verify --stats-json "$work/buried.json"
+grep -q "model 1 (func_door): 0 violations" "$work/err" && pass "bspc verifies the buried door" || fail "bspc: $(cat "$work/err")"
+python3 - "$work/buried.json" <<'PY' && pass "the buried door's faces are hidden" || fail "buried.json: $(cat "$work/buried.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+door = s["models"][1]
+assert door["classname"] == "func_door" and door["fragments"] == 10 and door["hidden_fragments"] == 2, door
+assert s["verify"]["total_violations"] == 0 and s["verify"]["model_violations"] == 0, s["verify"]
+PY
+
 # Inside the door: (72, 0, 48) in the map is (0, 0, -48) in model 1 (origin 72 0 96).
 cat >"$work/queries.txt" <<'QUERIES'
 point 72 0 48

@@ -122,6 +122,39 @@ TEST(submodels, triggerModelsBrushIsATriggerLeafAndDrawsNothing) {
   EXPECT_EQ(pointContents(trigger.tree, Vec3{100, 0, 32}).contents, uint32_t(Contents::Empty));
 }
 
+// A door of two boxes touching at x = 80 (tests/maps/buried_door.map): its submodel runs the
+// fill as the world does, so the two faces on x = 80, each buried in the other box, are
+// hidden, its ten outer faces drawn, and the oracle finds no violation in either tree.
+TEST(submodels, facesBuriedInsideABrushEntityAreHiddenAndTheOracleAgrees) {
+  Diagnostics diagnostics;
+  CompileOptions options;  // bspc's defaults: merging, fill, T-junctions
+  options.verify = true;
+  const CompileOutput out =
+      compileMap(readMapFile(kSource + "/tests/maps/buried_door.map", InputOptions{}, diagnostics), options, diagnostics);
+  EXPECT_EQ(diagnostics.warningCount(), 0u);
+  ASSERT_EQ(out.models.size(), 2u);
+  const Model& door = out.models[1];
+  EXPECT_EQ(door.classname, "func_door");
+  ASSERT_EQ(door.tree.brushes.size(), 2u);
+  EXPECT_EQ(door.tree.fragments.size(), 10u);
+  ASSERT_EQ(door.tree.hiddenFragments.size(), 2u);
+  EXPECT_EQ(door.fill.hiddenFacingOpaque, 2u);
+  EXPECT_EQ(door.fill.outsideLeaves, 0u);  // a submodel has no outside
+  // Both hidden fragments lie on the plane the boxes share, x = 80 (the door has no origin:
+  // its model is in map coordinates).
+  for (const HiddenFragment& hidden : door.tree.hiddenFragments) {
+    const Fragment& fragment = hidden.fragment;
+    for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
+      EXPECT_EQ(door.tree.vertices[fragment.firstVertex + i].position.x, 80.0);
+    }
+  }
+  for (const Model& model : out.models) {
+    ASSERT_TRUE(model.verify.has_value()) << model.index;
+    EXPECT_EQ(model.verify->totalViolations, 0u) << model.index << "\n" << formatVerifyReport(*model.verify);
+  }
+  EXPECT_TRUE(out.verified());
+}
+
 TEST(submodels, modelsLumpRoundTripsEveryModelTree) {
   const CompileOutput out = compileDoorMap();
   const std::vector<uint8_t> bytes = encodeGbsp(out.world().tree, out.lumps);

@@ -27,6 +27,7 @@ class RecordingContext final : public Context {
  public:
   std::vector<Stage> begun;
   std::vector<std::pair<uint64_t, uint64_t>> buildProgress;
+  std::vector<std::pair<uint64_t, uint64_t>> modelsProgress;
   std::vector<std::pair<Stage, std::string>> diagnosticsDuring;  // the stage running when each arrived
   bool inStage = false;
   Stage current = Stage::Merge;
@@ -40,6 +41,7 @@ class RecordingContext final : public Context {
   void onStageEnd(Stage, double) override { inStage = false; }
   void onProgress(Stage stage, uint64_t done, uint64_t total) override {
     if (stage == Stage::Build) buildProgress.emplace_back(done, total);  // threads 1: no lock needed
+    if (stage == Stage::Models) modelsProgress.emplace_back(done, total);
   }
   void onDiagnostic(const Diagnostic& diagnostic) override {
     diagnosticsDuring.emplace_back(inStage ? current : Stage::Lumps, diagnostic.message);
@@ -140,6 +142,28 @@ TEST(compileDriver, runsTheOracleWhenAskedAndReportsItsFindings) {
   ASSERT_TRUE(output.world().verify.has_value());
   EXPECT_TRUE(output.world().verify->ok());
   EXPECT_TRUE(context.ran(Stage::Verify));
+}
+
+// A map with brush entities: the world's stages, then one Models stage in which every submodel
+// runs through compileModel (its stages not begun again), its progress one step per model.
+TEST(compileDriver, runsEverySubmodelInsideTheModelsStageAfterTheWorld) {
+  RecordingContext context;
+  CompileInput input;
+  input.map = readMapFile(kSource + "/maps/door.map", InputOptions{}, context.diagnostics());
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput output = compile(context, std::move(input), options);
+  ASSERT_EQ(output.models.size(), 3u);
+  const std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare,    Stage::Build,
+                                  Stage::Leaves, Stage::Portals,  Stage::Seal,       Stage::Fill,
+                                  Stage::Vis,    Stage::TJunctions, Stage::Verify, Stage::Models,
+                                  Stage::Lumps};
+  EXPECT_EQ(context.begun, stages);
+  EXPECT_EQ(context.modelsProgress, (std::vector<std::pair<uint64_t, uint64_t>>{{1, 2}, {2, 2}}));
+  for (size_t k = 0; k < output.models.size(); ++k) {
+    EXPECT_EQ(output.models[k].index, k);
+    EXPECT_TRUE(output.models[k].verify.has_value()) << k;
+  }
 }
 
 // The map with each brush's faces in another order and each face's corners starting

@@ -21,7 +21,7 @@ namespace {
 Tree compileSample(const std::string& name) {
   Diagnostics diagnostics;
   const Map map = readMapFile(std::string(GBSP_SOURCE_DIR) + "/maps/" + name, InputOptions{}, diagnostics);
-  return compileMap(map, unmergedOptions(), diagnostics).tree;
+  return compileMap(map, unmergedOptions(), diagnostics).world().tree;
 }
 
 size_t countOf(const std::string& text, const std::string& needle) {
