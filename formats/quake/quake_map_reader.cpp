@@ -418,7 +418,7 @@ class QuakeMapParser {
   uint32_t entityCount_ = 0;
   std::vector<MapEntity> pointEntities_;  // in file order
   std::vector<MapEntity> brushEntities_;  // worldspawn and the brush entities, in file order
-  size_t entityBytes_ = 0;  // the keys and values read so far
+  size_t entityBytes_ = 0;                // the keys and values read so far
   // The bounds of the current entity's origin brushes, when it has any.
   std::optional<std::pair<Vec3, Vec3>> originBounds_;
   size_t brushCount_ = 0;

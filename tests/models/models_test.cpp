@@ -129,8 +129,8 @@ TEST(submodels, facesBuriedInsideABrushEntityAreHiddenAndTheOracleAgrees) {
   Diagnostics diagnostics;
   CompileOptions options;  // bspc's defaults: merging, fill, T-junctions
   options.verify = true;
-  const CompileOutput out =
-      compileMap(readMapFile(kSource + "/tests/maps/buried_door.map", InputOptions{}, diagnostics), options, diagnostics);
+  const CompileOutput out = compileMap(
+      readMapFile(kSource + "/tests/maps/buried_door.map", InputOptions{}, diagnostics), options, diagnostics);
   EXPECT_EQ(diagnostics.warningCount(), 0u);
   ASSERT_EQ(out.models.size(), 2u);
   const Model& door = out.models[1];

@@ -102,8 +102,8 @@ TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
   // The last report says every fragment is placed: as many as the build made, which the
   // fill then hides or cuts into pieces (the pieces it adds, and those it joins again, are
   // counted apart).
-  const size_t pieces = output.world().tree.fragments.size() + output.world().tree.hiddenFragments.size() + output.world().fill.piecesMerged -
-                        output.world().fill.piecesAdded;
+  const size_t pieces = output.world().tree.fragments.size() + output.world().tree.hiddenFragments.size() +
+                        output.world().fill.piecesMerged - output.world().fill.piecesAdded;
   EXPECT_EQ(pieces, output.world().fill.fragmentsBefore);
   EXPECT_EQ(context.buildProgress.back().first, pieces);
   EXPECT_EQ(context.buildProgress.back().second, pieces);
@@ -154,10 +154,9 @@ TEST(compileDriver, runsEverySubmodelInsideTheModelsStageAfterTheWorld) {
   options.verify = true;
   const CompileOutput output = compile(context, std::move(input), options);
   ASSERT_EQ(output.models.size(), 3u);
-  const std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare,    Stage::Build,
-                                  Stage::Leaves, Stage::Portals,  Stage::Seal,       Stage::Fill,
-                                  Stage::Vis,    Stage::TJunctions, Stage::Verify, Stage::Models,
-                                  Stage::Lumps};
+  const std::vector<Stage> stages{Stage::Merge,   Stage::Entities, Stage::Prepare, Stage::Build, Stage::Leaves,
+                                  Stage::Portals, Stage::Seal,     Stage::Fill,    Stage::Vis,   Stage::TJunctions,
+                                  Stage::Verify,  Stage::Models,   Stage::Lumps};
   EXPECT_EQ(context.begun, stages);
   EXPECT_EQ(context.modelsProgress, (std::vector<std::pair<uint64_t, uint64_t>>{{1, 2}, {2, 2}}));
   for (size_t k = 0; k < output.models.size(); ++k) {

@@ -98,9 +98,9 @@ TEST(fill, aSealedRoomKeepsWhatItsAirSeesAndDropsTheRest) {
   ASSERT_FALSE(out.world().seal.leak.leaked);
   EXPECT_GT(out.world().fill.outsideLeaves, 0u);
   EXPECT_GT(out.world().fill.hiddenFacingOutside, 0u);
-  EXPECT_EQ(
-      out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside + out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
-      out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
+  EXPECT_EQ(out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside +
+                out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
+            out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   EXPECT_EQ(tree.fragments.size() + tree.hiddenFragments.size(),
             out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   // The walls behind the pillar are cut: the part the pillar covers is hidden, the rest drawn.
@@ -224,9 +224,9 @@ TEST(fill, twoOverlappingCratesSharingATopDrawItOnce) {
   const Tree& tree = out.world().tree;
   EXPECT_GT(out.world().fill.hiddenCovered, 0u);
   EXPECT_GT(out.world().fill.coplanarResolved, 0u);
-  EXPECT_EQ(
-      out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside + out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
-      out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
+  EXPECT_EQ(out.world().fill.fragmentsAfter + out.world().fill.hiddenFacingOutside +
+                out.world().fill.hiddenFacingOpaque + out.world().fill.hiddenCovered,
+            out.world().fill.fragmentsBefore + out.world().fill.piecesAdded - out.world().fill.piecesMerged);
   const VerifyReport report = verifyTree(tree);
   EXPECT_TRUE(report.ok()) << formatVerifyReport(report);
   EXPECT_GT(report.coplanar.tested, 0u);
@@ -542,7 +542,8 @@ TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
   EXPECT_TRUE(filled.world().visibility.hasRow(west));
   EXPECT_FALSE(filled.world().visibility.hasRow(east));
   for (size_t leaf = 0; leaf < tree.leaves.size(); ++leaf)
-    EXPECT_EQ(filled.world().visibility.hasRow(uint32_t(leaf)), filled.world().seal.inside[leaf] != 0) << "leaf " << leaf;
+    EXPECT_EQ(filled.world().visibility.hasRow(uint32_t(leaf)), filled.world().seal.inside[leaf] != 0)
+        << "leaf " << leaf;
   // Kept: the east room is drawn as the west one is, flagged neither outside nor inside.
   EXPECT_FALSE(kept.world().tree.leaves[pointContents(kept.world().tree, {360, 60, 40}).leaf].outside);
   EXPECT_FALSE(kept.world().seal.inside[pointContents(kept.world().tree, {360, 60, 40}).leaf]);

@@ -175,7 +175,8 @@ LevelRun compileLevel(const std::string& path, bool tjunctions, const std::strin
   LevelRun run;
   run.out = compile(context, std::move(input), options);
   const std::vector<Vec3> origins = entityOrigins(path, run.out);
-  run.eyes = origins.empty() ? latticeEyes(run.out.world().tree, run.skipped) : openEyes(run.out.world().tree, origins, run.skipped);
+  run.eyes = origins.empty() ? latticeEyes(run.out.world().tree, run.skipped)
+                             : openEyes(run.out.world().tree, origins, run.skipped);
   return run;
 }
 
@@ -195,8 +196,8 @@ void printCount(const std::string& path, bool tjunctions, const CrackCount& c, c
                "%llu vertices added to %u fragments\n",
                std::filesystem::path(path).filename().c_str(), tjunctions ? "" : " --no-tjunc", c.eyes, c.eyesSkipped,
                (unsigned long long)c.pixels, (unsigned long long)c.uncovered, (unsigned long long)c.cracks,
-               c.eyesWithCracks, (unsigned long long)c.voidPixels, (unsigned long long)out.world().tjunctions.verticesAdded,
-               out.world().tjunctions.fragmentsTouched);
+               c.eyesWithCracks, (unsigned long long)c.voidPixels,
+               (unsigned long long)out.world().tjunctions.verticesAdded, out.world().tjunctions.fragmentsTouched);
 }
 
 // The resolution of the views: 120 × 90 unless GBSP_TJUNC_WIDTH says otherwise (the height is

@@ -186,11 +186,13 @@ TEST(float32Levels, quakeLevelsWithNodeTransformsSealAndVerify) {
       const CompileOutput out = compileMap(float32::exportLike(authored, seed, options), compile, quiet);
       EXPECT_TRUE(out.world().seal.checked) << level;
       if (seed == 0 || !crackedInQbsp) {
-        EXPECT_FALSE(out.world().seal.leak.leaked) << level << " seed " << seed << ": the void reaches "
-                                           << (out.world().seal.leak.leaked ? out.world().seal.sources[out.world().seal.leak.source].name : "");
+        EXPECT_FALSE(out.world().seal.leak.leaked)
+            << level << " seed " << seed << ": the void reaches "
+            << (out.world().seal.leak.leaked ? out.world().seal.sources[out.world().seal.leak.source].name : "");
       }
       ASSERT_TRUE(out.world().verify.has_value());
-      EXPECT_TRUE(out.world().verify->ok()) << level << " seed " << seed << "\n" << formatVerifyReport(*out.world().verify);
+      EXPECT_TRUE(out.world().verify->ok()) << level << " seed " << seed << "\n"
+                                            << formatVerifyReport(*out.world().verify);
       EXPECT_GT(out.world().verify->boxTraces.tested, 0u) << level;
       std::printf("%s seed %llu: epsilon %g, %zu fragments, %s, %u inside leaves\n", level.c_str(),
                   (unsigned long long)seed, out.world().tree.epsilon, out.world().tree.fragments.size(),

@@ -667,7 +667,8 @@ TEST(compileDriver, storesTheVisibilityOfASealedLevelOnly) {
   options.vis = "none";
   const CompileOutput none = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
   EXPECT_TRUE(none.world().visibility.empty());
-  EXPECT_EQ(none.world().visInput.clusters.count, sealed.world().visInput.clusters.count);  // the portal file still has them
+  EXPECT_EQ(none.world().visInput.clusters.count,
+            sealed.world().visInput.clusters.count);  // the portal file still has them
   for (const ExtraLump& lump : none.lumps) EXPECT_NE(lump.type, uint32_t(LumpType::ClusterVisibility));
   const CompileOutput open = compileMap(corridor(), unmergedOptions(), diagnostics);
   EXPECT_FALSE(open.world().seal.checked);

@@ -66,11 +66,12 @@ int run(const BspcOptions& options) {
   }
   if (options.compile.verify) {
     uint64_t violations = 0;
-    for (const Model& model : output.models) {  // the world's report, then one summary line per submodel unless it fails
+    for (const Model& model :
+         output.models) {  // the world's report, then one summary line per submodel unless it fails
       if (!model.verify) continue;
-      const std::string prefix =
-          model.index == 0 ? std::string("bspc: verify: ")
-                           : fmt::format("bspc: verify: model {} ({}): ", model.index, model.classname);
+      const std::string prefix = model.index == 0
+                                     ? std::string("bspc: verify: ")
+                                     : fmt::format("bspc: verify: model {} ({}): ", model.index, model.classname);
       if (!model.verify->ok() || (!options.quiet && model.index == 0)) {
         printStderr("{}", formatVerifyReport(*model.verify, prefix));
       } else if (!options.quiet) {
@@ -121,13 +122,13 @@ int run(const BspcOptions& options) {
   outputs.commit();
   if (!streamed.empty()) writeStandardOutput(streamed);
   if (!options.quiet) {
-    printStderr(
-        "bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}{}\n", options.input,
-        options.output, world.tree.brushes.size(), world.tree.sourcePolygons.size(), world.tree.fragments.size(),
-        world.tree.hiddenFragments.size(), world.tree.nodes.size(), world.build.maxDepth,
-        output.models.size() == 1 ? std::string()
-                                  : fmt::format(" (the world), {} submodel{}", output.models.size() - 1,
-                                                output.models.size() == 2 ? "" : "s"));
+    printStderr("bspc: {} -> {}: {} brushes, {} polygons, {} fragments ({} hidden), {} nodes, depth {}{}\n",
+                options.input, options.output, world.tree.brushes.size(), world.tree.sourcePolygons.size(),
+                world.tree.fragments.size(), world.tree.hiddenFragments.size(), world.tree.nodes.size(),
+                world.build.maxDepth,
+                output.models.size() == 1 ? std::string()
+                                          : fmt::format(" (the world), {} submodel{}", output.models.size() - 1,
+                                                        output.models.size() == 2 ? "" : "s"));
   }
   return kExitSuccess;
 }

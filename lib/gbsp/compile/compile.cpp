@@ -92,7 +92,8 @@ SealCheck sealOf(const Model& world, const std::vector<LeakSource>& sources, con
                  Diagnostics& diagnostics) {
   SealCheck seal = checkSeal(world.tree, world.portals, sources);
   for (uint32_t s : seal.strays) {
-    diagnostics.warn(sourceFile, 0, "", seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
+    diagnostics.warn(sourceFile, 0, "",
+                     seal.sources[s].name + " lies beyond the level's bounds; not checked for leaks");
   }
   if (!seal.checked && seal.sourcesInWalls > 0) {
     diagnostics.warn(sourceFile, 0, "",
@@ -165,8 +166,8 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
     model.repairedFaces = prepared.repairedFaces;
     BuildOptions build = buildOptions(options, chooser, context);
     if (!world) build.progress = nullptr;  // a submodel's progress is its place in Stage::Models
-    model.tree = modelStage(context, model, Stage::Build,
-                            [&] { return buildTree(std::move(prepared), build, &model.build); });
+    model.tree =
+        modelStage(context, model, Stage::Build, [&] { return buildTree(std::move(prepared), build, &model.build); });
   }
   model.leaves = modelStage(context, model, Stage::Leaves, [&] { return assignLeafContents(model.tree); });
   std::vector<uint8_t> outside;  // a submodel has no outside: only its buried faces are hidden
@@ -180,15 +181,16 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
     model.fill = modelStage(context, model, Stage::Fill, [&] { return fillAndHide(model.tree, outside, options.cut); });
   }
   if (world && model.seal.checked && !model.seal.leak.leaked) {
-    model.visibility = runStage(context, Stage::Vis,
-                                [&] { return visibilityOf(model, options, context, map.sourceFile, model.vis); });
+    model.visibility =
+        runStage(context, Stage::Vis, [&] { return visibilityOf(model, options, context, map.sourceFile, model.vis); });
   }
   if (options.tjunctions) {
-    model.tjunctions = modelStage(context, model, Stage::TJunctions,
-                                  [&] { return repairTJunctions(model.tree, options.threads); });
+    model.tjunctions =
+        modelStage(context, model, Stage::TJunctions, [&] { return repairTJunctions(model.tree, options.threads); });
   }
   if (options.verify) {
-    model.verify = modelStage(context, model, Stage::Verify, [&] { return verifyTree(model.tree, verifyOptions(model)); });
+    model.verify =
+        modelStage(context, model, Stage::Verify, [&] { return verifyTree(model.tree, verifyOptions(model)); });
   }
   return model;
 }

@@ -38,11 +38,11 @@ namespace gbsp {
 
 // What compileModel compiles: the world or one brush entity's brushes.
 struct ModelInput {
-  uint32_t index = 0;                 // 0: the world; 1, 2, ...: the submodels
-  uint32_t sourceEntity = kNoEntity;  // Brush::entity: the entity's number in the source file
-  std::string classname;              // the entity's ("worldspawn" for the world)
-  Vec3 origin;                        // the entity's origin, or (0, 0, 0); the world's is (0, 0, 0)
-  Map map;                            // its brushes (in map coordinates) and the materials they use
+  uint32_t index = 0;                   // 0: the world; 1, 2, ...: the submodels
+  uint32_t sourceEntity = kNoEntity;    // Brush::entity: the entity's number in the source file
+  std::string classname;                // the entity's ("worldspawn" for the world)
+  Vec3 origin;                          // the entity's origin, or (0, 0, 0); the world's is (0, 0, 0)
+  Map map;                              // its brushes (in map coordinates) and the materials they use
   std::vector<LeakSource> leakSources;  // the world's: the entities the leak check floods from
 };
 
@@ -87,8 +87,7 @@ Tree faceLessTree(const Map& map);
 // model's source entity, at its index in `numbers` (compileEntities), gets "model" "*N"
 // (replacing a "model" key it had) and Model::entity its index. Nothing is named for a model
 // whose entity is not in the lump (the map's entities left out).
-void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumbers& numbers,
-                            entity::EntityLump& lump);
+void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumbers& numbers, entity::EntityLump& lump);
 
 // The models lump of the compiled submodels (encodeModelsLump, lib/gbsp/gbspfile/gbsp_format.h):
 // every model but the world (models[0]).

@@ -860,8 +860,10 @@ Entity entityFromKeys(const std::vector<std::pair<std::string, std::string>>& ke
                       uint32_t line, const std::string& place) {
   Entity entity;
   for (const auto& [key, value] : keyValues) {
-    if (key == "classname") entity.classname = value;
-    else entity.keys.emplace_back(key, value);
+    if (key == "classname")
+      entity.classname = value;
+    else
+      entity.keys.emplace_back(key, value);
   }
   if (entity.classname.empty()) throwInputError(file, line, place, "the entity has no classname");
   return entity;
