@@ -27,6 +27,7 @@ class RecordingContext final : public Context {
  public:
   std::vector<Stage> begun;
   std::vector<std::pair<uint64_t, uint64_t>> buildProgress;
+  std::vector<std::pair<uint64_t, uint64_t>> modelsProgress;
   std::vector<std::pair<Stage, std::string>> diagnosticsDuring;  // the stage running when each arrived
   bool inStage = false;
   Stage current = Stage::Merge;
@@ -40,6 +41,7 @@ class RecordingContext final : public Context {
   void onStageEnd(Stage, double) override { inStage = false; }
   void onProgress(Stage stage, uint64_t done, uint64_t total) override {
     if (stage == Stage::Build) buildProgress.emplace_back(done, total);  // threads 1: no lock needed
+    if (stage == Stage::Models) modelsProgress.emplace_back(done, total);
   }
   void onDiagnostic(const Diagnostic& diagnostic) override {
     diagnosticsDuring.emplace_back(inStage ? current : Stage::Lumps, diagnostic.message);
@@ -72,11 +74,11 @@ void expectDriverMatchesBspc(const std::string& map, const std::string& manifest
   input.map = readMapFile(map, InputOptions{}, context.diagnostics());
   if (!manifest.empty()) input.manifestFile = manifest, input.manifestText = readFileText(manifest);
   const CompileOutput output = compile(context, std::move(input), CompileOptions{});
-  EXPECT_EQ(withoutProvenance(output.tree, output.lumps), canonicalBytes(written)) << map;
+  EXPECT_EQ(withoutProvenance(output.world().tree, output.lumps), canonicalBytes(written)) << map;
   // The PVS stage runs for a sealed level only.
   std::vector<Stage> stages{Stage::Merge,  Stage::Entities, Stage::Prepare, Stage::Build,
                             Stage::Leaves, Stage::Portals,  Stage::Seal,    Stage::Fill};
-  if (output.seal.checked && !output.seal.leak.leaked) stages.push_back(Stage::Vis);
+  if (output.world().seal.checked && !output.world().seal.leak.leaked) stages.push_back(Stage::Vis);
   stages.push_back(Stage::TJunctions);
   stages.push_back(Stage::Lumps);
   EXPECT_EQ(context.begun, stages) << map;
@@ -100,9 +102,9 @@ TEST(compileDriver, reportsBuildProgressThatEndsComplete) {
   // The last report says every fragment is placed: as many as the build made, which the
   // fill then hides or cuts into pieces (the pieces it adds, and those it joins again, are
   // counted apart).
-  const size_t pieces = output.tree.fragments.size() + output.tree.hiddenFragments.size() + output.fill.piecesMerged -
-                        output.fill.piecesAdded;
-  EXPECT_EQ(pieces, output.fill.fragmentsBefore);
+  const size_t pieces = output.world().tree.fragments.size() + output.world().tree.hiddenFragments.size() +
+                        output.world().fill.piecesMerged - output.world().fill.piecesAdded;
+  EXPECT_EQ(pieces, output.world().fill.fragmentsBefore);
   EXPECT_EQ(context.buildProgress.back().first, pieces);
   EXPECT_EQ(context.buildProgress.back().second, pieces);
 }
@@ -137,9 +139,30 @@ TEST(compileDriver, runsTheOracleWhenAskedAndReportsItsFindings) {
   CompileOptions options;
   options.verify = true;
   const CompileOutput output = compile(context, std::move(input), options);
-  ASSERT_TRUE(output.verify.has_value());
-  EXPECT_TRUE(output.verify->ok());
+  ASSERT_TRUE(output.world().verify.has_value());
+  EXPECT_TRUE(output.world().verify->ok());
   EXPECT_TRUE(context.ran(Stage::Verify));
+}
+
+// A map with brush entities: the world's stages, then one Models stage in which every submodel
+// runs through compileModel (its stages not begun again), its progress one step per model.
+TEST(compileDriver, runsEverySubmodelInsideTheModelsStageAfterTheWorld) {
+  RecordingContext context;
+  CompileInput input;
+  input.map = readMapFile(kSource + "/maps/door.map", InputOptions{}, context.diagnostics());
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput output = compile(context, std::move(input), options);
+  ASSERT_EQ(output.models.size(), 3u);
+  const std::vector<Stage> stages{Stage::Merge,   Stage::Entities, Stage::Prepare, Stage::Build, Stage::Leaves,
+                                  Stage::Portals, Stage::Seal,     Stage::Fill,    Stage::Vis,   Stage::TJunctions,
+                                  Stage::Verify,  Stage::Models,   Stage::Lumps};
+  EXPECT_EQ(context.begun, stages);
+  EXPECT_EQ(context.modelsProgress, (std::vector<std::pair<uint64_t, uint64_t>>{{1, 2}, {2, 2}}));
+  for (size_t k = 0; k < output.models.size(); ++k) {
+    EXPECT_EQ(output.models[k].index, k);
+    EXPECT_TRUE(output.models[k].verify.has_value()) << k;
+  }
 }
 
 // The map with each brush's faces in another order and each face's corners starting
@@ -180,7 +203,7 @@ TEST(compileDriver, theOrderOfABrushsFacesAndCornersDoesNotChangeTheBytes) {
       CompileOptions options;
       options.merge = merge;
       const CompileOutput a = compileMap(map, options, diagnostics), b = compileMap(shuffled, options, diagnostics);
-      EXPECT_EQ(withoutProvenance(a.tree, a.lumps), withoutProvenance(b.tree, b.lumps))
+      EXPECT_EQ(withoutProvenance(a.world().tree, a.lumps), withoutProvenance(b.world().tree, b.lumps))
           << path << (merge ? "" : " --no-merge");
     }
   }
