@@ -34,7 +34,12 @@
 // finished cluster's row once it has one), and at the start what the first pass of a depth-3
 // flow found. A passage's set starts with the clusters known to see its cluster (a finished
 // cluster whose row holds it: the rows are made symmetric in the end, so the pair is in the
-// answer whatever this flow finds), which spares the chains that would find only those.
+// answer whatever this flow finds), which spares the chains that would find only those. For the
+// same reason it starts with what the passages of its own cluster walked before it found (the
+// cluster's row is their union in any case): a cluster's passages are walked one after the
+// other, and the later ones only look for what the earlier missed. A passage's set so holds
+// what its siblings found within its might-see set, a superset of its own, which later flows
+// read as its set (on q1_mountain this halves the flow's frames for 0.04 % more visible pairs).
 //
 // Passages are processed in waves of a fixed size, the clusters whose passages might see least
 // first, each cluster's passages together (so clusters finish early and narrow the others);
@@ -394,6 +399,7 @@ struct FlowScratch {
   std::vector<Frame> frames;  // by depth, reused
   std::vector<uint8_t> onPath;
   Winding clipped;
+  std::vector<Word> siblings;  // what the finished passages of the cluster found
 };
 
 class Flow {
@@ -622,20 +628,33 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
   // the deferral the whole flow takes 4.0 million, and q1_mountain's 6.4 instead of 10.4.)
   constexpr uint64_t kDeferAfter = 20000;
   const size_t firstOrder = order.size();
+  std::vector<size_t> groups;  // where each cluster's run of the wave starts
   for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
     end = std::min(begin < firstOrder ? firstOrder : order.size(), begin + kWave);
     const uint64_t cap = begin < firstOrder && maxDepth == SIZE_MAX ? kDeferAfter : 0;
-    tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1), [&](const tbb::blocked_range<size_t>& r) {
+    // The wave's passages by cluster: a cluster's passages run one after the other, each
+    // starting with what its finished siblings found.
+    groups.clear();
+    for (size_t i = begin; i < end; ++i) {
+      if (i == begin || g.passages[order[i]].from != g.passages[order[i - 1]].from) groups.push_back(i);
+    }
+    groups.push_back(end);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, groups.size() - 1, 1), [&](const tbb::blocked_range<size_t>& r) {
       FlowScratch& s = scratch.local();
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const uint32_t pid = order[i];
-        Word* set = full.row(pid);
-        const Word* seen = known.row(g.passages[pid].from);
-        const Word* might = sets.row(pid);
-        for (uint32_t w = 0; w < words; ++w) set[w] = seen[w] & might[w];
-        bool stopped = false;
-        waveSteps[i - begin] = flow.passageRow(pid, set, s, cap, stopped);
-        waveStopped[i - begin] = stopped;
+      for (size_t k = r.begin(); k != r.end(); ++k) {
+        s.siblings.assign(words, 0);
+        for (size_t i = groups[k]; i < groups[k + 1]; ++i) {
+          const uint32_t pid = order[i];
+          Word* set = full.row(pid);
+          const Word* seen = known.row(g.passages[pid].from);
+          const Word* might = sets.row(pid);
+          for (uint32_t w = 0; w < words; ++w) set[w] = (seen[w] | s.siblings[w]) & might[w];
+          bool stopped = false;
+          waveSteps[i - begin] = flow.passageRow(pid, set, s, cap, stopped);
+          waveStopped[i - begin] = stopped;
+          if (stopped) continue;
+          for (uint32_t w = 0; w < words; ++w) s.siblings[w] |= set[w];
+        }
       }
     });
     for (size_t i = begin; i < end; ++i) {
