@@ -87,12 +87,46 @@ struct Bounds {
   }
 };
 
+// What addSeparators needs of one edge of a winding `a`, whatever the other winding: the edge's
+// first corner, its direction d, the unit e1 from the edge towards a's centre in a's plane, e2 =
+// d × e1, and the centre's distance along e1. Edges shorter than the tolerance, or with the
+// centre within it, form no plane and have no frame.
+struct EdgeFrame {
+  Vec3 a0, d, e1, e2;
+  double inward = 0.0, edgeLength = 0.0;
+};
+
+void edgeFrames(const Winding& a, double epsilon, std::vector<EdgeFrame>& frames) {
+  frames.clear();
+  const size_t na = a.size();
+  if (na < 3) return;
+  Vec3 centre{0, 0, 0};  // which way a lies from each of its edges
+  for (const Vec3& p : a) centre = centre + p;
+  centre = centre * (1.0 / double(na));
+  for (size_t i = 0; i < na; ++i) {
+    EdgeFrame f;
+    f.a0 = a[i];
+    const Vec3 edge = a[(i + 1) % na] - f.a0;
+    f.edgeLength = length(edge);
+    if (f.edgeLength <= epsilon) continue;
+    f.d = edge * (1.0 / f.edgeLength);
+    Vec3 e1 = centre - f.a0;
+    e1 = e1 - f.d * dot(e1, f.d);
+    f.inward = length(e1);
+    if (f.inward <= epsilon) continue;
+    f.e1 = e1 * (1.0 / f.inward);
+    f.e2 = cross(f.d, f.e1);
+    frames.push_back(f);
+  }
+}
+
 struct Passage {
   uint32_t from = 0, to = 0;  // clusters
   Plane plane;                // normal into `to`
   Winding winding;            // counter-clockwise seen from `to`
   Vec3 centre;
-  double radius = 0.0;  // every point within it of the centre
+  double radius = 0.0;           // every point within it of the centre
+  std::vector<EdgeFrame> edges;  // of the winding
 };
 
 // A fixed-width bit set over the clusters, per row of a table.
@@ -124,9 +158,11 @@ void forEachBit(const Word* bits, uint32_t words, F&& f) {
 }
 
 // Keeps the part of `in` where side·(n·x − d) >= −epsilon (side +1: the front, −1: the back),
-// into `out`. Returns false when nothing of area is left.
-bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon, Winding& out) {
+// into `out`. Returns false when nothing of area is left. `whole`, when given, tells whether
+// `out` is `in` unchanged.
+bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon, Winding& out, bool* whole = nullptr) {
   out.clear();
+  if (whole) *whole = false;
   const size_t count = in.size();
   if (count < 3) return false;
   double distances[64];
@@ -147,6 +183,7 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
   if (noneKept) return false;
   if (allKept) {
     out = in;
+    if (whole) *whole = true;
     return true;
   }
   for (size_t i = 0; i < count; ++i) {
@@ -165,8 +202,8 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
 }
 
 // Clips `target` to the front of every plane, in place (a plane it lies wholly in front of
-// copies nothing); false when nothing is left.
-bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch) {
+// copies nothing); false when nothing is left. `whole` is cleared when a plane cut it.
+bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch, bool& whole) {
   for (const Plane& plane : planes) {
     bool allKept = true;
     for (const Vec3& p : target) {
@@ -176,6 +213,7 @@ bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsi
       }
     }
     if (allKept) continue;
+    whole = false;
     if (!clipKeep(target, plane, 1.0, epsilon, scratch)) return false;
     target.swap(scratch);
   }
@@ -216,7 +254,7 @@ struct Graph {
   std::vector<Bounds> entryBox;            // per cluster, the bounds of its portals
 };
 
-Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
+Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) {
   Graph g;
   g.clusters = clusters;
   g.words = (clusters + 63) / 64;
@@ -240,6 +278,7 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
         p.radius = std::max(p.radius, length(v - p.centre));
         g.entryBox[p.to].add(v);
       }
+      edgeFrames(p.winding, epsilon, p.edges);
       const uint32_t id = uint32_t(g.passages.size());
       g.out[p.from].push_back(id);
       g.in[p.to].push_back(id);
@@ -307,12 +346,10 @@ bool mightSets(const Graph& g, double epsilon, uint64_t limit, BitTable& table, 
 // corner of b at the smallest angle from a's plane. So each edge needs one pass over b to find
 // that corner and one to confirm the plane, both in the plane across the edge (O(|a|·|b|) in
 // all); planes through other corners, which cut into b, are never formed.
-void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon, std::vector<Plane>& planes) {
+void addSeparators(const Winding& a, const std::vector<EdgeFrame>& edges, const Winding& b, bool flip, double epsilon,
+                   std::vector<Plane>& planes) {
   const size_t na = a.size(), nb = b.size();
   if (na < 3 || nb < 3) return;
-  Vec3 centre{0, 0, 0};  // which way a lies from each of its edges
-  for (const Vec3& p : a) centre = centre + p;
-  centre = centre * (1.0 / double(na));
   double xs[64], ys[64];
   std::vector<double> heap;
   double* x = xs;
@@ -322,19 +359,11 @@ void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon
     x = heap.data();
     y = heap.data() + nb;
   }
-  for (size_t i = 0; i < na; ++i) {
-    const Vec3& a0 = a[i];
-    const Vec3 edge = a[(i + 1) % na] - a0;
-    const double edgeLength = length(edge);
-    if (edgeLength <= epsilon) continue;
-    const Vec3 d = edge * (1.0 / edgeLength);
-    // The plane across the edge: e1 from the edge towards a (in a's plane), e2 = d × e1.
-    Vec3 e1 = centre - a0;
-    e1 = e1 - d * dot(e1, d);
-    const double inward = length(e1);
-    if (inward <= epsilon) continue;
-    e1 = e1 * (1.0 / inward);
-    Vec3 e2 = cross(d, e1);
+  for (const EdgeFrame& f : edges) {
+    const Vec3& a0 = f.a0;
+    const Vec3& e1 = f.e1;
+    const double inward = f.inward, edgeLength = f.edgeLength;
+    Vec3 e2 = f.e2;
     int above = 0, below = 0;
     for (size_t j = 0; j < nb; ++j) {
       const Vec3 v = b[j] - a0;
@@ -378,11 +407,13 @@ void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon
   }
 }
 
-// The planes a line from `source` through `pass` stays in front of beyond the pass.
-void separatorsOf(const Winding& source, const Winding& pass, double epsilon, std::vector<Plane>& planes) {
+// The planes a line from `source` through `pass` stays in front of beyond the pass, from the
+// two windings' edge frames.
+void separatorsOf(const Winding& source, const std::vector<EdgeFrame>& sourceEdges, const Winding& pass,
+                  const std::vector<EdgeFrame>& passEdges, double epsilon, std::vector<Plane>& planes) {
   planes.clear();
-  addSeparators(source, pass, false, epsilon, planes);
-  addSeparators(pass, source, true, epsilon, planes);
+  addSeparators(source, sourceEdges, pass, false, epsilon, planes);
+  addSeparators(pass, passEdges, source, true, epsilon, planes);
 }
 
 struct Frame {
@@ -390,6 +421,9 @@ struct Frame {
   uint32_t passage = 0;  // the passage crossed into the cluster
   uint32_t next = 0;     // the next of the cluster's passages to try
   bool ready = false;    // separators computed and might-see culled
+  // The source is the first passage's winding, the pass its passage's, uncut: their edge
+  // frames are the passages'.
+  bool sourceWhole = true, passWhole = true;
   Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
   std::vector<Word> might;
   std::vector<Plane> separators;
@@ -399,7 +433,8 @@ struct FlowScratch {
   std::vector<Frame> frames;  // by depth, reused
   std::vector<uint8_t> onPath;
   Winding clipped;
-  std::vector<Word> siblings;  // what the finished passages of the cluster found
+  std::vector<EdgeFrame> sourceEdges, passEdges;  // of a cut source or pass
+  std::vector<Word> siblings;                     // what the finished passages of the cluster found
 };
 
 class Flow {
@@ -428,6 +463,7 @@ class Flow {
     base.next = 0;
     base.ready = true;  // no pass: nothing to separate yet
     base.source = p.winding;
+    base.sourceWhole = true;
     base.pass.clear();
     base.might.resize(words);
     const Word* might = sets_.row(pid);
@@ -439,7 +475,7 @@ class Flow {
       Frame& here = s.frames[depth];
       if (!here.ready) {
         here.ready = true;
-        separatorsOf(here.source, here.pass, epsilon_, here.separators);
+        separators(s, here, pid);
         if (!cull(here, row)) {
           if (!pop(s, depth)) break;
           continue;
@@ -466,10 +502,13 @@ class Flow {
       }
       if (!fresh) continue;
       // The pass: q in front of the chain's first passage, within the frame's separators.
-      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass)) continue;
-      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped)) continue;
+      bool passWhole = true, sourceWhole = true;
+      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass, &passWhole)) continue;
+      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped, passWhole)) continue;
       // The source: behind q.
-      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
+      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source, &sourceWhole)) continue;
+      next.passWhole = passWhole;
+      next.sourceWhole = at.sourceWhole && sourceWhole;
       mark(row, q.to);
       ++steps;
       if (cap && steps > cap) {
@@ -479,7 +518,7 @@ class Flow {
       }
       next.passage = qid;
       if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
-        separatorsOf(next.source, next.pass, epsilon_, next.separators);
+        separators(s, next, pid);
         cull(next, row);
         for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
         continue;
@@ -495,6 +534,21 @@ class Flow {
   }
 
  private:
+  // The frame's separators, from the passages' edge frames where its windings are uncut.
+  void separators(FlowScratch& s, Frame& f, uint32_t first) const {
+    const std::vector<EdgeFrame>* sourceEdges = &g_.passages[first].edges;
+    const std::vector<EdgeFrame>* passEdges = &g_.passages[f.passage].edges;
+    if (!f.sourceWhole) {
+      edgeFrames(f.source, epsilon_, s.sourceEdges);
+      sourceEdges = &s.sourceEdges;
+    }
+    if (!f.passWhole) {
+      edgeFrames(f.pass, epsilon_, s.passEdges);
+      passEdges = &s.passEdges;
+    }
+    separatorsOf(f.source, *sourceEdges, f.pass, *passEdges, epsilon_, f.separators);
+  }
+
   static Frame& frame(FlowScratch& s, size_t depth) {
     if (s.frames.size() <= depth) s.frames.resize(depth + 1);
     return s.frames[depth];
@@ -706,7 +760,7 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
   vis.leafCluster = input.clusters.leafCluster;
   const double epsilon = std::max(options.epsilon, 1e-9);
 
-  const Graph g = passageGraph(input.portals, input.clusters.count);
+  const Graph g = passageGraph(input.portals, input.clusters.count, epsilon);
   BitTable rows;
   uint64_t steps = 0;
   bool abandoned = false;
