@@ -475,6 +475,10 @@ class Flow {
       Frame& here = s.frames[depth];
       if (!here.ready) {
         here.ready = true;
+        if (!mayContinue(s, here, row)) {
+          if (!pop(s, depth)) break;
+          continue;
+        }
         separators(s, here, pid);
         if (!cull(here, row)) {
           if (!pop(s, depth)) break;
@@ -534,6 +538,22 @@ class Flow {
   }
 
  private:
+  // Whether some passage out of the frame's cluster leads to a cluster off the chain that its
+  // might-see set holds, with something new to the row in reach: a frame without one ends
+  // without its separators, which could only take clusters away.
+  bool mayContinue(const FlowScratch& s, const Frame& f, const Word* row) const {
+    for (uint32_t qid : g_.out[f.cluster]) {
+      const Passage& q = g_.passages[qid];
+      if (s.onPath[q.to] || !test(f.might.data(), q.to)) continue;
+      const Word* qMight = sets_.row(qid);
+      const Word* qPossible = possible_.row(q.to);
+      for (uint32_t w = 0; w < g_.words; ++w) {
+        if ((f.might[w] & qMight[w] & qPossible[w] & ~row[w]) != 0) return true;
+      }
+    }
+    return false;
+  }
+
   // The frame's separators, from the passages' edge frames where its windings are uncut.
   void separators(FlowScratch& s, Frame& f, uint32_t first) const {
     const std::vector<EdgeFrame>* sourceEdges = &g_.passages[first].edges;
