@@ -39,12 +39,14 @@
 // cluster's row is their union in any case): a cluster's passages are walked one after the
 // other, and the later ones only look for what the earlier missed. A passage's set so holds
 // what its siblings found within its might-see set, a superset of its own, which later flows
-// read as its set (on q1_mountain this halves the flow's frames for 0.04 % more visible pairs).
+// read as its set (the frames fall from 6.4 to 2.9 million on q1_mountain and from 4.0 to 2.7
+// million on retrojam1, for 0.04 % and 0.14 % more visible pairs; docs/benchmarks.md).
 //
 // Passages are processed in waves of a fixed size, the clusters whose passages might see least
-// first, each cluster's passages together (so clusters finish early and narrow the others);
-// every set the flow reads changes only between waves, so the answer is the same for every
-// thread count. There is no budget that changes the answer: the walk finishes;
+// first, each cluster's passages together and in turn (so clusters finish early and narrow the
+// others), the clusters of a wave in parallel. Every set the flow reads changes only between
+// waves, or within one cluster's run, which one thread walks in order, so the answer is the
+// same for every thread count. There is no budget that changes the answer: the walk finishes;
 // VisOptions::maxFlowSteps only bounds the total work, past which the flow stops and the level
 // gets the might-see sets, with VisReport::flowAbandoned set (the caller warns).
 //
