@@ -34,12 +34,19 @@
 // finished cluster's row once it has one), and at the start what the first pass of a depth-3
 // flow found. A passage's set starts with the clusters known to see its cluster (a finished
 // cluster whose row holds it: the rows are made symmetric in the end, so the pair is in the
-// answer whatever this flow finds), which spares the chains that would find only those.
+// answer whatever this flow finds), which spares the chains that would find only those. For the
+// same reason it starts with what the passages of its own cluster walked before it found (the
+// cluster's row is their union in any case): a cluster's passages are walked one after the
+// other, and the later ones only look for what the earlier missed. A passage's set so holds
+// what its siblings found within its might-see set, a superset of its own, which later flows
+// read as its set (the frames fall from 6.4 to 2.9 million on q1_mountain and from 4.0 to 2.7
+// million on retrojam1, for 0.04 % and 0.14 % more visible pairs; docs/benchmarks.md).
 //
 // Passages are processed in waves of a fixed size, the clusters whose passages might see least
-// first, each cluster's passages together (so clusters finish early and narrow the others);
-// every set the flow reads changes only between waves, so the answer is the same for every
-// thread count. There is no budget that changes the answer: the walk finishes;
+// first, each cluster's passages together and in turn (so clusters finish early and narrow the
+// others), the clusters of a wave in parallel. Every set the flow reads changes only between
+// waves, or within one cluster's run, which one thread walks in order, so the answer is the
+// same for every thread count. There is no budget that changes the answer: the walk finishes;
 // VisOptions::maxFlowSteps only bounds the total work, past which the flow stops and the level
 // gets the might-see sets, with VisReport::flowAbandoned set (the caller warns).
 //
@@ -82,12 +89,46 @@ struct Bounds {
   }
 };
 
+// What addSeparators needs of one edge of a winding `a`, whatever the other winding: the edge's
+// first corner, its direction d, the unit e1 from the edge towards a's centre in a's plane, e2 =
+// d × e1, and the centre's distance along e1. Edges shorter than the tolerance, or with the
+// centre within it, form no plane and have no frame.
+struct EdgeFrame {
+  Vec3 a0, d, e1, e2;
+  double inward = 0.0, edgeLength = 0.0;
+};
+
+void edgeFrames(const Winding& a, double epsilon, std::vector<EdgeFrame>& frames) {
+  frames.clear();
+  const size_t na = a.size();
+  if (na < 3) return;
+  Vec3 centre{0, 0, 0};  // which way a lies from each of its edges
+  for (const Vec3& p : a) centre = centre + p;
+  centre = centre * (1.0 / double(na));
+  for (size_t i = 0; i < na; ++i) {
+    EdgeFrame f;
+    f.a0 = a[i];
+    const Vec3 edge = a[(i + 1) % na] - f.a0;
+    f.edgeLength = length(edge);
+    if (f.edgeLength <= epsilon) continue;
+    f.d = edge * (1.0 / f.edgeLength);
+    Vec3 e1 = centre - f.a0;
+    e1 = e1 - f.d * dot(e1, f.d);
+    f.inward = length(e1);
+    if (f.inward <= epsilon) continue;
+    f.e1 = e1 * (1.0 / f.inward);
+    f.e2 = cross(f.d, f.e1);
+    frames.push_back(f);
+  }
+}
+
 struct Passage {
   uint32_t from = 0, to = 0;  // clusters
   Plane plane;                // normal into `to`
   Winding winding;            // counter-clockwise seen from `to`
   Vec3 centre;
-  double radius = 0.0;  // every point within it of the centre
+  double radius = 0.0;           // every point within it of the centre
+  std::vector<EdgeFrame> edges;  // of the winding
 };
 
 // A fixed-width bit set over the clusters, per row of a table.
@@ -119,9 +160,11 @@ void forEachBit(const Word* bits, uint32_t words, F&& f) {
 }
 
 // Keeps the part of `in` where side·(n·x − d) >= −epsilon (side +1: the front, −1: the back),
-// into `out`. Returns false when nothing of area is left.
-bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon, Winding& out) {
+// into `out`. Returns false when nothing of area is left. `whole`, when given, tells whether
+// `out` is `in` unchanged.
+bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon, Winding& out, bool* whole = nullptr) {
   out.clear();
+  if (whole) *whole = false;
   const size_t count = in.size();
   if (count < 3) return false;
   double distances[64];
@@ -142,6 +185,7 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
   if (noneKept) return false;
   if (allKept) {
     out = in;
+    if (whole) *whole = true;
     return true;
   }
   for (size_t i = 0; i < count; ++i) {
@@ -160,8 +204,8 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
 }
 
 // Clips `target` to the front of every plane, in place (a plane it lies wholly in front of
-// copies nothing); false when nothing is left.
-bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch) {
+// copies nothing); false when nothing is left. `whole` is cleared when a plane cut it.
+bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch, bool& whole) {
   for (const Plane& plane : planes) {
     bool allKept = true;
     for (const Vec3& p : target) {
@@ -171,6 +215,7 @@ bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsi
       }
     }
     if (allKept) continue;
+    whole = false;
     if (!clipKeep(target, plane, 1.0, epsilon, scratch)) return false;
     target.swap(scratch);
   }
@@ -211,7 +256,7 @@ struct Graph {
   std::vector<Bounds> entryBox;            // per cluster, the bounds of its portals
 };
 
-Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
+Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) {
   Graph g;
   g.clusters = clusters;
   g.words = (clusters + 63) / 64;
@@ -235,6 +280,7 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters) {
         p.radius = std::max(p.radius, length(v - p.centre));
         g.entryBox[p.to].add(v);
       }
+      edgeFrames(p.winding, epsilon, p.edges);
       const uint32_t id = uint32_t(g.passages.size());
       g.out[p.from].push_back(id);
       g.in[p.to].push_back(id);
@@ -302,12 +348,10 @@ bool mightSets(const Graph& g, double epsilon, uint64_t limit, BitTable& table, 
 // corner of b at the smallest angle from a's plane. So each edge needs one pass over b to find
 // that corner and one to confirm the plane, both in the plane across the edge (O(|a|·|b|) in
 // all); planes through other corners, which cut into b, are never formed.
-void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon, std::vector<Plane>& planes) {
+void addSeparators(const Winding& a, const std::vector<EdgeFrame>& edges, const Winding& b, bool flip, double epsilon,
+                   std::vector<Plane>& planes) {
   const size_t na = a.size(), nb = b.size();
   if (na < 3 || nb < 3) return;
-  Vec3 centre{0, 0, 0};  // which way a lies from each of its edges
-  for (const Vec3& p : a) centre = centre + p;
-  centre = centre * (1.0 / double(na));
   double xs[64], ys[64];
   std::vector<double> heap;
   double* x = xs;
@@ -317,19 +361,11 @@ void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon
     x = heap.data();
     y = heap.data() + nb;
   }
-  for (size_t i = 0; i < na; ++i) {
-    const Vec3& a0 = a[i];
-    const Vec3 edge = a[(i + 1) % na] - a0;
-    const double edgeLength = length(edge);
-    if (edgeLength <= epsilon) continue;
-    const Vec3 d = edge * (1.0 / edgeLength);
-    // The plane across the edge: e1 from the edge towards a (in a's plane), e2 = d × e1.
-    Vec3 e1 = centre - a0;
-    e1 = e1 - d * dot(e1, d);
-    const double inward = length(e1);
-    if (inward <= epsilon) continue;
-    e1 = e1 * (1.0 / inward);
-    Vec3 e2 = cross(d, e1);
+  for (const EdgeFrame& f : edges) {
+    const Vec3& a0 = f.a0;
+    const Vec3& e1 = f.e1;
+    const double inward = f.inward, edgeLength = f.edgeLength;
+    Vec3 e2 = f.e2;
     int above = 0, below = 0;
     for (size_t j = 0; j < nb; ++j) {
       const Vec3 v = b[j] - a0;
@@ -373,11 +409,13 @@ void addSeparators(const Winding& a, const Winding& b, bool flip, double epsilon
   }
 }
 
-// The planes a line from `source` through `pass` stays in front of beyond the pass.
-void separatorsOf(const Winding& source, const Winding& pass, double epsilon, std::vector<Plane>& planes) {
+// The planes a line from `source` through `pass` stays in front of beyond the pass, from the
+// two windings' edge frames.
+void separatorsOf(const Winding& source, const std::vector<EdgeFrame>& sourceEdges, const Winding& pass,
+                  const std::vector<EdgeFrame>& passEdges, double epsilon, std::vector<Plane>& planes) {
   planes.clear();
-  addSeparators(source, pass, false, epsilon, planes);
-  addSeparators(pass, source, true, epsilon, planes);
+  addSeparators(source, sourceEdges, pass, false, epsilon, planes);
+  addSeparators(pass, passEdges, source, true, epsilon, planes);
 }
 
 struct Frame {
@@ -385,6 +423,9 @@ struct Frame {
   uint32_t passage = 0;  // the passage crossed into the cluster
   uint32_t next = 0;     // the next of the cluster's passages to try
   bool ready = false;    // separators computed and might-see culled
+  // The source is the first passage's winding, the pass its passage's, uncut: their edge
+  // frames are the passages'.
+  bool sourceWhole = true, passWhole = true;
   Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
   std::vector<Word> might;
   std::vector<Plane> separators;
@@ -394,6 +435,8 @@ struct FlowScratch {
   std::vector<Frame> frames;  // by depth, reused
   std::vector<uint8_t> onPath;
   Winding clipped;
+  std::vector<EdgeFrame> sourceEdges, passEdges;  // of a cut source or pass
+  std::vector<Word> siblings;                     // what the finished passages of the cluster found
 };
 
 class Flow {
@@ -422,6 +465,7 @@ class Flow {
     base.next = 0;
     base.ready = true;  // no pass: nothing to separate yet
     base.source = p.winding;
+    base.sourceWhole = true;
     base.pass.clear();
     base.might.resize(words);
     const Word* might = sets_.row(pid);
@@ -433,7 +477,11 @@ class Flow {
       Frame& here = s.frames[depth];
       if (!here.ready) {
         here.ready = true;
-        separatorsOf(here.source, here.pass, epsilon_, here.separators);
+        if (!mayContinue(s, here, row)) {
+          if (!pop(s, depth)) break;
+          continue;
+        }
+        separators(s, here, pid);
         if (!cull(here, row)) {
           if (!pop(s, depth)) break;
           continue;
@@ -460,10 +508,13 @@ class Flow {
       }
       if (!fresh) continue;
       // The pass: q in front of the chain's first passage, within the frame's separators.
-      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass)) continue;
-      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped)) continue;
+      bool passWhole = true, sourceWhole = true;
+      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass, &passWhole)) continue;
+      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped, passWhole)) continue;
       // The source: behind q.
-      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
+      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source, &sourceWhole)) continue;
+      next.passWhole = passWhole;
+      next.sourceWhole = at.sourceWhole && sourceWhole;
       mark(row, q.to);
       ++steps;
       if (cap && steps > cap) {
@@ -473,7 +524,7 @@ class Flow {
       }
       next.passage = qid;
       if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
-        separatorsOf(next.source, next.pass, epsilon_, next.separators);
+        separators(s, next, pid);
         cull(next, row);
         for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
         continue;
@@ -489,6 +540,37 @@ class Flow {
   }
 
  private:
+  // Whether some passage out of the frame's cluster leads to a cluster off the chain that its
+  // might-see set holds, with something new to the row in reach: a frame without one ends
+  // without its separators, which could only take clusters away.
+  bool mayContinue(const FlowScratch& s, const Frame& f, const Word* row) const {
+    for (uint32_t qid : g_.out[f.cluster]) {
+      const Passage& q = g_.passages[qid];
+      if (s.onPath[q.to] || !test(f.might.data(), q.to)) continue;
+      const Word* qMight = sets_.row(qid);
+      const Word* qPossible = possible_.row(q.to);
+      for (uint32_t w = 0; w < g_.words; ++w) {
+        if ((f.might[w] & qMight[w] & qPossible[w] & ~row[w]) != 0) return true;
+      }
+    }
+    return false;
+  }
+
+  // The frame's separators, from the passages' edge frames where its windings are uncut.
+  void separators(FlowScratch& s, Frame& f, uint32_t first) const {
+    const std::vector<EdgeFrame>* sourceEdges = &g_.passages[first].edges;
+    const std::vector<EdgeFrame>* passEdges = &g_.passages[f.passage].edges;
+    if (!f.sourceWhole) {
+      edgeFrames(f.source, epsilon_, s.sourceEdges);
+      sourceEdges = &s.sourceEdges;
+    }
+    if (!f.passWhole) {
+      edgeFrames(f.pass, epsilon_, s.passEdges);
+      passEdges = &s.passEdges;
+    }
+    separatorsOf(f.source, *sourceEdges, f.pass, *passEdges, epsilon_, f.separators);
+  }
+
   static Frame& frame(FlowScratch& s, size_t depth) {
     if (s.frames.size() <= depth) s.frames.resize(depth + 1);
     return s.frames[depth];
@@ -622,20 +704,33 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
   // the deferral the whole flow takes 4.0 million, and q1_mountain's 6.4 instead of 10.4.)
   constexpr uint64_t kDeferAfter = 20000;
   const size_t firstOrder = order.size();
+  std::vector<size_t> groups;  // where each cluster's run of the wave starts
   for (size_t begin = 0, end = 0; begin < order.size(); begin = end) {
     end = std::min(begin < firstOrder ? firstOrder : order.size(), begin + kWave);
     const uint64_t cap = begin < firstOrder && maxDepth == SIZE_MAX ? kDeferAfter : 0;
-    tbb::parallel_for(tbb::blocked_range<size_t>(begin, end, 1), [&](const tbb::blocked_range<size_t>& r) {
+    // The wave's passages by cluster: a cluster's passages run one after the other, each
+    // starting with what its finished siblings found.
+    groups.clear();
+    for (size_t i = begin; i < end; ++i) {
+      if (i == begin || g.passages[order[i]].from != g.passages[order[i - 1]].from) groups.push_back(i);
+    }
+    groups.push_back(end);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, groups.size() - 1, 1), [&](const tbb::blocked_range<size_t>& r) {
       FlowScratch& s = scratch.local();
-      for (size_t i = r.begin(); i != r.end(); ++i) {
-        const uint32_t pid = order[i];
-        Word* set = full.row(pid);
-        const Word* seen = known.row(g.passages[pid].from);
-        const Word* might = sets.row(pid);
-        for (uint32_t w = 0; w < words; ++w) set[w] = seen[w] & might[w];
-        bool stopped = false;
-        waveSteps[i - begin] = flow.passageRow(pid, set, s, cap, stopped);
-        waveStopped[i - begin] = stopped;
+      for (size_t k = r.begin(); k != r.end(); ++k) {
+        s.siblings.assign(words, 0);
+        for (size_t i = groups[k]; i < groups[k + 1]; ++i) {
+          const uint32_t pid = order[i];
+          Word* set = full.row(pid);
+          const Word* seen = known.row(g.passages[pid].from);
+          const Word* might = sets.row(pid);
+          for (uint32_t w = 0; w < words; ++w) set[w] = (seen[w] | s.siblings[w]) & might[w];
+          bool stopped = false;
+          waveSteps[i - begin] = flow.passageRow(pid, set, s, cap, stopped);
+          waveStopped[i - begin] = stopped;
+          if (stopped) continue;
+          for (uint32_t w = 0; w < words; ++w) s.siblings[w] |= set[w];
+        }
       }
     });
     for (size_t i = begin; i < end; ++i) {
@@ -687,7 +782,7 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
   vis.leafCluster = input.clusters.leafCluster;
   const double epsilon = std::max(options.epsilon, 1e-9);
 
-  const Graph g = passageGraph(input.portals, input.clusters.count);
+  const Graph g = passageGraph(input.portals, input.clusters.count, epsilon);
   BitTable rows;
   uint64_t steps = 0;
   bool abandoned = false;
