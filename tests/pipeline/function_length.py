@@ -17,8 +17,6 @@ ALLOWED = {
     "lib/gbsp/space/leaves.cpp:assignLeafContents",
     "lib/gbsp/space/fill.cpp:fillAndHide",
     "lib/gbsp/bsp/prepare.cpp:prepareInput",
-    "lib/gbsp/portals/portals.cpp:buildPortals",
-    "lib/gbsp/space/tjunctions.cpp:repairTJunctions",
 }
 
 source, ctags = sys.argv[1], sys.argv[2]
