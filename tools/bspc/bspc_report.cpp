@@ -179,8 +179,8 @@ std::string statisticsJson(const BspcOptions& options, const ToolContext& contex
   };
   for (size_t m = 0; m < output.models.size(); ++m) {
     const Model& model = output.models[m];
-    models.push_back(modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions,
-                               figures.models[m]));
+    models.push_back(
+        modelJson(model.index, model.classname, model.tree, model.build.maxDepth, model.tjunctions, figures.models[m]));
   }
   stats["models"] = models;
   stats["leak"] = {{"checked", world.seal.checked}, {"leaked", world.seal.leak.leaked}};

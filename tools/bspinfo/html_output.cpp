@@ -42,17 +42,19 @@ std::string viewerPage(const std::string& input, const GbspFile& file, const std
                        const std::string& leakSource) {
   ViewerInput page;
   page.title = std::filesystem::path(input).filename().string();
-  page.world = &file.tree;
-  for (const Submodel& model : file.models) page.submodels.push_back({&model.tree, model.origin, model.entity});
   if (file.entities) {
     for (const entity::Entity& e : file.entities->entities) {
       page.entities.push_back(
           {e.classname, e.name, Vec3{e.origin[0], e.origin[1], e.origin[2]}, e.angles[1], kNoViewerModel});
     }
   }
-  for (size_t k = 0; k < file.models.size(); ++k) {
-    const uint32_t entity = file.models[k].entity;
-    if (entity < page.entities.size()) page.entities[entity].model = uint32_t(k + 1);
+  for (const ModelView& model : fileModels(file)) {
+    if (model.index == 0) {
+      page.world = model.tree;
+      continue;
+    }
+    page.submodels.push_back({model.tree, model.origin, model.entity});
+    if (model.entity < page.entities.size()) page.entities[model.entity].model = model.index;
   }
   page.visibility = pvsRowsForPage(file);
   page.leakPath = leakPath;

@@ -41,9 +41,9 @@ ordered_json contentsJson(const TreeStats& s) {
   return contents;
 }
 
-// The classname of model `model`'s entity ("" when the lump does not name it).
-std::string modelClassname(const entity::EntityLump& lump, const Submodel& model) {
-  return model.entity < lump.entities.size() ? lump.entities[model.entity].classname : std::string();
+// The classname of a model's entity ("" when the lump does not name it).
+std::string modelClassname(const entity::EntityLump& lump, uint32_t entity) {
+  return entity < lump.entities.size() ? lump.entities[entity].classname : std::string();
 }
 
 // One model's figures for the statistics: model 0 is the world, model k + 1 is file.models[k].
@@ -63,16 +63,23 @@ struct ModelFigures {
 std::vector<ModelFigures> modelFigures(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& world,
                                        const std::optional<Box>& worldBox) {
   std::vector<ModelFigures> list;
-  list.push_back({0, "worldspawn", &file.tree, Vec3{}, kNoModelEntity, world, worldBox});
-  for (size_t k = 0; k < file.models.size(); ++k) {
-    const Submodel& model = file.models[k];
-    ModelFigures figures{uint32_t(k + 1), modelClassname(lump, model), &model.tree, model.origin, model.entity, {}, {}};
-    if (worldBox) {
+  for (const ModelView& model : fileModels(file)) {
+    ModelFigures figures{model.index,
+                         model.index == 0 ? std::string("worldspawn") : modelClassname(lump, model.entity),
+                         model.tree,
+                         model.origin,
+                         model.entity,
+                         {},
+                         {}};
+    if (model.index == 0) {
+      figures.stats = world;
+      figures.volumeBox = worldBox;
+    } else if (worldBox) {
       Box box;
-      figures.stats = statsWithVolumes(model.tree, 0, box);
+      figures.stats = statsWithVolumes(*model.tree, 0, box);
       figures.volumeBox = box;
     } else {
-      figures.stats = computeStats(model.tree, 0);
+      figures.stats = computeStats(*model.tree, 0);
     }
     list.push_back(std::move(figures));
   }

@@ -1,3 +1,5 @@
+#include <span>
+
 #include "bspinfo/verify_report.h"
 
 #include <fmt/format.h>
@@ -16,16 +18,18 @@ namespace gbsp::tools {
 using nlohmann::ordered_json;
 
 std::string runVerify(const BspinfoOptions& options, const GbspFile& file, int& code) {
-  VerifyOptions verifyOptions;
-  if (!file.visibility.empty()) verifyOptions.visibility = &file.visibility;
-  const VerifyReport report = verifyTree(file.tree, verifyOptions);
-  // Each submodel's tree too (the world's report is the document's; the models' are listed).
-  std::vector<VerifyReport> models;
-  uint64_t violations = report.totalViolations;
-  for (const Submodel& model : file.models) {
-    models.push_back(verifyTree(model.tree));
-    violations += models.back().totalViolations;
+  // Every model's tree, the world first (the world's report is the document's, with the PVS
+  // checked; the submodels' are listed).
+  std::vector<VerifyReport> reports;
+  uint64_t violations = 0;
+  for (const ModelView& model : fileModels(file)) {
+    VerifyOptions verifyOptions;
+    if (model.index == 0 && !file.visibility.empty()) verifyOptions.visibility = &file.visibility;
+    reports.push_back(verifyTree(*model.tree, verifyOptions));
+    violations += reports.back().totalViolations;
   }
+  const VerifyReport& report = reports.front();
+  const std::span<const VerifyReport> models = std::span<const VerifyReport>(reports).subspan(1);
   if (violations > 0) {
     // Every non-zero exit says why on stderr (docs/exit-codes.md); the report is on stdout.
     printStderr("bspinfo: error: {}: the exact oracle found {} violation(s)\n", options.input, violations);

@@ -63,8 +63,8 @@ struct Model {
   PortalGraph portals;              // the world's; only its box without CompileOptions::keepPortals
   uint64_t portalCount = 0;         // the world's: portals.portals.size() when it was cut
   std::vector<double> leafVolumes;  // the world's leafVolumes(portals) with CompileOptions::leafVolumes
-  SealCheck seal;         // the world's; seal.leak.leaked: the level is open to the void (the caller decides)
-  FillReport fill;        // hidden fragments (CompileOptions::fill); the world's outside leaves too
+  SealCheck seal;                   // the world's; seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;                  // hidden fragments (CompileOptions::fill); the world's outside leaves too
   VisInput visInput;      // the world's clusters and their portals: computed for a sealed level (even with vis none)
   Visibility visibility;  // the world's PVS: empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;

@@ -497,6 +497,17 @@ DecodeStatus decodeOptionalLumps(const std::vector<OptionalLump>& optional, Gbsp
 
 }  // namespace
 
+std::vector<ModelView> fileModels(const GbspFile& file) {
+  std::vector<ModelView> views;
+  views.reserve(file.models.size() + 1);
+  views.push_back({0, &file.tree, Vec3{}, kNoModelEntity});
+  for (size_t k = 0; k < file.models.size(); ++k) {
+    const Submodel& model = file.models[k];
+    views.push_back({uint32_t(k + 1), &model.tree, model.origin, model.entity});
+  }
+  return views;
+}
+
 DecodeStatus decodeGbsp(std::span<const uint8_t> bytes, GbspFile& out) {
   std::vector<OptionalLump> optional;
   DecodeStatus status = decodeContainer(bytes, out, optional);

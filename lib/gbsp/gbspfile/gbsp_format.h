@@ -127,6 +127,18 @@ struct GbspFile {
   std::vector<LumpInfo> lumps;     // the directory as read, in file order
 };
 
+// One model of a decoded file, as a reader walks them all in one loop: model 0 is the world
+// (the file's tree, origin (0, 0, 0), no entity index), model k + 1 is file.models[k].
+struct ModelView {
+  uint32_t index = 0;
+  const Tree* tree = nullptr;
+  Vec3 origin;
+  uint32_t entity = kNoModelEntity;
+};
+
+// Every model of `file`, the world first; the views point into `file`.
+std::vector<ModelView> fileModels(const GbspFile& file);
+
 // The optional lumps of `file` in the order encodeGbsp writes them: entities, cluster
 // visibility, models, provenance, then the unknown lumps in their order. The tree is not read
 // (the compiler encodes these beside a tree it streams to its output).
