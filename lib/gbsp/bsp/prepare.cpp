@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "gbsp/bsp/brush_topology.h"
@@ -179,6 +180,251 @@ bool isHintFace(const Map& map, const Face& face) {
   return decideContents({&source, 1}, "") == Contents::Hint;
 }
 
+// A brush's polygons wait here, per face, until its faces are done; they then enter the
+// plane table and the source list in the faces' canonical order (canonicalFaceLess), so
+// that the tree does not depend on the order of a brush's faces or on the corner each
+// starts from (a Draco encoder reorders both).
+struct Pending {
+  std::vector<Vertex> vertices;
+  Plane plane;
+};
+
+// What the steps of prepareInput share about the brush in hand. Its tables are kept from
+// one brush to the next (their storage is reused; a face skipped as a hint brush's non-hint
+// face keeps the ring last written at its index).
+struct BrushWork {
+  std::vector<std::vector<Pending>> pending;  // per face: its polygons
+  std::vector<std::vector<Vertex>> rings;     // per face: its canonical ring
+  std::vector<std::vector<Vec3>> outlines;    // the kept faces, for the closedness check
+  std::vector<uint32_t> outlineFace;          // which face each outline is
+};
+
+// The face in hand and where its warnings go.
+struct FaceSite {
+  const Map& map;
+  const Brush& brush;
+  size_t face;
+  double epsilon;
+  Diagnostics& diagnostics;
+  void warn(const std::string& message) const {
+    diagnostics.warn(map.sourceFile, brush.faces[face].line, faceLabel(brush, face), message);
+  }
+};
+
+// A face with its repeated and straight corners gone, and its plane.
+struct CleanFace {
+  std::vector<Vertex> vertices;
+  Plane plane;
+};
+
+// Step 1. Repeated and straight corners: merged or removed (the covered area is the same).
+// nullopt (with a warning) when what is left bounds no area: the face is dropped.
+std::optional<CleanFace> cleanCorners(const FaceSite& site, const std::vector<Vertex>& ring, PreparedInput& input) {
+  const double epsilon = site.epsilon;
+  uint32_t merged = 0, straight = 0;
+  std::vector<Vertex> welded = weldNearDuplicates(ring, epsilon, merged);
+  const size_t weldedCount = welded.size();
+  std::vector<Vertex> vertices = removeStraightCorners(std::move(welded), epsilon, straight, merged);
+  const std::optional<Plane> plane = polygonPlane(vertices);
+  if (vertices.size() < 3 || !plane) {
+    ++input.droppedFaces;
+    // Beyond about 1e154 the products in a cross product overflow: say so, not "no area".
+    double largest = 0.0;
+    for (const Vertex& v : vertices) {
+      largest = std::max({largest, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+    }
+    if (vertices.size() >= 3 && largest >= kOverflowingCoordinate) {
+      site.warn("face has a coordinate of magnitude " + formatNumber(largest) +
+                ", too large for its plane to be computed (products of coordinates beyond 1e154 overflow a double; "
+                "scale the map down); dropped");
+      return std::nullopt;
+    }
+    site.warn(weldedCount < 3
+                  ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") + " (needs 3); dropped"
+                  : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) + "); dropped");
+    return std::nullopt;
+  }
+  if (merged > 0) {
+    site.warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + formatNumber(epsilon) +
+              " to the one before); merged");
+  }
+  if (straight > 0) {
+    site.warn("face has " + plural(straight, "vertex", "vertices") +
+              " on the straight line through its neighbours (within " + formatNumber(epsilon) + "); removed");
+  }
+  return CleanFace{std::move(vertices), *plane};
+}
+
+// Keeps the face's outline for the closedness check.
+void keepOutline(BrushWork& work, const std::vector<Vertex>& vertices, size_t face) {
+  work.outlines.emplace_back();
+  for (const Vertex& v : vertices) work.outlines.back().push_back(v.position);
+  work.outlineFace.push_back(static_cast<uint32_t>(face));
+}
+
+// Step 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it; the
+// face is dropped (with a warning) when it cannot be.
+void splitIntoConvex(const FaceSite& site, CleanFace clean, bool planar, double deviation, BrushWork& work,
+                     PreparedInput& input) {
+  const double epsilon = site.epsilon;
+  std::vector<Vertex>& vertices = clean.vertices;
+  const Plane& plane = clean.plane;
+  ConvexPartition partition = partitionConvex(vertices, plane.normal, epsilon, !planar);
+  if (partition.status == PartitionStatus::SelfIntersecting && !planar && vertices.size() == 4) {
+    // A twisted quad folds over itself seen along its best-fit normal: its two triangles
+    // on the diagonal from its first vertex are its planar pieces (as a fan triangulation).
+    partition.status = PartitionStatus::Ok;
+    partition.pieces = {{0, 1, 2}, {0, 2, 3}};
+  }
+  if (partition.status != PartitionStatus::Ok) {
+    ++input.droppedFaces;
+    if (partition.status == PartitionStatus::TooManyVertices) {
+      site.warn("face of " + std::to_string(vertices.size()) + " vertices is not " + (planar ? "convex" : "planar") +
+                "; faces of more than " + std::to_string(kMaxPartitionVertices) +
+                " vertices are split only when convex and planar (the limit); dropped");
+    } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
+      // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
+      site.warn("face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+                formatNumber(0.5 * epsilon) +
+                ") and, seen along its best-fit normal, its outline crosses itself; dropped");
+    } else {
+      site.warn(partition.status == PartitionStatus::SelfIntersecting
+                    ? "face outline crosses or touches itself (seen along its normal); dropped"
+                    : "face outline is too degenerate to split into convex pieces; dropped");
+    }
+    return;
+  }
+  ++input.repairedFaces;
+  keepOutline(work, vertices, site.face);
+  uint32_t kept = 0;
+  for (const std::vector<uint32_t>& piece : partition.pieces) {
+    std::vector<Vertex> pieceVertices;
+    pieceVertices.reserve(piece.size());
+    for (uint32_t i : piece) pieceVertices.push_back(vertices[i]);
+    const std::optional<Plane> piecePlane = planar ? std::optional<Plane>(plane) : polygonPlane(pieceVertices);
+    if (!piecePlane) continue;  // a piece without area adds nothing to the cover
+    work.pending[site.face].push_back(Pending{std::move(pieceVertices), *piecePlane});
+    ++kept;
+  }
+  site.warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
+                   : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
+                         formatNumber(0.5 * epsilon) + "); split into " +
+                         plural(kept, "planar convex piece", "planar convex pieces"));
+}
+
+// One face: its canonical ring, then the repairs in order; its polygons wait in `work`.
+void prepareFace(const FaceSite& site, BrushWork& work, PreparedInput& input) {
+  ++input.inputFaces;
+  work.rings[site.face] = canonicalRing(site.brush.faces[site.face].vertices);
+  std::optional<CleanFace> clean = cleanCorners(site, work.rings[site.face], input);
+  if (!clean) return;
+
+  // 2. Planar and convex: kept as it is.
+  const double deviation = maxPlaneDeviation(clean->vertices, clean->plane);
+  const bool planar = deviation <= 0.5 * site.epsilon;
+  if (planar && outlineIsConvex(clean->vertices, clean->plane.normal, site.epsilon)) {
+    keepOutline(work, clean->vertices, site.face);
+    work.pending[site.face].push_back(Pending{std::move(clean->vertices), clean->plane});
+    return;
+  }
+  splitIntoConvex(site, std::move(*clean), planar, deviation, work, input);
+}
+
+// The brush's polygons enter the plane table and the source list, its faces in canonical order.
+void addInCanonicalOrder(const Map& map, const Brush& brush, uint32_t b, BrushWork& work, PreparedInput& input) {
+  std::vector<uint32_t> order(brush.faces.size());
+  for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
+  auto materialName = [&](const Face& face) {
+    return face.material < map.materials.size() ? map.materials[face.material] : std::string();
+  };
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+    const Face& a = brush.faces[x];
+    const Face& c = brush.faces[y];
+    return canonicalFaceLess(work.rings[x], materialName(a), a.attributes, work.rings[y], materialName(c),
+                             c.attributes);
+  });
+  for (uint32_t f : order) {
+    const Face& face = brush.faces[f];
+    for (Pending& polygon : work.pending[f]) {
+      const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
+      const uint32_t source = static_cast<uint32_t>(input.sources.size());
+      input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
+      input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
+    }
+  }
+}
+
+// 4. The brush should be a closed solid; an open one still compiles (with a warning).
+void checkClosedSolid(const Map& map, const Brush& brush, double epsilon, const BrushWork& work,
+                      Diagnostics& diagnostics) {
+  const std::vector<std::vector<Vec3>>& outlines = work.outlines;
+  const BrushTopology topology = checkBrushTopology(outlines);
+  const std::string place = "brush \"" + brush.name + "\"";
+  if (topology.openEdges > 0) {
+    const uint32_t f = work.outlineFace[topology.openEdgeFace];
+    diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
+                     "brush is not closed: " + plural(topology.openEdges, "open edge", "open edges") +
+                         ", the first from " + point(topology.openEdgeFrom) + " to " + point(topology.openEdgeTo) +
+                         " of face " + std::to_string(f + 1) + " has no face on its other side");
+  }
+  if (topology.rejectedFaces > 0) {
+    const uint32_t f = work.outlineFace[topology.firstRejectedFace];
+    diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
+                     "brush surface is not a manifold: face " + std::to_string(f + 1) +
+                         (topology.rejectedFaces > 1 ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
+                                                     : std::string()) +
+                         " would share an edge with two other faces, run an edge the same way as its "
+                         "neighbour (inconsistent winding) or meet the surface at a lone vertex");
+  }
+  if (topology.closed() && brush.contents != uint32_t(Contents::Empty)) {
+    // A closed surface whose faces all face inward is not a solid (docs/queries.md): its
+    // volume, by fan triangles about one corner, is below minus a skin of 4·epsilon.
+    const Vec3 origin = outlines[0][0];
+    double volume = 0.0, area = 0.0;
+    for (const std::vector<Vec3>& outline : outlines) {
+      const Vec3 a = outline[0] - origin;
+      for (size_t i = 1; i + 1 < outline.size(); ++i) {
+        const Vec3 b = outline[i] - origin, c = outline[i + 1] - origin;
+        volume += dot(a, cross(b, c)) / 6.0;
+        area += 0.5 * length(cross(b - a, c - a));
+      }
+    }
+    if (volume < -2.0 * epsilon * area) {
+      diagnostics.warn(map.sourceFile, brush.faces[work.outlineFace[0]].line, place,
+                       "brush faces inward (its closed surface encloses a negative volume): a surface only, it "
+                       "fills no leaf; reverse its faces' winding to make it a solid");
+    }
+  }
+}
+
+// One brush: its faces repaired, its polygons added in canonical order, its closedness checked.
+BrushRecord prepareBrush(const Map& map, uint32_t b, double epsilon, Diagnostics& diagnostics, BrushWork& work,
+                         PreparedInput& input) {
+  const Brush& brush = map.brushes[b];
+  BrushRecord record;
+  record.name = brush.name;
+  record.contents = brush.contents;
+  record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
+  work.outlines.clear();
+  work.outlineFace.clear();
+  // A hint brush's hint faces split space; its other faces (skip) split nothing. (A brush
+  // made hint by its OBJ group alone, with no hint texture, splits by all its faces.)
+  const bool hint = brush.contents == uint32_t(Contents::Hint);
+  const bool hintFacesOnly =
+      hint && std::any_of(brush.faces.begin(), brush.faces.end(), [&](const Face& f) { return isHintFace(map, f); });
+  work.pending.assign(brush.faces.size(), {});
+  work.rings.resize(brush.faces.size());
+  for (size_t f = 0; f < brush.faces.size(); ++f) {
+    if (hintFacesOnly && !isHintFace(map, brush.faces[f])) continue;
+    prepareFace(FaceSite{map, brush, f, epsilon, diagnostics}, work, input);
+  }
+  addInCanonicalOrder(map, brush, b, work, input);
+  // A hint brush fills nothing: its faces need not close.
+  if (!work.outlines.empty() && !hint) checkClosedSolid(map, brush, epsilon, work, diagnostics);
+  record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
+  return record;
+}
+
 }  // namespace
 
 PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
@@ -192,198 +438,9 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
   const double epsilon = input.tolerance.distance;
   input.planes = PlaneTable(epsilon);
 
-  // A brush's polygons wait here, per face, until its faces are done; they then enter the
-  // plane table and the source list in the faces' canonical order (canonicalFaceLess), so
-  // that the tree does not depend on the order of a brush's faces or on the corner each
-  // starts from (a Draco encoder reorders both).
-  struct Pending {
-    std::vector<Vertex> vertices;
-    Plane plane;
-  };
-  std::vector<std::vector<Pending>> pending;
-  std::vector<std::vector<Vertex>> rings;
-  auto addPolygon = [&](std::vector<Vertex> vertices, const Plane& plane, size_t faceIndex) {
-    pending[faceIndex].push_back(Pending{std::move(vertices), plane});
-  };
-
+  BrushWork work;
   for (uint32_t b = 0; b < map.brushes.size(); ++b) {
-    const Brush& brush = map.brushes[b];
-    BrushRecord record;
-    record.name = brush.name;
-    record.contents = brush.contents;
-    record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
-    std::vector<std::vector<Vec3>> outlines;  // the kept faces, for the closedness check
-    std::vector<uint32_t> outlineFace;        // which face each outline is
-    // A hint brush's hint faces split space; its other faces (skip) split nothing. (A brush
-    // made hint by its OBJ group alone, with no hint texture, splits by all its faces.)
-    const bool hint = brush.contents == uint32_t(Contents::Hint);
-    const bool hintFacesOnly =
-        hint && std::any_of(brush.faces.begin(), brush.faces.end(), [&](const Face& f) { return isHintFace(map, f); });
-    pending.assign(brush.faces.size(), {});
-    rings.resize(brush.faces.size());
-    for (size_t f = 0; f < brush.faces.size(); ++f) {
-      const Face& face = brush.faces[f];
-      if (hintFacesOnly && !isHintFace(map, face)) continue;
-      auto warn = [&](const std::string& message) {
-        diagnostics.warn(map.sourceFile, face.line, faceLabel(brush, f), message);
-      };
-      ++input.inputFaces;
-      rings[f] = canonicalRing(face.vertices);
-
-      // 1. Repeated and straight corners: merged or removed (the covered area is the same).
-      uint32_t merged = 0, straight = 0;
-      std::vector<Vertex> welded = weldNearDuplicates(rings[f], epsilon, merged);
-      const size_t weldedCount = welded.size();
-      std::vector<Vertex> vertices = removeStraightCorners(std::move(welded), epsilon, straight, merged);
-      const std::optional<Plane> plane = polygonPlane(vertices);
-      if (vertices.size() < 3 || !plane) {
-        ++input.droppedFaces;
-        // Beyond about 1e154 the products in a cross product overflow: say so, not "no area".
-        double largest = 0.0;
-        for (const Vertex& v : vertices) {
-          largest = std::max({largest, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
-        }
-        if (vertices.size() >= 3 && largest >= kOverflowingCoordinate) {
-          warn("face has a coordinate of magnitude " + formatNumber(largest) +
-               ", too large for its plane to be computed (products of coordinates beyond 1e154 overflow a double; "
-               "scale the map down); dropped");
-          continue;
-        }
-        warn(weldedCount < 3
-                 ? "face has " + plural(weldedCount, "distinct vertex", "distinct vertices") + " (needs 3); dropped"
-                 : "face has no area (its vertices lie on one line, within " + formatNumber(epsilon) + "); dropped");
-        continue;
-      }
-      if (merged > 0) {
-        warn("face repeats " + plural(merged, "vertex", "vertices") + " (closer than " + formatNumber(epsilon) +
-             " to the one before); merged");
-      }
-      if (straight > 0) {
-        warn("face has " + plural(straight, "vertex", "vertices") +
-             " on the straight line through its neighbours (within " + formatNumber(epsilon) + "); removed");
-      }
-
-      // 2. Planar and convex: kept as it is.
-      const double deviation = maxPlaneDeviation(vertices, *plane);
-      const bool planar = deviation <= 0.5 * epsilon;
-      if (planar && outlineIsConvex(vertices, plane->normal, epsilon)) {
-        outlines.emplace_back();
-        for (const Vertex& v : vertices) outlines.back().push_back(v.position);
-        outlineFace.push_back(static_cast<uint32_t>(f));
-        addPolygon(std::move(vertices), *plane, f);
-        continue;
-      }
-
-      // 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it.
-      ConvexPartition partition = partitionConvex(vertices, plane->normal, epsilon, !planar);
-      if (partition.status == PartitionStatus::SelfIntersecting && !planar && vertices.size() == 4) {
-        // A twisted quad folds over itself seen along its best-fit normal: its two triangles
-        // on the diagonal from its first vertex are its planar pieces (as a fan triangulation).
-        partition.status = PartitionStatus::Ok;
-        partition.pieces = {{0, 1, 2}, {0, 2, 3}};
-      }
-      if (partition.status != PartitionStatus::Ok) {
-        ++input.droppedFaces;
-        if (partition.status == PartitionStatus::TooManyVertices) {
-          warn("face of " + std::to_string(vertices.size()) + " vertices is not " + (planar ? "convex" : "planar") +
-               "; faces of more than " + std::to_string(kMaxPartitionVertices) +
-               " vertices are split only when convex and planar (the limit); dropped");
-        } else if (partition.status == PartitionStatus::SelfIntersecting && !planar) {
-          // A twisted (non-planar) outline folds over itself when seen along its best-fit normal.
-          warn("face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
-               formatNumber(0.5 * epsilon) +
-               ") and, seen along its best-fit normal, its outline crosses itself; dropped");
-        } else {
-          warn(partition.status == PartitionStatus::SelfIntersecting
-                   ? "face outline crosses or touches itself (seen along its normal); dropped"
-                   : "face outline is too degenerate to split into convex pieces; dropped");
-        }
-        continue;
-      }
-      ++input.repairedFaces;
-      outlines.emplace_back();
-      for (const Vertex& v : vertices) outlines.back().push_back(v.position);
-      outlineFace.push_back(static_cast<uint32_t>(f));
-      uint32_t kept = 0;
-      for (const std::vector<uint32_t>& piece : partition.pieces) {
-        std::vector<Vertex> pieceVertices;
-        pieceVertices.reserve(piece.size());
-        for (uint32_t i : piece) pieceVertices.push_back(vertices[i]);
-        const std::optional<Plane> piecePlane = planar ? plane : polygonPlane(pieceVertices);
-        if (!piecePlane) continue;  // a piece without area adds nothing to the cover
-        addPolygon(std::move(pieceVertices), *piecePlane, f);
-        ++kept;
-      }
-      warn(planar ? "face is not convex; split into " + plural(kept, "convex piece", "convex pieces")
-                  : "face is not planar (a vertex is " + formatNumber(deviation) + " from its plane, more than " +
-                        formatNumber(0.5 * epsilon) + "); split into " +
-                        plural(kept, "planar convex piece", "planar convex pieces"));
-    }
-
-    // The brush's polygons, its faces in canonical order.
-    std::vector<uint32_t> order(brush.faces.size());
-    for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
-    auto materialName = [&](const Face& face) {
-      return face.material < map.materials.size() ? map.materials[face.material] : std::string();
-    };
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
-      const Face& a = brush.faces[x];
-      const Face& c = brush.faces[y];
-      return canonicalFaceLess(rings[x], materialName(a), a.attributes, rings[y], materialName(c), c.attributes);
-    });
-    for (uint32_t f : order) {
-      const Face& face = brush.faces[f];
-      for (Pending& polygon : pending[f]) {
-        const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
-        const uint32_t source = static_cast<uint32_t>(input.sources.size());
-        input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
-        input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
-      }
-    }
-
-    // 4. The brush should be a closed solid; an open one still compiles (with a warning).
-    if (!outlines.empty() && !hint) {  // a hint brush fills nothing: its faces need not close
-      const BrushTopology topology = checkBrushTopology(outlines);
-      const std::string place = "brush \"" + brush.name + "\"";
-      if (topology.openEdges > 0) {
-        const uint32_t f = outlineFace[topology.openEdgeFace];
-        diagnostics.warn(map.sourceFile, brush.faces[f].line, place,
-                         "brush is not closed: " + plural(topology.openEdges, "open edge", "open edges") +
-                             ", the first from " + point(topology.openEdgeFrom) + " to " + point(topology.openEdgeTo) +
-                             " of face " + std::to_string(f + 1) + " has no face on its other side");
-      }
-      if (topology.rejectedFaces > 0) {
-        const uint32_t f = outlineFace[topology.firstRejectedFace];
-        diagnostics.warn(
-            map.sourceFile, brush.faces[f].line, place,
-            "brush surface is not a manifold: face " + std::to_string(f + 1) +
-                (topology.rejectedFaces > 1 ? " (and " + std::to_string(topology.rejectedFaces - 1) + " more)"
-                                            : std::string()) +
-                " would share an edge with two other faces, run an edge the same way as its "
-                "neighbour (inconsistent winding) or meet the surface at a lone vertex");
-      }
-      if (topology.closed() && brush.contents != uint32_t(Contents::Empty)) {
-        // A closed surface whose faces all face inward is not a solid (docs/queries.md): its
-        // volume, by fan triangles about one corner, is below minus a skin of 4·epsilon.
-        const Vec3 origin = outlines[0][0];
-        double volume = 0.0, area = 0.0;
-        for (const std::vector<Vec3>& outline : outlines) {
-          const Vec3 a = outline[0] - origin;
-          for (size_t i = 1; i + 1 < outline.size(); ++i) {
-            const Vec3 b = outline[i] - origin, c = outline[i + 1] - origin;
-            volume += dot(a, cross(b, c)) / 6.0;
-            area += 0.5 * length(cross(b - a, c - a));
-          }
-        }
-        if (volume < -2.0 * epsilon * area) {
-          diagnostics.warn(map.sourceFile, brush.faces[outlineFace[0]].line, place,
-                           "brush faces inward (its closed surface encloses a negative volume): a surface only, it "
-                           "fills no leaf; reverse its faces' winding to make it a solid");
-        }
-      }
-    }
-    record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
-    input.brushes.push_back(std::move(record));
+    input.brushes.push_back(prepareBrush(map, b, epsilon, diagnostics, work, input));
   }
 
   if (input.polygons.empty()) {
