@@ -319,32 +319,27 @@ class CoplanarResolver {
   std::deque<std::vector<Vertex>>& arena_;
 };
 
-}  // namespace
+// How each fragment faces (whole), and the parts of those seen that are cut (else empty).
+struct Judged {
+  std::vector<uint8_t> opposite;  // which part of its node each fragment is in
+  std::vector<Facing> facing;
+  std::vector<std::vector<Cutter::Piece>> cuts;
+};
 
-FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, bool merge) {
-  FillReport report;
-  report.fragmentsBefore = static_cast<uint32_t>(tree.fragments.size());
-  if (outside.size() == tree.leaves.size()) {
-    for (size_t leaf = 0; leaf < outside.size(); ++leaf) {
-      tree.leaves[leaf].outside = outside[leaf] != 0;
-      report.outsideLeaves += outside[leaf] != 0;
-    }
-  }
-  if (tree.leaves.empty() || tree.nodes.empty()) {
-    report.fragmentsAfter = report.fragmentsBefore;
-    return report;
-  }
-
+// Each fragment whole first (the Walker stops at the first leaf that can be seen into);
+// then a fragment seen somewhere is cut, when parts of it are seen and parts are not.
+Judged judgeFragments(const Tree& view, bool cut) {
+  Judged judged;
   // Which part of its node each fragment is in (same-facing or opposite).
-  std::vector<uint8_t> opposite(tree.fragments.size(), 0);
-  for (const Node& node : tree.nodes) {
+  std::vector<uint8_t>& opposite = judged.opposite;
+  opposite.assign(view.fragments.size(), 0);
+  for (const Node& node : view.nodes) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
-  // Each fragment whole first (the Walker stops at the first leaf that can be seen into);
-  // then a fragment seen somewhere is cut, when parts of it are seen and parts are not.
-  std::vector<Facing> facing(tree.fragments.size(), Facing::Visible);
-  std::vector<std::vector<Cutter::Piece>> cuts(tree.fragments.size());
-  const Tree& view = tree;
+  std::vector<Facing>& facing = judged.facing;
+  std::vector<std::vector<Cutter::Piece>>& cuts = judged.cuts;
+  facing.assign(view.fragments.size(), Facing::Visible);
+  cuts.resize(view.fragments.size());
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, view.fragments.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
         Walker walker(view);
@@ -368,70 +363,175 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, b
           if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = std::move(outcome->pieces);
         }
       });
+  return judged;
+}
 
-  // The new tables: drawn fragments node by node, then the hidden ones, each fragment's
-  // vertices in that order.
-  std::vector<Out> kept;
-  kept.reserve(tree.fragments.size());
-  struct OutHidden {
-    Out out;
-    bool opposite;
-    bool facedOutside;
-    bool merges = false;  // a piece this call's cuts hid, which may join another of its kind
-  };
-  std::vector<OutHidden> hidden;
-  std::deque<std::vector<Vertex>> arena;
-  CoplanarResolver resolver(tree, arena);
-  for (const HiddenFragment& h : tree.hiddenFragments) {
-    hidden.push_back(
-        {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
-         h.opposite,
-         h.facedOutside,
-         false});
+// A fragment of the new hidden table, with its flags.
+struct OutHidden {
+  Out out;
+  bool opposite;
+  bool facedOutside;
+  bool merges = false;  // a piece this call's cuts hid, which may join another of its kind
+};
+
+// The new tables: drawn fragments node by node, then the hidden ones, each fragment's
+// vertices in that order. The steps run node by node (gather, resolve, merge), then write.
+class TableRebuild {
+ public:
+  TableRebuild(Tree& tree, FillReport& report) : tree_(tree), report_(report), resolver_(tree, arena_) {
+    kept_.reserve(tree.fragments.size());
+    for (const HiddenFragment& h : tree.hiddenFragments) {
+      hidden_.push_back(
+          {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
+           h.opposite,
+           h.facedOutside,
+           false});
+    }
   }
+
+  // Node n's fragments (or the pieces of those cut) into the drawn or the hidden list.
+  void gather(size_t n, const Judged& judged) {
+    Node& node = tree_.nodes[n];
+    const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
+    node.firstFragment = static_cast<uint32_t>(kept_.size());
+    node.sameCount = node.oppositeCount = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+      const uint32_t f = first + k;
+      const Fragment& fragment = tree_.fragments[f];
+      const bool isOpposite = k >= same;
+      const std::vector<Cutter::Piece>& cut = judged.cuts[f];
+      if (!cut.empty()) {
+        ++report_.fragmentsCut;
+        report_.piecesAdded += static_cast<uint32_t>(cut.size() - 1);
+        for (const Cutter::Piece& piece : cut) {
+          const Out out{fragment, piece.vertices};
+          if (piece.visible) {
+            kept_.push_back(out);
+            ++(isOpposite ? node.oppositeCount : node.sameCount);
+          } else {
+            ++(piece.facedOutside ? report_.hiddenFacingOutside : report_.hiddenFacingOpaque);
+            hidden_.push_back({out, isOpposite, piece.facedOutside, true});
+          }
+        }
+        continue;
+      }
+      const Out out{fragment,
+                    std::span<const Vertex>(tree_.vertices).subspan(fragment.firstVertex, fragment.vertexCount)};
+      if (judged.facing[f] == Facing::Visible) {
+        kept_.push_back(out);
+        ++(isOpposite ? node.oppositeCount : node.sameCount);
+        continue;
+      }
+      const bool faceOutside = judged.facing[f] == Facing::Outside;
+      ++(faceOutside ? report_.hiddenFacingOutside : report_.hiddenFacingOpaque);
+      hidden_.push_back({out, isOpposite, faceOutside});
+    }
+  }
+
+  // Coplanar overlaps, in each part of the node.
+  void resolveCoplanar(Node& node) {
+    const Vec3 normal = tree_.planes[node.plane].normal;
+    for (int side = 0; side < 2; ++side) {
+      const size_t begin = node.firstFragment + (side ? node.sameCount : 0);
+      const size_t end = begin + (side ? node.oppositeCount : node.sameCount);
+      if (end - begin < 2) continue;
+      std::vector<Out> part(kept_.begin() + begin, kept_.begin() + end);
+      std::vector<Out> covered;
+      const uint32_t added = resolver_.resolve(part, side ? -normal : normal, covered);
+      if (covered.empty()) continue;
+      report_.piecesAdded += added;
+      report_.hiddenCovered += static_cast<uint32_t>(covered.size());
+      ++report_.coplanarResolved;
+      std::vector<Out> tail(kept_.begin() + end, kept_.end());
+      kept_.resize(begin);
+      kept_.insert(kept_.end(), part.begin(), part.end());
+      kept_.insert(kept_.end(), tail.begin(), tail.end());
+      (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
+      for (const Out& c : covered) hidden_.push_back({c, side == 1, false, false});
+    }
+  }
+
   // After the cuts and the coplanar resolution, a node's pieces of one source polygon in one
   // part that share a full edge and whose union is convex are joined again (piece_merge.h):
   // the drawn ones, and the hidden ones this call cut with the same facing (never a covered
   // piece, which must stay inside its one cover). Joined pieces cover what their parts did, so
-  // the draw order and what is hidden do not change. Each joined piece comes with the index of
-  // its first part, whose record and flags it keeps.
-  auto joinPieces = [&](std::span<const Out> pieces, std::span<const uint64_t> groups) {
-    std::vector<std::span<const Vertex>> spans;
-    spans.reserve(pieces.size());
-    for (const Out& o : pieces) spans.push_back(o.vertices);
-    std::vector<std::pair<uint32_t, Out>> result;
-    for (MergedPiece& m : mergeConvexPieces(spans, groups, tree.epsilon)) {
-      if (m.joined.size() == 1) {
-        result.emplace_back(m.first, pieces[m.first]);
-        continue;
-      }
-      arena.push_back(std::move(m.vertices));
-      result.emplace_back(m.first, Out{pieces[m.first].fragment, arena.back()});
-    }
-    return result;
-  };
-  auto mergeNodePieces = [&](Node& node, size_t firstHidden) {
+  // the draw order and what is hidden do not change.
+  void mergeNodePieces(Node& node, size_t firstHidden) {
     std::vector<Out> joined;
     const size_t sameEnd = node.firstFragment + node.sameCount;
     for (int side = 0; side < 2; ++side) {
       const size_t begin = side ? sameEnd : node.firstFragment;
       const size_t end = side ? sameEnd + node.oppositeCount : sameEnd;
       std::vector<uint64_t> groups;
-      for (size_t k = begin; k < end; ++k) groups.push_back(kept[k].fragment.sourcePolygon);
-      const auto part = joinPieces(std::span<const Out>(kept).subspan(begin, end - begin), groups);
-      report.piecesMerged += static_cast<uint32_t>((end - begin) - part.size());
+      for (size_t k = begin; k < end; ++k) groups.push_back(kept_[k].fragment.sourcePolygon);
+      const auto part = joinPieces(std::span<const Out>(kept_).subspan(begin, end - begin), groups);
+      report_.piecesMerged += static_cast<uint32_t>((end - begin) - part.size());
       (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
       for (const auto& [first, out] : part) joined.push_back(out);
     }
-    kept.resize(node.firstFragment);
-    kept.insert(kept.end(), joined.begin(), joined.end());
-    // Hidden pieces: one group per source polygon, part and facing; the others stay alone.
-    const size_t count = hidden.size() - firstHidden;
+    kept_.resize(node.firstFragment);
+    kept_.insert(kept_.end(), joined.begin(), joined.end());
+    mergeHiddenPieces(firstHidden);
+  }
+
+  size_t hiddenCount() const { return hidden_.size(); }
+
+  // The table holds the fragments end to end with room behind them for the T-junction repair
+  // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
+  // table beside it: half the drawn vertices again. Room never written is never made resident.
+  void write() {
+    std::stable_sort(hidden_.begin(), hidden_.end(),
+                     [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
+    size_t drawnVertices = 0, hiddenVertices = 0;
+    for (const Out& out : kept_) drawnVertices += out.vertices.size();
+    for (const OutHidden& h : hidden_) hiddenVertices += h.out.vertices.size();
+    std::vector<Vertex> vertices;
+    vertices.reserve(drawnVertices + hiddenVertices + drawnVertices / 2);
+    auto place = [&vertices](const Out& out) {
+      Fragment fragment = out.fragment;
+      fragment.firstVertex = static_cast<uint32_t>(vertices.size());
+      fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
+      vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
+      return fragment;
+    };
+    std::vector<Fragment> fragments;
+    fragments.reserve(kept_.size());
+    for (const Out& out : kept_) fragments.push_back(place(out));
+    std::vector<HiddenFragment> hiddenFragments;
+    hiddenFragments.reserve(hidden_.size());
+    for (const OutHidden& h : hidden_) hiddenFragments.push_back({place(h.out), h.opposite, h.facedOutside});
+    tree_.fragments = std::move(fragments);
+    tree_.hiddenFragments = std::move(hiddenFragments);
+    tree_.vertices = std::move(vertices);
+  }
+
+ private:
+  // Joins the pieces of each group (mergeConvexPieces). Each joined piece comes with the index
+  // of its first part, whose record and flags it keeps.
+  std::vector<std::pair<uint32_t, Out>> joinPieces(std::span<const Out> pieces, std::span<const uint64_t> groups) {
+    std::vector<std::span<const Vertex>> spans;
+    spans.reserve(pieces.size());
+    for (const Out& o : pieces) spans.push_back(o.vertices);
+    std::vector<std::pair<uint32_t, Out>> result;
+    for (MergedPiece& m : mergeConvexPieces(spans, groups, tree_.epsilon)) {
+      if (m.joined.size() == 1) {
+        result.emplace_back(m.first, pieces[m.first]);
+        continue;
+      }
+      arena_.push_back(std::move(m.vertices));
+      result.emplace_back(m.first, Out{pieces[m.first].fragment, arena_.back()});
+    }
+    return result;
+  }
+
+  // Hidden pieces: one group per source polygon, part and facing; the others stay alone.
+  void mergeHiddenPieces(size_t firstHidden) {
+    const size_t count = hidden_.size() - firstHidden;
     if (count < 2) return;
     std::vector<Out> pieces;
     std::vector<uint64_t> groups;
-    for (size_t k = firstHidden; k < hidden.size(); ++k) {
-      const OutHidden& h = hidden[k];
+    for (size_t k = firstHidden; k < hidden_.size(); ++k) {
+      const OutHidden& h = hidden_[k];
       pieces.push_back(h.out);
       groups.push_back(h.merges ? uint64_t(h.out.fragment.sourcePolygon) * 4 + 2 * h.opposite + h.facedOutside
                                 : (uint64_t(1) << 40) + k);
@@ -441,107 +541,55 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, b
     std::vector<OutHidden> next;
     next.reserve(merged.size());
     for (const auto& [first, out] : merged) {
-      OutHidden h = hidden[firstHidden + first];
+      OutHidden h = hidden_[firstHidden + first];
       h.out = out;
       next.push_back(h);
     }
     // Each join leaves one hidden piece fewer of its facing.
-    for (size_t k = firstHidden; k < hidden.size(); ++k) {
-      if (hidden[k].merges) --(hidden[k].facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
+    for (size_t k = firstHidden; k < hidden_.size(); ++k) {
+      if (hidden_[k].merges) --(hidden_[k].facedOutside ? report_.hiddenFacingOutside : report_.hiddenFacingOpaque);
     }
     for (const OutHidden& h : next) {
-      if (h.merges) ++(h.facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
+      if (h.merges) ++(h.facedOutside ? report_.hiddenFacingOutside : report_.hiddenFacingOpaque);
     }
-    report.piecesMerged += static_cast<uint32_t>(count - merged.size());
-    hidden.resize(firstHidden);
-    hidden.insert(hidden.end(), next.begin(), next.end());
-  };
-
-  for (size_t n = 0; n < tree.nodes.size(); ++n) {
-    Node& node = tree.nodes[n];
-    const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
-    node.firstFragment = static_cast<uint32_t>(kept.size());
-    node.sameCount = node.oppositeCount = 0;
-    const size_t firstHidden = hidden.size();
-    for (uint32_t k = 0; k < count; ++k) {
-      const uint32_t f = first + k;
-      const Fragment& fragment = tree.fragments[f];
-      const bool isOpposite = k >= same;
-      if (!cuts[f].empty()) {
-        ++report.fragmentsCut;
-        report.piecesAdded += static_cast<uint32_t>(cuts[f].size() - 1);
-        for (const Cutter::Piece& piece : cuts[f]) {
-          const Out out{fragment, piece.vertices};
-          if (piece.visible) {
-            kept.push_back(out);
-            ++(isOpposite ? node.oppositeCount : node.sameCount);
-          } else {
-            ++(piece.facedOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
-            hidden.push_back({out, isOpposite, piece.facedOutside, true});
-          }
-        }
-        continue;
-      }
-      const Out out{fragment,
-                    std::span<const Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount)};
-      if (facing[f] == Facing::Visible) {
-        kept.push_back(out);
-        ++(isOpposite ? node.oppositeCount : node.sameCount);
-        continue;
-      }
-      const bool faceOutside = facing[f] == Facing::Outside;
-      ++(faceOutside ? report.hiddenFacingOutside : report.hiddenFacingOpaque);
-      hidden.push_back({out, isOpposite, faceOutside});
-    }
-    // Coplanar overlaps, in each part of the node.
-    const Vec3 normal = tree.planes[node.plane].normal;
-    for (int side = 0; side < 2; ++side) {
-      const size_t begin = node.firstFragment + (side ? node.sameCount : 0);
-      const size_t end = begin + (side ? node.oppositeCount : node.sameCount);
-      if (end - begin < 2) continue;
-      std::vector<Out> part(kept.begin() + begin, kept.begin() + end);
-      std::vector<Out> covered;
-      const uint32_t added = resolver.resolve(part, side ? -normal : normal, covered);
-      if (covered.empty()) continue;
-      report.piecesAdded += added;
-      report.hiddenCovered += static_cast<uint32_t>(covered.size());
-      ++report.coplanarResolved;
-      std::vector<Out> tail(kept.begin() + end, kept.end());
-      kept.resize(begin);
-      kept.insert(kept.end(), part.begin(), part.end());
-      kept.insert(kept.end(), tail.begin(), tail.end());
-      (side ? node.oppositeCount : node.sameCount) = static_cast<uint32_t>(part.size());
-      for (const Out& c : covered) hidden.push_back({c, side == 1, false, false});
-    }
-    if (merge) mergeNodePieces(node, firstHidden);
+    report_.piecesMerged += static_cast<uint32_t>(count - merged.size());
+    hidden_.resize(firstHidden);
+    hidden_.insert(hidden_.end(), next.begin(), next.end());
   }
-  std::stable_sort(hidden.begin(), hidden.end(),
-                   [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
 
-  // The table holds the fragments end to end with room behind them for the T-junction repair
-  // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
-  // table beside it: half the drawn vertices again. Room never written is never made resident.
-  size_t drawnVertices = 0, hiddenVertices = 0;
-  for (const Out& out : kept) drawnVertices += out.vertices.size();
-  for (const OutHidden& h : hidden) hiddenVertices += h.out.vertices.size();
-  std::vector<Vertex> vertices;
-  vertices.reserve(drawnVertices + hiddenVertices + drawnVertices / 2);
-  auto place = [&vertices](const Out& out) {
-    Fragment fragment = out.fragment;
-    fragment.firstVertex = static_cast<uint32_t>(vertices.size());
-    fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
-    vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
-    return fragment;
-  };
-  std::vector<Fragment> fragments;
-  fragments.reserve(kept.size());
-  for (const Out& out : kept) fragments.push_back(place(out));
-  std::vector<HiddenFragment> hiddenFragments;
-  hiddenFragments.reserve(hidden.size());
-  for (const OutHidden& h : hidden) hiddenFragments.push_back({place(h.out), h.opposite, h.facedOutside});
-  tree.fragments = std::move(fragments);
-  tree.hiddenFragments = std::move(hiddenFragments);
-  tree.vertices = std::move(vertices);
+  Tree& tree_;
+  FillReport& report_;
+  std::vector<Out> kept_;
+  std::vector<OutHidden> hidden_;
+  std::deque<std::vector<Vertex>> arena_;  // the new pieces' vertices
+  CoplanarResolver resolver_;
+};
+
+}  // namespace
+
+FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, bool merge) {
+  FillReport report;
+  report.fragmentsBefore = static_cast<uint32_t>(tree.fragments.size());
+  if (outside.size() == tree.leaves.size()) {
+    for (size_t leaf = 0; leaf < outside.size(); ++leaf) {
+      tree.leaves[leaf].outside = outside[leaf] != 0;
+      report.outsideLeaves += outside[leaf] != 0;
+    }
+  }
+  if (tree.leaves.empty() || tree.nodes.empty()) {
+    report.fragmentsAfter = report.fragmentsBefore;
+    return report;
+  }
+
+  const Judged judged = judgeFragments(tree, cut);
+  TableRebuild rebuild(tree, report);
+  for (size_t n = 0; n < tree.nodes.size(); ++n) {
+    const size_t firstHidden = rebuild.hiddenCount();
+    rebuild.gather(n, judged);
+    rebuild.resolveCoplanar(tree.nodes[n]);
+    if (merge) rebuild.mergeNodePieces(tree.nodes[n], firstHidden);
+  }
+  rebuild.write();
   report.fragmentsAfter = static_cast<uint32_t>(tree.fragments.size());
   return report;
 }
