@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <tuple>
 #include <unordered_map>
 
@@ -309,163 +310,163 @@ void forEachBrushPolygon(const Tree& tree, const std::vector<std::vector<uint32_
   }
 }
 
-}  // namespace
+// The map's extent and the tolerances that follow it.
+struct WorldScale {
+  Bounds world;
+  double extent = 1.0;
+  double cellEpsilon = 0.0;
+  double convexTolerance = 0.0;
+};
 
-LeafContentsReport assignLeafContents(Tree& tree) {
-  LeafContentsReport report;
-  report.leaves = static_cast<uint32_t>(tree.leaves.size());
-  for (Leaf& leaf : tree.leaves) leaf.contents = uint32_t(Contents::Empty);
-  if (tree.leaves.empty()) return report;
+WorldScale measureWorld(const Tree& tree) {
+  WorldScale s;
+  Bounds& world = s.world;
+  for (const Vertex& v : tree.vertices) world.add(v.position);
+  for (const Vec3& p : tree.outlineVertices) world.add(p);
+  if (!(world.min.x <= world.max.x)) world.add(Vec3{}), world.add(Vec3{1, 1, 1});
+  s.extent = std::max({world.max.x - world.min.x, world.max.y - world.min.y, world.max.z - world.min.z, 1.0});
+  const double scale = std::max({std::abs(world.min.x), std::abs(world.min.y), std::abs(world.min.z),
+                                 std::abs(world.max.x), std::abs(world.max.y), std::abs(world.max.z), s.extent});
+  s.cellEpsilon = scale * 1e-12;
+  s.convexTolerance = 4.0 * tree.epsilon + scale * 1e-12;
+  return s;
+}
 
-  // The map's extent, and the solid brushes.
+// The brushes that fill space, with what the inside test needs.
+struct Solids {
+  std::vector<SolidBrush> solids;
+  std::vector<MeshInside> meshes;
+  std::vector<std::vector<uint32_t>> facePlanes;  // per solid: its face planes, sorted
+};
+
+// Brush b as a solid (convex, or a closed outward mesh added to `meshes`); nullopt when it
+// fills nothing (a surface, counted in the report, or contents that do not fill space).
+std::optional<SolidBrush> solidOf(const Tree& tree, const std::vector<std::vector<uint32_t>>& fragmentsBySource,
+                                  uint32_t b, double convexTolerance, std::vector<MeshInside>& meshes,
+                                  LeafContentsReport& report) {
+  const BrushRecord& brush = tree.brushes[b];
+  SolidBrush solid{b, filledContents(brush.contents), {}};
+  std::vector<uint32_t> planes;
+  Vec3 areaSum;
+  double areaTotal = 0.0;
+  std::vector<Polygon3> polygons;
+  forEachBrushPolygon(tree, fragmentsBySource, b, [&](uint32_t s, const std::vector<Vec3>& polygon) {
+    planes.push_back(tree.sourcePolygons[s].plane);
+    Vec3 area;
+    for (size_t i = 0; i < polygon.size(); ++i) {
+      area = area + cross(polygon[i] - polygon[0], polygon[(i + 1) % polygon.size()] - polygon[0]);
+      solid.bounds.add(polygon[i]);
+    }
+    areaSum = areaSum + area;
+    areaTotal += length(area);
+    polygons.push_back(polygon);
+  });
+  std::sort(planes.begin(), planes.end());
+  planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+  bool closedConvex =
+      brush.sourcePolygonCount >= 4 && planes.size() >= 4 && areaTotal > 0.0 && length(areaSum) <= 1e-6 * areaTotal;
+  if (closedConvex) {
+    std::vector<Plane> facePlanesOf;
+    facePlanesOf.reserve(planes.size());
+    for (uint32_t q : planes) facePlanesOf.push_back(tree.planes[q]);
+    std::vector<Vec3> points;
+    for (const Polygon3& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
+    closedConvex = allBehind(facePlanesOf, points, convexTolerance);
+  }
+  if (!closedConvex) {
+    // Not convex: a solid when its surface is a closed, outward mesh (the ray's inside test).
+    WeldedSurface surface;
+    const MeshShape shape = shapeOf(polygons, convexTolerance, surface);
+    if (shape != MeshShape::Closed) {
+      ++report.surfaceBrushes;
+      report.invertedBrushes += shape == MeshShape::Inverted;
+      return std::nullopt;
+    }
+    if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) return std::nullopt;
+    solid.mesh = static_cast<uint32_t>(meshes.size());
+    meshes.emplace_back(surface, solid.bounds);
+    ++report.meshBrushes;
+  }
+  if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) return std::nullopt;
+  return solid;
+}
+
+// The solid brushes, and each one's face planes for the inside test.
+Solids collectSolids(const Tree& tree, double convexTolerance, LeafContentsReport& report) {
   std::vector<std::vector<uint32_t>> fragmentsBySource;
   if (tree.outlines.size() != tree.sourcePolygons.size()) {
     fragmentsBySource.resize(tree.sourcePolygons.size());
     for (uint32_t f = 0; f < tree.fragments.size(); ++f)
       fragmentsBySource[tree.fragments[f].sourcePolygon].push_back(f);
   }
-  Bounds world;
-  for (const Vertex& v : tree.vertices) world.add(v.position);
-  for (const Vec3& p : tree.outlineVertices) world.add(p);
-  if (!(world.min.x <= world.max.x)) world.add(Vec3{}), world.add(Vec3{1, 1, 1});
-  const double extent =
-      std::max({world.max.x - world.min.x, world.max.y - world.min.y, world.max.z - world.min.z, 1.0});
-  const double scale = std::max({std::abs(world.min.x), std::abs(world.min.y), std::abs(world.min.z),
-                                 std::abs(world.max.x), std::abs(world.max.y), std::abs(world.max.z), extent});
-  const double cellEpsilon = scale * 1e-12;
-  const double convexTolerance = 4.0 * tree.epsilon + scale * 1e-12;
-
-  std::vector<SolidBrush> solids;
-  std::vector<MeshInside> meshes;
+  Solids set;
   for (uint32_t b = 0; b < tree.brushes.size(); ++b) {
-    const BrushRecord& brush = tree.brushes[b];
-    SolidBrush solid{b, filledContents(brush.contents), {}};
-    std::vector<uint32_t> planes;
-    Vec3 areaSum;
-    double areaTotal = 0.0;
-    std::vector<Polygon3> polygons;
-    forEachBrushPolygon(tree, fragmentsBySource, b, [&](uint32_t s, const std::vector<Vec3>& polygon) {
-      planes.push_back(tree.sourcePolygons[s].plane);
-      Vec3 area;
-      for (size_t i = 0; i < polygon.size(); ++i) {
-        area = area + cross(polygon[i] - polygon[0], polygon[(i + 1) % polygon.size()] - polygon[0]);
-        solid.bounds.add(polygon[i]);
-      }
-      areaSum = areaSum + area;
-      areaTotal += length(area);
-      polygons.push_back(polygon);
-    });
-    std::sort(planes.begin(), planes.end());
-    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
-    bool closedConvex =
-        brush.sourcePolygonCount >= 4 && planes.size() >= 4 && areaTotal > 0.0 && length(areaSum) <= 1e-6 * areaTotal;
-    if (closedConvex) {
-      std::vector<Plane> facePlanesOf;
-      facePlanesOf.reserve(planes.size());
-      for (uint32_t q : planes) facePlanesOf.push_back(tree.planes[q]);
-      std::vector<Vec3> points;
-      for (const Polygon3& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
-      closedConvex = allBehind(facePlanesOf, points, convexTolerance);
-    }
-    if (!closedConvex) {
-      // Not convex: a solid when its surface is a closed, outward mesh (the ray's inside test).
-      WeldedSurface surface;
-      const MeshShape shape = shapeOf(polygons, convexTolerance, surface);
-      if (shape != MeshShape::Closed) {
-        ++report.surfaceBrushes;
-        report.invertedBrushes += shape == MeshShape::Inverted;
-        continue;
-      }
-      if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) continue;
-      solid.mesh = static_cast<uint32_t>(meshes.size());
-      meshes.emplace_back(surface, solid.bounds);
-      ++report.meshBrushes;
-    }
-    if (!contentsFillsSpace(static_cast<Contents>(brush.contents))) continue;
+    std::optional<SolidBrush> solid = solidOf(tree, fragmentsBySource, b, convexTolerance, set.meshes, report);
+    if (!solid) continue;
     ++report.solidBrushes;
-    solids.push_back(solid);
+    set.solids.push_back(*solid);
   }
   // Each solid brush's face planes, for the inside test.
-  std::vector<std::vector<uint32_t>> facePlanes(solids.size());
-  for (size_t k = 0; k < solids.size(); ++k) {
-    const BrushRecord& brush = tree.brushes[solids[k].brush];
+  set.facePlanes.resize(set.solids.size());
+  for (size_t k = 0; k < set.solids.size(); ++k) {
+    const BrushRecord& brush = tree.brushes[set.solids[k].brush];
+    std::vector<uint32_t>& planes = set.facePlanes[k];
     for (uint32_t s = brush.firstSourcePolygon; s < brush.firstSourcePolygon + brush.sourcePolygonCount; ++s) {
-      facePlanes[k].push_back(tree.sourcePolygons[s].plane);
+      planes.push_back(tree.sourcePolygons[s].plane);
     }
-    std::sort(facePlanes[k].begin(), facePlanes[k].end());
-    facePlanes[k].erase(std::unique(facePlanes[k].begin(), facePlanes[k].end()), facePlanes[k].end());
+    std::sort(planes.begin(), planes.end());
+    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
   }
+  return set;
+}
 
-  // The root cell: the map's box, 1% (and at least one unit) larger on every side.
-  const double margin = std::max(extent * 0.01, 1.0);
-  const Vec3 lo = world.min - Vec3{margin, margin, margin}, hi = world.max + Vec3{margin, margin, margin};
-  Cell root = boxCell(lo, hi);
-
-  // The path: pathPlane[k], pathFront[k] for the ancestors at depth k; pairDepth[plane pair]
-  // is where that pair was last entered (valid when the path still holds it there).
-  std::vector<uint32_t> pathPlane;
-  std::vector<uint8_t> pathFront;
-  std::vector<uint32_t> pairDepth((tree.planes.size() + 1) / 2, kNoNode);
-
-  // Whether the leaf's parent plane (at path depth `at`) is a face plane of convex solid k with
-  // the leaf in front of it: then the leaf is outside k, decided as the full test below would
-  // decide it, without going through k's other planes (a convex brush of N faces builds a
-  // chain whose N leaves each lie in front of one face).
-  auto leavesByParentPlane = [&](uint32_t k, size_t at) {
-    const uint32_t p = pathPlane[at];
-    for (const uint32_t q : {p & ~1u, p | 1u}) {
-      if (!std::binary_search(facePlanes[k].begin(), facePlanes[k].end(), q)) continue;
-      const bool behind = (p == q) != (pathFront[at] != 0);
-      if (!behind) return true;
-    }
-    return false;
-  };
-  auto classify = [&](uint32_t leaf, const Vec3& point, const std::vector<uint32_t>& candidates, size_t depth) {
-    int best = contentsStrength(Contents::Empty);
-    uint32_t contents = uint32_t(Contents::Empty);
-    for (uint32_t k : candidates) {
-      const int strength = contentsStrength(static_cast<Contents>(solids[k].contents));
-      if (strength <= best) continue;
-      bool inside = true;
-      if (solids[k].mesh != kNoNode) {
-        inside = meshes[solids[k].mesh].contains(point);
-      } else if (depth > 0 && leavesByParentPlane(k, depth - 1)) {
-        inside = false;
-      } else {
-        for (uint32_t q : facePlanes[k]) {
-          const uint32_t at = pairDepth[q >> 1];
-          bool behind;
-          if (at != kNoNode && at < depth && (pathPlane[at] >> 1) == (q >> 1)) {
-            behind = (pathPlane[at] == q) != (pathFront[at] != 0);
-          } else {
-            behind = tree.planes[q].signedDistance(point) < 0.0;
-          }
-          if (!behind) {
-            inside = false;
-            break;
-          }
-        }
-      }
-      if (inside) {
-        best = strength;
-        contents = solids[k].contents;
+// The top-down walk that decides each leaf's contents.
+//
+// The path: pathPlane[k], pathFront[k] for the ancestors at depth k; pairDepth[plane pair]
+// is where that pair was last entered (valid when the path still holds it there).
+//
+// Subtree sizes (nodes are in pre-order: children after their parent): the walk carries one
+// cell down each node's heavier child with a CellCutter (geom/convex_cell.h) and sets the
+// other child's part aside, so that a chain as deep as the polygon count (a convex brush of
+// many faces) costs about N log N, not N².
+class LeafWalk {
+ public:
+  LeafWalk(Tree& tree, const Solids& set, double convexTolerance, double cellEpsilon, LeafContentsReport& report)
+      : tree_(tree),
+        set_(set),
+        convexTolerance_(convexTolerance),
+        cellEpsilon_(cellEpsilon),
+        report_(report),
+        pairDepth_((tree.planes.size() + 1) / 2, kNoNode),
+        weight_(tree.nodes.size(), 1) {
+    const size_t nodeCount = tree.nodes.size();
+    for (size_t i = nodeCount; i-- > 0;) {
+      for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+        if (!isLeaf(c) && c > i && c < nodeCount) weight_[i] += weight_[c];
       }
     }
-    tree.leaves[leaf].contents = contents;
-  };
+  }
 
-  // Subtree sizes (nodes are in pre-order: children after their parent): the walk carries one
-  // cell down each node's heavier child with a CellCutter (geom/convex_cell.h) and sets the
-  // other child's part aside, so that a chain as deep as the polygon count (a convex brush of
-  // many faces) costs about N log N, not N².
-  const size_t nodeCount = tree.nodes.size();
-  std::vector<uint32_t> weight(nodeCount, 1);
-  for (size_t i = nodeCount; i-- > 0;) {
-    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
-      if (!isLeaf(c) && c > i && c < nodeCount) weight[i] += weight[c];
+  void run(Cell root) {
+    std::vector<uint32_t> all(set_.solids.size());
+    for (uint32_t k = 0; k < all.size(); ++k) all[k] = k;
+    stack_.push_back(Entry{tree_.rootChild(), 0, false, std::move(root), std::move(all), false});
+    while (!stack_.empty()) {
+      Entry entry = std::move(stack_.back());
+      stack_.pop_back();
+      if (entry.depth > 0) pathFront_[entry.depth - 1] = entry.front ? 1 : 0;
+      if (isLeaf(entry.child)) {
+        const uint32_t leaf = leafIndex(entry.child);
+        if (leaf >= tree_.leaves.size()) continue;
+        if (entry.degenerate) ++report_.degenerateLeaves;
+        classify(leaf, meanPoint(entry.cell), entry.candidates, entry.depth);
+        continue;
+      }
+      walkChain(std::move(entry));
     }
   }
-  auto childWeight = [&](uint32_t child) { return isLeaf(child) || child >= nodeCount ? 0u : weight[child]; };
+
+ private:
   struct Entry {
     uint32_t child;
     uint32_t depth;
@@ -474,45 +475,37 @@ LeafContentsReport assignLeafContents(Tree& tree) {
     std::vector<uint32_t> candidates;
     bool degenerate;
   };
-  auto filtered = [&](const std::vector<uint32_t>& from, const Bounds& bounds) {
+
+  uint32_t childWeight(uint32_t child) const {
+    return isLeaf(child) || child >= tree_.nodes.size() ? 0u : weight_[child];
+  }
+
+  std::vector<uint32_t> filtered(const std::vector<uint32_t>& from, const Bounds& bounds) const {
     std::vector<uint32_t> candidates;
     for (uint32_t k : from) {
-      if (solids[k].bounds.meets(bounds, convexTolerance)) candidates.push_back(k);
+      if (set_.solids[k].bounds.meets(bounds, convexTolerance_)) candidates.push_back(k);
     }
     return candidates;
-  };
-  std::vector<uint32_t> all(solids.size());
-  for (uint32_t k = 0; k < all.size(); ++k) all[k] = k;
-  std::vector<Entry> stack;
-  stack.push_back(Entry{tree.rootChild(), 0, false, std::move(root), std::move(all), false});
-  while (!stack.empty()) {
-    Entry entry = std::move(stack.back());
-    stack.pop_back();
-    if (entry.depth > 0) pathFront[entry.depth - 1] = entry.front ? 1 : 0;
-    if (isLeaf(entry.child)) {
-      const uint32_t leaf = leafIndex(entry.child);
-      if (leaf >= tree.leaves.size()) continue;
-      if (entry.degenerate) ++report.degenerateLeaves;
-      classify(leaf, meanPoint(entry.cell), entry.candidates, entry.depth);
-      continue;
-    }
-    // Down the heavier children from this node; each lighter child's part waits on the stack
-    // (a leaf is decided at once, so a chain keeps no cells for its leaves).
+  }
+
+  // Down the heavier children from this node; each lighter child's part waits on the stack
+  // (a leaf is decided at once, so a chain keeps no cells for its leaves).
+  void walkChain(Entry entry) {
     CellCutter cutter(std::move(entry.cell));
     uint32_t child = entry.child, depth = entry.depth;
     std::vector<uint32_t> candidates = std::move(entry.candidates);
     bool degenerate = entry.degenerate;
     for (;;) {
-      if (child >= tree.nodes.size()) break;
-      const Node& node = tree.nodes[child];
-      if (node.plane >= tree.planes.size()) break;
-      pathPlane.resize(depth + 1);
-      pathFront.resize(depth + 1);
-      pathPlane[depth] = node.plane;
-      pairDepth[node.plane >> 1] = depth;
+      if (child >= tree_.nodes.size()) break;
+      const Node& node = tree_.nodes[child];
+      if (node.plane >= tree_.planes.size()) break;
+      pathPlane_.resize(depth + 1);
+      pathFront_.resize(depth + 1);
+      pathPlane_[depth] = node.plane;
+      pairDepth_[node.plane >> 1] = depth;
       const bool heavyFront = childWeight(node.front) > childWeight(node.back);
       bool keptEmpty = false;
-      Cell light = cutter.cut(tree.planes[node.plane], cellEpsilon, heavyFront, keptEmpty);
+      Cell light = cutter.cut(tree_.planes[node.plane], cellEpsilon_, heavyFront, keptEmpty);
       // The lighter child. A part that vanished (thinner than rounding): the parent's cell
       // stands in.
       bool lightDegenerate = degenerate;
@@ -524,13 +517,13 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       std::vector<uint32_t> lightCandidates = filtered(candidates, boundsOf(light));
       if (isLeaf(lightSlot)) {
         const uint32_t leaf = leafIndex(lightSlot);
-        if (leaf < tree.leaves.size()) {
-          pathFront[depth] = heavyFront ? 0 : 1;
-          if (lightDegenerate) ++report.degenerateLeaves;
+        if (leaf < tree_.leaves.size()) {
+          pathFront_[depth] = heavyFront ? 0 : 1;
+          if (lightDegenerate) ++report_.degenerateLeaves;
           classify(leaf, meanPoint(light), lightCandidates, depth + 1);
         }
       } else {
-        stack.push_back(
+        stack_.push_back(
             Entry{lightSlot, depth + 1, !heavyFront, std::move(light), std::move(lightCandidates), lightDegenerate});
       }
       // The heavier child: the cutter's cell (left whole when its part vanished).
@@ -539,11 +532,11 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       cutter.bounds(heavyBounds.min, heavyBounds.max);
       candidates = filtered(candidates, heavyBounds);
       const uint32_t heavySlot = heavyFront ? node.front : node.back;
-      pathFront[depth] = heavyFront ? 1 : 0;
+      pathFront_[depth] = heavyFront ? 1 : 0;
       if (isLeaf(heavySlot)) {
         const uint32_t leaf = leafIndex(heavySlot);
-        if (leaf < tree.leaves.size()) {
-          if (degenerate) ++report.degenerateLeaves;
+        if (leaf < tree_.leaves.size()) {
+          if (degenerate) ++report_.degenerateLeaves;
           classify(leaf, meanPoint(cutter.cell()), candidates, depth + 1);
         }
         break;
@@ -552,6 +545,84 @@ LeafContentsReport assignLeafContents(Tree& tree) {
       ++depth;
     }
   }
+
+  // Whether the leaf's parent plane (at path depth `at`) is a face plane of convex solid k with
+  // the leaf in front of it: then the leaf is outside k, decided as the full test below would
+  // decide it, without going through k's other planes (a convex brush of N faces builds a
+  // chain whose N leaves each lie in front of one face).
+  bool leavesByParentPlane(uint32_t k, size_t at) const {
+    const uint32_t p = pathPlane_[at];
+    const std::vector<uint32_t>& facePlanes = set_.facePlanes[k];
+    for (const uint32_t q : {p & ~1u, p | 1u}) {
+      if (!std::binary_search(facePlanes.begin(), facePlanes.end(), q)) continue;
+      const bool behind = (p == q) != (pathFront_[at] != 0);
+      if (!behind) return true;
+    }
+    return false;
+  }
+
+  // Whether `point` (of a leaf at path depth `depth`) is inside convex solid k.
+  bool insideConvex(uint32_t k, const Vec3& point, size_t depth) const {
+    if (depth > 0 && leavesByParentPlane(k, depth - 1)) return false;
+    for (uint32_t q : set_.facePlanes[k]) {
+      const uint32_t at = pairDepth_[q >> 1];
+      bool behind;
+      if (at != kNoNode && at < depth && (pathPlane_[at] >> 1) == (q >> 1)) {
+        behind = (pathPlane_[at] == q) != (pathFront_[at] != 0);
+      } else {
+        behind = tree_.planes[q].signedDistance(point) < 0.0;
+      }
+      if (!behind) return false;
+    }
+    return true;
+  }
+
+  // The leaf takes the contents of the strongest candidate solid its point is inside.
+  void classify(uint32_t leaf, const Vec3& point, const std::vector<uint32_t>& candidates, size_t depth) {
+    int best = contentsStrength(Contents::Empty);
+    uint32_t contents = uint32_t(Contents::Empty);
+    for (uint32_t k : candidates) {
+      const SolidBrush& solid = set_.solids[k];
+      const int strength = contentsStrength(static_cast<Contents>(solid.contents));
+      if (strength <= best) continue;
+      const bool inside =
+          solid.mesh != kNoNode ? set_.meshes[solid.mesh].contains(point) : insideConvex(k, point, depth);
+      if (inside) {
+        best = strength;
+        contents = solid.contents;
+      }
+    }
+    tree_.leaves[leaf].contents = contents;
+  }
+
+  Tree& tree_;
+  const Solids& set_;
+  const double convexTolerance_, cellEpsilon_;
+  LeafContentsReport& report_;
+  std::vector<uint32_t> pathPlane_;
+  std::vector<uint8_t> pathFront_;
+  std::vector<uint32_t> pairDepth_;
+  std::vector<uint32_t> weight_;
+  std::vector<Entry> stack_;
+};
+
+}  // namespace
+
+LeafContentsReport assignLeafContents(Tree& tree) {
+  LeafContentsReport report;
+  report.leaves = static_cast<uint32_t>(tree.leaves.size());
+  for (Leaf& leaf : tree.leaves) leaf.contents = uint32_t(Contents::Empty);
+  if (tree.leaves.empty()) return report;
+
+  // The map's extent, and the solid brushes.
+  const WorldScale scale = measureWorld(tree);
+  const Solids set = collectSolids(tree, scale.convexTolerance, report);
+
+  // The root cell: the map's box, 1% (and at least one unit) larger on every side.
+  const double margin = std::max(scale.extent * 0.01, 1.0);
+  const Vec3 lo = scale.world.min - Vec3{margin, margin, margin}, hi = scale.world.max + Vec3{margin, margin, margin};
+  LeafWalk walk(tree, set, scale.convexTolerance, scale.cellEpsilon, report);
+  walk.run(boxCell(lo, hi));
   return report;
 }
 
