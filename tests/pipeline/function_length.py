@@ -12,12 +12,9 @@ import subprocess
 import sys
 
 LIMIT = 150
-# path:function of the functions allowed over the limit for now (each one a split in progress).
-ALLOWED = {
-    "lib/gbsp/space/leaves.cpp:assignLeafContents",
-    "lib/gbsp/space/fill.cpp:fillAndHide",
-    "lib/gbsp/bsp/prepare.cpp:prepareInput",
-}
+# path:function of the functions allowed over the limit for now (each one a split in progress);
+# empty: every function is within the limit.
+ALLOWED = set()
 
 source, ctags = sys.argv[1], sys.argv[2]
 try:
