@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "gbsp/viz/html_viewer.h"
+#include "gbsp/viz/viz_common.h"
 #include "viewer_assets.h"
 
 namespace gbsp {
@@ -14,29 +15,6 @@ namespace gbsp {
 namespace {
 
 std::string_view asset(const unsigned char* bytes, size_t size) { return {reinterpret_cast<const char*>(bytes), size}; }
-
-std::string escapeHtml(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // JSON inside a <script> element: '<' never appears as itself (JSON has it only inside
 // strings, where \u003c reads back the same), so no "</script>" can close the element early.
@@ -108,7 +86,7 @@ std::string base64Encode(std::span<const uint8_t> bytes) {
 
 std::string viewerHtml(const ViewerInput& input) {
   const ViewerTables tables = viewerTables(input);
-  const std::string title = escapeHtml(input.title), meta = scriptSafeJson(tables.meta),
+  const std::string title = viz_detail::xmlText(input.title), meta = scriptSafeJson(tables.meta),
                     data = base64Encode(zlibCompress(tables.data));
   const std::string_view style = asset(viewer_assets::kStyle, sizeof viewer_assets::kStyle),
                          script = asset(viewer_assets::kScript, sizeof viewer_assets::kScript);

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "gbsp/bsp/tree.h"
@@ -132,8 +133,9 @@ inline double gridStep(double span) {
   return 10.0 * power;
 }
 
-// Text for an SVG <title> or <text>: & < > escaped (brush and material names come from the map).
-inline std::string xmlText(const std::string& text) {
+// Text for an SVG <title> or <text>, or HTML text and attribute values: & < > " escaped (brush,
+// material and file names come from the user).
+inline std::string xmlText(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
