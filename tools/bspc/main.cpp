@@ -28,6 +28,8 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 int run(const BspcOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   ToolContext context("bspc", !options.quiet);
+  // Per-stage peaks reset the kernel's high-water mark: only when -v or --stats-json shows them.
+  context.peaks().setResetting(options.verbose || !options.statsJson.empty());
   RunTimes times;
   // A missing or read-only output folder, or an output that is a folder or a device, is found
   // before the map is read, not after the compile (the point file only on a leak, below).

@@ -134,7 +134,7 @@ void StagePeaks::begin() {
   const double now = peakMemoryMiB();
   for (double& peak : open_) peak = std::max(peak, now);
   runPeak_ = std::max(runPeak_, now);
-  resetPeakMemory();
+  if (resetting_) resetPeakMemory();
   open_.push_back(0.0);
 }
 

@@ -85,8 +85,13 @@ class StagePeaks {
   double end();  // the peak in MiB of the stage begun last and not ended
   // The largest peak of the run so far, the running stages' included.
   double runPeak() const;
+  // Whether begin() starts a new peak (resetPeakMemory). Off, the kernel's peak is left to
+  // count the whole process (what /usr/bin/time reports), and each stage's figure is the
+  // process's peak so far; a tool turns it on only when the per-stage figures are asked for.
+  void setResetting(bool resetting) { resetting_ = resetting; }
 
  private:
+  bool resetting_ = true;
   std::vector<double> open_;  // per stage begun and not ended: its peak before the last reset
   double runPeak_ = 0.0;
 };
