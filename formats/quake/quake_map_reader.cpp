@@ -56,6 +56,7 @@ class QuakeMapParser {
       throwInputError(file_, 0, "",
                       "the file holds no entities (expected a Quake .map: { \"classname\" \"worldspawn\" ... })");
     }
+    resolveRotateOrigins();
     // The entity lump lists the point entities first, then worldspawn and the brush entities.
     map_.entities = std::move(pointEntities_);
     for (MapEntity& e : brushEntities_) map_.entities.push_back(std::move(e));
@@ -325,7 +326,74 @@ class QuakeMapParser {
     }
     mapEntity.keyValues = std::move(keyValues);
     if (const std::string* origin = mapEntity.find("origin")) mapEntity.origin = parseOriginValue(*origin);
+    if (!world) applyHulls(mapEntity);
+    if (!mergesIntoWorld(classname) && !originBounds_ && lower(classname).rfind("rotate_", 0) == 0)
+      rotateEntities_.push_back(brushEntities_.size());
     brushEntities_.push_back(std::move(mapEntity));
+  }
+
+  static std::string lower(std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    return out;
+  }
+
+  // "_hulls": the collision hulls a brush entity has, bit 0 the point hull (the one drawn).
+  // Without bit 0 its model is not drawn but still collides: its drawn brushes become clip
+  // (docs/quake-map.md). The other bits say nothing to gbsp, whose box traces need no hulls.
+  void applyHulls(const MapEntity& entity) {
+    const std::string* hulls = entity.find("_hulls");
+    if (!hulls) return;
+    unsigned long long bits = 0;
+    const char* end = hulls->data() + hulls->size();
+    const auto [ptr, ec] = std::from_chars(hulls->data(), end, bits);
+    if (ec != std::errc() || ptr != end || hulls->empty()) {
+      diagnostics_.warn(file_, entity.location.line, entity.place,
+                        "\"_hulls\" \"" + quake::printable(*hulls) + "\" is not a non-negative integer; ignored");
+      return;
+    }
+    if (bits & 1u) return;
+    for (uint32_t b : entity.brushes) {
+      Brush& brush = map_.brushes[b];
+      if (contentsVisible(static_cast<Contents>(brush.contents))) brush.contents = uint32_t(Contents::Clip);
+    }
+  }
+
+  // Hipnotic's rotate_* entities without an origin brush are built around the origin of the
+  // entity their "target" names (an info_rotate), as qbsp does; with no such target they keep
+  // an "origin" of their own, and with neither a warning says so.
+  void resolveRotateOrigins() {
+    std::unordered_map<std::string, const MapEntity*> named;
+    for (const std::vector<MapEntity>* list : {&pointEntities_, &brushEntities_}) {
+      for (const MapEntity& e : *list) {
+        const std::string* name = e.find("targetname");
+        if (name && e.origin) named.emplace(*name, &e);
+      }
+    }
+    for (size_t index : rotateEntities_) {
+      MapEntity& entity = brushEntities_[index];
+      const std::string* target = entity.find("target");
+      const auto it = target ? named.find(*target) : named.end();
+      if (it == named.end()) {
+        // An "origin" of its own is kept; with none, the model stays where the brushes are.
+        if (!entity.origin) {
+          diagnostics_.warn(file_, entity.location.line, entity.place,
+                            "rotation entity has no origin brush, no \"origin\" and no \"target\" naming an entity "
+                            "with an origin (an info_rotate); its model is built around (0, 0, 0)");
+        }
+        continue;
+      }
+      const Vec3 origin = *it->second->origin;
+      const std::string text = formatNumber(origin.x) + " " + formatNumber(origin.y) + " " + formatNumber(origin.z);
+      bool replaced = false;
+      for (auto& [key, value] : entity.keyValues) {
+        if (key != "origin") continue;
+        value = text;
+        replaced = true;
+      }
+      if (!replaced) entity.keyValues.emplace_back("origin", text);
+      entity.origin = origin;
+    }
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {
@@ -376,6 +444,7 @@ class QuakeMapParser {
       face.line = plane.line;
       face.material = map_.internMaterial(plane.texture);
       face.texinfo = plane.texinfo;
+      if (plane.texinfo.hasQuake2Flags) brush.quake2Contents |= plane.texinfo.contentFlags;
       face.attributes = kHasUv;
       const quake::TextureAxes axes = quake::textureAxes(plane.texinfo, built.normal);
       face.vertices.reserve(built.polygon.size());
@@ -418,6 +487,7 @@ class QuakeMapParser {
   uint32_t entityCount_ = 0;
   std::vector<MapEntity> pointEntities_;  // in file order
   std::vector<MapEntity> brushEntities_;  // worldspawn and the brush entities, in file order
+  std::vector<size_t> rotateEntities_;    // rotate_* entities without an origin brush (brushEntities_)
   size_t entityBytes_ = 0;                // the keys and values read so far
   // The bounds of the current entity's origin brushes, when it has any.
   std::optional<std::pair<Vec3, Vec3>> originBounds_;

@@ -562,7 +562,7 @@ def check_click(name, page, gbsp, eye, yaw, pitch):
         if fragment["brush_name"] != info["brush_name"] or fragment["source_polygon"] != info["source_polygon"]:
             fail(f"{name}: the click names brush {info['brush_name']} polygon {info['source_polygon']}, bspinfo "
                  f"{fragment['brush_name']} polygon {fragment['source_polygon']}")
-        if info["contents"] in ("solid", "detail", "sky"):
+        if info["contents"] in ("solid", "detail", "detail_wall", "sky"):
             d = pixel_ray(eye, yaw, pitch, width, height, x, height - 1 - y)
             end = [eye[k] + 16384 * d[k] for k in range(3)]
             trace = queries(gbsp, ["trace " + " ".join(repr(v) for v in eye + end)])[0]

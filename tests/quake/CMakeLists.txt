@@ -7,6 +7,15 @@ target_compile_definitions(gbsp_quake_tests PRIVATE
   GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
 gtest_discover_tests(gbsp_quake_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS quake)
 
+# The brush classes and keys as qbsp's users check them: small maps of tests/maps/ compiled
+# in-process, asked for contents at a point, traces, drawn faces and visibility.
+add_executable(gbsp_quake_feature_tests quake_features_test.cpp)
+target_link_libraries(gbsp_quake_feature_tests PRIVATE gbsp_compile gbsp_formats gbsp_quake GTest::gtest GTest::gtest_main)
+target_include_directories(gbsp_quake_feature_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(gbsp_quake_feature_tests PRIVATE
+  GBSP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GBSP_QUAKE_MAPS="${GBSP_QUAKE_MAPS}")
+gtest_discover_tests(gbsp_quake_feature_tests TEST_PREFIX "quake." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS quake)
+
 # bspc --verify on the sample map and on each shared .map that is present: exit 0.
 set(quake_verify_maps ${CMAKE_SOURCE_DIR}/maps/hall.map)
 foreach(level qbspfeatures q1_mountain retrojam1_ericw hl_basic q2_liquids)

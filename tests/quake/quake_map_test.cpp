@@ -387,7 +387,14 @@ TEST(contents, byTextureNameAndClass) {
   EXPECT_EQ(byName("origin"), Contents::Origin);
   EXPECT_EQ(byName("{fence"), Contents::Solid);
   EXPECT_EQ(byName("brown_brick", "func_detail"), Contents::Detail);
-  EXPECT_EQ(byName("brown_brick", "func_detail_wall"), Contents::Detail);
+  EXPECT_EQ(byName("brown_brick", "func_detail_wall"), Contents::DetailWall);
+  EXPECT_EQ(byName("brown_brick", "FUNC_DETAIL_FENCE"), Contents::DetailFence);
+  EXPECT_EQ(byName("brown_brick", "func_detail_illusionary"), Contents::DetailIllusionary);
+  EXPECT_EQ(byName("*04water1", "func_detail_illusionary"), Contents::Water);
+  EXPECT_EQ(byName("!waterblue"), Contents::Water);
+  EXPECT_EQ(byName("!cur_90"), Contents::Water);
+  EXPECT_EQ(byName("!lava1"), Contents::Lava);
+  EXPECT_EQ(byName("!toxicslime"), Contents::Slime);
   EXPECT_EQ(byName("*water0", "func_detail"), Contents::Water);
   EXPECT_EQ(byName("brown_brick", "func_group"), Contents::Solid);
   EXPECT_EQ(byName("brown_brick", "func_door"), Contents::Solid);
@@ -423,6 +430,16 @@ TEST(contents, mixedFacesFollowTheRule) {
   EXPECT_GT(contentsStrength(Contents::Slime), contentsStrength(Contents::Water));
   EXPECT_GT(contentsStrength(Contents::Water), contentsStrength(Contents::Empty));
   EXPECT_EQ(contentsName(Contents::Detail), "detail");
+  EXPECT_EQ(contentsName(Contents::DetailIllusionary), "detail_illusionary");
+  EXPECT_EQ(contentsName(Contents::DetailWall), "detail_wall");
+  EXPECT_EQ(contentsName(Contents::DetailFence), "detail_fence");
+  EXPECT_EQ(contentsName(Contents::Mist), "mist");
+  EXPECT_EQ(contentsName(kContentsCount), "unknown");
+  EXPECT_GT(contentsStrength(Contents::Detail), contentsStrength(Contents::DetailWall));
+  EXPECT_GT(contentsStrength(Contents::DetailFence), contentsStrength(Contents::Lava));
+  EXPECT_GT(contentsStrength(Contents::Water), contentsStrength(Contents::Mist));
+  EXPECT_GT(contentsStrength(Contents::DetailIllusionary), contentsStrength(Contents::Clip));
+  EXPECT_GT(contentsStrength(Contents::Origin), contentsStrength(Contents::Empty));
 }
 
 TEST(quakeEntities, pointEntitiesBrushEntitiesAndInvisibleBrushes) {

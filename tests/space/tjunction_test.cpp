@@ -87,9 +87,10 @@ std::vector<Vec3> openEyes(const Tree& tree, const std::vector<Vec3>& origins, u
 }
 
 // What a trace through a pixel runs into: solid brushes of any kind that are drawn (solid,
-// detail, sky). Clip brushes are never drawn; liquids are seen through.
-constexpr uint32_t kDrawnSolidMask =
-    contentsBit(Contents::Solid) | contentsBit(Contents::Detail) | contentsBit(Contents::Sky);
+// detail and its wall and fence, sky). Clip brushes are never drawn; liquids are seen through.
+constexpr uint32_t kDrawnSolidMask = contentsBit(Contents::Solid) | contentsBit(Contents::Detail) |
+                                     contentsBit(Contents::DetailWall) | contentsBit(Contents::DetailFence) |
+                                     contentsBit(Contents::Sky);
 
 // The six views of each eye are a cube turned off the axes: looking along an axis, the edges
 // of an axis-aligned level run straight across the screen or straight up it and round alike

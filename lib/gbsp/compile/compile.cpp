@@ -1,6 +1,7 @@
 #include "gbsp/compile/compile.h"
 
 #include "gbsp/bsp/prepare.h"
+#include "gbsp/model/contents.h"
 #include "gbsp/portals/cells.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
@@ -114,6 +115,28 @@ const SplitterChooser& chooserOf(const CompileOptions& options, std::unique_ptr<
   return *named;
 }
 
+// A Quake 1 brush entity's brushes are solid whatever their textures say (qbsp's rule; its
+// -bmodelcontents is CompileOptions::bmodelContents): a func_wall of *water is a solid wall
+// drawn with the water texture. Only brushes whose liquid or sky comes from a texture name
+// (no Quake 2 flags, no Half-Life '!' name) change; triggers stay triggers.
+void solidifyQuake1Submodels(std::vector<ModelInput>& submodels) {
+  for (ModelInput& model : submodels) {
+    for (Brush& brush : model.map.brushes) {
+      const Contents contents = static_cast<Contents>(brush.contents);
+      if (contents != Contents::Water && contents != Contents::Slime && contents != Contents::Lava &&
+          contents != Contents::Sky)
+        continue;
+      bool quake1 = brush.quake2Contents == 0;
+      for (const Face& face : brush.faces) {
+        const std::string_view name =
+            face.material < model.map.materials.size() ? std::string_view(model.map.materials[face.material]) : "";
+        quake1 = quake1 && !face.texinfo.hasQuake2Flags && (name.empty() || name.front() != '!');
+      }
+      if (quake1) brush.contents = uint32_t(Contents::Solid);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<LeakSource> leakSources(const entity::EntityLump& entities) {
@@ -221,7 +244,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
     return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
   });
   std::vector<ModelInput> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
-  entity::EntityNumbers entityNumbers;                     // each map entity's index in the lump
+  if (!options.bmodelContents) solidifyQuake1Submodels(submodels);
+  entity::EntityNumbers entityNumbers;  // each map entity's index in the lump
   out.entities = runStage(context, Stage::Entities,
                           [&] { return compileEntityLump(input, map, options, diagnostics, entityNumbers); });
 

@@ -61,6 +61,9 @@ const CompileOptionSpec kSpecs[] = {
      0.0,
      {},
      true},
+    {"bmodel-contents", &CompileOptions::bmodelContents,
+     "Quake 1 brush entities (func_wall, func_door, ...) keep the water, slime, lava or sky contents their "
+     "textures give instead of being solid, as qbsp's -bmodelcontents (docs/quake-map.md, Submodels)"},
     {"no-fill-unreached",
      &CompileOptions::fillUnreached,
      "keep the sealed pockets no entity reaches as they are (drawn, not in the PVS) instead of filling them "

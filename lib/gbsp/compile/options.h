@@ -25,6 +25,9 @@ struct CompileOptions {
   bool fillUnreached = true;
   // Add the corners of drawn fragments lying on a drawn neighbour's edge to that edge (lib/gbsp/space/tjunctions.h).
   bool tjunctions = true;
+  // Quake 1 brush entities keep the liquid or sky contents their textures give (qbsp's
+  // -bmodelcontents); by default they are solid (docs/quake-map.md, Submodels).
+  bool bmodelContents = false;
   // Splitter choice (docs/benchmarks.md has what each setting costs and buys).
   std::string chooser = "sampled";
   double splitWeight = SplitWeights{}.split;

@@ -11,8 +11,22 @@ namespace gbsp {
 
 namespace {
 
-constexpr std::array<std::string_view, kContentsCount> kNames = {
-    "empty", "solid", "water", "slime", "lava", "sky", "clip", "trigger", "hint", "skip", "origin", "detail"};
+constexpr std::array<std::string_view, kContentsCount> kNames = {"empty",
+                                                                 "solid",
+                                                                 "water",
+                                                                 "slime",
+                                                                 "lava",
+                                                                 "sky",
+                                                                 "clip",
+                                                                 "trigger",
+                                                                 "hint",
+                                                                 "skip",
+                                                                 "origin",
+                                                                 "detail",
+                                                                 "detail_illusionary",
+                                                                 "detail_wall",
+                                                                 "detail_fence",
+                                                                 "mist"};
 
 std::string lower(std::string_view text) {
   std::string out(text);
@@ -36,7 +50,7 @@ Contents contentsFromTextureName(std::string_view texture) {
   if (name == "hint") return Contents::Hint;
   if (name == "skip") return Contents::Skip;
   if (startsWith(name, "sky")) return Contents::Sky;
-  if (startsWith(name, "*")) {
+  if (startsWith(name, "*") || startsWith(name, "!")) {
     if (name.find("lava") != std::string::npos) return Contents::Lava;
     if (name.find("slime") != std::string::npos) return Contents::Slime;
     return Contents::Water;
@@ -44,20 +58,32 @@ Contents contentsFromTextureName(std::string_view texture) {
   return Contents::Solid;
 }
 
-// A face's kind from its Quake 2 flags; Empty when no flag the rule knows is set.
+// A face's kind from its Quake 2 flags; Empty when no flag the rule knows is set. Several
+// content bits: the strongest kind decides (lava + clip is lava, lava + water is lava); the
+// bits themselves are kept beside the contents (Brush::quake2Contents).
 Contents contentsFromQuake2Flags(uint32_t contentFlags, uint32_t surfaceFlags) {
   if (contentFlags & kQuake2ContentsOrigin) return Contents::Origin;
-  if (contentFlags & (kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip)) return Contents::Clip;
-  if (contentFlags & kQuake2ContentsTrigger) return Contents::Trigger;
   if (surfaceFlags & kQuake2SurfaceSkip) return Contents::Skip;
   if (surfaceFlags & kQuake2SurfaceHint) return Contents::Hint;
   if (surfaceFlags & kQuake2SurfaceSky) return Contents::Sky;
-  if (contentFlags & kQuake2ContentsLava) return Contents::Lava;
-  if (contentFlags & kQuake2ContentsSlime) return Contents::Slime;
-  if (contentFlags & (kQuake2ContentsWater | kQuake2ContentsMist)) return Contents::Water;
-  if (contentFlags & kQuake2ContentsDetail) return Contents::Detail;
-  if (contentFlags & (kQuake2ContentsSolid | kQuake2ContentsWindow | kQuake2ContentsAux)) return Contents::Solid;
-  return Contents::Empty;
+  Contents best = Contents::Empty;
+  auto consider = [&](uint32_t bits, Contents kind) {
+    if ((contentFlags & bits) != 0 && contentsStrength(kind) > contentsStrength(best)) best = kind;
+  };
+  consider(kQuake2ContentsSolid | kQuake2ContentsAux, Contents::Solid);
+  consider(kQuake2ContentsWindow, Contents::DetailFence);
+  consider(kQuake2ContentsLava, Contents::Lava);
+  consider(kQuake2ContentsSlime, Contents::Slime);
+  consider(kQuake2ContentsWater, Contents::Water);
+  consider(kQuake2ContentsMist, Contents::Mist);
+  consider(kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip, Contents::Clip);
+  consider(kQuake2ContentsTrigger, Contents::Trigger);
+  const bool translucent =
+      (surfaceFlags & (kQuake2SurfaceTrans33 | kQuake2SurfaceTrans66 | kQuake2SurfaceAlphaTest)) != 0;
+  if (best == Contents::Solid && translucent) best = Contents::DetailFence;  // a window
+  if ((contentFlags & kQuake2ContentsDetail) != 0 && (best == Contents::Solid || best == Contents::Empty))
+    best = Contents::Detail;
+  return best;
 }
 
 Contents faceKind(const FaceContentsSource& face) {
@@ -84,16 +110,24 @@ std::string_view contentsName(uint32_t contents) {
 int contentsStrength(Contents contents) {
   switch (contents) {
     case Contents::Solid:
-      return 11;
+      return 15;
     case Contents::Sky:
-      return 10;
+      return 14;
     case Contents::Detail:
-      return 9;
+      return 13;
+    case Contents::DetailWall:
+      return 12;
+    case Contents::DetailFence:
+      return 11;
     case Contents::Lava:
-      return 8;
+      return 10;
     case Contents::Slime:
-      return 7;
+      return 9;
     case Contents::Water:
+      return 8;
+    case Contents::Mist:
+      return 7;
+    case Contents::DetailIllusionary:
       return 6;
     case Contents::Clip:
       return 5;
@@ -112,10 +146,15 @@ int contentsStrength(Contents contents) {
 }
 
 bool contentsOpaque(Contents contents) {
-  return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail;
+  return contents == Contents::Solid || contents == Contents::Sky || contents == Contents::Detail ||
+         contents == Contents::DetailWall;
 }
 
-bool contentsFillsSpace(Contents contents) { return contents != Contents::Empty && contents != Contents::Hint; }
+bool contentsHidesOnlyWhole(Contents contents) { return contents == Contents::DetailWall; }
+
+bool contentsFillsSpace(Contents contents) {
+  return contents != Contents::Empty && contents != Contents::Hint && contents != Contents::DetailIllusionary;
+}
 
 Contents filledContents(Contents brush) { return brush == Contents::Skip ? Contents::Solid : brush; }
 
@@ -129,8 +168,9 @@ bool contentsNeverDrawn(Contents contents) {
 }
 
 int contentsSplitTier(Contents contents) {
-  if (contents == Contents::Detail || contents == Contents::Water || contents == Contents::Slime ||
-      contents == Contents::Lava)
+  if (contents == Contents::Detail || contents == Contents::DetailIllusionary || contents == Contents::DetailWall ||
+      contents == Contents::DetailFence || contents == Contents::Water || contents == Contents::Slime ||
+      contents == Contents::Lava || contents == Contents::Mist)
     return 1;
   if (contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Skip ||
       contents == Contents::Origin)
@@ -146,6 +186,10 @@ bool contentsVisible(Contents contents) {
     case Contents::Lava:
     case Contents::Sky:
     case Contents::Detail:
+    case Contents::DetailIllusionary:
+    case Contents::DetailWall:
+    case Contents::DetailFence:
+    case Contents::Mist:
       return true;
     default:
       return false;
@@ -190,8 +234,27 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
 
   const std::string name = lower(classname);
   if (startsWith(name, "trigger_")) return Contents::Trigger;
-  if (startsWith(name, "func_detail") && result == Contents::Solid) return Contents::Detail;
+  if (startsWith(name, "func_detail") && result == Contents::Solid) {
+    if (name == "func_detail_illusionary") return Contents::DetailIllusionary;
+    if (name == "func_detail_wall") return Contents::DetailWall;
+    if (name == "func_detail_fence") return Contents::DetailFence;
+    return Contents::Detail;
+  }
   return result;
+}
+
+std::optional<std::array<int, 3>> waterCurrent(std::string_view texture) {
+  const size_t slash = texture.find_last_of("/\\");
+  const std::string name = lower(slash == std::string_view::npos ? texture : texture.substr(slash + 1));
+  if (!startsWith(name, "!cur_")) return std::nullopt;
+  const std::string_view direction = std::string_view(name).substr(5);
+  if (direction == "0") return std::array<int, 3>{1, 0, 0};
+  if (direction == "90") return std::array<int, 3>{0, 1, 0};
+  if (direction == "180") return std::array<int, 3>{-1, 0, 0};
+  if (direction == "270") return std::array<int, 3>{0, -1, 0};
+  if (direction == "up") return std::array<int, 3>{0, 0, 1};
+  if (direction == "dwn" || direction == "down") return std::array<int, 3>{0, 0, -1};
+  return std::nullopt;
 }
 
 bool mergesIntoWorld(std::string_view classname) {

@@ -5,7 +5,9 @@
 // docs/quake-map.md has the table.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -23,22 +25,27 @@ enum class Contents : uint32_t {
   Slime = 3,
   Lava = 4,
   Sky = 5,
-  Clip = 6,     // player/monster clip: blocks movement, never drawn
-  Trigger = 7,  // trigger_* volumes: never drawn
-  Hint = 8,     // splitting hints: never drawn
-  Skip = 9,     // faces that are skipped: never drawn
-  Origin = 10,  // the rotation origin of a brush entity: never drawn
-  Detail = 11,  // a solid brush of a func_detail* entity (solid, but seals nothing)
+  Clip = 6,                // player/monster clip: blocks movement, never drawn
+  Trigger = 7,             // trigger_* volumes: never drawn
+  Hint = 8,                // splitting hints: never drawn
+  Skip = 9,                // faces that are skipped: never drawn
+  Origin = 10,             // the rotation origin of a brush entity: never drawn
+  Detail = 11,             // a solid brush of a func_detail* entity (solid, but seals nothing)
+  DetailIllusionary = 12,  // func_detail_illusionary: drawn, but no collision and fills nothing
+  DetailWall = 13,         // func_detail_wall: solid detail that hides only what it covers wholly
+  DetailFence = 14,        // func_detail_fence: solid detail that hides nothing and blocks no vis
+  Mist = 15,               // Quake 2 CONTENTS_MIST: drawn, not solid, seen through
 };
 
-inline constexpr uint32_t kContentsCount = 12;
+inline constexpr uint32_t kContentsCount = 16;
 
 // "empty", "solid", "water", ... (lower case, as in docs and JSON); "unknown" out of range.
 std::string_view contentsName(Contents contents);
 std::string_view contentsName(uint32_t contents);
 
-// The established Quake order: solid > sky > detail > lava > slime > water > clip > trigger >
-// hint > skip > origin > empty. A larger number wins where brushes of two kinds overlap.
+// The established Quake order: solid > sky > detail > detail_wall > detail_fence > lava >
+// slime > water > mist > detail_illusionary > clip > trigger > hint > skip > origin > empty. A
+// larger number wins where brushes of two kinds overlap.
 int contentsStrength(Contents contents);
 
 // Whether brushes of these contents are drawn (produce visible fragments): false for clip,
@@ -53,15 +60,17 @@ bool contentsVisible(Contents contents);
 bool contentsNeverDrawn(Contents contents);
 
 // Whether the inside of a closed brush of these contents has them (gives its leaves those
-// contents): every kind but empty and hint (a hint brush only splits space; its inside stays
-// what the other brushes make it, as in the Quake compilers).
+// contents): every kind but empty, hint and detail_illusionary (a hint brush only splits
+// space, an illusionary one is only drawn; the inside of either stays what the other brushes
+// make it, empty in open air or the liquid it lies in, as in the Quake compilers).
 bool contentsFillsSpace(Contents contents);
 
 // In which order the faces of brushes of these contents cut space: a node chooses its
 // splitter among the planes of its polygons of the lowest tier it holds (lib/gbsp/bsp/build.h).
 //   0  the structure: solid, sky, hint (hint faces are splitters by purpose), empty;
-//   1  detail and the liquids: they cut only what the structure leaves, so they never split a
-//      vis cluster (the leaves below one structural leaf, lib/gbsp/vis/clusters.h);
+//   1  detail (every variant) and the liquids: they cut only what the structure leaves, so
+//      they never split a vis cluster (the leaves below one structural leaf,
+//      lib/gbsp/vis/clusters.h) nor a world face;
 //   2  clip, trigger, skip, origin: never drawn, they cut only cells where no drawn face is
 //      left, so they never split a drawn face.
 int contentsSplitTier(Contents contents);
@@ -73,9 +82,16 @@ int contentsSplitTier(Contents contents);
 Contents filledContents(Contents brush);
 uint32_t filledContents(uint32_t brush);
 
-// Whether a solid of these contents hides what lies inside it and behind it: solid, sky and
-// detail. Liquids are seen through; clip, trigger, hint, skip and origin are not drawn.
+// Whether a solid of these contents hides what lies inside it and behind it: solid, sky,
+// detail and detail_wall. Liquids and detail_fence are seen through (a fence blocks no vis and
+// hides no face); clip, trigger, hint, skip and origin are not drawn; detail_illusionary fills
+// no leaf.
 bool contentsOpaque(Contents contents);
+
+// Whether a leaf of these contents hides only the faces it covers wholly: detail_wall. The
+// fill hides a fragment every leaf of whose side is opaque, but never cuts a fragment along a
+// detail_wall leaf (lib/gbsp/space/fill.h): a world face partly behind one is drawn whole.
+bool contentsHidesOnlyWhole(Contents contents);
 
 // Quake 2 face flags (q_shared.h): CONTENTS_* and SURF_* bits used by the rule.
 inline constexpr uint32_t kQuake2ContentsSolid = 0x1, kQuake2ContentsWindow = 0x2, kQuake2ContentsAux = 0x4,
@@ -83,7 +99,20 @@ inline constexpr uint32_t kQuake2ContentsSolid = 0x1, kQuake2ContentsWindow = 0x
                           kQuake2ContentsMist = 0x40, kQuake2ContentsPlayerClip = 0x10000,
                           kQuake2ContentsMonsterClip = 0x20000, kQuake2ContentsOrigin = 0x1000000,
                           kQuake2ContentsDetail = 0x8000000, kQuake2ContentsTrigger = 0x40000000;
-inline constexpr uint32_t kQuake2SurfaceSky = 0x4, kQuake2SurfaceHint = 0x100, kQuake2SurfaceSkip = 0x200;
+inline constexpr uint32_t kQuake2SurfaceSky = 0x4, kQuake2SurfaceTrans33 = 0x10, kQuake2SurfaceTrans66 = 0x20,
+                          kQuake2SurfaceHint = 0x100, kQuake2SurfaceSkip = 0x200, kQuake2SurfaceAlphaTest = 0x2000000;
+// The content bits the rule gives a meaning (every other bit is kept, Brush::quake2Contents, and
+// decides nothing).
+inline constexpr uint32_t kQuake2ContentsKnown =
+    kQuake2ContentsSolid | kQuake2ContentsWindow | kQuake2ContentsAux | kQuake2ContentsLava | kQuake2ContentsSlime |
+    kQuake2ContentsWater | kQuake2ContentsMist | kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip |
+    kQuake2ContentsOrigin | kQuake2ContentsDetail | kQuake2ContentsTrigger;
+
+// The direction of a Half-Life water current named by its texture (`!cur_0` +x, `!cur_90` +y,
+// `!cur_180` −x, `!cur_270` −y, `!cur_up` +z, `!cur_dwn` −z; case-insensitive, the part after
+// the last '/'), or nullopt for any other name. The brush is water (decideContents); the
+// direction is carried by the face's material name, which the .gbsp keeps (materials lump).
+std::optional<std::array<int, 3>> waterCurrent(std::string_view texture);
 
 // One face's say in its brush's contents.
 struct FaceContentsSource {
@@ -97,13 +126,20 @@ struct FaceContentsSource {
 // any the rule knows, else from its texture name (the part after the last '/', compared
 // case-insensitively): "origin" → origin; "clip" or a name ending in "clip" ("playerclip",
 // "monsterclip") → clip; "trigger", "hint", "skip" → themselves; a name starting with "sky"
-// → sky; a name starting with '*' → lava if it contains "lava", slime if it contains
-// "slime", else water (*04water1, *teleport); anything else → solid. The brush: origin if
+// → sky; a name starting with '*' (Quake) or '!' (Half-Life) → lava if it contains "lava",
+// slime if it contains "slime", else water (*04water1, *teleport, !waterblue, !cur_90);
+// anything else → solid. Quake 2 flags: origin, then the SURF_ skip, hint and sky bits, then
+// the strongest (contentsStrength) of the kinds its content bits name (solid and aux: solid;
+// window: detail_fence; lava, slime, water, mist; player and monster clip: clip; trigger), a
+// solid with SURF_TRANS33, SURF_TRANS66 or SURF_ALPHATEST being a window (detail_fence), and
+// CONTENTS_DETAIL turning solid into detail. The brush: origin if
 // any face is origin, else clip if any face is clip, else the strongest kind
 // (contentsStrength) among its faces that are not hint or skip, else hint if any face is
 // hint, else skip. Then its entity class: "trigger_*" makes it trigger (unless origin),
-// "func_detail*" turns solid into detail; every other class (worldspawn, func_group,
-// func_door, ...) keeps what the faces say. No faces: solid (trigger for trigger_*).
+// "func_detail_illusionary", "func_detail_wall" and "func_detail_fence" turn solid into their
+// own kinds, every other "func_detail*" turns solid into detail; every other class
+// (worldspawn, func_group, func_door, ...) keeps what the faces say. No faces: solid (trigger
+// for trigger_*).
 Contents decideContents(std::span<const FaceContentsSource> faces, std::string_view classname);
 
 // The rule applied to a brush of a map: its faces' material names and .map texinfo flags,

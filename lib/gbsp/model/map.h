@@ -53,6 +53,9 @@ struct Brush {
   std::vector<Face> faces;
   uint32_t line = 0;      // where the brush starts in its source, or 0
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h); 0 is Contents::Empty
+  // Quake 2: the content bits its faces were written with, all of them (those the contents
+  // rule gave no meaning too, and those a stronger bit outranked); 0 for other input.
+  uint32_t quake2Contents = 0;
   // The key/values of the brush entity this brush belongs to, when the reader finds them on
   // the brush itself (glTF node extras with a "classname"; classname first, then document
   // order; docs/gltf.md). Empty for world geometry, for OBJ and for Quake (whose entities are

@@ -13,9 +13,11 @@ namespace gbsp {
 
 constexpr uint32_t contentsBit(Contents contents) { return 1u << static_cast<uint32_t>(contents); }
 
-// What a trace collides with by default: solid, detail (solid that seals nothing), sky and
-// clip (lib/gbsp/model/contents.h). Liquids, triggers, hint, skip, origin and empty let it pass.
+// What a trace collides with by default: solid, detail, detail_wall and detail_fence (solid
+// that seals nothing), sky and clip (lib/gbsp/model/contents.h). Liquids, triggers, hint, skip,
+// origin, detail_illusionary and empty let it pass.
 inline constexpr uint32_t kTraceSolidMask = contentsBit(Contents::Solid) | contentsBit(Contents::Detail) |
+                                            contentsBit(Contents::DetailWall) | contentsBit(Contents::DetailFence) |
                                             contentsBit(Contents::Sky) | contentsBit(Contents::Clip);
 
 // How far a trace stops in front of the plane it hits, in map units along the plane's normal

@@ -169,6 +169,8 @@ class Cutter {
     }
     const uint32_t leaf = leafIndex(child);
     if (leaf >= tree_.leaves.size() || leafSeeThrough(tree_.leaves[leaf])) return {};
+    // The cutter runs only on fragments seen somewhere: a detail_wall leaf hides none of them.
+    if (contentsHidesOnlyWhole(static_cast<Contents>(tree_.leaves[leaf].contents))) return {};
     return {Kind::Hidden, tree_.leaves[leaf].outside, {}};
   }
 

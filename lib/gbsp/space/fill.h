@@ -4,8 +4,9 @@
 // (the node's front subtree for a fragment facing the plane's way, the back subtree for one
 // facing the other way). It is hidden when every one of those leaves is opaque or outside:
 //
-//   opaque   a solid of contents solid, sky or detail (lib/gbsp/model/contents.h, isOpaque): the
-//            faces buried in a brush, or between two touching brushes;
+//   opaque   a solid of contents solid, sky, detail or detail_wall (lib/gbsp/model/contents.h,
+//            contentsOpaque): the faces buried in a brush, or between two touching brushes
+//            (detail_fence is seen through: it hides nothing);
 //   outside  of a sealed level, a leaf the outside flood reaches or, unless kept, one no entity
 //            reaches (lib/gbsp/portals sealedOutside): the faces only the void or a sealed
 //            pocket sees.
@@ -16,7 +17,9 @@
 // give. A fragment part of which is seen and part not is cut, along the planes of the subtree
 // it faces that separate the two, into pieces that are drawn and pieces that are hidden (all
 // with its source polygon, at its node; their vertices' attributes interpolated as the build's
-// splits do). A fragment is left whole when its facing subtree would take it to more than
+// splits do). A fragment is never cut along a detail_wall leaf (contentsHidesOnlyWhole): the
+// part of a seen fragment that faces one stays drawn, so a detail_wall hides only the faces it
+// covers wholly. A fragment is left whole when its facing subtree would take it to more than
 // 512 leaves (it is then drawn or hidden whole).
 //
 // Drawn fragments of different polygons that overlap in one plane, facing the same way (two

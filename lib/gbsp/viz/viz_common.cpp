@@ -18,6 +18,10 @@ uint32_t contentsColorRgb(uint32_t contents) {
       0xd0d0d0,  // skip
       0xf08cc0,  // origin
       0xc7a774,  // detail
+      0xe8d8b0,  // detail_illusionary
+      0xa88d5c,  // detail_wall
+      0x9c8c4c,  // detail_fence
+      0xc8d8e8,  // mist
   };
   return contents < kContentsCount ? kColors[contents] : 0x000000;
 }
