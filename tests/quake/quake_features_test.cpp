@@ -290,5 +290,29 @@ TEST(specialEntities, rotateObjectIsBuiltAroundItsInfoRotate) {
   }
 }
 
+// tests/maps/visblocker.map: the doorway between the two rooms is a visblocker.
+TEST(specialEntities, illusionaryVisblockerIsWalkedThroughButBlocksVis) {
+  const CompileOutput out = compileFeatureMap("visblocker.map");
+  expectSealedAndVerified(out);
+  ASSERT_EQ(out.models.size(), 1u);  // it merges into the world
+  EXPECT_EQ(contentsAt(out, {488, 128, 48}), Contents::IllusionaryVisblocker);
+  EXPECT_FALSE(traceLine(out.world().tree, {400, 128, 48}, {560, 128, 48}).hit);
+  // Its faces and the doorway's jambs are drawn.
+  EXPECT_EQ(drawnAt(out.world().tree, {480, 128, 48}, kWest), Contents::IllusionaryVisblocker);
+  EXPECT_EQ(drawnAt(out.world().tree, {488, 96, 48}, kNorth), Contents::Solid);
+  const Visibility& vis = out.world().visibility;
+  const uint32_t west = pointContents(out.world().tree, {300, 200, 64}).leaf;
+  const uint32_t east = pointContents(out.world().tree, {600, 128, 64}).leaf;
+  ASSERT_TRUE(vis.hasRow(west) && vis.hasRow(east));
+  EXPECT_FALSE(vis.visible(west, east));
+  // An empty doorway lets them see each other.
+  Diagnostics diagnostics;
+  Map map = readMapFile(testing::sourcePath("tests/maps/visblocker.map"), InputOptions{}, diagnostics);
+  std::erase_if(map.brushes, [](const Brush& b) { return b.contents == uint32_t(Contents::IllusionaryVisblocker); });
+  const CompileOutput open = compileMap(std::move(map), CompileOptions{}, diagnostics);
+  EXPECT_TRUE(open.world().visibility.visible(pointContents(open.world().tree, {300, 200, 64}).leaf,
+                                              pointContents(open.world().tree, {600, 128, 64}).leaf));
+}
+
 }  // namespace
 }  // namespace gbsp

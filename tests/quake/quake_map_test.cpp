@@ -391,6 +391,9 @@ TEST(contents, byTextureNameAndClass) {
   EXPECT_EQ(byName("brown_brick", "FUNC_DETAIL_FENCE"), Contents::DetailFence);
   EXPECT_EQ(byName("brown_brick", "func_detail_illusionary"), Contents::DetailIllusionary);
   EXPECT_EQ(byName("*04water1", "func_detail_illusionary"), Contents::Water);
+  EXPECT_EQ(byName("brown_brick", "func_illusionary_visblocker"), Contents::IllusionaryVisblocker);
+  EXPECT_TRUE(mergesIntoWorld("func_illusionary_visblocker"));
+  EXPECT_FALSE(mergesIntoWorld("func_illusionary"));
   EXPECT_EQ(byName("!waterblue"), Contents::Water);
   EXPECT_EQ(byName("!cur_90"), Contents::Water);
   EXPECT_EQ(byName("!lava1"), Contents::Lava);

@@ -26,7 +26,8 @@ constexpr std::array<std::string_view, kContentsCount> kNames = {"empty",
                                                                  "detail_illusionary",
                                                                  "detail_wall",
                                                                  "detail_fence",
-                                                                 "mist"};
+                                                                 "mist",
+                                                                 "illusionary_visblocker"};
 
 std::string lower(std::string_view text) {
   std::string out(text);
@@ -110,22 +111,24 @@ std::string_view contentsName(uint32_t contents) {
 int contentsStrength(Contents contents) {
   switch (contents) {
     case Contents::Solid:
-      return 15;
+      return 16;
     case Contents::Sky:
-      return 14;
+      return 15;
     case Contents::Detail:
-      return 13;
+      return 14;
     case Contents::DetailWall:
-      return 12;
+      return 13;
     case Contents::DetailFence:
-      return 11;
+      return 12;
     case Contents::Lava:
-      return 10;
+      return 11;
     case Contents::Slime:
-      return 9;
+      return 10;
     case Contents::Water:
-      return 8;
+      return 9;
     case Contents::Mist:
+      return 8;
+    case Contents::IllusionaryVisblocker:
       return 7;
     case Contents::DetailIllusionary:
       return 6;
@@ -152,6 +155,10 @@ bool contentsOpaque(Contents contents) {
 
 bool contentsHidesOnlyWhole(Contents contents) { return contents == Contents::DetailWall; }
 
+bool contentsBlocksVis(Contents contents) {
+  return contentsOpaque(contents) || contents == Contents::IllusionaryVisblocker;
+}
+
 bool contentsFillsSpace(Contents contents) {
   return contents != Contents::Empty && contents != Contents::Hint && contents != Contents::DetailIllusionary;
 }
@@ -170,7 +177,7 @@ bool contentsNeverDrawn(Contents contents) {
 int contentsSplitTier(Contents contents) {
   if (contents == Contents::Detail || contents == Contents::DetailIllusionary || contents == Contents::DetailWall ||
       contents == Contents::DetailFence || contents == Contents::Water || contents == Contents::Slime ||
-      contents == Contents::Lava || contents == Contents::Mist)
+      contents == Contents::Lava || contents == Contents::Mist || contents == Contents::IllusionaryVisblocker)
     return 1;
   if (contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Skip ||
       contents == Contents::Origin)
@@ -190,6 +197,7 @@ bool contentsVisible(Contents contents) {
     case Contents::DetailWall:
     case Contents::DetailFence:
     case Contents::Mist:
+    case Contents::IllusionaryVisblocker:
       return true;
     default:
       return false;
@@ -240,6 +248,7 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
     if (name == "func_detail_fence") return Contents::DetailFence;
     return Contents::Detail;
   }
+  if (name == "func_illusionary_visblocker" && result == Contents::Solid) return Contents::IllusionaryVisblocker;
   return result;
 }
 
@@ -259,7 +268,8 @@ std::optional<std::array<int, 3>> waterCurrent(std::string_view texture) {
 
 bool mergesIntoWorld(std::string_view classname) {
   const std::string name = lower(classname);
-  return name == "worldspawn" || name == "func_group" || startsWith(name, "func_detail");
+  return name == "worldspawn" || name == "func_group" || startsWith(name, "func_detail") ||
+         name == "func_illusionary_visblocker";
 }
 
 Contents brushContents(const Map& map, const Brush& brush) {

@@ -25,27 +25,28 @@ enum class Contents : uint32_t {
   Slime = 3,
   Lava = 4,
   Sky = 5,
-  Clip = 6,                // player/monster clip: blocks movement, never drawn
-  Trigger = 7,             // trigger_* volumes: never drawn
-  Hint = 8,                // splitting hints: never drawn
-  Skip = 9,                // faces that are skipped: never drawn
-  Origin = 10,             // the rotation origin of a brush entity: never drawn
-  Detail = 11,             // a solid brush of a func_detail* entity (solid, but seals nothing)
-  DetailIllusionary = 12,  // func_detail_illusionary: drawn, but no collision and fills nothing
-  DetailWall = 13,         // func_detail_wall: solid detail that hides only what it covers wholly
-  DetailFence = 14,        // func_detail_fence: solid detail that hides nothing and blocks no vis
-  Mist = 15,               // Quake 2 CONTENTS_MIST: drawn, not solid, seen through
+  Clip = 6,                    // player/monster clip: blocks movement, never drawn
+  Trigger = 7,                 // trigger_* volumes: never drawn
+  Hint = 8,                    // splitting hints: never drawn
+  Skip = 9,                    // faces that are skipped: never drawn
+  Origin = 10,                 // the rotation origin of a brush entity: never drawn
+  Detail = 11,                 // a solid brush of a func_detail* entity (solid, but seals nothing)
+  DetailIllusionary = 12,      // func_detail_illusionary: drawn, but no collision and fills nothing
+  DetailWall = 13,             // func_detail_wall: solid detail that hides only what it covers wholly
+  DetailFence = 14,            // func_detail_fence: solid detail that hides nothing and blocks no vis
+  Mist = 15,                   // Quake 2 CONTENTS_MIST: drawn, not solid, seen through
+  IllusionaryVisblocker = 16,  // func_illusionary_visblocker: drawn, not solid, blocks vis
 };
 
-inline constexpr uint32_t kContentsCount = 16;
+inline constexpr uint32_t kContentsCount = 17;
 
 // "empty", "solid", "water", ... (lower case, as in docs and JSON); "unknown" out of range.
 std::string_view contentsName(Contents contents);
 std::string_view contentsName(uint32_t contents);
 
 // The established Quake order: solid > sky > detail > detail_wall > detail_fence > lava >
-// slime > water > mist > detail_illusionary > clip > trigger > hint > skip > origin > empty. A
-// larger number wins where brushes of two kinds overlap.
+// slime > water > mist > illusionary_visblocker > detail_illusionary > clip > trigger > hint >
+// skip > origin > empty. A larger number wins where brushes of two kinds overlap.
 int contentsStrength(Contents contents);
 
 // Whether brushes of these contents are drawn (produce visible fragments): false for clip,
@@ -87,6 +88,11 @@ uint32_t filledContents(uint32_t brush);
 // hides no face); clip, trigger, hint, skip and origin are not drawn; detail_illusionary fills
 // no leaf.
 bool contentsOpaque(Contents contents);
+
+// Whether a viewer's sight stops in a leaf of these contents, for the PVS (lib/gbsp/vis/clusters.h):
+// the opaque ones and illusionary_visblocker (not solid and hiding no face, but the vis
+// treats it as a wall, as qbsp does).
+bool contentsBlocksVis(Contents contents);
 
 // Whether a leaf of these contents hides only the faces it covers wholly: detail_wall. The
 // fill hides a fragment every leaf of whose side is opaque, but never cuts a fragment along a
@@ -136,10 +142,10 @@ struct FaceContentsSource {
 // any face is origin, else clip if any face is clip, else the strongest kind
 // (contentsStrength) among its faces that are not hint or skip, else hint if any face is
 // hint, else skip. Then its entity class: "trigger_*" makes it trigger (unless origin),
-// "func_detail_illusionary", "func_detail_wall" and "func_detail_fence" turn solid into their
-// own kinds, every other "func_detail*" turns solid into detail; every other class
-// (worldspawn, func_group, func_door, ...) keeps what the faces say. No faces: solid (trigger
-// for trigger_*).
+// "func_detail_illusionary", "func_detail_wall", "func_detail_fence" and
+// "func_illusionary_visblocker" turn solid into their own kinds, every other "func_detail*" turns solid into detail;
+// every other class (worldspawn, func_group, func_door, ...) keeps what the faces say. No faces: solid (trigger for
+// trigger_*).
 Contents decideContents(std::span<const FaceContentsSource> faces, std::string_view classname);
 
 // The rule applied to a brush of a map: its faces' material names and .map texinfo flags,
@@ -149,7 +155,8 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
 Contents brushContents(const Map& map, const Brush& brush);
 
 // Whether the brushes of an entity of this class are part of the world (model 0): worldspawn,
-// func_group and every func_detail* class (compared case-insensitively), as in qbsp. Every
+// func_group, every func_detail* class and func_illusionary_visblocker (compared
+// case-insensitively), as in qbsp. Every
 // other brush entity (func_door, func_plat, trigger_*, ...) is a submodel of its own.
 bool mergesIntoWorld(std::string_view classname);
 

@@ -38,6 +38,8 @@ struct Chunk {
 
 }  // namespace
 
+constexpr uint32_t kSightMask = kTraceSolidMask | contentsBit(Contents::IllusionaryVisblocker);
+
 void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pairs, uint64_t seed, Output& out) {
   if (visibility.empty() || visibility.leafCount != tree.leaves.size() || tree.vertices.empty() || pairs == 0) return;
   out.ran = true;
@@ -100,7 +102,9 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
           }
         }
         if (!found) continue;
-        const TraceResult trace = traceLine(tree, ends[0], ends[1]);
+        // Sight stops where a trace does and in the leaves that block vis though nothing collides
+        // with them (illusionary_visblocker, contentsBlocksVis).
+        const TraceResult trace = traceLine(tree, ends[0], ends[1], kSightMask);
         if (trace.hit || trace.startSolid) {
           ++chunk.blocked;
           continue;

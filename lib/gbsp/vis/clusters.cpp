@@ -117,7 +117,7 @@ LeafClusters clusterLeaves(const Tree& tree, const std::vector<uint8_t>& inside)
 }
 
 bool seeThroughLeaf(const Tree& tree, uint32_t leaf) {
-  return leaf < tree.leaves.size() && !contentsOpaque(static_cast<Contents>(tree.leaves[leaf].contents));
+  return leaf < tree.leaves.size() && !contentsBlocksVis(static_cast<Contents>(tree.leaves[leaf].contents));
 }
 
 PortalGraph clusterPortals(const Tree& tree, const PortalGraph& leafPortals, const LeafClusters& clusters,

@@ -40,7 +40,8 @@ struct LeafClusters {
 LeafClusters clusterLeaves(const Tree& tree, const std::vector<uint8_t>& inside);
 
 // Whether a viewer in a leaf of these contents, inside the level, sees through it: not solid,
-// sky or detail (contentsOpaque).
+// sky, detail, detail_wall or illusionary_visblocker (contentsBlocksVis); liquids, mist and
+// detail_fence are seen through.
 bool seeThroughLeaf(const Tree& tree, uint32_t leaf);
 
 // The portals between clusters: for each pair of clusters whose cells touch, the convex hull
