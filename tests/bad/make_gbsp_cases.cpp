@@ -346,7 +346,7 @@ int main(int argc, char** argv) {
                                             p.resize(p.size() - 12);
                                           })},
       {"leaf_contents_unknown",
-       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 12); })},
+       withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 0, 99); })},
       {"leaf_flags_unknown",
        withLumps(base, [](std::vector<Lump>& l) { putU32(lumpOf(l, LumpType::Leaves).payload, 8, 4); })},
       {"leaf_wrong_node",
