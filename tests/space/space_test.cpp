@@ -234,7 +234,7 @@ struct BruteBrush {
 std::vector<BruteBrush> bruteBrushes(const Map& map) {
   std::vector<BruteBrush> out;
   for (const Brush& brush : map.brushes) {
-    if (brush.contents == uint32_t(Contents::Empty) || brush.faces.size() < 4) continue;
+    if (!contentsFillsSpace(static_cast<Contents>(brush.contents)) || brush.faces.size() < 4) continue;
     BruteBrush b{{}, filledContents(brush.contents)};  // a skip brush is a solid (docs/quake-map.md)
     Vec3 sum;
     double total = 0.0;
