@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
+#include <span>
 #include <unordered_map>
 #include <utility>
 
@@ -305,11 +308,13 @@ class QuakeMapParser {
       return;
     }
     originBounds_.reset();
+    const size_t firstBrush = map_.brushes.size();
     for (size_t b = 0; b < brushes.size(); ++b) {
       const size_t before = map_.brushes.size();
       addBrush(entity, b, classname, world, brushes[b]);
       if (map_.brushes.size() > before) mapEntity.brushes.push_back(static_cast<uint32_t>(before));
     }
+    applyFaceKeys(keyValues, std::span<Brush>(map_.brushes).subspan(firstBrush));
     // An origin brush: its centre is the entity's origin (replacing an "origin" key), the
     // point its submodel is built around (docs/quake-map.md).
     if (!mergesIntoWorld(classname) && originBounds_) {
@@ -326,6 +331,34 @@ class QuakeMapParser {
     mapEntity.keyValues = std::move(keyValues);
     if (const std::string* origin = mapEntity.find("origin")) mapEntity.origin = parseOriginValue(*origin);
     brushEntities_.push_back(std::move(mapEntity));
+  }
+
+  // The entity keys that decide which of its faces are drawn (docs/quake-map.md, "Which faces
+  // are drawn"): "_chop_order" N (an integer; the later brush wins among equals), the old
+  // "_chop" "0" (as -1: chopped by every other brush), "_mirrorinside" "1" (its faces drawn from
+  // both sides), "_noclipfaces" "1" (faces where its brushes of one contents meet are kept).
+  static void applyFaceKeys(const std::vector<std::pair<std::string, std::string>>& keyValues,
+                            std::span<Brush> brushes) {
+    int32_t chopOrder = 0;
+    bool mirrorInside = false, noClipFaces = false;
+    auto integer = [](const std::string& value) {
+      const long parsed = std::strtol(value.c_str(), nullptr, 10);
+      return static_cast<int32_t>(std::clamp<long>(parsed, INT32_MIN, INT32_MAX));
+    };
+    for (const auto& [key, value] : keyValues) {
+      if (key == "_chop" && value == "0") chopOrder = -1;
+    }
+    for (const auto& [key, value] : keyValues) {
+      if (key == "_chop_order") chopOrder = integer(value);
+      if (key == "_mirrorinside") mirrorInside = integer(value) != 0;
+      if (key == "_noclipfaces") noClipFaces = integer(value) != 0;
+    }
+    for (Brush& brush : brushes) {
+      brush.chopOrder = chopOrder;
+      brush.noClipFaces = noClipFaces;
+      if (!mirrorInside) continue;
+      for (Face& face : brush.faces) face.attributes |= kDrawnBothSides;
+    }
   }
 
   void addBrush(uint32_t entity, size_t brushIndex, const std::string& classname, bool world, const RawBrush& raw) {

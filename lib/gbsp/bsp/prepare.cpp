@@ -343,12 +343,14 @@ void addInCanonicalOrder(const Map& map, const Brush& brush, uint32_t b, BrushWo
     return canonicalFaceLess(work.rings[x], materialName(a), a.attributes, work.rings[y], materialName(c),
                              c.attributes);
   });
+  // A liquid's faces are drawn from both sides (seen from inside the liquid too).
+  const uint32_t bothSides = contentsLiquid(static_cast<Contents>(brush.contents)) ? kDrawnBothSides : 0u;
   for (uint32_t f : order) {
     const Face& face = brush.faces[f];
     for (Pending& polygon : work.pending[f]) {
       const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
       const uint32_t source = static_cast<uint32_t>(input.sources.size());
-      input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
+      input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes | bothSides});
       input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
     }
   }
@@ -404,6 +406,8 @@ BrushRecord prepareBrush(const Map& map, uint32_t b, double epsilon, Diagnostics
   BrushRecord record;
   record.name = brush.name;
   record.contents = brush.contents;
+  record.chopOrder = brush.chopOrder;
+  record.noClipFaces = brush.noClipFaces;
   record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
   work.outlines.clear();
   work.outlineFace.clear();

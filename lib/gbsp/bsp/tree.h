@@ -63,6 +63,11 @@ struct BrushRecord {
   uint32_t firstSourcePolygon = 0;
   uint32_t sourcePolygonCount = 0;
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h), from Brush::contents
+  // The face rules of the compile (from Brush; not stored in the .gbsp, a decoded tree has the
+  // defaults): where coplanar faces of overlapping brushes compete, the higher chop order wins
+  // (lib/gbsp/space/fill.h); noClipFaces keeps the faces that lie in brushes of its contents.
+  int32_t chopOrder = 0;
+  bool noClipFaces = false;
 };
 
 // A convex cell of space (the intersection of the half-spaces on its root path) and what

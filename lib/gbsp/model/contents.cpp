@@ -138,6 +138,10 @@ int contentsSplitTier(Contents contents) {
   return 0;
 }
 
+bool contentsLiquid(Contents contents) {
+  return contents == Contents::Water || contents == Contents::Slime || contents == Contents::Lava;
+}
+
 bool contentsVisible(Contents contents) {
   switch (contents) {
     case Contents::Solid:

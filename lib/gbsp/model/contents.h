@@ -41,6 +41,9 @@ std::string_view contentsName(uint32_t contents);
 // hint > skip > origin > empty. A larger number wins where brushes of two kinds overlap.
 int contentsStrength(Contents contents);
 
+// Water, slime and lava: seen through, their faces drawn from both sides (kDrawnBothSides).
+bool contentsLiquid(Contents contents);
+
 // Whether brushes of these contents are drawn (produce visible fragments): false for clip,
 // trigger, hint, skip, origin and empty.
 bool contentsVisible(Contents contents);

@@ -22,6 +22,9 @@ inline constexpr uint32_t kNoEntity = 0xFFFFFFFFu;
 enum AttributeFlags : uint32_t {
   kHasNormal = 1u << 0,
   kHasUv = 1u << 1,
+  // The face is drawn from both sides (a renderer does not cull it when it faces away): the
+  // faces of liquids, and of the brushes of a `_mirrorinside 1` entity (docs/quake-map.md).
+  kDrawnBothSides = 1u << 2,
 };
 
 // The texture alignment of a Quake .map face as written (formats/quake, docs/quake-map.md):
@@ -62,6 +65,12 @@ struct Brush {
   // kNoEntity. Only brushes with an entity can leave the world for a submodel of their own
   // (lib/gbsp/compile/models.h).
   uint32_t entity = kNoEntity;
+  // Face rules from the entity's keys (docs/quake-map.md, "Which faces are drawn"): where
+  // coplanar faces of overlapping brushes compete, the higher chop order wins, then the later
+  // brush (`_chop_order N`; `_chop 0` is -1); noClipFaces (`_noclipfaces 1`) keeps the faces
+  // where brushes of the same contents touch.
+  int32_t chopOrder = 0;
+  bool noClipFaces = false;
 };
 
 // Where something is in an input file: the file as named and its line (0: not known).

@@ -18,6 +18,25 @@ namespace gbsp {
 
 bool leafSeeThrough(const Leaf& leaf) { return !leaf.outside && !contentsOpaque(static_cast<Contents>(leaf.contents)); }
 
+FaceOwner fragmentOwner(const Tree& tree, const Fragment& fragment) {
+  FaceOwner owner;
+  if (fragment.sourcePolygon >= tree.sourcePolygons.size()) return owner;
+  const uint32_t brush = tree.sourcePolygons[fragment.sourcePolygon].brush;
+  if (brush >= tree.brushes.size()) return owner;
+  owner.contents = static_cast<Contents>(tree.brushes[brush].contents);
+  owner.noClipFaces = tree.brushes[brush].noClipFaces;
+  return owner;
+}
+
+bool seenFrom(const Leaf& leaf, const FaceOwner& owner) {
+  if (leaf.outside) return false;
+  const Contents there = static_cast<Contents>(leaf.contents);
+  if (owner.noClipFaces && there == owner.contents) return true;
+  if (contentsOpaque(there)) return false;
+  return !(contentsLiquid(owner.contents) && contentsLiquid(there) &&
+           contentsStrength(there) >= contentsStrength(owner.contents));
+}
+
 namespace {
 
 enum class Facing : uint8_t { Visible, Outside, Opaque };
@@ -40,13 +59,14 @@ class Walker {
       points.push_back(tree_.vertices[fragment.firstVertex + k].position);
     }
     stack_.push_back({opposite ? node.back : node.front, std::move(points)});
+    const FaceOwner owner = fragmentOwner(tree_, fragment);
     bool sawOutside = false;
     while (!stack_.empty()) {
       Item item = std::move(stack_.back());
       stack_.pop_back();
       if (isLeaf(item.child)) {
         const uint32_t leaf = leafIndex(item.child);
-        if (leaf >= tree_.leaves.size() || leafSeeThrough(tree_.leaves[leaf])) return Facing::Visible;
+        if (leaf >= tree_.leaves.size() || seenFrom(tree_.leaves[leaf], owner)) return Facing::Visible;
         sawOutside = sawOutside || tree_.leaves[leaf].outside;
         continue;
       }
@@ -106,7 +126,8 @@ class Cutter {
   // judged whole (the Walker's answer), which is conservative.
   static constexpr uint32_t kLeafBudget = 512;
 
-  Cutter(const Tree& tree, const Plane& own, const Vec3& facing) : tree_(tree), own_(own), facing_(facing) {}
+  Cutter(const Tree& tree, const Plane& own, const Vec3& facing, const FaceOwner& owner)
+      : tree_(tree), own_(own), facing_(facing), owner_(owner) {}
 
   // nullopt when the budget ran out.
   std::optional<Outcome> run(std::vector<Vertex> vertices, uint32_t child) {
@@ -168,13 +189,14 @@ class Cutter {
       return {};
     }
     const uint32_t leaf = leafIndex(child);
-    if (leaf >= tree_.leaves.size() || leafSeeThrough(tree_.leaves[leaf])) return {};
+    if (leaf >= tree_.leaves.size() || seenFrom(tree_.leaves[leaf], owner_)) return {};
     return {Kind::Hidden, tree_.leaves[leaf].outside, {}};
   }
 
   const Tree& tree_;
   const Plane& own_;
   const Vec3 facing_;
+  const FaceOwner owner_;
   uint32_t leaves_ = 0;
   bool budgetExceeded_ = false;
 };
@@ -186,7 +208,7 @@ struct Out {
 
 // Drawn fragments of different polygons overlapping in one node part lie in one plane and
 // face the same way: they would z-fight. They are resolved once: in order of strength (the
-// stronger contents, then the lower polygon index) each fragment keeps what no earlier one
+// stronger contents, then the higher chop order, then the later brush) each fragment keeps what no earlier one
 // covers; the part an earlier drawn fragment covers is cut away along that fragment's edge
 // lines and hidden. `part` is the node part's slice of drawn fragments; the result replaces
 // it, and `covered` receives the hidden parts. `arena` holds the new pieces' vertices.
@@ -204,10 +226,17 @@ class CoplanarResolver {
       return s.brush < tree_.brushes.size() ? contentsStrength(static_cast<Contents>(tree_.brushes[s.brush].contents))
                                             : 0;
     };
+    // The brush order: a higher chop order first, then the later brush (a later polygon).
+    auto chopOrder = [&](const Out& o) {
+      const SourcePolygon& s = tree_.sourcePolygons[o.fragment.sourcePolygon];
+      return s.brush < tree_.brushes.size() ? tree_.brushes[s.brush].chopOrder : 0;
+    };
     std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
       const int sa = strength(part[a]), sb = strength(part[b]);
       if (sa != sb) return sa > sb;
-      return part[a].fragment.sourcePolygon < part[b].fragment.sourcePolygon;
+      const int32_t ca = chopOrder(part[a]), cb = chopOrder(part[b]);
+      if (ca != cb) return ca > cb;
+      return part[a].fragment.sourcePolygon > part[b].fragment.sourcePolygon;
     });
     struct Winner {
       std::span<const Vertex> vertices;
@@ -353,7 +382,7 @@ Judged judgeFragments(const Tree& view, bool cut) {
                                      view.sourcePolygons[fragment.sourcePolygon].plane < view.planes.size()
                                  ? view.planes[view.sourcePolygons[fragment.sourcePolygon].plane]
                                  : nodePlane;
-          Cutter cutter(view, own, opposite[f] ? -nodePlane.normal : nodePlane.normal);
+          Cutter cutter(view, own, opposite[f] ? -nodePlane.normal : nodePlane.normal, fragmentOwner(view, fragment));
           std::optional<Cutter::Outcome> outcome =
               cutter.run(std::vector<Vertex>(view.vertices.begin() + fragment.firstVertex,
                                              view.vertices.begin() + fragment.firstVertex + fragment.vertexCount),

@@ -5,7 +5,9 @@
 // facing the other way). It is hidden when every one of those leaves is opaque or outside:
 //
 //   opaque   a solid of contents solid, sky or detail (lib/gbsp/model/contents.h, isOpaque): the
-//            faces buried in a brush, or between two touching brushes;
+//            faces buried in a brush, or between two touching brushes; for a liquid's fragment,
+//            also a leaf of the same or a stronger liquid (seenFrom, below); a brush with
+//            noClipFaces sees into leaves of its own contents;
 //   outside  of a sealed level, a leaf the outside flood reaches or, unless kept, one no entity
 //            reaches (lib/gbsp/portals sealedOutside): the faces only the void or a sealed
 //            pocket sees.
@@ -21,9 +23,9 @@
 //
 // Drawn fragments of different polygons that overlap in one plane, facing the same way (two
 // brushes sharing a face plane where they overlap), would z-fight: the stronger (contents,
-// then the lower polygon index) keeps the overlap, and the other's covered part is cut away
-// along the stronger one's edge lines and hidden (the oracle checks it lies within a drawn
-// fragment of its node part). This runs with `cut` false too.
+// then the higher BrushRecord::chopOrder, then the later brush, as qbsp) keeps the overlap, and the other's covered
+// part is cut away along the stronger one's edge lines and hidden (the oracle checks it lies within a drawn fragment of
+// its node part). This runs with `cut` false too.
 //
 // Last, the pieces the cuts and the coplanar resolution leave of one source polygon in one
 // node part are joined again where one convex polygon holds them (lib/gbsp/space/piece_merge.h:
@@ -37,6 +39,7 @@
 #include <span>
 
 #include "gbsp/bsp/tree.h"
+#include "gbsp/model/contents.h"
 
 namespace gbsp {
 
@@ -65,5 +68,19 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut = 
 
 // Whether a leaf can be seen into: not opaque and not outside.
 bool leafSeeThrough(const Leaf& leaf);
+
+// What decides whether a fragment is seen from a leaf: its brush's contents and face rules.
+struct FaceOwner {
+  Contents contents = Contents::Empty;
+  bool noClipFaces = false;  // BrushRecord::noClipFaces (`_noclipfaces 1`)
+};
+FaceOwner fragmentOwner(const Tree& tree, const Fragment& fragment);
+
+// Whether a fragment of `owner` is seen from `leaf` (the face rules, docs/quake-map.md "Which
+// faces are drawn"): never from an outside leaf; from a leaf of the owner's own contents when
+// the owner keeps such faces (`_noclipfaces`); never from an opaque leaf; and a liquid's face
+// not from a leaf of the same or a stronger liquid (two touching water brushes draw no face
+// between them; where water meets lava only the lava's face is drawn, seen from the water).
+bool seenFrom(const Leaf& leaf, const FaceOwner& owner);
 
 }  // namespace gbsp

@@ -35,7 +35,33 @@ Side sideOf(const Plane& plane, const Vec3& p, double epsilon, uint64_t& exactEv
   return exact::classify(n, plane.distance, p, epsilon).side;
 }
 
-bool seeThrough(const Leaf& leaf) { return !leaf.outside && !contentsOpaque(static_cast<Contents>(leaf.contents)); }
+// A liquid's rank in the Quake order (lava over slime over water), 0 for the rest. Written
+// out here rather than taken from the fill, so that the check is of the rule itself.
+int liquidRank(uint32_t contents) {
+  switch (static_cast<Contents>(contents)) {
+    case Contents::Water:
+      return 1;
+    case Contents::Slime:
+      return 2;
+    case Contents::Lava:
+      return 3;
+    default:
+      return 0;
+  }
+}
+
+// Whether a hidden fragment of a brush of `own` contents sees into `leaf`: not when the leaf
+// is outside; into a leaf of its own contents when the brush keeps those faces
+// (BrushRecord::noClipFaces); not into an opaque leaf; and a liquid's fragment not into the
+// same or a stronger liquid (no face between touching brushes of one liquid, and where two
+// liquids meet only the stronger one's).
+bool seesInto(const Leaf& leaf, uint32_t own, bool noClipFaces) {
+  if (leaf.outside) return false;
+  if (noClipFaces && leaf.contents == own) return true;
+  if (contentsOpaque(static_cast<Contents>(leaf.contents))) return false;
+  const int ownRank = liquidRank(own), leafRank = liquidRank(leaf.contents);
+  return !(ownRank > 0 && leafRank >= ownRank);
+}
 
 std::span<const Vertex> verticesOf(const Tree& tree, const Fragment& f) {
   if (f.vertexCount < 3 || uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size()) return {};
@@ -88,11 +114,17 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
       continue;
     // A fragment of a brush that is never drawn (clip, trigger, ...) is out of the draw order
     // by its contents, whatever it faces.
+    uint32_t ownContents = uint32_t(Contents::Empty);
+    bool noClipFaces = false;
     if (f.sourcePolygon < tree.sourcePolygons.size()) {
       const uint32_t brush = tree.sourcePolygons[f.sourcePolygon].brush;
       if (brush < tree.brushes.size() && contentsNeverDrawn(static_cast<Contents>(tree.brushes[brush].contents))) {
         ++out.neverDrawn;
         continue;
+      }
+      if (brush < tree.brushes.size()) {
+        ownContents = tree.brushes[brush].contents;
+        noClipFaces = tree.brushes[brush].noClipFaces;
       }
     }
     ++out.hidden.tested;
@@ -110,7 +142,7 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
       stack.pop_back();
       if (isLeaf(item.child)) {
         const uint32_t leaf = leafIndex(item.child);
-        if (leaf >= tree.leaves.size() || seeThrough(tree.leaves[leaf])) {
+        if (leaf >= tree.leaves.size() || seesInto(tree.leaves[leaf], ownContents, noClipFaces)) {
           seen = true;
           seenLeaf = leaf;
         }
@@ -172,7 +204,8 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
     v.detail = "hidden fragment " + std::to_string(h) + " faces " +
                (seenLeaf == kNoIndex
                     ? std::string("a broken child link")
-                    : "leaf " + std::to_string(seenLeaf) + ", which can be seen into (neither opaque nor outside)");
+                    : "leaf " + std::to_string(seenLeaf) +
+                          ", which it is seen from (neither opaque, outside, nor a liquid as strong as its own)");
     out.violations.push_back(std::move(v));
   }
 }

@@ -1,7 +1,9 @@
 // The oracle's check of removed fragments (docs/verify.md), private to lib/gbsp/verify: every
 // hidden fragment (Tree::hiddenFragments) is pushed through the subtree on the side it faces,
 // each vertex classified exactly against each plane (with the tree's epsilon, as the build
-// classifies); no piece may reach a leaf that can be seen into (neither opaque nor outside).
+// classifies); no piece may reach a leaf it is seen from (neither opaque nor outside nor, for a
+// liquid's fragment, the same or a stronger liquid; a brush with noClipFaces is seen from a
+// leaf of its own contents).
 // The other checks run on the tree with the hidden fragments put back (withHiddenFragments),
 // so hidden and drawn fragments together must still tile their source polygons.
 #pragma once
