@@ -13,10 +13,11 @@
 // line through p could follow, as in Quake's vis. A frame of the walk keeps the source (p's
 // winding, clipped behind each passage of the chain) and the pass (the last passage's winding,
 // clipped in front of p and by the separating planes of the frame before). A separating plane
-// runs through an edge of one winding and a corner of the other with the two windings on
+// runs through an edge of the pass and a corner of the source with the two windings on
 // opposite sides; a line from the source through the pass stays on the pass's side of every
-// such plane beyond the pass. Each frame computes its separating planes once and uses them
-// twice:
+// such plane beyond the pass (Quake's vis also uses the planes through an edge of the source
+// and a corner of the pass: they cost more than they save here, see separatorsOf). Each frame computes its separating
+// planes once and uses them twice:
 //   - each passage out of the frame's cluster is clipped by them: what of it a line of the
 //     chain can reach is the next frame's pass;
 //   - the clusters the chain could still add are culled: a cluster whose every portal lies
@@ -31,9 +32,9 @@
 // What a chain could still reach is narrowed at every step by three sets, each a superset of
 // the truth: the might-see set of the passage crossed (its finished set once its flow is done),
 // the clusters the cluster entered may see at all (see `possible` in flowSets: symmetric, and a
-// finished cluster's row once it has one), and at the start what the first pass of a depth-3
-// flow found. A passage's set starts with the clusters known to see its cluster (a finished
-// cluster whose row holds it: the rows are made symmetric in the end, so the pair is in the
+// finished cluster's row once it has one), and at the start what the first pass of a depth-4
+// flow found. A passage's set starts with the clusters known to see its cluster (a cluster one of
+// whose finished passages found it: the rows are made symmetric in the end, so the pair is in the
 // answer whatever this flow finds), which spares the chains that would find only those. For the
 // same reason it starts with what the passages of its own cluster walked before it found (the
 // cluster's row is their union in any case): a cluster's passages are walked one after the
@@ -251,9 +252,10 @@ struct Graph {
   uint32_t clusters = 0;
   uint32_t words = 0;  // of a bit set over the clusters
   std::vector<Passage> passages;
-  std::vector<std::vector<uint32_t>> out;  // per cluster, its passages, the largest first
-  std::vector<std::vector<uint32_t>> in;   // per cluster, the passages into it
-  std::vector<Bounds> entryBox;            // per cluster, the bounds of its portals
+  std::vector<std::vector<uint32_t>> out;    // per cluster, its passages, the largest first
+  std::vector<std::vector<uint32_t>> outTo;  // per cluster, the cluster each of `out` enters
+  std::vector<std::vector<uint32_t>> in;     // per cluster, the passages into it
+  std::vector<Bounds> entryBox;              // per cluster, the bounds of its portals
 };
 
 Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) {
@@ -292,6 +294,10 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
   for (size_t i = 0; i < g.passages.size(); ++i) area[i] = windingArea(g.passages[i].winding);
   for (std::vector<uint32_t>& out : g.out) {
     std::stable_sort(out.begin(), out.end(), [&](uint32_t x, uint32_t y) { return area[x] > area[y]; });
+  }
+  g.outTo.resize(clusters);
+  for (uint32_t c = 0; c < clusters; ++c) {
+    for (uint32_t id : g.out[c]) g.outTo[c].push_back(g.passages[id].to);
   }
   return g;
 }
@@ -409,12 +415,14 @@ void addSeparators(const Winding& a, const std::vector<EdgeFrame>& edges, const 
   }
 }
 
-// The planes a line from `source` through `pass` stays in front of beyond the pass, from the
-// two windings' edge frames.
-void separatorsOf(const Winding& source, const std::vector<EdgeFrame>& sourceEdges, const Winding& pass,
-                  const std::vector<EdgeFrame>& passEdges, double epsilon, std::vector<Plane>& planes) {
+// The planes a line from `source` through `pass` stays in front of beyond the pass: those
+// through an edge of the pass and a corner of the source, from the pass's edge frames. (The
+// planes through an edge of the source and a corner of the pass bound the same lines too; on
+// retrojam1 they take 1.2 times their CPU cost from the flow's and leave 3 % more visible pairs.
+// docs/benchmarks.md.)
+void separatorsOf(const Winding& source, const Winding& pass, const std::vector<EdgeFrame>& passEdges, double epsilon,
+                  std::vector<Plane>& planes) {
   planes.clear();
-  addSeparators(source, sourceEdges, pass, false, epsilon, planes);
   addSeparators(pass, passEdges, source, true, epsilon, planes);
 }
 
@@ -423,9 +431,8 @@ struct Frame {
   uint32_t passage = 0;  // the passage crossed into the cluster
   uint32_t next = 0;     // the next of the cluster's passages to try
   bool ready = false;    // separators computed and might-see culled
-  // The source is the first passage's winding, the pass its passage's, uncut: their edge
-  // frames are the passages'.
-  bool sourceWhole = true, passWhole = true;
+  // The pass is its passage's winding, uncut: its edge frames are the passage's.
+  bool passWhole = true;
   Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
   std::vector<Word> might;
   std::vector<Plane> separators;
@@ -435,8 +442,8 @@ struct FlowScratch {
   std::vector<Frame> frames;  // by depth, reused
   std::vector<uint8_t> onPath;
   Winding clipped;
-  std::vector<EdgeFrame> sourceEdges, passEdges;  // of a cut source or pass
-  std::vector<Word> siblings;                     // what the finished passages of the cluster found
+  std::vector<EdgeFrame> passEdges;  // of a cut pass
+  std::vector<Word> siblings;        // what the finished passages of the cluster found
 };
 
 class Flow {
@@ -465,7 +472,6 @@ class Flow {
     base.next = 0;
     base.ready = true;  // no pass: nothing to separate yet
     base.source = p.winding;
-    base.sourceWhole = true;
     base.pass.clear();
     base.might.resize(words);
     const Word* might = sets_.row(pid);
@@ -481,7 +487,7 @@ class Flow {
           if (!pop(s, depth)) break;
           continue;
         }
-        separators(s, here, pid);
+        separators(s, here);
         if (!cull(here, row)) {
           if (!pop(s, depth)) break;
           continue;
@@ -492,9 +498,10 @@ class Flow {
         if (!pop(s, depth)) break;
         continue;
       }
+      const uint32_t to = g_.outTo[here.cluster][here.next];
       const uint32_t qid = out[here.next++];
+      if (s.onPath[to] || !test(here.might.data(), to)) continue;
       const Passage& q = g_.passages[qid];
-      if (s.onPath[q.to] || !test(here.might.data(), q.to)) continue;
       Frame& next = frame(s, depth + 1);  // may move the frames: take `here` again
       const Frame& at = s.frames[depth];
       // What a line through q can reach: what q might see, and what q's cluster may see.
@@ -508,13 +515,12 @@ class Flow {
       }
       if (!fresh) continue;
       // The pass: q in front of the chain's first passage, within the frame's separators.
-      bool passWhole = true, sourceWhole = true;
+      bool passWhole = true;
       if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass, &passWhole)) continue;
       if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped, passWhole)) continue;
       // The source: behind q.
-      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source, &sourceWhole)) continue;
+      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
       next.passWhole = passWhole;
-      next.sourceWhole = at.sourceWhole && sourceWhole;
       mark(row, q.to);
       ++steps;
       if (cap && steps > cap) {
@@ -524,7 +530,7 @@ class Flow {
       }
       next.passage = qid;
       if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
-        separators(s, next, pid);
+        separators(s, next);
         cull(next, row);
         for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
         continue;
@@ -544,11 +550,13 @@ class Flow {
   // might-see set holds, with something new to the row in reach: a frame without one ends
   // without its separators, which could only take clusters away.
   bool mayContinue(const FlowScratch& s, const Frame& f, const Word* row) const {
-    for (uint32_t qid : g_.out[f.cluster]) {
-      const Passage& q = g_.passages[qid];
-      if (s.onPath[q.to] || !test(f.might.data(), q.to)) continue;
-      const Word* qMight = sets_.row(qid);
-      const Word* qPossible = possible_.row(q.to);
+    const std::vector<uint32_t>& out = g_.out[f.cluster];
+    const std::vector<uint32_t>& outTo = g_.outTo[f.cluster];
+    for (size_t k = 0; k < out.size(); ++k) {
+      const uint32_t to = outTo[k];
+      if (s.onPath[to] || !test(f.might.data(), to)) continue;
+      const Word* qMight = sets_.row(out[k]);
+      const Word* qPossible = possible_.row(to);
       for (uint32_t w = 0; w < g_.words; ++w) {
         if ((f.might[w] & qMight[w] & qPossible[w] & ~row[w]) != 0) return true;
       }
@@ -556,19 +564,14 @@ class Flow {
     return false;
   }
 
-  // The frame's separators, from the passages' edge frames where its windings are uncut.
-  void separators(FlowScratch& s, Frame& f, uint32_t first) const {
-    const std::vector<EdgeFrame>* sourceEdges = &g_.passages[first].edges;
+  // The frame's separators, from the passage's edge frames where its pass is uncut.
+  void separators(FlowScratch& s, Frame& f) const {
     const std::vector<EdgeFrame>* passEdges = &g_.passages[f.passage].edges;
-    if (!f.sourceWhole) {
-      edgeFrames(f.source, epsilon_, s.sourceEdges);
-      sourceEdges = &s.sourceEdges;
-    }
     if (!f.passWhole) {
       edgeFrames(f.pass, epsilon_, s.passEdges);
       passEdges = &s.passEdges;
     }
-    separatorsOf(f.source, *sourceEdges, f.pass, *passEdges, epsilon_, f.separators);
+    separatorsOf(f.source, f.pass, *passEdges, epsilon_, f.separators);
   }
 
   static Frame& frame(FlowScratch& s, size_t depth) {
@@ -663,7 +666,7 @@ void intersectWithTranspose(BitTable& rows, uint32_t clusters) {
 // reaches T shows T from that cluster, so a chain entering the cluster keeps only those. At
 // first it is what the cluster's own passages might see, made symmetric; once every passage
 // out of a cluster is done, its row, and the clusters not in that row drop it from theirs.
-// `known`, per cluster, the finished clusters whose rows hold it.
+// `known`, per cluster, the clusters one of whose finished passages found it.
 bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, uint64_t budget,
               const std::function<void(uint64_t, uint64_t)>& progress, uint64_t& steps) {
   const uint32_t words = g.words;
@@ -742,14 +745,15 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
       }
       std::copy(full.row(pid), full.row(pid) + words, sets.row(pid));
       const uint32_t c = g.passages[pid].from;
+      // What the passage found is in c's row, so c is known to each of them.
+      forEachBit(full.row(pid), words, [&](uint32_t other) { mark(known.row(other), c); });
       if (--remaining[c] != 0) continue;
-      // Cluster c is finished: its row is what it may see, and it is known to those it sees.
+      // Cluster c is finished: its row is what it may see (it is known to those it sees already).
       std::fill(row.begin(), row.end(), 0);
       mark(row.data(), c);
       for (uint32_t q : g.out[c]) {
         for (uint32_t w = 0; w < words; ++w) row[w] |= full.row(q)[w];
       }
-      forEachBit(row.data(), words, [&](uint32_t other) { mark(known.row(other), c); });
       Word* mine = possible.row(c);
       for (uint32_t w = 0; w < words; ++w) {
         for (Word gone = mine[w] & ~row[w]; gone; gone &= gone - 1) {
@@ -801,9 +805,9 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
       }
     } else if (options.mode == VisMode::Full) {
       const BitTable might = sets;  // kept to fall back on
-      // A first pass with chains cut at depth 3 (cheap, conservative) narrows every passage's
-      // set before the exact flow.
-      constexpr size_t kFirstPassDepth = 3;
+      // A first pass with chains cut at depth 4 (cheap, conservative) narrows every passage's
+      // set before the exact flow (depth 3 or 5 gives more frames in all on retrojam1).
+      constexpr size_t kFirstPassDepth = 4;
       const bool finished = flowSets(g, sets, epsilon, kFirstPassDepth, options.maxFlowSteps, {}, steps) &&
                             flowSets(g, sets, epsilon, SIZE_MAX, options.maxFlowSteps, options.progress, steps);
       if (!finished) {
