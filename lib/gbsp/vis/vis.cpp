@@ -204,23 +204,33 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
   return true;
 }
 
-// Clips `target` to the front of every plane, in place (a plane it lies wholly in front of
-// copies nothing); false when nothing is left. `whole` is cleared when a plane cut it.
-bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch, bool& whole) {
-  for (const Plane& plane : planes) {
-    bool allKept = true;
-    for (const Vec3& p : target) {
-      if (plane.signedDistance(p) + epsilon < 0.0) {
-        allKept = false;
-        break;
-      }
+// Whether the plane keeps all of a winding within `radius` of `centre` (side·(n·x − d) >=
+// −epsilon at each of its points, as clipKeep tests), by the sphere alone.
+inline bool sphereKept(const Vec3& centre, double radius, const Plane& plane, double side, double epsilon) {
+  return side * plane.signedDistance(centre) - radius * (1.0 + 1e-9) + epsilon >= 0.0;
+}
+
+// Clips `*w` (a part of a winding within `radius` of `centre`) to the side of the plane that
+// clipKeep keeps. A plane that keeps all of it leaves `w` as it is (no copy); otherwise the part
+// kept goes to `storage` and `w` points there, and `whole` is cleared. False when nothing of area
+// is left. `scratch` is used when `*w` is `storage` already.
+bool clipInto(const Winding*& w, const Vec3& centre, double radius, const Plane& plane, double side, double epsilon,
+              Winding& storage, Winding& scratch, bool& whole) {
+  if (sphereKept(centre, radius, plane, side, epsilon)) return true;
+  bool allKept = true;
+  for (const Vec3& v : *w) {
+    if (side * plane.signedDistance(v) + epsilon < 0.0) {
+      allKept = false;
+      break;
     }
-    if (allKept) continue;
-    whole = false;
-    if (!clipKeep(target, plane, 1.0, epsilon, scratch)) return false;
-    target.swap(scratch);
   }
-  return target.size() >= 3;
+  if (allKept) return true;
+  whole = false;
+  Winding& out = w == &storage ? scratch : storage;
+  if (!clipKeep(*w, plane, side, epsilon, out)) return false;
+  if (&out == &scratch) storage.swap(scratch);
+  w = &storage;
+  return true;
 }
 
 // Whether some point of `w` lies more than `epsilon` on `side` of `plane`, with the passage's
@@ -433,13 +443,18 @@ struct Frame {
   bool ready = false;    // separators computed and might-see culled
   // The pass is its passage's winding, uncut: its edge frames are the passage's.
   bool passWhole = true;
-  Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
+  // The source and the pass: a passage's winding or an earlier frame's source where a clip kept
+  // all of it, else this frame's own `source` or `pass`. No pass in the first frame (the
+  // passage's own cluster).
+  const Winding* src = nullptr;
+  const Winding* pas = nullptr;
+  Winding source, pass;
   std::vector<Word> might;
   std::vector<Plane> separators;
 };
 
 struct FlowScratch {
-  std::vector<Frame> frames;  // by depth, reused
+  std::vector<Frame> frames;  // by depth, reused; never moves during a walk (see passageRow)
   std::vector<uint8_t> onPath;
   Winding clipped;
   std::vector<EdgeFrame> passEdges;  // of a cut pass
@@ -462,6 +477,9 @@ class Flow {
     const uint32_t words = g_.words;
     const Passage& p = g_.passages[pid];
     if (s.onPath.size() != g_.clusters) s.onPath.assign(g_.clusters, 0);
+    // A chain crosses each cluster once, so it has at most `clusters` frames: with that room the
+    // frames never move, and a frame may point at an earlier frame's source.
+    if (s.frames.capacity() < size_t(g_.clusters) + 1) s.frames.reserve(size_t(g_.clusters) + 1);
     uint64_t steps = 0;
     s.onPath[p.from] = 1;
     s.onPath[p.to] = 1;
@@ -471,8 +489,8 @@ class Flow {
     base.passage = pid;
     base.next = 0;
     base.ready = true;  // no pass: nothing to separate yet
-    base.source = p.winding;
-    base.pass.clear();
+    base.src = &p.winding;
+    base.pas = nullptr;
     base.might.resize(words);
     const Word* might = sets_.row(pid);
     const Word* fromPossible = possible_.row(p.from);
@@ -502,7 +520,7 @@ class Flow {
       const uint32_t qid = out[here.next++];
       if (s.onPath[to] || !test(here.might.data(), to)) continue;
       const Passage& q = g_.passages[qid];
-      Frame& next = frame(s, depth + 1);  // may move the frames: take `here` again
+      Frame& next = frame(s, depth + 1);
       const Frame& at = s.frames[depth];
       // What a line through q can reach: what q might see, and what q's cluster may see.
       const Word* qMight = sets_.row(qid);
@@ -516,10 +534,21 @@ class Flow {
       if (!fresh) continue;
       // The pass: q in front of the chain's first passage, within the frame's separators.
       bool passWhole = true;
-      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass, &passWhole)) continue;
-      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped, passWhole)) continue;
+      const Winding* pass = &q.winding;
+      if (!clipInto(pass, q.centre, q.radius, p.plane, 1.0, epsilon_, next.pass, s.clipped, passWhole)) continue;
+      bool clippedAway = false;
+      const size_t planes = depth > 0 ? at.separators.size() : 0;  // none in the first frame
+      for (size_t k = 0; k < planes && !clippedAway; ++k) {
+        clippedAway =
+            !clipInto(pass, q.centre, q.radius, at.separators[k], 1.0, epsilon_, next.pass, s.clipped, passWhole);
+      }
+      if (clippedAway) continue;
       // The source: behind q.
-      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source)) continue;
+      const Winding* source = at.src;
+      bool sourceWhole = true;
+      if (!clipInto(source, p.centre, p.radius, q.plane, -1.0, epsilon_, next.source, s.clipped, sourceWhole)) continue;
+      next.src = source;
+      next.pas = pass;
       next.passWhole = passWhole;
       mark(row, q.to);
       ++steps;
@@ -568,10 +597,10 @@ class Flow {
   void separators(FlowScratch& s, Frame& f) const {
     const std::vector<EdgeFrame>* passEdges = &g_.passages[f.passage].edges;
     if (!f.passWhole) {
-      edgeFrames(f.pass, epsilon_, s.passEdges);
+      edgeFrames(*f.pas, epsilon_, s.passEdges);
       passEdges = &s.passEdges;
     }
-    separatorsOf(f.source, f.pass, *passEdges, epsilon_, f.separators);
+    separatorsOf(*f.src, *f.pas, *passEdges, epsilon_, f.separators);
   }
 
   static Frame& frame(FlowScratch& s, size_t depth) {
