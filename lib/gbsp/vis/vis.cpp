@@ -266,6 +266,13 @@ struct Graph {
   std::vector<std::vector<uint32_t>> outTo;  // per cluster, the cluster each of `out` enters
   std::vector<std::vector<uint32_t>> in;     // per cluster, the passages into it
   std::vector<Bounds> entryBox;              // per cluster, the bounds of its portals
+  // Per cluster, the bounding spheres of the passages into it (`in`, side by side for the cull).
+  struct Entry {
+    Vec3 centre;
+    double radius = 0.0;
+    uint32_t passage = 0;
+  };
+  std::vector<std::vector<Entry>> entries;
 };
 
 Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) {
@@ -304,6 +311,10 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
   for (size_t i = 0; i < g.passages.size(); ++i) area[i] = windingArea(g.passages[i].winding);
   for (std::vector<uint32_t>& out : g.out) {
     std::stable_sort(out.begin(), out.end(), [&](uint32_t x, uint32_t y) { return area[x] > area[y]; });
+  }
+  g.entries.resize(clusters);
+  for (uint32_t c = 0; c < clusters; ++c) {
+    for (uint32_t id : g.in[c]) g.entries[c].push_back({g.passages[id].centre, g.passages[id].radius, id});
   }
   g.outTo.resize(clusters);
   for (uint32_t c = 0; c < clusters; ++c) {
@@ -634,18 +645,38 @@ class Flow {
   }
 
   // Whether every portal into `cluster` lies wholly behind the pass or behind one separator
-  // (the portals' bounding box first).
+  // (the portals' bounding box first, then each portal's bounding sphere against every plane,
+  // then its corners against the planes its sphere straddles).
   bool unreachable(uint32_t cluster, const Plane& passPlane, const std::vector<Plane>& separators) const {
     const Bounds& box = g_.entryBox[cluster];
     if (box.behind(passPlane, epsilon_)) return true;
     for (const Plane& plane : separators) {
       if (box.behind(plane, epsilon_)) return true;
     }
-    for (uint32_t rid : g_.in[cluster]) {
-      const Passage& r = g_.passages[rid];
-      bool excluded = !partlyOnSide(r, passPlane, 1.0, -epsilon_);
-      for (size_t k = 0; k < separators.size() && !excluded; ++k) {
-        excluded = !partlyOnSide(r, separators[k], 1.0, -epsilon_);
+    const size_t planes = separators.size() + 1;
+    const auto planeAt = [&](size_t k) -> const Plane& { return k == 0 ? passPlane : separators[k - 1]; };
+    for (const Graph::Entry& e : g_.entries[cluster]) {
+      // Per plane: the sphere wholly behind it (the portal is excluded), wholly in front, or
+      // straddling it (the corners decide).
+      bool excluded = false, straddles = false;
+      for (size_t k = 0; k < planes && !excluded; ++k) {
+        const double c = planeAt(k).signedDistance(e.centre);
+        if (c + e.radius <= -epsilon_) excluded = true;
+        if (c - e.radius <= -epsilon_) straddles = true;
+      }
+      if (excluded) continue;
+      if (!straddles) return false;
+      const Winding& winding = g_.passages[e.passage].winding;
+      for (size_t k = 0; k < planes && !excluded; ++k) {
+        const Plane& plane = planeAt(k);
+        if (plane.signedDistance(e.centre) - e.radius > -epsilon_) continue;  // wholly in front
+        excluded = true;
+        for (const Vec3& v : winding) {
+          if (plane.signedDistance(v) > -epsilon_) {
+            excluded = false;
+            break;
+          }
+        }
       }
       if (!excluded) return false;
     }
