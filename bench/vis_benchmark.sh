@@ -14,7 +14,8 @@
 #
 # usage: bench/vis_benchmark.sh [BUILD_DIR]
 # Environment: RUNS (default 3), PAIRS (default 4000), SEED (default 1), QUAKE_MAPS (default
-#   ../shared/maps/quake), LEVELS (default: every .map there), PEER.
+#   ../shared/maps/quake), LEVELS (default: every .map there), PEER, PEER_VIS (default 1; 0 times
+#   the peer's qbsp alone, without its vis, which takes minutes on retrojam1).
 # Benchmarks measure; they never fail a build (a conservativeness failure is printed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +25,7 @@ PAIRS=${PAIRS:-4000}
 SEED=${SEED:-1}
 QUAKE_MAPS=${QUAKE_MAPS:-../shared/maps/quake}
 PEER=${PEER:-../shared/peer/bin}
+PEER_VIS=${PEER_VIS:-1}
 BSPC="$BUILD/tools/bspc"
 BSPINFO="$BUILD/tools/bspinfo"
 for tool in "$BSPC" "$BSPINFO"; do
@@ -86,14 +88,16 @@ for level in $levels; do
         leaked=1
         break
       fi
+      [[ $PEER_VIS == 1 ]] || continue
       start=$(date +%s.%N)
       /usr/bin/time -f '%U %S' -o "$WORK/vis.time" "$PEER/vis" -nopercent "$bsp" > "$WORK/$level.vis.log" 2>&1
       vi+=("$(echo "$(date +%s.%N) - $start" | bc)")
       vic+=("$(awk '{print $1 + $2}' "$WORK/vis.time")")
     done
-    if [[ $leaked == 1 ]]; then
+    if [[ $leaked == 1 || $PEER_VIS != 1 ]]; then
       printf '| %-16s | %-5s | %8s | %7s | %7s | %9.3f | %11s | %9s | %9s | %8s |\n' "$level" ericw - - - \
-        "$(printf '%s\n' "${qb[@]}" | median)" "$(printf '%.2f+-' "$(printf '%s\n' "${qbc[@]}" | median)")" "leaks" - -
+        "$(printf '%s\n' "${qb[@]}" | median)" "$(printf '%.2f+-' "$(printf '%s\n' "${qbc[@]}" | median)")" \
+        "$([[ $leaked == 1 ]] && echo leaks || echo "no vis")" - -
       continue
     fi
     clusters=$(grep -m1 -oE '[0-9]+ clusters' "$WORK/$level.vis.log" | cut -d' ' -f1)
