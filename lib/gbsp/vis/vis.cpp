@@ -13,10 +13,11 @@
 // line through p could follow, as in Quake's vis. A frame of the walk keeps the source (p's
 // winding, clipped behind each passage of the chain) and the pass (the last passage's winding,
 // clipped in front of p and by the separating planes of the frame before). A separating plane
-// runs through an edge of one winding and a corner of the other with the two windings on
+// runs through an edge of the pass and a corner of the source with the two windings on
 // opposite sides; a line from the source through the pass stays on the pass's side of every
-// such plane beyond the pass. Each frame computes its separating planes once and uses them
-// twice:
+// such plane beyond the pass (Quake's vis also uses the planes through an edge of the source
+// and a corner of the pass: they cost more than they save here, see separatorsOf). Each frame computes its separating
+// planes once and uses them twice:
 //   - each passage out of the frame's cluster is clipped by them: what of it a line of the
 //     chain can reach is the next frame's pass;
 //   - the clusters the chain could still add are culled: a cluster whose every portal lies
@@ -31,9 +32,9 @@
 // What a chain could still reach is narrowed at every step by three sets, each a superset of
 // the truth: the might-see set of the passage crossed (its finished set once its flow is done),
 // the clusters the cluster entered may see at all (see `possible` in flowSets: symmetric, and a
-// finished cluster's row once it has one), and at the start what the first pass of a depth-3
-// flow found. A passage's set starts with the clusters known to see its cluster (a finished
-// cluster whose row holds it: the rows are made symmetric in the end, so the pair is in the
+// finished cluster's row once it has one), and at the start what the first pass of a depth-4
+// flow found. A passage's set starts with the clusters known to see its cluster (a cluster one of
+// whose finished passages found it: the rows are made symmetric in the end, so the pair is in the
 // answer whatever this flow finds), which spares the chains that would find only those. For the
 // same reason it starts with what the passages of its own cluster walked before it found (the
 // cluster's row is their union in any case): a cluster's passages are walked one after the
@@ -203,23 +204,33 @@ bool clipKeep(const Winding& in, const Plane& plane, double side, double epsilon
   return true;
 }
 
-// Clips `target` to the front of every plane, in place (a plane it lies wholly in front of
-// copies nothing); false when nothing is left. `whole` is cleared when a plane cut it.
-bool clipToPlanes(Winding& target, const std::vector<Plane>& planes, double epsilon, Winding& scratch, bool& whole) {
-  for (const Plane& plane : planes) {
-    bool allKept = true;
-    for (const Vec3& p : target) {
-      if (plane.signedDistance(p) + epsilon < 0.0) {
-        allKept = false;
-        break;
-      }
+// Whether the plane keeps all of a winding within `radius` of `centre` (side·(n·x − d) >=
+// −epsilon at each of its points, as clipKeep tests), by the sphere alone.
+inline bool sphereKept(const Vec3& centre, double radius, const Plane& plane, double side, double epsilon) {
+  return side * plane.signedDistance(centre) - radius * (1.0 + 1e-9) + epsilon >= 0.0;
+}
+
+// Clips `*w` (a part of a winding within `radius` of `centre`) to the side of the plane that
+// clipKeep keeps. A plane that keeps all of it leaves `w` as it is (no copy); otherwise the part
+// kept goes to `storage` and `w` points there, and `whole` is cleared. False when nothing of area
+// is left. `scratch` is used when `*w` is `storage` already.
+bool clipInto(const Winding*& w, const Vec3& centre, double radius, const Plane& plane, double side, double epsilon,
+              Winding& storage, Winding& scratch, bool& whole) {
+  if (sphereKept(centre, radius, plane, side, epsilon)) return true;
+  bool allKept = true;
+  for (const Vec3& v : *w) {
+    if (side * plane.signedDistance(v) + epsilon < 0.0) {
+      allKept = false;
+      break;
     }
-    if (allKept) continue;
-    whole = false;
-    if (!clipKeep(target, plane, 1.0, epsilon, scratch)) return false;
-    target.swap(scratch);
   }
-  return target.size() >= 3;
+  if (allKept) return true;
+  whole = false;
+  Winding& out = w == &storage ? scratch : storage;
+  if (!clipKeep(*w, plane, side, epsilon, out)) return false;
+  if (&out == &scratch) storage.swap(scratch);
+  w = &storage;
+  return true;
 }
 
 // Whether some point of `w` lies more than `epsilon` on `side` of `plane`, with the passage's
@@ -251,9 +262,17 @@ struct Graph {
   uint32_t clusters = 0;
   uint32_t words = 0;  // of a bit set over the clusters
   std::vector<Passage> passages;
-  std::vector<std::vector<uint32_t>> out;  // per cluster, its passages, the largest first
-  std::vector<std::vector<uint32_t>> in;   // per cluster, the passages into it
-  std::vector<Bounds> entryBox;            // per cluster, the bounds of its portals
+  std::vector<std::vector<uint32_t>> out;    // per cluster, its passages, the largest first
+  std::vector<std::vector<uint32_t>> outTo;  // per cluster, the cluster each of `out` enters
+  std::vector<std::vector<uint32_t>> in;     // per cluster, the passages into it
+  std::vector<Bounds> entryBox;              // per cluster, the bounds of its portals
+  // Per cluster, the bounding spheres of the passages into it (`in`, side by side for the cull).
+  struct Entry {
+    Vec3 centre;
+    double radius = 0.0;
+    uint32_t passage = 0;
+  };
+  std::vector<std::vector<Entry>> entries;
 };
 
 Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) {
@@ -292,6 +311,14 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
   for (size_t i = 0; i < g.passages.size(); ++i) area[i] = windingArea(g.passages[i].winding);
   for (std::vector<uint32_t>& out : g.out) {
     std::stable_sort(out.begin(), out.end(), [&](uint32_t x, uint32_t y) { return area[x] > area[y]; });
+  }
+  g.entries.resize(clusters);
+  for (uint32_t c = 0; c < clusters; ++c) {
+    for (uint32_t id : g.in[c]) g.entries[c].push_back({g.passages[id].centre, g.passages[id].radius, id});
+  }
+  g.outTo.resize(clusters);
+  for (uint32_t c = 0; c < clusters; ++c) {
+    for (uint32_t id : g.out[c]) g.outTo[c].push_back(g.passages[id].to);
   }
   return g;
 }
@@ -409,12 +436,14 @@ void addSeparators(const Winding& a, const std::vector<EdgeFrame>& edges, const 
   }
 }
 
-// The planes a line from `source` through `pass` stays in front of beyond the pass, from the
-// two windings' edge frames.
-void separatorsOf(const Winding& source, const std::vector<EdgeFrame>& sourceEdges, const Winding& pass,
-                  const std::vector<EdgeFrame>& passEdges, double epsilon, std::vector<Plane>& planes) {
+// The planes a line from `source` through `pass` stays in front of beyond the pass: those
+// through an edge of the pass and a corner of the source, from the pass's edge frames. (The
+// planes through an edge of the source and a corner of the pass bound the same lines too; on
+// retrojam1 they take 1.2 times their CPU cost from the flow's and leave 3 % more visible pairs.
+// docs/benchmarks.md.)
+void separatorsOf(const Winding& source, const Winding& pass, const std::vector<EdgeFrame>& passEdges, double epsilon,
+                  std::vector<Plane>& planes) {
   planes.clear();
-  addSeparators(source, sourceEdges, pass, false, epsilon, planes);
   addSeparators(pass, passEdges, source, true, epsilon, planes);
 }
 
@@ -423,20 +452,24 @@ struct Frame {
   uint32_t passage = 0;  // the passage crossed into the cluster
   uint32_t next = 0;     // the next of the cluster's passages to try
   bool ready = false;    // separators computed and might-see culled
-  // The source is the first passage's winding, the pass its passage's, uncut: their edge
-  // frames are the passages'.
-  bool sourceWhole = true, passWhole = true;
-  Winding source, pass;  // pass: empty in the first frame (the passage's own cluster)
+  // The pass is its passage's winding, uncut: its edge frames are the passage's.
+  bool passWhole = true;
+  // The source and the pass: a passage's winding or an earlier frame's source where a clip kept
+  // all of it, else this frame's own `source` or `pass`. No pass in the first frame (the
+  // passage's own cluster).
+  const Winding* src = nullptr;
+  const Winding* pas = nullptr;
+  Winding source, pass;
   std::vector<Word> might;
   std::vector<Plane> separators;
 };
 
 struct FlowScratch {
-  std::vector<Frame> frames;  // by depth, reused
+  std::vector<Frame> frames;  // by depth, reused; never moves during a walk (see passageRow)
   std::vector<uint8_t> onPath;
   Winding clipped;
-  std::vector<EdgeFrame> sourceEdges, passEdges;  // of a cut source or pass
-  std::vector<Word> siblings;                     // what the finished passages of the cluster found
+  std::vector<EdgeFrame> passEdges;  // of a cut pass
+  std::vector<Word> siblings;        // what the finished passages of the cluster found
 };
 
 class Flow {
@@ -455,6 +488,9 @@ class Flow {
     const uint32_t words = g_.words;
     const Passage& p = g_.passages[pid];
     if (s.onPath.size() != g_.clusters) s.onPath.assign(g_.clusters, 0);
+    // A chain crosses each cluster once, so it has at most `clusters` frames: with that room the
+    // frames never move, and a frame may point at an earlier frame's source.
+    if (s.frames.capacity() < size_t(g_.clusters) + 1) s.frames.reserve(size_t(g_.clusters) + 1);
     uint64_t steps = 0;
     s.onPath[p.from] = 1;
     s.onPath[p.to] = 1;
@@ -464,9 +500,8 @@ class Flow {
     base.passage = pid;
     base.next = 0;
     base.ready = true;  // no pass: nothing to separate yet
-    base.source = p.winding;
-    base.sourceWhole = true;
-    base.pass.clear();
+    base.src = &p.winding;
+    base.pas = nullptr;
     base.might.resize(words);
     const Word* might = sets_.row(pid);
     const Word* fromPossible = possible_.row(p.from);
@@ -481,7 +516,7 @@ class Flow {
           if (!pop(s, depth)) break;
           continue;
         }
-        separators(s, here, pid);
+        separators(s, here);
         if (!cull(here, row)) {
           if (!pop(s, depth)) break;
           continue;
@@ -492,10 +527,11 @@ class Flow {
         if (!pop(s, depth)) break;
         continue;
       }
+      const uint32_t to = g_.outTo[here.cluster][here.next];
       const uint32_t qid = out[here.next++];
+      if (s.onPath[to] || !test(here.might.data(), to)) continue;
       const Passage& q = g_.passages[qid];
-      if (s.onPath[q.to] || !test(here.might.data(), q.to)) continue;
-      Frame& next = frame(s, depth + 1);  // may move the frames: take `here` again
+      Frame& next = frame(s, depth + 1);
       const Frame& at = s.frames[depth];
       // What a line through q can reach: what q might see, and what q's cluster may see.
       const Word* qMight = sets_.row(qid);
@@ -508,13 +544,23 @@ class Flow {
       }
       if (!fresh) continue;
       // The pass: q in front of the chain's first passage, within the frame's separators.
-      bool passWhole = true, sourceWhole = true;
-      if (!clipKeep(q.winding, p.plane, 1.0, epsilon_, next.pass, &passWhole)) continue;
-      if (depth > 0 && !clipToPlanes(next.pass, at.separators, epsilon_, s.clipped, passWhole)) continue;
+      bool passWhole = true;
+      const Winding* pass = &q.winding;
+      if (!clipInto(pass, q.centre, q.radius, p.plane, 1.0, epsilon_, next.pass, s.clipped, passWhole)) continue;
+      bool clippedAway = false;
+      const size_t planes = depth > 0 ? at.separators.size() : 0;  // none in the first frame
+      for (size_t k = 0; k < planes && !clippedAway; ++k) {
+        clippedAway =
+            !clipInto(pass, q.centre, q.radius, at.separators[k], 1.0, epsilon_, next.pass, s.clipped, passWhole);
+      }
+      if (clippedAway) continue;
       // The source: behind q.
-      if (!clipKeep(at.source, q.plane, -1.0, epsilon_, next.source, &sourceWhole)) continue;
+      const Winding* source = at.src;
+      bool sourceWhole = true;
+      if (!clipInto(source, p.centre, p.radius, q.plane, -1.0, epsilon_, next.source, s.clipped, sourceWhole)) continue;
+      next.src = source;
+      next.pas = pass;
       next.passWhole = passWhole;
-      next.sourceWhole = at.sourceWhole && sourceWhole;
       mark(row, q.to);
       ++steps;
       if (cap && steps > cap) {
@@ -524,7 +570,7 @@ class Flow {
       }
       next.passage = qid;
       if (depth + 1 >= maxDepth_) {  // the depth cap: what the chain could still reach counts as seen
-        separators(s, next, pid);
+        separators(s, next);
         cull(next, row);
         for (uint32_t w = 0; w < words; ++w) row[w] |= next.might[w];
         continue;
@@ -544,11 +590,13 @@ class Flow {
   // might-see set holds, with something new to the row in reach: a frame without one ends
   // without its separators, which could only take clusters away.
   bool mayContinue(const FlowScratch& s, const Frame& f, const Word* row) const {
-    for (uint32_t qid : g_.out[f.cluster]) {
-      const Passage& q = g_.passages[qid];
-      if (s.onPath[q.to] || !test(f.might.data(), q.to)) continue;
-      const Word* qMight = sets_.row(qid);
-      const Word* qPossible = possible_.row(q.to);
+    const std::vector<uint32_t>& out = g_.out[f.cluster];
+    const std::vector<uint32_t>& outTo = g_.outTo[f.cluster];
+    for (size_t k = 0; k < out.size(); ++k) {
+      const uint32_t to = outTo[k];
+      if (s.onPath[to] || !test(f.might.data(), to)) continue;
+      const Word* qMight = sets_.row(out[k]);
+      const Word* qPossible = possible_.row(to);
       for (uint32_t w = 0; w < g_.words; ++w) {
         if ((f.might[w] & qMight[w] & qPossible[w] & ~row[w]) != 0) return true;
       }
@@ -556,19 +604,14 @@ class Flow {
     return false;
   }
 
-  // The frame's separators, from the passages' edge frames where its windings are uncut.
-  void separators(FlowScratch& s, Frame& f, uint32_t first) const {
-    const std::vector<EdgeFrame>* sourceEdges = &g_.passages[first].edges;
+  // The frame's separators, from the passage's edge frames where its pass is uncut.
+  void separators(FlowScratch& s, Frame& f) const {
     const std::vector<EdgeFrame>* passEdges = &g_.passages[f.passage].edges;
-    if (!f.sourceWhole) {
-      edgeFrames(f.source, epsilon_, s.sourceEdges);
-      sourceEdges = &s.sourceEdges;
-    }
     if (!f.passWhole) {
-      edgeFrames(f.pass, epsilon_, s.passEdges);
+      edgeFrames(*f.pas, epsilon_, s.passEdges);
       passEdges = &s.passEdges;
     }
-    separatorsOf(f.source, *sourceEdges, f.pass, *passEdges, epsilon_, f.separators);
+    separatorsOf(*f.src, *f.pas, *passEdges, epsilon_, f.separators);
   }
 
   static Frame& frame(FlowScratch& s, size_t depth) {
@@ -602,18 +645,38 @@ class Flow {
   }
 
   // Whether every portal into `cluster` lies wholly behind the pass or behind one separator
-  // (the portals' bounding box first).
+  // (the portals' bounding box first, then each portal's bounding sphere against every plane,
+  // then its corners against the planes its sphere straddles).
   bool unreachable(uint32_t cluster, const Plane& passPlane, const std::vector<Plane>& separators) const {
     const Bounds& box = g_.entryBox[cluster];
     if (box.behind(passPlane, epsilon_)) return true;
     for (const Plane& plane : separators) {
       if (box.behind(plane, epsilon_)) return true;
     }
-    for (uint32_t rid : g_.in[cluster]) {
-      const Passage& r = g_.passages[rid];
-      bool excluded = !partlyOnSide(r, passPlane, 1.0, -epsilon_);
-      for (size_t k = 0; k < separators.size() && !excluded; ++k) {
-        excluded = !partlyOnSide(r, separators[k], 1.0, -epsilon_);
+    const size_t planes = separators.size() + 1;
+    const auto planeAt = [&](size_t k) -> const Plane& { return k == 0 ? passPlane : separators[k - 1]; };
+    for (const Graph::Entry& e : g_.entries[cluster]) {
+      // Per plane: the sphere wholly behind it (the portal is excluded), wholly in front, or
+      // straddling it (the corners decide).
+      bool excluded = false, straddles = false;
+      for (size_t k = 0; k < planes && !excluded; ++k) {
+        const double c = planeAt(k).signedDistance(e.centre);
+        if (c + e.radius <= -epsilon_) excluded = true;
+        if (c - e.radius <= -epsilon_) straddles = true;
+      }
+      if (excluded) continue;
+      if (!straddles) return false;
+      const Winding& winding = g_.passages[e.passage].winding;
+      for (size_t k = 0; k < planes && !excluded; ++k) {
+        const Plane& plane = planeAt(k);
+        if (plane.signedDistance(e.centre) - e.radius > -epsilon_) continue;  // wholly in front
+        excluded = true;
+        for (const Vec3& v : winding) {
+          if (plane.signedDistance(v) > -epsilon_) {
+            excluded = false;
+            break;
+          }
+        }
       }
       if (!excluded) return false;
     }
@@ -663,7 +726,7 @@ void intersectWithTranspose(BitTable& rows, uint32_t clusters) {
 // reaches T shows T from that cluster, so a chain entering the cluster keeps only those. At
 // first it is what the cluster's own passages might see, made symmetric; once every passage
 // out of a cluster is done, its row, and the clusters not in that row drop it from theirs.
-// `known`, per cluster, the finished clusters whose rows hold it.
+// `known`, per cluster, the clusters one of whose finished passages found it.
 bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, uint64_t budget,
               const std::function<void(uint64_t, uint64_t)>& progress, uint64_t& steps) {
   const uint32_t words = g.words;
@@ -742,14 +805,15 @@ bool flowSets(const Graph& g, BitTable& sets, double epsilon, size_t maxDepth, u
       }
       std::copy(full.row(pid), full.row(pid) + words, sets.row(pid));
       const uint32_t c = g.passages[pid].from;
+      // What the passage found is in c's row, so c is known to each of them.
+      forEachBit(full.row(pid), words, [&](uint32_t other) { mark(known.row(other), c); });
       if (--remaining[c] != 0) continue;
-      // Cluster c is finished: its row is what it may see, and it is known to those it sees.
+      // Cluster c is finished: its row is what it may see (it is known to those it sees already).
       std::fill(row.begin(), row.end(), 0);
       mark(row.data(), c);
       for (uint32_t q : g.out[c]) {
         for (uint32_t w = 0; w < words; ++w) row[w] |= full.row(q)[w];
       }
-      forEachBit(row.data(), words, [&](uint32_t other) { mark(known.row(other), c); });
       Word* mine = possible.row(c);
       for (uint32_t w = 0; w < words; ++w) {
         for (Word gone = mine[w] & ~row[w]; gone; gone &= gone - 1) {
@@ -801,9 +865,9 @@ Visibility computeVisibility(const VisInput& input, const VisOptions& options, V
       }
     } else if (options.mode == VisMode::Full) {
       const BitTable might = sets;  // kept to fall back on
-      // A first pass with chains cut at depth 3 (cheap, conservative) narrows every passage's
-      // set before the exact flow.
-      constexpr size_t kFirstPassDepth = 3;
+      // A first pass with chains cut at depth 4 (cheap, conservative) narrows every passage's
+      // set before the exact flow (depth 3 or 5 gives more frames in all on retrojam1).
+      constexpr size_t kFirstPassDepth = 4;
       const bool finished = flowSets(g, sets, epsilon, kFirstPassDepth, options.maxFlowSteps, {}, steps) &&
                             flowSets(g, sets, epsilon, SIZE_MAX, options.maxFlowSteps, options.progress, steps);
       if (!finished) {
