@@ -65,6 +65,51 @@ std::string dump(const Diagnostics& diagnostics) {
   return out;
 }
 
+// More brushes than one batch of the parallel preparation, with warnings here and there: the
+// prepared polygons, planes and sources and the warnings in their order are those of one thread.
+TEST(prepareInput, givesTheSameResultAndWarningsForAnyThreadCount) {
+  std::string text;
+  uint32_t next = 1;
+  for (uint32_t b = 0; b < 9000; ++b) {
+    const double x = (b % 100) * 3.0, y = (b / 100) * 3.0, size = 1.0 + (b % 7) * 0.125;
+    text += "o box" + std::to_string(b) + "\n";
+    for (int corner = 0; corner < 8; ++corner) {
+      text += "v " + std::to_string(x + (corner & 1) * size) + " " + std::to_string(y + ((corner >> 1) & 1) * size) +
+              " " + std::to_string(((corner >> 2) & 1) * size) + "\n";
+    }
+    const uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {1, 3, 7, 5}, {3, 2, 6, 7}, {2, 0, 4, 6}};
+    for (int f = 0; f < 6; ++f) {
+      if (b % 13 == 5 && f == 4) continue;  // open: a warning naming an open edge
+      text += "f";
+      for (uint32_t i : faces[f]) text += " " + std::to_string(next + i);
+      if (b % 17 == 3 && f == 1) text += " " + std::to_string(next + faces[f][3]);  // a repeated vertex
+      text += "\n";
+    }
+    next += 8;
+  }
+  Diagnostics readDiagnostics;
+  const Map map = parseObj(text, "test.obj", readDiagnostics);
+  Diagnostics one, many;
+  const PreparedInput serial = prepareInput(map, one, 1);
+  const PreparedInput parallel = prepareInput(map, many, 4);
+  EXPECT_GT(one.warningCount(), 1000u);
+  EXPECT_EQ(dump(one), dump(many));
+  ASSERT_EQ(serial.polygons.size(), parallel.polygons.size());
+  for (size_t i = 0; i < serial.polygons.size(); ++i) {
+    ASSERT_EQ(serial.polygons[i].vertices, parallel.polygons[i].vertices) << "polygon " << i;
+    ASSERT_EQ(serial.polygons[i].plane, parallel.polygons[i].plane) << "polygon " << i;
+    ASSERT_EQ(serial.sources[i].brush, parallel.sources[i].brush) << "polygon " << i;
+  }
+  ASSERT_EQ(serial.brushes.size(), parallel.brushes.size());
+  for (size_t b = 0; b < serial.brushes.size(); ++b) {
+    ASSERT_EQ(serial.brushes[b].firstSourcePolygon, parallel.brushes[b].firstSourcePolygon);
+    ASSERT_EQ(serial.brushes[b].sourcePolygonCount, parallel.brushes[b].sourcePolygonCount);
+  }
+  EXPECT_EQ(serial.planes.size(), parallel.planes.size());
+  EXPECT_EQ(serial.inputFaces, parallel.inputFaces);
+  EXPECT_EQ(serial.droppedFaces, parallel.droppedFaces);
+}
+
 TEST(prepareInput, closedCubeIsAcceptedWithoutWarnings) {
   const Prepared p = prepareText(kCube);
   EXPECT_TRUE(p.diagnostics.list().empty()) << dump(p.diagnostics);

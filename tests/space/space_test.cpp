@@ -123,6 +123,44 @@ TEST(leafContents, openMeshIsASurfaceOnly) {
   EXPECT_EQ(report.leaves, tree.leaves.size());
 }
 
+// A tree large enough that the walk hands its big subtrees to tasks: the contents of every
+// leaf and the counts are those of the walk on one thread.
+TEST(leafContents, theContentsAreTheSameForAnyThreadCount) {
+  std::vector<Brush> brushes;
+  const Contents kinds[] = {Contents::Solid, Contents::Water, Contents::Lava, Contents::Slime, Contents::Clip};
+  uint32_t k = 0;
+  for (int x = 0; x < 14; ++x) {
+    for (int y = 0; y < 14; ++y) {
+      for (int z = 0; z < 3; ++z, ++k) {
+        // Boxes of varying size on a jittered grid; neighbours overlap (the stronger wins).
+        const Vec3 lo{x * 4.0 + (k % 3) * 0.5, y * 4.0 + (k % 5) * 0.25, z * 4.0 + (k % 7) * 0.125};
+        const Vec3 hi = lo + Vec3{2.5 + (k % 4), 2.0 + (k % 3), 3.0 + (k % 2) * 2.0};
+        brushes.push_back(withContents(box("b" + std::to_string(k), lo, hi), kinds[k % 5]));
+      }
+    }
+  }
+  Diagnostics diagnostics;
+  CompileOptions options = unmergedOptions();
+  options.threads = 1;
+  Tree tree = compileMap(mapOf(brushes), options, diagnostics).world().tree;
+  ASSERT_GE(tree.nodes.size(), 3u * 2048u) << "too small for the walk to spawn tasks";
+  Tree serial = tree, parallel = tree;
+  const LeafContentsReport one = assignLeafContents(serial, 1);
+  const LeafContentsReport many = assignLeafContents(parallel, 4);
+  ASSERT_EQ(serial.leaves.size(), parallel.leaves.size());
+  size_t differing = 0, filled = 0;
+  for (size_t i = 0; i < serial.leaves.size(); ++i) {
+    differing += serial.leaves[i].contents != parallel.leaves[i].contents;
+    filled += serial.leaves[i].contents != uint32_t(Contents::Empty);
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_GT(filled, serial.leaves.size() / 4);  // the brushes fill leaves of every kind
+  EXPECT_EQ(one.leaves, many.leaves);
+  EXPECT_EQ(one.degenerateLeaves, many.degenerateLeaves);
+  EXPECT_EQ(one.solidBrushes, many.solidBrushes);
+  EXPECT_EQ(one.solidBrushes, brushes.size());
+}
+
 // The compiler refuses a map with no faces; a tree with no nodes (as decoded, or built from
 // nothing) is one leaf.
 TEST(leafContents, emptyTreeHasOneEmptyLeaf) {

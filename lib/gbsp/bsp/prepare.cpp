@@ -3,6 +3,13 @@
 // section "Bad input".
 #include "gbsp/bsp/prepare.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -180,6 +187,13 @@ bool isHintFace(const Map& map, const Face& face) {
   return decideContents({&source, 1}, "") == Contents::Hint;
 }
 
+// What the repairs count, per brush (summed in brush order into the PreparedInput).
+struct FaceCounts {
+  uint32_t inputFaces = 0;
+  uint32_t droppedFaces = 0;
+  uint32_t repairedFaces = 0;
+};
+
 // A brush's polygons wait here, per face, until its faces are done; they then enter the
 // plane table and the source list in the faces' canonical order (canonicalFaceLess), so
 // that the tree does not depend on the order of a brush's faces or on the corner each
@@ -219,7 +233,7 @@ struct CleanFace {
 
 // Step 1. Repeated and straight corners: merged or removed (the covered area is the same).
 // nullopt (with a warning) when what is left bounds no area: the face is dropped.
-std::optional<CleanFace> cleanCorners(const FaceSite& site, const std::vector<Vertex>& ring, PreparedInput& input) {
+std::optional<CleanFace> cleanCorners(const FaceSite& site, const std::vector<Vertex>& ring, FaceCounts& input) {
   const double epsilon = site.epsilon;
   uint32_t merged = 0, straight = 0;
   std::vector<Vertex> welded = weldNearDuplicates(ring, epsilon, merged);
@@ -265,7 +279,7 @@ void keepOutline(BrushWork& work, const std::vector<Vertex>& vertices, size_t fa
 // Step 3. Non-convex or non-planar: split into convex (and planar) pieces that cover it; the
 // face is dropped (with a warning) when it cannot be.
 void splitIntoConvex(const FaceSite& site, CleanFace clean, bool planar, double deviation, BrushWork& work,
-                     PreparedInput& input) {
+                     FaceCounts& input) {
   const double epsilon = site.epsilon;
   std::vector<Vertex>& vertices = clean.vertices;
   const Plane& plane = clean.plane;
@@ -313,7 +327,7 @@ void splitIntoConvex(const FaceSite& site, CleanFace clean, bool planar, double 
 }
 
 // One face: its canonical ring, then the repairs in order; its polygons wait in `work`.
-void prepareFace(const FaceSite& site, BrushWork& work, PreparedInput& input) {
+void prepareFace(const FaceSite& site, BrushWork& work, FaceCounts& input) {
   ++input.inputFaces;
   work.rings[site.face] = canonicalRing(site.brush.faces[site.face].vertices);
   std::optional<CleanFace> clean = cleanCorners(site, work.rings[site.face], input);
@@ -330,8 +344,18 @@ void prepareFace(const FaceSite& site, BrushWork& work, PreparedInput& input) {
   splitIntoConvex(site, std::move(*clean), planar, deviation, work, input);
 }
 
-// The brush's polygons enter the plane table and the source list, its faces in canonical order.
-void addInCanonicalOrder(const Map& map, const Brush& brush, uint32_t b, BrushWork& work, PreparedInput& input) {
+// A brush as prepared on its own (any thread): its polygons in canonical order, each with the
+// face it came from, its warnings in the order they were found, and its counts. They enter
+// the plane table, the source list and the diagnostics in brush order (addBrush).
+struct PreparedBrush {
+  std::vector<Pending> polygons;
+  std::vector<uint32_t> polygonFace;
+  Diagnostics diagnostics;
+  FaceCounts counts;
+};
+
+// The brush's polygons in the canonical order of its faces.
+void takeInCanonicalOrder(const Map& map, const Brush& brush, BrushWork& work, PreparedBrush& out) {
   std::vector<uint32_t> order(brush.faces.size());
   for (uint32_t f = 0; f < order.size(); ++f) order[f] = f;
   auto materialName = [&](const Face& face) {
@@ -344,12 +368,9 @@ void addInCanonicalOrder(const Map& map, const Brush& brush, uint32_t b, BrushWo
                              c.attributes);
   });
   for (uint32_t f : order) {
-    const Face& face = brush.faces[f];
     for (Pending& polygon : work.pending[f]) {
-      const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
-      const uint32_t source = static_cast<uint32_t>(input.sources.size());
-      input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
-      input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
+      out.polygons.push_back(std::move(polygon));
+      out.polygonFace.push_back(f);
     }
   }
 }
@@ -397,14 +418,10 @@ void checkClosedSolid(const Map& map, const Brush& brush, double epsilon, const 
   }
 }
 
-// One brush: its faces repaired, its polygons added in canonical order, its closedness checked.
-BrushRecord prepareBrush(const Map& map, uint32_t b, double epsilon, Diagnostics& diagnostics, BrushWork& work,
-                         PreparedInput& input) {
+// One brush: its faces repaired, its polygons put in canonical order, its closedness checked.
+// Reads only the map and writes only `out` and the thread's `work`: brushes run in parallel.
+void prepareBrush(const Map& map, uint32_t b, double epsilon, BrushWork& work, PreparedBrush& out) {
   const Brush& brush = map.brushes[b];
-  BrushRecord record;
-  record.name = brush.name;
-  record.contents = brush.contents;
-  record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
   work.outlines.clear();
   work.outlineFace.clear();
   // A hint brush's hint faces split space; its other faces (skip) split nothing. (A brush
@@ -415,19 +432,49 @@ BrushRecord prepareBrush(const Map& map, uint32_t b, double epsilon, Diagnostics
   work.pending.assign(brush.faces.size(), {});
   work.rings.resize(brush.faces.size());
   for (size_t f = 0; f < brush.faces.size(); ++f) {
-    if (hintFacesOnly && !isHintFace(map, brush.faces[f])) continue;
-    prepareFace(FaceSite{map, brush, f, epsilon, diagnostics}, work, input);
+    if (hintFacesOnly && !isHintFace(map, brush.faces[f])) {
+      work.rings[f].clear();  // no polygons: its place in the order changes nothing
+      continue;
+    }
+    prepareFace(FaceSite{map, brush, f, epsilon, out.diagnostics}, work, out.counts);
   }
-  addInCanonicalOrder(map, brush, b, work, input);
+  takeInCanonicalOrder(map, brush, work, out);
   // A hint brush fills nothing: its faces need not close.
-  if (!work.outlines.empty() && !hint) checkClosedSolid(map, brush, epsilon, work, diagnostics);
-  record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
-  return record;
+  if (!work.outlines.empty() && !hint) checkClosedSolid(map, brush, epsilon, work, out.diagnostics);
 }
+
+// The prepared brush enters the input: its record, its polygons on the plane table (in order:
+// the plane table's numbering is the insertion order), its counts and its warnings.
+void addBrush(const Map& map, uint32_t b, PreparedBrush& prepared, Diagnostics& diagnostics, PreparedInput& input) {
+  const Brush& brush = map.brushes[b];
+  BrushRecord record;
+  record.name = brush.name;
+  record.contents = brush.contents;
+  record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
+  for (size_t k = 0; k < prepared.polygons.size(); ++k) {
+    Pending& polygon = prepared.polygons[k];
+    const Face& face = brush.faces[prepared.polygonFace[k]];
+    const uint32_t planeId = input.planes.insert(polygon.plane, polygon.vertices);
+    const uint32_t source = static_cast<uint32_t>(input.sources.size());
+    input.sources.push_back(SourcePolygon{b, face.material, planeId, face.attributes});
+    input.polygons.push_back(BuildPolygon{std::move(polygon.vertices), planeId, source});
+  }
+  record.sourcePolygonCount = static_cast<uint32_t>(input.sources.size()) - record.firstSourcePolygon;
+  input.brushes.push_back(std::move(record));
+  input.inputFaces += prepared.counts.inputFaces;
+  input.droppedFaces += prepared.counts.droppedFaces;
+  input.repairedFaces += prepared.counts.repairedFaces;
+  for (const Diagnostic& diagnostic : prepared.diagnostics.list()) diagnostics.add(diagnostic);
+  prepared = PreparedBrush{};
+}
+
+// Brushes prepared together before they enter the input (bounds the prepared-but-not-added
+// polygons alive at once to a batch's).
+constexpr uint32_t kBrushBatch = 4096;
 
 }  // namespace
 
-PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
+PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics, uint32_t threads) {
   PreparedInput input;
   input.materials = map.materials;
 
@@ -437,10 +484,29 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics) {
   input.tolerance = mapTolerance(map);
   const double epsilon = input.tolerance.distance;
   input.planes = PlaneTable(epsilon);
+  input.brushes.reserve(map.brushes.size());
+  input.polygons.reserve(map.faceCount());
+  input.sources.reserve(map.faceCount());
 
-  BrushWork work;
-  for (uint32_t b = 0; b < map.brushes.size(); ++b) {
-    input.brushes.push_back(prepareBrush(map, b, epsilon, diagnostics, work, input));
+  // Each brush is prepared on its own, in parallel; the brushes then enter the input one by
+  // one in their order, so the plane table, the sources and the warnings are the same for
+  // every thread count and schedule.
+  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
+  const unsigned allowed =
+      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
+  tbb::enumerable_thread_specific<BrushWork> works;
+  const uint32_t brushCount = static_cast<uint32_t>(map.brushes.size());
+  std::vector<PreparedBrush> batch(std::min(brushCount, kBrushBatch));
+  for (uint32_t first = 0; first < brushCount; first += kBrushBatch) {
+    const uint32_t count = std::min(kBrushBatch, brushCount - first);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, count, 64), [&](const tbb::blocked_range<uint32_t>& range) {
+        BrushWork& work = works.local();
+        for (uint32_t k = range.begin(); k != range.end(); ++k) prepareBrush(map, first + k, epsilon, work, batch[k]);
+      });
+    });
+    for (uint32_t k = 0; k < count; ++k) addBrush(map, first + k, batch[k], diagnostics, input);
   }
 
   if (input.polygons.empty()) {

@@ -38,7 +38,8 @@ struct PreparedInput {
 // canonical order of its faces (each face's corners started at its least vertex, the faces
 // ordered by their corners, then material name and attributes), so the tree does not depend
 // on the order of a brush's faces or the corner each starts from (a Draco encoder changes
-// both); brushes keep their order.
-PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics);
+// both); brushes keep their order. The brushes are repaired on up to `threads` threads (0: all
+// cores); the result and the order of the warnings are the same for every thread count.
+PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics, uint32_t threads = 0);
 
 }  // namespace gbsp

@@ -161,7 +161,8 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
   if (!world && map.faceCount() == 0) {
     model.tree = faceLessTree(map);
   } else {
-    PreparedInput prepared = modelStage(context, model, Stage::Prepare, [&] { return prepareInput(map, diagnostics); });
+    PreparedInput prepared =
+        modelStage(context, model, Stage::Prepare, [&] { return prepareInput(map, diagnostics, options.threads); });
     releaseFaces(map);
     model.inputFaces = prepared.inputFaces;
     model.droppedFaces = prepared.droppedFaces;
@@ -171,7 +172,8 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
     model.tree =
         modelStage(context, model, Stage::Build, [&] { return buildTree(std::move(prepared), build, &model.build); });
   }
-  model.leaves = modelStage(context, model, Stage::Leaves, [&] { return assignLeafContents(model.tree); });
+  model.leaves =
+      modelStage(context, model, Stage::Leaves, [&] { return assignLeafContents(model.tree, options.threads); });
   std::vector<uint8_t> outside;  // a submodel has no outside: only its buried faces are hidden
   if (world) {
     model.portals = runStage(context, Stage::Portals, [&] {

@@ -2,8 +2,14 @@
 // (a convex polytope as a list of faces) and the solid brushes whose bounds meet it.
 #include "gbsp/space/leaves.h"
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -429,41 +435,38 @@ Solids collectSolids(const Tree& tree, double convexTolerance, LeafContentsRepor
 // cell down each node's heavier child with a CellCutter (geom/convex_cell.h) and sets the
 // other child's part aside, so that a chain as deep as the polygon count (a convex brush of
 // many faces) costs about N log N, not N².
+//
+// Parallel: a lighter child whose subtree holds at least `taskWeight` nodes is walked by a
+// walk of its own (a task of `group`) that starts from a copy of the path above it. Each
+// leaf's contents depend only on its path and its cell, never on the order the walks run in,
+// and the degenerate leaves are a sum: the result is the same for every thread count.
+struct WalkShared {
+  Tree& tree;
+  const Solids& set;
+  const double convexTolerance, cellEpsilon;
+  std::vector<uint32_t> weight;  // per node: the nodes of its subtree, itself included
+  uint32_t taskWeight = 0;       // 0: one walk, no tasks
+  tbb::task_group* group = nullptr;
+  std::atomic<uint32_t> degenerateLeaves{0};
+};
+
+// Subtrees smaller than this are walked by their parent's walk.
+constexpr uint32_t kLeafTaskMinimum = 2048;
+
 class LeafWalk {
  public:
-  LeafWalk(Tree& tree, const Solids& set, double convexTolerance, double cellEpsilon, LeafContentsReport& report)
-      : tree_(tree),
-        set_(set),
-        convexTolerance_(convexTolerance),
-        cellEpsilon_(cellEpsilon),
-        report_(report),
-        pairDepth_((tree.planes.size() + 1) / 2, kNoNode),
-        weight_(tree.nodes.size(), 1) {
-    const size_t nodeCount = tree.nodes.size();
-    for (size_t i = nodeCount; i-- > 0;) {
-      for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
-        if (!isLeaf(c) && c > i && c < nodeCount) weight_[i] += weight_[c];
-      }
-    }
-  }
+  explicit LeafWalk(WalkShared& shared)
+      : shared_(shared),
+        tree_(shared.tree),
+        set_(shared.set),
+        convexTolerance_(shared.convexTolerance),
+        cellEpsilon_(shared.cellEpsilon),
+        pairDepth_((shared.tree.planes.size() + 1) / 2, kNoNode) {}
 
   void run(Cell root) {
     std::vector<uint32_t> all(set_.solids.size());
     for (uint32_t k = 0; k < all.size(); ++k) all[k] = k;
-    stack_.push_back(Entry{tree_.rootChild(), 0, false, std::move(root), std::move(all), false});
-    while (!stack_.empty()) {
-      Entry entry = std::move(stack_.back());
-      stack_.pop_back();
-      if (entry.depth > 0) pathFront_[entry.depth - 1] = entry.front ? 1 : 0;
-      if (isLeaf(entry.child)) {
-        const uint32_t leaf = leafIndex(entry.child);
-        if (leaf >= tree_.leaves.size()) continue;
-        if (entry.degenerate) ++report_.degenerateLeaves;
-        classify(leaf, meanPoint(entry.cell), entry.candidates, entry.depth);
-        continue;
-      }
-      walkChain(std::move(entry));
-    }
+    runFrom(Entry{tree_.rootChild(), 0, false, std::move(root), std::move(all), false}, {}, {});
   }
 
  private:
@@ -476,8 +479,54 @@ class LeafWalk {
     bool degenerate;
   };
 
+  // Walks the subtree of `start`, whose ancestors' planes and sides are `pathPlane` and
+  // `pathFront` (one entry per depth above it).
+  void runFrom(Entry start, std::vector<uint32_t> pathPlane, std::vector<uint8_t> pathFront) {
+    pathPlane_ = std::move(pathPlane);
+    pathFront_ = std::move(pathFront);
+    for (uint32_t depth = 0; depth < pathPlane_.size(); ++depth) pairDepth_[pathPlane_[depth] >> 1] = depth;
+    stack_.push_back(std::move(start));
+    while (!stack_.empty()) {
+      Entry entry = std::move(stack_.back());
+      stack_.pop_back();
+      if (entry.depth > 0) pathFront_[entry.depth - 1] = entry.front ? 1 : 0;
+      if (isLeaf(entry.child)) {
+        const uint32_t leaf = leafIndex(entry.child);
+        if (leaf >= tree_.leaves.size()) continue;
+        if (entry.degenerate) ++degenerateLeaves_;
+        classify(leaf, meanPoint(entry.cell), entry.candidates, entry.depth);
+        continue;
+      }
+      walkChain(std::move(entry));
+    }
+    shared_.degenerateLeaves.fetch_add(degenerateLeaves_, std::memory_order_relaxed);
+    degenerateLeaves_ = 0;
+  }
+
+  // The lighter child's part: on this walk's stack, or a walk of its own when it is large.
+  void setAside(Entry entry) {
+    if (shared_.group == nullptr || childWeight(entry.child) < shared_.taskWeight) {
+      stack_.push_back(std::move(entry));
+      return;
+    }
+    struct Task {
+      Entry entry;
+      std::vector<uint32_t> pathPlane;
+      std::vector<uint8_t> pathFront;
+    };
+    const uint32_t depth = entry.depth;
+    auto task = std::make_shared<Task>(Task{std::move(entry),
+                                            std::vector<uint32_t>(pathPlane_.begin(), pathPlane_.begin() + depth),
+                                            std::vector<uint8_t>(pathFront_.begin(), pathFront_.begin() + depth)});
+    WalkShared& shared = shared_;
+    shared.group->run([&shared, task] {
+      LeafWalk walk(shared);
+      walk.runFrom(std::move(task->entry), std::move(task->pathPlane), std::move(task->pathFront));
+    });
+  }
+
   uint32_t childWeight(uint32_t child) const {
-    return isLeaf(child) || child >= tree_.nodes.size() ? 0u : weight_[child];
+    return isLeaf(child) || child >= tree_.nodes.size() ? 0u : shared_.weight[child];
   }
 
   std::vector<uint32_t> filtered(const std::vector<uint32_t>& from, const Bounds& bounds) const {
@@ -519,11 +568,11 @@ class LeafWalk {
         const uint32_t leaf = leafIndex(lightSlot);
         if (leaf < tree_.leaves.size()) {
           pathFront_[depth] = heavyFront ? 0 : 1;
-          if (lightDegenerate) ++report_.degenerateLeaves;
+          if (lightDegenerate) ++degenerateLeaves_;
           classify(leaf, meanPoint(light), lightCandidates, depth + 1);
         }
       } else {
-        stack_.push_back(
+        setAside(
             Entry{lightSlot, depth + 1, !heavyFront, std::move(light), std::move(lightCandidates), lightDegenerate});
       }
       // The heavier child: the cutter's cell (left whole when its part vanished).
@@ -536,7 +585,7 @@ class LeafWalk {
       if (isLeaf(heavySlot)) {
         const uint32_t leaf = leafIndex(heavySlot);
         if (leaf < tree_.leaves.size()) {
-          if (degenerate) ++report_.degenerateLeaves;
+          if (degenerate) ++degenerateLeaves_;
           classify(leaf, meanPoint(cutter.cell()), candidates, depth + 1);
         }
         break;
@@ -595,20 +644,20 @@ class LeafWalk {
     tree_.leaves[leaf].contents = contents;
   }
 
+  WalkShared& shared_;
   Tree& tree_;
   const Solids& set_;
   const double convexTolerance_, cellEpsilon_;
-  LeafContentsReport& report_;
+  uint32_t degenerateLeaves_ = 0;
   std::vector<uint32_t> pathPlane_;
   std::vector<uint8_t> pathFront_;
   std::vector<uint32_t> pairDepth_;
-  std::vector<uint32_t> weight_;
   std::vector<Entry> stack_;
 };
 
 }  // namespace
 
-LeafContentsReport assignLeafContents(Tree& tree) {
+LeafContentsReport assignLeafContents(Tree& tree, uint32_t threads) {
   LeafContentsReport report;
   report.leaves = static_cast<uint32_t>(tree.leaves.size());
   for (Leaf& leaf : tree.leaves) leaf.contents = uint32_t(Contents::Empty);
@@ -621,8 +670,31 @@ LeafContentsReport assignLeafContents(Tree& tree) {
   // The root cell: the map's box, 1% (and at least one unit) larger on every side.
   const double margin = std::max(scale.extent * 0.01, 1.0);
   const Vec3 lo = scale.world.min - Vec3{margin, margin, margin}, hi = scale.world.max + Vec3{margin, margin, margin};
-  LeafWalk walk(tree, set, scale.convexTolerance, scale.cellEpsilon, report);
-  walk.run(boxCell(lo, hi));
+  WalkShared shared{tree, set, scale.convexTolerance, scale.cellEpsilon, std::vector<uint32_t>(tree.nodes.size(), 1)};
+  const size_t nodeCount = tree.nodes.size();
+  for (size_t i = nodeCount; i-- > 0;) {
+    for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
+      if (!isLeaf(c) && c > i && c < nodeCount) shared.weight[i] += shared.weight[c];
+    }
+  }
+  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
+  const unsigned allowed =
+      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  const unsigned concurrency = std::clamp(wanted, 1u, std::max(1u, allowed));
+  tbb::task_group group;
+  if (concurrency > 1) {
+    // A few dozen tasks per thread, each at least a few thousand nodes (its path copy and plane
+    // map are then small beside its work).
+    shared.taskWeight = std::max<uint32_t>(kLeafTaskMinimum, static_cast<uint32_t>(nodeCount / (32 * concurrency)));
+    shared.group = &group;
+  }
+  tbb::task_arena arena(static_cast<int>(concurrency));
+  arena.execute([&] {
+    LeafWalk walk(shared);
+    walk.run(boxCell(lo, hi));
+    group.wait();
+  });
+  report.degenerateLeaves += shared.degenerateLeaves.load();
   return report;
 }
 

@@ -40,8 +40,9 @@ struct LeafContentsReport {
 };
 
 // Sets Tree::leaves[i].contents for every leaf. The leaves must be numbered (attachLeaves;
-// buildTree and decodeGbsp do it). Deterministic; single-threaded; never throws for a tree
-// whose indices are valid.
-LeafContentsReport assignLeafContents(Tree& tree);
+// buildTree and decodeGbsp do it). Deterministic: the same contents and counts for every
+// thread count (`threads`, 0: all cores; large subtrees are walked in parallel); never throws
+// for a tree whose indices are valid.
+LeafContentsReport assignLeafContents(Tree& tree, uint32_t threads = 0);
 
 }  // namespace gbsp
