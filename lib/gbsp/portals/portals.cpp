@@ -27,6 +27,48 @@ void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Wi
   if (splitConvexPoints(winding, plane, epsilon, back, front) == Classification::Coincident) front = winding;
 }
 
+// splitConvexPoints for the cutter's hot loop: the same distances and crossings, the distances
+// kept in a buffer across calls, and nothing copied for a winding wholly on one side (most of
+// the boundary portals a node's plane is tried on). `back` and `front` receive the two pieces
+// only when the winding spans the plane (a piece of fewer than three points comes back empty).
+class WindingSplitter {
+ public:
+  Classification split(const Winding& points, const Plane& plane, double epsilon, Winding& back, Winding& front) {
+    const size_t n = points.size();
+    distance_.resize(n);
+    bool hasBack = false, hasFront = false;
+    for (size_t i = 0; i < n; ++i) {
+      double d = plane.signedDistance(points[i]);
+      if (std::abs(d) <= epsilon) d = 0.0;  // on the plane
+      distance_[i] = d;
+      hasBack |= d < 0.0;
+      hasFront |= d > 0.0;
+    }
+    if (!hasBack && !hasFront) return Classification::Coincident;
+    if (!hasFront) return Classification::Back;
+    if (!hasBack) return Classification::Front;
+    back.clear();
+    front.clear();
+    for (size_t i = 0; i < n; ++i) {
+      const size_t j = (i + 1) % n;
+      const double di = distance_[i], dj = distance_[j];
+      if (di <= 0.0) back.push_back(points[i]);
+      if (di >= 0.0) front.push_back(points[i]);
+      if ((di < 0.0 && dj > 0.0) || (di > 0.0 && dj < 0.0)) {
+        const Vec3 crossing = lerp(points[i], points[j], di / (di - dj));
+        back.push_back(crossing);
+        front.push_back(crossing);
+      }
+    }
+    if (back.size() < 3) back.clear();
+    if (front.size() < 3) front.clear();
+    return Classification::Spanning;
+  }
+
+ private:
+  std::vector<double> distance_;
+};
+
 // A square on `plane`, large enough to cover the box, wound counter-clockwise seen from the
 // plane's front.
 Winding baseWinding(const Plane& plane, const Box& box) {
@@ -169,6 +211,9 @@ class PortalCutter {
         if (!isLeaf(c) && c > i && c < nodeCount_) weight_[i] += weight_[c];
       }
     }
+    // Room for eight portals a leaf (levels have about five): the table then never moves while
+    // it grows, which would hold it twice; room never written is never made resident.
+    portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
     addBoxPortals(graph.box, 0, portals_);
     for (uint32_t i = 0; i < portals_.size(); ++i) cellPortals_[0].push_back(i);
   }
@@ -323,8 +368,19 @@ class PortalCutter {
     Winding winding = indexed && boundary_.empty() ? Winding{} : baseWinding(plane, graph_.box);
     for (const auto& [id, mine] : boundary_) {
       if (winding.empty()) break;
-      splitWinding(winding, portals_[id].plane, epsilon_, back_, front_);
-      winding = mine == 1 ? front_ : back_;  // keep the cell's side of each boundary
+      // Keep the cell's side of each boundary (a winding on the plane goes to its front).
+      switch (splitter_.split(winding, portals_[id].plane, epsilon_, back_, front_)) {
+        case Classification::Spanning:
+          winding.swap(mine == 1 ? front_ : back_);
+          break;
+        case Classification::Back:
+          if (mine == 1) winding.clear();
+          break;
+        case Classification::Front:
+        case Classification::Coincident:
+          if (mine != 1) winding.clear();
+          break;
+      }
     }
     // A piece of the cell's boundary now bordering `cell`: the heavier child's pieces of an
     // indexed cell stay in (or join) the index it inherited.
@@ -339,15 +395,19 @@ class PortalCutter {
       cellPortals_[cell].push_back(id);
     };
     for (const auto& [id, mine] : boundary_) {
-      splitWinding(portals_[id].winding, plane, epsilon_, back_, front_);
-      if (front_.empty() || back_.empty()) {
-        const uint32_t cell = front_.empty() ? backCell : frontCell;
+      const Classification side = splitter_.split(portals_[id].winding, plane, epsilon_, back_, front_);
+      // Wholly on one side, or a piece too thin to keep: the portal stays whole on the other.
+      const bool whole = side != Classification::Spanning || front_.empty() || back_.empty();
+      if (whole) {
+        const bool behind = side == Classification::Back || (side == Classification::Spanning && front_.empty());
+        const uint32_t cell = behind ? backCell : frontCell;
         portals_[id].cells[mine] = cell;
         place(id, cell, false);
         continue;
       }
-      Portal frontPart = portals_[id];
-      frontPart.winding = front_;
+      // The stored windings are copies of their exact size: the buffers stay the splitter's.
+      Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells,
+                       Winding(front_.begin(), front_.end())};
       frontPart.cells[mine] = frontCell;
       portals_[id].winding = back_;
       portals_[id].cells[mine] = backCell;
@@ -360,7 +420,7 @@ class PortalCutter {
     }
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals_.size());
-      portals_.push_back(Portal{node, plane, {backCell, frontCell}, std::move(winding)});
+      portals_.push_back(Portal{node, plane, {backCell, frontCell}, Winding(winding.begin(), winding.end())});
       place(id, backCell, true);
       place(id, frontCell, true);
     }
@@ -379,6 +439,7 @@ class PortalCutter {
   std::vector<uint32_t> latestEntry_;      // per 2 × portal + side (kNoLeaf: none)
   std::vector<Vec3> entryMin_, entryMax_;  // per entry: the bounds entered
   Winding back_, front_;
+  WindingSplitter splitter_;
   std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
 };
 
