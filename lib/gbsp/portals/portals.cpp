@@ -231,7 +231,12 @@ class PortalCutter {
   }
 
   // Every cell is a leaf now: numbers the portals' cells as leaves and lists each leaf's portals.
+  // The cut's working set goes as the lists are made (the bounds of the index entries were
+  // for the cut alone), so that it and the leaves' lists are not alive together.
   void numberLeaves() {
+    std::vector<Vec3>().swap(entryMin_);
+    std::vector<Vec3>().swap(entryMax_);
+    std::vector<uint32_t>().swap(weight_);
     for (Portal& portal : portals_) {
       for (uint32_t& cell : portal.cells) {
         cell = resolve(cell);
@@ -251,6 +256,8 @@ class PortalCutter {
         list.insert(list.end(), cellPortals_[cell].begin(), cellPortals_[cell].end());
         std::sort(list.begin(), list.end());
         list.erase(std::unique(list.begin(), list.end()), list.end());
+        indexOf_[cell].reset();
+        std::vector<uint32_t>().swap(cellPortals_[cell]);
       } else {
         graph_.leafPortals[leaf] = std::move(cellPortals_[cell]);
       }
