@@ -747,29 +747,37 @@ class GltfReader {
     size_t node;
     Matrix world;
     std::string path;
+    // The node whose extras name the entity this node's mesh belongs to: the node itself when
+    // its extras carry a "classname", else the nearest such ancestor; none for world geometry.
+    std::optional<size_t> entityNode;
+    std::vector<std::pair<std::string, std::string>> keyValues;  // the node's own (entityKeyValues)
   };
 
-  void walkScene() {
+  size_t chooseScene() {
     if (model_.scenes.empty()) fail("/scenes", "the file has no scene");
-    size_t sceneIndex = 0;
     if (options_.scene >= 0) {
       if (static_cast<size_t>(options_.scene) >= model_.scenes.size()) {
         fail("/scenes", "scene " + std::to_string(options_.scene) + " was asked for, the file has " +
                             std::to_string(model_.scenes.size()));
       }
-      sceneIndex = static_cast<size_t>(options_.scene);
-    } else if (model_.defaultScene >= 0) {
+      return static_cast<size_t>(options_.scene);
+    }
+    if (model_.defaultScene >= 0) {
       if (static_cast<size_t>(model_.defaultScene) >= model_.scenes.size()) {
         fail("/scene", "default scene " + std::to_string(model_.defaultScene) + " is out of range (" +
                            std::to_string(model_.scenes.size()) + " scenes)");
       }
-      sceneIndex = static_cast<size_t>(model_.defaultScene);
+      return static_cast<size_t>(model_.defaultScene);
     }
+    return 0;
+  }
+
+  // The scene's nodes depth-first, children in order: the brush order is the document's node
+  // order within the hierarchy. Each visit knows its world transform, its path and the entity
+  // node its mesh belongs to.
+  std::vector<Visit> sceneVisits(size_t sceneIndex) {
     const tinygltf::Scene& scene = model_.scenes[sceneIndex];
     const std::string sceneName = scene.name.empty() ? "scene" + std::to_string(sceneIndex) : scene.name;
-
-    // Depth-first, children in order: the brush order is the document's node order within
-    // the hierarchy.
     std::vector<Visit> visits;
     std::vector<bool> seen(model_.nodes.size(), false);
     std::vector<Visit> stack;
@@ -779,7 +787,7 @@ class GltfReader {
         fail("/scenes/" + std::to_string(sceneIndex) + "/nodes/" + std::to_string(r),
              "node " + std::to_string(root) + " is out of range (" + std::to_string(model_.nodes.size()) + " nodes)");
       }
-      stack.push_back(Visit{static_cast<size_t>(root), kIdentity, sceneName});
+      stack.push_back(Visit{static_cast<size_t>(root), kIdentity, sceneName, std::nullopt, {}});
     }
     while (!stack.empty()) {
       Visit visit = std::move(stack.back());
@@ -790,6 +798,8 @@ class GltfReader {
       const tinygltf::Node& node = model_.nodes[n];
       visit.world = multiply(visit.world, localMatrix(n));
       visit.path += "/" + (node.name.empty() ? "node" + std::to_string(n) : node.name);
+      visit.keyValues = entityKeyValues(array("nodes")[n], n);
+      if (!visit.keyValues.empty()) visit.entityNode = n;
       for (size_t c = node.children.size(); c-- > 0;) {
         const int child = node.children[c];
         if (child < 0 || static_cast<size_t>(child) >= model_.nodes.size()) {
@@ -797,12 +807,23 @@ class GltfReader {
               "/nodes/" + std::to_string(n) + "/children/" + std::to_string(c),
               "node " + std::to_string(child) + " is out of range (" + std::to_string(model_.nodes.size()) + " nodes)");
         }
-        stack.push_back(Visit{static_cast<size_t>(child), visit.world, visit.path});
+        stack.push_back(Visit{static_cast<size_t>(child), visit.world, visit.path, visit.entityNode, {}});
       }
       visits.push_back(std::move(visit));
     }
+    return visits;
+  }
 
-    // A name names a brush only when exactly one mesh node carries it.
+  // Mesh nodes are brushes; a node whose extras carry a "classname" is an entity (numbered by
+  // its node index), and the brushes of its own mesh and of its descendants without a
+  // classname of their own are the entity's. An entity without brushes is a point entity at
+  // its node's world position; a brush entity is placed by its "origin" key, if any
+  // (docs/gltf.md).
+  void walkScene() {
+    const std::vector<Visit> visits = sceneVisits(chooseScene());
+
+    // A name names a brush (or an entity) only when exactly one mesh node (mesh-less node)
+    // carries it.
     std::map<std::string, int> meshNames, entityNames;
     for (const Visit& visit : visits) {
       const tinygltf::Node& node = model_.nodes[visit.node];
@@ -820,38 +841,61 @@ class GltfReader {
       return chosen;
     };
 
+    std::map<size_t, size_t> entityOfNode;  // entity node -> its index in map_.entities
+    const size_t firstEntity = map_.entities.size();
+    std::vector<Vec3> nodePositions;  // each entity's node's world position, from firstEntity on
     for (const Visit& visit : visits) {
       const tinygltf::Node& node = model_.nodes[visit.node];
-      const Json& raw = array("nodes")[visit.node];
-      std::vector<std::pair<std::string, std::string>> keyValues = entityKeyValues(raw, visit.node);
-      if (node.mesh >= 0) {
-        if (static_cast<size_t>(node.mesh) >= model_.meshes.size()) {
-          fail("/nodes/" + std::to_string(visit.node) + "/mesh", "mesh " + std::to_string(node.mesh) +
-                                                                     " is out of range (" +
-                                                                     std::to_string(model_.meshes.size()) + " meshes)");
-        }
-        Brush brush;
-        brush.name = uniqueName(visit, meshNames);
-        readMesh(static_cast<size_t>(node.mesh), visit, brush);
-        if (brush.faces.empty()) {
-          warn("/nodes/" + std::to_string(visit.node), "node \"" + brush.name + "\" has no triangles; ignored");
-          continue;
-        }
-        if (!keyValues.empty()) {
-          brush.group = keyValues.front().second;  // the classname, as OBJ's "g classname"
-          brush.entityKeyValues = std::move(keyValues);
-        }
-        brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // model/contents.h
-        map_.brushes.push_back(std::move(brush));
-      } else if (!keyValues.empty()) {
+      const std::string name = (node.mesh >= 0 || !visit.keyValues.empty())
+                                   ? uniqueName(visit, node.mesh >= 0 ? meshNames : entityNames)
+                                   : std::string();
+      if (!visit.keyValues.empty()) {
         MapEntity entity;
-        entity.name = uniqueName(visit, entityNames);
+        entity.number = static_cast<uint32_t>(visit.node);
+        entity.name = name;
         entity.location = SourceLocation{map_.sourceFile, 0};
-        entity.keyValues = std::move(keyValues);
-        entity.origin = transformPoint(visit.world, Vec3{});
+        entity.keyValues = visit.keyValues;
+        entityOfNode.emplace(visit.node, map_.entities.size());
+        nodePositions.push_back(transformPoint(visit.world, Vec3{}));
         map_.entities.push_back(std::move(entity));
       }
+      if (node.mesh >= 0)
+        addMeshBrush(visit, name, visit.entityNode ? &map_.entities[entityOfNode.at(*visit.entityNode)] : nullptr);
     }
+    for (size_t e = firstEntity; e < map_.entities.size(); ++e) {
+      MapEntity& entity = map_.entities[e];
+      if (entity.brushes.empty()) {
+        entity.origin = nodePositions[e - firstEntity];
+      } else {
+        entity.place = "node '" + entity.name + "'";  // as the entity compiler names a node
+        if (const std::string* origin = entity.find("origin")) entity.origin = parseOriginValue(*origin);
+      }
+    }
+  }
+
+  // The brush of a mesh node, added to `entity` (its classname the brush's group) when the
+  // node belongs to one.
+  void addMeshBrush(const Visit& visit, const std::string& name, MapEntity* entity) {
+    const tinygltf::Node& node = model_.nodes[visit.node];
+    if (static_cast<size_t>(node.mesh) >= model_.meshes.size()) {
+      fail("/nodes/" + std::to_string(visit.node) + "/mesh", "mesh " + std::to_string(node.mesh) +
+                                                                 " is out of range (" +
+                                                                 std::to_string(model_.meshes.size()) + " meshes)");
+    }
+    Brush brush;
+    brush.name = name;
+    readMesh(static_cast<size_t>(node.mesh), visit, brush);
+    if (brush.faces.empty()) {
+      warn("/nodes/" + std::to_string(visit.node), "node \"" + brush.name + "\" has no triangles; ignored");
+      return;
+    }
+    if (entity) {
+      brush.group = entity->keyValues.front().second;  // the classname, as OBJ's "g classname"
+      brush.entity = entity->number;
+      entity->brushes.push_back(static_cast<uint32_t>(map_.brushes.size()));
+    }
+    brush.contents = static_cast<uint32_t>(brushContents(map_, brush));  // model/contents.h
+    map_.brushes.push_back(std::move(brush));
   }
 
   // The node's extras as entity key/values when they are an object with a string

@@ -1,8 +1,11 @@
 #include "gbsp/formats/obj/obj_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <optional>
 #include <set>
 
 #include "gbsp/entity/manifest.h"
@@ -66,6 +69,7 @@ class ObjParser {
       position = end + 1;
     }
     finishBrush();
+    linkBrushesToEntities();
     return std::move(map_);
   }
 
@@ -271,6 +275,70 @@ class ObjParser {
     entity.keyValues = entity::entityKeysFromJson(json, file_, line_, entity.place);
     if (const std::string* origin = entity.find("origin")) entity.origin = parseOriginValue(*origin);
     map_.entities.push_back(std::move(entity));
+  }
+
+  // The entity number N of an object named brush_N_B or brush_N_B_<classname> (N and B
+  // decimal), as the shared levels' converter names a brush of entity N; none otherwise.
+  static std::optional<uint32_t> entityOfBrushName(std::string_view name) {
+    constexpr std::string_view prefix = "brush_";
+    if (name.substr(0, prefix.size()) != prefix) return std::nullopt;
+    name.remove_prefix(prefix.size());
+    uint32_t number = 0, brush = 0;
+    const auto [afterNumber, numberError] = std::from_chars(name.data(), name.data() + name.size(), number);
+    if (numberError != std::errc() || afterNumber == name.data() + name.size() || *afterNumber != '_')
+      return std::nullopt;
+    const char* end = name.data() + name.size();
+    const auto [afterBrush, brushError] = std::from_chars(afterNumber + 1, end, brush);
+    if (brushError != std::errc() || afterBrush == afterNumber + 1 || (afterBrush != end && *afterBrush != '_'))
+      return std::nullopt;
+    return number;
+  }
+
+  // Each brush named after an entity of a "# entity N" comment (entityOfBrushName) belongs to
+  // it: Brush::entity and MapEntity::brushes. A brush entity that does not merge into the world
+  // and has origin brushes gets their centre as its "origin", as a .map entity does
+  // (docs/quake-map.md).
+  void linkBrushesToEntities() {
+    std::map<uint32_t, size_t> byNumber;
+    for (size_t e = 0; e < map_.entities.size(); ++e) {
+      if (map_.entities[e].number != kNoEntity) byNumber.emplace(map_.entities[e].number, e);
+    }
+    if (byNumber.empty()) return;
+    for (size_t b = 0; b < map_.brushes.size(); ++b) {
+      const std::optional<uint32_t> number = entityOfBrushName(map_.brushes[b].name);
+      const auto it = number ? byNumber.find(*number) : byNumber.end();
+      if (it == byNumber.end()) continue;
+      map_.brushes[b].entity = *number;
+      map_.entities[it->second].brushes.push_back(static_cast<uint32_t>(b));
+    }
+    for (MapEntity& entity : map_.entities) {
+      const std::string* classname = entity.find("classname");
+      if (!classname || mergesIntoWorld(*classname)) continue;
+      std::optional<std::pair<Vec3, Vec3>> bounds;
+      for (uint32_t b : entity.brushes) {
+        if (map_.brushes[b].contents != static_cast<uint32_t>(Contents::Origin)) continue;
+        for (const Face& face : map_.brushes[b].faces) {
+          for (const Vertex& v : face.vertices) {
+            if (!bounds) bounds.emplace(v.position, v.position);
+            bounds->first = {std::min(bounds->first.x, v.position.x), std::min(bounds->first.y, v.position.y),
+                             std::min(bounds->first.z, v.position.z)};
+            bounds->second = {std::max(bounds->second.x, v.position.x), std::max(bounds->second.y, v.position.y),
+                              std::max(bounds->second.z, v.position.z)};
+          }
+        }
+      }
+      if (!bounds) continue;
+      const Vec3 centre = (bounds->first + bounds->second) * 0.5;
+      const std::string origin = formatNumber(centre.x) + " " + formatNumber(centre.y) + " " + formatNumber(centre.z);
+      bool replaced = false;
+      for (auto& [key, value] : entity.keyValues) {
+        if (key != "origin") continue;
+        value = origin;
+        replaced = true;
+      }
+      if (!replaced) entity.keyValues.emplace_back("origin", origin);
+      entity.origin = parseOriginValue(origin);
+    }
   }
 
   std::string_view text_;

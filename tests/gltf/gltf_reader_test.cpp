@@ -10,9 +10,13 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "gbsp/compile/compile.h"
 #include "gbsp/formats/gltf/gltf_reader.h"
 #include "gbsp/formats/gltf/gltf_security.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/geom/polygon.h"
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
 
 namespace gbsp {
 namespace {
@@ -359,15 +363,136 @@ TEST_F(GltfFiles, namesBrushesByNodeOrByPathAndKeepsMaterialsAndEntities) {
   EXPECT_EQ(map.brushes[3].name, "level/columns/node" + std::to_string(c));
   EXPECT_EQ(map.materials.at(map.brushes[0].faces[0].material), "stone");
   EXPECT_EQ(map.brushes[3].group, "func_door");
-  EXPECT_EQ(map.brushes[3].entityKeyValues, (std::vector<std::pair<std::string, std::string>>{
-                                                {"classname", "func_door"}, {"speed", "100"}, {"target", "t1"}}));
-  ASSERT_EQ(map.entities.size(), 1u);
-  EXPECT_EQ(map.entities[0].name, "start");
-  EXPECT_EQ(map.entities[0].number, kNoEntity);
-  EXPECT_EQ(map.entities[0].origin, (Vec3{1, 2, 3}));
-  EXPECT_EQ(map.entities[0].keyValues,
+  EXPECT_EQ(map.brushes[3].entity, c);
+  // The door node is a brush entity numbered by its node, the start a point entity; in node order.
+  ASSERT_EQ(map.entities.size(), 2u);
+  EXPECT_EQ(map.entities[0].number, c);
+  EXPECT_EQ(map.entities[0].name, map.brushes[3].name);
+  EXPECT_EQ(map.entities[0].brushes, std::vector<uint32_t>{3});
+  EXPECT_FALSE(map.entities[0].origin.has_value());  // no "origin" key: the world's coordinates
+  EXPECT_EQ(map.entities[0].keyValues, (std::vector<std::pair<std::string, std::string>>{
+                                           {"classname", "func_door"}, {"speed", "100"}, {"target", "t1"}}));
+  EXPECT_EQ(map.entities[1].name, "start");
+  EXPECT_EQ(map.entities[1].number, 5u);
+  EXPECT_TRUE(map.entities[1].brushes.empty());
+  EXPECT_EQ(map.entities[1].origin, (Vec3{1, 2, 3}));
+  EXPECT_EQ(map.entities[1].keyValues,
             (std::vector<std::pair<std::string, std::string>>{
                 {"classname", "info_player_start"}, {"angle", "90"}, {"origin_hint", "1 2.5 3"}}));
+}
+
+// A closed box from `low` to `high` as one indexed triangle mesh, every face counter-clockwise
+// seen from outside.
+size_t boxMesh(Doc& doc, const Vec3& low, const Vec3& high) {
+  std::vector<float> positions;
+  for (int corner = 0; corner < 8; ++corner) {
+    positions.push_back(static_cast<float>(corner & 1 ? high.x : low.x));
+    positions.push_back(static_cast<float>(corner & 2 ? high.y : low.y));
+    positions.push_back(static_cast<float>(corner & 4 ? high.z : low.z));
+  }
+  const std::vector<uint16_t> indices = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                                         2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  const size_t position = doc.accessor(positions, 5126, "VEC3", 8);
+  const size_t index = doc.accessor(indices, 5123, "SCALAR", indices.size());
+  return doc.mesh(Json::array({Json{{"attributes", {{"POSITION", position}}}, {"indices", index}}}));
+}
+
+const entity::Entity* lumpEntity(const entity::EntityLump& lump, const std::string& classname) {
+  for (const entity::Entity& e : lump.entities) {
+    if (e.classname == classname) return &e;
+  }
+  return nullptr;
+}
+
+const std::string* keyOf(const entity::Entity& e, const std::string& key) {
+  for (const auto& [k, v] : e.keys) {
+    if (k == key) return &v;
+  }
+  return nullptr;
+}
+
+// A floor (world), a door node with two mesh children (its two leaves), a func_detail crate and
+// a light: the door is model 1 of two brushes with "model" "*1" in the entity lump, solid where
+// its leaves are; the crate stays in the world.
+TEST_F(GltfFiles, brushEntityNodesBecomeSubmodelsAndDetailStaysInTheWorld) {
+  Doc doc;
+  doc.node(Json{{"name", "floor"}, {"mesh", boxMesh(doc, {-64, -64, -16}, {64, 64, 0})}});
+  const size_t left = doc.node(Json{{"name", "left"}, {"mesh", boxMesh(doc, {-32, -4, 0}, {0, 4, 64})}}, false);
+  const size_t right = doc.node(Json{{"name", "right"}, {"mesh", boxMesh(doc, {0, -4, 0}, {32, 4, 64})}}, false);
+  const size_t door = doc.node(
+      Json{{"name", "door"}, {"children", {left, right}}, {"extras", {{"classname", "func_door"}, {"angle", 90}}}});
+  doc.node(Json{{"name", "crate"},
+                {"mesh", boxMesh(doc, {40, 40, 0}, {56, 56, 16})},
+                {"extras", {{"classname", "func_detail"}}}});
+  doc.node(Json{{"name", "lamp"}, {"translation", {0, 32, 48}}, {"extras", {{"classname", "light"}}}});
+  Diagnostics diagnostics;
+  const Map map = load(doc, diagnostics);
+  ASSERT_EQ(map.brushes.size(), 4u);
+  EXPECT_EQ(map.brushes[1].entity, door);
+  EXPECT_EQ(map.brushes[2].entity, door);
+  EXPECT_EQ(map.brushes[2].group, "func_door");  // a child takes its entity's classname
+  ASSERT_EQ(map.entities.size(), 3u);            // the door, the crate, the light, in node order
+  EXPECT_EQ(map.entities[0].brushes, (std::vector<uint32_t>{1, 2}));
+
+  CompileOptions options = unmergedOptions();
+  options.verify = true;
+  const CompileOutput out = compileMap(map, options, diagnostics);
+  ASSERT_EQ(out.models.size(), 2u);  // the world (floor and crate) and the door
+  EXPECT_EQ(out.world().tree.brushes.size(), 2u);
+  EXPECT_EQ(out.world().tree.brushes[1].name, "crate");
+  EXPECT_EQ(out.world().tree.brushes[1].contents, uint32_t(Contents::Detail));
+  const Model& model = out.models[1];
+  EXPECT_EQ(model.classname, "func_door");
+  ASSERT_EQ(model.tree.brushes.size(), 2u);
+  EXPECT_EQ(model.tree.brushes[0].name, "left");
+  EXPECT_EQ(model.tree.brushes[1].name, "right");
+  EXPECT_TRUE(out.verified());
+
+  // Through the file, as bspinfo reads it.
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(encodeGbsp(out.world().tree, out.lumps), file);
+  ASSERT_TRUE(status.ok) << status.message;
+  ASSERT_EQ(file.models.size(), 1u);
+  ASSERT_TRUE(file.entities.has_value());
+  const Submodel& submodel = file.models[0];
+  EXPECT_EQ(submodel.tree.brushes.size(), 2u);
+  EXPECT_EQ(submodel.origin, (Vec3{0, 0, 0}));  // no "origin" key: the model is in world coordinates
+  ASSERT_LT(submodel.entity, file.entities->entities.size());
+  const entity::Entity& doorEntity = file.entities->entities[submodel.entity];
+  EXPECT_EQ(doorEntity.classname, "func_door");
+  ASSERT_NE(keyOf(doorEntity, "model"), nullptr);
+  EXPECT_EQ(*keyOf(doorEntity, "model"), "*1");
+  ASSERT_NE(keyOf(doorEntity, "angle"), nullptr);
+  EXPECT_EQ(*keyOf(doorEntity, "angle"), "90");
+  const entity::Entity* crate = lumpEntity(*file.entities, "func_detail");
+  ASSERT_NE(crate, nullptr);
+  EXPECT_EQ(keyOf(*crate, "model"), nullptr);
+  ASSERT_NE(lumpEntity(*file.entities, "light"), nullptr);
+  EXPECT_EQ(lumpEntity(*file.entities, "light")->origin, (std::array<double, 3>{0, 32, 48}));
+
+  // Inside each leaf of the door: solid in model 1, not in the world; the crate is the world's.
+  for (const Vec3& inside : {Vec3{-16, 0, 32}, Vec3{16, 0, 32}}) {
+    EXPECT_EQ(pointContents(submodel.tree, inside).contents, uint32_t(Contents::Solid));
+    EXPECT_NE(pointContents(file.tree, inside).contents, uint32_t(Contents::Solid));
+  }
+  EXPECT_NE(pointContents(submodel.tree, Vec3{0, 32, 32}).contents, uint32_t(Contents::Solid));
+  EXPECT_EQ(pointContents(file.tree, Vec3{48, 48, 8}).contents, uint32_t(Contents::Detail));  // its class says detail
+}
+
+// An "origin" key places a brush entity: its model is built around it, as around a .map
+// entity's origin brush.
+TEST_F(GltfFiles, brushEntityOriginKeyIsTheModelsOrigin) {
+  Doc doc;
+  doc.node(Json{{"name", "floor"}, {"mesh", boxMesh(doc, {-64, -64, -16}, {64, 64, 0})}});
+  doc.node(Json{{"name", "gate"},
+                {"mesh", boxMesh(doc, {-8, -8, 0}, {8, 8, 32})},
+                {"extras", {{"classname", "func_door"}, {"origin", {0, 0, 16}}}}});
+  Diagnostics diagnostics;
+  const CompileOutput out = compileMap(load(doc, diagnostics), unmergedOptions(), diagnostics);
+  ASSERT_EQ(out.models.size(), 2u);
+  EXPECT_EQ(out.models[1].origin, (Vec3{0, 0, 16}));
+  EXPECT_EQ(pointContents(out.models[1].tree, Vec3{0, 0, 12}).contents, uint32_t(Contents::Solid));  // (0, 0, 28)
+  EXPECT_NE(pointContents(out.models[1].tree, Vec3{0, 0, 20}).contents, uint32_t(Contents::Solid));  // (0, 0, 36)
 }
 
 TEST_F(GltfFiles, choosesTheScene) {

@@ -315,6 +315,50 @@ TEST(submodels, damagedModelsLumpIsADecodeErrorNamingTheLumpAndModel) {
 
 bool haveQuakeMaps() { return std::filesystem::exists(kQuakeMaps + "/retrojam1_ericw.map"); }
 
+// The models a level's brushes form (takeSubmodels): for each, its entity, classname, origin and
+// brush names in order.
+struct ModelShape {
+  uint32_t entity = kNoEntity;
+  std::string classname;
+  Vec3 origin;
+  std::vector<std::string> brushes;
+};
+
+std::vector<ModelShape> modelShapes(const std::string& path, size_t& worldBrushes) {
+  Diagnostics diagnostics;
+  Map map = readMapFile(path, InputOptions{}, diagnostics);
+  std::vector<ModelShape> shapes;
+  for (const ModelInput& input : takeSubmodels(map)) {
+    ModelShape shape{input.sourceEntity, input.classname, input.origin, {}};
+    for (const Brush& brush : input.map.brushes) shape.brushes.push_back(brush.name);
+    shapes.push_back(std::move(shape));
+  }
+  worldBrushes = map.brushes.size();
+  return shapes;
+}
+
+// An OBJ level whose objects are named after their "# entity N" comments (brush_N_B_classname)
+// has the models of its .map: the same entities, classnames and brushes, in the same order,
+// and an origin brush's centre as the origin (qbspfeatures' rotate_object).
+TEST(submodelsSharedLevels, objLevelsGiveTheModelsOfTheirMap) {
+  if (!haveQuakeMaps()) GTEST_SKIP() << "no " << kQuakeMaps;
+  for (const auto& [level, count] :
+       {std::pair<std::string, size_t>{"retrojam1_ericw", 27}, {"qbspfeatures", 2}, {"q1_mountain", 0}}) {
+    size_t mapWorld = 0, objWorld = 0;
+    const std::vector<ModelShape> fromMap = modelShapes(kQuakeMaps + "/" + level + ".map", mapWorld);
+    const std::vector<ModelShape> fromObj = modelShapes(kQuakeMaps + "/" + level + ".obj", objWorld);
+    EXPECT_EQ(fromMap.size(), count) << level;
+    ASSERT_EQ(fromObj.size(), fromMap.size()) << level;
+    EXPECT_EQ(objWorld, mapWorld) << level;
+    for (size_t m = 0; m < fromMap.size(); ++m) {
+      EXPECT_EQ(fromObj[m].entity, fromMap[m].entity) << level << " model " << m + 1;
+      EXPECT_EQ(fromObj[m].classname, fromMap[m].classname) << level << " model " << m + 1;
+      EXPECT_EQ(fromObj[m].brushes, fromMap[m].brushes) << level << " model " << m + 1;
+      EXPECT_LE(length(fromObj[m].origin - fromMap[m].origin), 1e-3) << level << " model " << m + 1;
+    }
+  }
+}
+
 TEST(submodelsSharedLevels, retrojam1HasOneModelPerBrushEntityAndAll351Entities) {
   if (!haveQuakeMaps()) GTEST_SKIP() << "no " << kQuakeMaps;
   Diagnostics diagnostics;

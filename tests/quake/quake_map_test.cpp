@@ -538,6 +538,7 @@ Comparison compareWithObj(const std::string& level, double tolerance) {
     EXPECT_EQ(brush.faces.size(), other.faces.size()) << level << " " << brush.name;
     EXPECT_EQ(brush.contents, other.contents)
         << level << " " << brush.name << ": " << contentsName(brush.contents) << " vs " << contentsName(other.contents);
+    EXPECT_EQ(brush.entity, other.entity) << level << " " << brush.name;  // the OBJ object names its entity
     for (const Face& face : brush.faces) {
       ++result.faces;
       const Vec3 n = newell(face.vertices) * (1.0 / length(newell(face.vertices)));

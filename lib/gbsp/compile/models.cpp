@@ -19,18 +19,27 @@ Tree faceLessTree(const Map& map) {
 }
 
 std::vector<ModelInput> takeSubmodels(Map& world) {
+  std::map<uint32_t, const MapEntity*> entities;  // the first of a number given twice
+  for (const MapEntity& entity : world.entities) entities.emplace(entity.number, &entity);
+  // A brush's class: its entity's "classname" (an OBJ group may add words: "worldspawn
+  // special_clip"), or its group when its entity is not in the map.
+  auto classOf = [&](const Brush& brush) -> const std::string& {
+    const auto it = entities.find(brush.entity);
+    const std::string* classname = it == entities.end() ? nullptr : it->second->find("classname");
+    return classname ? *classname : brush.group;
+  };
   std::map<uint32_t, ModelInput> byEntity;
   std::vector<Brush> kept;
   kept.reserve(world.brushes.size());
   for (Brush& brush : world.brushes) {
-    if (brush.entity == kNoEntity || mergesIntoWorld(brush.group)) {
+    if (brush.entity == kNoEntity || mergesIntoWorld(classOf(brush))) {
       kept.push_back(std::move(brush));
       continue;
     }
     ModelInput& source = byEntity[brush.entity];
     if (source.map.brushes.empty()) {
       source.sourceEntity = brush.entity;
-      source.classname = brush.group;
+      source.classname = classOf(brush);
       source.map.sourceFile = world.sourceFile;
       source.map.float32Rounded = world.float32Rounded;
     }
@@ -44,8 +53,6 @@ std::vector<ModelInput> takeSubmodels(Map& world) {
   world.brushes = std::move(kept);
   if (byEntity.empty()) return {};
 
-  std::map<uint32_t, const MapEntity*> entities;
-  for (const MapEntity& entity : world.entities) entities.emplace(entity.number, &entity);
   std::vector<ModelInput> sources;
   sources.reserve(byEntity.size());
   for (auto& [number, source] : byEntity) {

@@ -1,11 +1,11 @@
 // Models: the world and the brush entities of a map (doors, lifts, buttons, triggers) as
 // models of their own, as in Quake. The world is model 0: the brushes of worldspawn,
-// func_group and every func_detail* class, and every brush whose reader names no entity (OBJ,
-// glTF). Each other brush entity with brushes becomes model 1, 2, ... in the order of its
-// entity number. Every model runs through the same stages (compileModel, compile.h): prepare,
-// build, leaf contents, the fill (a submodel's faces buried in its own brushes are hidden),
-// T-junctions, the oracle; the world adds portals, the leak check, the outside fill and vis.
-// docs/quake-map.md.
+// func_group and every func_detail* class, and every brush whose reader names no entity
+// (Brush::entity: an OBJ object not named after an "# entity N" comment, a glTF mesh node
+// outside every node with a "classname"). Each other brush entity with brushes becomes model 1, 2, ... in the order of
+// its entity number. Every model runs through the same stages (compileModel, compile.h): prepare, build, leaf contents,
+// the fill (a submodel's faces buried in its own brushes are hidden), T-junctions, the oracle; the world adds portals,
+// the leak check, the outside fill and vis. docs/quake-map.md.
 //
 // A model's coordinates are relative to its entity's "origin" (the centre of its origin brush
 // when it has one; the .map reader writes that key): its brushes are moved by -origin before
@@ -72,9 +72,10 @@ struct Model {
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };
 
-// Moves the brushes of every brush entity that is not part of the world (mergesIntoWorld,
-// lib/gbsp/model/contents.h) out of `world`, one ModelInput per entity in entity-number order
-// (indexed 1, 2, ...).
+// Moves the brushes of every brush entity that is not part of the world (mergesIntoWorld of
+// the entity's "classname", lib/gbsp/model/contents.h; of Brush::group when the entity is not
+// in Map::entities) out of `world`, one ModelInput per entity in entity-number order (indexed
+// 1, 2, ...).
 // The world keeps its other brushes in their order and its materials. An entity's origin is
 // its MapEntity's (Map::entities, found by Brush::entity); an "origin" key that is not three
 // numbers is an Error naming the file, the entity's line and the entity.

@@ -53,13 +53,10 @@ struct Brush {
   std::vector<Face> faces;
   uint32_t line = 0;      // where the brush starts in its source, or 0
   uint32_t contents = 0;  // a gbsp::Contents value (model/contents.h); 0 is Contents::Empty
-  // The key/values of the brush entity this brush belongs to, when the reader finds them on
-  // the brush itself (glTF node extras with a "classname"; classname first, then document
-  // order; docs/gltf.md). Empty for world geometry, for OBJ and for Quake (whose entities are
-  // Map::entities).
-  std::vector<std::pair<std::string, std::string>> entityKeyValues{};
   // The entity the brush belongs to, by its number in the source file (MapEntity::number), or
-  // kNoEntity. Only brushes with an entity can leave the world for a submodel of their own
+  // kNoEntity: a Quake brush's entity, an OBJ object named brush_N_... after an "# entity N"
+  // comment (docs/quake-map.md), a glTF mesh node under a node with a "classname"
+  // (docs/gltf.md). Only brushes with an entity can leave the world for a submodel of their own
   // (lib/gbsp/compile/models.h).
   uint32_t entity = kNoEntity;
 };
@@ -72,25 +69,25 @@ struct SourceLocation {
 
 // An entity of the input file as its reader found it: Quake .map entities (point entities,
 // worldspawn, brush entities), OBJ "# entity N {json}" comments, glTF nodes whose extras carry
-// a "classname" without a mesh. The entity compiler (lib/gbsp/entity/manifest.h) makes the
-// entity lump of them; the models compiler (lib/gbsp/compile/models.h) takes each brush
-// entity's brushes and origin from them.
+// a "classname" (brush entities when they or their descendants have meshes). The entity compiler
+// (lib/gbsp/entity/manifest.h) makes the entity lump of them; the models compiler (lib/gbsp/compile/models.h) takes
+// each brush entity's brushes and origin from them.
 struct MapEntity {
   // Its number in the source file: TrenchBroom's entity number from 0 (Quake), the N of
-  // "# entity N" (OBJ), kNoEntity when the source numbers none (glTF, an OBJ N that is not a
-  // number). Brush::entity refers to it.
+  // "# entity N" (OBJ), the node's index (glTF); kNoEntity when the source numbers none (an
+  // OBJ N that is not a number). Brush::entity refers to it.
   uint32_t number = kNoEntity;
-  std::string name;  // the glTF node's name; empty for Quake and OBJ
+  std::string name;  // the glTF node's name (its brush's name for a mesh node); empty for Quake and OBJ
   // The key/values in the file's order, each key once (Quake: a repeated key keeps its first
   // place and its last value); Quake's bytes as they are (high-bit characters included).
   std::vector<std::pair<std::string, std::string>> keyValues;
-  // Where the reader places it: a glTF node's world position, or the "origin" key when it is
-  // three finite numbers (a Quake brush entity's origin brush writes that key). None when
+  // Where the reader places it: a glTF point entity's node's world position, or the "origin"
+  // key when it is three finite numbers (a Quake brush entity's origin brush writes that key). None when
   // the key is missing or is not three numbers (parseOriginValue).
   std::optional<Vec3> origin;
   SourceLocation location;  // the file and the line where the entity starts (0: unknown)
-  // How messages name it: "entity 3" (Quake, OBJ); empty for a glTF node, which the entity
-  // compiler names "node 'door'" by its name.
+  // How messages name it: "entity 3" (Quake, OBJ), "node 'door'" (a glTF brush entity); empty
+  // for a glTF point entity, which the entity compiler names "node 'start'" by its name.
   std::string place;
   std::vector<uint32_t> brushes;  // its brushes when the reader knows them: indices in Map::brushes
 
