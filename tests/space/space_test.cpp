@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gbsp/compile/compile.h"
+#include "gbsp/compile/models.h"
 #include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
@@ -316,7 +317,9 @@ TEST(pointContents, agreesWithBruteForceOnTheBundledAndQuakeLevels) {
     Diagnostics diagnostics;
     const Map map = readMapFile(path, InputOptions{}, diagnostics);
     const Tree tree = compileMapOf(map);
-    const Agreement a = randomPoints(map, tree, count, 7);
+    Map world = map;  // the world's brushes: a brush entity's are its own model's (takeSubmodels)
+    takeSubmodels(world);
+    const Agreement a = randomPoints(world, tree, count, 7);
     EXPECT_EQ(a.agreed, a.tested) << path;
     EXPECT_GE(a.tested, count * 9 / 10) << path << ": too many points near a boundary";
     std::printf("%s: %u/%u random points agree (%u near a boundary, %u solid)\n", path.c_str(), a.agreed, a.tested,

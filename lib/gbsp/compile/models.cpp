@@ -77,11 +77,21 @@ void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumb
                             entity::EntityLump& lump) {
   for (Model& model : models) {
     if (model.index == 0) continue;  // the world is the lump's worldspawn by its place, not named
+    const std::string value = "*" + std::to_string(model.index);
     const auto it = numbers.find(model.sourceEntity);
-    if (it == numbers.end() || it->second >= lump.entities.size()) continue;
+    if (it == numbers.end() || it->second >= lump.entities.size()) {
+      // Not in the lump by number (the map's entities left out): an entity that names the
+      // model already (a dump of the same map compiled back) is its entity.
+      for (size_t e = 0; e < lump.entities.size(); ++e) {
+        for (const auto& [key, text] : lump.entities[e].keys) {
+          if (key == "model" && text == value && model.entity == kNoModelEntity)
+            model.entity = static_cast<uint32_t>(e);
+        }
+      }
+      continue;
+    }
     model.entity = static_cast<uint32_t>(it->second);
     entity::Entity& e = lump.entities[it->second];
-    const std::string value = "*" + std::to_string(model.index);
     bool replaced = false;
     for (auto& [key, text] : e.keys) {
       if (key != "model") continue;

@@ -88,8 +88,9 @@ Tree faceLessTree(const Map& map);
 
 // Names each model in the entity lump: the entity whose number (MapEntity::number) is the
 // model's source entity, at its index in `numbers` (compileEntities), gets "model" "*N"
-// (replacing a "model" key it had) and Model::entity its index. Nothing is named for a model
-// whose entity is not in the lump (the map's entities left out).
+// (replacing a "model" key it had) and Model::entity its index. A model whose entity is not in
+// the lump by number (the map's entities left out) takes as Model::entity the first entity whose
+// "model" key is already "*N" (a dump of the same map compiled back), and nothing is renamed.
 void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumbers& numbers, entity::EntityLump& lump);
 
 }  // namespace gbsp
