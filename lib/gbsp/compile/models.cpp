@@ -19,18 +19,27 @@ Tree faceLessTree(const Map& map) {
 }
 
 std::vector<ModelInput> takeSubmodels(Map& world) {
+  std::map<uint32_t, const MapEntity*> entities;  // the first of a number given twice
+  for (const MapEntity& entity : world.entities) entities.emplace(entity.number, &entity);
+  // A brush's class: its entity's "classname" (an OBJ group may add words: "worldspawn
+  // special_clip"), or its group when its entity is not in the map.
+  auto classOf = [&](const Brush& brush) -> const std::string& {
+    const auto it = entities.find(brush.entity);
+    const std::string* classname = it == entities.end() ? nullptr : it->second->find("classname");
+    return classname ? *classname : brush.group;
+  };
   std::map<uint32_t, ModelInput> byEntity;
   std::vector<Brush> kept;
   kept.reserve(world.brushes.size());
   for (Brush& brush : world.brushes) {
-    if (brush.entity == kNoEntity || mergesIntoWorld(brush.group)) {
+    if (brush.entity == kNoEntity || mergesIntoWorld(classOf(brush))) {
       kept.push_back(std::move(brush));
       continue;
     }
     ModelInput& source = byEntity[brush.entity];
     if (source.map.brushes.empty()) {
       source.sourceEntity = brush.entity;
-      source.classname = brush.group;
+      source.classname = classOf(brush);
       source.map.sourceFile = world.sourceFile;
       source.map.float32Rounded = world.float32Rounded;
     }
@@ -44,8 +53,6 @@ std::vector<ModelInput> takeSubmodels(Map& world) {
   world.brushes = std::move(kept);
   if (byEntity.empty()) return {};
 
-  std::map<uint32_t, const MapEntity*> entities;
-  for (const MapEntity& entity : world.entities) entities.emplace(entity.number, &entity);
   std::vector<ModelInput> sources;
   sources.reserve(byEntity.size());
   for (auto& [number, source] : byEntity) {
@@ -70,11 +77,21 @@ void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumb
                             entity::EntityLump& lump) {
   for (Model& model : models) {
     if (model.index == 0) continue;  // the world is the lump's worldspawn by its place, not named
+    const std::string value = "*" + std::to_string(model.index);
     const auto it = numbers.find(model.sourceEntity);
-    if (it == numbers.end() || it->second >= lump.entities.size()) continue;
+    if (it == numbers.end() || it->second >= lump.entities.size()) {
+      // Not in the lump by number (the map's entities left out): an entity that names the
+      // model already (a dump of the same map compiled back) is its entity.
+      for (size_t e = 0; e < lump.entities.size(); ++e) {
+        for (const auto& [key, text] : lump.entities[e].keys) {
+          if (key == "model" && text == value && model.entity == kNoModelEntity)
+            model.entity = static_cast<uint32_t>(e);
+        }
+      }
+      continue;
+    }
     model.entity = static_cast<uint32_t>(it->second);
     entity::Entity& e = lump.entities[it->second];
-    const std::string value = "*" + std::to_string(model.index);
     bool replaced = false;
     for (auto& [key, text] : e.keys) {
       if (key != "model") continue;
