@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "gbsp/model/contents.h"
@@ -198,11 +199,17 @@ std::vector<LeakSource> levelEntities(const std::string& objPath) {
   return sources;
 }
 
-// The sealing brushes of a map (solid and sky, skip filling as solid; the others let the
-// flood through).
+// The sealing brushes of a map's world (solid and sky, skip filling as solid; the others let
+// the flood through). A brush entity that is a model of its own (a func_door) seals nothing.
 Map sealingBrushes(const Map& map) {
+  std::set<uint32_t> submodelEntities;
+  for (const MapEntity& entity : map.entities) {
+    const std::string* classname = entity.find("classname");
+    if (!entity.brushes.empty() && classname && !mergesIntoWorld(*classname)) submodelEntities.insert(entity.number);
+  }
   Map sealing;
   for (const Brush& b : map.brushes) {
+    if (b.entity != kNoEntity && submodelEntities.count(b.entity)) continue;
     const Contents c = filledContents(brushContents(map, b));
     if (c == Contents::Solid || c == Contents::Sky) sealing.brushes.push_back(b);
   }

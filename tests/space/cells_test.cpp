@@ -235,7 +235,7 @@ struct DrawnLeaf {
 
 std::vector<DrawnLeaf> drawnLeaves(const std::string& svg) {
   static const std::regex polygon(
-      "<polygon data-leaf=\"(\\d+)\" data-contents=\"([a-z]+)\"(?: data-visible=\"(\\d+)\")? points=\"[^\"]*\" "
+      "<polygon data-leaf=\"(\\d+)\" data-contents=\"([a-z_]+)\"(?: data-visible=\"(\\d+)\")? points=\"[^\"]*\" "
       "fill=\"([^\"]+)\"><title>([^<]*)</title>");
   std::vector<DrawnLeaf> drawn;
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), polygon); it != std::sregex_iterator(); ++it) {
