@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gbsp/geom/box.h"
 #include "gbsp/geom/polygon.h"
 
 namespace gbsp {
@@ -178,6 +179,31 @@ TEST(splitConvexPoints, cutsASquareIntoPartsThatAddUpAndReportsEachWholeCase) {
   EXPECT_EQ(front, square);
   EXPECT_EQ(splitConvexPoints(square, Plane{{0, 0, 1}, 0.0}, 1e-9, back, front), Classification::Coincident);
   EXPECT_TRUE(back.empty() && front.empty());
+}
+
+// The one box (lib/gbsp/geom/box.h): grown from none() point by point, inclusive corners, and
+// overlap with a margin on both boxes' sides.
+TEST(geomBox, growsFromNoneAndTestsOverlapAndContainment) {
+  Box box;  // Box{} holds nothing, as Box::none()
+  EXPECT_TRUE(box.empty());
+  EXPECT_TRUE(Box::none().empty());
+  EXPECT_FALSE(box.contains(Vec3{}));
+  box.extend(Vec3{1, 2, 3});
+  EXPECT_FALSE(box.empty());
+  box.extend(Vec3{-1, 4, 0});
+  EXPECT_EQ(box.min, (Vec3{-1, 2, 0}));
+  EXPECT_EQ(box.max, (Vec3{1, 4, 3}));
+  EXPECT_TRUE(box.contains(Vec3{1, 4, 3}));  // corners are inside
+  EXPECT_FALSE(box.contains(Vec3{1, 4, 3.5}));
+  Box other = Box::none();
+  other.extend(Box::none());  // an empty box adds nothing
+  EXPECT_TRUE(other.empty());
+  other.extend(Box{{1.5, 2, 0}, {2, 3, 1}});
+  EXPECT_FALSE(box.overlaps(other));
+  EXPECT_FALSE(other.overlaps(box, 0.4));
+  EXPECT_TRUE(box.overlaps(other, 0.5));  // 0.5 apart along x: touching with the margin
+  EXPECT_TRUE(other.overlaps(box, 0.5));
+  EXPECT_TRUE(box.overlaps(box));
 }
 
 }  // namespace gbsp

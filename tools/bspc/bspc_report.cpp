@@ -28,30 +28,20 @@ namespace {
 // The stages of a run in order, each with its seconds and peak MiB (0 when it did not run):
 // the tool's reading, the driver's stages, writing and the statistics.
 struct StageFigure {
-  const char* key;
+  std::string_view key;
   double seconds;
   double peakMiB;
 };
 
 std::vector<StageFigure> stageFigures(const ToolContext& context, const RunTimes& times) {
-  auto stage = [&](const char* key, Stage s) { return StageFigure{key, context.seconds(s), context.peakMiB(s)}; };
-  return {{"read", times.readSeconds, times.readPeakMiB},
-          stage("merge", Stage::Merge),
-          stage("entities", Stage::Entities),
-          stage("prepare", Stage::Prepare),
-          stage("build", Stage::Build),
-          stage("leaves", Stage::Leaves),
-          stage("portals", Stage::Portals),
-          stage("seal", Stage::Seal),
-          stage("fill", Stage::Fill),
-          stage("vis", Stage::Vis),
-          stage("models", Stage::Models),
-          stage("tjunctions", Stage::TJunctions),
-          stage("verify", Stage::Verify),
-          stage("lumps", Stage::Lumps),
-          {"write", times.writeSeconds, times.writePeakMiB},
-          {"release", context.releaseSeconds(), 0.0},
-          {"statistics", times.statisticsSeconds, times.statisticsPeakMiB}};
+  std::vector<StageFigure> figures{{"read", times.readSeconds, times.readPeakMiB}};
+  for (const StageInfo& stage : kStages) {
+    figures.push_back({stage.key, context.seconds(stage.stage), context.peakMiB(stage.stage)});
+  }
+  figures.push_back({"write", times.writeSeconds, times.writePeakMiB});
+  figures.push_back({"release", context.releaseSeconds(), 0.0});
+  figures.push_back({"statistics", times.statisticsSeconds, times.statisticsPeakMiB});
+  return figures;
 }
 
 // The run's seconds in no stage above (the driver's locals freed, the checks between stages).
@@ -102,8 +92,8 @@ std::string statisticsJson(const BspcOptions& options, const ToolContext& contex
   const std::vector<StageFigure> stages = stageFigures(context, times);
   nlohmann::ordered_json seconds, peaks;
   for (const StageFigure& stage : stages) {
-    seconds[stage.key] = stage.seconds;
-    peaks[stage.key] = stage.peakMiB;
+    seconds[std::string(stage.key)] = stage.seconds;
+    peaks[std::string(stage.key)] = stage.peakMiB;
   }
   seconds["other"] = otherSeconds(stages, times.totalSeconds);
   seconds["total"] = times.totalSeconds;

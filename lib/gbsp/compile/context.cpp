@@ -2,37 +2,28 @@
 
 namespace gbsp {
 
-std::string_view stageName(Stage stage) {
-  switch (stage) {
-    case Stage::Merge:
-      return "merging triangles";
-    case Stage::Entities:
-      return "compiling entities";
-    case Stage::Prepare:
-      return "preparing faces";
-    case Stage::Build:
-      return "building tree";
-    case Stage::Leaves:
-      return "assigning leaf contents";
-    case Stage::Portals:
-      return "cutting portals";
-    case Stage::Seal:
-      return "checking for leaks";
-    case Stage::Fill:
-      return "removing hidden faces";
-    case Stage::Vis:
-      return "computing visibility";
-    case Stage::Models:
-      return "building submodels";
-    case Stage::TJunctions:
-      return "repairing T-junctions";
-    case Stage::Verify:
-      return "verifying";
-    case Stage::Lumps:
-      return "encoding lumps";
-  }
-  return "working";
+const StageInfo& stageInfo(Stage stage) {
+  // kStages holds every stage once (checked when the table is built, below).
+  static const std::array<const StageInfo*, kStageCount> byStage = [] {
+    std::array<const StageInfo*, kStageCount> table{};
+    for (const StageInfo& info : kStages) table[size_t(info.stage)] = &info;
+    return table;
+  }();
+  return *byStage[size_t(stage)];
 }
+
+namespace {
+// The table names each stage exactly once.
+constexpr bool everyStageOnce() {
+  std::array<int, kStageCount> seen{};
+  for (const StageInfo& info : kStages) ++seen[size_t(info.stage)];
+  for (int n : seen) {
+    if (n != 1) return false;
+  }
+  return true;
+}
+static_assert(everyStageOnce(), "kStages must list every Stage exactly once");
+}  // namespace
 
 Context::Context(Diagnostics* diagnostics) : diagnostics_(diagnostics ? diagnostics : &own_) {
   diagnostics_->setListener([this](const Diagnostic& diagnostic) { onDiagnostic(diagnostic); });

@@ -35,8 +35,37 @@ enum class Stage : uint8_t {
 };
 inline constexpr size_t kStageCount = static_cast<size_t>(Stage::Lumps) + 1;  // Lumps is the last
 
-// "merging", "building tree", ...: how a stage is named to a user.
-std::string_view stageName(Stage stage);
+// One row of the stage table: the stage, its key in `bspc --stats-json` ("seconds",
+// "peak_memory_mib_by_stage") and in `-v`, and how the progress line names it.
+struct StageInfo {
+  Stage stage;
+  std::string_view key;   // "merge", "build", ...
+  std::string_view name;  // "merging triangles", "building tree", ...
+};
+
+// THE stage table: every stage of the driver once, in the order a compile runs them (the
+// submodels' stages inside Models; docs/architecture.md, "How to add a stage"). Tools list the
+// stages from it, never by hand.
+inline constexpr std::array<StageInfo, kStageCount> kStages{{
+    {Stage::Merge, "merge", "merging triangles"},
+    {Stage::Entities, "entities", "compiling entities"},
+    {Stage::Prepare, "prepare", "preparing faces"},
+    {Stage::Build, "build", "building tree"},
+    {Stage::Leaves, "leaves", "assigning leaf contents"},
+    {Stage::Portals, "portals", "cutting portals"},
+    {Stage::Seal, "seal", "checking for leaks"},
+    {Stage::Fill, "fill", "removing hidden faces"},
+    {Stage::Vis, "vis", "computing visibility"},
+    {Stage::Models, "models", "building submodels"},
+    {Stage::TJunctions, "tjunctions", "repairing T-junctions"},
+    {Stage::Verify, "verify", "verifying"},
+    {Stage::Lumps, "lumps", "encoding lumps"},
+}};
+
+// The stage's row of kStages.
+const StageInfo& stageInfo(Stage stage);
+// "merging triangles", "building tree", ...: how a stage is named to a user.
+inline std::string_view stageName(Stage stage) { return stageInfo(stage).name; }
 
 class Context {
  public:

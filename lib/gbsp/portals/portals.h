@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "gbsp/bsp/tree.h"
+#include "gbsp/geom/box.h"
 #include "gbsp/geom/plane.h"
 #include "gbsp/geom/vec.h"
 
@@ -26,12 +27,6 @@ inline constexpr uint32_t kNoLeaf = 0xFFFFFFFFu;       // "no leaf" in the porta
 inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bounding box
 
 // The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
-struct Box {
-  Vec3 min, max;
-  bool contains(const Vec3& p) const {
-    return p.x >= min.x && p.y >= min.y && p.z >= min.z && p.x <= max.x && p.y <= max.y && p.z <= max.z;
-  }
-};
 uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
 
 struct Portal {

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "gbsp/geom/box.h"
 #include "gbsp/geom/polygon.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/space/piece_merge.h"
@@ -255,7 +256,7 @@ class CoplanarResolver {
       const size_t coveredBefore = covered.size();
       bool cut = false;
       for (const Winner& w : winners) {
-        if (w.source == out.fragment.sourcePolygon || !w.box.meets(box, tree_.epsilon)) continue;
+        if (w.source == out.fragment.sourcePolygon || !w.box.overlaps(box, tree_.epsilon)) continue;
         std::vector<std::span<const Vertex>> next;
         for (std::span<const Vertex> piece : pieces) {
           std::vector<std::span<const Vertex>> outside;
@@ -284,19 +285,9 @@ class CoplanarResolver {
   }
 
  private:
-  struct Box {
-    Vec3 lo, hi;
-    bool meets(const Box& o, double margin) const {
-      return lo.x <= o.hi.x + margin && o.lo.x <= hi.x + margin && lo.y <= o.hi.y + margin && o.lo.y <= hi.y + margin &&
-             lo.z <= o.hi.z + margin && o.lo.z <= hi.z + margin;
-    }
-  };
   static Box boxOf(std::span<const Vertex> vertices) {
-    Box b{vertices[0].position, vertices[0].position};
-    for (const Vertex& v : vertices) {
-      b.lo = {std::min(b.lo.x, v.position.x), std::min(b.lo.y, v.position.y), std::min(b.lo.z, v.position.z)};
-      b.hi = {std::max(b.hi.x, v.position.x), std::max(b.hi.y, v.position.y), std::max(b.hi.z, v.position.z)};
-    }
+    Box b;
+    for (const Vertex& v : vertices) b.extend(v.position);
     return b;
   }
   std::span<const Vertex> keep(std::vector<Vertex> vertices) {

@@ -16,6 +16,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "gbsp/geom/box.h"
 #include "gbsp/geom/convex_cell.h"
 #include "gbsp/geom/plane_index.h"
 #include "gbsp/model/contents.h"
@@ -24,27 +25,14 @@ namespace gbsp {
 
 namespace {
 
-struct Bounds {
-  Vec3 min{HUGE_VAL, HUGE_VAL, HUGE_VAL};
-  Vec3 max{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  void add(const Vec3& p) {
-    min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
-    max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
-  }
-  bool meets(const Bounds& o, double margin) const {
-    return min.x <= o.max.x + margin && o.min.x <= max.x + margin && min.y <= o.max.y + margin &&
-           o.min.y <= max.y + margin && min.z <= o.max.z + margin && o.min.z <= max.z + margin;
-  }
-};
-
 using Polygon3 = std::vector<Vec3>;
 
 using Cell = ConvexCell;
 
-Bounds boundsOf(const Cell& cell) {
-  Bounds b;
+Box boundsOf(const Cell& cell) {
+  Box b;
   for (const Polygon3& face : cell.faces) {
-    for (const Vec3& p : face) b.add(p);
+    for (const Vec3& p : face) b.extend(p);
   }
   return b;
 }
@@ -213,7 +201,7 @@ MeshShape shapeOf(const std::vector<Polygon3>& polygons, double tolerance, Welde
 // x (leaving an outward surface: +1), so the sum over the triangles ahead is the winding number.
 class MeshInside {
  public:
-  MeshInside(const WeldedSurface& surface, const Bounds& bounds) : bounds_(bounds) {
+  MeshInside(const WeldedSurface& surface, const Box& bounds) : bounds_(bounds) {
     for (const std::vector<uint32_t>& loop : surface.loops) {
       for (size_t i = 1; i + 1 < loop.size(); ++i) {
         triangles_.push_back({surface.positions[loop[0]], surface.positions[loop[i]], surface.positions[loop[i + 1]]});
@@ -277,7 +265,7 @@ class MeshInside {
     if (!(t > 0.0)) return 0;
     return t >= size_ - 1 ? size_ - 1 : static_cast<int>(t);
   }
-  Bounds bounds_;
+  Box bounds_;
   std::vector<std::array<Vec3, 3>> triangles_;
   int size_ = 1;
   std::vector<uint32_t> cellStart_, cellTriangles_;
@@ -286,7 +274,7 @@ class MeshInside {
 struct SolidBrush {
   uint32_t brush = 0;
   uint32_t contents = 0;
-  Bounds bounds;
+  Box bounds;
   uint32_t mesh = kNoNode;  // into the closed meshes when not convex: the inside test is the ray's
 };
 
@@ -318,7 +306,7 @@ void forEachBrushPolygon(const Tree& tree, const std::vector<std::vector<uint32_
 
 // The map's extent and the tolerances that follow it.
 struct WorldScale {
-  Bounds world;
+  Box world;
   double extent = 1.0;
   double cellEpsilon = 0.0;
   double convexTolerance = 0.0;
@@ -326,10 +314,10 @@ struct WorldScale {
 
 WorldScale measureWorld(const Tree& tree) {
   WorldScale s;
-  Bounds& world = s.world;
-  for (const Vertex& v : tree.vertices) world.add(v.position);
-  for (const Vec3& p : tree.outlineVertices) world.add(p);
-  if (!(world.min.x <= world.max.x)) world.add(Vec3{}), world.add(Vec3{1, 1, 1});
+  Box& world = s.world;
+  for (const Vertex& v : tree.vertices) world.extend(v.position);
+  for (const Vec3& p : tree.outlineVertices) world.extend(p);
+  if (!(world.min.x <= world.max.x)) world.extend(Vec3{}), world.extend(Vec3{1, 1, 1});
   s.extent = std::max({world.max.x - world.min.x, world.max.y - world.min.y, world.max.z - world.min.z, 1.0});
   const double scale = std::max({std::abs(world.min.x), std::abs(world.min.y), std::abs(world.min.z),
                                  std::abs(world.max.x), std::abs(world.max.y), std::abs(world.max.z), s.extent});
@@ -361,7 +349,7 @@ std::optional<SolidBrush> solidOf(const Tree& tree, const std::vector<std::vecto
     Vec3 area;
     for (size_t i = 0; i < polygon.size(); ++i) {
       area = area + cross(polygon[i] - polygon[0], polygon[(i + 1) % polygon.size()] - polygon[0]);
-      solid.bounds.add(polygon[i]);
+      solid.bounds.extend(polygon[i]);
     }
     areaSum = areaSum + area;
     areaTotal += length(area);
@@ -529,10 +517,10 @@ class LeafWalk {
     return isLeaf(child) || child >= tree_.nodes.size() ? 0u : shared_.weight[child];
   }
 
-  std::vector<uint32_t> filtered(const std::vector<uint32_t>& from, const Bounds& bounds) const {
+  std::vector<uint32_t> filtered(const std::vector<uint32_t>& from, const Box& bounds) const {
     std::vector<uint32_t> candidates;
     for (uint32_t k : from) {
-      if (set_.solids[k].bounds.meets(bounds, convexTolerance_)) candidates.push_back(k);
+      if (set_.solids[k].bounds.overlaps(bounds, convexTolerance_)) candidates.push_back(k);
     }
     return candidates;
   }
@@ -577,7 +565,7 @@ class LeafWalk {
       }
       // The heavier child: the cutter's cell (left whole when its part vanished).
       degenerate = degenerate || keptEmpty;
-      Bounds heavyBounds;
+      Box heavyBounds;
       cutter.bounds(heavyBounds.min, heavyBounds.max);
       candidates = filtered(candidates, heavyBounds);
       const uint32_t heavySlot = heavyFront ? node.front : node.back;

@@ -68,6 +68,8 @@
 #include <bit>
 #include <cmath>
 
+#include "gbsp/geom/box.h"
+
 namespace gbsp {
 
 namespace {
@@ -75,20 +77,12 @@ namespace {
 using Winding = std::vector<Vec3>;
 using Word = uint64_t;
 
-struct Bounds {
-  Vec3 min{HUGE_VAL, HUGE_VAL, HUGE_VAL};
-  Vec3 max{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  void add(const Vec3& p) {
-    min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
-    max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
-  }
-  // Whether the whole box lies more than epsilon behind the plane.
-  bool behind(const Plane& plane, double epsilon) const {
-    const Vec3& n = plane.normal;
-    const Vec3 far{n.x >= 0 ? max.x : min.x, n.y >= 0 ? max.y : min.y, n.z >= 0 ? max.z : min.z};
-    return plane.signedDistance(far) < -epsilon;
-  }
-};
+// Whether the whole box lies more than epsilon behind the plane.
+bool boxBehind(const Box& box, const Plane& plane, double epsilon) {
+  const Vec3& n = plane.normal;
+  const Vec3 far{n.x >= 0 ? box.max.x : box.min.x, n.y >= 0 ? box.max.y : box.min.y, n.z >= 0 ? box.max.z : box.min.z};
+  return plane.signedDistance(far) < -epsilon;
+}
 
 // What addSeparators needs of one edge of a winding `a`, whatever the other winding: the edge's
 // first corner, its direction d, the unit e1 from the edge towards a's centre in a's plane, e2 =
@@ -265,7 +259,7 @@ struct Graph {
   std::vector<std::vector<uint32_t>> out;    // per cluster, its passages, the largest first
   std::vector<std::vector<uint32_t>> outTo;  // per cluster, the cluster each of `out` enters
   std::vector<std::vector<uint32_t>> in;     // per cluster, the passages into it
-  std::vector<Bounds> entryBox;              // per cluster, the bounds of its portals
+  std::vector<Box> entryBox;                 // per cluster, the bounds of its portals
   // Per cluster, the bounding spheres of the passages into it (`in`, side by side for the cull).
   struct Entry {
     Vec3 centre;
@@ -297,7 +291,7 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
       p.centre = sum * (1.0 / double(p.winding.size()));
       for (const Vec3& v : p.winding) {
         p.radius = std::max(p.radius, length(v - p.centre));
-        g.entryBox[p.to].add(v);
+        g.entryBox[p.to].extend(v);
       }
       edgeFrames(p.winding, epsilon, p.edges);
       const uint32_t id = uint32_t(g.passages.size());
@@ -648,10 +642,10 @@ class Flow {
   // (the portals' bounding box first, then each portal's bounding sphere against every plane,
   // then its corners against the planes its sphere straddles).
   bool unreachable(uint32_t cluster, const Plane& passPlane, const std::vector<Plane>& separators) const {
-    const Bounds& box = g_.entryBox[cluster];
-    if (box.behind(passPlane, epsilon_)) return true;
+    const Box& box = g_.entryBox[cluster];
+    if (boxBehind(box, passPlane, epsilon_)) return true;
     for (const Plane& plane : separators) {
-      if (box.behind(plane, epsilon_)) return true;
+      if (boxBehind(box, plane, epsilon_)) return true;
     }
     const size_t planes = separators.size() + 1;
     const auto planeAt = [&](size_t k) -> const Plane& { return k == 0 ? passPlane : separators[k - 1]; };

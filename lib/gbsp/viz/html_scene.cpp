@@ -50,15 +50,6 @@ constexpr uint32_t kPolygonModelShift = 2;
 
 ordered_json vec(const Vec3& v) { return ordered_json::array({v.x, v.y, v.z}); }
 
-struct Bounds {
-  Vec3 min{1e300, 1e300, 1e300}, max{-1e300, -1e300, -1e300};
-  void add(const Vec3& p) {
-    min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
-    max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
-  }
-  bool empty() const { return min.x > max.x; }
-};
-
 // Everything the page draws of one model, appended to the page's tables.
 struct Collector {
   std::vector<float> vertices;
@@ -76,13 +67,13 @@ struct Collector {
   uint32_t polygonCount() const { return uint32_t(polygons.size() / 6); }
 
   void addPolygon(const Tree& tree, const Fragment& fragment, const Vec3& origin, uint32_t sourceBase, uint32_t index,
-                  uint32_t modelWord, Bounds& bounds) {
+                  uint32_t modelWord, Box& bounds) {
     polygons.insert(polygons.end(), {uint32_t(vertices.size() / 3), fragment.vertexCount,
                                      sourceBase + fragment.sourcePolygon, fragment.node, index, modelWord});
     for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
       const Vec3 p = tree.vertices[fragment.firstVertex + v].position + origin;
       vertices.insert(vertices.end(), {float(p.x), float(p.y), float(p.z)});
-      bounds.add(p);
+      bounds.extend(p);
     }
   }
 
@@ -112,7 +103,7 @@ struct Collector {
       const Vec3 n = source.plane < tree.planes.size() ? tree.planes[source.plane].normal : Vec3{};
       sourceNormals.insert(sourceNormals.end(), {float(n.x), float(n.y), float(n.z)});
     }
-    Bounds bounds;
+    Box bounds;
     const uint32_t modelWord = model << kPolygonModelShift;
     for (uint32_t f = 0; f < tree.fragments.size(); ++f) {
       addPolygon(tree, tree.fragments[f], origin, sourceBase, f, modelWord, bounds);

@@ -25,7 +25,7 @@ namespace {
 // and a legend band below; the width and height attributes give it `options.width` pixels
 // across, so a viewer scales the whole level, never crops it.
 struct SvgView {
-  Bounds bounds;
+  Box bounds;
   std::vector<uint32_t> depth;
   uint32_t maxDepth = 0;
   double cut = 0.0;
@@ -48,9 +48,9 @@ SvgView svgView(const Tree& tree, const SvgOptions& options) {
   v.depth = nodeDepths(tree);
   v.maxDepth = v.depth.empty() ? 0 : *std::max_element(v.depth.begin(), v.depth.end());
   v.cut = svgCutHeight(tree, options);
-  const Bounds& bounds = v.bounds;
-  v.levelMinX = bounds.empty ? 0.0 : bounds.min.x, v.levelMaxX = bounds.empty ? 1.0 : bounds.max.x;
-  v.levelMinY = bounds.empty ? 0.0 : bounds.min.y, v.levelMaxY = bounds.empty ? 1.0 : bounds.max.y;
+  const Box& bounds = v.bounds;
+  v.levelMinX = bounds.empty() ? 0.0 : bounds.min.x, v.levelMaxX = bounds.empty() ? 1.0 : bounds.max.x;
+  v.levelMinY = bounds.empty() ? 0.0 : bounds.min.y, v.levelMaxY = bounds.empty() ? 1.0 : bounds.max.y;
   v.largest = std::max(v.levelMaxX - v.levelMinX, v.levelMaxY - v.levelMinY);
   const double margin = v.largest > 0.0 ? 0.05 * v.largest : 1.0;
   v.minX = v.levelMinX - margin, v.maxX = v.levelMaxX + margin;
@@ -252,8 +252,8 @@ bool wallSegment(const Tree& tree, const Fragment& fragment, const Vec3& normal,
 // still shows its rooms.
 std::string fragmentLayer(const Tree& tree, const SvgView& v) {
   std::string polygons, walls;
-  if (!tree.empty() && !v.bounds.empty) {
-    const Bounds& bounds = v.bounds;
+  if (!tree.empty() && !v.bounds.empty()) {
+    const Box& bounds = v.bounds;
     const Vec3 eye{(bounds.min.x + bounds.max.x) / 2, (bounds.min.y + bounds.max.y) / 2,
                    bounds.max.z + 1.0 + (bounds.max.z - bounds.min.z)};
     for (uint32_t f : drawOrder(tree, eye, DrawOrder::BackToFront)) {
@@ -440,8 +440,8 @@ std::string legendLayer(const SvgView& v, const std::string& leafLegendText) {
 
 double svgCutHeight(const Tree& tree, const SvgOptions& options) {
   if (std::isfinite(options.cutHeight)) return options.cutHeight;
-  const Bounds bounds = fragmentBounds(tree);
-  return bounds.empty ? 0.0 : (bounds.min.z + bounds.max.z) / 2;
+  const Box bounds = fragmentBounds(tree);
+  return bounds.empty() ? 0.0 : (bounds.min.z + bounds.max.z) / 2;
 }
 
 std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
@@ -452,7 +452,7 @@ std::string partitionSvg(const Tree& tree, const SvgOptions& options) {
   const double step = gridStep(view.largest > 0.0 ? view.largest : 1.0);
   svg += gridLayer(view, step);
   svg += fragmentLayer(tree, view);
-  if (options.planes && !tree.empty() && !view.bounds.empty) svg += planeLayer(tree, view);
+  if (options.planes && !tree.empty() && !view.bounds.empty()) svg += planeLayer(tree, view);
   if (!options.leakPath.empty()) svg += leakLayer(options, view);
   svg += captionLayer(options, view, step);
   svg += legendLayer(view, leavesLegend);

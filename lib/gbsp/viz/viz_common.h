@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gbsp/bsp/tree.h"
+#include "gbsp/geom/box.h"
 #include "gbsp/viz/viz.h"
 
 namespace gbsp::viz_detail {
@@ -95,22 +96,10 @@ inline std::vector<Point2> clipHalfPlane(const std::vector<Point2>& in, double a
   return out;
 }
 
-struct Bounds {
-  Vec3 min{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-  Vec3 max{std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
-           std::numeric_limits<double>::lowest()};
-  bool empty = true;
-  void add(const Vec3& p) {
-    min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
-    max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
-    empty = false;
-  }
-};
-
-inline Bounds fragmentBounds(const Tree& tree) {
-  Bounds b;
+inline Box fragmentBounds(const Tree& tree) {
+  Box b;
   for (const Fragment& f : tree.fragments) {
-    for (uint32_t v = 0; v < f.vertexCount; ++v) b.add(tree.vertices[f.firstVertex + v].position);
+    for (uint32_t v = 0; v < f.vertexCount; ++v) b.extend(tree.vertices[f.firstVertex + v].position);
   }
   return b;
 }
