@@ -14,6 +14,7 @@ add_library(gbsp_reader
   gbsp/gbspfile/entity_lump_decode.cpp
   gbsp/gbspfile/visibility_lump_encode.cpp
   gbsp/gbspfile/visibility_lump_decode.cpp
+  gbsp/gbspfile/areas_lump.cpp
   gbsp/gbspfile/crc32.cpp
   gbsp/bsp/tree.cpp
   gbsp/bsp/traverse.cpp
@@ -27,6 +28,7 @@ add_library(gbsp_reader
   gbsp/model/contents.cpp
   gbsp/io/file_io.cpp
   gbsp/vis/visibility.cpp
+  gbsp/vis/areas.cpp
   gbsp/entity/entity_model.cpp
   gbsp/entity/condition.cpp
   gbsp/entity/plugin.cpp

@@ -330,13 +330,7 @@ class ObjParser {
       if (!bounds) continue;
       const Vec3 centre = (bounds->first + bounds->second) * 0.5;
       const std::string origin = formatNumber(centre.x) + " " + formatNumber(centre.y) + " " + formatNumber(centre.z);
-      bool replaced = false;
-      for (auto& [key, value] : entity.keyValues) {
-        if (key != "origin") continue;
-        value = origin;
-        replaced = true;
-      }
-      if (!replaced) entity.keyValues.emplace_back("origin", origin);
+      entity.set("origin", origin);
       entity.origin = parseOriginValue(origin);
     }
   }

@@ -315,21 +315,15 @@ class QuakeMapParser {
       addBrush(entity, b, classname, world, brushes[b]);
       if (map_.brushes.size() > before) mapEntity.brushes.push_back(static_cast<uint32_t>(before));
     }
-    applyFaceKeys(keyValues, std::span<Brush>(map_.brushes).subspan(firstBrush));
+    mapEntity.keyValues = std::move(keyValues);
+    applyFaceKeys(mapEntity.keyValues, std::span<Brush>(map_.brushes).subspan(firstBrush));
     // An origin brush: its centre is the entity's origin (replacing an "origin" key), the
     // point its submodel is built around (docs/quake-map.md).
     if (!mergesIntoWorld(classname) && originBounds_) {
       const Vec3 centre = (originBounds_->first + originBounds_->second) * 0.5;
-      const std::string origin = formatNumber(centre.x) + " " + formatNumber(centre.y) + " " + formatNumber(centre.z);
-      bool replaced = false;
-      for (auto& [key, value] : keyValues) {
-        if (key != "origin") continue;
-        value = origin;
-        replaced = true;
-      }
-      if (!replaced) keyValues.emplace_back("origin", origin);
+      mapEntity.set("origin", formatNumber(centre.x) + " " + formatNumber(centre.y) + " " + formatNumber(centre.z));
     }
-    mapEntity.keyValues = std::move(keyValues);
+    if (lower(classname) == "func_areaportal") numberAreaPortal(mapEntity);
     if (const std::string* origin = mapEntity.find("origin")) mapEntity.origin = parseOriginValue(*origin);
     if (!world) applyHulls(mapEntity);
     if (!mergesIntoWorld(classname) && !originBounds_ && lower(classname).rfind("rotate_", 0) == 0)
@@ -341,6 +335,21 @@ class QuakeMapParser {
     std::string out(text);
     for (char& c : out) c = (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
     return out;
+  }
+
+  // A Quake 2 func_areaportal: numbered from 1 in file order, the number written as its "style"
+  // (replacing one it had), as qbsp3 does; the game opens and closes portal "style". Its brush
+  // merges into the world (mergesIntoWorld) with contents areaportal, and the areas flood
+  // (lib/gbsp/vis/areas.h) finds the two areas it joins. qbsp3 takes exactly one brush.
+  void numberAreaPortal(MapEntity& entity) {
+    areaPortals_ += 1;
+    entity.set("style", std::to_string(areaPortals_));
+    if (entity.brushes.size() != 1) {
+      diagnostics_.warn(file_, entity.location.line, entity.place,
+                        "func_areaportal has " + std::to_string(entity.brushes.size()) +
+                            " brushes; an areaportal is one brush (all of them are portal " +
+                            std::to_string(areaPortals_) + ")");
+    }
   }
 
   // "_hulls": the collision hulls a brush entity has, bit 0 the point hull (the one drawn).
@@ -389,14 +398,7 @@ class QuakeMapParser {
         continue;
       }
       const Vec3 origin = *it->second->origin;
-      const std::string text = formatNumber(origin.x) + " " + formatNumber(origin.y) + " " + formatNumber(origin.z);
-      bool replaced = false;
-      for (auto& [key, value] : entity.keyValues) {
-        if (key != "origin") continue;
-        value = text;
-        replaced = true;
-      }
-      if (!replaced) entity.keyValues.emplace_back("origin", text);
+      entity.set("origin", formatNumber(origin.x) + " " + formatNumber(origin.y) + " " + formatNumber(origin.z));
       entity.origin = origin;
     }
   }
@@ -478,6 +480,7 @@ class QuakeMapParser {
       face.material = map_.internMaterial(plane.texture);
       face.texinfo = plane.texinfo;
       if (plane.texinfo.hasQuake2Flags) brush.quake2Contents |= plane.texinfo.contentFlags;
+      if (plane.texinfo.hasQuake2Flags) map_.quake2 = true;
       face.attributes = kHasUv;
       const quake::TextureAxes axes = quake::textureAxes(plane.texinfo, built.normal);
       face.vertices.reserve(built.polygon.size());
@@ -502,11 +505,13 @@ class QuakeMapParser {
         }
       }
     }
-    // Clip, trigger, skip and hint brushes keep their faces: never drawn, they split space so
-    // that their leaves block traces (clip), are the entity's touch volume (trigger) or are solid
-    // (skip), or split vis clusters (hint: its skip faces are left out when prepared).
+    // Clip, trigger, skip, hint and areaportal brushes keep their faces: never drawn, they split
+    // space so that their leaves block traces (clip), are the entity's touch volume (trigger) or
+    // are solid (skip), split vis clusters (hint: its skip faces are left out when prepared) or
+    // separate the areas (areaportal).
     const bool splitsSpace = contents == Contents::Clip || contents == Contents::Trigger ||
-                             contents == Contents::Skip || contents == Contents::Hint;
+                             contents == Contents::Skip || contents == Contents::Hint ||
+                             contents == Contents::AreaPortal;
     if (!options_.keepInvisibleFaces && !contentsVisible(contents) && !splitsSpace) brush.faces.clear();
     map_.brushes.push_back(std::move(brush));
   }
@@ -526,6 +531,7 @@ class QuakeMapParser {
   std::optional<std::pair<Vec3, Vec3>> originBounds_;
   size_t brushCount_ = 0;
   uint64_t exactDecisions_ = 0;
+  uint32_t areaPortals_ = 0;  // the func_areaportal entities so far
 };
 
 }  // namespace

@@ -146,6 +146,33 @@ TEST(viewerTables, holdEveryFragmentTheTreeAndThePvsRows) {
   EXPECT_EQ(words("pvs_row_of_leaf")[5], 1u);
 }
 
+// A liquid's faces are drawn from both sides (kDrawnBothSides): the page marks their source
+// polygons (source_flags, bit 0), the viewer draws their backs and culls every other back face.
+TEST(viewerTables, markTheSourcePolygonsDrawnFromBothSides) {
+  Diagnostics diagnostics;
+  const Map map = readMapFile(std::string(GBSP_SOURCE_DIR) + "/tests/maps/liquid_csg.map", InputOptions{}, diagnostics);
+  const Tree tree = compileMap(map, CompileOptions{}, diagnostics).world().tree;
+  ViewerInput input;
+  input.title = "liquid_csg.gbsp";
+  input.world = &tree;
+  const ViewerTables tables = viewerTables(input);
+  const nlohmann::json meta = nlohmann::json::parse(tables.meta);
+  const nlohmann::json& section = meta["sections"]["source_flags"];
+  ASSERT_EQ(section["type"], "u8");
+  ASSERT_EQ(section["count"].get<size_t>(), tree.sourcePolygons.size());
+  const uint8_t* flags = tables.data.data() + section["offset"].get<size_t>();
+  size_t both = 0, one = 0;
+  for (size_t s = 0; s < tree.sourcePolygons.size(); ++s) {
+    const bool liquid = contentsLiquid(Contents(tree.brushes[tree.sourcePolygons[s].brush].contents));
+    const bool marked = (tree.sourcePolygons[s].attributes & kDrawnBothSides) != 0;
+    EXPECT_EQ(marked, liquid) << "source " << s;
+    EXPECT_EQ(flags[s] & 1u, marked ? 1u : 0u) << "source " << s;
+    (marked ? both : one) += 1;
+  }
+  EXPECT_GT(both, 0u);
+  EXPECT_GT(one, 0u);
+}
+
 TEST(viewerHtml, isOneSelfContainedDeterministicPage) {
   const Tree tree = compileSample("hall.map");
   ViewerInput input;

@@ -14,9 +14,12 @@
 #include <vector>
 
 #include "gbsp/formats/quake/quake_map_reader.h"
+#include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/query/query.h"
 #include "gbsp/verify/verify.h"
+#include "gbsp/verify/vis_check.h"
+#include "gbsp/vis/areas.h"
 #include "unit/test_maps.h"
 
 namespace gbsp {
@@ -312,6 +315,147 @@ TEST(specialEntities, illusionaryVisblockerIsWalkedThroughButBlocksVis) {
   const CompileOutput open = compileMap(std::move(map), CompileOptions{}, diagnostics);
   EXPECT_TRUE(open.world().visibility.visible(pointContents(open.world().tree, {300, 200, 64}).leaf,
                                               pointContents(open.world().tree, {600, 128, 64}).leaf));
+}
+
+TEST(specialEntities, theOraclesSightStopsAtAVisblockerSoOnlyAPvsThatSeesThroughItPasses) {
+  const CompileOutput out = compileFeatureMap("visblocker.map");
+  const Tree& tree = out.world().tree;
+  const Visibility& vis = out.world().visibility;
+  ASSERT_FALSE(vis.empty());
+  // The oracle's sight (kSightMask) stops in the visblocker's leaves: the PVS, which hides the
+  // rooms from each other there, passes, and some pairs are blocked only by the visblocker.
+  verify_vis::Output kept;
+  verify_vis::checkVisibility(tree, vis, 4000, 7, kept);
+  ASSERT_TRUE(kept.ran);
+  EXPECT_EQ(kept.pairs.violations, 0u);
+  verify_vis::Output traced;  // sight as a trace sees it (collision only): through the visblocker
+  verify_vis::checkVisibility(tree, vis, 4000, 7, traced, kTraceSolidMask);
+  ASSERT_TRUE(traced.ran);
+  EXPECT_GT(traced.pairs.violations, 0u);  // the pairs across the doorway, which this PVS hides
+  EXPECT_GT(kept.pairsBlocked, traced.pairsBlocked);
+  // And a PVS that ignores the visblocker (its doorway open) is what sight through it demands.
+  Diagnostics diagnostics;
+  Map map = readMapFile(testing::sourcePath("tests/maps/visblocker.map"), InputOptions{}, diagnostics);
+  for (Brush& b : map.brushes) {
+    if (b.contents == uint32_t(Contents::IllusionaryVisblocker)) b.contents = uint32_t(Contents::DetailIllusionary);
+  }
+  const CompileOutput open = compileMap(std::move(map), CompileOptions{}, diagnostics);
+  verify_vis::Output through;
+  verify_vis::checkVisibility(open.world().tree, open.world().visibility, 4000, 7, through, kTraceSolidMask);
+  EXPECT_EQ(through.pairs.violations, 0u);
+}
+
+// maps/areaportal.map: two rooms, a func_areaportal (and a func_door) in the doorway.
+uint32_t areaAt(const CompileOutput& out, const Vec3& point) {
+  return out.world().areas.areaOfLeaf(pointContents(out.world().tree, point).leaf);
+}
+
+TEST(areas, anAreaportalInADoorwaySplitsTwoRoomsIntoTwoAreasItJoins) {
+  const CompileOutput out = compileFeatureMap("../../maps/areaportal.map");
+  expectSealedAndVerified(out);
+  ASSERT_EQ(out.models.size(), 2u);  // the world (with the areaportal) and the door
+  const Areas& areas = out.world().areas;
+  EXPECT_EQ(areas.count, 2u);
+  const uint32_t west = areaAt(out, {128, 128, 64}), east = areaAt(out, {448, 128, 64});
+  EXPECT_NE(west, kNoArea);
+  EXPECT_NE(east, kNoArea);
+  EXPECT_NE(west, east);
+  EXPECT_EQ(areaAt(out, {40, 40, 120}), west);  // a corner of the same room
+  EXPECT_EQ(contentsAt(out, {288, 128, 48}), Contents::AreaPortal);
+  EXPECT_EQ(areaAt(out, {288, 128, 48}), kNoArea);
+  EXPECT_FALSE(traceLine(out.world().tree, {128, 128, 48}, {448, 128, 48}).hit);  // the world's doorway is open
+  ASSERT_EQ(areas.portals.size(), 1u);
+  EXPECT_EQ(areas.portals[0], (std::array<uint32_t, 2>{std::min(west, east), std::max(west, east)}));
+  // The entity keeps its place in the lump with "style" "1", its portal number.
+  bool styled = false;
+  for (const entity::Entity& e : out.entities.entities) {
+    if (e.classname != "func_areaportal") continue;
+    for (const auto& [key, value] : e.keys) styled = styled || (key == "style" && value == "1");
+  }
+  EXPECT_TRUE(styled);
+  // The areas lump and the brush content bits lump read back as compiled.
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(out.world().tree, out.lumps), file).ok);
+  EXPECT_EQ(file.areas, areas);
+  ASSERT_EQ(file.brushQuake2Contents.size(), file.tree.brushes.size());
+  EXPECT_EQ(quake2ContentsAt(file.tree, {288, 128, 48}, file.tree.epsilon), kQuake2ContentsAreaPortal);
+}
+
+TEST(areas, withoutTheAreaportalTheRoomsAreOneArea) {
+  Diagnostics diagnostics;
+  Map map = readMapFile(testing::sourcePath("maps/areaportal.map"), InputOptions{}, diagnostics);
+  std::erase_if(map.brushes, [](const Brush& b) { return b.contents == uint32_t(Contents::AreaPortal); });
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput out = compileMap(std::move(map), options, diagnostics);
+  expectSealedAndVerified(out);
+  EXPECT_EQ(out.world().areas.count, 1u);
+  EXPECT_EQ(areaAt(out, {128, 128, 64}), 1u);
+  EXPECT_EQ(areaAt(out, {448, 128, 64}), 1u);
+  ASSERT_EQ(out.world().areas.portals.size(), 1u);  // the entity is still numbered, but joins nothing
+  EXPECT_EQ(out.world().areas.portals[0], (std::array<uint32_t, 2>{kNoArea, kNoArea}));
+}
+
+TEST(areas, aQuake1LevelWithoutAreaportalsHasNoAreas) {
+  const CompileOutput out = compileFeatureMap("visblocker.map");
+  EXPECT_TRUE(out.world().areas.empty());
+  for (const ExtraLump& lump : out.lumps) {
+    EXPECT_NE(lump.type, uint32_t(LumpType::Areas));
+    EXPECT_NE(lump.type, uint32_t(LumpType::BrushQuake2Contents));
+  }
+}
+
+TEST(areas, anAreaportalTouchingThreeAreasOrOneIsWarnedAtItsEntity) {
+  Diagnostics diagnostics;
+  const std::string path = testing::sourcePath("tests/maps/areaportal_faults.map");
+  CompileOptions options;
+  options.verify = true;
+  const CompileOutput out = compileMap(readMapFile(path, InputOptions{}, diagnostics), options, diagnostics);
+  expectSealedAndVerified(out);
+  const Areas& areas = out.world().areas;
+  EXPECT_EQ(areas.count, 3u);
+  ASSERT_EQ(areas.portals.size(), 2u);
+  EXPECT_EQ(areas.portals[0], (std::array<uint32_t, 2>{1, 2}));  // the first two of 1, 2, 3
+  const uint32_t eastRoom = areaAt(out, {700, 200, 64});
+  EXPECT_EQ(areas.portals[1], (std::array<uint32_t, 2>{eastRoom, kNoArea}));
+  const Diagnostic* many = nullptr;
+  const Diagnostic* one = nullptr;
+  const Diagnostic* brushes = nullptr;
+  for (const Diagnostic& d : diagnostics.list()) {
+    if (d.message.find("areaportal 1 (func_areaportal) touches more than two areas (1, 2, 3)") == 0) many = &d;
+    if (d.message.find("areaportal 2 (func_areaportal) touches only area " + std::to_string(eastRoom)) == 0) one = &d;
+    if (d.message.find("func_areaportal has 2 brushes") == 0) brushes = &d;
+  }
+  ASSERT_NE(many, nullptr);
+  ASSERT_NE(one, nullptr);
+  ASSERT_NE(brushes, nullptr);
+  EXPECT_EQ(many->file, path);
+  EXPECT_EQ(one->file, path);
+  const std::string text = readText(path);
+  auto lineOf = [&](size_t nth) {  // the line of the nth func_areaportal's "{"
+    size_t at = 0;
+    for (size_t k = 0; k <= nth; ++k) at = text.find("\"func_areaportal\"", at + 1);
+    return uint32_t(std::count(text.begin(), text.begin() + long(at), '\n'));  // the line above it
+  };
+  EXPECT_EQ(many->line, lineOf(0));
+  EXPECT_EQ(one->line, lineOf(1));
+  EXPECT_EQ(many->place, "entity 1");
+  EXPECT_EQ(one->place, "entity 2");
+}
+
+TEST(quake2Contents, rawContentBitsAreStoredPerBrushAndReadBackAtAPoint) {
+  const CompileOutput out = compileFeatureMap("quake2_contents.map");
+  GbspFile file;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(out.world().tree, out.lumps), file).ok);
+  ASSERT_EQ(file.brushQuake2Contents.size(), file.tree.brushes.size());
+  for (size_t b = 0; b < file.tree.brushes.size(); ++b)
+    EXPECT_EQ(file.tree.brushes[b].quake2Contents, out.world().tree.brushes[b].quake2Contents);
+  // x 512: solid with an unknown bit (1 | 0x80000); x 32: lava + player clip.
+  EXPECT_EQ(quake2ContentsAt(file.tree, {544, 128, 16}, file.tree.epsilon), 0x80001u);
+  EXPECT_EQ(quake2ContentsAt(file.tree, {64, 128, 16}, file.tree.epsilon), 0x10008u);
+  EXPECT_EQ(quake2ContentsAt(file.tree, {300, 40, 64}, file.tree.epsilon), 0u);  // open air
+  // A Quake 2 level gets its areas: one sealed room, one area.
+  EXPECT_EQ(file.areas.count, 1u);
 }
 
 }  // namespace

@@ -394,6 +394,14 @@ TEST(contents, byTextureNameAndClass) {
   EXPECT_EQ(byName("brown_brick", "func_illusionary_visblocker"), Contents::IllusionaryVisblocker);
   EXPECT_TRUE(mergesIntoWorld("func_illusionary_visblocker"));
   EXPECT_FALSE(mergesIntoWorld("func_illusionary"));
+  EXPECT_EQ(byName("brown_brick", "func_areaportal"), Contents::AreaPortal);  // whatever its faces say
+  EXPECT_EQ(byName("e1u1/areaportal"), Contents::AreaPortal);
+  EXPECT_TRUE(mergesIntoWorld("FUNC_AREAPORTAL"));
+  EXPECT_FALSE(contentsVisible(Contents::AreaPortal));
+  EXPECT_TRUE(contentsNeverDrawn(Contents::AreaPortal));
+  EXPECT_FALSE(contentsOpaque(Contents::AreaPortal));
+  EXPECT_EQ(contentsSplitTier(Contents::AreaPortal), 0);
+  EXPECT_EQ(contentsName(Contents::AreaPortal), "areaportal");
   EXPECT_EQ(byName("!waterblue"), Contents::Water);
   EXPECT_EQ(byName("!cur_90"), Contents::Water);
   EXPECT_EQ(byName("!lava1"), Contents::Lava);

@@ -138,6 +138,53 @@ TEST(gbspFile, everyLumpDecodesToWhatWasEncodedAndEncodesToTheSameBytes) {
   EXPECT_EQ(canonicalBytes(file), encodeGbsp(withoutProvenance));
 }
 
+TEST(gbspFile, theQuake2LumpsRoundTripAndABadOneFailsNamingIt) {
+  GbspFile written;
+  written.tree = hallTree();
+  const size_t leaves = written.tree.leaves.size();
+  ASSERT_GE(leaves, 2u);
+  ASSERT_FALSE(written.tree.brushes.empty());
+  written.areas.count = 1;
+  written.areas.leafAreas.assign(leaves, kNoArea);
+  written.areas.leafAreas[1] = 1;
+  written.areas.portals = {{1, kNoArea}};
+  written.brushQuake2Contents.assign(written.tree.brushes.size(), 0);
+  written.brushQuake2Contents[0] = 0x80001;  // solid and a bit no rule knows
+  const std::vector<uint8_t> bytes = encodeGbsp(written);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(bytes, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  EXPECT_EQ(file.areas, written.areas);
+  EXPECT_EQ(file.areas.areaOfLeaf(1), 1u);
+  EXPECT_EQ(file.brushQuake2Contents, written.brushQuake2Contents);
+  EXPECT_EQ(file.tree.brushes[0].quake2Contents, 0x80001u);
+  EXPECT_EQ(encodeGbsp(file), bytes);
+  // A file without them decodes with neither.
+  GbspFile plain;
+  ASSERT_TRUE(decodeGbsp(encodeGbsp(hallTree()), plain).ok);
+  EXPECT_TRUE(plain.areas.empty());
+  EXPECT_TRUE(plain.brushQuake2Contents.empty());
+  auto messageOf = [&](const GbspFile& f) {
+    GbspFile out;
+    return decodeGbsp(encodeGbsp(f), out).message;
+  };
+  GbspFile beyond = written;
+  beyond.areas.leafAreas[0] = 2;
+  EXPECT_EQ(messageOf(beyond), "lump areas (type 21): leaf 0 is in area 2 of 1");
+  GbspFile longer = written;
+  longer.areas.leafAreas.push_back(0);
+  EXPECT_EQ(messageOf(longer), "lump areas (type 21): lists " + std::to_string(leaves + 1) + " leaves, the tree has " +
+                                   std::to_string(leaves));
+  GbspFile empty = written;
+  empty.areas.count = 2;
+  EXPECT_EQ(messageOf(empty), "lump areas (type 21): area 2 holds no leaf");
+  GbspFile brushes = written;
+  brushes.brushQuake2Contents.push_back(0);
+  EXPECT_EQ(messageOf(brushes), "lump brush_quake2_contents (type 22): lists " +
+                                    std::to_string(written.tree.brushes.size() + 1) + " brushes, the tree has " +
+                                    std::to_string(written.tree.brushes.size()));
+}
+
 TEST(gbspFile, aDamagedOptionalLumpFailsTheDecodeNamingTheLump) {
   GbspFile written = fullFile();
   const Tree tree = written.tree;

@@ -20,6 +20,7 @@
 #include "gbsp/model/contents.h"
 #include "gbsp/model/diagnostics.h"
 #include "gbsp/query/query.h"
+#include "gbsp/vis/areas.h"
 
 namespace gbsp::tools {
 
@@ -60,6 +61,15 @@ ordered_json pointJson(const Tree& tree, const Vec3& p) {
   // Only in a filled level: the leaf is part of the void around it (docs/queries.md).
   if (r.leaf < tree.leaves.size() && tree.leaves[r.leaf].outside) json["outside"] = true;
   return json;
+}
+
+// A world point's Quake 2 facts, from the optional lumps: its area (the areas lump) and the raw
+// content bits of the brushes holding it (the brush content bits lump, as "0x..." hex).
+void addWorldPointFacts(ordered_json& json, const GbspFile& file, const Vec3& p) {
+  if (!file.areas.empty()) json["area"] = file.areas.areaOfLeaf(json["leaf"].get<uint32_t>());
+  if (!file.brushQuake2Contents.empty()) {
+    json["quake2_contents"] = fmt::format("0x{:x}", quake2ContentsAt(file.tree, p, file.tree.epsilon));
+  }
 }
 
 ordered_json traceJson(const char* kind, const TraceResult& r) {
@@ -202,9 +212,10 @@ QueryAnswerer::Outcome QueryAnswerer::answer(std::string_view line, ordered_json
             "sealed level unless --vis none)";
     return Outcome::Error;
   }
-  if (kind == "point")
+  if (kind == "point") {
     out = pointJson(tree, v(0));
-  else if (kind == "pvs")
+    if (model == 0) addWorldPointFacts(out, file, v(0));
+  } else if (kind == "pvs")
     out = pvsJson(tree, *vis, v(0));
   else if (kind == "visible")
     out = visibleJson(tree, *vis, v(0), v(3));
@@ -258,7 +269,9 @@ int runQueries(const QueryOptions& options, const std::string& input, const Gbsp
                   printableExcerpt(options.point));
       return kExitUsage;
     }
-    fmt::print("{}\n", withModel(pointJson(tree, p)).dump());
+    ordered_json answer = pointJson(tree, p);
+    if (options.model == 0) addWorldPointFacts(answer, file, p);
+    fmt::print("{}\n", withModel(std::move(answer)).dump());
   }
   if (!options.trace.empty()) {
     Vec3 a, b;

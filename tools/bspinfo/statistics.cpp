@@ -150,6 +150,31 @@ void printModelsText(const std::vector<ModelFigures>& models) {
   }
 }
 
+// The world's Quake 2 areas (the areas lump): how many, the leaves of each, each areaportal's
+// two areas (0 where it touches fewer).
+ordered_json areasJson(const Areas& areas) {
+  std::vector<uint64_t> leaves(size_t(areas.count) + 1, 0);
+  for (uint32_t area : areas.leafAreas) ++leaves[area];
+  ordered_json portals = ordered_json::array();
+  for (size_t k = 0; k < areas.portals.size(); ++k) {
+    portals.push_back({{"portal", k + 1}, {"areas", {areas.portals[k][0], areas.portals[k][1]}}});
+  }
+  return {{"count", areas.count},
+          {"leaves_by_area", std::vector<uint64_t>(leaves.begin() + 1, leaves.end())},
+          {"leaves_in_no_area", leaves[0]},
+          {"portals", portals}};
+}
+
+void printAreasText(const Areas& areas) {
+  std::vector<uint64_t> leaves(size_t(areas.count) + 1, 0);
+  for (uint32_t area : areas.leafAreas) ++leaves[area];
+  fmt::print("areas                {} ({} leaves in none)\n", areas.count, leaves[0]);
+  for (uint32_t a = 1; a <= areas.count; ++a) fmt::print("  area {:>4}  {:>7} leaves\n", a, leaves[a]);
+  for (size_t k = 0; k < areas.portals.size(); ++k) {
+    fmt::print("  areaportal {:>4}  joins areas {} and {}\n", k + 1, areas.portals[k][0], areas.portals[k][1]);
+  }
+}
+
 ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, const TreeStats& s,
                        const std::optional<Box>& volumeBox) {
   ordered_json j;
@@ -188,6 +213,7 @@ ordered_json statsJson(const GbspFile& file, const entity::EntityLump& lump, con
   addLeafStatsJson(j, file, s, volumeBox);
   if (!file.models.empty()) j["models"] = modelsJson(modelFigures(file, lump, s, volumeBox));
   addVisStatsJson(j, file);
+  if (!file.areas.empty()) j["areas"] = areasJson(file.areas);
   ordered_json lumps = ordered_json::array();
   for (const LumpInfo& l : file.lumps) {
     lumps.push_back(
@@ -247,6 +273,7 @@ void printStatsText(const GbspFile& file, const entity::EntityLump& lump, const 
   printLeafStatsText(file, s, volumeBox);
   if (!file.models.empty()) printModelsText(modelFigures(file, lump, s, volumeBox));
   printVisStatsText(file);
+  if (!file.areas.empty()) printAreasText(file.areas);
   fmt::print("lumps (type, name, count, bytes)\n");
   for (const LumpInfo& l : file.lumps) {
     fmt::print("  {:>3}  {:<16} {:>9} {:>11}\n", l.type, lumpName(l.type), l.size / l.elementSize, l.size);

@@ -452,6 +452,7 @@ void addBrush(const Map& map, uint32_t b, PreparedBrush& prepared, Diagnostics& 
   record.contents = brush.contents;
   record.chopOrder = brush.chopOrder;
   record.noClipFaces = brush.noClipFaces;
+  record.quake2Contents = brush.quake2Contents;
   record.firstSourcePolygon = static_cast<uint32_t>(input.sources.size());
   // A liquid's faces are drawn from both sides (seen from inside the liquid too).
   const uint32_t bothSides = contentsLiquid(static_cast<Contents>(brush.contents)) ? kDrawnBothSides : 0u;

@@ -68,6 +68,9 @@ struct BrushRecord {
   // (lib/gbsp/space/fill.h); noClipFaces keeps the faces that lie in brushes of its contents.
   int32_t chopOrder = 0;
   bool noClipFaces = false;
+  // Quake 2: the content bits its faces were written with (Brush::quake2Contents), unknown bits
+  // too; stored in the world's brush content bits lump (docs/gbsp-format.md), 0 elsewhere.
+  uint32_t quake2Contents = 0;
 };
 
 // A convex cell of space (the intersection of the half-spaces on its root path) and what

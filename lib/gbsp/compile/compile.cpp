@@ -1,10 +1,12 @@
 #include "gbsp/compile/compile.h"
 
 #include "gbsp/bsp/prepare.h"
+#include "gbsp/gbspfile/areas_lump.h"
 #include "gbsp/model/contents.h"
 #include "gbsp/portals/cells.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/space/leaves.h"
+#include "gbsp/vis/area_flood.h"
 
 namespace gbsp {
 
@@ -38,6 +40,8 @@ std::vector<ExtraLump> optionalLumps(const CompileOutput& out, const CompileInpu
   GbspFile file;
   if (!out.entities.empty()) file.entities = out.entities;
   file.visibility = out.world().visibility;
+  file.areas = out.world().areas;
+  file.brushQuake2Contents = brushQuake2Contents(out.world().tree);
   for (size_t k = 1; k < out.models.size(); ++k) {  // the world's tree is the file's own
     const Model& model = out.models[k];
     file.models.push_back(Submodel{model.entity, model.origin, model.tree});
@@ -210,6 +214,10 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
     if (options.fill) outside = sealedOutside(model.tree, model.seal, options.fillUnreached);
   }
   const bool sealed = world && model.seal.checked && !model.seal.leak.leaked;
+  if (sealed) {
+    model.areas = runStage(context, Stage::Seal,
+                           [&] { return floodAreas(model.tree, model.portals, model.seal.inside, map, diagnostics); });
+  }
   auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
     if (world && !options.keepPortals)
       runStage(context, Stage::Portals, [&] { model.portals = PortalGraph{model.portals.box, {}, {}}; });

@@ -92,13 +92,7 @@ void nameModelsInEntityLump(std::vector<Model>& models, const entity::EntityNumb
     }
     model.entity = static_cast<uint32_t>(it->second);
     entity::Entity& e = lump.entities[it->second];
-    bool replaced = false;
-    for (auto& [key, text] : e.keys) {
-      if (key != "model") continue;
-      text = value;
-      replaced = true;
-    }
-    if (!replaced) e.keys.emplace_back("model", value);
+    setKeyValue(e.keys, "model", value);
   }
 }
 

@@ -68,6 +68,7 @@ struct Model {
   VisInput visInput;      // the world's clusters and their portals: computed for a sealed level (even with vis none)
   Visibility visibility;  // the world's PVS: empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;
+  Areas areas;  // the world's Quake 2 areas (lib/gbsp/vis/area_flood.h): a sealed Quake 2 level or one with areaportals
   TJunctionReport tjunctions;          // when CompileOptions::tjunctions
   std::optional<VerifyReport> verify;  // when CompileOptions::verify
 };

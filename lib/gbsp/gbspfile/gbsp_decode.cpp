@@ -9,6 +9,7 @@
 #include <cstring>
 #include <map>
 
+#include "gbsp/gbspfile/areas_lump.h"
 #include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/gbspfile/crc32.h"
 #include "gbsp/gbspfile/entity_lump.h"
@@ -457,6 +458,7 @@ DecodeStatus decodeOptionalLumps(const std::vector<OptionalLump>& optional, Gbsp
     if (lump.type == kLeafVisibilityLump && hasClusterRows) continue;
     const LumpType type = static_cast<LumpType>(lump.type);
     const bool known = type == LumpType::Entities || type == LumpType::Provenance || type == LumpType::Models ||
+                       type == LumpType::Areas || type == LumpType::BrushQuake2Contents ||
                        lump.type == kClusterVisibilityLump || lump.type == kLeafVisibilityLump;
     if (!known) {
       out.unknown.push_back(
@@ -480,6 +482,19 @@ DecodeStatus decodeOptionalLumps(const std::vector<OptionalLump>& optional, Gbsp
       if (out.entities) return failure(lumpLabel(lump.type) + " appears twice");
       out.entities.emplace();
       status = entity::decodeEntityLump(lump.bytes, *out.entities);
+    } else if (type == LumpType::Areas) {
+      if (!out.areas.empty()) return failure(lumpLabel(lump.type) + " appears twice");
+      status = decodeAreasLump(lump.bytes, static_cast<uint32_t>(out.tree.leaves.size()), out.areas);
+      if (status.ok && out.areas.empty()) status = failure("holds no leaf");
+      if (!status.ok) status.message = lumpLabel(lump.type) + ": " + status.message;
+    } else if (type == LumpType::BrushQuake2Contents) {
+      if (!out.brushQuake2Contents.empty()) return failure(lumpLabel(lump.type) + " appears twice");
+      status = decodeBrushQuake2ContentsLump(lump.bytes, static_cast<uint32_t>(out.tree.brushes.size()),
+                                             out.brushQuake2Contents);
+      if (status.ok && out.brushQuake2Contents.empty()) status = failure("holds no brush");
+      if (!status.ok) status.message = lumpLabel(lump.type) + ": " + status.message;
+      for (size_t b = 0; status.ok && b < out.brushQuake2Contents.size(); ++b)
+        out.tree.brushes[b].quake2Contents = out.brushQuake2Contents[b];
     } else if (type == LumpType::Provenance) {
       if (out.provenance) return failure(lumpLabel(lump.type) + " appears twice");
       out.provenance.emplace(lump.bytes.begin(), lump.bytes.end());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "gbsp/gbspfile/areas_lump.h"
 #include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/gbspfile/crc32.h"
 #include "gbsp/gbspfile/entity_lump.h"
@@ -126,6 +127,10 @@ const char* lumpName(uint32_t type) {
       return "cluster_visibility";
     case LumpType::Models:
       return "models";
+    case LumpType::Areas:
+      return "areas";
+    case LumpType::BrushQuake2Contents:
+      return "brush_quake2_contents";
   }
   return "unknown";
 }
@@ -312,6 +317,11 @@ std::vector<ExtraLump> encodeOptionalLumps(const GbspFile& file) {
     lumps.push_back({uint32_t(LumpType::ClusterVisibility), 1, encodeVisibilityLump(file.visibility)});
   }
   if (!file.models.empty()) lumps.push_back(encodeModelsLump(file.models));
+  if (!file.areas.empty()) lumps.push_back({uint32_t(LumpType::Areas), 1, encodeAreasLump(file.areas)});
+  if (!file.brushQuake2Contents.empty()) {
+    lumps.push_back(
+        {uint32_t(LumpType::BrushQuake2Contents), 1, encodeBrushQuake2ContentsLump(file.brushQuake2Contents)});
+  }
   if (file.provenance) {
     lumps.push_back(
         {uint32_t(LumpType::Provenance), 1, std::vector<uint8_t>(file.provenance->begin(), file.provenance->end())});

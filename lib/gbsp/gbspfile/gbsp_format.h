@@ -25,6 +25,7 @@
 #include "gbsp/bsp/tree.h"
 #include "gbsp/entity/entity_model.h"
 #include "gbsp/gbspfile/decode_status.h"
+#include "gbsp/vis/areas.h"
 #include "gbsp/vis/visibility.h"
 
 namespace gbsp {
@@ -44,16 +45,18 @@ enum class LumpType : uint32_t {
   Brushes = 7,
   Materials = 8,
   Strings = 9,
-  Outlines = 10,           // version 2: per source polygon, its outline's vertex range
-  OutlineVertices = 11,    // version 2: the outlines' positions
-  BrushContents = 12,      // version 2: per brush, its contents (lib/gbsp/model/contents.h)
-  Leaves = 13,             // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
-  HiddenFragments = 14,    // version 4: fragments nothing visible faces, out of the draw order
-  Entities = 16,           // compiled entity lump (docs/gbsp-format.md)
-  Provenance = 17,         // tool version and options; skipped by canonical comparisons
-  Visibility = 18,         // the potentially visible set as rows per leaf: read from older files, no longer written
-  ClusterVisibility = 20,  // the potentially visible set per vis cluster, compressed rows (lib/gbsp/vis)
-  Models = 19,             // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
+  Outlines = 10,             // version 2: per source polygon, its outline's vertex range
+  OutlineVertices = 11,      // version 2: the outlines' positions
+  BrushContents = 12,        // version 2: per brush, its contents (lib/gbsp/model/contents.h)
+  Leaves = 13,               // version 3: per leaf (pre-order), its contents and child slot (version 4: and flags)
+  HiddenFragments = 14,      // version 4: fragments nothing visible faces, out of the draw order
+  Entities = 16,             // compiled entity lump (docs/gbsp-format.md)
+  Provenance = 17,           // tool version and options; skipped by canonical comparisons
+  Visibility = 18,           // the potentially visible set as rows per leaf: read from older files, no longer written
+  ClusterVisibility = 20,    // the potentially visible set per vis cluster, compressed rows (lib/gbsp/vis)
+  Models = 19,               // the submodels of brush entities, each a complete tree (docs/gbsp-format.md)
+  Areas = 21,                // Quake 2: the world's areas, per leaf and per areaportal (gbsp/gbspfile/areas_lump.h)
+  BrushQuake2Contents = 22,  // Quake 2: per world brush, its content bits as written
 };
 
 const char* lumpName(uint32_t type);
@@ -121,6 +124,11 @@ struct GbspFile {
   // The potentially visible set: the cluster visibility lump (type 20), or the leaf rows of
   // an older file (type 18) decoded into clusters; mode None when the file has neither.
   Visibility visibility;
+  // The areas lump (type 21): the world's Quake 2 areas; empty without the lump.
+  Areas areas;
+  // The brush content bits lump (type 22): per brush of the world's tree its Quake 2 content
+  // bits (decodeGbsp also sets them in tree.brushes[i].quake2Contents); empty without the lump.
+  std::vector<uint32_t> brushQuake2Contents;
   // The provenance lump's text (type 17: "key=value" lines, provenanceText), when present.
   std::optional<std::string> provenance;
   std::vector<ExtraLump> unknown;  // the lumps of types this codec does not know, in file order
@@ -140,8 +148,8 @@ struct ModelView {
 std::vector<ModelView> fileModels(const GbspFile& file);
 
 // The optional lumps of `file` in the order encodeGbsp writes them: entities, cluster
-// visibility, models, provenance, then the unknown lumps in their order. The tree is not read
-// (the compiler encodes these beside a tree it streams to its output).
+// visibility, models, areas, brush content bits, provenance, then the unknown lumps in their order. The tree is not
+// read (the compiler encodes these beside a tree it streams to its output).
 std::vector<ExtraLump> encodeOptionalLumps(const GbspFile& file);
 
 // The whole file. Deterministic; decodeGbsp(encodeGbsp(f)) gives f back (the version the

@@ -27,7 +27,8 @@ constexpr std::array<std::string_view, kContentsCount> kNames = {"empty",
                                                                  "detail_wall",
                                                                  "detail_fence",
                                                                  "mist",
-                                                                 "illusionary_visblocker"};
+                                                                 "illusionary_visblocker",
+                                                                 "areaportal"};
 
 std::string lower(std::string_view text) {
   std::string out(text);
@@ -50,6 +51,7 @@ Contents contentsFromTextureName(std::string_view texture) {
   if (name == "trigger") return Contents::Trigger;
   if (name == "hint") return Contents::Hint;
   if (name == "skip") return Contents::Skip;
+  if (name == "areaportal") return Contents::AreaPortal;
   if (startsWith(name, "sky")) return Contents::Sky;
   if (startsWith(name, "*") || startsWith(name, "!")) {
     if (name.find("lava") != std::string::npos) return Contents::Lava;
@@ -79,6 +81,7 @@ Contents contentsFromQuake2Flags(uint32_t contentFlags, uint32_t surfaceFlags) {
   consider(kQuake2ContentsMist, Contents::Mist);
   consider(kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip, Contents::Clip);
   consider(kQuake2ContentsTrigger, Contents::Trigger);
+  consider(kQuake2ContentsAreaPortal, Contents::AreaPortal);
   const bool translucent =
       (surfaceFlags & (kQuake2SurfaceTrans33 | kQuake2SurfaceTrans66 | kQuake2SurfaceAlphaTest)) != 0;
   if (best == Contents::Solid && translucent) best = Contents::DetailFence;  // a window
@@ -111,26 +114,28 @@ std::string_view contentsName(uint32_t contents) {
 int contentsStrength(Contents contents) {
   switch (contents) {
     case Contents::Solid:
-      return 16;
+      return 17;
     case Contents::Sky:
-      return 15;
+      return 16;
     case Contents::Detail:
-      return 14;
+      return 15;
     case Contents::DetailWall:
-      return 13;
+      return 14;
     case Contents::DetailFence:
-      return 12;
+      return 13;
     case Contents::Lava:
-      return 11;
+      return 12;
     case Contents::Slime:
-      return 10;
+      return 11;
     case Contents::Water:
-      return 9;
+      return 10;
     case Contents::Mist:
-      return 8;
+      return 9;
     case Contents::IllusionaryVisblocker:
-      return 7;
+      return 8;
     case Contents::DetailIllusionary:
+      return 7;
+    case Contents::AreaPortal:
       return 6;
     case Contents::Clip:
       return 5;
@@ -171,7 +176,7 @@ uint32_t filledContents(uint32_t brush) {
 
 bool contentsNeverDrawn(Contents contents) {
   return contents == Contents::Clip || contents == Contents::Trigger || contents == Contents::Hint ||
-         contents == Contents::Skip || contents == Contents::Origin;
+         contents == Contents::Skip || contents == Contents::Origin || contents == Contents::AreaPortal;
 }
 
 int contentsSplitTier(Contents contents) {
@@ -246,6 +251,7 @@ Contents decideContents(std::span<const FaceContentsSource> faces, std::string_v
 
   const std::string name = lower(classname);
   if (startsWith(name, "trigger_")) return Contents::Trigger;
+  if (name == "func_areaportal") return Contents::AreaPortal;  // whatever its faces say, as qbsp3 makes it
   if (startsWith(name, "func_detail") && result == Contents::Solid) {
     if (name == "func_detail_illusionary") return Contents::DetailIllusionary;
     if (name == "func_detail_wall") return Contents::DetailWall;
@@ -273,7 +279,7 @@ std::optional<std::array<int, 3>> waterCurrent(std::string_view texture) {
 bool mergesIntoWorld(std::string_view classname) {
   const std::string name = lower(classname);
   return name == "worldspawn" || name == "func_group" || startsWith(name, "func_detail") ||
-         name == "func_illusionary_visblocker";
+         name == "func_illusionary_visblocker" || name == "func_areaportal";
 }
 
 Contents brushContents(const Map& map, const Brush& brush) {

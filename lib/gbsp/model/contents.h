@@ -36,17 +36,18 @@ enum class Contents : uint32_t {
   DetailFence = 14,            // func_detail_fence: solid detail that hides nothing and blocks no vis
   Mist = 15,                   // Quake 2 CONTENTS_MIST: drawn, not solid, seen through
   IllusionaryVisblocker = 16,  // func_illusionary_visblocker: drawn, not solid, blocks vis
+  AreaPortal = 17,             // Quake 2 func_areaportal / CONTENTS_AREAPORTAL: never drawn, not solid, bounds areas
 };
 
-inline constexpr uint32_t kContentsCount = 17;
+inline constexpr uint32_t kContentsCount = 18;
 
 // "empty", "solid", "water", ... (lower case, as in docs and JSON); "unknown" out of range.
 std::string_view contentsName(Contents contents);
 std::string_view contentsName(uint32_t contents);
 
 // The established Quake order: solid > sky > detail > detail_wall > detail_fence > lava >
-// slime > water > mist > illusionary_visblocker > detail_illusionary > clip > trigger > hint >
-// skip > origin > empty. A larger number wins where brushes of two kinds overlap.
+// slime > water > mist > illusionary_visblocker > detail_illusionary > areaportal > clip >
+// trigger > hint > skip > origin > empty. A larger number wins where brushes of two kinds overlap.
 int contentsStrength(Contents contents);
 
 // Water, slime and lava: seen through, their faces drawn from both sides (kDrawnBothSides).
@@ -58,7 +59,8 @@ bool contentsVisible(Contents contents);
 
 // Whether the faces of brushes of these contents are never drawn, though they still split
 // space so that the leaves get the contents (a clip brush blocks traces, a trigger's leaves
-// are its touch volume): clip, trigger, hint, skip and origin. The build keeps their
+// are its touch volume, an areaportal's leaves bound the areas): clip, trigger, hint, skip,
+// origin and areaportal. The build keeps their
 // fragments out of the draw order (Tree::hiddenFragments). Empty is not among them: a
 // hand-made brush of contents empty is drawn and fills nothing.
 bool contentsNeverDrawn(Contents contents);
@@ -71,7 +73,8 @@ bool contentsFillsSpace(Contents contents);
 
 // In which order the faces of brushes of these contents cut space: a node chooses its
 // splitter among the planes of its polygons of the lowest tier it holds (lib/gbsp/bsp/build.h).
-//   0  the structure: solid, sky, hint (hint faces are splitters by purpose), empty;
+//   0  the structure: solid, sky, hint (hint faces are splitters by purpose), areaportal (its
+//      leaves separate the areas, lib/gbsp/vis/areas.h, as qbsp3 keeps it structural), empty;
 //   1  detail (every variant) and the liquids: they cut only what the structure leaves, so
 //      they never split a vis cluster (the leaves below one structural leaf,
 //      lib/gbsp/vis/clusters.h) nor a world face;
@@ -106,8 +109,9 @@ bool contentsHidesOnlyWhole(Contents contents);
 inline constexpr uint32_t kQuake2ContentsSolid = 0x1, kQuake2ContentsWindow = 0x2, kQuake2ContentsAux = 0x4,
                           kQuake2ContentsLava = 0x8, kQuake2ContentsSlime = 0x10, kQuake2ContentsWater = 0x20,
                           kQuake2ContentsMist = 0x40, kQuake2ContentsPlayerClip = 0x10000,
-                          kQuake2ContentsMonsterClip = 0x20000, kQuake2ContentsOrigin = 0x1000000,
-                          kQuake2ContentsDetail = 0x8000000, kQuake2ContentsTrigger = 0x40000000;
+                          kQuake2ContentsAreaPortal = 0x8000, kQuake2ContentsMonsterClip = 0x20000,
+                          kQuake2ContentsOrigin = 0x1000000, kQuake2ContentsDetail = 0x8000000,
+                          kQuake2ContentsTrigger = 0x40000000;
 inline constexpr uint32_t kQuake2SurfaceSky = 0x4, kQuake2SurfaceTrans33 = 0x10, kQuake2SurfaceTrans66 = 0x20,
                           kQuake2SurfaceHint = 0x100, kQuake2SurfaceSkip = 0x200, kQuake2SurfaceAlphaTest = 0x2000000;
 // The content bits the rule gives a meaning (every other bit is kept, Brush::quake2Contents, and
@@ -115,7 +119,7 @@ inline constexpr uint32_t kQuake2SurfaceSky = 0x4, kQuake2SurfaceTrans33 = 0x10,
 inline constexpr uint32_t kQuake2ContentsKnown =
     kQuake2ContentsSolid | kQuake2ContentsWindow | kQuake2ContentsAux | kQuake2ContentsLava | kQuake2ContentsSlime |
     kQuake2ContentsWater | kQuake2ContentsMist | kQuake2ContentsPlayerClip | kQuake2ContentsMonsterClip |
-    kQuake2ContentsOrigin | kQuake2ContentsDetail | kQuake2ContentsTrigger;
+    kQuake2ContentsOrigin | kQuake2ContentsDetail | kQuake2ContentsTrigger | kQuake2ContentsAreaPortal;
 
 // The direction of a Half-Life water current named by its texture (`!cur_0` +x, `!cur_90` +y,
 // `!cur_180` −x, `!cur_270` −y, `!cur_up` +z, `!cur_dwn` −z; case-insensitive, the part after
@@ -159,7 +163,8 @@ Contents brushContents(const Map& map, const Brush& brush);
 
 // Whether the brushes of an entity of this class are part of the world (model 0): worldspawn,
 // func_group, every func_detail* class and func_illusionary_visblocker (compared
-// case-insensitively), as in qbsp. Every
+// case-insensitively), as in qbsp, and the Quake 2 func_areaportal (its brush bounds the
+// world's areas, lib/gbsp/vis/areas.h, as qbsp3 moves it into the world). Every
 // other brush entity (func_door, func_plat, trigger_*, ...) is a submodel of its own.
 bool mergesIntoWorld(std::string_view classname);
 

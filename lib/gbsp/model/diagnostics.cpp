@@ -63,6 +63,17 @@ const std::string* MapEntity::find(std::string_view key) const {
   return nullptr;
 }
 
+void setKeyValue(std::vector<std::pair<std::string, std::string>>& keyValues, std::string_view key, std::string value) {
+  for (auto& [name, old] : keyValues) {
+    if (name != key) continue;
+    old = std::move(value);
+    return;
+  }
+  keyValues.emplace_back(std::string(key), std::move(value));
+}
+
+void MapEntity::set(std::string_view key, std::string value) { setKeyValue(keyValues, key, std::move(value)); }
+
 std::optional<Vec3> parseOriginValue(const std::string& value) {
   double xyz[3];
   int consumed = 0;

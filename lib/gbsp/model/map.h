@@ -105,7 +105,14 @@ struct MapEntity {
 
   // The value of `key`, or null.
   const std::string* find(std::string_view key) const;
+  // Gives `key` the value: replaces the value of the key where it stands, or appends the pair
+  // (keys are unique, so the file order of the others is kept).
+  void set(std::string_view key, std::string value);
 };
+
+// What MapEntity::set does, on any key/value list in file order with each key once (the entity
+// lump's entity::Entity::keys too).
+void setKeyValue(std::vector<std::pair<std::string, std::string>>& keyValues, std::string_view key, std::string value);
 
 // An "origin" value as three finite numbers (negative zeros made positive), or none.
 std::optional<Vec3> parseOriginValue(const std::string& value);
@@ -124,6 +131,9 @@ struct Map {
   // rounding though they are no binary32 values themselves. Set by the glTF reader; the
   // tolerance is then the float32 one (docs/epsilon-policy.md).
   bool float32Rounded = false;
+  // Whether the map is Quake 2 (some face carries Quake 2 flags, the .map reader): the file then
+  // gets the areas (lib/gbsp/vis/areas.h) and each brush's raw Quake 2 content bits.
+  bool quake2 = false;
 
   // The index of material `name`, added on first use.
   uint32_t internMaterial(const std::string& name);

@@ -38,9 +38,8 @@ struct Chunk {
 
 }  // namespace
 
-constexpr uint32_t kSightMask = kTraceSolidMask | contentsBit(Contents::IllusionaryVisblocker);
-
-void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pairs, uint64_t seed, Output& out) {
+void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pairs, uint64_t seed, Output& out,
+                     uint32_t sightMask) {
   if (visibility.empty() || visibility.leafCount != tree.leaves.size() || tree.vertices.empty() || pairs == 0) return;
   out.ran = true;
   Vec3 lo = tree.vertices[0].position, hi = lo;
@@ -104,7 +103,7 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
         if (!found) continue;
         // Sight stops where a trace does and in the leaves that block vis though nothing collides
         // with them (illusionary_visblocker, contentsBlocksVis).
-        const TraceResult trace = traceLine(tree, ends[0], ends[1], kSightMask);
+        const TraceResult trace = traceLine(tree, ends[0], ends[1], sightMask);
         if (trace.hit || trace.startSolid) {
           ++chunk.blocked;
           continue;

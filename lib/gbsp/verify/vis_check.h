@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "gbsp/model/contents.h"
+#include "gbsp/query/query.h"
 #include "gbsp/verify/verify.h"
 #include "gbsp/vis/vis.h"
 
@@ -19,8 +21,15 @@ struct Output {
   std::vector<Violation> violations;
 };
 
+// Sight stops where a trace does and in the leaves that block vis though nothing collides with
+// them (illusionary_visblocker, contentsBlocksVis).
+inline constexpr uint32_t kSightMask = kTraceSolidMask | contentsBit(Contents::IllusionaryVisblocker);
+
 // Draws `pairs` unblocked pairs (or stops after a bounded number of draws on a level with
-// little open space) with the seed `seed`.
-void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pairs, uint64_t seed, Output& out);
+// little open space) with the seed `seed`; a segment is unblocked when a line trace with
+// `sightMask` finds nothing (the oracle always uses kSightMask; the tests pass another mask to
+// show what the check catches).
+void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pairs, uint64_t seed, Output& out,
+                     uint32_t sightMask = kSightMask);
 
 }  // namespace gbsp::verify_vis

@@ -10,6 +10,7 @@
 
 #include "gbsp/geom/polygon.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/model/map.h"
 #include "gbsp/portals/portals.h"
 #include "gbsp/viz/html_viewer.h"
 #include "gbsp/viz/viz.h"
@@ -47,6 +48,9 @@ class Sections {
 constexpr uint32_t kPolygonHidden = 1;        // a hidden fragment (out of the draw order)
 constexpr uint32_t kPolygonFacedOutside = 2;  // hidden, and an outside leaf was among those it faces
 constexpr uint32_t kPolygonModelShift = 2;
+// The page's source polygon flags: drawn from both sides (a liquid's surface, _mirrorinside), so
+// the page draws its back too while it culls every other polygon's.
+constexpr uint8_t kSourceDrawnBothSides = 1;
 
 ordered_json vec(const Vec3& v) { return ordered_json::array({v.x, v.y, v.z}); }
 
@@ -56,6 +60,7 @@ struct Collector {
   std::vector<uint32_t> polygons;  // 6 per polygon: firstVertex, vertexCount, source, node, index, model word
   std::vector<uint32_t> sources;   // 2 per source polygon: brush, material
   std::vector<float> sourceNormals;
+  std::vector<uint8_t> sourceFlags;  // 1 per source polygon: bit 0, drawn from both sides (kDrawnBothSides)
   std::vector<uint8_t> brushContents;
   std::vector<std::string> brushNames;
   std::vector<std::string> materials;
@@ -102,6 +107,7 @@ struct Collector {
       sources.insert(sources.end(), {brushBase + source.brush, material});
       const Vec3 n = source.plane < tree.planes.size() ? tree.planes[source.plane].normal : Vec3{};
       sourceNormals.insert(sourceNormals.end(), {float(n.x), float(n.y), float(n.z)});
+      sourceFlags.push_back((source.attributes & kDrawnBothSides) != 0 ? kSourceDrawnBothSides : 0);
     }
     Box bounds;
     const uint32_t modelWord = model << kPolygonModelShift;
@@ -368,6 +374,7 @@ ViewerTables viewerTables(const ViewerInput& input) {
   sections.add("polygons", "u32", collect.polygons);
   sections.add("sources", "u32", collect.sources);
   sections.add("source_normals", "f32", collect.sourceNormals);
+  sections.add("source_flags", "u8", collect.sourceFlags);
   sections.add("brush_contents", "u8", collect.brushContents);
   sections.add("nodes", "u32", nodes);
   sections.add("planes", "f64", planes);

@@ -23,6 +23,7 @@ uint32_t contentsColorRgb(uint32_t contents) {
       0x9c8c4c,  // detail_fence
       0xc8d8e8,  // mist
       0x8c9cb8,  // illusionary_visblocker
+      0xd070d0,  // areaportal
   };
   return contents < kContentsCount ? kColors[contents] : 0x000000;
 }

@@ -60,6 +60,10 @@
     const polygons = table('polygons');  // 6 per polygon: first vertex, count, source, node, index, model word
     const sources = table('sources');    // 2 per source polygon: brush, material
     const sourceNormals = table('source_normals');
+    // 1 per source polygon: bit 0, drawn from both sides (kDrawnBothSides: a liquid's surface,
+    // _mirrorinside); absent from pages written before it.
+    const sourceFlags = meta.sections.source_flags ? table('source_flags') : new Uint8Array(sources.length / 2);
+    const kSourceBothSides = 1;
     const brushContents = table('brush_contents');
     const nodes = table('nodes');  // 6 per node: plane, back, front, first fragment, same count, opposite count
     const planes = table('planes');
@@ -282,10 +286,11 @@ ${planeDepth ? `  vec3 normal = mat3(uView) * plane.xyz;
     outColour = vec4(float(id & 255u), float((id >> 8) & 255u), float((id >> 16) & 255u), 255.0) / 255.0;
     return;
   }
-  vec3 colour = texelFetch(uColours, at, 0).rgb;
+  vec4 stored = texelFetch(uColours, at, 0);
+  vec3 colour = stored.rgb;
   colour *= 0.5 + 0.5 * abs(dot(plane.xyz, vec3(0.3665, 0.5759, 0.7330)));
   if (texelFetch(uState, at, 0).r < 0.6) colour = mix(colour, vec3(0.08, 0.09, 0.11), 0.75);
-  if (!gl_FrontFacing) colour = mix(colour, vec3(0.35, 0.0, 0.0), 0.7);
+  if (!gl_FrontFacing && stored.a > 0.75) colour = mix(colour, vec3(0.35, 0.0, 0.0), 0.7);
   if (int(vPolygon) == uSelected) colour = mix(colour, vec3(1.0, 0.85, 0.1), 0.6);
   outColour = vec4(colour, 1.0);
 }`;
@@ -309,7 +314,8 @@ void main() {
 }`);
 
     // Per polygon: its triangles (a fan), in polygon order, so each model's drawn and hidden
-    // polygons are one range each.
+    // polygons are one range each. A polygon drawn from both sides gets its fan twice, the second
+    // wound the other way, so back-face culling keeps its back (seen from inside the water).
     const vertexCount = vertices.length / 3;
     const vertexPolygon = new Uint32Array(vertexCount);
     const polygonIndexStart = new Uint32Array(polygonCount + 1);
@@ -317,7 +323,8 @@ void main() {
       let triangles = 0;
       for (let p = 0; p < polygonCount; ++p) {
         polygonIndexStart[p] = triangles * 3;
-        triangles += Math.max(0, polygons[p * 6 + 1] - 2);
+        const bothSides = (sourceFlags[polygons[p * 6 + 2]] & kSourceBothSides) !== 0;
+        triangles += Math.max(0, polygons[p * 6 + 1] - 2) * (bothSides ? 2 : 1);
       }
       polygonIndexStart[polygonCount] = triangles * 3;
     }
@@ -330,6 +337,12 @@ void main() {
         indices[at++] = first;
         indices[at++] = first + v;
         indices[at++] = first + v + 1;
+      }
+      if ((sourceFlags[polygons[p * 6 + 2]] & kSourceBothSides) === 0) continue;
+      for (let v = 1; v + 1 < count; ++v) {
+        indices[at++] = first;
+        indices[at++] = first + v + 1;
+        indices[at++] = first + v;
       }
     }
     timings.triangles = performance.now();
@@ -403,7 +416,8 @@ void main() {
         data[p * 4] = Math.round(rgb[0] * 255);
         data[p * 4 + 1] = Math.round(rgb[1] * 255);
         data[p * 4 + 2] = Math.round(rgb[2] * 255);
-        data[p * 4 + 3] = 255;
+        // Alpha 128 marks a polygon drawn from both sides: its back is not darkened as a back face.
+        data[p * 4 + 3] = sourceFlags[polygons[p * 6 + 2]] & kSourceBothSides ? 128 : 255;
       }
       gl.bindTexture(gl.TEXTURE_2D, colourTexture);
       gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, kTextureWidth, textureRows, gl.RGBA, gl.UNSIGNED_BYTE, data);

@@ -1,0 +1,33 @@
+#!/usr/bin/env python3
+"""Writes docs/images/viewer-inside-water.png: the viewer page of tests/maps/liquid_csg.map seen
+from inside its first water brush (x -128..0, y -64..64, z 0..64), looking up through the water's
+surface: the surface, drawn from both sides (kDrawnBothSides), is seen from below, while the
+room's walls are culled from behind as before. Headless Chromium at 960 x 540.
+
+usage: tests/browser/screenshot_water.py BUILD_DIR OUT.png"""
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import chromium  # noqa: E402
+
+build, out = sys.argv[1:3]
+source = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+with tempfile.TemporaryDirectory() as work:
+    gbsp, html = os.path.join(work, "liquid_csg.gbsp"), os.path.join(work, "liquid_csg.html")
+    subprocess.run([os.path.join(build, "tools", "bspc"), os.path.join(source, "tests", "maps", "liquid_csg.map"),
+                    "-o", gbsp, "-q"], check=True)
+    subprocess.run([os.path.join(build, "tools", "bspinfo"), gbsp, "--html", html, "-q"], check=True)
+    with chromium.Browser() as browser:
+        page = browser.open("file://" + html, 960, 540)
+        page.evaluate("gbspViewerReady.then(() => true)")
+        page.evaluate("gbspViewer.setCamera([-110, -40, 24], 30, 25)")
+        png = page.screenshot()
+        page.collect()
+        if page.errors:
+            sys.exit("screenshot: " + "; ".join(page.errors))
+with open(out, "wb") as f:
+    f.write(png)
+print(f"screenshot: wrote {out} ({len(png)} bytes)")
