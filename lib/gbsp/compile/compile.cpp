@@ -209,15 +209,16 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
       if (options.leafVolumes) model.leafVolumes = leafVolumes(graph);
       return graph;
     });
-    model.seal =
-        runStage(context, Stage::Seal, [&] { return sealOf(model, input.leakSources, map.sourceFile, diagnostics); });
+    model.seal = runStage(context, Stage::Seal, [&] {
+      SealCheck seal = sealOf(model, input.leakSources, map.sourceFile, diagnostics);
+      // A sealed level's Quake 2 areas (lib/gbsp/vis/area_flood.h), over the portals the seal used.
+      if (seal.checked && !seal.leak.leaked)
+        model.areas = floodAreas(model.tree, model.portals, seal.inside, map, diagnostics);
+      return seal;
+    });
     if (options.fill) outside = sealedOutside(model.tree, model.seal, options.fillUnreached);
   }
   const bool sealed = world && model.seal.checked && !model.seal.leak.leaked;
-  if (sealed) {
-    model.areas = runStage(context, Stage::Seal,
-                           [&] { return floodAreas(model.tree, model.portals, model.seal.inside, map, diagnostics); });
-  }
   auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
     if (world && !options.keepPortals)
       runStage(context, Stage::Portals, [&] { model.portals = PortalGraph{model.portals.box, {}, {}}; });
