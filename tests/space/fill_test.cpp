@@ -17,6 +17,7 @@
 #include "gbsp/formats/map_input.h"
 #include "gbsp/gbspfile/gbsp_format.h"
 #include "gbsp/model/contents.h"
+#include "gbsp/portals/portals.h"
 #include "gbsp/query/query.h"
 #include "gbsp/space/fill.h"
 #include "gbsp/verify/hidden_check.h"
@@ -141,6 +142,58 @@ TEST(fill, withoutAnEntityOrWithALeakOnlyBuriedFragmentsGo) {
   const CompileOutput kept = compileRoom(room(true), false);
   EXPECT_TRUE(kept.world().tree.hiddenFragments.empty());
   EXPECT_EQ(kept.world().fill.fragmentsBefore, 0u);  // the stage did not run
+}
+
+// The fill writes its new vertex table over the old one when the old one has room behind it
+// (the build leaves it), else beside it: both give the same tables. The tree is reversed in
+// memory first (each fragment's vertices moved to the mirror place), so the fragments read
+// from before where they go, not only the hidden ones, are copied aside.
+TEST(fill, theTableWrittenOverTheOldOneIsTheOneWrittenBesideIt) {
+  Diagnostics diagnostics;
+  CompileOptions options = unmergedOptions();
+  options.fill = false;
+  options.tjunctions = false;
+  const CompileOutput out = compileMap(room(true), options, diagnostics);
+  const Model& world = out.world();
+  ASSERT_TRUE(world.seal.checked && !world.seal.leak.leaked);
+  const std::vector<uint8_t> outside = sealedOutside(world.tree, world.seal);
+  auto reversed = [](Tree tree) {
+    std::vector<Vertex> vertices(tree.vertices.size());
+    size_t end = vertices.size();
+    for (Fragment& f : tree.fragments) {
+      end -= f.vertexCount;
+      std::copy_n(tree.vertices.begin() + f.firstVertex, f.vertexCount, vertices.begin() + end);
+      f.firstVertex = static_cast<uint32_t>(end);
+    }
+    EXPECT_EQ(end, 0u);  // no hidden fragment yet: every vertex belongs to a drawn one
+    tree.vertices = std::move(vertices);
+    return tree;
+  };
+  for (const bool mirror : {false, true}) {
+    Tree beside = mirror ? reversed(world.tree) : world.tree;
+    beside.vertices.shrink_to_fit();  // no room: the new table is written beside the old one
+    Tree over = beside;
+    over.vertices.reserve(over.vertices.size() * 3);  // room: it is written over the old one
+    const FillReport a = fillAndHide(beside, outside);
+    const Vertex* table = over.vertices.data();
+    const FillReport b = fillAndHide(over, outside);
+    EXPECT_EQ(over.vertices.data(), table) << "the table was not written in place";
+    ASSERT_GT(a.fragmentsCut, 0u);
+    ASSERT_GT(a.hiddenFacingOutside, 0u);
+    EXPECT_EQ(a.fragmentsAfter, b.fragmentsAfter);
+    EXPECT_EQ(beside.vertices, over.vertices) << "mirror " << mirror;
+    ASSERT_EQ(beside.fragments.size(), over.fragments.size());
+    for (size_t k = 0; k < beside.fragments.size(); ++k) {
+      EXPECT_EQ(beside.fragments[k].firstVertex, over.fragments[k].firstVertex);
+      EXPECT_EQ(beside.fragments[k].vertexCount, over.fragments[k].vertexCount);
+      EXPECT_EQ(beside.fragments[k].sourcePolygon, over.fragments[k].sourcePolygon);
+    }
+    ASSERT_EQ(beside.hiddenFragments.size(), over.hiddenFragments.size());
+    for (size_t k = 0; k < beside.hiddenFragments.size(); ++k) {
+      EXPECT_EQ(beside.hiddenFragments[k].fragment.firstVertex, over.hiddenFragments[k].fragment.firstVertex);
+    }
+    EXPECT_TRUE(verifyTree(over).ok());
+  }
 }
 
 TEST(fill, hiddenFragmentsAndOutsideLeavesSurviveTheFile) {

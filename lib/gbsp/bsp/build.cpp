@@ -297,7 +297,9 @@ void splice(Piece& root, Tree& tree) {
   }
   tree.nodes.reserve(nodeCount);
   tree.fragments.reserve(fragmentCount);
-  tree.vertices.reserve(vertexCount);
+  // Room behind the vertices for the stages that rewrite the table in place (the fill's pieces,
+  // lib/gbsp/space/fill.h, then the T-junction repair's corners): never written, never resident.
+  tree.vertices.reserve(vertexCount * 2);
 
   auto appendFragments = [&tree](std::span<const LocalFragment> fragments, uint32_t nodeIndex) {
     for (const LocalFragment& local : fragments) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -501,33 +502,87 @@ class TableRebuild {
   // The table holds the fragments end to end with room behind them for the T-junction repair
   // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
   // table beside it: half the drawn vertices again. Room never written is never made resident.
+  // When the old table has that room (the build reserves it), the new one is written over it
+  // (writeInPlace); otherwise beside it.
   void write() {
     std::stable_sort(hidden_.begin(), hidden_.end(),
                      [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
     size_t drawnVertices = 0, hiddenVertices = 0;
     for (const Out& out : kept_) drawnVertices += out.vertices.size();
     for (const OutHidden& h : hidden_) hiddenVertices += h.out.vertices.size();
-    std::vector<Vertex> vertices;
-    vertices.reserve(drawnVertices + hiddenVertices + drawnVertices / 2);
-    auto place = [&vertices](const Out& out) {
-      Fragment fragment = out.fragment;
-      fragment.firstVertex = static_cast<uint32_t>(vertices.size());
-      fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
-      vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
-      return fragment;
-    };
+    const size_t total = drawnVertices + hiddenVertices;
+    const size_t room = total + drawnVertices / 2;
     std::vector<Fragment> fragments;
     fragments.reserve(kept_.size());
-    for (const Out& out : kept_) fragments.push_back(place(out));
     std::vector<HiddenFragment> hiddenFragments;
     hiddenFragments.reserve(hidden_.size());
+    if (tree_.vertices.capacity() >= room) {
+      writeInPlace(total);
+    } else {
+      std::vector<Vertex> vertices;
+      vertices.reserve(room);
+      for (const Out& out : kept_) vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
+      for (const OutHidden& h : hidden_) vertices.insert(vertices.end(), h.out.vertices.begin(), h.out.vertices.end());
+      tree_.vertices = std::move(vertices);
+    }
+    uint32_t next = 0;
+    auto place = [&next](const Out& out) {
+      Fragment fragment = out.fragment;
+      fragment.firstVertex = next;
+      fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
+      next += fragment.vertexCount;
+      return fragment;
+    };
+    for (const Out& out : kept_) fragments.push_back(place(out));
     for (const OutHidden& h : hidden_) hiddenFragments.push_back({place(h.out), h.opposite, h.facedOutside});
     tree_.fragments = std::move(fragments);
     tree_.hiddenFragments = std::move(hiddenFragments);
-    tree_.vertices = std::move(vertices);
   }
 
  private:
+  // The new table over the old one. Each fragment's vertices go to the end of those written
+  // so far, in the table's order; one read from the old table at or after where it goes is
+  // still there when its turn comes (everything written lies before it), and a forward copy
+  // may overlap it. The others (read from before where they go: mostly the hidden ones, which
+  // move to the end) are first copied aside. Only those, not the whole table, are alive twice.
+  void writeInPlace(size_t total) {
+    std::vector<Vertex>& table = tree_.vertices;
+    const Vertex* oldBegin = table.data();
+    const Vertex* oldEnd = oldBegin + table.size();
+    const std::less<const Vertex*> before;
+    auto inOld = [&](std::span<const Vertex> v) {
+      return !v.empty() && !before(v.data(), oldBegin) && before(v.data(), oldEnd);
+    };
+    std::vector<std::span<const Vertex>*> sources;
+    sources.reserve(kept_.size() + hidden_.size());
+    for (Out& out : kept_) sources.push_back(&out.vertices);
+    for (OutHidden& h : hidden_) sources.push_back(&h.out.vertices);
+    size_t aside = 0, at = 0;
+    for (const std::span<const Vertex>* v : sources) {
+      if (inOld(*v) && before(v->data(), oldBegin + at)) aside += v->size();
+      at += v->size();
+    }
+    std::vector<Vertex> copies;
+    copies.reserve(aside);
+    at = 0;
+    for (std::span<const Vertex>* v : sources) {
+      const size_t count = v->size();
+      if (inOld(*v) && before(v->data(), oldBegin + at)) {
+        const size_t first = copies.size();
+        copies.insert(copies.end(), v->begin(), v->end());
+        *v = std::span<const Vertex>(copies).subspan(first, count);
+      }
+      at += count;
+    }
+    if (total > table.size()) table.resize(total);  // within the capacity: the data stays
+    Vertex* out = table.data();
+    for (const std::span<const Vertex>* v : sources) {
+      if (v->data() != out) std::copy(v->begin(), v->end(), out);
+      out += v->size();
+    }
+    table.resize(total);
+  }
+
   // Joins the pieces of each group (mergeConvexPieces). Each joined piece comes with the index
   // of its first part, whose record and flags it keeps.
   std::vector<std::pair<uint32_t, Out>> joinPieces(std::span<const Out> pieces, std::span<const uint64_t> groups) {
