@@ -33,27 +33,47 @@ namespace {
 // Nodes with at least this many polygons build their children as separate tasks.
 constexpr size_t kParallelCutoff = 1024;
 
-// Stable storage for the vertices of split parts: chunks never move once allocated.
+// Stable storage for the vertices of split parts: chunks never move once allocated. A polygon
+// split at a node is read no more (its parts are stored first), so its room is kept for a
+// later part with as many vertices: the arenas hold about the parts alive, not every part
+// ever made. The room of an input polygon is recycled the same way (the input outlives the
+// build's arenas, and nothing reads a split polygon's vertices after the split).
 class VertexArena {
  public:
   std::span<const Vertex> store(const std::vector<Vertex>& vertices) {
     const size_t count = vertices.size();
-    if (chunks_.empty() || used_ + count > capacity_) {
-      capacity_ = std::max(kChunkVertices, count);
-      chunks_.push_back(std::make_unique<Vertex[]>(capacity_));
-      used_ = 0;
+    Vertex* out = nullptr;
+    if (count < kRecycledCounts && !free_[count].empty()) {
+      out = free_[count].back();
+      free_[count].pop_back();
+    } else {
+      if (chunks_.empty() || used_ + count > capacity_) {
+        capacity_ = std::max(kChunkVertices, count);
+        chunks_.push_back(std::make_unique<Vertex[]>(capacity_));
+        used_ = 0;
+      }
+      out = chunks_.back().get() + used_;
+      used_ += count;
     }
-    Vertex* out = chunks_.back().get() + used_;
     std::copy(vertices.begin(), vertices.end(), out);
-    used_ += count;
     return {out, count};
+  }
+
+  // The room of a polygon's vertices that nothing will read again, viewed by `vertices` (in
+  // some thread's arena or the input, both alive until the splice has copied the fragments).
+  void recycle(std::span<const Vertex> vertices) {
+    const size_t count = vertices.size();
+    if (count == 0 || count >= kRecycledCounts) return;
+    free_[count].push_back(const_cast<Vertex*>(vertices.data()));
   }
 
  private:
   static constexpr size_t kChunkVertices = size_t(1) << 14;  // 1 MiB per chunk
+  static constexpr size_t kRecycledCounts = 32;              // parts of up to 31 vertices
   std::vector<std::unique_ptr<Vertex[]>> chunks_;
   size_t used_ = 0;
   size_t capacity_ = 0;
+  std::vector<Vertex*> free_[kRecycledCounts];
 };
 
 // Per-thread scratch for finding a node's distinct planes in linear time.
@@ -195,6 +215,7 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
           front.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
         }
         counters.reclassifiedSplits += parts.reclassified;
+        arena.recycle(polygon.vertices);
         break;
       }
     }
