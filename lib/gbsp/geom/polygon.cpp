@@ -312,29 +312,29 @@ SplitResult splitPolygon(std::span<const Vertex> vertices, const Plane& plane, d
   return result;
 }
 
-Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plane, double epsilon,
-                                 std::vector<Vec3>& back, std::vector<Vec3>& front, std::vector<Vec3>* onPlane) {
+Classification convexPointDistances(std::span<const Vec3> points, const Plane& plane, double epsilon,
+                                    std::vector<double>& distance) {
+  const size_t n = points.size();
+  distance.resize(n);
+  bool hasBack = false, hasFront = false;
+  for (size_t i = 0; i < n; ++i) {
+    double d = plane.signedDistance(points[i]);
+    if (std::abs(d) <= epsilon) d = 0.0;  // on the plane
+    distance[i] = d;
+    hasBack |= d < 0.0;
+    hasFront |= d > 0.0;
+  }
+  if (!hasBack && !hasFront) return Classification::Coincident;
+  if (!hasFront) return Classification::Back;
+  if (!hasBack) return Classification::Front;
+  return Classification::Spanning;
+}
+
+void cutConvexPoints(std::span<const Vec3> points, std::span<const double> distance, std::vector<Vec3>& back,
+                     std::vector<Vec3>& front, std::vector<Vec3>* crossings) {
   back.clear();
   front.clear();
   const size_t n = points.size();
-  std::vector<double> distance(n);
-  bool hasBack = false, hasFront = false;
-  for (size_t i = 0; i < n; ++i) {
-    distance[i] = plane.signedDistance(points[i]);
-    if (std::abs(distance[i]) <= epsilon) distance[i] = 0.0;  // on the plane
-    hasBack |= distance[i] < 0.0;
-    hasFront |= distance[i] > 0.0;
-    if (onPlane && distance[i] == 0.0) onPlane->push_back(points[i]);
-  }
-  if (!hasBack && !hasFront) return Classification::Coincident;
-  if (!hasFront) {
-    back.assign(points.begin(), points.end());
-    return Classification::Back;
-  }
-  if (!hasBack) {
-    front.assign(points.begin(), points.end());
-    return Classification::Front;
-  }
   for (size_t i = 0; i < n; ++i) {
     const size_t j = (i + 1) % n;
     const double di = distance[i], dj = distance[j];
@@ -344,12 +344,38 @@ Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plan
       const Vec3 crossing = lerp(points[i], points[j], di / (di - dj));
       back.push_back(crossing);
       front.push_back(crossing);
-      if (onPlane) onPlane->push_back(crossing);
+      if (crossings) crossings->push_back(crossing);
     }
   }
   if (back.size() < 3) back.clear();
   if (front.size() < 3) front.clear();
-  return Classification::Spanning;
+}
+
+Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plane, double epsilon,
+                                 std::vector<Vec3>& back, std::vector<Vec3>& front, std::vector<Vec3>* onPlane) {
+  back.clear();
+  front.clear();
+  std::vector<double> distance;
+  const Classification side = convexPointDistances(points, plane, epsilon, distance);
+  if (onPlane) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      if (distance[i] == 0.0) onPlane->push_back(points[i]);
+    }
+  }
+  switch (side) {
+    case Classification::Coincident:
+      break;
+    case Classification::Back:
+      back.assign(points.begin(), points.end());
+      break;
+    case Classification::Front:
+      front.assign(points.begin(), points.end());
+      break;
+    case Classification::Spanning:
+      cutConvexPoints(points, distance, back, front, onPlane);
+      break;
+  }
+  return side;
 }
 
 }  // namespace gbsp

@@ -81,6 +81,17 @@ Classification splitConvexPoints(std::span<const Vec3> points, const Plane& plan
                                  std::vector<Vec3>& back, std::vector<Vec3>& front,
                                  std::vector<Vec3>* onPlane = nullptr);
 
+// The two halves of splitConvexPoints, for cutters that keep their buffers across calls (the
+// portal cutter): the signed distance of each point from `plane` into `distance` (0 within
+// `epsilon`) and the sides they give (Coincident, Back, Front or Spanning); then, for a
+// spanning polygon, its parts from those distances (`back` and `front` cleared first; a part
+// of fewer than three points comes back empty), each crossing also appended to `crossings`
+// when given, in the polygon's order.
+Classification convexPointDistances(std::span<const Vec3> points, const Plane& plane, double epsilon,
+                                    std::vector<double>& distance);
+void cutConvexPoints(std::span<const Vec3> points, std::span<const double> distance, std::vector<Vec3>& back,
+                     std::vector<Vec3>& front, std::vector<Vec3>* crossings = nullptr);
+
 // The point where edge a→b meets the plane, with interpolated attributes; the parameter is
 // computed from the lexicographically smaller endpoint.
 Vertex edgeIntersection(const Vertex& a, const Vertex& b, const Plane& plane);

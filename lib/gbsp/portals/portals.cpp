@@ -27,42 +27,16 @@ void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Wi
   if (splitConvexPoints(winding, plane, epsilon, back, front) == Classification::Coincident) front = winding;
 }
 
-// splitConvexPoints for the cutter's hot loop: the same distances and crossings, the distances
-// kept in a buffer across calls, and nothing copied for a winding wholly on one side (most of
-// the boundary portals a node's plane is tried on). `back` and `front` receive the two pieces
-// only when the winding spans the plane (a piece of fewer than three points comes back empty).
+// splitConvexPoints for the cutter's hot loop (its two halves, polygon.h): the distances kept
+// in a buffer across calls, and nothing copied for a winding wholly on one side (most of the
+// boundary portals a node's plane is tried on). `back` and `front` receive the two pieces only
+// when the winding spans the plane (a piece of fewer than three points comes back empty).
 class WindingSplitter {
  public:
   Classification split(const Winding& points, const Plane& plane, double epsilon, Winding& back, Winding& front) {
-    const size_t n = points.size();
-    distance_.resize(n);
-    bool hasBack = false, hasFront = false;
-    for (size_t i = 0; i < n; ++i) {
-      double d = plane.signedDistance(points[i]);
-      if (std::abs(d) <= epsilon) d = 0.0;  // on the plane
-      distance_[i] = d;
-      hasBack |= d < 0.0;
-      hasFront |= d > 0.0;
-    }
-    if (!hasBack && !hasFront) return Classification::Coincident;
-    if (!hasFront) return Classification::Back;
-    if (!hasBack) return Classification::Front;
-    back.clear();
-    front.clear();
-    for (size_t i = 0; i < n; ++i) {
-      const size_t j = (i + 1) % n;
-      const double di = distance_[i], dj = distance_[j];
-      if (di <= 0.0) back.push_back(points[i]);
-      if (di >= 0.0) front.push_back(points[i]);
-      if ((di < 0.0 && dj > 0.0) || (di > 0.0 && dj < 0.0)) {
-        const Vec3 crossing = lerp(points[i], points[j], di / (di - dj));
-        back.push_back(crossing);
-        front.push_back(crossing);
-      }
-    }
-    if (back.size() < 3) back.clear();
-    if (front.size() < 3) front.clear();
-    return Classification::Spanning;
+    const Classification side = convexPointDistances(points, plane, epsilon, distance_);
+    if (side == Classification::Spanning) cutConvexPoints(points, distance_, back, front);
+    return side;
   }
 
  private:
