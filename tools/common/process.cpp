@@ -152,8 +152,8 @@ double StagePeaks::runPeak() const { return std::max(runPeak_, peakMemoryMiB());
 
 bool releaseFreeMemory() {
 #if defined(__GLIBC__)
-  const struct mallinfo2 info = mallinfo2();
-  if (info.fordblks < (size_t(64) << 20)) return false;
+  // No mallinfo2() check first: it walks every free block as the trim does, a second walk
+  // costing as much on a large level's fragmented heap as it saves on a small one's.
   malloc_trim(0);
   return true;
 #else

@@ -71,9 +71,10 @@ double peakMemoryMiB();
 // tool that resets keeps the largest peak itself (StagePeaks).
 bool resetPeakMemory();
 
-// Returns the heap's free memory to the system (glibc's malloc_trim) when it holds more than
-// 64 MiB of it: a stage's freed working set would otherwise stay resident in the allocator's
-// arenas under the next stage's. Returns whether it trimmed.
+// Returns the heap's free memory to the system (glibc's malloc_trim): a stage's freed working
+// set would otherwise stay resident in the allocator's arenas under the next stage's. Returns
+// whether it trimmed (false where the C library has no trim). The tools call it after the
+// stages where it lowers a later peak (ToolContext::releasesAfter).
 bool releaseFreeMemory();
 
 // The peak memory of each stage of a run and of the whole run: begin() before a stage starts

@@ -44,10 +44,25 @@ class ToolContext final : public Context {
   }
   void onStageEnd(Stage stage, double) override {
     peak_[size_t(stage)] = std::max(peak_[size_t(stage)], peaks_.end());
-    // What the stage freed goes back to the system before the next one grows (timed apart).
+    // What the stage freed goes back to the system before the next one grows (timed apart),
+    // after the stages whose freed working set a later stage would otherwise grow on.
+    const bool portalGraphReleased = stage == Stage::Portals && ++portalsEnded_ > 1;
+    if (!releasesAfter(stage) && !portalGraphReleased) return;
     const auto start = std::chrono::steady_clock::now();
     if (releaseFreeMemory())
       releaseSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  // Trimming costs a walk of every free block, a system call per run of free pages and the
+  // page faults of touching them again, so it runs where it lowers a later peak (measured on
+  // the generated 1M-polygon level, docs/benchmarks.md "The back stages in parallel"): after
+  // the build (the portals grow on its working set), the leaves, the portal graph's release
+  // (Stage::Portals ending a second time, after the seal or the vis; the fill grows on it), the
+  // fill (the T-junctions) and the lumps (the write and the statistics, after the T-junctions
+  // freed their grid). After the portal cut and the seal (the fill's trim follows the graph's
+  // release), the T-junctions (the lumps' trim follows), the vis and the submodels it lowers
+  // no later peak.
+  static bool releasesAfter(Stage stage) {
+    return stage == Stage::Build || stage == Stage::Leaves || stage == Stage::Fill || stage == Stage::Lumps;
   }
   void onProgress(Stage, uint64_t done, uint64_t total) override { progress_.update(done, total); }
   void onDiagnostic(const Diagnostic& diagnostic) override { printer_.print(diagnostic); }
@@ -58,6 +73,7 @@ class ToolContext final : public Context {
   StagePeaks peaks_;
   std::array<double, kStageCount> peak_{};
   double releaseSeconds_ = 0.0;
+  int portalsEnded_ = 0;  // how many times Stage::Portals has ended (the cut, then the graph's release)
 };
 
 }  // namespace gbsp::tools
