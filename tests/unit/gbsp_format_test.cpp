@@ -60,6 +60,31 @@ TEST(gbspFormat, roundTripGivesIdenticalStructuresAndBytes) {
   EXPECT_EQ(encodeGbsp(file.tree), bytes);
 }
 
+// The vertex and outline-vertex lumps are encoded in chunks of 4 MiB, the next chunk on a
+// helper thread while the last one is written: a table of several chunks decodes (the lump's
+// checksum from the chunks' matches its bytes) to the same records in the same order, -0.0
+// written as +0.0 as record by record.
+TEST(gbspFormat, largeVertexTablesEncodedInChunksDecodeToTheSameRecords) {
+  Tree tree = hallTree();
+  const size_t drawn = tree.vertices.size();
+  for (uint32_t i = 0; i < 150000; ++i) {  // 9.6 MB: three chunks
+    const double x = double(i) * 0.25;
+    tree.vertices.push_back(Vertex{{x, -x, i % 7 == 0 ? -0.0 : 1.0 + x}, {0, 0, 1}, {x * 0.5, -0.0}});
+  }
+  for (uint32_t i = 0; i < 200000; ++i) tree.outlineVertices.push_back({double(i), 2.0 * i, -0.0});  // 4.8 MB: two
+  const std::vector<uint8_t> bytes = encodeGbsp(tree);
+  GbspFile file;
+  const DecodeStatus status = decodeGbsp(bytes, file);
+  ASSERT_TRUE(status.ok) << status.message;
+  ASSERT_EQ(file.tree.vertices.size(), tree.vertices.size());
+  for (size_t i = 0; i < tree.vertices.size(); ++i) ASSERT_EQ(file.tree.vertices[i], tree.vertices[i]) << i;
+  EXPECT_FALSE(std::signbit(file.tree.vertices[drawn].position.z));
+  EXPECT_FALSE(std::signbit(file.tree.vertices[drawn + 1].uv.v));
+  ASSERT_EQ(file.tree.outlineVertices, tree.outlineVertices);
+  EXPECT_FALSE(std::signbit(file.tree.outlineVertices.back().z));
+  EXPECT_EQ(encodeGbsp(file.tree), bytes);
+}
+
 TEST(readGbspFile, readsAWrittenFileAndNamesThePathInEveryFailure) {
   const Tree tree = hallTree();
   const std::string path = ::testing::TempDir() + "/read_gbsp_file.gbsp";

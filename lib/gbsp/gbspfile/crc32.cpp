@@ -18,4 +18,8 @@ uint32_t crc32(std::span<const uint8_t> bytes, uint32_t previous) {
   return static_cast<uint32_t>(c);
 }
 
+uint32_t crc32Combine(uint32_t first, uint32_t second, uint64_t secondLength) {
+  return static_cast<uint32_t>(::crc32_combine64(first, second, static_cast<z_off64_t>(secondLength)));
+}
+
 }  // namespace gbsp

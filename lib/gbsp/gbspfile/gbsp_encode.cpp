@@ -4,6 +4,7 @@
 // gbsp/gbspfile/byte_codec.h) and in the other sources of this folder, nowhere else.
 #include <algorithm>
 #include <cstring>
+#include <future>
 
 #include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/gbspfile/crc32.h"
@@ -44,6 +45,13 @@ class BufferedSinkOutput {
     flush();
     return crc_;
   }
+  // Bytes whose CRC-32 the caller computed (`checksum`), written straight to the sink.
+  void appendChecksummed(std::span<const uint8_t> data, uint32_t checksum) {
+    flush();
+    crc_ = crc32Combine(crc_, checksum, data.size());
+    sink_.append(data);
+    flushed_ += data.size();
+  }
   void flush() {
     const std::span<const uint8_t> data(buffer_.data(), used_);
     crc_ = crc32(data, crc_);
@@ -82,6 +90,48 @@ class FileSink final : public ByteSink {
  private:
   AtomicFileWriter& file_;
 };
+
+// A writer into memory the caller sized.
+struct RawOutput {
+  uint8_t* at;
+  void append(const uint8_t* data, size_t size) {
+    std::memcpy(at, data, size);
+    at += size;
+  }
+};
+
+// Writes `records`, each `recordSize` bytes by `encode(writer, record)`, in chunks: a helper
+// thread encodes the next chunk and takes its checksum while this one hands the last one to the
+// sink (for the large lumps, the vertices: the encoding and the sink's copy overlap). The
+// bytes are those of encoding the records one by one.
+template <class Record, class Encode>
+void writeRecords(BufferedSinkOutput& out, std::span<const Record> records, size_t recordSize, Encode encode) {
+  constexpr size_t kChunkBytes = size_t(4) << 20;
+  const size_t perChunk = std::max<size_t>(1, kChunkBytes / recordSize);
+  const size_t chunks = (records.size() + perChunk - 1) / perChunk;
+  std::vector<uint8_t> buffers[2];
+  auto encodeChunk = [&](size_t chunk) {
+    const size_t first = chunk * perChunk, count = std::min(perChunk, records.size() - first);
+    std::vector<uint8_t>& bytes = buffers[chunk % 2];
+    bytes.resize(count * recordSize);
+    BasicByteWriter<RawOutput> w(RawOutput{bytes.data()});
+    for (const Record& record : records.subspan(first, count)) encode(w, record);
+    return crc32(bytes);
+  };
+  if (chunks == 0) return;
+  if (chunks == 1) {
+    const uint32_t checksum = encodeChunk(0);
+    out.appendChecksummed(buffers[0], checksum);
+    return;
+  }
+  uint32_t checksum = encodeChunk(0);
+  for (size_t chunk = 0; chunk < chunks; ++chunk) {
+    std::future<uint32_t> next;
+    if (chunk + 1 < chunks) next = std::async(std::launch::async, encodeChunk, chunk + 1);
+    out.appendChecksummed(buffers[chunk % 2], checksum);
+    if (next.valid()) checksum = next.get();
+  }
+}
 
 // Calls visit(child, node, front) for every child slot that holds no node, in the pre-order
 }  // namespace
@@ -192,12 +242,12 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   lump(LumpType::Fragments, kFragmentSize);
 
   beginLump();
-  for (const Vertex& v : tree.vertices) {
-    w.vec3Canonical(v.position);
-    w.vec3Canonical(v.normal);
-    w.f64Canonical(v.uv.u);
-    w.f64Canonical(v.uv.v);
-  }
+  writeRecords(out, std::span<const Vertex>(tree.vertices), kVertexSize, [](auto& writer, const Vertex& v) {
+    writer.vec3Canonical(v.position);
+    writer.vec3Canonical(v.normal);
+    writer.f64Canonical(v.uv.u);
+    writer.f64Canonical(v.uv.v);
+  });
   lump(LumpType::Vertices, kVertexSize);
 
   beginLump();
@@ -237,7 +287,8 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
 
   beginLump();
   if (hasOutlines) {
-    for (const Vec3& v : tree.outlineVertices) w.vec3Canonical(v);
+    writeRecords(out, std::span<const Vec3>(tree.outlineVertices), kOutlineVertexSize,
+                 [](auto& writer, const Vec3& v) { writer.vec3Canonical(v); });
   }
   lump(LumpType::OutlineVertices, kOutlineVertexSize);
 
