@@ -37,103 +37,48 @@ uint64_t mix(uint64_t x) {
   return x;
 }
 
-// Fragments, cells and slots are taken in blocks of this many by the grid's parallel loops.
-constexpr size_t kGridBlock = 4096;
-
-// The blocks' lists end to end, in block order (each block's list freed as it is copied).
-template <class T>
-std::vector<T> joinBlocks(std::vector<std::vector<T>>& blocks) {
-  size_t total = 0;
-  for (const std::vector<T>& block : blocks) total += block.size();
-  std::vector<T> joined;
-  joined.reserve(total);
-  for (std::vector<T>& block : blocks) {
-    joined.insert(joined.end(), block.begin(), block.end());
-    std::vector<T>().swap(block);
-  }
-  return joined;
-}
-
 // The drawn vertices' positions, listed per grid cell: each in every cell its box of
 // `margin` meets (one cell mostly, at most eight).
 class PositionGrid {
  public:
-  // Runs inside the caller's task arena (its threads); the result does not depend on them.
   PositionGrid(const Tree& tree, double cellSize, double margin, const Vec3& lo) : size_(cellSize), lo_(lo) {
-    // Blocks of fragments list their vertices' cells in parallel, each at its place in one
-    // table (counted first, so that the table is never held twice); the sort below being by a
-    // total order, the result does not depend on the blocks.
-    const size_t fragmentCount = tree.fragments.size();
-    const size_t blockCount = (fragmentCount + kGridBlock - 1) / kGridBlock;
-    auto listBlock = [&](size_t block, auto&& list) {
-      for (size_t f = block * kGridBlock; f < std::min(fragmentCount, (block + 1) * kGridBlock); ++f) {
-        const Fragment& fragment = tree.fragments[f];
-        for (uint32_t v = fragment.firstVertex; v < fragment.firstVertex + fragment.vertexCount; ++v) {
-          const Vec3& p = tree.vertices[v].position;
-          const std::array<int64_t, 3> a = cellOf(p - Vec3{margin, margin, margin});
-          const std::array<int64_t, 3> b = cellOf(p + Vec3{margin, margin, margin});
-          for (int64_t x = a[0]; x <= b[0]; ++x)
-            for (int64_t y = a[1]; y <= b[1]; ++y)
-              for (int64_t z = a[2]; z <= b[2]; ++z) list(packCell(x, y, z), v);
-        }
+    std::vector<Entry> entries;
+    entries.reserve(tree.vertices.size() + tree.vertices.size() / 16);
+    for (const Fragment& f : tree.fragments) {
+      for (uint32_t v = f.firstVertex; v < f.firstVertex + f.vertexCount; ++v) {
+        const Vec3& p = tree.vertices[v].position;
+        const std::array<int64_t, 3> a = cellOf(p - Vec3{margin, margin, margin});
+        const std::array<int64_t, 3> b = cellOf(p + Vec3{margin, margin, margin});
+        for (int64_t x = a[0]; x <= b[0]; ++x)
+          for (int64_t y = a[1]; y <= b[1]; ++y)
+            for (int64_t z = a[2]; z <= b[2]; ++z) entries.push_back({packCell(x, y, z), v});
       }
-    };
-    std::vector<size_t> blockFirst(blockCount + 1, 0);
-    tbb::parallel_for(size_t(0), blockCount, [&](size_t block) {
-      size_t count = 0;
-      listBlock(block, [&](uint64_t, uint32_t) { ++count; });
-      blockFirst[block + 1] = count;
-    });
-    for (size_t block = 0; block < blockCount; ++block) blockFirst[block + 1] += blockFirst[block];
-    std::vector<Entry> entries(blockFirst[blockCount]);
-    tbb::parallel_for(size_t(0), blockCount, [&](size_t block) {
-      Entry* out = entries.data() + blockFirst[block];
-      listBlock(block, [&](uint64_t cell, uint32_t v) { *out++ = Entry{cell, v}; });
-    });
+    }
     // A total order (cell, then vertex index): the sorted list does not depend on the sort's
     // schedule.
     tbb::parallel_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
       return a.cell != b.cell ? a.cell < b.cell : a.vertex < b.vertex;
     });
-    std::vector<size_t> cellStart;  // where each cell's run of entries begins, then the end
-    for (size_t i = 0; i < entries.size(); ++i) {
-      if (i == 0 || entries[i].cell != entries[i - 1].cell) cellStart.push_back(i);
-    }
-    const size_t cells = cellStart.size();
-    cellStart.push_back(entries.size());
-    // Each cell's distinct positions, in lexicographic order, made by blocks of cells in
-    // parallel and laid end to end in the order of the cells.
-    const size_t cellBlocks = (cells + kGridBlock - 1) / kGridBlock;
-    std::vector<std::vector<Vec3>> blockPositions(cellBlocks);
-    std::vector<uint32_t> cellCount(cells);
-    tbb::parallel_for(size_t(0), cellBlocks, [&](size_t block) {
-      std::vector<Vec3>& out = blockPositions[block];
-      for (size_t c = block * kGridBlock; c < std::min(cells, (block + 1) * kGridBlock); ++c) {
-        const size_t first = out.size();
-        for (size_t k = cellStart[c]; k < cellStart[c + 1]; ++k)
-          out.push_back(tree.vertices[entries[k].vertex].position);
-        std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), lexicographicallyLess);
-        out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
-        cellCount[c] = static_cast<uint32_t>(out.size() - first);
-      }
-    });
-    // The cells' keys kept, the entries go before the positions are joined (never both held
-    // with two copies of the positions).
-    std::vector<uint64_t> cellKey(cells);
-    for (size_t c = 0; c < cells; ++c) cellKey[c] = entries[cellStart[c]].cell;
-    std::vector<Entry>().swap(entries);
-    std::vector<size_t>().swap(cellStart);
-    positions_ = joinBlocks(blockPositions);
+    size_t cells = 0;
+    for (size_t i = 0; i < entries.size(); ++i) cells += i == 0 || entries[i].cell != entries[i - 1].cell;
     size_t capacity = 16;
     while (capacity < 2 * cells) capacity *= 2;
     slots_.assign(capacity, Slot{});
-    uint32_t begin = 0;
-    for (size_t c = 0; c < cells; ++c) {
-      const uint64_t key = cellKey[c];
-      size_t s = mix(key) & (capacity - 1);
+    positions_.reserve(entries.size() / 4);
+    std::vector<Vec3> cell;
+    for (size_t i = 0; i < entries.size();) {
+      size_t end = i + 1;
+      while (end < entries.size() && entries[end].cell == entries[i].cell) ++end;
+      // The cell's distinct positions, in lexicographic order.
+      cell.clear();
+      for (size_t k = i; k < end; ++k) cell.push_back(tree.vertices[entries[k].vertex].position);
+      std::sort(cell.begin(), cell.end(), lexicographicallyLess);
+      cell.erase(std::unique(cell.begin(), cell.end()), cell.end());
+      size_t s = mix(entries[i].cell) & (capacity - 1);
       while (slots_[s].cell != kEmpty) s = (s + 1) & (capacity - 1);
-      slots_[s] = Slot{key, begin, begin + cellCount[c]};
-      begin += cellCount[c];
+      slots_[s] = Slot{entries[i].cell, uint32_t(positions_.size()), uint32_t(positions_.size() + cell.size())};
+      positions_.insert(positions_.end(), cell.begin(), cell.end());
+      i = end;
     }
   }
 
@@ -157,38 +102,31 @@ class PositionGrid {
   // the margin: such a neighbour is listed in the position's own cell), the pair (position,
   // the smallest such one); sorted by position.
   std::vector<std::pair<Vec3, Vec3>> closePairs(double distance) const {
-    // Blocks of slots in parallel; each position is looked at in its own cell only, so every
-    // position is the first of at most one pair and the sort's order is total.
-    const size_t blockCount = (slots_.size() + kGridBlock - 1) / kGridBlock;
-    std::vector<std::vector<std::pair<Vec3, Vec3>>> blockPairs(blockCount);
-    tbb::parallel_for(size_t(0), blockCount, [&](size_t block) {
-      for (size_t at = block * kGridBlock; at < std::min(slots_.size(), (block + 1) * kGridBlock); ++at) {
-        const Slot& slot = slots_[at];
-        if (slot.cell == kEmpty) continue;
-        const std::array<int64_t, 3> here{int64_t(slot.cell >> 42), int64_t((slot.cell >> 21) & (kCellsPerAxis - 1)),
-                                          int64_t(slot.cell & (kCellsPerAxis - 1))};
-        const std::span<const Vec3> cell = std::span<const Vec3>(positions_).subspan(slot.begin, slot.end - slot.begin);
-        for (size_t k = 0; k < cell.size(); ++k) {
-          const Vec3& p = cell[k];
-          if (cellOf(p) != here) continue;  // a margin copy: its own cell looks at it
-          // The cell is in lexicographic order: the candidates are the earlier positions whose
-          // x is within `distance`, the first one close enough being the smallest.
-          size_t q = std::lower_bound(cell.begin(), cell.begin() + static_cast<std::ptrdiff_t>(k), p.x - distance,
-                                      [](const Vec3& a, double x) { return a.x < x; }) -
-                     cell.begin();
-          for (; q < k; ++q) {
-            const Vec3 d = cell[q] - p;
-            if (dot(d, d) <= distance * distance) {
-              blockPairs[block].emplace_back(p, cell[q]);
-              break;
-            }
+    std::vector<std::pair<Vec3, Vec3>> pairs;
+    for (const Slot& slot : slots_) {
+      if (slot.cell == kEmpty) continue;
+      const std::array<int64_t, 3> here{int64_t(slot.cell >> 42), int64_t((slot.cell >> 21) & (kCellsPerAxis - 1)),
+                                        int64_t(slot.cell & (kCellsPerAxis - 1))};
+      const std::span<const Vec3> cell = std::span<const Vec3>(positions_).subspan(slot.begin, slot.end - slot.begin);
+      for (size_t k = 0; k < cell.size(); ++k) {
+        const Vec3& p = cell[k];
+        if (cellOf(p) != here) continue;  // a margin copy: its own cell looks at it
+        // The cell is in lexicographic order: the candidates are the earlier positions whose x
+        // is within `distance`, the first one close enough being the smallest.
+        size_t q = std::lower_bound(cell.begin(), cell.begin() + static_cast<std::ptrdiff_t>(k), p.x - distance,
+                                    [](const Vec3& a, double x) { return a.x < x; }) -
+                   cell.begin();
+        for (; q < k; ++q) {
+          const Vec3 d = cell[q] - p;
+          if (dot(d, d) <= distance * distance) {
+            pairs.emplace_back(p, cell[q]);
+            break;
           }
         }
       }
-    });
-    std::vector<std::pair<Vec3, Vec3>> pairs = joinBlocks(blockPairs);
-    tbb::parallel_sort(pairs.begin(), pairs.end(),
-                       [](const auto& a, const auto& b) { return lexicographicallyLess(a.first, b.first); });
+    }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const auto& a, const auto& b) { return lexicographicallyLess(a.first, b.first); });
     return pairs;
   }
 
