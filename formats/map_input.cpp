@@ -26,12 +26,12 @@ Map readMapFile(const std::string& path, const InputOptions& options, Diagnostic
     if (options.format != "obj" && options.format != "gltf" && options.format != "glb" && options.format != "map") {
       throwInputError(path, 0, "", "unknown input format '" + options.format + "' (expected obj, gltf, glb or map)");
     }
-    if (options.format == "obj") return readObjFile(path, diagnostics);
+    if (options.format == "obj") return readObjFile(path, diagnostics, ObjOptions{options.threads});
     if (options.format == "map") return parseQuakeMap(readFileText(path), path, diagnostics);
     return readGltfFile(path, GltfOptions{options.scene}, diagnostics);
   }
   const std::string ext = lowerExtension(path);
-  if (ext == "obj") return readObjFile(path, diagnostics);
+  if (ext == "obj") return readObjFile(path, diagnostics, ObjOptions{options.threads});
   if (ext == "gltf" || ext == "glb") return readGltfFile(path, GltfOptions{options.scene}, diagnostics);
   if (ext == "map") return parseQuakeMap(readFileText(path), path, diagnostics);
   if (ext.empty()) {
@@ -47,7 +47,7 @@ Map readMapBytes(std::span<const uint8_t> bytes, const std::string& name, const 
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   Map map;
   if (options.format == "obj") {
-    map = parseObj(text, name, diagnostics);
+    map = parseObj(text, name, diagnostics, ObjOptions{options.threads});
   } else if (options.format == "map") {
     map = parseQuakeMap(text, name, diagnostics);
   } else if (options.format == "gltf" || options.format == "glb") {

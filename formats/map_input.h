@@ -11,8 +11,9 @@
 namespace gbsp {
 
 struct InputOptions {
-  int scene = -1;      // glTF: the scene to read (-1: the default scene)
-  std::string format;  // obj, gltf, glb or map; empty: from the file's extension
+  int scene = -1;        // glTF: the scene to read (-1: the default scene)
+  std::string format;    // obj, gltf, glb or map; empty: from the file's extension
+  unsigned threads = 0;  // OBJ: the reader's threads (0: one per core); the map is the same for any
 };
 
 // The input formats, as InputOptions::format names them.

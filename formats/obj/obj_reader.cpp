@@ -8,6 +8,12 @@
 #include <optional>
 #include <set>
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
+
 #include "gbsp/entity/manifest.h"
 #include "gbsp/io/file_io.h"
 #include "gbsp/model/contents.h"
@@ -45,51 +51,33 @@ bool isBlank(std::string_view text) {
   return true;
 }
 
-class ObjParser {
+// A face's vertices and attribute flags, as a chunk's task resolves them (the ordered pass
+// gives it its material and makes it a Face of its brush).
+struct ResolvedFace {
+  std::vector<Vertex> vertices;
+  uint32_t attributes = 0;
+};
+
+// How many positions, texture coordinates and normals: those defined before a line, or a
+// chunk's.
+struct VertexCounts {
+  size_t positions = 0;
+  size_t uvs = 0;
+  size_t normals = 0;
+};
+
+// The statements of one line that need no state of the file but the vertices defined before
+// it: numbers, vectors and a face's vertex references. Each chunk task has its own; `line` is
+// the line its errors name.
+class LineReader {
  public:
-  ObjParser(std::string_view text, const std::string& fileName, Diagnostics& diagnostics)
-      : text_(text), file_(fileName), diagnostics_(diagnostics) {}
+  explicit LineReader(const std::string& fileName) : file_(fileName) {}
 
-  Map parse() {
-    map_.sourceFile = file_;
-    map_.inputFiles.push_back(file_);
-    if (isBlank(text_)) {
-      throwInputError(file_, 0, "",
-                      text_.empty()
-                          ? "the file is empty (expected OBJ text with 'v' and 'f' statements)"
-                          : "the file holds only white space (expected OBJ text with 'v' and 'f' statements)");
-    }
-    objectsDefineBrushes_ = hasObjectStatement();
-    size_t position = 0;
-    while (position < text_.size()) {
-      size_t end = text_.find('\n', position);
-      if (end == std::string_view::npos) end = text_.size();
-      ++line_;
-      parseLine(text_.substr(position, end - position));
-      position = end + 1;
-    }
-    finishBrush();
-    linkBrushesToEntities();
-    return std::move(map_);
-  }
+  uint32_t line = 0;
 
- private:
-  [[noreturn]] void fail(const std::string& message) { throwInputError(file_, line_, "", message); }
+  [[noreturn]] void fail(const std::string& message) const { throwInputError(file_, line, "", message); }
 
-  bool hasObjectStatement() const {
-    size_t position = 0;
-    while (position < text_.size()) {
-      std::string_view rest = text_.substr(position, text_.find('\n', position) - position);
-      std::string_view keyword = nextToken(rest);
-      if (keyword == "o") return true;
-      const size_t end = text_.find('\n', position);
-      if (end == std::string_view::npos) break;
-      position = end + 1;
-    }
-    return false;
-  }
-
-  double parseNumber(std::string_view token, const char* what) {
+  double parseNumber(std::string_view token, const char* what) const {
     double value = 0.0;
     const char* begin = token.data();
     const char* end = token.data() + token.size();
@@ -119,7 +107,7 @@ class ObjParser {
     return value;
   }
 
-  void parseVector(std::string_view rest, int required, int allowed, const char* what, double* out) {
+  void parseVector(std::string_view rest, int required, int allowed, const char* what, double* out) const {
     int count = 0;
     for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
       if (count >= allowed)
@@ -132,7 +120,7 @@ class ObjParser {
   }
 
   // Resolves a 1-based (or negative, relative) OBJ index into a 0-based one.
-  size_t resolveIndex(std::string_view token, size_t available, const char* what) {
+  size_t resolveIndex(std::string_view token, size_t available, const char* what) const {
     long long value = 0;
     auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
     if (token.empty() || ec != std::errc() || ptr != token.data() + token.size()) {
@@ -144,6 +132,278 @@ class ObjParser {
            " defined so far; indices count from 1, negative ones back from the last)");
     }
     return static_cast<size_t>(index);
+  }
+
+  // The face of an 'f' statement's tokens (`rest`), its references resolved among the first
+  // `available` vertices of `pools` (those defined before the line).
+  template <class Pools>
+  ResolvedFace parseFace(std::string_view rest, const Pools& pools, const VertexCounts& available) const {
+    ResolvedFace face;
+    face.vertices.reserve(4);  // most faces are triangles or quads: one allocation
+    bool allUv = true, allNormal = true;
+    for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
+      Vertex vertex;
+      const size_t slash1 = token.find('/');
+      const std::string_view positionPart = token.substr(0, slash1);
+      vertex.position = pools.position(resolveIndex(positionPart, available.positions, "vertex"));
+      bool hasUv = false, hasNormal = false;
+      if (slash1 != std::string_view::npos) {
+        std::string_view tail = token.substr(slash1 + 1);
+        const size_t slash2 = tail.find('/');
+        const std::string_view uvPart = tail.substr(0, slash2);
+        if (!uvPart.empty()) {
+          vertex.uv = pools.uv(resolveIndex(uvPart, available.uvs, "texture coordinate"));
+          hasUv = true;
+        }
+        if (slash2 != std::string_view::npos) {
+          const std::string_view normalPart = tail.substr(slash2 + 1);
+          if (normalPart.find('/') != std::string_view::npos)
+            fail("face vertex \"" + printable(token) + "\" has too many '/'");
+          if (!normalPart.empty()) {
+            vertex.normal = pools.normal(resolveIndex(normalPart, available.normals, "normal"));
+            hasNormal = true;
+          }
+        }
+      }
+      allUv &= hasUv;
+      allNormal &= hasNormal;
+      face.vertices.push_back(vertex);
+    }
+    if (face.vertices.empty()) fail("face has no vertices");
+    face.attributes = (allUv ? kHasUv : 0u) | (allNormal ? kHasNormal : 0u);
+    return face;
+  }
+
+ private:
+  const std::string& file_;
+};
+
+// A line of a chunk that the ordered pass (ObjParser::parse) handles: a face, whose vertices
+// are resolved in the chunk's task, or any statement but 'v', 'vt' and 'vn'.
+struct Statement {
+  std::string_view text;  // a face's tokens after 'f'; otherwise the whole line
+  uint32_t line = 0;      // in the chunk, from 1
+  // The positions, texture coordinates and normals defined earlier in the chunk.
+  uint32_t positions = 0, uvs = 0, normals = 0;
+  bool face = false;
+};
+
+// A run of whole lines parsed by one task: its vertices, its other statements in order, and
+// its first error, which the ordered pass reports when it gets there (an error of an earlier
+// line, in this chunk or before it, is reported instead).
+struct Chunk {
+  std::string owned;  // the text when the chunk holds it (a piece of a file), freed once taken in
+  std::string_view text;
+  uint32_t firstLine = 0;  // the file's lines before the chunk
+  uint32_t lineCount = 0;
+  bool hasObject = false;  // an 'o' statement (anywhere in the chunk, even after its error)
+  std::vector<Vec3> positions;
+  std::vector<Vec2> uvs;
+  std::vector<Vec3> normals;
+  std::vector<Statement> statements;
+  std::vector<ResolvedFace> faces;  // the faces of `statements`, in order
+  uint32_t errorLine = 0;           // in the chunk; 0 when the chunk has no error
+  std::string errorMessage;
+};
+
+// Splits `text` into chunks of whole lines, about `chunkBytes` each.
+std::vector<Chunk> splitIntoChunks(std::string_view text, size_t chunkBytes) {
+  std::vector<Chunk> chunks;
+  size_t begin = 0;
+  while (begin < text.size()) {
+    size_t end = begin + std::max<size_t>(chunkBytes, 1);
+    if (end >= text.size()) {
+      end = text.size();
+    } else {
+      const size_t newline = text.find('\n', end - 1);
+      end = newline == std::string_view::npos ? text.size() : newline + 1;
+    }
+    Chunk chunk;
+    chunk.text = text.substr(begin, end - begin);
+    chunks.push_back(std::move(chunk));
+    begin = end;
+  }
+  return chunks;
+}
+
+// The first pass of a chunk: counts its lines, parses its vertices and lists its other
+// statements. It stops parsing at the first error but still looks for 'o' statements, which
+// decide what 'g' means in the whole file.
+void scanChunk(Chunk& chunk, const std::string& fileName) {
+  LineReader reader(fileName);
+  uint32_t line = 0;
+  const std::string_view text = chunk.text;
+  size_t position = 0;
+  while (position < text.size()) {
+    size_t end = text.find('\n', position);
+    if (end == std::string_view::npos) end = text.size();
+    ++line;
+    const std::string_view lineText = text.substr(position, end - position);
+    position = end + 1;
+    std::string_view rest = lineText;
+    const std::string_view keyword = nextToken(rest);
+    if (keyword == "o") chunk.hasObject = true;
+    if (keyword.empty() || chunk.errorLine != 0) continue;
+    try {
+      if (keyword == "v") {
+        double xyzw[4] = {0, 0, 0, 1};
+        reader.parseVector(rest, 3, 4, "vertex position", xyzw);
+        chunk.positions.push_back(Vec3{xyzw[0], xyzw[1], xyzw[2]});
+      } else if (keyword == "vt") {
+        double uvw[3] = {0, 0, 0};
+        reader.parseVector(rest, 1, 3, "texture coordinate", uvw);
+        chunk.uvs.push_back(Vec2{uvw[0], uvw[1]});
+      } else if (keyword == "vn") {
+        double xyz[3] = {0, 0, 0};
+        reader.parseVector(rest, 3, 3, "normal", xyz);
+        chunk.normals.push_back(Vec3{xyz[0], xyz[1], xyz[2]});
+      } else {
+        const bool face = keyword == "f";
+        chunk.statements.push_back(Statement{face ? rest : lineText, line, uint32_t(chunk.positions.size()),
+                                             uint32_t(chunk.uvs.size()), uint32_t(chunk.normals.size()), face});
+      }
+    } catch (const Error& error) {
+      chunk.errorLine = line;
+      chunk.errorMessage = error.diagnostic().message;
+    }
+  }
+  chunk.lineCount = line;
+}
+
+// The vertices of every chunk, addressed by their index in the file.
+class VertexPools {
+ public:
+  explicit VertexPools(const std::vector<Chunk>& chunks) : chunks_(chunks) {
+    starts_.resize(chunks.size() + 1);
+    for (size_t c = 0; c < chunks.size(); ++c) {
+      starts_[c + 1].positions = starts_[c].positions + chunks[c].positions.size();
+      starts_[c + 1].uvs = starts_[c].uvs + chunks[c].uvs.size();
+      starts_[c + 1].normals = starts_[c].normals + chunks[c].normals.size();
+    }
+  }
+  // Defined before chunk `c`.
+  const VertexCounts& start(size_t c) const { return starts_[c]; }
+
+  const Vec3& position(size_t index) const { return find(index, &VertexCounts::positions, &Chunk::positions); }
+  const Vec2& uv(size_t index) const { return find(index, &VertexCounts::uvs, &Chunk::uvs); }
+  const Vec3& normal(size_t index) const { return find(index, &VertexCounts::normals, &Chunk::normals); }
+
+ private:
+  template <class T>
+  const T& find(size_t index, size_t VertexCounts::*count, std::vector<T> Chunk::*pool) const {
+    // The last chunk that starts at or before `index` and holds some of the pool.
+    const auto after = std::upper_bound(starts_.begin(), starts_.end(), index,
+                                        [&](size_t i, const VertexCounts& s) { return i < s.*count; });
+    const size_t c = size_t(after - starts_.begin()) - 1;
+    return (chunks_[c].*pool)[index - starts_[c].*count];
+  }
+
+  const std::vector<Chunk>& chunks_;
+  std::vector<VertexCounts> starts_;
+};
+
+// The second pass of a chunk: its faces, their references resolved among the vertices of the
+// file defined before each face. Stops at the first error (which comes before the first
+// pass's, as faces after that were not listed).
+void resolveFaces(Chunk& chunk, const VertexPools& pools, size_t c, const std::string& fileName) {
+  LineReader reader(fileName);
+  const VertexCounts& start = pools.start(c);
+  size_t faceCount = 0;
+  for (const Statement& statement : chunk.statements) faceCount += statement.face;
+  chunk.faces.reserve(faceCount);
+  for (const Statement& statement : chunk.statements) {
+    if (!statement.face) continue;
+    reader.line = chunk.firstLine + statement.line;
+    const VertexCounts available{start.positions + statement.positions, start.uvs + statement.uvs,
+                                 start.normals + statement.normals};
+    try {
+      chunk.faces.push_back(reader.parseFace(statement.text, pools, available));
+    } catch (const Error& error) {
+      chunk.errorLine = statement.line;
+      chunk.errorMessage = error.diagnostic().message;
+      return;
+    }
+  }
+}
+
+class ObjParser {
+ public:
+  // `chunks`: the text in runs of whole lines, in order (their text set).
+  ObjParser(std::vector<Chunk> chunks, const std::string& fileName, Diagnostics& diagnostics, const ObjOptions& options)
+      : chunks_(std::move(chunks)), file_(fileName), diagnostics_(diagnostics), options_(options) {}
+
+  // The chunks are scanned and their faces resolved in parallel; then one pass over their
+  // statements in order builds the brushes, so the map, the warnings and the first error are
+  // those of reading the file line by line, for any thread count and chunk size.
+  Map parse() {
+    map_.sourceFile = file_;
+    map_.inputFiles.push_back(file_);
+    std::vector<Chunk>& chunks = chunks_;
+    if (std::all_of(chunks.begin(), chunks.end(), [](const Chunk& c) { return isBlank(c.text); })) {
+      throwInputError(file_, 0, "",
+                      chunks.empty()
+                          ? "the file is empty (expected OBJ text with 'v' and 'f' statements)"
+                          : "the file holds only white space (expected OBJ text with 'v' and 'f' statements)");
+    }
+    const unsigned wanted = options_.threads ? options_.threads : unsigned(tbb::info::default_concurrency());
+    const unsigned allowed =
+        static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
+    arena.execute([&] { tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) { scanChunk(chunks[c], file_); }); });
+    // Faces are resolved up to the first chunk with an error: the ordered pass stops there.
+    size_t resolved = chunks.size();
+    for (size_t c = 0; c < chunks.size(); ++c) {
+      if (c > 0) chunks[c].firstLine = chunks[c - 1].firstLine + chunks[c - 1].lineCount;
+      objectsDefineBrushes_ |= chunks[c].hasObject;
+      if (chunks[c].errorLine != 0 && resolved == chunks.size()) resolved = c + 1;
+    }
+    // Each window of chunks is resolved while the ordered pass takes in the one before it, so
+    // only a few chunks' faces wait at once.
+    const VertexPools pools(chunks);
+    const size_t window = 2 * size_t(arena.max_concurrency());
+    auto resolve = [&](size_t from) {
+      tbb::parallel_for(from, std::min(from + window, resolved),
+                        [&](size_t c) { resolveFaces(chunks[c], pools, c, file_); });
+    };
+    arena.execute([&] {
+      resolve(0);
+      tbb::task_group next;
+      for (size_t first = 0; first < resolved; first += window) {
+        if (first + window < resolved) next.run([&, first] { resolve(first + window); });
+        try {
+          for (size_t c = first; c < std::min(first + window, resolved); ++c) takeIn(chunks[c]);
+        } catch (...) {
+          next.cancel();
+          next.wait();
+          throw;
+        }
+        next.wait();
+      }
+    });
+    finishBrush();
+    linkBrushesToEntities();
+    return std::move(map_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& message) { throwInputError(file_, line_, "", message); }
+
+  // The ordered pass over a chunk's statements (resolved), up to its error, which it throws.
+  void takeIn(Chunk& chunk) {
+    size_t face = 0;
+    for (const Statement& statement : chunk.statements) {
+      if (chunk.errorLine != 0 && statement.line >= chunk.errorLine) break;
+      line_ = chunk.firstLine + statement.line;
+      if (statement.face) {
+        addFace(std::move(chunk.faces[face++]));
+      } else {
+        parseStatement(statement.text);
+      }
+    }
+    if (chunk.errorLine != 0) throwInputError(file_, chunk.firstLine + chunk.errorLine, "", chunk.errorMessage);
+    chunk.statements = {};
+    chunk.faces = {};
+    chunk.owned = {};
   }
 
   void startBrush(std::string name, std::string group) {
@@ -163,47 +423,17 @@ class ObjParser {
       return;
     }
     current_.contents = static_cast<uint32_t>(brushContents(map_, current_));  // model/contents.h
+    current_.faces.shrink_to_fit();  // the map is large when the file is: no spare room
     map_.brushes.push_back(std::move(current_));
   }
 
-  void parseFace(std::string_view rest) {
+  void addFace(ResolvedFace&& resolved) {
     if (!open_) startBrush(unnamedBrushName(), "");
-    Face face;
-    face.line = line_;
+    Face& face = current_.faces.emplace_back();
+    face.vertices = std::move(resolved.vertices);
     face.material = material_;
-    face.vertices.reserve(4);  // most faces are triangles or quads: one allocation
-    bool allUv = true, allNormal = true;
-    for (std::string_view token = nextToken(rest); !token.empty(); token = nextToken(rest)) {
-      Vertex vertex;
-      const size_t slash1 = token.find('/');
-      const std::string_view positionPart = token.substr(0, slash1);
-      vertex.position = positions_[resolveIndex(positionPart, positions_.size(), "vertex")];
-      bool hasUv = false, hasNormal = false;
-      if (slash1 != std::string_view::npos) {
-        std::string_view tail = token.substr(slash1 + 1);
-        const size_t slash2 = tail.find('/');
-        const std::string_view uvPart = tail.substr(0, slash2);
-        if (!uvPart.empty()) {
-          vertex.uv = uvs_[resolveIndex(uvPart, uvs_.size(), "texture coordinate")];
-          hasUv = true;
-        }
-        if (slash2 != std::string_view::npos) {
-          const std::string_view normalPart = tail.substr(slash2 + 1);
-          if (normalPart.find('/') != std::string_view::npos)
-            fail("face vertex \"" + printable(token) + "\" has too many '/'");
-          if (!normalPart.empty()) {
-            vertex.normal = normals_[resolveIndex(normalPart, normals_.size(), "normal")];
-            hasNormal = true;
-          }
-        }
-      }
-      allUv &= hasUv;
-      allNormal &= hasNormal;
-      face.vertices.push_back(vertex);
-    }
-    if (face.vertices.empty()) fail("face has no vertices");
-    face.attributes = (allUv ? kHasUv : 0u) | (allNormal ? kHasNormal : 0u);
-    current_.faces.push_back(std::move(face));
+    face.attributes = resolved.attributes;
+    face.line = line_;
   }
 
   std::string unnamedBrushName() { return "unnamed_" + std::to_string(map_.brushes.size()); }
@@ -212,7 +442,8 @@ class ObjParser {
     if (warned_.insert(std::string(keyword)).second) diagnostics_.warn(file_, line_, "", message);
   }
 
-  void parseLine(std::string_view lineText) {
+  // A statement other than a vertex or a face.
+  void parseStatement(std::string_view lineText) {
     std::string_view rest = lineText;
     const std::string_view keyword = nextToken(rest);
     if (keyword.empty()) return;
@@ -220,21 +451,7 @@ class ObjParser {
       parseComment(trim(lineText.substr(1 + (lineText.find('#')))));
       return;
     }
-    if (keyword == "v") {
-      double xyzw[4] = {0, 0, 0, 1};
-      parseVector(rest, 3, 4, "vertex position", xyzw);
-      positions_.push_back(Vec3{xyzw[0], xyzw[1], xyzw[2]});
-    } else if (keyword == "vt") {
-      double uvw[3] = {0, 0, 0};
-      parseVector(rest, 1, 3, "texture coordinate", uvw);
-      uvs_.push_back(Vec2{uvw[0], uvw[1]});
-    } else if (keyword == "vn") {
-      double xyz[3] = {0, 0, 0};
-      parseVector(rest, 3, 3, "normal", xyz);
-      normals_.push_back(Vec3{xyz[0], xyz[1], xyz[2]});
-    } else if (keyword == "f") {
-      parseFace(rest);
-    } else if (keyword == "o") {
+    if (keyword == "o") {
       std::string name(trim(rest));
       if (name.empty()) fail("'o' needs an object name");
       startBrush(std::move(name), "");
@@ -341,30 +558,36 @@ class ObjParser {
     }
   }
 
-  std::string_view text_;
+  std::vector<Chunk> chunks_;
   std::string file_;
   Diagnostics& diagnostics_;
+  ObjOptions options_;
   Map map_;
   uint32_t line_ = 0;
   bool objectsDefineBrushes_ = false;
   bool open_ = false;
   Brush current_;
   uint32_t material_ = kNoMaterial;
-  std::vector<Vec3> positions_;
-  std::vector<Vec2> uvs_;
-  std::vector<Vec3> normals_;
   std::set<std::string> warned_;
 };
 
 }  // namespace
 
-Map parseObj(std::string_view text, const std::string& fileName, Diagnostics& diagnostics) {
-  return ObjParser(text, fileName, diagnostics).parse();
+Map parseObj(std::string_view text, const std::string& fileName, Diagnostics& diagnostics, const ObjOptions& options) {
+  return ObjParser(splitIntoChunks(text, options.chunkBytes), fileName, diagnostics, options).parse();
 }
 
-Map readObjFile(const std::string& path, Diagnostics& diagnostics) {
-  const std::string text = readFileText(path);
-  return parseObj(text, path, diagnostics);
+// The file is read in pieces of whole lines, one chunk each, and each piece is freed as soon
+// as the ordered pass has taken it in: the whole text is never alive beside the whole map.
+Map readObjFile(const std::string& path, Diagnostics& diagnostics, const ObjOptions& options) {
+  std::vector<std::string> pieces = readFileTextInPieces(path, options.chunkBytes);
+  std::vector<Chunk> chunks(pieces.size());
+  for (size_t c = 0; c < pieces.size(); ++c) {
+    chunks[c].owned = std::move(pieces[c]);
+    chunks[c].text = chunks[c].owned;
+  }
+  pieces = {};
+  return ObjParser(std::move(chunks), path, diagnostics, options).parse();
 }
 
 }  // namespace gbsp

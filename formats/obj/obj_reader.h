@@ -9,6 +9,7 @@
 // statements that matter ourselves.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 
@@ -17,11 +18,23 @@
 
 namespace gbsp {
 
+// The bytes of text one task of the reader parses: the text is cut after the first line end
+// past each multiple of it.
+inline constexpr size_t kObjChunkBytes = size_t(1) << 20;
+
+struct ObjOptions {
+  unsigned threads = 0;  // the reader's tasks run on at most this many threads; 0: one per core
+  size_t chunkBytes = kObjChunkBytes;
+};
+
 // Parses OBJ text. `fileName` is used in diagnostics. Throws Error(BadInput) with the line
 // number on malformed input; warnings (ignored statements, empty objects) go to `diagnostics`.
-Map parseObj(std::string_view text, const std::string& fileName, Diagnostics& diagnostics);
+// The text is parsed in chunks of whole lines in parallel; the map, the warnings and the
+// error (the first failing line's) are the same for any thread count and chunk size.
+Map parseObj(std::string_view text, const std::string& fileName, Diagnostics& diagnostics,
+             const ObjOptions& options = {});
 
 // Reads and parses a file; throws Error(Io) when it cannot be read.
-Map readObjFile(const std::string& path, Diagnostics& diagnostics);
+Map readObjFile(const std::string& path, Diagnostics& diagnostics, const ObjOptions& options = {});
 
 }  // namespace gbsp

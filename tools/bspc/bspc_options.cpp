@@ -221,7 +221,7 @@ std::vector<std::pair<std::string, std::string>> bspcProvenance(const BspcOption
 // beside the map), the plugins' descriptors (each read in a child process), the provenance.
 CompileInput readBspcInput(const BspcOptions& options, Diagnostics& diagnostics) {
   CompileInput input;
-  const InputOptions inputOptions{options.scene, options.format};
+  const InputOptions inputOptions{options.scene, options.format, options.compile.threads};
   if (options.input == "-") {
     input.map = readMapBytes(readStandardInput(), kStandardInputName, ".", inputOptions, diagnostics);
     std::erase(input.map.inputFiles, std::string(kStandardInputName));  // no file a depfile could name

@@ -133,6 +133,9 @@ int run(const BspcOptions& options) {
   times.writePeakMiB = context.peaks().end();
   if (!pointfile.empty()) outputs.add(pointfile, formatPointfile(world.seal.leak.path));
   if (!options.statsJson.empty()) outputs.add(options.statsJson, statistics(bytes));
+  // The other outputs and the commit (each file flushed and renamed) are the write's too; the
+  // statistics' seconds end before them (they are one of the files), -v's table after them.
+  const auto commitStart = std::chrono::steady_clock::now();
   if (!options.prt.empty()) outputs.add(options.prt, formatPortalFile(world.visInput));
   if (options.depfile) {
     outputs.add(depfilePath(options.output, options.depfileOut),
@@ -140,11 +143,10 @@ int run(const BspcOptions& options) {
   }
   outputs.commit();
   if (!streamed.empty()) writeStandardOutput(streamed);
+  times.writeSeconds += secondsSince(commitStart);
   if (options.verbose) {
-    if (times.totalSeconds == 0.0) {
-      times.totalSeconds = secondsSince(start);
-      times.peakMemoryMiB = context.peaks().runPeak();
-    }
+    times.totalSeconds = secondsSince(start);
+    times.peakMemoryMiB = context.peaks().runPeak();
     printStderr("{}", formatStageTable(context, times));
   }
   if (!options.quiet) {

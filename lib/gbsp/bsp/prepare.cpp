@@ -9,8 +9,10 @@
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -499,19 +501,30 @@ PreparedInput prepareInput(const Map& map, Diagnostics& diagnostics, uint32_t th
   const unsigned allowed =
       static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
+  // While one batch enters the input (in order, on this thread), the next is prepared by the
+  // others: the ordered tail overlaps the parallel work.
   tbb::enumerable_thread_specific<BrushWork> works;
   const uint32_t brushCount = static_cast<uint32_t>(map.brushes.size());
-  std::vector<PreparedBrush> batch(std::min(brushCount, kBrushBatch));
-  for (uint32_t first = 0; first < brushCount; first += kBrushBatch) {
+  std::array<std::vector<PreparedBrush>, 2> batches;
+  for (auto& batch : batches) batch.resize(std::min(brushCount, kBrushBatch));
+  auto prepareBatch = [&](uint32_t first, std::vector<PreparedBrush>& batch) {
     const uint32_t count = std::min(kBrushBatch, brushCount - first);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<uint32_t>(0, count, 64), [&](const tbb::blocked_range<uint32_t>& range) {
-        BrushWork& work = works.local();
-        for (uint32_t k = range.begin(); k != range.end(); ++k) prepareBrush(map, first + k, epsilon, work, batch[k]);
-      });
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, count, 64), [&](const tbb::blocked_range<uint32_t>& range) {
+      BrushWork& work = works.local();
+      for (uint32_t k = range.begin(); k != range.end(); ++k) prepareBrush(map, first + k, epsilon, work, batch[k]);
     });
-    for (uint32_t k = 0; k < count; ++k) addBrush(map, first + k, batch[k], diagnostics, input);
-  }
+  };
+  arena.execute([&] {
+    if (brushCount > 0) prepareBatch(0, batches[0]);
+    tbb::task_group next;
+    for (uint32_t first = 0, which = 0; first < brushCount; first += kBrushBatch, which ^= 1) {
+      if (first + kBrushBatch < brushCount)
+        next.run([&, first, which] { prepareBatch(first + kBrushBatch, batches[which ^ 1]); });
+      const uint32_t count = std::min(kBrushBatch, brushCount - first);
+      for (uint32_t k = 0; k < count; ++k) addBrush(map, first + k, batches[which][k], diagnostics, input);
+      next.wait();
+    }
+  });
 
   if (input.polygons.empty()) {
     throwInputError(map.sourceFile, 0, "",

@@ -184,9 +184,11 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
   if (!world && map.faceCount() == 0) {
     model.tree = faceLessTree(map);
   } else {
-    PreparedInput prepared =
-        modelStage(context, model, Stage::Prepare, [&] { return prepareInput(map, diagnostics, options.threads); });
-    releaseFaces(map);
+    PreparedInput prepared = modelStage(context, model, Stage::Prepare, [&] {
+      PreparedInput input = prepareInput(map, diagnostics, options.threads);
+      releaseFaces(map);  // freeing a large map's faces takes a while: timed with the stage
+      return input;
+    });
     model.inputFaces = prepared.inputFaces;
     model.droppedFaces = prepared.droppedFaces;
     model.repairedFaces = prepared.repairedFaces;
@@ -205,9 +207,11 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
       if (options.leafVolumes) model.leafVolumes = leafVolumes(graph);
       return graph;
     });
-    model.seal =
-        runStage(context, Stage::Seal, [&] { return sealOf(model, input.leakSources, map.sourceFile, diagnostics); });
-    if (options.fill) outside = sealedOutside(model.tree, model.seal, options.fillUnreached);
+    model.seal = runStage(context, Stage::Seal, [&] {
+      SealCheck seal = sealOf(model, input.leakSources, map.sourceFile, diagnostics);
+      if (options.fill) outside = sealedOutside(model.tree, seal, options.fillUnreached);  // the fill's input
+      return seal;
+    });
   }
   const bool sealed = world && model.seal.checked && !model.seal.leak.leaked;
   auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
@@ -243,7 +247,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   out.inputFiles = input.map.inputFiles;
 
   Map map = runStage(context, Stage::Merge, [&] {
-    return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
+    return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge, options.threads)
+                         : std::move(input.map);
   });
   std::vector<ModelInput> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
   if (!options.bmodelContents) solidifyQuake1Submodels(submodels);

@@ -27,23 +27,33 @@ namespace {
 // writer forever) and checked with fstat before a byte is read, then read straight into a
 // buffer of its size (a 400 MB map is then never copied while the buffer grows); a file that
 // grew while being read goes on into one that doubles.
-template <typename Bytes>
-Bytes readWhole(const std::string& path) {
+// Opens a regular file for reading (see readWhole), setting `info`; throws Error(Io).
+int openRegularFile(const std::string& path, struct stat& info) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) ioError(path, std::string("cannot open: ") + std::strerror(errno));
-  auto fail = [&](const char* what) {
+  if (::fstat(fd, &info) != 0) {
     const int saved = errno;
     ::close(fd);
-    ioError(path, std::string(what) + std::strerror(saved));
-  };
-  struct stat info {};
-  if (::fstat(fd, &info) != 0) fail("cannot read: ");
+    ioError(path, std::string("cannot read: ") + std::strerror(saved));
+  }
   if (!S_ISREG(info.st_mode)) {
     ::close(fd);
     ioError(path, "is " + fileKindName(info.st_mode) + ", not a regular file (only regular files are read)");
   }
   const int flags = ::fcntl(fd, F_GETFL);
   if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+  return fd;
+}
+
+template <typename Bytes>
+Bytes readWhole(const std::string& path) {
+  struct stat info {};
+  const int fd = openRegularFile(path, info);
+  auto fail = [&](const char* what) {
+    const int saved = errno;
+    ::close(fd);
+    ioError(path, std::string(what) + std::strerror(saved));
+  };
   Bytes bytes;
   // One byte more than the size, so the read that finds the end needs no growth.
   if (info.st_size > 0) bytes.resize(static_cast<size_t>(info.st_size) + 1);
@@ -163,6 +173,34 @@ void requireWritableDestination(const std::string& path, const char* role) {
 std::vector<uint8_t> readFileBytes(const std::string& path) { return readWhole<std::vector<uint8_t>>(path); }
 
 std::string readFileText(const std::string& path) { return readWhole<std::string>(path); }
+
+std::vector<std::string> readFileTextInPieces(const std::string& path, size_t pieceBytes) {
+  struct stat info {};
+  const int fd = openRegularFile(path, info);
+  pieceBytes = std::max<size_t>(pieceBytes, 1);
+  std::vector<std::string> pieces;
+  std::string current;  // the text after the last piece's end
+  std::string buffer(std::max<size_t>(pieceBytes, size_t(1) << 16), '\0');
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer.data(), buffer.size());
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int saved = errno;
+      ::close(fd);
+      ioError(path, std::string("cannot read: ") + std::strerror(saved));
+    }
+    if (got == 0) break;
+    current.append(buffer.data(), size_t(got));
+    if (current.size() < pieceBytes) continue;
+    const size_t end = current.rfind('\n');
+    if (end == std::string::npos) continue;  // one long line: the piece goes on
+    pieces.emplace_back(current, 0, end + 1);
+    current.erase(0, end + 1);
+  }
+  ::close(fd);
+  if (!current.empty()) pieces.push_back(std::move(current));
+  return pieces;
+}
 
 std::string temporaryPrefix(const std::string& path) { return "." + nameOf(path) + ".gbsp-tmp."; }
 

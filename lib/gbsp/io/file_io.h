@@ -28,6 +28,10 @@ namespace gbsp {
 // Throw Error(Io) naming the path and the system's reason (also for a non-regular file).
 std::string readFileText(const std::string& path);
 std::vector<uint8_t> readFileBytes(const std::string& path);
+// The text of a file as consecutive pieces, each of at least `pieceBytes` (the last may be
+// shorter) and each but the last ending with '\n' (a line is never cut); none for an empty
+// file. The same errors as readFileText. A reader that is done with a piece can free it.
+std::vector<std::string> readFileTextInPieces(const std::string& path, size_t pieceBytes);
 void writeFileAtomically(const std::string& path, std::span<const uint8_t> bytes);
 void writeFileAtomically(const std::string& path, const std::string& text);
 

@@ -9,6 +9,11 @@
 #include <map>
 #include <optional>
 
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "gbsp/geom/mesh_face_check.h"
 #include "gbsp/geom/polygon.h"
 #include "gbsp/geom/tolerance.h"
@@ -289,10 +294,35 @@ std::vector<Face> mergeCoplanarFaces(const std::vector<Face>& faces, double epsi
   return BrushMerger(epsilon).run(faces, report);
 }
 
-Map mergeCoplanarTriangles(Map map, MergeReport* report) {
+Map mergeCoplanarTriangles(Map map, MergeReport* report, uint32_t threads) {
   // The same tolerance the build's input preparation derives (docs/epsilon-policy.md).
   const double epsilon = mapTolerance(map).distance;
-  for (Brush& brush : map.brushes) brush.faces = mergeCoplanarFaces(brush.faces, epsilon, report);
+  // Each brush is merged on its own, in parallel; a brush without triangles keeps its faces
+  // as they are (the merge would give them back unchanged, in their order).
+  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
+  const unsigned allowed =
+      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  tbb::task_arena arena(static_cast<int>(std::clamp(wanted, 1u, std::max(1u, allowed))));
+  std::vector<MergeReport> reports(map.brushes.size());
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, map.brushes.size(), 256), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t b = r.begin(); b != r.end(); ++b) {
+        std::vector<Face>& faces = map.brushes[b].faces;
+        if (std::none_of(faces.begin(), faces.end(), [](const Face& f) { return f.vertices.size() == 3; })) {
+          reports[b].otherFaces = static_cast<uint32_t>(faces.size());
+          continue;
+        }
+        faces = mergeCoplanarFaces(faces, epsilon, &reports[b]);
+      }
+    });
+  });
+  if (report) {
+    for (const MergeReport& r : reports) {
+      report->inputTriangles += r.inputTriangles;
+      report->mergedPolygons += r.mergedPolygons;
+      report->otherFaces += r.otherFaces;
+    }
+  }
   return map;
 }
 

@@ -34,8 +34,10 @@ struct MergeReport {
 };
 
 // Returns the map with each brush's coplanar adjacent triangles merged; everything but the
-// brushes' faces is kept unchanged. Pass an rvalue to merge without copying the map.
-Map mergeCoplanarTriangles(Map map, MergeReport* report = nullptr);
+// brushes' faces is kept unchanged. Pass an rvalue to merge without copying the map. The
+// brushes are merged in parallel on at most `threads` threads (0: one per core); the result
+// is the same for any count.
+Map mergeCoplanarTriangles(Map map, MergeReport* report = nullptr, uint32_t threads = 0);
 
 // The same for one brush's faces; `epsilon` is the map's distance tolerance (Tolerance).
 std::vector<Face> mergeCoplanarFaces(const std::vector<Face>& faces, double epsilon, MergeReport* report = nullptr);

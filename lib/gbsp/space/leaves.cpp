@@ -2,8 +2,10 @@
 // (a convex polytope as a list of faces) and the solid brushes whose bounds meet it.
 #include "gbsp/space/leaves.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
@@ -386,31 +388,58 @@ std::optional<SolidBrush> solidOf(const Tree& tree, const std::vector<std::vecto
 }
 
 // The solid brushes, and each one's face planes for the inside test.
-Solids collectSolids(const Tree& tree, double convexTolerance, LeafContentsReport& report) {
+Solids collectSolids(const Tree& tree, double convexTolerance, LeafContentsReport& report, tbb::task_arena& arena) {
   std::vector<std::vector<uint32_t>> fragmentsBySource;
   if (tree.outlines.size() != tree.sourcePolygons.size()) {
     fragmentsBySource.resize(tree.sourcePolygons.size());
     for (uint32_t f = 0; f < tree.fragments.size(); ++f)
       fragmentsBySource[tree.fragments[f].sourcePolygon].push_back(f);
   }
+  // Each brush is looked at on its own, in parallel; the solids, their meshes and the counts
+  // are then taken in brush order, the same for any thread count.
+  struct BrushSolid {
+    std::optional<SolidBrush> solid;
+    std::vector<MeshInside> mesh;  // its closed mesh when not convex
+    LeafContentsReport counts;
+  };
+  const uint32_t brushCount = static_cast<uint32_t>(tree.brushes.size());
+  std::vector<BrushSolid> found(brushCount);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<uint32_t>(0, brushCount, 256), [&](const tbb::blocked_range<uint32_t>& r) {
+      for (uint32_t b = r.begin(); b != r.end(); ++b) {
+        found[b].solid = solidOf(tree, fragmentsBySource, b, convexTolerance, found[b].mesh, found[b].counts);
+      }
+    });
+  });
   Solids set;
-  for (uint32_t b = 0; b < tree.brushes.size(); ++b) {
-    std::optional<SolidBrush> solid = solidOf(tree, fragmentsBySource, b, convexTolerance, set.meshes, report);
-    if (!solid) continue;
+  for (BrushSolid& brush : found) {
+    report.surfaceBrushes += brush.counts.surfaceBrushes;
+    report.invertedBrushes += brush.counts.invertedBrushes;
+    report.meshBrushes += brush.counts.meshBrushes;
+    if (!brush.solid) continue;
+    if (!brush.mesh.empty()) {
+      brush.solid->mesh = static_cast<uint32_t>(set.meshes.size());
+      set.meshes.push_back(std::move(brush.mesh.front()));
+    }
     ++report.solidBrushes;
-    set.solids.push_back(*solid);
+    set.solids.push_back(*brush.solid);
   }
+  found = {};
   // Each solid brush's face planes, for the inside test.
   set.facePlanes.resize(set.solids.size());
-  for (size_t k = 0; k < set.solids.size(); ++k) {
-    const BrushRecord& brush = tree.brushes[set.solids[k].brush];
-    std::vector<uint32_t>& planes = set.facePlanes[k];
-    for (uint32_t s = brush.firstSourcePolygon; s < brush.firstSourcePolygon + brush.sourcePolygonCount; ++s) {
-      planes.push_back(tree.sourcePolygons[s].plane);
-    }
-    std::sort(planes.begin(), planes.end());
-    planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
-  }
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, set.solids.size(), 1024), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k != r.end(); ++k) {
+        const BrushRecord& brush = tree.brushes[set.solids[k].brush];
+        std::vector<uint32_t>& planes = set.facePlanes[k];
+        for (uint32_t s = brush.firstSourcePolygon; s < brush.firstSourcePolygon + brush.sourcePolygonCount; ++s) {
+          planes.push_back(tree.sourcePolygons[s].plane);
+        }
+        std::sort(planes.begin(), planes.end());
+        planes.erase(std::unique(planes.begin(), planes.end()), planes.end());
+      }
+    });
+  });
   return set;
 }
 
@@ -651,9 +680,15 @@ LeafContentsReport assignLeafContents(Tree& tree, uint32_t threads) {
   for (Leaf& leaf : tree.leaves) leaf.contents = uint32_t(Contents::Empty);
   if (tree.leaves.empty()) return report;
 
+  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
+  const unsigned allowed =
+      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  const unsigned concurrency = std::clamp(wanted, 1u, std::max(1u, allowed));
+  tbb::task_arena arena(static_cast<int>(concurrency));
+
   // The map's extent, and the solid brushes.
   const WorldScale scale = measureWorld(tree);
-  const Solids set = collectSolids(tree, scale.convexTolerance, report);
+  const Solids set = collectSolids(tree, scale.convexTolerance, report, arena);
 
   // The root cell: the map's box, 1% (and at least one unit) larger on every side.
   const double margin = std::max(scale.extent * 0.01, 1.0);
@@ -665,10 +700,6 @@ LeafContentsReport assignLeafContents(Tree& tree, uint32_t threads) {
       if (!isLeaf(c) && c > i && c < nodeCount) shared.weight[i] += shared.weight[c];
     }
   }
-  const unsigned wanted = threads ? threads : unsigned(tbb::info::default_concurrency());
-  const unsigned allowed =
-      static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-  const unsigned concurrency = std::clamp(wanted, 1u, std::max(1u, allowed));
   tbb::task_group group;
   if (concurrency > 1) {
     // A few dozen tasks per thread, each at least a few thousand nodes (its path copy and plane
@@ -676,7 +707,6 @@ LeafContentsReport assignLeafContents(Tree& tree, uint32_t threads) {
     shared.taskWeight = std::max<uint32_t>(kLeafTaskMinimum, static_cast<uint32_t>(nodeCount / (32 * concurrency)));
     shared.group = &group;
   }
-  tbb::task_arena arena(static_cast<int>(concurrency));
   arena.execute([&] {
     LeafWalk walk(shared);
     walk.run(boxCell(lo, hi));
