@@ -12,7 +12,8 @@
 #   BUILD_DIR  a configured and built tree (default: build)
 #   SIZE       level sizes in polygons (default: 10000 30000 100000 300000 1000000)
 # Environment: RUNS (default 3) runs per size; BSPC, another bspc to measure (a kept copy of an
-# earlier build, say); MAPGEN, another mapgen. Needs python3. Benchmarks measure; they never
+# earlier build, say); MAPGEN, another mapgen; WORK, the folder of the levels and statistics
+# (default BUILD_DIR/bench/scale); REUSE=1 keeps a size's statistics already there. Needs python3. Benchmarks measure; they never
 # fail a build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +26,7 @@ MAPGEN=${MAPGEN:-"$BUILD/tools/mapgen/mapgen"}
 for tool in "$BSPC" "$MAPGEN"; do
   [[ -x "$tool" ]] || { echo "scale_benchmark.sh: $tool not built (cmake --build $BUILD)" >&2; exit 2; }
 done
-WORK="$BUILD/bench/scale"
+WORK=${WORK:-"$BUILD/bench/scale"}
 mkdir -p "$WORK"
 echo "bspc: $BSPC; machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); runs per size: $RUNS"
 stats=()
@@ -33,7 +34,9 @@ for n in $SIZES; do
   level="$WORK/level_$n.obj"
   [[ -f "$level" ]] || "$MAPGEN" --polygons "$n" --seed 1 -q -o "$level"
   for ((r = 0; r < RUNS; ++r)); do
-    "$BSPC" "$level" -q --no-provenance -o "$WORK/level_$n.gbsp" --stats-json "$WORK/stats_$n.$r.json"
+    if [[ -z ${REUSE:-} || ! -f "$WORK/stats_$n.$r.json" ]]; then
+      "$BSPC" "$level" -q --no-provenance -o "$WORK/level_$n.gbsp" --stats-json "$WORK/stats_$n.$r.json"
+    fi
     stats+=("$WORK/stats_$n.$r.json")
   done
 done
