@@ -188,9 +188,11 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
   if (!world && map.faceCount() == 0) {
     model.tree = faceLessTree(map);
   } else {
-    PreparedInput prepared =
-        modelStage(context, model, Stage::Prepare, [&] { return prepareInput(map, diagnostics, options.threads); });
-    releaseFaces(map);
+    PreparedInput prepared = modelStage(context, model, Stage::Prepare, [&] {
+      PreparedInput input = prepareInput(map, diagnostics, options.threads);
+      releaseFaces(map);  // freeing a large map's faces takes a while: timed with the stage
+      return input;
+    });
     model.inputFaces = prepared.inputFaces;
     model.droppedFaces = prepared.droppedFaces;
     model.repairedFaces = prepared.repairedFaces;
@@ -214,9 +216,9 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
       // A sealed level's Quake 2 areas (lib/gbsp/vis/area_flood.h), over the portals the seal used.
       if (seal.checked && !seal.leak.leaked)
         model.areas = floodAreas(model.tree, model.portals, seal.inside, map, diagnostics);
+      if (options.fill) outside = sealedOutside(model.tree, seal, options.fillUnreached);  // the fill's input
       return seal;
     });
-    if (options.fill) outside = sealedOutside(model.tree, model.seal, options.fillUnreached);
   }
   const bool sealed = world && model.seal.checked && !model.seal.leak.leaked;
   auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
@@ -252,7 +254,8 @@ CompileOutput compile(Context& context, CompileInput input, const CompileOptions
   out.inputFiles = input.map.inputFiles;
 
   Map map = runStage(context, Stage::Merge, [&] {
-    return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge) : std::move(input.map);
+    return options.merge ? mergeCoplanarTriangles(std::move(input.map), &out.merge, options.threads)
+                         : std::move(input.map);
   });
   std::vector<ModelInput> submodels = takeSubmodels(map);  // brush entities leave the world (models.h)
   if (!options.bmodelContents) solidifyQuake1Submodels(submodels);
