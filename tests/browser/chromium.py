@@ -19,6 +19,7 @@ import select
 import shutil
 import struct
 import subprocess
+import sys
 import tempfile
 import time
 import zlib
@@ -265,3 +266,26 @@ def decode_png(data):
         rows.append(bytes(line))
         previous = line
     return width, height, channels, rows
+
+
+def viewer_screenshot(build, map_path, out, width, height, calls):
+    """Compiles `map_path` with the build's bspc, writes its viewer page with bspinfo --html,
+    runs each JavaScript call of `calls` on the page once the viewer is ready (a camera, an
+    order) and writes the page's picture to `out` (PNG). Exits naming the page's errors."""
+    name = os.path.splitext(os.path.basename(map_path))[0]
+    with tempfile.TemporaryDirectory() as work:
+        gbsp, html = os.path.join(work, name + ".gbsp"), os.path.join(work, name + ".html")
+        subprocess.run([os.path.join(build, "tools", "bspc"), map_path, "-o", gbsp, "-q"], check=True)
+        subprocess.run([os.path.join(build, "tools", "bspinfo"), gbsp, "--html", html, "-q"], check=True)
+        with Browser() as browser:
+            page = browser.open("file://" + html, width, height)
+            page.evaluate("gbspViewerReady.then(() => true)")
+            for call in calls:
+                page.evaluate(call)
+            png = page.screenshot()
+            page.collect()
+            if page.errors:
+                sys.exit("screenshot: " + "; ".join(page.errors))
+    with open(out, "wb") as f:
+        f.write(png)
+    print(f"screenshot: wrote {out} ({len(png)} bytes)")

@@ -6,28 +6,12 @@ room's walls are culled from behind as before. Headless Chromium at 960 x 540.
 
 usage: tests/browser/screenshot_water.py BUILD_DIR OUT.png"""
 import os
-import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import chromium  # noqa: E402
 
 build, out = sys.argv[1:3]
 source = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-with tempfile.TemporaryDirectory() as work:
-    gbsp, html = os.path.join(work, "liquid_csg.gbsp"), os.path.join(work, "liquid_csg.html")
-    subprocess.run([os.path.join(build, "tools", "bspc"), os.path.join(source, "tests", "maps", "liquid_csg.map"),
-                    "-o", gbsp, "-q"], check=True)
-    subprocess.run([os.path.join(build, "tools", "bspinfo"), gbsp, "--html", html, "-q"], check=True)
-    with chromium.Browser() as browser:
-        page = browser.open("file://" + html, 960, 540)
-        page.evaluate("gbspViewerReady.then(() => true)")
-        page.evaluate("gbspViewer.setCamera([-110, -40, 24], 30, 25)")
-        png = page.screenshot()
-        page.collect()
-        if page.errors:
-            sys.exit("screenshot: " + "; ".join(page.errors))
-with open(out, "wb") as f:
-    f.write(png)
-print(f"screenshot: wrote {out} ({len(png)} bytes)")
+chromium.viewer_screenshot(build, os.path.join(source, "tests", "maps", "liquid_csg.map"), out, 960, 540,
+                           ["gbspViewer.setCamera([-110, -40, 24], 30, 25)"])
