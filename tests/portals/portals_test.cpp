@@ -42,7 +42,7 @@ Tree compile(const Map& map) {
 }
 
 // Signed area vector of a winding (parallel to its plane's normal when wound counter-clockwise about it).
-Vec3 areaVector(const std::vector<Vec3>& w) {
+Vec3 areaVector(std::span<const Vec3> w) {
   Vec3 sum{0, 0, 0};
   for (size_t i = 0; i < w.size(); ++i) sum = sum + cross(w[i], w[(i + 1) % w.size()]);
   return sum * 0.5;
@@ -52,8 +52,8 @@ Vec3 areaVector(const std::vector<Vec3>& w) {
 Vec3 leafPoint(const PortalGraph& graph, uint32_t leaf) {
   Vec3 sum{0, 0, 0};
   size_t count = 0;
-  for (uint32_t id : graph.leafPortals[leaf]) {
-    for (const Vec3& p : graph.portals[id].winding) sum = sum + p, ++count;
+  for (uint32_t id : graph.leafPortals(leaf)) {
+    for (const Vec3& p : graph.winding(id)) sum = sum + p, ++count;
   }
   return sum * (1.0 / double(count));
 }
@@ -72,7 +72,7 @@ bool insideAnyBrush(const Map& map, const Vec3& p) {
 }
 
 std::vector<uint8_t> bruteForceOpenLeaves(const Map& map, const PortalGraph& graph) {
-  std::vector<uint8_t> open(graph.leafPortals.size());
+  std::vector<uint8_t> open(graph.leafCount());
   for (uint32_t leaf = 0; leaf < open.size(); ++leaf) open[leaf] = !insideAnyBrush(map, leafPoint(graph, leaf));
   return open;
 }
@@ -92,14 +92,14 @@ void expectPortalsTileTheBox(const Tree& tree, const std::string& label) {
   for (uint32_t leaf = 0; leaf < tree.leaves.size(); ++leaf) {
     Vec3 closure{0, 0, 0};
     double areas = 0.0, leafVolume = 0.0;
-    ASSERT_GE(graph.leafPortals[leaf].size(), 4u) << label << " leaf " << leaf;
-    for (uint32_t id : graph.leafPortals[leaf]) {
+    ASSERT_GE(graph.leafPortals(leaf).size(), 4u) << label << " leaf " << leaf;
+    for (uint32_t id : graph.leafPortals(leaf)) {
       const Portal& portal = graph.portals[id];
       ASSERT_TRUE(portal.cells[0] == leaf || portal.cells[1] == leaf);
-      const Vec3 area = areaVector(portal.winding) * (portal.cells[0] == leaf ? 1.0 : -1.0);  // outward
+      const Vec3 area = areaVector(graph.winding(portal)) * (portal.cells[0] == leaf ? 1.0 : -1.0);  // outward
       closure = closure + area;
       areas += length(area);
-      leafVolume += dot(portal.winding[0], area) / 3.0;
+      leafVolume += dot(graph.winding(portal)[0], area) / 3.0;
     }
     EXPECT_LE(length(closure), 1e-6 * areas + areaNoise)
         << label << ": leaf " << leaf << " is not closed by its portals";

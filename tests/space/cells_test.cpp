@@ -143,7 +143,8 @@ TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
     const TreeStats rebuilt = statsWithVolumes(out.tree, 0, rebuiltBox);
     const TreeStats given = statsWithVolumes(out.tree, &out.portals, nullptr, 0, givenBox);
     Box volumesBox;
-    const PortalGraph emptied{out.portals.box, {}, {}};
+    PortalGraph emptied;
+    emptied.box = out.portals.box;
     const TreeStats fromVolumes = statsWithVolumes(out.tree, &emptied, &volumes, 0, volumesBox);
     EXPECT_EQ(volumesBox.min, rebuiltBox.min);
     EXPECT_EQ(fromVolumes.outsideVolume, rebuilt.outsideVolume);

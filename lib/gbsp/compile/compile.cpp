@@ -223,7 +223,11 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
   const bool sealed = world && model.seal.checked && !model.seal.leak.leaked;
   auto releasePortals = [&] {  // their last reader has run (the seal, or the vis of a sealed level)
     if (world && !options.keepPortals)
-      runStage(context, Stage::Portals, [&] { model.portals = PortalGraph{model.portals.box, {}, {}}; });
+      runStage(context, Stage::Portals, [&] {
+        const Box box = model.portals.box;
+        model.portals = PortalGraph{};
+        model.portals.box = box;
+      });
   };
   if (!sealed) releasePortals();
   if (options.fill) {

@@ -10,17 +10,18 @@ namespace gbsp {
 LeafCells leafCells(const PortalGraph& graph) {
   LeafCells result;
   result.box = graph.box;
-  result.cells.resize(graph.leafPortals.size());
-  for (size_t leaf = 0; leaf < graph.leafPortals.size(); ++leaf) {
+  result.cells.resize(graph.leafCount());
+  for (size_t leaf = 0; leaf < graph.leafCount(); ++leaf) {
     LeafCell& cell = result.cells[leaf];
-    for (uint32_t id : graph.leafPortals[leaf]) {
+    for (uint32_t id : graph.leafPortals(leaf)) {
       const Portal& portal = graph.portals[id];
-      if (portal.winding.size() < 3) continue;
+      if (portal.pointCount < 3) continue;
       // A winding runs counter-clockwise about its plane's normal; the leaf behind the plane
       // sees it from outside already, the leaf in front sees it reversed.
       const bool behind = portal.cells[0] == leaf;
       CellFace face;
-      face.polygon = portal.winding;
+      const std::span<const Vec3> winding = graph.winding(portal);
+      face.polygon.assign(winding.begin(), winding.end());
       const double normalLength = length(portal.plane.normal);
       face.outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
       if (!behind) std::reverse(face.polygon.begin(), face.polygon.end());
@@ -66,12 +67,12 @@ double cellVolume(const LeafCell& cell) {
 std::vector<double> leafVolumes(const PortalGraph& graph) {
   // cellVolume of each cell of leafCells(graph), the same operations in the same order,
   // without copying the windings into cells.
-  std::vector<double> volumes(graph.leafPortals.size(), 0.0);
-  for (size_t leaf = 0; leaf < graph.leafPortals.size(); ++leaf) {
+  std::vector<double> volumes(graph.leafCount(), 0.0);
+  for (size_t leaf = 0; leaf < graph.leafCount(); ++leaf) {
     Vec3 centre;
     size_t count = 0;
-    for (uint32_t id : graph.leafPortals[leaf]) {
-      const std::vector<Vec3>& w = graph.portals[id].winding;
+    for (uint32_t id : graph.leafPortals(leaf)) {
+      const std::span<const Vec3> w = graph.winding(id);
       if (w.size() < 3) continue;
       if (graph.portals[id].cells[0] == leaf) {
         for (const Vec3& p : w) centre = centre + p;
@@ -83,9 +84,9 @@ std::vector<double> leafVolumes(const PortalGraph& graph) {
     if (count == 0) continue;
     centre = centre * (1.0 / double(count));
     double volume = 0.0;
-    for (uint32_t id : graph.leafPortals[leaf]) {
+    for (uint32_t id : graph.leafPortals(leaf)) {
       const Portal& portal = graph.portals[id];
-      const std::vector<Vec3>& w = portal.winding;
+      const std::span<const Vec3> w = graph.winding(portal);
       if (w.size() < 3) continue;
       const bool behind = portal.cells[0] == leaf;
       const size_t n = w.size();
@@ -110,7 +111,7 @@ TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std
   const Box box = portalBox(tree);
   const bool own = graph && graph->box.min == box.min && graph->box.max == box.max;
   const bool ownVolumes = own && volumes && volumes->size() == tree.leaves.size();
-  const bool ownGraph = own && graph->leafPortals.size() == tree.leaves.size();
+  const bool ownGraph = own && graph->leafCount() == tree.leaves.size();
   std::vector<double> computed;
   if (!ownVolumes) computed = ownGraph ? leafVolumes(*graph) : leafVolumes(buildPortals(tree));
   const std::vector<double>* leaves = ownVolumes ? volumes : &computed;

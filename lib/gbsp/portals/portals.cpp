@@ -1,6 +1,7 @@
 #include "gbsp/portals/portals.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -33,7 +34,8 @@ void splitWinding(const Winding& winding, const Plane& plane, double epsilon, Wi
 // when the winding spans the plane (a piece of fewer than three points comes back empty).
 class WindingSplitter {
  public:
-  Classification split(const Winding& points, const Plane& plane, double epsilon, Winding& back, Winding& front) {
+  Classification split(std::span<const Vec3> points, const Plane& plane, double epsilon, Winding& back,
+                       Winding& front) {
     const Classification side = convexPointDistances(points, plane, epsilon, distance_);
     if (side == Classification::Spanning) cutConvexPoints(points, distance_, back, front);
     return side;
@@ -59,7 +61,7 @@ Winding baseWinding(const Plane& plane, const Box& box) {
   return {onPlane + u, onPlane + v, onPlane - u, onPlane - v};
 }
 
-Vec3 centroid(const Winding& winding) {
+Vec3 centroid(std::span<const Vec3> winding) {
   Vec3 sum{0, 0, 0};
   for (const Vec3& p : winding) sum = sum + p;
   return sum * (1.0 / double(winding.size()));
@@ -83,7 +85,7 @@ Box treeBox(const Tree& tree) {
 }
 
 // The six faces of the box as portals between the root cell and the outside.
-void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& portals) {
+void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& portals, std::vector<Winding>& windings) {
   const Vec3 lo = box.min, hi = box.max;
   for (int axis = 0; axis < 3; ++axis) {
     for (int upper = 0; upper < 2; ++upper) {
@@ -95,7 +97,7 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
       // The inside is in front of the lower face and behind the upper one.
       portal.cells =
           upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
-      portal.winding = baseWinding(portal.plane, box);
+      Winding winding = baseWinding(portal.plane, box);
       Winding back, front;
       // Clip the square to the face of the box: keep what lies within the other two slabs.
       for (int other = 0; other < 3; ++other) {
@@ -104,12 +106,13 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
         (other == 0 ? n.x : other == 1 ? n.y : n.z) = 1.0;
         const double min = other == 0 ? lo.x : other == 1 ? lo.y : lo.z;
         const double max = other == 0 ? hi.x : other == 1 ? hi.y : hi.z;
-        splitWinding(portal.winding, Plane{n, min}, 0.0, back, front);
-        portal.winding = front;
-        splitWinding(portal.winding, Plane{n, max}, 0.0, back, front);
-        portal.winding = back;
+        splitWinding(winding, Plane{n, min}, 0.0, back, front);
+        winding = front;
+        splitWinding(winding, Plane{n, max}, 0.0, back, front);
+        winding = back;
       }
       portals.push_back(std::move(portal));
+      windings.push_back(std::move(winding));
     }
   }
 }
@@ -160,6 +163,19 @@ std::vector<uint8_t> openLeaves(const Tree& tree) {
 
 Box portalBox(const Tree& tree) { return treeBox(tree); }
 
+void PortalGraph::setWinding(Portal& portal, std::span<const Vec3> winding) {
+  assert(points.size() + winding.size() <= std::numeric_limits<uint32_t>::max());
+  portal.firstPoint = static_cast<uint32_t>(points.size());
+  portal.pointCount = static_cast<uint32_t>(winding.size());
+  points.insert(points.end(), winding.begin(), winding.end());
+}
+
+void PortalGraph::addLeafPortals(std::span<const uint32_t> list) {
+  if (leafPortalStart.empty()) leafPortalStart.push_back(0);
+  leafPortalList.insert(leafPortalList.end(), list.begin(), list.end());
+  leafPortalStart.push_back(static_cast<uint32_t>(leafPortalList.size()));
+}
+
 namespace {
 
 // The walk of buildPortals: the cells still to be cut (nodes, by their index) and the leaves
@@ -188,8 +204,15 @@ class PortalCutter {
     // Room for eight portals a leaf (levels have about five): the table then never moves while
     // it grows, which would hold it twice; room never written is never made resident.
     portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
-    addBoxPortals(graph.box, 0, portals_);
-    for (uint32_t i = 0; i < portals_.size(); ++i) cellPortals_[0].push_back(i);
+    slot_.reserve(portals_.capacity());
+    // The windings' table likewise, at six points a portal (levels have about five).
+    graph_.points.reserve(size_t(6) * portals_.capacity());
+    std::vector<Winding> box;
+    addBoxPortals(graph.box, 0, portals_, box);
+    for (uint32_t i = 0; i < portals_.size(); ++i) {
+      addWorking(box[i]);
+      cellPortals_[0].push_back(i);
+    }
   }
 
   // Cuts every node's cell by its plane, from the root down.
@@ -208,6 +231,12 @@ class PortalCutter {
   // The cut's working set goes as the lists are made (the bounds of the index entries were
   // for the cut alone), so that it and the leaves' lists are not alive together.
   void numberLeaves() {
+    for (uint32_t id = 0; id < portals_.size(); ++id) {
+      if (slot_[id] != kNoSlot) settle(id);
+    }
+    std::vector<uint32_t>().swap(slot_);
+    std::vector<uint32_t>().swap(freeSlots_);
+    std::vector<Winding>().swap(working_);
     std::vector<Vec3>().swap(entryMin_);
     std::vector<Vec3>().swap(entryMax_);
     std::vector<uint32_t>().swap(weight_);
@@ -217,10 +246,13 @@ class PortalCutter {
         if (cell != kOutsideCell) cell -= nodeCount_;
       }
     }
+    graph_.leafPortalStart.reserve(size_t(leafCount_) + 1);
+    graph_.leafPortalList.reserve(2 * portals_.size());  // a portal borders at most two leaves
+    std::vector<uint32_t> list;
     for (uint32_t leaf = 0; leaf < leafCount_; ++leaf) {
       const uint32_t cell = nodeCount_ + leaf;
       if (indexOf_[cell]) {
-        std::vector<uint32_t>& list = graph_.leafPortals[leaf];
+        list.clear();
         indexOf_[cell]->forEach(
             [&](uint32_t entry) {
               const uint32_t key = entryKey_[entry];
@@ -230,11 +262,12 @@ class PortalCutter {
         list.insert(list.end(), cellPortals_[cell].begin(), cellPortals_[cell].end());
         std::sort(list.begin(), list.end());
         list.erase(std::unique(list.begin(), list.end()), list.end());
+        graph_.addLeafPortals(list);
         indexOf_[cell].reset();
-        std::vector<uint32_t>().swap(cellPortals_[cell]);
       } else {
-        graph_.leafPortals[leaf] = std::move(cellPortals_[cell]);
+        graph_.addLeafPortals(cellPortals_[cell]);
       }
+      std::vector<uint32_t>().swap(cellPortals_[cell]);
     }
   }
 
@@ -264,17 +297,48 @@ class PortalCutter {
     const uint32_t key = entryKey_[entry];
     return latestEntry_[key] == entry && resolve(portals_[key >> 1].cells[key & 1]) == cell;
   }
-  static void windingBounds(const Winding& w, Vec3& lo, Vec3& hi) {
+  static void windingBounds(std::span<const Vec3> w, Vec3& lo, Vec3& hi) {
     lo = hi = w.empty() ? Vec3{} : w[0];
     for (const Vec3& p : w) {
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
   }
+  // A portal's winding: a working copy while a cell it borders is still to be cut, then its
+  // place in the graph's table.
+  std::span<const Vec3> windingOf(uint32_t id) const {
+    return slot_[id] != kNoSlot ? std::span<const Vec3>(working_[slot_[id]]) : graph_.winding(portals_[id]);
+  }
+  // The working copy of the winding of the first portal without one (in a slot a settled portal freed,
+  // whose buffer it reuses, when there is one).
+  void addWorking(std::span<const Vec3> winding) {
+    assert(slot_.size() < portals_.size());
+    uint32_t slot;
+    if (freeSlots_.empty()) {
+      slot = static_cast<uint32_t>(working_.size());
+      working_.emplace_back();
+    } else {
+      slot = freeSlots_.back();
+      freeSlots_.pop_back();
+    }
+    working_[slot].assign(winding.begin(), winding.end());
+    slot_.push_back(slot);
+  }
+  // A portal whose two sides are leaves (or the outside) is cut no more: its winding goes to
+  // the graph's table and its slot is freed.
+  void settle(uint32_t id) {
+    if (slot_[id] == kNoSlot) return;
+    for (const uint32_t cell : portals_[id].cells) {
+      if (resolve(cell) < nodeCount_) return;
+    }
+    graph_.setWinding(portals_[id], working_[slot_[id]]);
+    freeSlots_.push_back(slot_[id]);
+    slot_[id] = kNoSlot;
+  }
   uint32_t sideIn(uint32_t id, uint32_t cell) { return resolve(portals_[id].cells[1]) == cell ? 1u : 0u; }
   void indexInsert(uint32_t cell, uint32_t id) {
     Vec3 lo, hi;
-    windingBounds(portals_[id].winding, lo, hi);
+    windingBounds(windingOf(id), lo, hi);
     const uint32_t entry = static_cast<uint32_t>(entryKey_.size());
     const uint32_t key = 2 * id + sideIn(id, cell);
     entryKey_.push_back(key);
@@ -288,7 +352,7 @@ class PortalCutter {
   // that planes missing it stop finding it.
   void refresh(uint32_t cell, uint32_t id) {
     Vec3 lo, hi;
-    windingBounds(portals_[id].winding, lo, hi);
+    windingBounds(windingOf(id), lo, hi);
     const uint32_t key = 2 * id + sideIn(id, cell);
     const uint32_t entry = key < latestEntry_.size() ? latestEntry_[key] : kNoLeaf;
     if (entry == kNoLeaf || !(lo == entryMin_[entry] && hi == entryMax_[entry])) indexInsert(cell, id);
@@ -376,7 +440,7 @@ class PortalCutter {
       cellPortals_[cell].push_back(id);
     };
     for (const auto& [id, mine] : boundary_) {
-      const Classification side = splitter_.split(portals_[id].winding, plane, epsilon_, back_, front_);
+      const Classification side = splitter_.split(windingOf(id), plane, epsilon_, back_, front_);
       // Wholly on one side, or a piece too thin to keep: the portal stays whole on the other.
       const bool whole = side != Classification::Spanning || front_.empty() || back_.empty();
       if (whole) {
@@ -384,26 +448,30 @@ class PortalCutter {
         const uint32_t cell = behind ? backCell : frontCell;
         portals_[id].cells[mine] = cell;
         place(id, cell, false);
+        settle(id);
         continue;
       }
-      // The stored windings are copies of their exact size: the buffers stay the splitter's.
-      Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells,
-                       Winding(front_.begin(), front_.end())};
+      Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells};
       frontPart.cells[mine] = frontCell;
-      portals_[id].winding = back_;
+      working_[slot_[id]] = back_;
       portals_[id].cells[mine] = backCell;
       place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
       const uint32_t frontId = static_cast<uint32_t>(portals_.size());
-      portals_.push_back(std::move(frontPart));
+      portals_.push_back(frontPart);
+      addWorking(front_);
       place(frontId, frontCell, true);
       addToCell(other, frontId);
+      settle(id);
+      settle(frontId);
     }
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals_.size());
-      portals_.push_back(Portal{node, plane, {backCell, frontCell}, Winding(winding.begin(), winding.end())});
+      portals_.push_back(Portal{node, plane, {backCell, frontCell}});
+      addWorking(winding);
       place(id, backCell, true);
       place(id, frontCell, true);
+      settle(id);
     }
   }
 
@@ -419,6 +487,10 @@ class PortalCutter {
   std::vector<uint32_t> entryKey_;         // per entry: 2 × portal + side
   std::vector<uint32_t> latestEntry_;      // per 2 × portal + side (kNoLeaf: none)
   std::vector<Vec3> entryMin_, entryMax_;  // per entry: the bounds entered
+  static constexpr uint32_t kNoSlot = 0xFFFFFFFFu;
+  std::vector<uint32_t> slot_;       // per portal: its working winding in working_ (kNoSlot: settled)
+  std::vector<Winding> working_;     // the working windings of the portals not settled
+  std::vector<uint32_t> freeSlots_;  // the slots of working_ no portal holds
   Winding back_, front_;
   WindingSplitter splitter_;
   std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
@@ -429,8 +501,10 @@ class PortalCutter {
 PortalGraph buildPortals(const Tree& tree) {
   PortalGraph graph;
   graph.box = treeBox(tree);
-  graph.leafPortals.resize(tree.leaves.size());
-  if (tree.nodes.empty()) return graph;
+  if (tree.nodes.empty()) {
+    graph.leafPortalStart.assign(tree.leaves.size() + 1, 0);
+    return graph;
+  }
   PortalCutter cutter(tree, graph);
   cutter.cutAll();
   cutter.numberLeaves();
@@ -442,7 +516,7 @@ namespace {
 // Breadth-first from the outside through portals between open cells: for each leaf reached,
 // the portal it was first reached through (kNoLeaf where not reached).
 std::vector<uint32_t> floodParents(const PortalGraph& graph, const std::vector<uint8_t>& open) {
-  std::vector<uint32_t> parent(graph.leafPortals.size(), kNoLeaf);
+  std::vector<uint32_t> parent(graph.leafCount(), kNoLeaf);
   std::deque<uint32_t> queue;
   for (uint32_t id = 0; id < graph.portals.size(); ++id) {
     const Portal& portal = graph.portals[id];
@@ -457,7 +531,7 @@ std::vector<uint32_t> floodParents(const PortalGraph& graph, const std::vector<u
   while (!queue.empty()) {
     const uint32_t leaf = queue.front();
     queue.pop_front();
-    for (uint32_t id : graph.leafPortals[leaf]) {
+    for (uint32_t id : graph.leafPortals(leaf)) {
       const Portal& portal = graph.portals[id];
       const uint32_t next = portal.cells[0] == leaf ? portal.cells[1] : portal.cells[0];
       if (next == kOutsideCell || !open[next] || parent[next] != kNoLeaf) continue;
@@ -531,7 +605,7 @@ std::vector<Vec3> lineIntoTheVoid(const Box& box, const Vec3& origin) {
 void appendPathOut(const PortalGraph& graph, const std::vector<uint32_t>& parent, uint32_t leaf, LeakReport& report) {
   for (uint32_t at = leaf;;) {
     const Portal& portal = graph.portals[parent[at]];
-    const Vec3 centre = centroid(portal.winding);
+    const Vec3 centre = centroid(graph.winding(portal));
     report.path.push_back(centre);
     ++report.portalsCrossed;
     const uint32_t next = portal.cells[0] == at ? portal.cells[1] : portal.cells[0];
@@ -635,7 +709,7 @@ SealCheck checkSeal(const Tree& tree, const PortalGraph& graph, std::vector<Leak
   while (!queue.empty()) {
     const uint32_t leaf = queue.front();
     queue.pop_front();
-    for (uint32_t id : graph.leafPortals[leaf]) {
+    for (uint32_t id : graph.leafPortals(leaf)) {
       const Portal& portal = graph.portals[id];
       const uint32_t next = portal.cells[0] == leaf ? portal.cells[1] : portal.cells[0];
       if (next == kOutsideCell || !open[next] || check.inside[next]) continue;

@@ -33,13 +33,34 @@ struct Portal {
   uint32_t node = kNoNode;                          // the node whose plane it lies in (kNoNode: a face of the box)
   Plane plane;                                      // cells[0] lies behind it, cells[1] in front
   std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
-  std::vector<Vec3> winding;                        // convex, at least three points
+  // Its winding (convex, at least three points): PortalGraph::points from firstPoint on.
+  uint32_t firstPoint = 0;
+  uint32_t pointCount = 0;
 };
 
+// The portals, their windings in one table and each leaf's portals in another (one list after
+// another, in leaf order), so that a graph of millions of portals is a few blocks.
 struct PortalGraph {
-  Box box;                                         // the geometry's bounds with a margin
-  std::vector<Portal> portals;                     // in a deterministic order
-  std::vector<std::vector<uint32_t>> leafPortals;  // per leaf, the portals on its boundary
+  Box box;                                // the geometry's bounds with a margin
+  std::vector<Portal> portals;            // in a deterministic order
+  std::vector<Vec3> points;               // the portals' windings (Portal::firstPoint)
+  std::vector<uint32_t> leafPortalStart;  // per leaf, where its list starts in leafPortalList; then the end
+  std::vector<uint32_t> leafPortalList;   // per leaf, the portals on its boundary
+
+  std::span<const Vec3> winding(const Portal& portal) const {
+    return std::span<const Vec3>(points).subspan(portal.firstPoint, portal.pointCount);
+  }
+  std::span<const Vec3> winding(uint32_t portal) const { return winding(portals[portal]); }
+  // The leaves (the entries of leafPortalStart but its last).
+  size_t leafCount() const { return leafPortalStart.empty() ? 0 : leafPortalStart.size() - 1; }
+  std::span<const uint32_t> leafPortals(uint32_t leaf) const {
+    return std::span<const uint32_t>(leafPortalList)
+        .subspan(leafPortalStart[leaf], leafPortalStart[leaf + 1] - leafPortalStart[leaf]);
+  }
+  // Appends `winding` to the table as the portal's.
+  void setWinding(Portal& portal, std::span<const Vec3> winding);
+  // Appends the next leaf's list.
+  void addLeafPortals(std::span<const uint32_t> list);
 };
 
 // Cuts every leaf's boundary into portals (the established way: each node's plane, clipped

@@ -53,11 +53,11 @@ std::vector<uint32_t> brushPortalNumbers(const Map& map, std::vector<PortalEntit
 
 // A point inside the convex cell of `leaf`: the mean of its portals' corners.
 bool leafPoint(const PortalGraph& graph, uint32_t leaf, Vec3& point) {
-  if (leaf >= graph.leafPortals.size()) return false;
+  if (leaf >= graph.leafCount()) return false;
   Vec3 sum;
   size_t count = 0;
-  for (uint32_t p : graph.leafPortals[leaf]) {
-    for (const Vec3& v : graph.portals[p].winding) {
+  for (uint32_t p : graph.leafPortals(leaf)) {
+    for (const Vec3& v : graph.winding(p)) {
       sum = sum + v;
       ++count;
     }
@@ -154,8 +154,8 @@ Areas floodAreas(const Tree& tree, const PortalGraph& graph, const std::vector<u
     while (!stack.empty()) {
       const uint32_t leaf = stack.back();
       stack.pop_back();
-      if (leaf >= graph.leafPortals.size()) continue;
-      for (uint32_t p : graph.leafPortals[leaf]) {
+      if (leaf >= graph.leafCount()) continue;
+      for (uint32_t p : graph.leafPortals(leaf)) {
         const Portal& portal = graph.portals[p];
         const uint32_t other = portal.cells[0] == leaf ? portal.cells[1] : portal.cells[0];
         if (!open(other)) continue;

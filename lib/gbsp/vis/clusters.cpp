@@ -124,7 +124,6 @@ PortalGraph clusterPortals(const Tree& tree, const PortalGraph& leafPortals, con
                            const std::vector<uint8_t>& inside) {
   PortalGraph graph;
   graph.box = leafPortals.box;
-  graph.leafPortals.resize(clusters.count);
   auto open = [&](uint32_t leaf) {
     return leaf != kOutsideCell && leaf < inside.size() && inside[leaf] && seeThroughLeaf(tree, leaf);
   };
@@ -147,26 +146,32 @@ PortalGraph clusterPortals(const Tree& tree, const PortalGraph& leafPortals, con
     const Key key{portal.node, back, front};
     auto [it, added] = groupOf.try_emplace(key, static_cast<uint32_t>(graph.portals.size()));
     if (added) {
-      graph.portals.push_back(Portal{portal.node, portal.plane, {back, front}, {}});
+      graph.portals.push_back(Portal{portal.node, portal.plane, {back, front}});
       points.emplace_back();
     }
     std::vector<Vec3>& group = points[it->second];
-    group.insert(group.end(), portal.winding.begin(), portal.winding.end());
+    const std::span<const Vec3> winding = leafPortals.winding(portal);
+    group.insert(group.end(), winding.begin(), winding.end());
   }
   // Each group's hull; a group whose pieces span no area (slivers thinner than rounding) makes
   // no portal, as a leaf portal of fewer than three points makes none.
   std::vector<Portal> kept;
   kept.reserve(graph.portals.size());
+  std::vector<std::vector<uint32_t>> lists(clusters.count);  // per cluster
   for (size_t g = 0; g < graph.portals.size(); ++g) {
     Portal& portal = graph.portals[g];
-    portal.winding = planarHull(points[g], portal.plane);
-    if (portal.winding.size() < 3) continue;
+    const std::vector<Vec3> hull = planarHull(points[g], portal.plane);
+    if (hull.size() < 3) continue;
     const uint32_t id = static_cast<uint32_t>(kept.size());
-    graph.leafPortals[portal.cells[0]].push_back(id);
-    graph.leafPortals[portal.cells[1]].push_back(id);
-    kept.push_back(std::move(portal));
+    graph.setWinding(portal, hull);
+    lists[portal.cells[0]].push_back(id);
+    lists[portal.cells[1]].push_back(id);
+    kept.push_back(portal);
   }
   graph.portals = std::move(kept);
+  graph.leafPortalStart.reserve(size_t(clusters.count) + 1);
+  graph.leafPortalStart.push_back(0);
+  for (const std::vector<uint32_t>& list : lists) graph.addLeafPortals(list);
   return graph;
 }
 

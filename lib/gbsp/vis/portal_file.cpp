@@ -9,7 +9,7 @@ namespace {
 
 // The winding rotated to start at the corner whose triangle with its next two corners has the
 // largest area (the three points vis takes its plane from).
-std::vector<Vec3> wellConditioned(const std::vector<Vec3>& winding) {
+std::vector<Vec3> wellConditioned(std::span<const Vec3> winding) {
   const size_t n = winding.size();
   size_t best = 0;
   double bestArea = -1.0;
@@ -45,7 +45,7 @@ std::string formatPortalFile(const VisInput& input) {
   if (prt2) text += std::to_string(clusters.count) + "\n";
   text += std::to_string(input.portals.portals.size()) + "\n";
   for (const Portal& portal : input.portals.portals) {
-    const std::vector<Vec3> winding = wellConditioned(portal.winding);
+    const std::vector<Vec3> winding = wellConditioned(input.portals.winding(portal));
     const Vec3 visNormal = cross(winding[0] - winding[1], winding[2] - winding[1]);
     // cells[1] lies in front of the portal's plane: first when vis's plane points that way.
     const bool frontFirst = dot(visNormal, portal.plane.normal) > 0.0;

@@ -277,14 +277,15 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
   g.in.resize(clusters);
   g.entryBox.resize(clusters);
   for (const Portal& portal : graph.portals) {
-    if (portal.winding.size() < 3) continue;
+    if (portal.pointCount < 3) continue;
     if (portal.cells[0] >= clusters || portal.cells[1] >= clusters || portal.cells[0] == portal.cells[1]) continue;
     for (int direction = 0; direction < 2; ++direction) {
       Passage p;
       p.from = portal.cells[direction];
       p.to = portal.cells[1 - direction];
       p.plane = direction == 0 ? portal.plane : portal.plane.flipped();
-      p.winding = portal.winding;
+      const std::span<const Vec3> winding = graph.winding(portal);
+      p.winding.assign(winding.begin(), winding.end());
       if (direction == 1) std::reverse(p.winding.begin(), p.winding.end());
       Vec3 sum{0, 0, 0};
       for (const Vec3& v : p.winding) sum = sum + v;

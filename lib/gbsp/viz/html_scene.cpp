@@ -125,9 +125,9 @@ struct Collector {
     return record;
   }
 
-  void addPortal(const Portal& portal, const Vec3& origin, uint32_t model) {
-    portals.insert(portals.end(), {uint32_t(portal.winding.size()), model, portal.cells[0], portal.cells[1]});
-    for (const Vec3& q : portal.winding) {
+  void addPortal(const PortalGraph& graph, const Portal& portal, const Vec3& origin, uint32_t model) {
+    portals.insert(portals.end(), {portal.pointCount, model, portal.cells[0], portal.cells[1]});
+    for (const Vec3& q : graph.winding(portal)) {
       const Vec3 p = q + origin;
       portalVertices.insert(portalVertices.end(), {float(p.x), float(p.y), float(p.z)});
     }
@@ -261,7 +261,7 @@ void collectPortals(const ViewerInput& input, const Tree& world, Collector& coll
     const PortalGraph graph = buildPortals(world);
     for (const Portal& portal : graph.portals) {
       if (openInside(world, portal.cells[0]) || openInside(world, portal.cells[1])) {
-        collect.addPortal(portal, Vec3{}, 0);
+        collect.addPortal(graph, portal, Vec3{}, 0);
       }
     }
   }
@@ -273,7 +273,7 @@ void collectPortals(const ViewerInput& input, const Tree& world, Collector& coll
     for (const Portal& portal : graph.portals) {
       const bool boundary = cellContents(tree, portal.cells[0]) != cellContents(tree, portal.cells[1]);
       if (boundary && (volumeLeaf(tree, portal.cells[0]) || volumeLeaf(tree, portal.cells[1]))) {
-        collect.addPortal(portal, model.origin, uint32_t(k + 1));
+        collect.addPortal(graph, portal, model.origin, uint32_t(k + 1));
       }
     }
   }
