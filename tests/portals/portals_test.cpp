@@ -122,6 +122,53 @@ TEST(buildPortals, tileEveryLeafOfTheSharedLevels) {
   for (const std::string& path : levels) expectPortalsTileTheBox(testing::compileFile(path), path);
 }
 
+// The graph's tables: the windings tile the point table (each once, none overlapping), the leaf
+// lists run in order through the index table, and each portal is in the list of each leaf it
+// borders, once, and in no other.
+void expectConsistentTables(const Tree& tree, const PortalGraph& graph, const std::string& label) {
+  ASSERT_EQ(graph.leafCount(), tree.leaves.size()) << label;
+  ASSERT_EQ(graph.leafPortalStart.front(), 0u) << label;
+  ASSERT_EQ(graph.leafPortalStart.back(), graph.leafPortalList.size()) << label;
+  ASSERT_TRUE(std::is_sorted(graph.leafPortalStart.begin(), graph.leafPortalStart.end())) << label;
+  std::vector<std::pair<uint32_t, uint32_t>> spans;
+  for (const Portal& portal : graph.portals) {
+    ASSERT_GE(portal.pointCount, 3u) << label;
+    spans.push_back({portal.firstPoint, portal.pointCount});
+  }
+  std::sort(spans.begin(), spans.end());
+  size_t next = 0;
+  for (const auto& [first, count] : spans) {
+    ASSERT_EQ(first, next) << label;
+    next += count;
+  }
+  EXPECT_EQ(next, graph.points.size()) << label;
+  std::vector<uint32_t> listed(graph.portals.size(), 0);
+  for (uint32_t leaf = 0; leaf < graph.leafCount(); ++leaf) {
+    std::set<uint32_t> seen;
+    for (uint32_t id : graph.leafPortals(leaf)) {
+      ASSERT_LT(id, graph.portals.size()) << label;
+      EXPECT_TRUE(seen.insert(id).second) << label << " leaf " << leaf << " lists portal " << id << " twice";
+      const Portal& portal = graph.portals[id];
+      EXPECT_TRUE(portal.cells[0] == leaf || portal.cells[1] == leaf) << label << " leaf " << leaf;
+      ++listed[id];
+    }
+  }
+  for (uint32_t id = 0; id < graph.portals.size(); ++id) {
+    const Portal& portal = graph.portals[id];
+    const uint32_t sides = (portal.cells[0] != kOutsideCell ? 1u : 0u) + (portal.cells[1] != kOutsideCell ? 1u : 0u);
+    EXPECT_EQ(listed[id], sides) << label << " portal " << id;
+  }
+}
+
+TEST(buildPortals, tablesHoldEachWindingOnceAndEachPortalInTheListsOfItsLeaves) {
+  const Tree tree = compile(room());
+  expectConsistentTables(tree, buildPortals(tree), "room");
+  const auto levels = testing::quakeMaps();
+  if (levels.empty()) GTEST_SKIP() << "no shared levels";
+  const Tree level = testing::compileFile(levels.front());
+  expectConsistentTables(level, buildPortals(level), levels.front());
+}
+
 TEST(findLeak, aClosedRoomDoesNotLeakAndItsInsideIsNotReached) {
   const Map map = room();
   const Tree tree = compile(map);
