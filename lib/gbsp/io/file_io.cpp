@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 #include "gbsp/model/diagnostics.h"
 
@@ -180,6 +181,9 @@ std::vector<std::string> readFileTextInPieces(const std::string& path, size_t pi
   pieceBytes = std::max<size_t>(pieceBytes, 1);
   std::vector<std::string> pieces;
   std::string current;  // the text after the last piece's end
+  // The last '\n' in `current`, found in each read's new bytes alone: a file of one long line
+  // is then scanned once, not once per read.
+  size_t lastNewline = std::string::npos;
   std::string buffer(std::max<size_t>(pieceBytes, size_t(1) << 16), '\0');
   for (;;) {
     const ssize_t got = ::read(fd, buffer.data(), buffer.size());
@@ -190,12 +194,13 @@ std::vector<std::string> readFileTextInPieces(const std::string& path, size_t pi
       ioError(path, std::string("cannot read: ") + std::strerror(saved));
     }
     if (got == 0) break;
-    current.append(buffer.data(), size_t(got));
-    if (current.size() < pieceBytes) continue;
-    const size_t end = current.rfind('\n');
-    if (end == std::string::npos) continue;  // one long line: the piece goes on
-    pieces.emplace_back(current, 0, end + 1);
-    current.erase(0, end + 1);
+    const std::string_view added(buffer.data(), size_t(got));
+    if (const size_t at = added.rfind('\n'); at != std::string_view::npos) lastNewline = current.size() + at;
+    current.append(added);
+    if (current.size() < pieceBytes || lastNewline == std::string::npos) continue;  // a long line goes on
+    pieces.emplace_back(current, 0, lastNewline + 1);
+    current.erase(0, lastNewline + 1);
+    lastNewline = std::string::npos;  // the rest holds no '\n': it followed the last one
   }
   ::close(fd);
   if (!current.empty()) pieces.push_back(std::move(current));
