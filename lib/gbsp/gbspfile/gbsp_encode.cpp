@@ -120,14 +120,9 @@ void writeRecords(BufferedSinkOutput& out, std::span<const Record> records, size
     return crc32(bytes);
   };
   if (chunks == 0) return;
-  if (chunks == 1) {
-    const uint32_t checksum = encodeChunk(0);
-    out.appendChecksummed(buffers[0], checksum);
-    return;
-  }
   uint32_t checksum = encodeChunk(0);
   for (size_t chunk = 0; chunk < chunks; ++chunk) {
-    std::future<uint32_t> next;
+    std::future<uint32_t> next;  // none for the last chunk: a one-chunk lump stays on this thread
     if (chunk + 1 < chunks) next = std::async(std::launch::async, encodeChunk, chunk + 1);
     out.appendChecksummed(buffers[chunk % 2], checksum);
     if (next.valid()) checksum = next.get();
