@@ -70,3 +70,10 @@ add_test(NAME cli.mapgen_usage
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mapgen_usage.sh $<TARGET_FILE:bspc> $<TARGET_FILE:bspinfo>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mapgen_usage $<TARGET_FILE:gbsp_mapgen>)
 set_tests_properties(cli.mapgen_usage PROPERTIES TIMEOUT 120)
+
+# bspc's heap on huge pages (GBSP_HUGE_PAGES, the run again with glibc.malloc.hugetlb=1): the
+# line -v prints, the policy by size, a user's own tunable kept, the same bytes and errors.
+add_test(NAME cli.huge_pages
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/huge_pages.sh $<TARGET_FILE:bspc> $<TARGET_FILE:bspinfo>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/huge_pages)
+set_tests_properties(cli.huge_pages PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

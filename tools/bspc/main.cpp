@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <optional>
+#include <system_error>
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -161,6 +163,23 @@ int run(const BspcOptions& options) {
   return kExitSuccess;
 }
 
+// Whether the run asks for the heap on huge pages: GBSP_HUGE_PAGES, else an input file of at
+// least kHugePageHeapInputBytes (standard input is not measured).
+bool wantsHugePageHeap(const BspcOptions& options) {
+  switch (hugePagePolicy()) {
+    case HugePagePolicy::Never:
+      return false;
+    case HugePagePolicy::Always:
+      return true;
+    case HugePagePolicy::BySize:
+      break;
+  }
+  if (options.input == "-") return false;
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(options.input, error);
+  return !error && size >= kHugePageHeapInputBytes;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,7 +204,14 @@ int main(int argc, char** argv) {
     printStderr("bspc: error: {}\nRun with --help for more information.\n", error);
     return kExitUsage;
   }
-  if (options.verbose) printEffectiveOptions("bspc", app, int(pointers.size()), pointers.data());
+  // A large level's heap on huge pages (common/process.h): this program run again before it
+  // reads or writes anything.
+  if (wantsHugePageHeap(options)) runAgainWithHugePageHeap(argv);
+  if (options.verbose) {
+    printEffectiveOptions("bspc", app, int(pointers.size()), pointers.data());
+    printStderr("bspc: heap on {}\n",
+                hugePageHeap() ? "transparent huge pages (glibc.malloc.hugetlb=1)" : "4 KiB pages");
+  }
   // More threads than cores: raise TBB's process-wide limit for this run (the library never
   // changes it; without this the build would use at most one thread per core).
   std::optional<tbb::global_control> allowMoreThreads;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
@@ -149,6 +150,62 @@ double StagePeaks::end() {
 }
 
 double StagePeaks::runPeak() const { return std::max(runPeak_, peakMemoryMiB()); }
+
+namespace {
+constexpr const char* kHugePageTunable = "glibc.malloc.hugetlb";
+
+bool kernelOffersHugePages() {
+  std::ifstream modes("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  if (!std::getline(modes, line)) return false;
+  return line.find("[madvise]") != std::string::npos || line.find("[always]") != std::string::npos;
+}
+
+bool underValgrind() {
+  const char* preload = std::getenv("LD_PRELOAD");
+  return preload != nullptr && std::strstr(preload, "vgpreload") != nullptr;
+}
+}  // namespace
+
+HugePagePolicy hugePagePolicy() {
+  const char* value = std::getenv("GBSP_HUGE_PAGES");
+  if (value == nullptr) return HugePagePolicy::BySize;
+  if (std::strcmp(value, "0") == 0) return HugePagePolicy::Never;
+  if (std::strcmp(value, "1") == 0) return HugePagePolicy::Always;
+  return HugePagePolicy::BySize;
+}
+
+bool hugePageHeap() {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  return tunables != nullptr && std::strstr(tunables, "glibc.malloc.hugetlb=1") != nullptr;
+#else
+  return false;
+#endif
+}
+
+void runAgainWithHugePageHeap(char** argv) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables != nullptr && std::strstr(tunables, kHugePageTunable) != nullptr) return;
+  if (underValgrind() || !kernelOffersHugePages()) return;
+  const std::string before = tunables != nullptr ? tunables : "";
+  std::string after = before;
+  if (!after.empty()) after += ':';
+  after += kHugePageTunable;
+  after += "=1";
+  if (::setenv("GLIBC_TUNABLES", after.c_str(), 1) != 0) return;
+  std::fflush(nullptr);
+  ::execv("/proc/self/exe", argv);
+  // Not run again: as before.
+  if (tunables != nullptr)
+    ::setenv("GLIBC_TUNABLES", before.c_str(), 1);
+  else
+    ::unsetenv("GLIBC_TUNABLES");
+#else
+  (void)argv;
+#endif
+}
 
 bool releaseFreeMemory() {
 #if defined(__GLIBC__)

@@ -77,6 +77,30 @@ bool resetPeakMemory();
 // stages where it lowers a later peak (ToolContext::releasesAfter).
 bool releaseFreeMemory();
 
+// The heap on transparent huge pages. A compile of a large level touches a heap of hundreds
+// of MiB to GiB in 4 KiB pages: a fifth of its run goes to page faults and TLB misses. glibc
+// backs its heap with huge pages when its tunable glibc.malloc.hugetlb=1 is set, and reads the
+// tunables only as a program starts; so the tool runs itself again with it set.
+//
+// runAgainWithHugePageHeap: execv of this program (/proc/self/exe) with the same arguments,
+// GLIBC_TUNABLES extended by glibc.malloc.hugetlb=1, when every one of these holds:
+//   the C library is glibc 2.35 or later (the tunable's first release);
+//   the kernel offers transparent huge pages (/sys/kernel/mm/transparent_hugepage/enabled
+//   says [madvise] or [always]);
+//   GLIBC_TUNABLES does not name the tunable yet (this is the run again, or a user's choice);
+//   the program does not run under valgrind (whose tools would not follow the exec).
+// It returns only when it does not run again: the conditions fail, or the exec does (the
+// environment is then restored). Nothing has been written or created before it is called.
+void runAgainWithHugePageHeap(char** argv);
+// Whether this process's heap is on huge pages: GLIBC_TUNABLES held glibc.malloc.hugetlb=1
+// as it started, under glibc (the line -v prints).
+bool hugePageHeap();
+// GBSP_HUGE_PAGES: "0" never, "1" always (when the conditions above hold), unset (or
+// anything else) for inputs of at least kHugePageHeapInputBytes.
+enum class HugePagePolicy { Never, Always, BySize };
+HugePagePolicy hugePagePolicy();
+inline constexpr uint64_t kHugePageHeapInputBytes = uint64_t(16) << 20;
+
 // The peak memory of each stage of a run and of the whole run: begin() before a stage starts
 // a new peak, end() after it reads it. A stage may run inside another (the submodels' builds):
 // the outer one's peak then includes the inner one's.
