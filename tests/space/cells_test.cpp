@@ -126,8 +126,8 @@ TEST(leafCells, volumesAddUpToTheBox) {
 }
 
 // leafVolumes reads the portal graph without making cells: bit for bit cellVolume of each cell;
-// statsWithVolumes from the compile's own graph gives exactly what it gives building it again
-// (bspc --stats-json takes the compile's graph).
+// statsWithVolumes from the volumes the compile's cut summed gives exactly what it gives cutting
+// the portals again (bspc --stats-json takes the compile's volumes).
 TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
   for (const auto& [path, output] : levels()) {
     SCOPED_TRACE(path);
@@ -145,7 +145,11 @@ TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
     Box volumesBox;
     PortalGraph emptied;
     emptied.box = out.portals.box;
-    const TreeStats fromVolumes = statsWithVolumes(out.tree, &emptied, &volumes, 0, volumesBox);
+    PortalOptions summed;
+    summed.windings = false;
+    summed.leafVolumes = true;
+    const std::vector<double> streamed = buildPortals(out.tree, summed).volumes;
+    const TreeStats fromVolumes = statsWithVolumes(out.tree, &emptied, &streamed, 0, volumesBox);
     EXPECT_EQ(volumesBox.min, rebuiltBox.min);
     EXPECT_EQ(fromVolumes.outsideVolume, rebuilt.outsideVolume);
     ASSERT_EQ(fromVolumes.leavesByContents.size(), rebuilt.leavesByContents.size());
@@ -159,6 +163,66 @@ TEST(leafCells, volumesFromTheGraphAreTheCellsVolumesExactly) {
       EXPECT_EQ(given.leavesByContents[c].leaves, rebuilt.leavesByContents[c].leaves);
       EXPECT_EQ(given.leavesByContents[c].volume, rebuilt.leavesByContents[c].volume);
     }
+  }
+}
+
+// A cut without windings (PortalOptions::windings false, what the compile asks for when no
+// stage reads them) gives the same portals, planes, cells and leaf lists as one with them, and
+// the volumes it sums as each portal settles are those of the cells (cellVolume, leafVolumes)
+// to rounding: the cut adds each leaf's pyramids in the order its portals settle, about a
+// corner of its first settled winding, then moves the apex to the mean of the corners where
+// cellVolume puts it, so the sums differ by rounding of terms each at most the cell's diameter
+// times a face's area. The bound is 1e-14 of that (the shared levels stay below 5e-17); the
+// apex left at the corner puts a leaf of q1_mountain (a cell left not quite closed by a thin
+// piece the cut dropped) 2.8e-10 of its volume off, a thousand times the bound.
+TEST(leafCells, aCutWithoutWindingsHasTheSamePortalsAndSumsTheCellsVolumes) {
+  for (const auto& [path, output] : levels()) {
+    SCOPED_TRACE(path);
+    const Tree& tree = output.world().tree;
+    PortalOptions withOptions, withoutOptions;
+    withOptions.leafVolumes = true;
+    withoutOptions.windings = false;
+    withoutOptions.leafVolumes = true;
+    const PortalGraph with = buildPortals(tree, withOptions);
+    const PortalGraph without = buildPortals(tree, withoutOptions);
+    EXPECT_TRUE(with.hasWindings);
+    EXPECT_FALSE(without.hasWindings);
+    EXPECT_TRUE(without.points.empty());
+    EXPECT_EQ(without.box.min, with.box.min);
+    EXPECT_EQ(without.box.max, with.box.max);
+    ASSERT_EQ(without.portals.size(), with.portals.size());
+    for (size_t id = 0; id < with.portals.size(); ++id) {
+      const Portal &a = with.portals[id], &b = without.portals[id];
+      ASSERT_EQ(b.node, a.node) << "portal " << id;
+      ASSERT_EQ(b.cells, a.cells) << "portal " << id;
+      ASSERT_EQ(b.plane.normal, a.plane.normal) << "portal " << id;
+      ASSERT_EQ(b.plane.distance, a.plane.distance) << "portal " << id;
+      ASSERT_EQ(b.pointCount, 0u);
+    }
+    EXPECT_EQ(without.leafPortalStart, with.leafPortalStart);
+    EXPECT_EQ(without.leafPortalList, with.leafPortalList);
+    // The same sums with or without the windings kept, and the cells' volumes to rounding.
+    EXPECT_EQ(without.volumes, with.volumes);
+    const LeafCells cells = leafCells(with);
+    const std::vector<double> exact = leafVolumes(with);
+    ASSERT_EQ(with.volumes.size(), exact.size());
+    double worst = 0.0;
+    for (size_t leaf = 0; leaf < exact.size(); ++leaf) {
+      const LeafCell& cell = cells.cells[leaf];
+      double area = 0.0;
+      for (const CellFace& face : cell.faces) {
+        Vec3 areaVector;
+        for (size_t i = 1; i + 1 < face.polygon.size(); ++i)
+          areaVector = areaVector + cross(face.polygon[i] - face.polygon[0], face.polygon[i + 1] - face.polygon[0]);
+        area += 0.5 * length(areaVector);
+      }
+      const double scale = length(cell.max - cell.min) * area;
+      const double difference = std::fabs(with.volumes[leaf] - exact[leaf]);
+      ASSERT_LE(difference, 1e-14 * scale)
+          << "leaf " << leaf << ": " << with.volumes[leaf] << " against " << exact[leaf];
+      if (scale > 0.0) worst = std::max(worst, difference / scale);
+    }
+    std::printf("%s: %zu leaves, largest difference %.3g of diameter × area\n", path.c_str(), exact.size(), worst);
   }
 }
 

@@ -206,9 +206,16 @@ Model compileModel(Context& context, ModelInput input, const CompileOptions& opt
   std::vector<uint8_t> outside;  // a submodel has no outside: only its buried faces are hidden
   if (world) {
     model.portals = runStage(context, Stage::Portals, [&] {
-      PortalGraph graph = buildPortals(model.tree);
+      // The windings only where a reader can run: a program reading CompileOutput::portals,
+      // or a level with leak sources (the leak path, and on a sealed level the areas, the vis
+      // and the portal file). A level with none can never be checked, so has neither.
+      PortalOptions portalOptions;
+      portalOptions.windings = options.keepPortals || !input.leakSources.empty();
+      portalOptions.leafVolumes = options.leafVolumes;
+      PortalGraph graph = buildPortals(model.tree, portalOptions);
       model.portalCount = graph.portals.size();
-      if (options.leafVolumes) model.leafVolumes = leafVolumes(graph);
+      model.leafVolumes = std::move(graph.volumes);
+      graph.volumes = {};
       return graph;
     });
     model.seal = runStage(context, Stage::Seal, [&] {

@@ -60,11 +60,14 @@ struct Model {
   uint32_t repairedFaces = 0;  // faces split into several polygons
   BuildReport build;
   LeafContentsReport leaves;
-  PortalGraph portals;              // the world's; only its box without CompileOptions::keepPortals
-  uint64_t portalCount = 0;         // the world's: portals.portals.size() when it was cut
-  std::vector<double> leafVolumes;  // the world's leafVolumes(portals) with CompileOptions::leafVolumes
-  SealCheck seal;                   // the world's; seal.leak.leaked: the level is open to the void (the caller decides)
-  FillReport fill;                  // hidden fragments (CompileOptions::fill); the world's outside leaves too
+  // The world's; without CompileOptions::keepPortals only its box once read, and cut without
+  // windings when the world has no leak source (PortalGraph::hasWindings).
+  PortalGraph portals;
+  uint64_t portalCount = 0;  // the world's: portals.portals.size() when it was cut
+  std::vector<double>
+      leafVolumes;        // the world's, summed by the cut (PortalGraph::volumes) with CompileOptions::leafVolumes
+  SealCheck seal;         // the world's; seal.leak.leaked: the level is open to the void (the caller decides)
+  FillReport fill;        // hidden fragments (CompileOptions::fill); the world's outside leaves too
   VisInput visInput;      // the world's clusters and their portals: computed for a sealed level (even with vis none)
   Visibility visibility;  // the world's PVS: empty unless the level is sealed and CompileOptions::vis is not none
   VisReport vis;

@@ -50,9 +50,11 @@ struct CompileOptions {
   // not an option users set, so not in the table.
   const SplitterChooser* chooserObject = nullptr;
   // What the output keeps (never changes the file). keepPortals false frees
-  // CompileOutput::portals after the last stage that reads it (vis), keeping its box; leafVolumes
-  // fills CompileOutput::leafVolumes while the graph is alive. A program that only writes the
-  // file needs neither the graph nor the volumes (bspc: the volumes for --stats-json).
+  // CompileOutput::portals after the last stage that reads it (vis), keeping its box, and cuts
+  // it without windings when no stage reads them (a level without leak sources: no leak path,
+  // no vis); leafVolumes fills CompileOutput::leafVolumes as the portals are cut
+  // (PortalOptions::leafVolumes). A program that only writes the file needs neither the graph
+  // nor the volumes (bspc: the volumes for --stats-json).
   bool keepPortals = true;
   bool leafVolumes = false;
 

@@ -2,12 +2,14 @@
 #include "gbsp/portals/cells.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <tuple>
 
 namespace gbsp {
 
 LeafCells leafCells(const PortalGraph& graph) {
+  assert(graph.hasWindings);
   LeafCells result;
   result.box = graph.box;
   result.cells.resize(graph.leafCount());
@@ -65,6 +67,7 @@ double cellVolume(const LeafCell& cell) {
 }
 
 std::vector<double> leafVolumes(const PortalGraph& graph) {
+  assert(graph.hasWindings);
   // cellVolume of each cell of leafCells(graph), the same operations in the same order,
   // without copying the windings into cells.
   std::vector<double> volumes(graph.leafCount(), 0.0);
@@ -110,11 +113,18 @@ TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std
   // windings are a function of the nodes and the box).
   const Box box = portalBox(tree);
   const bool own = graph && graph->box.min == box.min && graph->box.max == box.max;
-  const bool ownVolumes = own && volumes && volumes->size() == tree.leaves.size();
-  const bool ownGraph = own && graph->leafCount() == tree.leaves.size();
+  const std::vector<double>* given = nullptr;
+  if (own && volumes && volumes->size() == tree.leaves.size()) given = volumes;
+  if (own && !given && graph->volumes.size() == tree.leaves.size()) given = &graph->volumes;
+  // Otherwise the volumes summed by a cut without windings (the same figures as the compile's).
   std::vector<double> computed;
-  if (!ownVolumes) computed = ownGraph ? leafVolumes(*graph) : leafVolumes(buildPortals(tree));
-  const std::vector<double>* leaves = ownVolumes ? volumes : &computed;
+  if (!given) {
+    PortalOptions options;
+    options.windings = false;
+    options.leafVolumes = true;
+    computed = buildPortals(tree, options).volumes;
+  }
+  const std::vector<double>* leaves = given ? given : &computed;
   // A tree without a node is one leaf, the whole box (the portal graph has no face for it).
   std::vector<double> whole;
   if (tree.nodes.empty() && leaves->size() == 1) {

@@ -49,19 +49,21 @@ LeafCells leafCells(const Tree& tree);
 double cellVolume(const LeafCell& cell);
 
 // A tree's statistics (computeStats) with its leaves' volumes (addLeafVolumes): the cells of
-// leafCells(tree), clipped to the tree's own portal box (its geometry's bounds with the margin
-// above), which `volumeBox` receives. The world and each submodel get their own box, so a
-// model's volumes add up to the volume of its own box (a tree without a node is one leaf: the
-// whole box; a tree without geometry has the box of (-1 -1 -1) to (1 1 1) with the margin).
+// leafCells(tree) (their volumes as the cut sums them, PortalOptions::leafVolumes), clipped to the tree's own portal
+// box (its geometry's bounds with the margin above), which `volumeBox` receives. The world and each submodel get their
+// own box, so a model's volumes add up to the volume of its own box (a tree without a node is one leaf: the whole box;
+// a tree without geometry has the box of (-1 -1 -1) to (1 1 1) with the margin).
 TreeStats statsWithVolumes(const Tree& tree, size_t topBrushes, Box& volumeBox);
-// The same from the leaves' volumes given (leafVolumes of the tree's own portal graph) or from
-// `graph` when it is the tree's own (buildPortals(tree): the same leaves and portal box; the
-// volumes may have been cut from a graph since emptied to its box), which saves building the
-// graph again; otherwise (or null) as above.
+// The same from the leaves' volumes given, or those of `graph` (PortalGraph::volumes), when
+// the graph is the tree's own (buildPortals(tree): the same leaves and portal box; the
+// volumes may have been cut from a graph since emptied to its box), which saves cutting the
+// portals again; otherwise (or null) from a cut of the tree's portals without windings. The
+// volumes are always those summed by the cut (PortalOptions::leafVolumes).
 TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std::vector<double>* volumes,
                            size_t topBrushes, Box& volumeBox);
 
-// cellVolume of every cell of leafCells(graph), in leaf order, without making the cells.
+// cellVolume of every cell of leafCells(graph), in leaf order, without making the cells (a
+// graph with windings).
 std::vector<double> leafVolumes(const PortalGraph& graph);
 
 // The cross-section of the cell by the horizontal plane at height `z`: a convex polygon,

@@ -183,13 +183,15 @@ namespace {
 // index that passes down to its heavier child.
 class PortalCutter {
  public:
-  PortalCutter(const Tree& tree, PortalGraph& graph)
+  PortalCutter(const Tree& tree, PortalGraph& graph, const PortalOptions& options)
       : tree_(tree),
         graph_(graph),
         portals_(graph.portals),
         nodeCount_(static_cast<uint32_t>(tree.nodes.size())),
         leafCount_(static_cast<uint32_t>(tree.leaves.size())),
         cellCount_(nodeCount_ + leafCount_),
+        keepWindings_(options.windings),
+        sumVolumes_(options.leafVolumes),
         epsilon_(std::max(tree.epsilon, 1e-12)),
         cellPortals_(cellCount_),
         weight_(nodeCount_, 1),
@@ -206,7 +208,12 @@ class PortalCutter {
     portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
     slot_.reserve(portals_.capacity());
     // The windings' table likewise, at six points a portal (levels have about five).
-    graph_.points.reserve(size_t(6) * portals_.capacity());
+    if (keepWindings_) graph_.points.reserve(size_t(6) * portals_.capacity());
+    graph_.hasWindings = keepWindings_;
+    if (sumVolumes_) {
+      graph_.volumes.assign(leafCount_, 0.0);
+      volumeSums_.resize(leafCount_);
+    }
     std::vector<Winding> box;
     addBoxPortals(graph.box, 0, portals_, box);
     for (uint32_t i = 0; i < portals_.size(); ++i) {
@@ -240,6 +247,7 @@ class PortalCutter {
     std::vector<Vec3>().swap(entryMin_);
     std::vector<Vec3>().swap(entryMax_);
     std::vector<uint32_t>().swap(weight_);
+    finishVolumes();
     for (Portal& portal : portals_) {
       for (uint32_t& cell : portal.cells) {
         cell = resolve(cell);
@@ -307,6 +315,7 @@ class PortalCutter {
   // A portal's winding: a working copy while a cell it borders is still to be cut, then its
   // place in the graph's table.
   std::span<const Vec3> windingOf(uint32_t id) const {
+    assert(slot_[id] != kNoSlot || keepWindings_);  // a settled portal is never cut again
     return slot_[id] != kNoSlot ? std::span<const Vec3>(working_[slot_[id]]) : graph_.winding(portals_[id]);
   }
   // The working copy of the winding of the first portal without one (in a slot a settled portal freed,
@@ -324,16 +333,55 @@ class PortalCutter {
     working_[slot].assign(winding.begin(), winding.end());
     slot_.push_back(slot);
   }
-  // A portal whose two sides are leaves (or the outside) is cut no more: its winding goes to
-  // the graph's table and its slot is freed.
+  // A portal whose two sides are leaves (or the outside) is cut no more: its winding adds to
+  // the volumes of its leaves and goes to the graph's table (when kept), and its slot is freed.
   void settle(uint32_t id) {
     if (slot_[id] == kNoSlot) return;
     for (const uint32_t cell : portals_[id].cells) {
       if (resolve(cell) < nodeCount_) return;
     }
-    graph_.setWinding(portals_[id], working_[slot_[id]]);
+    if (sumVolumes_) addVolumes(portals_[id], working_[slot_[id]]);
+    if (keepWindings_) graph_.setWinding(portals_[id], working_[slot_[id]]);
     freeSlots_.push_back(slot_[id]);
     slot_[id] = kNoSlot;
+  }
+  // The settled winding's pyramids, one for each leaf it bounds: its area times its height
+  // above the leaf's origin (the first corner settled on it) over 3, with the outward normal and
+  // the corners in the order leafVolumes (cells.h) takes them. Beside them the leaf's corners
+  // and its faces' outward area vectors over 3, so that finishVolumes can move the apex to the
+  // mean of the corners, where leafVolumes puts it: the same volume where a thin piece dropped
+  // by the cut leaves the cell not quite closed (its faces' area vectors do not sum to zero).
+  void addVolumes(const Portal& portal, std::span<const Vec3> w) {
+    const size_t n = w.size();
+    if (n < 3) return;
+    const double normalLength = length(portal.plane.normal);
+    const Vec3 unit = portal.plane.normal * (1.0 / (normalLength > 0.0 ? normalLength : 1.0));
+    Vec3 areaVector;
+    for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(w[i] - w[0], w[i + 1] - w[0]);
+    const double area = 0.5 * std::fabs(dot(areaVector, unit));
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t cell = resolve(portal.cells[side]);
+      if (cell == kOutsideCell || (side == 1 && resolve(portal.cells[0]) == cell)) continue;
+      const uint32_t leaf = cell - nodeCount_;
+      VolumeSums& sums = volumeSums_[leaf];
+      const Vec3& corner = side == 0 ? w[0] : w[n - 1];  // the first corner seen from the leaf
+      if (sums.corners == 0) sums.origin = corner;
+      const Vec3 outward = side == 0 ? unit : unit * -1.0;
+      graph_.volumes[leaf] += dot(corner - sums.origin, outward) * area / 3.0;
+      sums.closure = sums.closure + outward * (area / 3.0);
+      for (const Vec3& p : w) sums.cornerSum = sums.cornerSum + (p - sums.origin);
+      sums.corners += static_cast<uint32_t>(n);
+    }
+  }
+  // Each leaf's pyramids about the mean of its corners: Σ (p − c)·a = Σ (p − o)·a − (c − o)·Σ a.
+  void finishVolumes() {
+    for (uint32_t leaf = 0; leaf < volumeSums_.size(); ++leaf) {
+      const VolumeSums& sums = volumeSums_[leaf];
+      if (sums.corners == 0) continue;
+      const Vec3 centre = sums.cornerSum * (1.0 / double(sums.corners));
+      graph_.volumes[leaf] -= dot(centre, sums.closure);
+    }
+    std::vector<VolumeSums>().swap(volumeSums_);
   }
   uint32_t sideIn(uint32_t id, uint32_t cell) { return resolve(portals_[id].cells[1]) == cell ? 1u : 0u; }
   void indexInsert(uint32_t cell, uint32_t id) {
@@ -479,6 +527,7 @@ class PortalCutter {
   PortalGraph& graph_;
   std::vector<Portal>& portals_;
   const uint32_t nodeCount_, leafCount_, cellCount_;
+  const bool keepWindings_, sumVolumes_;
   const double epsilon_;
   std::vector<std::vector<uint32_t>> cellPortals_;
   std::vector<uint32_t> weight_;  // per node: its subtree's node count
@@ -494,18 +543,27 @@ class PortalCutter {
   Winding back_, front_;
   WindingSplitter splitter_;
   std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
+  struct VolumeSums {                               // per leaf (PortalOptions::leafVolumes), see addVolumes
+    Vec3 origin;                                    // the first corner settled on the leaf
+    Vec3 closure;                                   // Σ outward area vector / 3 of its faces
+    Vec3 cornerSum;                                 // Σ (corner − origin)
+    uint32_t corners = 0;
+  };
+  std::vector<VolumeSums> volumeSums_;
 };
 
 }  // namespace
 
-PortalGraph buildPortals(const Tree& tree) {
+PortalGraph buildPortals(const Tree& tree, const PortalOptions& options) {
   PortalGraph graph;
   graph.box = treeBox(tree);
+  graph.hasWindings = options.windings;
   if (tree.nodes.empty()) {
     graph.leafPortalStart.assign(tree.leaves.size() + 1, 0);
+    if (options.leafVolumes) graph.volumes.assign(tree.leaves.size(), 0.0);
     return graph;
   }
-  PortalCutter cutter(tree, graph);
+  PortalCutter cutter(tree, graph, options);
   cutter.cutAll();
   cutter.numberLeaves();
   return graph;

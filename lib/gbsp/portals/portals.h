@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -46,8 +47,15 @@ struct PortalGraph {
   std::vector<Vec3> points;               // the portals' windings (Portal::firstPoint)
   std::vector<uint32_t> leafPortalStart;  // per leaf, where its list starts in leafPortalList; then the end
   std::vector<uint32_t> leafPortalList;   // per leaf, the portals on its boundary
+  // false: cut without keeping the windings (PortalOptions::windings): every portal's
+  // pointCount is 0 and `points` is empty; the cells, the lists and the planes are the same.
+  bool hasWindings = true;
+  // Per leaf, its cell's volume summed as the cut settled each portal (PortalOptions::leafVolumes);
+  // empty unless asked for.
+  std::vector<double> volumes;
 
   std::span<const Vec3> winding(const Portal& portal) const {
+    assert(hasWindings);
     return std::span<const Vec3>(points).subspan(portal.firstPoint, portal.pointCount);
   }
   std::span<const Vec3> winding(uint32_t portal) const { return winding(portals[portal]); }
@@ -63,10 +71,26 @@ struct PortalGraph {
   void addLeafPortals(std::span<const uint32_t> list);
 };
 
+// What buildPortals keeps besides the portals, their planes and cells, and each leaf's list.
+struct PortalOptions {
+  // Each portal's winding (PortalGraph::points). Its readers: the leak path (portal centres),
+  // the Quake 2 area flood, the vis clusters and the portal file of a sealed level, the leaf
+  // cells and leafVolumes, the viewer. Without, the cutter still cuts its working windings,
+  // but a portal keeps none once both its sides are leaves (about 60 % of a graph's memory).
+  bool windings = true;
+  // Each leaf's volume (PortalGraph::volumes), summed as each portal settles: every settled
+  // winding adds its pyramid to the two leaves it joins, about a point of the leaf's first
+  // settled winding. leafVolumes(graph) sums the same pyramids about the mean of the leaf's
+  // corners: the two agree to rounding (a few ulps of the cell's diameter × its area), not bit
+  // for bit.
+  bool leafVolumes = false;
+};
+
 // Cuts every leaf's boundary into portals (the established way: each node's plane, clipped
 // to its cell, becomes a portal between its children; the cell's other portals are split by
-// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
-PortalGraph buildPortals(const Tree& tree);
+// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded. The
+// portals, their cells and the leaves' lists do not depend on the options.
+PortalGraph buildPortals(const Tree& tree, const PortalOptions& options = {});
 // The box buildPortals(tree) clips to: the bounds of the tree's vertices and outlines with a
 // margin of 8 units plus a thousandth of their diagonal.
 Box portalBox(const Tree& tree);
