@@ -195,9 +195,13 @@ TEST(leafCells, aCutWithoutWindingsHasTheSamePortalsAndSumsTheCellsVolumes) {
       const Portal &a = with.portals[id], &b = without.portals[id];
       ASSERT_EQ(b.node, a.node) << "portal " << id;
       ASSERT_EQ(b.cells, a.cells) << "portal " << id;
-      ASSERT_EQ(b.plane.normal, a.plane.normal) << "portal " << id;
-      ASSERT_EQ(b.plane.distance, a.plane.distance) << "portal " << id;
+      ASSERT_EQ(b.plane, a.plane) << "portal " << id;
       ASSERT_EQ(b.pointCount, 0u);
+    }
+    ASSERT_EQ(without.planes.size(), with.planes.size());
+    for (size_t k = 0; k < with.planes.size(); ++k) {
+      EXPECT_EQ(without.planes[k].normal, with.planes[k].normal);
+      EXPECT_EQ(without.planes[k].distance, with.planes[k].distance);
     }
     EXPECT_EQ(without.leafPortalStart, with.leafPortalStart);
     EXPECT_EQ(without.leafPortalList, with.leafPortalList);

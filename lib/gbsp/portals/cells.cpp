@@ -24,8 +24,9 @@ LeafCells leafCells(const PortalGraph& graph) {
       CellFace face;
       const std::span<const Vec3> winding = graph.winding(portal);
       face.polygon.assign(winding.begin(), winding.end());
-      const double normalLength = length(portal.plane.normal);
-      face.outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
+      const Vec3& normal = graph.plane(portal).normal;
+      const double normalLength = length(normal);
+      face.outward = normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
       if (!behind) std::reverse(face.polygon.begin(), face.polygon.end());
       face.neighbour = behind ? portal.cells[1] : portal.cells[0];
       face.pointsBelongHere = !behind;
@@ -94,8 +95,9 @@ std::vector<double> leafVolumes(const PortalGraph& graph) {
       const bool behind = portal.cells[0] == leaf;
       const size_t n = w.size();
       auto at = [&](size_t i) -> const Vec3& { return behind ? w[i] : w[n - 1 - i]; };
-      const double normalLength = length(portal.plane.normal);
-      const Vec3 outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
+      const Vec3& normal = graph.plane(portal).normal;
+      const double normalLength = length(normal);
+      const Vec3 outward = normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
       Vec3 areaVector;
       for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(at(i) - at(0), at(i + 1) - at(0));
       const double area = 0.5 * std::fabs(dot(areaVector, outward));

@@ -84,8 +84,10 @@ Box treeBox(const Tree& tree) {
   return box;
 }
 
-// The six faces of the box as portals between the root cell and the outside.
-void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& portals, std::vector<Winding>& windings) {
+// The six faces of the box as portals between the root cell and the outside, their planes
+// the first six of `planes`.
+void addBoxPortals(const Box& box, uint32_t rootCell, std::span<const Plane> planes, std::vector<Portal>& portals,
+                   std::vector<Winding>& windings) {
   const Vec3 lo = box.min, hi = box.max;
   for (int axis = 0; axis < 3; ++axis) {
     for (int upper = 0; upper < 2; ++upper) {
@@ -93,11 +95,12 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& porta
       (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
       const double at = axis == 0 ? (upper ? hi.x : lo.x) : axis == 1 ? (upper ? hi.y : lo.y) : (upper ? hi.z : lo.z);
       Portal portal;
-      portal.plane = Plane{normal, at};
+      portal.plane = static_cast<uint32_t>(2 * axis + upper);
+      assert(planes[portal.plane].normal == normal && planes[portal.plane].distance == at);
       // The inside is in front of the lower face and behind the upper one.
       portal.cells =
           upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
-      Winding winding = baseWinding(portal.plane, box);
+      Winding winding = baseWinding(planes[portal.plane], box);
       Winding back, front;
       // Clip the square to the face of the box: keep what lies within the other two slabs.
       for (int other = 0; other < 3; ++other) {
@@ -163,6 +166,28 @@ std::vector<uint8_t> openLeaves(const Tree& tree) {
 
 Box portalBox(const Tree& tree) { return treeBox(tree); }
 
+namespace {
+
+// The graph's plane table: the box's faces (lower x, upper x, lower y, ...), then the tree's.
+std::vector<Plane> portalPlanes(const Tree& tree, const Box& box) {
+  std::vector<Plane> planes;
+  planes.reserve(kBoxPlanes + tree.planes.size());
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int upper = 0; upper < 2; ++upper) {
+      Vec3 normal{0, 0, 0};
+      (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
+      const Vec3& corner = upper ? box.max : box.min;
+      planes.push_back(Plane{normal, axis == 0 ? corner.x : axis == 1 ? corner.y : corner.z});
+    }
+  }
+  planes.insert(planes.end(), tree.planes.begin(), tree.planes.end());
+  return planes;
+}
+
+}  // namespace
+
+static_assert(sizeof(Portal) == 24, "a portal is its node, its plane's index, its cells and its winding's place");
+
 void PortalGraph::setWinding(Portal& portal, std::span<const Vec3> winding) {
   assert(points.size() + winding.size() <= std::numeric_limits<uint32_t>::max());
   portal.firstPoint = static_cast<uint32_t>(points.size());
@@ -215,7 +240,7 @@ class PortalCutter {
       volumeSums_.resize(leafCount_);
     }
     std::vector<Winding> box;
-    addBoxPortals(graph.box, 0, portals_, box);
+    addBoxPortals(graph.box, 0, graph.planes, portals_, box);
     for (uint32_t i = 0; i < portals_.size(); ++i) {
       addWorking(box[i]);
       cellPortals_[0].push_back(i);
@@ -354,8 +379,9 @@ class PortalCutter {
   void addVolumes(const Portal& portal, std::span<const Vec3> w) {
     const size_t n = w.size();
     if (n < 3) return;
-    const double normalLength = length(portal.plane.normal);
-    const Vec3 unit = portal.plane.normal * (1.0 / (normalLength > 0.0 ? normalLength : 1.0));
+    const Vec3& normal = graph_.plane(portal).normal;
+    const double normalLength = length(normal);
+    const Vec3 unit = normal * (1.0 / (normalLength > 0.0 ? normalLength : 1.0));
     Vec3 areaVector;
     for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(w[i] - w[0], w[i + 1] - w[0]);
     const double area = 0.5 * std::fabs(dot(areaVector, unit));
@@ -462,7 +488,7 @@ class PortalCutter {
     for (const auto& [id, mine] : boundary_) {
       if (winding.empty()) break;
       // Keep the cell's side of each boundary (a winding on the plane goes to its front).
-      switch (splitter_.split(winding, portals_[id].plane, epsilon_, back_, front_)) {
+      switch (splitter_.split(winding, graph_.plane(portals_[id]), epsilon_, back_, front_)) {
         case Classification::Spanning:
           winding.swap(mine == 1 ? front_ : back_);
           break;
@@ -515,7 +541,7 @@ class PortalCutter {
     }
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals_.size());
-      portals_.push_back(Portal{node, plane, {backCell, frontCell}});
+      portals_.push_back(Portal{node, kBoxPlanes + tree_.nodes[node].plane, {backCell, frontCell}});
       addWorking(winding);
       place(id, backCell, true);
       place(id, frontCell, true);
@@ -557,6 +583,7 @@ class PortalCutter {
 PortalGraph buildPortals(const Tree& tree, const PortalOptions& options) {
   PortalGraph graph;
   graph.box = treeBox(tree);
+  graph.planes = portalPlanes(tree, graph.box);
   graph.hasWindings = options.windings;
   if (tree.nodes.empty()) {
     graph.leafPortalStart.assign(tree.leaves.size() + 1, 0);
@@ -670,8 +697,8 @@ void appendPathOut(const PortalGraph& graph, const std::vector<uint32_t>& parent
     if (next == kOutsideCell) {
       // A last point beyond the box face, on the outside's side of it.
       const double step = 16.0;
-      report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
-                                                            : centre + portal.plane.normal * step);
+      const Vec3& normal = graph.plane(portal).normal;
+      report.path.push_back(portal.cells[0] == kOutsideCell ? centre - normal * step : centre + normal * step);
       return;
     }
     at = next;

@@ -30,9 +30,13 @@ inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bo
 // The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
 uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
 
+// The faces of the box come first in a graph's plane table (PortalGraph::planes), then the
+// tree's planes: a node's portal has plane kBoxPlanes + the node's plane.
+inline constexpr uint32_t kBoxPlanes = 6;
+
 struct Portal {
-  uint32_t node = kNoNode;                          // the node whose plane it lies in (kNoNode: a face of the box)
-  Plane plane;                                      // cells[0] lies behind it, cells[1] in front
+  uint32_t node = kNoNode;  // the node whose plane it lies in (kNoNode: a face of the box)
+  uint32_t plane = 0;       // its plane (PortalGraph::plane): cells[0] behind, cells[1] in front
   std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
   // Its winding (convex, at least three points): PortalGraph::points from firstPoint on.
   uint32_t firstPoint = 0;
@@ -44,6 +48,7 @@ struct Portal {
 struct PortalGraph {
   Box box;                                // the geometry's bounds with a margin
   std::vector<Portal> portals;            // in a deterministic order
+  std::vector<Plane> planes;              // the box's six faces (kBoxPlanes), then the tree's planes
   std::vector<Vec3> points;               // the portals' windings (Portal::firstPoint)
   std::vector<uint32_t> leafPortalStart;  // per leaf, where its list starts in leafPortalList; then the end
   std::vector<uint32_t> leafPortalList;   // per leaf, the portals on its boundary
@@ -59,6 +64,8 @@ struct PortalGraph {
     return std::span<const Vec3>(points).subspan(portal.firstPoint, portal.pointCount);
   }
   std::span<const Vec3> winding(uint32_t portal) const { return winding(portals[portal]); }
+  const Plane& plane(const Portal& portal) const { return planes[portal.plane]; }
+  const Plane& plane(uint32_t portal) const { return plane(portals[portal]); }
   // The leaves (the entries of leafPortalStart but its last).
   size_t leafCount() const { return leafPortalStart.empty() ? 0 : leafPortalStart.size() - 1; }
   std::span<const uint32_t> leafPortals(uint32_t leaf) const {

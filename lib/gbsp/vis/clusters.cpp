@@ -124,6 +124,7 @@ PortalGraph clusterPortals(const Tree& tree, const PortalGraph& leafPortals, con
                            const std::vector<uint8_t>& inside) {
   PortalGraph graph;
   graph.box = leafPortals.box;
+  graph.planes = leafPortals.planes;  // a cluster portal lies in its leaf portals' plane
   auto open = [&](uint32_t leaf) {
     return leaf != kOutsideCell && leaf < inside.size() && inside[leaf] && seeThroughLeaf(tree, leaf);
   };
@@ -160,7 +161,7 @@ PortalGraph clusterPortals(const Tree& tree, const PortalGraph& leafPortals, con
   std::vector<std::vector<uint32_t>> lists(clusters.count);  // per cluster
   for (size_t g = 0; g < graph.portals.size(); ++g) {
     Portal& portal = graph.portals[g];
-    const std::vector<Vec3> hull = planarHull(points[g], portal.plane);
+    const std::vector<Vec3> hull = planarHull(points[g], graph.plane(portal));
     if (hull.size() < 3) continue;
     const uint32_t id = static_cast<uint32_t>(kept.size());
     graph.setWinding(portal, hull);

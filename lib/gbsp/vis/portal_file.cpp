@@ -48,7 +48,7 @@ std::string formatPortalFile(const VisInput& input) {
     const std::vector<Vec3> winding = wellConditioned(input.portals.winding(portal));
     const Vec3 visNormal = cross(winding[0] - winding[1], winding[2] - winding[1]);
     // cells[1] lies in front of the portal's plane: first when vis's plane points that way.
-    const bool frontFirst = dot(visNormal, portal.plane.normal) > 0.0;
+    const bool frontFirst = dot(visNormal, input.portals.plane(portal).normal) > 0.0;
     const uint32_t first = portal.cells[frontFirst ? 1 : 0], second = portal.cells[frontFirst ? 0 : 1];
     text += std::to_string(winding.size()) + " " + std::to_string(first) + " " + std::to_string(second);
     for (const Vec3& p : winding) {

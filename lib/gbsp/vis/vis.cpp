@@ -283,7 +283,7 @@ Graph passageGraph(const PortalGraph& graph, uint32_t clusters, double epsilon) 
       Passage p;
       p.from = portal.cells[direction];
       p.to = portal.cells[1 - direction];
-      p.plane = direction == 0 ? portal.plane : portal.plane.flipped();
+      p.plane = direction == 0 ? graph.plane(portal) : graph.plane(portal).flipped();
       const std::span<const Vec3> winding = graph.winding(portal);
       p.winding.assign(winding.begin(), winding.end());
       if (direction == 1) std::reverse(p.winding.begin(), p.winding.end());
