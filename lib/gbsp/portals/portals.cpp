@@ -91,12 +91,8 @@ void addBoxPortals(const Box& box, uint32_t rootCell, std::span<const Plane> pla
   const Vec3 lo = box.min, hi = box.max;
   for (int axis = 0; axis < 3; ++axis) {
     for (int upper = 0; upper < 2; ++upper) {
-      Vec3 normal{0, 0, 0};
-      (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
-      const double at = axis == 0 ? (upper ? hi.x : lo.x) : axis == 1 ? (upper ? hi.y : lo.y) : (upper ? hi.z : lo.z);
       Portal portal;
-      portal.plane = static_cast<uint32_t>(2 * axis + upper);
-      assert(planes[portal.plane].normal == normal && planes[portal.plane].distance == at);
+      portal.plane = static_cast<uint32_t>(2 * axis + upper);  // portalPlanes' order
       // The inside is in front of the lower face and behind the upper one.
       portal.cells =
           upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
@@ -269,8 +265,7 @@ class PortalCutter {
     std::vector<uint32_t>().swap(slot_);
     std::vector<uint32_t>().swap(freeSlots_);
     std::vector<Winding>().swap(working_);
-    std::vector<Vec3>().swap(entryMin_);
-    std::vector<Vec3>().swap(entryMax_);
+    std::vector<bool>().swap(cutSinceEntry_);
     std::vector<uint32_t>().swap(weight_);
     finishVolumes();
     for (Portal& portal : portals_) {
@@ -416,20 +411,26 @@ class PortalCutter {
     const uint32_t entry = static_cast<uint32_t>(entryKey_.size());
     const uint32_t key = 2 * id + sideIn(id, cell);
     entryKey_.push_back(key);
-    entryMin_.push_back(lo);
-    entryMax_.push_back(hi);
-    if (latestEntry_.size() <= key) latestEntry_.resize(size_t(key) + 2, kNoLeaf);
+    if (latestEntry_.size() <= key) {
+      latestEntry_.resize(size_t(key) + 2, kNoLeaf);
+      cutSinceEntry_.resize(latestEntry_.size(), false);
+    }
     latestEntry_[key] = entry;
+    cutSinceEntry_[key] = false;
     indexOf_[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
   }
-  // An indexed portal that stays: entered again when its winding shrank since its entry, so
-  // that planes missing it stop finding it.
+  // An indexed portal that stays: entered again when its winding was cut since its entry (its
+  // bounds may have shrunk), so that planes missing it stop finding it. An entry whose bounds
+  // did not change is entered again too: the index then holds one more dead entry, and finds
+  // the same portals.
   void refresh(uint32_t cell, uint32_t id) {
-    Vec3 lo, hi;
-    windingBounds(windingOf(id), lo, hi);
     const uint32_t key = 2 * id + sideIn(id, cell);
     const uint32_t entry = key < latestEntry_.size() ? latestEntry_[key] : kNoLeaf;
-    if (entry == kNoLeaf || !(lo == entryMin_[entry] && hi == entryMax_[entry])) indexInsert(cell, id);
+    if (entry == kNoLeaf || cutSinceEntry_[key]) indexInsert(cell, id);
+  }
+  // The portal's winding was just cut: its entries (of either side) have bounds it may no longer reach.
+  void markCut(uint32_t id) {
+    for (uint32_t key = 2 * id; key < 2 * id + 2 && key < cutSinceEntry_.size(); ++key) cutSinceEntry_[key] = true;
   }
   // A portal now bordering `cell` (its side already says so).
   void addToCell(uint32_t cell, uint32_t id) {
@@ -528,6 +529,7 @@ class PortalCutter {
       Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells};
       frontPart.cells[mine] = frontCell;
       working_[slot_[id]] = back_;
+      markCut(id);
       portals_[id].cells[mine] = backCell;
       place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
@@ -559,9 +561,9 @@ class PortalCutter {
   std::vector<uint32_t> weight_;  // per node: its subtree's node count
   std::vector<uint32_t> alias_;
   std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf_;
-  std::vector<uint32_t> entryKey_;         // per entry: 2 × portal + side
-  std::vector<uint32_t> latestEntry_;      // per 2 × portal + side (kNoLeaf: none)
-  std::vector<Vec3> entryMin_, entryMax_;  // per entry: the bounds entered
+  std::vector<uint32_t> entryKey_;     // per entry: 2 × portal + side
+  std::vector<uint32_t> latestEntry_;  // per 2 × portal + side (kNoLeaf: none)
+  std::vector<bool> cutSinceEntry_;    // per 2 × portal + side: its winding was cut since its latest entry
   static constexpr uint32_t kNoSlot = 0xFFFFFFFFu;
   std::vector<uint32_t> slot_;       // per portal: its working winding in working_ (kNoSlot: settled)
   std::vector<Winding> working_;     // the working windings of the portals not settled
