@@ -228,6 +228,11 @@ class PortalCutter {
     // it grows, which would hold it twice; room never written is never made resident.
     portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
     slot_.reserve(portals_.capacity());
+    // The tables per portal side and per index entry likewise (a move at the end of the cut,
+    // the old table beside the new one, was the portal stage's peak).
+    latestEntry_.reserve(2 * portals_.capacity());
+    cutSinceEntry_.reserve(2 * portals_.capacity());
+    entryKey_.reserve(portals_.capacity());
     // The windings' table likewise, at six points a portal (levels have about five).
     if (keepWindings_) graph_.points.reserve(size_t(6) * portals_.capacity());
     graph_.hasWindings = keepWindings_;
