@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <memory>
+#include <new>
 
 #include "gbsp/geom/plane_index.h"
 #include "gbsp/geom/polyline.h"
@@ -43,6 +45,45 @@ class WindingSplitter {
 
  private:
   std::vector<double> distance_;
+};
+
+// A list of portal ids in 16 bytes (a std::vector takes 24): the cutter keeps one per cell,
+// and a level has millions of cells.
+class IdList {
+ public:
+  IdList() = default;
+  IdList(const IdList&) = delete;
+  IdList& operator=(const IdList&) = delete;
+  IdList(IdList&& other) noexcept : data_(other.data_), size_(other.size_), capacity_(other.capacity_) {
+    other.data_ = nullptr;
+    other.size_ = other.capacity_ = 0;
+  }
+  ~IdList() { std::free(data_); }
+  void push_back(uint32_t id) {
+    if (size_ == capacity_) grow();
+    data_[size_++] = id;
+  }
+  size_t size() const { return size_; }
+  const uint32_t* begin() const { return data_; }
+  const uint32_t* end() const { return data_ + size_; }
+  operator std::span<const uint32_t>() const { return {data_, size_}; }
+  // Empties the list and frees its room.
+  void release() {
+    std::free(data_);
+    data_ = nullptr;
+    size_ = capacity_ = 0;
+  }
+
+ private:
+  void grow() {
+    const uint32_t capacity = capacity_ == 0 ? 4 : 2 * capacity_;
+    void* data = std::realloc(data_, sizeof(uint32_t) * capacity);
+    if (!data) throw std::bad_alloc();
+    data_ = static_cast<uint32_t*>(data);
+    capacity_ = capacity;
+  }
+  uint32_t* data_ = nullptr;
+  uint32_t size_ = 0, capacity_ = 0;
 };
 
 // A square on `plane`, large enough to cover the box, wound counter-clockwise seen from the
@@ -217,7 +258,7 @@ class PortalCutter {
         cellPortals_(cellCount_),
         weight_(nodeCount_, 1),
         alias_(cellCount_, kNoLeaf),
-        indexOf_(cellCount_) {
+        indexNumber_(cellCount_, kNoIndex) {
     // Subtree sizes (nodes are in pre-order: children after their parent).
     for (uint32_t i = nodeCount_; i-- > 0;) {
       for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
@@ -227,7 +268,6 @@ class PortalCutter {
     // Room for eight portals a leaf (levels have about five): the table then never moves while
     // it grows, which would hold it twice; room never written is never made resident.
     portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
-    slot_.reserve(portals_.capacity());
     // The tables per portal side and per index entry likewise (a move at the end of the cut,
     // the old table beside the new one, was the portal stage's peak).
     latestEntry_.reserve(2 * portals_.capacity());
@@ -243,7 +283,7 @@ class PortalCutter {
     std::vector<Winding> box;
     addBoxPortals(graph.box, 0, graph.planes, portals_, box);
     for (uint32_t i = 0; i < portals_.size(); ++i) {
-      addWorking(box[i]);
+      addWorking(i, box[i]);
       cellPortals_[0].push_back(i);
     }
   }
@@ -265,9 +305,8 @@ class PortalCutter {
   // for the cut alone), so that it and the leaves' lists are not alive together.
   void numberLeaves() {
     for (uint32_t id = 0; id < portals_.size(); ++id) {
-      if (slot_[id] != kNoSlot) settle(id);
+      if (isWorking(id)) settle(id);
     }
-    std::vector<uint32_t>().swap(slot_);
     std::vector<uint32_t>().swap(freeSlots_);
     std::vector<Winding>().swap(working_);
     std::vector<bool>().swap(cutSinceEntry_);
@@ -284,9 +323,9 @@ class PortalCutter {
     std::vector<uint32_t> list;
     for (uint32_t leaf = 0; leaf < leafCount_; ++leaf) {
       const uint32_t cell = nodeCount_ + leaf;
-      if (indexOf_[cell]) {
+      if (PlaneQueryIndex* index = indexOf(cell)) {
         list.clear();
-        indexOf_[cell]->forEach(
+        index->forEach(
             [&](uint32_t entry) {
               const uint32_t key = entryKey_[entry];
               return latestEntry_[key] == entry && portals_[key >> 1].cells[key & 1] == leaf;
@@ -296,11 +335,11 @@ class PortalCutter {
         std::sort(list.begin(), list.end());
         list.erase(std::unique(list.begin(), list.end()), list.end());
         graph_.addLeafPortals(list);
-        indexOf_[cell].reset();
+        indexes_[indexNumber_[cell]].reset();
       } else {
         graph_.addLeafPortals(cellPortals_[cell]);
       }
-      std::vector<uint32_t>().swap(cellPortals_[cell]);
+      cellPortals_[cell].release();
     }
   }
 
@@ -308,6 +347,9 @@ class PortalCutter {
   uint32_t childCell(uint32_t node, int side) const {
     const uint32_t child = side ? tree_.nodes[node].front : tree_.nodes[node].back;
     return isLeaf(child) ? nodeCount_ + leafIndex(child) : child;
+  }
+  PlaneQueryIndex* indexOf(uint32_t cell) const {
+    return indexNumber_[cell] == kNoIndex ? nullptr : indexes_[indexNumber_[cell]].get();
   }
   uint32_t cellWeight(uint32_t cell) const { return cell < nodeCount_ ? weight_[cell] : 0u; }
   // A cell whose index went to its child is an alias of that child: portal sides naming it are
@@ -339,14 +381,17 @@ class PortalCutter {
   }
   // A portal's winding: a working copy while a cell it borders is still to be cut, then its
   // place in the graph's table.
+  // A portal not settled names its working winding's slot in its firstPoint, its pointCount
+  // kWorking (the table it will have its place in has no room for it yet).
+  bool isWorking(uint32_t id) const { return portals_[id].pointCount == kWorking; }
+  Winding& workingWinding(uint32_t id) { return working_[portals_[id].firstPoint]; }
   std::span<const Vec3> windingOf(uint32_t id) const {
-    assert(slot_[id] != kNoSlot || keepWindings_);  // a settled portal is never cut again
-    return slot_[id] != kNoSlot ? std::span<const Vec3>(working_[slot_[id]]) : graph_.winding(portals_[id]);
+    assert(isWorking(id) || keepWindings_);  // a settled portal is never cut again
+    return isWorking(id) ? std::span<const Vec3>(working_[portals_[id].firstPoint]) : graph_.winding(portals_[id]);
   }
-  // The working copy of the winding of the first portal without one (in a slot a settled portal freed,
+  // The working copy of the winding of portal `id`, new (in a slot a settled portal freed,
   // whose buffer it reuses, when there is one).
-  void addWorking(std::span<const Vec3> winding) {
-    assert(slot_.size() < portals_.size());
+  void addWorking(uint32_t id, std::span<const Vec3> winding) {
     uint32_t slot;
     if (freeSlots_.empty()) {
       slot = static_cast<uint32_t>(working_.size());
@@ -356,19 +401,21 @@ class PortalCutter {
       freeSlots_.pop_back();
     }
     working_[slot].assign(winding.begin(), winding.end());
-    slot_.push_back(slot);
+    portals_[id].firstPoint = slot;
+    portals_[id].pointCount = kWorking;
   }
   // A portal whose two sides are leaves (or the outside) is cut no more: its winding adds to
   // the volumes of its leaves and goes to the graph's table (when kept), and its slot is freed.
   void settle(uint32_t id) {
-    if (slot_[id] == kNoSlot) return;
+    if (!isWorking(id)) return;
     for (const uint32_t cell : portals_[id].cells) {
       if (resolve(cell) < nodeCount_) return;
     }
-    if (sumVolumes_) addVolumes(portals_[id], working_[slot_[id]]);
-    if (keepWindings_) graph_.setWinding(portals_[id], working_[slot_[id]]);
-    freeSlots_.push_back(slot_[id]);
-    slot_[id] = kNoSlot;
+    const uint32_t slot = portals_[id].firstPoint;
+    if (sumVolumes_) addVolumes(portals_[id], working_[slot]);
+    portals_[id].firstPoint = portals_[id].pointCount = 0;
+    if (keepWindings_) graph_.setWinding(portals_[id], working_[slot]);
+    freeSlots_.push_back(slot);
   }
   // The settled winding's pyramids, one for each leaf it bounds: its area times its height
   // above the leaf's origin (the first corner settled on it) over 3, with the outward normal and
@@ -376,6 +423,7 @@ class PortalCutter {
   // and its faces' outward area vectors over 3, so that finishVolumes can move the apex to the
   // mean of the corners, where leafVolumes puts it: the same volume where a thin piece dropped
   // by the cut leaves the cell not quite closed (its faces' area vectors do not sum to zero).
+  // 64 bytes a leaf while the cut runs.
   void addVolumes(const Portal& portal, std::span<const Vec3> w) {
     const size_t n = w.size();
     if (n < 3) return;
@@ -395,7 +443,11 @@ class PortalCutter {
       const Vec3 outward = side == 0 ? unit : unit * -1.0;
       graph_.volumes[leaf] += dot(corner - sums.origin, outward) * area / 3.0;
       sums.closure = sums.closure + outward * (area / 3.0);
-      for (const Vec3& p : w) sums.cornerSum = sums.cornerSum + (p - sums.origin);
+      Vec3 corners;
+      for (const Vec3& p : w) corners = corners + (p - sums.origin);
+      sums.cornerSum[0] += float(corners.x);
+      sums.cornerSum[1] += float(corners.y);
+      sums.cornerSum[2] += float(corners.z);
       sums.corners += static_cast<uint32_t>(n);
     }
   }
@@ -404,7 +456,7 @@ class PortalCutter {
     for (uint32_t leaf = 0; leaf < volumeSums_.size(); ++leaf) {
       const VolumeSums& sums = volumeSums_[leaf];
       if (sums.corners == 0) continue;
-      const Vec3 centre = sums.cornerSum * (1.0 / double(sums.corners));
+      const Vec3 centre = Vec3{sums.cornerSum[0], sums.cornerSum[1], sums.cornerSum[2]} * (1.0 / double(sums.corners));
       graph_.volumes[leaf] -= dot(centre, sums.closure);
     }
     std::vector<VolumeSums>().swap(volumeSums_);
@@ -422,7 +474,7 @@ class PortalCutter {
     }
     latestEntry_[key] = entry;
     cutSinceEntry_[key] = false;
-    indexOf_[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
+    indexOf(cell)->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
   }
   // An indexed portal that stays: entered again when its winding was cut since its entry (its
   // bounds may have shrunk), so that planes missing it stop finding it. An entry whose bounds
@@ -441,7 +493,7 @@ class PortalCutter {
   void addToCell(uint32_t cell, uint32_t id) {
     cell = resolve(cell);
     if (cell == kOutsideCell) return;
-    if (indexOf_[cell])
+    if (indexOf(cell))
       indexInsert(cell, id);
     else
       cellPortals_[cell].push_back(id);
@@ -450,30 +502,32 @@ class PortalCutter {
   // The boundary portals of the node's cell that its plane may meet, each with the side of it
   // the cell is on; an indexed cell's index passes to the heavier child.
   void collectBoundary(uint32_t node, const Plane& plane, bool heavyBack, uint32_t heavy) {
-    if (!indexOf_[node] && cellPortals_[node].size() > kPortalIndexThreshold) {
-      indexOf_[node] = std::make_unique<PlaneQueryIndex>();
+    if (!indexOf(node) && cellPortals_[node].size() > kPortalIndexThreshold) {
+      indexNumber_[node] = static_cast<uint32_t>(indexes_.size());
+      indexes_.push_back(std::make_unique<PlaneQueryIndex>());
       for (uint32_t id : cellPortals_[node]) indexInsert(node, id);
-      std::vector<uint32_t>().swap(cellPortals_[node]);
+      cellPortals_[node].release();
     }
     boundary_.clear();
-    const bool indexed = indexOf_[node] != nullptr;
+    const bool indexed = indexOf(node) != nullptr;
     if (indexed) {
       // Only the portals reaching the lighter child's side (or within epsilon of the plane)
       // are looked at; the others stay in the index, which the heavier child inherits. The
       // node's plane within the cell is bounded by these alone: a boundary portal wholly on
       // one side of the plane does not meet it.
       const Plane toward = heavyBack ? plane : plane.flipped();
-      indexOf_[node]->query(
+      indexOf(node)->query(
           toward, -epsilon_, [&](uint32_t entry) { return current(entry, node); },
           [&](uint32_t entry) {
             boundary_.push_back({entryKey_[entry] >> 1, 0});
           });
       std::sort(boundary_.begin(), boundary_.end());
-      indexOf_[heavy] = std::move(indexOf_[node]);
+      indexNumber_[heavy] = indexNumber_[node];
+      indexNumber_[node] = kNoIndex;
       alias_[node] = heavy;
     } else {
       for (uint32_t id : cellPortals_[node]) boundary_.push_back({id, 0});
-      std::vector<uint32_t>().swap(cellPortals_[node]);
+      cellPortals_[node].release();
     }
     for (auto& [id, mine] : boundary_) mine = resolve(portals_[id].cells[1]) == (indexed ? heavy : node) ? 1 : 0;
   }
@@ -485,7 +539,7 @@ class PortalCutter {
     const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
     const bool heavyBack = cellWeight(backCell) >= cellWeight(frontCell);
     const uint32_t heavy = heavyBack ? backCell : frontCell;
-    const bool indexed = indexOf_[node] != nullptr || cellPortals_[node].size() > kPortalIndexThreshold;
+    const bool indexed = indexOf(node) != nullptr || cellPortals_[node].size() > kPortalIndexThreshold;
     collectBoundary(node, plane, heavyBack, heavy);
 
     // The node's plane within its cell: a portal between its two children (none when the
@@ -533,14 +587,14 @@ class PortalCutter {
       }
       Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells};
       frontPart.cells[mine] = frontCell;
-      working_[slot_[id]] = back_;
+      workingWinding(id) = back_;
       markCut(id);
       portals_[id].cells[mine] = backCell;
       place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
       const uint32_t frontId = static_cast<uint32_t>(portals_.size());
       portals_.push_back(frontPart);
-      addWorking(front_);
+      addWorking(frontId, front_);
       place(frontId, frontCell, true);
       addToCell(other, frontId);
       settle(id);
@@ -549,7 +603,7 @@ class PortalCutter {
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals_.size());
       portals_.push_back(Portal{node, kBoxPlanes + tree_.nodes[node].plane, {backCell, frontCell}});
-      addWorking(winding);
+      addWorking(id, winding);
       place(id, backCell, true);
       place(id, frontCell, true);
       settle(id);
@@ -562,24 +616,27 @@ class PortalCutter {
   const uint32_t nodeCount_, leafCount_, cellCount_;
   const bool keepWindings_, sumVolumes_;
   const double epsilon_;
-  std::vector<std::vector<uint32_t>> cellPortals_;
+  std::vector<IdList> cellPortals_;
   std::vector<uint32_t> weight_;  // per node: its subtree's node count
   std::vector<uint32_t> alias_;
-  std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf_;
-  std::vector<uint32_t> entryKey_;     // per entry: 2 × portal + side
-  std::vector<uint32_t> latestEntry_;  // per 2 × portal + side (kNoLeaf: none)
-  std::vector<bool> cutSinceEntry_;    // per 2 × portal + side: its winding was cut since its latest entry
-  static constexpr uint32_t kNoSlot = 0xFFFFFFFFu;
-  std::vector<uint32_t> slot_;       // per portal: its working winding in working_ (kNoSlot: settled)
-  std::vector<Winding> working_;     // the working windings of the portals not settled
-  std::vector<uint32_t> freeSlots_;  // the slots of working_ no portal holds
+  static constexpr uint32_t kNoIndex = 0xFFFFFFFFu;
+  std::vector<uint32_t> indexNumber_;                      // per cell: its index in indexes_, or kNoIndex
+  std::vector<std::unique_ptr<PlaneQueryIndex>> indexes_;  // the large cells' indexes, as made
+  std::vector<uint32_t> entryKey_;                         // per entry: 2 × portal + side
+  std::vector<uint32_t> latestEntry_;                      // per 2 × portal + side (kNoLeaf: none)
+  std::vector<bool> cutSinceEntry_;  // per 2 × portal + side: its winding was cut since its latest entry
+  static constexpr uint32_t kWorking = 0xFFFFFFFFu;  // Portal::pointCount of a portal not settled
+  std::vector<Winding> working_;                     // the working windings of the portals not settled
+  std::vector<uint32_t> freeSlots_;                  // the slots of working_ no portal holds
   Winding back_, front_;
   WindingSplitter splitter_;
   std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
   struct VolumeSums {                               // per leaf (PortalOptions::leafVolumes), see addVolumes
     Vec3 origin;                                    // the first corner settled on the leaf
     Vec3 closure;                                   // Σ outward area vector / 3 of its faces
-    Vec3 cornerSum;                                 // Σ (corner − origin)
+    // Σ (corner − origin), in floats: it only moves the apex by the mean, and the volume by
+    // that times the closure (zero but for rounding, or a dropped sliver's area).
+    float cornerSum[3] = {0, 0, 0};
     uint32_t corners = 0;
   };
   std::vector<VolumeSums> volumeSums_;
