@@ -2,12 +2,14 @@
 #include "gbsp/portals/cells.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <tuple>
 
 namespace gbsp {
 
 LeafCells leafCells(const PortalGraph& graph) {
+  assert(graph.hasWindings);
   LeafCells result;
   result.box = graph.box;
   result.cells.resize(graph.leafCount());
@@ -22,8 +24,9 @@ LeafCells leafCells(const PortalGraph& graph) {
       CellFace face;
       const std::span<const Vec3> winding = graph.winding(portal);
       face.polygon.assign(winding.begin(), winding.end());
-      const double normalLength = length(portal.plane.normal);
-      face.outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
+      const Vec3& normal = graph.plane(portal).normal;
+      const double normalLength = length(normal);
+      face.outward = normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
       if (!behind) std::reverse(face.polygon.begin(), face.polygon.end());
       face.neighbour = behind ? portal.cells[1] : portal.cells[0];
       face.pointsBelongHere = !behind;
@@ -65,6 +68,7 @@ double cellVolume(const LeafCell& cell) {
 }
 
 std::vector<double> leafVolumes(const PortalGraph& graph) {
+  assert(graph.hasWindings);
   // cellVolume of each cell of leafCells(graph), the same operations in the same order,
   // without copying the windings into cells.
   std::vector<double> volumes(graph.leafCount(), 0.0);
@@ -91,8 +95,9 @@ std::vector<double> leafVolumes(const PortalGraph& graph) {
       const bool behind = portal.cells[0] == leaf;
       const size_t n = w.size();
       auto at = [&](size_t i) -> const Vec3& { return behind ? w[i] : w[n - 1 - i]; };
-      const double normalLength = length(portal.plane.normal);
-      const Vec3 outward = portal.plane.normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
+      const Vec3& normal = graph.plane(portal).normal;
+      const double normalLength = length(normal);
+      const Vec3 outward = normal * ((behind ? 1.0 : -1.0) / (normalLength > 0.0 ? normalLength : 1.0));
       Vec3 areaVector;
       for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(at(i) - at(0), at(i + 1) - at(0));
       const double area = 0.5 * std::fabs(dot(areaVector, outward));
@@ -110,11 +115,18 @@ TreeStats statsWithVolumes(const Tree& tree, const PortalGraph* graph, const std
   // windings are a function of the nodes and the box).
   const Box box = portalBox(tree);
   const bool own = graph && graph->box.min == box.min && graph->box.max == box.max;
-  const bool ownVolumes = own && volumes && volumes->size() == tree.leaves.size();
-  const bool ownGraph = own && graph->leafCount() == tree.leaves.size();
+  const std::vector<double>* given = nullptr;
+  if (own && volumes && volumes->size() == tree.leaves.size()) given = volumes;
+  if (own && !given && graph->volumes.size() == tree.leaves.size()) given = &graph->volumes;
+  // Otherwise the volumes summed by a cut without windings (the same figures as the compile's).
   std::vector<double> computed;
-  if (!ownVolumes) computed = ownGraph ? leafVolumes(*graph) : leafVolumes(buildPortals(tree));
-  const std::vector<double>* leaves = ownVolumes ? volumes : &computed;
+  if (!given) {
+    PortalOptions options;
+    options.windings = false;
+    options.leafVolumes = true;
+    computed = buildPortals(tree, options).volumes;
+  }
+  const std::vector<double>* leaves = given ? given : &computed;
   // A tree without a node is one leaf, the whole box (the portal graph has no face for it).
   std::vector<double> whole;
   if (tree.nodes.empty() && leaves->size() == 1) {

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <limits>
 #include <memory>
+#include <new>
 
 #include "gbsp/geom/plane_index.h"
 #include "gbsp/geom/polyline.h"
@@ -43,6 +45,45 @@ class WindingSplitter {
 
  private:
   std::vector<double> distance_;
+};
+
+// A list of portal ids in 16 bytes (a std::vector takes 24): the cutter keeps one per cell,
+// and a level has millions of cells.
+class IdList {
+ public:
+  IdList() = default;
+  IdList(const IdList&) = delete;
+  IdList& operator=(const IdList&) = delete;
+  IdList(IdList&& other) noexcept : data_(other.data_), size_(other.size_), capacity_(other.capacity_) {
+    other.data_ = nullptr;
+    other.size_ = other.capacity_ = 0;
+  }
+  ~IdList() { std::free(data_); }
+  void push_back(uint32_t id) {
+    if (size_ == capacity_) grow();
+    data_[size_++] = id;
+  }
+  size_t size() const { return size_; }
+  const uint32_t* begin() const { return data_; }
+  const uint32_t* end() const { return data_ + size_; }
+  operator std::span<const uint32_t>() const { return {data_, size_}; }
+  // Empties the list and frees its room.
+  void release() {
+    std::free(data_);
+    data_ = nullptr;
+    size_ = capacity_ = 0;
+  }
+
+ private:
+  void grow() {
+    const uint32_t capacity = capacity_ == 0 ? 4 : 2 * capacity_;
+    void* data = std::realloc(data_, sizeof(uint32_t) * capacity);
+    if (!data) throw std::bad_alloc();
+    data_ = static_cast<uint32_t*>(data);
+    capacity_ = capacity;
+  }
+  uint32_t* data_ = nullptr;
+  uint32_t size_ = 0, capacity_ = 0;
 };
 
 // A square on `plane`, large enough to cover the box, wound counter-clockwise seen from the
@@ -84,20 +125,19 @@ Box treeBox(const Tree& tree) {
   return box;
 }
 
-// The six faces of the box as portals between the root cell and the outside.
-void addBoxPortals(const Box& box, uint32_t rootCell, std::vector<Portal>& portals, std::vector<Winding>& windings) {
+// The six faces of the box as portals between the root cell and the outside, their planes
+// the first six of `planes`.
+void addBoxPortals(const Box& box, uint32_t rootCell, std::span<const Plane> planes, std::vector<Portal>& portals,
+                   std::vector<Winding>& windings) {
   const Vec3 lo = box.min, hi = box.max;
   for (int axis = 0; axis < 3; ++axis) {
     for (int upper = 0; upper < 2; ++upper) {
-      Vec3 normal{0, 0, 0};
-      (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
-      const double at = axis == 0 ? (upper ? hi.x : lo.x) : axis == 1 ? (upper ? hi.y : lo.y) : (upper ? hi.z : lo.z);
       Portal portal;
-      portal.plane = Plane{normal, at};
+      portal.plane = static_cast<uint32_t>(2 * axis + upper);  // portalPlanes' order
       // The inside is in front of the lower face and behind the upper one.
       portal.cells =
           upper ? std::array<uint32_t, 2>{rootCell, kOutsideCell} : std::array<uint32_t, 2>{kOutsideCell, rootCell};
-      Winding winding = baseWinding(portal.plane, box);
+      Winding winding = baseWinding(planes[portal.plane], box);
       Winding back, front;
       // Clip the square to the face of the box: keep what lies within the other two slabs.
       for (int other = 0; other < 3; ++other) {
@@ -163,6 +203,28 @@ std::vector<uint8_t> openLeaves(const Tree& tree) {
 
 Box portalBox(const Tree& tree) { return treeBox(tree); }
 
+namespace {
+
+// The graph's plane table: the box's faces (lower x, upper x, lower y, ...), then the tree's.
+std::vector<Plane> portalPlanes(const Tree& tree, const Box& box) {
+  std::vector<Plane> planes;
+  planes.reserve(kBoxPlanes + tree.planes.size());
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int upper = 0; upper < 2; ++upper) {
+      Vec3 normal{0, 0, 0};
+      (axis == 0 ? normal.x : axis == 1 ? normal.y : normal.z) = 1.0;
+      const Vec3& corner = upper ? box.max : box.min;
+      planes.push_back(Plane{normal, axis == 0 ? corner.x : axis == 1 ? corner.y : corner.z});
+    }
+  }
+  planes.insert(planes.end(), tree.planes.begin(), tree.planes.end());
+  return planes;
+}
+
+}  // namespace
+
+static_assert(sizeof(Portal) == 24, "a portal is its node, its plane's index, its cells and its winding's place");
+
 void PortalGraph::setWinding(Portal& portal, std::span<const Vec3> winding) {
   assert(points.size() + winding.size() <= std::numeric_limits<uint32_t>::max());
   portal.firstPoint = static_cast<uint32_t>(points.size());
@@ -183,18 +245,20 @@ namespace {
 // index that passes down to its heavier child.
 class PortalCutter {
  public:
-  PortalCutter(const Tree& tree, PortalGraph& graph)
+  PortalCutter(const Tree& tree, PortalGraph& graph, const PortalOptions& options)
       : tree_(tree),
         graph_(graph),
         portals_(graph.portals),
         nodeCount_(static_cast<uint32_t>(tree.nodes.size())),
         leafCount_(static_cast<uint32_t>(tree.leaves.size())),
         cellCount_(nodeCount_ + leafCount_),
+        keepWindings_(options.windings),
+        sumVolumes_(options.leafVolumes),
         epsilon_(std::max(tree.epsilon, 1e-12)),
         cellPortals_(cellCount_),
         weight_(nodeCount_, 1),
         alias_(cellCount_, kNoLeaf),
-        indexOf_(cellCount_) {
+        indexNumber_(cellCount_, kNoIndex) {
     // Subtree sizes (nodes are in pre-order: children after their parent).
     for (uint32_t i = nodeCount_; i-- > 0;) {
       for (const uint32_t c : {tree.nodes[i].back, tree.nodes[i].front}) {
@@ -204,13 +268,22 @@ class PortalCutter {
     // Room for eight portals a leaf (levels have about five): the table then never moves while
     // it grows, which would hold it twice; room never written is never made resident.
     portals_.reserve(size_t(8) * (size_t(leafCount_) + 1));
-    slot_.reserve(portals_.capacity());
+    // The tables per portal side and per index entry likewise (a move at the end of the cut,
+    // the old table beside the new one, was the portal stage's peak).
+    latestEntry_.reserve(2 * portals_.capacity());
+    cutSinceEntry_.reserve(2 * portals_.capacity());
+    entryKey_.reserve(portals_.capacity());
     // The windings' table likewise, at six points a portal (levels have about five).
-    graph_.points.reserve(size_t(6) * portals_.capacity());
+    if (keepWindings_) graph_.points.reserve(size_t(6) * portals_.capacity());
+    graph_.hasWindings = keepWindings_;
+    if (sumVolumes_) {
+      graph_.volumes.assign(leafCount_, 0.0);
+      volumeSums_.resize(leafCount_);
+    }
     std::vector<Winding> box;
-    addBoxPortals(graph.box, 0, portals_, box);
+    addBoxPortals(graph.box, 0, graph.planes, portals_, box);
     for (uint32_t i = 0; i < portals_.size(); ++i) {
-      addWorking(box[i]);
+      addWorking(i, box[i]);
       cellPortals_[0].push_back(i);
     }
   }
@@ -232,14 +305,13 @@ class PortalCutter {
   // for the cut alone), so that it and the leaves' lists are not alive together.
   void numberLeaves() {
     for (uint32_t id = 0; id < portals_.size(); ++id) {
-      if (slot_[id] != kNoSlot) settle(id);
+      if (isWorking(id)) settle(id);
     }
-    std::vector<uint32_t>().swap(slot_);
     std::vector<uint32_t>().swap(freeSlots_);
     std::vector<Winding>().swap(working_);
-    std::vector<Vec3>().swap(entryMin_);
-    std::vector<Vec3>().swap(entryMax_);
+    std::vector<bool>().swap(cutSinceEntry_);
     std::vector<uint32_t>().swap(weight_);
+    finishVolumes();
     for (Portal& portal : portals_) {
       for (uint32_t& cell : portal.cells) {
         cell = resolve(cell);
@@ -251,9 +323,9 @@ class PortalCutter {
     std::vector<uint32_t> list;
     for (uint32_t leaf = 0; leaf < leafCount_; ++leaf) {
       const uint32_t cell = nodeCount_ + leaf;
-      if (indexOf_[cell]) {
+      if (PlaneQueryIndex* index = indexOf(cell)) {
         list.clear();
-        indexOf_[cell]->forEach(
+        index->forEach(
             [&](uint32_t entry) {
               const uint32_t key = entryKey_[entry];
               return latestEntry_[key] == entry && portals_[key >> 1].cells[key & 1] == leaf;
@@ -263,11 +335,11 @@ class PortalCutter {
         std::sort(list.begin(), list.end());
         list.erase(std::unique(list.begin(), list.end()), list.end());
         graph_.addLeafPortals(list);
-        indexOf_[cell].reset();
+        indexes_[indexNumber_[cell]].reset();
       } else {
         graph_.addLeafPortals(cellPortals_[cell]);
       }
-      std::vector<uint32_t>().swap(cellPortals_[cell]);
+      cellPortals_[cell].release();
     }
   }
 
@@ -275,6 +347,9 @@ class PortalCutter {
   uint32_t childCell(uint32_t node, int side) const {
     const uint32_t child = side ? tree_.nodes[node].front : tree_.nodes[node].back;
     return isLeaf(child) ? nodeCount_ + leafIndex(child) : child;
+  }
+  PlaneQueryIndex* indexOf(uint32_t cell) const {
+    return indexNumber_[cell] == kNoIndex ? nullptr : indexes_[indexNumber_[cell]].get();
   }
   uint32_t cellWeight(uint32_t cell) const { return cell < nodeCount_ ? weight_[cell] : 0u; }
   // A cell whose index went to its child is an alias of that child: portal sides naming it are
@@ -306,13 +381,17 @@ class PortalCutter {
   }
   // A portal's winding: a working copy while a cell it borders is still to be cut, then its
   // place in the graph's table.
+  // A portal not settled names its working winding's slot in its firstPoint, its pointCount
+  // kWorking (the table it will have its place in has no room for it yet).
+  bool isWorking(uint32_t id) const { return portals_[id].pointCount == kWorking; }
+  Winding& workingWinding(uint32_t id) { return working_[portals_[id].firstPoint]; }
   std::span<const Vec3> windingOf(uint32_t id) const {
-    return slot_[id] != kNoSlot ? std::span<const Vec3>(working_[slot_[id]]) : graph_.winding(portals_[id]);
+    assert(isWorking(id) || keepWindings_);  // a settled portal is never cut again
+    return isWorking(id) ? std::span<const Vec3>(working_[portals_[id].firstPoint]) : graph_.winding(portals_[id]);
   }
-  // The working copy of the winding of the first portal without one (in a slot a settled portal freed,
+  // The working copy of the winding of portal `id`, new (in a slot a settled portal freed,
   // whose buffer it reuses, when there is one).
-  void addWorking(std::span<const Vec3> winding) {
-    assert(slot_.size() < portals_.size());
+  void addWorking(uint32_t id, std::span<const Vec3> winding) {
     uint32_t slot;
     if (freeSlots_.empty()) {
       slot = static_cast<uint32_t>(working_.size());
@@ -322,18 +401,65 @@ class PortalCutter {
       freeSlots_.pop_back();
     }
     working_[slot].assign(winding.begin(), winding.end());
-    slot_.push_back(slot);
+    portals_[id].firstPoint = slot;
+    portals_[id].pointCount = kWorking;
   }
-  // A portal whose two sides are leaves (or the outside) is cut no more: its winding goes to
-  // the graph's table and its slot is freed.
+  // A portal whose two sides are leaves (or the outside) is cut no more: its winding adds to
+  // the volumes of its leaves and goes to the graph's table (when kept), and its slot is freed.
   void settle(uint32_t id) {
-    if (slot_[id] == kNoSlot) return;
+    if (!isWorking(id)) return;
     for (const uint32_t cell : portals_[id].cells) {
       if (resolve(cell) < nodeCount_) return;
     }
-    graph_.setWinding(portals_[id], working_[slot_[id]]);
-    freeSlots_.push_back(slot_[id]);
-    slot_[id] = kNoSlot;
+    const uint32_t slot = portals_[id].firstPoint;
+    if (sumVolumes_) addVolumes(portals_[id], working_[slot]);
+    portals_[id].firstPoint = portals_[id].pointCount = 0;
+    if (keepWindings_) graph_.setWinding(portals_[id], working_[slot]);
+    freeSlots_.push_back(slot);
+  }
+  // The settled winding's pyramids, one for each leaf it bounds: its area times its height
+  // above the leaf's origin (the first corner settled on it) over 3, with the outward normal and
+  // the corners in the order leafVolumes (cells.h) takes them. Beside them the leaf's corners
+  // and its faces' outward area vectors over 3, so that finishVolumes can move the apex to the
+  // mean of the corners, where leafVolumes puts it: the same volume where a thin piece dropped
+  // by the cut leaves the cell not quite closed (its faces' area vectors do not sum to zero).
+  // 64 bytes a leaf while the cut runs.
+  void addVolumes(const Portal& portal, std::span<const Vec3> w) {
+    const size_t n = w.size();
+    if (n < 3) return;
+    const Vec3& normal = graph_.plane(portal).normal;
+    const double normalLength = length(normal);
+    const Vec3 unit = normal * (1.0 / (normalLength > 0.0 ? normalLength : 1.0));
+    Vec3 areaVector;
+    for (size_t i = 1; i + 1 < n; ++i) areaVector = areaVector + cross(w[i] - w[0], w[i + 1] - w[0]);
+    const double area = 0.5 * std::fabs(dot(areaVector, unit));
+    for (int side = 0; side < 2; ++side) {
+      const uint32_t cell = resolve(portal.cells[side]);
+      if (cell == kOutsideCell || (side == 1 && resolve(portal.cells[0]) == cell)) continue;
+      const uint32_t leaf = cell - nodeCount_;
+      VolumeSums& sums = volumeSums_[leaf];
+      const Vec3& corner = side == 0 ? w[0] : w[n - 1];  // the first corner seen from the leaf
+      if (sums.corners == 0) sums.origin = corner;
+      const Vec3 outward = side == 0 ? unit : unit * -1.0;
+      graph_.volumes[leaf] += dot(corner - sums.origin, outward) * area / 3.0;
+      sums.closure = sums.closure + outward * (area / 3.0);
+      Vec3 corners;
+      for (const Vec3& p : w) corners = corners + (p - sums.origin);
+      sums.cornerSum[0] += float(corners.x);
+      sums.cornerSum[1] += float(corners.y);
+      sums.cornerSum[2] += float(corners.z);
+      sums.corners += static_cast<uint32_t>(n);
+    }
+  }
+  // Each leaf's pyramids about the mean of its corners: Σ (p − c)·a = Σ (p − o)·a − (c − o)·Σ a.
+  void finishVolumes() {
+    for (uint32_t leaf = 0; leaf < volumeSums_.size(); ++leaf) {
+      const VolumeSums& sums = volumeSums_[leaf];
+      if (sums.corners == 0) continue;
+      const Vec3 centre = Vec3{sums.cornerSum[0], sums.cornerSum[1], sums.cornerSum[2]} * (1.0 / double(sums.corners));
+      graph_.volumes[leaf] -= dot(centre, sums.closure);
+    }
+    std::vector<VolumeSums>().swap(volumeSums_);
   }
   uint32_t sideIn(uint32_t id, uint32_t cell) { return resolve(portals_[id].cells[1]) == cell ? 1u : 0u; }
   void indexInsert(uint32_t cell, uint32_t id) {
@@ -342,26 +468,32 @@ class PortalCutter {
     const uint32_t entry = static_cast<uint32_t>(entryKey_.size());
     const uint32_t key = 2 * id + sideIn(id, cell);
     entryKey_.push_back(key);
-    entryMin_.push_back(lo);
-    entryMax_.push_back(hi);
-    if (latestEntry_.size() <= key) latestEntry_.resize(size_t(key) + 2, kNoLeaf);
+    if (latestEntry_.size() <= key) {
+      latestEntry_.resize(size_t(key) + 2, kNoLeaf);
+      cutSinceEntry_.resize(latestEntry_.size(), false);
+    }
     latestEntry_[key] = entry;
-    indexOf_[cell]->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
+    cutSinceEntry_[key] = false;
+    indexOf(cell)->insert(entry, lo, hi, [&](uint32_t item) { return current(item, cell); });
   }
-  // An indexed portal that stays: entered again when its winding shrank since its entry, so
-  // that planes missing it stop finding it.
+  // An indexed portal that stays: entered again when its winding was cut since its entry (its
+  // bounds may have shrunk), so that planes missing it stop finding it. An entry whose bounds
+  // did not change is entered again too: the index then holds one more dead entry, and finds
+  // the same portals.
   void refresh(uint32_t cell, uint32_t id) {
-    Vec3 lo, hi;
-    windingBounds(windingOf(id), lo, hi);
     const uint32_t key = 2 * id + sideIn(id, cell);
     const uint32_t entry = key < latestEntry_.size() ? latestEntry_[key] : kNoLeaf;
-    if (entry == kNoLeaf || !(lo == entryMin_[entry] && hi == entryMax_[entry])) indexInsert(cell, id);
+    if (entry == kNoLeaf || cutSinceEntry_[key]) indexInsert(cell, id);
+  }
+  // The portal's winding was just cut: its entries (of either side) have bounds it may no longer reach.
+  void markCut(uint32_t id) {
+    for (uint32_t key = 2 * id; key < 2 * id + 2 && key < cutSinceEntry_.size(); ++key) cutSinceEntry_[key] = true;
   }
   // A portal now bordering `cell` (its side already says so).
   void addToCell(uint32_t cell, uint32_t id) {
     cell = resolve(cell);
     if (cell == kOutsideCell) return;
-    if (indexOf_[cell])
+    if (indexOf(cell))
       indexInsert(cell, id);
     else
       cellPortals_[cell].push_back(id);
@@ -370,30 +502,32 @@ class PortalCutter {
   // The boundary portals of the node's cell that its plane may meet, each with the side of it
   // the cell is on; an indexed cell's index passes to the heavier child.
   void collectBoundary(uint32_t node, const Plane& plane, bool heavyBack, uint32_t heavy) {
-    if (!indexOf_[node] && cellPortals_[node].size() > kPortalIndexThreshold) {
-      indexOf_[node] = std::make_unique<PlaneQueryIndex>();
+    if (!indexOf(node) && cellPortals_[node].size() > kPortalIndexThreshold) {
+      indexNumber_[node] = static_cast<uint32_t>(indexes_.size());
+      indexes_.push_back(std::make_unique<PlaneQueryIndex>());
       for (uint32_t id : cellPortals_[node]) indexInsert(node, id);
-      std::vector<uint32_t>().swap(cellPortals_[node]);
+      cellPortals_[node].release();
     }
     boundary_.clear();
-    const bool indexed = indexOf_[node] != nullptr;
+    const bool indexed = indexOf(node) != nullptr;
     if (indexed) {
       // Only the portals reaching the lighter child's side (or within epsilon of the plane)
       // are looked at; the others stay in the index, which the heavier child inherits. The
       // node's plane within the cell is bounded by these alone: a boundary portal wholly on
       // one side of the plane does not meet it.
       const Plane toward = heavyBack ? plane : plane.flipped();
-      indexOf_[node]->query(
+      indexOf(node)->query(
           toward, -epsilon_, [&](uint32_t entry) { return current(entry, node); },
           [&](uint32_t entry) {
             boundary_.push_back({entryKey_[entry] >> 1, 0});
           });
       std::sort(boundary_.begin(), boundary_.end());
-      indexOf_[heavy] = std::move(indexOf_[node]);
+      indexNumber_[heavy] = indexNumber_[node];
+      indexNumber_[node] = kNoIndex;
       alias_[node] = heavy;
     } else {
       for (uint32_t id : cellPortals_[node]) boundary_.push_back({id, 0});
-      std::vector<uint32_t>().swap(cellPortals_[node]);
+      cellPortals_[node].release();
     }
     for (auto& [id, mine] : boundary_) mine = resolve(portals_[id].cells[1]) == (indexed ? heavy : node) ? 1 : 0;
   }
@@ -405,7 +539,7 @@ class PortalCutter {
     const uint32_t backCell = childCell(node, 0), frontCell = childCell(node, 1);
     const bool heavyBack = cellWeight(backCell) >= cellWeight(frontCell);
     const uint32_t heavy = heavyBack ? backCell : frontCell;
-    const bool indexed = indexOf_[node] != nullptr || cellPortals_[node].size() > kPortalIndexThreshold;
+    const bool indexed = indexOf(node) != nullptr || cellPortals_[node].size() > kPortalIndexThreshold;
     collectBoundary(node, plane, heavyBack, heavy);
 
     // The node's plane within its cell: a portal between its two children (none when the
@@ -414,7 +548,7 @@ class PortalCutter {
     for (const auto& [id, mine] : boundary_) {
       if (winding.empty()) break;
       // Keep the cell's side of each boundary (a winding on the plane goes to its front).
-      switch (splitter_.split(winding, portals_[id].plane, epsilon_, back_, front_)) {
+      switch (splitter_.split(winding, graph_.plane(portals_[id]), epsilon_, back_, front_)) {
         case Classification::Spanning:
           winding.swap(mine == 1 ? front_ : back_);
           break;
@@ -453,13 +587,14 @@ class PortalCutter {
       }
       Portal frontPart{portals_[id].node, portals_[id].plane, portals_[id].cells};
       frontPart.cells[mine] = frontCell;
-      working_[slot_[id]] = back_;
+      workingWinding(id) = back_;
+      markCut(id);
       portals_[id].cells[mine] = backCell;
       place(id, backCell, false);
       const uint32_t other = frontPart.cells[1 - mine];
       const uint32_t frontId = static_cast<uint32_t>(portals_.size());
       portals_.push_back(frontPart);
-      addWorking(front_);
+      addWorking(frontId, front_);
       place(frontId, frontCell, true);
       addToCell(other, frontId);
       settle(id);
@@ -467,8 +602,8 @@ class PortalCutter {
     }
     if (!winding.empty()) {
       const uint32_t id = static_cast<uint32_t>(portals_.size());
-      portals_.push_back(Portal{node, plane, {backCell, frontCell}});
-      addWorking(winding);
+      portals_.push_back(Portal{node, kBoxPlanes + tree_.nodes[node].plane, {backCell, frontCell}});
+      addWorking(id, winding);
       place(id, backCell, true);
       place(id, frontCell, true);
       settle(id);
@@ -479,33 +614,47 @@ class PortalCutter {
   PortalGraph& graph_;
   std::vector<Portal>& portals_;
   const uint32_t nodeCount_, leafCount_, cellCount_;
+  const bool keepWindings_, sumVolumes_;
   const double epsilon_;
-  std::vector<std::vector<uint32_t>> cellPortals_;
+  std::vector<IdList> cellPortals_;
   std::vector<uint32_t> weight_;  // per node: its subtree's node count
   std::vector<uint32_t> alias_;
-  std::vector<std::unique_ptr<PlaneQueryIndex>> indexOf_;
-  std::vector<uint32_t> entryKey_;         // per entry: 2 × portal + side
-  std::vector<uint32_t> latestEntry_;      // per 2 × portal + side (kNoLeaf: none)
-  std::vector<Vec3> entryMin_, entryMax_;  // per entry: the bounds entered
-  static constexpr uint32_t kNoSlot = 0xFFFFFFFFu;
-  std::vector<uint32_t> slot_;       // per portal: its working winding in working_ (kNoSlot: settled)
-  std::vector<Winding> working_;     // the working windings of the portals not settled
-  std::vector<uint32_t> freeSlots_;  // the slots of working_ no portal holds
+  static constexpr uint32_t kNoIndex = 0xFFFFFFFFu;
+  std::vector<uint32_t> indexNumber_;                      // per cell: its index in indexes_, or kNoIndex
+  std::vector<std::unique_ptr<PlaneQueryIndex>> indexes_;  // the large cells' indexes, as made
+  std::vector<uint32_t> entryKey_;                         // per entry: 2 × portal + side
+  std::vector<uint32_t> latestEntry_;                      // per 2 × portal + side (kNoLeaf: none)
+  std::vector<bool> cutSinceEntry_;  // per 2 × portal + side: its winding was cut since its latest entry
+  static constexpr uint32_t kWorking = 0xFFFFFFFFu;  // Portal::pointCount of a portal not settled
+  std::vector<Winding> working_;                     // the working windings of the portals not settled
+  std::vector<uint32_t> freeSlots_;                  // the slots of working_ no portal holds
   Winding back_, front_;
   WindingSplitter splitter_;
   std::vector<std::pair<uint32_t, int>> boundary_;  // (portal, the side of it the cell is on)
+  struct VolumeSums {                               // per leaf (PortalOptions::leafVolumes), see addVolumes
+    Vec3 origin;                                    // the first corner settled on the leaf
+    Vec3 closure;                                   // Σ outward area vector / 3 of its faces
+    // Σ (corner − origin), in floats: it only moves the apex by the mean, and the volume by
+    // that times the closure (zero but for rounding, or a dropped sliver's area).
+    float cornerSum[3] = {0, 0, 0};
+    uint32_t corners = 0;
+  };
+  std::vector<VolumeSums> volumeSums_;
 };
 
 }  // namespace
 
-PortalGraph buildPortals(const Tree& tree) {
+PortalGraph buildPortals(const Tree& tree, const PortalOptions& options) {
   PortalGraph graph;
   graph.box = treeBox(tree);
+  graph.planes = portalPlanes(tree, graph.box);
+  graph.hasWindings = options.windings;
   if (tree.nodes.empty()) {
     graph.leafPortalStart.assign(tree.leaves.size() + 1, 0);
+    if (options.leafVolumes) graph.volumes.assign(tree.leaves.size(), 0.0);
     return graph;
   }
-  PortalCutter cutter(tree, graph);
+  PortalCutter cutter(tree, graph, options);
   cutter.cutAll();
   cutter.numberLeaves();
   return graph;
@@ -612,8 +761,8 @@ void appendPathOut(const PortalGraph& graph, const std::vector<uint32_t>& parent
     if (next == kOutsideCell) {
       // A last point beyond the box face, on the outside's side of it.
       const double step = 16.0;
-      report.path.push_back(portal.cells[0] == kOutsideCell ? centre - portal.plane.normal * step
-                                                            : centre + portal.plane.normal * step);
+      const Vec3& normal = graph.plane(portal).normal;
+      report.path.push_back(portal.cells[0] == kOutsideCell ? centre - normal * step : centre + normal * step);
       return;
     }
     at = next;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -29,9 +30,13 @@ inline constexpr uint32_t kOutsideCell = 0xFFFFFFFEu;  // the void beyond the bo
 // The leaf that holds point `p` (on a plane: the front side), or kOutsideCell beyond `box`.
 uint32_t leafAt(const Tree& tree, const Box& box, const Vec3& p);
 
+// The faces of the box come first in a graph's plane table (PortalGraph::planes), then the
+// tree's planes: a node's portal has plane kBoxPlanes + the node's plane.
+inline constexpr uint32_t kBoxPlanes = 6;
+
 struct Portal {
-  uint32_t node = kNoNode;                          // the node whose plane it lies in (kNoNode: a face of the box)
-  Plane plane;                                      // cells[0] lies behind it, cells[1] in front
+  uint32_t node = kNoNode;  // the node whose plane it lies in (kNoNode: a face of the box)
+  uint32_t plane = 0;       // its plane (PortalGraph::plane): cells[0] behind, cells[1] in front
   std::array<uint32_t, 2> cells{kNoLeaf, kNoLeaf};  // leaves, or kOutsideCell
   // Its winding (convex, at least three points): PortalGraph::points from firstPoint on.
   uint32_t firstPoint = 0;
@@ -43,14 +48,24 @@ struct Portal {
 struct PortalGraph {
   Box box;                                // the geometry's bounds with a margin
   std::vector<Portal> portals;            // in a deterministic order
+  std::vector<Plane> planes;              // the box's six faces (kBoxPlanes), then the tree's planes
   std::vector<Vec3> points;               // the portals' windings (Portal::firstPoint)
   std::vector<uint32_t> leafPortalStart;  // per leaf, where its list starts in leafPortalList; then the end
   std::vector<uint32_t> leafPortalList;   // per leaf, the portals on its boundary
+  // false: cut without keeping the windings (PortalOptions::windings): every portal's
+  // pointCount is 0 and `points` is empty; the cells, the lists and the planes are the same.
+  bool hasWindings = true;
+  // Per leaf, its cell's volume summed as the cut settled each portal (PortalOptions::leafVolumes);
+  // empty unless asked for.
+  std::vector<double> volumes;
 
   std::span<const Vec3> winding(const Portal& portal) const {
+    assert(hasWindings);
     return std::span<const Vec3>(points).subspan(portal.firstPoint, portal.pointCount);
   }
   std::span<const Vec3> winding(uint32_t portal) const { return winding(portals[portal]); }
+  const Plane& plane(const Portal& portal) const { return planes[portal.plane]; }
+  const Plane& plane(uint32_t portal) const { return plane(portals[portal]); }
   // The leaves (the entries of leafPortalStart but its last).
   size_t leafCount() const { return leafPortalStart.empty() ? 0 : leafPortalStart.size() - 1; }
   std::span<const uint32_t> leafPortals(uint32_t leaf) const {
@@ -63,10 +78,26 @@ struct PortalGraph {
   void addLeafPortals(std::span<const uint32_t> list);
 };
 
+// What buildPortals keeps besides the portals, their planes and cells, and each leaf's list.
+struct PortalOptions {
+  // Each portal's winding (PortalGraph::points). Its readers: the leak path (portal centres),
+  // the Quake 2 area flood, the vis clusters and the portal file of a sealed level, the leaf
+  // cells and leafVolumes, the viewer. Without, the cutter still cuts its working windings,
+  // but a portal keeps none once both its sides are leaves (about 60 % of a graph's memory).
+  bool windings = true;
+  // Each leaf's volume (PortalGraph::volumes), summed as each portal settles: every settled
+  // winding adds its pyramid to the two leaves it joins, about a point of the leaf's first
+  // settled winding. leafVolumes(graph) sums the same pyramids about the mean of the leaf's
+  // corners: the two agree to rounding (a few ulps of the cell's diameter × its area), not bit
+  // for bit.
+  bool leafVolumes = false;
+};
+
 // Cuts every leaf's boundary into portals (the established way: each node's plane, clipped
 // to its cell, becomes a portal between its children; the cell's other portals are split by
-// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded.
-PortalGraph buildPortals(const Tree& tree);
+// it). `epsilon` is the tree's distance tolerance. Deterministic, single-threaded. The
+// portals, their cells and the leaves' lists do not depend on the options.
+PortalGraph buildPortals(const Tree& tree, const PortalOptions& options = {});
 // The box buildPortals(tree) clips to: the bounds of the tree's vertices and outlines with a
 // margin of 8 units plus a thousandth of their diagonal.
 Box portalBox(const Tree& tree);
