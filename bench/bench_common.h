@@ -21,9 +21,9 @@ inline PreparedInput preparedLevel(uint64_t polygons, uint64_t seed = 1) {
 // Eyes spread over the level's bounding box (a fixed lattice, so runs are comparable).
 inline std::vector<Vec3> eyePositions(const Tree& tree, int perAxis = 4) {
   Vec3 low{1e300, 1e300, 1e300}, high{-1e300, -1e300, -1e300};
-  for (const Vertex& v : tree.vertices) {
-    low = {std::min(low.x, v.position.x), std::min(low.y, v.position.y), std::min(low.z, v.position.z)};
-    high = {std::max(high.x, v.position.x), std::max(high.y, v.position.y), std::max(high.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    low = {std::min(low.x, p.x), std::min(low.y, p.y), std::min(low.z, p.z)};
+    high = {std::max(high.x, p.x), std::max(high.y, p.y), std::max(high.z, p.z)};
   }
   std::vector<Vec3> eyes;
   for (int i = 0; i < perAxis; ++i) {

@@ -47,9 +47,9 @@ const Level& level() {
     std::fprintf(stderr, "query benchmarks on %s: %zu nodes, %zu leaves, %zu bevel planes\n", path.c_str(),
                  l.tree.nodes.size(), l.tree.leaves.size(), l.hulls.planes.size());
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const Vertex& v : l.tree.vertices) {
-      lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-      hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+    for (const Vec3& p : l.tree.vertices) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
     std::mt19937_64 random(42);
     auto unit = [&] { return double(random() >> 11) * 0x1p-53; };

@@ -81,8 +81,7 @@ TEST(fragmentFacedLeaves, agreeWithTheFillAndWithThePointQuery) {
     const bool same = f < node.firstFragment + node.sameCount;
     const Vec3 normal = same ? tree.planes[node.plane].normal : -tree.planes[node.plane].normal;
     Vec3 centre;
-    for (uint32_t v = 0; v < fragment.vertexCount; ++v)
-      centre = centre + tree.vertices[fragment.firstVertex + v].position;
+    for (uint32_t v = 0; v < fragment.vertexCount; ++v) centre = centre + tree.vertices[fragment.firstVertex + v];
     centre = centre * (1.0 / fragment.vertexCount);
     const uint32_t front = pointContents(tree, centre + normal * 0.25).leaf;
     EXPECT_TRUE(std::binary_search(leaves.begin(), leaves.end(), front))

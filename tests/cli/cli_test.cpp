@@ -57,7 +57,7 @@ Tree treeFromDrawOrderJson(const nlohmann::json& j, std::vector<uint32_t>& order
     fragment.sourcePolygon = uint32_t(tree.sourcePolygons.size());
     tree.sourcePolygons.push_back(SourcePolygon{0, 0, uint32_t(tree.planes.size()), 0});
     tree.planes.push_back(*plane);
-    tree.vertices.insert(tree.vertices.end(), vertices.begin(), vertices.end());
+    for (const Vertex& v : vertices) tree.vertices.push_back(v.position);
     order.push_back(uint32_t(tree.fragments.size()));
     tree.fragments.push_back(fragment);
   }
@@ -87,7 +87,7 @@ void compileAndCheck(const std::string& map, const std::filesystem::path& dir, c
     EXPECT_EQ(order.size(), size_t(fragments));
     // Look at the map's centre from the eye: the painter's picture must match the depth buffer.
     Vec3 centre;
-    for (const Vertex& v : tree.vertices) centre = centre + v.position;
+    for (const Vec3& p : tree.vertices) centre = centre + p;
     centre = centre * (1.0 / double(tree.vertices.size()));
     const testing::Camera camera = testing::Camera::lookingAt(eye, centre, 64);
     const testing::RasterComparison r = testing::compareDrawOrder(tree, order, camera);

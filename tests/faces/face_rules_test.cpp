@@ -59,8 +59,8 @@ bool contains(const Tree& tree, const Fragment& fragment, const Vec3& normal, co
   if (std::abs(plane.signedDistance(p)) > 1e-6) return false;
   int sign = 0;
   for (uint32_t k = 0; k < fragment.vertexCount; ++k) {
-    const Vec3 a = tree.vertices[fragment.firstVertex + k].position;
-    const Vec3 b = tree.vertices[fragment.firstVertex + (k + 1) % fragment.vertexCount].position;
+    const Vec3 a = tree.vertices[fragment.firstVertex + k];
+    const Vec3 b = tree.vertices[fragment.firstVertex + (k + 1) % fragment.vertexCount];
     const double side = dot(cross(b - a, p - a), normal);
     if (std::abs(side) < 1e-9) continue;
     const int s = side > 0 ? 1 : -1;

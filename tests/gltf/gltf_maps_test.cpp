@@ -33,9 +33,9 @@ CompileOutput compile(const Map& map) {
 // Eyes spread over and around the map's bounding box.
 std::vector<Vec3> eyes(const Tree& tree) {
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Vertex& v : tree.vertices) {
-    lo = Vec3{std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-    hi = Vec3{std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    lo = Vec3{std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = Vec3{std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   std::vector<Vec3> out;
   for (double fx : {-0.1, 0.31, 0.77, 1.1})

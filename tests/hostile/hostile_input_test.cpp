@@ -153,14 +153,15 @@ TEST(coordinates, aDecodedVertexBeyondTheLimitIsRefused) {
   Tree tree = output.world().tree;
   ASSERT_FALSE(tree.vertices.empty());
   for (const double bad : {1.7e308, -2e30}) {
-    tree.vertices[0].position.x = bad;
+    tree.vertices[0].x = bad;
     GbspFile file;
     const DecodeStatus status = decodeGbsp(encodeGbsp(tree, {}), file);
     EXPECT_FALSE(status.ok);
     EXPECT_NE(status.message.find("vertices record 0: position is beyond"), std::string::npos) << status.message;
   }
-  tree.vertices[0].position = output.world().tree.vertices[0].position;
-  tree.vertices[0].uv.u = std::nan("");
+  tree.vertices[0] = output.world().tree.vertices[0];
+  if (tree.vertexAttributes.empty()) tree.vertexAttributes.assign(tree.vertices.size(), VertexAttributes{});
+  tree.vertexAttributes[0].uv.u = std::nan("");
   GbspFile file;
   const DecodeStatus status = decodeGbsp(encodeGbsp(tree, {}), file);
   EXPECT_FALSE(status.ok);

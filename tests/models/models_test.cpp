@@ -75,11 +75,11 @@ TEST(submodels, doorWithOriginBrushBecomesModelOneBuiltAroundTheBrushCentre) {
   EXPECT_EQ(door.tree.brushes[1].contents, uint32_t(Contents::Origin));
   EXPECT_EQ(door.tree.brushes[1].sourcePolygonCount, 0u);
   // Stored relative to the origin: the door box (64..80, -32..32, 0..96) is at (-8..8, ..., -96..0).
-  for (const Vertex& v : door.tree.vertices) {
-    EXPECT_GE(v.position.x, -8.0);
-    EXPECT_LE(v.position.x, 8.0);
-    EXPECT_GE(v.position.z, -96.0);
-    EXPECT_LE(v.position.z, 0.0);
+  for (const Vec3& p : door.tree.vertices) {
+    EXPECT_GE(p.x, -8.0);
+    EXPECT_LE(p.x, 8.0);
+    EXPECT_GE(p.z, -96.0);
+    EXPECT_LE(p.z, 0.0);
   }
 
   // The door's entity names its model and has the origin brush's centre as its origin.
@@ -145,7 +145,7 @@ TEST(submodels, facesBuriedInsideABrushEntityAreHiddenAndTheOracleAgrees) {
   for (const HiddenFragment& hidden : door.tree.hiddenFragments) {
     const Fragment& fragment = hidden.fragment;
     for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
-      EXPECT_EQ(door.tree.vertices[fragment.firstVertex + i].position.x, 80.0);
+      EXPECT_EQ(door.tree.vertices[fragment.firstVertex + i].x, 80.0);
     }
   }
   for (const Model& model : out.models) {

@@ -138,7 +138,10 @@ Tree referenceBuild(PreparedInput input) {
       for (const BuildPolygon& polygon : *list) {
         tree.fragments.push_back(
             Fragment{uint32_t(tree.vertices.size()), uint32_t(polygon.vertices.size()), polygon.source, index});
-        tree.vertices.insert(tree.vertices.end(), polygon.vertices.begin(), polygon.vertices.end());
+        for (const Vertex& v : polygon.vertices) {
+          tree.vertices.push_back(v.position);
+          tree.vertexAttributes.push_back({v.normal, v.uv});
+        }
       }
     }
     tree.nodes.push_back(node);
@@ -153,6 +156,10 @@ Tree referenceBuild(PreparedInput input) {
     record.contents = brush.contents;
     tree.brushes.push_back(record);
   }
+  // The attribute table exists only when some vertex has attributes, as buildTree keeps it.
+  if (std::none_of(tree.vertexAttributes.begin(), tree.vertexAttributes.end(),
+                   [](const VertexAttributes& a) { return hasAttributes(a); }))
+    tree.vertexAttributes.clear();
   hideNeverDrawn(tree);
   attachLeaves(tree);  // the leaf numbering buildTree gives (pre-order)
   return tree;
@@ -176,6 +183,7 @@ void expectSameTree(const Tree& expected, const Tree& actual) {
     ASSERT_EQ(expected.fragments[i].vertexCount, actual.fragments[i].vertexCount) << "fragment " << i;
   }
   EXPECT_TRUE(expected.vertices == actual.vertices);
+  EXPECT_TRUE(expected.vertexAttributes == actual.vertexAttributes);
   ASSERT_EQ(expected.hiddenFragments.size(), actual.hiddenFragments.size());
   for (size_t i = 0; i < expected.hiddenFragments.size(); ++i) {
     ASSERT_EQ(expected.hiddenFragments[i].fragment.node, actual.hiddenFragments[i].fragment.node) << "hidden " << i;

@@ -75,11 +75,11 @@ TEST(partitionSvg, drawsEveryFragmentOnceAndOnlyVerticalPlanes) {
 TEST(partitionSvg, theDefaultCutLeavesOutWhatLiesWhollyAboveMidHeight) {
   const Tree tree = compileSample("hall.obj");
   double minZ = 1e300, maxZ = -1e300;
-  for (const Vertex& v : tree.vertices) minZ = std::min(minZ, v.position.z), maxZ = std::max(maxZ, v.position.z);
+  for (const Vec3& p : tree.vertices) minZ = std::min(minZ, p.z), maxZ = std::max(maxZ, p.z);
   size_t below = 0;
   for (const Fragment& f : tree.fragments) {
     double lowest = 1e300;
-    for (uint32_t v = 0; v < f.vertexCount; ++v) lowest = std::min(lowest, tree.vertices[f.firstVertex + v].position.z);
+    for (uint32_t v = 0; v < f.vertexCount; ++v) lowest = std::min(lowest, tree.vertices[f.firstVertex + v].z);
     below += lowest <= (minZ + maxZ) / 2 ? 1 : 0;
   }
   ASSERT_LT(below, tree.fragments.size());  // the hall's ceiling lies above the cut
@@ -194,7 +194,7 @@ TEST(fragmentsGltf, countsMatchTheTreeAndBoundsAreTight) {
   EXPECT_EQ(triangles * 3, indices) << "one fragment index per triangle";
   // Y-up: the map's z range is the glTF y range.
   double minZ = 1e300, maxZ = -1e300;
-  for (const Vertex& v : tree.vertices) minZ = std::min(minZ, v.position.z), maxZ = std::max(maxZ, v.position.z);
+  for (const Vec3& p : tree.vertices) minZ = std::min(minZ, p.z), maxZ = std::max(maxZ, p.z);
   EXPECT_FLOAT_EQ(minY, minZ);
   EXPECT_FLOAT_EQ(maxY, maxZ);
   size_t viewBytes = 0;

@@ -42,11 +42,11 @@ CompileOutput compileFeatureMap(const std::string& name, CompileOptions options 
 // Whether `point` lies on the convex fragment `f` (within 0.01), which faces `facing`.
 bool fragmentHolds(const Tree& tree, const Fragment& f, const Vec3& facing, const Vec3& point) {
   if (f.vertexCount < 3) return false;
-  const Vec3& a = tree.vertices[f.firstVertex].position;
+  const Vec3& a = tree.vertices[f.firstVertex];
   if (std::abs(dot(facing, point - a)) > 0.01) return false;
   for (uint32_t k = 0; k < f.vertexCount; ++k) {
-    const Vec3& p = tree.vertices[f.firstVertex + k].position;
-    const Vec3& q = tree.vertices[f.firstVertex + (k + 1) % f.vertexCount].position;
+    const Vec3& p = tree.vertices[f.firstVertex + k];
+    const Vec3& q = tree.vertices[f.firstVertex + (k + 1) % f.vertexCount];
     if (dot(cross(q - p, point - p), facing) < -0.01 * length(q - p))
       return false;  // counter-clockwise seen from facing
   }

@@ -62,7 +62,7 @@ CompileOutput compileRoom(const Map& map, bool fill = true) {
 
 Vec3 centroid(const Tree& tree, const Fragment& f) {
   Vec3 sum{0, 0, 0};
-  for (uint32_t k = 0; k < f.vertexCount; ++k) sum = sum + tree.vertices[f.firstVertex + k].position;
+  for (uint32_t k = 0; k < f.vertexCount; ++k) sum = sum + tree.vertices[f.firstVertex + k];
   return sum * (1.0 / f.vertexCount);
 }
 
@@ -86,7 +86,7 @@ std::vector<Vec3> samplesInFront(const Tree& tree, const Fragment& f, bool oppos
   const Vec3 c = centroid(tree, f), facing = facingOf(tree, f, opposite);
   std::vector<Vec3> points{c + facing * offset};
   for (uint32_t k = 0; k < f.vertexCount; ++k) {
-    const Vec3 v = tree.vertices[f.firstVertex + k].position;
+    const Vec3 v = tree.vertices[f.firstVertex + k];
     points.push_back(v + (c - v) * 0.05 + facing * offset);
   }
   return points;
@@ -158,41 +158,70 @@ TEST(fill, theTableWrittenOverTheOldOneIsTheOneWrittenBesideIt) {
   ASSERT_TRUE(world.seal.checked && !world.seal.leak.leaked);
   const std::vector<uint8_t> outside = sealedOutside(world.tree, world.seal);
   auto reversed = [](Tree tree) {
-    std::vector<Vertex> vertices(tree.vertices.size());
+    std::vector<Vec3> vertices(tree.vertices.size());
+    std::vector<VertexAttributes> attributes(tree.vertexAttributes.size());
     size_t end = vertices.size();
     for (Fragment& f : tree.fragments) {
       end -= f.vertexCount;
       std::copy_n(tree.vertices.begin() + f.firstVertex, f.vertexCount, vertices.begin() + end);
+      if (!attributes.empty()) {
+        std::copy_n(tree.vertexAttributes.begin() + f.firstVertex, f.vertexCount, attributes.begin() + end);
+      }
       f.firstVertex = static_cast<uint32_t>(end);
     }
     EXPECT_EQ(end, 0u);  // no hidden fragment yet: every vertex belongs to a drawn one
     tree.vertices = std::move(vertices);
+    tree.vertexAttributes = std::move(attributes);
     return tree;
   };
-  for (const bool mirror : {false, true}) {
-    Tree beside = mirror ? reversed(world.tree) : world.tree;
-    beside.vertices.shrink_to_fit();  // no room: the new table is written beside the old one
-    Tree over = beside;
-    over.vertices.reserve(over.vertices.size() * 3);  // room: it is written over the old one
-    const FillReport a = fillAndHide(beside, outside);
-    const Vertex* table = over.vertices.data();
-    const FillReport b = fillAndHide(over, outside);
-    EXPECT_EQ(over.vertices.data(), table) << "the table was not written in place";
-    ASSERT_GT(a.fragmentsCut, 0u);
-    ASSERT_GT(a.hiddenFacingOutside, 0u);
-    EXPECT_EQ(a.fragmentsAfter, b.fragmentsAfter);
-    EXPECT_EQ(beside.vertices, over.vertices) << "mirror " << mirror;
-    ASSERT_EQ(beside.fragments.size(), over.fragments.size());
-    for (size_t k = 0; k < beside.fragments.size(); ++k) {
-      EXPECT_EQ(beside.fragments[k].firstVertex, over.fragments[k].firstVertex);
-      EXPECT_EQ(beside.fragments[k].vertexCount, over.fragments[k].vertexCount);
-      EXPECT_EQ(beside.fragments[k].sourcePolygon, over.fragments[k].sourcePolygon);
+  // The same with attributes beside the positions (a normal and a UV from each position), so
+  // that both tables are written over and cut pieces interpolate them.
+  Tree attributed = world.tree;
+  ASSERT_FALSE(attributed.hasVertexAttributes());
+  for (const Vec3& p : attributed.vertices) attributed.vertexAttributes.push_back({{p.y, p.z, 1.0}, {0.5 * p.x, -p.z}});
+  for (const bool withAttributes : {false, true}) {
+    for (const bool mirror : {false, true}) {
+      const Tree& built = withAttributes ? attributed : world.tree;
+      Tree beside = mirror ? reversed(built) : built;
+      beside.vertices.shrink_to_fit();  // no room: the new table is written beside the old one
+      beside.vertexAttributes.shrink_to_fit();
+      Tree over = beside;
+      over.vertices.reserve(over.vertices.size() * 3);  // room: it is written over the old one
+      over.vertexAttributes.reserve(over.vertexAttributes.size() * 3);
+      const FillReport a = fillAndHide(beside, outside);
+      const Vec3* table = over.vertices.data();
+      const VertexAttributes* attributeTable = over.vertexAttributes.data();
+      const FillReport b = fillAndHide(over, outside);
+      EXPECT_EQ(over.vertices.data(), table) << "the table was not written in place";
+      EXPECT_EQ(over.vertexAttributes.data(), attributeTable) << "the attributes were not written in place";
+      ASSERT_GT(a.fragmentsCut, 0u);
+      ASSERT_GT(a.hiddenFacingOutside, 0u);
+      EXPECT_EQ(a.fragmentsAfter, b.fragmentsAfter);
+      EXPECT_EQ(beside.vertices, over.vertices) << "mirror " << mirror;
+      EXPECT_EQ(beside.vertexAttributes, over.vertexAttributes) << "mirror " << mirror;
+      EXPECT_EQ(over.vertexAttributes.size(), withAttributes ? over.vertices.size() : 0u);
+      if (withAttributes) {
+        // Every vertex kept its attributes: a cut point's lie on its edge's, the others are the
+        // ones it was given (one per position, as above).
+        size_t exact = 0;
+        for (size_t k = 0; k < over.vertices.size(); ++k) {
+          const Vec3& p = over.vertices[k];
+          exact += over.vertexAttributes[k] == VertexAttributes{{p.y, p.z, 1.0}, {0.5 * p.x, -p.z}};
+        }
+        EXPECT_GT(exact, over.vertices.size() / 2);
+      }
+      ASSERT_EQ(beside.fragments.size(), over.fragments.size());
+      for (size_t k = 0; k < beside.fragments.size(); ++k) {
+        EXPECT_EQ(beside.fragments[k].firstVertex, over.fragments[k].firstVertex);
+        EXPECT_EQ(beside.fragments[k].vertexCount, over.fragments[k].vertexCount);
+        EXPECT_EQ(beside.fragments[k].sourcePolygon, over.fragments[k].sourcePolygon);
+      }
+      ASSERT_EQ(beside.hiddenFragments.size(), over.hiddenFragments.size());
+      for (size_t k = 0; k < beside.hiddenFragments.size(); ++k) {
+        EXPECT_EQ(beside.hiddenFragments[k].fragment.firstVertex, over.hiddenFragments[k].fragment.firstVertex);
+      }
+      EXPECT_TRUE(verifyTree(over).ok());
     }
-    ASSERT_EQ(beside.hiddenFragments.size(), over.hiddenFragments.size());
-    for (size_t k = 0; k < beside.hiddenFragments.size(); ++k) {
-      EXPECT_EQ(beside.hiddenFragments[k].fragment.firstVertex, over.hiddenFragments[k].fragment.firstVertex);
-    }
-    EXPECT_TRUE(verifyTree(over).ok());
   }
 }
 
@@ -257,8 +286,8 @@ uint32_t drawnUpFacingAt(const Tree& tree, double z, double x, double y) {
       double sign = 0.0;
       bool inside = true;
       for (uint32_t e = 0; e < f.vertexCount && inside; ++e) {
-        const Vec3 a = tree.vertices[f.firstVertex + e].position;
-        const Vec3 b = tree.vertices[f.firstVertex + (e + 1) % f.vertexCount].position;
+        const Vec3 a = tree.vertices[f.firstVertex + e];
+        const Vec3 b = tree.vertices[f.firstVertex + (e + 1) % f.vertexCount];
         const double c = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
         if (sign == 0.0) sign = c > 0 ? 1.0 : -1.0;
         inside = c * sign > 0.0;
@@ -582,8 +611,7 @@ TEST(fill, aSealedRoomNoEntityReachesIsFilledLikeTheOutside) {
   auto drawnEast = [](const Tree& t) {
     double area = 0.0;
     for (const Fragment& f : t.fragments) {
-      if (centroid(t, f).x > 200)
-        area += polygonArea(std::span<const Vertex>(t.vertices).subspan(f.firstVertex, f.vertexCount));
+      if (centroid(t, f).x > 200) area += polygonArea(t.fragmentVertices(f));
     }
     return area;
   };

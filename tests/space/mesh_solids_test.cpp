@@ -451,15 +451,14 @@ TEST(meshSolids, buriedMeshFacesAndWhatTheMeshHoldsAreHidden) {
   auto brushName = [&](const Fragment& f) { return tree.brushes[tree.sourcePolygons[f.sourcePolygon].brush].name; };
   auto centroidZ = [&](const Fragment& f) {
     double z = 0.0;
-    for (uint32_t k = 0; k < f.vertexCount; ++k) z += tree.vertices[f.firstVertex + k].position.z;
+    for (uint32_t k = 0; k < f.vertexCount; ++k) z += tree.vertices[f.firstVertex + k].z;
     return z / f.vertexCount;
   };
   auto area = [&](const Fragment& f) {
     Vec3 sum;
-    const Vec3 a = tree.vertices[f.firstVertex].position;
+    const Vec3 a = tree.vertices[f.firstVertex];
     for (uint32_t k = 1; k + 1 < f.vertexCount; ++k)
-      sum =
-          sum + cross(tree.vertices[f.firstVertex + k].position - a, tree.vertices[f.firstVertex + k + 1].position - a);
+      sum = sum + cross(tree.vertices[f.firstVertex + k] - a, tree.vertices[f.firstVertex + k + 1] - a);
     return 0.5 * length(sum);
   };
   double drawnTop = 0.0;

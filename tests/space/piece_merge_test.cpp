@@ -154,8 +154,7 @@ TEST(pieceMerge, theFillOfASharedLevelDrawsFewerPiecesOverTheSameArea) {
         for (uint32_t b = a + 1; b < end; ++b) {
           const Fragment &fa = joined.fragments[a], &fb = joined.fragments[b];
           if (fa.sourcePolygon != fb.sourcePolygon) continue;
-          const std::span<const Vertex> va(joined.vertices.data() + fa.firstVertex, fa.vertexCount);
-          const std::span<const Vertex> vb(joined.vertices.data() + fb.firstVertex, fb.vertexCount);
+          const std::vector<Vertex> va = joined.fragmentVertices(fa), vb = joined.fragmentVertices(fb);
           EXPECT_FALSE(joinConvexPolygons(va, vb, joined.epsilon)) << "fragments " << a << " and " << b;
         }
       }

@@ -317,9 +317,9 @@ struct Agreement {
 Agreement randomPoints(const Map& map, const Tree& tree, uint32_t count, uint64_t seed) {
   const std::vector<BruteBrush> brushes = bruteBrushes(map);
   Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-  for (const Vertex& v : tree.vertices) {
-    lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-    hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   const double tolerance = 1e-6 * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}) + 8 * tree.epsilon;
   scenes::Random random(seed);

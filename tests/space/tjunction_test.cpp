@@ -103,9 +103,9 @@ CrackCount countCracks(const Tree& tree, const std::vector<Vec3>& eyes, int widt
                        const std::string& label = {}) {
   CrackCount count;
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Vertex& v : tree.vertices) {
-    lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-    hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   const double reach = 2.0 * length(hi - lo) + 1.0;
   const std::vector<uint32_t> drawn = testing::allFragments(tree);
@@ -152,9 +152,9 @@ struct LevelRun {
 // in open space (as openEyes decides).
 std::vector<Vec3> latticeEyes(const Tree& tree, uint32_t& skipped) {
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Vertex& v : tree.vertices) {
-    lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-    hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   std::vector<Vec3> points;
   for (int i = 0; i < 4; ++i)
@@ -268,7 +268,7 @@ Tree cubeRoom(bool shared) {
     Fragment f;
     f.firstVertex = static_cast<uint32_t>(tree.vertices.size());
     f.vertexCount = static_cast<uint32_t>(corners.size());
-    for (const Vec3& p : corners) tree.vertices.push_back(Vertex{p, {}, {}});
+    for (const Vec3& p : corners) tree.vertices.push_back(p);
     tree.fragments.push_back(f);
   };
   const double l = 100, m = 50, y = 37.3;
@@ -314,17 +314,16 @@ TEST(coverageRaster, fragmentsSharingTheirEdgesCoverEveryPixelAndTJunctionsLeave
 uint64_t cornersInsideEdges(const Tree& tree) {
   std::vector<Vec3> positions;
   for (const Fragment& f : tree.fragments)
-    for (uint32_t k = 0; k < f.vertexCount; ++k) positions.push_back(tree.vertices[f.firstVertex + k].position);
+    for (uint32_t k = 0; k < f.vertexCount; ++k) positions.push_back(tree.vertices[f.firstVertex + k]);
   std::sort(positions.begin(), positions.end(),
             [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
   positions.erase(std::unique(positions.begin(), positions.end()), positions.end());
   uint64_t found = 0;
   const double eps = tree.epsilon;
   for (const Fragment& f : tree.fragments) {
-    const std::span<const Vertex> polygon =
-        std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
+    const std::span<const Vec3> polygon = tree.positions(f);
     for (size_t e = 0; e < polygon.size(); ++e) {
-      const Vec3 a = polygon[e].position, b = polygon[(e + 1) % polygon.size()].position;
+      const Vec3 a = polygon[e], b = polygon[(e + 1) % polygon.size()];
       const Vec3 d = b - a;
       const double length2 = dot(d, d);
       for (const Vec3& p : positions) {
@@ -333,7 +332,7 @@ uint64_t cornersInsideEdges(const Tree& tree) {
         const Vec3 off = p - a - d * t;
         if (dot(off, off) > eps * eps) continue;
         bool own = false;
-        for (const Vertex& v : polygon) own = own || v.position == p;
+        for (const Vec3& v : polygon) own = own || v == p;
         found += !own;
       }
     }
@@ -405,18 +404,18 @@ TEST(tjunctions, addedVerticesLieOnTheEdgesTheyJoinAndNothingElseChanges) {
       // the attributes interpolated there.
       size_t k = 0;
       for (uint32_t i = 0; i < fa.vertexCount; ++i) {
-        const Vertex& corner = a.vertices[fa.firstVertex + i];
-        const Vertex& next = a.vertices[fa.firstVertex + (i + 1) % fa.vertexCount];
+        const Vertex corner = a.vertex(fa.firstVertex + i);
+        const Vertex next = a.vertex(fa.firstVertex + (i + 1) % fa.vertexCount);
         ASSERT_LT(k, fb.vertexCount);
-        const Vertex& kept = b.vertices[fb.firstVertex + k];
+        const Vertex kept = b.vertex(fb.firstVertex + k);
         EXPECT_LE(length(kept.position - corner.position), weld);
         EXPECT_EQ(kept.uv, corner.uv);
         EXPECT_EQ(kept.normal, corner.normal);
         double last = 0.0;
         for (++k; k < fb.vertexCount &&
-                  (i + 1 == fa.vertexCount || length(b.vertices[fb.firstVertex + k].position - next.position) > weld);
+                  (i + 1 == fa.vertexCount || length(b.vertices[fb.firstVertex + k] - next.position) > weld);
              ++k) {
-          const Vertex& inserted = b.vertices[fb.firstVertex + k];
+          const Vertex inserted = b.vertex(fb.firstVertex + k);
           const auto [t, off] = alongAndOff(corner.position, next.position, inserted.position);
           EXPECT_GT(t, 0.0);
           EXPECT_LT(t, 1.0);
@@ -441,7 +440,7 @@ TEST(tjunctions, addedVerticesLieOnTheEdgesTheyJoinAndNothingElseChanges) {
       const Fragment &ha = a.hiddenFragments[h].fragment, &hb = b.hiddenFragments[h].fragment;
       ASSERT_EQ(ha.vertexCount, hb.vertexCount);
       for (uint32_t k = 0; k < ha.vertexCount; ++k)
-        EXPECT_EQ(a.vertices[ha.firstVertex + k], b.vertices[hb.firstVertex + k]);
+        EXPECT_EQ(a.vertex(ha.firstVertex + k), b.vertex(hb.firstVertex + k));
     }
     for (const Vec3& eye : {Vec3{0.5, 0.25, 10.125}, Vec3{-100.5, 37.25, 30}, Vec3{1000, -1000, 500}})
       EXPECT_EQ(drawOrder(a, eye), drawOrder(b, eye));
@@ -519,13 +518,13 @@ TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
       if (tree.fragments[f].vertexCount == plain.world().tree.fragments[f].vertexCount) continue;
       const Fragment& fragment = tree.fragments[f];
       for (uint32_t k = 0; k < fragment.vertexCount && !moved; ++k) {
-        const Vec3 p = tree.vertices[fragment.firstVertex + k].position;
+        const Vec3 p = tree.vertices[fragment.firstVertex + k];
         bool old = false;
         const Fragment& before = plain.world().tree.fragments[f];
         for (uint32_t i = 0; i < before.vertexCount; ++i)
-          old = old || plain.world().tree.vertices[before.firstVertex + i].position == p;
+          old = old || plain.world().tree.vertices[before.firstVertex + i] == p;
         if (old) continue;
-        planted.vertices[fragment.firstVertex + k].position =
+        planted.vertices[fragment.firstVertex + k] =
             p + tree.planes[tree.nodes[fragment.node].plane].normal * (100 * tree.epsilon);
         moved = true;
       }
@@ -542,14 +541,14 @@ TEST(tjunctions, theOracleStillFindsFaultsOnRepairedFragments) {
     for (const HiddenFragment& h : tree.hiddenFragments) {
       const Fragment& f = h.fragment;
       Vec3 centre{0, 0, 0};
-      for (uint32_t k = 0; k < f.vertexCount; ++k) centre = centre + tree.vertices[f.firstVertex + k].position;
+      for (uint32_t k = 0; k < f.vertexCount; ++k) centre = centre + tree.vertices[f.firstVertex + k];
       centre = centre * (1.0 / f.vertexCount);
       const Vec3 n = tree.planes[tree.nodes[f.node].plane].normal;
       const bool up = (h.opposite ? -n.z : n.z) > 0.5;
       if (h.facedOutside || !up || centre.z != 20.0) continue;  // a crate's top hidden under the other's
       ++grown;
       for (uint32_t k = 0; k < f.vertexCount; ++k) {
-        Vec3& p = planted.vertices[f.firstVertex + k].position;
+        Vec3& p = planted.vertices[f.firstVertex + k];
         p = p + (p - centre) * (10 * tree.epsilon / length(p - centre));
       }
     }
@@ -621,14 +620,12 @@ TEST(polygonCorners, theOracleFindsTheSameCornersAsTheStage) {
     const Tree tree = compileWith(path, true).world().tree;
     uint64_t onEdges = 0;
     for (const Fragment& f : tree.fragments) {
-      const std::span<const Vertex> polygon =
-          std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
-      std::vector<Vec3> positions;
-      for (const Vertex& v : polygon) positions.push_back(v.position);
+      const std::span<const Vec3> polygon = tree.positions(f);
+      std::vector<Vec3> positions(polygon.begin(), polygon.end());
       std::vector<Vec3> stage;
       for (uint32_t k : polygonCorners(positions, tree.epsilon)) stage.push_back(positions[k]);
       std::vector<Vec3> oracle;
-      for (const Vertex& v : verify_clip::cornersOf(polygon, tree.epsilon)) oracle.push_back(v.position);
+      for (const Vec3& v : verify_clip::cornersOf(polygon, tree.epsilon)) oracle.push_back(v);
       EXPECT_EQ(stage, oracle) << path;
       onEdges += polygon.size() - stage.size();
     }

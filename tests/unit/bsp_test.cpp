@@ -52,8 +52,7 @@ struct SeedExample {
   }
   std::string label(uint32_t f) const {
     const Fragment& fragment = tree.fragments[f];
-    return seedLabel(brushOfFragment(f),
-                     std::span<const Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount));
+    return seedLabel(brushOfFragment(f), tree.fragmentVertices(fragment));
   }
   std::string nodeLabel(uint32_t node) const { return label(tree.nodes[node].firstFragment); }
 };
@@ -132,9 +131,9 @@ struct Bounds {
 };
 Bounds boundsOf(const Tree& tree) {
   Bounds b;
-  for (const Vertex& v : tree.vertices) {
-    b.min = Vec3{std::min(b.min.x, v.position.x), std::min(b.min.y, v.position.y), std::min(b.min.z, v.position.z)};
-    b.max = Vec3{std::max(b.max.x, v.position.x), std::max(b.max.y, v.position.y), std::max(b.max.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    b.min = Vec3{std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
+    b.max = Vec3{std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
   }
   return b;
 }

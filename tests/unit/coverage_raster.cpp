@@ -148,7 +148,7 @@ std::vector<uint8_t> renderCoverage(const Tree& tree, std::span<const uint32_t> 
     }
     polygon.clear();
     for (uint32_t k = 0; k < fragment.vertexCount; ++k) {
-      const Vec3 d = tree.vertices[fragment.firstVertex + k].position - view.eye;
+      const Vec3 d = tree.vertices[fragment.firstVertex + k] - view.eye;
       polygon.push_back({dot(d, view.right), dot(d, view.up), dot(d, view.forward)});
     }
     for (const ClipPlane& plane : planes) {

@@ -8,7 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "gbsp/gbspfile/byte_codec.h"
 #include "gbsp/gbspfile/crc32.h"
@@ -34,7 +36,8 @@ void expectSameTree(const Tree& a, const Tree& b) {
     EXPECT_EQ(std::memcmp(&a.fragments[i], &b.fragments[i], sizeof(Fragment)), 0) << "fragment " << i;
   }
   ASSERT_EQ(a.vertices.size(), b.vertices.size());
-  for (size_t i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertices[i], b.vertices[i]);
+  for (size_t i = 0; i < a.vertices.size(); ++i) EXPECT_EQ(a.vertex(i), b.vertex(i));
+  EXPECT_EQ(a.vertexAttributes.size(), b.vertexAttributes.size());
   ASSERT_EQ(a.sourcePolygons.size(), b.sourcePolygons.size());
   for (size_t i = 0; i < a.sourcePolygons.size(); ++i) {
     EXPECT_EQ(std::memcmp(&a.sourcePolygons[i], &b.sourcePolygons[i], sizeof(SourcePolygon)), 0);
@@ -67,9 +70,11 @@ TEST(gbspFormat, roundTripGivesIdenticalStructuresAndBytes) {
 TEST(gbspFormat, largeVertexTablesEncodedInChunksDecodeToTheSameRecords) {
   Tree tree = hallTree();
   const size_t drawn = tree.vertices.size();
+  tree.vertexAttributes.assign(drawn, VertexAttributes{});
   for (uint32_t i = 0; i < 150000; ++i) {  // 9.6 MB: three chunks
     const double x = double(i) * 0.25;
-    tree.vertices.push_back(Vertex{{x, -x, i % 7 == 0 ? -0.0 : 1.0 + x}, {0, 0, 1}, {x * 0.5, -0.0}});
+    tree.vertices.push_back({x, -x, i % 7 == 0 ? -0.0 : 1.0 + x});
+    tree.vertexAttributes.push_back({{0, 0, 1}, {x * 0.5, -0.0}});
   }
   for (uint32_t i = 0; i < 200000; ++i) tree.outlineVertices.push_back({double(i), 2.0 * i, -0.0});  // 4.8 MB: two
   const std::vector<uint8_t> bytes = encodeGbsp(tree);
@@ -77,12 +82,93 @@ TEST(gbspFormat, largeVertexTablesEncodedInChunksDecodeToTheSameRecords) {
   const DecodeStatus status = decodeGbsp(bytes, file);
   ASSERT_TRUE(status.ok) << status.message;
   ASSERT_EQ(file.tree.vertices.size(), tree.vertices.size());
-  for (size_t i = 0; i < tree.vertices.size(); ++i) ASSERT_EQ(file.tree.vertices[i], tree.vertices[i]) << i;
-  EXPECT_FALSE(std::signbit(file.tree.vertices[drawn].position.z));
-  EXPECT_FALSE(std::signbit(file.tree.vertices[drawn + 1].uv.v));
+  for (size_t i = 0; i < tree.vertices.size(); ++i) ASSERT_EQ(file.tree.vertex(i), tree.vertex(i)) << i;
+  EXPECT_FALSE(std::signbit(file.tree.vertices[drawn].z));
+  EXPECT_FALSE(std::signbit(file.tree.vertex(drawn + 1).uv.v));
   ASSERT_EQ(file.tree.outlineVertices, tree.outlineVertices);
   EXPECT_FALSE(std::signbit(file.tree.outlineVertices.back().z));
   EXPECT_EQ(encodeGbsp(file.tree), bytes);
+}
+
+// The tree keeps its positions in one table and the normals and UVs in a second one, which
+// exists only when the level has any: an OBJ without them compiles to a tree with no attribute
+// table, and the file's records (zeros there) decode to none; a level with them keeps one
+// record per position through the compile (splits, fill, T-junctions) and the file.
+TEST(gbspFormat, vertexAttributesSurviveCompileEncodeDecodeAndAnAttributeFreeTreeHoldsNone) {
+  auto roundTrip = [](const Tree& tree) {
+    const std::vector<uint8_t> bytes = encodeGbsp(tree);
+    GbspFile file;
+    const DecodeStatus status = decodeGbsp(bytes, file);
+    EXPECT_TRUE(status.ok) << status.message;
+    EXPECT_EQ(file.tree.vertices, tree.vertices);
+    EXPECT_EQ(file.tree.vertexAttributes, tree.vertexAttributes);
+    EXPECT_EQ(encodeGbsp(file.tree), bytes);
+    return file.tree;
+  };
+
+  const Tree plain = hallTree();
+  ASSERT_FALSE(plain.vertices.empty());
+  EXPECT_FALSE(plain.hasVertexAttributes());
+  EXPECT_EQ(plain.vertexAttributes.capacity(), 0u);  // not even room reserved
+  EXPECT_FALSE(roundTrip(plain).hasVertexAttributes());
+
+  // The same level with a normal per face (the face's number in it, so each vertex says which
+  // face it came from) and UVs an affine function of the position, which a split or a
+  // T-junction interpolates to the same function of the new position.
+  Diagnostics diagnostics;
+  Map map = readMapFile(testing::sourcePath("maps/hall.obj"), InputOptions{}, diagnostics);
+  auto uvAt = [](const Vec3& p) { return Vec2{0.25 * p.x + 0.5 * p.y, p.y - p.z + 3.0}; };
+  // A face is known by its corners (the outline its source polygon keeps in the tree).
+  auto cornersKey = [](std::vector<Vec3> corners) {
+    std::sort(corners.begin(), corners.end(),
+              [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+    std::vector<double> key;
+    for (const Vec3& p : corners) key.insert(key.end(), {p.x, p.y, p.z});
+    return key;
+  };
+  std::map<std::vector<double>, double> faceNumber;
+  for (Brush& brush : map.brushes) {
+    for (Face& face : brush.faces) {
+      const double number = double(faceNumber.size()) + 1.0;
+      std::vector<Vec3> corners;
+      for (Vertex& v : face.vertices) {
+        v.normal = Vec3{number, 0.5, -0.25};
+        v.uv = uvAt(v.position);
+        corners.push_back(v.position);
+      }
+      ASSERT_TRUE(faceNumber.emplace(cornersKey(corners), number).second);
+    }
+  }
+  CompileOptions options = unmergedOptions();
+  options.vis = "none";
+  const Tree attributed = compileMap(map, options, diagnostics).world().tree;
+  ASSERT_TRUE(attributed.hasVertexAttributes());
+  ASSERT_EQ(attributed.vertexAttributes.size(), attributed.vertices.size());
+  ASSERT_EQ(attributed.fragments.size(), plain.fragments.size());
+  std::vector<Fragment> every(attributed.fragments.begin(), attributed.fragments.end());
+  for (const HiddenFragment& h : attributed.hiddenFragments) every.push_back(h.fragment);
+  for (const Fragment& f : every) {
+    const Outline& outline = attributed.outlines[f.sourcePolygon];
+    const auto face = faceNumber.find(
+        cornersKey(std::vector<Vec3>(attributed.outlineVertices.begin() + outline.firstVertex,
+                                     attributed.outlineVertices.begin() + outline.firstVertex + outline.vertexCount)));
+    ASSERT_NE(face, faceNumber.end());
+    for (uint32_t k = 0; k < f.vertexCount; ++k) {
+      const Vertex v = attributed.vertex(f.firstVertex + k);
+      EXPECT_EQ(v.normal, (Vec3{face->second, 0.5, -0.25})) << "vertex " << f.firstVertex + k;
+      const Vec2 uv = uvAt(v.position);
+      EXPECT_NEAR(v.uv.u, uv.u, 1e-9 * (1.0 + std::abs(uv.u)));
+      EXPECT_NEAR(v.uv.v, uv.v, 1e-9 * (1.0 + std::abs(uv.v)));
+    }
+  }
+  const Tree decoded = roundTrip(attributed);
+  for (size_t i = 0; i < attributed.vertices.size(); ++i) ASSERT_EQ(decoded.vertex(i), attributed.vertex(i)) << i;
+
+  // A Quake map's UVs come from its texture axes: its tree keeps them.
+  const Tree quake = testing::compileFile(testing::sourcePath("maps/hall.map"));
+  ASSERT_TRUE(quake.hasVertexAttributes());
+  ASSERT_EQ(quake.vertexAttributes.size(), quake.vertices.size());
+  EXPECT_TRUE(roundTrip(quake).hasVertexAttributes());
 }
 
 TEST(readGbspFile, readsAWrittenFileAndNamesThePathInEveryFailure) {

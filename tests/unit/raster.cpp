@@ -23,8 +23,7 @@ struct ScreenPolygon {
 // every edge line.
 std::vector<Vec3> cornersOf(const Tree& tree, const Fragment& fragment) {
   std::vector<Vec3> corners;
-  for (uint32_t i = 0; i < fragment.vertexCount; ++i)
-    corners.push_back(tree.vertices[fragment.firstVertex + i].position);
+  for (uint32_t i = 0; i < fragment.vertexCount; ++i) corners.push_back(tree.vertices[fragment.firstVertex + i]);
   const double epsilon = tree.epsilon;
   for (bool removed = true; removed;) {
     removed = false;

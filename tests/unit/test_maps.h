@@ -57,7 +57,7 @@ inline std::vector<std::string> bundledObjMaps() {
 inline double drawnArea(const Tree& tree) {
   double area = 0.0;
   for (const Fragment& f : tree.fragments) {
-    area += polygonArea(std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount));
+    area += polygonArea(tree.fragmentVertices(f));
   }
   return area;
 }

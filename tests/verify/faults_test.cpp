@@ -76,10 +76,10 @@ TEST(verifyFaults, vertexMovedAcrossAncestorPlane) {
     const Vec3 along = ancestor.normal - own.normal * dot(ancestor.normal, own.normal);
     const double reach = length(along);
     if (reach < 0.5) continue;
-    Vertex& v = tree.vertices[tree.fragments[f].firstVertex];
+    Vec3& v = tree.vertices[tree.fragments[f].firstVertex];
     const double target = (ancestry.sideInParent[x] == Side::Back ? 1000.0 : -1000.0) * tree.epsilon;
-    const double step = (target - ancestor.signedDistance(v.position)) / (reach * reach);
-    v.position = v.position + along * step;
+    const double step = (target - ancestor.signedDistance(v)) / (reach * reach);
+    v = v + along * step;
     planted = true;
   }
   ASSERT_TRUE(planted);
@@ -100,8 +100,8 @@ TEST(verifyFaults, vertexMovedOffItsPlane) {
     Tree& tree = compiled.tree;
     const uint32_t f = tree.nodes[0].firstFragment;
     const Plane& own = tree.planes[tree.nodes[0].plane];
-    Vertex& v = tree.vertices[tree.fragments[f].firstVertex];
-    v.position = v.position + own.normal * (amount * tree.epsilon);
+    Vec3& v = tree.vertices[tree.fragments[f].firstVertex];
+    v = v + own.normal * (amount * tree.epsilon);
     const VerifyReport report = verifyTree(tree);
     EXPECT_EQ(count(report, ViolationKind::OffPlane), amount > 1.0 ? 1u : 0u) << amount << "\n"
                                                                               << formatVerifyReport(report);
@@ -189,7 +189,7 @@ TEST(verifyFaults, overlapAcrossANearlyParallelPlaneIsCaught) {
     auto quad = [&](double x0, double x1, double y0, double y1, double z) {
       const uint32_t first = uint32_t(tree.vertices.size());
       for (const Vec3& p : {Vec3{x0, y0, z}, Vec3{x1, y0, z}, Vec3{x1, y1, z}, Vec3{x0, y1, z}}) {
-        tree.vertices.push_back(Vertex{p, {}, {}});
+        tree.vertices.push_back(p);
       }
       return first;
     };
@@ -208,7 +208,7 @@ TEST(verifyFaults, overlapAcrossANearlyParallelPlaneIsCaught) {
                             Vec3{4, 20, 0}, Vec3{6, 20, 0}, Vec3{6, 22, 0},  Vec3{4, 22, 0}};
     // Put the tilted fragment's vertices on its plane.
     for (uint32_t k = 0; k < 4; ++k) {
-      Vec3& p = tree.vertices[k].position;
+      Vec3& p = tree.vertices[k];
       p.z = tilt * (5 - p.x);
       tree.outlineVertices[4 + k].z = p.z;
     }
@@ -290,7 +290,7 @@ TEST(verifyFaults, badIndicesAndShapesAreReportedNotFollowed) {
   }
   {
     Tree tree = valid;
-    tree.vertices[5].position.y = std::numeric_limits<double>::quiet_NaN();
+    tree.vertices[5].y = std::numeric_limits<double>::quiet_NaN();
     EXPECT_EQ(count(verifyTree(tree), ViolationKind::NonFiniteVertex), 1u);
   }
   {
@@ -323,8 +323,8 @@ TEST(verifyFaults, badIndicesAndShapesAreReportedNotFollowed) {
 TEST(verifyFaults, storedViolationsAreCappedButAllCounted) {
   verifytest::Compiled compiled = hall();
   Tree& tree = compiled.tree;
-  tree.epsilon = 0.0;  // every vertex off its plane by rounding now counts...
-  for (Vertex& v : tree.vertices) v.position = v.position + Vec3{0.25, 0.5, 0.125};  // ...and these surely are
+  tree.epsilon = 0.0;                                            // every vertex off its plane by rounding now counts...
+  for (Vec3& v : tree.vertices) v = v + Vec3{0.25, 0.5, 0.125};  // ...and these surely are
   VerifyOptions options;
   options.maxStoredViolations = 5;
   const VerifyReport report = verifyTree(tree, options);
@@ -347,7 +347,7 @@ TEST(verifyFaults, declaredEpsilonIsBoundedByTheCoordinates) {
   verifytest::Compiled compiled = verifytest::compileFile(std::string(GBSP_SOURCE_DIR) + "/maps/hall.obj");
   Tree& tree = compiled.tree;
   const Vec3 normal = tree.planes[tree.nodes[tree.fragments[0].node].plane].normal;
-  Vec3& moved = tree.vertices[tree.fragments[0].firstVertex].position;
+  Vec3& moved = tree.vertices[tree.fragments[0].firstVertex];
   moved = moved + normal * 1e6;
   tree.epsilon = 1e300;
   const VerifyReport report = verifyTree(tree);
@@ -375,7 +375,7 @@ TEST(verifyFaults, deepChainStopsAtTheWorkLimit) {
   for (uint32_t i = 0; i < depth; ++i) {
     tree.nodes.push_back(Node{0, kNoNode, i + 1 < depth ? i + 1 : kNoNode, i, 1, 0});
     tree.fragments.push_back(Fragment{3 * i, 3, 0, i});
-    for (const Vec3& p : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}) tree.vertices.push_back(Vertex{p, {}, {}});
+    for (const Vec3& p : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}}) tree.vertices.push_back(p);
   }
   tree.sourcePolygons = {SourcePolygon{0, kNoMaterial, 0, 0}};
   tree.brushes = {BrushRecord{"chain", 0, 1, 1}};

@@ -55,7 +55,7 @@ Tree oneNodeTree(double epsilon, double z) {
   tree.planes = {Plane{{0, 0, 1}, 0.0}, Plane{{0, 0, -1}, -0.0}};
   tree.brushes = {BrushRecord{"b", 0, 1}};
   tree.sourcePolygons = {SourcePolygon{0, kNoMaterial, 0, 0}};
-  tree.vertices = {Vertex{{0, 0, 0}, {}, {}}, Vertex{{1, 0, 0}, {}, {}}, Vertex{{0, 1, z}, {}, {}}};
+  tree.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, z}};
   tree.fragments = {Fragment{0, 3, 0, 0}};
   tree.nodes = {Node{0, kNoNode, kNoNode, 0, 1, 0}};
   return tree;
@@ -94,7 +94,7 @@ TEST(verifyTree, countsFloatVersusExactDisagreements) {
   for (int i = 0; i < 3000; ++i) {
     const double offset = (i % 3 == 0 ? 0.0 : (i % 3 == 1 ? epsilon : -epsilon)) * (1.0 + (i % 7 - 3) * 1e-16);
     const Vec3 p = foot + tangent * (0.001 * i) + plane.normal * offset;
-    tree.vertices.push_back(Vertex{p, {}, {}});
+    tree.vertices.push_back(p);
     const Side floatSide = classifyDistance(plane.signedDistance(p), epsilon);
     const exact::PointPlane exactResult = exact::classify(plane.normal, plane.distance, p, epsilon);
     const double s = plane.signedDistance(p);

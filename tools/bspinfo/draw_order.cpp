@@ -36,7 +36,7 @@ void printDrawOrder(const GbspFile& file, const Vec3& eye, bool frontToBack, boo
     const SourcePolygon& source = tree.sourcePolygons[fragment.sourcePolygon];
     ordered_json vertices = ordered_json::array();
     for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-      const Vec3& p = tree.vertices[fragment.firstVertex + v].position;
+      const Vec3& p = tree.vertices[fragment.firstVertex + v];
       vertices.push_back({p.x, p.y, p.z});
     }
     list.push_back({{"fragment", f},

@@ -303,7 +303,7 @@ void buildPiece(Shared& shared, std::vector<NodePolygon> polygons, uint32_t dept
 }
 
 // Splices the pieces into the tree's arrays in pre-order (back subtree before front).
-void splice(Piece& root, Tree& tree) {
+void splice(Piece& root, Tree& tree, bool withAttributes) {
   size_t nodeCount = 0, fragmentCount = 0, vertexCount = 0;
   std::vector<Piece*> pending{&root};
   while (!pending.empty()) {
@@ -320,16 +320,22 @@ void splice(Piece& root, Tree& tree) {
   tree.fragments.reserve(fragmentCount);
   // Room behind the vertices for the stages that rewrite the table in place (the fill's pieces,
   // lib/gbsp/space/fill.h, then the T-junction repair's corners): never written, never resident.
+  // The attributes are kept only when some input vertex has any (a split interpolates zeros
+  // into zeros, so the parts of attribute-free polygons have none either).
   tree.vertices.reserve(vertexCount * 2);
+  if (withAttributes) tree.vertexAttributes.reserve(vertexCount * 2);
 
-  auto appendFragments = [&tree](std::span<const LocalFragment> fragments, uint32_t nodeIndex) {
+  auto appendFragments = [&tree, withAttributes](std::span<const LocalFragment> fragments, uint32_t nodeIndex) {
     for (const LocalFragment& local : fragments) {
       Fragment fragment;
       fragment.firstVertex = static_cast<uint32_t>(tree.vertices.size());
       fragment.vertexCount = static_cast<uint32_t>(local.vertices.size());
       fragment.sourcePolygon = local.source;
       fragment.node = nodeIndex;
-      tree.vertices.insert(tree.vertices.end(), local.vertices.begin(), local.vertices.end());
+      for (const Vertex& v : local.vertices) tree.vertices.push_back(v.position);
+      if (withAttributes) {
+        for (const Vertex& v : local.vertices) tree.vertexAttributes.push_back({v.normal, v.uv});
+      }
       tree.fragments.push_back(fragment);
     }
   };
@@ -413,7 +419,11 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
   // The outlines the fragments must tile, kept for the oracle (lib/gbsp/verify) and the file.
   tree.outlines.assign(tree.sourcePolygons.size(), Outline{});
   size_t outlineVertexCount = 0;
-  for (const BuildPolygon& polygon : input.polygons) outlineVertexCount += polygon.vertices.size();
+  bool withAttributes = false;
+  for (const BuildPolygon& polygon : input.polygons) {
+    outlineVertexCount += polygon.vertices.size();
+    for (const Vertex& v : polygon.vertices) withAttributes = withAttributes || hasAttributes(v);
+  }
   tree.outlineVertices.reserve(outlineVertexCount);
   for (const BuildPolygon& polygon : input.polygons) {
     if (polygon.source >= tree.outlines.size()) throw std::logic_error("prepared polygon names no source polygon");
@@ -452,7 +462,7 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
         static_cast<unsigned>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     tbb::task_arena arena(static_cast<int>(std::clamp(threads, 1u, std::max(1u, allowed))));
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
-    splice(rootPiece, tree);
+    splice(rootPiece, tree, withAttributes);
     if (options.progress) options.progress(shared.placed, shared.placed);
     // The tree now has its own copy of every vertex: the input's polygons can go.
     input.polygons.clear();

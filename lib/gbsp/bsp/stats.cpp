@@ -48,8 +48,7 @@ TreeStats computeStats(const Tree& tree, size_t topBrushes) {
     if (fragment.vertexCount < 4 || uint64_t(fragment.firstVertex) + fragment.vertexCount > tree.vertices.size())
       continue;
     corners.clear();
-    for (uint32_t k = 0; k < fragment.vertexCount; ++k)
-      corners.push_back(tree.vertices[fragment.firstVertex + k].position);
+    for (uint32_t k = 0; k < fragment.vertexCount; ++k) corners.push_back(tree.vertices[fragment.firstVertex + k]);
     const uint32_t onEdge = fragment.vertexCount - static_cast<uint32_t>(polygonCorners(corners, tree.epsilon).size());
     stats.edgeVertices += onEdge;
     stats.fragmentsWithEdgeVertices += onEdge > 0;

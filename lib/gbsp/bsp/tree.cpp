@@ -3,6 +3,13 @@
 
 namespace gbsp {
 
+std::vector<Vertex> Tree::fragmentVertices(const Fragment& fragment) const {
+  std::vector<Vertex> result;
+  result.reserve(fragment.vertexCount);
+  for (uint32_t k = 0; k < fragment.vertexCount; ++k) result.push_back(vertex(fragment.firstVertex + k));
+  return result;
+}
+
 bool attachLeaves(Tree& tree) {
   const size_t n = tree.nodes.size();
   if (n >= kMaxTreeIndex) return false;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -107,7 +108,11 @@ struct Tree {
   std::vector<Plane> planes;
   std::vector<Node> nodes;  // pre-order; empty for an empty map
   std::vector<Fragment> fragments;
-  std::vector<Vertex> vertices;
+  // The vertices' positions, and their normals and UVs beside them: vertexAttributes is empty
+  // when every vertex's are zero (an OBJ without normals or UVs pays 24 bytes a vertex), else
+  // it holds one per position. vertex(i) gives the whole record either way.
+  std::vector<Vec3> vertices;
+  std::vector<VertexAttributes> vertexAttributes;
   std::vector<SourcePolygon> sourcePolygons;
   std::vector<BrushRecord> brushes;
   std::vector<std::string> materials;
@@ -120,6 +125,18 @@ struct Tree {
   std::vector<HiddenFragment> hiddenFragments;
 
   bool empty() const { return nodes.empty(); }
+  bool hasVertexAttributes() const { return !vertexAttributes.empty(); }
+  // Vertex i with its attributes (zero when the tree holds none).
+  Vertex vertex(size_t i) const {
+    if (vertexAttributes.empty()) return Vertex{vertices[i], {}, {}};
+    return Vertex{vertices[i], vertexAttributes[i].normal, vertexAttributes[i].uv};
+  }
+  // A fragment's positions (its range must lie in the table).
+  std::span<const Vec3> positions(const Fragment& fragment) const {
+    return std::span<const Vec3>(vertices).subspan(fragment.firstVertex, fragment.vertexCount);
+  }
+  // A fragment's vertices with their attributes, as whole records.
+  std::vector<Vertex> fragmentVertices(const Fragment& fragment) const;
   // The root as a child value: node 0, or the single leaf of an empty tree.
   uint32_t rootChild() const { return nodes.empty() ? leafChild(0) : 0u; }
 };

@@ -173,16 +173,24 @@ DecodeStatus decodePlanes(LumpView lump, std::vector<Plane>& planes) {
   return r.ok() ? DecodeStatus{} : readFailure("planes", r);
 }
 
-DecodeStatus decodeVertices(LumpView lump, std::vector<Vertex>& vertices) {
+// The positions, and the attribute table only when some vertex has a normal or a UV (else it
+// stays empty, as the compile leaves it for an attribute-free level).
+DecodeStatus decodeVertices(LumpView lump, std::vector<Vec3>& positions, std::vector<VertexAttributes>& attributes) {
   ByteReader r(lump.bytes);
-  vertices.clear();
-  vertices.reserve(size_t(lump.count));
+  positions.clear();
+  attributes.clear();
+  positions.reserve(size_t(lump.count));
   for (uint64_t i = 0; i < lump.count; ++i) {
-    Vertex& v = vertices.emplace_back();
-    v.position = r.vec3();
-    v.normal = r.vec3();
+    positions.push_back(r.vec3());
+    VertexAttributes a;
+    a.normal = r.vec3();
     const double u = r.f64();
-    v.uv = Vec2{u, r.f64()};
+    a.uv = Vec2{u, r.f64()};
+    if (attributes.empty() && hasAttributes(a)) {
+      attributes.reserve(size_t(lump.count));
+      attributes.resize(size_t(i));
+    }
+    if (!attributes.empty() || hasAttributes(a)) attributes.push_back(a);
   }
   return r.ok() ? DecodeStatus{} : readFailure("vertices", r);
 }
@@ -347,7 +355,7 @@ DecodeStatus decodeLumps(std::span<const uint8_t> bytes, GbspFile& out, std::vec
   };
   run(decodeInfo(view(LumpType::Info), view(LumpType::Nodes).count, tree));
   if (status.ok) run(decodePlanes(view(LumpType::Planes), tree.planes));
-  if (status.ok) run(decodeVertices(view(LumpType::Vertices), tree.vertices));
+  if (status.ok) run(decodeVertices(view(LumpType::Vertices), tree.vertices, tree.vertexAttributes));
   if (status.ok) run(decodeMaterials(view(LumpType::Materials), strings, tree.materials));
   if (status.ok) run(decodeBrushes(view(LumpType::Brushes), strings, tree.brushes));
   if (version >= 2) {

@@ -242,11 +242,16 @@ uint64_t encodeGbsp(const Tree& tree, std::span<const ExtraLump> extra, ByteSink
   lump(LumpType::Fragments, kFragmentSize);
 
   beginLump();
-  writeRecords(out, std::span<const Vertex>(tree.vertices), kVertexSize, [](auto& writer, const Vertex& v) {
-    writer.vec3Canonical(v.position);
-    writer.vec3Canonical(v.normal);
-    writer.f64Canonical(v.uv.u);
-    writer.f64Canonical(v.uv.v);
+  // A record per position, its normal and UV from the attribute table (zeros when it is empty);
+  // the records are the table's own elements, so a record's address gives its index.
+  const Vec3* const firstPosition = tree.vertices.data();
+  const std::span<const VertexAttributes> attributes(tree.vertexAttributes);
+  writeRecords(out, std::span<const Vec3>(tree.vertices), kVertexSize, [&](auto& writer, const Vec3& position) {
+    const VertexAttributes a = attributes.empty() ? VertexAttributes{} : attributes[&position - firstPosition];
+    writer.vec3Canonical(position);
+    writer.vec3Canonical(a.normal);
+    writer.f64Canonical(a.uv.u);
+    writer.f64Canonical(a.uv.v);
   });
   lump(LumpType::Vertices, kVertexSize);
 

@@ -104,8 +104,11 @@ DecodeStatus checkValues(const Tree& tree) {
     }
   }
   const std::string beyond = beyondLimit();
+  if (!tree.vertexAttributes.empty() && tree.vertexAttributes.size() != tree.vertices.size()) {
+    return decodeFailure("vertices: the attribute table does not hold one record per position");
+  }
   for (size_t i = 0; i < tree.vertices.size(); ++i) {
-    const Vertex& v = tree.vertices[i];
+    const Vertex v = tree.vertex(i);
     if (!isFinite(v.position)) return decodeFailure(at("vertices", i) + ": position is not finite");
     if (!withinLimit(v.position)) return decodeFailure(at("vertices", i) + ": position" + beyond);
     if (!isFinite(v.normal)) return decodeFailure(at("vertices", i) + ": normal is not finite");

@@ -6,9 +6,22 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 
 namespace gbsp {
+
+bool hasAttributes(const VertexAttributes& attributes) {
+  const double values[5] = {attributes.normal.x, attributes.normal.y, attributes.normal.z, attributes.uv.u,
+                            attributes.uv.v};
+  uint64_t bits = 0;
+  for (const double value : values) {
+    uint64_t b = 0;
+    std::memcpy(&b, &value, sizeof b);
+    bits |= b;
+  }
+  return bits != 0;
+}
 
 Vec3 newellVector(std::span<const Vertex> vertices) {
   Vec3 sum;

@@ -22,6 +22,18 @@ struct Vertex {
   friend bool operator==(const Vertex&, const Vertex&) = default;
 };
 
+// A vertex's attributes apart from its position: the tree keeps its positions in one table
+// and these, when the level has any, in a table beside it (Tree::vertexAttributes).
+struct VertexAttributes {
+  Vec3 normal;
+  Vec2 uv;
+  friend bool operator==(const VertexAttributes&, const VertexAttributes&) = default;
+};
+
+// Whether any of the attribute doubles has a bit set (a -0.0 counts: it is stored as it is).
+bool hasAttributes(const VertexAttributes& attributes);
+inline bool hasAttributes(const Vertex& v) { return hasAttributes(VertexAttributes{v.normal, v.uv}); }
+
 // The plane through a polygon by Newell's method (robust for any planar polygon, exact
 // normal direction for triangles up to rounding), passing through the vertex centroid.
 // Empty when the polygon has no area (fewer than 3 vertices, collinear, or non-finite).

@@ -75,7 +75,7 @@ Box treeBox(const Tree& tree) {
     box.min = {std::min(box.min.x, p.x), std::min(box.min.y, p.y), std::min(box.min.z, p.z)};
     box.max = {std::max(box.max.x, p.x), std::max(box.max.y, p.y), std::max(box.max.z, p.z)};
   };
-  for (const Vertex& v : tree.vertices) grow(v.position);
+  for (const Vec3& p : tree.vertices) grow(p);
   for (const Vec3& p : tree.outlineVertices) grow(p);
   if (!(box.min.x <= box.max.x)) box = Box{{-1, -1, -1}, {1, 1, 1}};
   const double margin = 8.0 + 1e-3 * length(box.max - box.min);

@@ -390,7 +390,7 @@ BoxHulls buildBoxHulls(const Tree& tree) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
     hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   };
-  for (const Vertex& v : tree.vertices) add(v.position);
+  for (const Vec3& p : tree.vertices) add(p);
   for (const Vec3& p : tree.outlineVertices) add(p);
   if (!(lo.x <= hi.x)) lo = {}, hi = {1, 1, 1};
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1.0});

@@ -55,11 +55,8 @@ class Walker {
     const Node& node = tree_.nodes[fragment.node];
     const Vec3 normal = opposite ? -tree_.planes[node.plane].normal : tree_.planes[node.plane].normal;
     stack_.clear();
-    std::vector<Vec3> points;
-    points.reserve(fragment.vertexCount);
-    for (uint32_t k = 0; k < fragment.vertexCount; ++k) {
-      points.push_back(tree_.vertices[fragment.firstVertex + k].position);
-    }
+    const std::span<const Vec3> positions = tree_.positions(fragment);
+    std::vector<Vec3> points(positions.begin(), positions.end());
     stack_.push_back({opposite ? node.back : node.front, std::move(points)});
     const FaceOwner owner = fragmentOwner(tree_, fragment);
     bool sawOutside = false;
@@ -204,10 +201,16 @@ class Cutter {
   uint32_t leaves_ = 0;
   bool budgetExceeded_ = false;
 };
-// A fragment of the new tables: its record and its vertices (in the old table or a piece's).
+inline constexpr uint32_t kNotInTable = 0xFFFFFFFFu;
+
+// A fragment of the new tables: its record and its vertices, a new piece's, or the old table's
+// from tableVertex on (fragment.vertexCount of them). While its node's steps run, such a
+// fragment's vertices are also copied out as whole records (`vertices`) for them to read.
 struct Out {
   Fragment fragment;
   std::span<const Vertex> vertices;
+  uint32_t tableVertex = kNotInTable;
+  size_t count() const { return tableVertex != kNotInTable ? fragment.vertexCount : vertices.size(); }
 };
 
 // Drawn fragments of different polygons overlapping in one node part lie in one plane and
@@ -279,7 +282,10 @@ class CoplanarResolver {
     std::vector<Out> result;
     result.reserve(part.size());
     for (size_t k = 0; k < part.size(); ++k) {
-      for (std::span<const Vertex> piece : drawn[k]) result.push_back({part[k].fragment, piece});
+      for (std::span<const Vertex> piece : drawn[k]) {
+        const bool whole = piece.data() == part[k].vertices.data() && piece.size() == part[k].vertices.size();
+        result.push_back(whole ? part[k] : Out{part[k].fragment, piece});
+      }
     }
     part = std::move(result);
     return added;
@@ -378,9 +384,7 @@ Judged judgeFragments(const Tree& view, bool cut) {
                                  : nodePlane;
           Cutter cutter(view, own, opposite[f] ? -nodePlane.normal : nodePlane.normal, fragmentOwner(view, fragment));
           std::optional<Cutter::Outcome> outcome =
-              cutter.run(std::vector<Vertex>(view.vertices.begin() + fragment.firstVertex,
-                                             view.vertices.begin() + fragment.firstVertex + fragment.vertexCount),
-                         opposite[f] ? node.back : node.front);
+              cutter.run(view.fragmentVertices(fragment), opposite[f] ? node.back : node.front);
           // A whole fragment the cutter finds hidden where the walker saw a leaf to see into
           // stays drawn: the two disagree only within epsilon, and drawing is the safe side.
           if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = std::move(outcome->pieces);
@@ -404,11 +408,7 @@ class TableRebuild {
   TableRebuild(Tree& tree, FillReport& report) : tree_(tree), report_(report), resolver_(tree, arena_) {
     kept_.reserve(tree.fragments.size());
     for (const HiddenFragment& h : tree.hiddenFragments) {
-      hidden_.push_back(
-          {{h.fragment, std::span<const Vertex>(tree.vertices).subspan(h.fragment.firstVertex, h.fragment.vertexCount)},
-           h.opposite,
-           h.facedOutside,
-           false});
+      hidden_.push_back({{h.fragment, {}, h.fragment.firstVertex}, h.opposite, h.facedOutside, false});
     }
   }
 
@@ -417,6 +417,13 @@ class TableRebuild {
     Node& node = tree_.nodes[n];
     const uint32_t first = node.firstFragment, same = node.sameCount, count = node.fragmentCount();
     node.firstFragment = static_cast<uint32_t>(kept_.size());
+    // The node's fragments as whole records, for the steps of this node (finishNode drops them).
+    size_t recordCount = 0;
+    for (uint32_t k = 0; k < count; ++k) {
+      if (judged.cuts[first + k].empty()) recordCount += tree_.fragments[first + k].vertexCount;
+    }
+    records_.clear();
+    records_.reserve(recordCount);
     node.sameCount = node.oppositeCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
       const uint32_t f = first + k;
@@ -438,8 +445,10 @@ class TableRebuild {
         }
         continue;
       }
-      const Out out{fragment,
-                    std::span<const Vertex>(tree_.vertices).subspan(fragment.firstVertex, fragment.vertexCount)};
+      const size_t at = records_.size();
+      for (uint32_t v = 0; v < fragment.vertexCount; ++v) records_.push_back(tree_.vertex(fragment.firstVertex + v));
+      const Out out{fragment, std::span<const Vertex>(records_).subspan(at, fragment.vertexCount),
+                    fragment.firstVertex};
       if (judged.facing[f] == Facing::Visible) {
         kept_.push_back(out);
         ++(isOpposite ? node.oppositeCount : node.sameCount);
@@ -497,6 +506,17 @@ class TableRebuild {
     mergeHiddenPieces(firstHidden);
   }
 
+  // After the node's steps: its fragments still whole read their vertices from the old table.
+  void finishNode(const Node& node, size_t firstHidden) {
+    for (size_t k = node.firstFragment; k < kept_.size(); ++k) {
+      if (kept_[k].tableVertex != kNotInTable) kept_[k].vertices = {};
+    }
+    for (size_t k = firstHidden; k < hidden_.size(); ++k) {
+      if (hidden_[k].out.tableVertex != kNotInTable) hidden_[k].out.vertices = {};
+    }
+    records_.clear();
+  }
+
   size_t hiddenCount() const { return hidden_.size(); }
 
   // The table holds the fragments end to end with room behind them for the T-junction repair
@@ -508,28 +528,47 @@ class TableRebuild {
     std::stable_sort(hidden_.begin(), hidden_.end(),
                      [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
     size_t drawnVertices = 0, hiddenVertices = 0;
-    for (const Out& out : kept_) drawnVertices += out.vertices.size();
-    for (const OutHidden& h : hidden_) hiddenVertices += h.out.vertices.size();
+    for (const Out& out : kept_) drawnVertices += out.count();
+    for (const OutHidden& h : hidden_) hiddenVertices += h.out.count();
     const size_t total = drawnVertices + hiddenVertices;
     const size_t room = total + drawnVertices / 2;
     std::vector<Fragment> fragments;
     fragments.reserve(kept_.size());
     std::vector<HiddenFragment> hiddenFragments;
     hiddenFragments.reserve(hidden_.size());
-    if (tree_.vertices.capacity() >= room) {
+    const bool attributes = tree_.hasVertexAttributes();
+    if (tree_.vertices.capacity() >= room && (!attributes || tree_.vertexAttributes.capacity() >= room)) {
       writeInPlace(total);
     } else {
-      std::vector<Vertex> vertices;
-      vertices.reserve(room);
-      for (const Out& out : kept_) vertices.insert(vertices.end(), out.vertices.begin(), out.vertices.end());
-      for (const OutHidden& h : hidden_) vertices.insert(vertices.end(), h.out.vertices.begin(), h.out.vertices.end());
-      tree_.vertices = std::move(vertices);
+      std::vector<Vec3> positions;
+      positions.reserve(room);
+      std::vector<VertexAttributes> attributeTable;
+      if (attributes) attributeTable.reserve(room);
+      auto append = [&](const Out& out) {
+        if (out.tableVertex != kNotInTable) {
+          const size_t from = out.tableVertex, to = from + out.count();
+          positions.insert(positions.end(), tree_.vertices.begin() + from, tree_.vertices.begin() + to);
+          if (attributes) {
+            attributeTable.insert(attributeTable.end(), tree_.vertexAttributes.begin() + from,
+                                  tree_.vertexAttributes.begin() + to);
+          }
+          return;
+        }
+        for (const Vertex& v : out.vertices) positions.push_back(v.position);
+        if (attributes) {
+          for (const Vertex& v : out.vertices) attributeTable.push_back({v.normal, v.uv});
+        }
+      };
+      for (const Out& out : kept_) append(out);
+      for (const OutHidden& h : hidden_) append(h.out);
+      tree_.vertices = std::move(positions);
+      tree_.vertexAttributes = std::move(attributeTable);
     }
     uint32_t next = 0;
     auto place = [&next](const Out& out) {
       Fragment fragment = out.fragment;
       fragment.firstVertex = next;
-      fragment.vertexCount = static_cast<uint32_t>(out.vertices.size());
+      fragment.vertexCount = static_cast<uint32_t>(out.count());
       next += fragment.vertexCount;
       return fragment;
     };
@@ -546,41 +585,73 @@ class TableRebuild {
   // may overlap it. The others (read from before where they go: mostly the hidden ones, which
   // move to the end) are first copied aside. Only those, not the whole table, are alive twice.
   void writeInPlace(size_t total) {
-    std::vector<Vertex>& table = tree_.vertices;
-    const Vertex* oldBegin = table.data();
-    const Vertex* oldEnd = oldBegin + table.size();
-    const std::less<const Vertex*> before;
-    auto inOld = [&](std::span<const Vertex> v) {
-      return !v.empty() && !before(v.data(), oldBegin) && before(v.data(), oldEnd);
-    };
-    std::vector<std::span<const Vertex>*> sources;
+    std::vector<Vec3>& positions = tree_.vertices;
+    std::vector<VertexAttributes>& attributes = tree_.vertexAttributes;
+    const bool withAttributes = !attributes.empty();
+    std::vector<Out*> sources;
     sources.reserve(kept_.size() + hidden_.size());
-    for (Out& out : kept_) sources.push_back(&out.vertices);
-    for (OutHidden& h : hidden_) sources.push_back(&h.out.vertices);
+    for (Out& out : kept_) sources.push_back(&out);
+    for (OutHidden& h : hidden_) sources.push_back(&h.out);
     size_t aside = 0, at = 0;
-    for (const std::span<const Vertex>* v : sources) {
-      if (inOld(*v) && before(v->data(), oldBegin + at)) aside += v->size();
-      at += v->size();
+    for (const Out* out : sources) {
+      if (out->tableVertex != kNotInTable && out->tableVertex < at) aside += out->count();
+      at += out->count();
     }
-    std::vector<Vertex> copies;
-    copies.reserve(aside);
+    // Where each fragment's vertices are read from: the old table, the copies aside, a piece.
+    struct Source {
+      const Vec3* positions = nullptr;
+      const VertexAttributes* attributes = nullptr;
+      std::span<const Vertex> vertices;
+      size_t count = 0;
+    };
+    std::vector<Vec3> asidePositions;
+    std::vector<VertexAttributes> asideAttributes;
+    asidePositions.reserve(aside);
+    if (withAttributes) asideAttributes.reserve(aside);
+    std::vector<Source> reads;
+    reads.reserve(sources.size());
     at = 0;
-    for (std::span<const Vertex>* v : sources) {
-      const size_t count = v->size();
-      if (inOld(*v) && before(v->data(), oldBegin + at)) {
-        const size_t first = copies.size();
-        copies.insert(copies.end(), v->begin(), v->end());
-        *v = std::span<const Vertex>(copies).subspan(first, count);
+    for (const Out* out : sources) {
+      const size_t count = out->count();
+      Source read{nullptr, nullptr, out->vertices, count};
+      if (out->tableVertex != kNotInTable) {
+        const size_t from = out->tableVertex;
+        if (from < at) {
+          read.positions = asidePositions.data() + asidePositions.size();
+          asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + count);
+          if (withAttributes) {
+            read.attributes = asideAttributes.data() + asideAttributes.size();
+            asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + count);
+          }
+        } else {
+          read.positions = positions.data() + from;
+          if (withAttributes) read.attributes = attributes.data() + from;
+        }
       }
+      reads.push_back(read);
       at += count;
     }
-    if (total > table.size()) table.resize(total);  // within the capacity: the data stays
-    Vertex* out = table.data();
-    for (const std::span<const Vertex>* v : sources) {
-      if (v->data() != out) std::copy(v->begin(), v->end(), out);
-      out += v->size();
+    // Within the capacities: the data stay where they are.
+    if (total > positions.size()) positions.resize(total);
+    if (withAttributes && total > attributes.size()) attributes.resize(total);
+    size_t out = 0;
+    for (const Source& read : reads) {
+      if (read.positions) {
+        if (read.positions != positions.data() + out)
+          std::copy(read.positions, read.positions + read.count, &positions[out]);
+        if (withAttributes && read.attributes != attributes.data() + out) {
+          std::copy(read.attributes, read.attributes + read.count, &attributes[out]);
+        }
+      } else {
+        for (size_t k = 0; k < read.count; ++k) {
+          positions[out + k] = read.vertices[k].position;
+          if (withAttributes) attributes[out + k] = {read.vertices[k].normal, read.vertices[k].uv};
+        }
+      }
+      out += read.count;
     }
-    table.resize(total);
+    positions.resize(total);
+    if (withAttributes) attributes.resize(total);
   }
 
   // Joins the pieces of each group (mergeConvexPieces). Each joined piece comes with the index
@@ -639,6 +710,7 @@ class TableRebuild {
   std::vector<Out> kept_;
   std::vector<OutHidden> hidden_;
   std::deque<std::vector<Vertex>> arena_;  // the new pieces' vertices
+  std::vector<Vertex> records_;            // the whole fragments of the node being rebuilt
   CoplanarResolver resolver_;
 };
 
@@ -665,6 +737,7 @@ FillReport fillAndHide(Tree& tree, std::span<const uint8_t> outside, bool cut, b
     rebuild.gather(n, judged);
     rebuild.resolveCoplanar(tree.nodes[n]);
     if (merge) rebuild.mergeNodePieces(tree.nodes[n], firstHidden);
+    rebuild.finishNode(tree.nodes[n], firstHidden);
   }
   rebuild.write();
   report.fragmentsAfter = static_cast<uint32_t>(tree.fragments.size());

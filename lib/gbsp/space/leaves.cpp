@@ -298,8 +298,7 @@ void forEachBrushPolygon(const Tree& tree, const std::vector<std::vector<uint32_
       for (uint32_t f : fragmentsBySource[s]) {
         const Fragment& fragment = tree.fragments[f];
         points.clear();
-        for (uint32_t k = 0; k < fragment.vertexCount; ++k)
-          points.push_back(tree.vertices[fragment.firstVertex + k].position);
+        for (uint32_t k = 0; k < fragment.vertexCount; ++k) points.push_back(tree.vertices[fragment.firstVertex + k]);
         visit(s, points);
       }
     }
@@ -317,7 +316,7 @@ struct WorldScale {
 WorldScale measureWorld(const Tree& tree) {
   WorldScale s;
   Box& world = s.world;
-  for (const Vertex& v : tree.vertices) world.extend(v.position);
+  for (const Vec3& p : tree.vertices) world.extend(p);
   for (const Vec3& p : tree.outlineVertices) world.extend(p);
   if (!(world.min.x <= world.max.x)) world.extend(Vec3{}), world.extend(Vec3{1, 1, 1});
   s.extent = std::max({world.max.x - world.min.x, world.max.y - world.min.y, world.max.z - world.min.z, 1.0});

@@ -46,7 +46,7 @@ class PositionGrid {
     entries.reserve(tree.vertices.size() + tree.vertices.size() / 16);
     for (const Fragment& f : tree.fragments) {
       for (uint32_t v = f.firstVertex; v < f.firstVertex + f.vertexCount; ++v) {
-        const Vec3& p = tree.vertices[v].position;
+        const Vec3& p = tree.vertices[v];
         const std::array<int64_t, 3> a = cellOf(p - Vec3{margin, margin, margin});
         const std::array<int64_t, 3> b = cellOf(p + Vec3{margin, margin, margin});
         for (int64_t x = a[0]; x <= b[0]; ++x)
@@ -71,7 +71,7 @@ class PositionGrid {
       while (end < entries.size() && entries[end].cell == entries[i].cell) ++end;
       // The cell's distinct positions, in lexicographic order.
       cell.clear();
-      for (size_t k = i; k < end; ++k) cell.push_back(tree.vertices[entries[k].vertex].position);
+      for (size_t k = i; k < end; ++k) cell.push_back(tree.vertices[entries[k].vertex]);
       std::sort(cell.begin(), cell.end(), lexicographicallyLess);
       cell.erase(std::unique(cell.begin(), cell.end()), cell.end());
       size_t s = mix(entries[i].cell) & (capacity - 1);
@@ -286,11 +286,10 @@ class Repairer {
   // Appends to `out` the positions to insert into the fragment's edges, by edge and then along
   // each edge; returns how many. `rejected` counts the candidates left out.
   uint32_t find(const Fragment& fragment, uint64_t& rejected, std::vector<Insert>& out) {
-    const std::span<const Vertex> polygon =
-        std::span<const Vertex>(tree_.vertices).subspan(fragment.firstVertex, fragment.vertexCount);
+    const std::span<const Vec3> polygon = tree_.positions(fragment);
     const size_t n = polygon.size();
     candidates_.clear();
-    for (uint32_t e = 0; e < n; ++e) findOnEdge(e, polygon[e].position, polygon[(e + 1) % n].position);
+    for (uint32_t e = 0; e < n; ++e) findOnEdge(e, polygon[e], polygon[(e + 1) % n]);
     if (candidates_.empty()) return 0;
     // One entry per position: the nearest edge's (then the first edge's).
     std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
@@ -301,8 +300,8 @@ class Repairer {
                                   [](const Candidate& a, const Candidate& b) { return a.position == b.position; }),
                       candidates_.end());
     std::erase_if(candidates_, [&](const Candidate& c) {
-      for (const Vertex& v : polygon) {
-        if (v.position == c.position) return true;
+      for (const Vec3& v : polygon) {
+        if (v == c.position) return true;
       }
       if (!ancestry_.holds(tree_, fragment.node, c.position, 0.5 * tolerance_)) {
         ++rejected;
@@ -361,17 +360,17 @@ class Repairer {
   }
 
   // The corners' positions of the polygon with `inserts` (by edge, in order) put into its edges.
-  void corners(std::span<const Vertex> polygon, std::span<const Candidate> inserts, std::vector<Vec3>& out) {
+  void corners(std::span<const Vec3> polygon, std::span<const Candidate> inserts, std::vector<Vec3>& out) {
     trial_.clear();
     size_t c = 0;
     for (uint32_t e = 0; e < polygon.size(); ++e) {
-      trial_.push_back(polygon[e].position);
+      trial_.push_back(polygon[e]);
       for (; c < inserts.size() && inserts[c].edge == e; ++c) trial_.push_back(inserts[c].position);
     }
     out.clear();
     for (uint32_t k : polygonCorners(trial_, tolerance_)) out.push_back(trial_[k]);
   }
-  bool cornersAre(std::span<const Vertex> polygon, std::span<const Candidate> inserts, const std::vector<Vec3>& base) {
+  bool cornersAre(std::span<const Vec3> polygon, std::span<const Candidate> inserts, const std::vector<Vec3>& base) {
     corners(polygon, inserts, scratch_);
     return scratch_ == base;
   }
@@ -431,8 +430,8 @@ GridFrame gridFrame(const Tree& tree) {
   uint64_t edges = 0;
   for (const Fragment& f : tree.fragments) {
     for (uint32_t k = 0; k < f.vertexCount; ++k) {
-      const Vec3& p = tree.vertices[f.firstVertex + k].position;
-      const Vec3& q = tree.vertices[f.firstVertex + (k + 1) % f.vertexCount].position;
+      const Vec3& p = tree.vertices[f.firstVertex + k];
+      const Vec3& q = tree.vertices[f.firstVertex + (k + 1) % f.vertexCount];
       lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
       edgeLength += length(q - p);
@@ -497,14 +496,14 @@ FoundInserts weldAndFind(Tree& tree, const GridFrame& frame, uint32_t threads) {
         for (uint32_t block = range.begin(); block != range.end(); ++block) {
           for (uint32_t f = block * kBlock; f < std::min(fragmentCount, (block + 1) * kBlock); ++f) {
             const Fragment& fragment = tree.fragments[f];
-            const std::span<Vertex> polygon =
-                std::span<Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount);
+            const std::span<Vec3> polygon =
+                std::span<Vec3>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount);
             moved.clear();
             uint32_t count = 0;
             bool refused = false;
-            for (const Vertex& v : polygon) {
-              const Vec3* to = welds.find(v.position);
-              moved.push_back(to ? *to : v.position);
+            for (const Vec3& position : polygon) {
+              const Vec3* to = welds.find(position);
+              moved.push_back(to ? *to : position);
               if (!to) continue;
               ++count;
               refused = refused || !ancestry.holds(tree, fragment.node, *to, (1.0 - kWeldShare) * epsilon);
@@ -517,7 +516,7 @@ FoundInserts weldAndFind(Tree& tree, const GridFrame& frame, uint32_t threads) {
               weldsRefused[block] += count;
               continue;
             }
-            for (size_t k = 0; k < moved.size(); ++k) polygon[k].position = moved[k];
+            for (size_t k = 0; k < moved.size(); ++k) polygon[k] = moved[k];
             welded[block] += count;
           }
         }
@@ -583,20 +582,37 @@ bool rewriteVertexTable(Tree& tree, const FoundInserts& found, uint64_t vertices
   contiguous = contiguous && expected == tree.vertices.size();
   const uint64_t newSize = expected + verticesAdded;
   if (newSize > std::numeric_limits<uint32_t>::max()) return false;  // vertices are numbered in 32 bits
-  std::vector<Vertex> polygon;
-  if (contiguous && tree.vertices.capacity() >= newSize) {
-    tree.vertices.resize(newSize);
+  std::vector<Vec3>& positions = tree.vertices;
+  std::vector<VertexAttributes>& attributes = tree.vertexAttributes;
+  const bool withAttributes = !attributes.empty();
+  std::vector<Vertex> polygon, repaired;
+  // The repaired list of range r, from the old tables (read before anything is written over them).
+  auto repair = [&](const Range& r) {
+    polygon.clear();
+    for (uint32_t k = 0; k < r.count; ++k) polygon.push_back(tree.vertex(r.first + k));
+    repaired.resize(r.count + added(r));
+    writeRepaired(polygon, insertsOf(r.drawn), repaired.data());
+  };
+  if (contiguous && positions.capacity() >= newSize && (!withAttributes || attributes.capacity() >= newSize)) {
+    positions.resize(newSize);
+    if (withAttributes) attributes.resize(newSize);
     uint64_t end = newSize;
     for (size_t i = ranges.size(); i-- > 0;) {
       const Range& r = ranges[i];
       const uint32_t grown = r.count + added(r);
       const uint64_t first = end - grown;
-      Vertex* base = tree.vertices.data();
       if (added(r) == 0) {
-        std::copy_backward(base + r.first, base + r.first + r.count, base + end);
+        std::copy_backward(positions.begin() + r.first, positions.begin() + r.first + r.count, positions.begin() + end);
+        if (withAttributes) {
+          std::copy_backward(attributes.begin() + r.first, attributes.begin() + r.first + r.count,
+                             attributes.begin() + end);
+        }
       } else {
-        polygon.assign(base + r.first, base + r.first + r.count);
-        writeRepaired(polygon, insertsOf(r.drawn), base + first);
+        repair(r);
+        for (uint32_t k = 0; k < grown; ++k) {
+          positions[first + k] = repaired[k].position;
+          if (withAttributes) attributes[first + k] = {repaired[k].normal, repaired[k].uv};
+        }
       }
       Fragment& fragment = fragmentOf(r);
       fragment.firstVertex = static_cast<uint32_t>(first);
@@ -604,22 +620,30 @@ bool rewriteVertexTable(Tree& tree, const FoundInserts& found, uint64_t vertices
       end = first;
     }
   } else {
-    std::vector<Vertex> vertices;
-    vertices.reserve(newSize);
+    std::vector<Vec3> newPositions;
+    newPositions.reserve(newSize);
+    std::vector<VertexAttributes> newAttributes;
+    if (withAttributes) newAttributes.reserve(newSize);
     for (const Range& r : ranges) {
-      const std::span<const Vertex> old = std::span<const Vertex>(tree.vertices).subspan(r.first, r.count);
       Fragment& fragment = fragmentOf(r);
-      fragment.firstVertex = static_cast<uint32_t>(vertices.size());
+      fragment.firstVertex = static_cast<uint32_t>(newPositions.size());
       if (added(r) == 0) {
-        vertices.insert(vertices.end(), old.begin(), old.end());
+        newPositions.insert(newPositions.end(), positions.begin() + r.first, positions.begin() + r.first + r.count);
+        if (withAttributes) {
+          newAttributes.insert(newAttributes.end(), attributes.begin() + r.first,
+                               attributes.begin() + r.first + r.count);
+        }
       } else {
-        polygon.resize(r.count + added(r));
-        writeRepaired(old, insertsOf(r.drawn), polygon.data());
-        vertices.insert(vertices.end(), polygon.begin(), polygon.end());
+        repair(r);
+        for (const Vertex& v : repaired) {
+          newPositions.push_back(v.position);
+          if (withAttributes) newAttributes.push_back({v.normal, v.uv});
+        }
       }
-      fragment.vertexCount = static_cast<uint32_t>(vertices.size()) - fragment.firstVertex;
+      fragment.vertexCount = static_cast<uint32_t>(newPositions.size()) - fragment.firstVertex;
     }
-    tree.vertices = std::move(vertices);
+    positions = std::move(newPositions);
+    attributes = std::move(newAttributes);
   }
   return true;
 }

@@ -37,8 +37,8 @@ inline double twiceArea2(const std::vector<Point2>& polygon) {
 // The corners of a polygon (convex up to epsilon): its vertices without those lying within
 // `epsilon` of the segment between their neighbouring corners (removed one at a time until
 // none is left), never fewer than three (a sliver thinner than epsilon keeps three).
-inline std::vector<Vertex> cornersOf(std::span<const Vertex> polygon, double epsilon) {
-  std::vector<Vertex> corners(polygon.begin(), polygon.end());
+inline std::vector<Vec3> cornersOf(std::span<const Vec3> polygon, double epsilon) {
+  std::vector<Vec3> corners(polygon.begin(), polygon.end());
   auto onChord = [&](const Vec3& u, const Vec3& v, const Vec3& w) {
     const Vec3 chord = w - u, offset = v - u;
     const double length2 = dot(chord, chord);
@@ -52,7 +52,7 @@ inline std::vector<Vertex> cornersOf(std::span<const Vertex> polygon, double eps
     removed = false;
     for (size_t k = 0; k < corners.size() && corners.size() > 3;) {
       const size_t m = corners.size();
-      if (onChord(corners[(k + m - 1) % m].position, corners[k].position, corners[(k + 1) % m].position)) {
+      if (onChord(corners[(k + m - 1) % m], corners[k], corners[(k + 1) % m])) {
         corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(k));
         removed = true;
       } else {
@@ -88,14 +88,14 @@ inline double intersectionTwiceArea(const std::vector<Point2>& subject, const st
 // The lines through a convex polygon's edges in its plane (normal `n`), as planes
 // perpendicular to it whose fronts face away from the polygon; edges without length are left
 // out. `polygon` should be its corners (cornersOf).
-inline std::vector<Plane> outwardEdgeLines(std::span<const Vertex> polygon, const Vec3& n) {
+inline std::vector<Plane> outwardEdgeLines(std::span<const Vec3> polygon, const Vec3& n) {
   Vec3 centre{0.0, 0.0, 0.0};
-  for (const Vertex& v : polygon) centre = centre + v.position;
+  for (const Vec3& v : polygon) centre = centre + v;
   centre = centre * (1.0 / static_cast<double>(polygon.size()));
   std::vector<Plane> lines;
   lines.reserve(polygon.size());
   for (size_t e = 0; e < polygon.size(); ++e) {
-    const Vec3 p = polygon[e].position, q = polygon[(e + 1) % polygon.size()].position;
+    const Vec3 p = polygon[e], q = polygon[(e + 1) % polygon.size()];
     Vec3 m = cross(q - p, n);
     const double length = std::sqrt(dot(m, m));
     if (!(length > 1e-12)) continue;

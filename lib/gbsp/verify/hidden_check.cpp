@@ -63,17 +63,17 @@ bool seesInto(const Leaf& leaf, uint32_t own, bool noClipFaces) {
   return !(ownRank > 0 && leafRank >= ownRank);
 }
 
-std::span<const Vertex> verticesOf(const Tree& tree, const Fragment& f) {
+std::span<const Vec3> verticesOf(const Tree& tree, const Fragment& f) {
   if (f.vertexCount < 3 || uint64_t(f.firstVertex) + f.vertexCount > tree.vertices.size()) return {};
-  return std::span<const Vertex>(tree.vertices).subspan(f.firstVertex, f.vertexCount);
+  return tree.positions(f);
 }
 
 // Whether every point of `inner` lies within epsilon inside the convex `outer`'s edge lines
 // (in the plane whose normal is `n`; the lines through its corners).
-bool within(std::span<const Vertex> inner, std::span<const Vertex> outer, const Vec3& n, double epsilon) {
+bool within(std::span<const Vec3> inner, std::span<const Vec3> outer, const Vec3& n, double epsilon) {
   for (const Plane& line : verify_clip::outwardEdgeLines(verify_clip::cornersOf(outer, epsilon), n)) {
-    for (const Vertex& v : inner) {
-      if (line.signedDistance(v.position) > epsilon) return false;
+    for (const Vec3& v : inner) {
+      if (line.signedDistance(v) > epsilon) return false;
     }
   }
   return true;
@@ -83,14 +83,14 @@ bool within(std::span<const Vertex> inner, std::span<const Vertex> outer, const 
 // `piece`, or kNoIndex.
 uint32_t coveringFragment(const Tree& tree, const Fragment& piece, bool opposite, double epsilon) {
   const Node& node = tree.nodes[piece.node];
-  const std::span<const Vertex> inner = verticesOf(tree, piece);
+  const std::span<const Vec3> inner = verticesOf(tree, piece);
   if (inner.empty()) return kNoIndex;
   const uint64_t begin = uint64_t(node.firstFragment) + (opposite ? node.sameCount : 0);
   const uint64_t end = begin + (opposite ? node.oppositeCount : node.sameCount);
   for (uint64_t f = begin; f < end && f < tree.fragments.size(); ++f) {
     const Fragment& drawn = tree.fragments[f];
     if (drawn.sourcePolygon == piece.sourcePolygon) continue;
-    const std::span<const Vertex> outer = verticesOf(tree, drawn);
+    const std::span<const Vec3> outer = verticesOf(tree, drawn);
     if (!outer.empty() && within(inner, outer, tree.planes[node.plane].normal, epsilon))
       return static_cast<uint32_t>(f);
   }
@@ -133,7 +133,7 @@ void checkHidden(const Tree& tree, double epsilon, Output& out) {
     const Vec3 facing = hidden.opposite ? -tree.planes[node.plane].normal : tree.planes[node.plane].normal;
     stack.clear();
     std::vector<Vec3> points;
-    for (uint32_t k = 0; k < f.vertexCount; ++k) points.push_back(tree.vertices[f.firstVertex + k].position);
+    for (uint32_t k = 0; k < f.vertexCount; ++k) points.push_back(tree.vertices[f.firstVertex + k]);
     stack.push_back({hidden.opposite ? node.back : node.front, std::move(points)});
     bool seen = false;
     uint32_t seenLeaf = 0;
@@ -231,19 +231,18 @@ void checkCoplanar(const Tree& tree, double epsilon, Output& out) {
       if (count < 2 || begin + count > tree.fragments.size()) continue;
       pieces.clear();
       for (uint64_t f = begin; f < begin + count; ++f) {
-        const std::span<const Vertex> vertices = verticesOf(tree, tree.fragments[f]);
+        const std::span<const Vec3> vertices = verticesOf(tree, tree.fragments[f]);
         if (vertices.empty()) continue;
         Piece piece{static_cast<uint32_t>(f), tree.fragments[f].sourcePolygon, {},
                     {HUGE_VAL, HUGE_VAL},     {-HUGE_VAL, -HUGE_VAL},          0.0};
-        for (const Vertex& corner : verify_clip::cornersOf(vertices, epsilon)) {
-          const Vec3& p = corner.position;
+        for (const Vec3& p : verify_clip::cornersOf(vertices, epsilon)) {
           piece.points.push_back(Point2{p[u], p[v]});
         }
         for (size_t k = 0; k < vertices.size(); ++k) {
-          const Vec3& p = vertices[k].position;
+          const Vec3& p = vertices[k];
           piece.lo[0] = std::min(piece.lo[0], p[u]), piece.hi[0] = std::max(piece.hi[0], p[u]);
           piece.lo[1] = std::min(piece.lo[1], p[v]), piece.hi[1] = std::max(piece.hi[1], p[v]);
-          const Vec3 d = vertices[(k + 1) % vertices.size()].position - p;
+          const Vec3 d = vertices[(k + 1) % vertices.size()] - p;
           piece.perimeter += std::sqrt(dot(d, d));
         }
         if (twiceArea2(piece.points) < 0.0) std::reverse(piece.points.begin(), piece.points.end());

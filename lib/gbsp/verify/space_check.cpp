@@ -507,11 +507,11 @@ class SpaceChecker {
     } else {
       for (const Fragment& f : tree_.fragments) {
         std::vector<Vec3> points;
-        for (uint32_t k = 0; k < f.vertexCount; ++k) points.push_back(tree_.vertices[f.firstVertex + k].position);
+        for (uint32_t k = 0; k < f.vertexCount; ++k) points.push_back(tree_.vertices[f.firstVertex + k]);
         polygons[tree_.sourcePolygons[f.sourcePolygon].brush].push_back(std::move(points));
       }
     }
-    for (const Vertex& v : tree_.vertices) world_.add(v.position);
+    for (const Vec3& p : tree_.vertices) world_.add(p);
     for (const Vec3& p : tree_.outlineVertices) world_.add(p);
     if (!(world_.lo.x <= world_.hi.x)) world_.add(Vec3{}), world_.add(Vec3{1, 1, 1});
     extent_ = std::max({world_.hi.x - world_.lo.x, world_.hi.y - world_.lo.y, world_.hi.z - world_.lo.z, 1.0});

@@ -158,16 +158,20 @@ struct ProjectedArea {
     v = (drop + 2) % 3;
     flip = normal[drop] < 0.0;
   }
-  double twice(std::span<const Vertex> vertices, double& magnitude, double& perimeter) const {
+  static const Vec3& positionOf(const Vec3& p) { return p; }
+  static const Vec3& positionOf(const Vertex& v) { return v.position; }
+  // Of the tree's positions or of a polygon's vertices.
+  template <class Point>
+  double twice(std::span<const Point> vertices, double& magnitude, double& perimeter) const {
     double sum = 0.0;
     magnitude = 0.0;
     perimeter = 0.0;
     const size_t count = vertices.size();
     if (count == 0) return 0.0;
-    const Vec3& o = vertices[0].position;
+    const Vec3& o = positionOf(vertices[0]);
     for (size_t i = 0; i < count; ++i) {
-      const Vec3& a = vertices[i].position;
-      const Vec3& b = vertices[(i + 1) % count].position;
+      const Vec3& a = positionOf(vertices[i]);
+      const Vec3& b = positionOf(vertices[(i + 1) % count]);
       const double term = (a[u] - o[u]) * (b[v] - o[v]) - (a[v] - o[v]) * (b[u] - o[u]);
       sum += term;
       magnitude += std::abs((a[u] - o[u]) * (b[v] - o[v])) + std::abs((a[v] - o[v]) * (b[u] - o[u]));
@@ -236,9 +240,9 @@ class Checker {
     // compiler accepts gets more than Tolerance::largestFor its largest coordinate (the
     // float32 tolerance), so a larger value would let any vertex sit anywhere.
     double maxAbs = 0.0;
-    for (const Vertex& v : tree_.vertices) {
-      if (isFinite(v.position)) {
-        maxAbs = std::max({maxAbs, std::abs(v.position.x), std::abs(v.position.y), std::abs(v.position.z)});
+    for (const Vec3& p : tree_.vertices) {
+      if (isFinite(p)) {
+        maxAbs = std::max({maxAbs, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
       }
     }
     for (const Vec3& p : tree_.outlineVertices) {
@@ -396,7 +400,7 @@ class Checker {
     }
     vertexOk_.assign(tree_.vertices.size(), 1);
     for (uint32_t v = 0; v < tree_.vertices.size(); ++v) {
-      if (!isFinite(tree_.vertices[v].position)) {
+      if (!isFinite(tree_.vertices[v])) {
         vertexOk_[v] = 0;
         Violation violation;
         violation.kind = ViolationKind::NonFiniteVertex;
@@ -439,7 +443,7 @@ class Checker {
     }
   }
 
-  std::span<const Vertex> verticesOf(uint32_t f) const {
+  std::span<const Vec3> verticesOf(uint32_t f) const {
     const Fragment& fragment = tree_.fragments[f];
     return {tree_.vertices.data() + fragment.firstVertex, fragment.vertexCount};
   }
@@ -514,7 +518,7 @@ class Checker {
     v.vertex = vertex;
     v.sourcePolygon = sourceOf(fragment);
     const Plane& plane = tree_.planes[tree_.nodes[node].plane];
-    v.value = exact::signedDistance(plane.normal, plane.distance, tree_.vertices[vertex].position);
+    v.value = exact::signedDistance(plane.normal, plane.distance, tree_.vertices[vertex]);
     v.limit = epsilon_;
     v.hasSides = true;
     v.floatSide = t.floatSide;
@@ -576,7 +580,7 @@ class Checker {
       const Fragment& fragment = tree_.fragments[f];
       for (uint32_t v = fragment.firstVertex; v < fragment.firstVertex + fragment.vertexCount; ++v) {
         if (!vertexOk_[v]) continue;
-        const Vec3& p = tree_.vertices[v].position;
+        const Vec3& p = tree_.vertices[v];
         if (ownUsable) {
           const VertexTest t = testVertex(filterPlanes_[node.plane], p, epsilon_, true, counters());
           ++report_.onPlane.tested;
@@ -612,15 +616,14 @@ class Checker {
     const Node& node = tree_.nodes[owner_[a]];
     if (!planeUsable(node.plane)) return true;
     const Vec3 n = tree_.planes[node.plane].normal;
-    auto separates = [&](std::span<const Vertex> from, std::span<const Vertex> other) {
+    auto separates = [&](std::span<const Vec3> from, std::span<const Vec3> other) {
       for (const Plane& line : verify_clip::outwardEdgeLines(verify_clip::cornersOf(from, epsilon_), n)) {
-        if (std::all_of(other.begin(), other.end(),
-                        [&](const Vertex& v) { return line.signedDistance(v.position) >= -epsilon_; }))
+        if (std::all_of(other.begin(), other.end(), [&](const Vec3& v) { return line.signedDistance(v) >= -epsilon_; }))
           return true;
       }
       return false;
     };
-    const std::span<const Vertex> va = verticesOf(a), vb = verticesOf(b);
+    const std::span<const Vec3> va = verticesOf(a), vb = verticesOf(b);
     if (va.size() < 3 || vb.size() < 3) return true;
     return separates(va, vb) || separates(vb, va);
   }
@@ -808,9 +811,9 @@ class Checker {
       const uint32_t f = items[i].fragment;
       if (!fragmentOk_[f] || !allVerticesFinite(f)) continue;
       Piece piece{f, {}, {HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL}, 0.0, 0.0};
-      const std::span<const Vertex> vertices = verticesOf(f);
-      for (const Vertex& vertex : verify_clip::cornersOf(vertices, epsilon_)) {
-        const Point2 point{vertex.position[projection.u], vertex.position[projection.v]};
+      const std::span<const Vec3> vertices = verticesOf(f);
+      for (const Vec3& position : verify_clip::cornersOf(vertices, epsilon_)) {
+        const Point2 point{position[projection.u], position[projection.v]};
         piece.points.push_back(point);
         piece.lo[0] = std::min(piece.lo[0], point.u), piece.hi[0] = std::max(piece.hi[0], point.u);
         piece.lo[1] = std::min(piece.lo[1], point.v), piece.hi[1] = std::max(piece.hi[1], point.v);
@@ -866,7 +869,7 @@ class Checker {
                  double roundingSum, uint32_t pathNodes) {
     ++report_.area.tested;
     double magnitude = 0.0, perimeter = 0.0;
-    const double originalTwice = projection.twice(original.vertices, magnitude, perimeter);
+    const double originalTwice = projection.twice(std::span<const Vertex>(original.vertices), magnitude, perimeter);
     Vec3 lo = original.vertices.empty() ? Vec3{} : original.vertices[0].position, hi = lo;
     for (const Vertex& v : original.vertices) {
       lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};

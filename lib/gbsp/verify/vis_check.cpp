@@ -42,10 +42,10 @@ void checkVisibility(const Tree& tree, const Visibility& visibility, uint32_t pa
                      uint32_t sightMask) {
   if (visibility.empty() || visibility.leafCount != tree.leaves.size() || tree.vertices.empty() || pairs == 0) return;
   out.ran = true;
-  Vec3 lo = tree.vertices[0].position, hi = lo;
-  for (const Vertex& v : tree.vertices) {
-    lo = {std::min(lo.x, v.position.x), std::min(lo.y, v.position.y), std::min(lo.z, v.position.z)};
-    hi = {std::max(hi.x, v.position.x), std::max(hi.y, v.position.y), std::max(hi.z, v.position.z)};
+  Vec3 lo = tree.vertices[0], hi = lo;
+  for (const Vec3& p : tree.vertices) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
   }
   const Vec3 size = hi - lo;
   // Where a viewer can stand: a leaf that is not solid or sky and, when the fill has flagged the

@@ -143,7 +143,7 @@ ordered_json brushPrimitive(const Tree& tree, const Primitive& primitive, const 
     // indices get clearly different colours.
     const Rgb color = hueColor(double(fragment.node) * 137.50776405, 0.9);
     for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-      const Vertex& vertex = tree.vertices[fragment.firstVertex + v];
+      const Vertex vertex = tree.vertex(fragment.firstVertex + v);
       const Vec3& p = vertex.position;
       const float q[3] = {float(p.x), float(p.z), float(-p.y)};
       for (int k = 0; k < 3; ++k) {

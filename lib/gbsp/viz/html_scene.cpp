@@ -76,7 +76,7 @@ struct Collector {
     polygons.insert(polygons.end(), {uint32_t(vertices.size() / 3), fragment.vertexCount,
                                      sourceBase + fragment.sourcePolygon, fragment.node, index, modelWord});
     for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-      const Vec3 p = tree.vertices[fragment.firstVertex + v].position + origin;
+      const Vec3 p = tree.vertices[fragment.firstVertex + v] + origin;
       vertices.insert(vertices.end(), {float(p.x), float(p.y), float(p.z)});
       bounds.extend(p);
     }
@@ -171,7 +171,7 @@ std::vector<uint32_t> fragmentFacedLeaves(const Tree& tree, uint32_t fragmentInd
   std::vector<Piece> stack;
   Piece first{same ? node.front : node.back, {}};
   for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-    first.points.push_back(tree.vertices[fragment.firstVertex + v].position);
+    first.points.push_back(tree.vertices[fragment.firstVertex + v]);
   }
   stack.push_back(std::move(first));
   std::vector<Vec3> back, front;

@@ -235,8 +235,8 @@ bool wallSegment(const Tree& tree, const Fragment& fragment, const Vec3& normal,
   const double horizontal = std::hypot(normal.x, normal.y);
   std::vector<Point2> below;
   for (uint32_t v = 0; v < fragment.vertexCount; ++v) {
-    const Vec3& p = tree.vertices[fragment.firstVertex + v].position;
-    const Vec3& q = tree.vertices[fragment.firstVertex + (v + 1) % fragment.vertexCount].position;
+    const Vec3& p = tree.vertices[fragment.firstVertex + v];
+    const Vec3& q = tree.vertices[fragment.firstVertex + (v + 1) % fragment.vertexCount];
     if (p.z <= cut) below.push_back({p.x, p.y});
     if ((p.z < cut && q.z > cut) || (p.z > cut && q.z < cut)) {
       const double t = (cut - p.z) / (q.z - p.z);
@@ -260,7 +260,7 @@ std::string fragmentLayer(const Tree& tree, const SvgView& v) {
       const Fragment& fragment = tree.fragments[f];
       double lowest = std::numeric_limits<double>::max();
       for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
-        lowest = std::min(lowest, tree.vertices[fragment.firstVertex + i].position.z);
+        lowest = std::min(lowest, tree.vertices[fragment.firstVertex + i].z);
       }
       if (lowest > v.cut || fragment.vertexCount < 3) continue;
       const uint32_t d = fragment.node < v.depth.size() ? v.depth[fragment.node] : 0;
@@ -277,7 +277,7 @@ std::string fragmentLayer(const Tree& tree, const SvgView& v) {
       }
       std::string points;
       for (uint32_t i = 0; i < fragment.vertexCount; ++i) {
-        const Vec3& p = tree.vertices[fragment.firstVertex + i].position;
+        const Vec3& p = tree.vertices[fragment.firstVertex + i];
         points += (i ? " " : "") + v.sx(p.x) + "," + v.sy(p.y);
       }
       polygons += "<polygon points=\"" + points + "\" fill=\"" + colour + "\"><title>" + xmlText(tooltip) +

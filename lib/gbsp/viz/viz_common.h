@@ -99,7 +99,7 @@ inline std::vector<Point2> clipHalfPlane(const std::vector<Point2>& in, double a
 inline Box fragmentBounds(const Tree& tree) {
   Box b;
   for (const Fragment& f : tree.fragments) {
-    for (uint32_t v = 0; v < f.vertexCount; ++v) b.extend(tree.vertices[f.firstVertex + v].position);
+    for (uint32_t v = 0; v < f.vertexCount; ++v) b.extend(tree.vertices[f.firstVertex + v]);
   }
   return b;
 }
