@@ -203,14 +203,29 @@ class Cutter {
 };
 inline constexpr uint32_t kNotInTable = 0xFFFFFFFFu;
 
-// A fragment of the new tables: its record and its vertices, a new piece's, or the old table's
-// from tableVertex on (fragment.vertexCount of them). While its node's steps run, such a
-// fragment's vertices are also copied out as whole records (`vertices`) for them to read.
+// A part of a fragment the cutter kept apart, as the tree stores vertices: its positions, and
+// their attributes when the tree has them (else none).
+struct CutPiece {
+  std::vector<Vec3> positions;
+  std::vector<VertexAttributes> attributes;
+  bool visible = false;
+  bool facedOutside = false;
+};
+
+// A fragment of the new tables: its record and its vertices: a new piece's (`vertices`), the old
+// table's from tableVertex on (fragment.vertexCount of them), or a cut piece's. While its
+// node's steps run, the latter two are also copied out as whole records (`vertices`) for them
+// to read.
 struct Out {
   Fragment fragment;
   std::span<const Vertex> vertices;
   uint32_t tableVertex = kNotInTable;
-  size_t count() const { return tableVertex != kNotInTable ? fragment.vertexCount : vertices.size(); }
+  const CutPiece* piece = nullptr;
+  size_t count() const {
+    if (tableVertex != kNotInTable) return fragment.vertexCount;
+    return piece ? piece->positions.size() : vertices.size();
+  }
+  bool stored() const { return tableVertex != kNotInTable || piece; }
 };
 
 // Drawn fragments of different polygons overlapping in one node part lie in one plane and
@@ -352,7 +367,7 @@ class CoplanarResolver {
 struct Judged {
   std::vector<uint8_t> opposite;  // which part of its node each fragment is in
   std::vector<Facing> facing;
-  std::vector<std::vector<Cutter::Piece>> cuts;
+  std::vector<std::vector<CutPiece>> cuts;
 };
 
 // Each fragment whole first (the Walker stops at the first leaf that can be seen into);
@@ -366,7 +381,8 @@ Judged judgeFragments(const Tree& view, bool cut) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
   std::vector<Facing>& facing = judged.facing;
-  std::vector<std::vector<Cutter::Piece>>& cuts = judged.cuts;
+  std::vector<std::vector<CutPiece>>& cuts = judged.cuts;
+  const bool attributes = view.hasVertexAttributes();
   facing.assign(view.fragments.size(), Facing::Visible);
   cuts.resize(view.fragments.size());
   tbb::parallel_for(
@@ -387,7 +403,20 @@ Judged judgeFragments(const Tree& view, bool cut) {
               cutter.run(view.fragmentVertices(fragment), opposite[f] ? node.back : node.front);
           // A whole fragment the cutter finds hidden where the walker saw a leaf to see into
           // stays drawn: the two disagree only within epsilon, and drawing is the safe side.
-          if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = std::move(outcome->pieces);
+          if (!outcome || outcome->kind != Cutter::Kind::Cut) continue;
+          // Kept as the tree keeps vertices: 24 bytes a vertex when the tree has no attributes.
+          cuts[f].reserve(outcome->pieces.size());
+          for (const Cutter::Piece& piece : outcome->pieces) {
+            CutPiece& kept = cuts[f].emplace_back();
+            kept.visible = piece.visible;
+            kept.facedOutside = piece.facedOutside;
+            kept.positions.reserve(piece.vertices.size());
+            for (const Vertex& v : piece.vertices) kept.positions.push_back(v.position);
+            if (attributes) {
+              kept.attributes.reserve(piece.vertices.size());
+              for (const Vertex& v : piece.vertices) kept.attributes.push_back({v.normal, v.uv});
+            }
+          }
         }
       });
   return judged;
@@ -420,7 +449,9 @@ class TableRebuild {
     // The node's fragments as whole records, for the steps of this node (finishNode drops them).
     size_t recordCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
-      if (judged.cuts[first + k].empty()) recordCount += tree_.fragments[first + k].vertexCount;
+      const std::vector<CutPiece>& cut = judged.cuts[first + k];
+      if (cut.empty()) recordCount += tree_.fragments[first + k].vertexCount;
+      for (const CutPiece& piece : cut) recordCount += piece.positions.size();
     }
     records_.clear();
     records_.reserve(recordCount);
@@ -429,12 +460,19 @@ class TableRebuild {
       const uint32_t f = first + k;
       const Fragment& fragment = tree_.fragments[f];
       const bool isOpposite = k >= same;
-      const std::vector<Cutter::Piece>& cut = judged.cuts[f];
+      const std::vector<CutPiece>& cut = judged.cuts[f];
       if (!cut.empty()) {
         ++report_.fragmentsCut;
         report_.piecesAdded += static_cast<uint32_t>(cut.size() - 1);
-        for (const Cutter::Piece& piece : cut) {
-          const Out out{fragment, piece.vertices};
+        for (const CutPiece& piece : cut) {
+          const size_t at = records_.size();
+          for (size_t v = 0; v < piece.positions.size(); ++v) {
+            records_.push_back(piece.attributes.empty()
+                                   ? Vertex{piece.positions[v], {}, {}}
+                                   : Vertex{piece.positions[v], piece.attributes[v].normal, piece.attributes[v].uv});
+          }
+          const Out out{fragment, std::span<const Vertex>(records_).subspan(at, piece.positions.size()), kNotInTable,
+                        &piece};
           if (piece.visible) {
             kept_.push_back(out);
             ++(isOpposite ? node.oppositeCount : node.sameCount);
@@ -509,10 +547,10 @@ class TableRebuild {
   // After the node's steps: its fragments still whole read their vertices from the old table.
   void finishNode(const Node& node, size_t firstHidden) {
     for (size_t k = node.firstFragment; k < kept_.size(); ++k) {
-      if (kept_[k].tableVertex != kNotInTable) kept_[k].vertices = {};
+      if (kept_[k].stored()) kept_[k].vertices = {};
     }
     for (size_t k = firstHidden; k < hidden_.size(); ++k) {
-      if (hidden_[k].out.tableVertex != kNotInTable) hidden_[k].out.vertices = {};
+      if (hidden_[k].out.stored()) hidden_[k].out.vertices = {};
     }
     records_.clear();
   }
@@ -551,6 +589,13 @@ class TableRebuild {
           if (attributes) {
             attributeTable.insert(attributeTable.end(), tree_.vertexAttributes.begin() + from,
                                   tree_.vertexAttributes.begin() + to);
+          }
+          return;
+        }
+        if (out.piece) {
+          positions.insert(positions.end(), out.piece->positions.begin(), out.piece->positions.end());
+          if (attributes) {
+            attributeTable.insert(attributeTable.end(), out.piece->attributes.begin(), out.piece->attributes.end());
           }
           return;
         }
@@ -614,7 +659,10 @@ class TableRebuild {
     for (const Out* out : sources) {
       const size_t count = out->count();
       Source read{nullptr, nullptr, out->vertices, count};
-      if (out->tableVertex != kNotInTable) {
+      if (out->piece) {
+        read.positions = out->piece->positions.data();
+        if (withAttributes) read.attributes = out->piece->attributes.data();
+      } else if (out->tableVertex != kNotInTable) {
         const size_t from = out->tableVertex;
         if (from < at) {
           read.positions = asidePositions.data() + asidePositions.size();
