@@ -12,9 +12,18 @@ namespace {
 // The node polygons of a whole generated level (what the root node scores).
 struct RootNode {
   PreparedInput input;
+  std::vector<Vec3> positions;  // every polygon's, which the records view
   std::vector<NodePolygon> polygons;
   explicit RootNode(uint64_t count) : input(preparedLevel(count)) {
-    for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+    size_t total = 0;
+    for (const BuildPolygon& p : input.polygons) total += p.vertices.size();
+    positions.reserve(total);
+    for (const BuildPolygon& p : input.polygons) {
+      const size_t first = positions.size();
+      for (const Vertex& v : p.vertices) positions.push_back(v.position);
+      polygons.push_back(makeNodePolygon(std::span<const Vec3>(positions).subspan(first, p.vertices.size()), nullptr,
+                                         p.plane, p.source));
+    }
   }
 };
 
@@ -26,7 +35,7 @@ void classifyExact(benchmark::State& state) {
   for (auto _ : state) {
     uint32_t spanning = 0;
     for (const NodePolygon& p : root.polygons)
-      spanning += classifyPolygon(p.vertices, plane, epsilon) == Classification::Spanning;
+      spanning += classifyPositions(positionsOf(p), plane, epsilon) == Classification::Spanning;
     benchmark::DoNotOptimize(spanning);
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(root.polygons.size()));

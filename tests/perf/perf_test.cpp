@@ -216,10 +216,27 @@ TEST(sampledChooser, isTheExhaustiveChooserOnSmallInputs) {
   expectSameTree(build(input, ExhaustiveChooser{}, 1), buildTree(PreparedInput(input), BuildOptions{}));
 }
 
+// The input's polygons as the build's node records, over one table of their positions
+// (`positions`, which must outlive them).
+std::vector<NodePolygon> nodePolygons(const PreparedInput& input, std::vector<Vec3>& positions) {
+  size_t count = 0;
+  for (const BuildPolygon& p : input.polygons) count += p.vertices.size();
+  positions.clear();
+  positions.reserve(count);
+  std::vector<NodePolygon> polygons;
+  for (const BuildPolygon& p : input.polygons) {
+    const size_t first = positions.size();
+    for (const Vertex& v : p.vertices) positions.push_back(v.position);
+    polygons.push_back(makeNodePolygon(std::span<const Vec3>(positions).subspan(first, p.vertices.size()), nullptr,
+                                       p.plane, p.source));
+  }
+  return polygons;
+}
+
 // The exhaustive chooser's classification count at the root of `input`.
 uint64_t rootExhaustiveWork(const PreparedInput& input) {
-  std::vector<NodePolygon> polygons;
-  for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+  std::vector<Vec3> positions;
+  const std::vector<NodePolygon> polygons = nodePolygons(input, positions);
   return uint64_t(findDistinctPlanes(polygons).size()) * polygons.size();
 }
 
@@ -253,8 +270,8 @@ TEST(sampledChooser, staysCloseToTheExhaustiveChooser) {
 
 TEST(sampledChooser, scoresAtMostKCandidatesAtALargeNode) {
   const PreparedInput input = prepareLevel(3000);
-  std::vector<NodePolygon> polygons;
-  for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+  std::vector<Vec3> positions;
+  const std::vector<NodePolygon> polygons = nodePolygons(input, positions);
   const std::vector<uint32_t> distinct = findDistinctPlanes(polygons);
   ASSERT_GT(distinct.size(), 8u);
   // With K = 1 the only candidate is the first distinct plane: the node's first polygon.
@@ -279,8 +296,8 @@ TEST(sampledChooser, scoresAtMostKCandidatesAtALargeNode) {
 
 TEST(sampledChooser, scoresAgainstAnEvenlySpacedSubsetOnHugeNodes) {
   const PreparedInput input = prepareLevel(3000);
-  std::vector<NodePolygon> polygons;
-  for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+  std::vector<Vec3> positions;
+  const std::vector<NodePolygon> polygons = nodePolygons(input, positions);
   const std::vector<uint32_t> distinct = findDistinctPlanes(polygons);
   const uint32_t k = 16, subset = 500;
   const SampledChooser chooser(SampledChooserConfig{k, 0, 0, subset});
@@ -304,8 +321,8 @@ TEST(sampledChooser, scoresAgainstAnEvenlySpacedSubsetOnHugeNodes) {
 
 TEST(scorePlane, earlyExitOnlyWhenTheScoreReachesTheCutoff) {
   const PreparedInput input = prepareLevel(2000);
-  std::vector<NodePolygon> polygons;
-  for (const BuildPolygon& p : input.polygons) polygons.push_back(makeNodePolygon(p.vertices, p.plane, p.source));
+  std::vector<Vec3> positions;
+  const std::vector<NodePolygon> polygons = nodePolygons(input, positions);
   const double epsilon = input.tolerance.distance;
   for (const SplitWeights weights : {SplitWeights{}, SplitWeights{0.5, 2.0, 0.25, 3.0}}) {
     int exits = 0;
@@ -342,7 +359,8 @@ TEST(classifyNodePolygon, agreesWithVertexByVertexClassification) {
     // Planes through a vertex, or very close to it, exercise the ON band.
     const double offsets[] = {0.0, epsilon * 0.5, epsilon * 1.5, epsilon * 2.5, -epsilon * 2.5, 3.0};
     const Plane plane{normal, dot(normal, triangle[trial % 3].position) + offsets[trial % 6]};
-    const NodePolygon polygon = makeNodePolygon(triangle, 0, 0);
+    const std::vector<Vec3> corners{triangle[0].position, triangle[1].position, triangle[2].position};
+    const NodePolygon polygon = makeNodePolygon(corners, nullptr, 0, 0);
     ASSERT_EQ(classifyNodePolygon(polygon, plane, epsilon), classifyPolygon(triangle, plane, epsilon)) << trial;
   }
 }

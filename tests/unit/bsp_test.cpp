@@ -32,7 +32,9 @@ class NamedChooser final : public SplitterChooser {
   size_t choose(const ChooserInput& input) const override {
     for (const std::string& wanted : priority_) {
       for (size_t i = 0; i < input.polygons.size(); ++i) {
-        if (seedLabel(brushOf(input.polygons[i].source), input.polygons[i].vertices) == wanted) return i;
+        std::vector<Vertex> vertices;
+        gatherVertices(input.polygons[i], vertices);
+        if (seedLabel(brushOf(input.polygons[i].source), vertices) == wanted) return i;
       }
     }
     return 0;

@@ -33,47 +33,58 @@ namespace {
 // Nodes with at least this many polygons build their children as separate tasks.
 constexpr size_t kParallelCutoff = 1024;
 
-// Stable storage for the vertices of split parts: chunks never move once allocated. A polygon
-// split at a node is read no more (its parts are stored first), so its room is kept for a
-// later part with as many vertices: the arenas hold about the parts alive, not every part
-// ever made. The room of an input polygon is recycled the same way (the input outlives the
-// build's arenas, and nothing reads a split polygon's vertices after the split).
+// Stable storage for the vertices of split parts: their positions and, when the level has
+// any, their attributes, in chunks that never move once allocated. A part split at a node is
+// read no more (its parts are stored first), so its room is kept for a later part with as many
+// vertices: the arenas hold about the parts alive, not every part ever made. The input
+// polygons' positions are the tree's outline table and are never written over.
 class VertexArena {
  public:
-  std::span<const Vertex> store(const std::vector<Vertex>& vertices) {
+  struct Room {
+    Vec3* positions = nullptr;
+    VertexAttributes* attributes = nullptr;
+  };
+
+  Room store(const std::vector<Vertex>& vertices, bool withAttributes) {
     const size_t count = vertices.size();
-    Vertex* out = nullptr;
+    Room out;
     if (count < kRecycledCounts && !free_[count].empty()) {
       out = free_[count].back();
       free_[count].pop_back();
     } else {
       if (chunks_.empty() || used_ + count > capacity_) {
         capacity_ = std::max(kChunkVertices, count);
-        chunks_.push_back(std::make_unique<Vertex[]>(capacity_));
+        chunks_.push_back(std::make_unique<Vec3[]>(capacity_));
+        if (withAttributes) attributeChunks_.push_back(std::make_unique<VertexAttributes[]>(capacity_));
         used_ = 0;
       }
-      out = chunks_.back().get() + used_;
+      out.positions = chunks_.back().get() + used_;
+      if (withAttributes) out.attributes = attributeChunks_.back().get() + used_;
       used_ += count;
     }
-    std::copy(vertices.begin(), vertices.end(), out);
-    return {out, count};
+    for (size_t k = 0; k < count; ++k) {
+      out.positions[k] = vertices[k].position;
+      if (out.attributes) out.attributes[k] = {vertices[k].normal, vertices[k].uv};
+    }
+    return out;
   }
 
-  // The room of a polygon's vertices that nothing will read again, viewed by `vertices` (in
-  // some thread's arena or the input, both alive until the splice has copied the fragments).
-  void recycle(std::span<const Vertex> vertices) {
-    const size_t count = vertices.size();
+  // The room of a part that nothing will read again (in some thread's arena, alive until the
+  // splice has copied the fragments).
+  void recycle(const NodePolygon& polygon) {
+    const size_t count = polygon.count;
     if (count == 0 || count >= kRecycledCounts) return;
-    free_[count].push_back(const_cast<Vertex*>(vertices.data()));
+    free_[count].push_back({const_cast<Vec3*>(polygon.positions), const_cast<VertexAttributes*>(polygon.attributes)});
   }
 
  private:
-  static constexpr size_t kChunkVertices = size_t(1) << 14;  // 1 MiB per chunk
+  static constexpr size_t kChunkVertices = size_t(1) << 14;  // 384 KiB of positions per chunk
   static constexpr size_t kRecycledCounts = 32;              // parts of up to 31 vertices
-  std::vector<std::unique_ptr<Vertex[]>> chunks_;
+  std::vector<std::unique_ptr<Vec3[]>> chunks_;
+  std::vector<std::unique_ptr<VertexAttributes[]>> attributeChunks_;
   size_t used_ = 0;
   size_t capacity_ = 0;
-  std::vector<Vertex*> free_[kRecycledCounts];
+  std::vector<Room> free_[kRecycledCounts];
 };
 
 // Per-thread scratch for finding a node's distinct planes in linear time.
@@ -82,6 +93,7 @@ struct Scratch {
   uint32_t generation = 0;
   std::vector<uint32_t> distinct;
   std::vector<NodePolygon> opposite;
+  std::vector<Vertex> gathered;  // a polygon being split, as whole records
 };
 
 struct Counters {
@@ -97,6 +109,9 @@ struct Shared {
   SplitWeights weights;
   const SplitterChooser& chooser;
   bool parallel;
+  bool withAttributes;  // some input vertex has a normal or a UV
+  // The input polygons' positions (the tree's outline table): their room is never recycled.
+  std::span<const Vec3> inputPositions;
   tbb::enumerable_thread_specific<VertexArena> arenas;
   tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::enumerable_thread_specific<Counters> counters;
@@ -125,9 +140,15 @@ struct Shared {
 };
 
 struct LocalFragment {
-  std::span<const Vertex> vertices;
+  const Vec3* positions = nullptr;
+  const VertexAttributes* attributes = nullptr;  // or null: all zero
+  uint32_t count = 0;
   uint32_t source = 0;
 };
+
+LocalFragment fragmentOf(const NodePolygon& polygon) {
+  return LocalFragment{polygon.positions, polygon.attributes, polygon.count, polygon.source};
+}
 
 // Chooses the node's splitter and distributes its polygons: those on the plane are appended to
 // `fragments` (facing the same way first), the rest go to `back` and `front` in their input
@@ -183,7 +204,7 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
       case Classification::Coincident: {
         const bool sameFacing = dot(shared.planes[polygon.plane].normal, plane.normal) > 0.0;
         if (sameFacing) {
-          fragments.push_back(LocalFragment{polygon.vertices, polygon.source});
+          fragments.push_back(fragmentOf(polygon));
           ++node.sameCount;
         } else {
           opposite.push_back(polygon);
@@ -198,29 +219,33 @@ Node partitionNode(Shared& shared, std::span<const NodePolygon> polygons, uint32
         break;
       case Classification::Spanning: {
         ++counters.splits;
-        const SplitResult parts = splitPolygon(polygon.vertices, plane, epsilon, &shared.planes[polygon.plane]);
+        gatherVertices(polygon, scratch.gathered);
+        const SplitResult parts = splitPolygon(scratch.gathered, plane, epsilon, &shared.planes[polygon.plane]);
         VertexArena& arena = shared.arenas.local();
+        auto stored = [&](const std::vector<Vertex>& part) {
+          const VertexArena::Room room = arena.store(part, shared.withAttributes);
+          return makeNodePolygon({room.positions, part.size()}, room.attributes, polygon.plane, polygon.source);
+        };
         if (!parts.back.empty())
-          back.push_back(makeNodePolygon(arena.store(parts.back), polygon.plane, polygon.source));
+          back.push_back(stored(parts.back));
         else
           ++counters.droppedSlivers;
         if (!parts.front.empty())
-          front.push_back(makeNodePolygon(arena.store(parts.front), polygon.plane, polygon.source));
+          front.push_back(stored(parts.front));
         else
           ++counters.droppedSlivers;
-        for (const std::vector<Vertex>& part : parts.moreBack) {
-          back.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
-        }
-        for (const std::vector<Vertex>& part : parts.moreFront) {
-          front.push_back(makeNodePolygon(arena.store(part), polygon.plane, polygon.source));
-        }
+        for (const std::vector<Vertex>& part : parts.moreBack) back.push_back(stored(part));
+        for (const std::vector<Vertex>& part : parts.moreFront) front.push_back(stored(part));
         counters.reclassifiedSplits += parts.reclassified;
-        arena.recycle(polygon.vertices);
+        const std::less<const Vec3*> before;
+        const bool input = !before(polygon.positions, shared.inputPositions.data()) &&
+                           before(polygon.positions, shared.inputPositions.data() + shared.inputPositions.size());
+        if (!input) arena.recycle(polygon);
         break;
       }
     }
   }
-  for (const NodePolygon& polygon : opposite) fragments.push_back(LocalFragment{polygon.vertices, polygon.source});
+  for (const NodePolygon& polygon : opposite) fragments.push_back(fragmentOf(polygon));
   node.oppositeCount = static_cast<uint32_t>(opposite.size());
   shared.noteNode(polygons.size(), node.fragmentCount(), back.size() + front.size());
   return node;
@@ -312,7 +337,7 @@ void splice(Piece& root, Tree& tree, bool withAttributes) {
     const std::vector<LocalFragment>& fragments = piece->isSubtree ? piece->subtree.fragments : piece->fragments;
     nodeCount += piece->isSubtree ? piece->subtree.nodes.size() : 1;
     fragmentCount += fragments.size();
-    for (const LocalFragment& fragment : fragments) vertexCount += fragment.vertices.size();
+    for (const LocalFragment& fragment : fragments) vertexCount += fragment.count;
     if (piece->back) pending.push_back(piece->back.get());
     if (piece->front) pending.push_back(piece->front.get());
   }
@@ -329,12 +354,12 @@ void splice(Piece& root, Tree& tree, bool withAttributes) {
     for (const LocalFragment& local : fragments) {
       Fragment fragment;
       fragment.firstVertex = static_cast<uint32_t>(tree.vertices.size());
-      fragment.vertexCount = static_cast<uint32_t>(local.vertices.size());
+      fragment.vertexCount = local.count;
       fragment.sourcePolygon = local.source;
       fragment.node = nodeIndex;
-      for (const Vertex& v : local.vertices) tree.vertices.push_back(v.position);
+      tree.vertices.insert(tree.vertices.end(), local.positions, local.positions + local.count);
       if (withAttributes) {
-        for (const Vertex& v : local.vertices) tree.vertexAttributes.push_back({v.normal, v.uv});
+        tree.vertexAttributes.insert(tree.vertexAttributes.end(), local.attributes, local.attributes + local.count);
       }
       tree.fragments.push_back(fragment);
     }
@@ -424,23 +449,44 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     outlineVertexCount += polygon.vertices.size();
     for (const Vertex& v : polygon.vertices) withAttributes = withAttributes || hasAttributes(v);
   }
+  // The input's positions are the outline table, which the build reads and never writes; their
+  // attributes, when there are any, a table beside it until the splice has copied them.
   tree.outlineVertices.reserve(outlineVertexCount);
+  std::vector<VertexAttributes> inputAttributes;
+  if (withAttributes) inputAttributes.reserve(outlineVertexCount);
   for (const BuildPolygon& polygon : input.polygons) {
     if (polygon.source >= tree.outlines.size()) throw std::logic_error("prepared polygon names no source polygon");
     tree.outlines[polygon.source] =
         Outline{static_cast<uint32_t>(tree.outlineVertices.size()), static_cast<uint32_t>(polygon.vertices.size())};
     for (const Vertex& v : polygon.vertices) tree.outlineVertices.push_back(v.position);
+    if (withAttributes) {
+      for (const Vertex& v : polygon.vertices) inputAttributes.push_back({v.normal, v.uv});
+    }
   }
 
   if (!input.polygons.empty()) {
-    // The records view the input's vertices, which stay alive until the splice copies them.
+    // The records view the input's positions (and attributes); the polygons' own vertices go.
     std::vector<NodePolygon> root;
     root.reserve(input.polygons.size());
     for (const BuildPolygon& polygon : input.polygons) {
-      root.push_back(makeNodePolygon(polygon.vertices, polygon.plane, polygon.source));
+      const uint32_t first = tree.outlines[polygon.source].firstVertex;
+      root.push_back(
+          makeNodePolygon(std::span<const Vec3>(tree.outlineVertices).subspan(first, polygon.vertices.size()),
+                          withAttributes ? inputAttributes.data() + first : nullptr, polygon.plane, polygon.source));
     }
+    input.polygons.clear();
+    input.polygons.shrink_to_fit();
     const unsigned threads = options.threads ? options.threads : unsigned(tbb::info::default_concurrency());
-    Shared shared{input.planes, input.tolerance.distance, options.weights, chooser, threads > 1, {}, {}, {}};
+    Shared shared{input.planes,
+                  input.tolerance.distance,
+                  options.weights,
+                  chooser,
+                  threads > 1,
+                  withAttributes,
+                  tree.outlineVertices,
+                  {},
+                  {},
+                  {}};
     if (options.progress) shared.progress = &options.progress;
     bool anyDetail = false;
     std::vector<uint8_t> detail(tree.sourcePolygons.size(), 0);
@@ -464,9 +510,6 @@ Tree buildTree(PreparedInput&& input, const BuildOptions& options, BuildReport* 
     arena.execute([&] { buildPiece(shared, std::move(root), 0, &rootPiece); });
     splice(rootPiece, tree, withAttributes);
     if (options.progress) options.progress(shared.placed, shared.placed);
-    // The tree now has its own copy of every vertex: the input's polygons can go.
-    input.polygons.clear();
-    input.polygons.shrink_to_fit();
     for (const Counters& counters : shared.counters) {
       local.splits += counters.splits;
       local.droppedSlivers += counters.droppedSlivers;

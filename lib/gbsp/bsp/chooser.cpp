@@ -9,16 +9,19 @@
 
 namespace gbsp {
 
-NodePolygon makeNodePolygon(std::span<const Vertex> vertices, uint32_t plane, uint32_t source) {
+NodePolygon makeNodePolygon(std::span<const Vec3> positions, const VertexAttributes* attributes, uint32_t plane,
+                            uint32_t source) {
   NodePolygon polygon;
-  polygon.vertices = vertices;
+  polygon.positions = positions.data();
+  polygon.attributes = attributes;
+  polygon.count = static_cast<uint32_t>(positions.size());
   polygon.plane = plane;
   polygon.source = source;
-  if (vertices.empty()) return polygon;
-  Vec3 low = vertices[0].position, high = low;
-  for (const Vertex& v : vertices) {
-    low = {std::min(low.x, v.position.x), std::min(low.y, v.position.y), std::min(low.z, v.position.z)};
-    high = {std::max(high.x, v.position.x), std::max(high.y, v.position.y), std::max(high.z, v.position.z)};
+  if (positions.empty()) return polygon;
+  Vec3 low = positions[0], high = low;
+  for (const Vec3& p : positions) {
+    low = {std::min(low.x, p.x), std::min(low.y, p.y), std::min(low.z, p.z)};
+    high = {std::max(high.x, p.x), std::max(high.y, p.y), std::max(high.z, p.z)};
   }
   polygon.boxCenter = (low + high) * 0.5;
   polygon.boxHalfSize = (high - low) * 0.5;
@@ -34,7 +37,17 @@ Classification classifyNodePolygon(const NodePolygon& polygon, const Plane& plan
   const double margin = 2.0 * epsilon;
   if (center - radius > margin) return Classification::Front;
   if (center + radius < -margin) return Classification::Back;
-  return classifyPolygon(polygon.vertices, plane, epsilon);
+  return classifyPositions(positionsOf(polygon), plane, epsilon);
+}
+
+void gatherVertices(const NodePolygon& polygon, std::vector<Vertex>& out) {
+  out.clear();
+  out.reserve(polygon.count);
+  for (uint32_t k = 0; k < polygon.count; ++k) {
+    out.push_back(polygon.attributes
+                      ? Vertex{polygon.positions[k], polygon.attributes[k].normal, polygon.attributes[k].uv}
+                      : Vertex{polygon.positions[k], {}, {}});
+  }
 }
 
 bool isAxialPlane(const Plane& plane) {

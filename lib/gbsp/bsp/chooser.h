@@ -33,19 +33,26 @@ struct BuildPolygon {
   uint32_t source = 0;  // index of the input polygon it came from
 };
 
-// A polygon at a node while the tree is being built: a view of vertices owned by the input or
-// by the build, and its axis-aligned bounding box (center and half size) for fast rejection.
+// A polygon at a node while the tree is being built: a view of its positions and, when the level
+// has normals or UVs, of their attributes (both owned by the input or by the build), and its
+// axis-aligned bounding box (center and half size) for fast rejection.
 struct NodePolygon {
-  std::span<const Vertex> vertices;
-  uint32_t plane = 0;   // its supporting plane in the PlaneTable (oriented)
-  uint32_t source = 0;  // index of the input polygon it came from
+  const Vec3* positions = nullptr;
+  const VertexAttributes* attributes = nullptr;  // one per position, or null: all zero
+  uint32_t count = 0;                            // of vertices
+  uint32_t plane = 0;                            // its supporting plane in the PlaneTable (oriented)
+  uint32_t source = 0;                           // index of the input polygon it came from
   Vec3 boxCenter;
   Vec3 boxHalfSize;
 };
 
-NodePolygon makeNodePolygon(std::span<const Vertex> vertices, uint32_t plane, uint32_t source);
+NodePolygon makeNodePolygon(std::span<const Vec3> positions, const VertexAttributes* attributes, uint32_t plane,
+                            uint32_t source);
+inline std::span<const Vec3> positionsOf(const NodePolygon& polygon) { return {polygon.positions, polygon.count}; }
+// Its vertices as whole records (zero attributes when it has none), into `out`.
+void gatherVertices(const NodePolygon& polygon, std::vector<Vertex>& out);
 
-// The same answer as classifyPolygon(polygon.vertices, plane, epsilon), usually from the
+// The same answer as classifyPositions(positionsOf(polygon), plane, epsilon), usually from the
 // bounding box alone: a box more than 2·epsilon clear of the plane cannot hold a vertex
 // within epsilon of it (the rounding of the box distance is many orders below epsilon).
 Classification classifyNodePolygon(const NodePolygon& polygon, const Plane& plane, double epsilon);

@@ -85,6 +85,20 @@ Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& pl
   return Classification::Coincident;
 }
 
+Classification classifyPositions(std::span<const Vec3> positions, const Plane& plane, double epsilon) {
+  bool anyFront = false;
+  bool anyBack = false;
+  for (const Vec3& p : positions) {
+    const Side side = classifyDistance(plane.signedDistance(p), epsilon);
+    anyFront |= side == Side::Front;
+    anyBack |= side == Side::Back;
+    if (anyFront && anyBack) return Classification::Spanning;
+  }
+  if (anyFront) return Classification::Front;
+  if (anyBack) return Classification::Back;
+  return Classification::Coincident;
+}
+
 namespace {
 
 bool lexicographicallyLess(const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); }

@@ -50,6 +50,8 @@ double maxPlaneDeviation(std::span<const Vertex> vertices, const Plane& plane);
 // ON; Spanning when some vertex is in front and some behind by more than epsilon;
 // Coincident when every vertex is ON.
 Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon);
+// The same for a polygon given by its positions.
+Classification classifyPositions(std::span<const Vec3> positions, const Plane& plane, double epsilon);
 
 // The seed's triangle example gives back: A, A2, A1 and front: A2, B, C, A1.
 struct SplitResult {
