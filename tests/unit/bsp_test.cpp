@@ -32,7 +32,9 @@ class NamedChooser final : public SplitterChooser {
   size_t choose(const ChooserInput& input) const override {
     for (const std::string& wanted : priority_) {
       for (size_t i = 0; i < input.polygons.size(); ++i) {
-        if (seedLabel(brushOf(input.polygons[i].source), input.polygons[i].vertices) == wanted) return i;
+        std::vector<Vertex> vertices;
+        gatherVertices(input.polygons[i], vertices);
+        if (seedLabel(brushOf(input.polygons[i].source), vertices) == wanted) return i;
       }
     }
     return 0;
@@ -52,8 +54,7 @@ struct SeedExample {
   }
   std::string label(uint32_t f) const {
     const Fragment& fragment = tree.fragments[f];
-    return seedLabel(brushOfFragment(f),
-                     std::span<const Vertex>(tree.vertices).subspan(fragment.firstVertex, fragment.vertexCount));
+    return seedLabel(brushOfFragment(f), tree.fragmentVertices(fragment));
   }
   std::string nodeLabel(uint32_t node) const { return label(tree.nodes[node].firstFragment); }
 };
@@ -132,9 +133,9 @@ struct Bounds {
 };
 Bounds boundsOf(const Tree& tree) {
   Bounds b;
-  for (const Vertex& v : tree.vertices) {
-    b.min = Vec3{std::min(b.min.x, v.position.x), std::min(b.min.y, v.position.y), std::min(b.min.z, v.position.z)};
-    b.max = Vec3{std::max(b.max.x, v.position.x), std::max(b.max.y, v.position.y), std::max(b.max.z, v.position.z)};
+  for (const Vec3& p : tree.vertices) {
+    b.min = Vec3{std::min(b.min.x, p.x), std::min(b.min.y, p.y), std::min(b.min.z, p.z)};
+    b.max = Vec3{std::max(b.max.x, p.x), std::max(b.max.y, p.y), std::max(b.max.z, p.z)};
   }
   return b;
 }

@@ -6,9 +6,22 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 
 namespace gbsp {
+
+bool hasAttributes(const VertexAttributes& attributes) {
+  const double values[5] = {attributes.normal.x, attributes.normal.y, attributes.normal.z, attributes.uv.u,
+                            attributes.uv.v};
+  uint64_t bits = 0;
+  for (const double value : values) {
+    uint64_t b = 0;
+    std::memcpy(&b, &value, sizeof b);
+    bits |= b;
+  }
+  return bits != 0;
+}
 
 Vec3 newellVector(std::span<const Vertex> vertices) {
   Vec3 sum;
@@ -63,6 +76,20 @@ Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& pl
   bool anyBack = false;
   for (const Vertex& v : vertices) {
     const Side side = classifyDistance(plane.signedDistance(v.position), epsilon);
+    anyFront |= side == Side::Front;
+    anyBack |= side == Side::Back;
+    if (anyFront && anyBack) return Classification::Spanning;
+  }
+  if (anyFront) return Classification::Front;
+  if (anyBack) return Classification::Back;
+  return Classification::Coincident;
+}
+
+Classification classifyPositions(std::span<const Vec3> positions, const Plane& plane, double epsilon) {
+  bool anyFront = false;
+  bool anyBack = false;
+  for (const Vec3& p : positions) {
+    const Side side = classifyDistance(plane.signedDistance(p), epsilon);
     anyFront |= side == Side::Front;
     anyBack |= side == Side::Back;
     if (anyFront && anyBack) return Classification::Spanning;
