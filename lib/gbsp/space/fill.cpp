@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -100,6 +101,21 @@ class Walker {
   const Tree& tree_;
   std::vector<Item> stack_;
   std::vector<Vec3> back_, front_;
+};
+
+// The pieces a fragment was cut into, as the table stores vertices: every piece's positions end
+// to end, and their attributes beside them only when the tree has any (a level without normals
+// or UVs pays 24 bytes a vertex, not 64, for the pieces of every cut fragment alive at once).
+struct CutPieces {
+  struct Piece {
+    uint32_t first = 0;  // into positions (and attributes)
+    uint32_t count = 0;
+    bool visible = false;
+    bool facedOutside = false;
+  };
+  std::vector<Vec3> positions;
+  std::vector<VertexAttributes> attributes;  // empty, or one per position
+  std::vector<Piece> pieces;
 };
 
 // A fragment's parts as seen from the side it faces. The fragment is pushed down that subtree
@@ -210,7 +226,16 @@ struct Out {
   Fragment fragment;
   std::span<const Vertex> vertices;
   uint32_t tableVertex = kNotInTable;
-  size_t count() const { return tableVertex != kNotInTable ? fragment.vertexCount : vertices.size(); }
+  // A piece of a cut fragment kept as cut: its vertices are in the cut's compact storage
+  // (ParkedPiece, by this index) once its node's steps are done.
+  uint32_t piece = kNotInTable;
+};
+
+// Where a piece's compact vertices are, and how many.
+struct ParkedPiece {
+  const Vec3* positions = nullptr;
+  const VertexAttributes* attributes = nullptr;  // null when the tree has no attributes
+  uint32_t count = 0;
 };
 
 // Drawn fragments of different polygons overlapping in one node part lie in one plane and
@@ -352,8 +377,27 @@ class CoplanarResolver {
 struct Judged {
   std::vector<uint8_t> opposite;  // which part of its node each fragment is in
   std::vector<Facing> facing;
-  std::vector<std::vector<Cutter::Piece>> cuts;
+  std::vector<std::unique_ptr<CutPieces>> cuts;  // per fragment: its pieces, when it was cut
 };
+
+// A cut's pieces in the compact form.
+std::unique_ptr<CutPieces> compactPieces(std::vector<Cutter::Piece>& pieces, bool attributes) {
+  auto cut = std::make_unique<CutPieces>();
+  size_t total = 0;
+  for (const Cutter::Piece& piece : pieces) total += piece.vertices.size();
+  cut->positions.reserve(total);
+  if (attributes) cut->attributes.reserve(total);
+  cut->pieces.reserve(pieces.size());
+  for (const Cutter::Piece& piece : pieces) {
+    cut->pieces.push_back({static_cast<uint32_t>(cut->positions.size()), static_cast<uint32_t>(piece.vertices.size()),
+                           piece.visible, piece.facedOutside});
+    for (const Vertex& v : piece.vertices) {
+      cut->positions.push_back(v.position);
+      if (attributes) cut->attributes.push_back({v.normal, v.uv});
+    }
+  }
+  return cut;
+}
 
 // Each fragment whole first (the Walker stops at the first leaf that can be seen into);
 // then a fragment seen somewhere is cut, when parts of it are seen and parts are not.
@@ -366,7 +410,8 @@ Judged judgeFragments(const Tree& view, bool cut) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
   std::vector<Facing>& facing = judged.facing;
-  std::vector<std::vector<Cutter::Piece>>& cuts = judged.cuts;
+  std::vector<std::unique_ptr<CutPieces>>& cuts = judged.cuts;
+  const bool attributes = view.hasVertexAttributes();
   facing.assign(view.fragments.size(), Facing::Visible);
   cuts.resize(view.fragments.size());
   tbb::parallel_for(
@@ -387,7 +432,7 @@ Judged judgeFragments(const Tree& view, bool cut) {
               cutter.run(view.fragmentVertices(fragment), opposite[f] ? node.back : node.front);
           // A whole fragment the cutter finds hidden where the walker saw a leaf to see into
           // stays drawn: the two disagree only within epsilon, and drawing is the safe side.
-          if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = std::move(outcome->pieces);
+          if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = compactPieces(outcome->pieces, attributes);
         }
       });
   return judged;
@@ -420,7 +465,8 @@ class TableRebuild {
     // The node's fragments as whole records, for the steps of this node (finishNode drops them).
     size_t recordCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
-      if (judged.cuts[first + k].empty()) recordCount += tree_.fragments[first + k].vertexCount;
+      const CutPieces* cut = judged.cuts[first + k].get();
+      recordCount += cut ? cut->positions.size() : tree_.fragments[first + k].vertexCount;
     }
     records_.clear();
     records_.reserve(recordCount);
@@ -429,12 +475,21 @@ class TableRebuild {
       const uint32_t f = first + k;
       const Fragment& fragment = tree_.fragments[f];
       const bool isOpposite = k >= same;
-      const std::vector<Cutter::Piece>& cut = judged.cuts[f];
-      if (!cut.empty()) {
+      if (const CutPieces* cut = judged.cuts[f].get()) {
         ++report_.fragmentsCut;
-        report_.piecesAdded += static_cast<uint32_t>(cut.size() - 1);
-        for (const Cutter::Piece& piece : cut) {
-          const Out out{fragment, piece.vertices};
+        report_.piecesAdded += static_cast<uint32_t>(cut->pieces.size() - 1);
+        for (const CutPieces::Piece& piece : cut->pieces) {
+          // Its vertices as whole records for the node's steps; parked in the cut afterwards.
+          const size_t at = records_.size();
+          for (uint32_t v = piece.first; v < piece.first + piece.count; ++v) {
+            records_.push_back(cut->attributes.empty()
+                                   ? Vertex{cut->positions[v], {}, {}}
+                                   : Vertex{cut->positions[v], cut->attributes[v].normal, cut->attributes[v].uv});
+          }
+          const uint32_t parked = static_cast<uint32_t>(parked_.size());
+          parked_.push_back({cut->positions.data() + piece.first,
+                             cut->attributes.empty() ? nullptr : cut->attributes.data() + piece.first, piece.count});
+          const Out out{fragment, std::span<const Vertex>(records_).subspan(at, piece.count), kNotInTable, parked};
           if (piece.visible) {
             kept_.push_back(out);
             ++(isOpposite ? node.oppositeCount : node.sameCount);
@@ -509,15 +564,23 @@ class TableRebuild {
   // After the node's steps: its fragments still whole read their vertices from the old table.
   void finishNode(const Node& node, size_t firstHidden) {
     for (size_t k = node.firstFragment; k < kept_.size(); ++k) {
-      if (kept_[k].tableVertex != kNotInTable) kept_[k].vertices = {};
+      if (kept_[k].tableVertex != kNotInTable || kept_[k].piece != kNotInTable) kept_[k].vertices = {};
     }
     for (size_t k = firstHidden; k < hidden_.size(); ++k) {
-      if (hidden_[k].out.tableVertex != kNotInTable) hidden_[k].out.vertices = {};
+      if (hidden_[k].out.tableVertex != kNotInTable || hidden_[k].out.piece != kNotInTable)
+        hidden_[k].out.vertices = {};
     }
     records_.clear();
   }
 
   size_t hiddenCount() const { return hidden_.size(); }
+
+  // A fragment's vertex count: the old table's, its parked piece's, or its own vertices'.
+  size_t count(const Out& out) const {
+    if (out.tableVertex != kNotInTable) return out.fragment.vertexCount;
+    if (out.piece != kNotInTable) return parked_[out.piece].count;
+    return out.vertices.size();
+  }
 
   // The table holds the fragments end to end with room behind them for the T-junction repair
   // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
@@ -528,8 +591,8 @@ class TableRebuild {
     std::stable_sort(hidden_.begin(), hidden_.end(),
                      [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
     size_t drawnVertices = 0, hiddenVertices = 0;
-    for (const Out& out : kept_) drawnVertices += out.count();
-    for (const OutHidden& h : hidden_) hiddenVertices += h.out.count();
+    for (const Out& out : kept_) drawnVertices += count(out);
+    for (const OutHidden& h : hidden_) hiddenVertices += count(h.out);
     const size_t total = drawnVertices + hiddenVertices;
     const size_t room = total + drawnVertices / 2;
     std::vector<Fragment> fragments;
@@ -546,12 +609,18 @@ class TableRebuild {
       if (attributes) attributeTable.reserve(room);
       auto append = [&](const Out& out) {
         if (out.tableVertex != kNotInTable) {
-          const size_t from = out.tableVertex, to = from + out.count();
+          const size_t from = out.tableVertex, to = from + count(out);
           positions.insert(positions.end(), tree_.vertices.begin() + from, tree_.vertices.begin() + to);
           if (attributes) {
             attributeTable.insert(attributeTable.end(), tree_.vertexAttributes.begin() + from,
                                   tree_.vertexAttributes.begin() + to);
           }
+          return;
+        }
+        if (out.piece != kNotInTable) {
+          const ParkedPiece& piece = parked_[out.piece];
+          positions.insert(positions.end(), piece.positions, piece.positions + piece.count);
+          if (attributes) attributeTable.insert(attributeTable.end(), piece.attributes, piece.attributes + piece.count);
           return;
         }
         for (const Vertex& v : out.vertices) positions.push_back(v.position);
@@ -565,10 +634,10 @@ class TableRebuild {
       tree_.vertexAttributes = std::move(attributeTable);
     }
     uint32_t next = 0;
-    auto place = [&next](const Out& out) {
+    auto place = [this, &next](const Out& out) {
       Fragment fragment = out.fragment;
       fragment.firstVertex = next;
-      fragment.vertexCount = static_cast<uint32_t>(out.count());
+      fragment.vertexCount = static_cast<uint32_t>(count(out));
       next += fragment.vertexCount;
       return fragment;
     };
@@ -594,8 +663,8 @@ class TableRebuild {
     for (OutHidden& h : hidden_) sources.push_back(&h.out);
     size_t aside = 0, at = 0;
     for (const Out* out : sources) {
-      if (out->tableVertex != kNotInTable && out->tableVertex < at) aside += out->count();
-      at += out->count();
+      if (out->tableVertex != kNotInTable && out->tableVertex < at) aside += count(*out);
+      at += count(*out);
     }
     // Where each fragment's vertices are read from: the old table, the copies aside, a piece.
     struct Source {
@@ -612,16 +681,19 @@ class TableRebuild {
     reads.reserve(sources.size());
     at = 0;
     for (const Out* out : sources) {
-      const size_t count = out->count();
-      Source read{nullptr, nullptr, out->vertices, count};
-      if (out->tableVertex != kNotInTable) {
+      const size_t n = count(*out);
+      Source read{nullptr, nullptr, out->vertices, n};
+      if (out->piece != kNotInTable) {
+        read.positions = parked_[out->piece].positions;
+        read.attributes = parked_[out->piece].attributes;
+      } else if (out->tableVertex != kNotInTable) {
         const size_t from = out->tableVertex;
         if (from < at) {
           read.positions = asidePositions.data() + asidePositions.size();
-          asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + count);
+          asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + n);
           if (withAttributes) {
             read.attributes = asideAttributes.data() + asideAttributes.size();
-            asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + count);
+            asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + n);
           }
         } else {
           read.positions = positions.data() + from;
@@ -629,7 +701,7 @@ class TableRebuild {
         }
       }
       reads.push_back(read);
-      at += count;
+      at += n;
     }
     // Within the capacities: the data stay where they are.
     if (total > positions.size()) positions.resize(total);
@@ -710,7 +782,8 @@ class TableRebuild {
   std::vector<Out> kept_;
   std::vector<OutHidden> hidden_;
   std::deque<std::vector<Vertex>> arena_;  // the new pieces' vertices
-  std::vector<Vertex> records_;            // the whole fragments of the node being rebuilt
+  std::vector<Vertex> records_;            // the whole fragments and pieces of the node being rebuilt
+  std::vector<ParkedPiece> parked_;        // the pieces kept as cut, in their cuts' storage
   CoplanarResolver resolver_;
 };
 
