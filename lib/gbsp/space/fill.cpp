@@ -595,10 +595,6 @@ class TableRebuild {
     for (const OutHidden& h : hidden_) hiddenVertices += count(h.out);
     const size_t total = drawnVertices + hiddenVertices;
     const size_t room = total + drawnVertices / 2;
-    std::vector<Fragment> fragments;
-    fragments.reserve(kept_.size());
-    std::vector<HiddenFragment> hiddenFragments;
-    hiddenFragments.reserve(hidden_.size());
     const bool attributes = tree_.hasVertexAttributes();
     if (tree_.vertices.capacity() >= room && (!attributes || tree_.vertexAttributes.capacity() >= room)) {
       writeInPlace(total);
@@ -633,6 +629,11 @@ class TableRebuild {
       tree_.vertices = std::move(positions);
       tree_.vertexAttributes = std::move(attributeTable);
     }
+    // The records after the vertices: not alive beside the copies aside.
+    std::vector<Fragment> fragments;
+    fragments.reserve(kept_.size());
+    std::vector<HiddenFragment> hiddenFragments;
+    hiddenFragments.reserve(hidden_.size());
     uint32_t next = 0;
     auto place = [this, &next](const Out& out) {
       Fragment fragment = out.fragment;
@@ -657,71 +658,66 @@ class TableRebuild {
     std::vector<Vec3>& positions = tree_.vertices;
     std::vector<VertexAttributes>& attributes = tree_.vertexAttributes;
     const bool withAttributes = !attributes.empty();
-    std::vector<Out*> sources;
-    sources.reserve(kept_.size() + hidden_.size());
-    for (Out& out : kept_) sources.push_back(&out);
-    for (OutHidden& h : hidden_) sources.push_back(&h.out);
-    size_t aside = 0, at = 0;
-    for (const Out* out : sources) {
-      if (out->tableVertex != kNotInTable && out->tableVertex < at) aside += count(*out);
-      at += count(*out);
-    }
-    // Where each fragment's vertices are read from: the old table, the copies aside, a piece.
-    struct Source {
-      const Vec3* positions = nullptr;
-      const VertexAttributes* attributes = nullptr;
-      std::span<const Vertex> vertices;
-      size_t count = 0;
+    // Drawn fragments, then hidden ones: the order of the new table.
+    auto forEachOut = [this](auto&& visit) {
+      for (const Out& out : kept_) visit(out);
+      for (const OutHidden& h : hidden_) visit(h.out);
     };
+    // First the reads from before where they go are copied aside, in the table's order.
+    size_t aside = 0, at = 0;
+    forEachOut([&](const Out& out) {
+      if (out.tableVertex != kNotInTable && out.tableVertex < at) aside += count(out);
+      at += count(out);
+    });
     std::vector<Vec3> asidePositions;
     std::vector<VertexAttributes> asideAttributes;
     asidePositions.reserve(aside);
     if (withAttributes) asideAttributes.reserve(aside);
-    std::vector<Source> reads;
-    reads.reserve(sources.size());
     at = 0;
-    for (const Out* out : sources) {
-      const size_t n = count(*out);
-      Source read{nullptr, nullptr, out->vertices, n};
-      if (out->piece != kNotInTable) {
-        read.positions = parked_[out->piece].positions;
-        read.attributes = parked_[out->piece].attributes;
-      } else if (out->tableVertex != kNotInTable) {
-        const size_t from = out->tableVertex;
-        if (from < at) {
-          read.positions = asidePositions.data() + asidePositions.size();
-          asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + n);
-          if (withAttributes) {
-            read.attributes = asideAttributes.data() + asideAttributes.size();
-            asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + n);
-          }
-        } else {
-          read.positions = positions.data() + from;
-          if (withAttributes) read.attributes = attributes.data() + from;
-        }
+    forEachOut([&](const Out& out) {
+      const size_t n = count(out);
+      if (out.tableVertex != kNotInTable && out.tableVertex < at) {
+        const size_t from = out.tableVertex;
+        asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + n);
+        if (withAttributes)
+          asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + n);
       }
-      reads.push_back(read);
       at += n;
-    }
+    });
     // Within the capacities: the data stay where they are.
     if (total > positions.size()) positions.resize(total);
     if (withAttributes && total > attributes.size()) attributes.resize(total);
-    size_t out = 0;
-    for (const Source& read : reads) {
-      if (read.positions) {
-        if (read.positions != positions.data() + out)
-          std::copy(read.positions, read.positions + read.count, &positions[out]);
-        if (withAttributes && read.attributes != attributes.data() + out) {
-          std::copy(read.attributes, read.attributes + read.count, &attributes[out]);
-        }
+    // Then each fragment's vertices in turn: from the copies aside, from the old table (at or
+    // after where they go: still there), from a parked piece, or from its own vertices.
+    size_t out = 0, asideAt = 0;
+    forEachOut([&](const Out& o) {
+      const size_t n = count(o);
+      const Vec3* fromPositions = nullptr;
+      const VertexAttributes* fromAttributes = nullptr;
+      if (o.tableVertex != kNotInTable && o.tableVertex < out) {
+        fromPositions = asidePositions.data() + asideAt;
+        if (withAttributes) fromAttributes = asideAttributes.data() + asideAt;
+        asideAt += n;
+      } else if (o.tableVertex != kNotInTable) {
+        fromPositions = positions.data() + o.tableVertex;
+        if (withAttributes) fromAttributes = attributes.data() + o.tableVertex;
+      } else if (o.piece != kNotInTable) {
+        fromPositions = parked_[o.piece].positions;
+        fromAttributes = parked_[o.piece].attributes;
+      }
+      if (fromPositions) {
+        // A forward copy: where a read overlaps its destination, it lies after it.
+        if (fromPositions != positions.data() + out) std::copy(fromPositions, fromPositions + n, &positions[out]);
+        if (withAttributes && fromAttributes != attributes.data() + out)
+          std::copy(fromAttributes, fromAttributes + n, &attributes[out]);
       } else {
-        for (size_t k = 0; k < read.count; ++k) {
-          positions[out + k] = read.vertices[k].position;
-          if (withAttributes) attributes[out + k] = {read.vertices[k].normal, read.vertices[k].uv};
+        for (size_t k = 0; k < n; ++k) {
+          positions[out + k] = o.vertices[k].position;
+          if (withAttributes) attributes[out + k] = {o.vertices[k].normal, o.vertices[k].uv};
         }
       }
-      out += read.count;
-    }
+      out += n;
+    });
     positions.resize(total);
     if (withAttributes) attributes.resize(total);
   }
