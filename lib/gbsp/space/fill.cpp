@@ -7,6 +7,7 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -100,6 +101,21 @@ class Walker {
   const Tree& tree_;
   std::vector<Item> stack_;
   std::vector<Vec3> back_, front_;
+};
+
+// The pieces a fragment was cut into, as the table stores vertices: every piece's positions end
+// to end, and their attributes beside them only when the tree has any (a level without normals
+// or UVs pays 24 bytes a vertex, not 64, for the pieces of every cut fragment alive at once).
+struct CutPieces {
+  struct Piece {
+    uint32_t first = 0;  // into positions (and attributes)
+    uint32_t count = 0;
+    bool visible = false;
+    bool facedOutside = false;
+  };
+  std::vector<Vec3> positions;
+  std::vector<VertexAttributes> attributes;  // empty, or one per position
+  std::vector<Piece> pieces;
 };
 
 // A fragment's parts as seen from the side it faces. The fragment is pushed down that subtree
@@ -203,29 +219,23 @@ class Cutter {
 };
 inline constexpr uint32_t kNotInTable = 0xFFFFFFFFu;
 
-// A part of a fragment the cutter kept apart, as the tree stores vertices: its positions, and
-// their attributes when the tree has them (else none).
-struct CutPiece {
-  std::vector<Vec3> positions;
-  std::vector<VertexAttributes> attributes;
-  bool visible = false;
-  bool facedOutside = false;
-};
-
-// A fragment of the new tables: its record and its vertices: a new piece's (`vertices`), the old
-// table's from tableVertex on (fragment.vertexCount of them), or a cut piece's. While its
-// node's steps run, the latter two are also copied out as whole records (`vertices`) for them
-// to read.
+// A fragment of the new tables: its record and its vertices, a new piece's, or the old table's
+// from tableVertex on (fragment.vertexCount of them). While its node's steps run, such a
+// fragment's vertices are also copied out as whole records (`vertices`) for them to read.
 struct Out {
   Fragment fragment;
   std::span<const Vertex> vertices;
   uint32_t tableVertex = kNotInTable;
-  const CutPiece* piece = nullptr;
-  size_t count() const {
-    if (tableVertex != kNotInTable) return fragment.vertexCount;
-    return piece ? piece->positions.size() : vertices.size();
-  }
-  bool stored() const { return tableVertex != kNotInTable || piece; }
+  // A piece of a cut fragment kept as cut: its vertices are in the cut's compact storage
+  // (ParkedPiece, by this index) once its node's steps are done.
+  uint32_t piece = kNotInTable;
+};
+
+// Where a piece's compact vertices are, and how many.
+struct ParkedPiece {
+  const Vec3* positions = nullptr;
+  const VertexAttributes* attributes = nullptr;  // null when the tree has no attributes
+  uint32_t count = 0;
 };
 
 // Drawn fragments of different polygons overlapping in one node part lie in one plane and
@@ -367,8 +377,27 @@ class CoplanarResolver {
 struct Judged {
   std::vector<uint8_t> opposite;  // which part of its node each fragment is in
   std::vector<Facing> facing;
-  std::vector<std::vector<CutPiece>> cuts;
+  std::vector<std::unique_ptr<CutPieces>> cuts;  // per fragment: its pieces, when it was cut
 };
+
+// A cut's pieces in the compact form.
+std::unique_ptr<CutPieces> compactPieces(std::vector<Cutter::Piece>& pieces, bool attributes) {
+  auto cut = std::make_unique<CutPieces>();
+  size_t total = 0;
+  for (const Cutter::Piece& piece : pieces) total += piece.vertices.size();
+  cut->positions.reserve(total);
+  if (attributes) cut->attributes.reserve(total);
+  cut->pieces.reserve(pieces.size());
+  for (const Cutter::Piece& piece : pieces) {
+    cut->pieces.push_back({static_cast<uint32_t>(cut->positions.size()), static_cast<uint32_t>(piece.vertices.size()),
+                           piece.visible, piece.facedOutside});
+    for (const Vertex& v : piece.vertices) {
+      cut->positions.push_back(v.position);
+      if (attributes) cut->attributes.push_back({v.normal, v.uv});
+    }
+  }
+  return cut;
+}
 
 // Each fragment whole first (the Walker stops at the first leaf that can be seen into);
 // then a fragment seen somewhere is cut, when parts of it are seen and parts are not.
@@ -381,7 +410,7 @@ Judged judgeFragments(const Tree& view, bool cut) {
     for (uint32_t k = node.sameCount; k < node.fragmentCount(); ++k) opposite[node.firstFragment + k] = 1;
   }
   std::vector<Facing>& facing = judged.facing;
-  std::vector<std::vector<CutPiece>>& cuts = judged.cuts;
+  std::vector<std::unique_ptr<CutPieces>>& cuts = judged.cuts;
   const bool attributes = view.hasVertexAttributes();
   facing.assign(view.fragments.size(), Facing::Visible);
   cuts.resize(view.fragments.size());
@@ -403,20 +432,7 @@ Judged judgeFragments(const Tree& view, bool cut) {
               cutter.run(view.fragmentVertices(fragment), opposite[f] ? node.back : node.front);
           // A whole fragment the cutter finds hidden where the walker saw a leaf to see into
           // stays drawn: the two disagree only within epsilon, and drawing is the safe side.
-          if (!outcome || outcome->kind != Cutter::Kind::Cut) continue;
-          // Kept as the tree keeps vertices: 24 bytes a vertex when the tree has no attributes.
-          cuts[f].reserve(outcome->pieces.size());
-          for (const Cutter::Piece& piece : outcome->pieces) {
-            CutPiece& kept = cuts[f].emplace_back();
-            kept.visible = piece.visible;
-            kept.facedOutside = piece.facedOutside;
-            kept.positions.reserve(piece.vertices.size());
-            for (const Vertex& v : piece.vertices) kept.positions.push_back(v.position);
-            if (attributes) {
-              kept.attributes.reserve(piece.vertices.size());
-              for (const Vertex& v : piece.vertices) kept.attributes.push_back({v.normal, v.uv});
-            }
-          }
+          if (outcome && outcome->kind == Cutter::Kind::Cut) cuts[f] = compactPieces(outcome->pieces, attributes);
         }
       });
   return judged;
@@ -449,9 +465,8 @@ class TableRebuild {
     // The node's fragments as whole records, for the steps of this node (finishNode drops them).
     size_t recordCount = 0;
     for (uint32_t k = 0; k < count; ++k) {
-      const std::vector<CutPiece>& cut = judged.cuts[first + k];
-      if (cut.empty()) recordCount += tree_.fragments[first + k].vertexCount;
-      for (const CutPiece& piece : cut) recordCount += piece.positions.size();
+      const CutPieces* cut = judged.cuts[first + k].get();
+      recordCount += cut ? cut->positions.size() : tree_.fragments[first + k].vertexCount;
     }
     records_.clear();
     records_.reserve(recordCount);
@@ -460,19 +475,21 @@ class TableRebuild {
       const uint32_t f = first + k;
       const Fragment& fragment = tree_.fragments[f];
       const bool isOpposite = k >= same;
-      const std::vector<CutPiece>& cut = judged.cuts[f];
-      if (!cut.empty()) {
+      if (const CutPieces* cut = judged.cuts[f].get()) {
         ++report_.fragmentsCut;
-        report_.piecesAdded += static_cast<uint32_t>(cut.size() - 1);
-        for (const CutPiece& piece : cut) {
+        report_.piecesAdded += static_cast<uint32_t>(cut->pieces.size() - 1);
+        for (const CutPieces::Piece& piece : cut->pieces) {
+          // Its vertices as whole records for the node's steps; parked in the cut afterwards.
           const size_t at = records_.size();
-          for (size_t v = 0; v < piece.positions.size(); ++v) {
-            records_.push_back(piece.attributes.empty()
-                                   ? Vertex{piece.positions[v], {}, {}}
-                                   : Vertex{piece.positions[v], piece.attributes[v].normal, piece.attributes[v].uv});
+          for (uint32_t v = piece.first; v < piece.first + piece.count; ++v) {
+            records_.push_back(cut->attributes.empty()
+                                   ? Vertex{cut->positions[v], {}, {}}
+                                   : Vertex{cut->positions[v], cut->attributes[v].normal, cut->attributes[v].uv});
           }
-          const Out out{fragment, std::span<const Vertex>(records_).subspan(at, piece.positions.size()), kNotInTable,
-                        &piece};
+          const uint32_t parked = static_cast<uint32_t>(parked_.size());
+          parked_.push_back({cut->positions.data() + piece.first,
+                             cut->attributes.empty() ? nullptr : cut->attributes.data() + piece.first, piece.count});
+          const Out out{fragment, std::span<const Vertex>(records_).subspan(at, piece.count), kNotInTable, parked};
           if (piece.visible) {
             kept_.push_back(out);
             ++(isOpposite ? node.oppositeCount : node.sameCount);
@@ -547,15 +564,23 @@ class TableRebuild {
   // After the node's steps: its fragments still whole read their vertices from the old table.
   void finishNode(const Node& node, size_t firstHidden) {
     for (size_t k = node.firstFragment; k < kept_.size(); ++k) {
-      if (kept_[k].stored()) kept_[k].vertices = {};
+      if (kept_[k].tableVertex != kNotInTable || kept_[k].piece != kNotInTable) kept_[k].vertices = {};
     }
     for (size_t k = firstHidden; k < hidden_.size(); ++k) {
-      if (hidden_[k].out.stored()) hidden_[k].out.vertices = {};
+      if (hidden_[k].out.tableVertex != kNotInTable || hidden_[k].out.piece != kNotInTable)
+        hidden_[k].out.vertices = {};
     }
     records_.clear();
   }
 
   size_t hiddenCount() const { return hidden_.size(); }
+
+  // A fragment's vertex count: the old table's, its parked piece's, or its own vertices'.
+  size_t count(const Out& out) const {
+    if (out.tableVertex != kNotInTable) return out.fragment.vertexCount;
+    if (out.piece != kNotInTable) return parked_[out.piece].count;
+    return out.vertices.size();
+  }
 
   // The table holds the fragments end to end with room behind them for the T-junction repair
   // (lib/gbsp/space/tjunctions.h), which then grows it in place instead of writing a second
@@ -566,14 +591,10 @@ class TableRebuild {
     std::stable_sort(hidden_.begin(), hidden_.end(),
                      [](const OutHidden& a, const OutHidden& b) { return a.out.fragment.node < b.out.fragment.node; });
     size_t drawnVertices = 0, hiddenVertices = 0;
-    for (const Out& out : kept_) drawnVertices += out.count();
-    for (const OutHidden& h : hidden_) hiddenVertices += h.out.count();
+    for (const Out& out : kept_) drawnVertices += count(out);
+    for (const OutHidden& h : hidden_) hiddenVertices += count(h.out);
     const size_t total = drawnVertices + hiddenVertices;
     const size_t room = total + drawnVertices / 2;
-    std::vector<Fragment> fragments;
-    fragments.reserve(kept_.size());
-    std::vector<HiddenFragment> hiddenFragments;
-    hiddenFragments.reserve(hidden_.size());
     const bool attributes = tree_.hasVertexAttributes();
     if (tree_.vertices.capacity() >= room && (!attributes || tree_.vertexAttributes.capacity() >= room)) {
       writeInPlace(total);
@@ -584,7 +605,7 @@ class TableRebuild {
       if (attributes) attributeTable.reserve(room);
       auto append = [&](const Out& out) {
         if (out.tableVertex != kNotInTable) {
-          const size_t from = out.tableVertex, to = from + out.count();
+          const size_t from = out.tableVertex, to = from + count(out);
           positions.insert(positions.end(), tree_.vertices.begin() + from, tree_.vertices.begin() + to);
           if (attributes) {
             attributeTable.insert(attributeTable.end(), tree_.vertexAttributes.begin() + from,
@@ -592,11 +613,10 @@ class TableRebuild {
           }
           return;
         }
-        if (out.piece) {
-          positions.insert(positions.end(), out.piece->positions.begin(), out.piece->positions.end());
-          if (attributes) {
-            attributeTable.insert(attributeTable.end(), out.piece->attributes.begin(), out.piece->attributes.end());
-          }
+        if (out.piece != kNotInTable) {
+          const ParkedPiece& piece = parked_[out.piece];
+          positions.insert(positions.end(), piece.positions, piece.positions + piece.count);
+          if (attributes) attributeTable.insert(attributeTable.end(), piece.attributes, piece.attributes + piece.count);
           return;
         }
         for (const Vertex& v : out.vertices) positions.push_back(v.position);
@@ -609,11 +629,16 @@ class TableRebuild {
       tree_.vertices = std::move(positions);
       tree_.vertexAttributes = std::move(attributeTable);
     }
+    // The records after the vertices: not alive beside the copies aside.
+    std::vector<Fragment> fragments;
+    fragments.reserve(kept_.size());
+    std::vector<HiddenFragment> hiddenFragments;
+    hiddenFragments.reserve(hidden_.size());
     uint32_t next = 0;
-    auto place = [&next](const Out& out) {
+    auto place = [this, &next](const Out& out) {
       Fragment fragment = out.fragment;
       fragment.firstVertex = next;
-      fragment.vertexCount = static_cast<uint32_t>(out.count());
+      fragment.vertexCount = static_cast<uint32_t>(count(out));
       next += fragment.vertexCount;
       return fragment;
     };
@@ -633,71 +658,66 @@ class TableRebuild {
     std::vector<Vec3>& positions = tree_.vertices;
     std::vector<VertexAttributes>& attributes = tree_.vertexAttributes;
     const bool withAttributes = !attributes.empty();
-    std::vector<Out*> sources;
-    sources.reserve(kept_.size() + hidden_.size());
-    for (Out& out : kept_) sources.push_back(&out);
-    for (OutHidden& h : hidden_) sources.push_back(&h.out);
-    size_t aside = 0, at = 0;
-    for (const Out* out : sources) {
-      if (out->tableVertex != kNotInTable && out->tableVertex < at) aside += out->count();
-      at += out->count();
-    }
-    // Where each fragment's vertices are read from: the old table, the copies aside, a piece.
-    struct Source {
-      const Vec3* positions = nullptr;
-      const VertexAttributes* attributes = nullptr;
-      std::span<const Vertex> vertices;
-      size_t count = 0;
+    // Drawn fragments, then hidden ones: the order of the new table.
+    auto forEachOut = [this](auto&& visit) {
+      for (const Out& out : kept_) visit(out);
+      for (const OutHidden& h : hidden_) visit(h.out);
     };
+    // First the reads from before where they go are copied aside, in the table's order.
+    size_t aside = 0, at = 0;
+    forEachOut([&](const Out& out) {
+      if (out.tableVertex != kNotInTable && out.tableVertex < at) aside += count(out);
+      at += count(out);
+    });
     std::vector<Vec3> asidePositions;
     std::vector<VertexAttributes> asideAttributes;
     asidePositions.reserve(aside);
     if (withAttributes) asideAttributes.reserve(aside);
-    std::vector<Source> reads;
-    reads.reserve(sources.size());
     at = 0;
-    for (const Out* out : sources) {
-      const size_t count = out->count();
-      Source read{nullptr, nullptr, out->vertices, count};
-      if (out->piece) {
-        read.positions = out->piece->positions.data();
-        if (withAttributes) read.attributes = out->piece->attributes.data();
-      } else if (out->tableVertex != kNotInTable) {
-        const size_t from = out->tableVertex;
-        if (from < at) {
-          read.positions = asidePositions.data() + asidePositions.size();
-          asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + count);
-          if (withAttributes) {
-            read.attributes = asideAttributes.data() + asideAttributes.size();
-            asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + count);
-          }
-        } else {
-          read.positions = positions.data() + from;
-          if (withAttributes) read.attributes = attributes.data() + from;
-        }
+    forEachOut([&](const Out& out) {
+      const size_t n = count(out);
+      if (out.tableVertex != kNotInTable && out.tableVertex < at) {
+        const size_t from = out.tableVertex;
+        asidePositions.insert(asidePositions.end(), positions.begin() + from, positions.begin() + from + n);
+        if (withAttributes)
+          asideAttributes.insert(asideAttributes.end(), attributes.begin() + from, attributes.begin() + from + n);
       }
-      reads.push_back(read);
-      at += count;
-    }
+      at += n;
+    });
     // Within the capacities: the data stay where they are.
     if (total > positions.size()) positions.resize(total);
     if (withAttributes && total > attributes.size()) attributes.resize(total);
-    size_t out = 0;
-    for (const Source& read : reads) {
-      if (read.positions) {
-        if (read.positions != positions.data() + out)
-          std::copy(read.positions, read.positions + read.count, &positions[out]);
-        if (withAttributes && read.attributes != attributes.data() + out) {
-          std::copy(read.attributes, read.attributes + read.count, &attributes[out]);
-        }
+    // Then each fragment's vertices in turn: from the copies aside, from the old table (at or
+    // after where they go: still there), from a parked piece, or from its own vertices.
+    size_t out = 0, asideAt = 0;
+    forEachOut([&](const Out& o) {
+      const size_t n = count(o);
+      const Vec3* fromPositions = nullptr;
+      const VertexAttributes* fromAttributes = nullptr;
+      if (o.tableVertex != kNotInTable && o.tableVertex < out) {
+        fromPositions = asidePositions.data() + asideAt;
+        if (withAttributes) fromAttributes = asideAttributes.data() + asideAt;
+        asideAt += n;
+      } else if (o.tableVertex != kNotInTable) {
+        fromPositions = positions.data() + o.tableVertex;
+        if (withAttributes) fromAttributes = attributes.data() + o.tableVertex;
+      } else if (o.piece != kNotInTable) {
+        fromPositions = parked_[o.piece].positions;
+        fromAttributes = parked_[o.piece].attributes;
+      }
+      if (fromPositions) {
+        // A forward copy: where a read overlaps its destination, it lies after it.
+        if (fromPositions != positions.data() + out) std::copy(fromPositions, fromPositions + n, &positions[out]);
+        if (withAttributes && fromAttributes != attributes.data() + out)
+          std::copy(fromAttributes, fromAttributes + n, &attributes[out]);
       } else {
-        for (size_t k = 0; k < read.count; ++k) {
-          positions[out + k] = read.vertices[k].position;
-          if (withAttributes) attributes[out + k] = {read.vertices[k].normal, read.vertices[k].uv};
+        for (size_t k = 0; k < n; ++k) {
+          positions[out + k] = o.vertices[k].position;
+          if (withAttributes) attributes[out + k] = {o.vertices[k].normal, o.vertices[k].uv};
         }
       }
-      out += read.count;
-    }
+      out += n;
+    });
     positions.resize(total);
     if (withAttributes) attributes.resize(total);
   }
@@ -758,7 +778,8 @@ class TableRebuild {
   std::vector<Out> kept_;
   std::vector<OutHidden> hidden_;
   std::deque<std::vector<Vertex>> arena_;  // the new pieces' vertices
-  std::vector<Vertex> records_;            // the whole fragments of the node being rebuilt
+  std::vector<Vertex> records_;            // the whole fragments and pieces of the node being rebuilt
+  std::vector<ParkedPiece> parked_;        // the pieces kept as cut, in their cuts' storage
   CoplanarResolver resolver_;
 };
 
