@@ -54,15 +54,18 @@ class ToolContext final : public Context {
   }
   // Trimming costs a walk of every free block, a system call per run of free pages and the
   // page faults of touching them again, so it runs where it lowers a later peak (measured on
-  // the generated 1M-polygon level, docs/benchmarks.md "The back stages in parallel"): after
-  // the build (the portals grow on its working set), the leaves, the portal graph's release
+  // the generated 1M-polygon level, docs/benchmarks.md "The back stages in parallel" and "The
+  // vertex records on positions"): after the prepare (the map's faces and the prepared
+  // polygons' records, freed, would hold the build's high-water mark up), the build (the
+  // portals grow on its working set), the leaves, the portal graph's release
   // (Stage::Portals ending a second time, after the seal or the vis; the fill grows on it), the
   // fill (the T-junctions) and the lumps (the write and the statistics, after the T-junctions
   // freed their grid). After the portal cut and the seal (the fill's trim follows the graph's
   // release), the T-junctions (the lumps' trim follows), the vis and the submodels it lowers
   // no later peak.
   static bool releasesAfter(Stage stage) {
-    return stage == Stage::Build || stage == Stage::Leaves || stage == Stage::Fill || stage == Stage::Lumps;
+    return stage == Stage::Prepare || stage == Stage::Build || stage == Stage::Leaves || stage == Stage::Fill ||
+           stage == Stage::Lumps;
   }
   void onProgress(Stage, uint64_t done, uint64_t total) override { progress_.update(done, total); }
   void onDiagnostic(const Diagnostic& diagnostic) override { printer_.print(diagnostic); }
