@@ -6,10 +6,12 @@
 // content depends only on its polygon list, and the splice order only on the tree's shape, so
 // the output is the same for every thread count and schedule.
 //
-// Memory: a node's polygons are compact records (a view of the vertices, plane, source and a
-// bounding box); the records move down one level at a time and the parent's list is freed
-// once distributed. Vertices are never copied until the final splice, except the parts
-// created by splits, which go to a per-thread arena of fixed chunks.
+// Memory: a node's polygons are compact records (a view of the positions and, when the level
+// has any, of the attributes, plane, source and a bounding box); the records move down one
+// level at a time and the parent's list is freed once distributed. The input's positions are
+// the tree's outline table; vertices are never copied until the final splice, except the parts
+// created by splits, which go to a per-thread arena of fixed chunks (positions, and attributes
+// only when the level has them).
 #include "gbsp/bsp/build.h"
 #include "gbsp/model/contents.h"
 
