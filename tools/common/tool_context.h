@@ -46,27 +46,21 @@ class ToolContext final : public Context {
     peak_[size_t(stage)] = std::max(peak_[size_t(stage)], peaks_.end());
     // What the stage freed goes back to the system before the next one grows (timed apart),
     // after the stages whose freed working set a later stage would otherwise grow on.
-    const bool portalGraphReleased = stage == Stage::Portals && ++portalsEnded_ > 1;
-    if (!releasesAfter(stage) && !portalGraphReleased) return;
+    if (!releasesAfter(stage)) return;
     const auto start = std::chrono::steady_clock::now();
     if (releaseFreeMemory())
       releaseSeconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   // Trimming costs a walk of every free block, a system call per run of free pages and the
-  // page faults of touching them again, so it runs where it lowers a later peak (measured on
-  // the generated 1M-polygon level, docs/benchmarks.md "The back stages in parallel" and "The
-  // vertex records on positions"): after the prepare (the map's faces and the prepared
-  // polygons' records, freed, would hold the build's high-water mark up), the build (the
-  // portals grow on its working set), the leaves, the portal graph's release
-  // (Stage::Portals ending a second time, after the seal or the vis; the fill grows on it), the
-  // fill (the T-junctions) and the lumps (the write and the statistics, after the T-junctions
-  // freed their grid). After the portal cut and the seal (the fill's trim follows the graph's
-  // release), the T-junctions (the lumps' trim follows), the vis and the submodels it lowers
-  // no later peak.
-  static bool releasesAfter(Stage stage) {
-    return stage == Stage::Prepare || stage == Stage::Build || stage == Stage::Leaves || stage == Stage::Fill ||
-           stage == Stage::Lumps;
-  }
+  // page faults of touching them again (the later stages run slower on fresh pages), so it runs
+  // only where it keeps a later peak under the run's budget (measured on the generated
+  // 1M-polygon level, docs/benchmarks.md "Fewer trims"): after the prepare (the map's faces and
+  // the prepared polygons' records, freed, would hold the build's high-water mark up by 300 MiB)
+  // and after the build (its per-node lists and split arenas: the leaves and the portals would
+  // start 250 MiB higher). Later stages free less than the next one takes, so the heap's free
+  // room is reused without a trim; trimming after the leaves, the portal graph's release, the
+  // fill or the lumps took 0.45 s of a 14 s run to lower later peaks by 20 to 80 MiB.
+  static bool releasesAfter(Stage stage) { return stage == Stage::Prepare || stage == Stage::Build; }
   void onProgress(Stage, uint64_t done, uint64_t total) override { progress_.update(done, total); }
   void onDiagnostic(const Diagnostic& diagnostic) override { printer_.print(diagnostic); }
 
@@ -76,7 +70,6 @@ class ToolContext final : public Context {
   StagePeaks peaks_;
   std::array<double, kStageCount> peak_{};
   double releaseSeconds_ = 0.0;
-  int portalsEnded_ = 0;  // how many times Stage::Portals has ended (the cut, then the graph's release)
 };
 
 }  // namespace gbsp::tools
