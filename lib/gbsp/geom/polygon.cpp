@@ -71,11 +71,16 @@ double maxPlaneDeviation(std::span<const Vertex> vertices, const Plane& plane) {
   return worst;
 }
 
-Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon) {
+namespace {
+
+// Where the points lie against the plane: the classification of classifyPolygon and
+// classifyPositions, over the points' positions as `position` gives them.
+template <class Point, class PositionOf>
+Classification classifyPoints(std::span<const Point> points, const Plane& plane, double epsilon, PositionOf position) {
   bool anyFront = false;
   bool anyBack = false;
-  for (const Vertex& v : vertices) {
-    const Side side = classifyDistance(plane.signedDistance(v.position), epsilon);
+  for (const Point& point : points) {
+    const Side side = classifyDistance(plane.signedDistance(position(point)), epsilon);
     anyFront |= side == Side::Front;
     anyBack |= side == Side::Back;
     if (anyFront && anyBack) return Classification::Spanning;
@@ -85,18 +90,14 @@ Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& pl
   return Classification::Coincident;
 }
 
+}  // namespace
+
+Classification classifyPolygon(std::span<const Vertex> vertices, const Plane& plane, double epsilon) {
+  return classifyPoints(vertices, plane, epsilon, [](const Vertex& v) -> const Vec3& { return v.position; });
+}
+
 Classification classifyPositions(std::span<const Vec3> positions, const Plane& plane, double epsilon) {
-  bool anyFront = false;
-  bool anyBack = false;
-  for (const Vec3& p : positions) {
-    const Side side = classifyDistance(plane.signedDistance(p), epsilon);
-    anyFront |= side == Side::Front;
-    anyBack |= side == Side::Back;
-    if (anyFront && anyBack) return Classification::Spanning;
-  }
-  if (anyFront) return Classification::Front;
-  if (anyBack) return Classification::Back;
-  return Classification::Coincident;
+  return classifyPoints(positions, plane, epsilon, [](const Vec3& p) -> const Vec3& { return p; });
 }
 
 namespace {
