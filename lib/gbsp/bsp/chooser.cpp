@@ -44,9 +44,7 @@ void gatherVertices(const NodePolygon& polygon, std::vector<Vertex>& out) {
   out.clear();
   out.reserve(polygon.count);
   for (uint32_t k = 0; k < polygon.count; ++k) {
-    out.push_back(polygon.attributes
-                      ? Vertex{polygon.positions[k], polygon.attributes[k].normal, polygon.attributes[k].uv}
-                      : Vertex{polygon.positions[k], {}, {}});
+    out.push_back(vertexOf(polygon.positions[k], polygon.attributes ? polygon.attributes + k : nullptr));
   }
 }
 

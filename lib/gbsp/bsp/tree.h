@@ -128,8 +128,7 @@ struct Tree {
   bool hasVertexAttributes() const { return !vertexAttributes.empty(); }
   // Vertex i with its attributes (zero when the tree holds none).
   Vertex vertex(size_t i) const {
-    if (vertexAttributes.empty()) return Vertex{vertices[i], {}, {}};
-    return Vertex{vertices[i], vertexAttributes[i].normal, vertexAttributes[i].uv};
+    return vertexOf(vertices[i], vertexAttributes.empty() ? nullptr : &vertexAttributes[i]);
   }
   // A fragment's positions (its range must lie in the table).
   std::span<const Vec3> positions(const Fragment& fragment) const {

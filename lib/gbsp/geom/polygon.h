@@ -33,6 +33,10 @@ struct VertexAttributes {
 // Whether any of the attribute doubles has a bit set (a -0.0 counts: it is stored as it is).
 bool hasAttributes(const VertexAttributes& attributes);
 inline bool hasAttributes(const Vertex& v) { return hasAttributes(VertexAttributes{v.normal, v.uv}); }
+// The whole record of a position and its attributes (null: zero, a table without attributes).
+inline Vertex vertexOf(const Vec3& position, const VertexAttributes* attributes) {
+  return attributes ? Vertex{position, attributes->normal, attributes->uv} : Vertex{position, {}, {}};
+}
 
 // The plane through a polygon by Newell's method (robust for any planar polygon, exact
 // normal direction for triangles up to rounding), passing through the vertex centroid.

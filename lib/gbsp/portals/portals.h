@@ -86,10 +86,10 @@ struct PortalOptions {
   // but a portal keeps none once both its sides are leaves (about 60 % of a graph's memory).
   bool windings = true;
   // Each leaf's volume (PortalGraph::volumes), summed as each portal settles: every settled
-  // winding adds its pyramid to the two leaves it joins, about a point of the leaf's first
-  // settled winding. leafVolumes(graph) sums the same pyramids about the mean of the leaf's
-  // corners: the two agree to rounding (a few ulps of the cell's diameter × its area), not bit
-  // for bit.
+  // winding adds its pyramid to the two leaves it joins, about a corner of the leaf's first
+  // settled winding, and the apex is moved to the mean of the leaf's corners once the cut ends
+  // (where leafVolumes(graph) puts it). The two agree to rounding (a few ulps of the cell's
+  // diameter × its area), not bit for bit: the terms come in another order.
   bool leafVolumes = false;
 };
 

@@ -482,9 +482,7 @@ class TableRebuild {
           // Its vertices as whole records for the node's steps; parked in the cut afterwards.
           const size_t at = records_.size();
           for (uint32_t v = piece.first; v < piece.first + piece.count; ++v) {
-            records_.push_back(cut->attributes.empty()
-                                   ? Vertex{cut->positions[v], {}, {}}
-                                   : Vertex{cut->positions[v], cut->attributes[v].normal, cut->attributes[v].uv});
+            records_.push_back(vertexOf(cut->positions[v], cut->attributes.empty() ? nullptr : &cut->attributes[v]));
           }
           const uint32_t parked = static_cast<uint32_t>(parked_.size());
           parked_.push_back({cut->positions.data() + piece.first,
